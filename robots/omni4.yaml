@@ -1,0 +1,13 @@
+# Four omni wheels in an X, each rolling tangentially (a common "X-drive" base).
+# theta = ∠(body y, R_i) counter-clockwise, so the front-left wheel (+x, +y) has theta = -45°.
+name: x-drive
+model: omni
+angle_unit: deg
+mass: 14.0
+inertia: 0.32              # kg·m², measured
+rolling_resistance: 0.0015
+wheels:
+  - {name: fl, radius: 0.0508, distance: 0.26, theta: -45,  alpha: 45,  inertia: 3.0e-4}
+  - {name: rl, radius: 0.0508, distance: 0.26, theta: 45,   alpha: 135, inertia: 3.0e-4}
+  - {name: rr, radius: 0.0508, distance: 0.26, theta: 135,  alpha: 225, inertia: 3.0e-4}
+  - {name: fr, radius: 0.0508, distance: 0.26, theta: -135, alpha: -45, inertia: 3.0e-4}

@@ -1,0 +1,125 @@
+//! `omnidrive check`: what a person needs to see to trust a robot file before trusting any
+//! number computed from it.
+
+use std::fmt;
+
+use crate::kinematics::Kinematics;
+use crate::robot::{Conditioning, Robot};
+use crate::robot_file::ModelName;
+use crate::wheel::Convention;
+
+/// A printable summary of a validated robot.
+pub struct Report<'a> {
+    robot: &'a Robot,
+    conditioning: Conditioning,
+    kinematics: Kinematics,
+}
+
+impl<'a> Report<'a> {
+    /// The report for `robot`.
+    pub fn new(robot: &'a Robot) -> Self {
+        Report {
+            robot,
+            conditioning: robot.conditioning(),
+            kinematics: Kinematics::new(robot, Convention::Corrected),
+        }
+    }
+
+    /// Rank and condition number of J₀.
+    pub fn conditioning(&self) -> Conditioning {
+        self.conditioning
+    }
+}
+
+impl fmt::Display for Report<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let r = self.robot;
+        let model = match r.model {
+            ModelName::Omni => "omni",
+            ModelName::Roller => "roller",
+            ModelName::General => "general",
+        };
+        writeln!(
+            f,
+            "robot {}: model {model}, {} wheels",
+            r.name.as_deref().unwrap_or("(unnamed)"),
+            r.wheels.len()
+        )?;
+        let width = r
+            .wheels
+            .iter()
+            .map(|w| w.name.len())
+            .max()
+            .unwrap_or(5)
+            .max(5);
+        writeln!(f)?;
+        writeln!(
+            f,
+            "{:<width$}  {:>9}  {:>9}  {:>13}  {:>12}  {:>10}",
+            "wheel", "x [m]", "y [m]", "rolling [deg]", "roller [deg]", "radius [m]"
+        )?;
+        for w in &r.wheels {
+            writeln!(
+                f,
+                "{:<width$}  {:>9.4}  {:>9.4}  {:>13.2}  {:>12.2}  {:>10.4}",
+                w.name,
+                w.position[0],
+                w.position[1],
+                normal_degrees(w.direction),
+                w.roller.to_degrees(),
+                w.radius
+            )?;
+        }
+        writeln!(f)?;
+        let c = self.conditioning;
+        writeln!(
+            f,
+            "J0: rank {} of 3, condition number {:.4} (singular values {:.4}, {:.4}, {:.4})",
+            c.rank,
+            c.condition_number,
+            c.singular_values[0],
+            c.singular_values[1],
+            c.singular_values[2]
+        )?;
+        match &r.body {
+            None => writeln!(f, "no mass given: kinematics only, no torques")?,
+            Some(b) => writeln!(
+                f,
+                "mass {} kg, body inertia {} kg·m²{}, rolling resistance {} m, gravity {} m/s²",
+                b.mass,
+                b.inertia,
+                if b.inertia_is_default {
+                    " (default ½·M·max R²)"
+                } else {
+                    ""
+                },
+                b.rolling_resistance,
+                b.gravity
+            )?,
+        }
+        writeln!(f)?;
+        writeln!(
+            f,
+            "wheel speeds [rad/s] for unit motions at heading 0 (check the signs on the real robot):"
+        )?;
+        writeln!(
+            f,
+            "{:<width$}  {:>14}  {:>14}  {:>16}",
+            "wheel", "+x 1 m/s fwd", "+y 1 m/s left", "+phi 1 rad/s ccw"
+        )?;
+        for (w, row) in r.wheels.iter().zip(self.kinematics.rows()) {
+            writeln!(
+                f,
+                "{:<width$}  {:>14.4}  {:>14.4}  {:>16.4}",
+                w.name, row[0], row[1], row[2]
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// An angle in degrees folded into (−180, 180].
+fn normal_degrees(rad: f64) -> f64 {
+    let d = rad.to_degrees().rem_euclid(360.0);
+    if d > 180.0 { d - 360.0 } else { d }
+}

@@ -1,0 +1,146 @@
+//! The conversion: trajectory CSV rows → samples → states → wheel commands → CSV rows,
+//! streamed, holding only the derivative window.
+
+use std::io::{Read, Write};
+
+use crate::csv_io::RowWriter;
+use crate::dynamics::Dynamics;
+use crate::error::{Error, Result};
+use crate::kinematics::Kinematics;
+use crate::robot::Robot;
+use crate::state::{PathOptions, State, StateBuilder};
+use crate::trajectory::Layout;
+use crate::wheel::Convention;
+
+/// Columns written by `--emit state`, after `t`.
+pub const STATE_COLUMNS: [&str; 9] = ["x", "y", "phi", "dx", "dy", "dphi", "ddx", "ddy", "ddphi"];
+
+/// Everything that shapes a conversion besides the robot.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Options {
+    /// From samples to states.
+    pub path: PathOptions,
+    /// Corrected or as-printed equations.
+    pub convention: Convention,
+    /// Write the state columns too.
+    pub emit_state: bool,
+    /// Fixed decimals instead of shortest round-trip numbers.
+    pub precision: Option<usize>,
+}
+
+/// A robot prepared for converting paths: J₀ and the torque map built once.
+pub struct Converter {
+    kinematics: Kinematics,
+    dynamics: Option<Dynamics>,
+    options: Options,
+    columns: Vec<String>,
+}
+
+/// What a finished conversion did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Summary {
+    /// Rows written (one per sample).
+    pub rows: u64,
+}
+
+impl Converter {
+    /// Prepares `robot` for conversions with `options`.
+    pub fn new(robot: &Robot, options: Options) -> Self {
+        let kinematics = Kinematics::new(robot, options.convention);
+        let dynamics = Dynamics::new(robot, &kinematics, options.convention);
+        let mut columns = vec!["t".to_string()];
+        if options.emit_state {
+            columns.extend(STATE_COLUMNS.iter().map(|c| c.to_string()));
+        }
+        columns.extend(robot.wheels.iter().map(|w| format!("omega_{}", w.name)));
+        if dynamics.is_some() {
+            columns.extend(robot.wheels.iter().map(|w| format!("torque_{}", w.name)));
+        }
+        Converter {
+            kinematics,
+            dynamics,
+            options,
+            columns,
+        }
+    }
+
+    /// The output header.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// The wheel commands for one state: ω into `omega`, T into `torque` (left untouched for a
+    /// robot without mass).
+    pub fn commands(&self, s: &State, omega: &mut [f64], torque: &mut [f64]) {
+        self.kinematics.wheel_speeds(s.pose[2], s.vel, omega);
+        if let Some(d) = &self.dynamics {
+            d.torques(&self.kinematics, s, omega, torque);
+        }
+    }
+
+    /// Converts a whole trajectory CSV from `input`, writing the output CSV to `output`.
+    /// Rows are written as they are computed; on error, the rows before it have been written.
+    pub fn run<R: Read, W: Write>(&self, input: R, output: W) -> Result<Summary> {
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(false)
+            .from_reader(input);
+        let header = reader.byte_headers().map_err(csv_error)?.clone();
+        let layout = Layout::from_header(&header)?;
+        let mut builder = StateBuilder::new(layout.form, self.options.path);
+        let mut writer = RowWriter::new(output, self.options.precision);
+        writer.header(&self.columns)?;
+
+        let n = self.kinematics.len();
+        let state_width = if self.options.emit_state { 9 } else { 0 };
+        let torque_width = if self.dynamics.is_some() { n } else { 0 };
+        let mut values = vec![0.0; 1 + state_width + n + torque_width];
+        let mut emit = |s: &State, line: u64| -> Result<()> {
+            values[0] = s.t;
+            if state_width > 0 {
+                values[1..4].copy_from_slice(&s.pose);
+                values[4..7].copy_from_slice(&s.vel);
+                values[7..10].copy_from_slice(&s.acc);
+            }
+            let (omega, torque) = values[1 + state_width..].split_at_mut(n);
+            self.commands(s, omega, torque);
+            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+                return Err(Error::Row {
+                    line,
+                    problem: format!(
+                        "column '{}' comes out as {} (a time step too small, or a radius or mass too extreme?)",
+                        self.columns[k], values[k]
+                    ),
+                });
+            }
+            writer.row(&values).map_err(Error::Io)
+        };
+
+        let mut record = csv::ByteRecord::new();
+        while reader.read_byte_record(&mut record).map_err(csv_error)? {
+            let line = record.position().map_or(0, |p| p.line());
+            let sample = layout.parse(&record, line)?;
+            builder.push(sample, line, &mut emit)?;
+        }
+        let rows = builder.finish(&mut emit)?;
+        writer.finish()?;
+        Ok(Summary { rows })
+    }
+}
+
+fn csv_error(e: csv::Error) -> Error {
+    let line = e.position().map_or(0, |p| p.line());
+    match e.into_kind() {
+        csv::ErrorKind::Io(io) => Error::Io(io),
+        csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } => Error::Row {
+            line,
+            problem: format!("{len} fields, but the header has {expected_len}"),
+        },
+        other => Error::Row {
+            line,
+            problem: format!("not a readable CSV row: {other:?}"),
+        },
+    }
+}

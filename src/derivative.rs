@@ -1,0 +1,184 @@
+//! Derivatives of sampled data on a non-uniform grid (SPEC 3).
+//!
+//! The default rule takes the quadratic through the three nearest samples: its slope at the
+//! sample is the first derivative (numpy.gradient with edge_order=2, same formulas) and its
+//! curvature the second. For noisy paths a local least-squares polynomial of degree P over W
+//! samples replaces it. Either way the rule is a set of weights over a window of samples.
+
+use nalgebra::DMatrix;
+
+use crate::error::{Error, Result};
+
+/// A derivative rule: window W (odd) and polynomial degree P, W > P ≥ 2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Stencil {
+    window: usize,
+    order: usize,
+}
+
+impl Default for Stencil {
+    fn default() -> Self {
+        Stencil {
+            window: 3,
+            order: 2,
+        }
+    }
+}
+
+impl Stencil {
+    /// A validated rule.
+    pub fn new(window: usize, order: usize) -> Result<Self> {
+        if window % 2 == 0 {
+            return Err(Error::Options(format!(
+                "--window must be odd, got {window}"
+            )));
+        }
+        if order < 2 {
+            return Err(Error::Options(format!(
+                "--order must be at least 2 (accelerations need a second derivative), got {order}"
+            )));
+        }
+        if order >= window {
+            return Err(Error::Options(format!(
+                "--order ({order}) must be less than --window ({window})"
+            )));
+        }
+        Ok(Stencil { window, order })
+    }
+
+    /// Samples in the window.
+    pub fn window(&self) -> usize {
+        self.window
+    }
+
+    /// Polynomial degree.
+    pub fn order(&self) -> usize {
+        self.order
+    }
+
+    /// Weights of the first and second derivative at `times[at]`, over all of `times`
+    /// (which holds exactly `window` strictly increasing times).
+    pub fn weights(&self, times: &[f64], at: usize, d1: &mut [f64], d2: &mut [f64]) {
+        debug_assert_eq!(times.len(), self.window);
+        if self.window == 3 {
+            three_point(times, at, d1, d2);
+        } else {
+            least_squares(times, at, self.order, d1, d2);
+        }
+    }
+}
+
+/// The quadratic through three samples, differentiated at sample `at` (0, 1 or 2), with
+/// numpy.gradient's formulas for the first derivative.
+fn three_point(t: &[f64], at: usize, d1: &mut [f64], d2: &mut [f64]) {
+    let h1 = t[1] - t[0];
+    let h2 = t[2] - t[1];
+    let w = match at {
+        0 => [
+            -(2.0 * h1 + h2) / (h1 * (h1 + h2)),
+            (h1 + h2) / (h1 * h2),
+            -h1 / (h2 * (h1 + h2)),
+        ],
+        1 => [
+            -h2 / (h1 * (h2 + h1)),
+            (h2 - h1) / (h2 * h1),
+            h1 / (h2 * (h2 + h1)),
+        ],
+        _ => [
+            h2 / (h1 * (h1 + h2)),
+            -(h2 + h1) / (h1 * h2),
+            (2.0 * h2 + h1) / (h2 * (h1 + h2)),
+        ],
+    };
+    d1.copy_from_slice(&w);
+    d2.copy_from_slice(&[
+        2.0 / (h1 * (h1 + h2)),
+        -2.0 / (h1 * h2),
+        2.0 / (h2 * (h1 + h2)),
+    ]);
+}
+
+/// Least-squares polynomial of degree `order` over all of `t`, differentiated at `t[at]`.
+fn least_squares(t: &[f64], at: usize, order: usize, d1: &mut [f64], d2: &mut [f64]) {
+    let w = t.len();
+    // Local, scaled abscissae keep the Vandermonde matrix well conditioned.
+    let h = (t[w - 1] - t[0]) / (w - 1) as f64;
+    let v = DMatrix::from_fn(w, order + 1, |j, m| ((t[j] - t[at]) / h).powi(m as i32));
+    let qr = v.qr();
+    let r = qr.r();
+    let q = qr.q();
+    // V⁺ = R⁻¹·Qᵀ; rows 1 and 2 give the coefficients of τ and τ².
+    let pinv = r
+        .solve_upper_triangular(&q.transpose())
+        .unwrap_or_else(|| DMatrix::zeros(order + 1, w));
+    for j in 0..w {
+        d1[j] = pinv[(1, j)] / h;
+        d2[j] = 2.0 * pinv[(2, j)] / (h * h);
+    }
+}
+
+/// Index of the first sample of the window used at sample `k` of `n` (centred, shifted to stay
+/// inside at the ends).
+pub fn window_start(k: usize, n: usize, window: usize) -> usize {
+    let half = window / 2;
+    k.saturating_sub(half).min(n - window)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn apply(w: &[f64], f: &[f64]) -> f64 {
+        w.iter().zip(f).map(|(a, b)| a * b).sum()
+    }
+
+    #[test]
+    fn three_point_matches_least_squares_of_degree_two() {
+        let t = [0.1, 0.35, 0.42];
+        for at in 0..3 {
+            let (mut a1, mut a2, mut b1, mut b2) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
+            three_point(&t, at, &mut a1, &mut a2);
+            least_squares(&t, at, 2, &mut b1, &mut b2);
+            for j in 0..3 {
+                assert!((a1[j] - b1[j]).abs() < 1e-9 * a1[j].abs().max(1.0));
+                assert!((a2[j] - b2[j]).abs() < 1e-9 * a2[j].abs().max(1.0));
+            }
+        }
+    }
+
+    #[test]
+    fn least_squares_is_exact_on_its_degree() {
+        let t: Vec<f64> = (0..7)
+            .map(|k| k as f64 * 0.1 + 0.01 * (k * k) as f64)
+            .collect();
+        let f: Vec<f64> = t
+            .iter()
+            .map(|&x| 1.0 - 2.0 * x + 3.0 * x * x - 0.5 * x * x * x)
+            .collect();
+        let stencil = Stencil::new(7, 3).unwrap();
+        let (mut d1, mut d2) = ([0.0; 7], [0.0; 7]);
+        for at in 0..7 {
+            stencil.weights(&t, at, &mut d1, &mut d2);
+            let x = t[at];
+            assert!((apply(&d1, &f) - (-2.0 + 6.0 * x - 1.5 * x * x)).abs() < 1e-9);
+            assert!((apply(&d2, &f) - (6.0 - 3.0 * x)).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn window_start_shifts_inside_at_the_ends() {
+        assert_eq!(window_start(0, 10, 5), 0);
+        assert_eq!(window_start(1, 10, 5), 0);
+        assert_eq!(window_start(2, 10, 5), 0);
+        assert_eq!(window_start(3, 10, 5), 1);
+        assert_eq!(window_start(9, 10, 5), 5);
+    }
+
+    #[test]
+    fn bad_stencils_are_refused() {
+        assert!(Stencil::new(4, 2).is_err());
+        assert!(Stencil::new(5, 5).is_err());
+        assert!(Stencil::new(5, 1).is_err());
+        assert!(Stencil::new(31, 4).is_ok());
+    }
+}

@@ -1,0 +1,63 @@
+//! Wheel speeds from the cart's motion: equations 1.10 and 4.7 through one Jacobian.
+//!
+//! J(φ) = J₀ · diag(Rot(−φ), 1), so J₀ is built once per robot and each sample only rotates
+//! the world-frame velocity into the body frame (one sin/cos pair) and takes N dot products.
+
+use crate::robot::Robot;
+use crate::wheel::Convention;
+
+/// J₀ of a robot, row by row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Kinematics {
+    rows: Vec<[f64; 3]>,
+}
+
+/// Rotates a world-frame vector into the body frame at heading φ, given (sin φ, cos φ).
+#[inline]
+pub fn to_body((s, c): (f64, f64), v: [f64; 2]) -> [f64; 2] {
+    [c * v[0] + s * v[1], -s * v[0] + c * v[1]]
+}
+
+/// Rotates a body-frame vector into the world frame at heading φ, given (sin φ, cos φ).
+#[inline]
+pub fn to_world((s, c): (f64, f64), v: [f64; 2]) -> [f64; 2] {
+    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
+}
+
+impl Kinematics {
+    /// Builds J₀ for `robot`.
+    pub fn new(robot: &Robot, convention: Convention) -> Self {
+        Kinematics {
+            rows: robot.wheels.iter().map(|w| w.row(convention)).collect(),
+        }
+    }
+
+    /// The rows of J₀, one per wheel.
+    pub fn rows(&self) -> &[[f64; 3]] {
+        &self.rows
+    }
+
+    /// Number of wheels.
+    pub fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Always false: a robot has at least three wheels.
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+
+    /// ω = J₀ · u for a body-frame twist u = (u, v, φ̇).
+    #[inline]
+    pub fn apply(&self, u: [f64; 3], out: &mut [f64]) {
+        for (o, r) in out.iter_mut().zip(&self.rows) {
+            *o = r[0] * u[0] + r[1] * u[1] + r[2] * u[2];
+        }
+    }
+
+    /// Wheel speeds ω_i (rad/s) at heading φ for the world-frame twist (ẋ, ẏ, φ̇).
+    pub fn wheel_speeds(&self, phi: f64, twist: [f64; 3], out: &mut [f64]) {
+        let [u, v] = to_body(phi.sin_cos(), [twist[0], twist[1]]);
+        self.apply([u, v, twist[2]], out);
+    }
+}

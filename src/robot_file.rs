@@ -1,0 +1,112 @@
+//! The robot description file (SPEC 4.1), exactly as written on disk.
+//!
+//! These are plain serde types: every key optional where the file may omit it, angles in the
+//! file's unit. [`crate::Robot`] is built from them by `TryFrom`, which validates every value
+//! and converts the three dialects into the one wheel model; the math never sees this module.
+
+use serde::Deserialize;
+
+/// Which wheel dialect the file uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelName {
+    /// Omni wheels, document sections 1–2.
+    Omni,
+    /// Roller (mecanum-type) wheels, document sections 3–4.
+    Roller,
+    /// Contact point, rolling direction and roller angle per wheel (SPEC 1.3).
+    General,
+}
+
+/// Unit of every angle in the file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum AngleUnit {
+    /// Degrees.
+    Deg,
+    /// Radians (the default).
+    #[default]
+    Rad,
+}
+
+impl AngleUnit {
+    /// Converts an angle in this unit to radians.
+    pub fn to_rad(self, angle: f64) -> f64 {
+        match self {
+            AngleUnit::Deg => angle.to_radians(),
+            AngleUnit::Rad => angle,
+        }
+    }
+
+    /// A right angle in this unit.
+    pub fn right_angle(self) -> f64 {
+        match self {
+            AngleUnit::Deg => 90.0,
+            AngleUnit::Rad => std::f64::consts::FRAC_PI_2,
+        }
+    }
+}
+
+/// The whole robot file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// Free-form robot name.
+    pub name: Option<String>,
+    /// Wheel dialect.
+    pub model: ModelName,
+    /// Unit of all angles, default radians.
+    #[serde(default)]
+    pub angle_unit: AngleUnit,
+    /// Cart mass M, kg. Without it only kinematics is computed.
+    pub mass: Option<f64>,
+    /// Cart moment of inertia J_r, kg·m²; default ½·M·max R_i².
+    pub inertia: Option<f64>,
+    /// Rolling resistance η, metres; default 0.
+    pub rolling_resistance: Option<f64>,
+    /// Gravity g, m/s²; default 9.80665.
+    pub gravity: Option<f64>,
+    /// The wheels, N ≥ 3.
+    pub wheels: Vec<WheelSpec>,
+}
+
+/// One wheel as written in the file; which keys are allowed depends on the model.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelSpec {
+    /// Name used in column names; default "1".."N".
+    pub name: Option<String>,
+    /// Radius r_i, m.
+    pub radius: Option<f64>,
+    /// omni, roller: distance R_i from the centre, m.
+    pub distance: Option<f64>,
+    /// omni: ∠(y_l, y_w,i); roller: ∠(E_x, R_i).
+    pub alpha: Option<f64>,
+    /// omni: ∠(y_l, R_i).
+    pub theta: Option<f64>,
+    /// roller: ∠(tangent, roller axis).
+    pub delta: Option<f64>,
+    /// general: contact point [x, y] in the body frame, m.
+    pub position: Option<[f64; 2]>,
+    /// general: rolling direction β_i from the body x axis.
+    pub direction: Option<f64>,
+    /// general: roller angle δ_i, default 0.
+    pub roller: Option<f64>,
+    /// Wheel-and-rotor inertia J_w,i, kg·m²; default 0.
+    pub inertia: Option<f64>,
+}
+
+impl WheelSpec {
+    /// The dialect keys that are present, with their names.
+    pub(crate) fn dialect_keys(&self) -> [(&'static str, bool); 7] {
+        [
+            ("distance", self.distance.is_some()),
+            ("alpha", self.alpha.is_some()),
+            ("theta", self.theta.is_some()),
+            ("delta", self.delta.is_some()),
+            ("position", self.position.is_some()),
+            ("direction", self.direction.is_some()),
+            ("roller", self.roller.is_some()),
+        ]
+    }
+}

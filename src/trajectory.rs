@@ -1,0 +1,260 @@
+//! Trajectory files (SPEC 4.2): which form a header describes, and how a row becomes a sample.
+
+use csv::ByteRecord;
+
+use crate::error::{Error, Result};
+
+/// Names accepted for the heading column of the pose form.
+pub const HEADING_NAMES: [&str; 5] = ["phi", "psi", "theta", "yaw", "heading"];
+
+/// The three trajectory forms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Form {
+    /// `t, x, y, φ`: the path itself; velocities and accelerations are differentiated.
+    Pose,
+    /// `t, vx, vy, omega`: world-frame twist; the pose is integrated.
+    WorldTwist,
+    /// `t, vx_body, vy_body, omega`: body-frame twist; heading integrated first.
+    BodyTwist,
+}
+
+impl Form {
+    fn columns(self) -> [&'static str; 3] {
+        match self {
+            Form::Pose => ["x", "y", "phi"],
+            Form::WorldTwist => ["vx", "vy", "omega"],
+            Form::BodyTwist => ["vx_body", "vy_body", "omega"],
+        }
+    }
+
+    /// Human name of the form, for messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Form::Pose => "pose (t, x, y, phi|psi|theta|yaw|heading)",
+            Form::WorldTwist => "world twist (t, vx, vy, omega)",
+            Form::BodyTwist => "body twist (t, vx_body, vy_body, omega)",
+        }
+    }
+}
+
+/// One row of a trajectory: time and the form's three values, as read.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// x, y, heading (pose) or vx, vy, omega (twist forms), in the file's units.
+    pub values: [f64; 3],
+}
+
+/// Where the form's columns are in a header.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Layout {
+    /// The recognised form.
+    pub form: Form,
+    /// Column indices of t and the three values.
+    index: [usize; 4],
+    /// Their names as written in the header.
+    names: [String; 4],
+    /// Number of fields in the header.
+    width: usize,
+}
+
+fn field_name(raw: &[u8], col: usize) -> Result<&str> {
+    std::str::from_utf8(raw).map(str::trim).map_err(|_| {
+        Error::Header(format!(
+            "column {} of the header is not UTF-8 text",
+            col + 1
+        ))
+    })
+}
+
+impl Layout {
+    /// Recognises the form from a header row. The pose form wins over the twist forms when a
+    /// header holds more than one; extra columns are ignored.
+    pub fn from_header(header: &ByteRecord) -> Result<Layout> {
+        if header.is_empty() || (header.len() == 1 && header[0].is_empty()) {
+            return Err(Error::Empty);
+        }
+        let mut names = Vec::with_capacity(header.len());
+        for (col, raw) in header.iter().enumerate() {
+            let name = field_name(raw, col)?;
+            if name.is_empty() {
+                continue;
+            }
+            if let Some(first) = names.iter().position(|(_, n): &(usize, &str)| *n == name) {
+                return Err(Error::Header(format!(
+                    "column '{name}' appears twice (columns {} and {})",
+                    names[first].0 + 1,
+                    col + 1
+                )));
+            }
+            names.push((col, name));
+        }
+        let find = |wanted: &str| names.iter().find(|(_, n)| *n == wanted).map(|(c, _)| *c);
+        let headings: Vec<(usize, &str)> = names
+            .iter()
+            .filter(|(_, n)| HEADING_NAMES.contains(n))
+            .copied()
+            .collect();
+        if headings.len() > 1 {
+            let list: Vec<&str> = headings.iter().map(|(_, n)| *n).collect();
+            return Err(Error::Header(format!(
+                "more than one heading column ({}); keep one",
+                list.join(", ")
+            )));
+        }
+        let t = find("t");
+        let candidates = [Form::Pose, Form::WorldTwist, Form::BodyTwist];
+        for form in candidates {
+            let cols = form.columns();
+            let heading = headings.first().copied();
+            let found: Vec<Option<(usize, &str)>> = cols
+                .iter()
+                .map(|c| {
+                    if *c == "phi" {
+                        heading
+                    } else {
+                        find(c).map(|i| (i, *c))
+                    }
+                })
+                .collect();
+            if let (Some(t), Some(a), Some(b), Some(c)) = (t, found[0], found[1], found[2]) {
+                return Ok(Layout {
+                    form,
+                    index: [t, a.0, b.0, c.0],
+                    names: ["t".into(), a.1.into(), b.1.into(), c.1.into()],
+                    width: header.len(),
+                });
+            }
+        }
+        // Nothing complete: name what is missing for the form the header looks most like.
+        let looks_like = if find("vx_body").is_some() || find("vy_body").is_some() {
+            Form::BodyTwist
+        } else if find("vx").is_some() || find("vy").is_some() || find("omega").is_some() {
+            Form::WorldTwist
+        } else {
+            Form::Pose
+        };
+        let mut missing: Vec<&str> = Vec::new();
+        if t.is_none() {
+            missing.push("t");
+        }
+        for c in looks_like.columns() {
+            if c == "phi" {
+                if headings.is_empty() {
+                    missing.push("phi (or psi, theta, yaw, heading)");
+                }
+            } else if find(c).is_none() {
+                missing.push(c);
+            }
+        }
+        Err(Error::Header(format!(
+            "missing column {} for the {} form",
+            missing
+                .iter()
+                .map(|m| format!("'{m}'"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            looks_like.describe()
+        )))
+    }
+
+    /// Parses one data row. `line` is the row's 1-based line in the file.
+    pub fn parse(&self, record: &ByteRecord, line: u64) -> Result<Sample> {
+        if record.len() != self.width {
+            return Err(Error::Row {
+                line,
+                problem: format!("{} fields, but the header has {}", record.len(), self.width),
+            });
+        }
+        let mut v = [0.0; 4];
+        for (k, slot) in v.iter_mut().enumerate() {
+            *slot = self.number(record, k, line)?;
+        }
+        Ok(Sample {
+            t: v[0],
+            values: [v[1], v[2], v[3]],
+        })
+    }
+
+    fn number(&self, record: &ByteRecord, k: usize, line: u64) -> Result<f64> {
+        let raw = &record[self.index[k]];
+        let bad = |problem: String| Error::Cell {
+            line,
+            column: self.names[k].clone(),
+            problem,
+        };
+        let text = std::str::from_utf8(raw)
+            .map_err(|_| {
+                bad(format!(
+                    "{} is not UTF-8 text",
+                    String::from_utf8_lossy(raw)
+                ))
+            })?
+            .trim();
+        match text.parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => Err(bad(format!("\"{text}\" is not a finite number"))),
+            Err(_) if text.is_empty() => Err(bad("empty, expected a number".into())),
+            Err(_) => Err(bad(format!("\"{text}\" is not a number"))),
+        }
+    }
+
+    /// Column names of t and the three values, as written in the header.
+    pub fn names(&self) -> &[String; 4] {
+        &self.names
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn header(names: &[&str]) -> ByteRecord {
+        ByteRecord::from(names.to_vec())
+    }
+
+    #[test]
+    fn forms_are_recognised_from_the_header() {
+        let l = Layout::from_header(&header(&["yaw", "t", "extra", "y", "x"])).unwrap();
+        assert_eq!(l.form, Form::Pose);
+        let s = l
+            .parse(&ByteRecord::from(vec!["0.5", "2", "zz", " 4 ", "3"]), 2)
+            .unwrap();
+        assert_eq!((s.t, s.values), (2.0, [3.0, 4.0, 0.5]));
+        let l = Layout::from_header(&header(&["t", "vx", "vy", "omega"])).unwrap();
+        assert_eq!(l.form, Form::WorldTwist);
+        let l = Layout::from_header(&header(&["t", "vx_body", "omega", "vy_body"])).unwrap();
+        assert_eq!(l.form, Form::BodyTwist);
+    }
+
+    #[test]
+    fn missing_and_duplicate_columns_are_named() {
+        let e = Layout::from_header(&header(&["t", "x", "phi"])).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "line 1 (header): missing column 'y' for the pose (t, x, y, phi|psi|theta|yaw|heading) form"
+        );
+        let e = Layout::from_header(&header(&["t", "x", "y", "x", "phi"])).unwrap_err();
+        assert!(e.to_string().contains("column 'x' appears twice"), "{e}");
+    }
+
+    #[test]
+    fn bad_cells_are_located() {
+        let l = Layout::from_header(&header(&["t", "x", "y", "phi"])).unwrap();
+        let e = l
+            .parse(&ByteRecord::from(vec!["1", "1.2.3", "0", "0"]), 43)
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "line 43, column 'x': \"1.2.3\" is not a number"
+        );
+        let e = l
+            .parse(&ByteRecord::from(vec!["1", "0", "NaN", "0"]), 7)
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "line 7, column 'y': \"NaN\" is not a finite number"
+        );
+    }
+}
