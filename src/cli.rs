@@ -167,10 +167,8 @@ impl ConvertArgs {
                 [nums[0], nums[1], phi]
             }
         };
-        if let Some(p) = self.precision {
-            if p > 17 {
-                bail!("--precision: at most 17 decimals, got {p}");
-            }
+        if let Some(p) = self.precision.filter(|&p| p > 17) {
+            bail!("--precision: at most 17 decimals, got {p}");
         }
         Ok(ConvertConfig {
             robot: self.robot.clone(),

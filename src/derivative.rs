@@ -28,7 +28,7 @@ impl Default for Stencil {
 impl Stencil {
     /// A validated rule.
     pub fn new(window: usize, order: usize) -> Result<Self> {
-        if window % 2 == 0 {
+        if window.is_multiple_of(2) {
             return Err(Error::Options(format!(
                 "--window must be odd, got {window}"
             )));

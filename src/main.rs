@@ -45,12 +45,12 @@ fn main() -> ExitCode {
 
 /// The exit status for an error; `report` prints it unless a closed pipe ends the run quietly.
 fn classify(err: &anyhow::Error, report: impl FnOnce()) -> Exit {
-    for cause in err.chain() {
-        if let Some(io) = cause.downcast_ref::<io::Error>() {
-            if io.kind() == io::ErrorKind::BrokenPipe {
-                return Exit::Ok;
-            }
-        }
+    let broken_pipe = err.chain().any(|c| {
+        c.downcast_ref::<io::Error>()
+            .is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe)
+    });
+    if broken_pipe {
+        return Exit::Ok;
     }
     report();
     for cause in err.chain() {

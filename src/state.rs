@@ -154,16 +154,14 @@ impl StateBuilder {
 
     fn prepare(&mut self, s: Sample, line: u64) -> Result<Slot> {
         let previous = self.slots.back().copied();
-        if let Some(p) = previous {
-            if s.t <= p.t {
-                return Err(Error::Row {
-                    line,
-                    problem: format!(
-                        "t = {} does not increase (previous sample, line {}, has t = {})",
-                        s.t, p.line, p.t
-                    ),
-                });
-            }
+        if let Some(p) = previous.filter(|p| s.t <= p.t) {
+            return Err(Error::Row {
+                line,
+                problem: format!(
+                    "t = {} does not increase (previous sample, line {}, has t = {})",
+                    s.t, p.line, p.t
+                ),
+            });
         }
         let scale = self.options.heading_scale;
         let [a, b, c] = s.values;
