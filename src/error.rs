@@ -85,6 +85,14 @@ impl Error {
         !matches!(self, Error::Io(_))
     }
 
+    /// The I/O error inside, if this is one.
+    pub fn io_error(&self) -> Option<&io::Error> {
+        match self {
+            Error::Io(e) => Some(e),
+            _ => None,
+        }
+    }
+
     pub(crate) fn key(key: impl Into<String>, problem: impl Into<String>) -> Self {
         Error::Key {
             key: key.into(),

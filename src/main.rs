@@ -46,8 +46,11 @@ fn main() -> ExitCode {
 /// The exit status for an error; `report` prints it unless a closed pipe ends the run quietly.
 fn classify(err: &anyhow::Error, report: impl FnOnce()) -> Exit {
     let broken_pipe = err.chain().any(|c| {
-        c.downcast_ref::<io::Error>()
-            .is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe)
+        let io = c.downcast_ref::<io::Error>().or_else(|| {
+            c.downcast_ref::<omnidrive::Error>()
+                .and_then(omnidrive::Error::io_error)
+        });
+        io.is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe)
     });
     if broken_pipe {
         return Exit::Ok;

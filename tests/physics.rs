@@ -1,0 +1,212 @@
+//! Physics as properties, each checked against a computation from the geometry that does not
+//! go through the code under test (contact-point velocities, the force matrix A written out
+//! from the wheel directions, virtual work).
+
+mod common;
+
+use std::f64::consts::PI;
+
+use common::*;
+use omnidrive::dynamics::Dynamics;
+use omnidrive::kinematics::Kinematics;
+use omnidrive::{Convention, Converter, Options, Robot, State};
+use proptest::prelude::*;
+
+fn load(wheels: &[GenWheel], body: Option<(f64, f64, f64)>) -> Option<Robot> {
+    Robot::from_yaml(&general_yaml(wheels, body)).ok()
+}
+
+/// World-frame contact point and roller axis of wheel `w` at heading `phi`.
+fn world_geometry(w: &GenWheel, phi: f64) -> ([f64; 2], [f64; 2], [f64; 2]) {
+    let (s, c) = phi.sin_cos();
+    let p = [
+        c * w.position[0] - s * w.position[1],
+        s * w.position[0] + c * w.position[1],
+    ];
+    let tangent = [(phi + w.direction).cos(), (phi + w.direction).sin()];
+    let axis = [
+        (phi + w.direction + w.roller).cos(),
+        (phi + w.direction + w.roller).sin(),
+    ];
+    (p, tangent, axis)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// (v_M, l) = 0 for every wheel: the contact point does not slip along the roller axis.
+    #[test]
+    fn no_slip_along_every_roller_axis(
+        wheels in wheels_strategy(),
+        phi in -10.0..10.0f64,
+        twist in prop::array::uniform3(-3.0..3.0f64),
+    ) {
+        let Some(robot) = load(&wheels, None) else { return Ok(()) };
+        let kin = Kinematics::new(&robot, Convention::Corrected);
+        let mut omega = vec![0.0; wheels.len()];
+        kin.wheel_speeds(phi, twist, &mut omega);
+        for (w, om) in wheels.iter().zip(&omega) {
+            let (p, tangent, axis) = world_geometry(w, phi);
+            // Velocity of the body point over the contact, minus the wheel's own rolling.
+            let vm = [
+                twist[0] - twist[2] * p[1] - w.radius * om * tangent[0],
+                twist[1] + twist[2] * p[0] - w.radius * om * tangent[1],
+            ];
+            let slip = vm[0] * axis[0] + vm[1] * axis[1];
+            prop_assert!(slip.abs() < 1e-9, "slip {slip} along the roller axis");
+        }
+    }
+
+    /// A·f = F and Σ T_i·ω_i = F·q̇ (η = 0, J_w = 0), with A written out from the geometry.
+    #[test]
+    fn forces_balance_and_power_is_conserved(
+        wheels in wheels_strategy(),
+        mass in 0.5..50.0f64,
+        inertia in 0.01..2.0f64,
+        phi in -10.0..10.0f64,
+        vel in prop::array::uniform3(-3.0..3.0f64),
+        acc in prop::array::uniform3(-5.0..5.0f64),
+    ) {
+        let Some(robot) = load(&wheels, Some((mass, inertia, 0.0))) else { return Ok(()) };
+        let kin = Kinematics::new(&robot, Convention::Corrected);
+        let dynamics = Dynamics::new(&robot, &kin, Convention::Corrected).unwrap();
+        let n = wheels.len();
+        let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
+        kin.wheel_speeds(phi, vel, &mut omega);
+        let state = State { t: 0.0, pose: [0.3, -0.2, phi], vel, acc };
+        dynamics.torques(&kin, &state, &omega, &mut torque);
+        let force = [mass * acc[0], mass * acc[1], inertia * acc[2]];
+        let mut af = [0.0; 3];
+        for (w, t) in wheels.iter().zip(&torque) {
+            let (p, _, axis) = world_geometry(w, phi);
+            let f = t / w.radius;
+            let k = w.roller.cos();
+            af[0] += f * axis[0] / k;
+            af[1] += f * axis[1] / k;
+            af[2] += f * (p[0] * axis[1] - p[1] * axis[0]) / k;
+        }
+        let scale = force.iter().map(|f| f.abs()).fold(1.0, f64::max);
+        for j in 0..3 {
+            assert_close(af[j], force[j], scale, "A·f vs F");
+        }
+        let power: f64 = torque.iter().zip(&omega).map(|(t, o)| t * o).sum();
+        let want: f64 = (0..3).map(|j| force[j] * vel[j]).sum();
+        assert_close(power, want, scale * 10.0, "Σ T·ω vs F·q̇");
+    }
+
+    /// A rigid rotation and translation of the whole path leaves every wheel speed unchanged.
+    #[test]
+    fn wheel_speeds_are_invariant_under_a_rigid_motion_of_the_path(
+        wheels in wheels_strategy(),
+        coef in prop::array::uniform9(-1.0..1.0f64),
+        gamma in -PI..PI,
+        shift in prop::array::uniform2(-5.0..5.0f64),
+    ) {
+        let Some(robot) = load(&wheels, None) else { return Ok(()) };
+        let (sg, cg) = gamma.sin_cos();
+        let (mut a, mut b) = (String::from("t,x,y,phi\n"), String::from("t,x,y,phi\n"));
+        for k in 0..40 {
+            let t = k as f64 * 0.05;
+            let x = coef[0] * t + coef[1] * t * t + coef[2] * (2.0 * t).sin();
+            let y = coef[3] * t + coef[4] * t * t + coef[5] * (3.0 * t).cos();
+            let phi = coef[6] * t + coef[7] * t * t + coef[8] * t.sin();
+            a += &format!("{t:?},{x:?},{y:?},{phi:?}\n");
+            let (xr, yr) = (cg * x - sg * y + shift[0], sg * x + cg * y + shift[1]);
+            b += &format!("{t:?},{xr:?},{yr:?},{:?}\n", phi + gamma);
+        }
+        let conv = Converter::new(&robot, Options::default());
+        let run = |text: &str| {
+            let mut out = Vec::new();
+            conv.run(text.as_bytes(), &mut out).unwrap();
+            parse_csv(&String::from_utf8(out).unwrap()).1
+        };
+        let (ra, rb) = (run(&a), run(&b));
+        let scale = ra.iter().flatten().fold(1.0f64, |m, v| m.max(v.abs()));
+        for (x, y) in ra.iter().zip(&rb) {
+            for (u, v) in x.iter().zip(y) {
+                prop_assert!((u - v).abs() <= 1e-8 * scale, "{u} vs {v}");
+            }
+        }
+    }
+
+    /// Erratum 1: a standard mecanum cart spinning counter-clockwise turns its left wheels
+    /// backwards and its right wheels forwards; the printed sign of equation 4.7 does the opposite.
+    #[test]
+    fn mecanum_spin_turns_left_wheels_backwards(
+        a in 0.1..0.5f64, b in 0.1..0.5f64, r in 0.03..0.1f64, rate in 0.1..3.0f64,
+    ) {
+        let alpha = b.atan2(a).to_degrees();
+        let dist = a.hypot(b);
+        let wheel = |name: &str, al: f64, de: f64| {
+            format!("  - {{name: {name}, radius: {r:?}, distance: {dist:?}, alpha: {al:?}, delta: {de:?}}}\n")
+        };
+        let yaml = format!(
+            "model: roller\nangle_unit: deg\nwheels:\n{}{}{}{}",
+            wheel("fl", alpha, -45.0),
+            wheel("fr", -alpha, 45.0),
+            wheel("rl", 180.0 - alpha, 45.0),
+            wheel("rr", alpha - 180.0, -45.0)
+        );
+        let robot = Robot::from_yaml(&yaml).unwrap();
+        let mut omega = [0.0; 4];
+        Kinematics::new(&robot, Convention::Corrected).wheel_speeds(0.7, [0.0, 0.0, rate], &mut omega);
+        // The textbook mecanum inverse kinematics: ω = ∓(a + b)·φ̇ / r.
+        let want = (a + b) * rate / r;
+        for (got, sign) in omega.iter().zip([-1.0, 1.0, -1.0, 1.0]) {
+            assert_close(*got, sign * want, want, "spin wheel speed");
+        }
+        Kinematics::new(&robot, Convention::AsPrinted).wheel_speeds(0.7, [0.0, 0.0, rate], &mut omega);
+        prop_assert!(omega[0] > 0.0 && omega[2] > 0.0 && omega[1] < 0.0 && omega[3] < 0.0);
+    }
+}
+
+/// `--as-printed` changes exactly what the errata say: for omni wheels only the friction sign
+/// (s_i = +1 instead of sign ω_i), for roller wheels also the rotation term of ω.
+#[test]
+fn as_printed_differs_exactly_where_the_errata_say() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let path = std::fs::read_to_string(format!("{root}/trajectories/s_curve.csv")).unwrap();
+    for name in ["kiwi", "mecanum"] {
+        let text = std::fs::read_to_string(format!("{root}/robots/{name}.yaml")).unwrap();
+        let robot = Robot::from_yaml(&text).unwrap();
+        let body = robot.body.clone().unwrap();
+        let n = robot.wheels.len();
+        let run = |convention| {
+            let options = Options {
+                convention,
+                emit_state: true,
+                ..Options::default()
+            };
+            let mut out = Vec::new();
+            Converter::new(&robot, options)
+                .run(path.as_bytes(), &mut out)
+                .unwrap();
+            parse_csv(&String::from_utf8(out).unwrap()).1
+        };
+        let (fixed, printed) = (run(Convention::Corrected), run(Convention::AsPrinted));
+        let friction = body.mass * body.gravity * body.rolling_resistance / n as f64;
+        for (c, p) in fixed.iter().zip(&printed) {
+            assert_eq!(
+                c[..10],
+                p[..10],
+                "the state does not depend on the convention"
+            );
+            let dphi = c[6];
+            for (i, w) in robot.wheels.iter().enumerate() {
+                let (oc, op) = (c[10 + i], p[10 + i]);
+                if name == "kiwi" {
+                    assert_eq!(oc, op, "omni wheel speeds are unaffected");
+                    let s = if oc.abs() < 1e-9 { 0.0 } else { oc.signum() };
+                    let (tc, tp) = (c[10 + n + i], p[10 + n + i]);
+                    assert_close(tp - tc, (1.0 - s) * friction, 1.0, "friction term");
+                } else {
+                    // Rotation term R·sin(δ−α)·φ̇/(r cos δ) flips sign.
+                    let [px, py] = w.position;
+                    let spin =
+                        (px * w.roller.sin() - py * w.roller.cos()) / (w.radius * w.roller.cos());
+                    assert_close(oc - op, 2.0 * spin * dphi, 1.0, "roller rotation term");
+                }
+            }
+        }
+    }
+}
