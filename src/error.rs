@@ -100,3 +100,12 @@ impl Error {
         }
     }
 }
+
+/// A number as a message shows it: plain where that is short, in exponent form otherwise.
+pub(crate) fn num(v: f64) -> String {
+    if v == 0.0 || (1e-5..1e16).contains(&v.abs()) || !v.is_finite() {
+        v.to_string()
+    } else {
+        format!("{v:e}")
+    }
+}

@@ -6,7 +6,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::DMatrix;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, num};
 use crate::robot_file::{AngleUnit, ModelName, RobotSpec, WheelSpec};
 use crate::wheel::{Convention, Dialect, Wheel};
 
@@ -143,12 +143,18 @@ impl TryFrom<RobotSpec> for Robot {
                 if !inertia.is_finite() {
                     return Err(Error::key(
                         "mass",
-                        format!("{mass} kg makes the default inertia ½·M·R² overflow"),
+                        format!("{} kg makes the default inertia ½·M·R² overflow", num(mass)),
                     ));
                 }
                 let rolling_resistance =
                     non_negative("rolling_resistance", spec.rolling_resistance.unwrap_or(0.0))?;
                 let gravity = non_negative("gravity", spec.gravity.unwrap_or(STANDARD_GRAVITY))?;
+                if !(mass * gravity).is_finite() {
+                    return Err(Error::key(
+                        "mass",
+                        format!("{} kg makes the weight M·g overflow", num(mass)),
+                    ));
+                }
                 if !(mass * gravity * rolling_resistance).is_finite() {
                     return Err(Error::key(
                         "rolling_resistance",
@@ -175,10 +181,13 @@ impl TryFrom<RobotSpec> for Robot {
 
 fn non_negative(key: &str, v: f64) -> Result<f64> {
     if !v.is_finite() {
-        return Err(Error::key(key, format!("must be a finite number, got {v}")));
+        return Err(Error::key(
+            key,
+            format!("must be a finite number, got {}", num(v)),
+        ));
     }
     if v < 0.0 {
-        return Err(Error::key(key, format!("must be ≥ 0, got {v}")));
+        return Err(Error::key(key, format!("must be ≥ 0, got {}", num(v))));
     }
     Ok(v)
 }
@@ -236,7 +245,7 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
         } else {
             Err(Error::key(
                 at(key),
-                format!("must be a finite number, got {v}"),
+                format!("must be a finite number, got {}", num(v)),
             ))
         }
     };
@@ -247,14 +256,14 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
     if radius <= 0.0 {
         return Err(Error::key(
             at("radius"),
-            format!("must be > 0, got {radius}"),
+            format!("must be > 0, got {}", num(radius)),
         ));
     }
     let inertia = finite("inertia", ws.inertia)?;
     if inertia < 0.0 {
         return Err(Error::key(
             at("inertia"),
-            format!("must be ≥ 0, got {inertia}"),
+            format!("must be ≥ 0, got {}", num(inertia)),
         ));
     }
     let roller_key = if model == ModelName::Roller {
@@ -280,7 +289,7 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
             if distance < 0.0 {
                 return Err(Error::key(
                     at("distance"),
-                    format!("must be ≥ 0, got {distance}"),
+                    format!("must be ≥ 0, got {}", num(distance)),
                 ));
             }
             let alpha = unit.to_rad(finite("alpha", ws.alpha)?);
@@ -322,7 +331,7 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
     {
         return Err(Error::key(
             key_radius,
-            format!("{radius} m makes 1/(r·cos δ) overflow"),
+            format!("{} m makes 1/(r·cos δ) overflow", num(radius)),
         ));
     }
     Ok(wheel)
@@ -367,8 +376,13 @@ fn check_usable(wheels: &[Wheel]) -> Result<()> {
             "all contact points lie on one straight line (document section 3 criterion)".into(),
         ));
     }
+    // Rank of J₀ with the rows freed of 1/(r·cos δ) and the spin column of its length unit:
+    // the same rank, but not hidden by one extreme radius.
     let c = conditioning(&DMatrix::from_fn(n, 3, |i, j| {
-        wheels[i].row(Convention::Corrected)[j]
+        let w = &wheels[i];
+        let row = w.row(Convention::Corrected);
+        let unit = if j == 2 { scale } else { 1.0 };
+        row[j] * w.radius * w.roller.cos() / unit
     }));
     if c.rank < 3 {
         return Err(Error::Unusable(format!(

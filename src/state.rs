@@ -9,7 +9,7 @@ use std::collections::VecDeque;
 use std::f64::consts::{PI, TAU};
 
 use crate::derivative::Stencil;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, num};
 use crate::kinematics::to_world;
 use crate::trajectory::{Form, Sample};
 
@@ -159,7 +159,9 @@ impl StateBuilder {
                 line,
                 problem: format!(
                     "t = {} does not increase (previous sample, line {}, has t = {})",
-                    s.t, p.line, p.t
+                    num(s.t),
+                    p.line,
+                    num(p.t)
                 ),
             });
         }

@@ -21,12 +21,44 @@ const TRAJECTORIES: [&str; 5] = [
 /// Option variants: (robot, trajectory, name, extra arguments).
 const VARIANTS: [(&str, &str, &str, &[&str]); 7] = [
     ("mecanum", "s_curve", "state", &["--emit", "state"]),
-    ("mecanum", "s_curve", "as_printed", &["--as-printed", "--emit", "state"]),
-    ("kiwi", "s_curve", "window7", &["--window", "7", "--order", "3", "--emit", "state"]),
-    ("omni4", "arc_body_twist", "start", &["--start=1,-0.5,0.3", "--emit", "state"]),
-    ("mixed", "strafe_twist", "start_deg", &["--start", "0,0,90", "--heading-unit", "deg", "--emit", "state"]),
+    (
+        "mecanum",
+        "s_curve",
+        "as_printed",
+        &["--as-printed", "--emit", "state"],
+    ),
+    (
+        "kiwi",
+        "s_curve",
+        "window7",
+        &["--window", "7", "--order", "3", "--emit", "state"],
+    ),
+    (
+        "omni4",
+        "arc_body_twist",
+        "start",
+        &["--start=1,-0.5,0.3", "--emit", "state"],
+    ),
+    (
+        "mixed",
+        "strafe_twist",
+        "start_deg",
+        &[
+            "--start",
+            "0,0,90",
+            "--heading-unit",
+            "deg",
+            "--emit",
+            "state",
+        ],
+    ),
     ("mixed", "spin", "precision", &["--precision", "6"]),
-    ("kiwi", "spin", "no_unwrap", &["--no-unwrap", "--emit", "state"]),
+    (
+        "kiwi",
+        "spin",
+        "no_unwrap",
+        &["--no-unwrap", "--emit", "state"],
+    ),
 ];
 
 fn run(robot: &str, trajectory: &str, extra: &[&str]) -> String {
@@ -65,7 +97,11 @@ fn compare(name: &str, actual: &str) -> Result<(), String> {
         return Ok(());
     }
     let (e, a): (Vec<&str>, Vec<&str>) = (expected.lines().collect(), actual.lines().collect());
-    let first = e.iter().zip(&a).position(|(x, y)| x != y).unwrap_or(e.len().min(a.len()));
+    let first = e
+        .iter()
+        .zip(&a)
+        .position(|(x, y)| x != y)
+        .unwrap_or(e.len().min(a.len()));
     Err(format!(
         "{name}: differs from its golden file at line {} ({} vs {} lines)\n  - {}\n  + {}",
         first + 1,
