@@ -643,3 +643,23 @@ fn output_folder_missing_or_not_writable() {
     }
     assert!(!Path::new(&env.path("locked/out.csv")).exists());
 }
+
+#[test]
+fn full_disk_is_a_failure_not_bad_input() {
+    let env = Env::new();
+    let Ok(full) = fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // no /dev/full on this system
+    };
+    let out = Command::new(env!("CARGO_BIN_EXE_omnidrive"))
+        .current_dir(env.dir.path())
+        .args(["convert", "--robot", "robot.yaml", "path.csv"])
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.starts_with("omnidrive: ") && stderr.contains("No space left"),
+        "{stderr}"
+    );
+}
