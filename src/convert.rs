@@ -72,9 +72,10 @@ impl Converter {
     /// The wheel commands for one state: ω into `omega`, T into `torque` (left untouched for a
     /// robot without mass).
     pub fn commands(&self, s: &State, omega: &mut [f64], torque: &mut [f64]) {
-        self.kinematics.wheel_speeds(s.pose[2], s.vel, omega);
+        let sin_cos = s.pose[2].sin_cos();
+        self.kinematics.wheel_speeds_at(sin_cos, s.vel, omega);
         if let Some(d) = &self.dynamics {
-            d.torques(&self.kinematics, s, omega, torque);
+            d.torques_at(&self.kinematics, sin_cos, s, omega, torque);
         }
     }
 
@@ -84,6 +85,7 @@ impl Converter {
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(false)
+            .buffer_capacity(1 << 16)
             .from_reader(input);
         let header = reader.byte_headers().map_err(csv_error)?.clone();
         let layout = Layout::from_header(&header)?;

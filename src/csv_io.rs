@@ -1,13 +1,33 @@
-//! Writing the output CSV (SPEC 4.3): one reused line buffer, shortest round-trip numbers.
+//! Writing the output CSV (SPEC 4.3): one reused buffer, shortest round-trip numbers.
+//!
+//! Formatting floats is most of the cost of a conversion, so numbers go straight into one
+//! buffer that is handed to the writer in large blocks. zmij produces the same shortest
+//! round-trip text as ryu (checked on 2·10⁷ values, see BENCHMARKS.md) except that it writes
+//! `e+` for positive exponents, which is mended to ryu's `e` so the output does not depend on
+//! the formatter.
 
 use std::io::{self, Write};
+
+/// Bytes gathered before they are handed to the underlying writer.
+const BLOCK: usize = 1 << 16;
 
 /// Writes rows of numbers, formatted the same way every time.
 pub struct RowWriter<W: Write> {
     out: W,
-    line: Vec<u8>,
-    ryu: ryu::Buffer,
+    buf: Vec<u8>,
+    zmij: zmij::Buffer,
     precision: Option<usize>,
+}
+
+/// Appends the shortest round-trip form of a finite `v` to `buf`.
+#[inline]
+pub fn push_shortest(buf: &mut Vec<u8>, fmt: &mut zmij::Buffer, v: f64) {
+    let text = fmt.format_finite(v).as_bytes();
+    if v.abs() >= 1e16 {
+        buf.extend(text.iter().filter(|&&b| b != b'+'));
+    } else {
+        buf.extend_from_slice(text);
+    }
 }
 
 impl<W: Write> RowWriter<W> {
@@ -15,8 +35,8 @@ impl<W: Write> RowWriter<W> {
     pub fn new(out: W, precision: Option<usize>) -> Self {
         RowWriter {
             out,
-            line: Vec::with_capacity(256),
-            ryu: ryu::Buffer::new(),
+            buf: Vec::with_capacity(BLOCK + 1024),
+            zmij: zmij::Buffer::new(),
             precision,
         }
     }
@@ -25,32 +45,33 @@ impl<W: Write> RowWriter<W> {
     pub fn header(&mut self, names: &[String]) -> io::Result<()> {
         let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
         w.write_record(names).map_err(io::Error::other)?;
-        let bytes = w
-            .into_inner()
-            .map_err(|e| io::Error::other(e.to_string()))?;
-        self.out.write_all(&bytes)
+        let bytes = w.into_inner().map_err(|e| io::Error::other(e.to_string()))?;
+        self.buf.extend_from_slice(&bytes);
+        Ok(())
     }
 
     /// Writes one row of finite numbers.
     pub fn row(&mut self, values: &[f64]) -> io::Result<()> {
-        self.line.clear();
         for (k, &v) in values.iter().enumerate() {
             if k > 0 {
-                self.line.push(b',');
+                self.buf.push(b',');
             }
             match self.precision {
-                None => self
-                    .line
-                    .extend_from_slice(self.ryu.format_finite(v).as_bytes()),
-                Some(p) => write!(self.line, "{v:.p$}")?,
+                None => push_shortest(&mut self.buf, &mut self.zmij, v),
+                Some(p) => write!(self.buf, "{v:.p$}")?,
             }
         }
-        self.line.push(b'\n');
-        self.out.write_all(&self.line)
+        self.buf.push(b'\n');
+        if self.buf.len() >= BLOCK {
+            self.out.write_all(&self.buf)?;
+            self.buf.clear();
+        }
+        Ok(())
     }
 
-    /// Flushes and returns the underlying writer.
+    /// Writes what is left, flushes, and returns the underlying writer.
     pub fn finish(mut self) -> io::Result<W> {
+        self.out.write_all(&self.buf)?;
         self.out.flush()?;
         Ok(self.out)
     }
@@ -66,10 +87,11 @@ mod tests {
         w.header(&["t".into(), "omega_a,b".into()]).unwrap();
         w.row(&[0.1, 1.0 / 3.0]).unwrap();
         w.row(&[1e-300, -2.5]).unwrap();
+        w.row(&[-6.5360773422516504e16, 1e300]).unwrap();
         let text = String::from_utf8(w.finish().unwrap()).unwrap();
         assert_eq!(
             text,
-            "t,\"omega_a,b\"\n0.1,0.3333333333333333\n1e-300,-2.5\n"
+            "t,\"omega_a,b\"\n0.1,0.3333333333333333\n1e-300,-2.5\n-6.5360773422516504e16,1e300\n"
         );
         for field in text.lines().skip(1).flat_map(|l| l.split(',')) {
             let x: f64 = field.parse().unwrap();

@@ -67,7 +67,19 @@ impl Dynamics {
     ///
     /// T_i = r_i·(f_i + s_i·M·g·η/(N·r_i)) + J_w,i·ω̇_i, with f = A⁺·B·ü.
     pub fn torques(&self, kinematics: &Kinematics, s: &State, omega: &[f64], out: &mut [f64]) {
-        let sc = s.pose[2].sin_cos();
+        self.torques_at(kinematics, s.pose[2].sin_cos(), s, omega, out);
+    }
+
+    /// [`Dynamics::torques`] with (sin φ, cos φ) already computed.
+    #[inline]
+    pub fn torques_at(
+        &self,
+        kinematics: &Kinematics,
+        sc: (f64, f64),
+        s: &State,
+        omega: &[f64],
+        out: &mut [f64],
+    ) {
         let [u, v] = to_body(sc, [s.vel[0], s.vel[1]]);
         let [au, av] = to_body(sc, [s.acc[0], s.acc[1]]);
         let dphi = s.vel[2];

@@ -57,7 +57,13 @@ impl Kinematics {
 
     /// Wheel speeds ω_i (rad/s) at heading φ for the world-frame twist (ẋ, ẏ, φ̇).
     pub fn wheel_speeds(&self, phi: f64, twist: [f64; 3], out: &mut [f64]) {
-        let [u, v] = to_body(phi.sin_cos(), [twist[0], twist[1]]);
+        self.wheel_speeds_at(phi.sin_cos(), twist, out);
+    }
+
+    /// [`Kinematics::wheel_speeds`] with (sin φ, cos φ) already computed.
+    #[inline]
+    pub fn wheel_speeds_at(&self, sin_cos: (f64, f64), twist: [f64; 3], out: &mut [f64]) {
+        let [u, v] = to_body(sin_cos, [twist[0], twist[1]]);
         self.apply([u, v, twist[2]], out);
     }
 }

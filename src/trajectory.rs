@@ -184,25 +184,29 @@ impl Layout {
             column: self.names[k].clone(),
             problem,
         };
-        let text = std::str::from_utf8(raw)
-            .map_err(|_| {
-                bad(format!(
-                    "{} is not UTF-8 text",
-                    String::from_utf8_lossy(raw)
-                ))
-            })?
-            .trim();
-        match text.parse::<f64>() {
+        let bytes = raw.trim_ascii();
+        // fast-float2 accepts the grammar of `str::parse::<f64>`, on bytes.
+        match fast_float2::parse::<f64, _>(bytes) {
             Ok(x) if x.is_finite() => Ok(x),
-            Ok(_) => Err(bad(format!("\"{text}\" is not a finite number"))),
-            Err(_) if text.is_empty() => Err(bad("empty, expected a number".into())),
-            Err(_) => Err(bad(format!("\"{text}\" is not a number"))),
+            _ => Err(bad(describe_bad_number(bytes))),
         }
     }
 
     /// Column names of t and the three values, as written in the header.
     pub fn names(&self) -> &[String; 4] {
         &self.names
+    }
+}
+
+/// Why a cell is not a usable number (the slow path, for the message).
+fn describe_bad_number(bytes: &[u8]) -> String {
+    let Ok(text) = std::str::from_utf8(bytes) else {
+        return format!("{} is not UTF-8 text", String::from_utf8_lossy(bytes));
+    };
+    match text.parse::<f64>() {
+        _ if text.is_empty() => "empty, expected a number".into(),
+        Ok(_) => format!("\"{text}\" is not a finite number"),
+        Err(_) => format!("\"{text}\" is not a number"),
     }
 }
 
