@@ -19,7 +19,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             *slot = std::str::from_utf8(&record[k])?.parse()?;
         }
         // Nine outputs from the four inputs, no physics.
-        let row = [v[0], v[1], v[2], v[3], v[1] + v[2], v[2] - v[3], v[1] * v[3], v[0] * 0.5, v[3] + 1.0];
+        let row = [
+            v[0],
+            v[1],
+            v[2],
+            v[3],
+            v[1] + v[2],
+            v[2] - v[3],
+            v[1] * v[3],
+            v[0] * 0.5,
+            v[3] + 1.0,
+        ];
         line.clear();
         for (k, x) in row.iter().enumerate() {
             if k > 0 {

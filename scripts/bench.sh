@@ -14,6 +14,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-5}
 dir=${BENCH_DIR:-$(mktemp -d)}
+mkdir -p "$dir"
 trap 'rm -rf "$dir"' EXIT
 cargo build --release --quiet --bin omnidrive --example gen_path --example io_floor
 bin=target/release

@@ -2,6 +2,7 @@
 //! streamed, holding only the derivative window.
 
 use std::io::{Read, Write};
+use std::sync::mpsc::{self, SyncSender};
 
 use crate::csv_io::RowWriter;
 use crate::dynamics::Dynamics;
@@ -9,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::state::{PathOptions, State, StateBuilder};
-use crate::trajectory::Layout;
+use crate::trajectory::{Layout, Sample};
 use crate::wheel::Convention;
 
 /// Columns written by `--emit state`, after `t`.
@@ -81,7 +82,7 @@ impl Converter {
 
     /// Converts a whole trajectory CSV from `input`, writing the output CSV to `output`.
     /// Rows are written as they are computed; on error, the rows before it have been written.
-    pub fn run<R: Read, W: Write>(&self, input: R, output: W) -> Result<Summary> {
+    pub fn run<R: Read + Send, W: Write>(&self, input: R, output: W) -> Result<Summary> {
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(false)
@@ -118,15 +119,59 @@ impl Converter {
             writer.row(&values).map_err(Error::Io)
         };
 
-        let mut record = csv::ByteRecord::new();
-        while reader.read_byte_record(&mut record).map_err(csv_error)? {
-            let line = record.position().map_or(0, |p| p.line());
-            let sample = layout.parse(&record, line)?;
-            builder.push(sample, line, &mut emit)?;
-        }
-        let rows = builder.finish(&mut emit)?;
+        // Reading and parsing run on a thread of their own, a few batches ahead of the
+        // conversion, so the two halves of the work share the machine's cores.
+        let rows = std::thread::scope(|scope| -> Result<u64> {
+            let (tx, rx) = mpsc::sync_channel(BATCHES_AHEAD);
+            let layout = &layout;
+            scope.spawn(move || read_samples(reader, layout, tx));
+            for batch in rx {
+                for (sample, line) in batch? {
+                    builder.push(sample, line, &mut emit)?;
+                }
+            }
+            builder.finish(&mut emit)
+        })?;
         writer.finish()?;
         Ok(Summary { rows })
+    }
+}
+
+/// Samples per batch handed from the reading thread to the converting one.
+const BATCH: usize = 1024;
+/// Batches the reader may be ahead: memory stays bounded by BATCH·BATCHES_AHEAD samples.
+const BATCHES_AHEAD: usize = 4;
+
+type Batch = Result<Vec<(Sample, u64)>>;
+
+/// Reads and parses rows into batches of samples with their line numbers, until the end of the
+/// input, the first error (sent after the samples before it), or the receiver hanging up.
+fn read_samples<R: Read>(mut reader: csv::Reader<R>, layout: &Layout, tx: SyncSender<Batch>) {
+    let mut record = csv::ByteRecord::new();
+    let mut batch = Vec::with_capacity(BATCH);
+    let error = loop {
+        match reader.read_byte_record(&mut record) {
+            Ok(true) => {
+                let line = record.position().map_or(0, |p| p.line());
+                match layout.parse(&record, line) {
+                    Ok(sample) => batch.push((sample, line)),
+                    Err(e) => break Some(e),
+                }
+                if batch.len() == BATCH {
+                    let full = std::mem::replace(&mut batch, Vec::with_capacity(BATCH));
+                    if tx.send(Ok(full)).is_err() {
+                        return;
+                    }
+                }
+            }
+            Ok(false) => break None,
+            Err(e) => break Some(csv_error(e)),
+        }
+    };
+    if tx.send(Ok(batch)).is_ok() {
+        if let Some(e) = error {
+            let _ = tx.send(Err(e));
+        }
     }
 }
 

@@ -45,7 +45,9 @@ impl<W: Write> RowWriter<W> {
     pub fn header(&mut self, names: &[String]) -> io::Result<()> {
         let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
         w.write_record(names).map_err(io::Error::other)?;
-        let bytes = w.into_inner().map_err(|e| io::Error::other(e.to_string()))?;
+        let bytes = w
+            .into_inner()
+            .map_err(|e| io::Error::other(e.to_string()))?;
         self.buf.extend_from_slice(&bytes);
         Ok(())
     }

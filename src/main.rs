@@ -101,8 +101,8 @@ fn check(robot: &Path) -> Result<()> {
 fn convert(config: &ConvertConfig) -> Result<()> {
     let robot = load_robot(&config.robot)?;
     let converter = Converter::new(&robot, config.options);
-    let input: Box<dyn Read> = match &config.input {
-        Stream::Std => Box::new(io::stdin().lock()),
+    let input: Box<dyn Read + Send> = match &config.input {
+        Stream::Std => Box::new(io::stdin()),
         Stream::File(p) => Box::new(
             File::open(p).map_err(|e| BadInput(format!("{}: cannot open: {e}", p.display())))?,
         ),
@@ -138,6 +138,8 @@ fn temp_beside(path: &Path) -> Result<tempfile::NamedTempFile> {
     tempfile::Builder::new()
         .prefix(".omnidrive-")
         .suffix(".tmp")
+        // As a plain file would be created: 0666 less the umask (tempfile's default is 0600).
+        .permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666))
         .tempfile_in(&dir)
         .map_err(|e| {
             BadInput(format!(
