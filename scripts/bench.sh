@@ -9,7 +9,8 @@
 # shortest-form numbers out per row, no physics). Prints median wall time, rows/s, input MB/s,
 # the convert/floor ratio and peak resident memory; then peak memory for every input form and
 # --window 31. Needs GNU time (/usr/bin/time). Scratch files go to $BENCH_DIR (default a
-# temporary folder), removed at the end.
+# temporary folder; BENCH_DIR=/dev/shm/omnidrive-bench takes the disk out of the timing),
+# removed at the end. CPU s is user + system time, summed over threads.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-5}
@@ -22,12 +23,12 @@ robot=robots/mecanum.yaml
 
 # median of the numbers on stdin
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
-# run CMD…: prints "wall_seconds peak_kib"
-measure() { /usr/bin/time -f "%e %M" -o "$dir/time" "$@" >/dev/null; cat "$dir/time"; }
+# run CMD…: prints "wall_seconds peak_kib cpu_seconds"
+measure() { /usr/bin/time -f "%e %M %U %S" -o "$dir/time" "$@" >/dev/null; awk '{print $1, $2, $3 + $4}' "$dir/time"; }
 
 echo "machine: $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
 echo "rustc: $(rustc --version)"
-printf '\n%-8s %-8s %10s %12s %9s %10s\n' samples program "median s" "rows/s" "MB/s in" "peak MiB"
+printf '\n%-8s %-8s %10s %12s %9s %10s %8s\n' samples program "median s" "rows/s" "MB/s in" "peak MiB" "CPU s"
 for n in 1000000 10000000; do
   r=$runs
   [ "$n" -gt 1000000 ] && r=$(( runs < 3 ? runs : 3 ))
@@ -41,8 +42,9 @@ for n in 1000000 10000000; do
   for prog in convert floor; do
     t=$(cut -d' ' -f1 "$dir/$prog" | median)
     m=$(cut -d' ' -f2 "$dir/$prog" | sort -g | tail -1)
-    printf '%-8s %-8s %10.3f %12.0f %9.1f %10.1f\n' "$n" "$prog" "$t" "$(echo "$n $t" | awk '{print $1/$2}')" \
-      "$(echo "$mb $t" | awk '{print $1/$2}')" "$(echo "$m" | awk '{print $1/1024}')"
+    c=$(cut -d' ' -f3 "$dir/$prog" | median)
+    printf '%-8s %-8s %10.3f %12.0f %9.1f %10.1f %8.2f\n' "$n" "$prog" "$t" "$(echo "$n $t" | awk '{print $1/$2}')" \
+      "$(echo "$mb $t" | awk '{print $1/$2}')" "$(echo "$m" | awk '{print $1/1024}')" "$c"
   done
   tc=$(cut -d' ' -f1 "$dir/convert" | median); tf=$(cut -d' ' -f1 "$dir/floor" | median)
   echo "$n samples: convert/floor = $(echo "$tc $tf" | awk '{printf "%.3f", $1/$2}') (median of $r alternated runs)"

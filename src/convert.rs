@@ -168,10 +168,10 @@ fn read_samples<R: Read>(mut reader: csv::Reader<R>, layout: &Layout, tx: SyncSe
             Err(e) => break Some(csv_error(e)),
         }
     };
-    if tx.send(Ok(batch)).is_ok() {
-        if let Some(e) = error {
-            let _ = tx.send(Err(e));
-        }
+    if tx.send(Ok(batch)).is_ok()
+        && let Some(e) = error
+    {
+        let _ = tx.send(Err(e));
     }
 }
 
