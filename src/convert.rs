@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::state::{PathOptions, State, StateBuilder};
-use crate::trajectory::{Layout, Sample};
+use crate::trajectory::Layout;
 use crate::wheel::Convention;
 
 /// Columns written by `--emit state`, after `t`.
@@ -82,6 +82,9 @@ impl Converter {
 
     /// Converts a whole trajectory CSV from `input`, writing the output CSV to `output`.
     /// Rows are written as they are computed; on error, the rows before it have been written.
+    ///
+    /// Reading, parsing and differentiating run on a thread of their own, a few batches ahead
+    /// of the wheel commands and the formatting, so the two halves of the work share two cores.
     pub fn run<R: Read + Send, W: Write>(&self, input: R, output: W) -> Result<Summary> {
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
@@ -90,7 +93,6 @@ impl Converter {
             .from_reader(input);
         let header = reader.byte_headers().map_err(csv_error)?.clone();
         let layout = Layout::from_header(&header)?;
-        let mut builder = StateBuilder::new(layout.form, self.options.path);
         let mut writer = RowWriter::new(output, self.options.precision);
         writer.header(&self.columns)?;
 
@@ -98,78 +100,92 @@ impl Converter {
         let state_width = if self.options.emit_state { 9 } else { 0 };
         let torque_width = if self.dynamics.is_some() { n } else { 0 };
         let mut values = vec![0.0; 1 + state_width + n + torque_width];
-        let mut emit = |s: &State, line: u64| -> Result<()> {
-            values[0] = s.t;
-            if state_width > 0 {
-                values[1..4].copy_from_slice(&s.pose);
-                values[4..7].copy_from_slice(&s.vel);
-                values[7..10].copy_from_slice(&s.acc);
-            }
-            let (omega, torque) = values[1 + state_width..].split_at_mut(n);
-            self.commands(s, omega, torque);
-            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-                return Err(Error::Row {
-                    line,
-                    problem: format!(
-                        "column '{}' comes out as {} (a time step too small, or a radius or mass too extreme?)",
-                        self.columns[k], values[k]
-                    ),
-                });
-            }
-            writer.row(&values).map_err(Error::Io)
-        };
-
-        // Reading and parsing run on a thread of their own, a few batches ahead of the
-        // conversion, so the two halves of the work share the machine's cores.
-        let rows = std::thread::scope(|scope| -> Result<u64> {
+        let mut rows = 0;
+        let path = self.options.path;
+        std::thread::scope(|scope| -> Result<()> {
             let (tx, rx) = mpsc::sync_channel(BATCHES_AHEAD);
-            let layout = &layout;
-            scope.spawn(move || read_samples(reader, layout, tx));
+            scope.spawn(move || read_states(reader, layout, path, tx));
             for batch in rx {
-                for (sample, line) in batch? {
-                    builder.push(sample, line, &mut emit)?;
+                for (s, line) in batch? {
+                    values[0] = s.t;
+                    if state_width > 0 {
+                        values[1..4].copy_from_slice(&s.pose);
+                        values[4..7].copy_from_slice(&s.vel);
+                        values[7..10].copy_from_slice(&s.acc);
+                    }
+                    let (omega, torque) = values[1 + state_width..].split_at_mut(n);
+                    self.commands(&s, omega, torque);
+                    if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+                        return Err(Error::Row {
+                            line,
+                            problem: format!(
+                                "column '{}' comes out as {} (a time step too small, or a radius or mass too extreme?)",
+                                self.columns[k], values[k]
+                            ),
+                        });
+                    }
+                    writer.row(&values)?;
+                    rows += 1;
                 }
             }
-            builder.finish(&mut emit)
+            Ok(())
         })?;
         writer.finish()?;
         Ok(Summary { rows })
     }
 }
 
-/// Samples per batch handed from the reading thread to the converting one.
+/// States per batch handed from the reading thread to the converting one.
 const BATCH: usize = 1024;
-/// Batches the reader may be ahead: memory stays bounded by BATCH·BATCHES_AHEAD samples.
+/// Batches the reader may be ahead: memory stays bounded by BATCH·BATCHES_AHEAD states.
 const BATCHES_AHEAD: usize = 4;
 
-type Batch = Result<Vec<(Sample, u64)>>;
+type Batch = Result<Vec<(State, u64)>>;
 
-/// Reads and parses rows into batches of samples with their line numbers, until the end of the
-/// input, the first error (sent after the samples before it), or the receiver hanging up.
-fn read_samples<R: Read>(mut reader: csv::Reader<R>, layout: &Layout, tx: SyncSender<Batch>) {
+/// Reads, parses and differentiates rows into batches of states with the line of their
+/// sample, until the end of the input, the first error (sent after the states before it), or
+/// the receiver hanging up.
+fn read_states<R: Read>(
+    mut reader: csv::Reader<R>,
+    layout: Layout,
+    path: PathOptions,
+    tx: SyncSender<Batch>,
+) {
+    let mut builder = StateBuilder::new(layout.form, path);
     let mut record = csv::ByteRecord::new();
-    let mut batch = Vec::with_capacity(BATCH);
-    let error = loop {
+    let mut batch = Vec::with_capacity(BATCH + path.stencil.window());
+    fn collect(batch: &mut Vec<(State, u64)>) -> impl FnMut(&State, u64) -> Result<()> + '_ {
+        |s, line| {
+            batch.push((*s, line));
+            Ok(())
+        }
+    }
+    let result = loop {
         match reader.read_byte_record(&mut record) {
             Ok(true) => {
                 let line = record.position().map_or(0, |p| p.line());
-                match layout.parse(&record, line) {
-                    Ok(sample) => batch.push((sample, line)),
-                    Err(e) => break Some(e),
+                let pushed = layout
+                    .parse(&record, line)
+                    .and_then(|sample| builder.push(sample, line, &mut collect(&mut batch)));
+                if let Err(e) = pushed {
+                    break Err(e);
                 }
-                if batch.len() == BATCH {
-                    let full = std::mem::replace(&mut batch, Vec::with_capacity(BATCH));
+                if batch.len() >= BATCH {
+                    let full = std::mem::replace(
+                        &mut batch,
+                        Vec::with_capacity(BATCH + path.stencil.window()),
+                    );
                     if tx.send(Ok(full)).is_err() {
                         return;
                     }
                 }
             }
-            Ok(false) => break None,
-            Err(e) => break Some(csv_error(e)),
+            Ok(false) => break builder.finish(&mut collect(&mut batch)).map(|_| ()),
+            Err(e) => break Err(csv_error(e)),
         }
     };
     if tx.send(Ok(batch)).is_ok()
-        && let Some(e) = error
+        && let Err(e) = result
     {
         let _ = tx.send(Err(e));
     }

@@ -71,11 +71,13 @@ impl Unwrapper {
     pub fn next(&mut self, p: f64) -> f64 {
         if let Some(prev) = self.previous {
             let dd = p - prev;
-            let mut ddmod = (dd + PI).rem_euclid(TAU) - PI;
-            if ddmod == -PI && dd > 0.0 {
-                ddmod = PI;
-            }
+            // numpy computes the correction everywhere and keeps it where |dd| ≥ π; computing
+            // it only there gives the same numbers without a remainder per sample.
             if dd.abs() >= PI {
+                let mut ddmod = (dd + PI).rem_euclid(TAU) - PI;
+                if ddmod == -PI && dd > 0.0 {
+                    ddmod = PI;
+                }
                 self.correction += ddmod - dd;
             }
         }
