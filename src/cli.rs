@@ -28,17 +28,34 @@ pub enum Command {
     /// Validate a robot file; show its wheels, J0's rank and condition, and sign checks.
     #[command(after_long_help = CHECK_EXAMPLES)]
     Check(CheckArgs),
+    /// Compare two CSV files cell by cell as numbers (golden-file tests).
+    ///
+    /// Exit status 0 when the files agree within tolerance, 1 when they differ (the first
+    /// differing cells and the worst error per column are printed), 2 for bad input.
+    #[command(after_long_help = DIFF_EXAMPLES)]
+    Diff(DiffArgs),
+    /// Print a shell completion script.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
 }
 
 const CONVERT_EXAMPLES: &str = "\
 Examples:
   omnidrive convert --robot robots/kiwi.yaml trajectories/s_curve.csv -o wheels.csv
   planner | omnidrive convert --robot robots/mecanum.yaml --emit state | head
-  omnidrive convert --robot robots/mecanum.yaml trajectories/strafe_twist.csv --start 1,2,90 --heading-unit deg";
+  omnidrive convert --robot robots/mecanum.yaml trajectories/strafe_twist.csv --start 1,2,90 --heading-unit deg
+  omnidrive convert --robot robots/kiwi.yaml paths/*.csv --out-dir wheels/ -j 2";
 
 const CHECK_EXAMPLES: &str = "\
 Examples:
   omnidrive check --robot robots/mecanum.yaml";
+
+const DIFF_EXAMPLES: &str = "\
+Examples:
+  omnidrive diff tests/golden/wheels.csv wheels.csv
+  omnidrive diff expected.csv actual.csv --rtol 1e-6 --columns omega_fl,omega_fr";
 
 /// Unit of the heading (pose form) or of omega (twist forms) in the trajectory.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -61,13 +78,30 @@ pub struct ConvertArgs {
     #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
     pub robot: PathBuf,
 
-    /// Trajectory CSV; `-` or none reads standard input.
+    /// Trajectory CSV files; `-` or none reads standard input. Several need --out-dir.
     #[arg(value_name = "TRAJ.csv")]
-    pub input: Option<PathBuf>,
+    pub inputs: Vec<PathBuf>,
 
     /// Output CSV; `-` or none writes standard output. A file is replaced only on success.
-    #[arg(long, short = 'o', value_name = "OUT.csv")]
+    #[arg(long, short = 'o', value_name = "OUT.csv", conflicts_with = "out_dir")]
     pub output: Option<PathBuf>,
+
+    /// Write each input's result to DIR under the input's file name (DIR is created).
+    #[arg(long, value_name = "DIR")]
+    pub out_dir: Option<PathBuf>,
+
+    /// Files converted at once (default: the number of cores).
+    #[arg(long, short = 'j', value_name = "N")]
+    pub jobs: Option<usize>,
+
+    /// No progress bar.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+
+    /// Field delimiter of input and output (a character, or `tab`); default `,`, or tab for
+    /// files ending in `.tsv`.
+    #[arg(long, value_name = "CHAR")]
+    pub delimiter: Option<String>,
 
     /// Also write the state used (pose and its derivatives) after t.
     #[arg(long, value_enum, value_name = "WHAT")]
@@ -102,6 +136,27 @@ pub struct ConvertArgs {
     pub precision: Option<usize>,
 }
 
+/// Arguments of `omnidrive diff`.
+#[derive(Debug, Args)]
+pub struct DiffArgs {
+    /// The expected file (the golden file).
+    pub expected: PathBuf,
+    /// The file to check.
+    pub actual: PathBuf,
+    /// Relative tolerance.
+    #[arg(long, default_value_t = 1e-9, value_name = "R")]
+    pub rtol: f64,
+    /// Absolute tolerance.
+    #[arg(long, default_value_t = 1e-12, value_name = "A")]
+    pub atol: f64,
+    /// Compare only these columns (comma-separated names).
+    #[arg(long, value_delimiter = ',', value_name = "C1,C2,…")]
+    pub columns: Option<Vec<String>>,
+    /// Field delimiter (a character, or `tab`); default `,`, or tab for `.tsv` files.
+    #[arg(long, value_name = "CHAR")]
+    pub delimiter: Option<String>,
+}
+
 /// Arguments of `omnidrive check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
@@ -118,7 +173,7 @@ pub enum Stream {
 }
 
 impl Stream {
-    fn from_arg(arg: &Option<PathBuf>) -> Stream {
+    pub fn from_arg(arg: &Option<PathBuf>) -> Stream {
         match arg {
             Some(p) if p.as_os_str() != "-" => Stream::File(p.clone()),
             _ => Stream::Std,
@@ -134,13 +189,50 @@ impl Stream {
     }
 }
 
+/// One file to convert and where its result goes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Job {
+    pub input: Stream,
+    pub output: Stream,
+}
+
 /// A checked `convert` invocation.
 #[derive(Debug)]
 pub struct ConvertConfig {
     pub robot: PathBuf,
-    pub input: Stream,
-    pub output: Stream,
+    pub jobs: Vec<Job>,
+    /// Conversions at once, ≥ 1.
+    pub threads: usize,
+    /// The folder of a batch, created if needed.
+    pub out_dir: Option<PathBuf>,
+    pub quiet: bool,
+    /// An explicit `--delimiter`.
+    pub delimiter: Option<u8>,
     pub options: Options,
+}
+
+/// Parses a `--delimiter` value.
+pub fn parse_delimiter(text: &str) -> Result<u8> {
+    let d = match text {
+        "tab" | "\\t" | "\t" => b'\t',
+        t if t.len() == 1 && t.is_ascii() => t.as_bytes()[0],
+        _ => bail!("--delimiter: expected one ASCII character or `tab`, got \"{text}\""),
+    };
+    if d.is_ascii_alphanumeric() || b".+-\"\n\r".contains(&d) {
+        bail!(
+            "--delimiter: '{}' can appear inside numbers or quotes",
+            d as char
+        );
+    }
+    Ok(d)
+}
+
+/// The delimiter for a file: the explicit one, else tab for `.tsv`, else `fallback`.
+pub fn delimiter_for(stream: &Stream, explicit: Option<u8>, fallback: u8) -> u8 {
+    explicit.unwrap_or(match stream {
+        Stream::File(p) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("tsv")) => b'\t',
+        _ => fallback,
+    })
 }
 
 impl ConvertArgs {
@@ -170,10 +262,19 @@ impl ConvertArgs {
         if let Some(p) = self.precision.filter(|&p| p > 17) {
             bail!("--precision: at most 17 decimals, got {p}");
         }
+        let jobs = self.plan()?;
+        let threads = match self.jobs {
+            Some(0) => bail!("--jobs must be at least 1"),
+            Some(j) => j,
+            None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        };
         Ok(ConvertConfig {
             robot: self.robot.clone(),
-            input: Stream::from_arg(&self.input),
-            output: Stream::from_arg(&self.output),
+            jobs,
+            threads,
+            out_dir: self.out_dir.clone(),
+            quiet: self.quiet,
+            delimiter: self.delimiter.as_deref().map(parse_delimiter).transpose()?,
             options: Options {
                 path: PathOptions {
                     stencil,
@@ -188,8 +289,57 @@ impl ConvertArgs {
                 },
                 emit_state: self.emit == Some(Emit::State),
                 precision: self.precision,
+                ..Options::default()
             },
         })
+    }
+
+    /// Inputs and outputs: one stream to one stream, or many files into `--out-dir`.
+    fn plan(&self) -> Result<Vec<Job>> {
+        let inputs: Vec<Stream> = if self.inputs.is_empty() {
+            vec![Stream::Std]
+        } else {
+            self.inputs
+                .iter()
+                .map(|p| Stream::from_arg(&Some(p.clone())))
+                .collect()
+        };
+        let Some(dir) = &self.out_dir else {
+            if inputs.len() > 1 {
+                bail!(
+                    "{} inputs need --out-dir DIR (-o takes a single input)",
+                    inputs.len()
+                );
+            }
+            let output = Stream::from_arg(&self.output);
+            return Ok(vec![Job {
+                input: inputs[0].clone(),
+                output,
+            }]);
+        };
+        let mut seen = std::collections::HashMap::new();
+        let mut jobs = Vec::new();
+        for input in inputs {
+            let Stream::File(path) = &input else {
+                bail!("--out-dir needs named input files, not standard input");
+            };
+            let Some(name) = path.file_name() else {
+                bail!("{}: not a file name", path.display());
+            };
+            if let Some(first) = seen.insert(name.to_owned(), path.clone()) {
+                bail!(
+                    "{} and {} would both be written to {}",
+                    first.display(),
+                    path.display(),
+                    dir.join(name).display()
+                );
+            }
+            jobs.push(Job {
+                output: Stream::File(dir.join(name)),
+                input,
+            });
+        }
+        Ok(jobs)
     }
 }
 
@@ -221,6 +371,51 @@ mod tests {
         };
         let c = args.config().unwrap();
         assert_eq!(c.options.path.start, [-1.0, 2.0, 90f64.to_radians()]);
-        assert_eq!(c.input, Stream::Std);
+        assert_eq!(
+            c.jobs,
+            [Job {
+                input: Stream::Std,
+                output: Stream::Std
+            }]
+        );
+    }
+}
+
+#[cfg(test)]
+mod plan_tests {
+    use super::*;
+
+    fn convert(args: &[&str]) -> Result<ConvertConfig> {
+        let mut full = vec!["omnidrive", "convert", "--robot", "r.yaml"];
+        full.extend_from_slice(args);
+        match Cli::try_parse_from(full)?.command {
+            Command::Convert(a) => a.config(),
+            _ => unreachable!(),
+        }
+    }
+
+    #[test]
+    fn batch_maps_inputs_into_the_folder_and_refuses_clashes() {
+        let c = convert(&["a/x.csv", "b/y.tsv", "--out-dir", "out"]).unwrap();
+        assert_eq!(c.jobs[1].output, Stream::File("out/y.tsv".into()));
+        let e = convert(&["a/x.csv", "b/x.csv", "--out-dir", "out"]).unwrap_err();
+        assert!(
+            e.to_string().contains("would both be written to out/x.csv"),
+            "{e}"
+        );
+        assert!(convert(&["a.csv", "b.csv"]).is_err());
+        assert!(convert(&["a.csv", "b.csv", "-o", "c.csv"]).is_err());
+    }
+
+    #[test]
+    fn delimiters() {
+        assert_eq!(parse_delimiter("tab").unwrap(), b'\t');
+        assert_eq!(parse_delimiter(";").unwrap(), b';');
+        assert!(parse_delimiter("1").is_err());
+        assert!(parse_delimiter("ab").is_err());
+        let tsv = Stream::File("x.TSV".into());
+        assert_eq!(delimiter_for(&tsv, None, b','), b'\t');
+        assert_eq!(delimiter_for(&tsv, Some(b';'), b','), b';');
+        assert_eq!(delimiter_for(&Stream::Std, None, b'\t'), b'\t');
     }
 }

@@ -17,7 +17,7 @@ use crate::wheel::Convention;
 pub const STATE_COLUMNS: [&str; 9] = ["x", "y", "phi", "dx", "dy", "dphi", "ddx", "ddy", "ddphi"];
 
 /// Everything that shapes a conversion besides the robot.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
     /// From samples to states.
     pub path: PathOptions,
@@ -27,6 +27,23 @@ pub struct Options {
     pub emit_state: bool,
     /// Fixed decimals instead of shortest round-trip numbers.
     pub precision: Option<usize>,
+    /// Field delimiter of the trajectory.
+    pub delimiter: u8,
+    /// Field delimiter of the output.
+    pub output_delimiter: u8,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            path: PathOptions::default(),
+            convention: Convention::default(),
+            emit_state: false,
+            precision: None,
+            delimiter: b',',
+            output_delimiter: b',',
+        }
+    }
 }
 
 /// A robot prepared for converting paths: J₀ and the torque map built once.
@@ -85,15 +102,39 @@ impl Converter {
     ///
     /// Reading, parsing and differentiating run on a thread of their own, a few batches ahead
     /// of the wheel commands and the formatting, so the two halves of the work share two cores.
+    /// [`Converter::run_on_one_thread`] gives the same bytes on the calling thread alone.
     pub fn run<R: Read + Send, W: Write>(&self, input: R, output: W) -> Result<Summary> {
+        self.run_with(input, output, true)
+    }
+
+    /// [`Converter::run`] without the reading thread, for running many conversions side by side.
+    pub fn run_on_one_thread<R: Read + Send, W: Write>(
+        &self,
+        input: R,
+        output: W,
+    ) -> Result<Summary> {
+        self.run_with(input, output, false)
+    }
+
+    fn run_with<R: Read + Send, W: Write>(
+        &self,
+        input: R,
+        output: W,
+        two_threads: bool,
+    ) -> Result<Summary> {
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(false)
+            .delimiter(self.options.delimiter)
             .buffer_capacity(1 << 16)
             .from_reader(input);
         let header = reader.byte_headers().map_err(csv_error)?.clone();
         let layout = Layout::from_header(&header)?;
-        let mut writer = RowWriter::new(output, self.options.precision);
+        let mut writer = RowWriter::new(
+            output,
+            self.options.precision,
+            self.options.output_delimiter,
+        );
         writer.header(&self.columns)?;
 
         let n = self.kinematics.len();
@@ -101,38 +142,63 @@ impl Converter {
         let torque_width = if self.dynamics.is_some() { n } else { 0 };
         let mut values = vec![0.0; 1 + state_width + n + torque_width];
         let mut rows = 0;
-        let path = self.options.path;
-        std::thread::scope(|scope| -> Result<()> {
-            let (tx, rx) = mpsc::sync_channel(BATCHES_AHEAD);
-            scope.spawn(move || read_states(reader, layout, path, tx));
-            for batch in rx {
-                for (s, line) in batch? {
-                    values[0] = s.t;
-                    if state_width > 0 {
-                        values[1..4].copy_from_slice(&s.pose);
-                        values[4..7].copy_from_slice(&s.vel);
-                        values[7..10].copy_from_slice(&s.acc);
-                    }
-                    let (omega, torque) = values[1 + state_width..].split_at_mut(n);
-                    self.commands(&s, omega, torque);
-                    if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-                        return Err(Error::Row {
-                            line,
-                            problem: format!(
-                                "column '{}' comes out as {} (a time step too small, or a radius or mass too extreme?)",
-                                self.columns[k], values[k]
-                            ),
-                        });
-                    }
-                    writer.row(&values)?;
-                    rows += 1;
-                }
+        let mut write = |s: &State, line: u64| -> Result<()> {
+            values[0] = s.t;
+            if state_width > 0 {
+                values[1..4].copy_from_slice(&s.pose);
+                values[4..7].copy_from_slice(&s.vel);
+                values[7..10].copy_from_slice(&s.acc);
             }
-            Ok(())
-        })?;
+            let (omega, torque) = values[1 + state_width..].split_at_mut(n);
+            self.commands(s, omega, torque);
+            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+                return Err(Error::Row {
+                    line,
+                    problem: format!(
+                        "column '{}' comes out as {} (a time step too small, or a radius or mass too extreme?)",
+                        self.columns[k], values[k]
+                    ),
+                });
+            }
+            rows += 1;
+            Ok(writer.row(&values)?)
+        };
+        let path = self.options.path;
+        if two_threads {
+            std::thread::scope(|scope| -> Result<()> {
+                let (tx, rx) = mpsc::sync_channel(BATCHES_AHEAD);
+                scope.spawn(move || send_states(reader, layout, path, tx));
+                for batch in rx {
+                    for (s, line) in batch? {
+                        write(&s, line)?;
+                    }
+                }
+                Ok(())
+            })?;
+        } else {
+            read_states(&mut reader, &layout, path, &mut write)?;
+        }
         writer.finish()?;
         Ok(Summary { rows })
     }
+}
+
+/// Reads, parses and differentiates every row, handing each state with the line of its
+/// sample to `emit`.
+fn read_states<R: Read>(
+    reader: &mut csv::Reader<R>,
+    layout: &Layout,
+    path: PathOptions,
+    emit: &mut dyn FnMut(&State, u64) -> Result<()>,
+) -> Result<()> {
+    let mut builder = StateBuilder::new(layout.form, path);
+    let mut record = csv::ByteRecord::new();
+    while reader.read_byte_record(&mut record).map_err(csv_error)? {
+        let line = record.position().map_or(0, |p| p.line());
+        let sample = layout.parse(&record, line)?;
+        builder.push(sample, line, emit)?;
+    }
+    builder.finish(emit).map(|_| ())
 }
 
 /// States per batch handed from the reading thread to the converting one.
@@ -142,48 +208,31 @@ const BATCHES_AHEAD: usize = 4;
 
 type Batch = Result<Vec<(State, u64)>>;
 
-/// Reads, parses and differentiates rows into batches of states with the line of their
-/// sample, until the end of the input, the first error (sent after the states before it), or
-/// the receiver hanging up.
-fn read_states<R: Read>(
+/// [`read_states`] on the reading thread: states go out in batches, then the first error
+/// (after the states before it). Stops early when the receiver hangs up.
+fn send_states<R: Read>(
     mut reader: csv::Reader<R>,
     layout: Layout,
     path: PathOptions,
     tx: SyncSender<Batch>,
 ) {
-    let mut builder = StateBuilder::new(layout.form, path);
-    let mut record = csv::ByteRecord::new();
-    let mut batch = Vec::with_capacity(BATCH + path.stencil.window());
-    fn collect(batch: &mut Vec<(State, u64)>) -> impl FnMut(&State, u64) -> Result<()> + '_ {
-        |s, line| {
-            batch.push((*s, line));
-            Ok(())
-        }
-    }
-    let result = loop {
-        match reader.read_byte_record(&mut record) {
-            Ok(true) => {
-                let line = record.position().map_or(0, |p| p.line());
-                let pushed = layout
-                    .parse(&record, line)
-                    .and_then(|sample| builder.push(sample, line, &mut collect(&mut batch)));
-                if let Err(e) = pushed {
-                    break Err(e);
-                }
-                if batch.len() >= BATCH {
-                    let full = std::mem::replace(
-                        &mut batch,
-                        Vec::with_capacity(BATCH + path.stencil.window()),
-                    );
-                    if tx.send(Ok(full)).is_err() {
-                        return;
-                    }
-                }
+    let capacity = BATCH + path.stencil.window();
+    let mut batch = Vec::with_capacity(capacity);
+    let mut hung_up = false;
+    let result = read_states(&mut reader, &layout, path, &mut |s, line| {
+        batch.push((*s, line));
+        if batch.len() >= BATCH {
+            let full = std::mem::replace(&mut batch, Vec::with_capacity(capacity));
+            if tx.send(Ok(full)).is_err() {
+                hung_up = true;
+                return Err(Error::Options("the converting thread stopped".into()));
             }
-            Ok(false) => break builder.finish(&mut collect(&mut batch)).map(|_| ()),
-            Err(e) => break Err(csv_error(e)),
         }
-    };
+        Ok(())
+    });
+    if hung_up {
+        return;
+    }
     if tx.send(Ok(batch)).is_ok()
         && let Err(e) = result
     {

@@ -17,6 +17,7 @@ pub struct RowWriter<W: Write> {
     buf: Vec<u8>,
     zmij: zmij::Buffer,
     precision: Option<usize>,
+    delimiter: u8,
 }
 
 /// Appends the shortest round-trip form of a finite `v` to `buf`.
@@ -31,19 +32,23 @@ pub fn push_shortest(buf: &mut Vec<u8>, fmt: &mut zmij::Buffer, v: f64) {
 }
 
 impl<W: Write> RowWriter<W> {
-    /// A writer of shortest round-trip numbers, or of `precision` decimals when given.
-    pub fn new(out: W, precision: Option<usize>) -> Self {
+    /// A writer of shortest round-trip numbers, or of `precision` decimals when given,
+    /// separated by `delimiter`.
+    pub fn new(out: W, precision: Option<usize>, delimiter: u8) -> Self {
         RowWriter {
             out,
             buf: Vec::with_capacity(BLOCK + 1024),
             zmij: zmij::Buffer::new(),
             precision,
+            delimiter,
         }
     }
 
     /// Writes the header row, quoting names as CSV requires.
     pub fn header(&mut self, names: &[String]) -> io::Result<()> {
-        let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
+        let mut w = csv::WriterBuilder::new()
+            .delimiter(self.delimiter)
+            .from_writer(Vec::new());
         w.write_record(names).map_err(io::Error::other)?;
         let bytes = w
             .into_inner()
@@ -56,7 +61,7 @@ impl<W: Write> RowWriter<W> {
     pub fn row(&mut self, values: &[f64]) -> io::Result<()> {
         for (k, &v) in values.iter().enumerate() {
             if k > 0 {
-                self.buf.push(b',');
+                self.buf.push(self.delimiter);
             }
             match self.precision {
                 None => push_shortest(&mut self.buf, &mut self.zmij, v),
@@ -85,7 +90,7 @@ mod tests {
 
     #[test]
     fn numbers_are_shortest_round_trip() {
-        let mut w = RowWriter::new(Vec::new(), None);
+        let mut w = RowWriter::new(Vec::new(), None, b',');
         w.header(&["t".into(), "omega_a,b".into()]).unwrap();
         w.row(&[0.1, 1.0 / 3.0]).unwrap();
         w.row(&[1e-300, -2.5]).unwrap();
@@ -103,7 +108,7 @@ mod tests {
 
     #[test]
     fn precision_gives_fixed_decimals() {
-        let mut w = RowWriter::new(Vec::new(), Some(3));
+        let mut w = RowWriter::new(Vec::new(), Some(3), b',');
         w.row(&[0.1, -2.0, 12345.6789]).unwrap();
         assert_eq!(w.finish().unwrap(), b"0.100,-2.000,12345.679\n");
     }

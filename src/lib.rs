@@ -32,6 +32,7 @@
 //! ```
 
 pub mod check;
+pub mod compare;
 pub mod convert;
 pub mod csv_io;
 pub mod derivative;

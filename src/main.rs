@@ -4,22 +4,27 @@
 mod cli;
 
 use std::fs::File;
-use std::io::{self, BufWriter, Read, Write};
+use std::io::{self, BufWriter, IsTerminal, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
 
 use anyhow::{Context, Result};
-use clap::Parser;
+use clap::{CommandFactory, Parser};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
 
-use cli::{Cli, Command, ConvertConfig, Stream};
+use cli::{Cli, Command, ConvertConfig, DiffArgs, Job, Stream, delimiter_for};
+use omnidrive::compare::{self, Tolerance};
 use omnidrive::{Converter, Robot, check::Report};
 
 /// Exit statuses (documented in the README).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Exit {
     /// Success, or a downstream pipe closed early.
     Ok = 0,
-    /// A failure of the system: I/O, a full disk.
+    /// A failure of the system (I/O, a full disk); for `diff`, files that differ.
     Failure = 1,
     /// Bad input or usage.
     BadInput = 2,
@@ -30,14 +35,23 @@ enum Exit {
 #[error("{0}")]
 struct BadInput(String);
 
+/// Single files larger than this get a progress bar (on a terminal).
+const PROGRESS_BYTES: u64 = 4 << 20;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Convert(args) => args.config().and_then(|c| convert(&c)),
-        Command::Check(args) => check(&args.robot),
+        Command::Check(args) => check(&args.robot).map(|()| Exit::Ok),
+        Command::Diff(args) => diff(&args),
+        Command::Completions { shell } => {
+            let mut cmd = Cli::command();
+            clap_complete::generate(shell, &mut cmd, "omnidrive", &mut io::stdout());
+            Ok(Exit::Ok)
+        }
     };
     let exit = match result {
-        Ok(()) => Exit::Ok,
+        Ok(exit) => exit,
         Err(err) => classify(&err, || eprintln!("omnidrive: {err:#}")),
     };
     ExitCode::from(exit as u8)
@@ -57,7 +71,7 @@ fn classify(err: &anyhow::Error, report: impl FnOnce()) -> Exit {
     }
     report();
     for cause in err.chain() {
-        if cause.is::<BadInput>() || cause.is::<clap::Error>() {
+        if cause.is::<BadInput>() {
             return Exit::BadInput;
         }
         if let Some(e) = cause.downcast_ref::<omnidrive::Error>() {
@@ -98,29 +112,124 @@ fn check(robot: &Path) -> Result<()> {
     Ok(())
 }
 
-fn convert(config: &ConvertConfig) -> Result<()> {
+fn open(path: &Path) -> Result<File> {
+    File::open(path).map_err(|e| BadInput(format!("{}: cannot open: {e}", path.display())).into())
+}
+
+fn diff(args: &DiffArgs) -> Result<Exit> {
+    let delimiter = args
+        .delimiter
+        .as_deref()
+        .map(cli::parse_delimiter)
+        .transpose()?;
+    let expected = Stream::File(args.expected.clone());
+    let delimiter = delimiter_for(&expected, delimiter, b',');
+    let report = compare::compare(
+        open(&args.expected)?,
+        open(&args.actual)?,
+        Tolerance {
+            rtol: args.rtol,
+            atol: args.atol,
+        },
+        args.columns.as_deref(),
+        delimiter,
+    )
+    .with_context(|| format!("{} vs {}", args.expected.display(), args.actual.display()))?;
+    let mut out = io::stdout().lock();
+    write!(out, "{report}")?;
+    out.flush()?;
+    Ok(if report.equal() {
+        Exit::Ok
+    } else {
+        Exit::Failure
+    })
+}
+
+fn convert(config: &ConvertConfig) -> Result<Exit> {
     let robot = load_robot(&config.robot)?;
-    let converter = Converter::new(&robot, config.options);
-    let input: Box<dyn Read + Send> = match &config.input {
+    if let Some(dir) = &config.out_dir {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| BadInput(format!("{}: cannot create folder: {e}", dir.display())))?;
+    }
+    let workers = config.threads.min(config.jobs.len()).max(1);
+    // Each conversion can use a reading thread of its own when there are threads to spare.
+    let two_threads = config.threads >= 2 * workers;
+    let progress = Progress::new(config);
+    if config.jobs.len() == 1 {
+        let converter = Converter::new(&robot, job_options(config, &config.jobs[0]));
+        convert_one(&converter, &config.jobs[0], two_threads, &progress)?;
+        progress.finish();
+        return Ok(Exit::Ok);
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(workers)
+        .build()
+        .context("cannot start the worker threads")?;
+    let results: Vec<Result<()>> = pool.install(|| {
+        config
+            .jobs
+            .par_iter()
+            .map(|job| {
+                let converter = Converter::new(&robot, job_options(config, job));
+                let done = convert_one(&converter, job, two_threads, &progress);
+                progress.file_done();
+                done
+            })
+            .collect()
+    });
+    progress.finish();
+    let mut exit = Exit::Ok;
+    let mut failed = 0;
+    for err in results.iter().filter_map(|r| r.as_ref().err()) {
+        failed += 1;
+        exit = exit.max(classify(err, || eprintln!("omnidrive: {err:#}")));
+    }
+    if failed > 0 {
+        eprintln!(
+            "omnidrive: {failed} of {} files failed; the others were converted",
+            config.jobs.len()
+        );
+    }
+    Ok(exit)
+}
+
+/// The conversion options for one file: delimiters follow the file names unless given.
+fn job_options(config: &ConvertConfig, job: &Job) -> omnidrive::Options {
+    let mut options = config.options;
+    options.delimiter = delimiter_for(&job.input, config.delimiter, b',');
+    options.output_delimiter = delimiter_for(&job.output, config.delimiter, options.delimiter);
+    options
+}
+
+fn convert_one(
+    converter: &Converter,
+    job: &Job,
+    two_threads: bool,
+    progress: &Progress,
+) -> Result<()> {
+    let source = job.input.name();
+    let input: Box<dyn Read + Send> = match &job.input {
         Stream::Std => Box::new(io::stdin()),
-        Stream::File(p) => Box::new(
-            File::open(p).map_err(|e| BadInput(format!("{}: cannot open: {e}", p.display())))?,
-        ),
+        Stream::File(p) => Box::new(progress.wrap(open(p)?)),
     };
-    let source = config.input.name();
-    match &config.output {
+    let run = |out: &mut dyn Write| {
+        let summary = if two_threads {
+            converter.run(input, out)
+        } else {
+            converter.run_on_one_thread(input, out)
+        };
+        summary
+            .map(|s| progress.rows(s.rows))
+            .with_context(|| source.clone())
+    };
+    match &job.output {
         Stream::Std => {
-            let out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
-            converter.run(input, out).with_context(|| source)?;
+            let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+            run(&mut out)?;
         }
         Stream::File(path) => {
-            let temp = temp_beside(path)?;
-            let mut out = BufWriter::with_capacity(1 << 16, temp);
-            converter.run(input, &mut out).with_context(|| source)?;
-            let temp = out
-                .into_inner()
-                .map_err(|e| e.into_error())
-                .with_context(|| format!("{}: cannot write", path.display()))?;
+            let mut temp = temp_beside(path)?;
+            run(&mut temp)?;
             temp.persist(path)
                 .map_err(|e| e.error)
                 .with_context(|| format!("{}: cannot replace", path.display()))?;
@@ -149,4 +258,86 @@ fn temp_beside(path: &Path) -> Result<tempfile::NamedTempFile> {
             ))
             .into()
         })
+}
+
+/// The progress bar on standard error: only on a terminal, never with --quiet, and only for
+/// batches and large single files. Its position is bytes read; its message files and rows/s.
+struct Progress {
+    bar: Option<ProgressBar>,
+    files: usize,
+    done: AtomicU64,
+    rows: AtomicU64,
+    start: Instant,
+}
+
+impl Progress {
+    fn new(config: &ConvertConfig) -> Self {
+        let bytes: u64 = config
+            .jobs
+            .iter()
+            .map(|j| match &j.input {
+                Stream::File(p) => std::fs::metadata(p).map_or(0, |m| m.len()),
+                Stream::Std => 0,
+            })
+            .sum();
+        let wanted = !config.quiet
+            && io::stderr().is_terminal()
+            && (config.jobs.len() > 1 || bytes > PROGRESS_BYTES);
+        let bar = wanted.then(|| {
+            let bar = ProgressBar::with_draw_target(Some(bytes), ProgressDrawTarget::stderr());
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{msg} [{bar:30}] {binary_bytes}/{binary_total_bytes} ETA {eta}",
+                )
+                .expect("a valid template")
+                .progress_chars("=> "),
+            );
+            bar
+        });
+        let progress = Progress {
+            bar,
+            files: config.jobs.len(),
+            done: AtomicU64::new(0),
+            rows: AtomicU64::new(0),
+            start: Instant::now(),
+        };
+        progress.update();
+        progress
+    }
+
+    fn wrap<R: Read + Send + 'static>(&self, input: R) -> Box<dyn Read + Send> {
+        match &self.bar {
+            Some(bar) => Box::new(bar.wrap_read(input)),
+            None => Box::new(input),
+        }
+    }
+
+    fn rows(&self, n: u64) {
+        self.rows.fetch_add(n, Ordering::Relaxed);
+        self.update();
+    }
+
+    fn file_done(&self) {
+        self.done.fetch_add(1, Ordering::Relaxed);
+        self.update();
+    }
+
+    fn update(&self) {
+        if let Some(bar) = &self.bar {
+            let rate = self.rows.load(Ordering::Relaxed) as f64
+                / self.start.elapsed().as_secs_f64().max(1e-3);
+            bar.set_message(format!(
+                "files {}/{}, {:.2} M rows/s",
+                self.done.load(Ordering::Relaxed),
+                self.files,
+                rate / 1e6
+            ));
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
 }

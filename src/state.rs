@@ -118,7 +118,7 @@ impl StateBuilder {
     /// to `emit`, with the line of the sample it belongs to.
     pub fn push<F>(&mut self, sample: Sample, line: u64, emit: &mut F) -> Result<()>
     where
-        F: FnMut(&State, u64) -> Result<()>,
+        F: FnMut(&State, u64) -> Result<()> + ?Sized,
     {
         let slot = self.prepare(sample, line)?;
         self.slots.push_back(slot);
@@ -139,7 +139,7 @@ impl StateBuilder {
     /// Ends the stream: emits the last states, or fails when there were too few samples.
     pub fn finish<F>(&mut self, emit: &mut F) -> Result<u64>
     where
-        F: FnMut(&State, u64) -> Result<()>,
+        F: FnMut(&State, u64) -> Result<()> + ?Sized,
     {
         let w = self.options.stencil.window();
         if self.count < w as u64 {
@@ -219,7 +219,7 @@ impl StateBuilder {
 
     fn emit_at<F>(&mut self, j: usize, emit: &mut F) -> Result<()>
     where
-        F: FnMut(&State, u64) -> Result<()>,
+        F: FnMut(&State, u64) -> Result<()> + ?Sized,
     {
         for (t, slot) in self.times.iter_mut().zip(&self.slots) {
             *t = slot.t;

@@ -1,0 +1,290 @@
+//! `omnidrive diff`: two CSV files compared cell by cell as numbers, for golden-file tests.
+//!
+//! A golden file written by one build and read back by another must match to a tolerance,
+//! not byte for byte: |a − e| ≤ atol + rtol·|e| in every numeric cell; cells that are not
+//! numbers in both files are compared as text.
+
+use std::fmt;
+use std::io::Read;
+
+use crate::error::{Error, Result};
+
+/// How close two numbers must be.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Tolerance {
+            rtol: 1e-9,
+            atol: 1e-12,
+        }
+    }
+}
+
+/// One cell that differs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellDiff {
+    /// 1-based line (header = line 1).
+    pub line: u64,
+    /// Column name.
+    pub column: String,
+    /// Expected text.
+    pub expected: String,
+    /// Actual text.
+    pub actual: String,
+    /// |a − e| for numbers, `None` for text.
+    pub error: Option<f64>,
+}
+
+/// The worst numeric difference seen in one column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColumnWorst {
+    /// Column name.
+    pub column: String,
+    /// Largest |a − e|.
+    pub error: f64,
+    /// Line where it occurs.
+    pub line: u64,
+    /// Cells of this column out of tolerance.
+    pub differing: u64,
+}
+
+/// What `diff` found.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Report {
+    /// Set when the headers (or the chosen columns) do not match; nothing else is compared.
+    pub header_mismatch: Option<String>,
+    /// Data rows in the expected and the actual file.
+    pub rows: (u64, u64),
+    /// Cells compared.
+    pub cells: u64,
+    /// Cells out of tolerance.
+    pub differing: u64,
+    /// The first differing cells (at most [`FIRST`]).
+    pub first: Vec<CellDiff>,
+    /// Per compared column, the worst numeric difference.
+    pub worst: Vec<ColumnWorst>,
+}
+
+/// How many differing cells a report lists.
+pub const FIRST: usize = 10;
+
+impl Report {
+    /// True when the files agree within tolerance.
+    pub fn equal(&self) -> bool {
+        self.header_mismatch.is_none() && self.rows.0 == self.rows.1 && self.differing == 0
+    }
+}
+
+fn reader<R: Read>(input: R, delimiter: u8) -> csv::Reader<R> {
+    csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(false)
+        .delimiter(delimiter)
+        .from_reader(input)
+}
+
+fn header(r: &mut csv::Reader<impl Read>, which: &str) -> Result<Vec<String>> {
+    let h = r
+        .headers()
+        .map_err(|e| Error::Options(format!("{which}: cannot read the header: {e}")))?;
+    Ok(h.iter().map(|s| s.trim().to_string()).collect())
+}
+
+/// Compares `expected` with `actual`, on all columns or on `columns` only.
+pub fn compare<A: Read, B: Read>(
+    expected: A,
+    actual: B,
+    tolerance: Tolerance,
+    columns: Option<&[String]>,
+    delimiter: u8,
+) -> Result<Report> {
+    let (mut re, mut ra) = (reader(expected, delimiter), reader(actual, delimiter));
+    let (he, ha) = (header(&mut re, "expected")?, header(&mut ra, "actual")?);
+    let mut report = Report::default();
+    let pairs: Vec<(String, usize, usize)> = match columns {
+        None => {
+            if he != ha {
+                report.header_mismatch = Some(format!(
+                    "headers differ: expected [{}], actual [{}]",
+                    he.join(","),
+                    ha.join(",")
+                ));
+                return Ok(report);
+            }
+            he.iter()
+                .enumerate()
+                .map(|(i, c)| (c.clone(), i, i))
+                .collect()
+        }
+        Some(cols) => {
+            let mut pairs = Vec::new();
+            for c in cols {
+                match (
+                    he.iter().position(|h| h == c),
+                    ha.iter().position(|h| h == c),
+                ) {
+                    (Some(i), Some(j)) => pairs.push((c.clone(), i, j)),
+                    (e, _) => {
+                        report.header_mismatch = Some(format!(
+                            "column '{c}' is missing from the {} file",
+                            if e.is_none() { "expected" } else { "actual" }
+                        ));
+                        return Ok(report);
+                    }
+                }
+            }
+            pairs
+        }
+    };
+    report.worst = pairs
+        .iter()
+        .map(|(c, _, _)| ColumnWorst {
+            column: c.clone(),
+            error: 0.0,
+            line: 0,
+            differing: 0,
+        })
+        .collect();
+    let (mut a, mut b) = (csv::StringRecord::new(), csv::StringRecord::new());
+    let bad = |which: &str, e: csv::Error| Error::Row {
+        line: e.position().map_or(0, |p| p.line()),
+        problem: format!("{which} file: {e}"),
+    };
+    loop {
+        let more_e = re.read_record(&mut a).map_err(|e| bad("expected", e))?;
+        let more_a = ra.read_record(&mut b).map_err(|e| bad("actual", e))?;
+        report.rows.0 += u64::from(more_e);
+        report.rows.1 += u64::from(more_a);
+        if !(more_e && more_a) {
+            // Count the rest of the longer file.
+            while re.read_record(&mut a).map_err(|e| bad("expected", e))? {
+                report.rows.0 += 1;
+            }
+            while ra.read_record(&mut b).map_err(|e| bad("actual", e))? {
+                report.rows.1 += 1;
+            }
+            return Ok(report);
+        }
+        let line = report.rows.0 + 1;
+        for (k, (name, i, j)) in pairs.iter().enumerate() {
+            let (te, ta) = (a[*i].trim(), b[*j].trim());
+            report.cells += 1;
+            let (same, error) = match (te.parse::<f64>(), ta.parse::<f64>()) {
+                (Ok(e), Ok(x)) => {
+                    let err = (x - e).abs();
+                    let same = e == x
+                        || (e.is_nan() && x.is_nan())
+                        || err <= tolerance.atol + tolerance.rtol * e.abs();
+                    (same, Some(if err.is_nan() { f64::INFINITY } else { err }))
+                }
+                _ => (te == ta, None),
+            };
+            let worst = &mut report.worst[k];
+            if let Some(err) = error.filter(|&e| e > worst.error) {
+                worst.error = err;
+                worst.line = line;
+            }
+            if !same {
+                worst.differing += 1;
+                report.differing += 1;
+                if report.first.len() < FIRST {
+                    report.first.push(CellDiff {
+                        line,
+                        column: name.clone(),
+                        expected: te.to_string(),
+                        actual: ta.to_string(),
+                        error,
+                    });
+                }
+            }
+        }
+    }
+}
+
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(h) = &self.header_mismatch {
+            return writeln!(f, "{h}");
+        }
+        for d in &self.first {
+            write!(
+                f,
+                "line {}, column '{}': expected {}, actual {}",
+                d.line, d.column, d.expected, d.actual
+            )?;
+            match d.error {
+                Some(e) => writeln!(f, " (|a - e| = {e:e})")?,
+                None => writeln!(f, " (text)")?,
+            }
+        }
+        if self.rows.0 != self.rows.1 {
+            writeln!(
+                f,
+                "row count differs: expected {} rows, actual {}",
+                self.rows.0, self.rows.1
+            )?;
+        }
+        writeln!(
+            f,
+            "{} of {} cells differ (rows compared: {})",
+            self.differing,
+            self.cells,
+            self.rows.0.min(self.rows.1)
+        )?;
+        for w in self
+            .worst
+            .iter()
+            .filter(|w| w.error > 0.0 || w.differing > 0)
+        {
+            writeln!(
+                f,
+                "  {}: worst |a - e| = {:e} at line {}, {} cells out of tolerance",
+                w.column, w.error, w.line, w.differing
+            )?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(a: &str, b: &str) -> Report {
+        compare(a.as_bytes(), b.as_bytes(), Tolerance::default(), None, b',').unwrap()
+    }
+
+    #[test]
+    fn equal_within_tolerance_and_text_cells() {
+        let r = run(
+            "t,x,n\n0,1.0,a\n1,2.0,b\n",
+            "t,x,n\n0.0,1.0000000000001,a\n1,2,b\n",
+        );
+        assert!(r.equal(), "{r}");
+        assert_eq!(r.cells, 6);
+    }
+
+    #[test]
+    fn one_perturbed_cell_is_named() {
+        let r = run("t,x\n0,1\n1,2\n", "t,x\n0,1\n1,2.001\n");
+        assert!(!r.equal());
+        assert_eq!(r.differing, 1);
+        assert_eq!((r.first[0].line, r.first[0].column.as_str()), (3, "x"));
+        assert!((r.worst[1].error - 0.001).abs() < 1e-12);
+    }
+
+    #[test]
+    fn header_and_row_count_mismatches() {
+        assert!(run("t,x\n0,1\n", "t,y\n0,1\n").header_mismatch.is_some());
+        let r = run("t,x\n0,1\n1,2\n", "t,x\n0,1\n");
+        assert_eq!(r.rows, (2, 1));
+        assert!(!r.equal());
+    }
+}
