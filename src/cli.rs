@@ -227,11 +227,13 @@ pub fn parse_delimiter(text: &str) -> Result<u8> {
     Ok(d)
 }
 
-/// The delimiter for a file: the explicit one, else tab for `.tsv`, else `fallback`.
-pub fn delimiter_for(stream: &Stream, explicit: Option<u8>, fallback: u8) -> u8 {
+/// The delimiter for a stream: the explicit one; else, for a file, tab for `.tsv` and `,`
+/// otherwise; for standard input or output, `std_default`.
+pub fn delimiter_for(stream: &Stream, explicit: Option<u8>, std_default: u8) -> u8 {
     explicit.unwrap_or(match stream {
         Stream::File(p) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("tsv")) => b'\t',
-        _ => fallback,
+        Stream::File(_) => b',',
+        Stream::Std => std_default,
     })
 }
 
@@ -417,5 +419,9 @@ mod plan_tests {
         assert_eq!(delimiter_for(&tsv, None, b','), b'\t');
         assert_eq!(delimiter_for(&tsv, Some(b';'), b','), b';');
         assert_eq!(delimiter_for(&Stream::Std, None, b'\t'), b'\t');
+        assert_eq!(
+            delimiter_for(&Stream::File("x.csv".into()), None, b'\t'),
+            b','
+        );
     }
 }
