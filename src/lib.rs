@@ -38,6 +38,7 @@ pub mod csv_io;
 pub mod derivative;
 pub mod dynamics;
 pub mod error;
+pub mod generate;
 pub mod kinematics;
 pub mod robot;
 pub mod robot_file;

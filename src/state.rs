@@ -86,6 +86,64 @@ impl Unwrapper {
     }
 }
 
+/// Fails unless `t` (on `line`) comes strictly after the previous sample's `prev_t`.
+pub fn check_increasing(t: f64, line: u64, prev_t: f64, prev_line: u64) -> Result<()> {
+    if t > prev_t {
+        return Ok(());
+    }
+    Err(Error::Row {
+        line,
+        problem: format!(
+            "t = {} does not increase (previous sample, line {prev_line}, has t = {})",
+            num(t),
+            num(prev_t)
+        ),
+    })
+}
+
+/// Trapezoid integration of a twist into a pose (SPEC 3, document equation 4.8), one sample
+/// at a time: first the heading, then the world velocity (rotated from the body frame at the
+/// new heading when the twist is a body twist), then x and y.
+#[derive(Debug, Clone, Copy)]
+pub struct Integrator {
+    start: [f64; 3],
+    /// Time, pose and world twist of the previous sample.
+    previous: Option<(f64, [f64; 3], [f64; 3])>,
+}
+
+impl Integrator {
+    /// Starts at pose `start` (x, y, φ in radians) at the first sample.
+    pub fn new(start: [f64; 3]) -> Self {
+        Integrator {
+            start,
+            previous: None,
+        }
+    }
+
+    /// The pose and world twist at time `t`, given the velocity `v` (body frame if `body`)
+    /// and heading rate `omega` there.
+    pub fn next(&mut self, t: f64, v: [f64; 2], omega: f64, body: bool) -> ([f64; 3], [f64; 3]) {
+        let phi = match self.previous {
+            None => self.start[2],
+            Some((t0, p, w)) => p[2] + 0.5 * (w[2] + omega) * (t - t0),
+        };
+        let [vx, vy] = if body { to_world(phi.sin_cos(), v) } else { v };
+        let (x, y) = match self.previous {
+            None => (self.start[0], self.start[1]),
+            Some((t0, p, w)) => {
+                let dt = t - t0;
+                (
+                    p[0] + 0.5 * (w[0] + vx) * dt,
+                    p[1] + 0.5 * (w[1] + vy) * dt,
+                )
+            }
+        };
+        let (pose, twist) = ([x, y, phi], [vx, vy, omega]);
+        self.previous = Some((t, pose, twist));
+        (pose, twist)
+    }
+}
+
 /// Turns a stream of samples into a stream of states.
 pub struct StateBuilder {
     form: Form,
@@ -93,6 +151,7 @@ pub struct StateBuilder {
     slots: VecDeque<Slot>,
     count: u64,
     unwrap: Unwrapper,
+    integrator: Integrator,
     times: Vec<f64>,
     d1: Vec<f64>,
     d2: Vec<f64>,
@@ -108,6 +167,7 @@ impl StateBuilder {
             slots: VecDeque::with_capacity(w + 1),
             count: 0,
             unwrap: Unwrapper::default(),
+            integrator: Integrator::new(options.start),
             times: vec![0.0; w],
             d1: vec![0.0; w],
             d2: vec![0.0; w],
@@ -155,21 +215,12 @@ impl StateBuilder {
     }
 
     fn prepare(&mut self, s: Sample, line: u64) -> Result<Slot> {
-        let previous = self.slots.back().copied();
-        if let Some(p) = previous.filter(|p| s.t <= p.t) {
-            return Err(Error::Row {
-                line,
-                problem: format!(
-                    "t = {} does not increase (previous sample, line {}, has t = {})",
-                    num(s.t),
-                    p.line,
-                    num(p.t)
-                ),
-            });
+        if let Some(p) = self.slots.back() {
+            check_increasing(s.t, line, p.t, p.line)?;
         }
         let scale = self.options.heading_scale;
         let [a, b, c] = s.values;
-        let slot = match self.form {
+        let (pose, vel) = match self.form {
             Form::Pose => {
                 let phi = c * scale;
                 let phi = if self.options.unwrap {
@@ -177,44 +228,17 @@ impl StateBuilder {
                 } else {
                     phi
                 };
-                Slot {
-                    t: s.t,
-                    pose: [a, b, phi],
-                    vel: [0.0; 3],
-                    line,
-                }
+                ([a, b, phi], [0.0; 3])
             }
-            Form::WorldTwist | Form::BodyTwist => {
-                let omega = c * scale;
-                let start = self.options.start;
-                let phi = match previous {
-                    None => start[2],
-                    Some(p) => p.pose[2] + 0.5 * (p.vel[2] + omega) * (s.t - p.t),
-                };
-                let [vx, vy] = if self.form == Form::BodyTwist {
-                    to_world(phi.sin_cos(), [a, b])
-                } else {
-                    [a, b]
-                };
-                let (x, y) = match previous {
-                    None => (start[0], start[1]),
-                    Some(p) => {
-                        let dt = s.t - p.t;
-                        (
-                            p.pose[0] + 0.5 * (p.vel[0] + vx) * dt,
-                            p.pose[1] + 0.5 * (p.vel[1] + vy) * dt,
-                        )
-                    }
-                };
-                Slot {
-                    t: s.t,
-                    pose: [x, y, phi],
-                    vel: [vx, vy, omega],
-                    line,
-                }
-            }
+            Form::WorldTwist => self.integrator.next(s.t, [a, b], c * scale, false),
+            Form::BodyTwist => self.integrator.next(s.t, [a, b], c * scale, true),
         };
-        Ok(slot)
+        Ok(Slot {
+            t: s.t,
+            pose,
+            vel,
+            line,
+        })
     }
 
     fn emit_at<F>(&mut self, j: usize, emit: &mut F) -> Result<()>
