@@ -25,7 +25,8 @@ pub enum Command {
     /// Convert a trajectory CSV into per-wheel speeds and torques.
     #[command(after_long_help = CONVERT_EXAMPLES)]
     Convert(ConvertArgs),
-    /// Validate a robot file; show its wheels, J0's rank and condition, and sign checks.
+    /// Validate a robot file; show its wheels, J0's rank and condition, and sign checks;
+    /// with a trajectory, check the motor limits and compute the slowdown that meets them.
     #[command(after_long_help = CHECK_EXAMPLES)]
     Check(CheckArgs),
     /// Compare two CSV files cell by cell as numbers (golden-file tests).
@@ -34,6 +35,15 @@ pub enum Command {
     /// differing cells and the worst error per column are printed), 2 for bad input.
     #[command(after_long_help = DIFF_EXAMPLES)]
     Diff(DiffArgs),
+    /// Integrate wheel speeds back into a path (least-squares body twist, trapezoid rule).
+    ///
+    /// Writes t,x,y,phi,dx,dy,dphi,slip; slip is the norm (rad/s) of the part of the wheel
+    /// speeds that no rigid motion explains (always 0 for three wheels).
+    #[command(after_long_help = ODOMETRY_EXAMPLES)]
+    Odometry(OdometryArgs),
+    /// Generate a sample path (pose form) that starts and ends at rest.
+    #[command(after_long_help = GEN_EXAMPLES)]
+    Gen(GenArgs),
     /// Print a shell completion script.
     Completions {
         /// The shell.
@@ -49,8 +59,20 @@ Examples:
   omnidrive convert --robot robots/kiwi.yaml paths/*.csv --out-dir wheels/ -j 2";
 
 const CHECK_EXAMPLES: &str = "\
+Exit status with a trajectory: 0 when every limit holds, 3 when one is exceeded.
+
 Examples:
-  omnidrive check --robot robots/mecanum.yaml";
+  omnidrive check --robot robots/mecanum.yaml
+  omnidrive check --robot robots/mecanum.yaml trajectories/s_curve.csv --json";
+
+const ODOMETRY_EXAMPLES: &str = "\
+Examples:
+  omnidrive convert --robot robots/omni4.yaml trajectories/s_curve.csv | omnidrive odometry --robot robots/omni4.yaml";
+
+const GEN_EXAMPLES: &str = "\
+Examples:
+  omnidrive gen lemniscate --radius 1.5 --duration 20 --rate 100 --heading tangent -o eight.csv
+  omnidrive gen spin --turns 2 --duration 6 | omnidrive convert --robot robots/mecanum.yaml";
 
 const DIFF_EXAMPLES: &str = "\
 Examples:
@@ -107,6 +129,17 @@ pub struct ConvertArgs {
     #[arg(long, value_enum, value_name = "WHAT")]
     pub emit: Option<Emit>,
 
+    #[command(flatten)]
+    pub path: PathArgs,
+
+    /// Write P decimals instead of the shortest round-trip form.
+    #[arg(long, value_name = "P")]
+    pub precision: Option<usize>,
+}
+
+/// How a trajectory is read, shared by `convert` and `check`.
+#[derive(Debug, Args)]
+pub struct PathArgs {
     /// Samples in the derivative window (odd); 3 is the exact three-point quadratic.
     #[arg(long, default_value_t = 3, value_name = "W")]
     pub window: usize,
@@ -130,10 +163,48 @@ pub struct ConvertArgs {
     /// Use equations 4.7 and 2.16 exactly as printed in the document (see the README's errata).
     #[arg(long)]
     pub as_printed: bool,
+}
 
-    /// Write P decimals instead of the shortest round-trip form.
-    #[arg(long, value_name = "P")]
-    pub precision: Option<usize>,
+impl PathArgs {
+    /// The conversion options these arguments describe.
+    pub fn options(&self) -> Result<Options> {
+        let stencil = Stencil::new(self.window, self.order)?;
+        let heading_scale = match self.heading_unit {
+            HeadingUnit::Rad => 1.0,
+            HeadingUnit::Deg => 1f64.to_radians(),
+        };
+        Ok(Options {
+            path: PathOptions {
+                stencil,
+                start: parse_start(self.start.as_deref(), self.heading_unit)?,
+                heading_scale,
+                unwrap: !self.no_unwrap,
+            },
+            convention: if self.as_printed {
+                Convention::AsPrinted
+            } else {
+                Convention::Corrected
+            },
+            ..Options::default()
+        })
+    }
+}
+
+/// Parses `--start X,Y,PHI`, PHI in `unit`, into metres and radians.
+pub fn parse_start(text: Option<&str>, unit: HeadingUnit) -> Result<[f64; 3]> {
+    let Some(text) = text else {
+        return Ok([0.0; 3]);
+    };
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let nums: Vec<f64> = parts.iter().filter_map(|p| p.parse().ok()).collect();
+    if parts.len() != 3 || nums.len() != 3 || nums.iter().any(|v| !v.is_finite()) {
+        bail!("--start: expected three finite numbers X,Y,PHI, got \"{text}\"");
+    }
+    let phi = match unit {
+        HeadingUnit::Rad => nums[2],
+        HeadingUnit::Deg => nums[2].to_radians(),
+    };
+    Ok([nums[0], nums[1], phi])
 }
 
 /// Arguments of `omnidrive diff`.
@@ -163,6 +234,93 @@ pub struct CheckArgs {
     /// Robot description (YAML).
     #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
     pub robot: PathBuf,
+
+    /// A trajectory to check against the wheels' max_speed and max_torque.
+    #[arg(value_name = "TRAJ.csv")]
+    pub trajectory: Option<PathBuf>,
+
+    /// Print the limit check as one JSON object.
+    #[arg(long, requires = "trajectory")]
+    pub json: bool,
+
+    #[command(flatten)]
+    pub path: PathArgs,
+}
+
+/// Arguments of `omnidrive odometry`.
+#[derive(Debug, Args)]
+pub struct OdometryArgs {
+    /// Robot description (YAML).
+    #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
+    pub robot: PathBuf,
+
+    /// Wheel speeds: t and omega_<name> for every wheel; `-` or none reads standard input.
+    #[arg(value_name = "WHEELS.csv")]
+    pub input: Option<PathBuf>,
+
+    /// Output CSV; `-` or none writes standard output.
+    #[arg(long, short = 'o', value_name = "OUT.csv")]
+    pub output: Option<PathBuf>,
+
+    /// Start pose X,Y,PHI (PHI in radians, or degrees with --heading-unit deg).
+    #[arg(long, value_name = "X,Y,PHI", allow_hyphen_values = true)]
+    pub start: Option<String>,
+
+    /// Unit of PHI in --start.
+    #[arg(long, value_enum, default_value = "rad", value_name = "UNIT")]
+    pub heading_unit: HeadingUnit,
+}
+
+/// Shapes of `omnidrive gen`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ShapeName {
+    Line,
+    Circle,
+    Lemniscate,
+    Spin,
+}
+
+/// Heading rules of `omnidrive gen`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum HeadingRule {
+    /// φ = 0 throughout.
+    Fixed,
+    /// Along the path's tangent.
+    Tangent,
+}
+
+/// Arguments of `omnidrive gen`.
+#[derive(Debug, Args)]
+pub struct GenArgs {
+    /// The shape.
+    #[arg(value_enum)]
+    pub shape: ShapeName,
+    /// Duration, s.
+    #[arg(long, default_value_t = 10.0, value_name = "S")]
+    pub duration: f64,
+    /// Samples per second (duration·rate + 1 samples, both ends included).
+    #[arg(long, default_value_t = 50.0, value_name = "HZ")]
+    pub rate: f64,
+    /// Length of a line, m.
+    #[arg(long, default_value_t = 2.0, value_name = "M")]
+    pub length: f64,
+    /// Radius of a circle or half-width of a lemniscate, m.
+    #[arg(long, default_value_t = 1.0, value_name = "M")]
+    pub radius: f64,
+    /// Turns of a spin (negative: clockwise).
+    #[arg(
+        long,
+        default_value_t = 1.0,
+        value_name = "N",
+        allow_hyphen_values = true
+    )]
+    pub turns: f64,
+    /// Heading: fixed at 0, or along the tangent.
+    #[arg(long, value_enum, default_value = "fixed")]
+    pub heading: HeadingRule,
+    /// Output CSV; `-` or none writes standard output.
+    #[arg(long, short = 'o', value_name = "OUT.csv")]
+    pub output: Option<PathBuf>,
 }
 
 /// Where data comes from or goes to.
@@ -240,27 +398,6 @@ pub fn delimiter_for(stream: &Stream, explicit: Option<u8>, std_default: u8) -> 
 impl ConvertArgs {
     /// Checks the arguments and builds the library's options.
     pub fn config(&self) -> Result<ConvertConfig> {
-        let stencil = Stencil::new(self.window, self.order)?;
-        let heading_scale = match self.heading_unit {
-            HeadingUnit::Rad => 1.0,
-            HeadingUnit::Deg => 1f64.to_radians(),
-        };
-        let start = match &self.start {
-            None => [0.0; 3],
-            Some(text) => {
-                let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-                let nums: Vec<f64> = parts.iter().filter_map(|p| p.parse().ok()).collect();
-                if parts.len() != 3 || nums.len() != 3 || nums.iter().any(|v: &f64| !v.is_finite())
-                {
-                    bail!("--start: expected three finite numbers X,Y,PHI, got \"{text}\"");
-                }
-                let phi = match self.heading_unit {
-                    HeadingUnit::Rad => nums[2],
-                    HeadingUnit::Deg => nums[2].to_radians(),
-                };
-                [nums[0], nums[1], phi]
-            }
-        };
         if let Some(p) = self.precision.filter(|&p| p > 17) {
             bail!("--precision: at most 17 decimals, got {p}");
         }
@@ -278,20 +415,9 @@ impl ConvertArgs {
             quiet: self.quiet,
             delimiter: self.delimiter.as_deref().map(parse_delimiter).transpose()?,
             options: Options {
-                path: PathOptions {
-                    stencil,
-                    start,
-                    heading_scale,
-                    unwrap: !self.no_unwrap,
-                },
-                convention: if self.as_printed {
-                    Convention::AsPrinted
-                } else {
-                    Convention::Corrected
-                },
                 emit_state: self.emit == Some(Emit::State),
                 precision: self.precision,
-                ..Options::default()
+                ..self.path.options()?
             },
         })
     }

@@ -122,6 +122,82 @@ impl Converter {
         output: W,
         two_threads: bool,
     ) -> Result<Summary> {
+        let mut writer = RowWriter::new(
+            output,
+            self.options.precision,
+            self.options.output_delimiter,
+        );
+        let mut header_written = false;
+        let mut values = vec![0.0; self.columns.len()];
+        let mut rows = 0;
+        let mut write = |s: &State, line: u64| -> Result<()> {
+            if !header_written {
+                writer.header(&self.columns)?;
+                header_written = true;
+            }
+            self.row(s, line, &mut values)?;
+            rows += 1;
+            Ok(writer.row(&values)?)
+        };
+        self.for_each_state(input, two_threads, &mut write)?;
+        if !header_written {
+            writer.header(&self.columns)?;
+        }
+        writer.finish()?;
+        Ok(Summary { rows })
+    }
+
+    /// Calls `visit` with every state and its wheel commands (ω, T; T empty without mass),
+    /// on the calling thread and one reading thread. Non-finite commands are an error.
+    pub fn visit<R: Read + Send>(
+        &self,
+        input: R,
+        mut visit: impl FnMut(&State, &[f64], &[f64]) -> Result<()>,
+    ) -> Result<u64> {
+        let mut values = vec![0.0; self.columns.len()];
+        let n = self.kinematics.len();
+        let first = self.columns.len() - n - if self.dynamics.is_some() { n } else { 0 };
+        let mut rows = 0;
+        self.for_each_state(input, true, &mut |s, line| {
+            self.row(s, line, &mut values)?;
+            rows += 1;
+            let (omega, torque) = values[first..].split_at(n);
+            visit(s, omega, torque)
+        })?;
+        Ok(rows)
+    }
+
+    /// Fills one output row for state `s` (from `line`): t, the state if emitted, ω, T.
+    fn row(&self, s: &State, line: u64, values: &mut [f64]) -> Result<()> {
+        let n = self.kinematics.len();
+        let state_width = if self.options.emit_state { 9 } else { 0 };
+        values[0] = s.t;
+        if state_width > 0 {
+            values[1..4].copy_from_slice(&s.pose);
+            values[4..7].copy_from_slice(&s.vel);
+            values[7..10].copy_from_slice(&s.acc);
+        }
+        let (omega, torque) = values[1 + state_width..].split_at_mut(n);
+        self.commands(s, omega, torque);
+        match values.iter().position(|v| !v.is_finite()) {
+            None => Ok(()),
+            Some(k) => Err(Error::Row {
+                line,
+                problem: format!(
+                    "column '{}' comes out as {} (a time step too small, or a radius or mass too extreme?)",
+                    self.columns[k], values[k]
+                ),
+            }),
+        }
+    }
+
+    /// Reads the trajectory and hands every state, in order, to `emit`.
+    fn for_each_state<R: Read + Send>(
+        &self,
+        input: R,
+        two_threads: bool,
+        emit: &mut dyn FnMut(&State, u64) -> Result<()>,
+    ) -> Result<()> {
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(false)
@@ -130,56 +206,25 @@ impl Converter {
             .from_reader(input);
         let header = reader.byte_headers().map_err(csv_error)?.clone();
         let layout = Layout::from_header(&header)?;
-        let mut writer = RowWriter::new(
-            output,
-            self.options.precision,
-            self.options.output_delimiter,
-        );
-        writer.header(&self.columns)?;
-
-        let n = self.kinematics.len();
-        let state_width = if self.options.emit_state { 9 } else { 0 };
-        let torque_width = if self.dynamics.is_some() { n } else { 0 };
-        let mut values = vec![0.0; 1 + state_width + n + torque_width];
-        let mut rows = 0;
-        let mut write = |s: &State, line: u64| -> Result<()> {
-            values[0] = s.t;
-            if state_width > 0 {
-                values[1..4].copy_from_slice(&s.pose);
-                values[4..7].copy_from_slice(&s.vel);
-                values[7..10].copy_from_slice(&s.acc);
-            }
-            let (omega, torque) = values[1 + state_width..].split_at_mut(n);
-            self.commands(s, omega, torque);
-            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-                return Err(Error::Row {
-                    line,
-                    problem: format!(
-                        "column '{}' comes out as {} (a time step too small, or a radius or mass too extreme?)",
-                        self.columns[k], values[k]
-                    ),
-                });
-            }
-            rows += 1;
-            Ok(writer.row(&values)?)
-        };
         let path = self.options.path;
-        if two_threads {
-            std::thread::scope(|scope| -> Result<()> {
-                let (tx, rx) = mpsc::sync_channel(BATCHES_AHEAD);
-                scope.spawn(move || send_states(reader, layout, path, tx));
-                for batch in rx {
-                    for (s, line) in batch? {
-                        write(&s, line)?;
-                    }
-                }
-                Ok(())
-            })?;
-        } else {
-            read_states(&mut reader, &layout, path, &mut write)?;
+        if !two_threads {
+            return read_states(&mut reader, &layout, path, emit);
         }
-        writer.finish()?;
-        Ok(Summary { rows })
+        std::thread::scope(|scope| -> Result<()> {
+            let (tx, rx) = mpsc::sync_channel(BATCHES_AHEAD);
+            scope.spawn(move || send_states(reader, layout, path, tx));
+            for batch in rx {
+                for (s, line) in batch? {
+                    emit(&s, line)?;
+                }
+            }
+            Ok(())
+        })
+    }
+
+    /// The torque map, for a robot with mass.
+    pub fn dynamics(&self) -> Option<&Dynamics> {
+        self.dynamics.as_ref()
     }
 }
 

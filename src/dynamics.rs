@@ -62,6 +62,18 @@ impl Dynamics {
         })
     }
 
+    /// The rolling-resistance part of wheel `i`'s torque at speed `omega`:
+    /// r_i·s_i·M·g·η/(N·r_i), with s_i = sign ω_i (0 at standstill), or +1 as printed.
+    /// It does not change when the same path is run slower.
+    pub fn resistance_torque(&self, i: usize, omega: f64) -> f64 {
+        let sign = match self.convention {
+            Convention::AsPrinted => 1.0,
+            Convention::Corrected if omega.abs() < STANDSTILL => 0.0,
+            Convention::Corrected => omega.signum(),
+        };
+        self.radii[i] * (sign * self.resistance[i])
+    }
+
     /// Wheel torques T_i (N·m) for the state `s`, given the wheel speeds ω already computed
     /// for it.
     ///
@@ -91,15 +103,10 @@ impl Dynamics {
         for i in 0..out.len() {
             let fr = &self.force_rows[i];
             let inertial = fr[0] * force[0] + fr[1] * force[1] + fr[2] * force[2];
-            let sign = match self.convention {
-                Convention::AsPrinted => 1.0,
-                Convention::Corrected if omega[i].abs() < STANDSTILL => 0.0,
-                Convention::Corrected => omega[i].signum(),
-            };
-            let r = self.radii[i];
             let row = &kinematics.rows()[i];
             let domega = row[0] * du[0] + row[1] * du[1] + row[2] * du[2];
-            out[i] = inertial + r * (sign * self.resistance[i]) + self.wheel_inertia[i] * domega;
+            out[i] =
+                inertial + self.resistance_torque(i, omega[i]) + self.wheel_inertia[i] * domega;
         }
     }
 }

@@ -40,6 +40,8 @@ pub mod dynamics;
 pub mod error;
 pub mod generate;
 pub mod kinematics;
+pub mod limits;
+pub mod odometry;
 pub mod robot;
 pub mod robot_file;
 pub mod state;

@@ -15,8 +15,15 @@ use clap::{CommandFactory, Parser};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
-use cli::{Cli, Command, ConvertConfig, DiffArgs, Job, Stream, delimiter_for};
+use cli::{
+    CheckArgs, Cli, Command, ConvertConfig, DiffArgs, GenArgs, HeadingRule, Job, OdometryArgs,
+    ShapeName, Stream, delimiter_for,
+};
 use omnidrive::compare::{self, Tolerance};
+use omnidrive::csv_io::RowWriter;
+use omnidrive::generate::{Heading, PathSpec, Shape};
+use omnidrive::limits;
+use omnidrive::odometry::Odometry;
 use omnidrive::{Converter, Robot, check::Report};
 
 /// Exit statuses (documented in the README).
@@ -28,6 +35,8 @@ enum Exit {
     Failure = 1,
     /// Bad input or usage.
     BadInput = 2,
+    /// A limit exceeded (`check` with a trajectory).
+    LimitExceeded = 3,
 }
 
 /// An input the user gave cannot be used: a missing file, an unwritable output folder.
@@ -42,7 +51,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Convert(args) => args.config().and_then(|c| convert(&c)),
-        Command::Check(args) => check(&args.robot).map(|()| Exit::Ok),
+        Command::Check(args) => check(&args),
+        Command::Odometry(args) => odometry(&args),
+        Command::Gen(args) => generate(&args),
         Command::Diff(args) => diff(&args),
         Command::Completions { shell } => {
             let mut cmd = Cli::command();
@@ -104,11 +115,159 @@ fn load_robot(path: &Path) -> Result<Robot> {
     Robot::from_yaml(&text).with_context(|| path.display().to_string())
 }
 
-fn check(robot: &Path) -> Result<()> {
-    let robot = load_robot(robot)?;
+fn check(args: &CheckArgs) -> Result<Exit> {
+    let robot = load_robot(&args.robot)?;
+    let Some(path) = &args.trajectory else {
+        let mut out = io::stdout().lock();
+        write!(out, "{}", Report::new(&robot))?;
+        out.flush()?;
+        return Ok(Exit::Ok);
+    };
+    let mut options = args.path.options()?;
+    options.delimiter = delimiter_for(&Stream::File(path.clone()), None, b',');
+    let converter = Converter::new(&robot, options);
+    let report = limits::check_limits(&robot, &converter, open(path)?)
+        .with_context(|| path.display().to_string())?;
     let mut out = io::stdout().lock();
-    write!(out, "{}", Report::new(&robot))?;
+    if args.json {
+        serde_json::to_writer_pretty(&mut out, &report)?;
+        writeln!(out)?;
+    } else {
+        write_limits(&mut out, &report)?;
+    }
     out.flush()?;
+    Ok(if report.within_limits {
+        Exit::Ok
+    } else {
+        Exit::LimitExceeded
+    })
+}
+
+fn write_limits(out: &mut impl Write, r: &limits::LimitReport) -> io::Result<()> {
+    let opt = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
+    let width = r
+        .wheels
+        .iter()
+        .map(|w| w.name.len())
+        .max()
+        .unwrap_or(5)
+        .max(5);
+    writeln!(
+        out,
+        "{:<width$}  {:>12} {:>8} {:>10}  {:>12} {:>8} {:>10}  {:>6}",
+        "wheel", "peak |ω|", "at t", "max_speed", "peak |T|", "at t", "max_torque", "ok"
+    )?;
+    for w in &r.wheels {
+        writeln!(
+            out,
+            "{:<width$}  {:>12.4} {:>8.3} {:>10}  {:>12} {:>8} {:>10}  {:>6}",
+            w.name,
+            w.peak_speed,
+            w.peak_speed_t,
+            opt(w.max_speed, 3),
+            opt(w.peak_torque, 4),
+            opt(w.peak_torque_t, 3),
+            opt(w.max_torque, 3),
+            if w.within_limits { "yes" } else { "NO" }
+        )?;
+    }
+    writeln!(
+        out,
+        "{} samples: {}",
+        r.samples,
+        if r.within_limits {
+            "every wheel within its limits"
+        } else {
+            "a limit is exceeded"
+        }
+    )?;
+    match r.slowdown {
+        Some(k) if k > 1.0 => writeln!(
+            out,
+            "slowdown: run the path {k:.6} times slower (t → {k:.6}·t) to stay within every limit"
+        ),
+        Some(_) => writeln!(out, "slowdown: 1 (no slowdown needed)"),
+        None => writeln!(
+            out,
+            "slowdown: none helps — rolling resistance alone exceeds a torque limit"
+        ),
+    }
+}
+
+fn odometry(args: &OdometryArgs) -> Result<Exit> {
+    let robot = load_robot(&args.robot)?;
+    let start = cli::parse_start(args.start.as_deref(), args.heading_unit)?;
+    let input = Stream::from_arg(&args.input);
+    let output = Stream::from_arg(&args.output);
+    let delimiter = delimiter_for(&input, None, b',');
+    let source = input.name();
+    let reader: Box<dyn Read + Send> = match &input {
+        Stream::Std => Box::new(io::stdin()),
+        Stream::File(p) => Box::new(open(p)?),
+    };
+    let odometry = Odometry::new(&robot);
+    with_output(&output, |out| {
+        odometry
+            .run(reader, out, start, delimiter)
+            .map(|_| ())
+            .with_context(|| source.clone())
+    })?;
+    Ok(Exit::Ok)
+}
+
+fn generate(args: &GenArgs) -> Result<Exit> {
+    let shape = match args.shape {
+        ShapeName::Line => Shape::Line {
+            length: args.length,
+        },
+        ShapeName::Circle => Shape::Circle {
+            radius: args.radius,
+        },
+        ShapeName::Lemniscate => Shape::Lemniscate {
+            radius: args.radius,
+        },
+        ShapeName::Spin => Shape::Spin { turns: args.turns },
+    };
+    let spec = PathSpec {
+        shape,
+        heading: match args.heading {
+            HeadingRule::Fixed => Heading::Fixed,
+            HeadingRule::Tangent => Heading::Tangent,
+        },
+        duration: args.duration,
+        rate: args.rate,
+    };
+    let rows = spec.rows()?;
+    let output = Stream::from_arg(&args.output);
+    let delimiter = delimiter_for(&output, None, b',');
+    with_output(&output, |out| {
+        let mut w = RowWriter::new(out, None, delimiter);
+        w.header(&["t", "x", "y", "phi"].map(String::from))?;
+        for (t, [x, y, phi]) in rows {
+            w.row(&[t, x, y, phi])?;
+        }
+        w.finish()?;
+        Ok(())
+    })?;
+    Ok(Exit::Ok)
+}
+
+/// Runs `write` on standard output, or on a temporary file renamed to `output` on success.
+fn with_output(output: &Stream, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    match output {
+        Stream::Std => {
+            let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+            write(&mut out)?;
+            out.flush()?;
+        }
+        Stream::File(path) => {
+            let mut temp = temp_beside(path)?;
+            write(&mut temp)?;
+            temp.persist(path)
+                .map_err(|e| e.error)
+                .with_context(|| format!("{}: cannot replace", path.display()))?;
+        }
+    }
     Ok(())
 }
 
@@ -212,7 +371,7 @@ fn convert_one(
         Stream::Std => Box::new(io::stdin()),
         Stream::File(p) => Box::new(progress.wrap(open(p)?)),
     };
-    let run = |out: &mut dyn Write| {
+    with_output(&job.output, |out| {
         let summary = if two_threads {
             converter.run(input, out)
         } else {
@@ -221,21 +380,7 @@ fn convert_one(
         summary
             .map(|s| progress.rows(s.rows))
             .with_context(|| source.clone())
-    };
-    match &job.output {
-        Stream::Std => {
-            let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
-            run(&mut out)?;
-        }
-        Stream::File(path) => {
-            let mut temp = temp_beside(path)?;
-            run(&mut temp)?;
-            temp.persist(path)
-                .map_err(|e| e.error)
-                .with_context(|| format!("{}: cannot replace", path.display()))?;
-        }
-    }
-    Ok(())
+    })
 }
 
 /// A temporary file in the output's folder, removed unless it is renamed into place.

@@ -314,6 +314,18 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
             ([x, y], direction, Dialect::General)
         }
     };
+    let limit = |key: &str, v: Option<f64>| -> Result<Option<f64>> {
+        match v {
+            None => Ok(None),
+            Some(v) if v.is_finite() && v > 0.0 => Ok(Some(v)),
+            Some(v) => Err(Error::key(
+                at(key),
+                format!("must be a number > 0, got {}", num(v)),
+            )),
+        }
+    };
+    let max_speed = limit("max_speed", ws.max_speed)?;
+    let max_torque = limit("max_torque", ws.max_torque)?;
     let key_radius = at("radius");
     let wheel = Wheel {
         name,
@@ -323,6 +335,8 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
         radius,
         inertia,
         dialect,
+        max_speed,
+        max_torque,
     };
     if wheel
         .row(Convention::Corrected)

@@ -94,6 +94,10 @@ pub struct WheelSpec {
     pub roller: Option<f64>,
     /// Wheel-and-rotor inertia J_w,i, kg·m²; default 0.
     pub inertia: Option<f64>,
+    /// Motor speed limit, rad/s (> 0); optional.
+    pub max_speed: Option<f64>,
+    /// Motor torque limit, N·m (> 0); optional.
+    pub max_torque: Option<f64>,
 }
 
 impl WheelSpec {

@@ -132,10 +132,7 @@ impl Integrator {
             None => (self.start[0], self.start[1]),
             Some((t0, p, w)) => {
                 let dt = t - t0;
-                (
-                    p[0] + 0.5 * (w[0] + vx) * dt,
-                    p[1] + 0.5 * (w[1] + vy) * dt,
-                )
+                (p[0] + 0.5 * (w[0] + vx) * dt, p[1] + 0.5 * (w[1] + vy) * dt)
             }
         };
         let (pose, twist) = ([x, y, phi], [vx, vy, omega]);

@@ -59,7 +59,8 @@ pub struct Layout {
     width: usize,
 }
 
-fn field_name(raw: &[u8], col: usize) -> Result<&str> {
+/// A header field as text, trimmed.
+pub fn field_name(raw: &[u8], col: usize) -> Result<&str> {
     std::str::from_utf8(raw).map(str::trim).map_err(|_| {
         Error::Header(format!(
             "column {} of the header is not UTF-8 text",
@@ -178,23 +179,26 @@ impl Layout {
     }
 
     fn number(&self, record: &ByteRecord, k: usize, line: u64) -> Result<f64> {
-        let raw = &record[self.index[k]];
-        let bad = |problem: String| Error::Cell {
-            line,
-            column: self.names[k].clone(),
-            problem,
-        };
-        let bytes = raw.trim_ascii();
-        // fast-float2 accepts the grammar of `str::parse::<f64>`, on bytes.
-        match fast_float2::parse::<f64, _>(bytes) {
-            Ok(x) if x.is_finite() => Ok(x),
-            _ => Err(bad(describe_bad_number(bytes))),
-        }
+        parse_cell(&record[self.index[k]], line, &self.names[k])
     }
 
     /// Column names of t and the three values, as written in the header.
     pub fn names(&self) -> &[String; 4] {
         &self.names
+    }
+}
+
+/// Parses one cell as a finite number; `line` and `column` locate it for the message.
+pub fn parse_cell(raw: &[u8], line: u64, column: &str) -> Result<f64> {
+    let bytes = raw.trim_ascii();
+    // fast-float2 accepts the grammar of `str::parse::<f64>`, on bytes.
+    match fast_float2::parse::<f64, _>(bytes) {
+        Ok(x) if x.is_finite() => Ok(x),
+        _ => Err(Error::Cell {
+            line,
+            column: column.to_string(),
+            problem: describe_bad_number(bytes),
+        }),
     }
 }
 

@@ -45,6 +45,10 @@ pub struct Wheel {
     pub inertia: f64,
     /// The dialect the wheel was described in.
     pub dialect: Dialect,
+    /// Motor speed limit |ω_i| ≤ max_speed, rad/s.
+    pub max_speed: Option<f64>,
+    /// Motor torque limit |T_i| ≤ max_torque, N·m.
+    pub max_torque: Option<f64>,
 }
 
 impl Wheel {
@@ -106,6 +110,8 @@ mod tests {
                 radius: r,
                 inertia: 0.0,
                 dialect: Dialect::Omni,
+                max_speed: None,
+                max_torque: None,
             };
             let got = wheel.row(Convention::Corrected);
             let want = omni_row(r, big_r, alpha, theta, 0.0);
@@ -125,6 +131,8 @@ mod tests {
             radius: 0.04,
             inertia: 0.0,
             dialect: Dialect::Roller,
+            max_speed: None,
+            max_torque: None,
         };
         let a = wheel.row(Convention::Corrected);
         let b = wheel.row(Convention::AsPrinted);

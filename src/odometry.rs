@@ -1,0 +1,153 @@
+//! The way back (`omnidrive odometry`): wheel speeds → body twist → path.
+//!
+//! The body twist that best explains the wheel speeds is u = J₀⁺·ω (least squares, the
+//! pseudo-inverse built once per robot); the heading and then x, y are integrated by the same
+//! trapezoid rule as twist input (SPEC 3). What no rigid motion explains, ‖ω − J₀·u‖, is the
+//! `slip`: zero for consistent wheels, and for N > 3 a sign of slipping or mis-configured
+//! wheels (for N = 3 every set of wheel speeds is some rigid motion).
+
+use std::io::{Read, Write};
+
+use nalgebra::DMatrix;
+
+use crate::csv_io::RowWriter;
+use crate::error::{Error, Result};
+use crate::kinematics::Kinematics;
+use crate::robot::Robot;
+use crate::state::{Integrator, check_increasing};
+use crate::trajectory::{field_name, parse_cell};
+use crate::wheel::Convention;
+
+/// Output columns.
+pub const COLUMNS: [&str; 8] = ["t", "x", "y", "phi", "dx", "dy", "dphi", "slip"];
+
+/// J₀ and its pseudo-inverse for one robot.
+pub struct Odometry {
+    kinematics: Kinematics,
+    /// Rows of J₀⁺ (3×N).
+    pinv: [Vec<f64>; 3],
+    names: Vec<String>,
+}
+
+impl Odometry {
+    /// Prepares `robot` (corrected convention).
+    pub fn new(robot: &Robot) -> Self {
+        let j0 = robot.jacobian(Convention::Corrected);
+        let p = j0
+            .pseudo_inverse(0.0)
+            .unwrap_or_else(|_| DMatrix::zeros(3, robot.wheels.len()));
+        let row = |i: usize| p.row(i).iter().copied().collect::<Vec<f64>>();
+        Odometry {
+            kinematics: Kinematics::new(robot, Convention::Corrected),
+            pinv: [row(0), row(1), row(2)],
+            names: robot
+                .wheels
+                .iter()
+                .map(|w| format!("omega_{}", w.name))
+                .collect(),
+        }
+    }
+
+    /// Body twist u = J₀⁺·ω and the slip ‖ω − J₀·u‖.
+    pub fn body_twist(&self, omega: &[f64], scratch: &mut [f64]) -> ([f64; 3], f64) {
+        let dot = |r: &[f64]| r.iter().zip(omega).map(|(a, b)| a * b).sum::<f64>();
+        let u = [dot(&self.pinv[0]), dot(&self.pinv[1]), dot(&self.pinv[2])];
+        self.kinematics.apply(u, scratch);
+        let slip = omega
+            .iter()
+            .zip(scratch.iter())
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt();
+        (u, slip)
+    }
+
+    /// Reads `t` and `omega_<name>` for every wheel from `input` and writes
+    /// `t,x,y,phi,dx,dy,dphi,slip` to `output`, integrating from `start` (x, y, φ in rad).
+    pub fn run<R: Read, W: Write>(
+        &self,
+        input: R,
+        output: W,
+        start: [f64; 3],
+        delimiter: u8,
+    ) -> Result<u64> {
+        let mut reader = csv::ReaderBuilder::new()
+            .delimiter(delimiter)
+            .buffer_capacity(1 << 16)
+            .from_reader(input);
+        let header = reader
+            .byte_headers()
+            .map_err(|e| Error::Header(e.to_string()))?
+            .clone();
+        if header.is_empty() || (header.len() == 1 && header[0].is_empty()) {
+            return Err(Error::Empty);
+        }
+        let names: Vec<&str> = (0..header.len())
+            .map(|i| field_name(&header[i], i))
+            .collect::<Result<_>>()?;
+        let find = |wanted: &str| -> Result<usize> {
+            let mut hits = names.iter().enumerate().filter(|(_, n)| **n == wanted);
+            match (hits.next(), hits.next()) {
+                (Some((i, _)), None) => Ok(i),
+                (Some(_), Some(_)) => {
+                    Err(Error::Header(format!("column '{wanted}' appears twice")))
+                }
+                _ => Err(Error::Header(format!(
+                    "missing column '{wanted}' (odometry needs t and omega_<name> for every wheel: {})",
+                    self.names.join(", ")
+                ))),
+            }
+        };
+        let t_col = find("t")?;
+        let omega_cols: Vec<usize> = self.names.iter().map(|n| find(n)).collect::<Result<_>>()?;
+
+        let mut writer = RowWriter::new(output, None, delimiter);
+        writer.header(&COLUMNS.map(String::from))?;
+        let n = omega_cols.len();
+        let (mut omega, mut scratch) = (vec![0.0; n], vec![0.0; n]);
+        let mut integrator = Integrator::new(start);
+        let mut previous: Option<(f64, u64)> = None;
+        let mut record = csv::ByteRecord::new();
+        let mut rows = 0;
+        loop {
+            match reader.read_byte_record(&mut record) {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(e) => {
+                    let line = e.position().map_or(0, |p| p.line());
+                    return Err(match e.into_kind() {
+                        csv::ErrorKind::Io(io) => Error::Io(io),
+                        other => Error::Row {
+                            line,
+                            problem: format!("not a readable CSV row: {other:?}"),
+                        },
+                    });
+                }
+            }
+            let line = record.position().map_or(0, |p| p.line());
+            let t = parse_cell(&record[t_col], line, "t")?;
+            for (o, (&c, name)) in omega.iter_mut().zip(omega_cols.iter().zip(&self.names)) {
+                *o = parse_cell(&record[c], line, name)?;
+            }
+            if let Some((t0, l0)) = previous {
+                check_increasing(t, line, t0, l0)?;
+            }
+            previous = Some((t, line));
+            let (u, slip) = self.body_twist(&omega, &mut scratch);
+            let (pose, twist) = integrator.next(t, [u[0], u[1]], u[2], true);
+            let values = [
+                t, pose[0], pose[1], pose[2], twist[0], twist[1], twist[2], slip,
+            ];
+            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+                return Err(Error::Row {
+                    line,
+                    problem: format!("column '{}' comes out as {}", COLUMNS[k], values[k]),
+                });
+            }
+            writer.row(&values)?;
+            rows += 1;
+        }
+        writer.finish()?;
+        Ok(rows)
+    }
+}
