@@ -70,7 +70,7 @@ impl PathSpec {
             return bad("the size (--length, --radius, --turns) must be a finite number");
         }
         let intervals = (self.duration * self.rate).round();
-        if intervals < 2.0 || intervals > 1e9 {
+        if !(2.0..=1e9).contains(&intervals) {
             return bad("duration·rate must give between 3 and 10⁹ + 1 samples");
         }
         Ok(intervals as u64 + 1)
