@@ -28,8 +28,7 @@ fn run(args: &[&str], stdin: Option<&[u8]>) -> Output {
         pipe.write_all(bytes).unwrap();
     }
     drop(pipe);
-    let out = child.wait_with_output().unwrap();
-    out
+    child.wait_with_output().unwrap()
 }
 
 fn ok(args: &[&str], stdin: Option<&[u8]>) -> String {
@@ -289,7 +288,7 @@ fn slowdown_is_the_least_retiming_that_meets_every_limit() {
         assert!(k > 1.0);
         let at_k = worst_ratio(&robot, &retimed(&path, k), max_speed, max_torque);
         assert!(
-            at_k <= 1.0 + 1e-9 && at_k >= 1.0 - 1e-6,
+            (1.0 - 1e-6..=1.0 + 1e-9).contains(&at_k),
             "limits {max_speed}/{max_torque}: worst ratio {at_k} at k = {k}"
         );
         let faster = worst_ratio(&robot, &retimed(&path, 0.999 * k), max_speed, max_torque);
