@@ -41,6 +41,10 @@ pub enum Command {
     /// speeds that no rigid motion explains (always 0 for three wheels).
     #[command(after_long_help = ODOMETRY_EXAMPLES)]
     Odometry(OdometryArgs),
+    /// Plot a converted file as SVG: wheel speeds and torques against time, and the path
+    /// (with --emit state files).
+    #[command(after_long_help = PLOT_EXAMPLES)]
+    Plot(PlotArgs),
     /// Generate a sample path (pose form) that starts and ends at rest.
     #[command(after_long_help = GEN_EXAMPLES)]
     Gen(GenArgs),
@@ -68,6 +72,11 @@ Examples:
 const ODOMETRY_EXAMPLES: &str = "\
 Examples:
   omnidrive convert --robot robots/omni4.yaml trajectories/s_curve.csv | omnidrive odometry --robot robots/omni4.yaml";
+
+const PLOT_EXAMPLES: &str = "\
+Examples:
+  omnidrive convert --robot robots/mecanum.yaml trajectories/s_curve.csv --emit state -o wheels.csv
+  omnidrive plot wheels.csv -o wheels.svg";
 
 const GEN_EXAMPLES: &str = "\
 Examples:
@@ -269,6 +278,20 @@ pub struct OdometryArgs {
     /// Unit of PHI in --start.
     #[arg(long, value_enum, default_value = "rad", value_name = "UNIT")]
     pub heading_unit: HeadingUnit,
+}
+
+/// Arguments of `omnidrive plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// Output of `omnidrive convert`; `-` or none reads standard input.
+    #[arg(value_name = "OUT.csv")]
+    pub input: Option<PathBuf>,
+    /// The SVG file to write; `-` or none writes standard output.
+    #[arg(long, short = 'o', value_name = "PLOT.svg")]
+    pub output: Option<PathBuf>,
+    /// Title above the panels (default: the input's file name).
+    #[arg(long)]
+    pub title: Option<String>,
 }
 
 /// Shapes of `omnidrive gen`.

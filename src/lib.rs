@@ -42,6 +42,7 @@ pub mod generate;
 pub mod kinematics;
 pub mod limits;
 pub mod odometry;
+pub mod plot;
 pub mod robot;
 pub mod robot_file;
 pub mod state;

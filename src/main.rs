@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use cli::{
     CheckArgs, Cli, Command, ConvertConfig, DiffArgs, GenArgs, HeadingRule, Job, OdometryArgs,
-    ShapeName, Stream, delimiter_for,
+    PlotArgs, ShapeName, Stream, delimiter_for,
 };
 use omnidrive::compare::{self, Tolerance};
 use omnidrive::csv_io::RowWriter;
@@ -54,6 +54,7 @@ fn main() -> ExitCode {
         Command::Check(args) => check(&args),
         Command::Odometry(args) => odometry(&args),
         Command::Gen(args) => generate(&args),
+        Command::Plot(args) => plot(&args),
         Command::Diff(args) => diff(&args),
         Command::Completions { shell } => {
             let mut cmd = Cli::command();
@@ -211,6 +212,27 @@ fn odometry(args: &OdometryArgs) -> Result<Exit> {
             .run(reader, out, start, delimiter)
             .map(|_| ())
             .with_context(|| source.clone())
+    })?;
+    Ok(Exit::Ok)
+}
+
+fn plot(args: &PlotArgs) -> Result<Exit> {
+    let input = Stream::from_arg(&args.input);
+    let source = input.name();
+    let reader: Box<dyn Read + Send> = match &input {
+        Stream::Std => Box::new(io::stdin()),
+        Stream::File(p) => Box::new(open(p)?),
+    };
+    let title = args.title.clone().unwrap_or_else(|| match &input {
+        Stream::File(p) => p
+            .file_name()
+            .map_or(source.clone(), |n| n.to_string_lossy().into_owned()),
+        Stream::Std => "omnidrive".into(),
+    });
+    let svg = omnidrive::plot::plot(reader, delimiter_for(&input, None, b','), &title)
+        .with_context(|| source.clone())?;
+    with_output(&Stream::from_arg(&args.output), |out| {
+        Ok(out.write_all(svg.as_bytes())?)
     })?;
     Ok(Exit::Ok)
 }

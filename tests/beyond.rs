@@ -442,3 +442,71 @@ fn generated_shapes_are_exact_and_rest_at_both_ends() {
         }
     }
 }
+
+#[test]
+fn plot_draws_one_labelled_line_per_wheel_and_panel() {
+    let dir = tempfile::tempdir().unwrap();
+    let wheels = dir.path().join("wheels.csv");
+    let svg = dir.path().join("wheels.svg");
+    let (w, s) = (wheels.display().to_string(), svg.display().to_string());
+    ok(
+        &[
+            "convert",
+            "--robot",
+            "robots/mecanum.yaml",
+            "trajectories/s_curve.csv",
+            "--emit",
+            "state",
+            "-o",
+            &w,
+        ],
+        None,
+    );
+    ok(&["plot", &w, "-o", &s], None);
+    let text = fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
+    for label in [
+        "time t [s]",
+        "wheel speed ω [rad/s]",
+        "wheel torque T [N·m]",
+        "x [m]",
+        "y [m]",
+        "Path in the plane",
+    ] {
+        assert!(text.contains(label), "no {label}");
+    }
+    // tab10 colours of the four wheels: a data line and a legend line in each of two panels.
+    for (name, colour) in [
+        ("fl", "#1F77B4"),
+        ("fr", "#FF7F0E"),
+        ("rl", "#2CA02C"),
+        ("rr", "#D62728"),
+    ] {
+        let lines = text.matches("<polyline").filter(|_| true).count();
+        assert!(lines > 8);
+        let coloured = text
+            .split("<polyline")
+            .filter(|p| p.split('>').next().unwrap().contains(colour))
+            .count();
+        assert_eq!(coloured, 4, "{name}: {coloured} lines in {colour}");
+        assert_eq!(
+            text.matches(&format!("\n{name}\n</text>")).count(),
+            2,
+            "legend entries for {name}"
+        );
+    }
+    // Without --emit state there is no path panel; without mass no torque panel.
+    ok(
+        &[
+            "convert",
+            "--robot",
+            "robots/mecanum.yaml",
+            "trajectories/s_curve.csv",
+            "-o",
+            &w,
+        ],
+        None,
+    );
+    let two = ok(&["plot", &w], None);
+    assert!(two.contains("wheel torque") && !two.contains("Path in the plane"));
+}
