@@ -7,7 +7,7 @@ mass: 14.0
 inertia: 0.32              # kg·m², measured
 rolling_resistance: 0.0015
 wheels:
-  - {name: fl, radius: 0.0508, distance: 0.26, theta: -45,  alpha: 45,  inertia: 3.0e-4}
-  - {name: rl, radius: 0.0508, distance: 0.26, theta: 45,   alpha: 135, inertia: 3.0e-4}
-  - {name: rr, radius: 0.0508, distance: 0.26, theta: 135,  alpha: 225, inertia: 3.0e-4}
-  - {name: fr, radius: 0.0508, distance: 0.26, theta: -135, alpha: -45, inertia: 3.0e-4}
+  - {name: fl, radius: 0.0508, distance: 0.26, theta: -45, alpha: 45, inertia: 3.0e-4, max_speed: 30, max_torque: 0.9}
+  - {name: rl, radius: 0.0508, distance: 0.26, theta: 45, alpha: 135, inertia: 3.0e-4, max_speed: 30, max_torque: 0.9}
+  - {name: rr, radius: 0.0508, distance: 0.26, theta: 135, alpha: 225, inertia: 3.0e-4, max_speed: 30, max_torque: 0.9}
+  - {name: fr, radius: 0.0508, distance: 0.26, theta: -135, alpha: -45, inertia: 3.0e-4, max_speed: 30, max_torque: 0.9}

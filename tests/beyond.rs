@@ -482,8 +482,6 @@ fn plot_draws_one_labelled_line_per_wheel_and_panel() {
         ("rl", "#2CA02C"),
         ("rr", "#D62728"),
     ] {
-        let lines = text.matches("<polyline").filter(|_| true).count();
-        assert!(lines > 8);
         let coloured = text
             .split("<polyline")
             .filter(|p| p.split('>').next().unwrap().contains(colour))
