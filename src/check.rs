@@ -45,13 +45,7 @@ impl fmt::Display for Report<'_> {
             r.name.as_deref().unwrap_or("(unnamed)"),
             r.wheels.len()
         )?;
-        let width = r
-            .wheels
-            .iter()
-            .map(|w| w.name.len())
-            .max()
-            .unwrap_or(5)
-            .max(5);
+        let width = name_width(r.wheels.iter().map(|w| w.name.as_str()));
         writeln!(f)?;
         writeln!(
             f,
@@ -116,6 +110,11 @@ impl fmt::Display for Report<'_> {
         }
         Ok(())
     }
+}
+
+/// Width of a table's name column: the longest name, at least "wheel".
+pub(crate) fn name_width<'a>(names: impl Iterator<Item = &'a str>) -> usize {
+    names.map(str::len).max().unwrap_or(0).max("wheel".len())
 }
 
 /// An angle in degrees folded into (−180, 180].

@@ -134,7 +134,7 @@ fn check(args: &CheckArgs) -> Result<Exit> {
         serde_json::to_writer_pretty(&mut out, &report)?;
         writeln!(out)?;
     } else {
-        write_limits(&mut out, &report)?;
+        write!(out, "{report}")?;
     }
     out.flush()?;
     Ok(if report.within_limits {
@@ -142,57 +142,6 @@ fn check(args: &CheckArgs) -> Result<Exit> {
     } else {
         Exit::LimitExceeded
     })
-}
-
-fn write_limits(out: &mut impl Write, r: &limits::LimitReport) -> io::Result<()> {
-    let opt = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
-    let width = r
-        .wheels
-        .iter()
-        .map(|w| w.name.len())
-        .max()
-        .unwrap_or(5)
-        .max(5);
-    writeln!(
-        out,
-        "{:<width$}  {:>12} {:>8} {:>10}  {:>12} {:>8} {:>10}  {:>6}",
-        "wheel", "peak |ω|", "at t", "max_speed", "peak |T|", "at t", "max_torque", "ok"
-    )?;
-    for w in &r.wheels {
-        writeln!(
-            out,
-            "{:<width$}  {:>12.4} {:>8.3} {:>10}  {:>12} {:>8} {:>10}  {:>6}",
-            w.name,
-            w.peak_speed,
-            w.peak_speed_t,
-            opt(w.max_speed, 3),
-            opt(w.peak_torque, 4),
-            opt(w.peak_torque_t, 3),
-            opt(w.max_torque, 3),
-            if w.within_limits { "yes" } else { "NO" }
-        )?;
-    }
-    writeln!(
-        out,
-        "{} samples: {}",
-        r.samples,
-        if r.within_limits {
-            "every wheel within its limits"
-        } else {
-            "a limit is exceeded"
-        }
-    )?;
-    match r.slowdown {
-        Some(k) if k > 1.0 => writeln!(
-            out,
-            "slowdown: run the path {k:.6} times slower (t → {k:.6}·t) to stay within every limit"
-        ),
-        Some(_) => writeln!(out, "slowdown: 1 (no slowdown needed)"),
-        None => writeln!(
-            out,
-            "slowdown: none helps — rolling resistance alone exceeds a torque limit"
-        ),
-    }
 }
 
 fn odometry(args: &OdometryArgs) -> Result<Exit> {

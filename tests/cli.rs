@@ -1,10 +1,11 @@
 //! The binary as a user meets it: pipelines, atomic output, and every kind of bad input
 //! getting one located message, a non-zero exit and no output file (SPEC 6).
 
+mod common;
+
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Output};
 
 const GOOD_PATH: &str =
     "t,x,y,phi\n0,0,0,0\n0.1,0.01,0,0.02\n0.2,0.04,0.001,0.05\n0.3,0.09,0.003,0.09\n";
@@ -46,20 +47,7 @@ impl Env {
     }
 
     fn run_with_stdin(&self, args: &[&str], stdin: Option<&[u8]>) -> Output {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_omnidrive"))
-            .current_dir(self.dir.path())
-            .args(args)
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let mut pipe = child.stdin.take().unwrap();
-        if let Some(bytes) = stdin {
-            pipe.write_all(bytes).unwrap();
-        }
-        drop(pipe);
-        child.wait_with_output().unwrap()
+        common::omnidrive(self.dir.path(), args, stdin)
     }
 
     /// Files in the folder other than the inputs written by the test.

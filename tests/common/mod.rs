@@ -74,3 +74,27 @@ pub fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
         .collect();
     (header, rows)
 }
+
+/// Runs the binary in `dir` with `args`, feeding `stdin` (or nothing) to it.
+pub fn omnidrive(
+    dir: &std::path::Path,
+    args: &[&str],
+    stdin: Option<&[u8]>,
+) -> std::process::Output {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_omnidrive"))
+        .current_dir(dir)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    let mut pipe = child.stdin.take().expect("a stdin pipe");
+    if let Some(bytes) = stdin {
+        pipe.write_all(bytes).expect("stdin accepts the input");
+    }
+    drop(pipe);
+    child.wait_with_output().expect("the binary finishes")
+}
