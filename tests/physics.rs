@@ -12,8 +12,12 @@ use omnidrive::kinematics::Kinematics;
 use omnidrive::{Convention, Converter, Options, Robot, State};
 use proptest::prelude::*;
 
+/// A random robot, if it is usable and not so badly conditioned that rounding alone
+/// (about cond(J₀)·ε in the pseudo-inverse) would approach the tolerances below.
 fn load(wheels: &[GenWheel], body: Option<(f64, f64, f64)>) -> Option<Robot> {
-    Robot::from_yaml(&general_yaml(wheels, body)).ok()
+    Robot::from_yaml(&general_yaml(wheels, body))
+        .ok()
+        .filter(|r| r.conditioning().condition_number < 1e5)
 }
 
 /// World-frame contact point and roller axis of wheel `w` at heading `phi`.
