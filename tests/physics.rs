@@ -36,7 +36,6 @@ fn world_geometry(w: &GenWheel, phi: f64) -> ([f64; 2], [f64; 2], [f64; 2]) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
 
     /// (v_M, l) = 0 for every wheel: the contact point does not slip along the roller axis.
     #[test]
