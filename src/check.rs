@@ -24,11 +24,6 @@ impl<'a> Report<'a> {
             kinematics: Kinematics::new(robot, Convention::Corrected),
         }
     }
-
-    /// Rank and condition number of J₀.
-    pub fn conditioning(&self) -> Conditioning {
-        self.conditioning
-    }
 }
 
 impl fmt::Display for Report<'_> {

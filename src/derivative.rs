@@ -117,13 +117,6 @@ fn least_squares(t: &[f64], at: usize, order: usize, d1: &mut [f64], d2: &mut [f
     }
 }
 
-/// Index of the first sample of the window used at sample `k` of `n` (centred, shifted to stay
-/// inside at the ends).
-pub fn window_start(k: usize, n: usize, window: usize) -> usize {
-    let half = window / 2;
-    k.saturating_sub(half).min(n - window)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -163,15 +156,6 @@ mod tests {
             assert!((apply(&d1, &f) - (-2.0 + 6.0 * x - 1.5 * x * x)).abs() < 1e-9);
             assert!((apply(&d2, &f) - (6.0 - 3.0 * x)).abs() < 1e-9);
         }
-    }
-
-    #[test]
-    fn window_start_shifts_inside_at_the_ends() {
-        assert_eq!(window_start(0, 10, 5), 0);
-        assert_eq!(window_start(1, 10, 5), 0);
-        assert_eq!(window_start(2, 10, 5), 0);
-        assert_eq!(window_start(3, 10, 5), 1);
-        assert_eq!(window_start(9, 10, 5), 5);
     }
 
     #[test]

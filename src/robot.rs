@@ -74,11 +74,11 @@ impl Robot {
     pub fn conditioning(&self) -> Conditioning {
         conditioning(&self.jacobian(Convention::Corrected))
     }
+}
 
-    /// max_i R_i.
-    pub fn max_distance(&self) -> f64 {
-        self.wheels.iter().map(Wheel::distance).fold(0.0, f64::max)
-    }
+/// max_i R_i, the radius of the cylinder of equation 2.3 and the robot's length scale.
+fn max_distance(wheels: &[Wheel]) -> f64 {
+    wheels.iter().map(Wheel::distance).fold(0.0, f64::max)
 }
 
 fn conditioning(j0: &DMatrix<f64>) -> Conditioning {
@@ -135,7 +135,7 @@ impl TryFrom<RobotSpec> for Robot {
             }
             Some(mass) => {
                 let mass = non_negative("mass", mass)?;
-                let max_r = wheels.iter().map(Wheel::distance).fold(0.0, f64::max);
+                let max_r = max_distance(&wheels);
                 let (inertia, inertia_is_default) = match spec.inertia {
                     Some(j) => (non_negative("inertia", j)?, false),
                     None => (0.5 * mass * max_r * max_r, true),
@@ -382,7 +382,7 @@ fn check_usable(wheels: &[Wheel]) -> Result<()> {
     }
     let trace = sxx + syy;
     let det = sxx * syy - sxy * sxy;
-    let scale = wheels.iter().map(Wheel::distance).fold(0.0, f64::max);
+    let scale = max_distance(wheels);
     // Smallest eigenvalue of the 2×2 scatter, against the robot's size.
     let small = 0.5 * (trace - (trace * trace - 4.0 * det).max(0.0).sqrt());
     if small <= (1e-9 * scale).powi(2) * n as f64 {

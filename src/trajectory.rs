@@ -181,11 +181,6 @@ impl Layout {
     fn number(&self, record: &ByteRecord, k: usize, line: u64) -> Result<f64> {
         parse_cell(&record[self.index[k]], line, &self.names[k])
     }
-
-    /// Column names of t and the three values, as written in the header.
-    pub fn names(&self) -> &[String; 4] {
-        &self.names
-    }
 }
 
 /// Parses one cell as a finite number; `line` and `column` locate it for the message.
