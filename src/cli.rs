@@ -244,7 +244,7 @@ pub struct CheckArgs {
     #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
     pub robot: PathBuf,
 
-    /// A trajectory to check against the wheels' max_speed and max_torque.
+    /// A trajectory to check against the wheels' max_speed and max_torque (`-`: standard input).
     #[arg(value_name = "TRAJ.csv")]
     pub trajectory: Option<PathBuf>,
 

@@ -124,11 +124,12 @@ fn check(args: &CheckArgs) -> Result<Exit> {
         out.flush()?;
         return Ok(Exit::Ok);
     };
+    let input = Stream::from_arg(&Some(path.clone()));
     let mut options = args.path.options()?;
-    options.delimiter = delimiter_for(&Stream::File(path.clone()), None, b',');
+    options.delimiter = delimiter_for(&input, None, b',');
     let converter = Converter::new(&robot, options);
-    let report = limits::check_limits(&robot, &converter, open(path)?)
-        .with_context(|| path.display().to_string())?;
+    let report =
+        limits::check_limits(&robot, &converter, reader(&input)?).with_context(|| input.name())?;
     let mut out = io::stdout().lock();
     if args.json {
         serde_json::to_writer_pretty(&mut out, &report)?;
@@ -151,10 +152,7 @@ fn odometry(args: &OdometryArgs) -> Result<Exit> {
     let output = Stream::from_arg(&args.output);
     let delimiter = delimiter_for(&input, None, b',');
     let source = input.name();
-    let reader: Box<dyn Read + Send> = match &input {
-        Stream::Std => Box::new(io::stdin()),
-        Stream::File(p) => Box::new(open(p)?),
-    };
+    let reader = reader(&input)?;
     let odometry = Odometry::new(&robot);
     with_output(&output, |out| {
         odometry
@@ -168,10 +166,7 @@ fn odometry(args: &OdometryArgs) -> Result<Exit> {
 fn plot(args: &PlotArgs) -> Result<Exit> {
     let input = Stream::from_arg(&args.input);
     let source = input.name();
-    let reader: Box<dyn Read + Send> = match &input {
-        Stream::Std => Box::new(io::stdin()),
-        Stream::File(p) => Box::new(open(p)?),
-    };
+    let reader = reader(&input)?;
     let title = args.title.clone().unwrap_or_else(|| match &input {
         Stream::File(p) => p
             .file_name()
@@ -240,6 +235,14 @@ fn with_output(output: &Stream, write: impl FnOnce(&mut dyn Write) -> Result<()>
         }
     }
     Ok(())
+}
+
+/// Standard input, or the named file.
+fn reader(input: &Stream) -> Result<Box<dyn Read + Send>> {
+    Ok(match input {
+        Stream::Std => Box::new(io::stdin()),
+        Stream::File(p) => Box::new(open(p)?),
+    })
 }
 
 fn open(path: &Path) -> Result<File> {
