@@ -132,7 +132,7 @@ fn check(args: &CheckArgs) -> Result<Exit> {
         limits::check_limits(&robot, &converter, reader(&input)?).with_context(|| input.name())?;
     let mut out = io::stdout().lock();
     if args.json {
-        serde_json::to_writer_pretty(&mut out, &report)?;
+        serde_json::to_writer_pretty(&mut out, &report).map_err(io::Error::from)?;
         writeln!(out)?;
     } else {
         write!(out, "{report}")?;
