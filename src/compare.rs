@@ -7,6 +7,7 @@
 use std::fmt;
 use std::io::Read;
 
+use crate::csv_io::reader;
 use crate::error::{Error, Result};
 
 /// How close two numbers must be.
@@ -80,14 +81,6 @@ impl Report {
     pub fn equal(&self) -> bool {
         self.header_mismatch.is_none() && self.rows.0 == self.rows.1 && self.differing == 0
     }
-}
-
-fn reader<R: Read>(input: R, delimiter: u8) -> csv::Reader<R> {
-    csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(false)
-        .delimiter(delimiter)
-        .from_reader(input)
 }
 
 fn header(r: &mut csv::Reader<impl Read>, which: &str) -> Result<Vec<String>> {

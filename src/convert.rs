@@ -4,7 +4,7 @@
 use std::io::{Read, Write};
 use std::sync::mpsc::{self, SyncSender};
 
-use crate::csv_io::RowWriter;
+use crate::csv_io::{self, RowWriter, read_error};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 use crate::kinematics::Kinematics;
@@ -139,10 +139,8 @@ impl Converter {
             rows += 1;
             Ok(writer.row(&values)?)
         };
+        // Success means at least one row (a trajectory has ≥ 3 samples), so the header is out.
         self.for_each_state(input, two_threads, &mut write)?;
-        if !header_written {
-            writer.header(&self.columns)?;
-        }
         writer.finish()?;
         Ok(Summary { rows })
     }
@@ -155,8 +153,7 @@ impl Converter {
         mut visit: impl FnMut(&State, &[f64], &[f64]) -> Result<()>,
     ) -> Result<u64> {
         let mut values = vec![0.0; self.columns.len()];
-        let n = self.kinematics.len();
-        let first = self.columns.len() - n - if self.dynamics.is_some() { n } else { 0 };
+        let (first, n) = (self.omega_column(), self.kinematics.len());
         let mut rows = 0;
         self.for_each_state(input, true, &mut |s, line| {
             self.row(s, line, &mut values)?;
@@ -167,17 +164,25 @@ impl Converter {
         Ok(rows)
     }
 
+    /// Index of the first `omega_` column: after `t` and the state columns, if emitted.
+    fn omega_column(&self) -> usize {
+        1 + if self.options.emit_state {
+            STATE_COLUMNS.len()
+        } else {
+            0
+        }
+    }
+
     /// Fills one output row for state `s` (from `line`): t, the state if emitted, ω, T.
     fn row(&self, s: &State, line: u64, values: &mut [f64]) -> Result<()> {
-        let n = self.kinematics.len();
-        let state_width = if self.options.emit_state { 9 } else { 0 };
         values[0] = s.t;
-        if state_width > 0 {
+        if self.options.emit_state {
             values[1..4].copy_from_slice(&s.pose);
             values[4..7].copy_from_slice(&s.vel);
             values[7..10].copy_from_slice(&s.acc);
         }
-        let (omega, torque) = values[1 + state_width..].split_at_mut(n);
+        let first = self.omega_column();
+        let (omega, torque) = values[first..].split_at_mut(self.kinematics.len());
         self.commands(s, omega, torque);
         match values.iter().position(|v| !v.is_finite()) {
             None => Ok(()),
@@ -198,13 +203,8 @@ impl Converter {
         two_threads: bool,
         emit: &mut dyn FnMut(&State, u64) -> Result<()>,
     ) -> Result<()> {
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .flexible(false)
-            .delimiter(self.options.delimiter)
-            .buffer_capacity(1 << 16)
-            .from_reader(input);
-        let header = reader.byte_headers().map_err(csv_error)?.clone();
+        let mut reader = csv_io::reader(input, self.options.delimiter);
+        let header = reader.byte_headers().map_err(read_error)?.clone();
         let layout = Layout::from_header(&header)?;
         let path = self.options.path;
         if !two_threads {
@@ -238,7 +238,7 @@ fn read_states<R: Read>(
 ) -> Result<()> {
     let mut builder = StateBuilder::new(layout.form, path);
     let mut record = csv::ByteRecord::new();
-    while reader.read_byte_record(&mut record).map_err(csv_error)? {
+    while reader.read_byte_record(&mut record).map_err(read_error)? {
         let line = record.position().map_or(0, |p| p.line());
         let sample = layout.parse(&record, line)?;
         builder.push(sample, line, emit)?;
@@ -282,22 +282,5 @@ fn send_states<R: Read>(
         && let Err(e) = result
     {
         let _ = tx.send(Err(e));
-    }
-}
-
-fn csv_error(e: csv::Error) -> Error {
-    let line = e.position().map_or(0, |p| p.line());
-    match e.into_kind() {
-        csv::ErrorKind::Io(io) => Error::Io(io),
-        csv::ErrorKind::UnequalLengths {
-            expected_len, len, ..
-        } => Error::Row {
-            line,
-            problem: format!("{len} fields, but the header has {expected_len}"),
-        },
-        other => Error::Row {
-            line,
-            problem: format!("not a readable CSV row: {other:?}"),
-        },
     }
 }

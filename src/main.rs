@@ -341,10 +341,7 @@ fn convert_one(
     progress: &Progress,
 ) -> Result<()> {
     let source = job.input.name();
-    let input: Box<dyn Read + Send> = match &job.input {
-        Stream::Std => Box::new(io::stdin()),
-        Stream::File(p) => Box::new(progress.wrap(open(p)?)),
-    };
+    let input = progress.wrap(reader(&job.input)?);
     with_output(&job.output, |out| {
         let summary = if two_threads {
             converter.run(input, out)

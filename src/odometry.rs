@@ -10,12 +10,12 @@ use std::io::{Read, Write};
 
 use nalgebra::DMatrix;
 
-use crate::csv_io::RowWriter;
+use crate::csv_io::{self, RowWriter, read_error};
 use crate::error::{Error, Result};
 use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::state::{Integrator, check_increasing};
-use crate::trajectory::{field_name, parse_cell};
+use crate::trajectory::{header_names, parse_cell};
 use crate::wheel::Convention;
 
 /// Output columns.
@@ -71,20 +71,9 @@ impl Odometry {
         start: [f64; 3],
         delimiter: u8,
     ) -> Result<u64> {
-        let mut reader = csv::ReaderBuilder::new()
-            .delimiter(delimiter)
-            .buffer_capacity(1 << 16)
-            .from_reader(input);
-        let header = reader
-            .byte_headers()
-            .map_err(|e| Error::Header(e.to_string()))?
-            .clone();
-        if header.is_empty() || (header.len() == 1 && header[0].is_empty()) {
-            return Err(Error::Empty);
-        }
-        let names: Vec<&str> = (0..header.len())
-            .map(|i| field_name(&header[i], i))
-            .collect::<Result<_>>()?;
+        let mut reader = csv_io::reader(input, delimiter);
+        let header = reader.byte_headers().map_err(read_error)?.clone();
+        let names = header_names(&header)?;
         let find = |wanted: &str| -> Result<usize> {
             let mut hits = names.iter().enumerate().filter(|(_, n)| **n == wanted);
             match (hits.next(), hits.next()) {
@@ -109,21 +98,7 @@ impl Odometry {
         let mut previous: Option<(f64, u64)> = None;
         let mut record = csv::ByteRecord::new();
         let mut rows = 0;
-        loop {
-            match reader.read_byte_record(&mut record) {
-                Ok(true) => {}
-                Ok(false) => break,
-                Err(e) => {
-                    let line = e.position().map_or(0, |p| p.line());
-                    return Err(match e.into_kind() {
-                        csv::ErrorKind::Io(io) => Error::Io(io),
-                        other => Error::Row {
-                            line,
-                            problem: format!("not a readable CSV row: {other:?}"),
-                        },
-                    });
-                }
-            }
+        while reader.read_byte_record(&mut record).map_err(read_error)? {
             let line = record.position().map_or(0, |p| p.line());
             let t = parse_cell(&record[t_col], line, "t")?;
             for (o, (&c, name)) in omega.iter_mut().zip(omega_cols.iter().zip(&self.names)) {

@@ -8,8 +8,9 @@ use std::io::Read;
 
 use plotters::prelude::*;
 
+use crate::csv_io::{self, read_error};
 use crate::error::{Error, Result};
-use crate::trajectory::{field_name, parse_cell};
+use crate::trajectory::{header_names, parse_cell};
 
 /// Points drawn per line at most.
 pub const MAX_POINTS: usize = 4000;
@@ -37,16 +38,12 @@ struct Data {
 }
 
 fn read(input: impl Read, delimiter: u8) -> Result<Data> {
-    let mut reader = csv::ReaderBuilder::new()
-        .delimiter(delimiter)
-        .from_reader(input);
-    let header = reader
-        .byte_headers()
-        .map_err(|e| Error::Header(e.to_string()))?
-        .clone();
-    let names: Vec<String> = (0..header.len())
-        .map(|i| field_name(&header[i], i).map(String::from))
-        .collect::<Result<_>>()?;
+    let mut reader = csv_io::reader(input, delimiter);
+    let header = reader.byte_headers().map_err(read_error)?.clone();
+    let names: Vec<String> = header_names(&header)?
+        .into_iter()
+        .map(String::from)
+        .collect();
     let find = |n: &str| names.iter().position(|h| h == n);
     let t_col = find("t").ok_or_else(|| Error::Header("missing column 't'".into()))?;
     let pick = |prefix: &str| -> Vec<(usize, String)> {
@@ -70,13 +67,7 @@ fn read(input: impl Read, delimiter: u8) -> Result<Data> {
         .chain(xy.into_iter().flat_map(|(a, b)| [a, b]))
         .collect();
     let mut record = csv::ByteRecord::new();
-    while reader
-        .read_byte_record(&mut record)
-        .map_err(|e| Error::Row {
-            line: e.position().map_or(0, |p| p.line()),
-            problem: e.to_string(),
-        })?
-    {
+    while reader.read_byte_record(&mut record).map_err(read_error)? {
         let line = record.position().map_or(0, |p| p.line());
         let row = wanted
             .iter()

@@ -59,26 +59,31 @@ pub struct Layout {
     width: usize,
 }
 
-/// A header field as text, trimmed.
-pub fn field_name(raw: &[u8], col: usize) -> Result<&str> {
-    std::str::from_utf8(raw).map(str::trim).map_err(|_| {
-        Error::Header(format!(
-            "column {} of the header is not UTF-8 text",
-            col + 1
-        ))
-    })
+/// The trimmed names of a header row; [`Error::Empty`] for a file without one.
+pub fn header_names(header: &ByteRecord) -> Result<Vec<&str>> {
+    if header.is_empty() || (header.len() == 1 && header[0].is_empty()) {
+        return Err(Error::Empty);
+    }
+    header
+        .iter()
+        .enumerate()
+        .map(|(col, raw)| {
+            std::str::from_utf8(raw).map(str::trim).map_err(|_| {
+                Error::Header(format!(
+                    "column {} of the header is not UTF-8 text",
+                    col + 1
+                ))
+            })
+        })
+        .collect()
 }
 
 impl Layout {
     /// Recognises the form from a header row. The pose form wins over the twist forms when a
     /// header holds more than one; extra columns are ignored.
     pub fn from_header(header: &ByteRecord) -> Result<Layout> {
-        if header.is_empty() || (header.len() == 1 && header[0].is_empty()) {
-            return Err(Error::Empty);
-        }
         let mut names = Vec::with_capacity(header.len());
-        for (col, raw) in header.iter().enumerate() {
-            let name = field_name(raw, col)?;
+        for (col, name) in header_names(header)?.into_iter().enumerate() {
             if name.is_empty() {
                 continue;
             }
