@@ -4,14 +4,11 @@
 use std::io::{Read, Write};
 use std::sync::mpsc::{self, SyncSender};
 
-use crate::csv_io::{self, RowWriter, read_error};
-use crate::dynamics::Dynamics;
+use crate::drive::{Dynamics, Kinematics};
 use crate::error::{Error, Result};
-use crate::kinematics::Kinematics;
-use crate::robot::Robot;
-use crate::state::{PathOptions, State, StateBuilder};
-use crate::trajectory::Layout;
-use crate::wheel::Convention;
+use crate::io::{CsvIn, RowWriter};
+use crate::model::{Convention, Robot};
+use crate::path::{Layout, PathOptions, State, StateBuilder};
 
 /// Columns written by `--emit state`, after `t`.
 pub const STATE_COLUMNS: [&str; 9] = ["x", "y", "phi", "dx", "dy", "dphi", "ddx", "ddy", "ddphi"];
@@ -65,7 +62,7 @@ impl Converter {
     /// Prepares `robot` for conversions with `options`.
     pub fn new(robot: &Robot, options: Options) -> Self {
         let kinematics = Kinematics::new(robot, options.convention);
-        let dynamics = Dynamics::new(robot, &kinematics, options.convention);
+        let dynamics = Dynamics::new(robot, options.convention);
         let mut columns = vec!["t".to_string()];
         if options.emit_state {
             columns.extend(STATE_COLUMNS.iter().map(|c| c.to_string()));
@@ -203,12 +200,16 @@ impl Converter {
         two_threads: bool,
         emit: &mut dyn FnMut(&State, u64) -> Result<()>,
     ) -> Result<()> {
-        let mut reader = csv_io::reader(input, self.options.delimiter);
-        let header = reader.byte_headers().map_err(read_error)?.clone();
-        let layout = Layout::from_header(&header)?;
+        let mut reader = CsvIn::new(input, self.options.delimiter)?;
+        let layout = Layout::from_header(reader.names())?;
         let path = self.options.path;
         if !two_threads {
-            return read_states(&mut reader, &layout, path, emit);
+            return read_states(&mut reader, &layout, path, &mut |states| {
+                for (s, line) in states {
+                    emit(s, *line)?;
+                }
+                Ok(true)
+            });
         }
         std::thread::scope(|scope| -> Result<()> {
             let (tx, rx) = mpsc::sync_channel(BATCHES_AHEAD);
@@ -228,22 +229,26 @@ impl Converter {
     }
 }
 
-/// Reads, parses and differentiates every row, handing each state with the line of its
-/// sample to `emit`.
+/// A consumer of ready states (each with its sample's line); false stops the reading.
+type Take<'a> = dyn FnMut(&[(State, u64)]) -> Result<bool> + 'a;
+
+/// Reads, parses and differentiates every row, handing the states as they become ready
+/// (each with the line of its sample) to `take`, which returns false to stop early.
 fn read_states<R: Read>(
-    reader: &mut csv::Reader<R>,
+    reader: &mut CsvIn<R>,
     layout: &Layout,
     path: PathOptions,
-    emit: &mut dyn FnMut(&State, u64) -> Result<()>,
+    take: &mut Take<'_>,
 ) -> Result<()> {
     let mut builder = StateBuilder::new(layout.form, path);
     let mut record = csv::ByteRecord::new();
-    while reader.read_byte_record(&mut record).map_err(read_error)? {
-        let line = record.position().map_or(0, |p| p.line());
+    while let Some(line) = reader.next_record(&mut record)? {
         let sample = layout.parse(&record, line)?;
-        builder.push(sample, line, emit)?;
+        if !take(builder.push(sample, line)?)? {
+            return Ok(());
+        }
     }
-    builder.finish(emit).map(|_| ())
+    take(builder.finish()?).map(|_| ())
 }
 
 /// States per batch handed from the reading thread to the converting one.
@@ -256,28 +261,22 @@ type Batch = Result<Vec<(State, u64)>>;
 /// [`read_states`] on the reading thread: states go out in batches, then the first error
 /// (after the states before it). Stops early when the receiver hangs up.
 fn send_states<R: Read>(
-    mut reader: csv::Reader<R>,
+    mut reader: CsvIn<R>,
     layout: Layout,
     path: PathOptions,
     tx: SyncSender<Batch>,
 ) {
     let capacity = BATCH + path.stencil.window();
     let mut batch = Vec::with_capacity(capacity);
-    let mut hung_up = false;
-    let result = read_states(&mut reader, &layout, path, &mut |s, line| {
-        batch.push((*s, line));
+    let result = read_states(&mut reader, &layout, path, &mut |states| {
+        batch.extend_from_slice(states);
         if batch.len() >= BATCH {
             let full = std::mem::replace(&mut batch, Vec::with_capacity(capacity));
-            if tx.send(Ok(full)).is_err() {
-                hung_up = true;
-                return Err(Error::Options("the converting thread stopped".into()));
-            }
+            // A failed send: the converting thread stopped (its own error, or a closed pipe).
+            return Ok(tx.send(Ok(full)).is_ok());
         }
-        Ok(())
+        Ok(true)
     });
-    if hung_up {
-        return;
-    }
     if tx.send(Ok(batch)).is_ok()
         && let Err(e) = result
     {

@@ -1,63 +1,152 @@
 //! The library's one error type.
 //!
-//! Every variant carries what its message needs to say *where* and *what*: the key path of a
-//! robot file, or the line and column of a trajectory. The file name itself is added by the
+//! Every variant carries what its message needs to say *where* and *what*: the wheel and key
+//! of a robot file, or the line and column of a CSV file. The file name itself is added by the
 //! caller (the binary wraps these errors in a context naming the file), so a message reads
 //! `trajectory.csv: line 43, column 'x': "1.2.3" is not a number`.
+//!
+//! [`Error::is_bad_input`] sorts every variant into the user's input (exit status 2) or a
+//! failure of the system (exit status 1); the binary maps exit statuses from that alone.
 
+use std::fmt;
 use std::io;
 
 /// Result alias used throughout the library.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// A wheel of a robot file: its 0-based index and its name, as a key path shows them.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct WheelRef {
+    /// 0-based index in `wheels`.
+    pub index: usize,
+    /// The wheel's name (given, or the default "1".."N"); `None` where the name itself is bad.
+    pub name: Option<String>,
+}
+
+/// A key of a robot file: top-level, or of one wheel (`wheels[2] ('rear').radius`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct KeyPath {
+    /// The wheel the key belongs to, if any.
+    pub wheel: Option<WheelRef>,
+    /// The key, possibly dotted (`motor.gear_ratio`).
+    pub key: String,
+}
+
+impl KeyPath {
+    /// A top-level key.
+    pub fn top(key: impl Into<String>) -> Self {
+        KeyPath {
+            wheel: None,
+            key: key.into(),
+        }
+    }
+
+    /// A key of wheel `index` whose name is not known (or is the problem).
+    pub fn unnamed_wheel(index: usize, key: impl Into<String>) -> Self {
+        KeyPath {
+            wheel: Some(WheelRef { index, name: None }),
+            key: key.into(),
+        }
+    }
+
+    /// A key of wheel `index` named `name`.
+    pub fn wheel(index: usize, name: &str, key: impl Into<String>) -> Self {
+        KeyPath {
+            wheel: Some(WheelRef {
+                index,
+                name: Some(name.to_string()),
+            }),
+            key: key.into(),
+        }
+    }
+}
+
+impl fmt::Display for KeyPath {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.wheel {
+            None => write!(f, "{}", self.key),
+            Some(WheelRef {
+                index,
+                name: Some(name),
+            }) => write!(f, "wheels[{index}] ('{name}').{}", self.key),
+            Some(WheelRef { index, name: None }) => write!(f, "wheels[{index}].{}", self.key),
+        }
+    }
+}
+
 /// What went wrong, and where.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The robot file is not valid YAML, or does not have the expected shape (unknown,
-    /// missing or mistyped keys). The message is serde_yaml's, which names the key path and
-    /// the line.
-    #[error("{0}")]
-    Yaml(String),
+    /// missing or mistyped keys). The message is serde_yaml's, which names the key path.
+    #[error("{message}")]
+    Yaml {
+        /// serde_yaml's message (it includes the location when it has one).
+        message: String,
+        /// 1-based line of the problem, when known.
+        line: Option<usize>,
+        /// 1-based column of the problem, when known.
+        column: Option<usize>,
+    },
 
-    /// A key of the robot file has a bad value, or does not belong to the chosen model.
+    /// A key of the robot file has a bad value, is missing, or does not belong to the model.
     #[error("{key}: {problem}")]
     Key {
-        /// Key path, e.g. `wheels[2] ('rear').radius`.
-        key: String,
+        /// Where: the wheel, if any, and the key.
+        key: KeyPath,
         /// What is wrong with it.
         problem: String,
     },
 
     /// The robot loads but cannot follow an arbitrary path (document section 3).
-    #[error("unusable robot: {0}")]
-    Unusable(String),
+    #[error("unusable robot: {reason}")]
+    Unusable {
+        /// Which condition of the criterion fails.
+        reason: String,
+    },
 
-    /// The trajectory has no header row at all.
+    /// A CSV file has no header row at all.
     #[error("empty file: expected a header row")]
     Empty,
 
-    /// The header row does not describe a known trajectory form.
-    #[error("line 1 (header): {0}")]
-    Header(String),
+    /// The header row does not have the columns a command needs.
+    #[error("line 1 (header): {problem}")]
+    Header {
+        /// What is missing or repeated.
+        problem: String,
+    },
 
-    /// One cell of the trajectory is bad.
+    /// One cell of a CSV file is bad.
     #[error("line {line}, column '{column}': {problem}")]
     Cell {
-        /// 1-based line, the header being line 1.
+        /// Physical 1-based line, the header being line 1.
         line: u64,
         /// Column name from the header.
         column: String,
+        /// The cell as written (lossy UTF-8, trimmed).
+        value: String,
         /// What is wrong, with the offending value quoted.
         problem: String,
     },
 
-    /// A whole row of the trajectory is bad, or a value computed from it is not finite.
+    /// A whole row is bad, or a value computed from it is not finite.
     #[error("line {line}: {problem}")]
     Row {
-        /// 1-based line, the header being line 1.
+        /// Physical 1-based line, the header being line 1.
         line: u64,
         /// What is wrong.
         problem: String,
+    },
+
+    /// The least-squares derivative fit over the window around a sample is singular.
+    #[error(
+        "line {line}: the derivative window of {window} samples around this sample cannot be fitted (times too close together?)"
+    )]
+    Derivative {
+        /// Line of the sample.
+        line: u64,
+        /// Window size W.
+        window: usize,
     },
 
     /// The trajectory is too short for the derivative stencil.
@@ -69,9 +158,32 @@ pub enum Error {
         needed: usize,
     },
 
-    /// Options that contradict each other or are out of range.
-    #[error("{0}")]
-    Options(String),
+    /// An option (of the library's options structs) is out of range or contradicts another.
+    #[error("{option} {problem}")]
+    Option {
+        /// The option as the command line spells it, e.g. `--window`.
+        option: &'static str,
+        /// What is wrong.
+        problem: String,
+    },
+
+    /// A computation that is not the user's input failed (drawing a plot).
+    #[error("{what}: {problem}")]
+    Internal {
+        /// What was being done.
+        what: &'static str,
+        /// What went wrong.
+        problem: String,
+    },
+
+    /// An error in one of two files read side by side (`diff`).
+    #[error("{which} file: {source}")]
+    InFile {
+        /// Which of the two: `expected` or `actual`.
+        which: &'static str,
+        /// The error in it.
+        source: Box<Error>,
+    },
 
     /// Reading or writing failed.
     #[error(transparent)]
@@ -82,20 +194,38 @@ impl Error {
     /// True when the error is the user's input (exit status 2), false for failures of the
     /// system such as I/O (exit status 1).
     pub fn is_bad_input(&self) -> bool {
-        !matches!(self, Error::Io(_))
+        match self {
+            Error::Io(_) | Error::Internal { .. } => false,
+            Error::InFile { source, .. } => source.is_bad_input(),
+            _ => true,
+        }
     }
 
     /// The I/O error inside, if this is one.
     pub fn io_error(&self) -> Option<&io::Error> {
         match self {
             Error::Io(e) => Some(e),
+            Error::InFile { source, .. } => source.io_error(),
             _ => None,
         }
     }
 
-    pub(crate) fn key(key: impl Into<String>, problem: impl Into<String>) -> Self {
+    pub(crate) fn key(key: KeyPath, problem: impl Into<String>) -> Self {
         Error::Key {
-            key: key.into(),
+            key,
+            problem: problem.into(),
+        }
+    }
+
+    pub(crate) fn header(problem: impl Into<String>) -> Self {
+        Error::Header {
+            problem: problem.into(),
+        }
+    }
+
+    pub(crate) fn option(option: &'static str, problem: impl Into<String>) -> Self {
+        Error::Option {
+            option,
             problem: problem.into(),
         }
     }

@@ -3,10 +3,16 @@
 //! Turns a planned path of an omnidirectional mobile robot into the commands its wheels need:
 //! per-wheel angular velocity ω_i and torque T_i, sample by sample.
 //!
-//! The data flow follows the modules: a robot file ([`robot_file`]) becomes a [`Robot`] of
-//! general [`Wheel`]s; CSV rows ([`trajectory`]) become samples, samples become states
-//! ([`state`], with [`derivative`]), states become wheel commands ([`kinematics`],
-//! [`dynamics`]), and those become CSV rows again ([`csv_io`]). [`Converter`] ties it together.
+//! The data flow follows the modules:
+//!
+//! ```text
+//! robot file ──model::spec──▶ RobotSpec ──model::build──▶ Robot (wheels, J₀, A₀⁺, once)
+//! CSV rows ──io::csv_in──▶ path::trajectory (samples) ──path::state──▶ states (x, ẋ, ẍ)
+//! states ──drive::kinematics / drive::dynamics──▶ ω_i, T_i ──io::csv_out──▶ CSV rows
+//! ```
+//!
+//! [`Converter`] ties it together; [`tools`] holds what goes beyond the document (odometry,
+//! the limit check, sample paths, golden-file comparison, plots).
 //!
 //! ```
 //! use omnidrive::{Converter, Options, Robot};
@@ -31,27 +37,16 @@
 //! # Ok::<(), omnidrive::Error>(())
 //! ```
 
-pub mod check;
-pub mod compare;
 pub mod convert;
-pub mod csv_io;
-pub mod derivative;
-pub mod dynamics;
+pub mod drive;
 pub mod error;
-pub mod generate;
-pub mod kinematics;
-pub mod limits;
-pub mod odometry;
-pub mod plot;
-pub mod robot;
-pub mod robot_file;
-pub mod state;
-pub mod trajectory;
-pub mod wheel;
+pub mod frame;
+pub mod io;
+pub mod model;
+pub mod path;
+pub mod tools;
 
 pub use convert::{Converter, Options, Summary};
-pub use derivative::Stencil;
 pub use error::{Error, Result};
-pub use robot::Robot;
-pub use state::{PathOptions, State};
-pub use wheel::{Convention, Wheel};
+pub use model::{Convention, ModelKind, Robot, Wheel};
+pub use path::{PathOptions, State, Stencil};

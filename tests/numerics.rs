@@ -6,7 +6,7 @@ mod common;
 use std::f64::consts::{PI, TAU};
 
 use common::parse_csv;
-use omnidrive::state::Unwrapper;
+use omnidrive::path::integrate::Unwrapper;
 use omnidrive::{Converter, Options, PathOptions, Robot, Stencil};
 use proptest::prelude::*;
 

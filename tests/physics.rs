@@ -7,8 +7,8 @@ mod common;
 use std::f64::consts::PI;
 
 use common::*;
-use omnidrive::dynamics::Dynamics;
-use omnidrive::kinematics::Kinematics;
+use omnidrive::drive::Dynamics;
+use omnidrive::drive::Kinematics;
 use omnidrive::{Convention, Converter, Options, Robot, State};
 use proptest::prelude::*;
 
@@ -72,7 +72,7 @@ proptest! {
     ) {
         let Some(robot) = load(&wheels, Some((mass, inertia, 0.0))) else { return Ok(()) };
         let kin = Kinematics::new(&robot, Convention::Corrected);
-        let dynamics = Dynamics::new(&robot, &kin, Convention::Corrected).unwrap();
+        let dynamics = Dynamics::new(&robot, Convention::Corrected).unwrap();
         let n = wheels.len();
         let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
         kin.wheel_speeds(phi, vel, &mut omega);

@@ -29,19 +29,22 @@ impl Stencil {
     /// A validated rule.
     pub fn new(window: usize, order: usize) -> Result<Self> {
         if window.is_multiple_of(2) {
-            return Err(Error::Options(format!(
-                "--window must be odd, got {window}"
-            )));
+            return Err(Error::option(
+                "--window",
+                format!("must be odd, got {window}"),
+            ));
         }
         if order < 2 {
-            return Err(Error::Options(format!(
-                "--order must be at least 2 (accelerations need a second derivative), got {order}"
-            )));
+            return Err(Error::option(
+                "--order",
+                format!("must be at least 2 (accelerations need a second derivative), got {order}"),
+            ));
         }
         if order >= window {
-            return Err(Error::Options(format!(
-                "--order ({order}) must be less than --window ({window})"
-            )));
+            return Err(Error::option(
+                "--order",
+                format!("({order}) must be less than --window ({window})"),
+            ));
         }
         Ok(Stencil { window, order })
     }
@@ -57,13 +60,21 @@ impl Stencil {
     }
 
     /// Weights of the first and second derivative at `times[at]`, over all of `times`
-    /// (which holds exactly `window` strictly increasing times).
-    pub fn weights(&self, times: &[f64], at: usize, d1: &mut [f64], d2: &mut [f64]) {
+    /// (which holds exactly `window` strictly increasing times). Fails, writing nothing
+    /// useful, when the least-squares fit is singular or its weights are not finite.
+    pub fn weights(
+        &self,
+        times: &[f64],
+        at: usize,
+        d1: &mut [f64],
+        d2: &mut [f64],
+    ) -> Result<(), Singular> {
         debug_assert_eq!(times.len(), self.window);
         if self.window == 3 {
             three_point(times, at, d1, d2);
+            Ok(())
         } else {
-            least_squares(times, at, self.order, d1, d2);
+            least_squares(times, at, self.order, d1, d2)
         }
     }
 }
@@ -98,22 +109,42 @@ fn three_point(t: &[f64], at: usize, d1: &mut [f64], d2: &mut [f64]) {
     ]);
 }
 
+/// The least-squares fit of a window is singular: its times are too close to tell apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Singular;
+
 /// Least-squares polynomial of degree `order` over all of `t`, differentiated at `t[at]`.
-fn least_squares(t: &[f64], at: usize, order: usize, d1: &mut [f64], d2: &mut [f64]) {
+fn least_squares(
+    t: &[f64],
+    at: usize,
+    order: usize,
+    d1: &mut [f64],
+    d2: &mut [f64],
+) -> Result<(), Singular> {
     let w = t.len();
     // Local, scaled abscissae keep the Vandermonde matrix well conditioned.
     let h = (t[w - 1] - t[0]) / (w - 1) as f64;
     let v = DMatrix::from_fn(w, order + 1, |j, m| ((t[j] - t[at]) / h).powi(m as i32));
-    let qr = v.qr();
+    let qr = v.clone().qr();
     let r = qr.r();
+    // R_kk is the part of column k that the earlier columns do not explain: when it is a
+    // rounding error's worth of the column, the fit cannot tell the times apart.
+    for k in 0..=order {
+        if r[(k, k)].abs() <= 1e-12 * v.column(k).norm() {
+            return Err(Singular);
+        }
+    }
     let q = qr.q();
     // V⁺ = R⁻¹·Qᵀ; rows 1 and 2 give the coefficients of τ and τ².
-    let pinv = r
-        .solve_upper_triangular(&q.transpose())
-        .unwrap_or_else(|| DMatrix::zeros(order + 1, w));
+    let pinv = r.solve_upper_triangular(&q.transpose()).ok_or(Singular)?;
     for j in 0..w {
         d1[j] = pinv[(1, j)] / h;
         d2[j] = 2.0 * pinv[(2, j)] / (h * h);
+    }
+    if d1.iter().chain(d2.iter()).all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(Singular)
     }
 }
 
@@ -131,7 +162,7 @@ mod tests {
         for at in 0..3 {
             let (mut a1, mut a2, mut b1, mut b2) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
             three_point(&t, at, &mut a1, &mut a2);
-            least_squares(&t, at, 2, &mut b1, &mut b2);
+            least_squares(&t, at, 2, &mut b1, &mut b2).unwrap();
             for j in 0..3 {
                 assert!((a1[j] - b1[j]).abs() < 1e-9 * a1[j].abs().max(1.0));
                 assert!((a2[j] - b2[j]).abs() < 1e-9 * a2[j].abs().max(1.0));
@@ -151,11 +182,26 @@ mod tests {
         let stencil = Stencil::new(7, 3).unwrap();
         let (mut d1, mut d2) = ([0.0; 7], [0.0; 7]);
         for at in 0..7 {
-            stencil.weights(&t, at, &mut d1, &mut d2);
+            stencil.weights(&t, at, &mut d1, &mut d2).unwrap();
             let x = t[at];
             assert!((apply(&d1, &f) - (-2.0 + 6.0 * x - 1.5 * x * x)).abs() < 1e-9);
             assert!((apply(&d2, &f) - (6.0 - 3.0 * x)).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn a_singular_fit_is_an_error_not_zero_weights() {
+        // Four times within a few ulps and one far away: a cubic cannot be fitted.
+        let t = [
+            1.0,
+            1.0 + f64::EPSILON,
+            1.0 + 2.0 * f64::EPSILON,
+            1.0 + 3.0 * f64::EPSILON,
+            2.0,
+        ];
+        let (mut d1, mut d2) = ([0.0; 5], [0.0; 5]);
+        let stencil = Stencil::new(5, 3).unwrap();
+        assert_eq!(stencil.weights(&t, 2, &mut d1, &mut d2), Err(Singular));
     }
 
     #[test]

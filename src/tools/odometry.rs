@@ -8,15 +8,11 @@
 
 use std::io::{Read, Write};
 
-use nalgebra::DMatrix;
-
-use crate::csv_io::{self, RowWriter, read_error};
+use crate::drive::Kinematics;
 use crate::error::{Error, Result};
-use crate::kinematics::Kinematics;
-use crate::robot::Robot;
-use crate::state::{Integrator, check_increasing};
-use crate::trajectory::{header_names, parse_cell};
-use crate::wheel::Convention;
+use crate::io::{CsvIn, RowWriter, parse_cell};
+use crate::model::{Convention, Robot};
+use crate::path::integrate::{Integrator, check_increasing};
 
 /// Output columns.
 pub const COLUMNS: [&str; 8] = ["t", "x", "y", "phi", "dx", "dy", "dphi", "slip"];
@@ -32,14 +28,9 @@ pub struct Odometry {
 impl Odometry {
     /// Prepares `robot` (corrected convention).
     pub fn new(robot: &Robot) -> Self {
-        let j0 = robot.jacobian(Convention::Corrected);
-        let p = j0
-            .pseudo_inverse(0.0)
-            .unwrap_or_else(|_| DMatrix::zeros(3, robot.wheels.len()));
-        let row = |i: usize| p.row(i).iter().copied().collect::<Vec<f64>>();
         Odometry {
             kinematics: Kinematics::new(robot, Convention::Corrected),
-            pinv: [row(0), row(1), row(2)],
+            pinv: robot.matrices(Convention::Corrected).j0_pinv.clone(),
             names: robot
                 .wheels
                 .iter()
@@ -71,21 +62,14 @@ impl Odometry {
         start: [f64; 3],
         delimiter: u8,
     ) -> Result<u64> {
-        let mut reader = csv_io::reader(input, delimiter);
-        let header = reader.byte_headers().map_err(read_error)?.clone();
-        let names = header_names(&header)?;
+        let mut reader = CsvIn::new(input, delimiter)?;
         let find = |wanted: &str| -> Result<usize> {
-            let mut hits = names.iter().enumerate().filter(|(_, n)| **n == wanted);
-            match (hits.next(), hits.next()) {
-                (Some((i, _)), None) => Ok(i),
-                (Some(_), Some(_)) => {
-                    Err(Error::Header(format!("column '{wanted}' appears twice")))
-                }
-                _ => Err(Error::Header(format!(
+            reader.find(wanted).ok_or_else(|| {
+                Error::header(format!(
                     "missing column '{wanted}' (odometry needs t and omega_<name> for every wheel: {})",
                     self.names.join(", ")
-                ))),
-            }
+                ))
+            })
         };
         let t_col = find("t")?;
         let omega_cols: Vec<usize> = self.names.iter().map(|n| find(n)).collect::<Result<_>>()?;
@@ -98,8 +82,7 @@ impl Odometry {
         let mut previous: Option<(f64, u64)> = None;
         let mut record = csv::ByteRecord::new();
         let mut rows = 0;
-        while reader.read_byte_record(&mut record).map_err(read_error)? {
-            let line = record.position().map_or(0, |p| p.line());
+        while let Some(line) = reader.next_record(&mut record)? {
             let t = parse_cell(&record[t_col], line, "t")?;
             for (o, (&c, name)) in omega.iter_mut().zip(omega_cols.iter().zip(&self.names)) {
                 *o = parse_cell(&record[c], line, name)?;

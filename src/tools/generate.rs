@@ -8,7 +8,7 @@
 use std::f64::consts::TAU;
 
 use crate::error::{Error, Result};
-use crate::state::Unwrapper;
+use crate::path::integrate::Unwrapper;
 
 /// The shapes `gen` knows.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,12 +54,12 @@ pub fn quintic(tau: f64) -> f64 {
 impl PathSpec {
     /// Checks the numbers and returns the number of samples.
     pub fn samples(&self) -> Result<u64> {
-        let bad = |what: &str| Err(Error::Options(what.to_string()));
+        let bad = |option: &'static str, what: &str| Err(Error::option(option, what));
         if !(self.duration.is_finite() && self.duration > 0.0) {
-            return bad("--duration must be a positive number of seconds");
+            return bad("--duration", "must be a positive number of seconds");
         }
         if !(self.rate.is_finite() && self.rate > 0.0) {
-            return bad("--rate must be a positive number of samples per second");
+            return bad("--rate", "must be a positive number of samples per second");
         }
         let size = match self.shape {
             Shape::Line { length } => length,
@@ -67,11 +67,19 @@ impl PathSpec {
             Shape::Spin { turns } => turns,
         };
         if !size.is_finite() {
-            return bad("the size (--length, --radius, --turns) must be a finite number");
+            let option = match self.shape {
+                Shape::Line { .. } => "--length",
+                Shape::Circle { .. } | Shape::Lemniscate { .. } => "--radius",
+                Shape::Spin { .. } => "--turns",
+            };
+            return bad(option, "must be a finite number");
         }
         let intervals = (self.duration * self.rate).round();
         if !(2.0..=1e9).contains(&intervals) {
-            return bad("duration·rate must give between 3 and 10⁹ + 1 samples");
+            return bad(
+                "--rate",
+                "times --duration must give between 3 and 10⁹ + 1 samples",
+            );
         }
         Ok(intervals as u64 + 1)
     }

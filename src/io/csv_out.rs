@@ -6,38 +6,7 @@
 //! `e+` for positive exponents, which is mended to ryu's `e` so the output does not depend on
 //! the formatter.
 
-use std::io::{self, Read, Write};
-
-use crate::error::Error;
-
-/// A reader of a CSV file with a header row, as every command of the crate reads one: strict
-/// row lengths, 64 KiB buffer.
-pub fn reader<R: Read>(input: R, delimiter: u8) -> csv::Reader<R> {
-    csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(false)
-        .delimiter(delimiter)
-        .buffer_capacity(1 << 16)
-        .from_reader(input)
-}
-
-/// The crate's error for a failed CSV read: I/O stays I/O, anything else names the line.
-pub fn read_error(e: csv::Error) -> Error {
-    let line = e.position().map_or(0, |p| p.line());
-    match e.into_kind() {
-        csv::ErrorKind::Io(io) => Error::Io(io),
-        csv::ErrorKind::UnequalLengths {
-            expected_len, len, ..
-        } => Error::Row {
-            line,
-            problem: format!("{len} fields, but the header has {expected_len}"),
-        },
-        other => Error::Row {
-            line,
-            problem: format!("not a readable CSV row: {other:?}"),
-        },
-    }
-}
+use std::io::{self, Write};
 
 /// Bytes gathered before they are handed to the underlying writer.
 const BLOCK: usize = 1 << 16;

@@ -7,15 +7,13 @@
 //! k ≥ |ω_i| / max_speed_i and |I_i/k² + R_i| ≤ max_torque_i, i.e.
 //! k ≥ √(|I_i| / (max_torque_i − sign(I_i)·R_i)); no k helps when |R_i| > max_torque_i.
 
-use std::fmt;
 use std::io::Read;
 
 use serde::Serialize;
 
-use crate::check::name_width;
 use crate::convert::Converter;
 use crate::error::Result;
-use crate::robot::Robot;
+use crate::model::Robot;
 
 /// Peaks and limits of one wheel.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -113,49 +111,6 @@ pub fn check_limits<R: Read + Send>(
         samples,
         wheels,
     })
-}
-
-impl fmt::Display for LimitReport {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let opt = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
-        let width = name_width(self.wheels.iter().map(|w| w.name.as_str()));
-        writeln!(
-            f,
-            "{:<width$}  {:>12} {:>8} {:>10}  {:>12} {:>8} {:>10}  {:>6}",
-            "wheel", "peak |ω|", "at t", "max_speed", "peak |T|", "at t", "max_torque", "ok"
-        )?;
-        for w in &self.wheels {
-            writeln!(
-                f,
-                "{:<width$}  {:>12.4} {:>8.3} {:>10}  {:>12} {:>8} {:>10}  {:>6}",
-                w.name,
-                w.peak_speed,
-                w.peak_speed_t,
-                opt(w.max_speed, 3),
-                opt(w.peak_torque, 4),
-                opt(w.peak_torque_t, 3),
-                opt(w.max_torque, 3),
-                if w.within_limits { "yes" } else { "NO" }
-            )?;
-        }
-        let verdict = if self.within_limits {
-            "every wheel within its limits"
-        } else {
-            "a limit is exceeded"
-        };
-        writeln!(f, "{} samples: {verdict}", self.samples)?;
-        match self.slowdown {
-            Some(k) if k > 1.0 => writeln!(
-                f,
-                "slowdown: run the path {k:.6} times slower (t → {k:.6}·t) to stay within every limit"
-            ),
-            Some(_) => writeln!(f, "slowdown: 1 (no slowdown needed)"),
-            None => writeln!(
-                f,
-                "slowdown: none helps — rolling resistance alone exceeds a torque limit"
-            ),
-        }
-    }
 }
 
 /// The least k ≥ 1 (or ∞) with |inertial/k² + rolling| ≤ limit.

@@ -3,8 +3,8 @@
 //! J(φ) = J₀ · diag(Rot(−φ), 1), so J₀ is built once per robot and each sample only rotates
 //! the world-frame velocity into the body frame (one sin/cos pair) and takes N dot products.
 
-use crate::robot::Robot;
-use crate::wheel::Convention;
+pub use crate::frame::{to_body, to_world};
+use crate::model::{Convention, Robot};
 
 /// J₀ of a robot, row by row.
 #[derive(Debug, Clone, PartialEq)]
@@ -12,23 +12,11 @@ pub struct Kinematics {
     rows: Vec<[f64; 3]>,
 }
 
-/// Rotates a world-frame vector into the body frame at heading φ, given (sin φ, cos φ).
-#[inline]
-pub fn to_body((s, c): (f64, f64), v: [f64; 2]) -> [f64; 2] {
-    [c * v[0] + s * v[1], -s * v[0] + c * v[1]]
-}
-
-/// Rotates a body-frame vector into the world frame at heading φ, given (sin φ, cos φ).
-#[inline]
-pub fn to_world((s, c): (f64, f64), v: [f64; 2]) -> [f64; 2] {
-    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
-}
-
 impl Kinematics {
-    /// Builds J₀ for `robot`.
+    /// J₀ of `robot` under `convention` (the robot built it when it was loaded).
     pub fn new(robot: &Robot, convention: Convention) -> Self {
         Kinematics {
-            rows: robot.wheels.iter().map(|w| w.row(convention)).collect(),
+            rows: robot.matrices(convention).j0.clone(),
         }
     }
 

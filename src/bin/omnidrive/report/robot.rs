@@ -1,39 +1,33 @@
-//! `omnidrive check`: what a person needs to see to trust a robot file before trusting any
-//! number computed from it.
+//! `omnidrive check` without a trajectory: what a person needs to see to trust a robot file
+//! before trusting any number computed from it.
 
 use std::fmt;
 
-use crate::kinematics::Kinematics;
-use crate::robot::{Conditioning, Robot};
-use crate::robot_file::ModelName;
-use crate::wheel::Convention;
+use omnidrive::Convention;
+use omnidrive::model::{Conditioning, Robot};
+
+use super::name_width;
 
 /// A printable summary of a validated robot.
-pub struct Report<'a> {
+pub struct RobotReport<'a> {
     robot: &'a Robot,
     conditioning: Conditioning,
-    kinematics: Kinematics,
 }
 
-impl<'a> Report<'a> {
+impl<'a> RobotReport<'a> {
     /// The report for `robot`.
     pub fn new(robot: &'a Robot) -> Self {
-        Report {
+        RobotReport {
             robot,
             conditioning: robot.conditioning(),
-            kinematics: Kinematics::new(robot, Convention::Corrected),
         }
     }
 }
 
-impl fmt::Display for Report<'_> {
+impl fmt::Display for RobotReport<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let r = self.robot;
-        let model = match r.model {
-            ModelName::Omni => "omni",
-            ModelName::Roller => "roller",
-            ModelName::General => "general",
-        };
+        let model = r.model.name();
         writeln!(
             f,
             "robot {}: model {model}, {} wheels",
@@ -96,7 +90,7 @@ impl fmt::Display for Report<'_> {
             "{:<width$}  {:>14}  {:>14}  {:>16}",
             "wheel", "+x 1 m/s fwd", "+y 1 m/s left", "+phi 1 rad/s ccw"
         )?;
-        for (w, row) in r.wheels.iter().zip(self.kinematics.rows()) {
+        for (w, row) in r.wheels.iter().zip(&r.matrices(Convention::Corrected).j0) {
             writeln!(
                 f,
                 "{:<width$}  {:>14.4}  {:>14.4}  {:>16.4}",
@@ -105,11 +99,6 @@ impl fmt::Display for Report<'_> {
         }
         Ok(())
     }
-}
-
-/// Width of a table's name column: the longest name, at least "wheel".
-pub(crate) fn name_width<'a>(names: impl Iterator<Item = &'a str>) -> usize {
-    names.map(str::len).max().unwrap_or(0).max("wheel".len())
 }
 
 /// An angle in degrees folded into (−180, 180].

@@ -1,12 +1,9 @@
-//! Command-line arguments, in two stages: clap parses [`Cli`], then [`ConvertArgs::config`]
-//! checks it into a plain [`ConvertConfig`] that nothing below `main` needs clap to read.
+//! Command-line arguments as clap parses them: the only module that knows clap. `config`
+//! checks them into plain per-command configs.
 
 use std::path::PathBuf;
 
-use anyhow::{Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-
-use omnidrive::{Convention, Options, PathOptions, Stencil};
 
 /// Turn a planned path of an omnidirectional robot into wheel speeds and torques.
 ///
@@ -174,48 +171,6 @@ pub struct PathArgs {
     pub as_printed: bool,
 }
 
-impl PathArgs {
-    /// The conversion options these arguments describe.
-    pub fn options(&self) -> Result<Options> {
-        let stencil = Stencil::new(self.window, self.order)?;
-        let heading_scale = match self.heading_unit {
-            HeadingUnit::Rad => 1.0,
-            HeadingUnit::Deg => 1f64.to_radians(),
-        };
-        Ok(Options {
-            path: PathOptions {
-                stencil,
-                start: parse_start(self.start.as_deref(), self.heading_unit)?,
-                heading_scale,
-                unwrap: !self.no_unwrap,
-            },
-            convention: if self.as_printed {
-                Convention::AsPrinted
-            } else {
-                Convention::Corrected
-            },
-            ..Options::default()
-        })
-    }
-}
-
-/// Parses `--start X,Y,PHI`, PHI in `unit`, into metres and radians.
-pub fn parse_start(text: Option<&str>, unit: HeadingUnit) -> Result<[f64; 3]> {
-    let Some(text) = text else {
-        return Ok([0.0; 3]);
-    };
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    let nums: Vec<f64> = parts.iter().filter_map(|p| p.parse().ok()).collect();
-    if parts.len() != 3 || nums.len() != 3 || nums.iter().any(|v| !v.is_finite()) {
-        bail!("--start: expected three finite numbers X,Y,PHI, got \"{text}\"");
-    }
-    let phi = match unit {
-        HeadingUnit::Rad => nums[2],
-        HeadingUnit::Deg => nums[2].to_radians(),
-    };
-    Ok([nums[0], nums[1], phi])
-}
-
 /// Arguments of `omnidrive diff`.
 #[derive(Debug, Args)]
 pub struct DiffArgs {
@@ -346,154 +301,6 @@ pub struct GenArgs {
     pub output: Option<PathBuf>,
 }
 
-/// Where data comes from or goes to.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Stream {
-    Std,
-    File(PathBuf),
-}
-
-impl Stream {
-    pub fn from_arg(arg: &Option<PathBuf>) -> Stream {
-        match arg {
-            Some(p) if p.as_os_str() != "-" => Stream::File(p.clone()),
-            _ => Stream::Std,
-        }
-    }
-
-    /// Name for messages.
-    pub fn name(&self) -> String {
-        match self {
-            Stream::Std => "<stdin>".into(),
-            Stream::File(p) => p.display().to_string(),
-        }
-    }
-}
-
-/// One file to convert and where its result goes.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Job {
-    pub input: Stream,
-    pub output: Stream,
-}
-
-/// A checked `convert` invocation.
-#[derive(Debug)]
-pub struct ConvertConfig {
-    pub robot: PathBuf,
-    pub jobs: Vec<Job>,
-    /// Conversions at once, ≥ 1.
-    pub threads: usize,
-    /// The folder of a batch, created if needed.
-    pub out_dir: Option<PathBuf>,
-    pub quiet: bool,
-    /// An explicit `--delimiter`.
-    pub delimiter: Option<u8>,
-    pub options: Options,
-}
-
-/// Parses a `--delimiter` value.
-pub fn parse_delimiter(text: &str) -> Result<u8> {
-    let d = match text {
-        "tab" | "\\t" | "\t" => b'\t',
-        t if t.len() == 1 && t.is_ascii() => t.as_bytes()[0],
-        _ => bail!("--delimiter: expected one ASCII character or `tab`, got \"{text}\""),
-    };
-    if d.is_ascii_alphanumeric() || b".+-\"\n\r".contains(&d) {
-        bail!(
-            "--delimiter: '{}' can appear inside numbers or quotes",
-            d as char
-        );
-    }
-    Ok(d)
-}
-
-/// The delimiter for a stream: the explicit one; else, for a file, tab for `.tsv` and `,`
-/// otherwise; for standard input or output, `std_default`.
-pub fn delimiter_for(stream: &Stream, explicit: Option<u8>, std_default: u8) -> u8 {
-    explicit.unwrap_or(match stream {
-        Stream::File(p) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("tsv")) => b'\t',
-        Stream::File(_) => b',',
-        Stream::Std => std_default,
-    })
-}
-
-impl ConvertArgs {
-    /// Checks the arguments and builds the library's options.
-    pub fn config(&self) -> Result<ConvertConfig> {
-        if let Some(p) = self.precision.filter(|&p| p > 17) {
-            bail!("--precision: at most 17 decimals, got {p}");
-        }
-        let jobs = self.plan()?;
-        let threads = match self.jobs {
-            Some(0) => bail!("--jobs must be at least 1"),
-            Some(j) => j,
-            None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-        };
-        Ok(ConvertConfig {
-            robot: self.robot.clone(),
-            jobs,
-            threads,
-            out_dir: self.out_dir.clone(),
-            quiet: self.quiet,
-            delimiter: self.delimiter.as_deref().map(parse_delimiter).transpose()?,
-            options: Options {
-                emit_state: self.emit == Some(Emit::State),
-                precision: self.precision,
-                ..self.path.options()?
-            },
-        })
-    }
-
-    /// Inputs and outputs: one stream to one stream, or many files into `--out-dir`.
-    fn plan(&self) -> Result<Vec<Job>> {
-        let inputs: Vec<Stream> = if self.inputs.is_empty() {
-            vec![Stream::Std]
-        } else {
-            self.inputs
-                .iter()
-                .map(|p| Stream::from_arg(&Some(p.clone())))
-                .collect()
-        };
-        let Some(dir) = &self.out_dir else {
-            if inputs.len() > 1 {
-                bail!(
-                    "{} inputs need --out-dir DIR (-o takes a single input)",
-                    inputs.len()
-                );
-            }
-            let output = Stream::from_arg(&self.output);
-            return Ok(vec![Job {
-                input: inputs[0].clone(),
-                output,
-            }]);
-        };
-        let mut seen = std::collections::HashMap::new();
-        let mut jobs = Vec::new();
-        for input in inputs {
-            let Stream::File(path) = &input else {
-                bail!("--out-dir needs named input files, not standard input");
-            };
-            let Some(name) = path.file_name() else {
-                bail!("{}: not a file name", path.display());
-            };
-            if let Some(first) = seen.insert(name.to_owned(), path.clone()) {
-                bail!(
-                    "{} and {} would both be written to {}",
-                    first.display(),
-                    path.display(),
-                    dir.join(name).display()
-                );
-            }
-            jobs.push(Job {
-                output: Stream::File(dir.join(name)),
-                input,
-            });
-        }
-        Ok(jobs)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -502,75 +309,5 @@ mod tests {
     #[test]
     fn cli_is_well_formed() {
         Cli::command().debug_assert();
-    }
-
-    #[test]
-    fn start_accepts_negative_numbers_in_the_heading_unit() {
-        let cli = Cli::try_parse_from([
-            "omnidrive",
-            "convert",
-            "--robot",
-            "r.yaml",
-            "--start",
-            "-1,2,90",
-            "--heading-unit",
-            "deg",
-        ])
-        .unwrap();
-        let Command::Convert(args) = cli.command else {
-            panic!("not convert")
-        };
-        let c = args.config().unwrap();
-        assert_eq!(c.options.path.start, [-1.0, 2.0, 90f64.to_radians()]);
-        assert_eq!(
-            c.jobs,
-            [Job {
-                input: Stream::Std,
-                output: Stream::Std
-            }]
-        );
-    }
-}
-
-#[cfg(test)]
-mod plan_tests {
-    use super::*;
-
-    fn convert(args: &[&str]) -> Result<ConvertConfig> {
-        let mut full = vec!["omnidrive", "convert", "--robot", "r.yaml"];
-        full.extend_from_slice(args);
-        match Cli::try_parse_from(full)?.command {
-            Command::Convert(a) => a.config(),
-            _ => unreachable!(),
-        }
-    }
-
-    #[test]
-    fn batch_maps_inputs_into_the_folder_and_refuses_clashes() {
-        let c = convert(&["a/x.csv", "b/y.tsv", "--out-dir", "out"]).unwrap();
-        assert_eq!(c.jobs[1].output, Stream::File("out/y.tsv".into()));
-        let e = convert(&["a/x.csv", "b/x.csv", "--out-dir", "out"]).unwrap_err();
-        assert!(
-            e.to_string().contains("would both be written to out/x.csv"),
-            "{e}"
-        );
-        assert!(convert(&["a.csv", "b.csv"]).is_err());
-        assert!(convert(&["a.csv", "b.csv", "-o", "c.csv"]).is_err());
-    }
-
-    #[test]
-    fn delimiters() {
-        assert_eq!(parse_delimiter("tab").unwrap(), b'\t');
-        assert_eq!(parse_delimiter(";").unwrap(), b';');
-        assert!(parse_delimiter("1").is_err());
-        assert!(parse_delimiter("ab").is_err());
-        let tsv = Stream::File("x.TSV".into());
-        assert_eq!(delimiter_for(&tsv, None, b','), b'\t');
-        assert_eq!(delimiter_for(&tsv, Some(b';'), b','), b';');
-        assert_eq!(delimiter_for(&Stream::Std, None, b'\t'), b'\t');
-        assert_eq!(
-            delimiter_for(&Stream::File("x.csv".into()), None, b'\t'),
-            b','
-        );
     }
 }

@@ -4,11 +4,12 @@
 //! not byte for byte: |a − e| ≤ atol + rtol·|e| in every numeric cell; cells that are not
 //! numbers in both files are compared as text.
 
-use std::fmt;
 use std::io::Read;
 
-use crate::csv_io::reader;
-use crate::error::{Error, Result};
+use csv::ByteRecord;
+
+use crate::error::Result;
+use crate::io::{CsvIn, parse_number};
 
 /// How close two numbers must be.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,7 +59,7 @@ pub struct ColumnWorst {
 
 /// What `diff` found.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct Report {
+pub struct DiffReport {
     /// Set when the headers (or the chosen columns) do not match; nothing else is compared.
     pub header_mismatch: Option<String>,
     /// Data rows in the expected and the actual file.
@@ -73,21 +74,25 @@ pub struct Report {
     pub worst: Vec<ColumnWorst>,
 }
 
+/// Names the file an error of reading it came from: `expected file: line 3: …`.
+fn in_file(which: &'static str, e: crate::Error) -> crate::Error {
+    match e {
+        crate::Error::Io(_) => e,
+        other => crate::Error::InFile {
+            which,
+            source: Box::new(other),
+        },
+    }
+}
+
 /// How many differing cells a report lists.
 pub const FIRST: usize = 10;
 
-impl Report {
+impl DiffReport {
     /// True when the files agree within tolerance.
     pub fn equal(&self) -> bool {
         self.header_mismatch.is_none() && self.rows.0 == self.rows.1 && self.differing == 0
     }
-}
-
-fn header(r: &mut csv::Reader<impl Read>, which: &str) -> Result<Vec<String>> {
-    let h = r
-        .headers()
-        .map_err(|e| Error::Options(format!("{which}: cannot read the header: {e}")))?;
-    Ok(h.iter().map(|s| s.trim().to_string()).collect())
 }
 
 /// Compares `expected` with `actual`, on all columns or on `columns` only.
@@ -97,10 +102,11 @@ pub fn compare<A: Read, B: Read>(
     tolerance: Tolerance,
     columns: Option<&[String]>,
     delimiter: u8,
-) -> Result<Report> {
-    let (mut re, mut ra) = (reader(expected, delimiter), reader(actual, delimiter));
-    let (he, ha) = (header(&mut re, "expected")?, header(&mut ra, "actual")?);
-    let mut report = Report::default();
+) -> Result<DiffReport> {
+    let mut re = CsvIn::new(expected, delimiter).map_err(|e| in_file("expected", e))?;
+    let mut ra = CsvIn::new(actual, delimiter).map_err(|e| in_file("actual", e))?;
+    let (he, ha) = (re.names().to_vec(), ra.names().to_vec());
+    let mut report = DiffReport::default();
     let pairs: Vec<(String, usize, usize)> = match columns {
         None => {
             if he != ha {
@@ -145,32 +151,35 @@ pub fn compare<A: Read, B: Read>(
             differing: 0,
         })
         .collect();
-    let (mut a, mut b) = (csv::StringRecord::new(), csv::StringRecord::new());
-    let bad = |which: &str, e: csv::Error| Error::Row {
-        line: e.position().map_or(0, |p| p.line()),
-        problem: format!("{which} file: {e}"),
-    };
+    let (mut a, mut b) = (ByteRecord::new(), ByteRecord::new());
     loop {
-        let more_e = re.read_record(&mut a).map_err(|e| bad("expected", e))?;
-        let more_a = ra.read_record(&mut b).map_err(|e| bad("actual", e))?;
-        report.rows.0 += u64::from(more_e);
-        report.rows.1 += u64::from(more_a);
-        if !(more_e && more_a) {
+        let line_e = re.next_record(&mut a).map_err(|e| in_file("expected", e))?;
+        let line_a = ra.next_record(&mut b).map_err(|e| in_file("actual", e))?;
+        report.rows.0 += u64::from(line_e.is_some());
+        report.rows.1 += u64::from(line_a.is_some());
+        let Some((line, _)) = line_e.zip(line_a) else {
             // Count the rest of the longer file.
-            while re.read_record(&mut a).map_err(|e| bad("expected", e))? {
+            while re
+                .next_record(&mut a)
+                .map_err(|e| in_file("expected", e))?
+                .is_some()
+            {
                 report.rows.0 += 1;
             }
-            while ra.read_record(&mut b).map_err(|e| bad("actual", e))? {
+            while ra
+                .next_record(&mut b)
+                .map_err(|e| in_file("actual", e))?
+                .is_some()
+            {
                 report.rows.1 += 1;
             }
             return Ok(report);
-        }
-        let line = report.rows.0 + 1;
+        };
         for (k, (name, i, j)) in pairs.iter().enumerate() {
-            let (te, ta) = (a[*i].trim(), b[*j].trim());
+            let (te, ta) = (a[*i].trim_ascii(), b[*j].trim_ascii());
             report.cells += 1;
-            let (same, error) = match (te.parse::<f64>(), ta.parse::<f64>()) {
-                (Ok(e), Ok(x)) => {
+            let (same, error) = match (parse_number(te), parse_number(ta)) {
+                (Some(e), Some(x)) => {
                     let err = (x - e).abs();
                     let same = e == x
                         || (e.is_nan() && x.is_nan())
@@ -191,8 +200,8 @@ pub fn compare<A: Read, B: Read>(
                     report.first.push(CellDiff {
                         line,
                         column: name.clone(),
-                        expected: te.to_string(),
-                        actual: ta.to_string(),
+                        expected: String::from_utf8_lossy(te).into_owned(),
+                        actual: String::from_utf8_lossy(ta).into_owned(),
                         error,
                     });
                 }
@@ -201,56 +210,11 @@ pub fn compare<A: Read, B: Read>(
     }
 }
 
-impl fmt::Display for Report {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if let Some(h) = &self.header_mismatch {
-            return writeln!(f, "{h}");
-        }
-        for d in &self.first {
-            write!(
-                f,
-                "line {}, column '{}': expected {}, actual {}",
-                d.line, d.column, d.expected, d.actual
-            )?;
-            match d.error {
-                Some(e) => writeln!(f, " (|a - e| = {e:e})")?,
-                None => writeln!(f, " (text)")?,
-            }
-        }
-        if self.rows.0 != self.rows.1 {
-            writeln!(
-                f,
-                "row count differs: expected {} rows, actual {}",
-                self.rows.0, self.rows.1
-            )?;
-        }
-        writeln!(
-            f,
-            "{} of {} cells differ (rows compared: {})",
-            self.differing,
-            self.cells,
-            self.rows.0.min(self.rows.1)
-        )?;
-        for w in self
-            .worst
-            .iter()
-            .filter(|w| w.error > 0.0 || w.differing > 0)
-        {
-            writeln!(
-                f,
-                "  {}: worst |a - e| = {:e} at line {}, {} cells out of tolerance",
-                w.column, w.error, w.line, w.differing
-            )?;
-        }
-        Ok(())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn run(a: &str, b: &str) -> Report {
+    fn run(a: &str, b: &str) -> DiffReport {
         compare(a.as_bytes(), b.as_bytes(), Tolerance::default(), None, b',').unwrap()
     }
 
@@ -260,7 +224,7 @@ mod tests {
             "t,x,n\n0,1.0,a\n1,2.0,b\n",
             "t,x,n\n0.0,1.0000000000001,a\n1,2,b\n",
         );
-        assert!(r.equal(), "{r}");
+        assert!(r.equal(), "{r:?}");
         assert_eq!(r.cells, 6);
     }
 

@@ -6,12 +6,10 @@
 //! rotates F into the body frame. Rolling resistance opposes each wheel's motion (erratum 2),
 //! and the wheel's own inertia adds J_w,i·ω̇_i with ω̇ the exact derivative along the path.
 
-use nalgebra::DMatrix;
-
-use crate::kinematics::{Kinematics, to_body};
-use crate::robot::Robot;
-use crate::state::State;
-use crate::wheel::Convention;
+use super::kinematics::Kinematics;
+use crate::frame::to_body;
+use crate::model::{Convention, Robot};
+use crate::path::State;
 
 /// Below this |ω_i| (rad/s) a wheel counts as standing still and feels no rolling resistance.
 pub const STANDSTILL: f64 = 1e-9;
@@ -33,23 +31,12 @@ pub struct Dynamics {
 }
 
 impl Dynamics {
-    /// Builds the torque map, or `None` for a robot without mass.
-    pub fn new(robot: &Robot, kinematics: &Kinematics, convention: Convention) -> Option<Self> {
+    /// The torque map of `robot` under `convention`, or `None` for a robot without mass.
+    pub fn new(robot: &Robot, convention: Convention) -> Option<Self> {
         let body = robot.body.as_ref()?;
         let n = robot.wheels.len();
         let radii: Vec<f64> = robot.wheels.iter().map(|w| w.radius).collect();
-        // A₀ = J₀ᵀ·diag(r), 3×N.
-        let rows = kinematics.rows();
-        let a0 = DMatrix::from_fn(3, n, |i, j| rows[j][i] * radii[j]);
-        let pinv = a0
-            .pseudo_inverse(0.0)
-            .expect("the SVD of a finite matrix converges");
-        let force_rows = (0..n)
-            .map(|i| {
-                let r = radii[i];
-                [r * pinv[(i, 0)], r * pinv[(i, 1)], r * pinv[(i, 2)]]
-            })
-            .collect();
+        let force_rows = robot.matrices(convention).torque.clone();
         let weight = body.mass * body.gravity * body.rolling_resistance;
         Some(Dynamics {
             force_rows,

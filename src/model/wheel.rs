@@ -7,15 +7,30 @@
 //! its row of the Jacobian J₀; nothing downstream knows which dialect a wheel came from,
 //! except the one `--as-printed` sign of equation 4.7.
 
-/// Which robot-file dialect a wheel was described in (SPEC 4.1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Dialect {
-    /// Document sections 1–2: α, θ from the body y axis.
+use serde::Deserialize;
+
+/// The robot-file dialect (SPEC 4.1): the `model` key of a robot, and where each wheel came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelKind {
+    /// Omni wheels, document sections 1–2: α, θ from the body y axis.
     Omni,
-    /// Document sections 3–4: α from the body x axis, roller angle δ.
+    /// Roller (mecanum-type) wheels, document sections 3–4: α from the body x axis, roller
+    /// angle δ.
     Roller,
-    /// Contact point, rolling direction and roller angle given directly.
+    /// Contact point, rolling direction and roller angle given directly (SPEC 1.3).
     General,
+}
+
+impl ModelKind {
+    /// The name as the robot file writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Omni => "omni",
+            ModelKind::Roller => "roller",
+            ModelKind::General => "general",
+        }
+    }
 }
 
 /// Which form of the document's equations to use.
@@ -44,7 +59,7 @@ pub struct Wheel {
     /// Wheel-and-rotor inertia about the axle J_w,i, kg·m².
     pub inertia: f64,
     /// The dialect the wheel was described in.
-    pub dialect: Dialect,
+    pub dialect: ModelKind,
     /// Motor speed limit |ω_i| ≤ max_speed, rad/s.
     pub max_speed: Option<f64>,
     /// Motor torque limit |T_i| ≤ max_torque, N·m.
@@ -73,7 +88,7 @@ impl Wheel {
         let scale = 1.0 / (self.radius * self.roller.cos());
         let [px, py] = self.position;
         let mut spin = px * ly - py * lx;
-        if convention == Convention::AsPrinted && self.dialect == Dialect::Roller {
+        if convention == Convention::AsPrinted && self.dialect == ModelKind::Roller {
             spin = -spin;
         }
         [lx * scale, ly * scale, spin * scale]
@@ -109,7 +124,7 @@ mod tests {
                 roller: 0.0,
                 radius: r,
                 inertia: 0.0,
-                dialect: Dialect::Omni,
+                dialect: ModelKind::Omni,
                 max_speed: None,
                 max_torque: None,
             };
@@ -130,7 +145,7 @@ mod tests {
             roller: 0.6,
             radius: 0.04,
             inertia: 0.0,
-            dialect: Dialect::Roller,
+            dialect: ModelKind::Roller,
             max_speed: None,
             max_torque: None,
         };
@@ -138,7 +153,7 @@ mod tests {
         let b = wheel.row(Convention::AsPrinted);
         assert_eq!((a[0], a[1], a[2]), (b[0], b[1], -b[2]));
         assert_ne!(a[2], 0.0);
-        wheel.dialect = Dialect::General;
+        wheel.dialect = ModelKind::General;
         assert_eq!(wheel.row(Convention::AsPrinted), a);
     }
 }

@@ -1,21 +1,32 @@
 //! The robot description file (SPEC 4.1), exactly as written on disk.
 //!
 //! These are plain serde types: every key optional where the file may omit it, angles in the
-//! file's unit. [`crate::Robot`] is built from them by `TryFrom`, which validates every value
-//! and converts the three dialects into the one wheel model; the math never sees this module.
+//! file's unit. [`crate::Robot`] is built from them by `TryFrom` (in `build`), which validates
+//! every value and converts the three dialects into the one wheel model; the math never sees
+//! this module. This is the only place that knows the file is YAML.
 
 use serde::Deserialize;
 
-/// Which wheel dialect the file uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ModelName {
-    /// Omni wheels, document sections 1–2.
-    Omni,
-    /// Roller (mecanum-type) wheels, document sections 3–4.
-    Roller,
-    /// Contact point, rolling direction and roller angle per wheel (SPEC 1.3).
-    General,
+use super::wheel::ModelKind;
+use crate::error::{Error, Result};
+
+/// Parses a robot file's text into its schema; serde_yaml's message and location are kept.
+pub fn parse(text: &str) -> Result<RobotSpec> {
+    if text.trim().is_empty() {
+        return Err(Error::Yaml {
+            message: "empty file: expected a robot description (YAML mapping)".into(),
+            line: None,
+            column: None,
+        });
+    }
+    serde_yaml::from_str(text).map_err(|e| {
+        let location = e.location();
+        Error::Yaml {
+            message: e.to_string(),
+            line: location.as_ref().map(|l| l.line()),
+            column: location.as_ref().map(|l| l.column()),
+        }
+    })
 }
 
 /// Unit of every angle in the file.
@@ -54,7 +65,7 @@ pub struct RobotSpec {
     /// Free-form robot name.
     pub name: Option<String>,
     /// Wheel dialect.
-    pub model: ModelName,
+    pub model: ModelKind,
     /// Unit of all angles, default radians.
     #[serde(default)]
     pub angle_unit: AngleUnit,

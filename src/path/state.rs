@@ -6,12 +6,11 @@
 //! complete (or, in the last W/2 samples, at the end of the file). Only W samples are held.
 
 use std::collections::VecDeque;
-use std::f64::consts::{PI, TAU};
 
-use crate::derivative::Stencil;
-use crate::error::{Error, Result, num};
-use crate::kinematics::to_world;
-use crate::trajectory::{Form, Sample};
+use super::derivative::Stencil;
+use super::integrate::{Integrator, Unwrapper, check_increasing};
+use super::trajectory::{Form, Sample};
+use crate::error::{Error, Result};
 
 /// The world-frame state of the cart at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -59,88 +58,6 @@ struct Slot {
     line: u64,
 }
 
-/// Running state of numpy.unwrap, one sample at a time.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Unwrapper {
-    previous: Option<f64>,
-    correction: f64,
-}
-
-impl Unwrapper {
-    /// The unwrapped value of the next sample `p` (radians), numpy.unwrap semantics.
-    pub fn next(&mut self, p: f64) -> f64 {
-        if let Some(prev) = self.previous {
-            let dd = p - prev;
-            // numpy computes the correction everywhere and keeps it where |dd| ≥ π; computing
-            // it only there gives the same numbers without a remainder per sample.
-            if dd.abs() >= PI {
-                let mut ddmod = (dd + PI).rem_euclid(TAU) - PI;
-                if ddmod == -PI && dd > 0.0 {
-                    ddmod = PI;
-                }
-                self.correction += ddmod - dd;
-            }
-        }
-        self.previous = Some(p);
-        p + self.correction
-    }
-}
-
-/// Fails unless `t` (on `line`) comes strictly after the previous sample's `prev_t`.
-pub fn check_increasing(t: f64, line: u64, prev_t: f64, prev_line: u64) -> Result<()> {
-    if t > prev_t {
-        return Ok(());
-    }
-    Err(Error::Row {
-        line,
-        problem: format!(
-            "t = {} does not increase (previous sample, line {prev_line}, has t = {})",
-            num(t),
-            num(prev_t)
-        ),
-    })
-}
-
-/// Trapezoid integration of a twist into a pose (SPEC 3, document equation 4.8), one sample
-/// at a time: first the heading, then the world velocity (rotated from the body frame at the
-/// new heading when the twist is a body twist), then x and y.
-#[derive(Debug, Clone, Copy)]
-pub struct Integrator {
-    start: [f64; 3],
-    /// Time, pose and world twist of the previous sample.
-    previous: Option<(f64, [f64; 3], [f64; 3])>,
-}
-
-impl Integrator {
-    /// Starts at pose `start` (x, y, φ in radians) at the first sample.
-    pub fn new(start: [f64; 3]) -> Self {
-        Integrator {
-            start,
-            previous: None,
-        }
-    }
-
-    /// The pose and world twist at time `t`, given the velocity `v` (body frame if `body`)
-    /// and heading rate `omega` there.
-    pub fn next(&mut self, t: f64, v: [f64; 2], omega: f64, body: bool) -> ([f64; 3], [f64; 3]) {
-        let phi = match self.previous {
-            None => self.start[2],
-            Some((t0, p, w)) => p[2] + 0.5 * (w[2] + omega) * (t - t0),
-        };
-        let [vx, vy] = if body { to_world(phi.sin_cos(), v) } else { v };
-        let (x, y) = match self.previous {
-            None => (self.start[0], self.start[1]),
-            Some((t0, p, w)) => {
-                let dt = t - t0;
-                (p[0] + 0.5 * (w[0] + vx) * dt, p[1] + 0.5 * (w[1] + vy) * dt)
-            }
-        };
-        let (pose, twist) = ([x, y, phi], [vx, vy, omega]);
-        self.previous = Some((t, pose, twist));
-        (pose, twist)
-    }
-}
-
 /// Turns a stream of samples into a stream of states.
 pub struct StateBuilder {
     form: Form,
@@ -152,6 +69,8 @@ pub struct StateBuilder {
     times: Vec<f64>,
     d1: Vec<f64>,
     d2: Vec<f64>,
+    /// States that became ready in the last call, with the line of their sample.
+    ready: Vec<(State, u64)>,
 }
 
 impl StateBuilder {
@@ -168,15 +87,15 @@ impl StateBuilder {
             times: vec![0.0; w],
             d1: vec![0.0; w],
             d2: vec![0.0; w],
+            ready: Vec::with_capacity(w),
         }
     }
 
-    /// Takes the next sample (from line `line`) and hands every state that became complete
-    /// to `emit`, with the line of the sample it belongs to.
-    pub fn push<F>(&mut self, sample: Sample, line: u64, emit: &mut F) -> Result<()>
-    where
-        F: FnMut(&State, u64) -> Result<()> + ?Sized,
-    {
+    /// Takes the next sample (from line `line`) and returns the states that became ready
+    /// with it (none until the first window is full, then one, at first half a window),
+    /// each with the line of its sample.
+    pub fn push(&mut self, sample: Sample, line: u64) -> Result<&[(State, u64)]> {
+        self.ready.clear();
         let slot = self.prepare(sample, line)?;
         self.slots.push_back(slot);
         self.count += 1;
@@ -184,20 +103,18 @@ impl StateBuilder {
         let half = w / 2;
         if self.slots.len() > w {
             self.slots.pop_front();
-            self.emit_at(half, emit)?;
+            self.ready_at(half)?;
         } else if self.slots.len() == w {
             for j in 0..=half {
-                self.emit_at(j, emit)?;
+                self.ready_at(j)?;
             }
         }
-        Ok(())
+        Ok(&self.ready)
     }
 
-    /// Ends the stream: emits the last states, or fails when there were too few samples.
-    pub fn finish<F>(&mut self, emit: &mut F) -> Result<u64>
-    where
-        F: FnMut(&State, u64) -> Result<()> + ?Sized,
-    {
+    /// Ends the stream: returns the last states, or fails when there were too few samples.
+    pub fn finish(&mut self) -> Result<&[(State, u64)]> {
+        self.ready.clear();
         let w = self.options.stencil.window();
         if self.count < w as u64 {
             return Err(Error::TooShort {
@@ -206,9 +123,14 @@ impl StateBuilder {
             });
         }
         for j in w / 2 + 1..w {
-            self.emit_at(j, emit)?;
+            self.ready_at(j)?;
         }
-        Ok(self.count)
+        Ok(&self.ready)
+    }
+
+    /// Samples pushed so far.
+    pub fn count(&self) -> u64 {
+        self.count
     }
 
     fn prepare(&mut self, s: Sample, line: u64) -> Result<Slot> {
@@ -238,17 +160,19 @@ impl StateBuilder {
         })
     }
 
-    fn emit_at<F>(&mut self, j: usize, emit: &mut F) -> Result<()>
-    where
-        F: FnMut(&State, u64) -> Result<()> + ?Sized,
-    {
+    /// Differentiates at slot `j` of the window and appends its state to `ready`.
+    fn ready_at(&mut self, j: usize) -> Result<()> {
         for (t, slot) in self.times.iter_mut().zip(&self.slots) {
             *t = slot.t;
         }
-        self.options
-            .stencil
-            .weights(&self.times, j, &mut self.d1, &mut self.d2);
         let here = self.slots[j];
+        let stencil = self.options.stencil;
+        stencil
+            .weights(&self.times, j, &mut self.d1, &mut self.d2)
+            .map_err(|_| Error::Derivative {
+                line: here.line,
+                window: stencil.window(),
+            })?;
         let mut state = State {
             t: here.t,
             pose: here.pose,
@@ -272,25 +196,7 @@ impl StateBuilder {
                 }
             }
         }
-        emit(&state, here.line)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn unwrap_follows_numpy() {
-        // numpy.unwrap([0, 3, -3, 0.5, 7]) = [0, 3, 3.28318531, 0.5, 0.71681469]
-        let mut u = Unwrapper::default();
-        let got: Vec<f64> = [0.0, 3.0, -3.0, 0.5, 7.0]
-            .iter()
-            .map(|&p| u.next(p))
-            .collect();
-        let want = [0.0, 3.0, -3.0 + TAU, 0.5, 7.0 - TAU];
-        for (g, w) in got.iter().zip(want) {
-            assert!((g - w).abs() < 1e-12, "{got:?}");
-        }
+        self.ready.push((state, here.line));
+        Ok(())
     }
 }

@@ -1,101 +1,16 @@
-//! A validated robot: wheels in the one general model, optional body parameters, and the
-//! controllability test of document section 3 (SPEC 1.4).
+//! The one validator: a robot file's schema becomes a [`Robot`], every dialect mapped onto the
+//! one general wheel, every value checked and named by its key when it is bad, and the robot
+//! refused when it cannot follow an arbitrary path (document section 3, SPEC 1.4).
 
 use std::collections::HashSet;
 use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::DMatrix;
 
-use crate::error::{Error, Result, num};
-use crate::robot_file::{AngleUnit, ModelName, RobotSpec, WheelSpec};
-use crate::wheel::{Convention, Dialect, Wheel};
-
-/// Standard gravity, m/s², used when the robot file gives none.
-pub const STANDARD_GRAVITY: f64 = 9.80665;
-
-/// Mass properties of the cart; present only when the robot file gives a mass.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Body {
-    /// Mass M, kg.
-    pub mass: f64,
-    /// Moment of inertia J_r about the centre, kg·m².
-    pub inertia: f64,
-    /// True when `inertia` is the default ½·M·max R_i² (equation 2.3).
-    pub inertia_is_default: bool,
-    /// Rolling resistance η, m.
-    pub rolling_resistance: f64,
-    /// Gravity g, m/s².
-    pub gravity: f64,
-}
-
-/// A robot that has passed every check and can follow any path.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Robot {
-    /// Name from the file, if any.
-    pub name: Option<String>,
-    /// The dialect the file was written in.
-    pub model: ModelName,
-    /// The wheels, N ≥ 3.
-    pub wheels: Vec<Wheel>,
-    /// Mass properties; `None` means kinematics only.
-    pub body: Option<Body>,
-}
-
-/// Singular-value summary of J₀.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Conditioning {
-    /// Numerical rank (singular values above a relative 1e-10).
-    pub rank: usize,
-    /// Largest over smallest singular value.
-    pub condition_number: f64,
-    /// Singular values, largest first.
-    pub singular_values: [f64; 3],
-}
-
-impl Robot {
-    /// Parses and validates a robot description in YAML.
-    pub fn from_yaml(text: &str) -> Result<Robot> {
-        if text.trim().is_empty() {
-            return Err(Error::Yaml(
-                "empty file: expected a robot description (YAML mapping)".into(),
-            ));
-        }
-        let spec: RobotSpec = serde_yaml::from_str(text).map_err(|e| Error::Yaml(e.to_string()))?;
-        Robot::try_from(spec)
-    }
-
-    /// J₀ (N×3) for the given convention.
-    pub fn jacobian(&self, convention: Convention) -> DMatrix<f64> {
-        let rows: Vec<[f64; 3]> = self.wheels.iter().map(|w| w.row(convention)).collect();
-        DMatrix::from_fn(rows.len(), 3, |i, j| rows[i][j])
-    }
-
-    /// Rank and condition number of J₀ (corrected convention).
-    pub fn conditioning(&self) -> Conditioning {
-        conditioning(&self.jacobian(Convention::Corrected))
-    }
-}
-
-/// max_i R_i, the radius of the cylinder of equation 2.3 and the robot's length scale.
-fn max_distance(wheels: &[Wheel]) -> f64 {
-    wheels.iter().map(Wheel::distance).fold(0.0, f64::max)
-}
-
-fn conditioning(j0: &DMatrix<f64>) -> Conditioning {
-    let mut sv: Vec<f64> = j0.singular_values().iter().copied().collect();
-    sv.sort_by(|a, b| b.total_cmp(a));
-    sv.resize(3, 0.0);
-    let rank = sv.iter().filter(|&&s| s > sv[0] * 1e-10).count();
-    Conditioning {
-        rank,
-        condition_number: if sv[2] > 0.0 {
-            sv[0] / sv[2]
-        } else {
-            f64::INFINITY
-        },
-        singular_values: [sv[0], sv[1], sv[2]],
-    }
-}
+use super::robot::{Body, Matrices, Robot, STANDARD_GRAVITY, conditioning, max_distance};
+use super::spec::{AngleUnit, RobotSpec, WheelSpec};
+use super::wheel::{Convention, ModelKind, Wheel};
+use crate::error::{Error, KeyPath, Result, num};
 
 impl TryFrom<RobotSpec> for Robot {
     type Error = Error;
@@ -109,7 +24,7 @@ impl TryFrom<RobotSpec> for Robot {
             let wheel = wheel_from_spec(spec.model, unit, i, ws)?;
             if !names.insert(wheel.name.clone()) {
                 return Err(Error::key(
-                    format!("wheels[{i}].name"),
+                    KeyPath::unnamed_wheel(i, "name"),
                     format!("duplicate wheel name '{}'", wheel.name),
                 ));
             }
@@ -126,7 +41,7 @@ impl TryFrom<RobotSpec> for Robot {
                 ] {
                     if v.is_some() {
                         return Err(Error::key(
-                            key,
+                            KeyPath::top(key),
                             "given without `mass`; torques need the mass (add `mass`, or remove this key for kinematics only)",
                         ));
                     }
@@ -142,7 +57,7 @@ impl TryFrom<RobotSpec> for Robot {
                 };
                 if !inertia.is_finite() {
                     return Err(Error::key(
-                        "mass",
+                        KeyPath::top("mass"),
                         format!("{} kg makes the default inertia ½·M·R² overflow", num(mass)),
                     ));
                 }
@@ -151,13 +66,13 @@ impl TryFrom<RobotSpec> for Robot {
                 let gravity = non_negative("gravity", spec.gravity.unwrap_or(STANDARD_GRAVITY))?;
                 if !(mass * gravity).is_finite() {
                     return Err(Error::key(
-                        "mass",
+                        KeyPath::top("mass"),
                         format!("{} kg makes the weight M·g overflow", num(mass)),
                     ));
                 }
                 if !(mass * gravity * rolling_resistance).is_finite() {
                     return Err(Error::key(
-                        "rolling_resistance",
+                        KeyPath::top("rolling_resistance"),
                         "M·g·η overflows: check mass, gravity and rolling_resistance",
                     ));
                 }
@@ -173,6 +88,8 @@ impl TryFrom<RobotSpec> for Robot {
         Ok(Robot {
             name: spec.name,
             model: spec.model,
+            corrected: Matrices::new(&wheels, Convention::Corrected)?,
+            as_printed: Matrices::new(&wheels, Convention::AsPrinted)?,
             wheels,
             body,
         })
@@ -182,42 +99,40 @@ impl TryFrom<RobotSpec> for Robot {
 fn non_negative(key: &str, v: f64) -> Result<f64> {
     if !v.is_finite() {
         return Err(Error::key(
-            key,
+            KeyPath::top(key),
             format!("must be a finite number, got {}", num(v)),
         ));
     }
     if v < 0.0 {
-        return Err(Error::key(key, format!("must be ≥ 0, got {}", num(v))));
+        return Err(Error::key(
+            KeyPath::top(key),
+            format!("must be ≥ 0, got {}", num(v)),
+        ));
     }
     Ok(v)
 }
 
 /// The keys each dialect needs and allows, besides `name`, `radius` and `inertia`.
-fn dialect_keys(model: ModelName) -> (&'static [&'static str], &'static [&'static str]) {
+fn dialect_keys(model: ModelKind) -> (&'static [&'static str], &'static [&'static str]) {
     match model {
-        ModelName::Omni => (&["distance", "alpha", "theta"], &[]),
-        ModelName::Roller => (&["distance", "alpha", "delta"], &[]),
-        ModelName::General => (&["position", "direction"], &["roller"]),
+        ModelKind::Omni => (&["distance", "alpha", "theta"], &[]),
+        ModelKind::Roller => (&["distance", "alpha", "delta"], &[]),
+        ModelKind::General => (&["position", "direction"], &["roller"]),
     }
 }
 
-fn model_name(model: ModelName) -> &'static str {
-    match model {
-        ModelName::Omni => "omni",
-        ModelName::Roller => "roller",
-        ModelName::General => "general",
-    }
-}
-
-fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) -> Result<Wheel> {
+fn wheel_from_spec(model: ModelKind, unit: AngleUnit, i: usize, ws: &WheelSpec) -> Result<Wheel> {
     let name = match &ws.name {
         Some(n) if n.trim().is_empty() => {
-            return Err(Error::key(format!("wheels[{i}].name"), "must not be empty"));
+            return Err(Error::key(
+                KeyPath::unnamed_wheel(i, "name"),
+                "must not be empty",
+            ));
         }
         Some(n) => n.clone(),
         None => (i + 1).to_string(),
     };
-    let at = |key: &str| format!("wheels[{i}] ('{name}').{key}");
+    let at = |key: &str| KeyPath::wheel(i, &name, key);
     let (required, optional) = dialect_keys(model);
     for (key, present) in ws.dialect_keys() {
         let known = required.contains(&key) || optional.contains(&key);
@@ -226,7 +141,7 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
                 at(key),
                 format!(
                     "not a key of model {} (it needs {})",
-                    model_name(model),
+                    model.name(),
                     required.join(", ")
                 ),
             ));
@@ -234,7 +149,7 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
         if !present && required.contains(&key) {
             return Err(Error::key(
                 at(key),
-                format!("missing (model {} needs it)", model_name(model)),
+                format!("missing (model {} needs it)", model.name()),
             ));
         }
     }
@@ -266,7 +181,7 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
             format!("must be ≥ 0, got {}", num(inertia)),
         ));
     }
-    let roller_key = if model == ModelName::Roller {
+    let roller_key = if model == ModelKind::Roller {
         "delta"
     } else {
         "roller"
@@ -284,7 +199,7 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
     let roller = unit.to_rad(roller_given);
 
     let (position, direction, dialect) = match model {
-        ModelName::Omni | ModelName::Roller => {
+        ModelKind::Omni | ModelKind::Roller => {
             let distance = finite("distance", ws.distance)?;
             if distance < 0.0 {
                 return Err(Error::key(
@@ -293,25 +208,25 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
                 ));
             }
             let alpha = unit.to_rad(finite("alpha", ws.alpha)?);
-            if model == ModelName::Omni {
+            if model == ModelKind::Omni {
                 let theta = unit.to_rad(finite("theta", ws.theta)?);
                 let (s, c) = theta.sin_cos();
                 (
                     [-distance * s, distance * c],
                     alpha + FRAC_PI_2,
-                    Dialect::Omni,
+                    ModelKind::Omni,
                 )
             } else {
                 let (s, c) = alpha.sin_cos();
-                ([distance * c, distance * s], 0.0, Dialect::Roller)
+                ([distance * c, distance * s], 0.0, ModelKind::Roller)
             }
         }
-        ModelName::General => {
+        ModelKind::General => {
             let [x, y] = ws.position.unwrap_or_default();
             let x = finite("position", Some(x))?;
             let y = finite("position", Some(y))?;
             let direction = unit.to_rad(finite("direction", ws.direction)?);
-            ([x, y], direction, Dialect::General)
+            ([x, y], direction, ModelKind::General)
         }
     };
     let limit = |key: &str, v: Option<f64>| -> Result<Option<f64>> {
@@ -355,19 +270,21 @@ fn wheel_from_spec(model: ModelName, unit: AngleUnit, i: usize, ws: &WheelSpec) 
 fn check_usable(wheels: &[Wheel]) -> Result<()> {
     let n = wheels.len();
     if n < 3 {
-        return Err(Error::Unusable(format!(
-            "needs at least 3 wheels, the file has {n}"
-        )));
+        return Err(Error::Unusable {
+            reason: format!("needs at least 3 wheels, the file has {n}"),
+        });
     }
     let a0 = wheels[0].axis_angle();
     if wheels
         .iter()
         .all(|w| (w.axis_angle() - a0).sin().abs() <= 1e-9)
     {
-        return Err(Error::Unusable(format!(
-            "the roller axes of all wheels are parallel (at {:.3}° in the body frame), so no wheel can drive across them",
-            a0.to_degrees().rem_euclid(180.0)
-        )));
+        return Err(Error::Unusable {
+            reason: format!(
+                "the roller axes of all wheels are parallel (at {:.3}° in the body frame), so no wheel can drive across them",
+                a0.to_degrees().rem_euclid(180.0)
+            ),
+        });
     }
     // Collinear contact points: the scatter of the points about their mean has a null direction.
     let (mx, my) = wheels.iter().fold((0.0, 0.0), |(sx, sy), w| {
@@ -386,9 +303,10 @@ fn check_usable(wheels: &[Wheel]) -> Result<()> {
     // Smallest eigenvalue of the 2×2 scatter, against the robot's size.
     let small = 0.5 * (trace - (trace * trace - 4.0 * det).max(0.0).sqrt());
     if small <= (1e-9 * scale).powi(2) * n as f64 {
-        return Err(Error::Unusable(
-            "all contact points lie on one straight line (document section 3 criterion)".into(),
-        ));
+        return Err(Error::Unusable {
+            reason: "all contact points lie on one straight line (document section 3 criterion)"
+                .into(),
+        });
     }
     // Rank of J₀ with the rows freed of 1/(r·cos δ) and the spin column of its length unit:
     // the same rank, but not hidden by one extreme radius.
@@ -399,57 +317,12 @@ fn check_usable(wheels: &[Wheel]) -> Result<()> {
         row[j] * w.radius * w.roller.cos() / unit
     }));
     if c.rank < 3 {
-        return Err(Error::Unusable(format!(
-            "J₀ has rank {} < 3 (singular values {:.3e}, {:.3e}, {:.3e}): the wheels' lines of action meet in one point or are parallel",
-            c.rank, c.singular_values[0], c.singular_values[1], c.singular_values[2]
-        )));
+        return Err(Error::Unusable {
+            reason: format!(
+                "J₀ has rank {} < 3 (singular values {:.3e}, {:.3e}, {:.3e}): the wheels' lines of action meet in one point or are parallel",
+                c.rank, c.singular_values[0], c.singular_values[1], c.singular_values[2]
+            ),
+        });
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const KIWI: &str = "
-model: omni
-angle_unit: deg
-mass: 10
-wheels:
-  - {radius: 0.05, distance: 0.2, alpha: 90, theta: 0}
-  - {radius: 0.05, distance: 0.2, alpha: 210, theta: 120}
-  - {radius: 0.05, distance: 0.2, alpha: 330, theta: 240}
-";
-
-    #[test]
-    fn kiwi_loads_with_default_inertia_and_names() {
-        let robot = Robot::from_yaml(KIWI).unwrap();
-        let body = robot.body.clone().unwrap();
-        assert_eq!(body.inertia, 0.5 * 10.0 * 0.2 * 0.2);
-        assert!(body.inertia_is_default);
-        let names: Vec<_> = robot.wheels.iter().map(|w| w.name.as_str()).collect();
-        assert_eq!(names, ["1", "2", "3"]);
-        assert_eq!(robot.conditioning().rank, 3);
-    }
-
-    #[test]
-    fn other_dialect_key_names_wheel_and_key() {
-        let text = KIWI.replace("theta: 120}", "theta: 120, delta: 45}");
-        let err = Robot::from_yaml(&text).unwrap_err().to_string();
-        assert!(
-            err.starts_with("wheels[1] ('2').delta: not a key of model omni"),
-            "{err}"
-        );
-    }
-
-    #[test]
-    fn radial_omni_wheels_are_rank_deficient() {
-        // Rolling directions along R_i: every line of action passes through the centre.
-        let text = KIWI
-            .replace("alpha: 90", "alpha: 0")
-            .replace("alpha: 210", "alpha: 120")
-            .replace("alpha: 330", "alpha: 240");
-        let err = Robot::from_yaml(&text).unwrap_err().to_string();
-        assert!(err.contains("rank 2 < 3"), "{err}");
-    }
 }

@@ -3,6 +3,7 @@
 use csv::ByteRecord;
 
 use crate::error::{Error, Result};
+use crate::io::parse_cell;
 
 /// Names accepted for the heading column of the pose form.
 pub const HEADING_NAMES: [&str; 5] = ["phi", "psi", "theta", "yaw", "heading"];
@@ -59,43 +60,17 @@ pub struct Layout {
     width: usize,
 }
 
-/// The trimmed names of a header row; [`Error::Empty`] for a file without one.
-pub fn header_names(header: &ByteRecord) -> Result<Vec<&str>> {
-    if header.is_empty() || (header.len() == 1 && header[0].is_empty()) {
-        return Err(Error::Empty);
-    }
-    header
-        .iter()
-        .enumerate()
-        .map(|(col, raw)| {
-            std::str::from_utf8(raw).map(str::trim).map_err(|_| {
-                Error::Header(format!(
-                    "column {} of the header is not UTF-8 text",
-                    col + 1
-                ))
-            })
-        })
-        .collect()
-}
-
 impl Layout {
-    /// Recognises the form from a header row. The pose form wins over the twist forms when a
-    /// header holds more than one; extra columns are ignored.
-    pub fn from_header(header: &ByteRecord) -> Result<Layout> {
-        let mut names = Vec::with_capacity(header.len());
-        for (col, name) in header_names(header)?.into_iter().enumerate() {
-            if name.is_empty() {
-                continue;
-            }
-            if let Some(first) = names.iter().position(|(_, n): &(usize, &str)| *n == name) {
-                return Err(Error::Header(format!(
-                    "column '{name}' appears twice (columns {} and {})",
-                    names[first].0 + 1,
-                    col + 1
-                )));
-            }
-            names.push((col, name));
-        }
+    /// Recognises the form from the names of a header row (as [`crate::io::CsvIn`] reads
+    /// them: trimmed, no name twice). The pose form wins over the twist forms when a header
+    /// holds more than one; extra columns are ignored.
+    pub fn from_header(header: &[String]) -> Result<Layout> {
+        let names: Vec<(usize, &str)> = header
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| !n.is_empty())
+            .map(|(c, n)| (c, n.as_str()))
+            .collect();
         let find = |wanted: &str| names.iter().find(|(_, n)| *n == wanted).map(|(c, _)| *c);
         let headings: Vec<(usize, &str)> = names
             .iter()
@@ -104,7 +79,7 @@ impl Layout {
             .collect();
         if headings.len() > 1 {
             let list: Vec<&str> = headings.iter().map(|(_, n)| *n).collect();
-            return Err(Error::Header(format!(
+            return Err(Error::header(format!(
                 "more than one heading column ({}); keep one",
                 list.join(", ")
             )));
@@ -154,7 +129,7 @@ impl Layout {
                 missing.push(c);
             }
         }
-        Err(Error::Header(format!(
+        Err(Error::header(format!(
             "missing column {} for the {} form",
             missing
                 .iter()
@@ -188,38 +163,12 @@ impl Layout {
     }
 }
 
-/// Parses one cell as a finite number; `line` and `column` locate it for the message.
-pub fn parse_cell(raw: &[u8], line: u64, column: &str) -> Result<f64> {
-    let bytes = raw.trim_ascii();
-    // fast-float2 accepts the grammar of `str::parse::<f64>`, on bytes.
-    match fast_float2::parse::<f64, _>(bytes) {
-        Ok(x) if x.is_finite() => Ok(x),
-        _ => Err(Error::Cell {
-            line,
-            column: column.to_string(),
-            problem: describe_bad_number(bytes),
-        }),
-    }
-}
-
-/// Why a cell is not a usable number (the slow path, for the message).
-fn describe_bad_number(bytes: &[u8]) -> String {
-    let Ok(text) = std::str::from_utf8(bytes) else {
-        return format!("{} is not UTF-8 text", String::from_utf8_lossy(bytes));
-    };
-    match text.parse::<f64>() {
-        _ if text.is_empty() => "empty, expected a number".into(),
-        Ok(_) => format!("\"{text}\" is not a finite number"),
-        Err(_) => format!("\"{text}\" is not a number"),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn header(names: &[&str]) -> ByteRecord {
-        ByteRecord::from(names.to_vec())
+    fn header(names: &[&str]) -> Vec<String> {
+        names.iter().map(|n| n.to_string()).collect()
     }
 
     #[test]
@@ -243,8 +192,6 @@ mod tests {
             e.to_string(),
             "line 1 (header): missing column 'y' for the pose (t, x, y, phi|psi|theta|yaw|heading) form"
         );
-        let e = Layout::from_header(&header(&["t", "x", "y", "x", "phi"])).unwrap_err();
-        assert!(e.to_string().contains("column 'x' appears twice"), "{e}");
     }
 
     #[test]

@@ -8,9 +8,8 @@ use std::io::Read;
 
 use plotters::prelude::*;
 
-use crate::csv_io::{self, read_error};
 use crate::error::{Error, Result};
-use crate::trajectory::{header_names, parse_cell};
+use crate::io::{CsvIn, parse_cell};
 
 /// Points drawn per line at most.
 pub const MAX_POINTS: usize = 4000;
@@ -38,14 +37,10 @@ struct Data {
 }
 
 fn read(input: impl Read, delimiter: u8) -> Result<Data> {
-    let mut reader = csv_io::reader(input, delimiter);
-    let header = reader.byte_headers().map_err(read_error)?.clone();
-    let names: Vec<String> = header_names(&header)?
-        .into_iter()
-        .map(String::from)
-        .collect();
+    let mut reader = CsvIn::new(input, delimiter)?;
+    let names = reader.names().to_vec();
     let find = |n: &str| names.iter().position(|h| h == n);
-    let t_col = find("t").ok_or_else(|| Error::Header("missing column 't'".into()))?;
+    let t_col = find("t").ok_or_else(|| Error::header("missing column 't'"))?;
     let pick = |prefix: &str| -> Vec<(usize, String)> {
         names
             .iter()
@@ -55,8 +50,8 @@ fn read(input: impl Read, delimiter: u8) -> Result<Data> {
     };
     let (omega_cols, torque_cols) = (pick("omega_"), pick("torque_"));
     if omega_cols.is_empty() {
-        return Err(Error::Header(
-            "no omega_<name> columns: expected the output of `omnidrive convert`".into(),
+        return Err(Error::header(
+            "no omega_<name> columns: expected the output of `omnidrive convert`",
         ));
     }
     let xy = find("x").zip(find("y"));
@@ -67,8 +62,7 @@ fn read(input: impl Read, delimiter: u8) -> Result<Data> {
         .chain(xy.into_iter().flat_map(|(a, b)| [a, b]))
         .collect();
     let mut record = csv::ByteRecord::new();
-    while reader.read_byte_record(&mut record).map_err(read_error)? {
-        let line = record.position().map_or(0, |p| p.line());
+    while let Some(line) = reader.next_record(&mut record)? {
         let row = wanted
             .iter()
             .map(|&c| parse_cell(&record[c], line, &names[c]))
@@ -117,7 +111,10 @@ fn range(series: &[(String, Vec<f64>)]) -> (f64, f64) {
 }
 
 fn plot_error<E: std::fmt::Debug>(e: E) -> Error {
-    Error::Options(format!("cannot draw the plot: {e:?}"))
+    Error::Internal {
+        what: "cannot draw the plot",
+        problem: format!("{e:?}"),
+    }
 }
 
 /// Draws the converted file from `input` as an SVG document.

@@ -1,0 +1,120 @@
+//! Exit statuses, and the one place that maps an error onto one.
+//!
+//! 0 ok (also when a downstream pipe closes early); 1 a failure of the system; 2 bad input or
+//! usage; and the verdicts, which are not failures: `diff` found differences (1), `check`
+//! found a limit exceeded (3). The mapping looks at error types only, never at message text.
+
+use std::io;
+
+/// Exit statuses (documented in the README).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Exit {
+    /// Success, or a downstream pipe closed early.
+    Ok = 0,
+    /// A failure of the system (I/O, a full disk); for `diff`, files that differ.
+    Failure = 1,
+    /// Bad input or usage.
+    BadInput = 2,
+    /// A limit exceeded (`check` with a trajectory).
+    LimitExceeded = 3,
+}
+
+impl Exit {
+    /// `diff`'s verdict: the files differ.
+    pub const DIFFERENT: Exit = Exit::Failure;
+}
+
+/// A usage error: arguments that cannot be used together or are out of range.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Usage(String);
+
+impl Usage {
+    pub fn new(message: impl Into<String>) -> Self {
+        Usage(message.into())
+    }
+
+    /// A library error about an option, reported as usage.
+    pub fn from_library(e: omnidrive::Error) -> Self {
+        Usage(e.to_string())
+    }
+}
+
+/// An input the user named cannot be used: a missing file, an unwritable output folder.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct BadInput(pub String);
+
+/// What an error means for the exit status.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// A closed pipe downstream: stop quietly with status 0.
+    ClosedPipe,
+    /// Report the error and exit with this status.
+    Report(Exit),
+}
+
+/// Classifies `err` by the types in its chain.
+pub fn outcome(err: &anyhow::Error) -> Outcome {
+    if err
+        .chain()
+        .filter_map(io_error)
+        .any(|io| io.kind() == io::ErrorKind::BrokenPipe)
+    {
+        return Outcome::ClosedPipe;
+    }
+    for cause in err.chain() {
+        if cause.is::<Usage>() || cause.is::<BadInput>() || cause.is::<clap::Error>() {
+            return Outcome::Report(Exit::BadInput);
+        }
+        if let Some(e) = cause.downcast_ref::<omnidrive::Error>() {
+            return Outcome::Report(if e.is_bad_input() {
+                Exit::BadInput
+            } else {
+                Exit::Failure
+            });
+        }
+    }
+    Outcome::Report(Exit::Failure)
+}
+
+/// The I/O error a cause is or holds, if any.
+fn io_error<'a>(cause: &'a (dyn std::error::Error + 'static)) -> Option<&'a io::Error> {
+    cause.downcast_ref::<io::Error>().or_else(|| {
+        cause
+            .downcast_ref::<omnidrive::Error>()
+            .and_then(omnidrive::Error::io_error)
+    })
+}
+
+/// Prints `err` once (unless a closed pipe ends the run quietly) and returns its status.
+pub fn report(err: &anyhow::Error) -> Exit {
+    match outcome(err) {
+        Outcome::ClosedPipe => Exit::Ok,
+        Outcome::Report(exit) => {
+            eprintln!("omnidrive: {err:#}");
+            exit
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use anyhow::Context;
+
+    #[test]
+    fn statuses_follow_the_error_types() {
+        let usage = anyhow::Error::from(Usage::new("--jobs must be at least 1"));
+        assert_eq!(outcome(&usage), Outcome::Report(Exit::BadInput));
+        let bad: anyhow::Result<()> = Err(omnidrive::Error::Empty.into());
+        let bad = bad.context("a.csv").unwrap_err();
+        assert_eq!(outcome(&bad), Outcome::Report(Exit::BadInput));
+        let io = anyhow::Error::from(omnidrive::Error::Io(io::Error::other("disk")));
+        assert_eq!(outcome(&io), Outcome::Report(Exit::Failure));
+        let pipe = anyhow::Error::from(io::Error::from(io::ErrorKind::BrokenPipe));
+        assert_eq!(outcome(&pipe.context("out")), Outcome::ClosedPipe);
+        let other = anyhow::anyhow!("something else");
+        assert_eq!(outcome(&other), Outcome::Report(Exit::Failure));
+    }
+}

@@ -1,0 +1,212 @@
+//! The `omnidrive` binary: parses arguments, opens files, reports errors. All the work is in
+//! the library.
+//!
+//! `cli` (clap) → `config` (plain, checked) → one function per command here → `files` for
+//! inputs and outputs, `report` for text, `exit` for the status.
+
+mod cli;
+mod config;
+mod exit;
+mod files;
+mod progress;
+mod report;
+
+use std::io::{self, Write};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{CommandFactory, Parser};
+use rayon::prelude::*;
+
+use cli::{Cli, Command};
+use config::{CheckConfig, ConvertConfig, DiffConfig, GenConfig, Job, OdometryConfig, PlotConfig};
+use exit::{BadInput, Exit};
+use files::{load_robot, open, reader, with_output};
+use omnidrive::Converter;
+use omnidrive::io::RowWriter;
+use omnidrive::tools::{diff, limits, odometry::Odometry};
+use progress::Progress;
+use report::{DiffText, LimitTable, RobotReport};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Convert(args) => run(args.config(), convert),
+        Command::Check(args) => run(args.config(), check),
+        Command::Odometry(args) => run(args.config(), odometry),
+        Command::Gen(args) => run(args.config(), generate),
+        Command::Plot(args) => run(args.config(), plot),
+        Command::Diff(args) => run(args.config(), diff),
+        Command::Completions { shell } => {
+            let mut cmd = Cli::command();
+            clap_complete::generate(shell, &mut cmd, "omnidrive", &mut io::stdout());
+            Ok(Exit::Ok)
+        }
+    };
+    let exit = match result {
+        Ok(exit) => exit,
+        Err(err) => exit::report(&err),
+    };
+    ExitCode::from(exit as u8)
+}
+
+/// Runs `command` on a checked config, or fails with the config's usage error.
+fn run<C>(config: Result<C, exit::Usage>, command: fn(&C) -> Result<Exit>) -> Result<Exit> {
+    command(&config?)
+}
+
+fn check(config: &CheckConfig) -> Result<Exit> {
+    let robot = load_robot(&config.robot)?;
+    let Some(input) = &config.trajectory else {
+        let mut out = io::stdout().lock();
+        write!(out, "{}", RobotReport::new(&robot))?;
+        out.flush()?;
+        return Ok(Exit::Ok);
+    };
+    let converter = Converter::new(&robot, config.options);
+    let report =
+        limits::check_limits(&robot, &converter, reader(input)?).with_context(|| input.name())?;
+    let mut out = io::stdout().lock();
+    if config.json {
+        serde_json::to_writer_pretty(&mut out, &report).map_err(io::Error::from)?;
+        writeln!(out)?;
+    } else {
+        write!(out, "{}", LimitTable(&report))?;
+    }
+    out.flush()?;
+    Ok(if report.within_limits {
+        Exit::Ok
+    } else {
+        Exit::LimitExceeded
+    })
+}
+
+fn odometry(config: &OdometryConfig) -> Result<Exit> {
+    let robot = load_robot(&config.robot)?;
+    let source = config.input.name();
+    let input = reader(&config.input)?;
+    let odometry = Odometry::new(&robot);
+    with_output(&config.output, |out| {
+        odometry
+            .run(input, out, config.start, config.delimiter)
+            .map(|_| ())
+            .with_context(|| source.clone())
+    })?;
+    Ok(Exit::Ok)
+}
+
+fn plot(config: &PlotConfig) -> Result<Exit> {
+    let source = config.input.name();
+    let input = reader(&config.input)?;
+    let svg = omnidrive::tools::plot::plot(input, config.delimiter, &config.title)
+        .with_context(|| source.clone())?;
+    with_output(&config.output, |out| Ok(out.write_all(svg.as_bytes())?))?;
+    Ok(Exit::Ok)
+}
+
+fn generate(config: &GenConfig) -> Result<Exit> {
+    let rows = config.spec.rows()?;
+    with_output(&config.output, |out| {
+        let mut w = RowWriter::new(out, None, config.delimiter);
+        w.header(&["t", "x", "y", "phi"].map(String::from))?;
+        for (t, [x, y, phi]) in rows {
+            w.row(&[t, x, y, phi])?;
+        }
+        w.finish()?;
+        Ok(())
+    })?;
+    Ok(Exit::Ok)
+}
+
+fn diff(config: &DiffConfig) -> Result<Exit> {
+    let report = diff::compare(
+        open(&config.expected)?,
+        open(&config.actual)?,
+        config.tolerance,
+        config.columns.as_deref(),
+        config.delimiter,
+    )
+    .with_context(|| {
+        format!(
+            "{} vs {}",
+            config.expected.display(),
+            config.actual.display()
+        )
+    })?;
+    let mut out = io::stdout().lock();
+    write!(out, "{}", DiffText(&report))?;
+    out.flush()?;
+    Ok(if report.equal() {
+        Exit::Ok
+    } else {
+        Exit::DIFFERENT
+    })
+}
+
+fn convert(config: &ConvertConfig) -> Result<Exit> {
+    let robot = load_robot(&config.robot)?;
+    if let Some(dir) = &config.out_dir {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| BadInput(format!("{}: cannot create folder: {e}", dir.display())))?;
+    }
+    let workers = config.threads.min(config.jobs.len()).max(1);
+    // Each conversion can use a reading thread of its own when there are threads to spare.
+    let two_threads = config.threads >= 2 * workers;
+    let progress = Progress::new(config);
+    if config.jobs.len() == 1 {
+        let converter = Converter::new(&robot, config.job_options(&config.jobs[0]));
+        convert_one(&converter, &config.jobs[0], two_threads, &progress)?;
+        progress.finish();
+        return Ok(Exit::Ok);
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(workers)
+        .build()
+        .context("cannot start the worker threads")?;
+    let results: Vec<Result<()>> = pool.install(|| {
+        config
+            .jobs
+            .par_iter()
+            .map(|job| {
+                let converter = Converter::new(&robot, config.job_options(job));
+                let done = convert_one(&converter, job, two_threads, &progress);
+                progress.file_done();
+                done
+            })
+            .collect()
+    });
+    progress.finish();
+    let mut status = Exit::Ok;
+    let mut failed = 0;
+    for err in results.iter().filter_map(|r| r.as_ref().err()) {
+        failed += 1;
+        status = status.max(exit::report(err));
+    }
+    if failed > 0 {
+        eprintln!(
+            "omnidrive: {failed} of {} files failed; the others were converted",
+            config.jobs.len()
+        );
+    }
+    Ok(status)
+}
+
+fn convert_one(
+    converter: &Converter,
+    job: &Job,
+    two_threads: bool,
+    progress: &Progress,
+) -> Result<()> {
+    let source = job.input.name();
+    let input = progress.wrap(reader(&job.input)?);
+    with_output(&job.output, |out| {
+        let summary = if two_threads {
+            converter.run(input, out)
+        } else {
+            converter.run_on_one_thread(input, out)
+        };
+        summary
+            .map(|s| progress.rows(s.rows))
+            .with_context(|| source.clone())
+    })
+}

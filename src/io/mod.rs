@@ -1,0 +1,7 @@
+//! CSV in and out: the one reader ([`csv_in`]) and the one writer ([`csv_out`]) of the crate.
+
+pub mod csv_in;
+pub mod csv_out;
+
+pub use csv_in::{CsvIn, parse_cell, parse_number};
+pub use csv_out::RowWriter;

@@ -1,0 +1,11 @@
+//! The robot model: the file's schema ([`spec`]) is validated into a [`Robot`] ([`build`]) of
+//! general [`Wheel`]s, whose geometry-only matrices are built once ([`robot`]).
+
+pub mod build;
+pub mod robot;
+pub mod spec;
+pub mod wheel;
+
+pub use robot::{Body, Conditioning, Matrices, Robot, STANDARD_GRAVITY};
+pub use spec::AngleUnit;
+pub use wheel::{Convention, ModelKind, Wheel};

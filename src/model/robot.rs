@@ -1,0 +1,206 @@
+//! A validated robot: wheels in the one general model, optional body parameters, and the
+//! matrices that depend on the geometry alone (J₀, its pseudo-inverse, the force map
+//! diag(r)·A₀⁺), built once when the robot is loaded.
+
+use nalgebra::DMatrix;
+
+use super::spec;
+use super::wheel::{Convention, ModelKind, Wheel};
+use crate::error::{Error, Result};
+
+/// Standard gravity, m/s², used when the robot file gives none.
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// Mass properties of the cart; present only when the robot file gives a mass.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// Mass M, kg.
+    pub mass: f64,
+    /// Moment of inertia J_r about the centre, kg·m².
+    pub inertia: f64,
+    /// True when `inertia` is the default ½·M·max R_i² (equation 2.3).
+    pub inertia_is_default: bool,
+    /// Rolling resistance η, m.
+    pub rolling_resistance: f64,
+    /// Gravity g, m/s².
+    pub gravity: f64,
+}
+
+/// The geometry-only matrices of one convention, row by row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Matrices {
+    /// Rows of J₀ (N×3): ω_i = row_i · (u, v, φ̇), body-frame twist.
+    pub j0: Vec<[f64; 3]>,
+    /// Rows of J₀⁺ (3×N): the least-squares body twist of a set of wheel speeds.
+    pub j0_pinv: [Vec<f64>; 3],
+    /// Rows of diag(r)·A₀⁺ (N×3), A₀ = J₀ᵀ·diag(r): the inertial torque of wheel i is
+    /// row_i · F_body (equation 2.10 with the rotation taken out).
+    pub torque: Vec<[f64; 3]>,
+}
+
+impl Matrices {
+    /// Builds the matrices of `wheels` under `convention`; fails only if an SVD does not
+    /// converge, which for a validated robot means values too extreme to compute with.
+    pub(crate) fn new(wheels: &[Wheel], convention: Convention) -> Result<Self> {
+        let n = wheels.len();
+        let j0: Vec<[f64; 3]> = wheels.iter().map(|w| w.row(convention)).collect();
+        let jm = DMatrix::from_fn(n, 3, |i, j| j0[i][j]);
+        let jp = pseudo_inverse(&jm)?;
+        let row = |i: usize| jp.row(i).iter().copied().collect::<Vec<f64>>();
+        // A₀ = J₀ᵀ·diag(r), 3×N.
+        let a0 = DMatrix::from_fn(3, n, |i, j| j0[j][i] * wheels[j].radius);
+        let ap = pseudo_inverse(&a0)?;
+        let torque = (0..n)
+            .map(|i| {
+                let r = wheels[i].radius;
+                [r * ap[(i, 0)], r * ap[(i, 1)], r * ap[(i, 2)]]
+            })
+            .collect();
+        Ok(Matrices {
+            j0,
+            j0_pinv: [row(0), row(1), row(2)],
+            torque,
+        })
+    }
+}
+
+/// The Moore–Penrose pseudo-inverse, or an error when the SVD does not converge.
+fn pseudo_inverse(m: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    let fail = || Error::Unusable {
+        reason: "the singular value decomposition of J₀ does not converge (values too extreme)"
+            .into(),
+    };
+    let svd = m
+        .clone()
+        .try_svd_unordered(true, true, 5.0 * f64::EPSILON, 0)
+        .ok_or_else(fail)?;
+    let p = svd.pseudo_inverse(0.0).map_err(|_| fail())?;
+    if p.iter().all(|v| v.is_finite()) {
+        Ok(p)
+    } else {
+        Err(fail())
+    }
+}
+
+/// A robot that has passed every check and can follow any path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robot {
+    /// Name from the file, if any.
+    pub name: Option<String>,
+    /// The dialect the file was written in.
+    pub model: ModelKind,
+    /// The wheels, N ≥ 3.
+    pub wheels: Vec<Wheel>,
+    /// Mass properties; `None` means kinematics only.
+    pub body: Option<Body>,
+    /// J₀ and friends with the corrected equations.
+    pub(crate) corrected: Matrices,
+    /// The same with equation 4.7 as printed.
+    pub(crate) as_printed: Matrices,
+}
+
+/// Singular-value summary of J₀.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Conditioning {
+    /// Numerical rank (singular values above a relative 1e-10).
+    pub rank: usize,
+    /// Largest over smallest singular value.
+    pub condition_number: f64,
+    /// Singular values, largest first.
+    pub singular_values: [f64; 3],
+}
+
+impl Robot {
+    /// Parses and validates a robot description in YAML.
+    pub fn from_yaml(text: &str) -> Result<Robot> {
+        Robot::try_from(spec::parse(text)?)
+    }
+
+    /// The geometry-only matrices for `convention`.
+    pub fn matrices(&self, convention: Convention) -> &Matrices {
+        match convention {
+            Convention::Corrected => &self.corrected,
+            Convention::AsPrinted => &self.as_printed,
+        }
+    }
+
+    /// Rank and condition number of J₀ (corrected convention).
+    pub fn conditioning(&self) -> Conditioning {
+        let j0 = &self.corrected.j0;
+        conditioning(&DMatrix::from_fn(j0.len(), 3, |i, j| j0[i][j]))
+    }
+
+    /// max_i R_i, the radius of the cylinder of equation 2.3 and the robot's length scale.
+    pub fn max_distance(&self) -> f64 {
+        max_distance(&self.wheels)
+    }
+}
+
+/// max_i R_i of a set of wheels.
+pub(crate) fn max_distance(wheels: &[Wheel]) -> f64 {
+    wheels.iter().map(Wheel::distance).fold(0.0, f64::max)
+}
+
+/// Rank, condition number and singular values of a 3-column matrix.
+pub(crate) fn conditioning(m: &DMatrix<f64>) -> Conditioning {
+    let mut sv: Vec<f64> = m.singular_values().iter().copied().collect();
+    sv.sort_by(|a, b| b.total_cmp(a));
+    sv.resize(3, 0.0);
+    let rank = sv.iter().filter(|&&s| s > sv[0] * 1e-10).count();
+    Conditioning {
+        rank,
+        condition_number: if sv[2] > 0.0 {
+            sv[0] / sv[2]
+        } else {
+            f64::INFINITY
+        },
+        singular_values: [sv[0], sv[1], sv[2]],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const KIWI: &str = "
+model: omni
+angle_unit: deg
+mass: 10
+wheels:
+  - {radius: 0.05, distance: 0.2, alpha: 90, theta: 0}
+  - {radius: 0.05, distance: 0.2, alpha: 210, theta: 120}
+  - {radius: 0.05, distance: 0.2, alpha: 330, theta: 240}
+";
+
+    #[test]
+    fn kiwi_loads_with_default_inertia_and_names() {
+        let robot = Robot::from_yaml(KIWI).unwrap();
+        let body = robot.body.clone().unwrap();
+        assert_eq!(body.inertia, 0.5 * 10.0 * 0.2 * 0.2);
+        assert!(body.inertia_is_default);
+        let names: Vec<_> = robot.wheels.iter().map(|w| w.name.as_str()).collect();
+        assert_eq!(names, ["1", "2", "3"]);
+        assert_eq!(robot.conditioning().rank, 3);
+    }
+
+    #[test]
+    fn other_dialect_key_names_wheel_and_key() {
+        let text = KIWI.replace("theta: 120}", "theta: 120, delta: 45}");
+        let err = Robot::from_yaml(&text).unwrap_err().to_string();
+        assert!(
+            err.starts_with("wheels[1] ('2').delta: not a key of model omni"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn radial_omni_wheels_are_rank_deficient() {
+        // Rolling directions along R_i: every line of action passes through the centre.
+        let text = KIWI
+            .replace("alpha: 90", "alpha: 0")
+            .replace("alpha: 210", "alpha: 120")
+            .replace("alpha: 330", "alpha: 240");
+        let err = Robot::from_yaml(&text).unwrap_err().to_string();
+        assert!(err.contains("rank 2 < 3"), "{err}");
+    }
+}

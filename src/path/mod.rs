@@ -1,0 +1,12 @@
+//! The path: trajectory files ([`trajectory`]) give samples; the heading is unwrapped or the
+//! pose integrated ([`integrate`]); derivatives ([`derivative`]) over a window of samples
+//! turn them into world-frame states ([`state`]).
+
+pub mod derivative;
+pub mod integrate;
+pub mod state;
+pub mod trajectory;
+
+pub use derivative::Stencil;
+pub use state::{PathOptions, State, StateBuilder};
+pub use trajectory::{Form, Layout, Sample};
