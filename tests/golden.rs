@@ -7,7 +7,7 @@
 //! physics itself is checked by `tests/physics.rs` and `tests/numerics.rs`.
 
 use std::path::Path;
-use std::process::Command;
+mod common;
 
 const ROBOTS: [&str; 4] = ["kiwi", "omni4", "mecanum", "mixed"];
 const TRAJECTORIES: [&str; 5] = [
@@ -62,10 +62,8 @@ const VARIANTS: [(&str, &str, &str, &[&str]); 7] = [
 ];
 
 fn run(robot: &str, trajectory: &str, extra: &[&str]) -> String {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_omnidrive"));
-    cmd.current_dir(root)
-        .arg("convert")
+    let mut cmd = common::command(common::root(), &[]);
+    cmd.arg("convert")
         .arg("--robot")
         .arg(format!("robots/{robot}.yaml"))
         .arg(format!("trajectories/{trajectory}.csv"))

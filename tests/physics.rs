@@ -35,7 +35,111 @@ fn world_geometry(w: &GenWheel, phi: f64) -> ([f64; 2], [f64; 2], [f64; 2]) {
     (p, tangent, axis)
 }
 
+/// A smooth path with known derivatives: q_j(t) = a_j + b_j·t + c_j·sin(d_j·t).
+#[derive(Debug, Clone, Copy)]
+struct Smooth {
+    coef: [[f64; 4]; 3],
+}
+
+impl Smooth {
+    fn state(&self, t: f64) -> State {
+        let mut s = State {
+            t,
+            ..State::default()
+        };
+        for (j, [a, b, c, d]) in self.coef.iter().copied().enumerate() {
+            let (sn, cs) = (d * t).sin_cos();
+            s.pose[j] = a + b * t + c * sn;
+            s.vel[j] = b + c * d * cs;
+            s.acc[j] = -c * d * d * sn;
+        }
+        s
+    }
+}
+
+fn smooth_strategy() -> impl Strategy<Value = Smooth> {
+    prop::array::uniform3(prop::array::uniform4(-1.5..1.5f64)).prop_map(|coef| Smooth { coef })
+}
+
+/// The force shares f = A⁺·F written out from the geometry (A's columns are the roller-axis
+/// force and moment per unit wheel force), for the world-frame force `force` at heading `phi`.
+fn force_shares(wheels: &[GenWheel], phi: f64, force: [f64; 3]) -> Vec<f64> {
+    let a = nalgebra::DMatrix::from_fn(3, wheels.len(), |i, j| {
+        let (p, _, axis) = world_geometry(&wheels[j], phi);
+        let k = wheels[j].roller.cos();
+        [
+            axis[0] / k,
+            axis[1] / k,
+            (p[0] * axis[1] - p[1] * axis[0]) / k,
+        ][i]
+    });
+    let f = a.pseudo_inverse(1e-300).unwrap() * nalgebra::Vector3::from(force);
+    f.iter().copied().collect()
+}
+
 proptest! {
+
+    /// With wheel inertia and rolling resistance: T_i − r_i·f_i − friction_i = J_w,i·ω̇_i,
+    /// where f comes from the geometry, friction_i = sign(ω_i)·M·g·η/N and ω̇ is a central
+    /// finite difference of ω along the path (error O(h²)); and the power balance
+    /// Σ T_i·ω_i = F·q̇ + Σ friction_i·ω_i + Σ J_w,i·ω̇_i·ω_i.
+    #[test]
+    fn torque_is_force_share_plus_rolling_resistance_plus_wheel_spin(
+        wheels in prop::collection::vec(inertial_wheel_strategy(), 3..=6),
+        mass in 0.5..50.0f64,
+        inertia in 0.01..2.0f64,
+        eta in 1e-4..1e-2f64,
+        path in smooth_strategy(),
+        t in 0.0..5.0f64,
+    ) {
+        let robot = load(&wheels, Some((mass, inertia, eta)));
+        prop_assume!(robot.is_some(), "unusable or badly conditioned robot");
+        let robot = robot.unwrap();
+        let kin = Kinematics::new(&robot, Convention::Corrected);
+        let dynamics = Dynamics::new(&robot, Convention::Corrected).unwrap();
+        let n = wheels.len();
+        let speeds = |s: &State| {
+            let mut omega = vec![0.0; n];
+            kin.wheel_speeds(s.pose[2], s.vel, &mut omega);
+            omega
+        };
+        let state = path.state(t);
+        let omega = speeds(&state);
+        // Every wheel clearly rolling, so the sign of its rolling resistance is not in doubt.
+        prop_assume!(
+            wheels.iter().zip(&omega).all(|(w, o)| (w.radius * o).abs() > 1e-2),
+            "a wheel near standstill"
+        );
+        let h = 1e-5;
+        let (ahead, behind) = (speeds(&path.state(t + h)), speeds(&path.state(t - h)));
+        let mut torque = vec![0.0; n];
+        dynamics.torques(&kin, &state, &omega, &mut torque);
+        let force = [mass * state.acc[0], mass * state.acc[1], inertia * state.acc[2]];
+        let f = force_shares(&wheels, state.pose[2], force);
+        let g = 9.80665;
+        let scale = torque.iter().map(|t| t.abs()).fold(1.0, f64::max);
+        let mut power = 0.0;
+        let mut want = (0..3).map(|j| force[j] * state.vel[j]).sum::<f64>();
+        for i in 0..n {
+            let domega = (ahead[i] - behind[i]) / (2.0 * h);
+            let friction = omega[i].signum() * mass * g * eta / n as f64;
+            let spin = wheels[i].inertia * domega;
+            let rest = torque[i] - wheels[i].radius * f[i] - friction;
+            // The central difference is good to h²·|ω⁽³⁾|/6, plus rounding ε·|ω|/h.
+            let tol = 1e-6 * scale + 1e-9 * wheels[i].inertia * omega[i].abs() / h;
+            prop_assert!(
+                (rest - spin).abs() <= tol,
+                "wheel {i}: T − r·f − friction = {rest}, J_w·ω̇ = {spin}"
+            );
+            power += torque[i] * omega[i];
+            want += friction * omega[i] + spin * omega[i];
+        }
+        let power_scale = scale * omega.iter().map(|o| o.abs()).fold(1.0, f64::max) * n as f64;
+        prop_assert!(
+            (power - want).abs() <= 1e-6 * power_scale,
+            "Σ T·ω = {power}, F·q̇ + friction + spin = {want}"
+        );
+    }
 
     /// (v_M, l) = 0 for every wheel: the contact point does not slip along the roller axis.
     #[test]
@@ -44,7 +148,9 @@ proptest! {
         phi in -10.0..10.0f64,
         twist in prop::array::uniform3(-3.0..3.0f64),
     ) {
-        let Some(robot) = load(&wheels, None) else { return Ok(()) };
+        let robot = load(&wheels, None);
+        prop_assume!(robot.is_some(), "unusable or badly conditioned robot");
+        let robot = robot.unwrap();
         let kin = Kinematics::new(&robot, Convention::Corrected);
         let mut omega = vec![0.0; wheels.len()];
         kin.wheel_speeds(phi, twist, &mut omega);
@@ -70,7 +176,9 @@ proptest! {
         vel in prop::array::uniform3(-3.0..3.0f64),
         acc in prop::array::uniform3(-5.0..5.0f64),
     ) {
-        let Some(robot) = load(&wheels, Some((mass, inertia, 0.0))) else { return Ok(()) };
+        let robot = load(&wheels, Some((mass, inertia, 0.0)));
+        prop_assume!(robot.is_some(), "unusable or badly conditioned robot");
+        let robot = robot.unwrap();
         let kin = Kinematics::new(&robot, Convention::Corrected);
         let dynamics = Dynamics::new(&robot, Convention::Corrected).unwrap();
         let n = wheels.len();
@@ -105,7 +213,9 @@ proptest! {
         gamma in -PI..PI,
         shift in prop::array::uniform2(-5.0..5.0f64),
     ) {
-        let Some(robot) = load(&wheels, None) else { return Ok(()) };
+        let robot = load(&wheels, None);
+        prop_assume!(robot.is_some(), "unusable or badly conditioned robot");
+        let robot = robot.unwrap();
         let (sg, cg) = gamma.sin_cos();
         let (mut a, mut b) = (String::from("t,x,y,phi\n"), String::from("t,x,y,phi\n"));
         for k in 0..40 {

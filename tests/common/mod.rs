@@ -12,6 +12,8 @@ pub struct GenWheel {
     pub direction: f64,
     pub roller: f64,
     pub radius: f64,
+    /// Wheel-and-rotor inertia J_w, kg·m² (0: not written).
+    pub inertia: f64,
 }
 
 /// YAML text of a `general` robot in radians.
@@ -22,8 +24,13 @@ pub fn general_yaml(wheels: &[GenWheel], body: Option<(f64, f64, f64)>) -> Strin
     }
     s += "wheels:\n";
     for w in wheels {
+        let inertia = if w.inertia > 0.0 {
+            format!(", inertia: {:?}", w.inertia)
+        } else {
+            String::new()
+        };
         s += &format!(
-            "  - {{radius: {:?}, position: [{:?}, {:?}], direction: {:?}, roller: {:?}}}\n",
+            "  - {{radius: {:?}, position: [{:?}, {:?}], direction: {:?}, roller: {:?}{inertia}}}\n",
             w.radius, w.position[0], w.position[1], w.direction, w.roller
         );
     }
@@ -43,7 +50,16 @@ pub fn wheel_strategy() -> impl Strategy<Value = GenWheel> {
             direction,
             roller,
             radius,
+            inertia: 0.0,
         })
+}
+
+/// A wheel with its own inertia, 1e-5 to 1e-2 kg·m².
+pub fn inertial_wheel_strategy() -> impl Strategy<Value = GenWheel> {
+    (wheel_strategy(), -5.0..-2.0f64).prop_map(|(mut w, log_j)| {
+        w.inertia = 10f64.powf(log_j);
+        w
+    })
 }
 
 pub fn wheels_strategy() -> impl Strategy<Value = Vec<GenWheel>> {
@@ -75,6 +91,18 @@ pub fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
+/// The binary, to be run in `dir` with `args`: the one way every test starts it.
+pub fn command(dir: &std::path::Path, args: &[&str]) -> std::process::Command {
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_omnidrive"));
+    cmd.current_dir(dir).args(args);
+    cmd
+}
+
+/// The repository's root, where `robots/` and `trajectories/` are.
+pub fn root() -> &'static std::path::Path {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
 /// Runs the binary in `dir` with `args`, feeding `stdin` (or nothing) to it.
 pub fn omnidrive(
     dir: &std::path::Path,
@@ -82,10 +110,8 @@ pub fn omnidrive(
     stdin: Option<&[u8]>,
 ) -> std::process::Output {
     use std::io::Write;
-    use std::process::{Command, Stdio};
-    let mut child = Command::new(env!("CARGO_BIN_EXE_omnidrive"))
-        .current_dir(dir)
-        .args(args)
+    use std::process::Stdio;
+    let mut child = command(dir, args)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

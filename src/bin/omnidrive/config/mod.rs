@@ -8,10 +8,14 @@ use omnidrive::tools::generate::{Heading, PathSpec, Shape};
 use omnidrive::{Convention, Options, PathOptions, Stencil};
 
 use crate::cli::{
-    CheckArgs, ConvertArgs, DiffArgs, Emit, GenArgs, HeadingRule, HeadingUnit, OdometryArgs,
-    PathArgs, PlotArgs, ShapeName,
+    CheckArgs, DiffArgs, GenArgs, HeadingRule, HeadingUnit, OdometryArgs, PathArgs, PlotArgs,
+    ShapeName,
 };
 use crate::exit::Usage;
+
+mod convert;
+
+pub use convert::{ConvertConfig, Job};
 
 type Result<T> = std::result::Result<T, Usage>;
 
@@ -51,38 +55,6 @@ impl Stream {
             Stream::File(_) => b',',
             Stream::Std => std_default,
         })
-    }
-}
-
-/// One file to convert and where its result goes.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Job {
-    pub input: Stream,
-    pub output: Stream,
-}
-
-/// A checked `convert` invocation.
-#[derive(Debug)]
-pub struct ConvertConfig {
-    pub robot: PathBuf,
-    pub jobs: Vec<Job>,
-    /// Conversions at once, ≥ 1.
-    pub threads: usize,
-    /// The folder of a batch, created if needed.
-    pub out_dir: Option<PathBuf>,
-    pub quiet: bool,
-    /// An explicit `--delimiter`.
-    pub delimiter: Option<u8>,
-    pub options: Options,
-}
-
-impl ConvertConfig {
-    /// The conversion options for one file: delimiters follow the file names unless given.
-    pub fn job_options(&self, job: &Job) -> Options {
-        let mut options = self.options;
-        options.delimiter = job.input.delimiter(self.delimiter, b',');
-        options.output_delimiter = job.output.delimiter(self.delimiter, options.delimiter);
-        options
     }
 }
 
@@ -176,7 +148,7 @@ pub fn parse_delimiter(text: &str) -> Result<u8> {
 
 impl PathArgs {
     /// The conversion options these arguments describe.
-    fn options(&self) -> Result<Options> {
+    pub(super) fn options(&self) -> Result<Options> {
         let stencil = Stencil::new(self.window, self.order).map_err(Usage::from_library)?;
         let heading_scale = match self.heading_unit {
             HeadingUnit::Rad => 1.0,
@@ -298,140 +270,5 @@ impl DiffArgs {
             columns: self.columns.clone(),
             delimiter: expected.delimiter(explicit, b','),
         })
-    }
-}
-
-impl ConvertArgs {
-    /// Checks the arguments and builds the library's options.
-    pub fn config(&self) -> Result<ConvertConfig> {
-        if let Some(p) = self.precision.filter(|&p| p > 17) {
-            return Err(Usage::new(format!(
-                "--precision: at most 17 decimals, got {p}"
-            )));
-        }
-        let jobs = self.plan()?;
-        let threads = match self.jobs {
-            Some(0) => return Err(Usage::new("--jobs must be at least 1")),
-            Some(j) => j,
-            None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-        };
-        Ok(ConvertConfig {
-            robot: self.robot.clone(),
-            jobs,
-            threads,
-            out_dir: self.out_dir.clone(),
-            quiet: self.quiet,
-            delimiter: self.delimiter.as_deref().map(parse_delimiter).transpose()?,
-            options: Options {
-                emit_state: self.emit == Some(Emit::State),
-                precision: self.precision,
-                ..self.path.options()?
-            },
-        })
-    }
-
-    /// Inputs and outputs: one stream to one stream, or many files into `--out-dir`.
-    fn plan(&self) -> Result<Vec<Job>> {
-        let inputs: Vec<Stream> = if self.inputs.is_empty() {
-            vec![Stream::Std]
-        } else {
-            self.inputs
-                .iter()
-                .map(|p| Stream::from_arg(Some(p)))
-                .collect()
-        };
-        let Some(dir) = &self.out_dir else {
-            if inputs.len() > 1 {
-                return Err(Usage::new(format!(
-                    "{} inputs need --out-dir DIR (-o takes a single input)",
-                    inputs.len()
-                )));
-            }
-            let output = Stream::from_arg(self.output.as_ref());
-            return Ok(vec![Job {
-                input: inputs[0].clone(),
-                output,
-            }]);
-        };
-        let mut seen = std::collections::HashMap::new();
-        let mut jobs = Vec::new();
-        for input in inputs {
-            let Stream::File(path) = &input else {
-                return Err(Usage::new(
-                    "--out-dir needs named input files, not standard input",
-                ));
-            };
-            let Some(name) = path.file_name() else {
-                return Err(Usage::new(format!("{}: not a file name", path.display())));
-            };
-            if let Some(first) = seen.insert(name.to_owned(), path.clone()) {
-                return Err(Usage::new(format!(
-                    "{} and {} would both be written to {}",
-                    first.display(),
-                    path.display(),
-                    dir.join(name).display()
-                )));
-            }
-            jobs.push(Job {
-                output: Stream::File(dir.join(name)),
-                input,
-            });
-        }
-        Ok(jobs)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::cli::{Cli, Command};
-    use clap::Parser;
-
-    fn convert(args: &[&str]) -> std::result::Result<ConvertConfig, String> {
-        let mut full = vec!["omnidrive", "convert", "--robot", "r.yaml"];
-        full.extend_from_slice(args);
-        match Cli::try_parse_from(full)
-            .map_err(|e| e.to_string())?
-            .command
-        {
-            Command::Convert(a) => a.config().map_err(|e| e.to_string()),
-            _ => unreachable!(),
-        }
-    }
-
-    #[test]
-    fn start_accepts_negative_numbers_in_the_heading_unit() {
-        let c = convert(&["--start", "-1,2,90", "--heading-unit", "deg"]).unwrap();
-        assert_eq!(c.options.path.start, [-1.0, 2.0, 90f64.to_radians()]);
-        assert_eq!(
-            c.jobs,
-            [Job {
-                input: Stream::Std,
-                output: Stream::Std
-            }]
-        );
-    }
-
-    #[test]
-    fn batch_maps_inputs_into_the_folder_and_refuses_clashes() {
-        let c = convert(&["a/x.csv", "b/y.tsv", "--out-dir", "out"]).unwrap();
-        assert_eq!(c.jobs[1].output, Stream::File("out/y.tsv".into()));
-        let e = convert(&["a/x.csv", "b/x.csv", "--out-dir", "out"]).unwrap_err();
-        assert!(e.contains("would both be written to out/x.csv"), "{e}");
-        assert!(convert(&["a.csv", "b.csv"]).is_err());
-        assert!(convert(&["a.csv", "b.csv", "-o", "c.csv"]).is_err());
-    }
-
-    #[test]
-    fn delimiters() {
-        assert_eq!(parse_delimiter("tab").unwrap(), b'\t');
-        assert_eq!(parse_delimiter(";").unwrap(), b';');
-        assert!(parse_delimiter("1").is_err());
-        assert!(parse_delimiter("ab").is_err());
-        let tsv = Stream::File("x.TSV".into());
-        assert_eq!(tsv.delimiter(None, b','), b'\t');
-        assert_eq!(tsv.delimiter(Some(b';'), b','), b';');
-        assert_eq!(Stream::Std.delimiter(None, b'\t'), b'\t');
-        assert_eq!(Stream::File("x.csv".into()).delimiter(None, b'\t'), b',');
     }
 }

@@ -1,4 +1,4 @@
-//! Beyond the document (issue 6): odometry round trips, slip, motor limits and slowdown, and
+//! The tools beyond the document: odometry round trips, slip, motor limits and slowdown, and
 //! the path generator — on the real binary.
 
 mod common;
@@ -7,11 +7,7 @@ use std::fs;
 use std::path::Path;
 use std::process::Output;
 
-use common::parse_csv;
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use common::{parse_csv, root};
 
 fn run(args: &[&str], stdin: Option<&[u8]>) -> Output {
     common::omnidrive(root(), args, stdin)

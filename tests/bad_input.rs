@@ -638,12 +638,13 @@ fn full_disk_is_a_failure_not_bad_input() {
     let Ok(full) = fs::OpenOptions::new().write(true).open("/dev/full") else {
         return; // no /dev/full on this system
     };
-    let out = Command::new(env!("CARGO_BIN_EXE_omnidrive"))
-        .current_dir(env.dir.path())
-        .args(["convert", "--robot", "robot.yaml", "path.csv"])
-        .stdout(full)
-        .output()
-        .unwrap();
+    let out = common::command(
+        env.dir.path(),
+        &["convert", "--robot", "robot.yaml", "path.csv"],
+    )
+    .stdout(full)
+    .output()
+    .unwrap();
     assert_eq!(out.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(

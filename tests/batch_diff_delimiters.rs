@@ -1,19 +1,15 @@
-//! Batch conversion, golden-file comparison and pipeline manners (issue 5), on the real binary.
+//! Batch conversion, golden-file comparison and pipeline manners, on the real binary.
+
+mod common;
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use common::root;
 
 fn omnidrive(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_omnidrive"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap()
+    common::omnidrive(dir, args, None)
 }
 
 fn text(bytes: &[u8]) -> String {
