@@ -4,7 +4,8 @@
 use std::io::{Read, Write};
 use std::sync::mpsc::{self, SyncSender};
 
-use crate::drive::{Dynamics, Kinematics};
+use crate::drive::electrics::{current, voltage};
+use crate::drive::{Dynamics, Kinematics, STANDSTILL};
 use crate::error::{Error, Result};
 use crate::io::{CsvIn, RowWriter};
 use crate::model::{Convention, Robot};
@@ -20,8 +21,10 @@ pub struct Options {
     pub path: PathOptions,
     /// Corrected or as-printed equations.
     pub convention: Convention,
-    /// Write the state columns too.
-    pub emit_state: bool,
+    /// Extra column groups to write.
+    pub emit: Emit,
+    /// v_ε, the contact speed (m/s) below which a wheel is not rolling.
+    pub standstill: f64,
     /// Fixed decimals instead of shortest round-trip numbers.
     pub precision: Option<usize>,
     /// Field delimiter of the trajectory.
@@ -35,7 +38,8 @@ impl Default for Options {
         Options {
             path: PathOptions::default(),
             convention: Convention::default(),
-            emit_state: false,
+            emit: Emit::default(),
+            standstill: STANDSTILL,
             precision: None,
             delimiter: b',',
             output_delimiter: b',',
@@ -43,12 +47,34 @@ impl Default for Options {
     }
 }
 
+/// The extra column groups of `--emit` (SPEC 4.3); the columns always come in one order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Emit {
+    /// x, y, phi and their derivatives, after `t`.
+    pub state: bool,
+    /// current_<name> then voltage_<name>, after the torques (needs a motor on every wheel).
+    pub electrical: bool,
+    /// load_<name> then traction_<name>, after those (needs `mass`).
+    pub loads: bool,
+}
+
 /// A robot prepared for converting paths: J₀ and the torque map built once.
 pub struct Converter {
     kinematics: Kinematics,
     dynamics: Option<Dynamics>,
+    /// Each wheel's motor, when `electrical` is emitted.
+    motors: Vec<crate::model::Motor>,
     options: Options,
     columns: Vec<String>,
+}
+
+/// Where each group of an output row starts.
+#[derive(Debug, Clone, Copy)]
+struct Offsets {
+    omega: usize,
+    torque: usize,
+    electrical: usize,
+    loads: usize,
 }
 
 /// What a finished conversion did.
@@ -59,23 +85,104 @@ pub struct Summary {
 }
 
 impl Converter {
-    /// Prepares `robot` for conversions with `options`.
-    pub fn new(robot: &Robot, options: Options) -> Self {
+    /// Prepares `robot` for conversions with `options`. Fails when `electrical` is asked of
+    /// a wheel without a motor, or `loads` of a robot without mass.
+    pub fn new(robot: &Robot, options: Options) -> Result<Self> {
+        if !(options.standstill.is_finite() && options.standstill >= 0.0) {
+            return Err(Error::option(
+                "--standstill",
+                format!("must be a speed ≥ 0 (m/s), got {}", options.standstill),
+            ));
+        }
         let kinematics = Kinematics::new(robot, options.convention);
-        let dynamics = Dynamics::new(robot, options.convention);
+        let dynamics = Dynamics::new(robot, options.convention, options.standstill);
+        let emit = options.emit;
+        let mut motors = Vec::new();
+        if emit.electrical {
+            let missing: Vec<&str> = robot
+                .wheels
+                .iter()
+                .filter(|w| w.motor.is_none())
+                .map(|w| w.name.as_str())
+                .collect();
+            if !missing.is_empty() || dynamics.is_none() {
+                return Err(Error::option(
+                    "--emit",
+                    format!(
+                        "electrical needs `mass` and a `motor` on every wheel; {}",
+                        if missing.is_empty() {
+                            "the robot file has no mass".to_string()
+                        } else {
+                            format!("no motor on wheel {}", missing.join(", "))
+                        }
+                    ),
+                ));
+            }
+            motors = robot
+                .wheels
+                .iter()
+                .filter_map(|w| w.motor.clone())
+                .collect();
+        }
+        if emit.loads && dynamics.is_none() {
+            return Err(Error::option(
+                "--emit",
+                "loads needs `mass` in the robot file",
+            ));
+        }
         let mut columns = vec!["t".to_string()];
-        if options.emit_state {
+        if emit.state {
             columns.extend(STATE_COLUMNS.iter().map(|c| c.to_string()));
         }
-        columns.extend(robot.wheels.iter().map(|w| format!("omega_{}", w.name)));
+        let mut group = |prefix: &str| {
+            columns.extend(robot.wheels.iter().map(|w| format!("{prefix}_{}", w.name)));
+        };
+        group("omega");
         if dynamics.is_some() {
-            columns.extend(robot.wheels.iter().map(|w| format!("torque_{}", w.name)));
+            group("torque");
         }
-        Converter {
+        if emit.electrical {
+            group("current");
+            group("voltage");
+        }
+        if emit.loads {
+            group("load");
+            group("traction");
+        }
+        Ok(Converter {
             kinematics,
             dynamics,
+            motors,
             options,
             columns,
+        })
+    }
+
+    /// The wheel speeds, and the torque map of a robot with mass.
+    pub fn drive(&self) -> (&Kinematics, Option<&Dynamics>) {
+        (&self.kinematics, self.dynamics.as_ref())
+    }
+
+    fn offsets(&self) -> Offsets {
+        let n = self.kinematics.len();
+        let omega = 1 + if self.options.emit.state {
+            STATE_COLUMNS.len()
+        } else {
+            0
+        };
+        let torque = omega + n;
+        let electrical = torque + if self.dynamics.is_some() { n } else { 0 };
+        let loads = electrical
+            + if self.options.emit.electrical {
+                2 * n
+            } else {
+                0
+            };
+        Offsets {
+            omega,
+            torque,
+            electrical,
+            loads,
         }
     }
 
@@ -150,7 +257,7 @@ impl Converter {
         mut visit: impl FnMut(&State, &[f64], &[f64]) -> Result<()>,
     ) -> Result<u64> {
         let mut values = vec![0.0; self.columns.len()];
-        let (first, n) = (self.omega_column(), self.kinematics.len());
+        let (first, n) = (self.offsets().omega, self.kinematics.len());
         let mut rows = 0;
         self.for_each_state(input, true, &mut |s, line| {
             self.row(s, line, &mut values)?;
@@ -161,26 +268,33 @@ impl Converter {
         Ok(rows)
     }
 
-    /// Index of the first `omega_` column: after `t` and the state columns, if emitted.
-    fn omega_column(&self) -> usize {
-        1 + if self.options.emit_state {
-            STATE_COLUMNS.len()
-        } else {
-            0
-        }
-    }
-
     /// Fills one output row for state `s` (from `line`): t, the state if emitted, ω, T.
     fn row(&self, s: &State, line: u64, values: &mut [f64]) -> Result<()> {
         values[0] = s.t;
-        if self.options.emit_state {
+        if self.options.emit.state {
             values[1..4].copy_from_slice(&s.pose);
             values[4..7].copy_from_slice(&s.vel);
             values[7..10].copy_from_slice(&s.acc);
         }
-        let first = self.omega_column();
-        let (omega, torque) = values[first..].split_at_mut(self.kinematics.len());
+        let at = self.offsets();
+        let n = self.kinematics.len();
+        let (omega, rest) = values[at.omega..].split_at_mut(n);
+        let (torque, rest) = rest.split_at_mut(at.electrical - at.torque);
         self.commands(s, omega, torque);
+        if let Some(d) = &self.dynamics {
+            if self.options.emit.electrical {
+                let (currents, volts) = rest.split_at_mut(n);
+                for (i, motor) in self.motors.iter().enumerate() {
+                    let amps = current(motor, torque[i], omega[i], d.rolls(i, omega[i]));
+                    currents[i] = amps;
+                    volts[i] = voltage(motor, omega[i], amps);
+                }
+            }
+            if self.options.emit.loads {
+                let (load, traction) = values[at.loads..].split_at_mut(n);
+                d.loads_at(s.pose[2].sin_cos(), s, load, traction);
+            }
+        }
         match values.iter().position(|v| !v.is_finite()) {
             None => Ok(()),
             Some(k) => Err(Error::Row {

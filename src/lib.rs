@@ -29,7 +29,7 @@
 //! // Spinning in place at 1 rad/s: every wheel rolls R/r = 4 rad/s.
 //! let path = "t,x,y,phi\n0,0,0,0\n1,0,0,1\n2,0,0,2\n";
 //! let mut out = Vec::new();
-//! Converter::new(&robot, Options::default()).run(path.as_bytes(), &mut out)?;
+//! Converter::new(&robot, Options::default())?.run(path.as_bytes(), &mut out)?;
 //! assert_eq!(
 //!     String::from_utf8(out).unwrap(),
 //!     "t,omega_1,omega_2,omega_3\n0.0,4.0,4.0,4.0\n1.0,4.0,4.0,4.0\n2.0,4.0,4.0,4.0\n"

@@ -19,11 +19,15 @@ fn kiwi() -> Robot {
 fn states(text: &str, path: PathOptions) -> Vec<Vec<f64>> {
     let options = Options {
         path,
-        emit_state: true,
+        emit: omnidrive::convert::Emit {
+            state: true,
+            ..Default::default()
+        },
         ..Options::default()
     };
     let mut out = Vec::new();
     Converter::new(&kiwi(), options)
+        .unwrap()
         .run(text.as_bytes(), &mut out)
         .unwrap();
     parse_csv(&String::from_utf8(out).unwrap()).1

@@ -96,7 +96,7 @@ proptest! {
         prop_assume!(robot.is_some(), "unusable or badly conditioned robot");
         let robot = robot.unwrap();
         let kin = Kinematics::new(&robot, Convention::Corrected);
-        let dynamics = Dynamics::new(&robot, Convention::Corrected).unwrap();
+        let dynamics = Dynamics::new(&robot, Convention::Corrected, omnidrive::drive::STANDSTILL).unwrap();
         let n = wheels.len();
         let speeds = |s: &State| {
             let mut omega = vec![0.0; n];
@@ -180,7 +180,7 @@ proptest! {
         prop_assume!(robot.is_some(), "unusable or badly conditioned robot");
         let robot = robot.unwrap();
         let kin = Kinematics::new(&robot, Convention::Corrected);
-        let dynamics = Dynamics::new(&robot, Convention::Corrected).unwrap();
+        let dynamics = Dynamics::new(&robot, Convention::Corrected, omnidrive::drive::STANDSTILL).unwrap();
         let n = wheels.len();
         let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
         kin.wheel_speeds(phi, vel, &mut omega);
@@ -227,7 +227,7 @@ proptest! {
             let (xr, yr) = (cg * x - sg * y + shift[0], sg * x + cg * y + shift[1]);
             b += &format!("{t:?},{xr:?},{yr:?},{:?}\n", phi + gamma);
         }
-        let conv = Converter::new(&robot, Options::default());
+        let conv = Converter::new(&robot, Options::default()).unwrap();
         let run = |text: &str| {
             let mut out = Vec::new();
             conv.run(text.as_bytes(), &mut out).unwrap();
@@ -287,11 +287,15 @@ fn as_printed_differs_exactly_where_the_errata_say() {
         let run = |convention| {
             let options = Options {
                 convention,
-                emit_state: true,
+                emit: omnidrive::convert::Emit {
+                    state: true,
+                    ..Default::default()
+                },
                 ..Options::default()
             };
             let mut out = Vec::new();
             Converter::new(&robot, options)
+                .unwrap()
                 .run(path.as_bytes(), &mut out)
                 .unwrap();
             parse_csv(&String::from_utf8(out).unwrap()).1
@@ -309,7 +313,12 @@ fn as_printed_differs_exactly_where_the_errata_say() {
                 let (oc, op) = (c[10 + i], p[10 + i]);
                 if name == "kiwi" {
                     assert_eq!(oc, op, "omni wheel speeds are unaffected");
-                    let s = if oc.abs() < 1e-9 { 0.0 } else { oc.signum() };
+                    // SPEC 2's standstill rule: no rolling resistance below |r·ω| = 1e-3 m/s.
+                    let s = if (w.radius * oc).abs() < 1e-3 {
+                        0.0
+                    } else {
+                        oc.signum()
+                    };
                     let (tc, tp) = (c[10 + n + i], p[10 + n + i]);
                     assert_close(tp - tc, (1.0 - s) * friction, 1.0, "friction term");
                 } else {

@@ -96,7 +96,11 @@ fn apply(text: &str, m: &Mutation) -> String {
 /// Converts and checks the output for non-finite numbers.
 fn convert_cleanly(robot: &Robot, path: &[u8], options: Options) {
     let mut out = Vec::new();
-    if Converter::new(robot, options).run(path, &mut out).is_ok() {
+    if Converter::new(robot, options)
+        .unwrap()
+        .run(path, &mut out)
+        .is_ok()
+    {
         let text = String::from_utf8(out).expect("output is UTF-8");
         for line in text.lines().skip(1) {
             for field in line.split(',') {

@@ -1,18 +1,20 @@
-//! Wheel torques from the cart's acceleration: equations 2.2–2.17 for every wheel kind.
+//! Wheel torques from the cart's acceleration: equations 2.2–2.17 for every wheel kind, with
+//! the centre of mass off the reference point and the normal loads of SPEC 9.
 //!
 //! F = B·ü is shared out over the wheels by the Moore–Penrose pseudo-inverse of A = Jᵀ·diag(r)
 //! (equation 2.10; for N = 3 it is A⁻¹). Since A(φ) = diag(Rot(φ), 1)·A₀ with A₀ = J₀ᵀ·diag(r),
 //! A(φ)⁺ = A₀⁺·diag(Rot(−φ), 1): the pseudo-inverse is taken once per robot and each sample only
 //! rotates F into the body frame. Rolling resistance opposes each wheel's motion (erratum 2),
-//! and the wheel's own inertia adds J_w,i·ω̇_i with ω̇ the exact derivative along the path.
+//! is zero for a wheel at rest (SPEC 2's standstill rule), and the wheel's own inertia adds
+//! J_w,i·ω̇_i with ω̇ the exact derivative along the path.
 
 use super::kinematics::Kinematics;
 use crate::frame::to_body;
 use crate::model::{Convention, Robot};
 use crate::path::State;
 
-/// Below this |ω_i| (rad/s) a wheel counts as standing still and feels no rolling resistance.
-pub const STANDSTILL: f64 = 1e-9;
+/// Default contact speed |r_i·ω_i| (m/s) below which a wheel is not rolling (`--standstill`).
+pub const STANDSTILL: f64 = 1e-3;
 
 /// Everything the torque computation needs that depends on the robot alone.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,6 +23,8 @@ pub struct Dynamics {
     force_rows: Vec<[f64; 3]>,
     /// Radii r_i.
     radii: Vec<f64>,
+    /// 1/cos δ_i: the force along the roller axis per unit rim force.
+    axis_scale: Vec<f64>,
     /// Rolling-resistance force M·g·η/(N·r_i) at the top of each wheel (equation 2.14).
     resistance: Vec<f64>,
     /// J_w,i.
@@ -28,11 +32,50 @@ pub struct Dynamics {
     mass: f64,
     body_inertia: f64,
     convention: Convention,
+    /// v_ε, m/s.
+    standstill: f64,
+    /// c in the body frame, m.
+    com: [f64; 2],
+    /// h, m.
+    height: f64,
+    /// The normal loads follow the centre of mass (SPEC 9) rather than M·g/N each.
+    load_model: bool,
+    /// Rows of P⁺ (see [`crate::model::Body::load_map`]).
+    load_map: Vec<[f64; 3]>,
+    /// M·g, N.
+    weight: f64,
+    /// η, m.
+    eta: f64,
+}
+
+/// One wheel at one state, split into what running the path k times slower scales by 1/k²
+/// (`dynamic`) and what it leaves alone (`static`, the weight and the rolling resistance on it).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Split {
+    /// Inertial torque (cart share, wheel spin, rolling resistance on the inertial load), N·m.
+    pub dynamic_torque: f64,
+    /// Rolling resistance on the static load, N·m.
+    pub static_torque: f64,
+    /// Traction g_i = f_i / cos δ_i along the roller axis, N (all inertial).
+    pub traction: f64,
+    /// The weight's share of the normal load, N.
+    pub static_load: f64,
+    /// The inertial moments' share of the normal load, N.
+    pub dynamic_load: f64,
+}
+
+/// The body-frame wrench of one state and the acceleration of the centre of mass.
+struct Wrench {
+    /// F_body (x, y) and the moment M_t about the body origin.
+    force: [f64; 3],
+    /// a_c in the body frame.
+    acc_com: [f64; 2],
 }
 
 impl Dynamics {
-    /// The torque map of `robot` under `convention`, or `None` for a robot without mass.
-    pub fn new(robot: &Robot, convention: Convention) -> Option<Self> {
+    /// The torque map of `robot` under `convention` with standstill speed `standstill` (m/s),
+    /// or `None` for a robot without mass.
+    pub fn new(robot: &Robot, convention: Convention, standstill: f64) -> Option<Self> {
         let body = robot.body.as_ref()?;
         let n = robot.wheels.len();
         let radii: Vec<f64> = robot.wheels.iter().map(|w| w.radius).collect();
@@ -41,30 +84,41 @@ impl Dynamics {
         Some(Dynamics {
             force_rows,
             resistance: radii.iter().map(|r| weight / (n as f64 * r)).collect(),
+            axis_scale: robot.wheels.iter().map(|w| 1.0 / w.roller.cos()).collect(),
             radii,
             wheel_inertia: robot.wheels.iter().map(|w| w.inertia).collect(),
             mass: body.mass,
             body_inertia: body.inertia,
             convention,
+            standstill,
+            com: body.center_of_mass,
+            height: body.com_height,
+            load_model: body.load_model,
+            load_map: body.load_map.clone(),
+            weight: body.mass * body.gravity,
+            eta: body.rolling_resistance,
         })
     }
 
-    /// The rolling-resistance part of wheel `i`'s torque at speed `omega`:
-    /// r_i·s_i·M·g·η/(N·r_i), with s_i = sign ω_i (0 at standstill), or +1 as printed.
-    /// It does not change when the same path is run slower.
-    pub fn resistance_torque(&self, i: usize, omega: f64) -> f64 {
-        let sign = match self.convention {
+    /// True when wheel `i` at speed `omega` rolls: its contact speed |r_i·ω_i| ≥ v_ε.
+    pub fn rolls(&self, i: usize, omega: f64) -> bool {
+        (self.radii[i] * omega).abs() >= self.standstill
+    }
+
+    /// s_i: sign ω_i for a rolling wheel, 0 at standstill; +1 always as printed.
+    fn sign(&self, i: usize, omega: f64) -> f64 {
+        match self.convention {
             Convention::AsPrinted => 1.0,
-            Convention::Corrected if omega.abs() < STANDSTILL => 0.0,
+            Convention::Corrected if !self.rolls(i, omega) => 0.0,
             Convention::Corrected => omega.signum(),
-        };
-        self.radii[i] * (sign * self.resistance[i])
+        }
     }
 
     /// Wheel torques T_i (N·m) for the state `s`, given the wheel speeds ω already computed
     /// for it.
     ///
-    /// T_i = r_i·(f_i + s_i·M·g·η/(N·r_i)) + J_w,i·ω̇_i, with f = A⁺·B·ü.
+    /// T_i = r_i·f_i + s_i·η·N_i + J_w,i·ω̇_i, with f = A⁺·F; with the document's uniform
+    /// loads N_i = M·g/N this is r_i·(f_i + s_i·M·g·η/(N·r_i)) + J_w,i·ω̇_i (equation 2.17).
     pub fn torques(&self, kinematics: &Kinematics, s: &State, omega: &[f64], out: &mut [f64]) {
         self.torques_at(kinematics, s.pose[2].sin_cos(), s, omega, out);
     }
@@ -79,21 +133,108 @@ impl Dynamics {
         omega: &[f64],
         out: &mut [f64],
     ) {
-        let [u, v] = to_body(sc, [s.vel[0], s.vel[1]]);
-        let [au, av] = to_body(sc, [s.acc[0], s.acc[1]]);
-        let dphi = s.vel[2];
-        let ddphi = s.acc[2];
-        // Body-frame force and moment.
-        let force = [self.mass * au, self.mass * av, self.body_inertia * ddphi];
-        // d/dt of the body-frame twist: Rot(−φ)·a + φ̇·(v, −u).
-        let du = [au + dphi * v, av - dphi * u, ddphi];
+        let wrench = self.wrench(sc, s);
+        let du = twist_rate(sc, s);
         for i in 0..out.len() {
-            let fr = &self.force_rows[i];
-            let inertial = fr[0] * force[0] + fr[1] * force[1] + fr[2] * force[2];
-            let row = &kinematics.rows()[i];
-            let domega = row[0] * du[0] + row[1] * du[1] + row[2] * du[2];
-            out[i] =
-                inertial + self.resistance_torque(i, omega[i]) + self.wheel_inertia[i] * domega;
+            let inertial = dot(&self.force_rows[i], &wrench.force);
+            let domega = dot(&kinematics.rows()[i], &du);
+            let rolling = if self.load_model {
+                let [n0, n1] = self.load(i, &wrench);
+                self.sign(i, omega[i]) * self.eta * (n0 + n1)
+            } else {
+                self.radii[i] * (self.sign(i, omega[i]) * self.resistance[i])
+            };
+            out[i] = inertial + rolling + self.wheel_inertia[i] * domega;
         }
     }
+
+    /// Normal loads N_i (N) and traction g_i (N) of every wheel at state `s`.
+    pub fn loads_at(&self, sc: (f64, f64), s: &State, load: &mut [f64], traction: &mut [f64]) {
+        let wrench = self.wrench(sc, s);
+        for i in 0..load.len() {
+            let [n0, n1] = self.load(i, &wrench);
+            load[i] = n0 + n1;
+            traction[i] = self.traction(i, &wrench);
+        }
+    }
+
+    /// Every wheel's torque, traction and load split by how they scale with a slower run
+    /// (see [`Split`]); `omega` gives the signs of the rolling resistance.
+    pub fn split_at(
+        &self,
+        kinematics: &Kinematics,
+        sc: (f64, f64),
+        s: &State,
+        omega: &[f64],
+        out: &mut [Split],
+    ) {
+        let wrench = self.wrench(sc, s);
+        let du = twist_rate(sc, s);
+        for (i, split) in out.iter_mut().enumerate() {
+            let [n0, n1] = self.load(i, &wrench);
+            let sign = self.sign(i, omega[i]);
+            let inertial = dot(&self.force_rows[i], &wrench.force);
+            let spin = self.wheel_inertia[i] * dot(&kinematics.rows()[i], &du);
+            *split = Split {
+                dynamic_torque: inertial + spin + sign * self.eta * n1,
+                static_torque: sign * self.eta * n0,
+                traction: self.traction(i, &wrench),
+                static_load: n0,
+                dynamic_load: n1,
+            };
+        }
+    }
+
+    /// The wrench about the body origin (SPEC 9): F = M·a_c, M_t = J_r·φ̈ + M·(c × a_c), in
+    /// the body frame, with a_c = a + φ̈·(−c_y, c_x) − φ̇²·(c_x, c_y) there.
+    #[inline]
+    fn wrench(&self, sc: (f64, f64), s: &State) -> Wrench {
+        let [mut ax, mut ay] = to_body(sc, [s.acc[0], s.acc[1]]);
+        let (dphi, ddphi) = (s.vel[2], s.acc[2]);
+        let mut moment = self.body_inertia * ddphi;
+        if self.com != [0.0, 0.0] {
+            let [cx, cy] = self.com;
+            ax += -ddphi * cy - dphi * dphi * cx;
+            ay += ddphi * cx - dphi * dphi * cy;
+            moment += self.mass * (cx * ay - cy * ax);
+        }
+        Wrench {
+            force: [self.mass * ax, self.mass * ay, moment],
+            acc_com: [ax, ay],
+        }
+    }
+
+    /// Wheel `i`'s normal load as (weight share, inertial share), N.
+    #[inline]
+    fn load(&self, i: usize, w: &Wrench) -> [f64; 2] {
+        if !self.load_model {
+            return [self.weight / self.radii.len() as f64, 0.0];
+        }
+        let row = &self.load_map[i];
+        let h = self.height * self.mass;
+        [
+            row[0] * self.weight,
+            -h * (row[1] * w.acc_com[0] + row[2] * w.acc_com[1]),
+        ]
+    }
+
+    /// g_i = f_i / cos δ_i with f_i = T_inertial,i / r_i.
+    #[inline]
+    fn traction(&self, i: usize, w: &Wrench) -> f64 {
+        dot(&self.force_rows[i], &w.force) / self.radii[i] * self.axis_scale[i]
+    }
+}
+
+/// d/dt of the body-frame twist: Rot(−φ)·a + φ̇·(v, −u), and φ̈.
+#[inline]
+fn twist_rate(sc: (f64, f64), s: &State) -> [f64; 3] {
+    let [u, v] = to_body(sc, [s.vel[0], s.vel[1]]);
+    let [au, av] = to_body(sc, [s.acc[0], s.acc[1]]);
+    let dphi = s.vel[2];
+    [au + dphi * v, av - dphi * u, s.acc[2]]
+}
+
+#[inline]
+fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }

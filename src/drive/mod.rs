@@ -1,8 +1,12 @@
 //! The drive physics: wheel speeds from the cart's motion ([`kinematics`], equations 1.10 and
-//! 4.7) and wheel torques from its acceleration ([`dynamics`], equations 2.2–2.17).
+//! 4.7), wheel torques, normal loads and traction from its acceleration ([`dynamics`],
+//! equations 2.2–2.17 and SPEC 9), the motors' current and voltage ([`electrics`], SPEC 8),
+//! and the limit model of a wheel at one state ([`limits`], SPEC 10).
 
 pub mod dynamics;
+pub mod electrics;
 pub mod kinematics;
+pub mod limits;
 
-pub use dynamics::Dynamics;
+pub use dynamics::{Dynamics, STANDSTILL, Split};
 pub use kinematics::Kinematics;

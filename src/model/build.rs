@@ -7,7 +7,10 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::DMatrix;
 
-use super::robot::{Body, Matrices, Robot, STANDARD_GRAVITY, conditioning, max_distance};
+use super::motor::Motor;
+use super::robot::{
+    Body, Matrices, Robot, STANDARD_GRAVITY, conditioning, max_distance, pseudo_inverse,
+};
 use super::spec::{AngleUnit, RobotSpec, WheelSpec};
 use super::wheel::{Convention, ModelKind, Wheel};
 use crate::error::{Error, KeyPath, Result, num};
@@ -21,7 +24,16 @@ impl TryFrom<RobotSpec> for Robot {
         let mut wheels = Vec::with_capacity(n);
         let mut names = HashSet::new();
         for (i, ws) in spec.wheels.iter().enumerate() {
-            let wheel = wheel_from_spec(spec.model, unit, i, ws)?;
+            let mut wheel = wheel_from_spec(spec.model, unit, i, ws)?;
+            wheel.motor = match (&ws.motor, &spec.motor) {
+                (Some(m), _) => Some(Motor::from_spec(m, &|key: &str| {
+                    KeyPath::wheel(i, &wheel.name, format!("motor.{key}"))
+                })?),
+                (None, Some(m)) => Some(Motor::from_spec(m, &|key: &str| {
+                    KeyPath::top(format!("motor.{key}"))
+                })?),
+                (None, None) => None,
+            };
             if !names.insert(wheel.name.clone()) {
                 return Err(Error::key(
                     KeyPath::unnamed_wheel(i, "name"),
@@ -34,12 +46,17 @@ impl TryFrom<RobotSpec> for Robot {
 
         let body = match spec.mass {
             None => {
-                for (key, v) in [
-                    ("inertia", spec.inertia),
-                    ("rolling_resistance", spec.rolling_resistance),
-                    ("gravity", spec.gravity),
+                let motor = spec.motor.is_some() || spec.wheels.iter().any(|w| w.motor.is_some());
+                for (key, given) in [
+                    ("inertia", spec.inertia.is_some()),
+                    ("rolling_resistance", spec.rolling_resistance.is_some()),
+                    ("gravity", spec.gravity.is_some()),
+                    ("wheel_friction", spec.wheel_friction.is_some()),
+                    ("center_of_mass", spec.center_of_mass.is_some()),
+                    ("com_height", spec.com_height.is_some()),
+                    ("motor", motor),
                 ] {
-                    if v.is_some() {
+                    if given {
                         return Err(Error::key(
                             KeyPath::top(key),
                             "given without `mass`; torques need the mass (add `mass`, or remove this key for kinematics only)",
@@ -76,24 +93,79 @@ impl TryFrom<RobotSpec> for Robot {
                         "M·g·η overflows: check mass, gravity and rolling_resistance",
                     ));
                 }
+                let center_of_mass = match spec.center_of_mass {
+                    None => [0.0; 2],
+                    Some([x, y]) if x.is_finite() && y.is_finite() => [x, y],
+                    Some(_) => {
+                        return Err(Error::key(
+                            KeyPath::top("center_of_mass"),
+                            "must be two finite numbers [c_x, c_y] in metres",
+                        ));
+                    }
+                };
+                let com_height = non_negative("com_height", spec.com_height.unwrap_or(0.0))?;
+                let wheel_friction = spec
+                    .wheel_friction
+                    .map(|mu| non_negative("wheel_friction", mu))
+                    .transpose()?;
+                let load_model = spec.center_of_mass.is_some() || spec.com_height.is_some();
+                let load_map = load_map(&wheels, center_of_mass)?;
                 Some(Body {
                     mass,
                     inertia,
                     inertia_is_default,
                     rolling_resistance,
                     gravity,
+                    center_of_mass,
+                    com_height,
+                    load_model,
+                    wheel_friction,
+                    load_map,
                 })
+            }
+        };
+        let battery = match spec.battery {
+            None => None,
+            Some(_) if !wheels.iter().any(|w| w.motor.is_some()) => {
+                return Err(Error::key(
+                    KeyPath::top("battery"),
+                    "given, but no wheel has a `motor`",
+                ));
+            }
+            Some(v) if v.is_finite() && v > 0.0 => Some(v),
+            Some(v) => {
+                return Err(Error::key(
+                    KeyPath::top("battery"),
+                    format!("must be a number > 0 (volts), got {}", num(v)),
+                ));
             }
         };
         Ok(Robot {
             name: spec.name,
             model: spec.model,
+            battery,
             corrected: Matrices::new(&wheels, Convention::Corrected)?,
             as_printed: Matrices::new(&wheels, Convention::AsPrinted)?,
             wheels,
             body,
         })
     }
+}
+
+/// Rows of P⁺ (N×3), P = [1; p_x − c_x; p_y − c_y] (3×N): the minimum-norm normal loads
+/// N = P⁺·(M·g, −h·M·a_x, −h·M·a_y) of SPEC 9 (a body-frame acceleration of the centre of
+/// mass). P has rank 3 because the contact points are not all on one line.
+fn load_map(wheels: &[Wheel], c: [f64; 2]) -> Result<Vec<[f64; 3]>> {
+    let n = wheels.len();
+    let p = DMatrix::from_fn(3, n, |i, j| match i {
+        0 => 1.0,
+        1 => wheels[j].position[0] - c[0],
+        _ => wheels[j].position[1] - c[1],
+    });
+    let pinv = pseudo_inverse(&p)?;
+    Ok((0..n)
+        .map(|i| [pinv[(i, 0)], pinv[(i, 1)], pinv[(i, 2)]])
+        .collect())
 }
 
 fn non_negative(key: &str, v: f64) -> Result<f64> {
@@ -252,6 +324,7 @@ fn wheel_from_spec(model: ModelKind, unit: AngleUnit, i: usize, ws: &WheelSpec) 
         dialect,
         max_speed,
         max_torque,
+        motor: None,
     };
     if wheel
         .row(Convention::Corrected)

@@ -2,10 +2,12 @@
 //! general [`Wheel`]s, whose geometry-only matrices are built once ([`robot`]).
 
 pub mod build;
+pub mod motor;
 pub mod robot;
 pub mod spec;
 pub mod wheel;
 
+pub use motor::Motor;
 pub use robot::{Body, Conditioning, Matrices, Robot, STANDARD_GRAVITY};
 pub use spec::AngleUnit;
 pub use wheel::{Convention, ModelKind, Wheel};

@@ -24,6 +24,18 @@ pub struct Body {
     pub rolling_resistance: f64,
     /// Gravity g, m/s².
     pub gravity: f64,
+    /// Centre of mass (c_x, c_y) in the body frame, m from the path's reference point.
+    pub center_of_mass: [f64; 2],
+    /// Height h of the centre of mass, m.
+    pub com_height: f64,
+    /// True when `center_of_mass` or `com_height` is given: the normal loads follow the
+    /// weight's position and the inertial moments (SPEC 9) instead of M·g/N each.
+    pub load_model: bool,
+    /// Friction coefficient μ of the wheels on the floor, if given.
+    pub wheel_friction: Option<f64>,
+    /// Rows of P⁺ (N×3): N_i = row_i · (M·g, −h·M·a_x, −h·M·a_y), a the body-frame
+    /// acceleration of the centre of mass (SPEC 9, minimum norm for N > 3).
+    pub load_map: Vec<[f64; 3]>,
 }
 
 /// The geometry-only matrices of one convention, row by row.
@@ -65,7 +77,7 @@ impl Matrices {
 }
 
 /// The Moore–Penrose pseudo-inverse, or an error when the SVD does not converge.
-fn pseudo_inverse(m: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+pub(crate) fn pseudo_inverse(m: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let fail = || Error::Unusable {
         reason: "the singular value decomposition of J₀ does not converge (values too extreme)"
             .into(),
@@ -93,6 +105,9 @@ pub struct Robot {
     pub wheels: Vec<Wheel>,
     /// Mass properties; `None` means kinematics only.
     pub body: Option<Body>,
+    /// V_b, the voltage available to every motor, if the file gives it (else each motor's
+    /// nominal voltage).
+    pub battery: Option<f64>,
     /// J₀ and friends with the corrected equations.
     pub(crate) corrected: Matrices,
     /// The same with equation 4.7 as printed.
@@ -133,6 +148,17 @@ impl Robot {
     /// max_i R_i, the radius of the cylinder of equation 2.3 and the robot's length scale.
     pub fn max_distance(&self) -> f64 {
         max_distance(&self.wheels)
+    }
+
+    /// True when every wheel has a motor (the `electrical` columns need one on each).
+    pub fn has_motors(&self) -> bool {
+        self.wheels.iter().all(|w| w.motor.is_some())
+    }
+
+    /// V_b for wheel `i`: the file's `battery`, else its motor's nominal voltage.
+    pub fn battery_for(&self, i: usize) -> Option<f64> {
+        let motor = self.wheels[i].motor.as_ref()?;
+        Some(self.battery.unwrap_or(motor.datasheet.nominal_voltage))
     }
 }
 

@@ -77,8 +77,45 @@ pub struct RobotSpec {
     pub rolling_resistance: Option<f64>,
     /// Gravity g, m/s²; default 9.80665.
     pub gravity: Option<f64>,
+    /// Every wheel's motor, unless the wheel gives its own (SPEC 8).
+    pub motor: Option<MotorSpec>,
+    /// Voltage V_b at the motor controllers, V; default each motor's nominal voltage.
+    pub battery: Option<f64>,
+    /// Friction coefficient μ of the treads or rollers on the floor (SPEC 9).
+    pub wheel_friction: Option<f64>,
+    /// Centre of mass [c_x, c_y] in the body frame, m from the path's reference point.
+    pub center_of_mass: Option<[f64; 2]>,
+    /// Height h of the centre of mass above the floor, m.
+    pub com_height: Option<f64>,
     /// The wheels, N ≥ 3.
     pub wheels: Vec<WheelSpec>,
+}
+
+/// A DC motor behind a gearbox (SPEC 8), as written in the file.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorSpec {
+    /// A preset name of the table, or `custom`.
+    #[serde(rename = "type")]
+    pub kind: Option<String>,
+    /// Motors geared to the wheel; a positive integer, default 1.
+    pub count: Option<f64>,
+    /// G, motor turns per wheel turn, > 0.
+    pub gear_ratio: Option<f64>,
+    /// Gearbox efficiency η_g in (0, 1]; default 1.
+    pub efficiency: Option<f64>,
+    /// Current limit per motor, A.
+    pub current_limit: Option<f64>,
+    /// custom: stall torque, N·m.
+    pub stall_torque: Option<f64>,
+    /// custom: stall current, A.
+    pub stall_current: Option<f64>,
+    /// custom: free current, A.
+    pub free_current: Option<f64>,
+    /// custom: free speed, rpm.
+    pub free_speed: Option<f64>,
+    /// custom: nominal voltage, V.
+    pub nominal_voltage: Option<f64>,
 }
 
 /// One wheel as written in the file; which keys are allowed depends on the model.
@@ -109,6 +146,8 @@ pub struct WheelSpec {
     pub max_speed: Option<f64>,
     /// Motor torque limit, N·m (> 0); optional.
     pub max_torque: Option<f64>,
+    /// This wheel's motor, replacing the robot's `motor` whole.
+    pub motor: Option<MotorSpec>,
 }
 
 impl WheelSpec {

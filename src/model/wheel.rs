@@ -9,6 +9,8 @@
 
 use serde::Deserialize;
 
+use super::motor::Motor;
+
 /// The robot-file dialect (SPEC 4.1): the `model` key of a robot, and where each wheel came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -64,6 +66,8 @@ pub struct Wheel {
     pub max_speed: Option<f64>,
     /// Motor torque limit |T_i| ≤ max_torque, N·m.
     pub max_torque: Option<f64>,
+    /// The DC motor driving this wheel, if any (SPEC 8).
+    pub motor: Option<Motor>,
 }
 
 impl Wheel {
@@ -127,6 +131,7 @@ mod tests {
                 dialect: ModelKind::Omni,
                 max_speed: None,
                 max_torque: None,
+                motor: None,
             };
             let got = wheel.row(Convention::Corrected);
             let want = omni_row(r, big_r, alpha, theta, 0.0);
@@ -148,6 +153,7 @@ mod tests {
             dialect: ModelKind::Roller,
             max_speed: None,
             max_torque: None,
+            motor: None,
         };
         let a = wheel.row(Convention::Corrected);
         let b = wheel.row(Convention::AsPrinted);

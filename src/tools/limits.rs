@@ -1,26 +1,46 @@
-//! Motor limits along a path (`omnidrive check --robot R.yaml TRAJ.csv`): the peak speed and
-//! torque of every wheel, whether each limit holds, and the least slowdown that makes them hold.
+//! The limit check of a path (`omnidrive check --robot R.yaml TRAJ.csv`, SPEC 10): per wheel
+//! and per limit the peak ratio to the limit and when it occurs, whether every limit holds,
+//! and the least uniform slowdown that makes them all hold.
 //!
-//! Running the same path k times slower (t → k·t) divides every wheel speed by k and the
-//! inertial part of every torque (cart and wheel inertia) by k², and leaves rolling resistance
-//! as it is (the wheels turn the same way). So wheel i at one sample needs
-//! k ≥ |ω_i| / max_speed_i and |I_i/k² + R_i| ≤ max_torque_i, i.e.
-//! k ≥ √(|I_i| / (max_torque_i − sign(I_i)·R_i)); no k helps when |R_i| > max_torque_i.
+//! The physics of one wheel at one state is [`crate::drive::limits`]; this module walks the
+//! path through [`Converter::visit`] and keeps the peaks.
 
 use std::io::Read;
 
-use serde::Serialize;
+use serde::{Serialize, Serializer};
 
 use crate::convert::Converter;
+use crate::drive::Split;
+use crate::drive::limits::{Limit, WheelLimits, WheelState};
 use crate::error::Result;
 use crate::model::Robot;
+
+/// One limit of one wheel along the path.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimitPeak {
+    /// Which limit.
+    pub limit: Limit,
+    /// Its value (rad/s, N·m, V, A; μ for traction; 0 N for lift).
+    pub value: f64,
+    /// The largest ratio to the limit (> 1: exceeded); null when infinite (traction of a
+    /// wheel that lifts).
+    #[serde(serialize_with = "finite_or_null")]
+    pub peak_ratio: f64,
+    /// Time of the peak, s.
+    pub peak_t: f64,
+    /// The limit is broken somewhere.
+    pub exceeded: bool,
+    /// The least slowdown this limit alone needs; null when none helps.
+    #[serde(serialize_with = "option_finite_or_null")]
+    pub slowdown: Option<f64>,
+}
 
 /// Peaks and limits of one wheel.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WheelPeaks {
     /// Wheel name.
     pub name: String,
-    /// max |ω_i|, rad/s, and when.
+    /// max |ω_i|, rad/s.
     pub peak_speed: f64,
     /// Time of the speed peak, s.
     pub peak_speed_t: f64,
@@ -32,6 +52,8 @@ pub struct WheelPeaks {
     pub max_speed: Option<f64>,
     /// The torque limit, if any.
     pub max_torque: Option<f64>,
+    /// Every limit the wheel has, in the order speed, torque, voltage, current, traction, lift.
+    pub limits: Vec<LimitPeak>,
     /// Every limit of this wheel holds along the path.
     pub within_limits: bool,
     /// The least slowdown this wheel alone needs (null: none helps).
@@ -43,13 +65,47 @@ pub struct WheelPeaks {
 pub struct LimitReport {
     /// Every limit of every wheel holds.
     pub within_limits: bool,
-    /// The least k ≥ 1 such that the path run k times slower keeps every wheel within its
-    /// limits; null when rolling resistance alone exceeds a torque limit.
+    /// The least k ≥ 1 such that the path run k′ times slower keeps every limit for every
+    /// k′ ≥ k; null when no k suffices (a limit broken at rest).
     pub slowdown: Option<f64>,
     /// Samples checked.
     pub samples: u64,
     /// Per wheel.
     pub wheels: Vec<WheelPeaks>,
+}
+
+fn finite_or_null<S: Serializer>(v: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
+    if v.is_finite() {
+        s.serialize_f64(*v)
+    } else {
+        s.serialize_none()
+    }
+}
+
+fn option_finite_or_null<S: Serializer>(
+    v: &Option<f64>,
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    match v {
+        Some(v) if v.is_finite() => s.serialize_f64(*v),
+        _ => s.serialize_none(),
+    }
+}
+
+/// The limit value a report shows for `limit`.
+fn limit_value(l: &WheelLimits, limit: Limit) -> f64 {
+    match limit {
+        Limit::Speed => l.max_speed.unwrap_or(f64::NAN),
+        Limit::Torque => l.max_torque.unwrap_or(f64::NAN),
+        Limit::Voltage => l.motor.as_ref().map_or(f64::NAN, |(_, v)| *v),
+        Limit::Current => l
+            .motor
+            .as_ref()
+            .and_then(|(m, _)| m.total_current_limit())
+            .unwrap_or(f64::NAN),
+        Limit::Traction => l.friction.unwrap_or(f64::NAN),
+        Limit::Lift => 0.0,
+    }
 }
 
 /// Converts the path from `input` with `converter` (built for `robot`) and checks the limits.
@@ -58,49 +114,82 @@ pub fn check_limits<R: Read + Send>(
     converter: &Converter,
     input: R,
 ) -> Result<LimitReport> {
+    let limits = WheelLimits::of(robot);
     let mut wheels: Vec<WheelPeaks> = robot
         .wheels
         .iter()
-        .map(|w| WheelPeaks {
+        .zip(&limits)
+        .map(|(w, l)| WheelPeaks {
             name: w.name.clone(),
             peak_speed: 0.0,
             peak_speed_t: 0.0,
             peak_torque: None,
             peak_torque_t: None,
             max_speed: w.max_speed,
-            max_torque: w.max_torque,
+            max_torque: l.max_torque,
+            limits: Limit::ALL
+                .iter()
+                .filter(|&&k| l.has(k))
+                .map(|&limit| LimitPeak {
+                    limit,
+                    value: limit_value(l, limit),
+                    peak_ratio: f64::NEG_INFINITY,
+                    peak_t: 0.0,
+                    exceeded: false,
+                    slowdown: Some(1.0),
+                })
+                .collect(),
             within_limits: true,
             slowdown: Some(1.0),
         })
         .collect();
-    let dynamics = converter.dynamics();
+    let (kinematics, dynamics) = converter.drive();
+    let mut splits = vec![Split::default(); robot.wheels.len()];
     let samples = converter.visit(input, |s, omega, torque| {
+        if let Some(d) = dynamics {
+            d.split_at(kinematics, s.pose[2].sin_cos(), s, omega, &mut splits);
+        }
         for (i, w) in wheels.iter_mut().enumerate() {
             let speed = omega[i].abs();
             if speed > w.peak_speed {
                 (w.peak_speed, w.peak_speed_t) = (speed, s.t);
             }
-            let mut need = w.max_speed.map_or(1.0, |m| speed / m);
-            if let (Some(d), Some(&t)) = (dynamics, torque.get(i)) {
-                if w.peak_torque.is_none_or(|p| t.abs() > p) {
-                    (w.peak_torque, w.peak_torque_t) = (Some(t.abs()), Some(s.t));
-                }
-                if let Some(limit) = w.max_torque {
-                    let rolling = d.resistance_torque(i, omega[i]);
-                    need = need.max(torque_slowdown(t - rolling, rolling, limit));
-                }
+            if let Some(&t) = torque.get(i)
+                && w.peak_torque.is_none_or(|p| t.abs() > p)
+            {
+                (w.peak_torque, w.peak_torque_t) = (Some(t.abs()), Some(s.t));
             }
-            w.slowdown = w.slowdown.map(|k| k.max(need)).filter(|k| k.is_finite());
+            let sp = splits[i];
+            let state = WheelState {
+                omega: omega[i],
+                rolling: dynamics.is_some_and(|d| d.rolls(i, omega[i])),
+                // The converter's own torque, so that the peaks are those it writes.
+                dynamic_torque: torque.get(i).map_or(0.0, |t| t - sp.static_torque),
+                static_torque: sp.static_torque,
+                traction: sp.traction,
+                static_load: sp.static_load,
+                dynamic_load: sp.dynamic_load,
+            };
+            for peak in &mut w.limits {
+                let ratio = limits[i].ratio(peak.limit, &state).unwrap_or(0.0);
+                if ratio > peak.peak_ratio {
+                    (peak.peak_ratio, peak.peak_t) = (ratio, s.t);
+                }
+                let need = limits[i].slowdown(peak.limit, &state);
+                peak.slowdown = peak.slowdown.map(|k| k.max(need)).filter(|k| k.is_finite());
+            }
         }
         Ok(())
     })?;
     for w in &mut wheels {
-        let speed_ok = w.max_speed.is_none_or(|m| w.peak_speed <= m);
-        let torque_ok = match (w.max_torque, w.peak_torque) {
-            (Some(m), Some(p)) => p <= m,
-            _ => true,
-        };
-        w.within_limits = speed_ok && torque_ok;
+        for peak in &mut w.limits {
+            peak.exceeded = peak.peak_ratio > 1.0;
+        }
+        w.within_limits = w.limits.iter().all(|p| !p.exceeded);
+        w.slowdown = w
+            .limits
+            .iter()
+            .try_fold(1.0f64, |k, p| p.slowdown.map(|s| k.max(s)));
     }
     let slowdown = wheels
         .iter()
@@ -111,34 +200,4 @@ pub fn check_limits<R: Read + Send>(
         samples,
         wheels,
     })
-}
-
-/// The least k ≥ 1 (or ∞) with |inertial/k² + rolling| ≤ limit.
-fn torque_slowdown(inertial: f64, rolling: f64, limit: f64) -> f64 {
-    if rolling.abs() > limit {
-        return f64::INFINITY;
-    }
-    if inertial == 0.0 {
-        return 1.0;
-    }
-    let room = limit - inertial.signum() * rolling;
-    if room <= 0.0 {
-        return f64::INFINITY;
-    }
-    (inertial.abs() / room).sqrt().max(1.0)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn torque_slowdown_solves_the_quadratic_law() {
-        // |8/k² + 1| ≤ 3  →  k = 2.
-        assert_eq!(torque_slowdown(8.0, 1.0, 3.0), 2.0);
-        // |−8/k² + 1| ≤ 3 → 8/k² ≤ 4 → k = √2.
-        assert!((torque_slowdown(-8.0, 1.0, 3.0) - 2f64.sqrt()).abs() < 1e-15);
-        assert_eq!(torque_slowdown(1.0, 0.5, 3.0), 1.0);
-        assert_eq!(torque_slowdown(1.0, 3.5, 3.0), f64::INFINITY);
-    }
 }

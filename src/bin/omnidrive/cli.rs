@@ -92,11 +92,15 @@ pub enum HeadingUnit {
     Deg,
 }
 
-/// Extra columns to write.
+/// Extra column groups to write.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Emit {
     /// x, y, phi, dx, dy, dphi, ddx, ddy, ddphi after t.
     State,
+    /// current_<name> (A) then voltage_<name> (V) after the torques; needs a motor per wheel.
+    Electrical,
+    /// load_<name> (normal force, N) then traction_<name> (N) last; needs mass.
+    Loads,
 }
 
 /// Arguments of `omnidrive convert`.
@@ -131,9 +135,9 @@ pub struct ConvertArgs {
     #[arg(long, value_name = "CHAR")]
     pub delimiter: Option<String>,
 
-    /// Also write the state used (pose and its derivatives) after t.
-    #[arg(long, value_enum, value_name = "WHAT")]
-    pub emit: Option<Emit>,
+    /// Extra column groups, comma-separated, any order: state, electrical, loads.
+    #[arg(long, value_enum, value_delimiter = ',', value_name = "GROUPS")]
+    pub emit: Vec<Emit>,
 
     #[command(flatten)]
     pub path: PathArgs,
@@ -169,6 +173,10 @@ pub struct PathArgs {
     /// Use equations 4.7 and 2.16 exactly as printed in the document (see the README's errata).
     #[arg(long)]
     pub as_printed: bool,
+
+    /// Contact speed |r·ω| (m/s) below which a wheel is at rest: no rolling resistance.
+    #[arg(long, default_value = "1e-3", value_name = "V")]
+    pub standstill: f64,
 }
 
 /// Arguments of `omnidrive diff`.

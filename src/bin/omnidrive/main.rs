@@ -63,7 +63,7 @@ fn check(config: &CheckConfig) -> Result<Exit> {
         out.flush()?;
         return Ok(Exit::Ok);
     };
-    let converter = Converter::new(&robot, config.options);
+    let converter = Converter::new(&robot, config.options).map_err(exit::Usage::from_library)?;
     let report =
         limits::check_limits(&robot, &converter, reader(input)?).with_context(|| input.name())?;
     let mut out = io::stdout().lock();
@@ -154,7 +154,8 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
     let two_threads = config.threads >= 2 * workers;
     let progress = Progress::new(config);
     if config.jobs.len() == 1 {
-        let converter = Converter::new(&robot, config.job_options(&config.jobs[0]));
+        let converter = Converter::new(&robot, config.job_options(&config.jobs[0]))
+            .map_err(exit::Usage::from_library)?;
         convert_one(&converter, &config.jobs[0], two_threads, &progress)?;
         progress.finish();
         return Ok(Exit::Ok);
@@ -168,8 +169,9 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
             .jobs
             .par_iter()
             .map(|job| {
-                let converter = Converter::new(&robot, config.job_options(job));
-                let done = convert_one(&converter, job, two_threads, &progress);
+                let done = Converter::new(&robot, config.job_options(job))
+                    .map_err(|e| exit::Usage::from_library(e).into())
+                    .and_then(|converter| convert_one(&converter, job, two_threads, &progress));
                 progress.file_done();
                 done
             })

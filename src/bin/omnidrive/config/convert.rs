@@ -62,7 +62,11 @@ impl ConvertArgs {
             quiet: self.quiet,
             delimiter: self.delimiter.as_deref().map(parse_delimiter).transpose()?,
             options: Options {
-                emit_state: self.emit == Some(Emit::State),
+                emit: omnidrive::convert::Emit {
+                    state: self.emit.contains(&Emit::State),
+                    electrical: self.emit.contains(&Emit::Electrical),
+                    loads: self.emit.contains(&Emit::Loads),
+                },
                 precision: self.precision,
                 ..self.path.options()?
             },

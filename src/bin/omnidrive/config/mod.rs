@@ -161,6 +161,7 @@ impl PathArgs {
                 heading_scale,
                 unwrap: !self.no_unwrap,
             },
+            standstill: self.standstill,
             convention: if self.as_printed {
                 Convention::AsPrinted
             } else {

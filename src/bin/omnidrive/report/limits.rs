@@ -2,6 +2,7 @@
 
 use std::fmt;
 
+use omnidrive::drive::limits::Limit;
 use omnidrive::tools::limits::LimitReport;
 
 use super::name_width;
@@ -32,6 +33,40 @@ impl fmt::Display for LimitTable<'_> {
                 if w.within_limits { "yes" } else { "NO" }
             )?;
         }
+        writeln!(f)?;
+        writeln!(
+            f,
+            "{:<width$}  {:<8} {:>12} {:>12} {:>8} {:>10}  {:>6}",
+            "wheel", "limit", "value", "peak ratio", "at t", "slowdown", "ok"
+        )?;
+        for w in &self.0.wheels {
+            for l in &w.limits {
+                let unit = match l.limit {
+                    Limit::Speed => "rad/s",
+                    Limit::Torque => "N·m",
+                    Limit::Voltage => "V",
+                    Limit::Current => "A",
+                    Limit::Traction => "μ",
+                    Limit::Lift => "N",
+                };
+                let ratio = if l.peak_ratio.is_finite() {
+                    format!("{:.4}", l.peak_ratio)
+                } else {
+                    "inf".into()
+                };
+                writeln!(
+                    f,
+                    "{:<width$}  {:<8} {:>12} {:>12} {:>8.3} {:>10}  {:>6}",
+                    w.name,
+                    l.limit.name(),
+                    format!("{} {unit}", number(l.value)),
+                    ratio,
+                    l.peak_t,
+                    opt(l.slowdown, 4),
+                    if l.exceeded { "NO" } else { "yes" }
+                )?;
+            }
+        }
         let verdict = if self.0.within_limits {
             "every wheel within its limits"
         } else {
@@ -39,15 +74,40 @@ impl fmt::Display for LimitTable<'_> {
         };
         writeln!(f, "{} samples: {verdict}", self.0.samples)?;
         match self.0.slowdown {
-            Some(k) if k > 1.0 => writeln!(
-                f,
-                "slowdown: run the path {k:.6} times slower (t → {k:.6}·t) to stay within every limit"
-            ),
+            Some(k) if k > 1.0 => {
+                let binding: Vec<String> = self
+                    .0
+                    .wheels
+                    .iter()
+                    .flat_map(|w| {
+                        w.limits
+                            .iter()
+                            .filter(move |l| l.slowdown == Some(k))
+                            .map(move |l| format!("{} {}", w.name, l.limit.name()))
+                    })
+                    .collect();
+                writeln!(
+                    f,
+                    "slowdown: run the path {k:.6} times slower (t → {k:.6}·t) to stay within every limit (set by {})",
+                    binding.join(", ")
+                )
+            }
             Some(_) => writeln!(f, "slowdown: 1 (no slowdown needed)"),
             None => writeln!(
                 f,
-                "slowdown: none helps — rolling resistance alone exceeds a torque limit"
+                "slowdown: none helps — a limit is broken even at rest (rolling resistance above a limit, or a wheel that lifts)"
             ),
         }
+    }
+}
+
+/// A limit's value as a person writes it: up to 6 significant digits, no trailing zeros.
+fn number(v: f64) -> String {
+    let text = format!("{v:.6}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" {
+        "0".into()
+    } else {
+        text.to_string()
     }
 }

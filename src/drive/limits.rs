@@ -1,0 +1,367 @@
+//! The limit model of one wheel (SPEC 8–10): which limits it has, its ratio to each at one
+//! state, and how much slower the state must be run to keep them all.
+//!
+//! Running a path k times slower (t → k·t) scales the wheel speed by x = 1/k and every
+//! inertial quantity (torque, traction, the inertial part of the load) by x², and leaves the
+//! weight and the rolling resistance on it alone (their signs as at k = 1). Each limit then
+//! reads p(x) ≤ 0 for a function p that is quadratic in x on at most two pieces (the gearbox
+//! switches between driving and braking where the torque changes sign), so the least safe k
+//! follows from the roots of those quadratics, exactly.
+
+use serde::Serialize;
+
+use super::electrics::{friction_sign, motor_torque};
+use crate::model::{Motor, Robot};
+
+/// The kinds of limit a wheel can have, in the order reports list them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Limit {
+    /// |ω_i| ≤ max_speed.
+    Speed,
+    /// |T_i| ≤ max_torque.
+    Torque,
+    /// |V_i| ≤ V_b: the motor's torque–speed curve.
+    Voltage,
+    /// |I_i| ≤ n·current_limit.
+    Current,
+    /// |g_i| ≤ μ·N_i: the wheel does not slip.
+    Traction,
+    /// N_i ≥ 0: the wheel stays on the floor.
+    Lift,
+}
+
+impl Limit {
+    /// Every kind, in report order.
+    pub const ALL: [Limit; 6] = [
+        Limit::Speed,
+        Limit::Torque,
+        Limit::Voltage,
+        Limit::Current,
+        Limit::Traction,
+        Limit::Lift,
+    ];
+
+    /// The name reports use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Limit::Speed => "speed",
+            Limit::Torque => "torque",
+            Limit::Voltage => "voltage",
+            Limit::Current => "current",
+            Limit::Traction => "traction",
+            Limit::Lift => "lift",
+        }
+    }
+}
+
+/// One wheel at one state, split by how each part scales with a slower run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelState {
+    /// ω_i, rad/s (scales with x).
+    pub omega: f64,
+    /// Whether the wheel rolls (SPEC 2's standstill rule) at k = 1.
+    pub rolling: bool,
+    /// The inertial part of T_i, N·m (scales with x²).
+    pub dynamic_torque: f64,
+    /// Rolling resistance on the weight, N·m (does not scale).
+    pub static_torque: f64,
+    /// g_i, N (scales with x²).
+    pub traction: f64,
+    /// The weight's share of N_i, N (does not scale).
+    pub static_load: f64,
+    /// The inertial share of N_i, N (scales with x²).
+    pub dynamic_load: f64,
+}
+
+impl WheelState {
+    /// T_i at k = 1.
+    pub fn torque(&self) -> f64 {
+        self.dynamic_torque + self.static_torque
+    }
+
+    /// N_i at k = 1.
+    pub fn load(&self) -> f64 {
+        self.static_load + self.dynamic_load
+    }
+}
+
+/// The limits of one wheel, as its robot file gives them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelLimits {
+    /// max_speed, rad/s.
+    pub max_speed: Option<f64>,
+    /// max_torque, N·m.
+    pub max_torque: Option<f64>,
+    /// The motor and V_b.
+    pub motor: Option<(Motor, f64)>,
+    /// μ.
+    pub friction: Option<f64>,
+    /// The lift check is on (the load model is on).
+    pub lift: bool,
+    /// M·g/N, the scale of the lift ratio.
+    pub fair_load: f64,
+}
+
+/// A quadratic c2·x² + c1·x + c0 on [lo, hi].
+#[derive(Debug, Clone, Copy)]
+struct Piece {
+    lo: f64,
+    hi: f64,
+    c: [f64; 3],
+}
+
+impl WheelLimits {
+    /// The limits of every wheel of `robot`; with `mass`, the motors and traction apply.
+    pub fn of(robot: &Robot) -> Vec<WheelLimits> {
+        let n = robot.wheels.len() as f64;
+        robot
+            .wheels
+            .iter()
+            .enumerate()
+            .map(|(i, w)| {
+                let body = robot.body.as_ref();
+                WheelLimits {
+                    max_speed: w.max_speed,
+                    max_torque: body.and(w.max_torque),
+                    motor: body.and(w.motor.clone()).zip(robot.battery_for(i)),
+                    friction: body.and_then(|b| b.wheel_friction),
+                    lift: body.is_some_and(|b| b.load_model),
+                    fair_load: body.map_or(0.0, |b| b.mass * b.gravity / n),
+                }
+            })
+            .collect()
+    }
+
+    /// Whether this wheel has `limit`.
+    pub fn has(&self, limit: Limit) -> bool {
+        match limit {
+            Limit::Speed => self.max_speed.is_some(),
+            Limit::Torque => self.max_torque.is_some(),
+            Limit::Voltage => self.motor.is_some(),
+            Limit::Current => self
+                .motor
+                .as_ref()
+                .is_some_and(|(m, _)| m.current_limit.is_some()),
+            Limit::Traction => self.friction.is_some(),
+            Limit::Lift => self.lift,
+        }
+    }
+
+    /// Current (A) and voltage (V) of the motor at scale x.
+    fn electrics(&self, s: &WheelState, x: f64) -> Option<(f64, f64)> {
+        let (m, _) = self.motor.as_ref()?;
+        let (omega, torque) = (s.omega * x, s.dynamic_torque * x * x + s.static_torque);
+        let sign = friction_sign(s.torque(), s.omega, s.rolling);
+        let amps = motor_torque(m, torque, omega) / m.kt
+            + sign * f64::from(m.count) * m.datasheet.free_current;
+        Some((amps, super::electrics::voltage(m, omega, amps)))
+    }
+
+    /// The ratio of the state to `limit` at k = 1 (> 1: exceeded); `None` without the limit.
+    /// Traction on a lifted wheel is infinite; lift is 1 − N_i/(M·g/N), above 1 once N_i < 0.
+    pub fn ratio(&self, limit: Limit, s: &WheelState) -> Option<f64> {
+        if !self.has(limit) {
+            return None;
+        }
+        Some(match limit {
+            Limit::Speed => s.omega.abs() / self.max_speed?,
+            Limit::Torque => s.torque().abs() / self.max_torque?,
+            Limit::Voltage => self.electrics(s, 1.0)?.1.abs() / self.motor.as_ref()?.1,
+            Limit::Current => {
+                let (m, _) = self.motor.as_ref()?;
+                self.electrics(s, 1.0)?.0.abs() / m.total_current_limit()?
+            }
+            Limit::Traction => {
+                let grip = self.friction? * s.load();
+                if s.traction == 0.0 {
+                    0.0
+                } else if grip > 0.0 {
+                    s.traction.abs() / grip
+                } else {
+                    f64::INFINITY
+                }
+            }
+            Limit::Lift => 1.0 - s.load() / self.fair_load,
+        })
+    }
+
+    /// The least slowdown k ≥ 1 such that the state run k′ times slower keeps `limit` for
+    /// every k′ ≥ k; infinite when no k helps (the limit is broken at rest).
+    pub fn slowdown(&self, limit: Limit, s: &WheelState) -> f64 {
+        if !self.has(limit) {
+            return 1.0;
+        }
+        let x = self
+            .constraints(limit, s)
+            .iter()
+            .filter_map(first_violation)
+            .fold(f64::INFINITY, f64::min);
+        if x == f64::INFINITY {
+            1.0
+        } else if x <= 0.0 {
+            f64::INFINITY
+        } else {
+            (1.0 / x).max(1.0)
+        }
+    }
+
+    /// The limit as pieces p(x) ≤ 0 over (0, 1].
+    fn constraints(&self, limit: Limit, s: &WheelState) -> Vec<Piece> {
+        let whole = |c: [f64; 3]| Piece {
+            lo: 0.0,
+            hi: 1.0,
+            c,
+        };
+        // |q| ≤ L as q − L ≤ 0 and −q − L ≤ 0, on each piece of q.
+        let both = |pieces: Vec<Piece>, l: f64| -> Vec<Piece> {
+            pieces
+                .into_iter()
+                .flat_map(|p| {
+                    let [a, b, c] = p.c;
+                    [
+                        Piece {
+                            c: [a, b, c - l],
+                            ..p
+                        },
+                        Piece {
+                            c: [-a, -b, -c - l],
+                            ..p
+                        },
+                    ]
+                })
+                .collect()
+        };
+        match limit {
+            Limit::Speed => both(
+                vec![whole([0.0, s.omega, 0.0])],
+                self.max_speed.unwrap_or(f64::INFINITY),
+            ),
+            Limit::Torque => both(
+                vec![whole([s.dynamic_torque, 0.0, s.static_torque])],
+                self.max_torque.unwrap_or(f64::INFINITY),
+            ),
+            Limit::Traction => {
+                let mu = self.friction.unwrap_or(0.0);
+                let grip = [mu * s.dynamic_load, 0.0, mu * s.static_load];
+                vec![
+                    whole([s.traction - grip[0], 0.0, -grip[2]]),
+                    whole([-s.traction - grip[0], 0.0, -grip[2]]),
+                ]
+            }
+            Limit::Lift => vec![whole([-s.dynamic_load, 0.0, -s.static_load])],
+            Limit::Current | Limit::Voltage => {
+                let Some((m, battery)) = &self.motor else {
+                    return Vec::new();
+                };
+                let free = friction_sign(s.torque(), s.omega, s.rolling)
+                    * f64::from(m.count)
+                    * m.datasheet.free_current;
+                // Pieces of constant gearbox direction: T(x) = D·x² + S changes sign at most once.
+                let (d, st) = (s.dynamic_torque, s.static_torque);
+                let mut cuts = vec![0.0, 1.0];
+                if d != 0.0 && -st / d > 0.0 && -st / d < 1.0 {
+                    cuts.insert(1, (-st / d).sqrt());
+                }
+                let pieces: Vec<Piece> = cuts
+                    .windows(2)
+                    .map(|w| {
+                        let mid = 0.5 * (w[0] + w[1]);
+                        // τ_m per unit wheel torque on this piece.
+                        let per = motor_torque(m, d * mid * mid + st, s.omega * mid)
+                            / (d * mid * mid + st);
+                        let per = if per.is_finite() {
+                            per
+                        } else {
+                            motor_torque(m, 1.0, s.omega) // T = 0 at mid: either rule gives 0
+                        };
+                        let i = [per * d / m.kt, 0.0, per * st / m.kt + free];
+                        let c = if limit == Limit::Current {
+                            i
+                        } else {
+                            let back_emf = m.gear_ratio * s.omega / m.kv;
+                            [m.resistance * i[0], back_emf, m.resistance * i[2]]
+                        };
+                        Piece {
+                            lo: w[0],
+                            hi: w[1],
+                            c,
+                        }
+                    })
+                    .collect();
+                let l = if limit == Limit::Current {
+                    m.total_current_limit().unwrap_or(f64::INFINITY)
+                } else {
+                    *battery
+                };
+                both(pieces, l)
+            }
+        }
+    }
+}
+
+/// The least x in [lo, hi) with p(x) > 0, if any (x = 0: broken at rest).
+fn first_violation(p: &Piece) -> Option<f64> {
+    let [a, b, c] = p.c;
+    let value = |x: f64| (a * x + b) * x + c;
+    let slope = |x: f64| 2.0 * a * x + b;
+    let (v, d) = (value(p.lo), slope(p.lo));
+    if v > 0.0 || (v == 0.0 && (d > 0.0 || (d == 0.0 && a > 0.0))) {
+        return Some(p.lo);
+    }
+    // p(lo) ≤ 0: the first root in (lo, hi) where p turns positive.
+    let mut roots = Vec::with_capacity(2);
+    if a == 0.0 {
+        if b != 0.0 {
+            roots.push(-c / b);
+        }
+    } else {
+        let disc = b * b - 4.0 * a * c;
+        if disc >= 0.0 {
+            // The numerically stable pair q/a and c/q.
+            let q = -0.5 * (b + if b >= 0.0 { 1.0 } else { -1.0 } * disc.sqrt());
+            if q == 0.0 {
+                roots.push(0.0);
+            } else {
+                roots.push(q / a);
+                roots.push(c / q);
+            }
+        }
+    }
+    roots.sort_by(f64::total_cmp);
+    roots
+        .into_iter()
+        .find(|&r| r > p.lo && r < p.hi && slope(r) > 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn piece(c: [f64; 3]) -> Piece {
+        Piece {
+            lo: 0.0,
+            hi: 1.0,
+            c,
+        }
+    }
+
+    #[test]
+    fn first_violation_finds_the_crossing() {
+        // 8x² − 4 > 0 from x = 1/√2.
+        let x = first_violation(&piece([8.0, 0.0, -4.0])).unwrap();
+        assert!((x - 0.5f64.sqrt()).abs() < 1e-15);
+        // 3x − 1: from 1/3.
+        assert!((first_violation(&piece([0.0, 3.0, -1.0])).unwrap() - 1.0 / 3.0).abs() < 1e-15);
+        // Never positive on (0, 1].
+        assert_eq!(first_violation(&piece([1.0, 0.0, -2.0])), None);
+        assert_eq!(first_violation(&piece([-1.0, 0.5, -0.1])), None);
+        // Broken at rest.
+        assert_eq!(first_violation(&piece([0.0, 0.0, 0.5])), Some(0.0));
+        // x² − 3x + 2 = (x − 1)(x − 2) is positive below 1: broken at rest too.
+        assert_eq!(first_violation(&piece([1.0, -3.0, 2.0])), Some(0.0));
+        // −(x − 0.2)(x − 0.6) > 0 between 0.2 and 0.6.
+        let x = first_violation(&piece([-1.0, 0.8, -0.12])).unwrap();
+        assert!((x - 0.2).abs() < 1e-15, "{x}");
+    }
+}
