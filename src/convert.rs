@@ -9,7 +9,8 @@ use crate::drive::{Dynamics, Kinematics, STANDSTILL};
 use crate::error::{Error, Result};
 use crate::io::{CsvIn, RowWriter};
 use crate::model::{Convention, Robot};
-use crate::path::{Layout, PathOptions, State, StateBuilder};
+use crate::path::read::read_states;
+use crate::path::{Layout, PathOptions, State};
 
 /// Columns written by `--emit state`, after `t`.
 pub const STATE_COLUMNS: [&str; 9] = ["x", "y", "phi", "dx", "dy", "dphi", "ddx", "ddy", "ddphi"];
@@ -341,28 +342,6 @@ impl Converter {
     pub fn dynamics(&self) -> Option<&Dynamics> {
         self.dynamics.as_ref()
     }
-}
-
-/// A consumer of ready states (each with its sample's line); false stops the reading.
-type Take<'a> = dyn FnMut(&[(State, u64)]) -> Result<bool> + 'a;
-
-/// Reads, parses and differentiates every row, handing the states as they become ready
-/// (each with the line of its sample) to `take`, which returns false to stop early.
-fn read_states<R: Read>(
-    reader: &mut CsvIn<R>,
-    layout: &Layout,
-    path: PathOptions,
-    take: &mut Take<'_>,
-) -> Result<()> {
-    let mut builder = StateBuilder::new(layout.form, path);
-    let mut record = csv::ByteRecord::new();
-    while let Some(line) = reader.next_record(&mut record)? {
-        let sample = layout.parse(&record, line)?;
-        if !take(builder.push(sample, line)?)? {
-            return Ok(());
-        }
-    }
-    take(builder.finish()?).map(|_| ())
 }
 
 /// States per batch handed from the reading thread to the converting one.

@@ -167,6 +167,13 @@ pub enum Error {
         problem: String,
     },
 
+    /// The path cannot be retimed: no limits to time it by, or none that any timing keeps.
+    #[error("{problem}")]
+    Retime {
+        /// Why.
+        problem: String,
+    },
+
     /// A computation that is not the user's input failed (drawing a plot).
     #[error("{what}: {problem}")]
     Internal {

@@ -64,6 +64,20 @@ pub struct Split {
     pub dynamic_load: f64,
 }
 
+/// One wheel along a path q(s) at one point, as affine functions of the path acceleration s̈
+/// (`a`) and the squared path speed ṡ² (`u`): q̇ = q'·ṡ, q̈ = q'·s̈ + q''·ṡ².
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PathTerms {
+    /// ω_i per unit ṡ (rad/s per m/s of path speed).
+    pub speed: f64,
+    /// Cart share and wheel spin of T_i: [per a, per u] (no rolling resistance).
+    pub torque: [f64; 2],
+    /// g_i: [per a, per u].
+    pub traction: [f64; 2],
+    /// N_i: [weight share, per a, per u].
+    pub load: [f64; 3],
+}
+
 /// The body-frame wrench of one state and the acceleration of the centre of mass.
 struct Wrench {
     /// F_body (x, y) and the moment M_t about the body origin.
@@ -183,6 +197,58 @@ impl Dynamics {
                 dynamic_load: n1,
             };
         }
+    }
+
+    /// Every wheel's [`PathTerms`] at pose `pose` of a path with derivatives `q1` = q'(s) and
+    /// `q2` = q''(s): everything but the inertial terms is linear in the acceleration, and the
+    /// velocity products (φ̇², φ̇·u) are quadratic in the speed, so the terms in s̈ are those of
+    /// the state (q̇, q̈) = (0, q') and the terms in ṡ² those of (q', q'').
+    pub fn path_terms(
+        &self,
+        kinematics: &Kinematics,
+        pose: [f64; 3],
+        (q1, q2): ([f64; 3], [f64; 3]),
+        out: &mut [PathTerms],
+    ) {
+        let sc = pose[2].sin_cos();
+        let n = out.len();
+        let mut speed = vec![0.0; n];
+        kinematics.wheel_speeds_at(sc, q1, &mut speed);
+        let at = |vel, acc| State {
+            t: 0.0,
+            pose,
+            vel,
+            acc,
+        };
+        let (sa, su) = (at([0.0; 3], q1), at(q1, q2));
+        let (wa, wu) = (self.wrench(sc, &sa), self.wrench(sc, &su));
+        let (da, du) = (twist_rate(sc, &sa), twist_rate(sc, &su));
+        for (i, p) in out.iter_mut().enumerate() {
+            let spin = |d: &[f64; 3]| self.wheel_inertia[i] * dot(&kinematics.rows()[i], d);
+            let torque = |w: &Wrench, d: &[f64; 3]| dot(&self.force_rows[i], &w.force) + spin(d);
+            let ([n0, na], [_, nu]) = (self.load(i, &wa), self.load(i, &wu));
+            *p = PathTerms {
+                speed: speed[i],
+                torque: [torque(&wa, &da), torque(&wu, &du)],
+                traction: [self.traction(i, &wa), self.traction(i, &wu)],
+                load: [n0, na, nu],
+            };
+        }
+    }
+
+    /// The rolling-resistance torque of wheel `i` with sign `sign` (±1 rolling, 0 at rest) as
+    /// [constant, per a, per u] for a normal load given as [weight share, per a, per u].
+    pub fn rolling_terms(&self, i: usize, sign: f64, load: [f64; 3]) -> [f64; 3] {
+        if self.load_model {
+            load.map(|n| sign * self.eta * n)
+        } else {
+            [self.radii[i] * (sign * self.resistance[i]), 0.0, 0.0]
+        }
+    }
+
+    /// v_ε, m/s, and the radius of wheel `i`: it rolls while |r_i·ω_i| ≥ v_ε.
+    pub fn standstill(&self, i: usize) -> (f64, f64) {
+        (self.standstill, self.radii[i])
     }
 
     /// The wrench about the body origin (SPEC 9): F = M·a_c, M_t = J_r·φ̈ + M·(c × a_c), in

@@ -10,8 +10,11 @@
 
 use serde::Serialize;
 
+use super::dynamics::{Dynamics, Split};
 use super::electrics::{friction_sign, motor_torque};
+use super::kinematics::Kinematics;
 use crate::model::{Motor, Robot};
+use crate::path::State;
 
 /// The kinds of limit a wheel can have, in the order reports list them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -83,6 +86,34 @@ impl WheelState {
     /// N_i at k = 1.
     pub fn load(&self) -> f64 {
         self.static_load + self.dynamic_load
+    }
+}
+
+/// Every wheel's [`WheelState`] at state `s`, given the wheel speeds and torques computed for it
+/// (`torque` empty without mass); `splits` is scratch of one entry per wheel.
+pub fn wheel_states(
+    drive: (&Kinematics, Option<&Dynamics>),
+    s: &State,
+    (omega, torque): (&[f64], &[f64]),
+    splits: &mut [Split],
+    out: &mut [WheelState],
+) {
+    let (kinematics, dynamics) = drive;
+    if let Some(d) = dynamics {
+        d.split_at(kinematics, s.pose[2].sin_cos(), s, omega, splits);
+    }
+    for (i, w) in out.iter_mut().enumerate() {
+        let sp = splits[i];
+        *w = WheelState {
+            omega: omega[i],
+            rolling: dynamics.is_some_and(|d| d.rolls(i, omega[i])),
+            // The converter's own torque, so that the peaks are those it writes.
+            dynamic_torque: torque.get(i).map_or(0.0, |t| t - sp.static_torque),
+            static_torque: sp.static_torque,
+            traction: sp.traction,
+            static_load: sp.static_load,
+            dynamic_load: sp.dynamic_load,
+        };
     }
 }
 

@@ -8,5 +8,5 @@ pub mod electrics;
 pub mod kinematics;
 pub mod limits;
 
-pub use dynamics::{Dynamics, STANDSTILL, Split};
+pub use dynamics::{Dynamics, PathTerms, STANDSTILL, Split};
 pub use kinematics::Kinematics;

@@ -11,7 +11,7 @@ use serde::{Serialize, Serializer};
 
 use crate::convert::Converter;
 use crate::drive::Split;
-use crate::drive::limits::{Limit, WheelLimits, WheelState};
+use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
 use crate::error::Result;
 use crate::model::Robot;
 
@@ -143,12 +143,16 @@ pub fn check_limits<R: Read + Send>(
             slowdown: Some(1.0),
         })
         .collect();
-    let (kinematics, dynamics) = converter.drive();
-    let mut splits = vec![Split::default(); robot.wheels.len()];
+    let n = robot.wheels.len();
+    let (mut splits, mut states) = (vec![Split::default(); n], vec![WheelState::default(); n]);
     let samples = converter.visit(input, |s, omega, torque| {
-        if let Some(d) = dynamics {
-            d.split_at(kinematics, s.pose[2].sin_cos(), s, omega, &mut splits);
-        }
+        wheel_states(
+            converter.drive(),
+            s,
+            (omega, torque),
+            &mut splits,
+            &mut states,
+        );
         for (i, w) in wheels.iter_mut().enumerate() {
             let speed = omega[i].abs();
             if speed > w.peak_speed {
@@ -159,17 +163,7 @@ pub fn check_limits<R: Read + Send>(
             {
                 (w.peak_torque, w.peak_torque_t) = (Some(t.abs()), Some(s.t));
             }
-            let sp = splits[i];
-            let state = WheelState {
-                omega: omega[i],
-                rolling: dynamics.is_some_and(|d| d.rolls(i, omega[i])),
-                // The converter's own torque, so that the peaks are those it writes.
-                dynamic_torque: torque.get(i).map_or(0.0, |t| t - sp.static_torque),
-                static_torque: sp.static_torque,
-                traction: sp.traction,
-                static_load: sp.static_load,
-                dynamic_load: sp.dynamic_load,
-            };
+            let state = states[i];
             for peak in &mut w.limits {
                 let ratio = limits[i].ratio(peak.limit, &state).unwrap_or(0.0);
                 if ratio > peak.peak_ratio {

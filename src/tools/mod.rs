@@ -1,10 +1,11 @@
 //! Tools beyond the document, built on [`crate::io`], [`crate::path`] and [`crate::drive`]:
 //! the way back from wheel speeds to a path ([`odometry`]), the limit check of a path
-//! ([`limits`]), sample paths ([`generate`]), golden-file comparison ([`diff`]) and plots
-//! ([`plot`]).
+//! ([`limits`]), its time-optimal retiming ([`retime`]), sample paths ([`generate`]),
+//! golden-file comparison ([`diff`]) and plots ([`plot`]).
 
 pub mod diff;
 pub mod generate;
 pub mod limits;
 pub mod odometry;
 pub mod plot;
+pub mod retime;

@@ -45,6 +45,15 @@ pub enum Command {
     /// Generate a sample path (pose form) that starts and ends at rest.
     #[command(after_long_help = GEN_EXAMPLES)]
     Gen(GenArgs),
+    /// Give a path the fastest timing that keeps every limit of the robot, rest to rest.
+    ///
+    /// Keeps the geometry (the poses; a twist file is integrated first) and ignores the input's
+    /// timing. Writes t,x,y,phi at the input's poses with new times, or every 1/HZ s with
+    /// --rate. The result passes `omnidrive check` with the same robot. A summary (new and
+    /// input duration, the uniform slowdown's duration, the limits that bind) goes to standard
+    /// error. Exit status 2 when the robot gives no limits or no timing can keep them.
+    #[command(after_long_help = RETIME_EXAMPLES)]
+    Retime(RetimeArgs),
     /// Print a shell completion script.
     Completions {
         /// The shell.
@@ -74,6 +83,11 @@ const PLOT_EXAMPLES: &str = "\
 Examples:
   omnidrive convert --robot robots/mecanum.yaml trajectories/s_curve.csv --emit state -o wheels.csv
   omnidrive plot wheels.csv -o wheels.svg";
+
+const RETIME_EXAMPLES: &str = "\
+Examples:
+  omnidrive gen lemniscate --radius 1.5 --duration 8 --heading tangent | omnidrive retime --robot robots/omni4_dc.yaml -o fast.csv
+  omnidrive retime --robot robots/omni4.yaml planned.csv --rate 100 | omnidrive convert --robot robots/omni4.yaml";
 
 const GEN_EXAMPLES: &str = "\
 Examples:
@@ -273,6 +287,42 @@ pub enum HeadingRule {
     Fixed,
     /// Along the path's tangent.
     Tangent,
+}
+
+/// Arguments of `omnidrive retime`.
+#[derive(Debug, Args)]
+pub struct RetimeArgs {
+    /// Robot description (YAML) with its limits.
+    #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
+    pub robot: PathBuf,
+
+    /// The path: any trajectory form; `-` or none reads standard input.
+    #[arg(value_name = "PATH.csv")]
+    pub input: Option<PathBuf>,
+
+    /// Output CSV (t,x,y,phi); `-` or none writes standard output.
+    #[arg(long, short = 'o', value_name = "OUT.csv")]
+    pub output: Option<PathBuf>,
+
+    /// Resample every 1/HZ s (and at the end) instead of timing the input's poses.
+    #[arg(long, value_name = "HZ")]
+    pub rate: Option<f64>,
+
+    /// Aim at (1 − M) of every limit.
+    #[arg(long, default_value = "0.005", value_name = "M")]
+    pub margin: f64,
+
+    /// No summary on standard error.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+
+    /// Unit of the heading column (pose) or of omega (twist forms).
+    #[arg(long, value_enum, default_value = "rad", value_name = "UNIT")]
+    pub heading_unit: HeadingUnit,
+
+    /// Start pose X,Y,PHI for integrating twist input (PHI in the heading unit).
+    #[arg(long, value_name = "X,Y,PHI", allow_hyphen_values = true)]
+    pub start: Option<String>,
 }
 
 /// Arguments of `omnidrive gen`.

@@ -19,7 +19,10 @@ use clap::{CommandFactory, Parser};
 use rayon::prelude::*;
 
 use cli::{Cli, Command};
-use config::{CheckConfig, ConvertConfig, DiffConfig, GenConfig, Job, OdometryConfig, PlotConfig};
+use config::{
+    CheckConfig, ConvertConfig, DiffConfig, GenConfig, Job, OdometryConfig, PlotConfig,
+    RetimeConfig,
+};
 use exit::{BadInput, Exit};
 use files::{load_robot, open, reader, with_output};
 use omnidrive::Converter;
@@ -35,6 +38,7 @@ fn main() -> ExitCode {
         Command::Check(args) => run(args.config(), check),
         Command::Odometry(args) => run(args.config(), odometry),
         Command::Gen(args) => run(args.config(), generate),
+        Command::Retime(args) => run(args.config(), retime),
         Command::Plot(args) => run(args.config(), plot),
         Command::Diff(args) => run(args.config(), diff),
         Command::Completions { shell } => {
@@ -101,6 +105,24 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
     let svg = omnidrive::tools::plot::plot(input, config.delimiter, &config.title)
         .with_context(|| source.clone())?;
     with_output(&config.output, |out| Ok(out.write_all(svg.as_bytes())?))?;
+    Ok(Exit::Ok)
+}
+
+fn retime(config: &RetimeConfig) -> Result<Exit> {
+    let robot = load_robot(&config.robot)?;
+    let source = config.input.name();
+    let input = reader(&config.input)?;
+    let mut summary = None;
+    with_output(&config.output, |out| {
+        summary = Some(
+            omnidrive::tools::retime::retime(&robot, input, out, config.options)
+                .with_context(|| source.clone())?,
+        );
+        Ok(())
+    })?;
+    if let Some(s) = summary.filter(|_| !config.quiet) {
+        eprintln!("{}", report::RetimeLine(&s));
+    }
     Ok(Exit::Ok)
 }
 

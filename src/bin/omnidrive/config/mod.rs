@@ -9,7 +9,7 @@ use omnidrive::{Convention, Options, PathOptions, Stencil};
 
 use crate::cli::{
     CheckArgs, DiffArgs, GenArgs, HeadingRule, HeadingUnit, OdometryArgs, PathArgs, PlotArgs,
-    ShapeName,
+    RetimeArgs, ShapeName,
 };
 use crate::exit::Usage;
 
@@ -78,6 +78,16 @@ pub struct OdometryConfig {
     /// Start pose, metres and radians.
     pub start: [f64; 3],
     pub delimiter: u8,
+}
+
+/// A checked `retime` invocation.
+#[derive(Debug)]
+pub struct RetimeConfig {
+    pub robot: PathBuf,
+    pub input: Stream,
+    pub output: Stream,
+    pub quiet: bool,
+    pub options: omnidrive::tools::retime::RetimeOptions,
 }
 
 /// A checked `plot` invocation.
@@ -199,6 +209,49 @@ impl OdometryArgs {
             delimiter: input.delimiter(None, b','),
             input,
             output: Stream::from_arg(self.output.as_ref()),
+        })
+    }
+}
+
+impl RetimeArgs {
+    /// Checks the arguments.
+    pub fn config(&self) -> Result<RetimeConfig> {
+        if !(0.0..0.5).contains(&self.margin) {
+            return Err(Usage::new(format!(
+                "--margin: expected a fraction in [0, 0.5), got {}",
+                self.margin
+            )));
+        }
+        if let Some(r) = self.rate
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(Usage::new(format!(
+                "--rate: expected a positive number of samples per second, got {r}"
+            )));
+        }
+        let input = Stream::from_arg(self.input.as_ref());
+        let output = Stream::from_arg(self.output.as_ref());
+        let heading_scale = match self.heading_unit {
+            HeadingUnit::Rad => 1.0,
+            HeadingUnit::Deg => 1f64.to_radians(),
+        };
+        let options = omnidrive::tools::retime::RetimeOptions {
+            margin: self.margin,
+            rate: self.rate,
+            path: PathOptions {
+                start: parse_start(self.start.as_deref(), self.heading_unit)?,
+                heading_scale,
+                ..PathOptions::default()
+            },
+            delimiter: input.delimiter(None, b','),
+            output_delimiter: output.delimiter(None, b','),
+        };
+        Ok(RetimeConfig {
+            robot: self.robot.clone(),
+            input,
+            output,
+            quiet: self.quiet,
+            options,
         })
     }
 }

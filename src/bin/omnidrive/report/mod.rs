@@ -2,10 +2,12 @@
 
 pub mod diff;
 pub mod limits;
+pub mod retime;
 pub mod robot;
 
 pub use diff::DiffText;
 pub use limits::LimitTable;
+pub use retime::RetimeLine;
 pub use robot::RobotReport;
 
 /// Width of a table's name column: the longest name, at least "wheel".

@@ -1,0 +1,212 @@
+//! The limits of SPEC 10 along a path, at one point: for a squared path speed u = ṡ², the
+//! interval of path accelerations a = s̈ that keeps every limit of every wheel.
+//!
+//! Torque, traction and load are affine in (a, u) ([`PathTerms`]); wheel speed is linear in
+//! √u; the motor's current is a nondecreasing, piecewise linear function of the wheel torque
+//! (the gearbox loses driving and helps braking, the free current flows with the motion), so
+//! its voltage and current limits are an interval of torque for each u, hence of a.
+
+use crate::drive::electrics::{friction_sign, motor_torque};
+use crate::drive::limits::{WheelLimits, WheelState};
+use crate::drive::{Dynamics, PathTerms};
+use crate::model::Motor;
+
+/// The limits of every wheel, each aimed at (1 − margin) of its value.
+pub struct Bounds<'a> {
+    limits: Vec<WheelLimits>,
+    dynamics: Option<&'a Dynamics>,
+    /// 1 − margin.
+    keep: f64,
+    /// The least load kept on a wheel: margin · M·g/N.
+    min_load: f64,
+}
+
+/// A closed interval of path accelerations.
+pub type Interval = (f64, f64);
+
+impl<'a> Bounds<'a> {
+    /// The bounds of `limits` (SPEC 10, per wheel) with `dynamics` (a robot with mass).
+    pub fn new(limits: Vec<WheelLimits>, dynamics: Option<&'a Dynamics>, margin: f64) -> Self {
+        let fair = limits.first().map_or(0.0, |l| l.fair_load);
+        Bounds {
+            limits,
+            dynamics,
+            keep: 1.0 - margin,
+            min_load: margin * fair,
+        }
+    }
+
+    /// The largest u that the speed limits allow at a point (∞ without speed limits).
+    pub fn speed_cap(&self, terms: &[PathTerms]) -> f64 {
+        terms
+            .iter()
+            .zip(&self.limits)
+            .filter_map(|(p, l)| l.max_speed.map(|m| (self.keep * m / p.speed.abs()).powi(2)))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The feasible a at one point with wheel terms `terms` and squared speed `u`, or `None`;
+    /// `tighten` (≤ 1) scales the aim of every limit at this point further down.
+    pub fn interval(&self, terms: &[PathTerms], u: f64, tighten: f64) -> Option<Interval> {
+        let keep = self.keep * tighten;
+        let root = u.sqrt();
+        let mut range = (f64::NEG_INFINITY, f64::INFINITY);
+        for (i, (p, l)) in terms.iter().zip(&self.limits).enumerate() {
+            let omega = p.speed * root;
+            if let Some(m) = l.max_speed
+                && omega.abs() > keep * m
+            {
+                return None;
+            }
+            let Some(d) = self.dynamics else { continue };
+            let (v_eps, radius) = d.standstill(i);
+            let rolling = (radius * omega).abs() >= v_eps;
+            let sign = if rolling { omega.signum() } else { 0.0 };
+            let rolling_terms = d.rolling_terms(i, sign, p.load);
+            // T(a) = alpha·a + beta.
+            let alpha = p.torque[0] + rolling_terms[1];
+            let beta = (p.torque[1] + rolling_terms[2]) * u + rolling_terms[0];
+            let mut torque = (f64::NEG_INFINITY, f64::INFINITY);
+            if let Some(m) = l.max_torque {
+                torque = (-keep * m, keep * m);
+            }
+            if let Some((motor, battery)) = &l.motor {
+                let emf = motor.gear_ratio * omega / motor.kv;
+                let v = keep * battery;
+                let mut amps = ((-v - emf) / motor.resistance, (v - emf) / motor.resistance);
+                if let Some(c) = motor.total_current_limit() {
+                    amps = (amps.0.max(-keep * c), amps.1.min(keep * c));
+                }
+                let t = torque_range(motor, omega, rolling, amps)?;
+                torque = (torque.0.max(t.0), torque.1.min(t.1));
+            }
+            range = intersect(range, linear_range(alpha, beta, torque)?)?;
+            let [n0, na, nu] = p.load;
+            // N(a) = na·a + (n0 + nu·u); g(a) = ga·a + gu·u.
+            let (nc, gc) = (n0 + nu * u, p.traction[1] * u);
+            if l.lift {
+                let min_load = self.min_load + (1.0 - tighten) * l.fair_load;
+                range = intersect(range, at_most(-na, nc - min_load)?)?;
+            }
+            if let Some(mu) = l.friction {
+                let mu = keep * mu;
+                let ga = p.traction[0];
+                // ±g ≤ μ·N.
+                range = intersect(range, at_most(ga - mu * na, mu * nc - gc)?)?;
+                range = intersect(range, at_most(-ga - mu * na, mu * nc + gc)?)?;
+            }
+        }
+        Some(range)
+    }
+}
+
+impl Bounds<'_> {
+    /// The wheel states at one point for (ṡ², s̈) = (u, a), as `check` would judge them.
+    pub fn wheel_states(&self, terms: &[PathTerms], u: f64, a: f64) -> Vec<WheelState> {
+        terms
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let omega = p.speed * u.sqrt();
+                let Some(d) = self.dynamics else {
+                    return WheelState {
+                        omega,
+                        ..WheelState::default()
+                    };
+                };
+                let (v_eps, radius) = d.standstill(i);
+                let rolling = (radius * omega).abs() >= v_eps;
+                let sign = if rolling { omega.signum() } else { 0.0 };
+                let r = d.rolling_terms(i, sign, p.load);
+                WheelState {
+                    omega,
+                    rolling,
+                    dynamic_torque: p.torque[0] * a + p.torque[1] * u + r[1] * a + r[2] * u,
+                    static_torque: r[0],
+                    traction: p.traction[0] * a + p.traction[1] * u,
+                    static_load: p.load[0],
+                    dynamic_load: p.load[1] * a + p.load[2] * u,
+                }
+            })
+            .collect()
+    }
+}
+
+fn intersect(a: Interval, b: Interval) -> Option<Interval> {
+    let r = (a.0.max(b.0), a.1.min(b.1));
+    (r.0 <= r.1).then_some(r)
+}
+
+/// The a with c·a ≤ d.
+fn at_most(c: f64, d: f64) -> Option<Interval> {
+    if c > 0.0 {
+        Some((f64::NEG_INFINITY, d / c))
+    } else if c < 0.0 {
+        Some((d / c, f64::INFINITY))
+    } else if d >= 0.0 {
+        Some((f64::NEG_INFINITY, f64::INFINITY))
+    } else {
+        None
+    }
+}
+
+/// The a with alpha·a + beta in `range`.
+fn linear_range(alpha: f64, beta: f64, (lo, hi): Interval) -> Option<Interval> {
+    if lo > hi {
+        return None;
+    }
+    if alpha > 0.0 {
+        Some(((lo - beta) / alpha, (hi - beta) / alpha))
+    } else if alpha < 0.0 {
+        Some(((hi - beta) / alpha, (lo - beta) / alpha))
+    } else if lo <= beta && beta <= hi {
+        Some((f64::NEG_INFINITY, f64::INFINITY))
+    } else {
+        None
+    }
+}
+
+/// The wheel torques T whose motor current I(T) lies in `amps`, at wheel speed `omega`.
+///
+/// I(T) = τ_m(T)/k_t + s_m·n·I_free is nondecreasing in T, linear on each side of T = 0 and
+/// possibly jumping at 0 (a standing wheel's free current follows the sign of T).
+fn torque_range(m: &Motor, omega: f64, rolling: bool, (lo, hi): Interval) -> Option<Interval> {
+    if lo > hi {
+        return None;
+    }
+    let free = f64::from(m.count) * m.datasheet.free_current;
+    let offset = |t: f64| friction_sign(t, omega, rolling) * free;
+    let slope = |t: f64| motor_torque(m, t, omega) / t / m.kt;
+    let (kp, kn) = (slope(1.0), slope(-1.0));
+    let (fp, f0, fneg) = (offset(1.0), offset(0.0), offset(-1.0));
+    let t_hi = if fp <= hi {
+        (hi - fp) / kp
+    } else if f0 <= hi {
+        0.0
+    } else {
+        ((hi - fneg) / kn).min(0.0)
+    };
+    let t_lo = if fneg >= lo {
+        (lo - fneg) / kn
+    } else if f0 >= lo {
+        0.0
+    } else {
+        ((lo - fp) / kp).max(0.0)
+    };
+    (t_lo <= t_hi).then_some((t_lo, t_hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn linear_pieces() {
+        assert_eq!(linear_range(2.0, 1.0, (-3.0, 5.0)), Some((-2.0, 2.0)));
+        assert_eq!(linear_range(-2.0, 1.0, (-3.0, 5.0)), Some((-2.0, 2.0)));
+        assert_eq!(linear_range(0.0, 6.0, (-3.0, 5.0)), None);
+        assert_eq!(at_most(2.0, 4.0), Some((f64::NEG_INFINITY, 2.0)));
+        assert_eq!(at_most(-2.0, 4.0), Some((-2.0, f64::INFINITY)));
+        assert_eq!(at_most(0.0, -1.0), None);
+    }
+}

@@ -1,0 +1,297 @@
+//! `omnidrive retime` (SPEC 11): the fastest timing of a path's geometry that keeps every limit
+//! of SPEC 10, from rest to rest.
+//!
+//! The poses ([`grid`]) are timed by reachability on the path's own points ([`passes`]) under
+//! the limits as intervals of path acceleration ([`bounds`]). `convert`'s numeric derivatives
+//! of the timed samples are not the model's (they overshoot where the acceleration switches),
+//! so the result is then checked exactly as `omnidrive check` would check it, and where a limit
+//! is broken the speed there is capped lower and the profile solved again, until it passes.
+
+mod bounds;
+mod grid;
+mod passes;
+mod sample;
+
+use std::io::{Read, Write};
+
+use crate::convert::{Converter, Options};
+use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
+use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL, Split};
+use crate::error::{Error, Result};
+use crate::io::RowWriter;
+use crate::model::{Convention, Robot};
+use crate::path::PathOptions;
+use crate::path::read::poses;
+use crate::tools::limits::check_limits;
+
+use bounds::Bounds;
+use grid::Grid;
+use sample::Timed;
+
+/// How to retime.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RetimeOptions {
+    /// Aim at (1 − margin) of every limit.
+    pub margin: f64,
+    /// Resample every 1/rate s instead of timing the input's poses.
+    pub rate: Option<f64>,
+    /// How the input is read (heading unit, start pose of twist files, unwrap).
+    pub path: PathOptions,
+    /// Field delimiter of the input.
+    pub delimiter: u8,
+    /// Field delimiter of the output.
+    pub output_delimiter: u8,
+}
+
+impl Default for RetimeOptions {
+    fn default() -> Self {
+        RetimeOptions {
+            margin: 0.005,
+            rate: None,
+            path: PathOptions::default(),
+            delimiter: b',',
+            output_delimiter: b',',
+        }
+    }
+}
+
+/// What a retiming found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RetimeSummary {
+    /// Duration of the new timing, s.
+    pub duration: f64,
+    /// Duration of the input's own timing, s.
+    pub input_duration: f64,
+    /// The input run by its uniform slowdown k (SPEC 10): k·input duration; `None` when no k
+    /// suffices.
+    pub uniform: Option<f64>,
+    /// Per limit kind, the share of the path's points where it binds (within 1 % of its aim).
+    pub binding: Vec<(Limit, f64)>,
+    /// Rounds of local repair after the first solution.
+    pub repairs: usize,
+    /// Rows written.
+    pub rows: usize,
+}
+
+/// Rounds of repair before giving up.
+const REPAIRS: usize = 200;
+
+/// Retimes the path read from `input` for `robot`, writing `t,x,y,phi` to `output`.
+pub fn retime<R: Read, W: Write>(
+    robot: &Robot,
+    mut input: R,
+    output: W,
+    options: RetimeOptions,
+) -> Result<RetimeSummary> {
+    if !(0.0..0.5).contains(&options.margin) {
+        return Err(Error::option("--margin", "must be in [0, 0.5)"));
+    }
+    if let Some(r) = options.rate
+        && !(r.is_finite() && r > 0.0)
+    {
+        return Err(Error::option(
+            "--rate",
+            "must be a positive number of samples per second",
+        ));
+    }
+    let limits = WheelLimits::of(robot);
+    if !limits.iter().any(|l| Limit::ALL.iter().any(|&k| l.has(k))) {
+        return Err(Error::Retime {
+            problem: "nothing bounds the speed: the robot file gives no max_speed, max_torque, \
+                      motor or wheel_friction (and no mass for the motor and traction limits)"
+                .into(),
+        });
+    }
+    let mut bytes = Vec::new();
+    input.read_to_end(&mut bytes)?;
+    let samples = poses(&bytes[..], options.delimiter, options.path)?;
+    let input_duration = samples[samples.len() - 1].0 - samples[0].0;
+    let check_options = Options {
+        path: options.path,
+        delimiter: options.delimiter,
+        ..Options::default()
+    };
+    let uniform = check_limits(robot, &Converter::new(robot, check_options)?, &bytes[..])?
+        .slowdown
+        .map(|k| k * input_duration);
+    let pose_list: Vec<[f64; 3]> = samples.iter().map(|s| s.1).collect();
+    let grid =
+        Grid::new(&pose_list, robot.max_distance().max(1e-9)).ok_or_else(|| Error::Retime {
+            problem: "every pose is the same: there is no path to time".into(),
+        })?;
+    let kinematics = Kinematics::new(robot, Convention::Corrected);
+    let dynamics = Dynamics::new(robot, Convention::Corrected, STANDSTILL);
+    let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin);
+    let terms = point_terms(&grid, &kinematics, dynamics.as_ref());
+    let caps: Vec<Vec<f64>> = terms
+        .iter()
+        .map(|seg| seg.iter().map(|t| bounds.speed_cap(t)).collect())
+        .collect();
+    let mut tighten: Vec<Vec<f64>> = caps.iter().map(|c| vec![1.0; c.len()]).collect();
+    let check = Checker::new(robot)?;
+    let mut repairs = 0;
+    loop {
+        let timed = Timed::solve(&grid, &caps, &|seg, k, u| {
+            bounds.interval(&terms[seg][k], u, tighten[seg][k])
+        })
+        .map_err(|(seg, k)| {
+            let i = grid.input[grid.segments[seg].points[k]];
+            Error::Retime {
+                problem: format!(
+                    "no timing keeps the limits at the path's sample {} (t = {} in the input): a limit is broken even at rest there",
+                    i + 1,
+                    samples[i].0
+                ),
+            }
+        })?;
+        let rows = timed.rows(&grid, options.rate);
+        let text = write_rows(&rows, b',')?;
+        let broken = check.broken(&text)?;
+        if broken.is_empty() {
+            let mut w = RowWriter::new(output, None, options.output_delimiter);
+            w.header(&["t", "x", "y", "phi"].map(String::from))?;
+            for r in &rows {
+                w.row(r)?;
+            }
+            w.finish()?;
+            return Ok(RetimeSummary {
+                duration: timed.duration(),
+                input_duration,
+                uniform,
+                binding: binding(&grid, &timed, &terms, &limits, &bounds, options.margin),
+                repairs,
+                rows: rows.len(),
+            });
+        }
+        repairs += 1;
+        if repairs > REPAIRS {
+            return Err(Error::Retime {
+                problem: format!(
+                    "the timing still breaks a limit after {REPAIRS} rounds of repair (first at t = {})",
+                    rows[broken[0].0][0]
+                ),
+            });
+        }
+        let at: Vec<(f64, f64)> = broken.iter().map(|&(row, r)| (rows[row][0], r)).collect();
+        timed.tighten_at(&at, &mut tighten);
+    }
+}
+
+/// Every point's wheel terms, per segment.
+fn point_terms(
+    grid: &Grid,
+    kinematics: &Kinematics,
+    dynamics: Option<&Dynamics>,
+) -> Vec<Vec<Vec<PathTerms>>> {
+    let n = kinematics.len();
+    grid.segments
+        .iter()
+        .map(|seg| {
+            (0..seg.points.len())
+                .map(|j| {
+                    let pose = grid.poses[seg.points[j]];
+                    let mut out = vec![PathTerms::default(); n];
+                    match dynamics {
+                        Some(d) => d.path_terms(kinematics, pose, (seg.q1[j], seg.q2[j]), &mut out),
+                        None => {
+                            let mut w = vec![0.0; n];
+                            kinematics.wheel_speeds(pose[2], seg.q1[j], &mut w);
+                            for (o, w) in out.iter_mut().zip(w) {
+                                o.speed = w;
+                            }
+                        }
+                    }
+                    out
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn write_rows(rows: &[[f64; 4]], delimiter: u8) -> Result<Vec<u8>> {
+    let mut w = RowWriter::new(Vec::new(), None, delimiter);
+    w.header(&["t", "x", "y", "phi"].map(String::from))?;
+    for r in rows {
+        w.row(r)?;
+    }
+    Ok(w.finish()?)
+}
+
+/// `check` with the default options, reporting the rows where some limit is broken.
+struct Checker<'a> {
+    robot: &'a Robot,
+    converter: Converter,
+    limits: Vec<WheelLimits>,
+}
+
+impl<'a> Checker<'a> {
+    fn new(robot: &'a Robot) -> Result<Self> {
+        Ok(Checker {
+            robot,
+            converter: Converter::new(robot, Options::default())?,
+            limits: WheelLimits::of(robot),
+        })
+    }
+
+    /// The 0-based data rows of `text` (a pose CSV) where a limit is exceeded, with the
+    /// largest ratio to a limit there.
+    fn broken(&self, text: &[u8]) -> Result<Vec<(usize, f64)>> {
+        let n = self.robot.wheels.len();
+        let (mut splits, mut states) = (vec![Split::default(); n], vec![WheelState::default(); n]);
+        let mut broken = Vec::new();
+        let mut row = 0;
+        self.converter.visit(text, |s, omega, torque| {
+            wheel_states(
+                self.converter.drive(),
+                s,
+                (omega, torque),
+                &mut splits,
+                &mut states,
+            );
+            let worst = states
+                .iter()
+                .zip(&self.limits)
+                .flat_map(|(st, l)| Limit::ALL.iter().filter_map(|&k| l.ratio(k, st)))
+                .fold(0.0, f64::max);
+            if worst > 1.0 {
+                broken.push((row, worst));
+            }
+            row += 1;
+            Ok(())
+        })?;
+        Ok(broken)
+    }
+}
+
+/// Per limit kind, the share of points where some wheel is within 1 % of the aimed limit.
+fn binding(
+    grid: &Grid,
+    timed: &Timed,
+    terms: &[Vec<Vec<PathTerms>>],
+    limits: &[WheelLimits],
+    bounds: &Bounds,
+    margin: f64,
+) -> Vec<(Limit, f64)> {
+    let mut count = [0usize; 6];
+    let mut points = 0;
+    for (seg, seg_terms) in terms.iter().enumerate().take(grid.segments.len()) {
+        for (k, point) in seg_terms.iter().enumerate() {
+            points += 1;
+            let (u, a) = timed.state(seg, k);
+            let states = bounds.wheel_states(point, u, a);
+            for (j, &kind) in Limit::ALL.iter().enumerate() {
+                let active = states.iter().zip(limits).any(|(st, l)| {
+                    l.ratio(kind, st)
+                        .is_some_and(|r| r >= (1.0 - margin) * 0.99 && kind != Limit::Lift)
+                });
+                count[j] += usize::from(active);
+            }
+        }
+    }
+    Limit::ALL
+        .iter()
+        .zip(count)
+        .filter(|(_, c)| *c > 0)
+        .map(|(&k, c)| (k, c as f64 / points.max(1) as f64))
+        .collect()
+}

@@ -1,0 +1,146 @@
+//! A solved timing: the profile of every segment, the time of every point, and the rows it
+//! gives, at the path's own points or resampled at a fixed rate.
+
+use super::bounds::Interval;
+use super::grid::Grid;
+use super::passes::{self, Profile};
+
+/// Every segment's profile and point times.
+pub struct Timed {
+    profiles: Vec<Profile>,
+    /// Times of each segment's points, on one clock.
+    times: Vec<Vec<f64>>,
+    /// Each segment's arc lengths.
+    s: Vec<Vec<f64>>,
+}
+
+/// A repair aims this much below the ratio it found, so one round usually suffices.
+const REPAIR: f64 = 0.999;
+
+impl Timed {
+    /// Solves every segment under `interval(segment, point, u)` and the speed² caps `caps`;
+    /// fails with (segment, point) where no speed passes.
+    pub fn solve(
+        grid: &Grid,
+        caps: &[Vec<f64>],
+        interval: &dyn Fn(usize, usize, f64) -> Option<Interval>,
+    ) -> std::result::Result<Timed, (usize, usize)> {
+        let mut profiles = Vec::with_capacity(grid.segments.len());
+        let mut times = Vec::with_capacity(grid.segments.len());
+        let mut clock = 0.0;
+        for (j, seg) in grid.segments.iter().enumerate() {
+            let ds = seg.ds();
+            let p =
+                passes::profile(&ds, &caps[j], &|k, u| interval(j, k, u)).map_err(|k| (j, k))?;
+            let t = passes::times(&ds, &p, clock).map_err(|_| (j, 0))?;
+            clock = t[t.len() - 1];
+            profiles.push(p);
+            times.push(t);
+        }
+        Ok(Timed {
+            profiles,
+            times,
+            s: grid.segments.iter().map(|s| s.s.clone()).collect(),
+        })
+    }
+
+    /// The whole duration, s.
+    pub fn duration(&self) -> f64 {
+        self.times
+            .last()
+            .and_then(|t| t.last())
+            .copied()
+            .unwrap_or(0.0)
+    }
+
+    /// (ṡ², s̈) at point `k` of segment `seg` (s̈ of the interval that starts there, or of the
+    /// last interval at the segment's end).
+    pub fn state(&self, seg: usize, k: usize) -> (f64, f64) {
+        let p = &self.profiles[seg];
+        (p.u[k], p.a[k.min(p.a.len() - 1)])
+    }
+
+    /// The rows t, x, y, φ: at the path's points, or every 1/rate s (and at the end).
+    pub fn rows(&self, grid: &Grid, rate: Option<f64>) -> Vec<[f64; 4]> {
+        let Some(rate) = rate else {
+            let mut rows = Vec::with_capacity(grid.poses.len());
+            for (j, seg) in grid.segments.iter().enumerate() {
+                let skip = usize::from(j > 0);
+                for (k, &p) in seg.points.iter().enumerate().skip(skip) {
+                    let q = grid.poses[p];
+                    rows.push([self.times[j][k], q[0], q[1], q[2]]);
+                }
+            }
+            return rows;
+        };
+        let total = self.duration();
+        let steps = (total * rate).floor() as usize;
+        let mut rows = Vec::with_capacity(steps + 2);
+        for i in 0..=steps {
+            let t = i as f64 / rate;
+            rows.push(self.pose_at(grid, t));
+        }
+        if total - steps as f64 / rate > 1e-9 * total.max(1.0) {
+            rows.push(self.pose_at(grid, total));
+        }
+        rows
+    }
+
+    /// Segment and interval holding time `t`.
+    fn locate(&self, t: f64) -> (usize, usize) {
+        let seg = self
+            .times
+            .iter()
+            .position(|ts| t <= ts[ts.len() - 1])
+            .unwrap_or(self.times.len() - 1);
+        let ts = &self.times[seg];
+        let k = ts.partition_point(|&x| x <= t).clamp(1, ts.len() - 1) - 1;
+        (seg, k)
+    }
+
+    /// The pose at time `t`: s from the interval's constant acceleration, the pose by cubic
+    /// Hermite interpolation in s with the grid's q'.
+    fn pose_at(&self, grid: &Grid, t: f64) -> [f64; 4] {
+        let (seg, k) = self.locate(t);
+        let segment = &grid.segments[seg];
+        let p = &self.profiles[seg];
+        let s = &self.s[seg];
+        let h = s[k + 1] - s[k];
+        let tau = (t - self.times[seg][k]).max(0.0);
+        let along = (p.u[k].sqrt() * tau + 0.5 * p.a[k] * tau * tau).clamp(0.0, h);
+        let x = along / h;
+        let (h00, h10) = (
+            (1.0 + 2.0 * x) * (1.0 - x) * (1.0 - x),
+            x * (1.0 - x) * (1.0 - x),
+        );
+        let (h01, h11) = (x * x * (3.0 - 2.0 * x), x * x * (x - 1.0));
+        let (a, b) = (
+            grid.poses[segment.points[k]],
+            grid.poses[segment.points[k + 1]],
+        );
+        let (da, db) = (segment.q1[k], segment.q1[k + 1]);
+        let q: [f64; 3] =
+            std::array::from_fn(|c| h00 * a[c] + h10 * h * da[c] + h01 * b[c] + h11 * h * db[c]);
+        [t, q[0], q[1], q[2]]
+    }
+
+    /// Aims lower around the samples `broken` (time, ratio > 1 to a limit): every point of
+    /// the intervals next to a broken sample tightens once, by the worst ratio near it (at most
+    /// 2 % a round, so that one sample cannot slow a whole stretch down).
+    pub fn tighten_at(&self, broken: &[(f64, f64)], tighten: &mut [Vec<f64>]) {
+        let mut factor: Vec<Vec<f64>> = tighten.iter().map(|t| vec![1.0; t.len()]).collect();
+        for &(t, ratio) in broken {
+            let (seg, k) = self.locate(t);
+            let f = (REPAIR / ratio).clamp(0.98, 1.0);
+            let end = (k + 3).min(tighten[seg].len());
+            for x in &mut factor[seg][k.saturating_sub(1)..end] {
+                *x = x.min(f);
+            }
+        }
+        for (t, f) in tighten.iter_mut().zip(factor) {
+            for (t, f) in t.iter_mut().zip(f) {
+                *t = (*t * f).max(0.05);
+            }
+        }
+    }
+}
