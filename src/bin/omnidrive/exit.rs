@@ -92,9 +92,31 @@ pub fn report(err: &anyhow::Error) -> Exit {
     match outcome(err) {
         Outcome::ClosedPipe => Exit::Ok,
         Outcome::Report(exit) => {
-            eprintln!("omnidrive: {err:#}");
+            say(format_args!("{err:#}"));
             exit
         }
+    }
+}
+
+/// Writes `omnidrive: <message>` and a newline to standard error, ignoring failures: a full
+/// disk or a closed stderr must not turn an error report into a panic (`eprintln!` panics).
+pub fn say(message: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let _ = writeln!(io::stderr().lock(), "omnidrive: {message}");
+}
+
+/// Prints a verdict's report with `print`, then returns the verdict: a downstream pipe that
+/// closes early only stops the printing, it never changes the status (`diff a b | head -1`
+/// still exits 1). Other write failures are errors.
+pub fn print_verdict(
+    verdict: Exit,
+    print: impl FnOnce(&mut dyn io::Write) -> io::Result<()>,
+) -> anyhow::Result<Exit> {
+    let mut out = io::stdout().lock();
+    match print(&mut out).and_then(|()| io::Write::flush(&mut out)) {
+        Ok(()) => Ok(verdict),
+        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Ok(verdict),
+        Err(e) => Err(e.into()),
     }
 }
 

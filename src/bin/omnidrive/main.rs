@@ -37,11 +37,7 @@ fn main() -> ExitCode {
         Command::Gen(args) => run(args.config(), generate),
         Command::Plot(args) => run(args.config(), plot),
         Command::Diff(args) => run(args.config(), diff),
-        Command::Completions { shell } => {
-            let mut cmd = Cli::command();
-            clap_complete::generate(shell, &mut cmd, "omnidrive", &mut io::stdout());
-            Ok(Exit::Ok)
-        }
+        Command::Completions { shell } => files::completions(shell, &mut Cli::command()),
     };
     let exit = match result {
         Ok(exit) => exit,
@@ -66,22 +62,30 @@ fn check(config: &CheckConfig) -> Result<Exit> {
     let converter = Converter::new(&robot, config.options).map_err(exit::Usage::from_library)?;
     let report =
         limits::check_limits(&robot, &converter, reader(input)?).with_context(|| input.name())?;
-    let mut out = io::stdout().lock();
-    if config.json {
-        serde_json::to_writer_pretty(&mut out, &report).map_err(io::Error::from)?;
-        writeln!(out)?;
-    } else {
-        write!(out, "{}", LimitTable(&report))?;
-    }
-    out.flush()?;
-    Ok(if report.within_limits {
+    let verdict = if report.within_limits {
         Exit::Ok
     } else {
         Exit::LimitExceeded
+    };
+    exit::print_verdict(verdict, |out| {
+        if config.json {
+            serde_json::to_writer_pretty(&mut *out, &report).map_err(io::Error::from)?;
+            writeln!(out)
+        } else {
+            write!(out, "{}", LimitTable(&report))
+        }
     })
 }
 
 fn odometry(config: &OdometryConfig) -> Result<Exit> {
+    files::refuse_overwrite(
+        config
+            .input
+            .path()
+            .into_iter()
+            .chain([config.robot.as_path()]),
+        config.output.path(),
+    )?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
     let input = reader(&config.input)?;
@@ -96,11 +100,14 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
 }
 
 fn plot(config: &PlotConfig) -> Result<Exit> {
+    files::refuse_overwrite(config.input.path(), config.output.path())?;
     let source = config.input.name();
     let input = reader(&config.input)?;
-    let svg = omnidrive::tools::plot::plot(input, config.delimiter, &config.title)
-        .with_context(|| source.clone())?;
-    with_output(&config.output, |out| Ok(out.write_all(svg.as_bytes())?))?;
+    with_output(&config.output, |out| {
+        let svg = omnidrive::tools::plot::plot(input, config.delimiter, &config.title)
+            .with_context(|| source.clone())?;
+        Ok(out.write_all(svg.as_bytes())?)
+    })?;
     Ok(Exit::Ok)
 }
 
@@ -133,17 +140,20 @@ fn diff(config: &DiffConfig) -> Result<Exit> {
             config.actual.display()
         )
     })?;
-    let mut out = io::stdout().lock();
-    write!(out, "{}", DiffText(&report))?;
-    out.flush()?;
-    Ok(if report.equal() {
+    let verdict = if report.equal() {
         Exit::Ok
     } else {
         Exit::DIFFERENT
-    })
+    };
+    exit::print_verdict(verdict, |out| write!(out, "{}", DiffText(&report)))
 }
 
 fn convert(config: &ConvertConfig) -> Result<Exit> {
+    let inputs = config.jobs.iter().filter_map(|j| j.input.path());
+    files::refuse_overwrite(
+        inputs.chain([config.robot.as_path()]),
+        config.jobs.iter().filter_map(|j| j.output.path()),
+    )?;
     let robot = load_robot(&config.robot)?;
     if let Some(dir) = &config.out_dir {
         std::fs::create_dir_all(dir)
@@ -185,10 +195,10 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
         status = status.max(exit::report(err));
     }
     if failed > 0 {
-        eprintln!(
-            "omnidrive: {failed} of {} files failed; the others were converted",
+        exit::say(format_args!(
+            "{failed} of {} files failed; the others were converted",
             config.jobs.len()
-        );
+        ));
     }
     Ok(status)
 }
