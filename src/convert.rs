@@ -325,15 +325,30 @@ impl Converter {
                 Ok(true)
             });
         }
-        std::thread::scope(|scope| -> Result<()> {
+        let spawned = std::thread::scope(|scope| -> Result<bool> {
             let (tx, rx) = mpsc::sync_channel(BATCHES_AHEAD);
-            scope.spawn(move || send_states(reader, layout, path, tx));
+            let (reader, layout) = (&mut reader, &layout);
+            let spawn = std::thread::Builder::new()
+                .spawn_scoped(scope, move || send_states(reader, layout, path, tx));
+            if spawn.is_err() {
+                return Ok(false);
+            }
             for batch in rx {
                 for (s, line) in batch? {
                     emit(&s, line)?;
                 }
             }
-            Ok(())
+            Ok(true)
+        })?;
+        if spawned {
+            return Ok(());
+        }
+        // No thread to spare (a failed spawn): the same work on this thread alone.
+        read_states(&mut reader, &layout, path, &mut |states| {
+            for (s, line) in states {
+                emit(s, *line)?;
+            }
+            Ok(true)
         })
     }
 
@@ -375,14 +390,15 @@ type Batch = Result<Vec<(State, u64)>>;
 /// [`read_states`] on the reading thread: states go out in batches, then the first error
 /// (after the states before it). Stops early when the receiver hangs up.
 fn send_states<R: Read>(
-    mut reader: CsvIn<R>,
-    layout: Layout,
+    reader: &mut CsvIn<R>,
+    layout: &Layout,
     path: PathOptions,
     tx: SyncSender<Batch>,
 ) {
-    let capacity = BATCH + path.stencil.window();
+    // Not sized by the window: a window larger than the file must not allocate up front.
+    let capacity = BATCH + 16;
     let mut batch = Vec::with_capacity(capacity);
-    let result = read_states(&mut reader, &layout, path, &mut |states| {
+    let result = read_states(reader, layout, path, &mut |states| {
         batch.extend_from_slice(states);
         if batch.len() >= BATCH {
             let full = std::mem::replace(&mut batch, Vec::with_capacity(capacity));

@@ -150,12 +150,14 @@ pub enum Error {
     },
 
     /// The trajectory is too short for the derivative stencil.
-    #[error("{samples} samples, but at least {needed} are needed (the derivative window)")]
+    #[error("{samples} samples, but at least {needed} are needed ({reason})")]
     TooShort {
         /// Samples read.
         samples: u64,
         /// Samples needed.
-        needed: usize,
+        needed: u64,
+        /// What needs them: "the derivative window", "to draw a line".
+        reason: &'static str,
     },
 
     /// An option (of the library's options structs) is out of range or contradicts another.

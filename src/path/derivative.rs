@@ -9,6 +9,9 @@ use nalgebra::DMatrix;
 
 use crate::error::{Error, Result};
 
+/// The highest polynomial degree of a least-squares window.
+pub const MAX_ORDER: usize = 10;
+
 /// A derivative rule: window W (odd) and polynomial degree P, W > P ≥ 2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Stencil {
@@ -38,6 +41,14 @@ impl Stencil {
             return Err(Error::option(
                 "--order",
                 format!("must be at least 2 (accelerations need a second derivative), got {order}"),
+            ));
+        }
+        if order > MAX_ORDER {
+            return Err(Error::option(
+                "--order",
+                format!(
+                    "must be at most {MAX_ORDER} (a polynomial of higher degree cannot be fitted reliably in double precision), got {order}"
+                ),
             ));
         }
         if order >= window {

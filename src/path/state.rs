@@ -76,18 +76,20 @@ pub struct StateBuilder {
 impl StateBuilder {
     /// A builder for samples of the given form.
     pub fn new(form: Form, options: PathOptions) -> Self {
-        let w = options.stencil.window();
         StateBuilder {
             form,
             options,
-            slots: VecDeque::with_capacity(w + 1),
+            // Nothing is sized by the window up front: the buffers grow with the samples that
+            // arrive, so a window far larger than the file costs nothing before the file is
+            // found too short.
+            slots: VecDeque::new(),
             count: 0,
             unwrap: Unwrapper::default(),
             integrator: Integrator::new(options.start),
-            times: vec![0.0; w],
-            d1: vec![0.0; w],
-            d2: vec![0.0; w],
-            ready: Vec::with_capacity(w),
+            times: Vec::new(),
+            d1: Vec::new(),
+            d2: Vec::new(),
+            ready: Vec::new(),
         }
     }
 
@@ -119,7 +121,8 @@ impl StateBuilder {
         if self.count < w as u64 {
             return Err(Error::TooShort {
                 samples: self.count,
-                needed: w,
+                needed: w as u64,
+                reason: "the derivative window",
             });
         }
         for j in w / 2 + 1..w {
@@ -162,6 +165,12 @@ impl StateBuilder {
 
     /// Differentiates at slot `j` of the window and appends its state to `ready`.
     fn ready_at(&mut self, j: usize) -> Result<()> {
+        let w = self.slots.len();
+        if self.times.len() != w {
+            self.times.resize(w, 0.0);
+            self.d1.resize(w, 0.0);
+            self.d2.resize(w, 0.0);
+        }
         for (t, slot) in self.times.iter_mut().zip(&self.slots) {
             *t = slot.t;
         }

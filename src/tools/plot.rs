@@ -73,6 +73,7 @@ fn read(input: impl Read, delimiter: u8) -> Result<Data> {
         return Err(Error::TooShort {
             samples: rows.len() as u64,
             needed: 2,
+            reason: "a plot draws lines between rows",
         });
     }
     let stride = rows.len().div_ceil(MAX_POINTS);

@@ -170,23 +170,19 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
         progress.finish();
         return Ok(Exit::Ok);
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(workers)
-        .build()
-        .context("cannot start the worker threads")?;
-    let results: Vec<Result<()>> = pool.install(|| {
-        config
-            .jobs
-            .par_iter()
-            .map(|job| {
-                let done = Converter::new(&robot, config.job_options(job))
-                    .map_err(|e| exit::Usage::from_library(e).into())
-                    .and_then(|converter| convert_one(&converter, job, two_threads, &progress));
-                progress.file_done();
-                done
-            })
-            .collect()
-    });
+    let run_job = |job: &Job| {
+        let done = Converter::new(&robot, config.job_options(job))
+            .map_err(|e| exit::Usage::from_library(e).into())
+            .and_then(|converter| convert_one(&converter, job, two_threads, &progress));
+        progress.file_done();
+        done
+    };
+    let results: Vec<Result<()>> =
+        match rayon::ThreadPoolBuilder::new().num_threads(workers).build() {
+            Ok(pool) => pool.install(|| config.jobs.par_iter().map(run_job).collect()),
+            // No threads to be had: one file after another on this thread.
+            Err(_) => config.jobs.iter().map(run_job).collect(),
+        };
     progress.finish();
     let mut status = Exit::Ok;
     let mut failed = 0;
