@@ -101,6 +101,25 @@ impl<R: Read> CsvIn<R> {
     }
 }
 
+/// The longest line a CSV file may have: a trajectory row is a few dozen bytes, and a file
+/// without line ends (/dev/zero) must not grow a record without limit.
+pub const MAX_LINE: u64 = 1 << 20;
+
+/// The reader's refusal of a line longer than [`MAX_LINE`], carried through the csv crate
+/// as an I/O error and turned back into a located [`Error::Row`].
+#[derive(Debug)]
+struct LineTooLong {
+    line: u64,
+}
+
+impl std::fmt::Display for LineTooLong {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "line {} is longer than {MAX_LINE} bytes", self.line)
+    }
+}
+
+impl std::error::Error for LineTooLong {}
+
 /// The crate's error for a failed CSV read: I/O stays I/O, anything else names the physical
 /// line where the bad record starts.
 fn read_error<R>(e: csv::Error, ends: &mut LineEnds<R>, line_feeds: &mut u64) -> Error {
@@ -108,7 +127,18 @@ fn read_error<R>(e: csv::Error, ends: &mut LineEnds<R>, line_feeds: &mut u64) ->
     *line_feeds = ends.line_feeds_before(start, *line_feeds);
     let line = *line_feeds + 1;
     match e.into_kind() {
-        csv::ErrorKind::Io(io) => Error::Io(io),
+        csv::ErrorKind::Io(io) => {
+            match io.get_ref().and_then(|e| e.downcast_ref::<LineTooLong>()) {
+                Some(long) => Error::Row {
+                    line: long.line,
+                    problem: format!(
+                        "longer than {} MiB; not a CSV row (is this a trajectory file?)",
+                        MAX_LINE >> 20
+                    ),
+                },
+                None => Error::Io(io),
+            }
+        }
         csv::ErrorKind::UnequalLengths {
             expected_len, len, ..
         } => Error::Row {
@@ -165,6 +195,10 @@ struct LineEnds<R> {
     /// Offsets of the line feeds handed out and not yet counted; the csv reader reads at
     /// most its buffer ahead, so this holds at most one buffer's worth.
     feeds: VecDeque<u64>,
+    /// Line feeds handed out so far.
+    total_feeds: u64,
+    /// Offset just after the last line feed handed out.
+    line_start: u64,
 }
 
 impl<R> LineEnds<R> {
@@ -174,6 +208,8 @@ impl<R> LineEnds<R> {
             after_cr: false,
             offset: 0,
             feeds: VecDeque::new(),
+            total_feeds: 0,
+            line_start: 0,
         }
     }
 
@@ -194,12 +230,25 @@ impl<R> LineEnds<R> {
         counted
     }
 
-    /// Notes the line feeds of the bytes just handed out.
-    fn note(&mut self, data: &[u8]) {
+    /// Notes the line feeds of the bytes just handed out; fails when a line grows longer
+    /// than [`MAX_LINE`].
+    fn note(&mut self, data: &[u8]) -> io::Result<()> {
+        let too_long = |line| Err(io::Error::other(LineTooLong { line }));
         let base = self.offset;
-        self.feeds
-            .extend(memchr::memchr_iter(b'\n', data).map(|k| base + k as u64));
+        for k in memchr::memchr_iter(b'\n', data) {
+            let at = base + k as u64;
+            if at - self.line_start > MAX_LINE {
+                return too_long(self.total_feeds + 1);
+            }
+            self.feeds.push_back(at);
+            self.total_feeds += 1;
+            self.line_start = at + 1;
+        }
         self.offset += data.len() as u64;
+        if self.offset - self.line_start > MAX_LINE {
+            return too_long(self.total_feeds + 1);
+        }
+        Ok(())
     }
 }
 
@@ -212,7 +261,7 @@ impl<R: Read> Read for LineEnds<R> {
             }
             let data = &mut buf[..n];
             if !self.after_cr && memchr::memchr(b'\r', data).is_none() {
-                self.note(&buf[..n]);
+                self.note(&buf[..n])?;
                 return Ok(n);
             }
             let mut kept = 0;
@@ -227,7 +276,7 @@ impl<R: Read> Read for LineEnds<R> {
                 kept += 1;
             }
             if kept > 0 {
-                self.note(&buf[..kept]);
+                self.note(&buf[..kept])?;
                 return Ok(kept);
             }
         }

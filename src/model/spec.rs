@@ -19,6 +19,15 @@ pub fn parse(text: &str) -> Result<RobotSpec> {
             column: None,
         });
     }
+    if let Some(line) = too_deep(text) {
+        return Err(Error::Yaml {
+            message: format!(
+                "nested deeper than {MAX_DEPTH} levels at line {line} (a robot file needs about 5)"
+            ),
+            line: Some(line),
+            column: None,
+        });
+    }
     serde_yaml::from_str(text).map_err(|e| {
         let location = e.location();
         Error::Yaml {
@@ -27,6 +36,130 @@ pub fn parse(text: &str) -> Result<RobotSpec> {
             column: location.as_ref().map(|l| l.column()),
         }
     })
+}
+
+/// The deepest nesting of mappings, sequences and flow collections a robot file may have
+/// (it needs about 5). Deeper files are refused before parsing: the YAML parser's time grows
+/// steeply with depth (100 000 levels took over a minute).
+pub const MAX_DEPTH: usize = 32;
+
+/// The first line where `text` nests deeper than [`MAX_DEPTH`], by a scan that does not parse:
+/// block levels by indentation and `- ` entries, flow levels by brackets outside quotes and
+/// comments. It may overcount odd plain scalars (`a[b`), never undercount real nesting.
+fn too_deep(text: &str) -> Option<usize> {
+    let mut flow = 0usize;
+    let mut indents: Vec<usize> = Vec::new();
+    for (k, line) in text.split(['\n', '\r']).enumerate() {
+        let bytes = line.as_bytes();
+        let mut i = 0;
+        let mut block = 0;
+        if flow == 0 {
+            let indent = bytes.iter().take_while(|&&b| b == b' ').count();
+            if bytes[indent..].is_empty() || bytes[indent] == b'#' {
+                continue;
+            }
+            while indents.last().is_some_and(|&d| d > indent) {
+                indents.pop();
+            }
+            if indents.last() != Some(&indent) {
+                indents.push(indent);
+            }
+            i = indent;
+            let mut dashes = 0;
+            while bytes.get(i) == Some(&b'-') && bytes.get(i + 1).is_none_or(|&b| b == b' ') {
+                dashes += 1;
+                i += 1;
+                while bytes.get(i) == Some(&b' ') {
+                    i += 1;
+                }
+            }
+            block = indents.len() + dashes;
+        }
+        let mut deepest = flow;
+        let mut token_start = true;
+        while i < bytes.len() {
+            let b = bytes[i];
+            match b {
+                b'#' if token_start => break,
+                b'"' | b'\'' if token_start => {
+                    // Skip the quoted scalar (to the end of the line if it goes on).
+                    i += 1;
+                    while i < bytes.len() && bytes[i] != b {
+                        i += if b == b'"' && bytes[i] == b'\\' { 2 } else { 1 };
+                    }
+                }
+                b'[' | b'{' => {
+                    flow += 1;
+                    deepest = deepest.max(flow);
+                }
+                b']' | b'}' => flow = flow.saturating_sub(1),
+                _ => {}
+            }
+            token_start = matches!(b, b' ' | b'\t' | b'[' | b'{' | b',' | b':');
+            i += 1;
+        }
+        if block + deepest > MAX_DEPTH {
+            return Some(k + 1);
+        }
+    }
+    None
+}
+
+/// Numbers of the robot file: the YAML parser reads a number too large for f64 (`1e400`) as a
+/// string, which would be reported as a string where a number belongs; this says it is out
+/// of range instead. Strings are never accepted as numbers.
+mod number {
+    use serde::de::{self, Deserialize, Deserializer, Visitor};
+
+    struct Number(f64);
+
+    impl<'de> Deserialize<'de> for Number {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            d.deserialize_any(NumberVisitor).map(Number)
+        }
+    }
+
+    struct NumberVisitor;
+
+    impl Visitor<'_> for NumberVisitor {
+        type Value = f64;
+
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("a number")
+        }
+
+        fn visit_f64<E>(self, v: f64) -> Result<f64, E> {
+            Ok(v)
+        }
+
+        fn visit_i64<E>(self, v: i64) -> Result<f64, E> {
+            Ok(v as f64)
+        }
+
+        fn visit_u64<E>(self, v: u64) -> Result<f64, E> {
+            Ok(v as f64)
+        }
+
+        fn visit_str<E: de::Error>(self, v: &str) -> Result<f64, E> {
+            let looks_infinite = v.to_ascii_lowercase().contains("inf");
+            match v.trim().parse::<f64>() {
+                Ok(x) if x.is_infinite() && !looks_infinite => Err(E::custom(format!(
+                    "{v} is out of range (a number's magnitude must be below about 1.8e308)"
+                ))),
+                _ => Err(E::invalid_type(de::Unexpected::Str(v), &self)),
+            }
+        }
+    }
+
+    /// An optional number.
+    pub fn opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        Ok(Option::<Number>::deserialize(d)?.map(|n| n.0))
+    }
+
+    /// An optional pair of numbers `[a, b]`.
+    pub fn opt_pair<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+        Ok(Option::<[Number; 2]>::deserialize(d)?.map(|[a, b]| [a.0, b.0]))
+    }
 }
 
 /// Unit of every angle in the file.
@@ -70,22 +203,30 @@ pub struct RobotSpec {
     #[serde(default)]
     pub angle_unit: AngleUnit,
     /// Cart mass M, kg. Without it only kinematics is computed.
+    #[serde(default, deserialize_with = "number::opt")]
     pub mass: Option<f64>,
     /// Cart moment of inertia J_r, kg·m²; default ½·M·max R_i².
+    #[serde(default, deserialize_with = "number::opt")]
     pub inertia: Option<f64>,
     /// Rolling resistance η, metres; default 0.
+    #[serde(default, deserialize_with = "number::opt")]
     pub rolling_resistance: Option<f64>,
     /// Gravity g, m/s²; default 9.80665.
+    #[serde(default, deserialize_with = "number::opt")]
     pub gravity: Option<f64>,
     /// Every wheel's motor, unless the wheel gives its own (SPEC 8).
     pub motor: Option<MotorSpec>,
     /// Voltage V_b at the motor controllers, V; default each motor's nominal voltage.
+    #[serde(default, deserialize_with = "number::opt")]
     pub battery: Option<f64>,
     /// Friction coefficient μ of the treads or rollers on the floor (SPEC 9).
+    #[serde(default, deserialize_with = "number::opt")]
     pub wheel_friction: Option<f64>,
     /// Centre of mass [c_x, c_y] in the body frame, m from the path's reference point.
+    #[serde(default, deserialize_with = "number::opt_pair")]
     pub center_of_mass: Option<[f64; 2]>,
     /// Height h of the centre of mass above the floor, m.
+    #[serde(default, deserialize_with = "number::opt")]
     pub com_height: Option<f64>,
     /// The wheels, N ≥ 3.
     pub wheels: Vec<WheelSpec>,
@@ -99,22 +240,31 @@ pub struct MotorSpec {
     #[serde(rename = "type")]
     pub kind: Option<String>,
     /// Motors geared to the wheel; a positive integer, default 1.
+    #[serde(default, deserialize_with = "number::opt")]
     pub count: Option<f64>,
     /// G, motor turns per wheel turn, > 0.
+    #[serde(default, deserialize_with = "number::opt")]
     pub gear_ratio: Option<f64>,
     /// Gearbox efficiency η_g in (0, 1]; default 1.
+    #[serde(default, deserialize_with = "number::opt")]
     pub efficiency: Option<f64>,
     /// Current limit per motor, A.
+    #[serde(default, deserialize_with = "number::opt")]
     pub current_limit: Option<f64>,
     /// custom: stall torque, N·m.
+    #[serde(default, deserialize_with = "number::opt")]
     pub stall_torque: Option<f64>,
     /// custom: stall current, A.
+    #[serde(default, deserialize_with = "number::opt")]
     pub stall_current: Option<f64>,
     /// custom: free current, A.
+    #[serde(default, deserialize_with = "number::opt")]
     pub free_current: Option<f64>,
     /// custom: free speed, rpm.
+    #[serde(default, deserialize_with = "number::opt")]
     pub free_speed: Option<f64>,
     /// custom: nominal voltage, V.
+    #[serde(default, deserialize_with = "number::opt")]
     pub nominal_voltage: Option<f64>,
 }
 
@@ -125,26 +275,37 @@ pub struct WheelSpec {
     /// Name used in column names; default "1".."N".
     pub name: Option<String>,
     /// Radius r_i, m.
+    #[serde(default, deserialize_with = "number::opt")]
     pub radius: Option<f64>,
     /// omni, roller: distance R_i from the centre, m.
+    #[serde(default, deserialize_with = "number::opt")]
     pub distance: Option<f64>,
     /// omni: ∠(y_l, y_w,i); roller: ∠(E_x, R_i).
+    #[serde(default, deserialize_with = "number::opt")]
     pub alpha: Option<f64>,
     /// omni: ∠(y_l, R_i).
+    #[serde(default, deserialize_with = "number::opt")]
     pub theta: Option<f64>,
     /// roller: ∠(tangent, roller axis).
+    #[serde(default, deserialize_with = "number::opt")]
     pub delta: Option<f64>,
     /// general: contact point [x, y] in the body frame, m.
+    #[serde(default, deserialize_with = "number::opt_pair")]
     pub position: Option<[f64; 2]>,
     /// general: rolling direction β_i from the body x axis.
+    #[serde(default, deserialize_with = "number::opt")]
     pub direction: Option<f64>,
     /// general: roller angle δ_i, default 0.
+    #[serde(default, deserialize_with = "number::opt")]
     pub roller: Option<f64>,
     /// Wheel-and-rotor inertia J_w,i, kg·m²; default 0.
+    #[serde(default, deserialize_with = "number::opt")]
     pub inertia: Option<f64>,
     /// Motor speed limit, rad/s (> 0); optional.
+    #[serde(default, deserialize_with = "number::opt")]
     pub max_speed: Option<f64>,
     /// Motor torque limit, N·m (> 0); optional.
+    #[serde(default, deserialize_with = "number::opt")]
     pub max_torque: Option<f64>,
     /// This wheel's motor, replacing the robot's `motor` whole.
     pub motor: Option<MotorSpec>,
