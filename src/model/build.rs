@@ -15,6 +15,9 @@ use super::spec::{AngleUnit, RobotSpec, WheelSpec};
 use super::wheel::{Convention, ModelKind, Wheel};
 use crate::error::{Error, KeyPath, Result, num};
 
+/// Why a key that only torques use is refused in a robot file without `mass`.
+const WITHOUT_MASS: &str = "given without `mass`; torques need the mass (add `mass`, or remove this key for kinematics only)";
+
 impl TryFrom<RobotSpec> for Robot {
     type Error = Error;
 
@@ -57,10 +60,22 @@ impl TryFrom<RobotSpec> for Robot {
                     ("motor", motor),
                 ] {
                     if given {
-                        return Err(Error::key(
-                            KeyPath::top(key),
-                            "given without `mass`; torques need the mass (add `mass`, or remove this key for kinematics only)",
-                        ));
+                        return Err(Error::key(KeyPath::top(key), WITHOUT_MASS));
+                    }
+                }
+                // A wheel's torque limit and its own inertia are about torques too: without
+                // the mass no torque is computed, and `check` would call the limit kept.
+                for (i, (ws, wheel)) in spec.wheels.iter().zip(&wheels).enumerate() {
+                    for (key, given) in [
+                        ("max_torque", ws.max_torque.is_some()),
+                        ("inertia", ws.inertia.is_some()),
+                    ] {
+                        if given {
+                            return Err(Error::key(
+                                KeyPath::wheel(i, &wheel.name, key),
+                                WITHOUT_MASS,
+                            ));
+                        }
                     }
                 }
                 None
@@ -314,6 +329,11 @@ fn wheel_from_spec(model: ModelKind, unit: AngleUnit, i: usize, ws: &WheelSpec) 
     let max_speed = limit("max_speed", ws.max_speed)?;
     let max_torque = limit("max_torque", ws.max_torque)?;
     let key_radius = at("radius");
+    let key_position = at(if model == ModelKind::General {
+        "position"
+    } else {
+        "distance"
+    });
     let wheel = Wheel {
         name,
         position,
@@ -331,10 +351,24 @@ fn wheel_from_spec(model: ModelKind, unit: AngleUnit, i: usize, ws: &WheelSpec) 
         .iter()
         .any(|v| !v.is_finite())
     {
-        return Err(Error::key(
-            key_radius,
-            format!("{} m makes 1/(r·cos δ) overflow", num(radius)),
-        ));
+        // Either the radius is so small that 1/(r·cos δ) overflows, or the contact point so
+        // far out that its lever arm R/(r·cos δ) does.
+        let inverse = 1.0 / (radius * wheel.roller.cos());
+        return Err(if inverse.is_finite() {
+            let distance = wheel.position[0].hypot(wheel.position[1]);
+            Error::key(
+                key_position,
+                format!(
+                    "{} m from the centre makes the spin term R/(r·cos δ) overflow",
+                    num(distance)
+                ),
+            )
+        } else {
+            Error::key(
+                key_radius,
+                format!("{} m makes 1/(r·cos δ) overflow", num(radius)),
+            )
+        });
     }
     Ok(wheel)
 }
@@ -360,22 +394,28 @@ fn check_usable(wheels: &[Wheel]) -> Result<()> {
         });
     }
     // Collinear contact points: the scatter of the points about their mean has a null direction.
+    // The points are measured in units of the robot's size first, so that neither squares of
+    // huge distances overflow nor those of tiny ones underflow.
+    let scale = max_distance(wheels);
+    let unit = if scale > 0.0 { scale } else { 1.0 };
+    let at = |w: &Wheel| [w.position[0] / unit, w.position[1] / unit];
     let (mx, my) = wheels.iter().fold((0.0, 0.0), |(sx, sy), w| {
-        (sx + w.position[0] / n as f64, sy + w.position[1] / n as f64)
+        let [x, y] = at(w);
+        (sx + x / n as f64, sy + y / n as f64)
     });
     let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
     for w in wheels {
-        let (dx, dy) = (w.position[0] - mx, w.position[1] - my);
+        let [x, y] = at(w);
+        let (dx, dy) = (x - mx, y - my);
         sxx += dx * dx;
         sxy += dx * dy;
         syy += dy * dy;
     }
     let trace = sxx + syy;
     let det = sxx * syy - sxy * sxy;
-    let scale = max_distance(wheels);
-    // Smallest eigenvalue of the 2×2 scatter, against the robot's size.
+    // Smallest eigenvalue of the 2×2 scatter, against the robot's size (now 1).
     let small = 0.5 * (trace - (trace * trace - 4.0 * det).max(0.0).sqrt());
-    if small <= (1e-9 * scale).powi(2) * n as f64 {
+    if small <= (1e-9f64).powi(2) * n as f64 {
         return Err(Error::Unusable {
             reason: "all contact points lie on one straight line (document section 3 criterion)"
                 .into(),

@@ -180,10 +180,10 @@ pub fn compare<A: Read, B: Read>(
             report.cells += 1;
             let (same, error) = match (parse_number(te), parse_number(ta)) {
                 (Some(e), Some(x)) => {
-                    let err = (x - e).abs();
-                    let same = e == x
-                        || (e.is_nan() && x.is_nan())
-                        || err <= tolerance.atol + tolerance.rtol * e.abs();
+                    // Identical cells are equal, infinities and NaN included: no error at all.
+                    let identical = e == x || (e.is_nan() && x.is_nan());
+                    let err = if identical { 0.0 } else { (x - e).abs() };
+                    let same = identical || err <= tolerance.atol + tolerance.rtol * e.abs();
                     (same, Some(if err.is_nan() { f64::INFINITY } else { err }))
                 }
                 _ => (te == ta, None),

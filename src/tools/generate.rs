@@ -74,6 +74,25 @@ impl PathSpec {
             };
             return bad(option, "must be a finite number");
         }
+        // The largest coordinate or heading the shape reaches must be a number too.
+        let extent = match self.shape {
+            Shape::Line { length } => length,
+            Shape::Circle { radius } => 2.0 * radius,
+            Shape::Lemniscate { radius } => radius,
+            Shape::Spin { turns } => TAU * turns,
+        };
+        if !extent.is_finite() {
+            return match self.shape {
+                Shape::Circle { .. } | Shape::Lemniscate { .. } => bad(
+                    "--radius",
+                    "is too large: the path's coordinates overflow (at most about 1e308 m across)",
+                ),
+                _ => bad(
+                    "--turns",
+                    "is too large: the heading 2π·turns overflows (at most about 2.8e307)",
+                ),
+            };
+        }
         let intervals = (self.duration * self.rate).round();
         if !(2.0..=1e9).contains(&intervals) {
             return bad(
