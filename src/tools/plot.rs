@@ -36,6 +36,23 @@ struct Data {
     path: Option<(Vec<f64>, Vec<f64>)>,
 }
 
+/// One cell as a finite number within ±[`MAX_PLOTTED`].
+fn plottable(raw: &[u8], line: u64, column: &str) -> Result<f64> {
+    let v = parse_cell(raw, line, column)?;
+    if v.abs() <= MAX_PLOTTED {
+        return Ok(v);
+    }
+    Err(Error::Cell {
+        line,
+        column: column.to_string(),
+        value: crate::error::num(v),
+        problem: format!(
+            "{} is too large to plot (at most {MAX_PLOTTED:e} in magnitude)",
+            crate::error::num(v)
+        ),
+    })
+}
+
 fn read(input: impl Read, delimiter: u8) -> Result<Data> {
     let mut reader = CsvIn::new(input, delimiter)?;
     let names = reader.names().to_vec();
@@ -65,7 +82,7 @@ fn read(input: impl Read, delimiter: u8) -> Result<Data> {
     while let Some(line) = reader.next_record(&mut record)? {
         let row = wanted
             .iter()
-            .map(|&c| parse_cell(&record[c], line, &names[c]))
+            .map(|&c| plottable(&record[c], line, &names[c]))
             .collect::<Result<Vec<f64>>>()?;
         rows.push(row);
     }
@@ -100,6 +117,11 @@ fn read(input: impl Read, delimiter: u8) -> Result<Data> {
     })
 }
 
+/// The largest magnitude a plotted value may have: the drawing library needs finite axis
+/// spans with room for ticks, and fails (or never finishes) near the end of the f64 range.
+pub const MAX_PLOTTED: f64 = 1e300;
+
+/// The padded axis range of `series` (values within ±[`MAX_PLOTTED`], so nothing overflows).
 fn range(series: &[(String, Vec<f64>)]) -> (f64, f64) {
     let (lo, hi) = series
         .iter()
@@ -107,7 +129,11 @@ fn range(series: &[(String, Vec<f64>)]) -> (f64, f64) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         });
-    let pad = ((hi - lo) * 0.05).max(1e-9);
+    // Padding relative to the values too, so that a constant far from 0 keeps a span that
+    // its own rounding does not swallow.
+    let pad = ((hi - lo) * 0.05)
+        .max(1e-9 * lo.abs().max(hi.abs()))
+        .max(1e-9);
     (lo - pad, hi + pad)
 }
 
