@@ -318,6 +318,23 @@ mod tests {
     }
 
     #[test]
+    fn a_line_longer_than_the_limit_is_a_located_row_error() {
+        let mut text = b"t,x\n1,2\n".to_vec();
+        text.extend(std::iter::repeat_n(b'7', MAX_LINE as usize + 1));
+        let mut csv = CsvIn::new(&text[..], b',').unwrap();
+        let mut record = ByteRecord::new();
+        assert_eq!(csv.next_record(&mut record).unwrap(), Some(2));
+        let e = csv.next_record(&mut record).unwrap_err();
+        assert!(matches!(e, Error::Row { line: 3, .. }), "{e}");
+        // Exactly the limit is still a line.
+        let mut text = b"t\n".to_vec();
+        text.extend(std::iter::repeat_n(b'7', MAX_LINE as usize));
+        text.push(b'\n');
+        let mut csv = CsvIn::new(&text[..], b',').unwrap();
+        assert_eq!(csv.next_record(&mut record).unwrap(), Some(2));
+    }
+
+    #[test]
     fn duplicate_names_are_refused_once_for_all() {
         let e = CsvIn::new(&b"t,x,y, x\n"[..], b',').err().unwrap();
         assert_eq!(

@@ -325,3 +325,22 @@ impl WheelSpec {
         ]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nesting_is_measured_without_parsing() {
+        let ok = "model: omni\nwheels:\n  - {radius: 0.05, position: [1, 2]}\n    # [[[[ comment\n  - name: \"[[[[\"\n";
+        assert_eq!(too_deep(ok), None);
+        let flow = format!("a: {}", "[".repeat(MAX_DEPTH + 1));
+        assert_eq!(too_deep(&flow), Some(1));
+        let dashes = format!("a:\n{}x\n", "- ".repeat(MAX_DEPTH + 1));
+        assert_eq!(too_deep(&dashes), Some(2));
+        let block: String = (0..=MAX_DEPTH)
+            .map(|k| format!("{}k:\n", " ".repeat(k)))
+            .collect();
+        assert_eq!(too_deep(&block), Some(MAX_DEPTH + 1));
+    }
+}

@@ -183,7 +183,9 @@ pub fn compare<A: Read, B: Read>(
                     // Identical cells are equal, infinities and NaN included: no error at all.
                     let identical = e == x || (e.is_nan() && x.is_nan());
                     let err = if identical { 0.0 } else { (x - e).abs() };
-                    let same = identical || err <= tolerance.atol + tolerance.rtol * e.abs();
+                    // An infinite error is never within tolerance, even of an infinite cell.
+                    let same = identical
+                        || (err.is_finite() && err <= tolerance.atol + tolerance.rtol * e.abs());
                     (same, Some(if err.is_nan() { f64::INFINITY } else { err }))
                 }
                 _ => (te == ta, None),
@@ -235,6 +237,19 @@ mod tests {
         assert_eq!(r.differing, 1);
         assert_eq!((r.first[0].line, r.first[0].column.as_str()), (3, "x"));
         assert!((r.worst[1].error - 0.001).abs() < 1e-12);
+    }
+
+    #[test]
+    fn identical_infinities_and_nan_have_no_error() {
+        let r = run(
+            "t,x,y\n0,inf,nan\n1,-inf,1\n",
+            "t,x,y\n0,inf,nan\n1,-inf,1\n",
+        );
+        assert!(r.equal(), "{r:?}");
+        assert!(r.worst.iter().all(|w| w.error == 0.0), "{r:?}");
+        let r = run("t,x\n0,inf\n", "t,x\n0,-inf\n");
+        assert!(!r.equal());
+        assert_eq!(r.worst[1].error, f64::INFINITY);
     }
 
     #[test]
