@@ -52,9 +52,9 @@ impl Default for Options {
 pub struct Emit {
     /// x, y, phi and their derivatives, after `t`.
     pub state: bool,
-    /// current_<name> then voltage_<name>, after the torques (needs a motor on every wheel).
+    /// `current_<name>` then `voltage_<name>`, after the torques (needs a motor on every wheel).
     pub electrical: bool,
-    /// load_<name> then traction_<name>, after those (needs `mass`).
+    /// `load_<name>` then `traction_<name>`, after those (needs `mass`).
     pub loads: bool,
 }
 

@@ -218,9 +218,12 @@ fn is_about_the_path(e: &io::Error) -> bool {
 /// Reads and validates a robot file; its problems are bad input, named after the file.
 pub fn load_robot(path: &Path) -> Result<omnidrive::Robot> {
     let cannot_read = |e: io::Error| BadInput(format!("{}: cannot read: {e}", path.display()));
+    let file = File::open(path).map_err(cannot_read)?;
+    if file.metadata().is_ok_and(|m| m.is_dir()) {
+        return Err(BadInput(format!("{}: is a folder, expected a file", path.display())).into());
+    }
     let mut bytes = Vec::new();
-    open(path)?
-        .take(MAX_ROBOT_BYTES + 1)
+    file.take(MAX_ROBOT_BYTES + 1)
         .read_to_end(&mut bytes)
         .map_err(cannot_read)?;
     if bytes.len() as u64 > MAX_ROBOT_BYTES {
