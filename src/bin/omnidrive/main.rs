@@ -41,11 +41,7 @@ fn main() -> ExitCode {
         Command::Retime(args) => run(args.config(), retime),
         Command::Plot(args) => run(args.config(), plot),
         Command::Diff(args) => run(args.config(), diff),
-        Command::Completions { shell } => {
-            let mut cmd = Cli::command();
-            clap_complete::generate(shell, &mut cmd, "omnidrive", &mut io::stdout());
-            Ok(Exit::Ok)
-        }
+        Command::Completions { shell } => files::completions(shell, &mut Cli::command()),
     };
     let exit = match result {
         Ok(exit) => exit,
@@ -70,22 +66,30 @@ fn check(config: &CheckConfig) -> Result<Exit> {
     let converter = Converter::new(&robot, config.options).map_err(exit::Usage::from_library)?;
     let report =
         limits::check_limits(&robot, &converter, reader(input)?).with_context(|| input.name())?;
-    let mut out = io::stdout().lock();
-    if config.json {
-        serde_json::to_writer_pretty(&mut out, &report).map_err(io::Error::from)?;
-        writeln!(out)?;
-    } else {
-        write!(out, "{}", LimitTable(&report))?;
-    }
-    out.flush()?;
-    Ok(if report.within_limits {
+    let verdict = if report.within_limits {
         Exit::Ok
     } else {
         Exit::LimitExceeded
+    };
+    exit::print_verdict(verdict, |out| {
+        if config.json {
+            serde_json::to_writer_pretty(&mut *out, &report).map_err(io::Error::from)?;
+            writeln!(out)
+        } else {
+            write!(out, "{}", LimitTable(&report))
+        }
     })
 }
 
 fn odometry(config: &OdometryConfig) -> Result<Exit> {
+    files::refuse_overwrite(
+        config
+            .input
+            .path()
+            .into_iter()
+            .chain([config.robot.as_path()]),
+        config.output.path(),
+    )?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
     let input = reader(&config.input)?;
@@ -100,11 +104,14 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
 }
 
 fn plot(config: &PlotConfig) -> Result<Exit> {
+    files::refuse_overwrite(config.input.path(), config.output.path())?;
     let source = config.input.name();
     let input = reader(&config.input)?;
-    let svg = omnidrive::tools::plot::plot(input, config.delimiter, &config.title)
-        .with_context(|| source.clone())?;
-    with_output(&config.output, |out| Ok(out.write_all(svg.as_bytes())?))?;
+    with_output(&config.output, |out| {
+        let svg = omnidrive::tools::plot::plot(input, config.delimiter, &config.title)
+            .with_context(|| source.clone())?;
+        Ok(out.write_all(svg.as_bytes())?)
+    })?;
     Ok(Exit::Ok)
 }
 
@@ -155,17 +162,20 @@ fn diff(config: &DiffConfig) -> Result<Exit> {
             config.actual.display()
         )
     })?;
-    let mut out = io::stdout().lock();
-    write!(out, "{}", DiffText(&report))?;
-    out.flush()?;
-    Ok(if report.equal() {
+    let verdict = if report.equal() {
         Exit::Ok
     } else {
         Exit::DIFFERENT
-    })
+    };
+    exit::print_verdict(verdict, |out| write!(out, "{}", DiffText(&report)))
 }
 
 fn convert(config: &ConvertConfig) -> Result<Exit> {
+    let inputs = config.jobs.iter().filter_map(|j| j.input.path());
+    files::refuse_overwrite(
+        inputs.chain([config.robot.as_path()]),
+        config.jobs.iter().filter_map(|j| j.output.path()),
+    )?;
     let robot = load_robot(&config.robot)?;
     if let Some(dir) = &config.out_dir {
         std::fs::create_dir_all(dir)
@@ -182,23 +192,19 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
         progress.finish();
         return Ok(Exit::Ok);
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(workers)
-        .build()
-        .context("cannot start the worker threads")?;
-    let results: Vec<Result<()>> = pool.install(|| {
-        config
-            .jobs
-            .par_iter()
-            .map(|job| {
-                let done = Converter::new(&robot, config.job_options(job))
-                    .map_err(|e| exit::Usage::from_library(e).into())
-                    .and_then(|converter| convert_one(&converter, job, two_threads, &progress));
-                progress.file_done();
-                done
-            })
-            .collect()
-    });
+    let run_job = |job: &Job| {
+        let done = Converter::new(&robot, config.job_options(job))
+            .map_err(|e| exit::Usage::from_library(e).into())
+            .and_then(|converter| convert_one(&converter, job, two_threads, &progress));
+        progress.file_done();
+        done
+    };
+    let results: Vec<Result<()>> =
+        match rayon::ThreadPoolBuilder::new().num_threads(workers).build() {
+            Ok(pool) => pool.install(|| config.jobs.par_iter().map(run_job).collect()),
+            // No threads to be had: one file after another on this thread.
+            Err(_) => config.jobs.iter().map(run_job).collect(),
+        };
     progress.finish();
     let mut status = Exit::Ok;
     let mut failed = 0;
@@ -207,10 +213,10 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
         status = status.max(exit::report(err));
     }
     if failed > 0 {
-        eprintln!(
-            "omnidrive: {failed} of {} files failed; the others were converted",
+        exit::say(format_args!(
+            "{failed} of {} files failed; the others were converted",
             config.jobs.len()
-        );
+        ));
     }
     Ok(status)
 }
