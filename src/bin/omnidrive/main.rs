@@ -116,6 +116,14 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
 }
 
 fn retime(config: &RetimeConfig) -> Result<Exit> {
+    files::refuse_overwrite(
+        config
+            .input
+            .path()
+            .into_iter()
+            .chain([config.robot.as_path()]),
+        config.output.path(),
+    )?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
     let input = reader(&config.input)?;
@@ -128,7 +136,7 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
         Ok(())
     })?;
     if let Some(s) = summary.filter(|_| !config.quiet) {
-        eprintln!("{}", report::RetimeLine(&s));
+        exit::say(format_args!("{}", report::RetimeLine(&s)));
     }
     Ok(Exit::Ok)
 }

@@ -1,8 +1,8 @@
 //! `omnidrive retime` (SPEC 11): the fastest timing of a path's geometry that keeps every limit
 //! of SPEC 10, from rest to rest.
 //!
-//! The poses ([`grid`]) are timed by reachability on the path's own points ([`passes`]) under
-//! the limits as intervals of path acceleration ([`bounds`]). `convert`'s numeric derivatives
+//! The poses (`grid`) are timed by reachability on the path's own points (`passes`) under
+//! the limits as intervals of path acceleration (`bounds`). `convert`'s numeric derivatives
 //! of the timed samples are not the model's (they overshoot where the acceleration switches),
 //! so the result is then checked exactly as `omnidrive check` would check it, and where a limit
 //! is broken the speed there is capped lower and the profile solved again, until it passes.
