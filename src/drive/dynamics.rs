@@ -52,8 +52,6 @@ pub struct Dynamics {
 /// (`dynamic`) and what it leaves alone (`static`, the weight and the rolling resistance on it).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Split {
-    /// Inertial torque (cart share, wheel spin, rolling resistance on the inertial load), N·m.
-    pub dynamic_torque: f64,
     /// Rolling resistance on the static load, N·m.
     pub static_torque: f64,
     /// Traction g_i = f_i / cos δ_i along the roller axis, N (all inertial).
@@ -172,25 +170,15 @@ impl Dynamics {
         }
     }
 
-    /// Every wheel's torque, traction and load split by how they scale with a slower run
-    /// (see [`Split`]); `omega` gives the signs of the rolling resistance.
-    pub fn split_at(
-        &self,
-        kinematics: &Kinematics,
-        sc: (f64, f64),
-        s: &State,
-        omega: &[f64],
-        out: &mut [Split],
-    ) {
+    /// Every wheel's static torque, traction and load split by how they scale with a slower
+    /// run (see [`Split`]); `omega` gives the signs of the rolling resistance. The torque's
+    /// dynamic part is T_i minus the static one.
+    pub fn split_at(&self, sc: (f64, f64), s: &State, omega: &[f64], out: &mut [Split]) {
         let wrench = self.wrench(sc, s);
-        let du = twist_rate(sc, s);
         for (i, split) in out.iter_mut().enumerate() {
             let [n0, n1] = self.load(i, &wrench);
             let sign = self.sign(i, omega[i]);
-            let inertial = dot(&self.force_rows[i], &wrench.force);
-            let spin = self.wheel_inertia[i] * dot(&kinematics.rows()[i], &du);
             *split = Split {
-                dynamic_torque: inertial + spin + sign * self.eta * n1,
                 static_torque: sign * self.eta * n0,
                 traction: self.traction(i, &wrench),
                 static_load: n0,

@@ -93,6 +93,8 @@ angle_unit: deg
     #[test]
     fn gearbox_efficiency_helps_when_braking() {
         let m = motor("{type: neo, gear_ratio: 10, efficiency: 0.9}");
+        // A standing wheel (ω = 0) drives whichever way it pushes.
+        assert_eq!(motor_torque(&m, -2.0, 0.0), -2.0 / 9.0);
         let drive = motor_torque(&m, 2.0, 1.0);
         let brake = motor_torque(&m, -2.0, 1.0);
         assert!((drive - 2.0 / 9.0).abs() < 1e-12);

@@ -98,9 +98,9 @@ pub fn wheel_states(
     splits: &mut [Split],
     out: &mut [WheelState],
 ) {
-    let (kinematics, dynamics) = drive;
+    let (_, dynamics) = drive;
     if let Some(d) = dynamics {
-        d.split_at(kinematics, s.pose[2].sin_cos(), s, omega, splits);
+        d.split_at(s.pose[2].sin_cos(), s, omega, splits);
     }
     for (i, w) in out.iter_mut().enumerate() {
         let sp = splits[i];
