@@ -61,26 +61,20 @@ impl<'a> Bounds<'a> {
             let Some(d) = self.dynamics else { continue };
             let (v_eps, radius) = d.standstill(i);
             let rolling = (radius * omega).abs() >= v_eps;
-            let sign = if rolling { omega.signum() } else { 0.0 };
-            let rolling_terms = d.rolling_terms(i, sign, p.load);
-            // T(a) = alpha·a + beta.
-            let alpha = p.torque[0] + rolling_terms[1];
-            let beta = (p.torque[1] + rolling_terms[2]) * u + rolling_terms[0];
-            let mut torque = (f64::NEG_INFINITY, f64::INFINITY);
-            if let Some(m) = l.max_torque {
-                torque = (-keep * m, keep * m);
+            // Below v_ε `check` drops the rolling resistance (SPEC 2); a wheel the path turns
+            // must keep its limits both ways there, so that creeping under v_ε is no way
+            // around rolling resistance, and braking to rest cannot lean on it.
+            let signs = match (rolling, p.speed.signum()) {
+                (true, _) => [omega.signum(), omega.signum()],
+                (false, s) if p.speed != 0.0 => [0.0, s],
+                _ => [0.0, 0.0],
+            };
+            for sign in signs {
+                range = intersect(
+                    range,
+                    self.torque_interval(i, l, p, u, omega, rolling, sign, keep)?,
+                )?;
             }
-            if let Some((motor, battery)) = &l.motor {
-                let emf = motor.gear_ratio * omega / motor.kv;
-                let v = keep * battery;
-                let mut amps = ((-v - emf) / motor.resistance, (v - emf) / motor.resistance);
-                if let Some(c) = motor.total_current_limit() {
-                    amps = (amps.0.max(-keep * c), amps.1.min(keep * c));
-                }
-                let t = torque_range(motor, omega, rolling, amps)?;
-                torque = (torque.0.max(t.0), torque.1.min(t.1));
-            }
-            range = intersect(range, linear_range(alpha, beta, torque)?)?;
             let [n0, na, nu] = p.load;
             // N(a) = na·a + (n0 + nu·u); g(a) = ga·a + gu·u.
             let (nc, gc) = (n0 + nu * u, p.traction[1] * u);
@@ -101,6 +95,42 @@ impl<'a> Bounds<'a> {
 }
 
 impl Bounds<'_> {
+    /// The a that keep wheel `i`'s torque, current and voltage limits with rolling-resistance
+    /// sign `sign`.
+    #[allow(clippy::too_many_arguments)]
+    fn torque_interval(
+        &self,
+        i: usize,
+        l: &WheelLimits,
+        p: &PathTerms,
+        u: f64,
+        omega: f64,
+        rolling: bool,
+        sign: f64,
+        keep: f64,
+    ) -> Option<Interval> {
+        let d = self.dynamics?;
+        let rolling_terms = d.rolling_terms(i, sign, p.load);
+        // T(a) = alpha·a + beta.
+        let alpha = p.torque[0] + rolling_terms[1];
+        let beta = (p.torque[1] + rolling_terms[2]) * u + rolling_terms[0];
+        let mut torque = (f64::NEG_INFINITY, f64::INFINITY);
+        if let Some(m) = l.max_torque {
+            torque = (-keep * m, keep * m);
+        }
+        if let Some((motor, battery)) = &l.motor {
+            let emf = motor.gear_ratio * omega / motor.kv;
+            let v = keep * battery;
+            let mut amps = ((-v - emf) / motor.resistance, (v - emf) / motor.resistance);
+            if let Some(c) = motor.total_current_limit() {
+                amps = (amps.0.max(-keep * c), amps.1.min(keep * c));
+            }
+            let t = torque_range(motor, omega, rolling, amps)?;
+            torque = (torque.0.max(t.0), torque.1.min(t.1));
+        }
+        linear_range(alpha, beta, torque)
+    }
+
     /// The wheel states at one point for (ṡ², s̈) = (u, a), as `check` would judge them.
     pub fn wheel_states(&self, terms: &[PathTerms], u: f64, a: f64) -> Vec<WheelState> {
         terms

@@ -1,0 +1,379 @@
+//! `omnidrive retime` (SPEC 11): closed forms, an independent solver written here, and
+//! properties (tighter limits are never faster, retiming is idempotent, the result passes
+//! `check`).
+
+mod common;
+
+use common::*;
+use nalgebra::{DMatrix, Vector3};
+use omnidrive::tools::limits::check_limits;
+use omnidrive::tools::retime::{RetimeOptions, RetimeSummary, retime};
+use omnidrive::{Converter, Options, Robot};
+use proptest::prelude::*;
+
+/// A kiwi of omni wheels in the `general` dialect: contact points at radius `r_big`, rolling
+/// tangentially; no rolling resistance, no wheel inertia.
+fn kiwi(limits: &str, mass: f64) -> (String, Vec<([f64; 2], f64)>) {
+    let r_big: f64 = 0.2;
+    let wheels: Vec<([f64; 2], f64)> = [90.0f64, 210.0, 330.0]
+        .iter()
+        .map(|deg| {
+            let a = deg.to_radians();
+            (
+                [r_big * a.cos(), r_big * a.sin()],
+                a + std::f64::consts::FRAC_PI_2,
+            )
+        })
+        .collect();
+    let mut yaml = format!("model: general\nmass: {mass}\ninertia: 0.2\nwheels:\n");
+    for (p, beta) in &wheels {
+        yaml += &format!(
+            "  - {{radius: 0.05, position: [{:?}, {:?}], direction: {beta:?}{limits}}}\n",
+            p[0], p[1]
+        );
+    }
+    (yaml, wheels)
+}
+
+fn path_csv(poses: &[[f64; 3]]) -> String {
+    let mut s = String::from("t,x,y,phi\n");
+    for (k, p) in poses.iter().enumerate() {
+        s += &format!("{},{:?},{:?},{:?}\n", k as f64 * 0.01, p[0], p[1], p[2]);
+    }
+    s
+}
+
+fn run(robot: &Robot, path: &str, margin: f64) -> (RetimeSummary, String) {
+    let mut out = Vec::new();
+    let options = RetimeOptions {
+        margin,
+        ..RetimeOptions::default()
+    };
+    let summary = retime(robot, path.as_bytes(), &mut out, options).unwrap();
+    (summary, String::from_utf8(out).unwrap())
+}
+
+fn passes_check(robot: &Robot, text: &str) -> bool {
+    let converter = Converter::new(robot, Options::default()).unwrap();
+    check_limits(robot, &converter, text.as_bytes())
+        .unwrap()
+        .within_limits
+}
+
+/// Per unit of path acceleration along the unit vector `dir` (heading fixed at 0): each
+/// wheel's speed per unit path speed and torque per unit path acceleration, from the geometry
+/// (A's columns: roller-axis force and its moment; f = A⁺·F, T = r·f).
+fn line_terms(wheels: &[([f64; 2], f64)], mass: f64, dir: [f64; 2]) -> (Vec<f64>, Vec<f64>) {
+    let a = DMatrix::from_fn(3, wheels.len(), |i, j| {
+        let (p, beta) = wheels[j];
+        let l = [beta.cos(), beta.sin()];
+        [l[0], l[1], p[0] * l[1] - p[1] * l[0]][i]
+    });
+    let f = a.pseudo_inverse(1e-300).unwrap() * Vector3::new(mass * dir[0], mass * dir[1], 0.0);
+    let speed = wheels
+        .iter()
+        .map(|(_, beta)| (beta.cos() * dir[0] + beta.sin() * dir[1]) / 0.05)
+        .collect();
+    (speed, f.iter().map(|f| 0.05 * f).collect())
+}
+
+#[test]
+fn a_straight_line_takes_the_trapezoid_time() {
+    let (max_speed, max_torque, mass) = (20.0, 0.3, 10.0);
+    let (yaml, wheels) = kiwi(
+        &format!(", max_speed: {max_speed}, max_torque: {max_torque}"),
+        mass,
+    );
+    let robot = Robot::from_yaml(&yaml).unwrap();
+    let (speed, torque) = line_terms(&wheels, mass, [1.0, 0.0]);
+    let v = max_speed / speed.iter().map(|s| s.abs()).fold(0.0, f64::max);
+    let a = max_torque / torque.iter().map(|t| t.abs()).fold(0.0, f64::max);
+    let length = 3.0;
+    assert!(length > v * v / a, "the line is long enough to cruise");
+    let want = length / v + v / a;
+    let poses: Vec<[f64; 3]> = (0..=3000)
+        .map(|k| [k as f64 * length / 3000.0, 0.0, 0.0])
+        .collect();
+    let (summary, text) = run(&robot, &path_csv(&poses), 0.0);
+    assert!(
+        (summary.duration - want).abs() <= 1e-3 * want,
+        "{} s vs the trapezoid's {want} s",
+        summary.duration
+    );
+    assert!(passes_check(&robot, &text));
+}
+
+#[test]
+fn a_spin_in_place_takes_the_trapezoid_time() {
+    let (max_speed, max_torque, mass) = (20.0, 0.3, 10.0);
+    let (yaml, _) = kiwi(
+        &format!(", max_speed: {max_speed}, max_torque: {max_torque}"),
+        mass,
+    );
+    let robot = Robot::from_yaml(&yaml).unwrap();
+    // Spinning: every wheel rolls R/r·φ̇ and shares the moment J·φ̈ equally: T = r·J·φ̈/(3R).
+    let (r_big, r, j) = (0.2, 0.05, 0.2);
+    let rate = max_speed * r / r_big;
+    let accel = max_torque * 3.0 * r_big / (r * j);
+    let turn = 2.0 * std::f64::consts::PI;
+    let want = turn / rate + rate / accel;
+    let poses: Vec<[f64; 3]> = (0..=3000)
+        .map(|k| [0.0, 0.0, k as f64 * turn / 3000.0])
+        .collect();
+    let (summary, text) = run(&robot, &path_csv(&poses), 0.0);
+    assert!(
+        (summary.duration - want).abs() <= 1e-3 * want,
+        "{} s vs {want} s",
+        summary.duration
+    );
+    assert!(passes_check(&robot, &text));
+}
+
+/// Per point: wheel speeds per unit ṡ, and torque = (per s̈, per ṡ²) per wheel.
+type PointTerms = (Vec<f64>, Vec<(f64, f64)>);
+
+/// The numerical-integration method (Bobrow; Shin & McKay), written here independently of the
+/// product's reachability passes: on a fine grid in s, the maximum velocity curve from the
+/// speed limits, a forward sweep at the largest and a backward sweep at the smallest path
+/// acceleration the torque limits allow, ṡ the least of the three, t = ∫ ds/ṡ.
+fn independent_duration(
+    wheels: &[([f64; 2], f64)],
+    mass: f64,
+    (max_speed, max_torque): (f64, f64),
+    curve: &dyn Fn(f64) -> [f64; 2],
+) -> f64 {
+    let fine = 8_000;
+    let pts: Vec<[f64; 2]> = (0..=fine).map(|k| curve(k as f64 / fine as f64)).collect();
+    let mut s = vec![0.0];
+    for k in 1..=fine {
+        let d = ((pts[k][0] - pts[k - 1][0]).powi(2) + (pts[k][1] - pts[k - 1][1]).powi(2)).sqrt();
+        s.push(s[k - 1] + d);
+    }
+    let n = fine + 1;
+    let deriv = |k: usize| -> ([f64; 2], [f64; 2]) {
+        let c = k.clamp(1, n - 2);
+        let (h1, h2) = (s[c] - s[c - 1], s[c + 1] - s[c]);
+        let (a, b, d) = (pts[c - 1], pts[c], pts[c + 1]);
+        let d1 = std::array::from_fn(|j| (d[j] - a[j]) / (h1 + h2));
+        let d2 =
+            std::array::from_fn(|j| 2.0 * ((d[j] - b[j]) / h2 - (b[j] - a[j]) / h1) / (h1 + h2));
+        (d1, d2)
+    };
+    // For each point: speed per unit ṡ, and torque = ta·s̈ + tb·ṡ² per wheel.
+    let terms: Vec<PointTerms> = (0..n)
+        .map(|k| {
+            let (q1, q2) = deriv(k);
+            let (sp, ta) = line_terms(wheels, mass, q1);
+            let (_, tb) = line_terms(wheels, mass, q2);
+            (sp, ta.into_iter().zip(tb).collect())
+        })
+        .collect();
+    let accel_range = |k: usize, u: f64| -> (f64, f64) {
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for &(ta, tb) in &terms[k].1 {
+            let (a1, a2) = ((-max_torque - tb * u) / ta, (max_torque - tb * u) / ta);
+            lo = lo.max(a1.min(a2));
+            hi = hi.min(a1.max(a2));
+        }
+        (lo, hi)
+    };
+    // The maximum velocity curve: the speed limits, and the largest u at which some path
+    // acceleration still keeps every torque limit (found by bisection).
+    let mvc: Vec<f64> = (0..n)
+        .map(|k| {
+            let speed =
+                (max_speed / terms[k].0.iter().map(|w| w.abs()).fold(0.0, f64::max)).powi(2);
+            let feasible = |u: f64| {
+                let (lo, hi) = accel_range(k, u);
+                lo <= hi
+            };
+            if feasible(speed) {
+                return speed;
+            }
+            let (mut good, mut bad) = (0.0, speed);
+            for _ in 0..100 {
+                let mid = 0.5 * (good + bad);
+                if feasible(mid) { good = mid } else { bad = mid }
+            }
+            good
+        })
+        .collect();
+    let mut fwd = vec![0.0f64; n];
+    for k in 0..n - 1 {
+        let u = fwd[k].min(mvc[k]);
+        let (_, hi) = accel_range(k, u);
+        fwd[k + 1] = (u + 2.0 * hi * (s[k + 1] - s[k])).clamp(0.0, mvc[k + 1]);
+    }
+    let mut bwd = vec![0.0f64; n];
+    for k in (1..n).rev() {
+        let u = bwd[k].min(mvc[k]);
+        let (lo, _) = accel_range(k, u);
+        bwd[k - 1] = (u - 2.0 * lo * (s[k] - s[k - 1])).clamp(0.0, mvc[k - 1]);
+    }
+    let u: Vec<f64> = (0..n).map(|k| fwd[k].min(bwd[k]).min(mvc[k])).collect();
+    (0..n - 1)
+        .map(|k| 2.0 * (s[k + 1] - s[k]) / (u[k].sqrt() + u[k + 1].sqrt()))
+        .sum()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// Random quadratic Bézier curves, heading fixed: the product's duration agrees with the
+    /// independent solver within the grid error of its 400 points, and its result passes check.
+    #[test]
+    fn duration_agrees_with_the_independent_solver_and_passes_check(
+        c1 in prop::array::uniform2(-1.5..1.5f64),
+        c2 in prop::array::uniform2(-1.5..1.5f64),
+        max_torque in 0.2..0.8f64,
+    ) {
+        let (max_speed, mass) = (25.0, 12.0);
+        let (yaml, wheels) = kiwi(&format!(", max_speed: {max_speed}, max_torque: {max_torque}"), mass);
+        let robot = Robot::from_yaml(&yaml).unwrap();
+        let curve = |t: f64| -> [f64; 2] {
+            let m = 1.0 - t;
+            std::array::from_fn(|j| 2.0 * m * t * c1[j] + t * t * c2[j])
+        };
+        let length = (0..100).map(|k| {
+            let (a, b) = (curve(k as f64 / 100.0), curve((k + 1) as f64 / 100.0));
+            ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
+        }).sum::<f64>();
+        prop_assume!(length > 0.3, "a path too short to matter");
+        // No reversal: the independent solver does not stop at cusps (the product does).
+        let forward = (1..400).all(|k| {
+            let (a, b, c) = (curve((k - 1) as f64 / 400.0), curve(k as f64 / 400.0), curve((k + 1) as f64 / 400.0));
+            (b[0] - a[0]) * (c[0] - b[0]) + (b[1] - a[1]) * (c[1] - b[1]) > 0.0
+        });
+        prop_assume!(forward, "a path that turns back");
+        let poses: Vec<[f64; 3]> = (0..=400).map(|k| {
+            let p = curve(k as f64 / 400.0);
+            [p[0], p[1], 0.0]
+        }).collect();
+        let (summary, text) = run(&robot, &path_csv(&poses), 0.0);
+        let want = independent_duration(&wheels, mass, (max_speed, max_torque), &curve);
+        prop_assert!(
+            (summary.duration - want).abs() <= 0.015 * want,
+            "retime {} s, independent {want} s", summary.duration
+        );
+        prop_assert!(passes_check(&robot, &text));
+    }
+}
+
+#[test]
+fn tighter_limits_are_never_faster_and_retiming_twice_keeps_the_duration() {
+    // A figure eight timed from rest to rest (quintic time scaling), so that the uniform
+    // slowdown of its own timing is a fair comparison.
+    let eight: Vec<[f64; 3]> = (0..=400)
+        .map(|k| {
+            let tau = k as f64 / 400.0;
+            let q = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
+            let s = std::f64::consts::TAU * q;
+            [1.5 * s.sin(), 0.75 * (2.0 * s).sin(), 0.3 * s]
+        })
+        .collect();
+    let path = path_csv(&eight);
+    let mut last = 0.0;
+    for max_torque in [0.9, 0.7, 0.5, 0.3] {
+        let (yaml, _) = kiwi(&format!(", max_speed: 30, max_torque: {max_torque}"), 10.0);
+        let robot = Robot::from_yaml(&yaml).unwrap();
+        let (summary, text) = run(&robot, &path, 0.005);
+        assert!(
+            summary.duration >= last,
+            "{max_torque}: {} < {last}",
+            summary.duration
+        );
+        last = summary.duration;
+        let (again, _) = run(&robot, &text, 0.005);
+        assert!(
+            (again.duration - summary.duration).abs() < 0.005 * summary.duration,
+            "retimed twice: {} vs {}",
+            again.duration,
+            summary.duration
+        );
+        assert!(
+            summary.uniform.unwrap() >= summary.duration,
+            "never slower than the uniform slowdown"
+        );
+    }
+}
+
+#[test]
+fn retime_without_limits_or_with_a_limit_broken_at_rest_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let (free, _) = kiwi("", 10.0);
+    let broken = "model: general\nmass: 10\nrolling_resistance: 0.5\nwheels:\n  - {radius: 0.05, position: [0.2, 0], direction: 1.5707963, max_torque: 0.1}\n  - {radius: 0.05, position: [-0.1, 0.17], direction: 3.665, max_torque: 0.1}\n  - {radius: 0.05, position: [-0.1, -0.17], direction: 5.76, max_torque: 0.1}\n";
+    std::fs::write(dir.path().join("free.yaml"), free).unwrap();
+    std::fs::write(dir.path().join("broken.yaml"), broken).unwrap();
+    let line: Vec<[f64; 3]> = (0..=50).map(|k| [k as f64 * 0.02, 0.0, 0.0]).collect();
+    std::fs::write(dir.path().join("line.csv"), path_csv(&line)).unwrap();
+    for (robot, needle) in [
+        ("free.yaml", "nothing bounds the speed"),
+        ("broken.yaml", "broken even at rest"),
+    ] {
+        let out = omnidrive(
+            dir.path(),
+            &["retime", "--robot", robot, "line.csv", "-o", "out.csv"],
+            None,
+        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(needle), "{stderr}");
+        assert!(!dir.path().join("out.csv").exists());
+    }
+}
+
+#[test]
+fn retime_pipes_into_convert_and_check_and_resamples_at_a_rate() {
+    let dir = tempfile::tempdir().unwrap();
+    let eight = dir.path().join("eight.csv");
+    let eight = eight.to_str().unwrap();
+    let ok = |args: &[&str], stdin: Option<&[u8]>| {
+        let out = omnidrive(root(), args, stdin);
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        out
+    };
+    ok(
+        &[
+            "gen",
+            "lemniscate",
+            "--radius",
+            "1.5",
+            "--duration",
+            "8",
+            "--heading",
+            "tangent",
+            "-o",
+            eight,
+        ],
+        None,
+    );
+    for robot in ["robots/omni4.yaml", "robots/omni4_dc.yaml"] {
+        for rate in [None, Some("100")] {
+            let mut args = vec!["retime", "--robot", robot, eight];
+            if let Some(r) = rate {
+                args.extend(["--rate", r]);
+            }
+            let out = ok(&args, None);
+            let summary = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                summary.contains("retime: ") && summary.contains("uniform slowdown"),
+                "{summary}"
+            );
+            let (header, rows) = parse_csv(&String::from_utf8(out.stdout.clone()).unwrap());
+            assert_eq!(header, ["t", "x", "y", "phi"]);
+            if rate.is_some() {
+                for w in rows.windows(2).take(rows.len() - 2) {
+                    assert!((w[1][0] - w[0][0] - 0.01).abs() < 1e-9);
+                }
+            } else {
+                assert_eq!(rows.len(), 401);
+            }
+            ok(&["check", "--robot", robot, "-"], Some(&out.stdout));
+            ok(&["convert", "--robot", robot, "-"], Some(&out.stdout));
+        }
+    }
+}
