@@ -9,6 +9,7 @@
 //! follows from the roots of those quadratics, exactly.
 
 use serde::Serialize;
+use smallvec::{SmallVec, smallvec};
 
 use super::dynamics::{Dynamics, Split};
 use super::electrics::{friction_sign, motor_torque};
@@ -134,6 +135,9 @@ pub struct WheelLimits {
     pub fair_load: f64,
 }
 
+/// A limit's pieces: at most 2 gearbox pieces × 2 signs (no allocation per sample).
+type Pieces = SmallVec<[Piece; 4]>;
+
 /// A quadratic c2·x² + c1·x + c0 on [lo, hi].
 #[derive(Debug, Clone, Copy)]
 struct Piece {
@@ -238,14 +242,14 @@ impl WheelLimits {
     }
 
     /// The limit as pieces p(x) ≤ 0 over (0, 1].
-    fn constraints(&self, limit: Limit, s: &WheelState) -> Vec<Piece> {
+    fn constraints(&self, limit: Limit, s: &WheelState) -> Pieces {
         let whole = |c: [f64; 3]| Piece {
             lo: 0.0,
             hi: 1.0,
             c,
         };
         // |q| ≤ L as q − L ≤ 0 and −q − L ≤ 0, on each piece of q.
-        let both = |pieces: Vec<Piece>, l: f64| -> Vec<Piece> {
+        let both = |pieces: Pieces, l: f64| -> Pieces {
             pieces
                 .into_iter()
                 .flat_map(|p| {
@@ -265,36 +269,36 @@ impl WheelLimits {
         };
         match limit {
             Limit::Speed => both(
-                vec![whole([0.0, s.omega, 0.0])],
+                smallvec![whole([0.0, s.omega, 0.0])],
                 self.max_speed.unwrap_or(f64::INFINITY),
             ),
             Limit::Torque => both(
-                vec![whole([s.dynamic_torque, 0.0, s.static_torque])],
+                smallvec![whole([s.dynamic_torque, 0.0, s.static_torque])],
                 self.max_torque.unwrap_or(f64::INFINITY),
             ),
             Limit::Traction => {
                 let mu = self.friction.unwrap_or(0.0);
                 let grip = [mu * s.dynamic_load, 0.0, mu * s.static_load];
-                vec![
+                smallvec![
                     whole([s.traction - grip[0], 0.0, -grip[2]]),
                     whole([-s.traction - grip[0], 0.0, -grip[2]]),
                 ]
             }
-            Limit::Lift => vec![whole([-s.dynamic_load, 0.0, -s.static_load])],
+            Limit::Lift => smallvec![whole([-s.dynamic_load, 0.0, -s.static_load])],
             Limit::Current | Limit::Voltage => {
                 let Some((m, battery)) = &self.motor else {
-                    return Vec::new();
+                    return Pieces::new();
                 };
                 let free = friction_sign(s.torque(), s.omega, s.rolling)
                     * f64::from(m.count)
                     * m.datasheet.free_current;
                 // Pieces of constant gearbox direction: T(x) = D·x² + S changes sign at most once.
                 let (d, st) = (s.dynamic_torque, s.static_torque);
-                let mut cuts = vec![0.0, 1.0];
+                let mut cuts: SmallVec<[f64; 3]> = smallvec![0.0, 1.0];
                 if d != 0.0 && -st / d > 0.0 && -st / d < 1.0 {
                     cuts.insert(1, (-st / d).sqrt());
                 }
-                let pieces: Vec<Piece> = cuts
+                let pieces: Pieces = cuts
                     .windows(2)
                     .map(|w| {
                         let mid = 0.5 * (w[0] + w[1]);

@@ -64,12 +64,12 @@ impl<'a> Bounds<'a> {
             // Below v_ε `check` drops the rolling resistance (SPEC 2); a wheel the path turns
             // must keep its limits both ways there, so that creeping under v_ε is no way
             // around rolling resistance, and braking to rest cannot lean on it.
-            let signs = match (rolling, p.speed.signum()) {
-                (true, _) => [omega.signum(), omega.signum()],
-                (false, s) if p.speed != 0.0 => [0.0, s],
-                _ => [0.0, 0.0],
+            let signs: &[f64] = match (rolling, p.speed.signum()) {
+                (true, _) => &[omega.signum()],
+                (false, s) if p.speed != 0.0 => &[0.0, s],
+                _ => &[0.0],
             };
-            for sign in signs {
+            for &sign in signs {
                 range = intersect(
                     range,
                     self.torque_interval(i, l, p, u, omega, rolling, sign, keep)?,

@@ -20,8 +20,8 @@ use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL, Split};
 use crate::error::{Error, Result};
 use crate::io::RowWriter;
 use crate::model::{Convention, Robot};
-use crate::path::PathOptions;
 use crate::path::read::poses;
+use crate::path::{Form, PathOptions, Sample, State, StateBuilder};
 use crate::tools::limits::check_limits;
 
 use bounds::Bounds;
@@ -130,10 +130,11 @@ pub fn retime<R: Read, W: Write>(
     let mut tighten: Vec<Vec<f64>> = caps.iter().map(|c| vec![1.0; c.len()]).collect();
     let check = Checker::new(robot)?;
     let mut repairs = 0;
+    let mut previous: Option<Timed> = None;
     loop {
-        let timed = Timed::solve(&grid, &caps, &|seg, k, u| {
-            bounds.interval(&terms[seg][k], u, tighten[seg][k])
-        })
+        let interval =
+            |seg: usize, k: usize, u: f64| bounds.interval(&terms[seg][k], u, tighten[seg][k]);
+        let timed = Timed::solve(&grid, &caps, &interval, previous.as_ref())
         .map_err(|(seg, k)| {
             let i = grid.input[grid.segments[seg].points[k]];
             Error::Retime {
@@ -145,8 +146,7 @@ pub fn retime<R: Read, W: Write>(
             }
         })?;
         let rows = timed.rows(&grid, options.rate);
-        let text = write_rows(&rows, b',')?;
-        let broken = check.broken(&text)?;
+        let broken = check.broken(&rows)?;
         if broken.is_empty() {
             let mut w = RowWriter::new(output, None, options.output_delimiter);
             w.header(&["t", "x", "y", "phi"].map(String::from))?;
@@ -174,6 +174,7 @@ pub fn retime<R: Read, W: Write>(
         }
         let at: Vec<(f64, f64)> = broken.iter().map(|&(row, r)| (rows[row][0], r)).collect();
         timed.tighten_at(&at, &mut tighten);
+        previous = Some(timed);
     }
 }
 
@@ -208,15 +209,6 @@ fn point_terms(
         .collect()
 }
 
-fn write_rows(rows: &[[f64; 4]], delimiter: u8) -> Result<Vec<u8>> {
-    let mut w = RowWriter::new(Vec::new(), None, delimiter);
-    w.header(&["t", "x", "y", "phi"].map(String::from))?;
-    for r in rows {
-        w.row(r)?;
-    }
-    Ok(w.finish()?)
-}
-
 /// `check` with the default options, reporting the rows where some limit is broken.
 struct Checker<'a> {
     robot: &'a Robot,
@@ -233,32 +225,45 @@ impl<'a> Checker<'a> {
         })
     }
 
-    /// The 0-based data rows of `text` (a pose CSV) where a limit is exceeded, with the
-    /// largest ratio to a limit there.
-    fn broken(&self, text: &[u8]) -> Result<Vec<(usize, f64)>> {
+    /// The 0-based rows (t, x, y, φ) where a limit is exceeded, with the largest ratio to a
+    /// limit there: the states `check` would compute from the file these rows make (numbers
+    /// are written in their shortest round-trip form, so reading them back gives these values).
+    fn broken(&self, rows: &[[f64; 4]]) -> Result<Vec<(usize, f64)>> {
         let n = self.robot.wheels.len();
         let (mut splits, mut states) = (vec![Split::default(); n], vec![WheelState::default(); n]);
+        let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
+        let has_mass = self.robot.body.is_some();
+        let mut builder = StateBuilder::new(Form::Pose, PathOptions::default());
         let mut broken = Vec::new();
-        let mut row = 0;
-        self.converter.visit(text, |s, omega, torque| {
-            wheel_states(
-                self.converter.drive(),
-                s,
-                (omega, torque),
-                &mut splits,
-                &mut states,
-            );
-            let worst = states
-                .iter()
-                .zip(&self.limits)
-                .flat_map(|(st, l)| Limit::ALL.iter().filter_map(|&k| l.ratio(k, st)))
-                .fold(0.0, f64::max);
-            if worst > 1.0 {
-                broken.push((row, worst));
+        let mut judge = |ready: &[(State, u64)]| {
+            for (s, line) in ready {
+                self.converter.commands(s, &mut omega, &mut torque);
+                let torque = if has_mass { &torque[..] } else { &[][..] };
+                wheel_states(
+                    self.converter.drive(),
+                    s,
+                    (&omega, torque),
+                    &mut splits,
+                    &mut states,
+                );
+                let worst = states
+                    .iter()
+                    .zip(&self.limits)
+                    .flat_map(|(st, l)| Limit::ALL.iter().filter_map(|&k| l.ratio(k, st)))
+                    .fold(0.0, f64::max);
+                if worst > 1.0 || !worst.is_finite() {
+                    broken.push((*line as usize - 2, worst));
+                }
             }
-            row += 1;
-            Ok(())
-        })?;
+        };
+        for (k, r) in rows.iter().enumerate() {
+            let sample = Sample {
+                t: r[0],
+                values: [r[1], r[2], r[3]],
+            };
+            judge(builder.push(sample, k as u64 + 2)?);
+        }
+        judge(builder.finish()?);
         Ok(broken)
     }
 }

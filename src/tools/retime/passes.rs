@@ -22,15 +22,20 @@ pub struct Profile {
     pub u: Vec<f64>,
     /// s̈ on each interval (one fewer).
     pub a: Vec<f64>,
+    /// The controllable set's bound c_k at each point (the backward pass).
+    pub c: Vec<f64>,
 }
 
 /// The fastest rest-to-rest profile over points with spacings `ds`, where `interval(k, u)`
 /// gives the feasible accelerations at point k for speed² u, and `cap[k]` bounds u there.
-/// Fails with the index of a point that no speed can pass.
+/// Fails with the index of a point that no speed can pass. `previous`, the c of a solution
+/// under looser limits, is an upper bound that is tried first: where it still holds, it is the
+/// answer, so a round of local repair costs one test per unaffected point.
 pub fn profile(
     ds: &[f64],
     cap: &[f64],
     interval: &dyn Fn(usize, f64) -> Option<Interval>,
+    previous: Option<&[f64]>,
 ) -> Result<Profile, usize> {
     let m = ds.len();
     // Backward: c_k, the largest u at k that can still reach [0, c_{k+1}].
@@ -52,16 +57,16 @@ pub fn profile(
                 u + 2.0 * d * lo <= next && u + 2.0 * d * hi >= 0.0
             })
         };
-        if !ok(0.0) {
-            return Err(k);
-        }
         let top = cap[k].min(U_MAX);
-        c[k] = if ok(top) {
+        let hint = previous.map_or(f64::INFINITY, |p| p[k]);
+        c[k] = if hint <= top && ok(hint) {
+            hint
+        } else if ok(top) {
             top
         } else {
             // A bracket [good, bad] from c_{k+1}: braking at the deceleration possible there
             // covers about 2·Δs·|a| of u, so twice that is a first guess; then doubling,
-            // then bisection to a thousandth of the bracket (or 1e-6 of u).
+            // then bisection to a hundredth of that guess (or 1e-6 of u).
             let mut good = 0.0;
             let mut bad = top;
             let guess = interval(k, next).map_or(0.0, |(lo, _)| -4.0 * d * lo);
@@ -82,7 +87,7 @@ pub fn profile(
                     break;
                 }
             }
-            let tol = (1e-3 * width).min(1e-6 * bad);
+            let tol = (1e-2 * width).min(1e-6 * bad);
             for _ in 0..STEPS {
                 let mid = 0.5 * (good + bad);
                 if mid <= good || mid >= bad || bad - good <= tol {
@@ -93,6 +98,9 @@ pub fn profile(
                 } else {
                     bad = mid;
                 }
+            }
+            if good == 0.0 && !ok(0.0) {
+                return Err(k);
             }
             good
         };
@@ -119,7 +127,7 @@ pub fn profile(
         u[k + 1] = next;
         a[k] = acc;
     }
-    Ok(Profile { u, a })
+    Ok(Profile { u, a, c })
 }
 
 /// The times of the points of a profile over spacings `ds`, from 0.
@@ -151,7 +159,7 @@ mod tests {
         let n = 10_000;
         let ds = vec![10.0 / n as f64; n];
         let cap = vec![1.0; n + 1];
-        let p = profile(&ds, &cap, &|_, u| (u <= 1.0).then_some((-2.0, 2.0))).unwrap();
+        let p = profile(&ds, &cap, &|_, u| (u <= 1.0).then_some((-2.0, 2.0)), None).unwrap();
         let t = times(&ds, &p, 0.0).unwrap();
         assert!((t[n] - 10.5).abs() < 1e-3, "{}", t[n]);
         assert_eq!((p.u[0], p.u[n]), (0.0, 0.0));
@@ -161,7 +169,7 @@ mod tests {
     fn a_point_no_speed_passes_is_named() {
         let ds = vec![1.0; 4];
         let cap = vec![f64::INFINITY; 5];
-        let e = profile(&ds, &cap, &|k, _| (k != 2).then_some((-1.0, 1.0))).unwrap_err();
+        let e = profile(&ds, &cap, &|k, _| (k != 2).then_some((-1.0, 1.0)), None).unwrap_err();
         assert_eq!(e, 2);
     }
 }

@@ -20,18 +20,21 @@ const REPAIR: f64 = 0.999;
 impl Timed {
     /// Solves every segment under `interval(segment, point, u)` and the speed² caps `caps`;
     /// fails with (segment, point) where no speed passes.
+    /// `previous`, a solution under looser limits, speeds the passes up.
     pub fn solve(
         grid: &Grid,
         caps: &[Vec<f64>],
         interval: &dyn Fn(usize, usize, f64) -> Option<Interval>,
+        previous: Option<&Timed>,
     ) -> std::result::Result<Timed, (usize, usize)> {
         let mut profiles = Vec::with_capacity(grid.segments.len());
         let mut times = Vec::with_capacity(grid.segments.len());
         let mut clock = 0.0;
         for (j, seg) in grid.segments.iter().enumerate() {
             let ds = seg.ds();
-            let p =
-                passes::profile(&ds, &caps[j], &|k, u| interval(j, k, u)).map_err(|k| (j, k))?;
+            let hint = previous.map(|t| &t.profiles[j].c[..]);
+            let p = passes::profile(&ds, &caps[j], &|k, u| interval(j, k, u), hint)
+                .map_err(|k| (j, k))?;
             let t = passes::times(&ds, &p, clock).map_err(|_| (j, 0))?;
             clock = t[t.len() - 1];
             profiles.push(p);
