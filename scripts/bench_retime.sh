@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Benchmark of `omnidrive retime` (SPEC 11) against `omnidrive convert` on the same paths.
+#
+#   scripts/bench_retime.sh [RUNS]     (default 5 runs per size; the median is printed)
+#
+# Generates the README's figure eight (`omnidrive gen lemniscate --radius 1.5 --duration 8
+# --heading tangent`) at 1 000, 10 000 and 100 000 samples, retimes it for robots/omni4.yaml
+# (speed and torque limits) and robots/omni4_dc.yaml (DC motors, battery, traction), and
+# converts the same file with the same robot. Prints the median wall and CPU time, peak memory,
+# and retime/convert. Needs GNU time (/usr/bin/time). States the machine's load first: the
+# numbers mean little on a loaded machine.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+runs=${1:-5}
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+cargo build --release --quiet --bin omnidrive
+bin=target/release/omnidrive
+
+median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
+measure() { /usr/bin/time -f "%e %M %U %S" -o "$dir/time" "$@" >/dev/null 2>&1; awk '{print $1, $2, $3 + $4}' "$dir/time"; }
+
+echo "machine: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+printf '\n%-16s %8s %-8s %10s %9s %9s %8s\n' robot samples program "median s" "CPU s" "peak MiB" "ratio"
+for robot in robots/omni4.yaml robots/omni4_dc.yaml; do
+  for n in 1000 10000 100000; do
+    "$bin" gen lemniscate --radius 1.5 --duration 8 --heading tangent --rate $((n / 8)) -o "$dir/path.csv"
+    : > "$dir/retime"; : > "$dir/convert"
+    for _ in $(seq "$runs"); do
+      measure "$bin" retime -q --robot "$robot" "$dir/path.csv" -o "$dir/out.csv" >> "$dir/retime"
+      measure "$bin" convert --robot "$robot" "$dir/path.csv" -o "$dir/out.csv" >> "$dir/convert"
+    done
+    rt=$(awk '{print $1}' "$dir/retime" | median); cv=$(awk '{print $1}' "$dir/convert" | median)
+    for p in retime convert; do
+      w=$(awk '{print $1}' "$dir/$p" | median); c=$(awk '{print $3}' "$dir/$p" | median)
+      m=$(awk '{print $2}' "$dir/$p" | median | awk '{printf "%.1f", $1/1024}')
+      ratio=$([ "$p" = retime ] && awk -v a="$rt" -v b="$cv" 'BEGIN {printf "%.1f", a / (b > 0 ? b : 0.001)}' || echo "")
+      printf '%-16s %8d %-8s %10s %9s %9s %8s\n' "$(basename "$robot")" "$n" "$p" "$w" "$c" "$m" "$ratio"
+    done
+  done
+done
