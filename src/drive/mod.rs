@@ -7,6 +7,7 @@ pub mod dynamics;
 pub mod electrics;
 pub mod kinematics;
 pub mod limits;
+pub mod quadratic;
 
 pub use dynamics::{Dynamics, PathTerms, STANDSTILL, Split};
 pub use kinematics::Kinematics;

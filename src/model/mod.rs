@@ -5,6 +5,7 @@ pub mod build;
 pub mod motor;
 pub mod robot;
 pub mod spec;
+pub mod usable;
 pub mod wheel;
 
 pub use motor::Motor;

@@ -82,14 +82,7 @@ fn check(config: &CheckConfig) -> Result<Exit> {
 }
 
 fn odometry(config: &OdometryConfig) -> Result<Exit> {
-    files::refuse_overwrite(
-        config
-            .input
-            .path()
-            .into_iter()
-            .chain([config.robot.as_path()]),
-        config.output.path(),
-    )?;
+    refuse_overwrite(&config.input, &config.robot, &config.output)?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
     let input = reader(&config.input)?;
@@ -101,6 +94,15 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
             .with_context(|| source.clone())
     })?;
     Ok(Exit::Ok)
+}
+
+/// Refuses an output that is the input or the robot file (compared as files).
+fn refuse_overwrite(
+    input: &config::Stream,
+    robot: &std::path::Path,
+    output: &config::Stream,
+) -> Result<()> {
+    files::refuse_overwrite(input.path().into_iter().chain([robot]), output.path())
 }
 
 fn plot(config: &PlotConfig) -> Result<Exit> {
@@ -116,14 +118,7 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
 }
 
 fn retime(config: &RetimeConfig) -> Result<Exit> {
-    files::refuse_overwrite(
-        config
-            .input
-            .path()
-            .into_iter()
-            .chain([config.robot.as_path()]),
-        config.output.path(),
-    )?;
+    refuse_overwrite(&config.input, &config.robot, &config.output)?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
     let input = reader(&config.input)?;

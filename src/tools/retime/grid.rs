@@ -3,6 +3,8 @@
 //! reversal (a cusp, where the direction of travel turns by more than 90°), with q'(s) and
 //! q''(s) at every point from the quadratic through its neighbours (SPEC 3's rule in s).
 
+use crate::path::Stencil;
+
 /// One rest-to-rest piece of the path.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Segment {
@@ -106,30 +108,10 @@ fn segment(poses: &[[f64; 3]], first: usize, last: usize, rho: f64) -> Segment {
         for j in 0..n {
             let c = j.clamp(1, n - 2);
             let (t0, t1, t2) = (s[c - 1], s[c], s[c + 1]);
-            let (h1, h2) = (t1 - t0, t2 - t1);
             let at = j + 1 - c; // 0, 1 or 2 within the stencil
-            let w1 = match at {
-                0 => [
-                    -(2.0 * h1 + h2) / (h1 * (h1 + h2)),
-                    (h1 + h2) / (h1 * h2),
-                    -h1 / (h2 * (h1 + h2)),
-                ],
-                1 => [
-                    -h2 / (h1 * (h2 + h1)),
-                    (h2 - h1) / (h2 * h1),
-                    h1 / (h2 * (h2 + h1)),
-                ],
-                _ => [
-                    h2 / (h1 * (h1 + h2)),
-                    -(h2 + h1) / (h1 * h2),
-                    (2.0 * h2 + h1) / (h2 * (h1 + h2)),
-                ],
-            };
-            let w2 = [
-                2.0 / (h1 * (h1 + h2)),
-                -2.0 / (h1 * h2),
-                2.0 / (h2 * (h1 + h2)),
-            ];
+            let (mut w1, mut w2) = ([0.0; 3], [0.0; 3]);
+            // The three-point rule of SPEC 3, with s in place of t: it never fails.
+            let _ = Stencil::default().weights(&[t0, t1, t2], at, &mut w1, &mut w2);
             for comp in 0..3 {
                 let f = [q[c - 1][comp], q[c][comp], q[c + 1][comp]];
                 q1[j][comp] = w1[0] * f[0] + w1[1] * f[1] + w1[2] * f[2];
