@@ -31,6 +31,16 @@ pub fn push_shortest(buf: &mut Vec<u8>, fmt: &mut zmij::Buffer, v: f64) {
     }
 }
 
+/// Appends `v` with `decimals` decimals; a value that rounds to zero is written without a
+/// sign (`0.000`, never `-0.000`).
+fn push_fixed(buf: &mut Vec<u8>, v: f64, decimals: usize) {
+    let start = buf.len();
+    let _ = write!(buf, "{v:.decimals$}");
+    if buf[start] == b'-' && buf[start + 1..].iter().all(|&b| b == b'0' || b == b'.') {
+        buf.remove(start);
+    }
+}
+
 impl<W: Write> RowWriter<W> {
     /// A writer of shortest round-trip numbers, or of `precision` decimals when given,
     /// separated by `delimiter`.
@@ -65,7 +75,7 @@ impl<W: Write> RowWriter<W> {
             }
             match self.precision {
                 None => push_shortest(&mut self.buf, &mut self.zmij, v),
-                Some(p) => write!(self.buf, "{v:.p$}")?,
+                Some(p) => push_fixed(&mut self.buf, v, p),
             }
         }
         self.buf.push(b'\n');
@@ -110,6 +120,10 @@ mod tests {
     fn precision_gives_fixed_decimals() {
         let mut w = RowWriter::new(Vec::new(), Some(3), b',');
         w.row(&[0.1, -2.0, 12345.6789]).unwrap();
-        assert_eq!(w.finish().unwrap(), b"0.100,-2.000,12345.679\n");
+        w.row(&[-0.0004, -0.0, -0.00049, -0.0006]).unwrap();
+        assert_eq!(
+            w.finish().unwrap(),
+            b"0.100,-2.000,12345.679\n0.000,0.000,0.000,-0.001\n"
+        );
     }
 }

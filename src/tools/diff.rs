@@ -130,6 +130,12 @@ pub fn compare<A: Read, B: Read>(
                     ha.iter().position(|h| h == c),
                 ) {
                     (Some(i), Some(j)) => pairs.push((c.clone(), i, j)),
+                    (None, None) => {
+                        return Err(crate::Error::option(
+                            "--columns",
+                            format!("names '{c}', a column neither file has"),
+                        ));
+                    }
                     (e, _) => {
                         report.header_mismatch = Some(format!(
                             "column '{c}' is missing from the {} file",
@@ -250,6 +256,30 @@ mod tests {
         let r = run("t,x\n0,inf\n", "t,x\n0,-inf\n");
         assert!(!r.equal());
         assert_eq!(r.worst[1].error, f64::INFINITY);
+    }
+
+    #[test]
+    fn a_column_neither_file_has_is_a_usage_error() {
+        let cols = ["nope".to_string()];
+        let e = compare(
+            &b"t,x\n0,1\n"[..],
+            &b"t,x\n0,1\n"[..],
+            Tolerance::default(),
+            Some(&cols),
+            b',',
+        )
+        .unwrap_err();
+        assert!(e.to_string().starts_with("--columns names 'nope'"), "{e}");
+        let cols = ["x".to_string()];
+        let r = compare(
+            &b"t,x\n0,1\n"[..],
+            &b"t,y\n0,1\n"[..],
+            Tolerance::default(),
+            Some(&cols),
+            b',',
+        )
+        .unwrap();
+        assert!(r.header_mismatch.is_some());
     }
 
     #[test]

@@ -93,7 +93,20 @@ impl PathSpec {
                 ),
             };
         }
-        let intervals = (self.duration * self.rate).round();
+        let steps = self.duration * self.rate;
+        let intervals = steps.round();
+        if (steps - intervals).abs() > 1e-9 * intervals.max(1.0) {
+            return Err(Error::option(
+                "--rate",
+                format!(
+                    "({} Hz) does not divide --duration ({} s) into whole steps ({steps} of them); \
+                     choose a rate that does, such as {} Hz",
+                    self.rate,
+                    self.duration,
+                    intervals.max(1.0) / self.duration
+                ),
+            ));
+        }
         if !(2.0..=1e9).contains(&intervals) {
             return bad(
                 "--rate",

@@ -196,10 +196,13 @@ pub struct PathArgs {
 /// Arguments of `omnidrive diff`.
 #[derive(Debug, Args)]
 pub struct DiffArgs {
-    /// The expected file (the golden file).
+    /// The expected file (the golden file); `-` reads standard input.
     pub expected: PathBuf,
-    /// The file to check.
+    /// The file to check; `-` reads standard input (one of the two at most).
     pub actual: PathBuf,
+    /// Print nothing; only the exit status tells (0 equal, 1 different, 2 bad input).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
     /// Relative tolerance.
     #[arg(long, default_value_t = 1e-9, value_name = "R")]
     pub rtol: f64,
@@ -337,11 +340,21 @@ pub struct GenArgs {
     /// Samples per second (duration·rate + 1 samples, both ends included).
     #[arg(long, default_value_t = 50.0, value_name = "HZ")]
     pub rate: f64,
-    /// Length of a line, m.
-    #[arg(long, default_value_t = 2.0, value_name = "M")]
+    /// Length of a line, m (negative: along −x).
+    #[arg(
+        long,
+        default_value_t = 2.0,
+        value_name = "M",
+        allow_hyphen_values = true
+    )]
     pub length: f64,
-    /// Radius of a circle or half-width of a lemniscate, m.
-    #[arg(long, default_value_t = 1.0, value_name = "M")]
+    /// Radius of a circle or half-width of a lemniscate, m (negative: mirrored).
+    #[arg(
+        long,
+        default_value_t = 1.0,
+        value_name = "M",
+        allow_hyphen_values = true
+    )]
     pub radius: f64,
     /// Turns of a spin (negative: clockwise).
     #[arg(

@@ -24,7 +24,7 @@ use config::{
     RetimeConfig,
 };
 use exit::{BadInput, Exit};
-use files::{load_robot, open, reader, with_output};
+use files::{load_robot, reader, with_output};
 use omnidrive::Converter;
 use omnidrive::io::RowWriter;
 use omnidrive::tools::{diff, limits, odometry::Odometry};
@@ -152,24 +152,21 @@ fn generate(config: &GenConfig) -> Result<Exit> {
 
 fn diff(config: &DiffConfig) -> Result<Exit> {
     let report = diff::compare(
-        open(&config.expected)?,
-        open(&config.actual)?,
+        reader(&config.expected)?,
+        reader(&config.actual)?,
         config.tolerance,
         config.columns.as_deref(),
         config.delimiter,
     )
-    .with_context(|| {
-        format!(
-            "{} vs {}",
-            config.expected.display(),
-            config.actual.display()
-        )
-    })?;
+    .with_context(|| format!("{} vs {}", config.expected.name(), config.actual.name()))?;
     let verdict = if report.equal() {
         Exit::Ok
     } else {
         Exit::DIFFERENT
     };
+    if config.quiet {
+        return Ok(verdict);
+    }
     exit::print_verdict(verdict, |out| write!(out, "{}", DiffText(&report)))
 }
 

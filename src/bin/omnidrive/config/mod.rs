@@ -110,8 +110,9 @@ pub struct GenConfig {
 /// A checked `diff` invocation.
 #[derive(Debug)]
 pub struct DiffConfig {
-    pub expected: PathBuf,
-    pub actual: PathBuf,
+    pub expected: Stream,
+    pub actual: Stream,
+    pub quiet: bool,
     pub tolerance: Tolerance,
     pub columns: Option<Vec<String>>,
     pub delimiter: u8,
@@ -313,16 +314,28 @@ impl DiffArgs {
     /// Checks the arguments; the delimiter follows the expected file's name unless given.
     pub fn config(&self) -> Result<DiffConfig> {
         let explicit = self.delimiter.as_deref().map(parse_delimiter).transpose()?;
-        let expected = Stream::File(self.expected.clone());
+        let expected = Stream::from_arg(Some(&self.expected));
+        let actual = Stream::from_arg(Some(&self.actual));
+        if expected == Stream::Std && actual == Stream::Std {
+            return Err(Usage::new(
+                "diff: only one of the two files can be standard input (`-`)",
+            ));
+        }
+        let named = if expected == Stream::Std {
+            &actual
+        } else {
+            &expected
+        };
         Ok(DiffConfig {
-            expected: self.expected.clone(),
-            actual: self.actual.clone(),
+            delimiter: named.delimiter(explicit, b','),
+            expected,
+            actual,
+            quiet: self.quiet,
             tolerance: Tolerance {
                 rtol: self.rtol,
                 atol: self.atol,
             },
             columns: self.columns.clone(),
-            delimiter: expected.delimiter(explicit, b','),
         })
     }
 }

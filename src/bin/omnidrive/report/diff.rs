@@ -4,6 +4,8 @@ use std::fmt;
 
 use omnidrive::tools::diff::DiffReport;
 
+use super::number;
+
 /// A diff report as text.
 pub struct DiffText<'a>(pub &'a DiffReport);
 
@@ -19,7 +21,7 @@ impl fmt::Display for DiffText<'_> {
                 d.line, d.column, d.expected, d.actual
             )?;
             match d.error {
-                Some(e) => writeln!(f, " (|a - e| = {e:e})")?,
+                Some(e) => writeln!(f, " (|a - e| = {})", number(e))?,
                 None => writeln!(f, " (text)")?,
             }
         }
@@ -45,8 +47,11 @@ impl fmt::Display for DiffText<'_> {
         {
             writeln!(
                 f,
-                "  {}: worst |a - e| = {:e} at line {}, {} cells out of tolerance",
-                w.column, w.error, w.line, w.differing
+                "  {}: worst |a - e| = {} at line {}, {} cells out of tolerance",
+                w.column,
+                number(w.error),
+                w.line,
+                w.differing
             )?;
         }
         Ok(())

@@ -5,7 +5,7 @@ use std::fmt;
 use omnidrive::drive::limits::Limit;
 use omnidrive::tools::limits::LimitReport;
 
-use super::name_width;
+use super::{name_width, number};
 
 /// A limit report as a table.
 pub struct LimitTable<'a>(pub &'a LimitReport);
@@ -98,16 +98,5 @@ impl fmt::Display for LimitTable<'_> {
                 "slowdown: none helps — a limit is broken even at rest (rolling resistance above a limit, or a wheel that lifts)"
             ),
         }
-    }
-}
-
-/// A limit's value as a person writes it: up to 6 significant digits, no trailing zeros.
-fn number(v: f64) -> String {
-    let text = format!("{v:.6}");
-    let text = text.trim_end_matches('0').trim_end_matches('.');
-    if text == "-0" {
-        "0".into()
-    } else {
-        text.to_string()
     }
 }

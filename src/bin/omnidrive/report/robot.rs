@@ -6,7 +6,7 @@ use std::fmt;
 use omnidrive::Convention;
 use omnidrive::model::{Conditioning, Robot};
 
-use super::name_width;
+use super::{name_width, number};
 
 /// A printable summary of a validated robot.
 pub struct RobotReport<'a> {
@@ -69,15 +69,15 @@ impl fmt::Display for RobotReport<'_> {
             Some(b) => writeln!(
                 f,
                 "mass {} kg, body inertia {} kg·m²{}, rolling resistance {} m, gravity {} m/s²",
-                b.mass,
-                b.inertia,
+                number(b.mass),
+                number(b.inertia),
                 if b.inertia_is_default {
                     " (default ½·M·max R²)"
                 } else {
                     ""
                 },
-                b.rolling_resistance,
-                b.gravity
+                number(b.rolling_resistance),
+                number(b.gravity)
             )?,
         }
         writeln!(f)?;

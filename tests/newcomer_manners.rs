@@ -1,0 +1,136 @@
+//! The small manners a newcomer meets first: `diff` in pipelines, numbers printed as a person
+//! writes them, and `gen` taking negative sizes and refusing rates that do not fit.
+
+mod common;
+
+use common::{omnidrive, root};
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+#[test]
+fn diff_reads_standard_input_and_quiet_sets_only_the_status() {
+    let golden = "tests/golden/kiwi__spin.csv";
+    let same = std::fs::read(root().join(golden)).unwrap();
+    let out = omnidrive(root(), &["diff", golden, "-"], Some(&same));
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let mut changed = text(&same).replacen("4.0", "4.5", 1).into_bytes();
+    if changed == same {
+        changed = text(&same).replacen(",0.0", ",0.5", 1).into_bytes();
+    }
+    let out = omnidrive(root(), &["diff", golden, "-", "-q"], Some(&changed));
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty() && out.stderr.is_empty());
+    let out = omnidrive(root(), &["diff", "-", "-"], Some(&same));
+    assert_eq!(out.status.code(), Some(2), "both on standard input");
+}
+
+#[test]
+fn diff_of_a_column_neither_file_has_is_a_usage_error() {
+    let golden = "tests/golden/kiwi__spin.csv";
+    let out = omnidrive(
+        root(),
+        &["diff", golden, golden, "--columns", "omega_9"],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("--columns names 'omega_9'"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
+fn diff_reports_errors_as_plain_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("a.csv"), "t,x\n0,1\n1,2\n").unwrap();
+    std::fs::write(dir.path().join("b.csv"), "t,x\n0,1\n1,9.805\n").unwrap();
+    let out = omnidrive(dir.path(), &["diff", "a.csv", "b.csv"], None);
+    let report = text(&out.stdout);
+    assert!(report.contains("|a - e| = 7.805)"), "{report}");
+    assert!(!report.contains("e0"), "{report}");
+}
+
+#[test]
+fn precision_never_writes_a_negative_zero() {
+    let out = omnidrive(
+        root(),
+        &[
+            "convert",
+            "--robot",
+            "robots/mecanum.yaml",
+            "trajectories/s_curve.csv",
+            "--precision",
+            "3",
+        ],
+        None,
+    );
+    assert!(out.status.success());
+    let csv = text(&out.stdout);
+    assert!(csv.lines().count() > 100);
+    assert!(
+        !csv.split([',', '\n']).any(|c| c == "-0.000"),
+        "a -0.000 cell"
+    );
+}
+
+#[test]
+fn check_prints_the_mass_properties_as_written() {
+    let out = omnidrive(root(), &["check", "--robot", "robots/kiwi.yaml"], None);
+    let report = text(&out.stdout);
+    assert!(report.contains("body inertia 0.153425 kg·m²"), "{report}");
+    assert!(!report.contains("00000000"), "{report}");
+}
+
+#[test]
+fn gen_takes_negative_sizes_and_refuses_rates_that_do_not_fit() {
+    let out = omnidrive(
+        root(),
+        &[
+            "gen",
+            "line",
+            "--length",
+            "-2",
+            "--duration",
+            "2",
+            "--rate",
+            "5",
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).trim_end().ends_with("2.0,-2.0,0.0,0.0"),
+        "{}",
+        text(&out.stdout)
+    );
+    let out = omnidrive(
+        root(),
+        &[
+            "gen",
+            "circle",
+            "--radius",
+            "-1",
+            "--duration",
+            "2",
+            "--rate",
+            "5",
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let out = omnidrive(
+        root(),
+        &["gen", "line", "--duration", "1.05", "--rate", "10"],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("does not divide --duration"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(out.stdout.is_empty());
+}
