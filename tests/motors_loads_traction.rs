@@ -533,3 +533,63 @@ proptest! {
         prop_assert_eq!(torques(&plain), torques(&offset));
     }
 }
+
+proptest! {
+    /// Along a path q(s), the affine terms retime uses reproduce the torque, traction and load
+    /// of the state (q̇, q̈) = (q'·ṡ, q'·s̈ + q''·ṡ²) computed by the converter's own dynamics,
+    /// with rolling resistance and an offset centre of mass.
+    #[test]
+    fn path_terms_reproduce_the_state_they_describe(
+        wheels in prop::collection::vec(inertial_wheel_strategy(), 3..=5),
+        mass in 1.0..50.0f64,
+        com in prop::array::uniform2(-0.1..0.1f64),
+        h in 0.0..0.5f64,
+        pose in prop::array::uniform3(-2.0..2.0f64),
+        q1 in prop::array::uniform3(-1.0..1.0f64),
+        q2 in prop::array::uniform3(-3.0..3.0f64),
+        sdot in 0.1..3.0f64,
+        sddot in -5.0..5.0f64,
+        load_model in any::<bool>(),
+    ) {
+        let mut yaml = general_yaml(&wheels, Some((mass, 0.4, 0.003)));
+        if load_model {
+            yaml = yaml.replace(
+                "wheels:\n",
+                &format!("center_of_mass: [{:?}, {:?}]\ncom_height: {h:?}\nwheels:\n", com[0], com[1]),
+            );
+        }
+        let robot = Robot::from_yaml(&yaml).ok().filter(|r| r.conditioning().condition_number < 1e5);
+        prop_assume!(robot.is_some(), "unusable or badly conditioned robot");
+        let robot = robot.unwrap();
+        let kin = Kinematics::new(&robot, Convention::Corrected);
+        let d = Dynamics::new(&robot, Convention::Corrected, STANDSTILL).unwrap();
+        let n = wheels.len();
+        let u = sdot * sdot;
+        let state = State {
+            t: 0.0,
+            pose,
+            vel: q1.map(|v| v * sdot),
+            acc: std::array::from_fn(|j| q1[j] * sddot + q2[j] * u),
+        };
+        let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
+        kin.wheel_speeds(pose[2], state.vel, &mut omega);
+        d.torques(&kin, &state, &omega, &mut torque);
+        let (mut load, mut traction) = (vec![0.0; n], vec![0.0; n]);
+        d.loads_at(pose[2].sin_cos(), &state, &mut load, &mut traction);
+        let mut terms = vec![omnidrive::drive::PathTerms::default(); n];
+        d.path_terms(&kin, pose, (q1, q2), &mut terms);
+        for i in 0..n {
+            let p = terms[i];
+            let sign = if d.rolls(i, omega[i]) { omega[i].signum() } else { 0.0 };
+            let r = d.rolling_terms(i, sign, p.load);
+            let t = p.torque[0] * sddot + p.torque[1] * u + r[0] + r[1] * sddot + r[2] * u;
+            let g = p.traction[0] * sddot + p.traction[1] * u;
+            let nl = p.load[0] + p.load[1] * sddot + p.load[2] * u;
+            let scale = 1.0 + torque[i].abs() + traction[i].abs() + load[i].abs();
+            prop_assert!((p.speed * sdot - omega[i]).abs() <= 1e-9 * (1.0 + omega[i].abs()), "speed {i}");
+            prop_assert!((t - torque[i]).abs() <= 1e-9 * scale, "torque {i}: {t} vs {}", torque[i]);
+            prop_assert!((g - traction[i]).abs() <= 1e-9 * scale, "traction {i}: {g} vs {}", traction[i]);
+            prop_assert!((nl - load[i]).abs() <= 1e-9 * scale, "load {i}: {nl} vs {}", load[i]);
+        }
+    }
+}
