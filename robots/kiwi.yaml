@@ -6,6 +6,11 @@ model: omni
 angle_unit: deg
 mass: 8.5                  # kg, with battery
 rolling_resistance: 0.0012 # m, hard floor
+# A NEO 550 per wheel through a 20:1 planetary, 20 A limits, on a 12 V battery; rubber
+# omni rollers on a hard floor.
+motor: {type: neo550, gear_ratio: 20, efficiency: 0.85, current_limit: 20}
+battery: 12.0
+wheel_friction: 0.8
 wheels:
   - name: front
     radius: 0.05

@@ -593,3 +593,106 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn check_without_a_path_shows_the_motors_at_the_wheel() {
+    let out = omnidrive(
+        root(),
+        &["check", "--robot", "robots/mecanum_frc.yaml"],
+        None,
+    );
+    let report = String::from_utf8(out.stdout).unwrap();
+    // NEO through 10.71:1 at 90 %: free speed 5676 rpm/10.71 = 55.4985 rad/s, stall torque
+    // 2.6·10.71·0.9 = 25.0614 N·m, at 40 A k_t·(40 − 1.8)·10.71·0.9/0.0762 = 121.74 N.
+    let row = report
+        .lines()
+        .find(|l| l.starts_with("fl     neo"))
+        .expect("a motor row");
+    for want in ["10.71", "55.4985", "25.0614", "121.74"] {
+        assert!(row.contains(want), "{want} in {row}");
+    }
+    assert!(
+        report.contains("normal loads: centre of mass at (-0.04, 0.02) m, 0.25 m above the floor")
+    );
+}
+
+/// A pose CSV of `path` sampled at `n` points over `duration` seconds.
+fn smooth_csv(coef: &[[f64; 4]; 3], n: usize, duration: f64, k: f64) -> String {
+    let mut s = String::from("t,x,y,phi\n");
+    for j in 0..n {
+        let t = duration * j as f64 / (n - 1) as f64;
+        let q: Vec<f64> = coef
+            .iter()
+            .map(|[a, b, c, d]| a + b * t + c * (d * t).sin())
+            .collect();
+        s += &format!("{:?},{:?},{:?},{:?}\n", k * t, q[0], q[1], q[2]);
+    }
+    s
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// On random robots with motors, friction and an offset centre of mass, and random paths:
+    /// the path run k·(1 + 1e-4) slower keeps every limit, k·(1 − 1e-3) breaks one, and the
+    /// traction scales as 1/k²; loads are M·g/N each when neither load key is given.
+    #[test]
+    fn the_slowdown_is_the_boundary_on_random_robots_and_paths(
+        wheels in prop::collection::vec(wheel_strategy(), 3..=5),
+        mass in 5.0..40.0f64,
+        gear in 4.0..20.0f64,
+        mu in 0.3..1.2f64,
+        com in prop::array::uniform2(-0.05..0.05f64),
+        h in 0.0..0.4f64,
+        coef in prop::array::uniform3(prop::array::uniform4(-1.0..1.0f64)),
+    ) {
+        let base = general_yaml(&wheels, Some((mass, 0.4, 0.002)));
+        let yaml = base.replace(
+            "wheels:\n",
+            &format!(
+                "motor: {{type: neo, gear_ratio: {gear:?}, efficiency: 0.9, current_limit: 40}}\nwheel_friction: {mu:?}\ncenter_of_mass: [{:?}, {:?}]\ncom_height: {h:?}\nwheels:\n",
+                com[0], com[1]
+            ),
+        );
+        let robot = Robot::from_yaml(&yaml).ok().filter(|r| r.conditioning().condition_number < 1e4);
+        prop_assume!(robot.is_some(), "unusable or badly conditioned robot");
+        let robot = robot.unwrap();
+        let check = |text: &str| {
+            let c = omnidrive::Converter::new(&robot, omnidrive::Options::default()).unwrap();
+            omnidrive::tools::limits::check_limits(&robot, &c, text.as_bytes()).unwrap()
+        };
+        let report = check(&smooth_csv(&coef, 200, 2.0, 1.0));
+        let k = report.slowdown;
+        prop_assume!(k.is_some_and(|k| k > 1.001 && k < 1e3), "no finite slowdown above 1");
+        let k = k.unwrap();
+        prop_assert!(check(&smooth_csv(&coef, 200, 2.0, k * (1.0 + 1e-4))).within_limits, "k·(1 + 1e-4) = {}", k * (1.0 + 1e-4));
+        prop_assert!(!check(&smooth_csv(&coef, 200, 2.0, k * (1.0 - 1e-3))).within_limits, "k·(1 − 1e-3) = {}", k * (1.0 - 1e-3));
+        // Traction scales as 1/k²: compare the traction columns of the two timings.
+        let emit = |text: &str| {
+            let options = omnidrive::Options {
+                emit: omnidrive::convert::Emit { loads: true, ..Default::default() },
+                ..omnidrive::Options::default()
+            };
+            let mut out = Vec::new();
+            omnidrive::Converter::new(&robot, options).unwrap().run(text.as_bytes(), &mut out).unwrap();
+            parse_csv(&String::from_utf8(out).unwrap())
+        };
+        let (header, fast) = emit(&smooth_csv(&coef, 200, 2.0, 1.0));
+        let (_, slow) = emit(&smooth_csv(&coef, 200, 2.0, k));
+        for (j, name) in header.iter().enumerate().filter(|(_, n)| n.starts_with("traction_")) {
+            for (a, b) in fast.iter().zip(&slow) {
+                prop_assert!((a[j] / (k * k) - b[j]).abs() <= 1e-9 * (1.0 + a[j].abs()), "{name}");
+            }
+        }
+        // Without center_of_mass and com_height every wheel carries M·g/N.
+        let plain = Robot::from_yaml(&base).unwrap();
+        let d = Dynamics::new(&plain, Convention::Corrected, STANDSTILL).unwrap();
+        let n = wheels.len();
+        let (mut load, mut traction) = (vec![0.0; n], vec![0.0; n]);
+        let state = State { t: 0.0, pose: [0.0, 0.0, 0.3], vel: [1.0, 0.5, 0.2], acc: [2.0, -1.0, 3.0] };
+        d.loads_at(state.pose[2].sin_cos(), &state, &mut load, &mut traction);
+        for l in load {
+            prop_assert!((l - mass * 9.80665 / n as f64).abs() <= 1e-12 * mass * 10.0);
+        }
+    }
+}

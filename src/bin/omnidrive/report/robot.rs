@@ -80,6 +80,65 @@ impl fmt::Display for RobotReport<'_> {
                 number(b.gravity)
             )?,
         }
+        if let Some(b) = &r.body {
+            if b.load_model {
+                writeln!(
+                    f,
+                    "normal loads: centre of mass at ({}, {}) m, {} m above the floor",
+                    number(b.center_of_mass[0]),
+                    number(b.center_of_mass[1]),
+                    number(b.com_height)
+                )?;
+            }
+            if let Some(mu) = b.wheel_friction {
+                writeln!(f, "wheel friction μ = {}", number(mu))?;
+            }
+        }
+        if r.wheels.iter().any(|w| w.motor.is_some()) {
+            writeln!(f)?;
+            writeln!(f, "motors, as the wheel feels them at the battery voltage:")?;
+            writeln!(
+                f,
+                "{:<width$}  {:<16} {:>7} {:>7}  {:>14}  {:>14}  {:>16}",
+                "wheel",
+                "motor",
+                "gear",
+                "V_b [V]",
+                "free ω [rad/s]",
+                "stall T [N·m]",
+                "F at limit [N]"
+            )?;
+            for (i, w) in r.wheels.iter().enumerate() {
+                let (Some(m), Some(vb)) = (&w.motor, r.battery_for(i)) else {
+                    writeln!(f, "{:<width$}  (no motor)", w.name)?;
+                    continue;
+                };
+                let n = f64::from(m.count);
+                let free = n * m.datasheet.free_current;
+                // Free speed: V_b = ω_m/k_v + R·n·I_free; stall: I = V_b/R at rest.
+                let free_speed = m.kv * (vb - m.resistance * free) / m.gear_ratio;
+                let stall = m.kt * (vb / m.resistance - free) * m.gear_ratio * m.efficiency;
+                let at_limit = m.total_current_limit().map_or("-".to_string(), |c| {
+                    number(m.kt * (c - free) * m.gear_ratio * m.efficiency / w.radius)
+                });
+                let motor = if m.count > 1 {
+                    format!("{} × {}", m.count, m.kind)
+                } else {
+                    m.kind.clone()
+                };
+                writeln!(
+                    f,
+                    "{:<width$}  {:<16} {:>7} {:>7}  {:>14}  {:>14}  {:>16}",
+                    w.name,
+                    motor,
+                    number(m.gear_ratio),
+                    number(vb),
+                    number(free_speed),
+                    number(stall),
+                    at_limit
+                )?;
+            }
+        }
         writeln!(f)?;
         writeln!(
             f,
