@@ -2,14 +2,14 @@
 //! streamed, holding only the derivative window.
 
 use std::io::{Read, Write};
-use std::sync::mpsc::{self, SyncSender};
+use std::sync::mpsc;
 
 use crate::drive::electrics::{current, voltage};
 use crate::drive::{Dynamics, Kinematics, STANDSTILL};
 use crate::error::{Error, Result};
 use crate::io::{CsvIn, RowWriter};
 use crate::model::{Convention, Robot};
-use crate::path::read::read_states;
+use crate::path::read::{BATCHES_AHEAD, read_states, send_states};
 use crate::path::{Layout, PathOptions, State};
 
 /// Columns written by `--emit state`, after `t`.
@@ -79,10 +79,24 @@ struct Offsets {
 }
 
 /// What a finished conversion did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Summary {
     /// Rows written (one per sample).
     pub rows: u64,
+    /// Smallest and largest heading φ of the path (rad, unwrapped or integrated).
+    pub heading_range: (f64, f64),
+    /// Largest |φ̇| along the path, rad/s.
+    pub peak_heading_rate: f64,
+}
+
+impl Summary {
+    /// A heading that spans more than a turn at more than 20 rad/s (three turns a second) is
+    /// most likely in degrees but read as radians: a planner's yaw in degrees gives wheel
+    /// speeds in the hundreds of rad/s without a word otherwise.
+    pub fn heading_looks_like_degrees(&self) -> bool {
+        let (lo, hi) = self.heading_range;
+        hi - lo > std::f64::consts::TAU && self.peak_heading_rate > 20.0
+    }
 }
 
 impl Converter {
@@ -234,20 +248,27 @@ impl Converter {
         );
         let mut header_written = false;
         let mut values = vec![0.0; self.columns.len()];
-        let mut rows = 0;
+        let mut summary = Summary {
+            rows: 0,
+            heading_range: (f64::INFINITY, f64::NEG_INFINITY),
+            peak_heading_rate: 0.0,
+        };
         let mut write = |s: &State, line: u64| -> Result<()> {
             if !header_written {
                 writer.header(&self.columns)?;
                 header_written = true;
             }
             self.row(s, line, &mut values)?;
-            rows += 1;
+            summary.rows += 1;
+            let (lo, hi) = summary.heading_range;
+            summary.heading_range = (lo.min(s.pose[2]), hi.max(s.pose[2]));
+            summary.peak_heading_rate = summary.peak_heading_rate.max(s.vel[2].abs());
             Ok(writer.row(&values)?)
         };
         // Success means at least one row (a trajectory has ≥ 3 samples), so the header is out.
         self.for_each_state(input, two_threads, &mut write)?;
         writer.finish()?;
-        Ok(Summary { rows })
+        Ok(summary)
     }
 
     /// Calls `visit` with every state and its wheel commands (ω, T; T empty without mass),
@@ -356,39 +377,5 @@ impl Converter {
     /// The torque map, for a robot with mass.
     pub fn dynamics(&self) -> Option<&Dynamics> {
         self.dynamics.as_ref()
-    }
-}
-
-/// States per batch handed from the reading thread to the converting one.
-const BATCH: usize = 1024;
-/// Batches the reader may be ahead: memory stays bounded by BATCH·BATCHES_AHEAD states.
-const BATCHES_AHEAD: usize = 4;
-
-type Batch = Result<Vec<(State, u64)>>;
-
-/// [`read_states`] on the reading thread: states go out in batches, then the first error
-/// (after the states before it). Stops early when the receiver hangs up.
-fn send_states<R: Read>(
-    reader: &mut CsvIn<R>,
-    layout: &Layout,
-    path: PathOptions,
-    tx: SyncSender<Batch>,
-) {
-    // Not sized by the window: a window larger than the file must not allocate up front.
-    let capacity = BATCH + 16;
-    let mut batch = Vec::with_capacity(capacity);
-    let result = read_states(reader, layout, path, &mut |states| {
-        batch.extend_from_slice(states);
-        if batch.len() >= BATCH {
-            let full = std::mem::replace(&mut batch, Vec::with_capacity(capacity));
-            // A failed send: the converting thread stopped (its own error, or a closed pipe).
-            return Ok(tx.send(Ok(full)).is_ok());
-        }
-        Ok(true)
-    });
-    if tx.send(Ok(batch)).is_ok()
-        && let Err(e) = result
-    {
-        let _ = tx.send(Err(e));
     }
 }

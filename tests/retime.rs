@@ -377,3 +377,202 @@ fn retime_pipes_into_convert_and_check_and_resamples_at_a_rate() {
         }
     }
 }
+
+/// Runs `retime` in `dir`, returns (status, stdout, stderr).
+fn retime_in(dir: &std::path::Path, args: &[&str]) -> (Option<i32>, String, String) {
+    let mut full = vec!["retime"];
+    full.extend_from_slice(args);
+    let out = omnidrive(dir, &full, None);
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn check_in(dir: &std::path::Path, robot: &str, text: &str) -> Option<i32> {
+    omnidrive(
+        dir,
+        &["check", "--robot", robot, "-"],
+        Some(text.as_bytes()),
+    )
+    .status
+    .code()
+}
+
+#[test]
+fn rates_that_ask_too_much_or_too_little_are_refused_before_writing() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("three.csv"),
+        "t,x,y,phi\n0,0,0,0\n1,0.5,0,0\n2,1,0,0\n",
+    )
+    .unwrap();
+    let robot = root().join("robots/omni4.yaml");
+    let robot = robot.to_str().unwrap();
+    for (rate, needle) in [
+        ("1e9", "rows over"),
+        ("1e308", "rows over"),
+        ("0.5", "at least 3"),
+    ] {
+        let (code, out, err) =
+            retime_in(dir.path(), &["--robot", robot, "three.csv", "--rate", rate]);
+        assert_eq!(code, Some(2), "{rate}: {err}");
+        assert!(err.contains(needle) && out.is_empty(), "{rate}: {err}");
+    }
+    // A spin sampled once a second would turn more than π between rows: refused, not unwrapped.
+    let spin: String = std::iter::once("t,x,y,phi\n".to_string())
+        .chain((0..=200).map(|i| format!("{i},0,0,{}\n", i as f64 * 0.1)))
+        .collect();
+    std::fs::write(dir.path().join("spin.csv"), spin).unwrap();
+    let (code, _, err) = retime_in(dir.path(), &["--robot", robot, "spin.csv", "--rate", "1"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("more than π"), "{err}");
+}
+
+#[test]
+fn an_endless_line_is_refused_at_the_line_limit() {
+    if !std::path::Path::new("/dev/zero").exists() {
+        return;
+    }
+    let robot = root().join("robots/omni4.yaml");
+    let (code, _, err) = retime_in(root(), &["--robot", robot.to_str().unwrap(), "/dev/zero"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("longer than 1 MiB"), "{err}");
+}
+
+#[test]
+fn reversals_two_poses_and_jitter_are_timed_and_pass_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = root().join("robots/omni4.yaml");
+    let robot = robot.to_str().unwrap();
+    let mut jitter = String::from("t,x,y,phi\n");
+    let mut seed = 12345u64;
+    let mut noise = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.04
+    };
+    for i in 0..=200 {
+        jitter += &format!(
+            "{i},{},{},{}\n",
+            i as f64 / 100.0 + noise(),
+            noise(),
+            noise()
+        );
+    }
+    for (name, text) in [
+        (
+            "there_and_back",
+            "t,x,y,phi\n0,0,0,0\n1,1,0,0\n2,0,0,0\n".to_string(),
+        ),
+        (
+            "two_poses",
+            "t,x,y,phi\n0,0,0,0\n1,0,0,0\n2,1,0,0\n".to_string(),
+        ),
+        (
+            "zigzag",
+            "t,x,y,phi\n0,0,0,0\n1,0.05,0,0\n2,0.1,0,0\n3,0.05,0,0\n4,0,0,0\n5,0.05,0,0\n"
+                .to_string(),
+        ),
+        ("jitter", jitter),
+    ] {
+        std::fs::write(dir.path().join(format!("{name}.csv")), text).unwrap();
+        let (code, out, err) = retime_in(dir.path(), &["--robot", robot, &format!("{name}.csv")]);
+        assert_eq!(code, Some(0), "{name}: {err}");
+        assert_eq!(
+            check_in(dir.path(), robot, &out),
+            Some(0),
+            "{name}: check rejects the timing"
+        );
+    }
+}
+
+#[test]
+fn motion_no_limit_bounds_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // One wheel with a speed limit, on the diagonal along which that wheel does not turn.
+    std::fs::write(
+        dir.path().join("one.yaml"),
+        "model: omni\nangle_unit: deg\nwheels:\n  - {radius: 0.0508, distance: 0.26, theta: -45, alpha: 45, max_speed: 30}\n  - {radius: 0.0508, distance: 0.26, theta: 45, alpha: 135}\n  - {radius: 0.0508, distance: 0.26, theta: 135, alpha: 225}\n  - {radius: 0.0508, distance: 0.26, theta: -135, alpha: -45}\n",
+    )
+    .unwrap();
+    let diag: String = std::iter::once("t,x,y,phi\n".to_string())
+        .chain((0..=100).map(|i| format!("{i},{},{},0\n", i as f64 / 100.0, i as f64 / 100.0)))
+        .collect();
+    std::fs::write(dir.path().join("diag.csv"), diag).unwrap();
+    let (code, _, err) = retime_in(dir.path(), &["--robot", "one.yaml", "diag.csv"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("nothing bounds the speed"), "{err}");
+}
+
+#[test]
+fn a_current_limit_just_above_the_free_current_still_retimes() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("cl.yaml"),
+        "model: omni\nangle_unit: deg\nmass: 14.0\nmotor: {type: neo, gear_ratio: 12, current_limit: 2.2}\nwheels:\n  - {radius: 0.0508, distance: 0.26, theta: -45, alpha: 45, inertia: 3.0e-4}\n  - {radius: 0.0508, distance: 0.26, theta: 45, alpha: 135, inertia: 3.0e-4}\n  - {radius: 0.0508, distance: 0.26, theta: 135, alpha: 225, inertia: 3.0e-4}\n  - {radius: 0.0508, distance: 0.26, theta: -135, alpha: -45, inertia: 3.0e-4}\n",
+    )
+    .unwrap();
+    let out = omnidrive(
+        dir.path(),
+        &[
+            "gen",
+            "line",
+            "--length",
+            "2",
+            "--duration",
+            "4",
+            "-o",
+            "line.csv",
+        ],
+        None,
+    );
+    assert!(out.status.success());
+    let (code, out, err) = retime_in(dir.path(), &["--robot", "cl.yaml", "line.csv"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(check_in(dir.path(), "cl.yaml", &out), Some(0));
+}
+
+#[test]
+fn a_sparse_path_is_timed_on_a_finer_grid() {
+    // Three poses on a 10 m line: the optimum is the trapezoid, not a two-interval bang-bang.
+    let (max_speed, max_torque, mass) = (20.0, 0.3, 10.0);
+    let (yaml, wheels) = kiwi(
+        &format!(", max_speed: {max_speed}, max_torque: {max_torque}"),
+        mass,
+    );
+    let robot = Robot::from_yaml(&yaml).unwrap();
+    let (speed, torque) = line_terms(&wheels, mass, [1.0, 0.0]);
+    let v = max_speed / speed.iter().map(|s| s.abs()).fold(0.0, f64::max);
+    let a = max_torque / torque.iter().map(|t| t.abs()).fold(0.0, f64::max);
+    let want = 10.0 / v + v / a;
+    let (summary, text) = run(
+        &robot,
+        &path_csv(&[[0.0; 3], [5.0, 0.0, 0.0], [10.0, 0.0, 0.0]]),
+        0.0,
+    );
+    assert!(
+        summary.duration <= 1.01 * want,
+        "{} s vs the trapezoid's {want} s",
+        summary.duration
+    );
+    assert_eq!(text.lines().count(), 4, "the input's three poses only");
+    assert!(passes_check(&robot, &text));
+}
+
+#[test]
+fn check_ignores_loads_and_traction_of_rounding_size() {
+    // The centre of mass on the line between wheels b and c leaves wheel a 1e-13 N of load.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("tri.yaml"),
+        "model: general\nangle_unit: deg\nmass: 10\nwheel_friction: 0.8\ncenter_of_mass: [-0.1, 0]\nwheels:\n  - {name: a, radius: 0.05, position: [0.2, 0], direction: 90}\n  - {name: b, radius: 0.05, position: [-0.1, 0.17], direction: 210}\n  - {name: c, radius: 0.05, position: [-0.1, -0.17], direction: 330}\n",
+    )
+    .unwrap();
+    let line: String = std::iter::once("t,x,y,phi\n".to_string())
+        .chain((0..=50).map(|i| format!("{},0,{},0\n", i as f64 * 0.02, i as f64 * 0.01)))
+        .collect();
+    assert_eq!(check_in(dir.path(), "tri.yaml", &line), Some(0));
+}

@@ -184,6 +184,17 @@ impl WheelLimits {
         Some((amps, super::electrics::voltage(m, omega, amps)))
     }
 
+    /// A force of a rounding error's size (below 1e-9 of M·g/N) is zero: a centre of mass
+    /// exactly on the line between two wheels leaves the third with 1e-13 N of load and of
+    /// traction, whose ratio is noise.
+    fn clean(&self, force: f64) -> f64 {
+        if force.abs() <= 1e-9 * self.fair_load {
+            0.0
+        } else {
+            force
+        }
+    }
+
     /// The ratio of the state to `limit` at k = 1 (> 1: exceeded); `None` without the limit.
     /// Traction on a lifted wheel is infinite; lift is 1 − N_i/(M·g/N), above 1 once N_i < 0.
     pub fn ratio(&self, limit: Limit, s: &WheelState) -> Option<f64> {
@@ -199,8 +210,8 @@ impl WheelLimits {
                 self.electrics(s, 1.0)?.0.abs() / m.total_current_limit()?
             }
             Limit::Traction => {
-                let grip = self.friction? * s.load();
-                if s.traction == 0.0 {
+                let grip = self.friction? * self.clean(s.load());
+                if self.clean(s.traction) == 0.0 {
                     0.0
                 } else if grip > 0.0 {
                     s.traction.abs() / grip
@@ -208,7 +219,7 @@ impl WheelLimits {
                     f64::INFINITY
                 }
             }
-            Limit::Lift => 1.0 - s.load() / self.fair_load,
+            Limit::Lift => 1.0 - self.clean(s.load()) / self.fair_load,
         })
     }
 
@@ -267,6 +278,7 @@ impl WheelLimits {
                 smallvec![whole([s.dynamic_torque, 0.0, s.static_torque])],
                 self.max_torque.unwrap_or(f64::INFINITY),
             ),
+            Limit::Traction if self.clean(s.traction) == 0.0 => Pieces::new(),
             Limit::Traction => {
                 let mu = self.friction.unwrap_or(0.0);
                 let grip = [mu * s.dynamic_load, 0.0, mu * s.static_load];
@@ -274,6 +286,9 @@ impl WheelLimits {
                     whole([s.traction - grip[0], 0.0, -grip[2]]),
                     whole([-s.traction - grip[0], 0.0, -grip[2]]),
                 ]
+            }
+            Limit::Lift if self.clean(s.load()) == 0.0 && self.clean(s.dynamic_load) == 0.0 => {
+                Pieces::new()
             }
             Limit::Lift => smallvec![whole([-s.dynamic_load, 0.0, -s.static_load])],
             Limit::Current | Limit::Voltage => {

@@ -10,7 +10,7 @@ use nalgebra::DMatrix;
 use super::motor::Motor;
 use super::robot::{Body, Matrices, Robot, STANDARD_GRAVITY, max_distance, pseudo_inverse};
 use super::spec::{AngleUnit, RobotSpec, WheelSpec};
-use super::usable::check_usable;
+use super::usable::{check_usable, warnings};
 use super::wheel::{Convention, ModelKind, Wheel};
 use crate::error::{Error, KeyPath, Result, num};
 
@@ -154,7 +154,7 @@ impl TryFrom<RobotSpec> for Robot {
                 ));
             }
         };
-        Ok(Robot {
+        let mut robot = Robot {
             name: spec.name,
             model: spec.model,
             battery,
@@ -162,7 +162,10 @@ impl TryFrom<RobotSpec> for Robot {
             as_printed: Matrices::new(&wheels, Convention::AsPrinted)?,
             wheels,
             body,
-        })
+            warnings: Vec::new(),
+        };
+        robot.warnings = warnings(&spec.wheels, unit, &robot);
+        Ok(robot)
     }
 }
 

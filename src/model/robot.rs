@@ -112,6 +112,8 @@ pub struct Robot {
     pub(crate) corrected: Matrices,
     /// The same with equation 4.7 as printed.
     pub(crate) as_printed: Matrices,
+    /// What looks like a mistake in the file but is not an error.
+    pub(crate) warnings: Vec<String>,
 }
 
 /// Singular-value summary of J₀.
@@ -148,6 +150,12 @@ impl Robot {
     /// max_i R_i, the radius of the cylinder of equation 2.3 and the robot's length scale.
     pub fn max_distance(&self) -> f64 {
         max_distance(&self.wheels)
+    }
+
+    /// What looks like a mistake in the file but is not an error (degrees in a radian file,
+    /// rollers that are probably mirrored); the binary prints these unless `--quiet`.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// True when every wheel has a motor (the `electrical` columns need one on each).

@@ -1,12 +1,15 @@
 //! The controllability criterion of document section 3 (SPEC 1.4): a robot is usable only if
 //! J₀ has rank 3 — at least three wheels, roller axes not all parallel, contact points not all
-//! on one line — tested in units of the robot's own size.
+//! on one line — tested in units of the robot's own size; and the warnings for a robot that is
+//! usable but probably not what its author meant.
 
 use nalgebra::DMatrix;
 
+use super::robot::Robot;
 use super::robot::{conditioning, max_distance};
+use super::spec::{AngleUnit, WheelSpec};
 use super::wheel::{Convention, Wheel};
-use crate::error::{Error, Result};
+use crate::error::{Error, KeyPath, Result, num};
 
 /// The controllability criterion of document section 3, then the rank of J₀ as a catch-all.
 pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
@@ -73,4 +76,44 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
         });
     }
     Ok(())
+}
+
+/// cond(J₀) above which a robot with rollers gets a warning: a standard mecanum base is
+/// near 2, the same base with its rollers on the wrong wheels above 30.
+pub const ROLLER_CONDITION_WARNING: f64 = 10.0;
+
+/// What looks like a mistake but is not an error: an angle of more than a full turn in a
+/// radian file (degrees written without `angle_unit: deg`), and rollers whose robot can hardly
+/// turn for its size (rollers probably mirrored).
+pub(crate) fn warnings(specs: &[WheelSpec], unit: AngleUnit, robot: &Robot) -> Vec<String> {
+    let mut out = Vec::new();
+    if unit == AngleUnit::Rad {
+        for (i, (ws, w)) in specs.iter().zip(&robot.wheels).enumerate() {
+            for (key, v) in [
+                ("alpha", ws.alpha),
+                ("theta", ws.theta),
+                ("delta", ws.delta),
+                ("direction", ws.direction),
+                ("roller", ws.roller),
+            ] {
+                if let Some(v) = v.filter(|v| v.abs() > std::f64::consts::TAU) {
+                    out.push(format!(
+                        "{}: {} rad is more than a full turn; degrees need `angle_unit: deg`",
+                        KeyPath::wheel(i, &w.name, key),
+                        num(v)
+                    ));
+                }
+            }
+        }
+    }
+    let cond = robot.conditioning().condition_number;
+    if robot.wheels.iter().any(|w| w.roller != 0.0) && cond > ROLLER_CONDITION_WARNING {
+        out.push(format!(
+            "cond(J₀) = {cond:.1} (above {ROLLER_CONDITION_WARNING}): the rollers give little authority over one motion, \
+             which usually means they are mirrored: in a standard mecanum base the axis of each \
+             wheel's floor roller is square to the line from the centre to that wheel \
+             (seen from above the floor rollers form an O, the top rollers an X)"
+        ));
+    }
+    out
 }

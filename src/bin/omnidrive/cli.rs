@@ -62,6 +62,19 @@ pub enum Command {
 }
 
 const CONVERT_EXAMPLES: &str = "\
+Trajectory forms (recognised from the header; column order free; extra columns ignored):
+  pose         t, x, y, phi     the heading may be named phi, psi, theta, yaw or heading
+  world twist  t, vx, vy, omega
+  body twist   t, vx_body, vy_body, omega   (velocity in the body frame)
+Units: t in s, x and y in m, velocities in m/s, headings in rad and omega in rad/s
+(--heading-unit deg for degrees). Twist files are integrated from --start (default 0,0,0).
+
+Output: t, [state], omega_<wheel> (rad/s), torque_<wheel> (N·m, with mass),
+[current_<wheel> (A), voltage_<wheel> (V)], [load_<wheel> (N), traction_<wheel> (N)].
+
+Exit status: 0 ok (also when a downstream pipe closes early), 1 a failure of the system
+(I/O, a full disk), 2 bad input or usage.
+
 Examples:
   omnidrive convert --robot robots/kiwi.yaml trajectories/s_curve.csv -o wheels.csv
   planner | omnidrive convert --robot robots/mecanum.yaml --emit state | head
@@ -204,10 +217,10 @@ pub struct DiffArgs {
     #[arg(long, short = 'q')]
     pub quiet: bool,
     /// Relative tolerance.
-    #[arg(long, default_value_t = 1e-9, value_name = "R")]
+    #[arg(long, default_value = "1e-9", value_name = "R")]
     pub rtol: f64,
     /// Absolute tolerance.
-    #[arg(long, default_value_t = 1e-12, value_name = "A")]
+    #[arg(long, default_value = "1e-12", value_name = "A")]
     pub atol: f64,
     /// Compare only these columns (comma-separated names).
     #[arg(long, value_delimiter = ',', value_name = "C1,C2,…")]

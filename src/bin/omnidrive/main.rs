@@ -57,6 +57,12 @@ fn run<C>(config: Result<C, exit::Usage>, command: fn(&C) -> Result<Exit>) -> Re
 
 fn check(config: &CheckConfig) -> Result<Exit> {
     let robot = load_robot(&config.robot)?;
+    for warning in robot.warnings() {
+        exit::say(format_args!(
+            "warning: {}: {warning}",
+            config.robot.display()
+        ));
+    }
     let Some(input) = &config.trajectory else {
         let mut out = io::stdout().lock();
         write!(out, "{}", RobotReport::new(&robot))?;
@@ -185,17 +191,34 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
     // Each conversion can use a reading thread of its own when there are threads to spare.
     let two_threads = config.threads >= 2 * workers;
     let progress = Progress::new(config);
+    let warn_degrees = !config.quiet && config.options.path.heading_scale == 1.0;
+    if !config.quiet {
+        for warning in robot.warnings() {
+            exit::say(format_args!(
+                "warning: {}: {warning}",
+                config.robot.display()
+            ));
+        }
+    }
     if config.jobs.len() == 1 {
         let converter = Converter::new(&robot, config.job_options(&config.jobs[0]))
             .map_err(exit::Usage::from_library)?;
-        convert_one(&converter, &config.jobs[0], two_threads, &progress)?;
+        convert_one(
+            &converter,
+            &config.jobs[0],
+            two_threads,
+            &progress,
+            warn_degrees,
+        )?;
         progress.finish();
         return Ok(Exit::Ok);
     }
     let run_job = |job: &Job| {
         let done = Converter::new(&robot, config.job_options(job))
             .map_err(|e| exit::Usage::from_library(e).into())
-            .and_then(|converter| convert_one(&converter, job, two_threads, &progress));
+            .and_then(|converter| {
+                convert_one(&converter, job, two_threads, &progress, warn_degrees)
+            });
         progress.file_done();
         done
     };
@@ -221,11 +244,13 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
     Ok(status)
 }
 
+/// Converts one file; `warn_degrees` reports a heading that looks like degrees read as radians.
 fn convert_one(
     converter: &Converter,
     job: &Job,
     two_threads: bool,
     progress: &Progress,
+    warn_degrees: bool,
 ) -> Result<()> {
     let source = job.input.name();
     let input = progress.wrap(reader(&job.input)?);
@@ -235,8 +260,17 @@ fn convert_one(
         } else {
             converter.run_on_one_thread(input, out)
         };
-        summary
-            .map(|s| progress.rows(s.rows))
-            .with_context(|| source.clone())
+        let summary = summary.with_context(|| source.clone())?;
+        progress.rows(summary.rows);
+        if warn_degrees && summary.heading_looks_like_degrees() {
+            let (lo, hi) = summary.heading_range;
+            exit::say(format_args!(
+                "warning: {source}: the heading spans {:.0} rad and turns up to {:.0} rad/s: \
+                 is it in degrees? Then pass --heading-unit deg",
+                hi - lo,
+                summary.peak_heading_rate
+            ));
+        }
+        Ok(())
     })
 }

@@ -123,7 +123,17 @@ impl Bounds<'_> {
             let v = keep * battery;
             let mut amps = ((-v - emf) / motor.resistance, (v - emf) / motor.resistance);
             if let Some(c) = motor.total_current_limit() {
-                amps = (amps.0.max(-keep * c), amps.1.min(keep * c));
+                // Tightening takes from the headroom above the free current, never below it
+                // (a limit just above the free current would otherwise close altogether).
+                let free = f64::from(motor.count) * motor.datasheet.free_current;
+                let aim = self.keep * c;
+                let tight = keep / self.keep;
+                let c = if aim > free {
+                    free + tight * (aim - free)
+                } else {
+                    aim
+                };
+                amps = (amps.0.max(-c), amps.1.min(c));
             }
             let t = torque_range(motor, omega, rolling, amps)?;
             torque = (torque.0.max(t.0), torque.1.min(t.1));

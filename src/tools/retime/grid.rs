@@ -5,6 +5,9 @@
 
 use crate::path::Stencil;
 
+/// A segment with fewer points than this is timed on a finer grid between its poses.
+const MIN_POINTS: usize = 400;
+
 /// One rest-to-rest piece of the path.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Segment {
@@ -30,8 +33,11 @@ impl Segment {
 pub struct Grid {
     /// Kept poses, in order.
     pub poses: Vec<[f64; 3]>,
-    /// The input index of each kept pose.
+    /// The input index of each kept pose (for a point added in the middle of a two-pose
+    /// segment, that of the pose before it).
     pub input: Vec<usize>,
+    /// Whether each pose is one of the input's (written) or added between them (not written).
+    pub shown: Vec<bool>,
     /// Rest-to-rest segments; consecutive segments share their cusp pose.
     pub segments: Vec<Segment>,
 }
@@ -67,7 +73,7 @@ impl Grid {
         if kept.len() < 2 {
             return None;
         }
-        let mut segments = Vec::new();
+        let mut bounds = Vec::new();
         let mut start = 0;
         for k in 1..kept.len() - 1 {
             let (a, b) = (
@@ -75,25 +81,74 @@ impl Grid {
                 chord(kept[k], kept[k + 1], rho),
             );
             if a[0] * b[0] + a[1] * b[1] + a[2] * b[2] < 0.0 {
-                segments.push(segment(&kept, start, k, rho));
+                bounds.push((start, k));
                 start = k;
             }
         }
-        segments.push(segment(&kept, start, kept.len() - 1, rho));
+        bounds.push((start, kept.len() - 1));
+        let mut shown = vec![true; kept.len()];
+        // Two distinct poses give one segment; its middle point is written too, so that the
+        // result has the three samples a reader needs.
+        let show_middle = kept.len() < 3;
+        let mut segments = Vec::with_capacity(bounds.len());
+        for (first, last) in bounds {
+            let mut points: Vec<usize> = (first..=last).collect();
+            if points.len() == 2 {
+                // From rest to rest needs a point between: the middle of the chord.
+                let (a, b) = (kept[first], kept[last]);
+                kept.push(std::array::from_fn(|c| 0.5 * (a[c] + b[c])));
+                input.push(input[first]);
+                shown.push(show_middle);
+                points.insert(1, kept.len() - 1);
+            }
+            let coarse = segment(&kept, points, rho);
+            // A sparse path is timed on a finer grid (cubic Hermite in s between its poses,
+            // with q' from the poses): the optimum of a 3-pose line is the trapezoid, not the
+            // two-interval bang-bang of its poses. Only the input's poses are written.
+            let n = coarse.points.len();
+            let split = (MIN_POINTS - 1).div_ceil(n - 1).max(1);
+            if split == 1 {
+                segments.push(coarse);
+                continue;
+            }
+            let mut points = Vec::with_capacity((n - 1) * split + 1);
+            for j in 0..n - 1 {
+                points.push(coarse.points[j]);
+                let (a, b) = (kept[coarse.points[j]], kept[coarse.points[j + 1]]);
+                let h = coarse.s[j + 1] - coarse.s[j];
+                let (da, db) = (coarse.q1[j], coarse.q1[j + 1]);
+                for m in 1..split {
+                    let x = m as f64 / split as f64;
+                    let (h00, h10) = (
+                        (1.0 + 2.0 * x) * (1.0 - x) * (1.0 - x),
+                        x * (1.0 - x) * (1.0 - x),
+                    );
+                    let (h01, h11) = (x * x * (3.0 - 2.0 * x), x * x * (x - 1.0));
+                    kept.push(std::array::from_fn(|c| {
+                        h00 * a[c] + h10 * h * da[c] + h01 * b[c] + h11 * h * db[c]
+                    }));
+                    input.push(input[coarse.points[j]]);
+                    shown.push(false);
+                    points.push(kept.len() - 1);
+                }
+            }
+            points.push(coarse.points[n - 1]);
+            segments.push(segment(&kept, points, rho));
+        }
         Some(Grid {
             poses: kept,
             input,
+            shown,
             segments,
         })
     }
 }
 
-/// The segment of points `first..=last`.
-fn segment(poses: &[[f64; 3]], first: usize, last: usize, rho: f64) -> Segment {
-    let points: Vec<usize> = (first..=last).collect();
+/// The segment of `points` (indices into `poses`, at least 3).
+fn segment(poses: &[[f64; 3]], points: Vec<usize>, rho: f64) -> Segment {
     let mut s = vec![0.0];
-    for k in first..last {
-        let step = norm(chord(poses[k], poses[k + 1], rho));
+    for w in points.windows(2) {
+        let step = norm(chord(poses[w[0]], poses[w[1]], rho));
         s.push(s[s.len() - 1] + step);
     }
     // q in the path's own units; the third coordinate is φ itself.
@@ -133,15 +188,23 @@ mod tests {
             .map(|&x| [x, 0.0, 0.0])
             .collect();
         let g = Grid::new(&poses, 0.3).unwrap();
-        assert_eq!(g.input, [0, 1, 2, 4, 5]);
+        assert_eq!(g.input[..5], [0, 1, 2, 4, 5]);
         assert_eq!(g.segments.len(), 2);
-        assert_eq!(g.segments[0].points, [0, 1, 2]);
-        assert_eq!(g.segments[1].points, [2, 3, 4]);
-        assert_eq!(g.segments[1].q1[0], [-1.0, 0.0, 0.0]);
+        assert_eq!(g.segments[0].points[0], 0);
+        assert_eq!(*g.segments[0].points.last().unwrap(), 2);
+        assert_eq!(g.segments[1].points[0], 2);
+        assert!(g.segments[0].points.len() >= 400, "refined");
+        assert_eq!(g.shown.iter().filter(|&&v| v).count(), 5);
+        assert!((g.segments[1].q1[0][0] + 1.0).abs() < 1e-12 && g.segments[1].q1[0][1] == 0.0);
         // A spin in place has length ρ·Δφ.
         let spin = [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 2.0]];
         let g = Grid::new(&spin, 0.3).unwrap();
-        assert!((g.segments[0].s[2] - 0.6).abs() < 1e-15);
-        assert!((g.segments[0].q1[1][2] - 1.0 / 0.3).abs() < 1e-12);
+        let seg = &g.segments[0];
+        assert!((seg.s[seg.s.len() - 1] - 0.6).abs() < 1e-12);
+        assert!((seg.q1[1][2] - 1.0 / 0.3).abs() < 1e-9);
+        // Two poses only: a middle point is added so the robot can start and stop.
+        let g = Grid::new(&[[0.0; 3], [1.0, 0.0, 0.0]], 0.3).unwrap();
+        assert_eq!(g.poses[2], [0.5, 0.0, 0.0]);
+        assert_eq!(g.shown[..3], [true, true, true]);
     }
 }

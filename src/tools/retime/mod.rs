@@ -102,9 +102,14 @@ pub fn retime<R: Read, W: Write>(
                 .into(),
         });
     }
-    let mut bytes = Vec::new();
-    input.read_to_end(&mut bytes)?;
-    let samples = poses(&bytes[..], options.delimiter, options.path)?;
+    // Read once through the one CSV reader (its line-length guard included), keeping the
+    // bytes for the uniform slowdown of the summary.
+    let mut tee = Tee {
+        inner: &mut input,
+        copy: Vec::new(),
+    };
+    let samples = poses(&mut tee, options.delimiter, options.path)?;
+    let bytes = tee.copy;
     let input_duration = samples[samples.len() - 1].0 - samples[0].0;
     let check_options = Options {
         path: options.path,
@@ -136,16 +141,71 @@ pub fn retime<R: Read, W: Write>(
             |seg: usize, k: usize, u: f64| bounds.interval(&terms[seg][k], u, tighten[seg][k]);
         let timed = Timed::solve(&grid, &caps, &interval, previous.as_ref())
         .map_err(|(seg, k)| {
-            let i = grid.input[grid.segments[seg].points[k]];
+            let i = grid.input[grid.segments[seg].points[k].min(grid.input.len() - 1)];
+            let at = format!("the path's sample {} (t = {} in the input)", i + 1, samples[i].0);
             Error::Retime {
+                problem: if repairs == 0 {
+                    format!(
+                        "no timing keeps the limits at {at}: a limit is broken even at rest there, \
+                         or no acceleration that starts or stops the robot there keeps them all"
+                    )
+                } else {
+                    format!(
+                        "after {repairs} rounds of aiming lower where check found a limit broken, no timing keeps the limits at {at}{}",
+                        if options.rate.is_some() { "; a higher --rate samples the motion closely enough for check" } else { "" }
+                    )
+                },
+            }
+        })?;
+        if let Some((seg, k)) = timed.unbounded() {
+            let i = grid.input[grid.segments[seg].points[k].min(grid.input.len() - 1)];
+            return Err(Error::Retime {
                 problem: format!(
-                    "no timing keeps the limits at the path's sample {} (t = {} in the input): a limit is broken even at rest there",
+                    "nothing bounds the speed near the path's sample {} (t = {} in the input): \
+                     none of the limits the robot file gives binds this motion",
                     i + 1,
                     samples[i].0
                 ),
-            }
-        })?;
+            });
+        }
+        if let Some(rate) = options.rate
+            && timed.duration() * rate > MAX_ROWS
+        {
+            return Err(Error::option(
+                "--rate",
+                format!(
+                    "({rate} Hz) asks for {:.3e} rows over {:.3} s; at most {MAX_ROWS:e}",
+                    timed.duration() * rate,
+                    timed.duration()
+                ),
+            ));
+        }
         let rows = timed.rows(&grid, options.rate);
+        if rows.len() < 3 {
+            return Err(Error::option(
+                "--rate",
+                format!(
+                    "gives {} samples over {:.3} s; a reader needs at least 3",
+                    rows.len(),
+                    timed.duration()
+                ),
+            ));
+        }
+        if let Some(w) = rows
+            .windows(2)
+            .find(|w| (w[1][3] - w[0][3]).abs() >= std::f64::consts::PI)
+        {
+            return Err(Error::option(
+                "--rate",
+                format!(
+                    "is too low: the heading turns {:.3} rad between the samples at t = {:.4} s and {:.4} s, \
+                     which a reader would unwrap into a different motion (more than π)",
+                    w[1][3] - w[0][3],
+                    w[0][0],
+                    w[1][0]
+                ),
+            ));
+        }
         let broken = check.broken(&rows)?;
         if broken.is_empty() {
             let mut w = RowWriter::new(output, None, options.output_delimiter);
@@ -172,11 +232,35 @@ pub fn retime<R: Read, W: Write>(
                 ),
             });
         }
-        let at: Vec<(f64, f64)> = broken.iter().map(|&(row, r)| (rows[row][0], r)).collect();
+        let at: Vec<(f64, f64, f64)> = broken
+            .iter()
+            .map(|&(row, r)| {
+                let from = rows[row.saturating_sub(1)][0];
+                let to = rows[(row + 1).min(rows.len() - 1)][0];
+                (from, to, r)
+            })
+            .collect();
         timed.tighten_at(&at, &mut tighten);
         previous = Some(timed);
     }
 }
+
+/// A reader that keeps a copy of what it hands out.
+struct Tee<'a, R> {
+    inner: &'a mut R,
+    copy: Vec<u8>,
+}
+
+impl<R: Read> Read for Tee<'_, R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.copy.extend_from_slice(&buf[..n]);
+        Ok(n)
+    }
+}
+
+/// Rows a `--rate` may ask for at most.
+const MAX_ROWS: f64 = 1e8;
 
 /// Every point's wheel terms, per segment.
 fn point_terms(
@@ -287,7 +371,7 @@ fn binding(
             for (j, &kind) in Limit::ALL.iter().enumerate() {
                 let active = states.iter().zip(limits).any(|(st, l)| {
                     l.ratio(kind, st)
-                        .is_some_and(|r| r >= (1.0 - margin) * 0.99 && kind != Limit::Lift)
+                        .is_some_and(|r| r >= (1.0 - margin) * 0.99)
                 });
                 count[j] += usize::from(active);
             }

@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 /// Bisection steps for a point's largest u at most (it stops at 1e-6 relative).
 const STEPS: usize = 64;
 /// The largest u considered: ṡ ≤ 10⁶ m/s.
-const U_MAX: f64 = 1e12;
+pub const U_MAX: f64 = 1e12;
 
 /// The profile: u = ṡ² at every point and the acceleration a on every interval.
 #[derive(Debug, Clone, PartialEq)]

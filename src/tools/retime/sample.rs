@@ -47,6 +47,15 @@ impl Timed {
         })
     }
 
+    /// A point whose speed only the solver's own ceiling bounds (no limit binds there).
+    pub fn unbounded(&self) -> Option<(usize, usize)> {
+        self.profiles.iter().enumerate().find_map(|(j, p)| {
+            p.u.iter()
+                .position(|&u| u >= 0.5 * passes::U_MAX)
+                .map(|k| (j, k))
+        })
+    }
+
     /// The whole duration, s.
     pub fn duration(&self) -> f64 {
         self.times
@@ -70,6 +79,9 @@ impl Timed {
             for (j, seg) in grid.segments.iter().enumerate() {
                 let skip = usize::from(j > 0);
                 for (k, &p) in seg.points.iter().enumerate().skip(skip) {
+                    if !grid.shown[p] {
+                        continue;
+                    }
                     let q = grid.poses[p];
                     rows.push([self.times[j][k], q[0], q[1], q[2]]);
                 }
@@ -127,17 +139,22 @@ impl Timed {
         [t, q[0], q[1], q[2]]
     }
 
-    /// Aims lower around the samples `broken` (time, ratio > 1 to a limit): every point of
-    /// the intervals next to a broken sample tightens once, by the worst ratio near it (at most
-    /// 2 % a round, so that one sample cannot slow a whole stretch down).
-    pub fn tighten_at(&self, broken: &[(f64, f64)], tighten: &mut [Vec<f64>]) {
+    /// Aims lower around the samples `broken` (from, to, ratio > 1): every point whose time
+    /// lies in [from, to] (the broken sample's neighbours in the output) and the points next
+    /// to them tighten once, by the worst ratio near them (at most 2 % a round, so that one
+    /// sample cannot slow a whole stretch down).
+    pub fn tighten_at(&self, broken: &[(f64, f64, f64)], tighten: &mut [Vec<f64>]) {
         let mut factor: Vec<Vec<f64>> = tighten.iter().map(|t| vec![1.0; t.len()]).collect();
-        for &(t, ratio) in broken {
-            let (seg, k) = self.locate(t);
+        for &(from, to, ratio) in broken {
             let f = (REPAIR / ratio).clamp(0.98, 1.0);
-            let end = (k + 3).min(tighten[seg].len());
-            for x in &mut factor[seg][k.saturating_sub(1)..end] {
-                *x = x.min(f);
+            let ((s0, k0), (s1, k1)) = (self.locate(from), self.locate(to));
+            for seg in s0..=s1 {
+                let len = tighten[seg].len();
+                let lo = if seg == s0 { k0.saturating_sub(1) } else { 0 };
+                let hi = if seg == s1 { (k1 + 3).min(len) } else { len };
+                for x in &mut factor[seg][lo..hi] {
+                    *x = x.min(f);
+                }
             }
         }
         for (t, f) in tighten.iter_mut().zip(factor) {
