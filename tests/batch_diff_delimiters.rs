@@ -53,11 +53,15 @@ fn batch_outputs_equal_single_conversions_for_any_job_count() {
         args.extend(names.iter().map(String::as_str));
         let out = omnidrive(dir.path(), &args);
         assert!(out.status.success(), "{}", text(&out.stderr));
+        // Only the warning that jittered_deg.csv (in degrees, read here as radians) earns.
         assert!(
-            out.stderr.is_empty() && out.stdout.is_empty(),
+            text(&out.stderr)
+                .lines()
+                .all(|l| l.starts_with("omnidrive: warning: jittered_deg.csv: the heading spans")),
             "{}",
             text(&out.stderr)
         );
+        assert!(out.stdout.is_empty());
         outputs.push(
             names
                 .iter()

@@ -134,3 +134,97 @@ fn gen_takes_negative_sizes_and_refuses_rates_that_do_not_fit() {
     );
     assert!(out.stdout.is_empty());
 }
+
+#[test]
+fn common_unit_mistakes_are_warned_about_and_quiet_silences_them() {
+    let dir = tempfile::tempdir().unwrap();
+    // A planner's yaw in degrees, read as radians.
+    let out = omnidrive(
+        root(),
+        &[
+            "convert",
+            "--robot",
+            "robots/mecanum.yaml",
+            "trajectories/jittered_deg.csv",
+        ],
+        None,
+    );
+    assert!(out.status.success());
+    assert!(
+        text(&out.stderr).contains("is it in degrees? Then pass --heading-unit deg"),
+        "{}",
+        text(&out.stderr)
+    );
+    let quiet = omnidrive(
+        root(),
+        &[
+            "convert",
+            "--robot",
+            "robots/mecanum.yaml",
+            "trajectories/jittered_deg.csv",
+            "-q",
+        ],
+        None,
+    );
+    assert!(quiet.stderr.is_empty());
+    assert_eq!(quiet.stdout, out.stdout, "a warning changes no number");
+    let right = omnidrive(
+        root(),
+        &[
+            "convert",
+            "--robot",
+            "robots/mecanum.yaml",
+            "trajectories/jittered_deg.csv",
+            "--heading-unit",
+            "deg",
+        ],
+        None,
+    );
+    assert!(right.stderr.is_empty(), "{}", text(&right.stderr));
+    // Degrees in a radian robot file.
+    let deg_in_rad = std::fs::read_to_string(root().join("robots/omni4.yaml"))
+        .unwrap()
+        .replace("angle_unit: deg", "angle_unit: rad");
+    std::fs::write(dir.path().join("rad.yaml"), deg_in_rad).unwrap();
+    let out = omnidrive(dir.path(), &["check", "--robot", "rad.yaml"], None);
+    assert!(
+        text(&out.stderr).contains("more than a full turn; degrees need `angle_unit: deg`"),
+        "{}",
+        text(&out.stderr)
+    );
+    // Mecanum rollers on the wrong wheels.
+    let mirrored = std::fs::read_to_string(root().join("robots/mecanum.yaml"))
+        .unwrap()
+        .replace("delta: -45", "delta: X")
+        .replace("delta: 45", "delta: -45")
+        .replace("delta: X", "delta: 45");
+    std::fs::write(dir.path().join("mirrored.yaml"), mirrored).unwrap();
+    let out = omnidrive(dir.path(), &["check", "--robot", "mirrored.yaml"], None);
+    assert!(out.status.success());
+    assert!(
+        text(&out.stderr).contains("probably") || text(&out.stderr).contains("mirrored"),
+        "{}",
+        text(&out.stderr)
+    );
+    let shipped = omnidrive(root(), &["check", "--robot", "robots/mecanum.yaml"], None);
+    assert!(shipped.stderr.is_empty(), "{}", text(&shipped.stderr));
+}
+
+#[test]
+fn convert_help_answers_the_first_questions() {
+    let out = omnidrive(root(), &["convert", "--help"], None);
+    let help = text(&out.stdout);
+    for needle in [
+        "phi, psi, theta, yaw or heading",
+        "t, vx_body, vy_body, omega",
+        "Exit status",
+        "--heading-unit deg",
+    ] {
+        assert!(help.contains(needle), "{needle}");
+    }
+    let diff = text(&omnidrive(root(), &["diff", "--help"], None).stdout);
+    assert!(
+        diff.contains("[default: 1e-9]") && diff.contains("[default: 1e-12]"),
+        "{diff}"
+    );
+}
