@@ -347,6 +347,7 @@ fn wheel_from_spec(model: ModelKind, unit: AngleUnit, i: usize, ws: &WheelSpec) 
         max_speed,
         max_torque,
         motor: None,
+        as_written: ws.as_written(unit),
     };
     if wheel
         .row(Convention::Corrected)

@@ -8,7 +8,7 @@
 use serde::Deserialize;
 
 use super::wheel::ModelKind;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, num};
 
 /// Parses a robot file's text into its schema; serde_yaml's message and location are kept.
 pub fn parse(text: &str) -> Result<RobotSpec> {
@@ -312,6 +312,33 @@ pub struct WheelSpec {
 }
 
 impl WheelSpec {
+    /// The geometry keys of a wheel as written, angles with their unit.
+    pub(crate) fn as_written(&self, unit: AngleUnit) -> String {
+        let angle = |v: f64| match unit {
+            AngleUnit::Deg => format!("{}°", num(v)),
+            AngleUnit::Rad => format!("{} rad", num(v)),
+        };
+        let mut parts = Vec::new();
+        if let Some(d) = self.distance {
+            parts.push(format!("distance {} m", num(d)));
+        }
+        if let Some([x, y]) = self.position {
+            parts.push(format!("position [{}, {}] m", num(x), num(y)));
+        }
+        for (key, v) in [
+            ("alpha", self.alpha),
+            ("theta", self.theta),
+            ("delta", self.delta),
+            ("direction", self.direction),
+            ("roller", self.roller),
+        ] {
+            if let Some(v) = v {
+                parts.push(format!("{key} {}", angle(v)));
+            }
+        }
+        parts.join(", ")
+    }
+
     /// The dialect keys that are present, with their names.
     pub(crate) fn dialect_keys(&self) -> [(&'static str, bool); 7] {
         [

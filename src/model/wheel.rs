@@ -68,6 +68,9 @@ pub struct Wheel {
     pub max_torque: Option<f64>,
     /// The DC motor driving this wheel, if any (SPEC 8).
     pub motor: Option<Motor>,
+    /// The wheel's geometry keys as the file wrote them (`alpha 45°, theta -45°`), to show
+    /// next to the derived contact point and directions.
+    pub as_written: String,
 }
 
 impl Wheel {
@@ -132,6 +135,7 @@ mod tests {
                 max_speed: None,
                 max_torque: None,
                 motor: None,
+                as_written: String::new(),
             };
             let got = wheel.row(Convention::Corrected);
             let want = omni_row(r, big_r, alpha, theta, 0.0);
@@ -154,6 +158,7 @@ mod tests {
             max_speed: None,
             max_torque: None,
             motor: None,
+            as_written: String::new(),
         };
         let a = wheel.row(Convention::Corrected);
         let b = wheel.row(Convention::AsPrinted);

@@ -38,19 +38,20 @@ impl fmt::Display for RobotReport<'_> {
         writeln!(f)?;
         writeln!(
             f,
-            "{:<width$}  {:>9}  {:>9}  {:>13}  {:>12}  {:>10}",
+            "{:<width$}  {:>9}  {:>9}  {:>13}  {:>12}  {:>10}  as written",
             "wheel", "x [m]", "y [m]", "rolling [deg]", "roller [deg]", "radius [m]"
         )?;
         for w in &r.wheels {
             writeln!(
                 f,
-                "{:<width$}  {:>9.4}  {:>9.4}  {:>13.2}  {:>12.2}  {:>10.4}",
+                "{:<width$}  {:>9.4}  {:>9.4}  {:>13.2}  {:>12.2}  {:>10.4}  {}",
                 w.name,
                 w.position[0],
                 w.position[1],
                 normal_degrees(w.direction),
                 w.roller.to_degrees(),
-                w.radius
+                w.radius,
+                w.as_written
             )?;
         }
         writeln!(f)?;
