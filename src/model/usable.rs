@@ -79,7 +79,7 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
 }
 
 /// cond(J₀) above which a robot with rollers gets a warning: a standard mecanum base is
-/// near 2, the same base with its rollers on the wrong wheels above 30.
+/// near 2–3, the same base with its rollers on the wrong wheels above 30.
 pub const ROLLER_CONDITION_WARNING: f64 = 10.0;
 
 /// What looks like a mistake but is not an error: an angle of more than a full turn in a
