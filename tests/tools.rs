@@ -457,7 +457,8 @@ fn plot_draws_one_labelled_line_per_wheel_and_panel() {
     ] {
         assert!(text.contains(label), "no {label}");
     }
-    // tab10 colours of the four wheels: a data line and a legend line in each of two panels.
+    // tab10 colours of the four wheels: at least a data line and a legend line in each of two
+    // panels (dashed lines are drawn dash by dash).
     for (name, colour) in [
         ("fl", "#1F77B4"),
         ("fr", "#FF7F0E"),
@@ -468,7 +469,7 @@ fn plot_draws_one_labelled_line_per_wheel_and_panel() {
             .split("<polyline")
             .filter(|p| p.split('>').next().unwrap().contains(colour))
             .count();
-        assert_eq!(coloured, 4, "{name}: {coloured} lines in {colour}");
+        assert!(coloured >= 4, "{name}: {coloured} lines in {colour}");
         assert_eq!(
             text.matches(&format!("\n{name}\n</text>")).count(),
             2,
@@ -489,4 +490,50 @@ fn plot_draws_one_labelled_line_per_wheel_and_panel() {
     );
     let two = ok(&["plot", &w], None);
     assert!(two.contains("wheel torque") && !two.contains("Path in the plane"));
+}
+
+#[test]
+fn plot_keeps_identical_curves_and_spikes_visible_and_draws_the_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let (path, svg) = (dir.path().join("w.csv"), dir.path().join("p.svg"));
+    // Identical curves (fl = rl), and one spike among 100 000 rows.
+    let mut csv = String::from("t,omega_fl,omega_rl,torque_fl,torque_rl,current_fl,current_rl\n");
+    for k in 0..100_000 {
+        let v = if k == 54_321 {
+            99.0
+        } else {
+            (k as f64 * 1e-4).sin()
+        };
+        csv += &format!("{},{v},{v},0,0,1,1\n", k as f64 * 1e-3);
+    }
+    fs::write(&path, csv).unwrap();
+    let dc = root().join("robots/omni4_dc.yaml");
+    let out = common::omnidrive(
+        dir.path(),
+        &[
+            "plot",
+            path.to_str().unwrap(),
+            "--robot",
+            dc.to_str().unwrap(),
+            "-o",
+            svg.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = fs::read_to_string(&svg).unwrap();
+    // The second wheel is dashed: its colour shows in many short pieces over the first.
+    let orange = text.matches("#FF7F0E").count();
+    assert!(orange > 20, "{orange} pieces of the dashed line");
+    // The spike is drawn: the speed axis reaches 99.
+    assert!(
+        text.contains("\n90.0\n"),
+        "the speed axis reaches the spike of 99"
+    );
+    // A panel for currents, and the battery-less current panel has no limit; no voltage panel.
+    assert!(text.contains("Motor currents") && !text.contains("Motor voltages"));
 }

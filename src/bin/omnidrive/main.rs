@@ -112,11 +112,22 @@ fn refuse_overwrite(
 }
 
 fn plot(config: &PlotConfig) -> Result<Exit> {
-    files::refuse_overwrite(config.input.path(), config.output.path())?;
+    files::refuse_overwrite(
+        config
+            .input
+            .path()
+            .into_iter()
+            .chain(config.robot.as_deref()),
+        config.output.path(),
+    )?;
+    let limits = match &config.robot {
+        Some(path) => omnidrive::tools::plot::PlotLimits::of(&load_robot(path)?),
+        None => omnidrive::tools::plot::PlotLimits::default(),
+    };
     let source = config.input.name();
     let input = reader(&config.input)?;
     with_output(&config.output, |out| {
-        let svg = omnidrive::tools::plot::plot(input, config.delimiter, &config.title)
+        let svg = omnidrive::tools::plot::plot(input, config.delimiter, &config.title, &limits)
             .with_context(|| source.clone())?;
         Ok(out.write_all(svg.as_bytes())?)
     })?;

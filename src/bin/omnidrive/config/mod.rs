@@ -93,6 +93,7 @@ pub struct RetimeConfig {
 /// A checked `plot` invocation.
 #[derive(Debug)]
 pub struct PlotConfig {
+    pub robot: Option<PathBuf>,
     pub input: Stream,
     pub output: Stream,
     pub title: String,
@@ -268,6 +269,7 @@ impl PlotArgs {
             Stream::Std => "omnidrive".into(),
         });
         Ok(PlotConfig {
+            robot: self.robot.clone(),
             delimiter: input.delimiter(None, b','),
             input,
             output: Stream::from_arg(self.output.as_ref()),
