@@ -337,7 +337,7 @@ impl Converter {
         emit: &mut dyn FnMut(&State, u64) -> Result<()>,
     ) -> Result<()> {
         let mut reader = CsvIn::new(input, self.options.delimiter)?;
-        let layout = Layout::from_header(reader.names())?;
+        let layout = Layout::from_header_of(reader.names(), self.options.delimiter)?;
         let path = self.options.path;
         if !two_threads {
             return read_states(&mut reader, &layout, path, &mut |states| {

@@ -228,3 +228,65 @@ fn convert_help_answers_the_first_questions() {
         "{diff}"
     );
 }
+
+#[test]
+fn messages_name_standard_output_on_a_full_disk_and_suggest_the_tab_delimiter() {
+    if let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") {
+        let out = common::command(
+            root(),
+            &[
+                "convert",
+                "--robot",
+                "robots/mecanum.yaml",
+                "trajectories/s_curve.csv",
+            ],
+        )
+        .stdout(full)
+        .output()
+        .unwrap();
+        assert_eq!(out.status.code(), Some(1));
+        let err = text(&out.stderr);
+        assert!(
+            err.starts_with("omnidrive: standard output: No space left"),
+            "{err}"
+        );
+        assert!(!err.contains("s_curve.csv"), "{err}");
+    }
+    let tsv = b"t\tx\ty\tphi\n0\t0\t0\t0\n1\t1\t0\t0\n2\t2\t0\t0\n";
+    let out = omnidrive(
+        root(),
+        &["convert", "--robot", "robots/mecanum.yaml"],
+        Some(tsv),
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("pass --delimiter tab"),
+        "{}",
+        text(&out.stderr)
+    );
+    let ok = omnidrive(
+        root(),
+        &[
+            "convert",
+            "--robot",
+            "robots/mecanum.yaml",
+            "--delimiter",
+            "tab",
+        ],
+        Some(tsv),
+    );
+    assert!(ok.status.success(), "{}", text(&ok.stderr));
+}
+
+#[test]
+fn the_readme_names_no_document_the_repository_lacks_and_installs_before_use() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    assert!(!readme.contains("omnidirectional-wheel-models"));
+    let install = readme
+        .find("cargo install --path .")
+        .expect("an install step");
+    let first_use = readme.find("omnidrive gen").expect("a first use");
+    assert!(install < first_use, "install before the first use");
+    let cargo = std::fs::read_to_string(root().join("Cargo.toml")).unwrap();
+    assert!(cargo.contains("rust-version = \"1.89\"") && readme.contains("Rust 1.89"));
+}

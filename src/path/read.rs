@@ -35,7 +35,7 @@ pub fn read_states<R: Read>(
 /// of its three forms.
 pub fn poses<R: Read>(input: R, delimiter: u8, path: PathOptions) -> Result<Vec<(f64, [f64; 3])>> {
     let mut reader = CsvIn::new(input, delimiter)?;
-    let layout = Layout::from_header(reader.names())?;
+    let layout = Layout::from_header_of(reader.names(), delimiter)?;
     let mut out = Vec::new();
     read_states(&mut reader, &layout, path, &mut |states| {
         out.extend(states.iter().map(|(s, _)| (s.t, s.pose)));

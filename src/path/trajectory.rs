@@ -61,6 +61,26 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// [`Layout::from_header`], and when a header of one column holds tabs or semicolons,
+    /// a hint at the `--delimiter` that would split it.
+    pub fn from_header_of(header: &[String], delimiter: u8) -> Result<Layout> {
+        Layout::from_header(header).map_err(|e| match (&e, header) {
+            (Error::Header { problem }, [only]) => {
+                let hint = [(b'\t', "tab"), (b';', ";")]
+                    .into_iter()
+                    .find(|(d, _)| *d != delimiter && only.contains(*d as char));
+                match hint {
+                    Some((_, name)) => Error::header(format!(
+                        "{problem}; the header is one column holding '{}': pass --delimiter {name}",
+                        if name == "tab" { "\\t" } else { ";" }
+                    )),
+                    None => e,
+                }
+            }
+            _ => e,
+        })
+    }
+
     /// Recognises the form from the names of a header row (as [`crate::io::CsvIn`] reads
     /// them: trimmed, no name twice). The pose form wins over the twist forms when a header
     /// holds more than one; extra columns are ignored.

@@ -31,14 +31,20 @@ pub fn with_output(
 ) -> Result<()> {
     match output {
         Stream::Std => {
-            let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+            let mut out = Named {
+                inner: BufWriter::with_capacity(1 << 16, io::stdout().lock()),
+                name: "standard output".into(),
+            };
             write(&mut out)?;
             out.flush()?;
         }
         Stream::File(path) => match target(path)? {
             Target::Replace(dest) => {
                 let mut temp = temp_beside(path, &dest)?;
-                write(temp.file())?;
+                write(&mut Named {
+                    inner: temp.file(),
+                    name: path.display().to_string(),
+                })?;
                 temp.persist(&dest)
                     .with_context(|| format!("{}: cannot replace", path.display()))?;
             }
@@ -47,12 +53,71 @@ pub fn with_output(
                     .append(true)
                     .open(path)
                     .map_err(|e| BadInput(format!("{}: cannot open: {e}", path.display())))?;
-                write(&mut file)?;
+                write(&mut Named {
+                    inner: &mut file,
+                    name: path.display().to_string(),
+                })?;
                 file.flush()?;
             }
         },
     }
     Ok(())
+}
+
+/// A failure to write the output, named as such: a full disk on standard output is reported
+/// as standard output's, not as the input file's.
+#[derive(Debug)]
+pub struct OutputFailed {
+    pub name: String,
+    pub source: io::Error,
+}
+
+impl std::fmt::Display for OutputFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.name, self.source)
+    }
+}
+
+impl std::error::Error for OutputFailed {}
+
+/// A writer whose errors say they happened on the output.
+struct Named<W> {
+    inner: W,
+    name: String,
+}
+
+impl<W: Write> Named<W> {
+    fn tag(&self, e: io::Error) -> io::Error {
+        io::Error::new(
+            e.kind(),
+            OutputFailed {
+                name: self.name.clone(),
+                source: e,
+            },
+        )
+    }
+}
+
+impl<W: Write> Write for Named<W> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.inner.write(buf).map_err(|e| self.tag(e))
+    }
+
+    fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
+        self.inner.write_all(buf).map_err(|e| self.tag(e))
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.inner.flush().map_err(|e| self.tag(e))
+    }
+}
+
+/// True when `err` is a failure to write the output (so it should not be named after the
+/// input being read).
+pub fn is_output_failure(err: &omnidrive::Error) -> bool {
+    err.io_error()
+        .and_then(|e| e.get_ref())
+        .is_some_and(|inner| inner.is::<OutputFailed>())
 }
 
 /// How an output file is written.

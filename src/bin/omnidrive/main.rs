@@ -271,7 +271,13 @@ fn convert_one(
         } else {
             converter.run_on_one_thread(input, out)
         };
-        let summary = summary.with_context(|| source.clone())?;
+        let summary = summary.map_err(|e| {
+            if files::is_output_failure(&e) {
+                anyhow::Error::from(e)
+            } else {
+                anyhow::Error::from(e).context(source.clone())
+            }
+        })?;
         progress.rows(summary.rows);
         if warn_degrees && summary.heading_looks_like_degrees() {
             let (lo, hi) = summary.heading_range;

@@ -102,36 +102,129 @@ fn plottable(raw: &[u8], line: u64, column: &str) -> Result<f64> {
     })
 }
 
-/// The indices kept of a series of `n` values: in every bucket of `bucket` rows the smallest
-/// and the largest value, in order, and the first and last rows.
-fn min_max(values: &[f64], bucket: usize) -> Vec<usize> {
-    let n = values.len();
-    if bucket <= 1 {
-        return (0..n).collect();
+/// Buckets kept per line at most before neighbours are merged (two points each).
+const BUCKETS: usize = MAX_POINTS / 2;
+
+/// Streaming min/max thinning of one line (M4 without knowing the length in advance): each
+/// bucket of `size` rows keeps its smallest and largest point; when there are 2·[`BUCKETS`]
+/// buckets, neighbours merge and the size doubles. Memory stays bounded at any length, and
+/// every extreme survives.
+#[derive(Debug, Clone)]
+struct MinMax {
+    size: usize,
+    filled: usize,
+    /// (smallest, largest) point of each full bucket, and of the open one last.
+    buckets: Vec<[(f64, f64); 2]>,
+    first: Option<(f64, f64)>,
+    last: Option<(f64, f64)>,
+}
+
+impl MinMax {
+    fn new() -> Self {
+        MinMax {
+            size: 1,
+            filled: 0,
+            buckets: Vec::new(),
+            first: None,
+            last: None,
+        }
     }
-    let mut kept = vec![0];
-    for start in (0..n).step_by(bucket) {
-        let end = (start + bucket).min(n);
-        let (mut lo, mut hi) = (start, start);
-        for k in start..end {
-            if values[k] < values[lo] {
-                lo = k;
+
+    fn push(&mut self, p: (f64, f64)) {
+        self.first.get_or_insert(p);
+        self.last = Some(p);
+        if self.filled == 0 {
+            self.buckets.push([p, p]);
+        } else {
+            let b = self.buckets.last_mut().expect("an open bucket");
+            if p.1 < b[0].1 {
+                b[0] = p;
             }
-            if values[k] > values[hi] {
-                hi = k;
+            if p.1 > b[1].1 {
+                b[1] = p;
             }
         }
-        let (a, b) = (lo.min(hi), lo.max(hi));
-        for k in [a, b] {
-            if *kept.last().unwrap() != k {
-                kept.push(k);
+        self.filled += 1;
+        if self.filled == self.size {
+            self.filled = 0;
+            if self.buckets.len() >= 2 * BUCKETS {
+                self.merge();
             }
         }
     }
-    if *kept.last().unwrap() != n - 1 {
-        kept.push(n - 1);
+
+    fn merge(&mut self) {
+        let merged = self
+            .buckets
+            .chunks(2)
+            .map(|pair| {
+                let mut b = pair[0];
+                for other in &pair[1..] {
+                    if other[0].1 < b[0].1 {
+                        b[0] = other[0];
+                    }
+                    if other[1].1 > b[1].1 {
+                        b[1] = other[1];
+                    }
+                }
+                b
+            })
+            .collect();
+        self.buckets = merged;
+        self.size *= 2;
     }
-    kept
+
+    /// The kept points in time order, the first and last rows included.
+    fn points(&self) -> Vec<(f64, f64)> {
+        let mut out: Vec<(f64, f64)> = self.first.into_iter().collect();
+        for [lo, hi] in &self.buckets {
+            let (a, b) = if lo.0 <= hi.0 { (lo, hi) } else { (hi, lo) };
+            for p in [a, b] {
+                if out.last() != Some(p) {
+                    out.push(*p);
+                }
+            }
+        }
+        if let Some(p) = self.last
+            && out.last() != Some(&p)
+        {
+            out.push(p);
+        }
+        out
+    }
+}
+
+/// Streaming thinning of the path: every `step`-th row, the step doubling (and every other
+/// kept row dropped) when [`MAX_POINTS`] rows are kept; the last row always.
+#[derive(Debug, Clone)]
+struct Every {
+    step: usize,
+    seen: usize,
+    rows: Vec<[f64; 3]>,
+    last: Option<[f64; 3]>,
+}
+
+impl Every {
+    fn push(&mut self, row: [f64; 3]) {
+        if self.seen.is_multiple_of(self.step) {
+            self.rows.push(row);
+            if self.rows.len() >= 2 * MAX_POINTS {
+                self.rows = self.rows.iter().step_by(2).copied().collect();
+                self.step *= 2;
+            }
+        }
+        self.seen += 1;
+        self.last = Some(row);
+    }
+
+    fn rows(mut self) -> Vec<[f64; 3]> {
+        if let Some(l) = self.last
+            && self.rows.last() != Some(&l)
+        {
+            self.rows.push(l);
+        }
+        self.rows
+    }
 }
 
 /// Reads a converted file.
@@ -162,38 +255,55 @@ pub fn read(input: impl Read, delimiter: u8) -> Result<Data> {
         .chain(xy.into_iter().flat_map(|(a, b)| [a, b]))
         .chain(phi)
         .collect();
-    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); wanted.len()];
+    let lines = wanted.len()
+        - 1
+        - if xy.is_some() {
+            2 + usize::from(phi.is_some())
+        } else {
+            0
+        };
+    let mut thin: Vec<MinMax> = vec![MinMax::new(); lines];
+    let mut path = Every {
+        step: 1,
+        seen: 0,
+        rows: Vec::new(),
+        last: None,
+    };
+    let (mut rows, mut t_range) = (0u64, (0.0, 0.0));
     let mut record = csv::ByteRecord::new();
+    let mut values = vec![0.0; wanted.len()];
     while let Some(line) = reader.next_record(&mut record)? {
-        for (col, &c) in columns.iter_mut().zip(&wanted) {
-            col.push(plottable(&record[c], line, &names[c])?);
+        for (v, &c) in values.iter_mut().zip(&wanted) {
+            *v = plottable(&record[c], line, &names[c])?;
+        }
+        let t = values[0];
+        t_range = if rows == 0 { (t, t) } else { (t_range.0, t) };
+        rows += 1;
+        for (m, &v) in thin.iter_mut().zip(&values[1..]) {
+            m.push((t, v));
+        }
+        if xy.is_some() {
+            let k = 1 + lines;
+            path.push([values[k], values[k + 1], phi.map_or(0.0, |_| values[k + 2])]);
         }
     }
-    let rows = columns[0].len();
     if rows < 2 {
         return Err(Error::TooShort {
-            samples: rows as u64,
+            samples: rows,
             needed: 2,
             reason: "a plot draws lines between rows",
         });
     }
-    let t = &columns[0];
-    let bucket = rows.div_ceil(MAX_POINTS / 2);
-    let mut next = 1;
+    let mut next = 0;
     let mut panels = Vec::new();
     for (group, &(prefix, title, axis)) in groups.iter().zip(&GROUPS) {
         let mut series = Vec::new();
         for (_, name) in group {
-            let v = &columns[next];
-            next += 1;
-            let points = min_max(v, bucket)
-                .into_iter()
-                .map(|k| (t[k], v[k]))
-                .collect();
             series.push(Series {
                 name: name.clone(),
-                points,
+                points: thin[next].points(),
             });
+            next += 1;
         }
         if !series.is_empty() {
             panels.push(Panel {
@@ -204,21 +314,16 @@ pub fn read(input: impl Read, delimiter: u8) -> Result<Data> {
             });
         }
     }
-    let stride = rows.div_ceil(MAX_POINTS);
-    let thin = |c: &Vec<f64>| {
-        let mut v: Vec<f64> = c.iter().step_by(stride).copied().collect();
-        if !(rows - 1).is_multiple_of(stride) {
-            v.push(c[rows - 1]);
+    let path = xy.map(|_| {
+        let rows = path.rows();
+        PathData {
+            x: rows.iter().map(|r| r[0]).collect(),
+            y: rows.iter().map(|r| r[1]).collect(),
+            phi: phi.map(|_| rows.iter().map(|r| r[2]).collect()),
         }
-        v
-    };
-    let path = xy.map(|_| PathData {
-        x: thin(&columns[next]),
-        y: thin(&columns[next + 1]),
-        phi: phi.map(|_| thin(&columns[next + 2])),
     });
     Ok(Data {
-        t: (t[0], t[rows - 1]),
+        t: t_range,
         panels,
         path,
     })
@@ -229,14 +334,20 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_spike_survives_thinning() {
-        let mut v = vec![0.0; 100_000];
-        v[54_321] = 7.0;
-        v[12_345] = -3.0;
-        let kept = min_max(&v, 50);
-        assert!(kept.contains(&54_321) && kept.contains(&12_345));
-        assert!(kept.len() <= 2 * 2000 + 2);
-        assert!(kept.windows(2).all(|w| w[0] < w[1]));
-        assert_eq!((kept[0], *kept.last().unwrap()), (0, 99_999));
+    fn a_spike_survives_streaming_thinning_in_bounded_memory() {
+        let mut m = MinMax::new();
+        for k in 0..1_000_000u64 {
+            let v = match k {
+                543_210 => 7.0,
+                123_456 => -3.0,
+                _ => (k as f64 * 1e-5).sin(),
+            };
+            m.push((k as f64, v));
+        }
+        let p = m.points();
+        assert!(p.len() <= 2 * 2 * BUCKETS + 2, "{} points", p.len());
+        assert!(p.contains(&(543_210.0, 7.0)) && p.contains(&(123_456.0, -3.0)));
+        assert!(p.windows(2).all(|w| w[0].0 < w[1].0), "in time order");
+        assert_eq!((p[0].0, p[p.len() - 1].0), (0.0, 999_999.0));
     }
 }
