@@ -82,4 +82,65 @@ mod tests {
         let x = first_violation(&piece([-1.0, 0.8, -0.12])).unwrap();
         assert!((x - 0.2).abs() < 1e-15, "{x}");
     }
+
+    /// The least x with p(x) > 0 by scanning 200 001 points of [lo, hi): an independent,
+    /// slow answer to compare with.
+    fn scanned(p: &Piece) -> Option<f64> {
+        let [a, b, c] = p.c;
+        let n = 200_000;
+        (0..n)
+            .map(|k| p.lo + (p.hi - p.lo) * k as f64 / n as f64)
+            .find(|&x| a * x * x + b * x + c > 1e-12)
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn first_violation_agrees_with_a_scan(
+            a in -5.0..5.0f64,
+            b in -5.0..5.0f64,
+            c in -2.0..1.0f64,
+            lo in 0.0..0.6f64,
+            width in 0.1..0.4f64,
+        ) {
+            let p = Piece { lo, hi: lo + width, c: [a, b, c] };
+            let got = first_violation(&p);
+            let want = scanned(&p);
+            match (got, want) {
+                (None, None) => {}
+                (Some(g), Some(w)) => proptest::prop_assert!(
+                    (g - w).abs() <= 2e-5 * width + 1e-9,
+                    "{p:?}: {g} vs scan {w}"
+                ),
+                // A root within a scan step of hi, or a tangency the scan cannot see.
+                (Some(g), None) => proptest::prop_assert!(
+                    p.hi - g <= 2e-5 * width || (a * g * g + b * g + c).abs() < 1e-9,
+                    "{p:?}: {g}, scan none"
+                ),
+                (None, Some(w)) => proptest::prop_assert!(
+                    p.hi - w <= 2e-5 * width,
+                    "{p:?}: none, scan {w}"
+                ),
+            }
+        }
+    }
+
+    #[test]
+    fn edges_of_first_violation() {
+        let at = |lo: f64, hi: f64, c: [f64; 3]| first_violation(&Piece { lo, hi, c });
+        // Zero at lo and rising: broken right there; zero and falling: not.
+        assert_eq!(at(0.5, 1.0, [0.0, 1.0, -0.5]), Some(0.5));
+        assert_eq!(at(0.5, 1.0, [0.0, -1.0, 0.5]), None);
+        // Zero with zero slope at lo, opening upwards: broken there; downwards: not.
+        assert_eq!(at(0.5, 1.0, [1.0, -1.0, 0.25]), Some(0.5));
+        assert_eq!(at(0.5, 1.0, [-1.0, 1.0, -0.25]), None);
+        // A double root inside (tangency from below) is not a crossing.
+        assert_eq!(at(0.0, 1.0, [-1.0, 1.0, -0.25]), None);
+        // Roots on both sides of b = 0, and negative b: the first crossing upwards.
+        let x = at(0.2, 1.0, [1.0, -0.2, -0.35]).unwrap();
+        assert!((x - 0.7).abs() < 1e-12, "{x}");
+        let x = at(0.0, 1.0, [-2.0, 2.2, -0.48]).unwrap();
+        assert!((x - 0.3).abs() < 1e-12, "{x}");
+        // A crossing exactly at hi belongs to the next piece.
+        assert_eq!(at(0.0, 0.5, [0.0, 2.0, -1.0]), None);
+    }
 }
