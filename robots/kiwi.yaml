@@ -1,5 +1,5 @@
 # Three-wheel "kiwi" omni base, wheels 120° apart, rolling tangentially.
-# Omni dialect (document sections 1–2): alpha = ∠(body y, rolling direction),
+# Omni dialect: alpha = ∠(body y, rolling direction),
 # theta = ∠(body y, R_i), both counter-clockwise. Wheel at theta = -90° sits on the +x axis.
 name: kiwi
 model: omni

@@ -1,5 +1,5 @@
-# Four-wheel mecanum cart, rollers in the usual "X" seen from above.
-# Roller dialect (document sections 3–4): alpha = ∠(body x, R_i) to the contact point,
+# Four-wheel mecanum cart, top rollers in the usual "X" seen from above (the floor rollers,
+# which delta describes, form an O). Roller dialect: alpha = ∠(body x, R_i) to the contact point,
 # delta = ∠(wheel tangent, roller axis). Half wheelbase 0.20 m, half track 0.17 m.
 name: mecanum
 model: roller
