@@ -285,8 +285,7 @@ pub struct PlotArgs {
     /// Title above the panels (default: the input's file name).
     #[arg(long)]
     pub title: Option<String>,
-    /// The robot the file was converted for: its limits are drawn (max_speed, max_torque,
-    /// battery voltage, current limit).
+    /// The robot the file was converted for: its limits are drawn.
     #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
     pub robot: Option<PathBuf>,
 }

@@ -62,6 +62,21 @@ fn plot_error<E: std::fmt::Debug>(e: E) -> Error {
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 
+/// The legend box, upper right, on every panel alike.
+fn legend<'a, X, Y>(chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<X, Y>>) -> Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .draw()
+        .map_err(plot_error)
+}
+
 /// Draws the converted file from `input` as an SVG document, with `limits` drawn.
 pub fn plot(input: impl Read, delimiter: u8, title: &str, limits: &PlotLimits) -> Result<String> {
     let data = read_checked(input, delimiter)?;
@@ -166,14 +181,7 @@ fn time_panel(
             )))
             .map_err(plot_error)?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .draw()
-        .map_err(plot_error)?;
-    Ok(())
+    legend(&mut chart)
 }
 
 fn path_panel(area: &Area<'_>, path: &PathData) -> Result<()> {
@@ -230,12 +238,5 @@ fn path_panel(area: &Area<'_>, path: &PathData) -> Result<()> {
         .map_err(plot_error)?
         .label("start (filled), end (ring)")
         .legend(move |(x, y)| Circle::new((x + 10, y), 5, green.filled()));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .draw()
-        .map_err(plot_error)?;
-    Ok(())
+    legend(&mut chart)
 }
