@@ -119,7 +119,10 @@ pub fn omnidrive(
         .expect("the binary starts");
     let mut pipe = child.stdin.take().expect("a stdin pipe");
     if let Some(bytes) = stdin {
-        pipe.write_all(bytes).expect("stdin accepts the input");
+        // A binary that refuses its arguments exits without reading: a closed pipe then.
+        if let Err(e) = pipe.write_all(bytes) {
+            assert_eq!(e.kind(), std::io::ErrorKind::BrokenPipe, "stdin: {e}");
+        }
     }
     drop(pipe);
     child.wait_with_output().expect("the binary finishes")
