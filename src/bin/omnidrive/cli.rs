@@ -48,8 +48,8 @@ pub enum Command {
     /// Give a path the fastest timing that keeps every limit of the robot, rest to rest.
     ///
     /// Keeps the geometry (the poses; a twist file is integrated first) and ignores the input's
-    /// timing. Writes t,x,y,phi at the input's poses with new times, or every 1/HZ s with
-    /// --rate. The result passes `omnidrive check` with the same robot. A summary (new and
+    /// timing. Writes t,x,y,phi (phi in radians, whatever --heading-unit the input had) at
+    /// the input's poses with new times, or every 1/HZ s with --rate. The result passes `omnidrive check` with the same robot. A summary (new and
     /// input duration, the uniform slowdown's duration, the limits that bind) goes to standard
     /// error. Exit status 2 when the robot gives no limits or no timing can keep them.
     #[command(after_long_help = RETIME_EXAMPLES)]
