@@ -146,3 +146,37 @@ proptest! {
         convert_cleanly(&robot, text.as_bytes(), options);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// Mutated paths through `retime` (robots with limits, with and without motors): a timing
+    /// or a clean error; a timing has finite numbers, strictly increasing times from 0, and
+    /// passes the limit check.
+    #[test]
+    fn mutated_paths_retime_or_fail_cleanly(
+        which in 0..4usize,
+        robot in prop_oneof![Just(1usize), Just(4)],
+        rate in prop_oneof![Just(None), Just(Some(20.0)), Just(Some(100.0))],
+        mutations in prop::collection::vec(mutation(), 0..4),
+    ) {
+        let text = mutations.iter().fold(paths()[which].clone(), |t, m| apply(&t, m));
+        let yaml = if robot == 4 { include_str!("../robots/omni4_dc.yaml") } else { ROBOTS[robot] };
+        let robot = Robot::from_yaml(yaml).unwrap();
+        let options = omnidrive::tools::retime::RetimeOptions { rate, ..Default::default() };
+        let mut out = Vec::new();
+        if omnidrive::tools::retime::retime(&robot, text.as_bytes(), &mut out, options).is_ok() {
+            let csv = String::from_utf8(out).expect("UTF-8");
+            let mut last = -1.0;
+            for line in csv.lines().skip(1) {
+                let v: Vec<f64> = line.split(',').map(|f| f.parse().expect("numbers")).collect();
+                prop_assert!(v.iter().all(|x| x.is_finite()), "{line}");
+                prop_assert!(v[0] > last, "t not increasing at {line}");
+                last = v[0];
+            }
+            let c = Converter::new(&robot, Options::default()).unwrap();
+            let report = omnidrive::tools::limits::check_limits(&robot, &c, csv.as_bytes()).unwrap();
+            prop_assert!(report.within_limits, "retime output breaks a limit");
+        }
+    }
+}
