@@ -631,7 +631,7 @@ fn smooth_csv(coef: &[[f64; 4]; 3], n: usize, duration: f64, k: f64) -> String {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(ProptestConfig { cases: 24, max_global_rejects: 100_000, ..ProptestConfig::default() })]
 
     /// On random robots with motors, friction and an offset centre of mass, and random paths:
     /// the path run k·(1 + 1e-4) slower keeps every limit, k·(1 − 1e-3) breaks one, and the
@@ -680,8 +680,14 @@ proptest! {
         let (header, fast) = emit(&smooth_csv(&coef, 200, 2.0, 1.0));
         let (_, slow) = emit(&smooth_csv(&coef, 200, 2.0, k));
         for (j, name) in header.iter().enumerate().filter(|(_, n)| n.starts_with("traction_")) {
+            // Column-scaled: a wheel's traction is a small difference of large shares when
+            // the force it carries is not its own, so its rounding is relative to the column.
+            let scale = fast.iter().map(|r| r[j].abs()).fold(1.0, f64::max);
             for (a, b) in fast.iter().zip(&slow) {
-                prop_assert!((a[j] / (k * k) - b[j]).abs() <= 1e-9 * (1.0 + a[j].abs()), "{name}");
+                prop_assert!(
+                    (a[j] / (k * k) - b[j]).abs() <= 1e-8 * scale,
+                    "{name}: k {k}, fast {} slow {} t {}", a[j], b[j], a[0]
+                );
             }
         }
         // Without center_of_mass and com_height every wheel carries M·g/N.

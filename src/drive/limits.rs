@@ -81,6 +81,22 @@ pub struct WheelState {
 }
 
 impl WheelState {
+    /// The state run k times slower (k = ∞: at rest, the static parts alone).
+    fn slowed(&self, k: f64) -> WheelState {
+        let (x, u) = if k.is_infinite() {
+            (0.0, 0.0)
+        } else {
+            (1.0 / k, 1.0 / (k * k))
+        };
+        WheelState {
+            omega: self.omega * x,
+            dynamic_torque: self.dynamic_torque * u,
+            traction: self.traction * u,
+            dynamic_load: self.dynamic_load * u,
+            ..*self
+        }
+    }
+
     /// T_i at k = 1.
     pub fn torque(&self) -> f64 {
         self.dynamic_torque + self.static_torque
@@ -227,6 +243,13 @@ impl WheelLimits {
     /// every k′ ≥ k; infinite when no k helps (the limit is broken at rest).
     pub fn slowdown(&self, limit: Limit, s: &WheelState) -> f64 {
         if !self.has(limit) {
+            return 1.0;
+        }
+        // Speed is linear in x = 1/k, torque, traction and load affine in x²: such a limit
+        // holds for every slower run when it holds at rest (x → 0) and as the path is (x = 1).
+        let holds = |k: f64| self.ratio(limit, &s.slowed(k)).is_none_or(|r| r <= 1.0);
+        if limit != Limit::Voltage && limit != Limit::Current && holds(1.0) && holds(f64::INFINITY)
+        {
             return 1.0;
         }
         let x = self
