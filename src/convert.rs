@@ -59,6 +59,23 @@ pub struct Emit {
     pub loads: bool,
 }
 
+impl Offsets {
+    /// Where each group starts for `n` wheels, the groups `emit` asks for, with or without
+    /// torques.
+    fn new(n: usize, emit: Emit, torques: bool) -> Offsets {
+        let omega = 1 + if emit.state { STATE_COLUMNS.len() } else { 0 };
+        let torque = omega + n;
+        let electrical = torque + if torques { n } else { 0 };
+        let loads = electrical + if emit.electrical { 2 * n } else { 0 };
+        Offsets {
+            omega,
+            torque,
+            electrical,
+            loads,
+        }
+    }
+}
+
 /// A robot prepared for converting paths: J₀ and the torque map built once.
 pub struct Converter {
     kinematics: Kinematics,
@@ -66,6 +83,8 @@ pub struct Converter {
     /// Each wheel's motor, when `electrical` is emitted.
     motors: Vec<crate::model::Motor>,
     options: Options,
+    /// Where each column group starts in a row.
+    offsets: Offsets,
     columns: Vec<String>,
 }
 
@@ -165,6 +184,7 @@ impl Converter {
             group("traction");
         }
         Ok(Converter {
+            offsets: Offsets::new(kinematics.len(), emit, dynamics.is_some()),
             kinematics,
             dynamics,
             motors,
@@ -178,29 +198,6 @@ impl Converter {
         (&self.kinematics, self.dynamics.as_ref())
     }
 
-    fn offsets(&self) -> Offsets {
-        let n = self.kinematics.len();
-        let omega = 1 + if self.options.emit.state {
-            STATE_COLUMNS.len()
-        } else {
-            0
-        };
-        let torque = omega + n;
-        let electrical = torque + if self.dynamics.is_some() { n } else { 0 };
-        let loads = electrical
-            + if self.options.emit.electrical {
-                2 * n
-            } else {
-                0
-            };
-        Offsets {
-            omega,
-            torque,
-            electrical,
-            loads,
-        }
-    }
-
     /// The output header.
     pub fn columns(&self) -> &[String] {
         &self.columns
@@ -209,7 +206,11 @@ impl Converter {
     /// The wheel commands for one state: ω into `omega`, T into `torque` (left untouched for a
     /// robot without mass).
     pub fn commands(&self, s: &State, omega: &mut [f64], torque: &mut [f64]) {
-        let sin_cos = s.pose[2].sin_cos();
+        self.commands_at(s.pose[2].sin_cos(), s, omega, torque);
+    }
+
+    /// [`Converter::commands`] with (sin φ, cos φ) already computed.
+    fn commands_at(&self, sin_cos: (f64, f64), s: &State, omega: &mut [f64], torque: &mut [f64]) {
         self.kinematics.wheel_speeds_at(sin_cos, s.vel, omega);
         if let Some(d) = &self.dynamics {
             d.torques_at(&self.kinematics, sin_cos, s, omega, torque);
@@ -279,7 +280,7 @@ impl Converter {
         mut visit: impl FnMut(&State, &[f64], &[f64]) -> Result<()>,
     ) -> Result<u64> {
         let mut values = vec![0.0; self.columns.len()];
-        let (first, n) = (self.offsets().omega, self.kinematics.len());
+        let (first, n) = (self.offsets.omega, self.kinematics.len());
         let mut rows = 0;
         self.for_each_state(input, true, &mut |s, line| {
             self.row(s, line, &mut values)?;
@@ -298,11 +299,12 @@ impl Converter {
             values[4..7].copy_from_slice(&s.vel);
             values[7..10].copy_from_slice(&s.acc);
         }
-        let at = self.offsets();
+        let at = self.offsets;
         let n = self.kinematics.len();
         let (omega, rest) = values[at.omega..].split_at_mut(n);
         let (torque, rest) = rest.split_at_mut(at.electrical - at.torque);
-        self.commands(s, omega, torque);
+        let sin_cos = s.pose[2].sin_cos();
+        self.commands_at(sin_cos, s, omega, torque);
         if let Some(d) = &self.dynamics {
             if self.options.emit.electrical {
                 let (currents, volts) = rest.split_at_mut(n);
@@ -314,7 +316,7 @@ impl Converter {
             }
             if self.options.emit.loads {
                 let (load, traction) = values[at.loads..].split_at_mut(n);
-                d.loads_at(s.pose[2].sin_cos(), s, load, traction);
+                d.loads_at(sin_cos, s, load, traction);
             }
         }
         match values.iter().position(|v| !v.is_finite()) {

@@ -23,8 +23,8 @@ pub struct Dynamics {
     force_rows: Vec<[f64; 3]>,
     /// Radii r_i.
     radii: Vec<f64>,
-    /// 1/cos δ_i: the force along the roller axis per unit rim force.
-    axis_scale: Vec<f64>,
+    /// 1/(r_i·cos δ_i): the force along the roller axis per unit wheel torque.
+    traction_scale: Vec<f64>,
     /// Rolling-resistance force M·g·η/(N·r_i) at the top of each wheel (equation 2.14).
     resistance: Vec<f64>,
     /// J_w,i.
@@ -36,14 +36,14 @@ pub struct Dynamics {
     standstill: f64,
     /// c in the body frame, m.
     com: [f64; 2],
-    /// h, m.
-    height: f64,
     /// The normal loads follow the centre of mass (SPEC 9) rather than M·g/N each.
     load_model: bool,
     /// Rows of P⁺ (see [`crate::model::Body::load_map`]).
     load_map: Vec<[f64; 3]>,
-    /// M·g, N.
-    weight: f64,
+    /// Each wheel's share of the weight, N: M·g/N, or P⁺'s first column · M·g.
+    static_load: Vec<f64>,
+    /// h·M, kg·m: the inertial moment's lever per unit acceleration of the centre of mass.
+    height_mass: f64,
     /// η, m.
     eta: f64,
 }
@@ -93,10 +93,23 @@ impl Dynamics {
         let radii: Vec<f64> = robot.wheels.iter().map(|w| w.radius).collect();
         let force_rows = robot.matrices(convention).torque.clone();
         let weight = body.mass * body.gravity * body.rolling_resistance;
+        let static_load = (0..n)
+            .map(|i| {
+                if body.load_model {
+                    body.load_map[i][0] * (body.mass * body.gravity)
+                } else {
+                    body.mass * body.gravity / n as f64
+                }
+            })
+            .collect();
         Some(Dynamics {
             force_rows,
             resistance: radii.iter().map(|r| weight / (n as f64 * r)).collect(),
-            axis_scale: robot.wheels.iter().map(|w| 1.0 / w.roller.cos()).collect(),
+            traction_scale: robot
+                .wheels
+                .iter()
+                .map(|w| 1.0 / (w.radius * w.roller.cos()))
+                .collect(),
             radii,
             wheel_inertia: robot.wheels.iter().map(|w| w.inertia).collect(),
             mass: body.mass,
@@ -104,10 +117,10 @@ impl Dynamics {
             convention,
             standstill,
             com: body.center_of_mass,
-            height: body.com_height,
             load_model: body.load_model,
             load_map: body.load_map.clone(),
-            weight: body.mass * body.gravity,
+            static_load,
+            height_mass: body.com_height * body.mass,
             eta: body.rolling_resistance,
         })
     }
@@ -118,7 +131,7 @@ impl Dynamics {
     }
 
     /// s_i: sign ω_i for a rolling wheel, 0 at standstill; +1 always as printed.
-    fn sign(&self, i: usize, omega: f64) -> f64 {
+    pub fn sign(&self, i: usize, omega: f64) -> f64 {
         match self.convention {
             Convention::AsPrinted => 1.0,
             Convention::Corrected if !self.rolls(i, omega) => 0.0,
@@ -199,9 +212,7 @@ impl Dynamics {
         out: &mut [PathTerms],
     ) {
         let sc = pose[2].sin_cos();
-        let n = out.len();
-        let mut speed = vec![0.0; n];
-        kinematics.wheel_speeds_at(sc, q1, &mut speed);
+        let [u, v] = to_body(sc, [q1[0], q1[1]]);
         let at = |vel, acc| State {
             t: 0.0,
             pose,
@@ -216,7 +227,7 @@ impl Dynamics {
             let torque = |w: &Wrench, d: &[f64; 3]| dot(&self.force_rows[i], &w.force) + spin(d);
             let ([n0, na], [_, nu]) = (self.load(i, &wa), self.load(i, &wu));
             *p = PathTerms {
-                speed: speed[i],
+                speed: dot(&kinematics.rows()[i], &[u, v, q1[2]]),
                 torque: [torque(&wa, &da), torque(&wu, &du)],
                 traction: [self.traction(i, &wa), self.traction(i, &wu)],
                 load: [n0, na, nu],
@@ -232,11 +243,6 @@ impl Dynamics {
         } else {
             [self.radii[i] * (sign * self.resistance[i]), 0.0, 0.0]
         }
-    }
-
-    /// v_ε, m/s, and the radius of wheel `i`: it rolls while |r_i·ω_i| ≥ v_ε.
-    pub fn standstill(&self, i: usize) -> (f64, f64) {
-        (self.standstill, self.radii[i])
     }
 
     /// The wrench about the body origin (SPEC 9): F = M·a_c, M_t = J_r·φ̈ + M·(c × a_c), in
@@ -262,20 +268,19 @@ impl Dynamics {
     #[inline]
     fn load(&self, i: usize, w: &Wrench) -> [f64; 2] {
         if !self.load_model {
-            return [self.weight / self.radii.len() as f64, 0.0];
+            return [self.static_load[i], 0.0];
         }
         let row = &self.load_map[i];
-        let h = self.height * self.mass;
         [
-            row[0] * self.weight,
-            -h * (row[1] * w.acc_com[0] + row[2] * w.acc_com[1]),
+            self.static_load[i],
+            -self.height_mass * (row[1] * w.acc_com[0] + row[2] * w.acc_com[1]),
         ]
     }
 
     /// g_i = f_i / cos δ_i with f_i = T_inertial,i / r_i.
     #[inline]
     fn traction(&self, i: usize, w: &Wrench) -> f64 {
-        dot(&self.force_rows[i], &w.force) / self.radii[i] * self.axis_scale[i]
+        dot(&self.force_rows[i], &w.force) * self.traction_scale[i]
     }
 }
 

@@ -34,9 +34,7 @@ pub fn friction_sign(torque: f64, omega: f64, rolling: bool) -> f64 {
 #[inline]
 pub fn current(motor: &Motor, torque: f64, omega: f64, rolling: bool) -> f64 {
     motor_torque(motor, torque, omega) / motor.kt
-        + friction_sign(torque, omega, rolling)
-            * f64::from(motor.count)
-            * motor.datasheet.free_current
+        + friction_sign(torque, omega, rolling) * motor.total_free_current()
 }
 
 /// Voltage across the motors (V) at wheel speed `omega` drawing `current`.

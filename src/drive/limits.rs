@@ -14,7 +14,7 @@ use smallvec::{SmallVec, smallvec};
 use super::quadratic::{Piece, Pieces, first_violation};
 
 use super::dynamics::{Dynamics, Split};
-use super::electrics::{friction_sign, motor_torque};
+use super::electrics::{current, friction_sign, motor_torque, voltage};
 use super::kinematics::Kinematics;
 use crate::model::{Motor, Robot};
 use crate::path::State;
@@ -190,14 +190,11 @@ impl WheelLimits {
         }
     }
 
-    /// Current (A) and voltage (V) of the motor at scale x.
-    fn electrics(&self, s: &WheelState, x: f64) -> Option<(f64, f64)> {
+    /// Current (A) and voltage (V) of the motor in state `s`.
+    fn electrics(&self, s: &WheelState) -> Option<(f64, f64)> {
         let (m, _) = self.motor.as_ref()?;
-        let (omega, torque) = (s.omega * x, s.dynamic_torque * x * x + s.static_torque);
-        let sign = friction_sign(s.torque(), s.omega, s.rolling);
-        let amps = motor_torque(m, torque, omega) / m.kt
-            + sign * f64::from(m.count) * m.datasheet.free_current;
-        Some((amps, super::electrics::voltage(m, omega, amps)))
+        let amps = current(m, s.torque(), s.omega, s.rolling);
+        Some((amps, voltage(m, s.omega, amps)))
     }
 
     /// A force of a rounding error's size (below 1e-9 of M·g/N) is zero: a centre of mass
@@ -220,10 +217,10 @@ impl WheelLimits {
         Some(match limit {
             Limit::Speed => s.omega.abs() / self.max_speed?,
             Limit::Torque => s.torque().abs() / self.max_torque?,
-            Limit::Voltage => self.electrics(s, 1.0)?.1.abs() / self.motor.as_ref()?.1,
+            Limit::Voltage => self.electrics(s)?.1.abs() / self.motor.as_ref()?.1,
             Limit::Current => {
                 let (m, _) = self.motor.as_ref()?;
-                self.electrics(s, 1.0)?.0.abs() / m.total_current_limit()?
+                self.electrics(s)?.0.abs() / m.total_current_limit()?
             }
             Limit::Traction => {
                 let grip = self.friction? * self.clean(s.load());
@@ -318,9 +315,7 @@ impl WheelLimits {
                 let Some((m, battery)) = &self.motor else {
                     return Pieces::new();
                 };
-                let free = friction_sign(s.torque(), s.omega, s.rolling)
-                    * f64::from(m.count)
-                    * m.datasheet.free_current;
+                let free = friction_sign(s.torque(), s.omega, s.rolling) * m.total_free_current();
                 // Pieces of constant gearbox direction: T(x) = D·x² + S changes sign at most once.
                 let (d, st) = (s.dynamic_torque, s.static_torque);
                 let mut cuts: SmallVec<[f64; 3]> = smallvec![0.0, 1.0];

@@ -194,6 +194,11 @@ impl Motor {
         })
     }
 
+    /// The free current of all n motors together, n·I_free, A.
+    pub fn total_free_current(&self) -> f64 {
+        f64::from(self.count) * self.datasheet.free_current
+    }
+
     /// The current limit of all n motors together, A.
     pub fn total_current_limit(&self) -> Option<f64> {
         self.current_limit.map(|c| c * f64::from(self.count))

@@ -325,18 +325,23 @@ impl WheelSpec {
         if let Some([x, y]) = self.position {
             parts.push(format!("position [{}, {}] m", num(x), num(y)));
         }
-        for (key, v) in [
-            ("alpha", self.alpha),
-            ("theta", self.theta),
-            ("delta", self.delta),
-            ("direction", self.direction),
-            ("roller", self.roller),
-        ] {
+        for (key, v) in self.angles() {
             if let Some(v) = v {
                 parts.push(format!("{key} {}", angle(v)));
             }
         }
         parts.join(", ")
+    }
+
+    /// The wheel's angle keys, in the file's unit, with their names.
+    pub(crate) fn angles(&self) -> [(&'static str, Option<f64>); 5] {
+        [
+            ("alpha", self.alpha),
+            ("theta", self.theta),
+            ("delta", self.delta),
+            ("direction", self.direction),
+            ("roller", self.roller),
+        ]
     }
 
     /// The dialect keys that are present, with their names.

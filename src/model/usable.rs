@@ -89,13 +89,7 @@ pub(crate) fn warnings(specs: &[WheelSpec], unit: AngleUnit, robot: &Robot) -> V
     let mut out = Vec::new();
     if unit == AngleUnit::Rad {
         for (i, (ws, w)) in specs.iter().zip(&robot.wheels).enumerate() {
-            for (key, v) in [
-                ("alpha", ws.alpha),
-                ("theta", ws.theta),
-                ("delta", ws.delta),
-                ("direction", ws.direction),
-                ("roller", ws.roller),
-            ] {
+            for (key, v) in ws.angles() {
                 if let Some(v) = v.filter(|v| v.abs() > std::f64::consts::TAU) {
                     out.push(format!(
                         "{}: {} rad is more than a full turn; degrees need `angle_unit: deg`",

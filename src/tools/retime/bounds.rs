@@ -59,8 +59,8 @@ impl<'a> Bounds<'a> {
                 return None;
             }
             let Some(d) = self.dynamics else { continue };
-            let (v_eps, radius) = d.standstill(i);
-            let rolling = (radius * omega).abs() >= v_eps;
+            let rolling = d.rolls(i, omega);
+            let torque = self.torque_bounds(l, omega, rolling, keep)?;
             // Below v_ε `check` drops the rolling resistance (SPEC 2); a wheel the path turns
             // must keep its limits both ways there, so that creeping under v_ε is no way
             // around rolling resistance, and braking to rest cannot lean on it.
@@ -70,10 +70,11 @@ impl<'a> Bounds<'a> {
                 _ => &[0.0],
             };
             for &sign in signs {
-                range = intersect(
-                    range,
-                    self.torque_interval(i, l, p, u, omega, rolling, sign, keep)?,
-                )?;
+                // T(a) = alpha·a + beta.
+                let r = d.rolling_terms(i, sign, p.load);
+                let alpha = p.torque[0] + r[1];
+                let beta = (p.torque[1] + r[2]) * u + r[0];
+                range = intersect(range, linear_range(alpha, beta, torque)?)?;
             }
             let [n0, na, nu] = p.load;
             // N(a) = na·a + (n0 + nu·u); g(a) = ga·a + gu·u.
@@ -95,25 +96,15 @@ impl<'a> Bounds<'a> {
 }
 
 impl Bounds<'_> {
-    /// The a that keep wheel `i`'s torque, current and voltage limits with rolling-resistance
-    /// sign `sign`.
-    #[allow(clippy::too_many_arguments)]
-    fn torque_interval(
+    /// The wheel torques that keep a wheel's torque, current and voltage limits at wheel
+    /// speed `omega` (they do not depend on the path acceleration).
+    fn torque_bounds(
         &self,
-        i: usize,
         l: &WheelLimits,
-        p: &PathTerms,
-        u: f64,
         omega: f64,
         rolling: bool,
-        sign: f64,
         keep: f64,
     ) -> Option<Interval> {
-        let d = self.dynamics?;
-        let rolling_terms = d.rolling_terms(i, sign, p.load);
-        // T(a) = alpha·a + beta.
-        let alpha = p.torque[0] + rolling_terms[1];
-        let beta = (p.torque[1] + rolling_terms[2]) * u + rolling_terms[0];
         let mut torque = (f64::NEG_INFINITY, f64::INFINITY);
         if let Some(m) = l.max_torque {
             torque = (-keep * m, keep * m);
@@ -125,7 +116,7 @@ impl Bounds<'_> {
             if let Some(c) = motor.total_current_limit() {
                 // Tightening takes from the headroom above the free current, never below it
                 // (a limit just above the free current would otherwise close altogether).
-                let free = f64::from(motor.count) * motor.datasheet.free_current;
+                let free = motor.total_free_current();
                 let aim = self.keep * c;
                 let tight = keep / self.keep;
                 let c = if aim > free {
@@ -138,7 +129,7 @@ impl Bounds<'_> {
             let t = torque_range(motor, omega, rolling, amps)?;
             torque = (torque.0.max(t.0), torque.1.min(t.1));
         }
-        linear_range(alpha, beta, torque)
+        (torque.0 <= torque.1).then_some(torque)
     }
 
     /// The wheel states at one point for (ṡ², s̈) = (u, a), as `check` would judge them.
@@ -154,10 +145,8 @@ impl Bounds<'_> {
                         ..WheelState::default()
                     };
                 };
-                let (v_eps, radius) = d.standstill(i);
-                let rolling = (radius * omega).abs() >= v_eps;
-                let sign = if rolling { omega.signum() } else { 0.0 };
-                let r = d.rolling_terms(i, sign, p.load);
+                let rolling = d.rolls(i, omega);
+                let r = d.rolling_terms(i, d.sign(i, omega), p.load);
                 WheelState {
                     omega,
                     rolling,
@@ -214,7 +203,7 @@ fn torque_range(m: &Motor, omega: f64, rolling: bool, (lo, hi): Interval) -> Opt
     if lo > hi {
         return None;
     }
-    let free = f64::from(m.count) * m.datasheet.free_current;
+    let free = m.total_free_current();
     let offset = |t: f64| friction_sign(t, omega, rolling) * free;
     let slope = |t: f64| motor_torque(m, t, omega) / t / m.kt;
     let (kp, kn) = (slope(1.0), slope(-1.0));

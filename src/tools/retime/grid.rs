@@ -118,15 +118,7 @@ impl Grid {
                 let h = coarse.s[j + 1] - coarse.s[j];
                 let (da, db) = (coarse.q1[j], coarse.q1[j + 1]);
                 for m in 1..split {
-                    let x = m as f64 / split as f64;
-                    let (h00, h10) = (
-                        (1.0 + 2.0 * x) * (1.0 - x) * (1.0 - x),
-                        x * (1.0 - x) * (1.0 - x),
-                    );
-                    let (h01, h11) = (x * x * (3.0 - 2.0 * x), x * x * (x - 1.0));
-                    kept.push(std::array::from_fn(|c| {
-                        h00 * a[c] + h10 * h * da[c] + h01 * b[c] + h11 * h * db[c]
-                    }));
+                    kept.push(hermite((a, da), (b, db), h, m as f64 / split as f64));
                     input.push(input[coarse.points[j]]);
                     shown.push(false);
                     points.push(kept.len() - 1);
@@ -142,6 +134,22 @@ impl Grid {
             segments,
         })
     }
+}
+
+/// The cubic Hermite pose at fraction `x` of an interval of length `h` in s between the
+/// poses `a` and `b` with derivatives `da`, `db` = q'(s) there.
+pub fn hermite(
+    (a, da): ([f64; 3], [f64; 3]),
+    (b, db): ([f64; 3], [f64; 3]),
+    h: f64,
+    x: f64,
+) -> [f64; 3] {
+    let (h00, h10) = (
+        (1.0 + 2.0 * x) * (1.0 - x) * (1.0 - x),
+        x * (1.0 - x) * (1.0 - x),
+    );
+    let (h01, h11) = (x * x * (3.0 - 2.0 * x), x * x * (x - 1.0));
+    std::array::from_fn(|c| h00 * a[c] + h10 * h * da[c] + h01 * b[c] + h11 * h * db[c])
 }
 
 /// The segment of `points` (indices into `poses`, at least 3).

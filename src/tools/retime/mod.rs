@@ -141,7 +141,7 @@ pub fn retime<R: Read, W: Write>(
             |seg: usize, k: usize, u: f64| bounds.interval(&terms[seg][k], u, tighten[seg][k]);
         let timed = Timed::solve(&grid, &caps, &interval, previous.as_ref())
         .map_err(|(seg, k)| {
-            let i = grid.input[grid.segments[seg].points[k].min(grid.input.len() - 1)];
+            let i = grid.input[grid.segments[seg].points[k]];
             let at = format!("the path's sample {} (t = {} in the input)", i + 1, samples[i].0);
             Error::Retime {
                 problem: if repairs == 0 {
@@ -158,7 +158,7 @@ pub fn retime<R: Read, W: Write>(
             }
         })?;
         if let Some((seg, k)) = timed.unbounded() {
-            let i = grid.input[grid.segments[seg].points[k].min(grid.input.len() - 1)];
+            let i = grid.input[grid.segments[seg].points[k]];
             return Err(Error::Retime {
                 problem: format!(
                     "nothing bounds the speed near the path's sample {} (t = {} in the input): \

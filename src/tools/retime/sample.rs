@@ -2,7 +2,7 @@
 //! gives, at the path's own points or resampled at a fixed rate.
 
 use super::bounds::Interval;
-use super::grid::Grid;
+use super::grid::{Grid, hermite};
 use super::passes::{self, Profile};
 
 /// Every segment's profile and point times.
@@ -123,19 +123,12 @@ impl Timed {
         let h = s[k + 1] - s[k];
         let tau = (t - self.times[seg][k]).max(0.0);
         let along = (p.u[k].sqrt() * tau + 0.5 * p.a[k] * tau * tau).clamp(0.0, h);
-        let x = along / h;
-        let (h00, h10) = (
-            (1.0 + 2.0 * x) * (1.0 - x) * (1.0 - x),
-            x * (1.0 - x) * (1.0 - x),
+        let q = hermite(
+            (grid.poses[segment.points[k]], segment.q1[k]),
+            (grid.poses[segment.points[k + 1]], segment.q1[k + 1]),
+            h,
+            along / h,
         );
-        let (h01, h11) = (x * x * (3.0 - 2.0 * x), x * x * (x - 1.0));
-        let (a, b) = (
-            grid.poses[segment.points[k]],
-            grid.poses[segment.points[k + 1]],
-        );
-        let (da, db) = (segment.q1[k], segment.q1[k + 1]);
-        let q: [f64; 3] =
-            std::array::from_fn(|c| h00 * a[c] + h10 * h * da[c] + h01 * b[c] + h11 * h * db[c]);
         [t, q[0], q[1], q[2]]
     }
 

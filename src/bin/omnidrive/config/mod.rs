@@ -119,6 +119,14 @@ pub struct DiffConfig {
     pub delimiter: u8,
 }
 
+/// The factor taking `unit` to radians.
+fn heading_scale(unit: HeadingUnit) -> f64 {
+    match unit {
+        HeadingUnit::Rad => 1.0,
+        HeadingUnit::Deg => 1f64.to_radians(),
+    }
+}
+
 /// Parses `--start X,Y,PHI`, PHI in `unit`, into metres and radians.
 pub fn parse_start(text: Option<&str>, unit: HeadingUnit) -> Result<[f64; 3]> {
     let Some(text) = text else {
@@ -162,10 +170,7 @@ impl PathArgs {
     /// The conversion options these arguments describe.
     pub(super) fn options(&self) -> Result<Options> {
         let stencil = Stencil::new(self.window, self.order).map_err(Usage::from_library)?;
-        let heading_scale = match self.heading_unit {
-            HeadingUnit::Rad => 1.0,
-            HeadingUnit::Deg => 1f64.to_radians(),
-        };
+        let heading_scale = heading_scale(self.heading_unit);
         Ok(Options {
             path: PathOptions {
                 stencil,
@@ -233,10 +238,7 @@ impl RetimeArgs {
         }
         let input = Stream::from_arg(self.input.as_ref());
         let output = Stream::from_arg(self.output.as_ref());
-        let heading_scale = match self.heading_unit {
-            HeadingUnit::Rad => 1.0,
-            HeadingUnit::Deg => 1f64.to_radians(),
-        };
+        let heading_scale = heading_scale(self.heading_unit);
         let options = omnidrive::tools::retime::RetimeOptions {
             margin: self.margin,
             rate: self.rate,

@@ -114,8 +114,7 @@ impl fmt::Display for RobotReport<'_> {
                     writeln!(f, "{:<width$}  (no motor)", w.name)?;
                     continue;
                 };
-                let n = f64::from(m.count);
-                let free = n * m.datasheet.free_current;
+                let free = m.total_free_current();
                 // Free speed: V_b = ω_m/k_v + R·n·I_free; stall: I = V_b/R at rest.
                 let free_speed = m.kv * (vb - m.resistance * free) / m.gear_ratio;
                 let stall = m.kt * (vb / m.resistance - free) * m.gear_ratio * m.efficiency;
