@@ -6,14 +6,10 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use common::root;
+use common::{root, text};
 
 fn omnidrive(dir: &Path, args: &[&str]) -> Output {
     common::omnidrive(dir, args, None)
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
 }
 
 /// A folder with copies of every shipped trajectory.

@@ -12,23 +12,7 @@ use std::time::{Duration, Instant};
 
 use common::root;
 
-const PATH: &str =
-    "t,x,y,phi\n0,0,0,0\n0.1,0.01,0,0.02\n0.2,0.04,0.001,0.05\n0.3,0.09,0.003,0.09\n";
-
-fn kiwi() -> String {
-    root().join("robots/kiwi.yaml").display().to_string()
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-/// A folder holding `path.csv`.
-fn folder() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    fs::write(dir.path().join("path.csv"), PATH).unwrap();
-    dir
-}
+use common::{SHORT_PATH, folder_with_path, kiwi_file, text};
 
 fn run(dir: &Path, args: &[&str]) -> Output {
     common::omnidrive(dir, args, None)
@@ -68,12 +52,12 @@ fn mkfifo(path: &Path) {
 
 #[test]
 fn output_onto_the_trajectory_is_refused_by_file_not_spelling() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     fs::write(d.join("wheels.csv"), "t,omega_1\n0,1\n").unwrap();
     std::os::unix::fs::symlink("path.csv", d.join("link.csv")).unwrap();
     fs::hard_link(d.join("path.csv"), d.join("hard.csv")).unwrap();
-    let robot = kiwi();
+    let robot = kiwi_file();
     for (input, output) in [
         ("path.csv", "./path.csv"),
         ("path.csv", "path.csv"),
@@ -100,7 +84,7 @@ fn output_onto_the_trajectory_is_refused_by_file_not_spelling() {
     assert_refused(&out, &["./wheels.csv", "same file"]);
     let out = run(d, &["plot", "wheels.csv", "-o", "wheels.csv"]);
     assert_refused(&out, &["wheels.csv", "same file"]);
-    assert_eq!(fs::read_to_string(d.join("path.csv")).unwrap(), PATH);
+    assert_eq!(fs::read_to_string(d.join("path.csv")).unwrap(), SHORT_PATH);
     assert_eq!(
         fs::read_to_string(d.join("wheels.csv")).unwrap(),
         "t,omega_1\n0,1\n"
@@ -110,16 +94,16 @@ fn output_onto_the_trajectory_is_refused_by_file_not_spelling() {
 
 #[test]
 fn out_dir_that_would_replace_an_input_is_refused_before_any_work() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     fs::create_dir(d.join("out")).unwrap();
-    fs::write(d.join("out/a.csv"), PATH).unwrap();
+    fs::write(d.join("out/a.csv"), SHORT_PATH).unwrap();
     let out = run(
         d,
         &[
             "convert",
             "--robot",
-            &kiwi(),
+            &kiwi_file(),
             "path.csv",
             "out/a.csv",
             "--out-dir",
@@ -127,7 +111,7 @@ fn out_dir_that_would_replace_an_input_is_refused_before_any_work() {
         ],
     );
     assert_refused(&out, &["out/a.csv", "same file"]);
-    assert_eq!(fs::read_to_string(d.join("out/a.csv")).unwrap(), PATH);
+    assert_eq!(fs::read_to_string(d.join("out/a.csv")).unwrap(), SHORT_PATH);
     assert!(
         !d.join("out/path.csv").exists(),
         "no work before the refusal"
@@ -136,9 +120,9 @@ fn out_dir_that_would_replace_an_input_is_refused_before_any_work() {
 
 #[test]
 fn fifo_output_is_written_straight_through() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
-    let expected = run(d, &["convert", "--robot", &kiwi(), "path.csv"]).stdout;
+    let expected = run(d, &["convert", "--robot", &kiwi_file(), "path.csv"]).stdout;
     let fifo = d.join("out.fifo");
     mkfifo(&fifo);
     let reader = {
@@ -147,7 +131,14 @@ fn fifo_output_is_written_straight_through() {
     };
     let out = run(
         d,
-        &["convert", "--robot", &kiwi(), "path.csv", "-o", "out.fifo"],
+        &[
+            "convert",
+            "--robot",
+            &kiwi_file(),
+            "path.csv",
+            "-o",
+            "out.fifo",
+        ],
     );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     assert_eq!(reader.join().unwrap(), expected);
@@ -159,11 +150,18 @@ fn fifo_output_is_written_straight_through() {
 #[test]
 fn devices_are_never_renamed_over() {
     use std::os::unix::fs::FileTypeExt;
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     let out = run(
         d,
-        &["convert", "--robot", &kiwi(), "path.csv", "-o", "/dev/null"],
+        &[
+            "convert",
+            "--robot",
+            &kiwi_file(),
+            "path.csv",
+            "-o",
+            "/dev/null",
+        ],
     );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     assert!(
@@ -172,13 +170,13 @@ fn devices_are_never_renamed_over() {
             .file_type()
             .is_char_device()
     );
-    let expected = run(d, &["convert", "--robot", &kiwi(), "path.csv"]).stdout;
+    let expected = run(d, &["convert", "--robot", &kiwi_file(), "path.csv"]).stdout;
     let out = run(
         d,
         &[
             "convert",
             "--robot",
-            &kiwi(),
+            &kiwi_file(),
             "path.csv",
             "-o",
             "/dev/stdout",
@@ -196,7 +194,7 @@ fn devices_are_never_renamed_over() {
 
 #[test]
 fn output_folder_or_missing_folder_fails_before_the_conversion_starts() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     fs::create_dir(d.join("sub")).unwrap();
     for (output, needle) in [
@@ -204,7 +202,7 @@ fn output_folder_or_missing_folder_fails_before_the_conversion_starts() {
         ("no/such/out.csv", "cannot write in folder no/such"),
     ] {
         // Standard input stays open: the command must fail without waiting for it.
-        let mut child = common::command(d, &["convert", "--robot", &kiwi(), "-o", output])
+        let mut child = common::command(d, &["convert", "--robot", &kiwi_file(), "-o", output])
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -220,9 +218,9 @@ fn output_folder_or_missing_folder_fails_before_the_conversion_starts() {
 
 #[test]
 fn folder_as_trajectory_is_bad_input() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
-    let out = run(d, &["convert", "--robot", &kiwi(), "."]);
+    let out = run(d, &["convert", "--robot", &kiwi_file(), "."]);
     assert_refused(&out, &[".: is a folder"]);
     let out = run(d, &["diff", ".", "path.csv"]);
     assert_refused(&out, &["is a folder"]);
@@ -232,10 +230,10 @@ fn folder_as_trajectory_is_bad_input() {
 
 #[test]
 fn too_many_open_files_for_the_temp_file_is_a_system_failure() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     let bin = env!("CARGO_BIN_EXE_omnidrive");
-    let robot = kiwi();
+    let robot = kiwi_file();
     let mut seen = false;
     for limit in 3..24 {
         let out = Command::new("bash")
@@ -320,14 +318,14 @@ fn status_after(signal: &str) -> i32 {
 
 #[test]
 fn signals_remove_the_temp_file_and_keep_the_previous_output() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
-    let robot = kiwi();
+    let robot = kiwi_file();
     let wheels = "t,omega_front,omega_rear_left,omega_rear_right\n0,0,0,0\n";
     let cases: [(&[&str], &[u8]); 4] = [
         (
             &["convert", "--robot", &robot, "-o", "out.csv"],
-            PATH.as_bytes(),
+            SHORT_PATH.as_bytes(),
         ),
         (
             &["odometry", "--robot", &robot, "-o", "out.csv"],
@@ -362,12 +360,12 @@ fn signals_remove_the_temp_file_and_keep_the_previous_output() {
 
 #[test]
 fn a_signal_during_a_batch_removes_every_temp_file() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     fs::create_dir(d.join("out")).unwrap();
     fs::write(d.join("out/slow.csv"), "precious\n").unwrap();
     mkfifo(&d.join("slow.csv"));
-    let robot = kiwi();
+    let robot = kiwi_file();
     let args = [
         "convert",
         "--robot",
@@ -387,7 +385,7 @@ fn a_signal_during_a_batch_removes_every_temp_file() {
         .write(true)
         .open(d.join("slow.csv"))
         .unwrap();
-    fifo.write_all(PATH.as_bytes()).unwrap();
+    fifo.write_all(SHORT_PATH.as_bytes()).unwrap();
     wait_for_temp(&d.join("out"));
     let status = Command::new("kill")
         .args(["-s", "TERM", &child.id().to_string()])

@@ -10,22 +10,7 @@ use std::time::{Duration, Instant};
 
 use common::root;
 
-const PATH: &str =
-    "t,x,y,phi\n0,0,0,0\n0.1,0.01,0,0.02\n0.2,0.04,0.001,0.05\n0.3,0.09,0.003,0.09\n";
-
-fn kiwi() -> String {
-    root().join("robots/kiwi.yaml").display().to_string()
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-fn folder() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    fs::write(dir.path().join("path.csv"), PATH).unwrap();
-    dir
-}
+use common::{SHORT_PATH, folder_with_path, kiwi_file, text};
 
 /// Runs `args` in `dir` (standard input empty), failing if it takes longer than `limit`.
 fn run_within(dir: &Path, args: &[&str], limit: Duration) -> (Output, Duration) {
@@ -119,7 +104,7 @@ fn completions_into_a_full_disk_or_a_closed_pipe_do_not_panic() {
 
 #[test]
 fn error_messages_on_a_full_stderr_keep_their_status() {
-    let dir = folder();
+    let dir = folder_with_path();
     for (args, status) in [
         (vec!["convert", "--robot", "missing.yaml", "path.csv"], 2),
         (vec!["diff", "path.csv", "missing.csv"], 2),
@@ -138,14 +123,14 @@ fn error_messages_on_a_full_stderr_keep_their_status() {
 
 #[test]
 fn windows_larger_than_the_file_are_too_short_not_an_abort() {
-    let dir = folder();
+    let dir = folder_with_path();
     for window in ["1000000001", "18446744073709551615"] {
         let out = run(
             dir.path(),
             &[
                 "convert",
                 "--robot",
-                &kiwi(),
+                &kiwi_file(),
                 "path.csv",
                 "--window",
                 window,
@@ -157,13 +142,13 @@ fn windows_larger_than_the_file_are_too_short_not_an_abort() {
 
 #[test]
 fn a_failed_thread_spawn_falls_back_to_one_thread() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     fs::copy(root().join("trajectories/s_curve.csv"), d.join("a.csv")).unwrap();
-    let expected = run(d, &["convert", "--robot", &kiwi(), "a.csv"]).stdout;
+    let expected = run(d, &["convert", "--robot", &kiwi_file(), "a.csv"]).stdout;
     // No thread can get a stack this large: every spawn fails.
     let huge_stack = (1u64 << 50).to_string();
-    let out = common::command(d, &["convert", "--robot", &kiwi(), "a.csv"])
+    let out = common::command(d, &["convert", "--robot", &kiwi_file(), "a.csv"])
         .env("RUST_MIN_STACK", &huge_stack)
         .output()
         .unwrap();
@@ -174,7 +159,7 @@ fn a_failed_thread_spawn_falls_back_to_one_thread() {
         &[
             "convert",
             "--robot",
-            &kiwi(),
+            &kiwi_file(),
             "a.csv",
             "path.csv",
             "--out-dir",
@@ -218,17 +203,17 @@ fn plot_of_extreme_values_is_an_error_not_a_panic_or_a_hang() {
 
 #[test]
 fn csv_lines_longer_than_a_mebibyte_are_an_error_naming_the_line() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     let (out, _) = run_within(
         d,
-        &["convert", "--robot", &kiwi(), "/dev/zero"],
+        &["convert", "--robot", &kiwi_file(), "/dev/zero"],
         Duration::from_secs(30),
     );
     assert_bad_input(&out, &["/dev/zero: line 1", "longer than 1 MiB"]);
-    let long = format!("{PATH}{}\n", "1".repeat(2 << 20));
+    let long = format!("{SHORT_PATH}{}\n", "1".repeat(2 << 20));
     fs::write(d.join("long.csv"), long).unwrap();
-    let out = run(d, &["convert", "--robot", &kiwi(), "long.csv"]);
+    let out = run(d, &["convert", "--robot", &kiwi_file(), "long.csv"]);
     assert_bad_input(&out, &["long.csv: line 6", "longer than 1 MiB"]);
     let out = run(d, &["diff", "long.csv", "path.csv"]);
     assert_bad_input(&out, &["line 6", "longer than 1 MiB"]);
@@ -236,7 +221,7 @@ fn csv_lines_longer_than_a_mebibyte_are_an_error_naming_the_line() {
 
 #[test]
 fn robot_file_reading_is_capped() {
-    let dir = folder();
+    let dir = folder_with_path();
     let (out, _) = run_within(
         dir.path(),
         &["check", "--robot", "/dev/zero"],
@@ -247,7 +232,7 @@ fn robot_file_reading_is_capped() {
 
 #[test]
 fn deeply_nested_yaml_is_refused_in_well_under_a_second() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     let flow = format!(
         "model: omni\nwheels: {}{}\n",
@@ -284,7 +269,7 @@ fn gen_refuses_sizes_whose_output_overflows() {
 
 #[test]
 fn max_torque_or_wheel_inertia_without_mass_is_refused() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     for key in ["max_torque", "inertia"] {
         fs::write(d.join("r.yaml"), kiwi_at("0.19", &format!(", {key}: 0.1"))).unwrap();
@@ -295,7 +280,7 @@ fn max_torque_or_wheel_inertia_without_mass_is_refused() {
 
 #[test]
 fn huge_distance_is_blamed_on_distance_not_radius() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     fs::write(d.join("r.yaml"), kiwi_at("1e308", "")).unwrap();
     let out = run(d, &["check", "--robot", "r.yaml"]);
@@ -309,7 +294,7 @@ fn huge_distance_is_blamed_on_distance_not_radius() {
 
 #[test]
 fn far_apart_wheels_are_not_called_collinear() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     for distance in ["1.4e154", "1e200", "1e250"] {
         fs::write(d.join("r.yaml"), kiwi_at(distance, "")).unwrap();
@@ -325,7 +310,7 @@ fn far_apart_wheels_are_not_called_collinear() {
 
 #[test]
 fn mass_beyond_f64_is_out_of_range_not_a_string() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     let robot = fs::read_to_string(root().join("robots/kiwi.yaml")).unwrap();
     fs::write(d.join("r.yaml"), robot.replace("mass: 8.5", "mass: 1e400")).unwrap();
@@ -340,13 +325,13 @@ fn mass_beyond_f64_is_out_of_range_not_a_string() {
 
 #[test]
 fn order_too_high_names_the_order_not_a_time_step() {
-    let dir = folder();
+    let dir = folder_with_path();
     let out = run(
         dir.path(),
         &[
             "convert",
             "--robot",
-            &kiwi(),
+            &kiwi_file(),
             "path.csv",
             "--window",
             "201",
@@ -364,14 +349,14 @@ fn order_too_high_names_the_order_not_a_time_step() {
 
 #[test]
 fn cr_only_files_report_the_physical_line() {
-    let dir = folder();
+    let dir = folder_with_path();
     let d = dir.path();
     fs::write(
         d.join("cr.csv"),
         "t,x,y,phi\r0,0,0,0\r\r0.1,0,0,0\r0.2,zz,0,0\r",
     )
     .unwrap();
-    let out = run(d, &["convert", "--robot", &kiwi(), "cr.csv"]);
+    let out = run(d, &["convert", "--robot", &kiwi_file(), "cr.csv"]);
     assert_bad_input(&out, &["cr.csv: line 5, column 'x'"]);
 }
 

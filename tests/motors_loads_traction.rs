@@ -159,49 +159,13 @@ fn slowdown_matches_the_brute_force_reference() {
     }
 }
 
-/// Retimes a pose CSV by k (t → k·t).
-fn retimed(path: &str, k: f64) -> String {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap();
-    let t = header.split(',').position(|c| c.trim() == "t").unwrap();
-    let mut out = format!("{header}\n");
-    for line in lines {
-        let cells: Vec<String> = line
-            .split(',')
-            .enumerate()
-            .map(|(j, c)| {
-                if j == t {
-                    format!("{:?}", c.trim().parse::<f64>().unwrap() * k)
-                } else {
-                    c.to_string()
-                }
-            })
-            .collect();
-        out += &cells.join(",");
-        out.push('\n');
-    }
-    out
-}
-
 #[test]
 fn the_path_run_by_the_slowdown_keeps_the_motor_curve_and_slower_is_too_fast() {
     // The shipped X-drive with DC motors on the figure eight of the README (issue: 2.41).
     let dir = tempfile::tempdir().unwrap();
     let eight = dir.path().join("eight.csv");
+    write_eight(&eight);
     let eight = eight.to_str().unwrap();
-    run_ok(&[
-        "gen",
-        "lemniscate",
-        "--radius",
-        "1.5",
-        "--duration",
-        "8",
-        "--heading",
-        "tangent",
-        "-o",
-        eight,
-    ]);
     let robot = "robots/omni4_dc.yaml";
     let out = omnidrive(root(), &["check", "--robot", robot, eight, "--json"], None);
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -209,7 +173,8 @@ fn the_path_run_by_the_slowdown_keeps_the_motor_curve_and_slower_is_too_fast() {
     assert!((k - 2.4133).abs() < 1e-4, "slowdown {k}");
     for (factor, code) in [(1.0 + 1e-9, 0), (1.5, 0), (0.999, 3)] {
         let file = dir.path().join(format!("slow_{factor}.csv"));
-        std::fs::write(&file, retimed(eight, k * factor)).unwrap();
+        let path = std::fs::read_to_string(eight).unwrap();
+        std::fs::write(&file, retimed(&path, k * factor)).unwrap();
         let out = omnidrive(
             root(),
             &["check", "--robot", robot, file.to_str().unwrap()],

@@ -3,11 +3,7 @@
 
 mod common;
 
-use common::{omnidrive, root};
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use common::{omnidrive, root, text};
 
 #[test]
 fn diff_reads_standard_input_and_quiet_sets_only_the_status() {

@@ -336,21 +336,7 @@ fn retime_pipes_into_convert_and_check_and_resamples_at_a_rate() {
         );
         out
     };
-    ok(
-        &[
-            "gen",
-            "lemniscate",
-            "--radius",
-            "1.5",
-            "--duration",
-            "8",
-            "--heading",
-            "tangent",
-            "-o",
-            eight,
-        ],
-        None,
-    );
+    write_eight(std::path::Path::new(eight));
     for robot in ["robots/omni4.yaml", "robots/omni4_dc.yaml"] {
         for rate in [None, Some("100")] {
             let mut args = vec!["retime", "--robot", robot, eight];

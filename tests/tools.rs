@@ -7,7 +7,7 @@ use std::fs;
 use std::path::Path;
 use std::process::Output;
 
-use common::{parse_csv, root};
+use common::{parse_csv, retimed, root};
 
 fn run(args: &[&str], stdin: Option<&[u8]>) -> Output {
     common::omnidrive(root(), args, stdin)
@@ -211,15 +211,6 @@ fn limited_robot(dir: &Path, max_speed: f64, max_torque: f64) -> String {
 }
 
 /// t → k·t in a pose file.
-fn retimed(path: &str, k: f64) -> String {
-    let (h, rows) = parse_csv(path);
-    let mut text = h.join(",") + "\n";
-    for r in rows {
-        text += &format!("{:?},{:?},{:?},{:?}\n", r[0] * k, r[1], r[2], r[3]);
-    }
-    text
-}
-
 /// The largest ratio of a peak to its limit over all wheels.
 fn worst_ratio(robot: &str, path: &str, max_speed: f64, max_torque: f64) -> f64 {
     let out = ok(&["convert", "--robot", robot, "-"], Some(path.as_bytes()));

@@ -127,3 +127,56 @@ pub fn omnidrive(
     drop(pipe);
     child.wait_with_output().expect("the binary finishes")
 }
+
+/// Standard output or error as text.
+pub fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// A short valid pose path.
+pub const SHORT_PATH: &str =
+    "t,x,y,phi\n0,0,0,0\n0.1,0.01,0,0.02\n0.2,0.04,0.001,0.05\n0.3,0.09,0.003,0.09\n";
+
+/// The shipped kiwi robot's file, as an absolute path.
+pub fn kiwi_file() -> String {
+    root().join("robots/kiwi.yaml").display().to_string()
+}
+
+/// A temporary folder holding `path.csv` ([`SHORT_PATH`]).
+pub fn folder_with_path() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("path.csv"), SHORT_PATH).unwrap();
+    dir
+}
+
+/// The README's figure eight (`gen lemniscate --radius 1.5 --duration 8 --heading tangent`),
+/// written to `path`.
+pub fn write_eight(path: &std::path::Path) {
+    let out = omnidrive(
+        root(),
+        &[
+            "gen",
+            "lemniscate",
+            "--radius",
+            "1.5",
+            "--duration",
+            "8",
+            "--heading",
+            "tangent",
+            "-o",
+            path.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+}
+
+/// A `t,x,y,phi` CSV text with every time scaled by `k` (the same path run k times slower).
+pub fn retimed(path: &str, k: f64) -> String {
+    let (h, rows) = parse_csv(path);
+    let mut text = h.join(",") + "\n";
+    for r in rows {
+        text += &format!("{:?},{:?},{:?},{:?}\n", r[0] * k, r[1], r[2], r[3]);
+    }
+    text
+}
