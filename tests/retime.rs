@@ -562,3 +562,59 @@ fn check_ignores_loads_and_traction_of_rounding_size() {
         .collect();
     assert_eq!(check_in(dir.path(), "tri.yaml", &line), Some(0));
 }
+
+#[test]
+fn rolling_resistance_slows_the_start_and_helps_the_stop_of_a_line() {
+    // |T_i| = |tq_i·a + s_i·ρ| ≤ T with s_i = sign ω_i and ρ = M·g·η/N on every wheel: the
+    // wheels accelerate against ρ and brake with it, so the trapezoid's two ramps differ.
+    let (max_speed, max_torque, mass, eta) = (20.0, 0.3, 10.0, 0.002);
+    let (yaml, wheels) = kiwi(
+        &format!(", max_speed: {max_speed}, max_torque: {max_torque}"),
+        mass,
+    );
+    let yaml = yaml.replace(
+        "inertia: 0.2\n",
+        &format!("inertia: 0.2\nrolling_resistance: {eta}\n"),
+    );
+    let robot = Robot::from_yaml(&yaml).unwrap();
+    let (speed, torque) = line_terms(&wheels, mass, [1.0, 0.0]);
+    let rho = mass * 9.80665 * eta / 3.0;
+    let v = max_speed / speed.iter().map(|s| s.abs()).fold(0.0, f64::max);
+    // The largest |a| of each sign that keeps every rolling wheel's torque.
+    let ramp = |dir: f64| {
+        speed
+            .iter()
+            .zip(&torque)
+            .filter(|(w, _)| w.abs() > 1e-9)
+            .map(|(w, tq)| {
+                let s = w.signum() * rho;
+                // |tq·a·dir + s| ≤ T for a ≥ 0.
+                let k = tq * dir;
+                if k == 0.0 {
+                    f64::INFINITY
+                } else {
+                    (max_torque - s * k.signum()) / k.abs()
+                }
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (accelerate, brake) = (ramp(1.0), ramp(-1.0));
+    assert!(
+        brake > 1.2 * accelerate,
+        "rolling resistance matters here: {accelerate} vs {brake}"
+    );
+    let length = 3.0;
+    let want = length / v + v / (2.0 * accelerate) + v / (2.0 * brake);
+    let poses: Vec<[f64; 3]> = (0..=3000)
+        .map(|k| [k as f64 * length / 3000.0, 0.0, 0.0])
+        .collect();
+    let (summary, text) = run(&robot, &path_csv(&poses), 0.0);
+    // Within 0.5 %: next to each rest pose check sees the wheels at rest, without the
+    // rolling resistance that helps the braking elsewhere (measured +0.28 %).
+    assert!(
+        (summary.duration - want).abs() <= 5e-3 * want,
+        "{} s vs the asymmetric trapezoid's {want} s",
+        summary.duration
+    );
+    assert!(passes_check(&robot, &text));
+}

@@ -31,7 +31,9 @@ impl<'a> Bounds<'a> {
         Bounds {
             limits,
             dynamics,
-            keep: 1.0 - margin,
+            // A part in 10⁹ below the aim: `check` differentiates the written samples, and at
+            // `--margin 0` its rounding would otherwise break limits the profile just meets.
+            keep: (1.0 - margin) * (1.0 - 1e-9),
             min_load: margin * fair,
         }
     }

@@ -38,21 +38,30 @@ pub fn profile(
     previous: Option<&[f64]>,
 ) -> Result<Profile, usize> {
     let m = ds.len();
+    // At a rest point `check` reads the acceleration off the two intervals next to it (its
+    // three-point stencil), with the robot at rest there (no rolling resistance to lean on):
+    // those intervals keep the limits of the rest point too.
+    let start = interval(0, 0.0).ok_or(0usize)?;
+    let end = interval(m, 0.0).ok_or(m)?;
+    let interval = |k: usize, u: f64| -> Option<Interval> {
+        let mut r = interval(k, u)?;
+        for (near, rest) in [(k < 2, start), (k + 2 >= m, end)] {
+            if near {
+                r = (r.0.max(rest.0), r.1.min(rest.1));
+            }
+        }
+        (r.0 <= r.1).then_some(r)
+    };
     // Backward: c_k, the largest u at k that can still reach [0, c_{k+1}].
     let mut c = vec![0.0; m + 1];
-    if interval(m, 0.0).is_none() {
-        return Err(m);
-    }
     for k in (0..m).rev() {
         let (d, next) = (ds[k], c[k + 1]);
-        // The last interval brakes to rest: its acceleration −u/(2Δs) must also be one the
-        // robot can hold at the final point, at rest (where rolling resistance no longer helps).
-        let at_rest = if k + 1 == m { interval(m, 0.0) } else { None };
         let ok = |u: f64| {
             interval(k, u).is_some_and(|(lo, hi)| {
-                if let Some((rlo, rhi)) = at_rest {
+                if k + 1 == m {
+                    // The last interval brakes exactly to rest.
                     let a = -u / (2.0 * d);
-                    return lo.max(rlo) <= a && a <= hi.min(rhi);
+                    return lo <= a && a <= hi;
                 }
                 u + 2.0 * d * lo <= next && u + 2.0 * d * hi >= 0.0
             })
