@@ -6,6 +6,7 @@ mod common;
 
 use common::*;
 use nalgebra::{DMatrix, Vector3};
+use omnidrive::drive::limits::Limit;
 use omnidrive::tools::limits::check_limits;
 use omnidrive::tools::retime::{RetimeOptions, RetimeSummary, retime};
 use omnidrive::{Converter, Options, Robot};
@@ -617,4 +618,18 @@ fn rolling_resistance_slows_the_start_and_helps_the_stop_of_a_line() {
         summary.duration
     );
     assert!(passes_check(&robot, &text));
+    // The cruise is speed-bound, the ramps torque-bound: the summary says so.
+    let share = |limit| {
+        summary
+            .binding
+            .iter()
+            .find(|(l, _)| *l == limit)
+            .map(|b| b.1)
+    };
+    let (speed, torque) = (share(Limit::Speed).unwrap(), share(Limit::Torque).unwrap());
+    assert!(
+        speed > 0.4 && torque > 0.2 && speed + torque > 0.95,
+        "{:?}",
+        summary.binding
+    );
 }
