@@ -7,7 +7,7 @@ use std::sync::mpsc;
 use crate::drive::electrics::{current, voltage};
 use crate::drive::{Dynamics, Kinematics, STANDSTILL};
 use crate::error::{Error, Result};
-use crate::io::{CsvIn, RowWriter};
+use crate::io::{Columns, CsvIn, RowWriter};
 use crate::model::{Convention, Robot};
 use crate::path::read::{BATCHES_AHEAD, read_states, send_states};
 use crate::path::{Layout, PathOptions, State};
@@ -16,7 +16,7 @@ use crate::path::{Layout, PathOptions, State};
 pub const STATE_COLUMNS: [&str; 9] = ["x", "y", "phi", "dx", "dy", "dphi", "ddx", "ddy", "ddphi"];
 
 /// Everything that shapes a conversion besides the robot.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Options {
     /// From samples to states.
     pub path: PathOptions,
@@ -30,6 +30,8 @@ pub struct Options {
     pub precision: Option<usize>,
     /// Field delimiter of the trajectory.
     pub delimiter: u8,
+    /// Column map and time unit of the trajectory.
+    pub columns: Columns,
     /// Field delimiter of the output.
     pub output_delimiter: u8,
 }
@@ -43,6 +45,7 @@ impl Default for Options {
             standstill: STANDSTILL,
             precision: None,
             delimiter: b',',
+            columns: Columns::default(),
             output_delimiter: b',',
         }
     }
@@ -338,8 +341,8 @@ impl Converter {
         two_threads: bool,
         emit: &mut dyn FnMut(&State, u64) -> Result<()>,
     ) -> Result<()> {
-        let mut reader = CsvIn::new(input, self.options.delimiter)?;
-        let layout = Layout::from_header_of(reader.names(), self.options.delimiter)?;
+        let mut reader = CsvIn::open(input, self.options.delimiter, &self.options.columns)?;
+        let layout = Layout::of(&reader)?;
         let path = self.options.path;
         if !two_threads {
             return read_states(&mut reader, &layout, path, &mut |states| {

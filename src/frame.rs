@@ -13,9 +13,41 @@ pub fn to_world((s, c): (f64, f64), v: [f64; 2]) -> [f64; 2] {
     [c * v[0] - s * v[1], s * v[0] + c * v[1]]
 }
 
+/// The body-frame displacement of the SE(2) exponential: moving with a constant body twist
+/// whose integral over the interval is (dx, dy, dθ) carries the body along an arc to
+/// V(dθ)·(dx, dy), V = [[sin dθ, −(1 − cos dθ)], [1 − cos dθ, sin dθ]] / dθ (ros2_controllers'
+/// exact arc, WPILib's `Pose2d.exp`). From the half angle, so 1 − cos dθ = 2·sin²(dθ/2)
+/// loses nothing to cancellation when dθ is small.
+pub fn arc([dx, dy, dtheta]: [f64; 3]) -> [f64; 2] {
+    if dtheta == 0.0 {
+        return [dx, dy];
+    }
+    let (sh, ch) = (0.5 * dtheta).sin_cos();
+    let (a, b) = (2.0 * sh * ch / dtheta, 2.0 * sh * sh / dtheta);
+    [a * dx - b * dy, b * dx + a * dy]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_arc_is_continuous_and_exact() {
+        // A quarter turn with unit forward motion: radius 2/π, ends at (2/π, 2/π).
+        let [x, y] = arc([1.0, 0.0, std::f64::consts::FRAC_PI_2]);
+        let r = 2.0 / std::f64::consts::PI;
+        assert!((x - r).abs() < 1e-15 && (y - r).abs() < 1e-15, "{x} {y}");
+        // Small turns follow the series of sin θ/θ and (1 − cos θ)/θ.
+        for d in [1e-3, -1e-5, 1e-9, 1e-300] {
+            let [x, y] = arc([0.3, -0.7, d]);
+            let d2 = d * d;
+            let a = 1.0 - d2 / 6.0 + d2 * d2 / 120.0;
+            let b = d / 2.0 - d * d2 / 24.0 + d * d2 * d2 / 720.0;
+            assert!((x - (a * 0.3 + b * 0.7)).abs() < 1e-15, "{d}");
+            assert!((y - (b * 0.3 - a * 0.7)).abs() < 1e-15, "{d}");
+        }
+        assert_eq!(arc([0.3, -0.7, 0.0]), [0.3, -0.7]);
+    }
 
     #[test]
     fn rotations_turn_counter_clockwise_and_undo_each_other() {

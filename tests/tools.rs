@@ -57,8 +57,18 @@ fn third_derivative_bound(t: &[f64], f: &[f64]) -> f64 {
 /// most E_φ = M₃,φ·h²·(T/4 + h/3), and x, y also feel the heading error through the rotation of
 /// the velocity: E_xy ≤ M₃,xy·h²·(T/4 + h/3) + T·max|v|·E_φ. M₃ is estimated from third
 /// divided differences of the path and doubled for safety.
+///
+/// With the exact arc (odometry's default) the twist forms no longer share convert's rule:
+/// the heading still comes back to rounding (both integrate the heading rate by the
+/// trapezoid), and x, y differ by the two rules' quadrature errors, bounded by the same law.
 #[test]
 fn convert_then_odometry_gives_the_path_back() {
+    for integrator in ["trapezoid", "exact"] {
+        round_trip(integrator);
+    }
+}
+
+fn round_trip(integrator: &str) {
     let mut worst = (0.0f64, String::new());
     for robot in ["kiwi", "omni4", "mecanum", "mixed"] {
         let robot_path = format!("robots/{robot}.yaml");
@@ -91,7 +101,15 @@ fn convert_then_odometry_gives_the_path_back() {
             );
             let start = format!("{:?},{:?},{:?}", x[0], y[0], phi[0]);
             let back = ok(
-                &["odometry", "--robot", &robot_path, "--start", &start],
+                &[
+                    "odometry",
+                    "--robot",
+                    &robot_path,
+                    "--start",
+                    &start,
+                    "--integrator",
+                    integrator,
+                ],
                 Some(converted.as_bytes()),
             );
             let (hb, rb) = parse_csv(&back);
@@ -102,7 +120,7 @@ fn convert_then_odometry_gives_the_path_back() {
             );
             let slip = column(&hb, &rb, "slip");
             let twist_form = traj.contains("twist");
-            let (bound_phi, bound_xy) = if twist_form {
+            let (bound_phi, bound_xy) = if twist_form && integrator == "trapezoid" {
                 (1e-9, 1e-9)
             } else {
                 let step = t.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
@@ -114,7 +132,11 @@ fn convert_then_odometry_gives_the_path_back() {
                     .zip(column(&h, &rows, "dy"))
                     .map(|(a, b)| a.hypot(b))
                     .fold(0.0, f64::max);
-                let e_phi = m(&phi) * law + 1e-12;
+                let e_phi = if twist_form {
+                    1e-9
+                } else {
+                    m(&phi) * law + 1e-12
+                };
                 (e_phi, m(&x).max(m(&y)) * law + span * speed * e_phi + 1e-12)
             };
             let e_phi = pb
@@ -153,7 +175,7 @@ fn convert_then_odometry_gives_the_path_back() {
         }
     }
     eprintln!(
-        "worst round-trip position error {:e} m ({})",
+        "{integrator}: worst round-trip position error {:e} m ({})",
         worst.0, worst.1
     );
 }

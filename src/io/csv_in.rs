@@ -5,17 +5,26 @@
 //! physical line of the file, the header being line 1, counting blank lines and any of LF,
 //! CRLF or CR-only line endings), and one mapping of read errors onto [`Error`].
 
-use std::collections::VecDeque;
-use std::io::{self, Read};
+use std::io::Read;
 
 use csv::ByteRecord;
 
+use super::columns::{Columns, TimeUnit, suggest};
+pub use super::line_ends::MAX_LINE;
+use super::line_ends::{LineEnds, LineTooLong};
 use crate::error::{Error, Result};
 
 /// A CSV file with a header row, read record by record into a reused [`ByteRecord`].
 pub struct CsvIn<R: Read> {
     reader: csv::Reader<LineEnds<R>>,
+    /// The names commands look up: the header's, renamed by a column map.
     names: Vec<String>,
+    /// The names as the file writes them, for messages.
+    labels: Vec<String>,
+    /// Field delimiter.
+    delimiter: u8,
+    /// Unit of the time column.
+    time_unit: TimeUnit,
     /// Line feeds counted before the last record's start.
     line_feeds: u64,
 }
@@ -62,7 +71,10 @@ impl<R: Read> CsvIn<R> {
         }
         let mut csv = CsvIn {
             reader,
+            labels: names.clone(),
             names,
+            delimiter,
+            time_unit: TimeUnit::S,
             line_feeds,
         };
         // Rows start counting after the header's own line.
@@ -74,9 +86,45 @@ impl<R: Read> CsvIn<R> {
         Ok(csv)
     }
 
-    /// The trimmed column names, in file order.
+    /// [`CsvIn::new`], then the header read through `columns`: mapped columns take our
+    /// names, and times are read in `columns.time_unit`.
+    pub fn open(input: R, delimiter: u8, columns: &Columns) -> Result<Self> {
+        let mut csv = CsvIn::new(input, delimiter)?;
+        csv.names = columns.rename(&csv.labels)?;
+        csv.time_unit = columns.time_unit;
+        Ok(csv)
+    }
+
+    /// The trimmed column names, in file order, as commands look them up (after a map).
     pub fn names(&self) -> &[String] {
         &self.names
+    }
+
+    /// The column names as the file writes them, in file order.
+    pub fn labels(&self) -> &[String] {
+        &self.labels
+    }
+
+    /// The field delimiter.
+    pub fn delimiter(&self) -> u8 {
+        self.delimiter
+    }
+
+    /// The unit of the time column.
+    pub fn time_unit(&self) -> TimeUnit {
+        self.time_unit
+    }
+
+    /// `missing column …` for `wanted` (our names), with what the command needs and the
+    /// `--map` that would read a likely column of the file.
+    pub fn missing(&self, wanted: &[&str], needs: &str) -> Error {
+        let list: Vec<String> = wanted.iter().map(|w| format!("'{w}'")).collect();
+        let mut problem = format!("missing column {} ({needs})", list.join(", "));
+        if let Some(hint) = suggest(wanted, &self.names) {
+            problem.push_str("; ");
+            problem.push_str(&hint);
+        }
+        Error::header(problem)
     }
 
     /// The index of column `name`, if the header has it.
@@ -100,25 +148,6 @@ impl<R: Read> CsvIn<R> {
         }
     }
 }
-
-/// The longest line a CSV file may have: a trajectory row is a few dozen bytes, and a file
-/// without line ends (/dev/zero) must not grow a record without limit.
-pub const MAX_LINE: u64 = 1 << 20;
-
-/// The reader's refusal of a line longer than [`MAX_LINE`], carried through the csv crate
-/// as an I/O error and turned back into a located [`Error::Row`].
-#[derive(Debug)]
-struct LineTooLong {
-    line: u64,
-}
-
-impl std::fmt::Display for LineTooLong {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "line {} is longer than {MAX_LINE} bytes", self.line)
-    }
-}
-
-impl std::error::Error for LineTooLong {}
 
 /// The crate's error for a failed CSV read: I/O stays I/O, anything else names the physical
 /// line where the bad record starts.
@@ -183,106 +212,6 @@ fn describe_bad_number(bytes: &[u8]) -> String {
     }
 }
 
-/// Hands the csv parser LF line endings only (CRLF and a lone CR become LF) and remembers
-/// where the line feeds are, so a record's physical line can be told from its byte offset:
-/// the csv crate itself counts neither blank lines nor CR-only line ends.
-struct LineEnds<R> {
-    inner: R,
-    /// The last byte handed out was a CR turned into LF: a following LF is dropped.
-    after_cr: bool,
-    /// Bytes handed out so far.
-    offset: u64,
-    /// Offsets of the line feeds handed out and not yet counted; the csv reader reads at
-    /// most its buffer ahead, so this holds at most one buffer's worth.
-    feeds: VecDeque<u64>,
-    /// Line feeds handed out so far.
-    total_feeds: u64,
-    /// Offset just after the last line feed handed out.
-    line_start: u64,
-}
-
-impl<R> LineEnds<R> {
-    fn new(inner: R) -> Self {
-        LineEnds {
-            inner,
-            after_cr: false,
-            offset: 0,
-            feeds: VecDeque::new(),
-            total_feeds: 0,
-            line_start: 0,
-        }
-    }
-
-    /// `counted` plus the line feeds not counted yet before the record that the csv reader
-    /// says starts at byte `start`: those before it, and the blank lines it skipped from
-    /// there (line feeds right at `start`, one after another).
-    fn line_feeds_before(&mut self, mut start: u64, mut counted: u64) -> u64 {
-        while let Some(&f) = self.feeds.front() {
-            if f > start {
-                break;
-            }
-            if f == start {
-                start += 1;
-            }
-            self.feeds.pop_front();
-            counted += 1;
-        }
-        counted
-    }
-
-    /// Notes the line feeds of the bytes just handed out; fails when a line grows longer
-    /// than [`MAX_LINE`].
-    fn note(&mut self, data: &[u8]) -> io::Result<()> {
-        let too_long = |line| Err(io::Error::other(LineTooLong { line }));
-        let base = self.offset;
-        for k in memchr::memchr_iter(b'\n', data) {
-            let at = base + k as u64;
-            if at - self.line_start > MAX_LINE {
-                return too_long(self.total_feeds + 1);
-            }
-            self.feeds.push_back(at);
-            self.total_feeds += 1;
-            self.line_start = at + 1;
-        }
-        self.offset += data.len() as u64;
-        if self.offset - self.line_start > MAX_LINE {
-            return too_long(self.total_feeds + 1);
-        }
-        Ok(())
-    }
-}
-
-impl<R: Read> Read for LineEnds<R> {
-    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
-        loop {
-            let n = self.inner.read(buf)?;
-            if n == 0 {
-                return Ok(0);
-            }
-            let data = &mut buf[..n];
-            if !self.after_cr && memchr::memchr(b'\r', data).is_none() {
-                self.note(&buf[..n])?;
-                return Ok(n);
-            }
-            let mut kept = 0;
-            for k in 0..n {
-                let b = data[k];
-                if b == b'\n' && self.after_cr {
-                    self.after_cr = false;
-                    continue;
-                }
-                self.after_cr = b == b'\r';
-                data[kept] = if b == b'\r' { b'\n' } else { b };
-                kept += 1;
-            }
-            if kept > 0 {
-                self.note(&buf[..kept])?;
-                return Ok(kept);
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -291,7 +220,7 @@ mod tests {
     fn lines(text: &[u8], chunk: usize) -> Vec<u64> {
         struct Chunks<'a>(&'a [u8], usize);
         impl Read for Chunks<'_> {
-            fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+            fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
                 let n = self.0.len().min(self.1).min(buf.len());
                 buf[..n].copy_from_slice(&self.0[..n]);
                 self.0 = &self.0[n..];

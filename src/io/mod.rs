@@ -1,7 +1,10 @@
 //! CSV in and out: the one reader ([`csv_in`]) and the one writer ([`csv_out`]) of the crate.
 
+pub mod columns;
 pub mod csv_in;
 pub mod csv_out;
+mod line_ends;
 
+pub use columns::{Columns, TimeUnit};
 pub use csv_in::{CsvIn, parse_cell, parse_number};
 pub use csv_out::RowWriter;

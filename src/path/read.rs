@@ -7,7 +7,7 @@ use std::sync::mpsc::SyncSender;
 use super::state::{PathOptions, State, StateBuilder};
 use super::trajectory::Layout;
 use crate::error::Result;
-use crate::io::CsvIn;
+use crate::io::{Columns, CsvIn};
 
 /// A consumer of ready states (each with its sample's line); false stops the reading.
 pub type Take<'a> = dyn FnMut(&[(State, u64)]) -> Result<bool> + 'a;
@@ -33,9 +33,14 @@ pub fn read_states<R: Read>(
 
 /// The time and pose (x, y, unwrapped or integrated φ) of every sample of a trajectory in any
 /// of its three forms.
-pub fn poses<R: Read>(input: R, delimiter: u8, path: PathOptions) -> Result<Vec<(f64, [f64; 3])>> {
-    let mut reader = CsvIn::new(input, delimiter)?;
-    let layout = Layout::from_header_of(reader.names(), delimiter)?;
+pub fn poses<R: Read>(
+    input: R,
+    delimiter: u8,
+    columns: &Columns,
+    path: PathOptions,
+) -> Result<Vec<(f64, [f64; 3])>> {
+    let mut reader = CsvIn::open(input, delimiter, columns)?;
+    let layout = Layout::of(&reader)?;
     let mut out = Vec::new();
     read_states(&mut reader, &layout, path, &mut |states| {
         out.extend(states.iter().map(|(s, _)| (s.t, s.pose)));

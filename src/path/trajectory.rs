@@ -3,7 +3,8 @@
 use csv::ByteRecord;
 
 use crate::error::{Error, Result};
-use crate::io::parse_cell;
+use crate::io::columns::suggest;
+use crate::io::{CsvIn, TimeUnit, parse_cell};
 
 /// Names accepted for the heading column of the pose form.
 pub const HEADING_NAMES: [&str; 5] = ["phi", "psi", "theta", "yaw", "heading"];
@@ -58,13 +59,19 @@ pub struct Layout {
     names: [String; 4],
     /// Number of fields in the header.
     width: usize,
+    /// Unit of the time column.
+    time_unit: TimeUnit,
 }
 
 impl Layout {
-    /// [`Layout::from_header`], and when a header of one column holds tabs or semicolons,
-    /// a hint at the `--delimiter` that would split it.
-    pub fn from_header_of(header: &[String], delimiter: u8) -> Result<Layout> {
-        Layout::from_header(header).map_err(|e| match (&e, header) {
+    /// The layout of the file `reader` opened ([`Layout::from_header`] on its names, after
+    /// any column map), reading times in its time unit and naming cells as the file does;
+    /// when a header of one column holds tabs or semicolons, a hint at the `--delimiter`
+    /// that would split it.
+    pub fn of<R: std::io::Read>(reader: &CsvIn<R>) -> Result<Layout> {
+        let header = reader.names();
+        let delimiter = reader.delimiter();
+        let mut layout = Layout::from_header(header).map_err(|e| match (&e, header) {
             (Error::Header { problem }, [only]) => {
                 let hint = [(b'\t', "tab"), (b';', ";")]
                     .into_iter()
@@ -78,7 +85,12 @@ impl Layout {
                 }
             }
             _ => e,
-        })
+        })?;
+        for (name, &c) in layout.names.iter_mut().zip(&layout.index) {
+            *name = reader.labels()[c].clone();
+        }
+        layout.time_unit = reader.time_unit();
+        Ok(layout)
     }
 
     /// Recognises the form from the names of a header row (as [`crate::io::CsvIn`] reads
@@ -125,6 +137,7 @@ impl Layout {
                     index: [t, a.0, b.0, c.0],
                     names: ["t".into(), a.1.into(), b.1.into(), c.1.into()],
                     width: header.len(),
+                    time_unit: TimeUnit::S,
                 });
             }
         }
@@ -141,23 +154,28 @@ impl Layout {
             missing.push("t");
         }
         for c in looks_like.columns() {
-            if c == "phi" {
-                if headings.is_empty() {
-                    missing.push("phi (or psi, theta, yaw, heading)");
-                }
-            } else if find(c).is_none() {
+            if (c == "phi" && headings.is_empty()) || (c != "phi" && find(c).is_none()) {
                 missing.push(c);
             }
         }
-        Err(Error::header(format!(
+        let mut problem = format!(
             "missing column {} for the {} form",
             missing
                 .iter()
-                .map(|m| format!("'{m}'"))
+                .map(|&m| if m == "phi" {
+                    "'phi (or psi, theta, yaw, heading)'".to_string()
+                } else {
+                    format!("'{m}'")
+                })
                 .collect::<Vec<_>>()
                 .join(", "),
             looks_like.describe()
-        )))
+        );
+        if let Some(hint) = suggest(&missing, header) {
+            problem.push_str("; ");
+            problem.push_str(&hint);
+        }
+        Err(Error::header(problem))
     }
 
     /// Parses one data row. `line` is the row's 1-based line in the file.
@@ -173,7 +191,7 @@ impl Layout {
             *slot = self.number(record, k, line)?;
         }
         Ok(Sample {
-            t: v[0],
+            t: self.time_unit.seconds(v[0]),
             values: [v[1], v[2], v[3]],
         })
     }

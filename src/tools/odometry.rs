@@ -1,8 +1,13 @@
-//! The way back (`omnidrive odometry`): wheel speeds → body twist → path.
+//! The way back (`omnidrive odometry`): wheel speeds or encoder positions (and a gyro) → body
+//! twist → path.
 //!
-//! The body twist that best explains the wheel speeds is u = J₀⁺·ω (least squares, the
-//! pseudo-inverse built once per robot); the heading and then x, y are integrated by the same
-//! trapezoid rule as twist input (SPEC 3). What no rigid motion explains, ‖ω − J₀·u‖, is the
+//! The body twist that best explains the wheels is u = J₀⁺·ω (least squares, the
+//! pseudo-inverse built once per robot); from encoder positions the same map takes each
+//! interval's angle changes Δθ to the body's displacement J₀⁺·Δθ. Each interval is then
+//! integrated with the SE(2) exponential of that displacement (the exact arc of
+//! ros2_controllers and WPILib), or with the trapezoid rule convert uses for twist files
+//! ([`Integration::Trapezoid`]). A `gyro` column replaces each interval's heading change; the
+//! wheels still give the translation. What no rigid motion explains, ‖ω − J₀·u‖, is the
 //! `slip`: zero for consistent wheels, and for N > 3 a sign of slipping or mis-configured
 //! wheels (for N = 3 every set of wheel speeds is some rigid motion).
 
@@ -10,19 +15,80 @@ use std::io::{Read, Write};
 
 use crate::drive::Kinematics;
 use crate::error::{Error, Result};
-use crate::io::{CsvIn, RowWriter, parse_cell};
+use crate::frame::{arc, to_world};
+use crate::io::{Columns, CsvIn, RowWriter, parse_cell};
 use crate::model::{Convention, Robot};
-use crate::path::integrate::{Integrator, check_increasing};
+use crate::path::integrate::{Unwrapper, check_increasing};
 
 /// Output columns.
 pub const COLUMNS: [&str; 8] = ["t", "x", "y", "phi", "dx", "dy", "dphi", "slip"];
+
+/// How each interval between two rows is integrated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Integration {
+    /// The SE(2) exponential of the interval's body displacement: exact for a constant twist.
+    #[default]
+    ExactArc,
+    /// Heading, then world velocity, by the trapezoid rule (SPEC 3, as convert integrates
+    /// twist files): for round trips with convert.
+    Trapezoid,
+}
+
+/// How to read and integrate a wheel file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OdometryOptions {
+    /// Pose at the first row: x, y, φ in radians.
+    pub start: [f64; 3],
+    /// Exact arc or trapezoid.
+    pub integration: Integration,
+    /// Radians per unit of the `gyro` column.
+    pub gyro_scale: f64,
+    /// Field delimiter of input and output.
+    pub delimiter: u8,
+    /// Column map and time unit of the input.
+    pub columns: Columns,
+}
+
+impl Default for OdometryOptions {
+    fn default() -> Self {
+        OdometryOptions {
+            start: [0.0; 3],
+            integration: Integration::ExactArc,
+            gyro_scale: 1.0,
+            delimiter: b',',
+            columns: Columns::default(),
+        }
+    }
+}
 
 /// J₀ and its pseudo-inverse for one robot.
 pub struct Odometry {
     kinematics: Kinematics,
     /// Rows of J₀⁺ (3×N).
     pinv: [Vec<f64>; 3],
-    names: Vec<String>,
+    wheels: Vec<String>,
+}
+
+/// What the wheel columns hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Source {
+    /// `omega_<name>`, rad/s.
+    Speeds,
+    /// `pos_<name>`, accumulated wheel angle, rad.
+    Positions,
+}
+
+/// The previous row, as far as the next interval needs it.
+struct Previous {
+    t: f64,
+    line: u64,
+    pose: [f64; 3],
+    /// Speeds: the row's body twist and its world velocity; positions: unused.
+    twist: [f64; 3],
+    world: [f64; 2],
+    /// Positions: the row's wheel angles.
+    angles: Vec<f64>,
+    gyro: Option<f64>,
 }
 
 impl Odometry {
@@ -31,11 +97,7 @@ impl Odometry {
         Odometry {
             kinematics: Kinematics::new(robot, Convention::Corrected),
             pinv: robot.matrices(Convention::Corrected).j0_pinv.clone(),
-            names: robot
-                .wheels
-                .iter()
-                .map(|w| format!("omega_{}", w.name))
-                .collect(),
+            wheels: robot.wheels.iter().map(|w| w.name.clone()).collect(),
         }
     }
 
@@ -53,57 +115,223 @@ impl Odometry {
         (u, slip)
     }
 
-    /// Reads `t` and `omega_<name>` for every wheel from `input` and writes
-    /// `t,x,y,phi,dx,dy,dphi,slip` to `output`, integrating from `start` (x, y, φ in rad).
+    /// The wheel columns of `reader`: positions when every `pos_<name>` is there, else
+    /// speeds; a located error naming what is missing otherwise.
+    fn wheel_columns<R: Read>(&self, reader: &CsvIn<R>) -> Result<(Source, Vec<usize>)> {
+        let needs = format!(
+            "odometry needs t and, for every wheel, omega_<name> or pos_<name>: {}",
+            self.wheels.join(", ")
+        );
+        let names = |prefix: &str| -> Vec<String> {
+            self.wheels.iter().map(|w| format!("{prefix}{w}")).collect()
+        };
+        let found = |names: &[String]| -> Vec<Option<usize>> {
+            names.iter().map(|n| reader.find(n)).collect()
+        };
+        let missing = |names: &[String], cols: &[Option<usize>]| -> Vec<String> {
+            names
+                .iter()
+                .zip(cols)
+                .filter(|(_, c)| c.is_none())
+                .map(|(n, _)| n.clone())
+                .collect()
+        };
+        let (pos, omega) = (names("pos_"), names("omega_"));
+        let (pos_cols, omega_cols) = (found(&pos), found(&omega));
+        let complete = |cols: &[Option<usize>]| cols.iter().map(|c| c.unwrap()).collect();
+        if pos_cols.iter().all(Option::is_some) {
+            return Ok((Source::Positions, complete(&pos_cols)));
+        }
+        if pos_cols.iter().any(Option::is_some) {
+            let absent = missing(&pos, &pos_cols);
+            let absent: Vec<&str> = absent.iter().map(String::as_str).collect();
+            return Err(reader.missing(&absent, "positions need every wheel's pos_<name>"));
+        }
+        if omega_cols.iter().all(Option::is_some) {
+            return Ok((Source::Speeds, complete(&omega_cols)));
+        }
+        let absent = missing(&omega, &omega_cols);
+        let absent: Vec<&str> = absent.iter().map(String::as_str).collect();
+        Err(reader.missing(&absent, &needs))
+    }
+
+    /// Refuses a `--map` of a wheel column for a wheel the robot does not have.
+    fn check_map(&self, columns: &Columns) -> Result<()> {
+        for (ours, theirs) in columns.pairs() {
+            let wheel = ours.strip_prefix("omega_").or(ours.strip_prefix("pos_"));
+            if let Some(w) = wheel
+                && !self.wheels.iter().any(|n| n == w)
+            {
+                return Err(Error::option(
+                    "--map",
+                    format!(
+                        "{ours}={theirs}: the robot has no wheel '{w}' (its wheels: {})",
+                        self.wheels.join(", ")
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Reads `t`, the wheel columns and an optional `gyro` from `input` and writes
+    /// `t,x,y,phi,dx,dy,dphi,slip` to `output`. `dx, dy, dphi` are the wheels' twist in the
+    /// world frame: at the row for speeds, over the interval ending at the row for positions
+    /// (the first row takes the first interval's); `slip` likewise, in rad/s.
     pub fn run<R: Read, W: Write>(
         &self,
         input: R,
         output: W,
-        start: [f64; 3],
-        delimiter: u8,
+        options: &OdometryOptions,
     ) -> Result<u64> {
-        let mut reader = CsvIn::new(input, delimiter)?;
-        let find = |wanted: &str| -> Result<usize> {
-            reader.find(wanted).ok_or_else(|| {
-                Error::header(format!(
-                    "missing column '{wanted}' (odometry needs t and omega_<name> for every wheel: {})",
-                    self.names.join(", ")
-                ))
-            })
-        };
-        let t_col = find("t")?;
-        let omega_cols: Vec<usize> = self.names.iter().map(|n| find(n)).collect::<Result<_>>()?;
+        self.check_map(&options.columns)?;
+        let mut reader = CsvIn::open(input, options.delimiter, &options.columns)?;
+        let t_col = reader.find("t").ok_or_else(|| {
+            reader.missing(
+                &["t"],
+                "odometry needs t and the wheels' omega_<name> or pos_<name>",
+            )
+        })?;
+        let (source, wheel_cols) = self.wheel_columns(&reader)?;
+        let gyro_col = reader.find("gyro");
+        let labels: Vec<String> = reader.labels().to_vec();
+        let time_unit = reader.time_unit();
 
-        let mut writer = RowWriter::new(output, None, delimiter);
+        let mut writer = RowWriter::new(output, None, options.delimiter);
         writer.header(&COLUMNS.map(String::from))?;
-        let n = omega_cols.len();
-        let (mut omega, mut scratch) = (vec![0.0; n], vec![0.0; n]);
-        let mut integrator = Integrator::new(start);
-        let mut previous: Option<(f64, u64)> = None;
+        let n = wheel_cols.len();
+        let (mut values, mut scratch, mut delta) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut unwrap = Unwrapper::default();
+        let mut previous: Option<Previous> = None;
+        // Positions: the first row waits for the first interval's twist.
+        let mut first: Option<(f64, u64)> = None;
         let mut record = csv::ByteRecord::new();
         let mut rows = 0;
-        while let Some(line) = reader.next_record(&mut record)? {
-            let t = parse_cell(&record[t_col], line, "t")?;
-            for (o, (&c, name)) in omega.iter_mut().zip(omega_cols.iter().zip(&self.names)) {
-                *o = parse_cell(&record[c], line, name)?;
-            }
-            if let Some((t0, l0)) = previous {
-                check_increasing(t, line, t0, l0)?;
-            }
-            previous = Some((t, line));
-            let (u, slip) = self.body_twist(&omega, &mut scratch);
-            let (pose, twist) = integrator.next(t, [u[0], u[1]], u[2], true);
-            let values = [
-                t, pose[0], pose[1], pose[2], twist[0], twist[1], twist[2], slip,
-            ];
+        let mut write = |values: [f64; 8], line: u64| -> Result<()> {
             if let Some(k) = values.iter().position(|v| !v.is_finite()) {
                 return Err(Error::Row {
                     line,
                     problem: format!("column '{}' comes out as {}", COLUMNS[k], values[k]),
                 });
             }
-            writer.row(&values)?;
             rows += 1;
+            Ok(writer.row(&values)?)
+        };
+        while let Some(line) = reader.next_record(&mut record)? {
+            let t = time_unit.seconds(parse_cell(&record[t_col], line, &labels[t_col])?);
+            for (v, &c) in values.iter_mut().zip(&wheel_cols) {
+                *v = parse_cell(&record[c], line, &labels[c])?;
+            }
+            let gyro = match gyro_col {
+                Some(c) => Some(
+                    unwrap.next(parse_cell(&record[c], line, &labels[c])? * options.gyro_scale),
+                ),
+                None => None,
+            };
+            let Some(prev) = previous.as_mut() else {
+                let pose = options.start;
+                let (twist, world, slip) = match source {
+                    Source::Speeds => {
+                        let (u, slip) = self.body_twist(&values, &mut scratch);
+                        (u, to_world(pose[2].sin_cos(), [u[0], u[1]]), slip)
+                    }
+                    Source::Positions => ([0.0; 3], [0.0; 2], 0.0),
+                };
+                if source == Source::Speeds {
+                    write(
+                        [
+                            t, pose[0], pose[1], pose[2], world[0], world[1], twist[2], slip,
+                        ],
+                        line,
+                    )?;
+                } else {
+                    first = Some((t, line));
+                }
+                previous = Some(Previous {
+                    t,
+                    line,
+                    pose,
+                    twist,
+                    world,
+                    angles: values.clone(),
+                    gyro,
+                });
+                continue;
+            };
+            check_increasing(t, line, prev.t, prev.line)?;
+            let dt = t - prev.t;
+            let p = prev.pose;
+            // The interval's body displacement (dx, dy, dθ) and the row's outputs.
+            let (displacement, twist, slip) = match source {
+                Source::Speeds => {
+                    let (u, slip) = self.body_twist(&values, &mut scratch);
+                    let d = [0, 1, 2].map(|k| 0.5 * (prev.twist[k] + u[k]) * dt);
+                    (d, u, slip)
+                }
+                Source::Positions => {
+                    for ((d, v), a) in delta.iter_mut().zip(&values).zip(&prev.angles) {
+                        *d = v - a;
+                    }
+                    let (d, slip) = self.body_twist(&delta, &mut scratch);
+                    (d, d.map(|v| v / dt), slip / dt)
+                }
+            };
+            let dphi = match (gyro, prev.gyro) {
+                (Some(g), Some(g0)) => g - g0,
+                _ => displacement[2],
+            };
+            let phi = p[2] + dphi;
+            let (xy, world) = match (options.integration, source) {
+                (Integration::ExactArc, _) => {
+                    let step = to_world(
+                        p[2].sin_cos(),
+                        arc([displacement[0], displacement[1], dphi]),
+                    );
+                    let world = to_world(phi.sin_cos(), [twist[0], twist[1]]);
+                    ([p[0] + step[0], p[1] + step[1]], world)
+                }
+                (Integration::Trapezoid, Source::Speeds) => {
+                    let world = to_world(phi.sin_cos(), [twist[0], twist[1]]);
+                    let xy = [0, 1].map(|k| p[k] + 0.5 * (prev.world[k] + world[k]) * dt);
+                    (xy, world)
+                }
+                (Integration::Trapezoid, Source::Positions) => {
+                    let v = [twist[0], twist[1]];
+                    let (a, b) = (to_world(p[2].sin_cos(), v), to_world(phi.sin_cos(), v));
+                    let xy = [0, 1].map(|k| p[k] + 0.5 * (a[k] + b[k]) * dt);
+                    (xy, v)
+                }
+            };
+            let pose = [xy[0], xy[1], phi];
+            let world = if source == Source::Positions {
+                [(pose[0] - p[0]) / dt, (pose[1] - p[1]) / dt]
+            } else {
+                world
+            };
+            if let Some((t0, line0)) = first.take() {
+                let w = [world[0], world[1], twist[2], slip];
+                write([t0, p[0], p[1], p[2], w[0], w[1], w[2], w[3]], line0)?;
+            }
+            write(
+                [
+                    t, pose[0], pose[1], pose[2], world[0], world[1], twist[2], slip,
+                ],
+                line,
+            )?;
+            prev.t = t;
+            prev.line = line;
+            prev.pose = pose;
+            prev.twist = twist;
+            prev.world = world;
+            prev.angles.copy_from_slice(&values);
+            prev.gyro = gyro;
+        }
+        if first.is_some() {
+            return Err(Error::TooShort {
+                samples: 1,
+                needed: 2,
+                reason: "encoder positions give a motion only between two rows",
+            });
         }
         writer.finish()?;
         Ok(rows)

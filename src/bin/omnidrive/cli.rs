@@ -3,7 +3,12 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand};
+
+mod examples;
+mod values;
+use examples::*;
+pub use values::*;
 
 /// Turn a planned path of an omnidirectional robot into wheel speeds and torques.
 ///
@@ -32,10 +37,13 @@ pub enum Command {
     /// differing cells and the worst error per column are printed), 2 for bad input.
     #[command(after_long_help = DIFF_EXAMPLES)]
     Diff(DiffArgs),
-    /// Integrate wheel speeds back into a path (least-squares body twist, trapezoid rule).
+    /// Integrate wheel speeds or encoder positions (and a gyro) back into a path.
     ///
-    /// Writes t,x,y,phi,dx,dy,dphi,slip; slip is the norm (rad/s) of the part of the wheel
-    /// speeds that no rigid motion explains (always 0 for three wheels).
+    /// The least-squares body twist of the wheels, integrated per interval along the exact
+    /// arc (SE(2) exponential, as ros2_controllers and WPILib do), or by the trapezoid rule
+    /// with --integrator trapezoid. Writes t,x,y,phi,dx,dy,dphi,slip; slip is the norm (rad/s)
+    /// of the part of the wheel speeds that no rigid motion explains (always 0 for three
+    /// wheels).
     #[command(after_long_help = ODOMETRY_EXAMPLES)]
     Odometry(OdometryArgs),
     /// Plot a converted file as SVG: wheel speeds and torques against time, and the path
@@ -61,73 +69,18 @@ pub enum Command {
     },
 }
 
-const CONVERT_EXAMPLES: &str = "\
-Trajectory forms (recognised from the header; column order free; extra columns ignored):
-  pose         t, x, y, phi     the heading may be named phi, psi, theta, yaw or heading
-  world twist  t, vx, vy, omega
-  body twist   t, vx_body, vy_body, omega   (velocity in the body frame)
-Units: t in s, x and y in m, velocities in m/s, headings in rad and omega in rad/s
-(--heading-unit deg for degrees). Twist files are integrated from --start (default 0,0,0).
+/// How a file's columns are named and its time counted, for every command that reads a
+/// trajectory or wheel file.
+#[derive(Debug, Args)]
+pub struct ColumnArgs {
+    /// The file's column for each of ours, NAME=COLUMN[,NAME=COLUMN…]: t, x, y, phi, vx, vy,
+    /// omega, vx_body, vy_body, omega_<wheel>, pos_<wheel>, gyro.
+    #[arg(long, value_name = "NAME=COLUMN,…")]
+    pub map: Vec<String>,
 
-Output: t, [state], omega_<wheel> (rad/s), torque_<wheel> (N·m, with mass),
-[current_<wheel> (A), voltage_<wheel> (V)], [load_<wheel> (N), traction_<wheel> (N)].
-
-Exit status: 0 ok (also when a downstream pipe closes early), 1 a failure of the system
-(I/O, a full disk), 2 bad input or usage.
-
-Examples:
-  omnidrive convert --robot robots/kiwi.yaml trajectories/s_curve.csv -o wheels.csv
-  planner | omnidrive convert --robot robots/mecanum.yaml --emit state | head
-  omnidrive convert --robot robots/mecanum.yaml trajectories/strafe_twist.csv --start 1,2,90 --heading-unit deg
-  omnidrive convert --robot robots/kiwi.yaml paths/*.csv --out-dir wheels/ -j 2";
-
-const CHECK_EXAMPLES: &str = "\
-Exit status with a trajectory: 0 when every limit holds, 3 when one is exceeded.
-
-Examples:
-  omnidrive check --robot robots/mecanum.yaml
-  omnidrive check --robot robots/mecanum.yaml trajectories/s_curve.csv --json";
-
-const ODOMETRY_EXAMPLES: &str = "\
-Examples:
-  omnidrive convert --robot robots/omni4.yaml trajectories/s_curve.csv | omnidrive odometry --robot robots/omni4.yaml";
-
-const PLOT_EXAMPLES: &str = "\
-Examples:
-  omnidrive convert --robot robots/mecanum.yaml trajectories/s_curve.csv --emit state -o wheels.csv
-  omnidrive plot wheels.csv -o wheels.svg";
-
-const RETIME_EXAMPLES: &str = "\
-Examples:
-  omnidrive gen lemniscate --radius 1.5 --duration 8 --heading tangent | omnidrive retime --robot robots/omni4_dc.yaml -o fast.csv
-  omnidrive retime --robot robots/omni4.yaml planned.csv --rate 100 | omnidrive convert --robot robots/omni4.yaml";
-
-const GEN_EXAMPLES: &str = "\
-Examples:
-  omnidrive gen lemniscate --radius 1.5 --duration 20 --rate 100 --heading tangent -o eight.csv
-  omnidrive gen spin --turns 2 --duration 6 | omnidrive convert --robot robots/mecanum.yaml";
-
-const DIFF_EXAMPLES: &str = "\
-Examples:
-  omnidrive diff tests/golden/wheels.csv wheels.csv
-  omnidrive diff expected.csv actual.csv --rtol 1e-6 --columns omega_fl,omega_fr";
-
-/// Unit of the heading (pose form) or of omega (twist forms) in the trajectory.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum HeadingUnit {
-    Rad,
-    Deg,
-}
-
-/// Extra column groups to write.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Emit {
-    /// x, y, phi, dx, dy, dphi, ddx, ddy, ddphi after t.
-    State,
-    /// current_<name> (A) then voltage_<name> (V) after the torques; needs a motor per wheel.
-    Electrical,
-    /// load_<name> (normal force, N) then traction_<name> (N) last; needs mass.
-    Loads,
+    /// Unit of the time column; outputs count seconds.
+    #[arg(long, value_enum, default_value = "s", value_name = "UNIT")]
+    pub time_unit: TimeUnit,
 }
 
 /// Arguments of `omnidrive convert`.
@@ -204,6 +157,9 @@ pub struct PathArgs {
     /// Contact speed |r·ω| (m/s) below which a wheel is at rest: no rolling resistance.
     #[arg(long, default_value = "1e-3", value_name = "V")]
     pub standstill: f64,
+
+    #[command(flatten)]
+    pub columns: ColumnArgs,
 }
 
 /// Arguments of `omnidrive diff`.
@@ -256,7 +212,8 @@ pub struct OdometryArgs {
     #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
     pub robot: PathBuf,
 
-    /// Wheel speeds: t and omega_<name> for every wheel; `-` or none reads standard input.
+    /// Wheel log: t and omega_<name> or pos_<name> for every wheel, optionally gyro; `-` or
+    /// none reads standard input.
     #[arg(value_name = "WHEELS.csv")]
     pub input: Option<PathBuf>,
 
@@ -268,9 +225,16 @@ pub struct OdometryArgs {
     #[arg(long, value_name = "X,Y,PHI", allow_hyphen_values = true)]
     pub start: Option<String>,
 
-    /// Unit of PHI in --start.
+    /// Unit of PHI in --start and of the gyro column.
     #[arg(long, value_enum, default_value = "rad", value_name = "UNIT")]
     pub heading_unit: HeadingUnit,
+
+    /// How each interval is integrated.
+    #[arg(long, value_enum, default_value = "exact", value_name = "RULE")]
+    pub integrator: Integrator,
+
+    #[command(flatten)]
+    pub columns: ColumnArgs,
 }
 
 /// Arguments of `omnidrive plot`.
@@ -288,24 +252,9 @@ pub struct PlotArgs {
     /// The robot the file was converted for: its limits are drawn.
     #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
     pub robot: Option<PathBuf>,
-}
 
-/// Shapes of `omnidrive gen`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ShapeName {
-    Line,
-    Circle,
-    Lemniscate,
-    Spin,
-}
-
-/// Heading rules of `omnidrive gen`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum HeadingRule {
-    /// φ = 0 throughout.
-    Fixed,
-    /// Along the path's tangent.
-    Tangent,
+    #[command(flatten)]
+    pub columns: ColumnArgs,
 }
 
 /// Arguments of `omnidrive retime`.
@@ -342,6 +291,9 @@ pub struct RetimeArgs {
     /// Start pose X,Y,PHI for integrating twist input (PHI in the heading unit).
     #[arg(long, value_name = "X,Y,PHI", allow_hyphen_values = true)]
     pub start: Option<String>,
+
+    #[command(flatten)]
+    pub columns: ColumnArgs,
 }
 
 /// Arguments of `omnidrive gen`.

@@ -69,7 +69,8 @@ fn check(config: &CheckConfig) -> Result<Exit> {
         out.flush()?;
         return Ok(Exit::Ok);
     };
-    let converter = Converter::new(&robot, config.options).map_err(exit::Usage::from_library)?;
+    let converter =
+        Converter::new(&robot, config.options.clone()).map_err(exit::Usage::from_library)?;
     let report =
         limits::check_limits(&robot, &converter, reader(input)?).with_context(|| input.name())?;
     let verdict = if report.within_limits {
@@ -95,7 +96,7 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
     let odometry = Odometry::new(&robot);
     with_output(&config.output, |out| {
         odometry
-            .run(input, out, config.start, config.delimiter)
+            .run(input, out, &config.options)
             .map(|_| ())
             .with_context(|| source.clone())
     })?;
@@ -127,8 +128,14 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
     let source = config.input.name();
     let input = reader(&config.input)?;
     with_output(&config.output, |out| {
-        let svg = omnidrive::tools::plot::plot(input, config.delimiter, &config.title, &limits)
-            .with_context(|| source.clone())?;
+        let svg = omnidrive::tools::plot::plot(
+            input,
+            config.delimiter,
+            &config.columns,
+            &config.title,
+            &limits,
+        )
+        .with_context(|| source.clone())?;
         Ok(out.write_all(svg.as_bytes())?)
     })?;
     Ok(Exit::Ok)
@@ -142,7 +149,7 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
     let mut summary = None;
     with_output(&config.output, |out| {
         summary = Some(
-            omnidrive::tools::retime::retime(&robot, input, out, config.options)
+            omnidrive::tools::retime::retime(&robot, input, out, config.options.clone())
                 .with_context(|| source.clone())?,
         );
         Ok(())

@@ -5,7 +5,7 @@
 use std::io::Read;
 
 use crate::error::{Error, Result};
-use crate::io::{CsvIn, parse_cell};
+use crate::io::{Columns, CsvIn, parse_cell};
 
 /// Points drawn per line at most (two per bucket).
 pub const MAX_POINTS: usize = 4000;
@@ -228,11 +228,12 @@ impl Every {
 }
 
 /// Reads a converted file.
-pub fn read(input: impl Read, delimiter: u8) -> Result<Data> {
-    let mut reader = CsvIn::new(input, delimiter)?;
+pub fn read(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Data> {
+    let mut reader = CsvIn::open(input, delimiter, columns)?;
+    let time_unit = reader.time_unit();
     let names = reader.names().to_vec();
     let find = |n: &str| names.iter().position(|h| h == n);
-    let t_col = find("t").ok_or_else(|| Error::header("missing column 't'"))?;
+    let t_col = find("t").ok_or_else(|| reader.missing(&["t"], "a plot's time axis"))?;
     let groups: Vec<Vec<(usize, String)>> = GROUPS
         .iter()
         .map(|(prefix, _, _)| {
@@ -276,7 +277,7 @@ pub fn read(input: impl Read, delimiter: u8) -> Result<Data> {
         for (v, &c) in values.iter_mut().zip(&wanted) {
             *v = plottable(&record[c], line, &names[c])?;
         }
-        let t = values[0];
+        let t = time_unit.seconds(values[0]);
         t_range = if rows == 0 { (t, t) } else { (t_range.0, t) };
         rows += 1;
         for (m, &v) in thin.iter_mut().zip(&values[1..]) {

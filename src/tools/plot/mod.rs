@@ -18,6 +18,7 @@ use data::{Data, Panel, PathData, Series};
 pub use data::{MAX_PLOTTED, MAX_POINTS, PlotLimits};
 
 use crate::error::{Error, Result};
+use crate::io::Columns;
 
 /// Line colours (the "tab10" palette), one per wheel.
 const COLOURS: [RGBColor; 10] = [
@@ -78,8 +79,14 @@ where
 }
 
 /// Draws the converted file from `input` as an SVG document, with `limits` drawn.
-pub fn plot(input: impl Read, delimiter: u8, title: &str, limits: &PlotLimits) -> Result<String> {
-    let data = read_checked(input, delimiter)?;
+pub fn plot(
+    input: impl Read,
+    delimiter: u8,
+    columns: &Columns,
+    title: &str,
+    limits: &PlotLimits,
+) -> Result<String> {
+    let data = read_checked(input, delimiter, columns)?;
     let panels = data.panels.len() + usize::from(data.path.is_some());
     let (width, panel_height) = (1000u32, 340u32);
     let mut svg = String::new();
@@ -105,8 +112,8 @@ pub fn plot(input: impl Read, delimiter: u8, title: &str, limits: &PlotLimits) -
     Ok(svg)
 }
 
-fn read_checked(input: impl Read, delimiter: u8) -> Result<Data> {
-    data::read(input, delimiter)
+fn read_checked(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Data> {
+    data::read(input, delimiter, columns)
 }
 
 fn time_panel(

@@ -18,7 +18,7 @@ use crate::convert::{Converter, Options};
 use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
 use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL, Split};
 use crate::error::{Error, Result};
-use crate::io::RowWriter;
+use crate::io::{Columns, RowWriter};
 use crate::model::{Convention, Robot};
 use crate::path::read::poses;
 use crate::path::{Form, PathOptions, Sample, State, StateBuilder};
@@ -29,7 +29,7 @@ use grid::Grid;
 use sample::Timed;
 
 /// How to retime.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RetimeOptions {
     /// Aim at (1 − margin) of every limit.
     pub margin: f64,
@@ -39,6 +39,8 @@ pub struct RetimeOptions {
     pub path: PathOptions,
     /// Field delimiter of the input.
     pub delimiter: u8,
+    /// Column map and time unit of the input.
+    pub columns: Columns,
     /// Field delimiter of the output.
     pub output_delimiter: u8,
 }
@@ -50,6 +52,7 @@ impl Default for RetimeOptions {
             rate: None,
             path: PathOptions::default(),
             delimiter: b',',
+            columns: Columns::default(),
             output_delimiter: b',',
         }
     }
@@ -108,12 +111,13 @@ pub fn retime<R: Read, W: Write>(
         inner: &mut input,
         copy: Vec::new(),
     };
-    let samples = poses(&mut tee, options.delimiter, options.path)?;
+    let samples = poses(&mut tee, options.delimiter, &options.columns, options.path)?;
     let bytes = tee.copy;
     let input_duration = samples[samples.len() - 1].0 - samples[0].0;
     let check_options = Options {
         path: options.path,
         delimiter: options.delimiter,
+        columns: options.columns.clone(),
         ..Options::default()
     };
     let uniform = check_limits(robot, &Converter::new(robot, check_options)?, &bytes[..])?

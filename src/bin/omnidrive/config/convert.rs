@@ -33,7 +33,7 @@ pub struct ConvertConfig {
 impl ConvertConfig {
     /// The conversion options for one file: delimiters follow the file names unless given.
     pub fn job_options(&self, job: &Job) -> Options {
-        let mut options = self.options;
+        let mut options = self.options.clone();
         options.delimiter = job.input.delimiter(self.delimiter, b',');
         options.output_delimiter = job.output.delimiter(self.delimiter, options.delimiter);
         options

@@ -3,13 +3,15 @@
 
 use std::path::PathBuf;
 
+use omnidrive::io::Columns;
 use omnidrive::tools::diff::Tolerance;
 use omnidrive::tools::generate::{Heading, PathSpec, Shape};
+use omnidrive::tools::odometry::{Integration, OdometryOptions};
 use omnidrive::{Convention, Options, PathOptions, Stencil};
 
 use crate::cli::{
-    CheckArgs, DiffArgs, GenArgs, HeadingRule, HeadingUnit, OdometryArgs, PathArgs, PlotArgs,
-    RetimeArgs, ShapeName,
+    CheckArgs, ColumnArgs, DiffArgs, GenArgs, HeadingRule, HeadingUnit, Integrator, OdometryArgs,
+    PathArgs, PlotArgs, RetimeArgs, ShapeName, TimeUnit,
 };
 use crate::exit::Usage;
 
@@ -75,9 +77,7 @@ pub struct OdometryConfig {
     pub robot: PathBuf,
     pub input: Stream,
     pub output: Stream,
-    /// Start pose, metres and radians.
-    pub start: [f64; 3],
-    pub delimiter: u8,
+    pub options: OdometryOptions,
 }
 
 /// A checked `retime` invocation.
@@ -98,6 +98,7 @@ pub struct PlotConfig {
     pub output: Stream,
     pub title: String,
     pub delimiter: u8,
+    pub columns: Columns,
 }
 
 /// A checked `gen` invocation.
@@ -166,6 +167,23 @@ pub fn parse_delimiter(text: &str) -> Result<u8> {
     Ok(d)
 }
 
+impl ColumnArgs {
+    /// The column map and time unit.
+    pub fn columns(&self) -> Result<Columns> {
+        let mut columns = Columns::default();
+        columns.time_unit = match self.time_unit {
+            TimeUnit::S => omnidrive::io::TimeUnit::S,
+            TimeUnit::Ms => omnidrive::io::TimeUnit::Ms,
+            TimeUnit::Us => omnidrive::io::TimeUnit::Us,
+            TimeUnit::Ns => omnidrive::io::TimeUnit::Ns,
+        };
+        for text in &self.map {
+            columns = columns.with_map(text).map_err(Usage::from_library)?;
+        }
+        Ok(columns)
+    }
+}
+
 impl PathArgs {
     /// The conversion options these arguments describe.
     pub(super) fn options(&self) -> Result<Options> {
@@ -184,6 +202,7 @@ impl PathArgs {
             } else {
                 Convention::Corrected
             },
+            columns: self.columns.columns()?,
             ..Options::default()
         })
     }
@@ -210,12 +229,21 @@ impl OdometryArgs {
     /// Checks the arguments.
     pub fn config(&self) -> Result<OdometryConfig> {
         let input = Stream::from_arg(self.input.as_ref());
+        let options = OdometryOptions {
+            start: parse_start(self.start.as_deref(), self.heading_unit)?,
+            integration: match self.integrator {
+                Integrator::Exact => Integration::ExactArc,
+                Integrator::Trapezoid => Integration::Trapezoid,
+            },
+            gyro_scale: heading_scale(self.heading_unit),
+            delimiter: input.delimiter(None, b','),
+            columns: self.columns.columns()?,
+        };
         Ok(OdometryConfig {
             robot: self.robot.clone(),
-            start: parse_start(self.start.as_deref(), self.heading_unit)?,
-            delimiter: input.delimiter(None, b','),
             input,
             output: Stream::from_arg(self.output.as_ref()),
+            options,
         })
     }
 }
@@ -248,6 +276,7 @@ impl RetimeArgs {
                 ..PathOptions::default()
             },
             delimiter: input.delimiter(None, b','),
+            columns: self.columns.columns()?,
             output_delimiter: output.delimiter(None, b','),
         };
         Ok(RetimeConfig {
@@ -273,6 +302,7 @@ impl PlotArgs {
         Ok(PlotConfig {
             robot: self.robot.clone(),
             delimiter: input.delimiter(None, b','),
+            columns: self.columns.columns()?,
             input,
             output: Stream::from_arg(self.output.as_ref()),
             title,

@@ -1,0 +1,57 @@
+//! The closed sets of values some options take.
+
+use clap::ValueEnum;
+
+/// Unit of the heading (pose form) or of omega (twist forms) in the trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum HeadingUnit {
+    Rad,
+    Deg,
+}
+
+/// Unit of a file's time column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TimeUnit {
+    S,
+    Ms,
+    Us,
+    Ns,
+}
+
+/// How odometry integrates each interval.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Integrator {
+    /// The SE(2) exponential of the interval's body displacement (exact for a constant twist).
+    Exact,
+    /// Heading, then world velocity, by the trapezoid rule (as convert integrates twist files).
+    Trapezoid,
+}
+
+/// Extra column groups to write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Emit {
+    /// x, y, phi, dx, dy, dphi, ddx, ddy, ddphi after t.
+    State,
+    /// current_<name> (A) then voltage_<name> (V) after the torques; needs a motor per wheel.
+    Electrical,
+    /// load_<name> (normal force, N) then traction_<name> (N) last; needs mass.
+    Loads,
+}
+
+/// Shapes of `omnidrive gen`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ShapeName {
+    Line,
+    Circle,
+    Lemniscate,
+    Spin,
+}
+
+/// Heading rules of `omnidrive gen`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum HeadingRule {
+    /// φ = 0 throughout.
+    Fixed,
+    /// Along the path's tangent.
+    Tangent,
+}

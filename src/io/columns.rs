@@ -1,0 +1,309 @@
+//! Files that do not use our column names or count time in seconds: `--map NAME=COLUMN` and
+//! `--time-unit`, applied once where a file is opened ([`super::CsvIn::open`]), and the
+//! suggestion of a `--map` when a column we need is missing but a likely one is there.
+
+use crate::error::{Error, Result};
+
+/// Names a file's columns may be mapped to: every column a command reads, by name or prefix.
+const NAMES: [&str; 15] = [
+    "t", "x", "y", "phi", "psi", "theta", "yaw", "heading", "vx", "vy", "omega", "vx_body",
+    "vy_body", "gyro", "slip",
+];
+const PREFIXES: [&str; 7] = [
+    "omega_",
+    "pos_",
+    "torque_",
+    "current_",
+    "voltage_",
+    "load_",
+    "traction_",
+];
+
+/// The unit of a file's time column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TimeUnit {
+    /// Seconds (the default).
+    #[default]
+    S,
+    /// Milliseconds.
+    Ms,
+    /// Microseconds.
+    Us,
+    /// Nanoseconds.
+    Ns,
+}
+
+impl TimeUnit {
+    /// Parses `s`, `ms`, `us` or `ns`.
+    pub fn parse(text: &str) -> Result<TimeUnit> {
+        match text {
+            "s" => Ok(TimeUnit::S),
+            "ms" => Ok(TimeUnit::Ms),
+            "us" | "µs" => Ok(TimeUnit::Us),
+            "ns" => Ok(TimeUnit::Ns),
+            _ => Err(Error::option(
+                "--time-unit",
+                format!("expected s, ms, us or ns, got \"{text}\""),
+            )),
+        }
+    }
+
+    /// A time in this unit, in seconds: divided by an exact power of ten, so a whole number
+    /// of milliseconds becomes the same double as the decimal text of its seconds.
+    pub fn seconds(self, t: f64) -> f64 {
+        match self {
+            TimeUnit::S => t,
+            TimeUnit::Ms => t / 1e3,
+            TimeUnit::Us => t / 1e6,
+            TimeUnit::Ns => t / 1e9,
+        }
+    }
+}
+
+/// How a file's header is read: which file column stands for which of our names, and the
+/// unit of `t`.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Columns {
+    /// (our name, the file's column), at most once each.
+    map: Vec<(String, String)>,
+    /// Unit of the time column.
+    pub time_unit: TimeUnit,
+}
+
+impl Columns {
+    /// Parses a `--map` value, `NAME=COLUMN[,NAME=COLUMN…]` (several `--map` may be joined
+    /// with commas). NAME must be one of ours; neither side may appear twice.
+    pub fn with_map(mut self, text: &str) -> Result<Columns> {
+        for pair in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+            let bad = |problem: String| Error::option("--map", format!("{pair}: {problem}"));
+            let Some((ours, theirs)) = pair.split_once('=') else {
+                return Err(bad("expected NAME=COLUMN".into()));
+            };
+            let (ours, theirs) = (ours.trim(), theirs.trim());
+            if theirs.is_empty() {
+                return Err(bad("the file's column name is empty".into()));
+            }
+            if !NAMES.contains(&ours)
+                && !PREFIXES
+                    .iter()
+                    .any(|p| ours.len() > p.len() && ours.starts_with(p))
+            {
+                return Err(bad(format!(
+                    "'{ours}' is not a column omnidrive reads (one of {}, or {}<wheel>)",
+                    NAMES.join(", "),
+                    PREFIXES.join("<wheel>, ")
+                )));
+            }
+            if self.map.iter().any(|(o, _)| o == ours) {
+                return Err(bad(format!("'{ours}' is mapped twice")));
+            }
+            if let Some((o, _)) = self.map.iter().find(|(_, t)| t == theirs) {
+                return Err(bad(format!("column '{theirs}' is already mapped to '{o}'")));
+            }
+            self.map.push((ours.to_string(), theirs.to_string()));
+        }
+        Ok(self)
+    }
+
+    /// The mapped pairs (our name, the file's column).
+    pub fn pairs(&self) -> impl Iterator<Item = (&str, &str)> {
+        self.map.iter().map(|(o, t)| (o.as_str(), t.as_str()))
+    }
+
+    /// The names a header stands for: a mapped column takes our name, a column that has one
+    /// of the mapped names itself is set aside (renamed to nothing), every other keeps its
+    /// own. Fails when a mapped column is not in the header.
+    pub(crate) fn rename(&self, header: &[String]) -> Result<Vec<String>> {
+        for (ours, theirs) in self.pairs() {
+            if !header.iter().any(|h| h == theirs) {
+                return Err(Error::option(
+                    "--map",
+                    format!(
+                        "{ours}={theirs}: the file has no column '{theirs}' (its columns: {})",
+                        header.join(", ")
+                    ),
+                ));
+            }
+        }
+        Ok(header
+            .iter()
+            .map(|h| {
+                if let Some((ours, _)) = self.pairs().find(|(_, t)| t == h) {
+                    ours.to_string()
+                } else if self.pairs().any(|(o, _)| o == h) {
+                    String::new()
+                } else {
+                    h.clone()
+                }
+            })
+            .collect())
+    }
+}
+
+/// Names files use for our columns (compared without case), besides our own.
+fn aliases(wanted: &str) -> &'static [&'static str] {
+    match wanted {
+        "t" => &[
+            "time",
+            "timestamp",
+            "stamp",
+            "time_s",
+            "seconds",
+            "sec",
+            "secs",
+            "t_s",
+            "time_ms",
+            "t_ms",
+            "timestamp_ms",
+            "time_us",
+            "timestamp_us",
+            "time_ns",
+            "timestamp_ns",
+        ],
+        "x" => &["pos_x", "position_x", "x_m", "px", "pose_x"],
+        "y" => &["pos_y", "position_y", "y_m", "py", "pose_y"],
+        "phi" => &[
+            "yaw_deg",
+            "yaw_rad",
+            "heading_deg",
+            "heading_rad",
+            "theta_deg",
+            "theta_rad",
+            "rotation",
+            "rot",
+            "angle",
+            "pose_yaw",
+            "orientation",
+        ],
+        "vx" => &["vel_x", "v_x", "velocity_x", "xdot", "x_dot"],
+        "vy" => &["vel_y", "v_y", "velocity_y", "ydot", "y_dot"],
+        "omega" => &[
+            "w",
+            "wz",
+            "omega_z",
+            "yaw_rate",
+            "angular_velocity",
+            "angular_z",
+            "vyaw",
+            "vtheta",
+            "phidot",
+            "phi_dot",
+        ],
+        "vx_body" => &["vx_robot", "forward", "vel_forward"],
+        "vy_body" => &["vy_robot", "strafe", "vel_strafe", "left"],
+        "gyro" => &[
+            "gyro_yaw",
+            "gyro_angle",
+            "gyro_deg",
+            "gyro_rad",
+            "imu_yaw",
+            "imu_heading",
+            "yaw_gyro",
+            "navx",
+        ],
+        _ => &[],
+    }
+}
+
+/// For the columns `missing` (our names), the file columns among `header` that likely hold
+/// them, as the `--map` (and `--time-unit`) that would read them; `None` when nothing fits.
+pub fn suggest(missing: &[&str], header: &[String]) -> Option<String> {
+    let mut pairs = Vec::new();
+    let mut unit = None;
+    let mut degrees = false;
+    for &wanted in missing {
+        let taken = |h: &String| pairs.iter().any(|(_, t): &(&str, String)| t == h);
+        let fits = |h: &String| {
+            let lower = h.to_ascii_lowercase();
+            !h.is_empty()
+                && h != wanted
+                && (lower == wanted
+                    || aliases(wanted).contains(&lower.as_str())
+                    || (lower
+                        .strip_prefix(wanted)
+                        .is_some_and(|rest| rest.starts_with('_'))
+                        && !PREFIXES.iter().any(|p| lower.starts_with(p))))
+        };
+        if let Some(h) = header.iter().find(|h| fits(h) && !taken(h)) {
+            if wanted == "t" {
+                let lower = h.to_ascii_lowercase();
+                unit = ["ms", "us", "ns"]
+                    .into_iter()
+                    .find(|u| lower.ends_with(&format!("_{u}")));
+            }
+            degrees |= h.to_ascii_lowercase().ends_with("_deg");
+            pairs.push((wanted, h.clone()));
+        }
+    }
+    if pairs.is_empty() {
+        return None;
+    }
+    let list: Vec<String> = pairs.iter().map(|(o, t)| format!("{o}={t}")).collect();
+    let files: Vec<String> = pairs.iter().map(|(_, t)| format!("'{t}'")).collect();
+    let mut text = format!(
+        "the file has {}: pass --map {}",
+        files.join(", "),
+        list.join(",")
+    );
+    if let Some(u) = unit {
+        text.push_str(&format!(" --time-unit {u}"));
+    }
+    if degrees {
+        text.push_str(" --heading-unit deg");
+    }
+    Some(text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn header(names: &[&str]) -> Vec<String> {
+        names.iter().map(|n| n.to_string()).collect()
+    }
+
+    #[test]
+    fn a_map_renames_and_sets_aside() {
+        let c = Columns::default().with_map("phi=yaw_deg, t=time").unwrap();
+        let h = header(&["time", "x", "y", "phi", "yaw_deg"]);
+        assert_eq!(c.rename(&h).unwrap(), header(&["t", "x", "y", "", "phi"]));
+        let swap = Columns::default().with_map("x=y,y=x").unwrap();
+        assert_eq!(
+            swap.rename(&header(&["t", "x", "y"])).unwrap(),
+            header(&["t", "y", "x"])
+        );
+        let e = c.rename(&header(&["t", "x"])).unwrap_err().to_string();
+        assert!(e.contains("no column 'yaw_deg'"), "{e}");
+    }
+
+    #[test]
+    fn bad_maps_are_refused() {
+        for (text, says) in [
+            ("phi", "expected NAME=COLUMN"),
+            ("phy=yaw", "not a column omnidrive reads"),
+            ("x=a,x=b", "mapped twice"),
+            ("x=a,y=a", "already mapped"),
+            ("x=", "empty"),
+            ("omega_=w", "not a column"),
+        ] {
+            let e = Columns::default().with_map(text).unwrap_err().to_string();
+            assert!(e.contains(says), "{text}: {e}");
+        }
+        assert!(Columns::default().with_map("pos_fl=enc0").is_ok());
+    }
+
+    #[test]
+    fn suggestions_name_the_map() {
+        let h = header(&["time_ms", "X", "pos_y", "yaw_deg"]);
+        assert_eq!(
+            suggest(&["t", "x", "y", "phi"], &h).unwrap(),
+            "the file has 'time_ms', 'X', 'pos_y', 'yaw_deg': pass --map t=time_ms,x=X,y=pos_y,phi=yaw_deg --time-unit ms --heading-unit deg"
+        );
+        assert_eq!(suggest(&["t"], &header(&["a", "b"])), None);
+        assert_eq!(TimeUnit::Ms.seconds(1500.0), 1.5);
+        assert_eq!(
+            TimeUnit::Ns.seconds(12_500_000.0),
+            "0.0125".parse::<f64>().unwrap()
+        );
+    }
+}
