@@ -7,6 +7,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::DMatrix;
 
+use super::chassis::expand;
 use super::motor::Motor;
 use super::robot::{Body, Matrices, Robot, STANDARD_GRAVITY, max_distance, pseudo_inverse};
 use super::spec::{AngleUnit, RobotSpec, WheelSpec};
@@ -21,12 +22,13 @@ impl TryFrom<RobotSpec> for Robot {
     type Error = Error;
 
     fn try_from(spec: RobotSpec) -> Result<Robot> {
+        let spec = expand(spec)?;
         let unit = spec.angle_unit;
         let n = spec.wheels.len();
         let mut wheels = Vec::with_capacity(n);
         let mut names = HashSet::new();
         for (i, ws) in spec.wheels.iter().enumerate() {
-            let mut wheel = wheel_from_spec(spec.model, unit, i, ws)?;
+            let mut wheel = wheel_from_spec(spec.model.wheels(), unit, i, ws)?;
             wheel.motor = match (&ws.motor, &spec.motor) {
                 (Some(m), _) => Some(Motor::from_spec(m, &|key: &str| {
                     KeyPath::wheel(i, &wheel.name, format!("motor.{key}"))
@@ -206,7 +208,9 @@ fn dialect_keys(model: ModelKind) -> (&'static [&'static str], &'static [&'stati
     match model {
         ModelKind::Omni => (&["distance", "alpha", "theta"], &[]),
         ModelKind::Roller => (&["distance", "alpha", "delta"], &[]),
-        ModelKind::General => (&["position", "direction"], &["roller"]),
+        ModelKind::General | ModelKind::Mecanum | ModelKind::OmniRing => {
+            (&["position", "direction"], &["roller"])
+        }
     }
 }
 
@@ -310,7 +314,7 @@ fn wheel_from_spec(model: ModelKind, unit: AngleUnit, i: usize, ws: &WheelSpec) 
                 ([distance * c, distance * s], 0.0, ModelKind::Roller)
             }
         }
-        ModelKind::General => {
+        ModelKind::General | ModelKind::Mecanum | ModelKind::OmniRing => {
             let [x, y] = ws.position.unwrap_or_default();
             let x = finite("position", Some(x))?;
             let y = finite("position", Some(y))?;

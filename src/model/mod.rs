@@ -2,6 +2,7 @@
 //! general [`Wheel`]s, whose geometry-only matrices are built once ([`robot`]).
 
 pub mod build;
+mod chassis;
 pub mod motor;
 pub mod robot;
 pub mod spec;

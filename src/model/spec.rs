@@ -228,7 +228,27 @@ pub struct RobotSpec {
     /// Height h of the centre of mass above the floor, m.
     #[serde(default, deserialize_with = "number::opt")]
     pub com_height: Option<f64>,
-    /// The wheels, N ≥ 3.
+    /// mecanum: distance between the front and rear axles, m.
+    #[serde(default, deserialize_with = "number::opt")]
+    pub wheelbase: Option<f64>,
+    /// mecanum: distance between the left and right wheels' contact points, m.
+    #[serde(default, deserialize_with = "number::opt")]
+    pub track: Option<f64>,
+    /// mecanum, omni_ring: every wheel's radius, m.
+    #[serde(default, deserialize_with = "number::opt")]
+    pub radius: Option<f64>,
+    /// omni_ring: number of wheels, an integer ≥ 3.
+    #[serde(default, deserialize_with = "number::opt")]
+    pub wheel_count: Option<f64>,
+    /// omni_ring: distance from the centre to every wheel's contact point, m.
+    #[serde(default, deserialize_with = "number::opt")]
+    pub robot_radius: Option<f64>,
+    /// omni_ring: angle of the first wheel from the body x axis, counter-clockwise; default 0.
+    #[serde(default, deserialize_with = "number::opt")]
+    pub wheel_offset: Option<f64>,
+    /// The wheels, N ≥ 3 (for mecanum and omni_ring optional: only names, inertia, limits
+    /// and motors).
+    #[serde(default)]
     pub wheels: Vec<WheelSpec>,
 }
 

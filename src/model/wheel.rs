@@ -22,6 +22,13 @@ pub enum ModelKind {
     Roller,
     /// Contact point, rolling direction and roller angle given directly (SPEC 1.3).
     General,
+    /// The standard four-wheel mecanum base from `wheelbase`, `track` and `radius`, rollers
+    /// forming an X seen from above (ros2_controllers' `mecanum_drive_controller`).
+    Mecanum,
+    /// `wheel_count` omni wheels equally spaced on a circle of `robot_radius`, rolling
+    /// tangentially (ros2_controllers' `omni_wheel_drive_controller`).
+    #[serde(rename = "omni_ring")]
+    OmniRing,
 }
 
 impl ModelKind {
@@ -31,6 +38,17 @@ impl ModelKind {
             ModelKind::Omni => "omni",
             ModelKind::Roller => "roller",
             ModelKind::General => "general",
+            ModelKind::Mecanum => "mecanum",
+            ModelKind::OmniRing => "omni_ring",
+        }
+    }
+
+    /// The dialect its wheels are described in: a chassis dialect (mecanum, omni_ring)
+    /// writes general wheels.
+    pub fn wheels(self) -> ModelKind {
+        match self {
+            ModelKind::Mecanum | ModelKind::OmniRing => ModelKind::General,
+            other => other,
         }
     }
 }

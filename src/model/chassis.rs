@@ -1,0 +1,172 @@
+//! The chassis dialects (`model: mecanum`, `model: omni_ring`): a robot described by its
+//! dimensions, as ros2_controllers and WPILib users know it, written out as general wheels
+//! (contact point, rolling direction, roller angle) before the one validator reads them.
+//!
+//! - mecanum: wheels fl, fr, rl, rr at (±l_x, ±l_y), l_x = wheelbase/2, l_y = track/2,
+//!   rolling along +x, rollers at −45°, +45°, +45°, −45° (an X seen from above), so that
+//!   ω_fl = (v_x − v_y − (l_x + l_y)·ω)/r, ω_fr = (v_x + v_y + (l_x + l_y)·ω)/r,
+//!   ω_rl = (v_x + v_y − (l_x + l_y)·ω)/r, ω_rr = (v_x − v_y + (l_x + l_y)·ω)/r
+//!   (ros2_controllers' `mecanum_drive_controller`, WPILib's `MecanumDriveKinematics`).
+//! - omni_ring: wheel i at θ_i = wheel_offset + i·360°/N on a circle of `robot_radius` R,
+//!   counter-clockwise from the body x axis, rolling clockwise along the circle, so that
+//!   r·ω_i = sin θ_i·v_x − cos θ_i·v_y − R·ω (ros2_controllers' `omni_wheel_drive_controller`).
+
+use super::spec::{RobotSpec, WheelSpec};
+use super::wheel::ModelKind;
+use crate::error::{Error, KeyPath, Result, num};
+
+/// The most wheels an omni_ring may have.
+const MAX_RING: f64 = 1000.0;
+
+/// `spec` with a chassis dialect's wheels written out as general wheels; other dialects
+/// unchanged, except that they may not use the chassis keys.
+pub(super) fn expand(mut spec: RobotSpec) -> Result<RobotSpec> {
+    let keys = [
+        ("wheelbase", spec.wheelbase.is_some(), ModelKind::Mecanum),
+        ("track", spec.track.is_some(), ModelKind::Mecanum),
+        (
+            "wheel_count",
+            spec.wheel_count.is_some(),
+            ModelKind::OmniRing,
+        ),
+        (
+            "robot_radius",
+            spec.robot_radius.is_some(),
+            ModelKind::OmniRing,
+        ),
+        (
+            "wheel_offset",
+            spec.wheel_offset.is_some(),
+            ModelKind::OmniRing,
+        ),
+        ("radius", spec.radius.is_some(), spec.model),
+    ];
+    for (key, given, model) in keys {
+        if given && (model != spec.model || spec.model.wheels() == spec.model) {
+            return Err(Error::key(
+                KeyPath::top(key),
+                format!(
+                    "not a key of model {} (it belongs to model {})",
+                    spec.model.name(),
+                    if key == "radius" {
+                        "mecanum or omni_ring; other models give each wheel's radius"
+                    } else {
+                        model.name()
+                    }
+                ),
+            ));
+        }
+    }
+    let unit = spec.angle_unit;
+    let geometry: Vec<([f64; 2], f64, f64)> = match spec.model {
+        ModelKind::Mecanum => {
+            let lx = positive("wheelbase", spec.wheelbase, spec.model)? / 2.0;
+            let ly = positive("track", spec.track, spec.model)? / 2.0;
+            let x = unit.right_angle() / 2.0;
+            vec![
+                ([lx, ly], 0.0, -x),
+                ([lx, -ly], 0.0, x),
+                ([-lx, ly], 0.0, x),
+                ([-lx, -ly], 0.0, -x),
+            ]
+        }
+        ModelKind::OmniRing => {
+            let n = match spec.wheel_count {
+                Some(n) if n.fract() == 0.0 && (3.0..=MAX_RING).contains(&n) => n as usize,
+                Some(n) => {
+                    return Err(Error::key(
+                        KeyPath::top("wheel_count"),
+                        format!(
+                            "must be a whole number from 3 to {MAX_RING}, got {}",
+                            num(n)
+                        ),
+                    ));
+                }
+                None => {
+                    return Err(Error::key(
+                        KeyPath::top("wheel_count"),
+                        "missing (model omni_ring needs it)",
+                    ));
+                }
+            };
+            let r = positive("robot_radius", spec.robot_radius, spec.model)?;
+            let offset = match spec.wheel_offset.unwrap_or(0.0) {
+                v if v.is_finite() => v,
+                v => {
+                    return Err(Error::key(
+                        KeyPath::top("wheel_offset"),
+                        format!("must be a finite angle, got {}", num(v)),
+                    ));
+                }
+            };
+            let full = 4.0 * unit.right_angle();
+            (0..n)
+                .map(|i| {
+                    let theta = offset + full * i as f64 / n as f64;
+                    let (s, c) = unit.to_rad(theta).sin_cos();
+                    ([r * c, r * s], theta - unit.right_angle(), 0.0)
+                })
+                .collect()
+        }
+        _ => return Ok(spec),
+    };
+    let radius = positive("radius", spec.radius, spec.model)?;
+    let n = geometry.len();
+    if spec.wheels.is_empty() {
+        spec.wheels = vec![WheelSpec::default(); n];
+    }
+    if spec.wheels.len() != n {
+        return Err(Error::key(
+            KeyPath::top("wheels"),
+            format!(
+                "model {} has {n} wheels, the file lists {}",
+                spec.model.name(),
+                spec.wheels.len()
+            ),
+        ));
+    }
+    let names = ["fl", "fr", "rl", "rr"];
+    for (i, (ws, (position, direction, roller))) in spec.wheels.iter_mut().zip(geometry).enumerate()
+    {
+        let set = ws
+            .dialect_keys()
+            .into_iter()
+            .find(|(_, present)| *present)
+            .map(|(k, _)| k);
+        let own = [("radius", ws.radius.is_some())]
+            .into_iter()
+            .find(|(_, p)| *p)
+            .map(|(k, _)| k);
+        if let Some(key) = set.or(own) {
+            return Err(Error::key(
+                KeyPath::wheel(i, ws.name.as_deref().unwrap_or(""), key),
+                format!(
+                    "not a wheel key of model {}: the chassis dimensions place every wheel (a wheel may give name, inertia, max_speed, max_torque, motor)",
+                    spec.model.name()
+                ),
+            ));
+        }
+        if spec.model == ModelKind::Mecanum && ws.name.is_none() {
+            ws.name = Some(names[i].to_string());
+        }
+        ws.radius = Some(radius);
+        ws.position = Some(position);
+        ws.direction = Some(direction);
+        ws.roller = Some(roller);
+    }
+    Ok(spec)
+}
+
+fn positive(key: &str, v: Option<f64>, model: ModelKind) -> Result<f64> {
+    match v {
+        Some(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Some(v) => Err(Error::key(
+            KeyPath::top(key),
+            format!("must be a number > 0 (metres), got {}", num(v)),
+        )),
+        None => Err(Error::key(
+            KeyPath::top(key),
+            format!("missing (model {} needs it)", model.name()),
+        )),
+    }
+}
