@@ -419,8 +419,8 @@ fn key_of_the_other_dialect() {
 #[test]
 fn unknown_model_name() {
     bad_robot(
-        &KIWI.replace("model: omni", "model: mecanum"),
-        &["model: unknown variant `mecanum`"],
+        &KIWI.replace("model: omni", "model: swerve"),
+        &["model: unknown variant `swerve`"],
     );
 }
 

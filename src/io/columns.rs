@@ -205,6 +205,22 @@ fn aliases(wanted: &str) -> &'static [&'static str] {
     }
 }
 
+/// Whether `lower` (a file's column name, lower case) likely holds the wheel column `wanted`
+/// (`pos_<wheel>` or `omega_<wheel>`): the wheel's name with a word for an angle or a rate.
+fn wheel_alias(wanted: &str, lower: &str) -> bool {
+    let (wheel, words): (&str, &[&str]) = if let Some(w) = wanted.strip_prefix("pos_") {
+        (w, &["pos", "position", "rad", "enc", "encoder", "angle"])
+    } else if let Some(w) = wanted.strip_prefix("omega_") {
+        (w, &["vel", "velocity", "speed", "omega", "rate", "rad_s"])
+    } else {
+        return false;
+    };
+    let wheel = wheel.to_ascii_lowercase();
+    words
+        .iter()
+        .any(|word| lower == format!("{wheel}_{word}") || lower == format!("{word}_{wheel}"))
+}
+
 /// For the columns `missing` (our names), the file columns among `header` that likely hold
 /// them, as the `--map` (and `--time-unit`) that would read them; `None` when nothing fits.
 pub fn suggest(missing: &[&str], header: &[String]) -> Option<String> {
@@ -219,6 +235,7 @@ pub fn suggest(missing: &[&str], header: &[String]) -> Option<String> {
                 && h != wanted
                 && (lower == wanted
                     || aliases(wanted).contains(&lower.as_str())
+                    || wheel_alias(wanted, &lower)
                     || (lower
                         .strip_prefix(wanted)
                         .is_some_and(|rest| rest.starts_with('_'))
@@ -300,6 +317,10 @@ mod tests {
             "the file has 'time_ms', 'X', 'pos_y', 'yaw_deg': pass --map t=time_ms,x=X,y=pos_y,phi=yaw_deg --time-unit ms --heading-unit deg"
         );
         assert_eq!(suggest(&["t"], &header(&["a", "b"])), None);
+        assert_eq!(
+            suggest(&["pos_fl", "omega_fr"], &header(&["FL_rad", "vel_fr"])).unwrap(),
+            "the file has 'FL_rad', 'vel_fr': pass --map pos_fl=FL_rad,omega_fr=vel_fr"
+        );
         assert_eq!(TimeUnit::Ms.seconds(1500.0), 1.5);
         assert_eq!(
             TimeUnit::Ns.seconds(12_500_000.0),

@@ -7,7 +7,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::DMatrix;
 
-use super::chassis::expand;
+use super::chassis::{self, expand};
 use super::motor::Motor;
 use super::robot::{Body, Matrices, Robot, STANDARD_GRAVITY, max_distance, pseudo_inverse};
 use super::spec::{AngleUnit, RobotSpec, WheelSpec};
@@ -29,6 +29,9 @@ impl TryFrom<RobotSpec> for Robot {
         let mut names = HashSet::new();
         for (i, ws) in spec.wheels.iter().enumerate() {
             let mut wheel = wheel_from_spec(spec.model.wheels(), unit, i, ws)?;
+            if let Some(text) = chassis::as_written(&spec, i) {
+                wheel.as_written = text;
+            }
             wheel.motor = match (&ws.motor, &spec.motor) {
                 (Some(m), _) => Some(Motor::from_spec(m, &|key: &str| {
                     KeyPath::wheel(i, &wheel.name, format!("motor.{key}"))

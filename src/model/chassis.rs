@@ -157,6 +157,33 @@ pub(super) fn expand(mut spec: RobotSpec) -> Result<RobotSpec> {
     Ok(spec)
 }
 
+/// What the file wrote for wheel `i` of a chassis dialect (`None` for the other dialects),
+/// for the "as written" column of `check`.
+pub(super) fn as_written(spec: &RobotSpec, i: usize) -> Option<String> {
+    let m = |v: Option<f64>| num(v.unwrap_or(0.0));
+    match spec.model {
+        ModelKind::Mecanum => Some(format!(
+            "wheelbase {} m, track {} m, radius {} m",
+            m(spec.wheelbase),
+            m(spec.track),
+            m(spec.radius)
+        )),
+        ModelKind::OmniRing => Some(format!(
+            "wheel {} of {} on robot_radius {} m, wheel_offset {}{}",
+            i + 1,
+            m(spec.wheel_count),
+            m(spec.robot_radius),
+            m(spec.wheel_offset),
+            if spec.angle_unit == super::spec::AngleUnit::Deg {
+                "°"
+            } else {
+                " rad"
+            }
+        )),
+        _ => None,
+    }
+}
+
 fn positive(key: &str, v: Option<f64>, model: ModelKind) -> Result<f64> {
     match v {
         Some(v) if v.is_finite() && v > 0.0 => Ok(v),

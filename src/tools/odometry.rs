@@ -16,6 +16,7 @@ use std::io::{Read, Write};
 use crate::drive::Kinematics;
 use crate::error::{Error, Result};
 use crate::frame::{arc, to_world};
+use crate::io::columns::suggest;
 use crate::io::{Columns, CsvIn, RowWriter, parse_cell};
 use crate::model::{Convention, Robot};
 use crate::path::integrate::{Unwrapper, check_increasing};
@@ -115,44 +116,66 @@ impl Odometry {
         (u, slip)
     }
 
-    /// The wheel columns of `reader`: positions when every `pos_<name>` is there, else
-    /// speeds; a located error naming what is missing otherwise.
-    fn wheel_columns<R: Read>(&self, reader: &CsvIn<R>) -> Result<(Source, Vec<usize>)> {
-        let needs = format!(
-            "odometry needs t and, for every wheel, omega_<name> or pos_<name>: {}",
-            self.wheels.join(", ")
-        );
+    /// The time column and the wheel columns of `reader`: positions when every `pos_<name>`
+    /// is there, else speeds; otherwise an error naming every missing column (the positions'
+    /// when some are there or the file seems to hold positions under other names) and the
+    /// `--map` that would read likely ones.
+    fn columns<R: Read>(&self, reader: &CsvIn<R>) -> Result<(usize, Source, Vec<usize>)> {
         let names = |prefix: &str| -> Vec<String> {
             self.wheels.iter().map(|w| format!("{prefix}{w}")).collect()
         };
+        let (pos, omega) = (names("pos_"), names("omega_"));
         let found = |names: &[String]| -> Vec<Option<usize>> {
             names.iter().map(|n| reader.find(n)).collect()
         };
-        let missing = |names: &[String], cols: &[Option<usize>]| -> Vec<String> {
-            names
-                .iter()
-                .zip(cols)
-                .filter(|(_, c)| c.is_none())
-                .map(|(n, _)| n.clone())
-                .collect()
-        };
-        let (pos, omega) = (names("pos_"), names("omega_"));
         let (pos_cols, omega_cols) = (found(&pos), found(&omega));
-        let complete = |cols: &[Option<usize>]| cols.iter().map(|c| c.unwrap()).collect();
-        if pos_cols.iter().all(Option::is_some) {
-            return Ok((Source::Positions, complete(&pos_cols)));
+        let t = reader.find("t");
+        let complete = |cols: &[Option<usize>]| cols.iter().copied().collect::<Option<Vec<_>>>();
+        let chosen = match (complete(&pos_cols), complete(&omega_cols)) {
+            (Some(cols), _) if pos_cols.iter().all(Option::is_some) => {
+                Some((Source::Positions, cols))
+            }
+            (None, Some(cols)) if pos_cols.iter().all(Option::is_none) => {
+                Some((Source::Speeds, cols))
+            }
+            _ => None,
+        };
+        if let (Some(t), Some((source, cols))) = (t, chosen.clone()) {
+            return Ok((t, source, cols));
         }
-        if pos_cols.iter().any(Option::is_some) {
-            let absent = missing(&pos, &pos_cols);
-            let absent: Vec<&str> = absent.iter().map(String::as_str).collect();
-            return Err(reader.missing(&absent, "positions need every wheel's pos_<name>"));
+        let mut missing: Vec<String> = Vec::new();
+        if t.is_none() {
+            missing.push("t".into());
         }
-        if omega_cols.iter().all(Option::is_some) {
-            return Ok((Source::Speeds, complete(&omega_cols)));
+        if chosen.is_none() {
+            let absent = |names: &'_ [String], cols: &[Option<usize>]| -> Vec<String> {
+                names
+                    .iter()
+                    .zip(cols)
+                    .filter(|(_, c)| c.is_none())
+                    .map(|(n, _)| n.clone())
+                    .collect()
+            };
+            let by_other_names = suggest(
+                &pos.iter().map(String::as_str).collect::<Vec<_>>(),
+                reader.names(),
+            )
+            .is_some();
+            let wheels = if pos_cols.iter().any(Option::is_some) || by_other_names {
+                absent(&pos, &pos_cols)
+            } else {
+                absent(&omega, &omega_cols)
+            };
+            missing.extend(wheels);
         }
-        let absent = missing(&omega, &omega_cols);
-        let absent: Vec<&str> = absent.iter().map(String::as_str).collect();
-        Err(reader.missing(&absent, &needs))
+        let missing: Vec<&str> = missing.iter().map(String::as_str).collect();
+        Err(reader.missing(
+            &missing,
+            &format!(
+                "odometry needs t and, for every wheel, omega_<name> or pos_<name>: {}",
+                self.wheels.join(", ")
+            ),
+        ))
     }
 
     /// Refuses a `--map` of a wheel column for a wheel the robot does not have.
@@ -186,13 +209,7 @@ impl Odometry {
     ) -> Result<u64> {
         self.check_map(&options.columns)?;
         let mut reader = CsvIn::open(input, options.delimiter, &options.columns)?;
-        let t_col = reader.find("t").ok_or_else(|| {
-            reader.missing(
-                &["t"],
-                "odometry needs t and the wheels' omega_<name> or pos_<name>",
-            )
-        })?;
-        let (source, wheel_cols) = self.wheel_columns(&reader)?;
+        let (t_col, source, wheel_cols) = self.columns(&reader)?;
         let gyro_col = reader.find("gyro");
         let labels: Vec<String> = reader.labels().to_vec();
         let time_unit = reader.time_unit();
