@@ -4,6 +4,7 @@ pub mod columns;
 pub mod csv_in;
 pub mod csv_out;
 mod line_ends;
+pub mod pipeline;
 
 pub use columns::{Columns, TimeUnit};
 pub use csv_in::{CsvIn, parse_cell, parse_number};

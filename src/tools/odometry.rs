@@ -17,6 +17,7 @@ use crate::drive::Kinematics;
 use crate::error::{Error, Result};
 use crate::frame::{arc, to_world};
 use crate::io::columns::suggest;
+use crate::io::pipeline::pipeline;
 use crate::io::{Columns, CsvIn, RowWriter, parse_cell};
 use crate::model::{Convention, Robot};
 use crate::path::integrate::{Unwrapper, check_increasing};
@@ -79,6 +80,16 @@ enum Source {
     Positions,
 }
 
+/// Rows per batch handed from the parsing thread to the integrating one.
+const ROWS_PER_BATCH: usize = 1024;
+
+/// A batch of parsed rows: their lines, and per row t, the wheel values and the gyro.
+#[derive(Default)]
+struct Rows {
+    lines: Vec<u64>,
+    data: Vec<f64>,
+}
+
 /// The previous row, as far as the next interval needs it.
 struct Previous {
     t: f64,
@@ -90,6 +101,8 @@ struct Previous {
     /// Positions: the row's wheel angles.
     angles: Vec<f64>,
     gyro: Option<f64>,
+    /// (sin φ, cos φ) of the row's heading.
+    sc: (f64, f64),
 }
 
 impl Odometry {
@@ -201,7 +214,7 @@ impl Odometry {
     /// `t,x,y,phi,dx,dy,dphi,slip` to `output`. `dx, dy, dphi` are the wheels' twist in the
     /// world frame: at the row for speeds, over the interval ending at the row for positions
     /// (the first row takes the first interval's); `slip` likewise, in rad/s.
-    pub fn run<R: Read, W: Write>(
+    pub fn run<R: Read + Send, W: Write>(
         &self,
         input: R,
         output: W,
@@ -217,12 +230,11 @@ impl Odometry {
         let mut writer = RowWriter::new(output, None, options.delimiter);
         writer.header(&COLUMNS.map(String::from))?;
         let n = wheel_cols.len();
-        let (mut values, mut scratch, mut delta) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut scratch, mut delta) = (vec![0.0; n], vec![0.0; n]);
         let mut unwrap = Unwrapper::default();
         let mut previous: Option<Previous> = None;
         // Positions: the first row waits for the first interval's twist.
         let mut first: Option<(f64, u64)> = None;
-        let mut record = csv::ByteRecord::new();
         let mut rows = 0;
         let mut write = |values: [f64; 8], line: u64| -> Result<()> {
             if let Some(k) = values.iter().position(|v| !v.is_finite()) {
@@ -234,23 +246,15 @@ impl Odometry {
             rows += 1;
             Ok(writer.row(&values)?)
         };
-        while let Some(line) = reader.next_record(&mut record)? {
-            let t = time_unit.seconds(parse_cell(&record[t_col], line, &labels[t_col])?);
-            for (v, &c) in values.iter_mut().zip(&wheel_cols) {
-                *v = parse_cell(&record[c], line, &labels[c])?;
-            }
-            let gyro = match gyro_col {
-                Some(c) => Some(
-                    unwrap.next(parse_cell(&record[c], line, &labels[c])? * options.gyro_scale),
-                ),
-                None => None,
-            };
+        let start_sc = options.start[2].sin_cos();
+        let mut row = |line: u64, t: f64, values: &[f64], gyro: Option<f64>| -> Result<()> {
+            let gyro = gyro.map(|g| unwrap.next(g * options.gyro_scale));
             let Some(prev) = previous.as_mut() else {
                 let pose = options.start;
                 let (twist, world, slip) = match source {
                     Source::Speeds => {
-                        let (u, slip) = self.body_twist(&values, &mut scratch);
-                        (u, to_world(pose[2].sin_cos(), [u[0], u[1]]), slip)
+                        let (u, slip) = self.body_twist(values, &mut scratch);
+                        (u, to_world(start_sc, [u[0], u[1]]), slip)
                     }
                     Source::Positions => ([0.0; 3], [0.0; 2], 0.0),
                 };
@@ -270,10 +274,11 @@ impl Odometry {
                     pose,
                     twist,
                     world,
-                    angles: values.clone(),
+                    angles: values.to_vec(),
                     gyro,
+                    sc: start_sc,
                 });
-                continue;
+                return Ok(());
             };
             check_increasing(t, line, prev.t, prev.line)?;
             let dt = t - prev.t;
@@ -281,12 +286,12 @@ impl Odometry {
             // The interval's body displacement (dx, dy, dθ) and the row's outputs.
             let (displacement, twist, slip) = match source {
                 Source::Speeds => {
-                    let (u, slip) = self.body_twist(&values, &mut scratch);
+                    let (u, slip) = self.body_twist(values, &mut scratch);
                     let d = [0, 1, 2].map(|k| 0.5 * (prev.twist[k] + u[k]) * dt);
                     (d, u, slip)
                 }
                 Source::Positions => {
-                    for ((d, v), a) in delta.iter_mut().zip(&values).zip(&prev.angles) {
+                    for ((d, v), a) in delta.iter_mut().zip(values).zip(&prev.angles) {
                         *d = v - a;
                     }
                     let (d, slip) = self.body_twist(&delta, &mut scratch);
@@ -298,23 +303,21 @@ impl Odometry {
                 _ => displacement[2],
             };
             let phi = p[2] + dphi;
+            let sc = phi.sin_cos();
             let (xy, world) = match (options.integration, source) {
                 (Integration::ExactArc, _) => {
-                    let step = to_world(
-                        p[2].sin_cos(),
-                        arc([displacement[0], displacement[1], dphi]),
-                    );
-                    let world = to_world(phi.sin_cos(), [twist[0], twist[1]]);
+                    let step = to_world(prev.sc, arc([displacement[0], displacement[1], dphi]));
+                    let world = to_world(sc, [twist[0], twist[1]]);
                     ([p[0] + step[0], p[1] + step[1]], world)
                 }
                 (Integration::Trapezoid, Source::Speeds) => {
-                    let world = to_world(phi.sin_cos(), [twist[0], twist[1]]);
+                    let world = to_world(sc, [twist[0], twist[1]]);
                     let xy = [0, 1].map(|k| p[k] + 0.5 * (prev.world[k] + world[k]) * dt);
                     (xy, world)
                 }
                 (Integration::Trapezoid, Source::Positions) => {
                     let v = [twist[0], twist[1]];
-                    let (a, b) = (to_world(p[2].sin_cos(), v), to_world(phi.sin_cos(), v));
+                    let (a, b) = (to_world(prev.sc, v), to_world(sc, v));
                     let xy = [0, 1].map(|k| p[k] + 0.5 * (a[k] + b[k]) * dt);
                     (xy, v)
                 }
@@ -340,9 +343,45 @@ impl Odometry {
             prev.pose = pose;
             prev.twist = twist;
             prev.world = world;
-            prev.angles.copy_from_slice(&values);
+            prev.angles.copy_from_slice(values);
             prev.gyro = gyro;
-        }
+            prev.sc = sc;
+            Ok(())
+        };
+        // Parsing on a second thread, integrating here: batches of rows, each t, the wheels
+        // and the gyro (when there is one).
+        let stride = 1 + n + usize::from(gyro_col.is_some());
+        let mut record = csv::ByteRecord::new();
+        let produce = |send: &mut dyn FnMut(Rows) -> bool| -> Result<()> {
+            loop {
+                let mut batch = Rows::default();
+                while batch.lines.len() < ROWS_PER_BATCH {
+                    let Some(line) = reader.next_record(&mut record)? else {
+                        send(batch);
+                        return Ok(());
+                    };
+                    let cell = |c: usize| parse_cell(&record[c], line, &labels[c]);
+                    batch.data.push(time_unit.seconds(cell(t_col)?));
+                    for &c in &wheel_cols {
+                        batch.data.push(cell(c)?);
+                    }
+                    if let Some(c) = gyro_col {
+                        batch.data.push(cell(c)?);
+                    }
+                    batch.lines.push(line);
+                }
+                if !send(batch) {
+                    return Ok(());
+                }
+            }
+        };
+        pipeline(produce, &mut |batch: Rows| {
+            for (&line, cells) in batch.lines.iter().zip(batch.data.chunks_exact(stride)) {
+                let gyro = gyro_col.map(|_| cells[1 + n]);
+                row(line, cells[0], &cells[1..1 + n], gyro)?;
+            }
+            Ok(())
+        })?;
         if first.is_some() {
             return Err(Error::TooShort {
                 samples: 1,
