@@ -292,20 +292,27 @@ fn huge_distance_is_blamed_on_distance_not_radius() {
     );
 }
 
+/// Wheels 1e154 m and more from the centre are not on one line; but next to 5 cm wheels the
+/// spin column of J₀ dwarfs the others, J₀ is numerically singular, and odometry's J₀⁺ would
+/// give inf (or, for a robot 1e-300 m small, a wrong path): refused as singular, not as
+/// collinear.
 #[test]
 fn far_apart_wheels_are_not_called_collinear() {
     let dir = folder_with_path();
     let d = dir.path();
-    for distance in ["1.4e154", "1e200", "1e250"] {
+    for distance in ["1.4e154", "1e200", "1e250", "1e-300"] {
         fs::write(d.join("r.yaml"), kiwi_at(distance, "")).unwrap();
         let out = run(d, &["check", "--robot", "r.yaml"]);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
+        assert_bad_input(&out, &["numerically singular"]);
+        assert!(
+            !text(&out.stderr).contains("straight line"),
             "{distance}: {}",
             text(&out.stderr)
         );
     }
+    fs::write(d.join("r.yaml"), kiwi_at("1e6", "")).unwrap();
+    let out = run(d, &["check", "--robot", "r.yaml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
 }
 
 #[test]

@@ -244,10 +244,84 @@ fn a_file_with_speeds_and_positions_uses_the_positions() {
         run(&args, Some(both.as_bytes())),
         run(&args, Some(positions.as_bytes()))
     );
-    // Some positions, not all: refused, naming the missing ones.
-    let partial = "t,pos_front,omega_front,omega_rear_left,omega_rear_right\n0,0,0,0,0\n";
+    // Some positions and every speed: the speeds (the stray column is not a set).
+    let stray: String = speeds
+        .lines()
+        .enumerate()
+        .map(|(k, l)| {
+            if k == 0 {
+                format!("{l},pos_front\n")
+            } else {
+                format!("{l},0\n")
+            }
+        })
+        .collect();
+    assert_eq!(
+        run(&args, Some(stray.as_bytes())),
+        run(&args, Some(speeds.as_bytes()))
+    );
+    // Some positions, no full set of either: refused, naming the missing positions.
+    let partial = "t,pos_front,omega_front\n0,0,0\n";
     let e = fails(&args, Some(partial.as_bytes()));
     assert!(e.contains("'pos_rear_left', 'pos_rear_right'"), "{e}");
+    // No rows at all.
+    let e = fails(
+        &args,
+        Some(b"t,omega_front,omega_rear_left,omega_rear_right\n"),
+    );
+    assert!(e.contains("0 samples"), "{e}");
+}
+
+#[test]
+fn a_gyro_that_counts_on_or_wraps_reads_the_same() {
+    // A spin at 4 rad/s sampled at 1 Hz: more than π per row, so only the wheels can tell
+    // which whole turn the gyro's change belongs to.
+    let spin = |gyro: &dyn Fn(f64) -> f64| -> String {
+        let mut s = String::from("t,omega_1,omega_2,omega_3,omega_4,gyro\n");
+        for k in 0..5 {
+            let t = k as f64;
+            s += &format!("{t},-40,-40,-40,-40,{:?}\n", gyro(4.0 * t));
+        }
+        s
+    };
+    let on = odometry_end(ROS_OMNI, &spin(&|g| g), &[]);
+    let wrapped = odometry_end(
+        ROS_OMNI,
+        &spin(&|g| {
+            (g + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+        }),
+        &[],
+    );
+    assert!((on[2] - 16.0).abs() < 1e-12, "{on:?}");
+    assert!((wrapped[2] - 16.0).abs() < 1e-12, "{wrapped:?}");
+    // With a gyro, dphi is the gyro's rate (WPILib's turn: π/2 in 1 s), not the wheels'.
+    let dir = tempfile::tempdir().unwrap();
+    let (r, w) = (dir.path().join("r.yaml"), dir.path().join("w.csv"));
+    std::fs::write(&r, WPILIB_MECANUM).unwrap();
+    std::fs::write(
+        &w,
+        "t,pos_fl,pos_fr,pos_rl,pos_rr,gyro\n0,0,0,0,0,0\n1,-13.328,39.986,-13.329,39.986,90\n",
+    )
+    .unwrap();
+    let out = run(
+        &[
+            "odometry",
+            "--robot",
+            r.to_str().unwrap(),
+            w.to_str().unwrap(),
+            "--heading-unit",
+            "deg",
+        ],
+        None,
+    );
+    let (h, rows) = parse_csv(&out);
+    let d = h.iter().position(|n| n == "dphi").unwrap();
+    for row in &rows {
+        assert!(
+            (row[d] - std::f64::consts::FRAC_PI_2).abs() < 1e-12,
+            "{out}"
+        );
+    }
 }
 
 #[test]
@@ -414,6 +488,37 @@ fn a_missing_column_suggests_the_map() {
         Some(b"timestamp,omega_front,omega_rear_left,omega_rear_right\n0,1,2,3\n"),
     );
     assert!(e.contains("'timestamp': pass --map t=timestamp"), "{e}");
+    // A map the command does not read is refused, not ignored.
+    let with_extra: String = planner_file()
+        .lines()
+        .enumerate()
+        .map(|(k, l)| format!("{l},{}\n", if k == 0 { "junk" } else { "0" }))
+        .collect();
+    for (command, map) in [
+        (
+            vec!["convert", "--robot", "robots/kiwi.yaml"],
+            "t=time_ms,x=X,y=pos_y,gyro=junk",
+        ),
+        (
+            vec!["convert", "--robot", "robots/kiwi.yaml"],
+            "t=time_ms,x=X,y=pos_y,omega_zz=junk",
+        ),
+    ] {
+        let mut args = command.clone();
+        args.extend(["--map", map]);
+        let e = fails(&args, Some(with_extra.as_bytes()));
+        assert!(e.contains("this command does not read"), "{map}: {e}");
+    }
+    let e = fails(
+        &["plot", "--map", "t=time_ms,gyro=junk"],
+        Some(b"time_ms,omega_a,junk\n0,1,0\n20,2,0\n"),
+    );
+    assert!(e.contains("this command does not read 'gyro'"), "{e}");
+    let e = fails(
+        &["check", "--robot", "robots/kiwi.yaml", "--map", "t=time"],
+        None,
+    );
+    assert!(e.contains("give one"), "{e}");
     for (map, says) in [
         ("t=nope", "the file has no column 'nope'"),
         ("omega_back=w0", "the robot has no wheel 'back'"),

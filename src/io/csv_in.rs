@@ -25,6 +25,8 @@ pub struct CsvIn<R: Read> {
     delimiter: u8,
     /// Unit of the time column.
     time_unit: TimeUnit,
+    /// The mapped columns: our name and the column's index.
+    mapped: Vec<(String, usize)>,
     /// Line feeds counted before the last record's start.
     line_feeds: u64,
 }
@@ -75,6 +77,7 @@ impl<R: Read> CsvIn<R> {
             names,
             delimiter,
             time_unit: TimeUnit::S,
+            mapped: Vec::new(),
             line_feeds,
         };
         // Rows start counting after the header's own line.
@@ -92,7 +95,29 @@ impl<R: Read> CsvIn<R> {
         let mut csv = CsvIn::new(input, delimiter)?;
         csv.names = columns.rename(&csv.labels)?;
         csv.time_unit = columns.time_unit;
+        csv.mapped = columns
+            .pairs()
+            .filter_map(|(ours, theirs)| {
+                let col = csv.labels.iter().position(|l| l == theirs)?;
+                Some((ours.to_string(), col))
+            })
+            .collect();
         Ok(csv)
+    }
+
+    /// Refuses a `--map` entry for a column the command does not read (of `used`): a map
+    /// that is accepted must not be silently ignored. `reads` names what it reads.
+    pub fn check_used(&self, used: &[usize], reads: &str) -> Result<()> {
+        match self.mapped.iter().find(|(_, col)| !used.contains(col)) {
+            None => Ok(()),
+            Some((ours, col)) => Err(Error::option(
+                "--map",
+                format!(
+                    "{ours}={}: this command does not read '{ours}' here (it reads {reads})",
+                    self.labels[*col]
+                ),
+            )),
+        }
     }
 
     /// The trimmed column names, in file order, as commands look them up (after a map).

@@ -169,7 +169,23 @@ impl TryFrom<RobotSpec> for Robot {
             body,
             warnings: Vec::new(),
         };
-        robot.warnings = warnings(&spec.wheels, unit, &robot);
+        // A chassis dialect's wheels were written by `chassis`, not by the file: its own
+        // angle is wheel_offset.
+        let written: &[_] = if spec.model.wheels() == spec.model {
+            &spec.wheels
+        } else {
+            &[]
+        };
+        robot.warnings = warnings(written, unit, &robot);
+        if let Some(v) = spec
+            .wheel_offset
+            .filter(|v| unit == AngleUnit::Rad && v.abs() > std::f64::consts::TAU)
+        {
+            robot.warnings.push(format!(
+                "wheel_offset: {} rad is more than a full turn; degrees need `angle_unit: deg`",
+                num(v)
+            ));
+        }
         Ok(robot)
     }
 }

@@ -146,8 +146,21 @@ pub(super) fn expand(mut spec: RobotSpec) -> Result<RobotSpec> {
                 ),
             ));
         }
-        if spec.model == ModelKind::Mecanum && ws.name.is_none() {
-            ws.name = Some(names[i].to_string());
+        if spec.model == ModelKind::Mecanum {
+            match ws.name.as_deref() {
+                None => ws.name = Some(names[i].to_string()),
+                Some(name) if names.contains(&name) && name != names[i] => {
+                    return Err(Error::key(
+                        KeyPath::wheel(i, name, "name"),
+                        format!(
+                            "the mecanum wheels are listed in the order fl, fr, rl, rr: entry {} sits at {}, not {name}",
+                            i + 1,
+                            names[i]
+                        ),
+                    ));
+                }
+                Some(_) => {}
+            }
         }
         ws.radius = Some(radius);
         ws.position = Some(position);

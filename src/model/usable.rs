@@ -75,6 +75,23 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
             ),
         });
     }
+    // The same rows in metres: a robot whose size is lost next to its wheels' (contact points
+    // 1e-300 m from the centre) has the right shape but a numerically singular J₀.
+    let metres = conditioning(&DMatrix::from_fn(n, 3, |i, j| {
+        let w = &wheels[i];
+        w.row(Convention::Corrected)[j] * w.radius * w.roller.cos()
+    }));
+    if metres.rank < 3 {
+        return Err(Error::Unusable {
+            reason: format!(
+                "J₀ is numerically singular (singular values {:.3e}, {:.3e}, {:.3e}): the contact points, {:.3e} m from the centre at most, are too close to it for the spin to be told from the wheels' speeds",
+                metres.singular_values[0],
+                metres.singular_values[1],
+                metres.singular_values[2],
+                scale
+            ),
+        });
+    }
     Ok(())
 }
 

@@ -39,6 +39,14 @@ impl Form {
     }
 }
 
+fn form_name(form: Form) -> &'static str {
+    match form {
+        Form::Pose => "pose",
+        Form::WorldTwist => "world twist",
+        Form::BodyTwist => "body twist",
+    }
+}
+
 /// One row of a trajectory: time and the form's three values, as read.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
@@ -89,6 +97,15 @@ impl Layout {
         for (name, &c) in layout.names.iter_mut().zip(&layout.index) {
             *name = reader.labels()[c].clone();
         }
+        let reads: Vec<&str> = layout
+            .index
+            .iter()
+            .map(|&c| reader.names()[c].as_str())
+            .collect();
+        reader.check_used(
+            &layout.index,
+            &format!("the {} form: {}", form_name(layout.form), reads.join(", ")),
+        )?;
         layout.time_unit = reader.time_unit();
         Ok(layout)
     }

@@ -256,6 +256,10 @@ pub fn read(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Data> 
         .chain(xy.into_iter().flat_map(|(a, b)| [a, b]))
         .chain(phi)
         .collect();
+    reader.check_used(
+        &wanted,
+        "t, omega_, torque_, current_, voltage_, load_, traction_<wheel>, x, y, phi",
+    )?;
     let lines = wanted.len()
         - 1
         - if xy.is_some() {

@@ -212,6 +212,13 @@ impl CheckArgs {
     /// Checks the arguments.
     pub fn config(&self) -> Result<CheckConfig> {
         let trajectory = self.trajectory.as_ref().map(|p| Stream::from_arg(Some(p)));
+        if trajectory.is_none()
+            && (!self.path.columns.map.is_empty() || self.path.columns.time_unit != TimeUnit::S)
+        {
+            return Err(Usage::new(
+                "--map and --time-unit read a trajectory: give one (or `-` for standard input)",
+            ));
+        }
         let mut options = self.path.options()?;
         if let Some(t) = &trajectory {
             options.delimiter = t.delimiter(None, b',');

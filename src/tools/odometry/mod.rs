@@ -16,11 +16,12 @@ use std::io::{Read, Write};
 use crate::drive::Kinematics;
 use crate::error::{Error, Result};
 use crate::frame::{arc, to_world};
-use crate::io::columns::suggest;
 use crate::io::pipeline::pipeline;
 use crate::io::{Columns, CsvIn, RowWriter, parse_cell};
 use crate::model::{Convention, Robot};
-use crate::path::integrate::{Unwrapper, check_increasing};
+use std::f64::consts::TAU;
+
+use crate::path::integrate::check_increasing;
 
 /// Output columns.
 pub const COLUMNS: [&str; 8] = ["t", "x", "y", "phi", "dx", "dy", "dphi", "slip"];
@@ -90,6 +91,8 @@ struct Rows {
     data: Vec<f64>,
 }
 
+mod columns;
+
 /// The previous row, as far as the next interval needs it.
 struct Previous {
     t: f64,
@@ -129,87 +132,6 @@ impl Odometry {
         (u, slip)
     }
 
-    /// The time column and the wheel columns of `reader`: positions when every `pos_<name>`
-    /// is there, else speeds; otherwise an error naming every missing column (the positions'
-    /// when some are there or the file seems to hold positions under other names) and the
-    /// `--map` that would read likely ones.
-    fn columns<R: Read>(&self, reader: &CsvIn<R>) -> Result<(usize, Source, Vec<usize>)> {
-        let names = |prefix: &str| -> Vec<String> {
-            self.wheels.iter().map(|w| format!("{prefix}{w}")).collect()
-        };
-        let (pos, omega) = (names("pos_"), names("omega_"));
-        let found = |names: &[String]| -> Vec<Option<usize>> {
-            names.iter().map(|n| reader.find(n)).collect()
-        };
-        let (pos_cols, omega_cols) = (found(&pos), found(&omega));
-        let t = reader.find("t");
-        let complete = |cols: &[Option<usize>]| cols.iter().copied().collect::<Option<Vec<_>>>();
-        let chosen = match (complete(&pos_cols), complete(&omega_cols)) {
-            (Some(cols), _) if pos_cols.iter().all(Option::is_some) => {
-                Some((Source::Positions, cols))
-            }
-            (None, Some(cols)) if pos_cols.iter().all(Option::is_none) => {
-                Some((Source::Speeds, cols))
-            }
-            _ => None,
-        };
-        if let (Some(t), Some((source, cols))) = (t, chosen.clone()) {
-            return Ok((t, source, cols));
-        }
-        let mut missing: Vec<String> = Vec::new();
-        if t.is_none() {
-            missing.push("t".into());
-        }
-        if chosen.is_none() {
-            let absent = |names: &'_ [String], cols: &[Option<usize>]| -> Vec<String> {
-                names
-                    .iter()
-                    .zip(cols)
-                    .filter(|(_, c)| c.is_none())
-                    .map(|(n, _)| n.clone())
-                    .collect()
-            };
-            let by_other_names = suggest(
-                &pos.iter().map(String::as_str).collect::<Vec<_>>(),
-                reader.names(),
-            )
-            .is_some();
-            let wheels = if pos_cols.iter().any(Option::is_some) || by_other_names {
-                absent(&pos, &pos_cols)
-            } else {
-                absent(&omega, &omega_cols)
-            };
-            missing.extend(wheels);
-        }
-        let missing: Vec<&str> = missing.iter().map(String::as_str).collect();
-        Err(reader.missing(
-            &missing,
-            &format!(
-                "odometry needs t and, for every wheel, omega_<name> or pos_<name>: {}",
-                self.wheels.join(", ")
-            ),
-        ))
-    }
-
-    /// Refuses a `--map` of a wheel column for a wheel the robot does not have.
-    fn check_map(&self, columns: &Columns) -> Result<()> {
-        for (ours, theirs) in columns.pairs() {
-            let wheel = ours.strip_prefix("omega_").or(ours.strip_prefix("pos_"));
-            if let Some(w) = wheel
-                && !self.wheels.iter().any(|n| n == w)
-            {
-                return Err(Error::option(
-                    "--map",
-                    format!(
-                        "{ours}={theirs}: the robot has no wheel '{w}' (its wheels: {})",
-                        self.wheels.join(", ")
-                    ),
-                ));
-            }
-        }
-        Ok(())
-    }
-
     /// Reads `t`, the wheel columns and an optional `gyro` from `input` and writes
     /// `t,x,y,phi,dx,dy,dphi,slip` to `output`. `dx, dy, dphi` are the wheels' twist in the
     /// world frame: at the row for speeds, over the interval ending at the row for positions
@@ -224,6 +146,12 @@ impl Odometry {
         let mut reader = CsvIn::open(input, options.delimiter, &options.columns)?;
         let (t_col, source, wheel_cols) = self.columns(&reader)?;
         let gyro_col = reader.find("gyro");
+        let used: Vec<usize> = std::iter::once(t_col)
+            .chain(wheel_cols.iter().copied())
+            .chain(gyro_col)
+            .collect();
+        let reads: Vec<&str> = used.iter().map(|&c| reader.names()[c].as_str()).collect();
+        reader.check_used(&used, &reads.join(", "))?;
         let labels: Vec<String> = reader.labels().to_vec();
         let time_unit = reader.time_unit();
 
@@ -231,10 +159,11 @@ impl Odometry {
         writer.header(&COLUMNS.map(String::from))?;
         let n = wheel_cols.len();
         let (mut scratch, mut delta) = (vec![0.0; n], vec![0.0; n]);
-        let mut unwrap = Unwrapper::default();
         let mut previous: Option<Previous> = None;
-        // Positions: the first row waits for the first interval's twist.
-        let mut first: Option<(f64, u64)> = None;
+        // With positions or a gyro the first row waits for the first interval, whose twist
+        // (positions) or heading rate (gyro) it takes.
+        let delayed = source == Source::Positions || gyro_col.is_some();
+        let mut first: Option<([f64; 8], u64)> = None;
         let mut rows = 0;
         let mut write = |values: [f64; 8], line: u64| -> Result<()> {
             if let Some(k) = values.iter().position(|v| !v.is_finite()) {
@@ -248,7 +177,7 @@ impl Odometry {
         };
         let start_sc = options.start[2].sin_cos();
         let mut row = |line: u64, t: f64, values: &[f64], gyro: Option<f64>| -> Result<()> {
-            let gyro = gyro.map(|g| unwrap.next(g * options.gyro_scale));
+            let gyro = gyro.map(|g| g * options.gyro_scale);
             let Some(prev) = previous.as_mut() else {
                 let pose = options.start;
                 let (twist, world, slip) = match source {
@@ -258,15 +187,13 @@ impl Odometry {
                     }
                     Source::Positions => ([0.0; 3], [0.0; 2], 0.0),
                 };
-                if source == Source::Speeds {
-                    write(
-                        [
-                            t, pose[0], pose[1], pose[2], world[0], world[1], twist[2], slip,
-                        ],
-                        line,
-                    )?;
+                let out = [
+                    t, pose[0], pose[1], pose[2], world[0], world[1], twist[2], slip,
+                ];
+                if delayed {
+                    first = Some((out, line));
                 } else {
-                    first = Some((t, line));
+                    write(out, line)?;
                 }
                 previous = Some(Previous {
                     t,
@@ -298,8 +225,13 @@ impl Odometry {
                     (d, d.map(|v| v / dt), slip / dt)
                 }
             };
+            // The gyro's heading change, by whole turns the one nearest the wheels': a gyro
+            // that wraps at ±180° and one that counts on both read right.
             let dphi = match (gyro, prev.gyro) {
-                (Some(g), Some(g0)) => g - g0,
+                (Some(g), Some(g0)) => {
+                    let d = g - g0;
+                    d + TAU * ((displacement[2] - d) / TAU).round()
+                }
                 _ => displacement[2],
             };
             let phi = p[2] + dphi;
@@ -328,14 +260,17 @@ impl Odometry {
             } else {
                 world
             };
-            if let Some((t0, line0)) = first.take() {
-                let w = [world[0], world[1], twist[2], slip];
-                write([t0, p[0], p[1], p[2], w[0], w[1], w[2], w[3]], line0)?;
+            let rate = if gyro.is_some() { dphi / dt } else { twist[2] };
+            if let Some((mut values, line0)) = first.take() {
+                if source == Source::Positions {
+                    values[4..].copy_from_slice(&[world[0], world[1], rate, slip]);
+                } else {
+                    values[6] = rate;
+                }
+                write(values, line0)?;
             }
             write(
-                [
-                    t, pose[0], pose[1], pose[2], world[0], world[1], twist[2], slip,
-                ],
+                [t, pose[0], pose[1], pose[2], world[0], world[1], rate, slip],
                 line,
             )?;
             prev.t = t;
@@ -382,11 +317,22 @@ impl Odometry {
             }
             Ok(())
         })?;
+        if previous.is_none() {
+            return Err(Error::TooShort {
+                samples: 0,
+                needed: 1,
+                reason: "odometry integrates the rows of the file",
+            });
+        }
         if first.is_some() {
             return Err(Error::TooShort {
                 samples: 1,
                 needed: 2,
-                reason: "encoder positions give a motion only between two rows",
+                reason: if source == Source::Positions {
+                    "encoder positions give a motion only between two rows"
+                } else {
+                    "a gyro gives a heading rate only between two rows"
+                },
             });
         }
         writer.finish()?;
