@@ -1,5 +1,6 @@
 //! Writes a smooth, turning path of N samples at 100 Hz to standard output, for the benchmark
-//! (`scripts/bench.sh`). Usage: `gen_path N [pose|twist|body]` (default pose).
+//! (`scripts/bench.sh`). Usage: `gen_path N [pose|twist|body|jittered]` (default pose);
+//! `jittered` is the pose form on a non-uniform grid (each time moved by up to 0.3 of a step).
 
 use std::io::{BufWriter, Write};
 
@@ -17,7 +18,11 @@ fn main() -> std::io::Result<()> {
     }
     let mut buf = ryu::Buffer::new();
     for k in 0..n {
-        let t = k as f64 * 0.01;
+        let t = if form == "jittered" {
+            (k as f64 + 0.3 * (1.7 * k as f64).sin()) * 0.01
+        } else {
+            k as f64 * 0.01
+        };
         // A wandering figure-eight with a slowly turning heading.
         let x = 3.0 * (0.05 * t).sin();
         let y = 1.5 * (0.1 * t).sin();

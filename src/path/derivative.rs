@@ -4,9 +4,12 @@
 //! sample is the first derivative (numpy.gradient with edge_order=2, same formulas) and its
 //! curvature the second. For noisy paths a local least-squares polynomial of degree P over W
 //! samples replaces it. Either way the rule is a set of weights over a window of samples.
+//!
+//! [`Weights`] serves a stream of windows: on a uniform stretch of the grid the least-squares
+//! weights are constants (Savitzky–Golay), computed once per window position and divided by
+//! the step; elsewhere each window gets its own weights ([`least_squares`]).
 
-use nalgebra::DMatrix;
-
+use super::least_squares::{self, Scratch};
 use crate::error::{Error, Result};
 
 /// The highest polynomial degree of a least-squares window.
@@ -17,6 +20,7 @@ pub const MAX_ORDER: usize = 10;
 pub struct Stencil {
     window: usize,
     order: usize,
+    reference: bool,
 }
 
 impl Default for Stencil {
@@ -24,6 +28,7 @@ impl Default for Stencil {
         Stencil {
             window: 3,
             order: 2,
+            reference: false,
         }
     }
 }
@@ -57,7 +62,20 @@ impl Stencil {
                 format!("({order}) must be less than --window ({window})"),
             ));
         }
-        Ok(Stencil { window, order })
+        Ok(Stencil {
+            window,
+            order,
+            reference: false,
+        })
+    }
+
+    /// The same rule computed the slow way, for checking the fast one: every least-squares
+    /// window by its own QR factorisation, no Savitzky–Golay constants, no recurrence.
+    pub fn qr_reference(self) -> Self {
+        Stencil {
+            reference: true,
+            ..self
+        }
     }
 
     /// Samples in the window.
@@ -80,13 +98,96 @@ impl Stencil {
         d1: &mut [f64],
         d2: &mut [f64],
     ) -> Result<(), Singular> {
-        debug_assert_eq!(times.len(), self.window);
-        if self.window == 3 {
-            three_point(times, at, d1, d2);
-            Ok(())
-        } else {
-            least_squares(times, at, self.order, d1, d2)
+        Weights::new(*self).compute(times, at, d1, d2)
+    }
+}
+
+/// A stencil's weights for one window after another, with what can be kept between them.
+#[derive(Debug, Clone)]
+pub struct Weights {
+    stencil: Stencil,
+    /// Per window position, the weights of a grid of unit step (filled when first needed;
+    /// an error where even an even grid is too wide for the degree).
+    unit: Vec<Option<Result<(Vec<f64>, Vec<f64>), Singular>>>,
+    scratch: Scratch,
+}
+
+/// Steps that differ from the window's mean step by at most this share of it make a uniform
+/// window: its Savitzky–Golay weights then differ from the window's own least-squares weights
+/// by about this share too.
+pub const UNIFORM: f64 = 1e-9;
+
+/// The window's mean step when every step is within [`UNIFORM`] of it.
+pub fn uniform_step(t: &[f64]) -> Option<f64> {
+    let h = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    let tolerance = UNIFORM * h;
+    t.windows(2)
+        .all(|p| (p[1] - p[0] - h).abs() <= tolerance)
+        .then_some(h)
+}
+
+impl Weights {
+    /// Nothing computed yet.
+    pub fn new(stencil: Stencil) -> Self {
+        Weights {
+            stencil,
+            unit: Vec::new(),
+            scratch: Scratch::default(),
         }
+    }
+
+    /// Weights of the first and second derivative at `times[at]`, over all of `times`
+    /// (which holds exactly `window` strictly increasing times). Fails, writing nothing
+    /// useful, when the least-squares fit is singular or its weights are not finite.
+    pub fn compute(
+        &mut self,
+        times: &[f64],
+        at: usize,
+        d1: &mut [f64],
+        d2: &mut [f64],
+    ) -> Result<(), Singular> {
+        let Stencil {
+            window,
+            order,
+            reference,
+        } = self.stencil;
+        debug_assert_eq!(times.len(), window);
+        if window == 3 {
+            three_point(times, at, d1, d2);
+            return Ok(());
+        }
+        if reference {
+            return least_squares::qr(times, at, order, d1, d2);
+        }
+        if let Some((h, (u1, u2))) = uniform_step(times).zip(self.unit(at)) {
+            let (k1, k2) = (1.0 / h, 1.0 / (h * h));
+            for (d, u) in d1.iter_mut().zip(u1) {
+                *d = u * k1;
+            }
+            for (d, u) in d2.iter_mut().zip(u2) {
+                *d = u * k2;
+            }
+            return Ok(());
+        }
+        if least_squares::orthogonal(times, at, order, d1, d2, &mut self.scratch).is_some() {
+            return Ok(());
+        }
+        least_squares::qr(times, at, order, d1, d2)
+    }
+
+    /// The Savitzky–Golay weights at window position `at` (unit step), by the reference QR;
+    /// `None` where that fit is singular (each window then decides for itself).
+    fn unit(&mut self, at: usize) -> Option<(&[f64], &[f64])> {
+        let Stencil { window, order, .. } = self.stencil;
+        if self.unit.is_empty() {
+            self.unit.resize(window, None);
+        }
+        let slot = self.unit[at].get_or_insert_with(|| {
+            let grid: Vec<f64> = (0..window).map(|j| j as f64).collect();
+            let (mut u1, mut u2) = (vec![0.0; window], vec![0.0; window]);
+            least_squares::qr(&grid, at, order, &mut u1, &mut u2).map(|()| (u1, u2))
+        });
+        slot.as_ref().ok().map(|(u1, u2)| (&u1[..], &u2[..]))
     }
 }
 
@@ -124,41 +225,6 @@ fn three_point(t: &[f64], at: usize, d1: &mut [f64], d2: &mut [f64]) {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Singular;
 
-/// Least-squares polynomial of degree `order` over all of `t`, differentiated at `t[at]`.
-fn least_squares(
-    t: &[f64],
-    at: usize,
-    order: usize,
-    d1: &mut [f64],
-    d2: &mut [f64],
-) -> Result<(), Singular> {
-    let w = t.len();
-    // Local, scaled abscissae keep the Vandermonde matrix well conditioned.
-    let h = (t[w - 1] - t[0]) / (w - 1) as f64;
-    let v = DMatrix::from_fn(w, order + 1, |j, m| ((t[j] - t[at]) / h).powi(m as i32));
-    let qr = v.clone().qr();
-    let r = qr.r();
-    // R_kk is the part of column k that the earlier columns do not explain: when it is a
-    // rounding error's worth of the column, the fit cannot tell the times apart.
-    for k in 0..=order {
-        if r[(k, k)].abs() <= 1e-12 * v.column(k).norm() {
-            return Err(Singular);
-        }
-    }
-    let q = qr.q();
-    // V⁺ = R⁻¹·Qᵀ; rows 1 and 2 give the coefficients of τ and τ².
-    let pinv = r.solve_upper_triangular(&q.transpose()).ok_or(Singular)?;
-    for j in 0..w {
-        d1[j] = pinv[(1, j)] / h;
-        d2[j] = 2.0 * pinv[(2, j)] / (h * h);
-    }
-    if d1.iter().chain(d2.iter()).all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(Singular)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -173,7 +239,7 @@ mod tests {
         for at in 0..3 {
             let (mut a1, mut a2, mut b1, mut b2) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
             three_point(&t, at, &mut a1, &mut a2);
-            least_squares(&t, at, 2, &mut b1, &mut b2).unwrap();
+            least_squares::qr(&t, at, 2, &mut b1, &mut b2).unwrap();
             for j in 0..3 {
                 assert!((a1[j] - b1[j]).abs() < 1e-9 * a1[j].abs().max(1.0));
                 assert!((a2[j] - b2[j]).abs() < 1e-9 * a2[j].abs().max(1.0));

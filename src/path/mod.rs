@@ -4,6 +4,7 @@
 
 pub mod derivative;
 pub mod integrate;
+pub mod least_squares;
 pub mod read;
 pub mod state;
 pub mod trajectory;

@@ -7,7 +7,7 @@
 
 use std::collections::VecDeque;
 
-use super::derivative::Stencil;
+use super::derivative::{Stencil, Weights};
 use super::integrate::{Integrator, Unwrapper, check_increasing};
 use super::trajectory::{Form, Sample};
 use crate::error::{Error, Result};
@@ -67,6 +67,7 @@ pub struct StateBuilder {
     unwrap: Unwrapper,
     integrator: Integrator,
     times: Vec<f64>,
+    weights: Weights,
     d1: Vec<f64>,
     d2: Vec<f64>,
     /// States that became ready in the last call, with the line of their sample.
@@ -87,6 +88,7 @@ impl StateBuilder {
             unwrap: Unwrapper::default(),
             integrator: Integrator::new(options.start),
             times: Vec::new(),
+            weights: Weights::new(options.stencil),
             d1: Vec::new(),
             d2: Vec::new(),
             ready: Vec::new(),
@@ -176,8 +178,8 @@ impl StateBuilder {
         }
         let here = self.slots[j];
         let stencil = self.options.stencil;
-        stencil
-            .weights(&self.times, j, &mut self.d1, &mut self.d2)
+        self.weights
+            .compute(&self.times, j, &mut self.d1, &mut self.d2)
             .map_err(|_| Error::Derivative {
                 line: here.line,
                 window: stencil.window(),

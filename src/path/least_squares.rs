@@ -1,0 +1,143 @@
+//! Least-squares derivative weights over one window of samples (SPEC 3, `--window W --order P`).
+//!
+//! The weights are rows of the pseudo-inverse of the window's Vandermonde matrix. Two ways to
+//! them: [`orthogonal`], the fast one, builds the polynomials orthogonal on the window's own
+//! times by their three-term recurrence (Forsythe 1957) in a centred and scaled abscissa, in
+//! O(W·P) operations and no allocation; [`qr`], the reference, factors the Vandermonde matrix
+//! (Householder QR). The recurrence is used where it is well conditioned; where a polynomial of
+//! the basis is nearly explained by the lower ones (times bunched together), [`orthogonal`]
+//! declines and the QR decides, so a singular window is refused exactly as before.
+
+use nalgebra::DMatrix;
+
+use super::derivative::Singular;
+
+/// Below this share of its column that the lower degrees do not explain, a degree is left to
+/// the QR: far above the QR's own singular threshold (1e-12), far below what a sane grid gives
+/// (about 1e-3 for degree 10 on an even grid).
+const WELL_CONDITIONED: f64 = 1e-6;
+
+/// Reusable buffers for [`orthogonal`]: the basis polynomials at the window's times.
+#[derive(Debug, Default, Clone)]
+pub struct Scratch {
+    x: Vec<f64>,
+    prev: Vec<f64>,
+    cur: Vec<f64>,
+    power: Vec<f64>,
+}
+
+/// First and second derivative weights of the degree-`order` least-squares polynomial over
+/// all of `t`, at `t[at]`, by the orthogonal polynomials of the window. `None` when a degree
+/// is too poorly determined for the recurrence to be trusted (the caller then asks [`qr`]).
+pub fn orthogonal(
+    t: &[f64],
+    at: usize,
+    order: usize,
+    d1: &mut [f64],
+    d2: &mut [f64],
+    s: &mut Scratch,
+) -> Option<()> {
+    let w = t.len();
+    // x in [−1, 1]: the window's centre at 0, its ends at ±1.
+    let centre = 0.5 * (t[0] + t[w - 1]);
+    let half = 0.5 * (t[w - 1] - t[0]);
+    for v in [&mut s.x, &mut s.prev, &mut s.cur, &mut s.power] {
+        v.clear();
+    }
+    s.x.extend(t.iter().map(|&tj| (tj - centre) / half));
+    let xa = (t[at] - centre) / half;
+    s.prev.resize(w, 0.0);
+    s.cur.resize(w, 1.0);
+    s.power.resize(w, 1.0);
+    d1.fill(0.0);
+    d2.fill(0.0);
+    // p_m and its first two derivatives at xa; p_{m−1} likewise; ‖p_{m−1}‖².
+    let (mut v, mut dv, mut ddv) = (1.0, 0.0, 0.0);
+    let (mut v0, mut dv0, mut ddv0) = (0.0, 0.0, 0.0);
+    let mut norm0 = 1.0;
+    for m in 0..=order {
+        let norm: f64 = s.cur.iter().map(|p| p * p).sum();
+        if m > 0 {
+            // ‖p_m‖ against ‖x^m‖: the share of x^m the lower degrees do not explain.
+            for (pw, x) in s.power.iter_mut().zip(&s.x) {
+                *pw *= x;
+            }
+            let column: f64 = s.power.iter().map(|p| p * p).sum();
+            if !(norm > WELL_CONDITIONED * WELL_CONDITIONED * column) {
+                return None;
+            }
+        }
+        let (c1, c2) = (dv / norm, ddv / norm);
+        for ((a, b), p) in d1.iter_mut().zip(d2.iter_mut()).zip(&s.cur) {
+            *a += c1 * p;
+            *b += c2 * p;
+        }
+        if m == order {
+            break;
+        }
+        // p_{m+1} = (x − a)·p_m − b·p_{m−1}.
+        let a = s.x.iter().zip(&s.cur).map(|(x, p)| x * p * p).sum::<f64>() / norm;
+        let b = if m == 0 { 0.0 } else { norm / norm0 };
+        for ((p0, p), x) in s.prev.iter_mut().zip(s.cur.iter_mut()).zip(&s.x) {
+            let next = (x - a) * *p - b * *p0;
+            *p0 = *p;
+            *p = next;
+        }
+        let e = xa - a;
+        (v, v0, dv, dv0, ddv, ddv0) = (
+            e * v - b * v0,
+            v,
+            v + e * dv - b * dv0,
+            dv,
+            2.0 * dv + e * ddv - b * ddv0,
+            ddv,
+        );
+        norm0 = norm;
+    }
+    let (k1, k2) = (1.0 / half, 1.0 / (half * half));
+    for (a, b) in d1.iter_mut().zip(d2.iter_mut()) {
+        *a *= k1;
+        *b *= k2;
+    }
+    d1.iter()
+        .chain(d2.iter())
+        .all(|v| v.is_finite())
+        .then_some(())
+}
+
+/// The same weights by a QR factorisation of the window's Vandermonde matrix: the reference.
+/// Fails when the fit is singular (a degree the lower ones explain to rounding) or its
+/// weights are not finite.
+pub fn qr(
+    t: &[f64],
+    at: usize,
+    order: usize,
+    d1: &mut [f64],
+    d2: &mut [f64],
+) -> Result<(), Singular> {
+    let w = t.len();
+    // Local, scaled abscissae keep the Vandermonde matrix well conditioned.
+    let h = (t[w - 1] - t[0]) / (w - 1) as f64;
+    let v = DMatrix::from_fn(w, order + 1, |j, m| ((t[j] - t[at]) / h).powi(m as i32));
+    let qr = v.clone().qr();
+    let r = qr.r();
+    // R_kk is the part of column k that the earlier columns do not explain: when it is a
+    // rounding error's worth of the column, the fit cannot tell the times apart.
+    for k in 0..=order {
+        if r[(k, k)].abs() <= 1e-12 * v.column(k).norm() {
+            return Err(Singular);
+        }
+    }
+    let q = qr.q();
+    // V⁺ = R⁻¹·Qᵀ; rows 1 and 2 give the coefficients of τ and τ².
+    let pinv = r.solve_upper_triangular(&q.transpose()).ok_or(Singular)?;
+    for j in 0..w {
+        d1[j] = pinv[(1, j)] / h;
+        d2[j] = 2.0 * pinv[(2, j)] / (h * h);
+    }
+    if d1.iter().chain(d2.iter()).all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(Singular)
+    }
+}
