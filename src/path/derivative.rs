@@ -282,6 +282,63 @@ mod tests {
     }
 
     #[test]
+    fn uniform_windows_get_the_savitzky_golay_weights() {
+        // The classic tables, W = 5, P = 2: (−2, −1, 0, 1, 2)/10 and (2, −1, −2, −1, 2)/7.
+        let h = 0.1;
+        let t: Vec<f64> = (0..5).map(|k| 3.0 + h * k as f64).collect();
+        let mut weights = Weights::new(Stencil::new(5, 2).unwrap());
+        let (mut d1, mut d2) = ([0.0; 5], [0.0; 5]);
+        weights.compute(&t, 2, &mut d1, &mut d2).unwrap();
+        let s1 = [-0.2, -0.1, 0.0, 0.1, 0.2].map(|v| v / h);
+        let s2 = [2.0, -1.0, -2.0, -1.0, 2.0].map(|v| v / (7.0 * h * h));
+        for j in 0..5 {
+            assert!((d1[j] - s1[j]).abs() < 1e-12 * 2.0 / h, "{d1:?}");
+            assert!((d2[j] - s2[j]).abs() < 1e-12 * 2.0 / (h * h), "{d2:?}");
+        }
+    }
+
+    #[test]
+    fn a_window_is_uniform_when_its_steps_agree_to_1e_9() {
+        let t = |late: f64| {
+            [
+                0.0,
+                1.0,
+                2.0,
+                3.0 + late,
+                4.0 + late,
+                5.0 + late,
+                6.0 + late,
+            ]
+        };
+        assert_eq!(uniform_step(&t(0.0)), Some(1.0));
+        assert!(uniform_step(&t(0.8e-9)).is_some());
+        assert_eq!(uniform_step(&t(1.2e-9)), None);
+        assert_eq!(uniform_step(&t(-1.2e-9)), None);
+    }
+
+    #[test]
+    fn weights_of_a_nearly_uniform_window_are_within_its_spread_of_its_own() {
+        // Steps of 0.01 from t = 1000, each off by up to 5e-10 of a step: the constants
+        // differ from the QR of these very times by about that share.
+        let t: Vec<f64> = (0..9)
+            .map(|k| 1000.0 + 0.01 * k as f64 + 5e-12 * ((k * k) % 3) as f64)
+            .collect();
+        assert!(uniform_step(&t).is_some());
+        let mut weights = Weights::new(Stencil::new(9, 4).unwrap());
+        for at in 0..9 {
+            let (mut a1, mut a2, mut b1, mut b2) = ([0.0; 9], [0.0; 9], [0.0; 9], [0.0; 9]);
+            weights.compute(&t, at, &mut a1, &mut a2).unwrap();
+            least_squares::qr(&t, at, 4, &mut b1, &mut b2).unwrap();
+            let m1 = b1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let m2 = b2.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for j in 0..9 {
+                assert!((a1[j] - b1[j]).abs() < 1e-8 * m1, "{a1:?} vs {b1:?}");
+                assert!((a2[j] - b2[j]).abs() < 1e-8 * m2, "{a2:?} vs {b2:?}");
+            }
+        }
+    }
+
+    #[test]
     fn bad_stencils_are_refused() {
         assert!(Stencil::new(4, 2).is_err());
         assert!(Stencil::new(5, 5).is_err());

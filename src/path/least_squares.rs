@@ -141,3 +141,107 @@ pub fn qr(
         Err(Singular)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    /// Times from a start, a typical step and steps of 0.2–1.8 of it.
+    fn grid(start: f64, step: f64, shares: &[f64]) -> Vec<f64> {
+        let mut t = vec![start];
+        for s in shares {
+            t.push(t[t.len() - 1] + s * step);
+        }
+        t
+    }
+
+    fn max_abs(v: &[f64]) -> f64 {
+        v.iter().fold(0.0, |m, x| m.max(x.abs()))
+    }
+
+    /// A window size, a degree below it (up to `top`), step shares and a start and step.
+    fn window(top: usize) -> impl Strategy<Value = (usize, Vec<f64>, f64, f64)> {
+        (2usize..=15)
+            .prop_flat_map(move |half| {
+                let w = 2 * half + 1;
+                (
+                    2..=top.min(w - 1),
+                    prop::collection::vec(0.2..1.8f64, w - 1),
+                )
+            })
+            .prop_flat_map(|(p, shares)| (Just(p), Just(shares), -1e3..1e3f64, -3.0..1.0f64))
+            .prop_map(|(p, shares, start, log_step)| (p, shares, start, 10f64.powf(log_step)))
+    }
+
+    proptest! {
+        /// On any non-uniform grid the recurrence's weights are the QR's to 1e-12 of the
+        /// largest weight, at every position in the window (degrees up to 5, where the QR
+        /// itself is that accurate).
+        #[test]
+        fn orthogonal_weights_equal_the_qr_weights((p, shares, start, step) in window(5)) {
+            let t = grid(start, step, &shares);
+            let w = t.len();
+            let mut s = Scratch::default();
+            for at in 0..w {
+                let (mut a1, mut a2, mut b1, mut b2) = (vec![0.0; w], vec![0.0; w], vec![0.0; w], vec![0.0; w]);
+                prop_assert!(orthogonal(&t, at, p, &mut a1, &mut a2, &mut s).is_some(), "declined at {}", at);
+                qr(&t, at, p, &mut b1, &mut b2).unwrap();
+                let (m1, m2) = (max_abs(&b1), max_abs(&b2));
+                for j in 0..w {
+                    prop_assert!((a1[j] - b1[j]).abs() <= 1e-12 * m1, "d1 at {} of W {} P {}: {} vs {}", at, w, p, a1[j], b1[j]);
+                    prop_assert!((a2[j] - b2[j]).abs() <= 1e-12 * m2, "d2 at {} of W {} P {}: {} vs {}", at, w, p, a2[j], b2[j]);
+                }
+            }
+        }
+
+        /// The recurrence's weights differentiate a polynomial of degree ≤ P exactly (to the
+        /// rounding of the sum of weighted samples), for every degree up to the maximum.
+        #[test]
+        fn orthogonal_weights_are_exact_on_their_degree(
+            (p, shares, _, step) in window(crate::path::derivative::MAX_ORDER),
+            c in prop::collection::vec(-3.0..3.0f64, 11),
+        ) {
+            let t = grid(0.0, step, &shares);
+            let w = t.len();
+            let mut s = Scratch::default();
+            // In units of the window, so that no coefficient dwarfs the others.
+            let span = t[w - 1];
+            let f = |x: f64| (0..=p).rev().fold(0.0, |acc, m| acc * x / span + c[m]);
+            let df = |x: f64| (1..=p).rev().fold(0.0, |acc, m| acc * x / span + m as f64 * c[m]) / span;
+            let ddf = |x: f64| {
+                (2..=p).rev().fold(0.0, |acc, m| acc * x / span + (m * (m - 1)) as f64 * c[m]) / (span * span)
+            };
+            let values: Vec<f64> = t.iter().map(|&x| f(x)).collect();
+            for at in 0..w {
+                let (mut d1, mut d2) = (vec![0.0; w], vec![0.0; w]);
+                prop_assert!(orthogonal(&t, at, p, &mut d1, &mut d2, &mut s).is_some(), "declined at {}", at);
+                let sum = |d: &[f64]| d.iter().zip(&values).map(|(a, b)| a * b).sum::<f64>();
+                let size = |d: &[f64]| d.iter().zip(&values).map(|(a, b)| (a * b).abs()).sum::<f64>();
+                prop_assert!((sum(&d1) - df(t[at])).abs() <= 1e-11 * size(&d1), "d1 at {} of W {} P {}", at, w, p);
+                prop_assert!((sum(&d2) - ddf(t[at])).abs() <= 1e-11 * size(&d2), "d2 at {} of W {} P {}", at, w, p);
+            }
+        }
+    }
+
+    #[test]
+    fn bunched_times_are_left_to_the_qr() {
+        // Four times within a few ulps and one far away: no cubic through them.
+        let t = [
+            1.0,
+            1.0 + f64::EPSILON,
+            1.0 + 2.0 * f64::EPSILON,
+            1.0 + 3.0 * f64::EPSILON,
+            2.0,
+        ];
+        let (mut d1, mut d2) = ([0.0; 5], [0.0; 5]);
+        let mut s = Scratch::default();
+        assert_eq!(orthogonal(&t, 2, 3, &mut d1, &mut d2, &mut s), None);
+        assert_eq!(qr(&t, 2, 3, &mut d1, &mut d2), Err(Singular));
+        // Spread apart to a thousandth of the window they are fine for both.
+        let t = [1.0, 1.001, 1.002, 1.003, 2.0];
+        assert!(orthogonal(&t, 2, 3, &mut d1, &mut d2, &mut s).is_some());
+        assert!(qr(&t, 2, 3, &mut d1, &mut d2).is_ok());
+    }
+}
