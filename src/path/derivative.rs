@@ -108,9 +108,12 @@ pub struct Weights {
     stencil: Stencil,
     /// Per window position, the weights of a grid of unit step (filled when first needed;
     /// an error where even an even grid is too wide for the degree).
-    unit: Vec<Option<Result<(Vec<f64>, Vec<f64>), Singular>>>,
+    unit: Vec<Option<UnitWeights>>,
     scratch: Scratch,
 }
+
+/// First and second derivative weights of a grid of unit step, or why there are none.
+type UnitWeights = Result<(Vec<f64>, Vec<f64>), Singular>;
 
 /// Steps that differ from the window's mean step by at most this share of it make a uniform
 /// window: its Savitzky–Golay weights then differ from the window's own least-squares weights

@@ -63,7 +63,7 @@ pub fn orthogonal(
                 *pw *= x;
             }
             let column: f64 = s.power.iter().map(|p| p * p).sum();
-            if !(norm > WELL_CONDITIONED * WELL_CONDITIONED * column) {
+            if !norm.is_finite() || norm <= WELL_CONDITIONED * WELL_CONDITIONED * column {
                 return None;
             }
         }
