@@ -9,14 +9,9 @@
 use std::path::Path;
 mod common;
 
+use common::TRAJECTORIES;
+
 const ROBOTS: [&str; 4] = ["kiwi", "omni4", "mecanum", "mixed"];
-const TRAJECTORIES: [&str; 5] = [
-    "s_curve",
-    "strafe_twist",
-    "spin",
-    "arc_body_twist",
-    "jittered_deg",
-];
 
 /// Option variants: (robot, trajectory, name, extra arguments).
 const VARIANTS: [(&str, &str, &str, &[&str]); 7] = [

@@ -5,33 +5,10 @@ mod common;
 
 use std::f64::consts::{PI, TAU};
 
-use common::parse_csv;
+use common::states;
 use omnidrive::path::integrate::Unwrapper;
-use omnidrive::{Converter, Options, PathOptions, Robot, Stencil};
+use omnidrive::{PathOptions, Stencil};
 use proptest::prelude::*;
-
-fn kiwi() -> Robot {
-    let root = env!("CARGO_MANIFEST_DIR");
-    Robot::from_yaml(&std::fs::read_to_string(format!("{root}/robots/kiwi.yaml")).unwrap()).unwrap()
-}
-
-/// Runs the converter with `--emit state` and returns the rows (t, x, y, phi, dx, …).
-fn states(text: &str, path: PathOptions) -> Vec<Vec<f64>> {
-    let options = Options {
-        path,
-        emit: omnidrive::convert::Emit {
-            state: true,
-            ..Default::default()
-        },
-        ..Options::default()
-    };
-    let mut out = Vec::new();
-    Converter::new(&kiwi(), options)
-        .unwrap()
-        .run(text.as_bytes(), &mut out)
-        .unwrap();
-    parse_csv(&String::from_utf8(out).unwrap()).1
-}
 
 fn increasing_times() -> impl Strategy<Value = Vec<f64>> {
     prop::collection::vec(0.01..1.0f64, 3..30).prop_map(|steps| {

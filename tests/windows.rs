@@ -4,54 +4,30 @@
 
 mod common;
 
-use common::parse_csv;
+use common::{TRAJECTORIES, kiwi};
 use omnidrive::error::Error;
 use omnidrive::path::least_squares;
-use omnidrive::{Converter, Options, PathOptions, Robot, Stencil};
-
-const TRAJECTORIES: [&str; 5] = [
-    "s_curve",
-    "strafe_twist",
-    "spin",
-    "arc_body_twist",
-    "jittered_deg",
-];
+use omnidrive::{Converter, Options, PathOptions, Stencil};
 
 /// The window options worth comparing: the README's, the benchmark's, a high degree.
 const STENCILS: [(usize, usize); 5] = [(5, 2), (7, 2), (7, 3), (11, 6), (31, 3)];
 
-fn kiwi() -> Robot {
-    let root = env!("CARGO_MANIFEST_DIR");
-    Robot::from_yaml(&std::fs::read_to_string(format!("{root}/robots/kiwi.yaml")).unwrap()).unwrap()
-}
-
 /// `convert --emit state` of a shipped trajectory: the rows t, x, y, phi, dx, …, ddphi, ….
 fn states(trajectory: &str, stencil: Stencil) -> Vec<Vec<f64>> {
-    let root = env!("CARGO_MANIFEST_DIR");
-    let text = std::fs::read_to_string(format!("{root}/trajectories/{trajectory}.csv")).unwrap();
+    let text =
+        std::fs::read_to_string(common::root().join(format!("trajectories/{trajectory}.csv")))
+            .unwrap();
     let heading_scale = if trajectory.ends_with("_deg") {
         std::f64::consts::PI / 180.0
     } else {
         1.0
     };
-    let options = Options {
-        path: PathOptions {
-            stencil,
-            heading_scale,
-            ..PathOptions::default()
-        },
-        emit: omnidrive::convert::Emit {
-            state: true,
-            ..Default::default()
-        },
-        ..Options::default()
+    let path = PathOptions {
+        stencil,
+        heading_scale,
+        ..PathOptions::default()
     };
-    let mut out = Vec::new();
-    Converter::new(&kiwi(), options)
-        .unwrap()
-        .run(text.as_bytes(), &mut out)
-        .unwrap();
-    parse_csv(&String::from_utf8(out).unwrap()).1
+    common::states(&text, path)
 }
 
 /// Every derivative the fast weights give equals the QR's to 1e-12 of the size of its terms

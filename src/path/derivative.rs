@@ -98,8 +98,35 @@ impl Stencil {
         d1: &mut [f64],
         d2: &mut [f64],
     ) -> Result<(), Singular> {
-        Weights::new(*self).compute(times, at, d1, d2)
+        if self.window == 3 {
+            three_point(times, at, d1, d2);
+            return Ok(());
+        }
+        let mut weights = Weights::new(*self);
+        let w = weights.compute(times, at)?;
+        for (d, v) in d1.iter_mut().zip(w.d1) {
+            *d = v * w.k1;
+        }
+        for (d, v) in d2.iter_mut().zip(w.d2) {
+            *d = v * w.k2;
+        }
+        Ok(())
     }
+}
+
+/// The weights of one window: its first derivative is `k1·Σ d1_j·f_j`, its second
+/// `k2·Σ d2_j·f_j`. The scales are 1 except on a uniform window, whose weights are the unit
+/// step's (k1 = 1/h, k2 = 1/h²).
+#[derive(Debug, Clone, Copy)]
+pub struct Scaled<'a> {
+    /// First-derivative weights, before `k1`.
+    pub d1: &'a [f64],
+    /// Second-derivative weights, before `k2`.
+    pub d2: &'a [f64],
+    /// Scale of the first derivative.
+    pub k1: f64,
+    /// Scale of the second derivative.
+    pub k2: f64,
 }
 
 /// A stencil's weights for one window after another, with what can be kept between them.
@@ -110,6 +137,8 @@ pub struct Weights {
     /// an error where even an even grid is too wide for the degree).
     unit: Vec<Option<UnitWeights>>,
     scratch: Scratch,
+    d1: Vec<f64>,
+    d2: Vec<f64>,
 }
 
 /// First and second derivative weights of a grid of unit step, or why there are none.
@@ -136,51 +165,57 @@ impl Weights {
             stencil,
             unit: Vec::new(),
             scratch: Scratch::default(),
+            d1: Vec::new(),
+            d2: Vec::new(),
         }
     }
 
     /// Weights of the first and second derivative at `times[at]`, over all of `times`
-    /// (which holds exactly `window` strictly increasing times). Fails, writing nothing
-    /// useful, when the least-squares fit is singular or its weights are not finite.
-    pub fn compute(
-        &mut self,
-        times: &[f64],
-        at: usize,
-        d1: &mut [f64],
-        d2: &mut [f64],
-    ) -> Result<(), Singular> {
+    /// (which holds exactly `window` strictly increasing times). Fails when the
+    /// least-squares fit is singular or its weights are not finite.
+    pub fn compute(&mut self, times: &[f64], at: usize) -> Result<Scaled<'_>, Singular> {
         let Stencil {
             window,
             order,
             reference,
         } = self.stencil;
         debug_assert_eq!(times.len(), window);
+        if let Some(h) = uniform_step(times)
+            && !reference
+            && window > 3
+            && self.has_unit(at)
+        {
+            if let Some(Ok((u1, u2))) = &self.unit[at] {
+                return Ok(Scaled {
+                    d1: u1,
+                    d2: u2,
+                    k1: 1.0 / h,
+                    k2: 1.0 / (h * h),
+                });
+            }
+        }
+        self.d1.resize(window, 0.0);
+        self.d2.resize(window, 0.0);
+        let (d1, d2) = (&mut self.d1[..], &mut self.d2[..]);
         if window == 3 {
             three_point(times, at, d1, d2);
-            return Ok(());
+        } else if reference
+            || least_squares::orthogonal(times, at, order, d1, d2, &mut self.scratch).is_none()
+        {
+            least_squares::qr(times, at, order, d1, d2)?;
         }
-        if reference {
-            return least_squares::qr(times, at, order, d1, d2);
-        }
-        if let Some((h, (u1, u2))) = uniform_step(times).zip(self.unit(at)) {
-            let (k1, k2) = (1.0 / h, 1.0 / (h * h));
-            for (d, u) in d1.iter_mut().zip(u1) {
-                *d = u * k1;
-            }
-            for (d, u) in d2.iter_mut().zip(u2) {
-                *d = u * k2;
-            }
-            return Ok(());
-        }
-        if least_squares::orthogonal(times, at, order, d1, d2, &mut self.scratch).is_some() {
-            return Ok(());
-        }
-        least_squares::qr(times, at, order, d1, d2)
+        Ok(Scaled {
+            d1,
+            d2,
+            k1: 1.0,
+            k2: 1.0,
+        })
     }
 
-    /// The Savitzky–Golay weights at window position `at` (unit step), by the reference QR;
-    /// `None` where that fit is singular (each window then decides for itself).
-    fn unit(&mut self, at: usize) -> Option<(&[f64], &[f64])> {
+    /// Whether there are Savitzky–Golay weights at window position `at` (unit step), by the
+    /// reference QR, computing them the first time; not where that fit is singular (each
+    /// window then decides for itself).
+    fn has_unit(&mut self, at: usize) -> bool {
         let Stencil { window, order, .. } = self.stencil;
         if self.unit.is_empty() {
             self.unit.resize(window, None);
@@ -190,7 +225,7 @@ impl Weights {
             let (mut u1, mut u2) = (vec![0.0; window], vec![0.0; window]);
             least_squares::qr(&grid, at, order, &mut u1, &mut u2).map(|()| (u1, u2))
         });
-        slot.as_ref().ok().map(|(u1, u2)| (&u1[..], &u2[..]))
+        slot.is_ok()
     }
 }
 
@@ -236,6 +271,15 @@ mod tests {
         w.iter().zip(f).map(|(a, b)| a * b).sum()
     }
 
+    /// The weights of a stream's window, scaled.
+    fn scaled(weights: &mut Weights, t: &[f64], at: usize) -> (Vec<f64>, Vec<f64>) {
+        let w = weights.compute(t, at).unwrap();
+        (
+            w.d1.iter().map(|v| v * w.k1).collect(),
+            w.d2.iter().map(|v| v * w.k2).collect(),
+        )
+    }
+
     #[test]
     fn three_point_matches_least_squares_of_degree_two() {
         let t = [0.1, 0.35, 0.42];
@@ -271,14 +315,7 @@ mod tests {
 
     #[test]
     fn a_singular_fit_is_an_error_not_zero_weights() {
-        // Four times within a few ulps and one far away: a cubic cannot be fitted.
-        let t = [
-            1.0,
-            1.0 + f64::EPSILON,
-            1.0 + 2.0 * f64::EPSILON,
-            1.0 + 3.0 * f64::EPSILON,
-            2.0,
-        ];
+        let t = least_squares::BUNCHED;
         let (mut d1, mut d2) = ([0.0; 5], [0.0; 5]);
         let stencil = Stencil::new(5, 3).unwrap();
         assert_eq!(stencil.weights(&t, 2, &mut d1, &mut d2), Err(Singular));
@@ -290,8 +327,7 @@ mod tests {
         let h = 0.1;
         let t: Vec<f64> = (0..5).map(|k| 3.0 + h * k as f64).collect();
         let mut weights = Weights::new(Stencil::new(5, 2).unwrap());
-        let (mut d1, mut d2) = ([0.0; 5], [0.0; 5]);
-        weights.compute(&t, 2, &mut d1, &mut d2).unwrap();
+        let (d1, d2) = scaled(&mut weights, &t, 2);
         let s1 = [-0.2, -0.1, 0.0, 0.1, 0.2].map(|v| v / h);
         let s2 = [2.0, -1.0, -2.0, -1.0, 2.0].map(|v| v / (7.0 * h * h));
         for j in 0..5 {
@@ -329,8 +365,8 @@ mod tests {
         assert!(uniform_step(&t).is_some());
         let mut weights = Weights::new(Stencil::new(9, 4).unwrap());
         for at in 0..9 {
-            let (mut a1, mut a2, mut b1, mut b2) = ([0.0; 9], [0.0; 9], [0.0; 9], [0.0; 9]);
-            weights.compute(&t, at, &mut a1, &mut a2).unwrap();
+            let (a1, a2) = scaled(&mut weights, &t, at);
+            let (mut b1, mut b2) = ([0.0; 9], [0.0; 9]);
             least_squares::qr(&t, at, 4, &mut b1, &mut b2).unwrap();
             let m1 = b1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let m2 = b2.iter().fold(0.0f64, |m, v| m.max(v.abs()));

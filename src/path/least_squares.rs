@@ -17,6 +17,16 @@ use super::derivative::Singular;
 /// (about 1e-3 for degree 10 on an even grid).
 const WELL_CONDITIONED: f64 = 1e-6;
 
+/// Four times within a few ulps and one far away: no cubic fits them (for the tests).
+#[cfg(test)]
+pub(super) const BUNCHED: [f64; 5] = [
+    1.0,
+    1.0 + f64::EPSILON,
+    1.0 + 2.0 * f64::EPSILON,
+    1.0 + 3.0 * f64::EPSILON,
+    2.0,
+];
+
 /// Reusable buffers for [`orthogonal`]: the basis polynomials at the window's times.
 #[derive(Debug, Default, Clone)]
 pub struct Scratch {
@@ -227,14 +237,7 @@ mod tests {
 
     #[test]
     fn bunched_times_are_left_to_the_qr() {
-        // Four times within a few ulps and one far away: no cubic through them.
-        let t = [
-            1.0,
-            1.0 + f64::EPSILON,
-            1.0 + 2.0 * f64::EPSILON,
-            1.0 + 3.0 * f64::EPSILON,
-            2.0,
-        ];
+        let t = BUNCHED;
         let (mut d1, mut d2) = ([0.0; 5], [0.0; 5]);
         let mut s = Scratch::default();
         assert_eq!(orthogonal(&t, 2, 3, &mut d1, &mut d2, &mut s), None);

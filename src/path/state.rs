@@ -68,8 +68,6 @@ pub struct StateBuilder {
     integrator: Integrator,
     times: Vec<f64>,
     weights: Weights,
-    d1: Vec<f64>,
-    d2: Vec<f64>,
     /// States that became ready in the last call, with the line of their sample.
     ready: Vec<(State, u64)>,
 }
@@ -89,8 +87,6 @@ impl StateBuilder {
             integrator: Integrator::new(options.start),
             times: Vec::new(),
             weights: Weights::new(options.stencil),
-            d1: Vec::new(),
-            d2: Vec::new(),
             ready: Vec::new(),
         }
     }
@@ -170,16 +166,15 @@ impl StateBuilder {
         let w = self.slots.len();
         if self.times.len() != w {
             self.times.resize(w, 0.0);
-            self.d1.resize(w, 0.0);
-            self.d2.resize(w, 0.0);
         }
         for (t, slot) in self.times.iter_mut().zip(&self.slots) {
             *t = slot.t;
         }
         let here = self.slots[j];
         let stencil = self.options.stencil;
-        self.weights
-            .compute(&self.times, j, &mut self.d1, &mut self.d2)
+        let weights = self
+            .weights
+            .compute(&self.times, j)
             .map_err(|_| Error::Derivative {
                 line: here.line,
                 window: stencil.window(),
@@ -191,20 +186,23 @@ impl StateBuilder {
         };
         match self.form {
             Form::Pose => {
-                for ((slot, w1), w2) in self.slots.iter().zip(&self.d1).zip(&self.d2) {
+                for ((slot, w1), w2) in self.slots.iter().zip(weights.d1).zip(weights.d2) {
                     for c in 0..3 {
                         state.vel[c] += w1 * slot.pose[c];
                         state.acc[c] += w2 * slot.pose[c];
                     }
                 }
+                state.vel = state.vel.map(|v| v * weights.k1);
+                state.acc = state.acc.map(|a| a * weights.k2);
             }
             Form::WorldTwist | Form::BodyTwist => {
                 state.vel = here.vel;
-                for (slot, w1) in self.slots.iter().zip(&self.d1) {
+                for (slot, w1) in self.slots.iter().zip(weights.d1) {
                     for c in 0..3 {
                         state.acc[c] += w1 * slot.vel[c];
                     }
                 }
+                state.acc = state.acc.map(|a| a * weights.k1);
             }
         }
         self.ready.push((state, here.line));

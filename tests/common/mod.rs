@@ -76,6 +76,39 @@ pub fn assert_close(got: f64, want: f64, scale: f64, what: &str) {
     );
 }
 
+/// The shipped trajectories (under `trajectories/`): every form, uniform and jittered grids.
+pub const TRAJECTORIES: [&str; 5] = [
+    "s_curve",
+    "strafe_twist",
+    "spin",
+    "arc_body_twist",
+    "jittered_deg",
+];
+
+/// The shipped kiwi robot.
+pub fn kiwi() -> omnidrive::Robot {
+    omnidrive::Robot::from_yaml(&std::fs::read_to_string(kiwi_file()).unwrap()).unwrap()
+}
+
+/// The library's conversion of `text` for the kiwi robot with `--emit state`: the rows
+/// t, x, y, phi, dx, dy, dphi, ddx, ddy, ddphi, then the wheels.
+pub fn states(text: &str, path: omnidrive::PathOptions) -> Vec<Vec<f64>> {
+    let options = omnidrive::Options {
+        path,
+        emit: omnidrive::convert::Emit {
+            state: true,
+            ..Default::default()
+        },
+        ..omnidrive::Options::default()
+    };
+    let mut out = Vec::new();
+    omnidrive::Converter::new(&kiwi(), options)
+        .unwrap()
+        .run(text.as_bytes(), &mut out)
+        .unwrap();
+    parse_csv(&String::from_utf8(out).unwrap()).1
+}
+
 /// Parses the output CSV of the converter into its header and rows.
 pub fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut lines = text.lines();
