@@ -180,9 +180,9 @@ impl Weights {
             reference,
         } = self.stencil;
         debug_assert_eq!(times.len(), window);
-        if let Some(h) = uniform_step(times)
+        if window > 3
             && !reference
-            && window > 3
+            && let Some(h) = uniform_step(times)
             && self.has_unit(at)
         {
             if let Some(Ok((u1, u2))) = &self.unit[at] {
