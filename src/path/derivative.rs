@@ -184,15 +184,14 @@ impl Weights {
             && !reference
             && let Some(h) = uniform_step(times)
             && self.has_unit(at)
+            && let Some(Ok((u1, u2))) = &self.unit[at]
         {
-            if let Some(Ok((u1, u2))) = &self.unit[at] {
-                return Ok(Scaled {
-                    d1: u1,
-                    d2: u2,
-                    k1: 1.0 / h,
-                    k2: 1.0 / (h * h),
-                });
-            }
+            return Ok(Scaled {
+                d1: u1,
+                d2: u2,
+                k1: 1.0 / h,
+                k2: 1.0 / (h * h),
+            });
         }
         self.d1.resize(window, 0.0);
         self.d2.resize(window, 0.0);
