@@ -198,10 +198,10 @@ impl Weights {
         let (d1, d2) = (&mut self.d1[..], &mut self.d2[..]);
         if window == 3 {
             three_point(times, at, d1, d2);
-        } else if reference
-            || least_squares::orthogonal(times, at, order, d1, d2, &mut self.scratch).is_none()
-        {
+        } else if reference {
             least_squares::qr(times, at, order, d1, d2)?;
+        } else {
+            least_squares::fit(times, at, order, d1, d2, &mut self.scratch)?;
         }
         Ok(Scaled {
             d1,
@@ -212,17 +212,18 @@ impl Weights {
     }
 
     /// Whether there are Savitzky–Golay weights at window position `at` (unit step), by the
-    /// reference QR, computing them the first time; not where that fit is singular (each
+    /// same fit as a non-uniform window's, computing them the first time; not where that fit is singular (each
     /// window then decides for itself).
     fn has_unit(&mut self, at: usize) -> bool {
         let Stencil { window, order, .. } = self.stencil;
         if self.unit.is_empty() {
             self.unit.resize(window, None);
         }
+        let scratch = &mut self.scratch;
         let slot = self.unit[at].get_or_insert_with(|| {
             let grid: Vec<f64> = (0..window).map(|j| j as f64).collect();
             let (mut u1, mut u2) = (vec![0.0; window], vec![0.0; window]);
-            least_squares::qr(&grid, at, order, &mut u1, &mut u2).map(|()| (u1, u2))
+            least_squares::fit(&grid, at, order, &mut u1, &mut u2, scratch).map(|()| (u1, u2))
         });
         slot.is_ok()
     }

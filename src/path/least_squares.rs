@@ -33,6 +33,7 @@ pub struct Scratch {
     x: Vec<f64>,
     prev: Vec<f64>,
     cur: Vec<f64>,
+    next: Vec<f64>,
     power: Vec<f64>,
 }
 
@@ -51,7 +52,7 @@ pub fn orthogonal(
     // x in [−1, 1]: the window's centre at 0, its ends at ±1.
     let centre = 0.5 * (t[0] + t[w - 1]);
     let half = 0.5 * (t[w - 1] - t[0]);
-    for v in [&mut s.x, &mut s.prev, &mut s.cur, &mut s.power] {
+    for v in [&mut s.x, &mut s.prev, &mut s.cur, &mut s.next, &mut s.power] {
         v.clear();
     }
     s.x.extend(t.iter().map(|&tj| (tj - centre) / half));
@@ -85,21 +86,36 @@ pub fn orthogonal(
         if m == order {
             break;
         }
-        // p_{m+1} = (x − a)·p_m − b·p_{m−1}.
+        // p_{m+1} = (x − a)·p_m − b·p_{m−1}, made orthogonal to p_m and p_{m−1} once more
+        // (what rounding left of them), the same correction applied at xa.
         let a = s.x.iter().zip(&s.cur).map(|(x, p)| x * p * p).sum::<f64>() / norm;
         let b = if m == 0 { 0.0 } else { norm / norm0 };
-        for ((p0, p), x) in s.prev.iter_mut().zip(s.cur.iter_mut()).zip(&s.x) {
-            let next = (x - a) * *p - b * *p0;
-            *p0 = *p;
-            *p = next;
+        s.next.clear();
+        s.next.extend(
+            s.x.iter()
+                .zip(&s.cur)
+                .zip(&s.prev)
+                .map(|((x, p), p0)| (x - a) * p - b * p0),
+        );
+        let dot = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
+        let c1 = dot(&s.next, &s.cur) / norm;
+        let c0 = if m == 0 {
+            0.0
+        } else {
+            dot(&s.next, &s.prev) / norm0
+        };
+        for ((n, p), p0) in s.next.iter_mut().zip(&s.cur).zip(&s.prev) {
+            *n -= c1 * p + c0 * p0;
         }
+        std::mem::swap(&mut s.prev, &mut s.cur);
+        std::mem::swap(&mut s.cur, &mut s.next);
         let e = xa - a;
         (v, v0, dv, dv0, ddv, ddv0) = (
-            e * v - b * v0,
+            e * v - b * v0 - (c1 * v + c0 * v0),
             v,
-            v + e * dv - b * dv0,
+            v + e * dv - b * dv0 - (c1 * dv + c0 * dv0),
             dv,
-            2.0 * dv + e * ddv - b * ddv0,
+            2.0 * dv + e * ddv - b * ddv0 - (c1 * ddv + c0 * ddv0),
             ddv,
         );
         norm0 = norm;
@@ -113,6 +129,21 @@ pub fn orthogonal(
         .chain(d2.iter())
         .all(|v| v.is_finite())
         .then_some(())
+}
+
+/// The weights by [`orthogonal`], or by [`qr`] where the recurrence declines.
+pub fn fit(
+    t: &[f64],
+    at: usize,
+    order: usize,
+    d1: &mut [f64],
+    d2: &mut [f64],
+    s: &mut Scratch,
+) -> Result<(), Singular> {
+    match orthogonal(t, at, order, d1, d2, s) {
+        Some(()) => Ok(()),
+        None => qr(t, at, order, d1, d2),
+    }
 }
 
 /// The same weights by a QR factorisation of the window's Vandermonde matrix: the reference.
