@@ -2,9 +2,10 @@
 //!
 //! The weights are rows of the pseudo-inverse of the window's Vandermonde matrix. Two ways to
 //! them: [`orthogonal`], the fast one, builds the polynomials orthogonal on the window's own
-//! times by their three-term recurrence (Forsythe 1957) in a centred and scaled abscissa, in
-//! O(W·P) operations and no allocation; [`qr`], the reference, factors the Vandermonde matrix
-//! (Householder QR). The recurrence is used where it is well conditioned; where a polynomial of
+//! times by their three-term recurrence (Forsythe 1957) in a centred and scaled abscissa, each
+//! new one made orthogonal to the two before it once more, in O(W·P) operations and no
+//! allocation after the first window; [`qr`], the reference, factors the Vandermonde matrix
+//! (Householder QR), O(W²·P) with several allocations. [`fit`] is the one to call. The recurrence is used where it is well conditioned; where a polynomial of
 //! the basis is nearly explained by the lower ones (times bunched together), [`orthogonal`]
 //! declines and the QR decides, so a singular window is refused exactly as before.
 
