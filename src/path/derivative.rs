@@ -212,8 +212,8 @@ impl Weights {
     }
 
     /// Whether there are Savitzky–Golay weights at window position `at` (unit step), by the
-    /// same fit as a non-uniform window's, computing them the first time; not where that fit is singular (each
-    /// window then decides for itself).
+    /// same fit as a non-uniform window's, computing them the first time; not where that fit
+    /// is singular (each window then decides for itself).
     fn has_unit(&mut self, at: usize) -> bool {
         let Stencil { window, order, .. } = self.stencil;
         if self.unit.is_empty() {
