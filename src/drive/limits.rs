@@ -249,6 +249,9 @@ impl WheelLimits {
         {
             return 1.0;
         }
+        if self.electrics_hold(limit, s) {
+            return 1.0;
+        }
         let x = self
             .constraints(limit, s)
             .iter()
@@ -260,6 +263,30 @@ impl WheelLimits {
             f64::INFINITY
         } else {
             (1.0 / x).max(1.0)
+        }
+    }
+
+    /// Whether the current or voltage limit plainly holds for every slower run, without its
+    /// pieces: the current I(T(x)) is monotone in x (T = D·x² + S, I(T) nondecreasing, the
+    /// free current's sense as at k = 1), so its extremes are at rest and at k = 1; the voltage
+    /// is at most |G·ω/k_v| + R·max|I| in size. A part in 10⁹ of headroom keeps this a
+    /// shortcut of the exact answer, never a different one.
+    fn electrics_hold(&self, limit: Limit, s: &WheelState) -> bool {
+        let Some((m, battery)) = &self.motor else {
+            return false;
+        };
+        let free = friction_sign(s.torque(), s.omega, s.rolling) * m.total_free_current();
+        let amps = |t: f64| (motor_torque(m, t, s.omega) / m.kt + free).abs();
+        let most = amps(s.static_torque).max(amps(s.torque()));
+        let headroom = 1.0 - 1e-9;
+        match limit {
+            Limit::Current => m
+                .total_current_limit()
+                .is_some_and(|c| most <= headroom * c),
+            Limit::Voltage => {
+                (m.gear_ratio * s.omega / m.kv).abs() + m.resistance * most <= headroom * battery
+            }
+            _ => false,
         }
     }
 

@@ -6,7 +6,6 @@
 //! (the gearbox loses driving and helps braking, the free current flows with the motion), so
 //! its voltage and current limits are an interval of torque for each u, hence of a.
 
-use crate::drive::electrics::{friction_sign, motor_torque};
 use crate::drive::limits::{WheelLimits, WheelState};
 use crate::drive::{Dynamics, PathTerms};
 use crate::model::Motor;
@@ -14,6 +13,8 @@ use crate::model::Motor;
 /// The limits of every wheel, each aimed at (1 − margin) of its value.
 pub struct Bounds<'a> {
     limits: Vec<WheelLimits>,
+    /// Each wheel's motor constants as the current limits use them.
+    motors: Vec<Option<Electric>>,
     dynamics: Option<&'a Dynamics>,
     /// 1 − margin.
     keep: f64,
@@ -29,6 +30,10 @@ impl<'a> Bounds<'a> {
     pub fn new(limits: Vec<WheelLimits>, dynamics: Option<&'a Dynamics>, margin: f64) -> Self {
         let fair = limits.first().map_or(0.0, |l| l.fair_load);
         Bounds {
+            motors: limits
+                .iter()
+                .map(|l| l.motor.as_ref().map(|(m, v)| Electric::new(m, *v)))
+                .collect(),
             limits,
             dynamics,
             // A part in 10⁹ below the aim: `check` differentiates the written samples, and at
@@ -47,8 +52,12 @@ impl<'a> Bounds<'a> {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// The feasible a at one point with wheel terms `terms` and squared speed `u`, or `None`;
+    /// The feasible a at one point with wheel terms `terms` and squared speed `u`, or `None`
+    /// when a speed limit is broken or a limit holds for no a with a measure of by how much;
     /// `tighten` (≤ 1) scales the aim of every limit at this point further down.
+    ///
+    /// An interval whose ends cross (lo > hi) is empty, its width −(hi − lo) how far apart the
+    /// limits are: the passes' root finding reads it as a continuous measure of infeasibility.
     pub fn interval(&self, terms: &[PathTerms], u: f64, tighten: f64) -> Option<Interval> {
         let keep = self.keep * tighten;
         let root = u.sqrt();
@@ -62,7 +71,7 @@ impl<'a> Bounds<'a> {
             }
             let Some(d) = self.dynamics else { continue };
             let rolling = d.rolls(i, omega);
-            let torque = self.torque_bounds(l, omega, rolling, keep)?;
+            let torque = self.torque_bounds(i, omega, rolling, keep);
             // Below v_ε `check` drops the rolling resistance (SPEC 2); a wheel the path turns
             // must keep its limits both ways there, so that creeping under v_ε is no way
             // around rolling resistance, and braking to rest cannot lean on it.
@@ -76,21 +85,21 @@ impl<'a> Bounds<'a> {
                 let r = d.rolling_terms(i, sign, p.load);
                 let alpha = p.torque[0] + r[1];
                 let beta = (p.torque[1] + r[2]) * u + r[0];
-                range = intersect(range, linear_range(alpha, beta, torque)?)?;
+                range = intersect(range, linear_range(alpha, beta, torque)?);
             }
             let [n0, na, nu] = p.load;
             // N(a) = na·a + (n0 + nu·u); g(a) = ga·a + gu·u.
             let (nc, gc) = (n0 + nu * u, p.traction[1] * u);
             if l.lift {
                 let min_load = self.min_load + (1.0 - tighten) * l.fair_load;
-                range = intersect(range, at_most(-na, nc - min_load)?)?;
+                range = intersect(range, at_most(-na, nc - min_load)?);
             }
             if let Some(mu) = l.friction {
                 let mu = keep * mu;
                 let ga = p.traction[0];
                 // ±g ≤ μ·N.
-                range = intersect(range, at_most(ga - mu * na, mu * nc - gc)?)?;
-                range = intersect(range, at_most(-ga - mu * na, mu * nc + gc)?)?;
+                range = intersect(range, at_most(ga - mu * na, mu * nc - gc)?);
+                range = intersect(range, at_most(-ga - mu * na, mu * nc + gc)?);
             }
         }
         Some(range)
@@ -99,39 +108,32 @@ impl<'a> Bounds<'a> {
 
 impl Bounds<'_> {
     /// The wheel torques that keep a wheel's torque, current and voltage limits at wheel
-    /// speed `omega` (they do not depend on the path acceleration).
-    fn torque_bounds(
-        &self,
-        l: &WheelLimits,
-        omega: f64,
-        rolling: bool,
-        keep: f64,
-    ) -> Option<Interval> {
+    /// speed `omega` (they do not depend on the path acceleration); crossed ends when none.
+    fn torque_bounds(&self, i: usize, omega: f64, rolling: bool, keep: f64) -> Interval {
         let mut torque = (f64::NEG_INFINITY, f64::INFINITY);
-        if let Some(m) = l.max_torque {
+        if let Some(m) = self.limits[i].max_torque {
             torque = (-keep * m, keep * m);
         }
-        if let Some((motor, battery)) = &l.motor {
-            let emf = motor.gear_ratio * omega / motor.kv;
-            let v = keep * battery;
-            let mut amps = ((-v - emf) / motor.resistance, (v - emf) / motor.resistance);
-            if let Some(c) = motor.total_current_limit() {
+        if let Some(e) = &self.motors[i] {
+            let emf = e.emf * omega;
+            let v = keep * e.battery;
+            let mut amps = ((-v - emf) * e.conductance, (v - emf) * e.conductance);
+            if let Some(c) = e.current_limit {
                 // Tightening takes from the headroom above the free current, never below it
                 // (a limit just above the free current would otherwise close altogether).
-                let free = motor.total_free_current();
                 let aim = self.keep * c;
                 let tight = keep / self.keep;
-                let c = if aim > free {
-                    free + tight * (aim - free)
+                let c = if aim > e.free {
+                    e.free + tight * (aim - e.free)
                 } else {
                     aim
                 };
                 amps = (amps.0.max(-c), amps.1.min(c));
             }
-            let t = torque_range(motor, omega, rolling, amps)?;
+            let t = e.torque_range(omega, rolling, amps);
             torque = (torque.0.max(t.0), torque.1.min(t.1));
         }
-        (torque.0 <= torque.1).then_some(torque)
+        torque
     }
 
     /// The wheel states at one point for (ṡ², s̈) = (u, a), as `check` would judge them.
@@ -163,9 +165,9 @@ impl Bounds<'_> {
     }
 }
 
-fn intersect(a: Interval, b: Interval) -> Option<Interval> {
-    let r = (a.0.max(b.0), a.1.min(b.1));
-    (r.0 <= r.1).then_some(r)
+/// The common part of two intervals (crossed ends when there is none).
+fn intersect(a: Interval, b: Interval) -> Interval {
+    (a.0.max(b.0), a.1.min(b.1))
 }
 
 /// The a with c·a ≤ d.
@@ -181,11 +183,8 @@ fn at_most(c: f64, d: f64) -> Option<Interval> {
     }
 }
 
-/// The a with alpha·a + beta in `range`.
+/// The a with alpha·a + beta in `range` (crossed ends map to crossed ends).
 fn linear_range(alpha: f64, beta: f64, (lo, hi): Interval) -> Option<Interval> {
-    if lo > hi {
-        return None;
-    }
     if alpha > 0.0 {
         Some(((lo - beta) / alpha, (hi - beta) / alpha))
     } else if alpha < 0.0 {
@@ -197,34 +196,76 @@ fn linear_range(alpha: f64, beta: f64, (lo, hi): Interval) -> Option<Interval> {
     }
 }
 
-/// The wheel torques T whose motor current I(T) lies in `amps`, at wheel speed `omega`.
-///
-/// I(T) = τ_m(T)/k_t + s_m·n·I_free is nondecreasing in T, linear on each side of T = 0 and
-/// possibly jumping at 0 (a standing wheel's free current follows the sign of T).
-fn torque_range(m: &Motor, omega: f64, rolling: bool, (lo, hi): Interval) -> Option<Interval> {
-    if lo > hi {
-        return None;
+/// A wheel's motor (SPEC 8) with the constants the bounds need taken once.
+struct Electric {
+    /// G/k_v: the back-EMF per rad/s of wheel speed.
+    emf: f64,
+    /// 1/R.
+    conductance: f64,
+    /// V_b.
+    battery: f64,
+    /// n·I_free.
+    free: f64,
+    /// n·current_limit.
+    current_limit: Option<f64>,
+    /// Wheel torque per ampere above the free current, driving (G·η_g·k_t) and braking
+    /// (G·k_t/η_g).
+    per_amp: (f64, f64),
+}
+
+impl Electric {
+    fn new(m: &Motor, battery: f64) -> Self {
+        Electric {
+            emf: m.gear_ratio / m.kv,
+            conductance: 1.0 / m.resistance,
+            battery,
+            free: m.total_free_current(),
+            current_limit: m.total_current_limit(),
+            per_amp: (
+                m.gear_ratio * m.efficiency * m.kt,
+                m.gear_ratio * m.kt / m.efficiency,
+            ),
+        }
     }
-    let free = m.total_free_current();
-    let offset = |t: f64| friction_sign(t, omega, rolling) * free;
-    let slope = |t: f64| motor_torque(m, t, omega) / t / m.kt;
-    let (kp, kn) = (slope(1.0), slope(-1.0));
-    let (fp, f0, fneg) = (offset(1.0), offset(0.0), offset(-1.0));
-    let t_hi = if fp <= hi {
-        (hi - fp) / kp
-    } else if f0 <= hi {
-        0.0
-    } else {
-        ((hi - fneg) / kn).min(0.0)
-    };
-    let t_lo = if fneg >= lo {
-        (lo - fneg) / kn
-    } else if f0 >= lo {
-        0.0
-    } else {
-        ((lo - fp) / kp).max(0.0)
-    };
-    (t_lo <= t_hi).then_some((t_lo, t_hi))
+
+    /// The wheel torques T whose motor current I(T) lies in `amps`, at wheel speed `omega`.
+    ///
+    /// I(T) = τ_m(T)/k_t + s_m·n·I_free is nondecreasing in T, linear on each side of T = 0
+    /// and possibly jumping at 0 (a standing wheel's free current follows the sign of T).
+    /// Crossed ends (lo > hi) give crossed ends.
+    fn torque_range(&self, omega: f64, rolling: bool, (lo, hi): Interval) -> Interval {
+        let (drive, brake) = self.per_amp;
+        // Torque per ampere for T > 0 and T < 0: driving when T·ω ≥ 0 (SPEC 8).
+        let (kp, kn) = if omega < 0.0 {
+            (brake, drive)
+        } else if omega > 0.0 {
+            (drive, brake)
+        } else {
+            (drive, drive)
+        };
+        // The free current's offset for T > 0, T = 0, T < 0.
+        let (fp, f0, fneg) = if rolling {
+            let f = omega.signum() * self.free;
+            (f, f, f)
+        } else {
+            (self.free, 0.0, -self.free)
+        };
+        let t_hi = if fp <= hi {
+            (hi - fp) * kp
+        } else if f0 <= hi {
+            0.0
+        } else {
+            ((hi - fneg) * kn).min(0.0)
+        };
+        let t_lo = if fneg >= lo {
+            (lo - fneg) * kn
+        } else if f0 >= lo {
+            0.0
+        } else {
+            ((lo - fp) * kp).max(0.0)
+        };
+        (t_lo, t_hi)
+    }
 }
 
 #[cfg(test)]

@@ -4,14 +4,26 @@
 //!
 //! A backward pass finds at every point the largest u from which the robot can still brake to
 //! rest at the end (the controllable set [0, c_k]); a forward pass then accelerates as hard as
-//! the limits and c allow. Both passes are linear in the number of points; each point solves
-//! its own bound by bisection on u, with the limits as intervals of a for a given u.
+//! the limits and c allow. Both passes are linear in the number of points. A point's bound is
+//! the largest root of its slack (how much room the limits leave for an acceleration that
+//! reaches the next point's set), found from both sides of a bracket: where every limit is
+//! linear in (s̈, ṡ²) the slack is piecewise linear and concave in u, so a chord lands on the
+//! feasible side and the line through two feasible points beyond the root, and a point costs a
+//! handful of evaluations; bisection takes over where the voltage's √u term or the standstill
+//! rule bends it the other way.
 
 use super::bounds::Interval;
 use crate::error::{Error, Result};
 
-/// Bisection steps for a point's largest u at most (it stops at 1e-6 relative).
-const STEPS: usize = 64;
+/// Root-finding steps for a point's largest u at most (bisection every third step).
+const STEPS: usize = 200;
+/// A point's largest u is found to this relative accuracy.
+const TOLERANCE: f64 = 1e-10;
+/// A secant step this small (relative) has settled; its root is taken [`GUARD`] lower, so
+/// that the step's own error and rounding leave it on the feasible side.
+const SETTLED: f64 = 1e-7;
+/// See [`SETTLED`].
+const GUARD: f64 = 1e-9;
 /// The largest u considered: ṡ ≤ 10⁶ m/s.
 pub const U_MAX: f64 = 1e12;
 
@@ -27,7 +39,9 @@ pub struct Profile {
 }
 
 /// The fastest rest-to-rest profile over points with spacings `ds`, where `interval(k, u)`
-/// gives the feasible accelerations at point k for speed² u, and `cap[k]` bounds u there.
+/// gives the feasible accelerations at point k for speed² u (ends crossed when there are none:
+/// see [`super::bounds::Bounds::interval`]), and `cap[k]` bounds u there. `rest` (≥ 2) is the
+/// number of intervals next to each end that keep the limits of the robot at rest there too.
 /// Fails with the index of a point that no speed can pass. `previous`, the c of a solution
 /// under looser limits, is an upper bound that is tried first: where it still holds, it is the
 /// answer, so a round of local repair costs one test per unaffected point.
@@ -35,90 +49,92 @@ pub fn profile(
     ds: &[f64],
     cap: &[f64],
     interval: &dyn Fn(usize, f64) -> Option<Interval>,
+    rest: (usize, usize),
     previous: Option<&[f64]>,
 ) -> Result<Profile, usize> {
     let m = ds.len();
-    // At a rest point `check` reads the acceleration off the two intervals next to it (its
-    // three-point stencil), with the robot at rest there (no rolling resistance to lean on):
-    // those intervals keep the limits of the rest point too.
-    let start = interval(0, 0.0).ok_or(0usize)?;
-    let end = interval(m, 0.0).ok_or(m)?;
+    // At a rest point `check` reads the acceleration off the intervals next to it (its
+    // three-point stencil over the written samples), with the robot at rest there (no rolling
+    // resistance to lean on): those intervals keep the limits of the rest point too.
+    let nonempty = |r: Option<Interval>| r.filter(|r| r.0 <= r.1);
+    let start = nonempty(interval(0, 0.0)).ok_or(0usize)?;
+    let end = nonempty(interval(m, 0.0)).ok_or(m)?;
     let interval = |k: usize, u: f64| -> Option<Interval> {
         let mut r = interval(k, u)?;
-        for (near, rest) in [(k < 2, start), (k + 2 >= m, end)] {
+        for (near, at_rest) in [(k < rest.0, start), (k + rest.1 >= m, end)] {
             if near {
-                r = (r.0.max(rest.0), r.1.min(rest.1));
+                r = (r.0.max(at_rest.0), r.1.min(at_rest.1));
             }
         }
-        (r.0 <= r.1).then_some(r)
+        Some(r)
     };
     // Backward: c_k, the largest u at k that can still reach [0, c_{k+1}].
     let mut c = vec![0.0; m + 1];
     for k in (0..m).rev() {
         let (d, next) = (ds[k], c[k + 1]);
-        let ok = |u: f64| {
-            interval(k, u).is_some_and(|(lo, hi)| {
-                if k + 1 == m {
-                    // The last interval brakes exactly to rest.
-                    let a = -u / (2.0 * d);
-                    return lo <= a && a <= hi;
-                }
-                u + 2.0 * d * lo <= next && u + 2.0 * d * hi >= 0.0
+        // The room left for an acceleration at (k, u) that reaches [0, c_{k+1}]: ≥ 0 when
+        // there is one; `None` when some limit is broken whatever the acceleration.
+        let slack = |u: f64| -> Option<f64> {
+            let (lo, hi) = interval(k, u)?;
+            let brake = -u / (2.0 * d);
+            Some(if k + 1 == m {
+                // The last interval brakes exactly to rest.
+                (hi - brake).min(brake - lo)
+            } else {
+                hi.min((next - u) / (2.0 * d)) - lo.max(brake)
             })
         };
+        let ok = |g: Option<f64>| g.is_some_and(|g| g >= 0.0);
         let top = cap[k].min(U_MAX);
         let hint = previous.map_or(f64::INFINITY, |p| p[k]);
-        c[k] = if hint <= top && ok(hint) {
-            hint
-        } else if ok(top) {
-            top
-        } else {
-            // A bracket [good, bad] from c_{k+1}: braking at the deceleration possible there
-            // covers about 2·Δs·|a| of u, so twice that is a first guess; then doubling,
-            // then bisection to a hundredth of that guess (or 1e-6 of u).
-            let mut good = 0.0;
-            let mut bad = top;
-            let guess = interval(k, next).map_or(0.0, |(lo, _)| -4.0 * d * lo);
-            let width = if guess.is_finite() && guess > 0.0 {
-                guess
-            } else {
-                next.max(1e-12)
-            };
-            let mut probe = next.max(1e-12);
-            let mut step = width;
-            while probe < top {
-                if ok(probe) {
-                    good = probe;
-                    probe += step;
-                    step *= 2.0;
-                } else {
-                    bad = probe;
-                    break;
-                }
+        if hint <= top && ok(slack(hint)) {
+            c[k] = hint;
+            continue;
+        }
+        // Mostly the bound is where braking as hard as the limits allow just reaches c_{k+1}:
+        // u + 2·Δs·lo(u) = c_{k+1}, nearly linear in u (2·Δs·lo′ is small), so a few secant
+        // steps find it. Or it is where the limits leave no acceleration at all (the maximum
+        // velocity curve, hi(u) = lo(u), smooth between the limits' kinks), or the speed cap.
+        // The bracketed search confirms a guess that fails, or takes over.
+        let braking = |u: f64| interval(k, u).map(|(lo, _)| u + 2.0 * d * lo - next);
+        let width = |u: f64| interval(k, u).map(|(lo, hi)| hi - lo);
+        let start = next.min(top);
+        let mut guess = braking(start).and_then(|f| secant_root(&braking, start, start - f));
+        if let Some(u) = guess
+            && u < top
+            && width(u).is_some_and(|w| w < 0.0)
+        {
+            guess = secant_root(&width, u, u * (1.0 - 1e-6));
+        }
+        let guess = guess.map(|u| (u * (1.0 - GUARD)).min(top));
+        let (from, bad) = match guess.map(|u| (u, slack(u))) {
+            Some((u, g)) if ok(g) => {
+                c[k] = u;
+                continue;
             }
-            let tol = (1e-2 * width).min(1e-6 * bad);
-            for _ in 0..STEPS {
-                let mid = 0.5 * (good + bad);
-                if mid <= good || mid >= bad || bad - good <= tol {
-                    break;
+            Some((u, g)) if u < top => ((u * (1.0 - 1e-8)).min(next), (u, g)),
+            _ => match slack(top) {
+                g if ok(g) => {
+                    c[k] = top;
+                    continue;
                 }
-                if ok(mid) {
-                    good = mid;
-                } else {
-                    bad = mid;
-                }
-            }
-            if good == 0.0 && !ok(0.0) {
-                return Err(k);
-            }
-            good
+                g => (start, (top, g)),
+            },
         };
+        // Braking at the deceleration possible at c_{k+1} covers about 2·Δs·|a| of u.
+        let step = interval(k, next).map_or(0.0, |(lo, _)| -4.0 * d * lo);
+        let step = if step.is_finite() && step > 0.0 {
+            step
+        } else {
+            next.max(1e-12)
+        };
+        c[k] = largest_root(&slack, from, bad, step).ok_or(k)?;
     }
     // Forward: from rest, as fast as the limits and the controllable set allow.
     let mut u = vec![0.0; m + 1];
     let mut a = vec![0.0; m];
     for k in 0..m {
-        let (lo, hi) = interval(k, u[k]).ok_or(k)?;
+        let (lo, hi) = nonempty(interval(k, u[k])).ok_or(k)?;
         let d = ds[k];
         let mut acc = hi.min((c[k + 1] - u[k]) / (2.0 * d)).max(lo);
         let mut next = u[k] + 2.0 * d * acc;
@@ -137,6 +153,105 @@ pub fn profile(
         a[k] = acc;
     }
     Ok(Profile { u, a, c })
+}
+
+/// A root of `f` by secant steps from `x0` and `x1` (`None` when they do not settle within a
+/// few steps or leave u ≥ 0).
+fn secant_root(f: &dyn Fn(f64) -> Option<f64>, x0: f64, x1: f64) -> Option<f64> {
+    let (mut x0, mut f0, mut x1) = (x0, f(x0)?, x1);
+    for _ in 0..8 {
+        let f1 = f(x1)?;
+        let slope = (f1 - f0) / (x1 - x0);
+        let x2 = x1 - f1 / slope;
+        if !(x2 >= 0.0 && x2.is_finite()) {
+            return None;
+        }
+        if (x2 - x1).abs() <= SETTLED * x2 {
+            return Some(x2);
+        }
+        (x0, f0, x1) = (x1, f1, x2);
+    }
+    None
+}
+
+/// The largest u in [0, bad) with `slack(u)` ≥ 0, given the infeasible `bad` = (u, slack(u))
+/// and a first feasible guess `from` (the next point's bound, usually feasible); `None` when
+/// even u = 0 is infeasible. Where `bad` has no measure of its slack, steps of `step`,
+/// doubling, from `from` find a closer one.
+fn largest_root(
+    slack: &dyn Fn(f64) -> Option<f64>,
+    from: f64,
+    bad: (f64, Option<f64>),
+    step: f64,
+) -> Option<f64> {
+    let (mut bad, mut bad_slack) = bad;
+    // The newest feasible point (u, slack) and the one before it.
+    let mut good = (0.0, slack(0.0).filter(|&g| g >= 0.0)?);
+    let mut older: Option<(f64, f64)> = None;
+    if from > 0.0 {
+        match slack(from) {
+            Some(g) if g >= 0.0 => good = (from, g),
+            g => (bad, bad_slack) = (from, g),
+        }
+    }
+    let mut step = step;
+    while bad_slack.is_none() && good.0 + step < bad {
+        match slack(good.0 + step) {
+            Some(g) if g >= 0.0 => {
+                older = Some(good);
+                good = (good.0 + step, g);
+                step *= 2.0;
+            }
+            g => (bad, bad_slack) = (good.0 + step, g),
+        }
+    }
+    let (mut moved_good, mut widths) = (false, [f64::INFINITY; 2]);
+    for _ in 0..STEPS {
+        let width = bad - good.0;
+        let tol = TOLERANCE * if good.0 > 0.0 { good.0 } else { bad };
+        if width <= tol {
+            break;
+        }
+        let midpoint = 0.5 * (good.0 + bad);
+        let probe = if width > 0.5 * widths[1] {
+            // Two steps without halving the bracket: bisect.
+            midpoint
+        } else if let (true, Some((u0, g0))) = (moved_good, older) {
+            // Past the root: the line through the two feasible points (below a concave slack),
+            // a tolerance beyond the newest.
+            let slope = (good.1 - g0) / (good.0 - u0);
+            if slope < 0.0 {
+                good.0 - good.1 / slope + tol
+            } else {
+                midpoint
+            }
+        } else if let Some(b) = bad_slack.filter(|&b| b < 0.0) {
+            // Short of the root: the chord (above a concave slack).
+            good.0 + width * good.1 / (good.1 - b)
+        } else {
+            midpoint
+        };
+        // At least a tolerance inside the bracket, so that a root at either end is confirmed
+        // by the next probe.
+        let probe = if width > 2.0 * tol {
+            probe.clamp(good.0 + tol, bad - tol)
+        } else {
+            midpoint
+        };
+        widths = [width, widths[0]];
+        match slack(probe) {
+            Some(g) if g >= 0.0 => {
+                older = Some(good);
+                good = (probe, g);
+                moved_good = true;
+            }
+            g => {
+                (bad, bad_slack) = (probe, g);
+                moved_good = false;
+            }
+        }
+    }
+    Some(good.0)
 }
 
 /// The times of the points of a profile over spacings `ds`, from 0.
@@ -168,7 +283,14 @@ mod tests {
         let n = 10_000;
         let ds = vec![10.0 / n as f64; n];
         let cap = vec![1.0; n + 1];
-        let p = profile(&ds, &cap, &|_, u| (u <= 1.0).then_some((-2.0, 2.0)), None).unwrap();
+        let p = profile(
+            &ds,
+            &cap,
+            &|_, u| (u <= 1.0).then_some((-2.0, 2.0)),
+            (2, 2),
+            None,
+        )
+        .unwrap();
         let t = times(&ds, &p, 0.0).unwrap();
         assert!((t[n] - 10.5).abs() < 1e-3, "{}", t[n]);
         assert_eq!((p.u[0], p.u[n]), (0.0, 0.0));
@@ -178,7 +300,14 @@ mod tests {
     fn a_point_no_speed_passes_is_named() {
         let ds = vec![1.0; 4];
         let cap = vec![f64::INFINITY; 5];
-        let e = profile(&ds, &cap, &|k, _| (k != 2).then_some((-1.0, 1.0)), None).unwrap_err();
+        let e = profile(
+            &ds,
+            &cap,
+            &|k, _| (k != 2).then_some((-1.0, 1.0)),
+            (2, 2),
+            None,
+        )
+        .unwrap_err();
         assert_eq!(e, 2);
     }
 }

@@ -33,7 +33,7 @@ impl Timed {
         for (j, seg) in grid.segments.iter().enumerate() {
             let ds = seg.ds();
             let hint = previous.map(|t| &t.profiles[j].c[..]);
-            let p = passes::profile(&ds, &caps[j], &|k, u| interval(j, k, u), hint)
+            let p = passes::profile(&ds, &caps[j], &|k, u| interval(j, k, u), (2, 2), hint)
                 .map_err(|k| (j, k))?;
             let t = passes::times(&ds, &p, clock).map_err(|_| (j, 0))?;
             clock = t[t.len() - 1];
