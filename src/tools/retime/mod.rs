@@ -11,22 +11,24 @@ mod bounds;
 mod grid;
 mod passes;
 mod sample;
+mod verify;
 
 use std::io::{Read, Write};
 
 use crate::convert::{Converter, Options};
-use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
-use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL, Split};
+use crate::drive::limits::{Limit, WheelLimits};
+use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL};
 use crate::error::{Error, Result};
 use crate::io::RowWriter;
 use crate::model::{Convention, Robot};
+use crate::path::PathOptions;
 use crate::path::read::poses;
-use crate::path::{Form, PathOptions, Sample, State, StateBuilder};
 use crate::tools::limits::check_limits;
 
 use bounds::Bounds;
 use grid::Grid;
 use sample::Timed;
+use verify::Checker;
 
 /// How to retime.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -116,9 +118,57 @@ pub fn retime<R: Read, W: Write>(
         delimiter: options.delimiter,
         ..Options::default()
     };
-    let uniform = check_limits(robot, &Converter::new(robot, check_options)?, &bytes[..])?
-        .slowdown
-        .map(|k| k * input_duration);
+    let uniform = || -> Result<Option<f64>> {
+        let report = check_limits(robot, &Converter::new(robot, check_options)?, &bytes[..])?;
+        Ok(report.slowdown.map(|k| k * input_duration))
+    };
+    // The summary's uniform slowdown (check's own, on the input as read) on a second thread
+    // while the timing is solved; on this one when no thread is to be had.
+    let (uniform, timing) = std::thread::scope(|scope| {
+        match std::thread::Builder::new().spawn_scoped(scope, uniform) {
+            Ok(handle) => {
+                let timing = time_path(robot, &samples, limits, options);
+                let uniform = handle
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                (uniform, timing)
+            }
+            Err(_) => (uniform(), time_path(robot, &samples, limits, options)),
+        }
+    });
+    let (uniform, timing) = (uniform?, timing?);
+    let mut w = RowWriter::new(output, None, options.output_delimiter);
+    w.header(&["t", "x", "y", "phi"].map(String::from))?;
+    for r in &timing.rows {
+        w.row(r)?;
+    }
+    w.finish()?;
+    Ok(RetimeSummary {
+        duration: timing.duration,
+        input_duration,
+        uniform,
+        binding: timing.binding,
+        repairs: timing.repairs,
+        rows: timing.rows.len(),
+    })
+}
+
+/// A timing that passes `check`.
+struct Timing {
+    duration: f64,
+    binding: Vec<(Limit, f64)>,
+    repairs: usize,
+    /// t, x, y, φ.
+    rows: Vec<[f64; 4]>,
+}
+
+/// Solves the timing of `samples` (t and pose) and repairs it until `check` passes it.
+fn time_path(
+    robot: &Robot,
+    samples: &[(f64, [f64; 3])],
+    limits: Vec<WheelLimits>,
+    options: RetimeOptions,
+) -> Result<Timing> {
     let pose_list: Vec<[f64; 3]> = samples.iter().map(|s| s.1).collect();
     let grid =
         Grid::new(&pose_list, robot.max_distance().max(1e-9)).ok_or_else(|| Error::Retime {
@@ -208,19 +258,11 @@ pub fn retime<R: Read, W: Write>(
         }
         let broken = check.broken(&rows)?;
         if broken.is_empty() {
-            let mut w = RowWriter::new(output, None, options.output_delimiter);
-            w.header(&["t", "x", "y", "phi"].map(String::from))?;
-            for r in &rows {
-                w.row(r)?;
-            }
-            w.finish()?;
-            return Ok(RetimeSummary {
+            return Ok(Timing {
                 duration: timed.duration(),
-                input_duration,
-                uniform,
                 binding: binding(&grid, &timed, &terms, &limits, &bounds, options.margin),
                 repairs,
-                rows: rows.len(),
+                rows,
             });
         }
         repairs += 1;
@@ -291,65 +333,6 @@ fn point_terms(
                 .collect()
         })
         .collect()
-}
-
-/// `check` with the default options, reporting the rows where some limit is broken.
-struct Checker<'a> {
-    robot: &'a Robot,
-    converter: Converter,
-    limits: Vec<WheelLimits>,
-}
-
-impl<'a> Checker<'a> {
-    fn new(robot: &'a Robot) -> Result<Self> {
-        Ok(Checker {
-            robot,
-            converter: Converter::new(robot, Options::default())?,
-            limits: WheelLimits::of(robot),
-        })
-    }
-
-    /// The 0-based rows (t, x, y, φ) where a limit is exceeded, with the largest ratio to a
-    /// limit there: the states `check` would compute from the file these rows make (numbers
-    /// are written in their shortest round-trip form, so reading them back gives these values).
-    fn broken(&self, rows: &[[f64; 4]]) -> Result<Vec<(usize, f64)>> {
-        let n = self.robot.wheels.len();
-        let (mut splits, mut states) = (vec![Split::default(); n], vec![WheelState::default(); n]);
-        let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
-        let has_mass = self.robot.body.is_some();
-        let mut builder = StateBuilder::new(Form::Pose, PathOptions::default());
-        let mut broken = Vec::new();
-        let mut judge = |ready: &[(State, u64)]| {
-            for (s, line) in ready {
-                self.converter.commands(s, &mut omega, &mut torque);
-                let torque = if has_mass { &torque[..] } else { &[][..] };
-                wheel_states(
-                    self.converter.drive(),
-                    s,
-                    (&omega, torque),
-                    &mut splits,
-                    &mut states,
-                );
-                let worst = states
-                    .iter()
-                    .zip(&self.limits)
-                    .flat_map(|(st, l)| Limit::ALL.iter().filter_map(|&k| l.ratio(k, st)))
-                    .fold(0.0, f64::max);
-                if worst > 1.0 || !worst.is_finite() {
-                    broken.push((*line as usize - 2, worst));
-                }
-            }
-        };
-        for (k, r) in rows.iter().enumerate() {
-            let sample = Sample {
-                t: r[0],
-                values: [r[1], r[2], r[3]],
-            };
-            judge(builder.push(sample, k as u64 + 2)?);
-        }
-        judge(builder.finish()?);
-        Ok(broken)
-    }
 }
 
 /// Per limit kind, the share of points where some wheel is within 1 % of the aimed limit.

@@ -14,6 +14,19 @@ pub struct Timed {
     s: Vec<Vec<f64>>,
 }
 
+/// The grid intervals from a segment's end (`points` from there) to the second written pose
+/// after it: those `check`'s stencil at the end reads (at least 2).
+fn stencil<'a>(grid: &Grid, points: impl Iterator<Item = &'a usize>) -> usize {
+    let mut shown = 0;
+    for (k, &p) in points.enumerate().skip(1) {
+        shown += usize::from(grid.shown[p]);
+        if shown == 2 {
+            return k.max(2);
+        }
+    }
+    2
+}
+
 /// A repair aims this much below the ratio it found, so one round usually suffices.
 const REPAIR: f64 = 0.999;
 
@@ -30,10 +43,27 @@ impl Timed {
         let mut profiles = Vec::with_capacity(grid.segments.len());
         let mut times = Vec::with_capacity(grid.segments.len());
         let mut clock = 0.0;
+        let last = grid.segments.len() - 1;
         for (j, seg) in grid.segments.iter().enumerate() {
             let ds = seg.ds();
             let hint = previous.map(|t| &t.profiles[j].c[..]);
-            let p = passes::profile(&ds, &caps[j], &|k, u| interval(j, k, u), (2, 2), hint)
+            // `check` reads the path's first and last samples at rest, with the acceleration of
+            // the two written intervals next to them; at a reversal its stencil straddles the
+            // stop (the wheels roll on either side), so only the path's ends keep the limits
+            // of the robot at rest.
+            let rest = (
+                if j == 0 {
+                    stencil(grid, seg.points.iter())
+                } else {
+                    0
+                },
+                if j == last {
+                    stencil(grid, seg.points.iter().rev())
+                } else {
+                    0
+                },
+            );
+            let p = passes::profile(&ds, &caps[j], &|k, u| interval(j, k, u), rest, hint)
                 .map_err(|k| (j, k))?;
             let t = passes::times(&ds, &p, clock).map_err(|_| (j, 0))?;
             clock = t[t.len() - 1];
