@@ -271,6 +271,88 @@ impl Electric {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::convert::{Converter, Options};
+    use crate::drive::limits::{Limit, wheel_states};
+    use crate::drive::{Kinematics, STANDSTILL, Split};
+    use crate::model::{Convention, Robot};
+    use crate::path::State;
+
+    /// The ends of a point's interval are where check's own limit model (the converter's
+    /// torques and loads at the state (q′·ṡ, q′·s̈ + q″·ṡ²), not the path terms) puts the
+    /// largest ratio at the aim, inside it is below: on a curve, with load transfer and a
+    /// rolling resistance large enough that its share of the inertial load (per s̈ and per
+    /// ṡ²) moves the ends by several per cent.
+    #[test]
+    fn interval_ends_are_where_checks_model_meets_the_limit_with_load_transfer() {
+        let robot = Robot::from_yaml(
+            "model: general
+mass: 10
+inertia: 0.2
+rolling_resistance: 0.02
+com_height: 0.08
+wheels:
+  - {radius: 0.05, position: [0, 0.2], direction: 180, max_torque: 2}
+  - {radius: 0.05, position: [-0.173205, -0.1], direction: 300, max_torque: 2}
+  - {radius: 0.05, position: [0.173205, -0.1], direction: 60, max_torque: 2}
+angle_unit: deg
+",
+        )
+        .unwrap();
+        let kinematics = Kinematics::new(&robot, Convention::Corrected);
+        let dynamics = Dynamics::new(&robot, Convention::Corrected, STANDSTILL).unwrap();
+        let margin = 0.01;
+        let bounds = Bounds::new(WheelLimits::of(&robot), Some(&dynamics), margin);
+        let converter = Converter::new(&robot, Options::default()).unwrap();
+        let limits = WheelLimits::of(&robot);
+        let (pose, q1, q2) = ([0.3, 0.2, 0.5], [0.6, 0.7, 1.2], [-1.4, 1.2, 0.8]);
+        let mut terms = vec![PathTerms::default(); 3];
+        dynamics.path_terms(&kinematics, pose, (q1, q2), &mut terms);
+        let worst = |u: f64, a: f64| {
+            let s = State {
+                t: 0.0,
+                pose,
+                vel: q1.map(|v| v * u.sqrt()),
+                acc: std::array::from_fn(|c| q1[c] * a + q2[c] * u),
+            };
+            let (mut omega, mut torque) = (vec![0.0; 3], vec![0.0; 3]);
+            converter.commands(&s, &mut omega, &mut torque);
+            let (mut splits, mut states) =
+                (vec![Split::default(); 3], vec![WheelState::default(); 3]);
+            wheel_states(
+                converter.drive(),
+                &s,
+                (&omega, &torque),
+                &mut splits,
+                &mut states,
+            );
+            let ratio = |k| {
+                states
+                    .iter()
+                    .zip(&limits)
+                    .filter_map(move |(st, l)| l.ratio(k, st))
+            };
+            assert!(
+                ratio(Limit::Lift).all(|r| r < 0.9),
+                "the torque binds, not lift"
+            );
+            ratio(Limit::Torque).fold(0.0, f64::max)
+        };
+        let aim = 1.0 - margin;
+        for u in [0.3, 2.0] {
+            let (lo, hi) = bounds.interval(&terms, u, 1.0).unwrap();
+            assert!(lo < hi, "{lo} {hi}");
+            for a in [lo, hi] {
+                assert!(
+                    (worst(u, a) - aim).abs() < 1e-6,
+                    "u {u}, a {a}: {}",
+                    worst(u, a)
+                );
+            }
+            assert!(worst(u, 0.5 * (lo + hi)) < aim);
+            let out = 0.01 * (hi - lo);
+            assert!(worst(u, hi + out) > aim && worst(u, lo - out) > aim);
+        }
+    }
 
     #[test]
     fn linear_pieces() {
