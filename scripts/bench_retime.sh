@@ -39,3 +39,49 @@ for robot in robots/omni4.yaml robots/omni4_dc.yaml; do
     done
   done
 done
+
+# Against toppra (optional; needs Python with toppra and the independent reference's modules,
+# REF=/work/ref/retime by default; skipped without them — CI never runs this script).
+# Same path and grid: the figure eight with N poses is retimed on N grid points (N ≥ 400,
+# so the grid is the poses themselves), and toppra (seidel solver, canonical constraint
+# coefficients, speed and torque boxes of the reference's omni4.yaml, the same robot for
+# both) gets the same poses and N grid points. Product: the whole process (read, solve,
+# verify, uniform slowdown, write), median of RUNS; toppra: compute_parameterization alone,
+# best of 3.
+ref=${REF:-/work/ref/retime}
+if python3 -c "import toppra, numpy" 2>/dev/null && [ -f "$ref/toppra_ref.py" ]; then
+  printf '\n%-10s %10s %14s %14s %8s\n' gridpoints "retime s" "toppra solve s" "toppra dur s" "toppra/retime"
+  for n in 1000 10000; do
+    "$bin" gen lemniscate --radius 1.5 --duration 8 --heading tangent --rate $((n / 8)) -o "$dir/path.csv"
+    : > "$dir/retime"
+    for _ in $(seq "$runs"); do
+      # Nanosecond wall clock: GNU time's 10 ms steps are too coarse here.
+      start=$(date +%s%N)
+      "$bin" retime -q --robot "$ref/robots/omni4.yaml" "$dir/path.csv" -o "$dir/out.csv"
+      echo "$(( $(date +%s%N) - start ))" | awk '{printf "%.4f\n", $1 / 1e9}' >> "$dir/retime"
+    done
+    rt=$(median < "$dir/retime")
+    tp=$(cd "$ref" && python3 - "$dir/path.csv" <<'PY'
+import sys, numpy as np
+from model import Robot
+from pathgeom import read_poses, Path
+import toppra_ref as TR
+rb = Robot("robots/omni4.yaml")
+wm = [w.max_speed for w in rb.wheels]; tm = [w.max_torque for w in rb.wheels]
+t, q = read_poses(sys.argv[1])
+P = Path(q, rb.rho)
+best, dur = np.inf, 0.0
+for _ in range(3):
+    solve, dur = 0.0, 0.0
+    for seg in P.segments:
+        d, _, s = TR.solve(rb, seg, len(seg.sk) - 1, wm, tm, mode="canonical")
+        solve += s; dur += d
+    best = min(best, solve)
+print(f"{best:.4f} {dur:.4f}")
+PY
+)
+    printf '%-10d %10s %14s %14s %8s\n' "$n" "$rt" ${tp% *} ${tp#* } "$(awk -v a="${tp% *}" -v b="$rt" 'BEGIN {printf "%.1f", a / (b > 0 ? b : 0.001)}')"
+  done
+else
+  echo; echo "toppra comparison skipped (no python3 with toppra, or no reference at $ref)"
+fi
