@@ -189,7 +189,13 @@ fn time_path(
     loop {
         let interval =
             |seg: usize, k: usize, u: f64| bounds.interval(&terms[seg][k], u, tighten[seg][k]);
-        let timed = Timed::solve(&grid, &caps, &interval, previous.as_ref())
+        let timed = Timed::solve(
+            &grid,
+            &caps,
+            &interval,
+            previous.as_ref(),
+            options.rate.is_none(),
+        )
         .map_err(|(seg, k)| {
             let i = grid.input[grid.segments[seg].points[k]];
             let at = format!("the path's sample {} (t = {} in the input)", i + 1, samples[i].0);

@@ -91,6 +91,13 @@ pub fn profile(
             c[k] = hint;
             continue;
         }
+        // The speed cap first: the feasible speeds need not be one interval (a motor brakes
+        // harder the faster it turns), and the cap is the answer wherever it holds.
+        let at_top = slack(top);
+        if ok(at_top) {
+            c[k] = top;
+            continue;
+        }
         // Mostly the bound is where braking as hard as the limits allow just reaches c_{k+1}:
         // u + 2·Δs·lo(u) = c_{k+1}, nearly linear in u (2·Δs·lo′ is small), so a few secant
         // steps find it. Or it is where the limits leave no acceleration at all (the maximum
@@ -99,27 +106,22 @@ pub fn profile(
         let braking = |u: f64| interval(k, u).map(|(lo, _)| u + 2.0 * d * lo - next);
         let width = |u: f64| interval(k, u).map(|(lo, hi)| hi - lo);
         let start = next.min(top);
-        let mut guess = braking(start).and_then(|f| secant_root(&braking, start, start - f));
+        let mut guess =
+            braking(start).and_then(|f| secant_root(&braking, (start, start - f), true));
         if let Some(u) = guess
             && u < top
             && width(u).is_some_and(|w| w < 0.0)
         {
-            guess = secant_root(&width, u, u * (1.0 - 1e-6));
+            guess = secant_root(&width, (u, u * (1.0 - 1e-6)), false);
         }
-        let guess = guess.map(|u| (u * (1.0 - GUARD)).min(top));
+        let guess = guess.map(|u| u * (1.0 - GUARD));
         let (from, bad) = match guess.map(|u| (u, slack(u))) {
             Some((u, g)) if ok(g) => {
                 c[k] = u;
                 continue;
             }
             Some((u, g)) if u < top => ((u * (1.0 - 1e-8)).min(next), (u, g)),
-            _ => match slack(top) {
-                g if ok(g) => {
-                    c[k] = top;
-                    continue;
-                }
-                g => (start, (top, g)),
-            },
+            _ => (start, (top, at_top)),
         };
         // Braking at the deceleration possible at c_{k+1} covers about 2·Δs·|a| of u.
         let step = interval(k, next).map_or(0.0, |(lo, _)| -4.0 * d * lo);
@@ -155,15 +157,16 @@ pub fn profile(
     Ok(Profile { u, a, c })
 }
 
-/// A root of `f` by secant steps from `x0` and `x1` (`None` when they do not settle within a
-/// few steps or leave u ≥ 0).
-fn secant_root(f: &dyn Fn(f64) -> Option<f64>, x0: f64, x1: f64) -> Option<f64> {
+/// A root of `f` by secant steps from `x0` and `x1` where `f` crosses zero upwards
+/// (`rising`) or downwards (`None` when they do not settle within a few steps, leave u ≥ 0 or
+/// find a crossing the other way, which is no upper end of the feasible speeds).
+fn secant_root(f: &dyn Fn(f64) -> Option<f64>, (x0, x1): (f64, f64), rising: bool) -> Option<f64> {
     let (mut x0, mut f0, mut x1) = (x0, f(x0)?, x1);
     for _ in 0..8 {
         let f1 = f(x1)?;
         let slope = (f1 - f0) / (x1 - x0);
         let x2 = x1 - f1 / slope;
-        if !(x2 >= 0.0 && x2.is_finite()) {
+        if !(x2 >= 0.0 && x2.is_finite()) || (slope > 0.0) != rising {
             return None;
         }
         if (x2 - x1).abs() <= SETTLED * x2 {

@@ -16,7 +16,7 @@ pub struct Timed {
 
 /// The grid intervals from a segment's end (`points` from there) to the second written pose
 /// after it: those `check`'s stencil at the end reads (at least 2).
-fn stencil<'a>(grid: &Grid, points: impl Iterator<Item = &'a usize>) -> usize {
+fn stencil(grid: &Grid, points: &mut dyn Iterator<Item = &usize>) -> usize {
     let mut shown = 0;
     for (k, &p) in points.enumerate().skip(1) {
         shown += usize::from(grid.shown[p]);
@@ -33,12 +33,14 @@ const REPAIR: f64 = 0.999;
 impl Timed {
     /// Solves every segment under `interval(segment, point, u)` and the speed² caps `caps`;
     /// fails with (segment, point) where no speed passes.
-    /// `previous`, a solution under looser limits, speeds the passes up.
+    /// `previous`, a solution under looser limits, speeds the passes up; `at_poses`: the rows
+    /// are the path's poses (no `--rate`).
     pub fn solve(
         grid: &Grid,
         caps: &[Vec<f64>],
         interval: &dyn Fn(usize, usize, f64) -> Option<Interval>,
         previous: Option<&Timed>,
+        at_poses: bool,
     ) -> std::result::Result<Timed, (usize, usize)> {
         let mut profiles = Vec::with_capacity(grid.segments.len());
         let mut times = Vec::with_capacity(grid.segments.len());
@@ -51,14 +53,19 @@ impl Timed {
             // the two written intervals next to them; at a reversal its stencil straddles the
             // stop (the wheels roll on either side), so only the path's ends keep the limits
             // of the robot at rest.
+            // Resampled at a rate, the written intervals are not the poses': two grid intervals
+            // there, and the repairs see to the rest.
+            let span = |points: &mut dyn Iterator<Item = &usize>| {
+                if at_poses { stencil(grid, points) } else { 2 }
+            };
             let rest = (
                 if j == 0 {
-                    stencil(grid, seg.points.iter())
+                    span(&mut seg.points.iter())
                 } else {
                     0
                 },
                 if j == last {
-                    stencil(grid, seg.points.iter().rev())
+                    span(&mut seg.points.iter().rev())
                 } else {
                     0
                 },
