@@ -14,26 +14,63 @@ pub struct Timed {
     s: Vec<Vec<f64>>,
 }
 
+/// The grid intervals from a segment's end (`points` from there) to the second written pose
+/// after it: those `check`'s stencil at the end reads (at least 2).
+fn stencil(grid: &Grid, points: &mut dyn Iterator<Item = &usize>) -> usize {
+    let mut shown = 0;
+    for (k, &p) in points.enumerate().skip(1) {
+        shown += usize::from(grid.shown[p]);
+        if shown == 2 {
+            return k.max(2);
+        }
+    }
+    2
+}
+
 /// A repair aims this much below the ratio it found, so one round usually suffices.
 const REPAIR: f64 = 0.999;
 
 impl Timed {
     /// Solves every segment under `interval(segment, point, u)` and the speed² caps `caps`;
     /// fails with (segment, point) where no speed passes.
-    /// `previous`, a solution under looser limits, speeds the passes up.
+    /// `previous`, a solution under looser limits, speeds the passes up; `at_poses`: the rows
+    /// are the path's poses (no `--rate`).
     pub fn solve(
         grid: &Grid,
         caps: &[Vec<f64>],
         interval: &dyn Fn(usize, usize, f64) -> Option<Interval>,
         previous: Option<&Timed>,
+        at_poses: bool,
     ) -> std::result::Result<Timed, (usize, usize)> {
         let mut profiles = Vec::with_capacity(grid.segments.len());
         let mut times = Vec::with_capacity(grid.segments.len());
         let mut clock = 0.0;
+        let last = grid.segments.len() - 1;
         for (j, seg) in grid.segments.iter().enumerate() {
             let ds = seg.ds();
             let hint = previous.map(|t| &t.profiles[j].c[..]);
-            let p = passes::profile(&ds, &caps[j], &|k, u| interval(j, k, u), hint)
+            // `check` reads the path's first and last samples at rest, with the acceleration of
+            // the two written intervals next to them; at a reversal its stencil straddles the
+            // stop (the wheels roll on either side), so only the path's ends keep the limits
+            // of the robot at rest.
+            // Resampled at a rate, the written intervals are not the poses': two grid intervals
+            // there, and the repairs see to the rest.
+            let span = |points: &mut dyn Iterator<Item = &usize>| {
+                if at_poses { stencil(grid, points) } else { 2 }
+            };
+            let rest = (
+                if j == 0 {
+                    span(&mut seg.points.iter())
+                } else {
+                    0
+                },
+                if j == last {
+                    span(&mut seg.points.iter().rev())
+                } else {
+                    0
+                },
+            );
+            let p = passes::profile(&ds, &caps[j], &|k, u| interval(j, k, u), rest, hint)
                 .map_err(|k| (j, k))?;
             let t = passes::times(&ds, &p, clock).map_err(|_| (j, 0))?;
             clock = t[t.len() - 1];
