@@ -163,9 +163,25 @@ proptest! {
         let text = mutations.iter().fold(paths()[which].clone(), |t, m| apply(&t, m));
         let yaml = if robot == 4 { include_str!("../robots/omni4_dc.yaml") } else { ROBOTS[robot] };
         let robot = Robot::from_yaml(yaml).unwrap();
-        let options = omnidrive::tools::retime::RetimeOptions { rate, ..Default::default() };
-        let mut out = Vec::new();
-        if omnidrive::tools::retime::retime(&robot, text.as_bytes(), &mut out, options).is_ok() {
+        // Timed at the input's poses first; resampled only when that gives at most 20 000
+        // rows (a mutated path may take days, and 10 M rows in debug take minutes).
+        let timed = |rate: Option<f64>| {
+            let options = omnidrive::tools::retime::RetimeOptions { rate, ..Default::default() };
+            let mut out = Vec::new();
+            omnidrive::tools::retime::retime(&robot, text.as_bytes(), &mut out, options)
+                .ok()
+                .map(|summary| (summary, out))
+        };
+        let mut runs = Vec::new();
+        if let Some((summary, out)) = timed(None) {
+            runs.push(out);
+            if let Some(r) = rate.filter(|r| summary.duration * r <= 20_000.0)
+                && let Some((_, out)) = timed(Some(r))
+            {
+                runs.push(out);
+            }
+        }
+        for out in runs {
             let csv = String::from_utf8(out).expect("UTF-8");
             let mut last = -1.0;
             for line in csv.lines().skip(1) {

@@ -122,8 +122,9 @@ pub fn retime<R: Read, W: Write>(
         columns: options.columns.clone(),
         ..Options::default()
     };
-    let uniform = || -> Result<Option<f64>> {
-        let report = check_limits(robot, &Converter::new(robot, check_options)?, &bytes[..])?;
+    let uniform = &|| -> Result<Option<f64>> {
+        let converter = Converter::new(robot, check_options.clone())?;
+        let report = check_limits(robot, &converter, &bytes[..])?;
         Ok(report.slowdown.map(|k| k * input_duration))
     };
     // The summary's uniform slowdown (check's own, on the input as read) on a second thread
@@ -131,13 +132,16 @@ pub fn retime<R: Read, W: Write>(
     let (uniform, timing) = std::thread::scope(|scope| {
         match std::thread::Builder::new().spawn_scoped(scope, uniform) {
             Ok(handle) => {
-                let timing = time_path(robot, &samples, limits, options);
+                let timing = time_path(robot, &samples, limits, options.clone());
                 let uniform = handle
                     .join()
                     .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
                 (uniform, timing)
             }
-            Err(_) => (uniform(), time_path(robot, &samples, limits, options)),
+            Err(_) => (
+                uniform(),
+                time_path(robot, &samples, limits, options.clone()),
+            ),
         }
     });
     let (uniform, timing) = (uniform?, timing?);
