@@ -108,6 +108,22 @@ fn ros2_controllers_omni_odometry_cases() {
         (got[0] - 1.0).abs() < 1e-5 && got[1].abs() < 1e-5,
         "{got:?}"
     );
+    // From positions the trapezoid rule rotates the interval's mean body velocity at both
+    // ends: ½·(Rot(0) + Rot(1))·(1.5, 0.5), heading 1.
+    let got = odometry_end(
+        ROS_OMNI,
+        "t,pos_1,pos_2,pos_3,pos_4\n0,0,0,0,0\n1,-15,5,-5,-25\n",
+        &["--integrator", "trapezoid"],
+    );
+    let (s1, c1) = 1f64.sin_cos();
+    let want = [
+        0.5 * (1.5 + 1.5 * c1 - 0.5 * s1),
+        0.5 * (0.5 + 1.5 * s1 + 0.5 * c1),
+        1.0,
+    ];
+    for k in 0..3 {
+        assert!((got[k] - want[k]).abs() < 1e-12, "{got:?} vs {want:?}");
+    }
     // The trapezoid rule is not the exact arc on the curve.
     let trapezoid = odometry_end(
         ROS_OMNI,
