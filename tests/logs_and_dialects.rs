@@ -133,6 +133,54 @@ fn ros2_controllers_omni_odometry_cases() {
     assert!((trapezoid[0] - 1.03236).abs() > 0.05, "{trapezoid:?}");
 }
 
+#[test]
+fn each_row_carries_its_own_twist() {
+    // Speeds that grow each row: a row's dphi is its own body rate (1, 2, 3 rad/s).
+    let mut speeds = String::from("t,omega_1,omega_2,omega_3,omega_4\n");
+    let mut positions = String::from("t,pos_1,pos_2,pos_3,pos_4\n");
+    let w = [-15.0, 5.0, -5.0, -25.0];
+    for k in 0..3 {
+        let (t, f) = (0.5 * k as f64, (k + 1) as f64);
+        speeds += &format!("{t},{},{},{},{}\n", w[0] * f, w[1] * f, w[2] * f, w[3] * f);
+        positions += &format!("{t},{},{},{},{}\n", w[0] * t, w[1] * t, w[2] * t, w[3] * t);
+    }
+    let dphi = |csv: &str| -> Vec<f64> {
+        let dir = tempfile::tempdir().unwrap();
+        let (r, f) = (dir.path().join("r.yaml"), dir.path().join("w.csv"));
+        std::fs::write(&r, ROS_OMNI).unwrap();
+        std::fs::write(&f, csv).unwrap();
+        let (h, rows) = parse_csv(&run(
+            &[
+                "odometry",
+                "--robot",
+                r.to_str().unwrap(),
+                f.to_str().unwrap(),
+            ],
+            None,
+        ));
+        let d = h.iter().position(|n| n == "dphi").unwrap();
+        rows.iter().map(|r| r[d]).collect()
+    };
+    let got = dphi(&speeds);
+    for (g, want) in got.iter().zip([1.0, 2.0, 3.0]) {
+        assert!((g - want).abs() < 1e-12, "{got:?}");
+    }
+    // Positions of a constant twist every 0.5 s: every row, the first included, has the
+    // interval's rate 1 rad/s (the angle changes divided by 0.5 s).
+    let got = dphi(&positions);
+    assert_eq!(got.len(), 3);
+    for g in &got {
+        assert!((g - 1.0).abs() < 1e-12, "{got:?}");
+    }
+    // The library counts the rows it wrote.
+    let robot = Robot::from_yaml(ROS_OMNI).unwrap();
+    let mut out = Vec::new();
+    let rows = omnidrive::tools::odometry::Odometry::new(&robot)
+        .run(positions.as_bytes(), &mut out, &Default::default())
+        .unwrap();
+    assert_eq!(rows, 3);
+}
+
 /// WPILib `MecanumDriveOdometryTest`: wheels at (±12, ±12), r = 1 (positions are distances
 /// in WPILib, so wheel angles with r = 1), the gyro giving the heading.
 const WPILIB_MECANUM: &str = "model: mecanum\nwheelbase: 24\ntrack: 24\nradius: 1\n";
