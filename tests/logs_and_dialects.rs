@@ -172,6 +172,61 @@ fn each_row_carries_its_own_twist() {
     for g in &got {
         assert!((g - 1.0).abs() < 1e-12, "{got:?}");
     }
+    // Positions of a straight run at 1 m/s (TestLinearMotionX's wheels): dx, dy are the
+    // interval's world velocity, the first row's included.
+    let mut straight = String::from("t,pos_1,pos_2,pos_3,pos_4\n");
+    for k in 0..3 {
+        let t = 0.5 * k as f64;
+        straight += &format!("{t},0,{},0,{}\n", 10.0 * t, -10.0 * t);
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let (r, f) = (dir.path().join("r.yaml"), dir.path().join("w.csv"));
+    std::fs::write(&r, ROS_OMNI).unwrap();
+    std::fs::write(&f, &straight).unwrap();
+    let args = [
+        "odometry",
+        "--robot",
+        r.to_str().unwrap(),
+        f.to_str().unwrap(),
+    ];
+    let (h, rows) = parse_csv(&run(&args, None));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    for row in &rows {
+        assert!(
+            (row[col("dx")] - 1.0).abs() < 1e-12 && row[col("dy")].abs() < 1e-12,
+            "{rows:?}"
+        );
+    }
+    // A gyro every 0.5 s beside speeds that grow: dphi is the gyro's rate (2 rad/s), dx the
+    // row's own velocity (the first row keeps its own).
+    let mut gyro = String::from("t,omega_1,omega_2,omega_3,omega_4,gyro\n");
+    for k in 0..3 {
+        let (t, f) = (0.5 * k as f64, (k + 1) as f64);
+        gyro += &format!("{t},0,{},0,{},{}\n", 10.0 * f, -10.0 * f, 2.0 * t);
+    }
+    std::fs::write(&f, &gyro).unwrap();
+    let (h, rows) = parse_csv(&run(&args, None));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    for (k, row) in rows.iter().enumerate() {
+        assert!((row[col("dphi")] - 2.0).abs() < 1e-12, "{rows:?}");
+        let speed = row[col("dx")].hypot(row[col("dy")]);
+        assert!((speed - (k + 1) as f64).abs() < 1e-12, "{rows:?}");
+    }
+    // One row of a gyro file is too short to give its rate.
+    std::fs::write(&f, "t,omega_1,omega_2,omega_3,omega_4,gyro\n0,0,0,0,0,0\n").unwrap();
+    let e = fails(&args, None);
+    assert!(
+        e.contains("a gyro gives a heading rate only between two rows"),
+        "{e}"
+    );
+    // A file longer than the reading thread's batches (1 024 rows) comes out whole.
+    let mut long = String::from("t,omega_1,omega_2,omega_3,omega_4\n");
+    for k in 0..5000 {
+        long += &format!("{},-15,5,-5,-25\n", k as f64 * 1e-3);
+    }
+    std::fs::write(&f, &long).unwrap();
+    let out = run(&args, None);
+    assert_eq!(out.lines().count(), 5001);
     // The library counts the rows it wrote.
     let robot = Robot::from_yaml(ROS_OMNI).unwrap();
     let mut out = Vec::new();
