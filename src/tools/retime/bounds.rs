@@ -61,7 +61,15 @@ impl<'a> Bounds<'a> {
     pub fn interval(&self, terms: &[PathTerms], u: f64, tighten: f64) -> Option<Interval> {
         let keep = self.keep * tighten;
         let root = u.sqrt();
-        let mut range = (f64::NEG_INFINITY, f64::INFINITY);
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        // A tight loop (it runs a few times per point and solve): every limit narrows (lo, hi)
+        // by plain comparisons, which keep the ends' values exactly (no NaN arises here).
+        let mut narrow = |r: Option<Interval>| -> Option<()> {
+            let (a, b) = r?;
+            lo = if a > lo { a } else { lo };
+            hi = if b < hi { b } else { hi };
+            Some(())
+        };
         for (i, (p, l)) in terms.iter().zip(&self.limits).enumerate() {
             let omega = p.speed * root;
             if let Some(m) = l.max_speed
@@ -75,40 +83,44 @@ impl<'a> Bounds<'a> {
             // Below v_ε `check` drops the rolling resistance (SPEC 2); a wheel the path turns
             // must keep its limits both ways there, so that creeping under v_ε is no way
             // around rolling resistance, and braking to rest cannot lean on it.
-            let signs: &[f64] = match (rolling, p.speed.signum()) {
-                (true, _) => &[omega.signum()],
-                (false, s) if p.speed != 0.0 => &[0.0, s],
-                _ => &[0.0],
+            let (first, second) = match rolling {
+                true => (omega.signum(), None),
+                false if p.speed != 0.0 => (0.0, Some(p.speed.signum())),
+                false => (0.0, None),
             };
-            for &sign in signs {
+            for sign in std::iter::once(first).chain(second) {
                 // T(a) = alpha·a + beta.
                 let r = d.rolling_terms(i, sign, p.load);
                 let alpha = p.torque[0] + r[1];
                 let beta = (p.torque[1] + r[2]) * u + r[0];
-                range = intersect(range, linear_range(alpha, beta, torque)?);
+                narrow(linear_range(alpha, beta, torque))?;
+            }
+            if !(l.lift || l.friction.is_some()) {
+                continue;
             }
             let [n0, na, nu] = p.load;
             // N(a) = na·a + (n0 + nu·u); g(a) = ga·a + gu·u.
             let (nc, gc) = (n0 + nu * u, p.traction[1] * u);
             if l.lift {
                 let min_load = self.min_load + (1.0 - tighten) * l.fair_load;
-                range = intersect(range, at_most(-na, nc - min_load)?);
+                narrow(at_most(-na, nc - min_load))?;
             }
             if let Some(mu) = l.friction {
                 let mu = keep * mu;
                 let ga = p.traction[0];
                 // ±g ≤ μ·N.
-                range = intersect(range, at_most(ga - mu * na, mu * nc - gc)?);
-                range = intersect(range, at_most(-ga - mu * na, mu * nc + gc)?);
+                narrow(at_most(ga - mu * na, mu * nc - gc))?;
+                narrow(at_most(-ga - mu * na, mu * nc + gc))?;
             }
         }
-        Some(range)
+        Some((lo, hi))
     }
 }
 
 impl Bounds<'_> {
     /// The wheel torques that keep a wheel's torque, current and voltage limits at wheel
     /// speed `omega` (they do not depend on the path acceleration); crossed ends when none.
+    #[inline]
     fn torque_bounds(&self, i: usize, omega: f64, rolling: bool, keep: f64) -> Interval {
         let mut torque = (f64::NEG_INFINITY, f64::INFINITY);
         if let Some(m) = self.limits[i].max_torque {
@@ -122,9 +134,8 @@ impl Bounds<'_> {
                 // Tightening takes from the headroom above the free current, never below it
                 // (a limit just above the free current would otherwise close altogether).
                 let aim = self.keep * c;
-                let tight = keep / self.keep;
                 let c = if aim > e.free {
-                    e.free + tight * (aim - e.free)
+                    e.free + keep / self.keep * (aim - e.free)
                 } else {
                     aim
                 };
@@ -163,11 +174,6 @@ impl Bounds<'_> {
             })
             .collect()
     }
-}
-
-/// The common part of two intervals (crossed ends when there is none).
-fn intersect(a: Interval, b: Interval) -> Interval {
-    (a.0.max(b.0), a.1.min(b.1))
 }
 
 /// The a with c·a ≤ d.
