@@ -68,9 +68,22 @@ pub fn profile(
         }
         Some(r)
     };
+    // The last interval evaluated (u and the interval), and each point's interval at c_k when
+    // it was the last evaluated there: the forward pass, where it runs along c, reuses it.
+    let last = std::cell::Cell::new((f64::NAN, None));
+    let interval = |k: usize, u: f64| -> Option<Interval> {
+        let r = interval(k, u);
+        last.set((u, r));
+        r
+    };
+    let mut at_c: Vec<Option<Option<Interval>>> = vec![None; m + 1];
     // Backward: c_k, the largest u at k that can still reach [0, c_{k+1}].
     let mut c = vec![0.0; m + 1];
     for k in (0..m).rev() {
+        if k + 1 < m {
+            let (u, r) = last.get();
+            at_c[k + 1] = (u == c[k + 1]).then_some(r);
+        }
         let (d, next) = (ds[k], c[k + 1]);
         // The room left for an acceleration at (k, u) that reaches [0, c_{k+1}]: ≥ 0 when
         // there is one; `None` when some limit is broken whatever the acceleration.
@@ -106,13 +119,12 @@ pub fn profile(
         let braking = |u: f64| interval(k, u).map(|(lo, _)| u + 2.0 * d * lo - next);
         let width = |u: f64| interval(k, u).map(|(lo, hi)| hi - lo);
         let start = next.min(top);
-        let mut guess =
-            braking(start).and_then(|f| secant_root(&braking, (start, start - f), true));
+        let mut guess = braking(start).and_then(|f| secant_root(&braking, (start, f), start - f, true));
         if let Some(u) = guess
             && u < top
-            && width(u).is_some_and(|w| w < 0.0)
+            && let Some(w) = width(u).filter(|&w| w < 0.0)
         {
-            guess = secant_root(&width, (u, u * (1.0 - 1e-6)), false);
+            guess = secant_root(&width, (u, w), u * (1.0 - 1e-6), false);
         }
         let guess = guess.map(|u| u * (1.0 - GUARD));
         let (from, bad) = match guess.map(|u| (u, slack(u))) {
@@ -135,8 +147,16 @@ pub fn profile(
     // Forward: from rest, as fast as the limits and the controllable set allow.
     let mut u = vec![0.0; m + 1];
     let mut a = vec![0.0; m];
+    if m > 1 {
+        let (u, r) = last.get();
+        at_c[0] = (u == c[0]).then_some(r);
+    }
     for k in 0..m {
-        let (lo, hi) = nonempty(interval(k, u[k])).ok_or(k)?;
+        let here = match at_c[k] {
+            Some(r) if u[k] == c[k] && u[k] > 0.0 => r,
+            _ => interval(k, u[k]),
+        };
+        let (lo, hi) = nonempty(here).ok_or(k)?;
         let d = ds[k];
         let mut acc = hi.min((c[k + 1] - u[k]) / (2.0 * d)).max(lo);
         let mut next = u[k] + 2.0 * d * acc;
@@ -157,11 +177,16 @@ pub fn profile(
     Ok(Profile { u, a, c })
 }
 
-/// A root of `f` by secant steps from `x0` and `x1` where `f` crosses zero upwards
+/// A root of `f` by secant steps from `x0` (where `f` is `f0`) and `x1` where `f` crosses zero upwards
 /// (`rising`) or downwards (`None` when they do not settle within a few steps, leave u ≥ 0 or
 /// find a crossing the other way, which is no upper end of the feasible speeds).
-fn secant_root(f: &dyn Fn(f64) -> Option<f64>, (x0, x1): (f64, f64), rising: bool) -> Option<f64> {
-    let (mut x0, mut f0, mut x1) = (x0, f(x0)?, x1);
+fn secant_root(
+    f: &dyn Fn(f64) -> Option<f64>,
+    (x0, f0): (f64, f64),
+    x1: f64,
+    rising: bool,
+) -> Option<f64> {
+    let (mut x0, mut f0, mut x1) = (x0, f0, x1);
     for _ in 0..8 {
         let f1 = f(x1)?;
         let slope = (f1 - f0) / (x1 - x0);
