@@ -4,6 +4,8 @@
 use crate::convert::{Converter, Options};
 use crate::drive::Split;
 use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
+use std::ops::Range;
+
 use crate::error::Result;
 use crate::model::Robot;
 use crate::path::{Form, PathOptions, Sample, State, StateBuilder};
@@ -27,7 +29,40 @@ impl<'a> Checker<'a> {
     /// The 0-based rows (t, x, y, φ) where a limit is exceeded, with the largest ratio to a
     /// limit there: the states `check` would compute from the file these rows make (numbers
     /// are written in their shortest round-trip form, so reading them back gives these values).
+    ///
+    /// A long file is judged in two halves on two threads. A state needs only the samples of
+    /// its derivative window (the heading is never unwrapped: the rows turn less than π from
+    /// one to the next), so each half is read with a window's worth of rows of the other one
+    /// around it and keeps only its own rows' verdicts: the same verdicts as one pass.
     pub fn broken(&self, rows: &[[f64; 4]]) -> Result<Vec<(usize, f64)>> {
+        let w = PathOptions::default().stencil.window();
+        let mid = rows.len() / 2;
+        if rows.len() < SPLIT {
+            return self.broken_in(rows, 0..rows.len());
+        }
+        let (first, second) = std::thread::scope(|scope| {
+            let second = std::thread::Builder::new()
+                .spawn_scoped(scope, || self.broken_in(rows, mid..rows.len()))
+                .ok();
+            let first = self.broken_in(rows, 0..mid);
+            let second = match second {
+                Some(h) => h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+                None => self.broken_in(rows, mid..rows.len()),
+            };
+            (first, second)
+        });
+        let (mut first, second) = (first?, second?);
+        debug_assert!(w < mid);
+        first.extend(second);
+        Ok(first)
+    }
+
+    /// [`Checker::broken`] for the rows in `keep`, read with a derivative window of rows
+    /// around them.
+    fn broken_in(&self, rows: &[[f64; 4]], keep: Range<usize>) -> Result<Vec<(usize, f64)>> {
+        let w = PathOptions::default().stencil.window();
+        let from = keep.start.saturating_sub(w);
+        let to = (keep.end + w).min(rows.len());
         let n = self.robot.wheels.len();
         let (mut splits, mut states) = (vec![Split::default(); n], vec![WheelState::default(); n]);
         let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
@@ -36,6 +71,10 @@ impl<'a> Checker<'a> {
         let mut broken = Vec::new();
         let mut judge = |ready: &[(State, u64)]| {
             for (s, line) in ready {
+                let row = *line as usize - 2;
+                if !keep.contains(&row) {
+                    continue;
+                }
                 self.converter.commands(s, &mut omega, &mut torque);
                 let torque = if has_mass { &torque[..] } else { &[][..] };
                 wheel_states(
@@ -51,11 +90,11 @@ impl<'a> Checker<'a> {
                     .flat_map(|(st, l)| Limit::ALL.iter().filter_map(|&k| l.ratio(k, st)))
                     .fold(0.0, f64::max);
                 if worst > 1.0 || !worst.is_finite() {
-                    broken.push((*line as usize - 2, worst));
+                    broken.push((row, worst));
                 }
             }
         };
-        for (k, r) in rows.iter().enumerate() {
+        for (k, r) in rows.iter().enumerate().take(to).skip(from) {
             let sample = Sample {
                 t: r[0],
                 values: [r[1], r[2], r[3]],
@@ -66,3 +105,6 @@ impl<'a> Checker<'a> {
         Ok(broken)
     }
 }
+
+/// Rows from which a check runs on two threads.
+const SPLIT: usize = 4000;
