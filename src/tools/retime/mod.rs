@@ -7,26 +7,31 @@
 //! so the result is then checked exactly as `omnidrive check` would check it, and where a limit
 //! is broken the speed there is capped lower and the profile solved again, until it passes.
 
+mod bench;
 mod bounds;
 mod grid;
 mod passes;
+mod problem;
 mod sample;
 mod verify;
+
+pub use bench::{SolverTiming, solver_timing};
 
 use std::io::{Read, Write};
 
 use crate::convert::{Converter, Options};
 use crate::drive::limits::{Limit, WheelLimits};
-use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL};
+use crate::drive::PathTerms;
 use crate::error::{Error, Result};
 use crate::io::{Columns, RowWriter};
-use crate::model::{Convention, Robot};
+use crate::model::Robot;
 use crate::path::PathOptions;
 use crate::path::read::poses;
 use crate::tools::limits::check_limits;
 
 use bounds::Bounds;
 use grid::Grid;
+use problem::Problem;
 use sample::Timed;
 use verify::Checker;
 
@@ -178,18 +183,13 @@ fn time_path(
     options: RetimeOptions,
 ) -> Result<Timing> {
     let pose_list: Vec<[f64; 3]> = samples.iter().map(|s| s.1).collect();
-    let grid =
-        Grid::new(&pose_list, robot.max_distance().max(1e-9)).ok_or_else(|| Error::Retime {
-            problem: "every pose is the same: there is no path to time".into(),
-        })?;
-    let kinematics = Kinematics::new(robot, Convention::Corrected);
-    let dynamics = Dynamics::new(robot, Convention::Corrected, STANDSTILL);
+    let Problem {
+        grid,
+        dynamics,
+        terms,
+    } = Problem::new(robot, &pose_list)?;
     let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin);
-    let terms = point_terms(&grid, &kinematics, dynamics.as_ref());
-    let caps: Vec<Vec<f64>> = terms
-        .iter()
-        .map(|seg| seg.iter().map(|t| bounds.speed_cap(t)).collect())
-        .collect();
+    let caps = problem::caps(&terms, &bounds);
     let mut tighten: Vec<Vec<f64>> = caps.iter().map(|c| vec![1.0; c.len()]).collect();
     let check = Checker::new(robot)?;
     let mut repairs = 0;
@@ -317,37 +317,6 @@ impl<R: Read> Read for Tee<'_, R> {
 
 /// Rows a `--rate` may ask for at most.
 const MAX_ROWS: f64 = 1e8;
-
-/// Every point's wheel terms, per segment.
-fn point_terms(
-    grid: &Grid,
-    kinematics: &Kinematics,
-    dynamics: Option<&Dynamics>,
-) -> Vec<Vec<Vec<PathTerms>>> {
-    let n = kinematics.len();
-    grid.segments
-        .iter()
-        .map(|seg| {
-            (0..seg.points.len())
-                .map(|j| {
-                    let pose = grid.poses[seg.points[j]];
-                    let mut out = vec![PathTerms::default(); n];
-                    match dynamics {
-                        Some(d) => d.path_terms(kinematics, pose, (seg.q1[j], seg.q2[j]), &mut out),
-                        None => {
-                            let mut w = vec![0.0; n];
-                            kinematics.wheel_speeds(pose[2], seg.q1[j], &mut w);
-                            for (o, w) in out.iter_mut().zip(w) {
-                                o.speed = w;
-                            }
-                        }
-                    }
-                    out
-                })
-                .collect()
-        })
-        .collect()
-}
 
 /// Per limit kind, the share of points where some wheel is within 1 % of the aimed limit.
 fn binding(
