@@ -120,6 +120,14 @@ pub fn profile(
         let width = |u: f64| interval(k, u).map(|(lo, hi)| hi - lo);
         let start = next.min(top);
         let mut guess = braking(start).and_then(|f| secant_root(&braking, (start, f), start - f, true));
+        // Mostly the braking root is the answer: tried first (a feasible slack there has
+        // room for an acceleration, so the limits' interval there is not empty either).
+        if let Some(u) = guess.map(|u| u * (1.0 - GUARD))
+            && ok(slack(u))
+        {
+            c[k] = u;
+            continue;
+        }
         if let Some(u) = guess
             && u < top
             && let Some(w) = width(u).filter(|&w| w < 0.0)
