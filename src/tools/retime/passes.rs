@@ -70,18 +70,26 @@ pub fn profile(
     };
     // The last interval evaluated (u and the interval), and each point's interval at c_k when
     // it was the last evaluated there: the forward pass, where it runs along c, reuses it.
-    let last = std::cell::Cell::new((f64::NAN, None));
+    // (Asked twice in a row for the same point and u, it answers from memory.)
+    let last = std::cell::Cell::new((usize::MAX, f64::NAN, None));
     let interval = |k: usize, u: f64| -> Option<Interval> {
+        let (at, v, r) = last.get();
+        if at == k && v.to_bits() == u.to_bits() {
+            return r;
+        }
         let r = interval(k, u);
-        last.set((u, r));
+        last.set((k, u, r));
         r
     };
+    // The slope of the braking condition where the last point's secant settled: the next
+    // point's first step, which then mostly lands within the tolerance at once.
+    let mut slope = 1.0;
     let mut at_c: Vec<Option<Option<Interval>>> = vec![None; m + 1];
     // Backward: c_k, the largest u at k that can still reach [0, c_{k+1}].
     let mut c = vec![0.0; m + 1];
     for k in (0..m).rev() {
         if k + 1 < m {
-            let (u, r) = last.get();
+            let (_, u, r) = last.get();
             at_c[k + 1] = (u == c[k + 1]).then_some(r);
         }
         let (d, next) = (ds[k], c[k + 1]);
@@ -119,7 +127,11 @@ pub fn profile(
         let braking = |u: f64| interval(k, u).map(|(lo, _)| u + 2.0 * d * lo - next);
         let width = |u: f64| interval(k, u).map(|(lo, hi)| hi - lo);
         let start = next.min(top);
-        let mut guess = braking(start).and_then(|f| secant_root(&braking, (start, f), start - f, true));
+        let mut guess = braking(start).and_then(|f| {
+            let (root, s) = secant_root(&braking, (start, f), start - f / slope, true)?;
+            slope = s;
+            Some(root)
+        });
         // Mostly the braking root is the answer: tried first (a feasible slack there has
         // room for an acceleration, so the limits' interval there is not empty either).
         if let Some(u) = guess.map(|u| u * (1.0 - GUARD))
@@ -132,7 +144,7 @@ pub fn profile(
             && u < top
             && let Some(w) = width(u).filter(|&w| w < 0.0)
         {
-            guess = secant_root(&width, (u, w), u * (1.0 - 1e-6), false);
+            guess = secant_root(&width, (u, w), u * (1.0 - 1e-6), false).map(|r| r.0);
         }
         let guess = guess.map(|u| u * (1.0 - GUARD));
         let (from, bad) = match guess.map(|u| (u, slack(u))) {
@@ -156,7 +168,7 @@ pub fn profile(
     let mut u = vec![0.0; m + 1];
     let mut a = vec![0.0; m];
     if m > 1 {
-        let (u, r) = last.get();
+        let (_, u, r) = last.get();
         at_c[0] = (u == c[0]).then_some(r);
     }
     for k in 0..m {
@@ -185,15 +197,16 @@ pub fn profile(
     Ok(Profile { u, a, c })
 }
 
-/// A root of `f` by secant steps from `x0` (where `f` is `f0`) and `x1` where `f` crosses zero upwards
-/// (`rising`) or downwards (`None` when they do not settle within a few steps, leave u ≥ 0 or
-/// find a crossing the other way, which is no upper end of the feasible speeds).
+/// A root of `f` and the slope of the last step, by secant steps from `x0` (where `f` is `f0`)
+/// and `x1` where `f` crosses zero upwards (`rising`) or downwards (`None` when they do not
+/// settle within a few steps, leave u ≥ 0 or find a crossing the other way, which is no upper
+/// end of the feasible speeds).
 fn secant_root(
     f: &dyn Fn(f64) -> Option<f64>,
     (x0, f0): (f64, f64),
     x1: f64,
     rising: bool,
-) -> Option<f64> {
+) -> Option<(f64, f64)> {
     let (mut x0, mut f0, mut x1) = (x0, f0, x1);
     for _ in 0..8 {
         let f1 = f(x1)?;
@@ -203,7 +216,7 @@ fn secant_root(
             return None;
         }
         if (x2 - x1).abs() <= SETTLED * x2 {
-            return Some(x2);
+            return Some((x2, slope));
         }
         (x0, f0, x1) = (x1, f1, x2);
     }
