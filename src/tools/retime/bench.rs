@@ -43,11 +43,10 @@ pub fn solver_timing(
         let caps = problem::caps(&p.terms, &bounds);
         let solve = Instant::now();
         let interval = |seg: usize, k: usize, u: f64| bounds.interval(&p.terms[seg][k], u, 1.0);
-        let timed = Timed::solve(&p.grid, &caps, &interval, None, true).map_err(|_| {
-            Error::Retime {
+        let timed =
+            Timed::solve(&p.grid, &caps, &interval, None, true).map_err(|_| Error::Retime {
                 problem: "no timing keeps the limits".into(),
-            }
-        })?;
+            })?;
         let end = Instant::now();
         setup = setup.min((solve - start).as_secs_f64());
         passes = passes.min((end - solve).as_secs_f64());

@@ -20,8 +20,8 @@ pub use bench::{SolverTiming, solver_timing};
 use std::io::{Read, Write};
 
 use crate::convert::{Converter, Options};
-use crate::drive::limits::{Limit, WheelLimits};
 use crate::drive::PathTerms;
+use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Result};
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;

@@ -73,4 +73,3 @@ pub fn point_terms(
         })
         .collect()
 }
-
