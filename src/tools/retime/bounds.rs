@@ -29,16 +29,17 @@ impl<'a> Bounds<'a> {
     /// The bounds of `limits` (SPEC 10, per wheel) with `dynamics` (a robot with mass).
     pub fn new(limits: Vec<WheelLimits>, dynamics: Option<&'a Dynamics>, margin: f64) -> Self {
         let fair = limits.first().map_or(0.0, |l| l.fair_load);
+        // A part in 10⁹ below the aim: `check` differentiates the written samples, and at
+        // `--margin 0` its rounding would otherwise break limits the profile just meets.
+        let keep = (1.0 - margin) * (1.0 - 1e-9);
         Bounds {
             motors: limits
                 .iter()
-                .map(|l| l.motor.as_ref().map(|(m, v)| Electric::new(m, *v)))
+                .map(|l| l.motor.as_ref().map(|(m, v)| Electric::new(m, *v, keep)))
                 .collect(),
             limits,
             dynamics,
-            // A part in 10⁹ below the aim: `check` differentiates the written samples, and at
-            // `--margin 0` its rounding would otherwise break limits the profile just meets.
-            keep: (1.0 - margin) * (1.0 - 1e-9),
+            keep,
             min_load: margin * fair,
         }
     }
@@ -60,6 +61,7 @@ impl<'a> Bounds<'a> {
     /// limits are: the passes' root finding reads it as a continuous measure of infeasibility.
     pub fn interval(&self, terms: &[PathTerms], u: f64, tighten: f64) -> Option<Interval> {
         let keep = self.keep * tighten;
+        let tight = keep / self.keep;
         let root = u.sqrt();
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
         // A tight loop (it runs a few times per point and solve): every limit narrows (lo, hi)
@@ -79,7 +81,7 @@ impl<'a> Bounds<'a> {
             }
             let Some(d) = self.dynamics else { continue };
             let rolling = d.rolls(i, omega);
-            let torque = self.torque_bounds(i, omega, rolling, keep);
+            let torque = self.torque_bounds(i, omega, rolling, (keep, tight));
             // Below v_ε `check` drops the rolling resistance (SPEC 2); a wheel the path turns
             // must keep its limits both ways there, so that creeping under v_ε is no way
             // around rolling resistance, and braking to rest cannot lean on it.
@@ -121,7 +123,14 @@ impl Bounds<'_> {
     /// The wheel torques that keep a wheel's torque, current and voltage limits at wheel
     /// speed `omega` (they do not depend on the path acceleration); crossed ends when none.
     #[inline]
-    fn torque_bounds(&self, i: usize, omega: f64, rolling: bool, keep: f64) -> Interval {
+    /// `keep` is the aim at this point, with `tight` its ratio to the robot's.
+    fn torque_bounds(
+        &self,
+        i: usize,
+        omega: f64,
+        rolling: bool,
+        (keep, tight): (f64, f64),
+    ) -> Interval {
         let mut torque = (f64::NEG_INFINITY, f64::INFINITY);
         if let Some(m) = self.limits[i].max_torque {
             torque = (-keep * m, keep * m);
@@ -130,12 +139,11 @@ impl Bounds<'_> {
             let emf = e.emf * omega;
             let v = keep * e.battery;
             let mut amps = ((-v - emf) * e.conductance, (v - emf) * e.conductance);
-            if let Some(c) = e.current_limit {
+            if let Some((aim, headroom)) = e.current_aim {
                 // Tightening takes from the headroom above the free current, never below it
                 // (a limit just above the free current would otherwise close altogether).
-                let aim = self.keep * c;
                 let c = if aim > e.free {
-                    e.free + keep / self.keep * (aim - e.free)
+                    e.free + tight * headroom
                 } else {
                     aim
                 };
@@ -212,21 +220,22 @@ struct Electric {
     battery: f64,
     /// n·I_free.
     free: f64,
-    /// n·current_limit.
-    current_limit: Option<f64>,
+    /// n·current_limit at the robot's aim, and how far that is above the free current.
+    current_aim: Option<(f64, f64)>,
     /// Wheel torque per ampere above the free current, driving (G·η_g·k_t) and braking
     /// (G·k_t/η_g).
     per_amp: (f64, f64),
 }
 
 impl Electric {
-    fn new(m: &Motor, battery: f64) -> Self {
+    fn new(m: &Motor, battery: f64, keep: f64) -> Self {
+        let free = m.total_free_current();
         Electric {
             emf: m.gear_ratio / m.kv,
             conductance: 1.0 / m.resistance,
             battery,
-            free: m.total_free_current(),
-            current_limit: m.total_current_limit(),
+            free,
+            current_aim: m.total_current_limit().map(|c| (keep * c, keep * c - free)),
             per_amp: (
                 m.gear_ratio * m.efficiency * m.kt,
                 m.gear_ratio * m.kt / m.efficiency,
