@@ -108,3 +108,27 @@ impl<'a> Checker<'a> {
 
 /// Rows from which a check runs on two threads.
 const SPLIT: usize = 4000;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Judged in two halves on two threads, a long file gets the verdicts of one pass.
+    #[test]
+    fn two_halves_judge_as_one_pass() {
+        let robot = Robot::from_yaml(include_str!("../../../robots/omni4.yaml")).unwrap();
+        let check = Checker::new(&robot).unwrap();
+        let rows: Vec<[f64; 4]> = (0..SPLIT + 501)
+            .map(|k| {
+                let t = k as f64 * 0.002;
+                [t, 0.25 * (4.0 * t).sin(), 0.1 * (3.0 * t).sin(), 0.5 * t.sin()]
+            })
+            .collect();
+        let split = check.broken(&rows).unwrap();
+        let whole = check.broken_in(&rows, 0..rows.len()).unwrap();
+        assert_eq!(split, whole);
+        let mid = rows.len() / 2;
+        assert!(split.iter().any(|b| b.0 < mid) && split.iter().any(|b| b.0 >= mid));
+        assert!(split.len() < rows.len(), "some rows keep the limits");
+    }
+}
