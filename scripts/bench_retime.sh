@@ -14,8 +14,9 @@ cd "$(dirname "$0")/.."
 runs=${1:-5}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-cargo build --release --quiet --bin omnidrive
+cargo build --release --quiet --bin omnidrive --example retime_solver
 bin=target/release/omnidrive
+solver=target/release/examples/retime_solver
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
 measure() { /usr/bin/time -f "%e %M %U %S" -o "$dir/time" "$@" >/dev/null 2>&1; awk '{print $1, $2, $3 + $4}' "$dir/time"; }
@@ -47,10 +48,12 @@ done
 # coefficients, speed and torque boxes of the reference's omni4.yaml, the same robot for
 # both) gets the same poses and N grid points. Product: the whole process (read, solve,
 # verify, uniform slowdown, write), median of RUNS; toppra: compute_parameterization alone,
-# best of 3.
+# best of 3. Solver to solver: the product's passes alone (examples/retime_solver.rs: the
+# backward and forward passes of the first solution, best of 20; its set-up, the grid and the
+# wheel terms, apart) against toppra's compute_parameterization (its constraint set-up apart).
 ref=${REF:-/work/ref/retime}
 if python3 -c "import toppra, numpy" 2>/dev/null && [ -f "$ref/toppra_ref.py" ]; then
-  printf '\n%-10s %10s %14s %14s %8s\n' gridpoints "retime s" "toppra solve s" "toppra dur s" "toppra/retime"
+  printf '\n%-10s %10s %10s %10s %14s %14s %8s %8s\n' gridpoints "retime s" "passes s" "set-up s" "toppra solve s" "toppra dur s" "process" "solver"
   for n in 1000 10000; do
     "$bin" gen lemniscate --radius 1.5 --duration 8 --heading tangent --rate $((n / 8)) -o "$dir/path.csv"
     : > "$dir/retime"
@@ -61,6 +64,7 @@ if python3 -c "import toppra, numpy" 2>/dev/null && [ -f "$ref/toppra_ref.py" ];
       echo "$(( $(date +%s%N) - start ))" | awk '{printf "%.4f\n", $1 / 1e9}' >> "$dir/retime"
     done
     rt=$(median < "$dir/retime")
+    read -r _ _ _ setup _ passes _ _ < <("$solver" "$ref/robots/omni4.yaml" "$dir/path.csv" 20)
     tp=$(cd "$ref" && python3 - "$dir/path.csv" <<'PY'
 import sys, numpy as np
 from model import Robot
@@ -80,7 +84,9 @@ for _ in range(3):
 print(f"{best:.4f} {dur:.4f}")
 PY
 )
-    printf '%-10d %10s %14s %14s %8s\n' "$n" "$rt" ${tp% *} ${tp#* } "$(awk -v a="${tp% *}" -v b="$rt" 'BEGIN {printf "%.1f", a / (b > 0 ? b : 0.001)}')"
+    ratio() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.1f", a / (b > 0 ? b : 1e-6)}'; }
+    printf '%-10d %10s %10s %10s %14s %14s %8s %8s\n' "$n" "$rt" "$passes" "$setup" ${tp% *} ${tp#* } \
+      "$(ratio "${tp% *}" "$rt")" "$(ratio "${tp% *}" "$passes")"
   done
 else
   echo; echo "toppra comparison skipped (no python3 with toppra, or no reference at $ref)"
