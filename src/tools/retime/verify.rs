@@ -121,7 +121,12 @@ mod tests {
         let rows: Vec<[f64; 4]> = (0..SPLIT + 501)
             .map(|k| {
                 let t = k as f64 * 0.002;
-                [t, 0.25 * (4.0 * t).sin(), 0.1 * (3.0 * t).sin(), 0.5 * t.sin()]
+                [
+                    t,
+                    0.25 * (4.0 * t).sin(),
+                    0.1 * (3.0 * t).sin(),
+                    0.5 * t.sin(),
+                ]
             })
             .collect();
         let split = check.broken(&rows).unwrap();
