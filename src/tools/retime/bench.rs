@@ -42,7 +42,8 @@ pub fn solver_timing(
         let bounds = Bounds::new(limits.clone(), p.dynamics.as_ref(), margin);
         let caps = problem::caps(&p.terms, &bounds);
         let solve = Instant::now();
-        let interval = |seg: usize, k: usize, u: f64| bounds.interval(&p.terms[seg][k], u, 1.0);
+        let interval =
+            |seg: usize, k: usize, u: f64| bounds.interval(p.terms.point(seg, k), u, 1.0);
         let timed =
             Timed::solve(&p.grid, &caps, &interval, None, true).map_err(|_| Error::Retime {
                 problem: "no timing keeps the limits".into(),

@@ -20,7 +20,6 @@ pub use bench::{SolverTiming, solver_timing};
 use std::io::{Read, Write};
 
 use crate::convert::{Converter, Options};
-use crate::drive::PathTerms;
 use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Result};
 use crate::io::{Columns, RowWriter};
@@ -31,7 +30,7 @@ use crate::tools::limits::check_limits;
 
 use bounds::Bounds;
 use grid::Grid;
-use problem::Problem;
+use problem::{Problem, Terms};
 use sample::Timed;
 use verify::Checker;
 
@@ -196,7 +195,7 @@ fn time_path(
     let mut previous: Option<Timed> = None;
     loop {
         let interval =
-            |seg: usize, k: usize, u: f64| bounds.interval(&terms[seg][k], u, tighten[seg][k]);
+            |seg: usize, k: usize, u: f64| bounds.interval(terms.point(seg, k), u, tighten[seg][k]);
         let timed = Timed::solve(
             &grid,
             &caps,
@@ -322,15 +321,15 @@ const MAX_ROWS: f64 = 1e8;
 fn binding(
     grid: &Grid,
     timed: &Timed,
-    terms: &[Vec<Vec<PathTerms>>],
+    terms: &Terms,
     limits: &[WheelLimits],
     bounds: &Bounds,
     margin: f64,
 ) -> Vec<(Limit, f64)> {
     let mut count = [0usize; 6];
     let mut points = 0;
-    for (seg, seg_terms) in terms.iter().enumerate().take(grid.segments.len()) {
-        for (k, point) in seg_terms.iter().enumerate() {
+    for seg in 0..grid.segments.len() {
+        for (k, point) in terms.points(seg).enumerate() {
             points += 1;
             let (u, a) = timed.state(seg, k);
             let states = bounds.wheel_states(point, u, a);

@@ -14,7 +14,7 @@ pub struct Problem {
     /// The robot's torque map (`None` without mass).
     pub dynamics: Option<Dynamics>,
     /// Every point's wheel terms, per segment.
-    pub terms: Vec<Vec<Vec<PathTerms>>>,
+    pub terms: Terms,
 }
 
 impl Problem {
@@ -36,40 +36,64 @@ impl Problem {
 }
 
 /// The speed² cap of every point under `bounds`.
-pub fn caps(terms: &[Vec<Vec<PathTerms>>], bounds: &Bounds) -> Vec<Vec<f64>> {
-    terms
-        .iter()
-        .map(|seg| seg.iter().map(|t| bounds.speed_cap(t)).collect())
+pub fn caps(terms: &Terms, bounds: &Bounds) -> Vec<Vec<f64>> {
+    (0..terms.segments())
+        .map(|seg| terms.points(seg).map(|t| bounds.speed_cap(t)).collect())
         .collect()
 }
 
-/// Every point's wheel terms, per segment.
-pub fn point_terms(
-    grid: &Grid,
-    kinematics: &Kinematics,
-    dynamics: Option<&Dynamics>,
-) -> Vec<Vec<Vec<PathTerms>>> {
-    let n = kinematics.len();
-    grid.segments
+/// Every point's wheel terms, per segment, each point's wheels side by side in one block (a
+/// point's terms are read together, a few times per pass).
+pub struct Terms {
+    /// Wheels of the robot (at least one).
+    wheels: usize,
+    /// Per segment, its points' terms in order.
+    segments: Vec<Vec<PathTerms>>,
+}
+
+impl Terms {
+    /// The wheel terms of point `k` of segment `seg`.
+    pub fn point(&self, seg: usize, k: usize) -> &[PathTerms] {
+        &self.segments[seg][k * self.wheels..(k + 1) * self.wheels]
+    }
+
+    /// The wheel terms of every point of segment `seg`, in order.
+    pub fn points(&self, seg: usize) -> std::slice::ChunksExact<'_, PathTerms> {
+        self.segments[seg].chunks_exact(self.wheels)
+    }
+
+    /// Segments.
+    pub fn segments(&self) -> usize {
+        self.segments.len()
+    }
+}
+
+/// Every point's wheel terms.
+fn point_terms(grid: &Grid, kinematics: &Kinematics, dynamics: Option<&Dynamics>) -> Terms {
+    let n = kinematics.len().max(1);
+    let mut w = vec![0.0; n];
+    let segments = grid
+        .segments
         .iter()
         .map(|seg| {
-            (0..seg.points.len())
-                .map(|j| {
-                    let pose = grid.poses[seg.points[j]];
-                    let mut out = vec![PathTerms::default(); n];
-                    match dynamics {
-                        Some(d) => d.path_terms(kinematics, pose, (seg.q1[j], seg.q2[j]), &mut out),
-                        None => {
-                            let mut w = vec![0.0; n];
-                            kinematics.wheel_speeds(pose[2], seg.q1[j], &mut w);
-                            for (o, w) in out.iter_mut().zip(w) {
-                                o.speed = w;
-                            }
+            let mut all = vec![PathTerms::default(); seg.points.len() * n];
+            for (j, out) in all.chunks_exact_mut(n).enumerate() {
+                let pose = grid.poses[seg.points[j]];
+                match dynamics {
+                    Some(d) => d.path_terms(kinematics, pose, (seg.q1[j], seg.q2[j]), out),
+                    None => {
+                        kinematics.wheel_speeds(pose[2], seg.q1[j], &mut w);
+                        for (o, &w) in out.iter_mut().zip(&w) {
+                            o.speed = w;
                         }
                     }
-                    out
-                })
-                .collect()
+                }
+            }
+            all
         })
-        .collect()
+        .collect();
+    Terms {
+        wheels: n,
+        segments,
+    }
 }
