@@ -29,16 +29,17 @@ impl<'a> Bounds<'a> {
     /// The bounds of `limits` (SPEC 10, per wheel) with `dynamics` (a robot with mass).
     pub fn new(limits: Vec<WheelLimits>, dynamics: Option<&'a Dynamics>, margin: f64) -> Self {
         let fair = limits.first().map_or(0.0, |l| l.fair_load);
+        // A part in 10⁹ below the aim: `check` differentiates the written samples, and at
+        // `--margin 0` its rounding would otherwise break limits the profile just meets.
+        let keep = (1.0 - margin) * (1.0 - 1e-9);
         Bounds {
             motors: limits
                 .iter()
-                .map(|l| l.motor.as_ref().map(|(m, v)| Electric::new(m, *v)))
+                .map(|l| l.motor.as_ref().map(|(m, v)| Electric::new(m, *v, keep)))
                 .collect(),
             limits,
             dynamics,
-            // A part in 10⁹ below the aim: `check` differentiates the written samples, and at
-            // `--margin 0` its rounding would otherwise break limits the profile just meets.
-            keep: (1.0 - margin) * (1.0 - 1e-9),
+            keep,
             min_load: margin * fair,
         }
     }
@@ -60,8 +61,17 @@ impl<'a> Bounds<'a> {
     /// limits are: the passes' root finding reads it as a continuous measure of infeasibility.
     pub fn interval(&self, terms: &[PathTerms], u: f64, tighten: f64) -> Option<Interval> {
         let keep = self.keep * tighten;
+        let tight = keep / self.keep;
         let root = u.sqrt();
-        let mut range = (f64::NEG_INFINITY, f64::INFINITY);
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        // A tight loop (it runs a few times per point and solve): every limit narrows (lo, hi)
+        // by plain comparisons, which keep the ends' values exactly (no NaN arises here).
+        let mut narrow = |r: Option<Interval>| -> Option<()> {
+            let (a, b) = r?;
+            lo = if a > lo { a } else { lo };
+            hi = if b < hi { b } else { hi };
+            Some(())
+        };
         for (i, (p, l)) in terms.iter().zip(&self.limits).enumerate() {
             let omega = p.speed * root;
             if let Some(m) = l.max_speed
@@ -71,45 +81,56 @@ impl<'a> Bounds<'a> {
             }
             let Some(d) = self.dynamics else { continue };
             let rolling = d.rolls(i, omega);
-            let torque = self.torque_bounds(i, omega, rolling, keep);
+            let torque = self.torque_bounds(i, omega, rolling, (keep, tight));
             // Below v_ε `check` drops the rolling resistance (SPEC 2); a wheel the path turns
             // must keep its limits both ways there, so that creeping under v_ε is no way
             // around rolling resistance, and braking to rest cannot lean on it.
-            let signs: &[f64] = match (rolling, p.speed.signum()) {
-                (true, _) => &[omega.signum()],
-                (false, s) if p.speed != 0.0 => &[0.0, s],
-                _ => &[0.0],
+            let (first, second) = match rolling {
+                true => (omega.signum(), None),
+                false if p.speed != 0.0 => (0.0, Some(p.speed.signum())),
+                false => (0.0, None),
             };
-            for &sign in signs {
+            for sign in std::iter::once(first).chain(second) {
                 // T(a) = alpha·a + beta.
                 let r = d.rolling_terms(i, sign, p.load);
                 let alpha = p.torque[0] + r[1];
                 let beta = (p.torque[1] + r[2]) * u + r[0];
-                range = intersect(range, linear_range(alpha, beta, torque)?);
+                narrow(linear_range(alpha, beta, torque))?;
+            }
+            if !(l.lift || l.friction.is_some()) {
+                continue;
             }
             let [n0, na, nu] = p.load;
             // N(a) = na·a + (n0 + nu·u); g(a) = ga·a + gu·u.
             let (nc, gc) = (n0 + nu * u, p.traction[1] * u);
             if l.lift {
                 let min_load = self.min_load + (1.0 - tighten) * l.fair_load;
-                range = intersect(range, at_most(-na, nc - min_load)?);
+                narrow(at_most(-na, nc - min_load))?;
             }
             if let Some(mu) = l.friction {
                 let mu = keep * mu;
                 let ga = p.traction[0];
                 // ±g ≤ μ·N.
-                range = intersect(range, at_most(ga - mu * na, mu * nc - gc)?);
-                range = intersect(range, at_most(-ga - mu * na, mu * nc + gc)?);
+                narrow(at_most(ga - mu * na, mu * nc - gc))?;
+                narrow(at_most(-ga - mu * na, mu * nc + gc))?;
             }
         }
-        Some(range)
+        Some((lo, hi))
     }
 }
 
 impl Bounds<'_> {
     /// The wheel torques that keep a wheel's torque, current and voltage limits at wheel
     /// speed `omega` (they do not depend on the path acceleration); crossed ends when none.
-    fn torque_bounds(&self, i: usize, omega: f64, rolling: bool, keep: f64) -> Interval {
+    #[inline]
+    /// `keep` is the aim at this point, with `tight` its ratio to the robot's.
+    fn torque_bounds(
+        &self,
+        i: usize,
+        omega: f64,
+        rolling: bool,
+        (keep, tight): (f64, f64),
+    ) -> Interval {
         let mut torque = (f64::NEG_INFINITY, f64::INFINITY);
         if let Some(m) = self.limits[i].max_torque {
             torque = (-keep * m, keep * m);
@@ -118,13 +139,11 @@ impl Bounds<'_> {
             let emf = e.emf * omega;
             let v = keep * e.battery;
             let mut amps = ((-v - emf) * e.conductance, (v - emf) * e.conductance);
-            if let Some(c) = e.current_limit {
+            if let Some((aim, headroom)) = e.current_aim {
                 // Tightening takes from the headroom above the free current, never below it
                 // (a limit just above the free current would otherwise close altogether).
-                let aim = self.keep * c;
-                let tight = keep / self.keep;
                 let c = if aim > e.free {
-                    e.free + tight * (aim - e.free)
+                    e.free + tight * headroom
                 } else {
                     aim
                 };
@@ -165,11 +184,6 @@ impl Bounds<'_> {
     }
 }
 
-/// The common part of two intervals (crossed ends when there is none).
-fn intersect(a: Interval, b: Interval) -> Interval {
-    (a.0.max(b.0), a.1.min(b.1))
-}
-
 /// The a with c·a ≤ d.
 fn at_most(c: f64, d: f64) -> Option<Interval> {
     if c > 0.0 {
@@ -206,21 +220,22 @@ struct Electric {
     battery: f64,
     /// n·I_free.
     free: f64,
-    /// n·current_limit.
-    current_limit: Option<f64>,
+    /// n·current_limit at the robot's aim, and how far that is above the free current.
+    current_aim: Option<(f64, f64)>,
     /// Wheel torque per ampere above the free current, driving (G·η_g·k_t) and braking
     /// (G·k_t/η_g).
     per_amp: (f64, f64),
 }
 
 impl Electric {
-    fn new(m: &Motor, battery: f64) -> Self {
+    fn new(m: &Motor, battery: f64, keep: f64) -> Self {
+        let free = m.total_free_current();
         Electric {
             emf: m.gear_ratio / m.kv,
             conductance: 1.0 / m.resistance,
             battery,
-            free: m.total_free_current(),
-            current_limit: m.total_current_limit(),
+            free,
+            current_aim: m.total_current_limit().map(|c| (keep * c, keep * c - free)),
             per_amp: (
                 m.gear_ratio * m.efficiency * m.kt,
                 m.gear_ratio * m.kt / m.efficiency,
