@@ -85,7 +85,6 @@ enum Source {
 const ROWS_PER_BATCH: usize = 1024;
 
 /// A batch of parsed rows: their lines, and per row t, the wheel values and the gyro.
-#[derive(Default)]
 struct Rows {
     lines: Vec<u64>,
     data: Vec<f64>,
@@ -289,7 +288,10 @@ impl Odometry {
         let mut record = csv::ByteRecord::new();
         let produce = |send: &mut dyn FnMut(Rows) -> bool| -> Result<()> {
             loop {
-                let mut batch = Rows::default();
+                let mut batch = Rows {
+                    lines: Vec::with_capacity(ROWS_PER_BATCH),
+                    data: Vec::with_capacity(ROWS_PER_BATCH * stride),
+                };
                 while batch.lines.len() < ROWS_PER_BATCH {
                     let Some(line) = reader.next_record(&mut record)? else {
                         send(batch);
