@@ -7,6 +7,7 @@ use std::sync::mpsc;
 use crate::drive::electrics::{current, voltage};
 use crate::drive::{Dynamics, Kinematics, STANDSTILL};
 use crate::error::{Error, Result};
+use crate::io::csv_out::finite_row;
 use crate::io::{Columns, CsvIn, RowWriter};
 use crate::model::{Convention, Robot};
 use crate::path::read::{BATCHES_AHEAD, read_states, send_states};
@@ -322,16 +323,12 @@ impl Converter {
                 d.loads_at(sin_cos, s, load, traction);
             }
         }
-        match values.iter().position(|v| !v.is_finite()) {
-            None => Ok(()),
-            Some(k) => Err(Error::Row {
-                line,
-                problem: format!(
-                    "column '{}' comes out as {} (a time step too small, or a radius or mass too extreme?)",
-                    self.columns[k], values[k]
-                ),
-            }),
-        }
+        finite_row(
+            values,
+            &self.columns,
+            line,
+            " (a time step too small, or a radius or mass too extreme?)",
+        )
     }
 
     /// Reads the trajectory and hands every state, in order, to `emit`.

@@ -78,17 +78,43 @@ fn line_terms(wheels: &[([f64; 2], f64)], mass: f64, dir: [f64; 2]) -> (Vec<f64>
     (speed, f.iter().map(|f| 0.05 * f).collect())
 }
 
-#[test]
-fn a_straight_line_takes_the_trapezoid_time() {
+/// The kiwi with box limits (max_speed 20 rad/s, max_torque 0.3 N·m, 10 kg) and, for a
+/// straight line along +x, its wheels' speed and torque per unit motion and the trapezoid's
+/// closed-form cruise speed v and acceleration a.
+struct BoxedLine {
+    yaml: String,
+    max_torque: f64,
+    mass: f64,
+    speed: Vec<f64>,
+    torque: Vec<f64>,
+    v: f64,
+    a: f64,
+}
+
+fn boxed_line() -> BoxedLine {
     let (max_speed, max_torque, mass) = (20.0, 0.3, 10.0);
     let (yaml, wheels) = kiwi(
         &format!(", max_speed: {max_speed}, max_torque: {max_torque}"),
         mass,
     );
-    let robot = Robot::from_yaml(&yaml).unwrap();
     let (speed, torque) = line_terms(&wheels, mass, [1.0, 0.0]);
     let v = max_speed / speed.iter().map(|s| s.abs()).fold(0.0, f64::max);
     let a = max_torque / torque.iter().map(|t| t.abs()).fold(0.0, f64::max);
+    BoxedLine {
+        yaml,
+        max_torque,
+        mass,
+        speed,
+        torque,
+        v,
+        a,
+    }
+}
+
+#[test]
+fn a_straight_line_takes_the_trapezoid_time() {
+    let BoxedLine { yaml, v, a, .. } = boxed_line();
+    let robot = Robot::from_yaml(&yaml).unwrap();
     let length = 3.0;
     assert!(length > v * v / a, "the line is long enough to cruise");
     let want = length / v + v / a;
@@ -525,15 +551,8 @@ fn a_current_limit_just_above_the_free_current_still_retimes() {
 #[test]
 fn a_sparse_path_is_timed_on_a_finer_grid() {
     // Three poses on a 10 m line: the optimum is the trapezoid, not a two-interval bang-bang.
-    let (max_speed, max_torque, mass) = (20.0, 0.3, 10.0);
-    let (yaml, wheels) = kiwi(
-        &format!(", max_speed: {max_speed}, max_torque: {max_torque}"),
-        mass,
-    );
+    let BoxedLine { yaml, v, a, .. } = boxed_line();
     let robot = Robot::from_yaml(&yaml).unwrap();
-    let (speed, torque) = line_terms(&wheels, mass, [1.0, 0.0]);
-    let v = max_speed / speed.iter().map(|s| s.abs()).fold(0.0, f64::max);
-    let a = max_torque / torque.iter().map(|t| t.abs()).fold(0.0, f64::max);
     let want = 10.0 / v + v / a;
     let (summary, text) = run(
         &robot,
@@ -568,19 +587,22 @@ fn check_ignores_loads_and_traction_of_rounding_size() {
 fn rolling_resistance_slows_the_start_and_helps_the_stop_of_a_line() {
     // |T_i| = |tq_i·a + s_i·ρ| ≤ T with s_i = sign ω_i and ρ = M·g·η/N on every wheel: the
     // wheels accelerate against ρ and brake with it, so the trapezoid's two ramps differ.
-    let (max_speed, max_torque, mass, eta) = (20.0, 0.3, 10.0, 0.002);
-    let (yaml, wheels) = kiwi(
-        &format!(", max_speed: {max_speed}, max_torque: {max_torque}"),
+    let eta = 0.002;
+    let BoxedLine {
+        yaml,
+        max_torque,
         mass,
-    );
+        speed,
+        torque,
+        v,
+        ..
+    } = boxed_line();
     let yaml = yaml.replace(
         "inertia: 0.2\n",
         &format!("inertia: 0.2\nrolling_resistance: {eta}\n"),
     );
     let robot = Robot::from_yaml(&yaml).unwrap();
-    let (speed, torque) = line_terms(&wheels, mass, [1.0, 0.0]);
     let rho = mass * 9.80665 * eta / 3.0;
-    let v = max_speed / speed.iter().map(|s| s.abs()).fold(0.0, f64::max);
     // The largest |a| of each sign that keeps every rolling wheel's torque.
     let ramp = |dir: f64| {
         speed

@@ -140,6 +140,16 @@ impl Columns {
     }
 }
 
+/// The header error for a `problem` about the columns `missing` (our names), with the
+/// `--map` that would read likely columns of `header` when there are some.
+pub(crate) fn missing_error(mut problem: String, missing: &[&str], header: &[String]) -> Error {
+    if let Some(hint) = suggest(missing, header) {
+        problem.push_str("; ");
+        problem.push_str(&hint);
+    }
+    Error::header(problem)
+}
+
 /// Names files use for our columns (compared without case), besides our own.
 fn aliases(wanted: &str) -> &'static [&'static str] {
     match wanted {

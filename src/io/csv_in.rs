@@ -9,7 +9,7 @@ use std::io::Read;
 
 use csv::ByteRecord;
 
-use super::columns::{Columns, TimeUnit, suggest};
+use super::columns::{Columns, TimeUnit, missing_error};
 pub use super::line_ends::MAX_LINE;
 use super::line_ends::{LineEnds, LineTooLong};
 use crate::error::{Error, Result};
@@ -144,12 +144,8 @@ impl<R: Read> CsvIn<R> {
     /// `--map` that would read a likely column of the file.
     pub fn missing(&self, wanted: &[&str], needs: &str) -> Error {
         let list: Vec<String> = wanted.iter().map(|w| format!("'{w}'")).collect();
-        let mut problem = format!("missing column {} ({needs})", list.join(", "));
-        if let Some(hint) = suggest(wanted, &self.names) {
-            problem.push_str("; ");
-            problem.push_str(&hint);
-        }
-        Error::header(problem)
+        let problem = format!("missing column {} ({needs})", list.join(", "));
+        missing_error(problem, wanted, &self.names)
     }
 
     /// The index of column `name`, if the header has it.

@@ -20,6 +20,27 @@ pub struct RowWriter<W: Write> {
     delimiter: u8,
 }
 
+/// Refuses a row of results holding an infinity or a NaN, naming its first such column
+/// (`columns` name the values in order) and `hint` at the cause.
+pub fn finite_row<S: AsRef<str>>(
+    values: &[f64],
+    columns: &[S],
+    line: u64,
+    hint: &str,
+) -> crate::error::Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(k) => Err(crate::error::Error::Row {
+            line,
+            problem: format!(
+                "column '{}' comes out as {}{hint}",
+                columns[k].as_ref(),
+                values[k]
+            ),
+        }),
+    }
+}
+
 /// Appends the shortest round-trip form of a finite `v` to `buf`.
 #[inline]
 pub fn push_shortest(buf: &mut Vec<u8>, fmt: &mut zmij::Buffer, v: f64) {

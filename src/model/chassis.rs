@@ -21,38 +21,27 @@ const MAX_RING: f64 = 1000.0;
 /// `spec` with a chassis dialect's wheels written out as general wheels; other dialects
 /// unchanged, except that they may not use the chassis keys.
 pub(super) fn expand(mut spec: RobotSpec) -> Result<RobotSpec> {
-    let keys = [
-        ("wheelbase", spec.wheelbase.is_some(), ModelKind::Mecanum),
-        ("track", spec.track.is_some(), ModelKind::Mecanum),
-        (
-            "wheel_count",
-            spec.wheel_count.is_some(),
-            ModelKind::OmniRing,
-        ),
-        (
-            "robot_radius",
-            spec.robot_radius.is_some(),
-            ModelKind::OmniRing,
-        ),
-        (
-            "wheel_offset",
-            spec.wheel_offset.is_some(),
-            ModelKind::OmniRing,
-        ),
-        ("radius", spec.radius.is_some(), spec.model),
+    // Each chassis key and the dialects it belongs to (`radius`: both chassis dialects).
+    let chassis = [ModelKind::Mecanum, ModelKind::OmniRing];
+    let keys: [(&str, bool, &[ModelKind]); 6] = [
+        ("wheelbase", spec.wheelbase.is_some(), &chassis[..1]),
+        ("track", spec.track.is_some(), &chassis[..1]),
+        ("wheel_count", spec.wheel_count.is_some(), &chassis[1..]),
+        ("robot_radius", spec.robot_radius.is_some(), &chassis[1..]),
+        ("wheel_offset", spec.wheel_offset.is_some(), &chassis[1..]),
+        ("radius", spec.radius.is_some(), &chassis),
     ];
-    for (key, given, model) in keys {
-        if given && (model != spec.model || spec.model.wheels() == spec.model) {
+    for (key, given, owners) in keys {
+        if given && !owners.contains(&spec.model) {
+            let belongs = match owners {
+                [one] => one.name(),
+                _ => "mecanum or omni_ring; other models give each wheel's radius",
+            };
             return Err(Error::key(
                 KeyPath::top(key),
                 format!(
-                    "not a key of model {} (it belongs to model {})",
-                    spec.model.name(),
-                    if key == "radius" {
-                        "mecanum or omni_ring; other models give each wheel's radius"
-                    } else {
-                        model.name()
-                    }
+                    "not a key of model {} (it belongs to model {belongs})",
+                    spec.model.name()
                 ),
             ));
         }

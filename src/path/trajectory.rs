@@ -3,7 +3,7 @@
 use csv::ByteRecord;
 
 use crate::error::{Error, Result};
-use crate::io::columns::suggest;
+use crate::io::columns::missing_error;
 use crate::io::{CsvIn, TimeUnit, parse_cell};
 
 /// Names accepted for the heading column of the pose form.
@@ -175,7 +175,7 @@ impl Layout {
                 missing.push(c);
             }
         }
-        let mut problem = format!(
+        let problem = format!(
             "missing column {} for the {} form",
             missing
                 .iter()
@@ -188,11 +188,7 @@ impl Layout {
                 .join(", "),
             looks_like.describe()
         );
-        if let Some(hint) = suggest(&missing, header) {
-            problem.push_str("; ");
-            problem.push_str(&hint);
-        }
-        Err(Error::header(problem))
+        Err(missing_error(problem, &missing, header))
     }
 
     /// Parses one data row. `line` is the row's 1-based line in the file.

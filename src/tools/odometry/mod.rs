@@ -16,6 +16,7 @@ use std::io::{Read, Write};
 use crate::drive::Kinematics;
 use crate::error::{Error, Result};
 use crate::frame::{arc, to_world};
+use crate::io::csv_out::finite_row;
 use crate::io::pipeline::pipeline;
 use crate::io::{Columns, CsvIn, RowWriter, parse_cell};
 use crate::model::{Convention, Robot};
@@ -165,12 +166,7 @@ impl Odometry {
         let mut first: Option<([f64; 8], u64)> = None;
         let mut rows = 0;
         let mut write = |values: [f64; 8], line: u64| -> Result<()> {
-            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-                return Err(Error::Row {
-                    line,
-                    problem: format!("column '{}' comes out as {}", COLUMNS[k], values[k]),
-                });
-            }
+            finite_row(&values, &COLUMNS, line, "")?;
             rows += 1;
             Ok(writer.row(&values)?)
         };
