@@ -280,16 +280,22 @@ fn max_torque_or_wheel_inertia_without_mass_is_refused() {
 
 #[test]
 fn huge_distance_is_blamed_on_distance_not_radius() {
+    check_refuses(
+        &kiwi_at("1e308", ""),
+        &["wheels[0] ('1').distance", "1e308"],
+        "radius",
+    );
+}
+
+/// `check` refuses the robot file `yaml` as bad input with a message saying all of `says`
+/// and never `never`.
+fn check_refuses(yaml: &str, says: &[&str], never: &str) {
     let dir = folder_with_path();
     let d = dir.path();
-    fs::write(d.join("r.yaml"), kiwi_at("1e308", "")).unwrap();
+    fs::write(d.join("r.yaml"), yaml).unwrap();
     let out = run(d, &["check", "--robot", "r.yaml"]);
-    assert_bad_input(&out, &["wheels[0] ('1').distance", "1e308"]);
-    assert!(
-        !text(&out.stderr).contains("radius"),
-        "{}",
-        text(&out.stderr)
-    );
+    assert_bad_input(&out, says);
+    assert!(!text(&out.stderr).contains(never), "{}", text(&out.stderr));
 }
 
 /// Wheels 1e154 m and more from the centre are not on one line; but next to 5 cm wheels the
@@ -298,18 +304,15 @@ fn huge_distance_is_blamed_on_distance_not_radius() {
 /// collinear.
 #[test]
 fn far_apart_wheels_are_not_called_collinear() {
-    let dir = folder_with_path();
-    let d = dir.path();
     for distance in ["1.4e154", "1e200", "1e250", "1e-300"] {
-        fs::write(d.join("r.yaml"), kiwi_at(distance, "")).unwrap();
-        let out = run(d, &["check", "--robot", "r.yaml"]);
-        assert_bad_input(&out, &["numerically singular"]);
-        assert!(
-            !text(&out.stderr).contains("straight line"),
-            "{distance}: {}",
-            text(&out.stderr)
+        check_refuses(
+            &kiwi_at(distance, ""),
+            &["numerically singular"],
+            "straight line",
         );
     }
+    let dir = folder_with_path();
+    let d = dir.path();
     fs::write(d.join("r.yaml"), kiwi_at("1e6", "")).unwrap();
     let out = run(d, &["check", "--robot", "r.yaml"]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
@@ -317,16 +320,11 @@ fn far_apart_wheels_are_not_called_collinear() {
 
 #[test]
 fn mass_beyond_f64_is_out_of_range_not_a_string() {
-    let dir = folder_with_path();
-    let d = dir.path();
     let robot = fs::read_to_string(root().join("robots/kiwi.yaml")).unwrap();
-    fs::write(d.join("r.yaml"), robot.replace("mass: 8.5", "mass: 1e400")).unwrap();
-    let out = run(d, &["check", "--robot", "r.yaml"]);
-    assert_bad_input(&out, &["mass", "1e400 is out of range"]);
-    assert!(
-        !text(&out.stderr).contains("string"),
-        "{}",
-        text(&out.stderr)
+    check_refuses(
+        &robot.replace("mass: 8.5", "mass: 1e400"),
+        &["mass", "1e400 is out of range"],
+        "string",
     );
 }
 
