@@ -714,7 +714,7 @@ fn chassis_keys_are_checked() {
     for (yaml, says) in [
         (
             "model: roller\nwheelbase: 0.4\nwheels: []\n",
-            "wheelbase: not a key of model roller",
+            "wheelbase: not a key of model roller (it belongs to model mecanum)",
         ),
         (
             "model: mecanum\ntrack: 0.3\nradius: 0.05\n",
@@ -738,11 +738,11 @@ fn chassis_keys_are_checked() {
         ),
         (
             "model: omni_ring\nwheel_count: 3\nrobot_radius: 0.2\nradius: 0.05\nwheelbase: 1\n",
-            "wheelbase: not a key of model omni_ring",
+            "wheelbase: not a key of model omni_ring (it belongs to model mecanum)",
         ),
         (
             "model: omni\nradius: 0.05\nwheels: []\n",
-            "radius: not a key of model omni",
+            "radius: not a key of model omni (it belongs to model mecanum or omni_ring",
         ),
     ] {
         std::fs::write(&r, yaml).unwrap();
