@@ -737,6 +737,18 @@ fn chassis_keys_are_checked() {
             "wheel_count: must be a whole number",
         ),
         (
+            "model: omni_ring\nwheel_count: 2\nrobot_radius: 0.2\nradius: 0.05\n",
+            "wheel_count: must be a whole number from 3",
+        ),
+        (
+            "model: omni_ring\nwheel_count: 3.5\nrobot_radius: 0.2\nradius: 0.05\n",
+            "wheel_count: must be a whole number from 3",
+        ),
+        (
+            "model: omni_ring\nwheel_count: 3\nrobot_radius: 0.2\nradius: 0.05\nwheel_offset: .inf\n",
+            "wheel_offset: must be a finite angle",
+        ),
+        (
             "model: omni_ring\nwheel_count: 3\nrobot_radius: 0.2\nradius: 0.05\nwheelbase: 1\n",
             "wheelbase: not a key of model omni_ring (it belongs to model mecanum)",
         ),
