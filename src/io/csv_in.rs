@@ -7,16 +7,16 @@
 
 use std::io::Read;
 
-use csv::ByteRecord;
-
 use super::columns::{Columns, TimeUnit, missing_error};
 pub use super::line_ends::MAX_LINE;
 use super::line_ends::{LineEnds, LineTooLong};
+pub use super::records::Record;
+use super::records::{RecordError, Records};
 use crate::error::{Error, Result};
 
-/// A CSV file with a header row, read record by record into a reused [`ByteRecord`].
+/// A CSV file with a header row, read record by record into a reused [`Record`].
 pub struct CsvIn<R: Read> {
-    reader: csv::Reader<LineEnds<R>>,
+    reader: Records<LineEnds<R>>,
     /// The names commands look up: the header's, renamed by a column map.
     names: Vec<String>,
     /// The names as the file writes them, for messages.
@@ -37,18 +37,15 @@ impl<R: Read> CsvIn<R> {
     /// Fails with [`Error::Empty`] when there is no header, and with [`Error::Header`] when a
     /// name is not UTF-8 or a non-empty name appears twice.
     pub fn new(input: R, delimiter: u8) -> Result<Self> {
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .flexible(false)
-            .delimiter(delimiter)
-            .buffer_capacity(1 << 16)
-            .from_reader(LineEnds::new(input));
+        let mut reader = Records::new(LineEnds::new(input), delimiter);
         let mut line_feeds = 0;
-        let header = match reader.byte_headers() {
-            Ok(h) => h,
-            Err(e) => return Err(read_error(e, reader.get_mut(), &mut line_feeds)),
-        };
-        if header.is_empty() || (header.len() == 1 && header[0].is_empty()) {
+        let mut header = Record::default();
+        match reader.read(&mut header) {
+            Ok(Some(_)) => {}
+            Ok(None) => return Err(Error::Empty),
+            Err(e) => return Err(read_error(e, reader.source_mut(), &mut line_feeds)),
+        }
+        if header.len() == 1 && header[0].is_empty() {
             return Err(Error::Empty);
         }
         let mut names: Vec<String> = Vec::with_capacity(header.len());
@@ -81,10 +78,10 @@ impl<R: Read> CsvIn<R> {
             line_feeds,
         };
         // Rows start counting after the header's own line.
-        let start = csv.reader.position().byte();
+        let start = csv.reader.offset();
         csv.line_feeds = csv
             .reader
-            .get_mut()
+            .source_mut()
             .line_feeds_before(start, csv.line_feeds);
         Ok(csv)
     }
@@ -154,51 +151,50 @@ impl<R: Read> CsvIn<R> {
     }
 
     /// Reads the next record into `record`; returns its physical line, or `None` at the end.
-    pub fn next_record(&mut self, record: &mut ByteRecord) -> Result<Option<u64>> {
-        match self.reader.read_byte_record(record) {
-            Ok(true) => {
-                let start = record.position().map_or(0, |p| p.byte());
+    pub fn next_record(&mut self, record: &mut Record) -> Result<Option<u64>> {
+        match self.reader.read(record) {
+            Ok(Some(start)) => {
                 self.line_feeds = self
                     .reader
-                    .get_mut()
+                    .source_mut()
                     .line_feeds_before(start, self.line_feeds);
                 Ok(Some(self.line_feeds + 1))
             }
-            Ok(false) => Ok(None),
-            Err(e) => Err(read_error(e, self.reader.get_mut(), &mut self.line_feeds)),
+            Ok(None) => Ok(None),
+            Err(e) => Err(read_error(
+                e,
+                self.reader.source_mut(),
+                &mut self.line_feeds,
+            )),
         }
     }
 }
 
-/// The crate's error for a failed CSV read: I/O stays I/O, anything else names the physical
-/// line where the bad record starts.
-fn read_error<R>(e: csv::Error, ends: &mut LineEnds<R>, line_feeds: &mut u64) -> Error {
-    let start = e.position().map_or(0, |p| p.byte());
-    *line_feeds = ends.line_feeds_before(start, *line_feeds);
-    let line = *line_feeds + 1;
-    match e.into_kind() {
-        csv::ErrorKind::Io(io) => {
-            match io.get_ref().and_then(|e| e.downcast_ref::<LineTooLong>()) {
-                Some(long) => Error::Row {
-                    line: long.line,
-                    problem: format!(
-                        "longer than {} MiB; not a CSV row (is this a trajectory file?)",
-                        MAX_LINE >> 20
-                    ),
-                },
-                None => Error::Io(io),
+/// The crate's error for a failed read: I/O stays I/O (a line over [`MAX_LINE`] excepted),
+/// a record of the wrong length names the physical line where it starts.
+fn read_error<R>(e: RecordError, ends: &mut LineEnds<R>, line_feeds: &mut u64) -> Error {
+    match e {
+        RecordError::Io(io) => match io.get_ref().and_then(|e| e.downcast_ref::<LineTooLong>()) {
+            Some(long) => Error::Row {
+                line: long.line,
+                problem: format!(
+                    "longer than {} MiB; not a CSV row (is this a trajectory file?)",
+                    MAX_LINE >> 20
+                ),
+            },
+            None => Error::Io(io),
+        },
+        RecordError::UnequalLengths {
+            start,
+            expected,
+            len,
+        } => {
+            *line_feeds = ends.line_feeds_before(start, *line_feeds);
+            Error::Row {
+                line: *line_feeds + 1,
+                problem: format!("{len} fields, but the header has {expected}"),
             }
         }
-        csv::ErrorKind::UnequalLengths {
-            expected_len, len, ..
-        } => Error::Row {
-            line,
-            problem: format!("{len} fields, but the header has {expected_len}"),
-        },
-        other => Error::Row {
-            line,
-            problem: format!("not a readable CSV row: {other:?}"),
-        },
     }
 }
 
@@ -249,7 +245,7 @@ mod tests {
             }
         }
         let mut csv = CsvIn::new(Chunks(text, chunk), b',').unwrap();
-        let mut record = ByteRecord::new();
+        let mut record = Record::default();
         let mut out = Vec::new();
         while let Some(line) = csv.next_record(&mut record).unwrap() {
             out.push(line);
@@ -272,7 +268,7 @@ mod tests {
         let mut text = b"t,x\n1,2\n".to_vec();
         text.extend(std::iter::repeat_n(b'7', MAX_LINE as usize + 1));
         let mut csv = CsvIn::new(&text[..], b',').unwrap();
-        let mut record = ByteRecord::new();
+        let mut record = Record::default();
         assert_eq!(csv.next_record(&mut record).unwrap(), Some(2));
         let e = csv.next_record(&mut record).unwrap_err();
         assert!(matches!(e, Error::Row { line: 3, .. }), "{e}");
@@ -282,6 +278,13 @@ mod tests {
         text.push(b'\n');
         let mut csv = CsvIn::new(&text[..], b',').unwrap();
         assert_eq!(csv.next_record(&mut record).unwrap(), Some(2));
+    }
+
+    #[test]
+    fn a_byte_order_mark_before_the_header_is_not_part_of_its_first_name() {
+        let csv = CsvIn::new(&b"\xef\xbb\xbft,x\n1,2\n"[..], b',').unwrap();
+        assert_eq!(csv.names(), ["t", "x"]);
+        assert_eq!(lines(b"\xef\xbb\xbft,x\r\n\r\n1,2\r\n", 2), [3]);
     }
 
     #[test]

@@ -5,7 +5,8 @@ pub mod csv_in;
 pub mod csv_out;
 mod line_ends;
 pub mod pipeline;
+mod records;
 
 pub use columns::{Columns, TimeUnit};
-pub use csv_in::{CsvIn, parse_cell, parse_number};
+pub use csv_in::{CsvIn, Record, parse_cell, parse_number};
 pub use csv_out::RowWriter;

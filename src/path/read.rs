@@ -21,7 +21,7 @@ pub fn read_states<R: Read>(
     take: &mut Take<'_>,
 ) -> Result<()> {
     let mut builder = StateBuilder::new(layout.form, path);
-    let mut record = csv::ByteRecord::new();
+    let mut record = crate::io::Record::default();
     while let Some(line) = reader.next_record(&mut record)? {
         let sample = layout.parse(&record, line)?;
         if !take(builder.push(sample, line)?)? {

@@ -1,6 +1,6 @@
 //! Trajectory files (SPEC 4.2): which form a header describes, and how a row becomes a sample.
 
-use csv::ByteRecord;
+use crate::io::Record;
 
 use crate::error::{Error, Result};
 use crate::io::columns::missing_error;
@@ -192,7 +192,7 @@ impl Layout {
     }
 
     /// Parses one data row. `line` is the row's 1-based line in the file.
-    pub fn parse(&self, record: &ByteRecord, line: u64) -> Result<Sample> {
+    pub fn parse(&self, record: &Record, line: u64) -> Result<Sample> {
         if record.len() != self.width {
             return Err(Error::Row {
                 line,
@@ -209,7 +209,7 @@ impl Layout {
         })
     }
 
-    fn number(&self, record: &ByteRecord, k: usize, line: u64) -> Result<f64> {
+    fn number(&self, record: &Record, k: usize, line: u64) -> Result<f64> {
         parse_cell(&record[self.index[k]], line, &self.names[k])
     }
 }
@@ -227,7 +227,7 @@ mod tests {
         let l = Layout::from_header(&header(&["yaw", "t", "extra", "y", "x"])).unwrap();
         assert_eq!(l.form, Form::Pose);
         let s = l
-            .parse(&ByteRecord::from(vec!["0.5", "2", "zz", " 4 ", "3"]), 2)
+            .parse(&Record::from_fields(&["0.5", "2", "zz", " 4 ", "3"]), 2)
             .unwrap();
         assert_eq!((s.t, s.values), (2.0, [3.0, 4.0, 0.5]));
         let l = Layout::from_header(&header(&["t", "vx", "vy", "omega"])).unwrap();
@@ -249,14 +249,14 @@ mod tests {
     fn bad_cells_are_located() {
         let l = Layout::from_header(&header(&["t", "x", "y", "phi"])).unwrap();
         let e = l
-            .parse(&ByteRecord::from(vec!["1", "1.2.3", "0", "0"]), 43)
+            .parse(&Record::from_fields(&["1", "1.2.3", "0", "0"]), 43)
             .unwrap_err();
         assert_eq!(
             e.to_string(),
             "line 43, column 'x': \"1.2.3\" is not a number"
         );
         let e = l
-            .parse(&ByteRecord::from(vec!["1", "0", "NaN", "0"]), 7)
+            .parse(&Record::from_fields(&["1", "0", "NaN", "0"]), 7)
             .unwrap_err();
         assert_eq!(
             e.to_string(),

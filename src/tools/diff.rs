@@ -6,7 +6,7 @@
 
 use std::io::Read;
 
-use csv::ByteRecord;
+use crate::io::Record;
 
 use crate::error::Result;
 use crate::io::{CsvIn, parse_number};
@@ -157,7 +157,7 @@ pub fn compare<A: Read, B: Read>(
             differing: 0,
         })
         .collect();
-    let (mut a, mut b) = (ByteRecord::new(), ByteRecord::new());
+    let (mut a, mut b) = (Record::default(), Record::default());
     loop {
         let line_e = re.next_record(&mut a).map_err(|e| in_file("expected", e))?;
         let line_a = ra.next_record(&mut b).map_err(|e| in_file("actual", e))?;

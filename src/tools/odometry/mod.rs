@@ -281,7 +281,7 @@ impl Odometry {
         // Parsing on a second thread, integrating here: batches of rows, each t, the wheels
         // and the gyro (when there is one).
         let stride = 1 + n + usize::from(gyro_col.is_some());
-        let mut record = csv::ByteRecord::new();
+        let mut record = crate::io::Record::default();
         let produce = |send: &mut dyn FnMut(Rows) -> bool| -> Result<()> {
             loop {
                 let mut batch = Rows {

@@ -275,7 +275,7 @@ pub fn read(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Data> 
         last: None,
     };
     let (mut rows, mut t_range) = (0u64, (0.0, 0.0));
-    let mut record = csv::ByteRecord::new();
+    let mut record = crate::io::Record::default();
     let mut values = vec![0.0; wanted.len()];
     while let Some(line) = reader.next_record(&mut record)? {
         for (v, &c) in values.iter_mut().zip(&wanted) {

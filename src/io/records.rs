@@ -1,0 +1,419 @@
+//! Splitting the byte stream into records: the csv crate's grammar (csv_core's parser, quotes
+//! and all) at the speed of a line scan.
+//!
+//! Numeric files have no quotes, and a line without a quote byte is split by csv_core exactly
+//! where its delimiters are. So each line is first looked at as a whole: without a quote its
+//! fields are found with `memchr` (a few SIMD steps per line instead of a state machine per
+//! byte); a record that does hold a quote is handed to csv_core from its first byte, and may
+//! run over several lines as a quoted field can. Blank lines are skipped between records, as
+//! csv_core does, and every record must have as many fields as the first one (the header).
+//! The stream must have LF line ends only ([`LineEnds`](super::line_ends::LineEnds) hands
+//! them over so).
+
+use std::io::{self, Read};
+use std::ops::Index;
+
+use csv_core::ReadRecordResult;
+
+/// Bytes read from the source at a time (and the buffer's first size).
+const CHUNK: usize = 1 << 16;
+
+/// One record: its fields' bytes (unquoted) one after another, and where each field ends.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Record {
+    bytes: Vec<u8>,
+    ends: Vec<usize>,
+    /// Bytes between one field's end and the next one's start: 1 for a line split where its
+    /// delimiters are (they stay in `bytes`), 0 for csv_core's unquoted output.
+    gap: usize,
+}
+
+impl Record {
+    /// A record of `fields` (for tests and tools that build one by hand).
+    pub fn from_fields<F: AsRef<[u8]>>(fields: &[F]) -> Self {
+        let mut record = Record::default();
+        for f in fields {
+            record.bytes.extend_from_slice(f.as_ref());
+            record.ends.push(record.bytes.len());
+        }
+        record
+    }
+
+    /// The number of fields.
+    pub fn len(&self) -> usize {
+        self.ends.len()
+    }
+
+    /// True for a record without fields.
+    pub fn is_empty(&self) -> bool {
+        self.ends.is_empty()
+    }
+
+    /// Field `k`, if there is one.
+    pub fn get(&self, k: usize) -> Option<&[u8]> {
+        let end = *self.ends.get(k)?;
+        let start = if k == 0 {
+            0
+        } else {
+            self.ends[k - 1] + self.gap
+        };
+        Some(&self.bytes[start..end])
+    }
+
+    /// The fields in order.
+    pub fn iter(&self) -> impl Iterator<Item = &[u8]> {
+        (0..self.len()).map(|k| &self[k])
+    }
+
+    fn clear(&mut self) {
+        self.bytes.clear();
+        self.ends.clear();
+        self.gap = 0;
+    }
+}
+
+impl Index<usize> for Record {
+    type Output = [u8];
+
+    fn index(&self, k: usize) -> &[u8] {
+        self.get(k)
+            .unwrap_or_else(|| panic!("field {k} of a record of {}", self.len()))
+    }
+}
+
+/// Why a record could not be read.
+#[derive(Debug)]
+pub(super) enum RecordError {
+    /// Reading the source failed.
+    Io(io::Error),
+    /// The record starting at byte `start` has `len` fields, the first record `expected`.
+    UnequalLengths {
+        start: u64,
+        expected: usize,
+        len: usize,
+    },
+}
+
+/// Records of a byte stream with LF line ends.
+pub(super) struct Records<R> {
+    source: R,
+    buf: Vec<u8>,
+    /// The unread bytes are `buf[at..filled]`.
+    at: usize,
+    filled: usize,
+    /// Stream offset of `buf[0]`.
+    base: u64,
+    /// The source has nothing more.
+    eof: bool,
+    core: csv_core::Reader,
+    delimiter: u8,
+    /// Lines may be split without csv_core (a delimiter that is neither a quote nor a line
+    /// end).
+    scan: bool,
+    /// Fields of the first record.
+    expected: Option<usize>,
+    /// The stream's start was looked at for a UTF-8 byte order mark.
+    bom_checked: bool,
+}
+
+impl<R: Read> Records<R> {
+    pub(super) fn new(source: R, delimiter: u8) -> Self {
+        Records::with_buffer(source, delimiter, CHUNK)
+    }
+
+    /// [`Records::new`] with a first buffer of `capacity` bytes (it grows for longer lines).
+    fn with_buffer(source: R, delimiter: u8, capacity: usize) -> Self {
+        Records {
+            source,
+            buf: vec![0; capacity.max(1)],
+            at: 0,
+            filled: 0,
+            base: 0,
+            eof: false,
+            core: csv_core::ReaderBuilder::new().delimiter(delimiter).build(),
+            delimiter,
+            scan: !matches!(delimiter, b'"' | b'\n' | b'\r'),
+            expected: None,
+            bom_checked: false,
+        }
+        .primed()
+    }
+
+    /// csv_core strips a byte order mark from the first input it is given; here the stream's
+    /// start is looked at once (in [`Records::read`]), so csv_core is first handed a blank line,
+    /// which it skips, and never strips anything from a quoted record later on.
+    fn primed(mut self) -> Self {
+        let _ = self.core.read_record(b"\n", &mut [0; 1], &mut [0; 1]);
+        self
+    }
+
+    /// The source, for the line bookkeeping of its [`LineEnds`](super::line_ends::LineEnds).
+    pub(super) fn source_mut(&mut self) -> &mut R {
+        &mut self.source
+    }
+
+    /// Stream offset of the next unread byte.
+    pub(super) fn offset(&self) -> u64 {
+        self.base + self.at as u64
+    }
+
+    /// Reads the next record into `record`; returns the stream offset where the search for it
+    /// began (blank lines before it included, as the csv crate's positions count), or `None`
+    /// at the end.
+    pub(super) fn read(&mut self, record: &mut Record) -> Result<Option<u64>, RecordError> {
+        record.clear();
+        let start = self.offset();
+        while !self.bom_checked {
+            if self.filled >= 3 || self.eof {
+                if self.buf[..self.filled].starts_with(b"\xef\xbb\xbf") {
+                    self.at = 3;
+                }
+                self.bom_checked = true;
+            } else {
+                self.fill().map_err(RecordError::Io)?;
+            }
+        }
+        loop {
+            let rest = &self.buf[self.at..self.filled];
+            let line = match memchr::memchr(b'\n', rest) {
+                Some(0) => {
+                    // A blank line between records.
+                    self.at += 1;
+                    continue;
+                }
+                Some(n) => &rest[..n],
+                None if self.eof && rest.is_empty() => return Ok(None),
+                None if self.eof => rest,
+                None => {
+                    self.fill().map_err(RecordError::Io)?;
+                    continue;
+                }
+            };
+            if self.scan && memchr::memchr(b'"', line).is_none() {
+                record.bytes.extend_from_slice(line);
+                record
+                    .ends
+                    .extend(memchr::memchr_iter(self.delimiter, line));
+                record.ends.push(line.len());
+                record.gap = 1;
+                self.at = (self.at + line.len() + 1).min(self.filled);
+            } else if !self.quoted(record)? {
+                return Ok(None);
+            }
+            return self.counted(record, start).map(Some);
+        }
+    }
+
+    /// Reads one record that holds a quote with csv_core, from its first byte; false at the
+    /// end of the stream.
+    fn quoted(&mut self, record: &mut Record) -> Result<bool, RecordError> {
+        let (mut out, mut ends) = (0, 0);
+        record.bytes.resize(64, 0);
+        record.ends.resize(8, 0);
+        loop {
+            // At the end of the source the input is empty, which csv_core takes as the end.
+            let (result, read, written, ended) = self.core.read_record(
+                &self.buf[self.at..self.filled],
+                &mut record.bytes[out..],
+                &mut record.ends[ends..],
+            );
+            self.at += read;
+            out += written;
+            ends += ended;
+            match result {
+                ReadRecordResult::InputEmpty if !self.eof => {
+                    self.fill().map_err(RecordError::Io)?
+                }
+                ReadRecordResult::InputEmpty => {}
+                ReadRecordResult::OutputFull => {
+                    let n = 2 * record.bytes.len();
+                    record.bytes.resize(n, 0);
+                }
+                ReadRecordResult::OutputEndsFull => {
+                    let n = 2 * record.ends.len();
+                    record.ends.resize(n, 0);
+                }
+                ReadRecordResult::Record => break,
+                ReadRecordResult::End => {
+                    record.clear();
+                    return Ok(false);
+                }
+            }
+        }
+        // csv_core's field ends count from the record's first byte, as ours do.
+        record.bytes.truncate(out);
+        record.ends.truncate(ends);
+        Ok(true)
+    }
+
+    /// Checks the record's length against the first record's.
+    fn counted(&mut self, record: &Record, start: u64) -> Result<u64, RecordError> {
+        match self.expected {
+            None => self.expected = Some(record.len()),
+            Some(expected) if expected != record.len() => {
+                return Err(RecordError::UnequalLengths {
+                    start,
+                    expected,
+                    len: record.len(),
+                });
+            }
+            Some(_) => {}
+        }
+        Ok(start)
+    }
+
+    /// Reads more of the source behind the unread bytes (moved to the front first, the
+    /// buffer doubled when they fill it); sets `eof` when the source has no more.
+    fn fill(&mut self) -> io::Result<()> {
+        if self.at > 0 {
+            self.buf.copy_within(self.at..self.filled, 0);
+            self.base += self.at as u64;
+            self.filled -= self.at;
+            self.at = 0;
+        }
+        if self.filled == self.buf.len() {
+            self.buf.resize(2 * self.buf.len(), 0);
+        }
+        let n = loop {
+            match self.source.read(&mut self.buf[self.filled..]) {
+                Ok(n) => break n,
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+                Err(e) => return Err(e),
+            }
+        };
+        self.eof = n == 0;
+        self.filled += n;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A source handing out at most `chunk` bytes per read.
+    struct Chunks<'a>(&'a [u8], usize);
+
+    impl Read for Chunks<'_> {
+        fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+            let n = self.0.len().min(self.1).min(buf.len());
+            buf[..n].copy_from_slice(&self.0[..n]);
+            self.0 = &self.0[n..];
+            Ok(n)
+        }
+    }
+
+    /// What a reader saw: per record its fields and the offset its search began at, then
+    /// the error that stopped it (offset, expected and found lengths), if any.
+    type Seen = (Vec<(Vec<Vec<u8>>, u64)>, Option<(u64, u64, u64)>);
+
+    fn ours(text: &[u8], delimiter: u8, chunk: usize, capacity: usize) -> Seen {
+        let mut records = Records::with_buffer(Chunks(text, chunk), delimiter, capacity);
+        let mut record = Record::default();
+        let mut seen = Vec::new();
+        loop {
+            match records.read(&mut record) {
+                Ok(Some(start)) => seen.push((record.iter().map(<[u8]>::to_vec).collect(), start)),
+                Ok(None) => return (seen, None),
+                Err(RecordError::UnequalLengths {
+                    start,
+                    expected,
+                    len,
+                }) => return (seen, Some((start, expected as u64, len as u64))),
+                Err(RecordError::Io(e)) => panic!("{e}"),
+            }
+        }
+    }
+
+    /// The csv crate's reader, as the crate read files before this module.
+    fn theirs(text: &[u8], delimiter: u8) -> Seen {
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(false)
+            .delimiter(delimiter)
+            .from_reader(text);
+        let mut record = csv::ByteRecord::new();
+        let mut seen = Vec::new();
+        loop {
+            match reader.read_byte_record(&mut record) {
+                Ok(true) => {
+                    let start = record.position().map_or(0, |p| p.byte());
+                    seen.push((record.iter().map(<[u8]>::to_vec).collect(), start));
+                }
+                Ok(false) => return (seen, None),
+                Err(e) => match e.into_kind() {
+                    csv::ErrorKind::UnequalLengths {
+                        pos,
+                        expected_len,
+                        len,
+                    } => {
+                        let start = pos.map_or(0, |p| p.byte());
+                        return (seen, Some((start, expected_len, len)));
+                    }
+                    other => panic!("{other:?}"),
+                },
+            }
+        }
+    }
+
+    #[test]
+    fn quoted_fields_over_lines_blank_lines_and_a_last_line_without_its_end() {
+        let text = b"t,x\n\n1,\"a,\n\"\"b\"\n\n\n3,4\n\"5\",6";
+        for chunk in [1, 2, 5, 64] {
+            for capacity in [1, 3, 1 << 16] {
+                let (seen, error) = ours(text, b',', chunk, capacity);
+                assert_eq!(error, None);
+                let fields: Vec<Vec<&[u8]>> = seen
+                    .iter()
+                    .map(|(r, _)| r.iter().map(Vec::as_slice).collect())
+                    .collect();
+                let want: [&[&[u8]]; 4] = [
+                    &[b"t", b"x"],
+                    &[b"1", b"a,\n\"b"],
+                    &[b"3", b"4"],
+                    &[b"5", b"6"],
+                ];
+                assert_eq!(fields, want, "chunk {chunk}, capacity {capacity}");
+                assert_eq!(seen, theirs(text, b',').0);
+            }
+        }
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_dropped_at_the_start_only() {
+        let text = b"\xef\xbb\xbft,x\n\xef\xbb\xbf\"1\",2\n";
+        for chunk in [1, 2, 64] {
+            let (seen, _) = ours(text, b',', chunk, 2);
+            assert_eq!(seen[0].0, [b"t".to_vec(), b"x".to_vec()], "chunk {chunk}");
+            assert_eq!(seen[1].0[0], b"\xef\xbb\xbf\"1\"", "chunk {chunk}");
+            assert_eq!(seen, theirs(text, b',').0);
+        }
+    }
+
+    #[test]
+    fn a_record_of_another_length_is_refused_where_its_search_began() {
+        let text = b"a,b\n1,2\n\n3\n";
+        assert_eq!(ours(text, b',', 64, 8).1, Some((8, 2, 1)));
+        assert_eq!(theirs(text, b',').1, Some((8, 2, 1)));
+    }
+
+    proptest! {
+        /// On any LF-only text, quotes, blank lines and delimiters included, the records,
+        /// where each is looked for, and the first length error are the csv crate's, however
+        /// the source is chunked and however small the buffer starts; a byte order mark at
+        /// the start is dropped as the csv crate drops it.
+        #[test]
+        fn the_records_are_the_csv_crates(
+            bytes in proptest::collection::vec(
+                proptest::sample::select(b"ab1 ,;\t\n\n\"\xef".to_vec()), 0..300),
+            bom in any::<bool>(),
+            delimiter in proptest::sample::select(b",;\t".to_vec()),
+            chunk in 1usize..80,
+            capacity in 1usize..100,
+        ) {
+            let bytes = if bom { [&b"\xef\xbb\xbf"[..], &bytes].concat() } else { bytes };
+            prop_assert_eq!(ours(&bytes, delimiter, chunk, capacity), theirs(&bytes, delimiter));
+        }
+    }
+}
