@@ -392,6 +392,15 @@ mod tests {
     }
 
     #[test]
+    fn records_know_their_fields() {
+        let record = Record::from_fields(&["1", "", "ab"]);
+        assert_eq!((record.len(), record.is_empty()), (3, false));
+        assert_eq!(record.iter().collect::<Vec<_>>(), [&b"1"[..], b"", b"ab"]);
+        assert_eq!(record.get(3), None);
+        assert!(Record::default().is_empty());
+    }
+
+    #[test]
     fn a_record_of_another_length_is_refused_where_its_search_began() {
         let text = b"a,b\n1,2\n\n3\n";
         assert_eq!(ours(text, b',', 64, 8).1, Some((8, 2, 1)));
@@ -408,7 +417,7 @@ mod tests {
             bytes in proptest::collection::vec(
                 proptest::sample::select(b"ab1 ,;\t\n\n\"\xef".to_vec()), 0..300),
             bom in any::<bool>(),
-            delimiter in proptest::sample::select(b",;\t".to_vec()),
+            delimiter in proptest::sample::select(b",;\t\n".to_vec()),
             chunk in 1usize..80,
             capacity in 1usize..100,
         ) {
