@@ -274,6 +274,64 @@ fn tsv_in_gives_tsv_out_and_delimiter_sets_both() {
     assert_eq!(text(&ssv.stdout), text(&plain.stdout).replace(',', ";"));
 }
 
+/// check, retime, odometry and plot take `--delimiter` as convert does: a `;` file gives
+/// what the `,` file gives (with `;` in the output where there is one); check without a
+/// trajectory refuses it.
+#[test]
+fn every_command_that_reads_a_file_takes_the_delimiter() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = fs::read_to_string(root().join("trajectories/s_curve.csv")).unwrap();
+    fs::write(dir.path().join("path.csv"), &path).unwrap();
+    fs::write(dir.path().join("path.ssv"), path.replace(',', ";")).unwrap();
+    // A robot with limits, for retime.
+    let robot = root().join("robots/omni4.yaml").display().to_string();
+    let run = |args: &[&str]| {
+        let out = omnidrive(dir.path(), args);
+        assert!(out.status.success(), "{args:?}: {}", text(&out.stderr));
+        text(&out.stdout)
+    };
+    let wheels = run(&["convert", "--robot", &robot, "path.csv"]);
+    fs::write(dir.path().join("wheels.csv"), &wheels).unwrap();
+    fs::write(dir.path().join("wheels.ssv"), wheels.replace(',', ";")).unwrap();
+    let semi = ["--delimiter", ";"];
+    for (command, file) in [
+        ("check", "path"),
+        ("retime", "path"),
+        ("odometry", "wheels"),
+        ("plot", "wheels"),
+    ] {
+        let mut args = vec![command, "--robot", robot.as_str()];
+        let csv = format!("{file}.csv");
+        let ssv = format!("{file}.ssv");
+        if command == "check" {
+            args.push("--json");
+        }
+        if command == "retime" {
+            args.push("-q");
+        }
+        let plain = run(&[&args[..], &[csv.as_str()]].concat());
+        let other = run(&[&args[..], &[ssv.as_str()], &semi[..]].concat());
+        let want = match command {
+            "retime" | "odometry" => plain.replace(',', ";"),
+            // plot's title is the file's name.
+            "plot" => plain.replace("wheels.csv", "wheels.ssv"),
+            _ => plain.clone(),
+        };
+        assert_eq!(other, want, "{command}");
+        assert!(!plain.is_empty(), "{command}");
+    }
+    let out = omnidrive(
+        dir.path(),
+        &["check", "--robot", &robot, "--delimiter", ";"],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("--delimiter"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
 #[test]
 fn completions_for_bash_zsh_fish() {
     for shell in ["bash", "zsh", "fish"] {

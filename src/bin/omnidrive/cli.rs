@@ -81,6 +81,11 @@ pub struct ColumnArgs {
     /// Unit of the time column; outputs count seconds.
     #[arg(long, value_enum, default_value = "s", value_name = "UNIT")]
     pub time_unit: TimeUnit,
+
+    /// Field delimiter of input and output (a character, or `tab`); default `,`, or tab for
+    /// files ending in `.tsv`.
+    #[arg(long, value_name = "CHAR")]
+    pub delimiter: Option<String>,
 }
 
 /// Arguments of `omnidrive convert`.
@@ -109,11 +114,6 @@ pub struct ConvertArgs {
     /// No progress bar.
     #[arg(long, short = 'q')]
     pub quiet: bool,
-
-    /// Field delimiter of input and output (a character, or `tab`); default `,`, or tab for
-    /// files ending in `.tsv`.
-    #[arg(long, value_name = "CHAR")]
-    pub delimiter: Option<String>,
 
     /// Extra column groups, comma-separated, any order: state, electrical, loads.
     #[arg(long, value_enum, value_delimiter = ',', value_name = "GROUPS")]

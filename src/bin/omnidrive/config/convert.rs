@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use omnidrive::Options;
 
-use super::{Result, Stream, parse_delimiter};
+use super::{Result, Stream};
 use crate::cli::{ConvertArgs, Emit};
 use crate::exit::Usage;
 
@@ -60,7 +60,7 @@ impl ConvertArgs {
             threads,
             out_dir: self.out_dir.clone(),
             quiet: self.quiet,
-            delimiter: self.delimiter.as_deref().map(parse_delimiter).transpose()?,
+            delimiter: self.path.columns.delimiter()?,
             options: Options {
                 emit: omnidrive::convert::Emit {
                     state: self.emit.contains(&Emit::State),

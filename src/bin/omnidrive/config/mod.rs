@@ -168,6 +168,11 @@ pub fn parse_delimiter(text: &str) -> Result<u8> {
 }
 
 impl ColumnArgs {
+    /// An explicit `--delimiter`.
+    pub fn delimiter(&self) -> Result<Option<u8>> {
+        self.delimiter.as_deref().map(parse_delimiter).transpose()
+    }
+
     /// The column map and time unit.
     pub fn columns(&self) -> Result<Columns> {
         let mut columns = Columns::default();
@@ -212,16 +217,20 @@ impl CheckArgs {
     /// Checks the arguments.
     pub fn config(&self) -> Result<CheckConfig> {
         let trajectory = self.trajectory.as_ref().map(|p| Stream::from_arg(Some(p)));
+        let columns = &self.path.columns;
         if trajectory.is_none()
-            && (!self.path.columns.map.is_empty() || self.path.columns.time_unit != TimeUnit::S)
+            && (!columns.map.is_empty()
+                || columns.time_unit != TimeUnit::S
+                || columns.delimiter.is_some())
         {
             return Err(Usage::new(
-                "--map and --time-unit read a trajectory: give one (or `-` for standard input)",
+                "--map, --time-unit and --delimiter read a trajectory: give one (or `-` for \
+                 standard input)",
             ));
         }
         let mut options = self.path.options()?;
         if let Some(t) = &trajectory {
-            options.delimiter = t.delimiter(None, b',');
+            options.delimiter = t.delimiter(columns.delimiter()?, b',');
         }
         Ok(CheckConfig {
             robot: self.robot.clone(),
@@ -243,7 +252,7 @@ impl OdometryArgs {
                 Integrator::Trapezoid => Integration::Trapezoid,
             },
             gyro_scale: heading_scale(self.heading_unit),
-            delimiter: input.delimiter(None, b','),
+            delimiter: input.delimiter(self.columns.delimiter()?, b','),
             columns: self.columns.columns()?,
         };
         Ok(OdometryConfig {
@@ -282,9 +291,9 @@ impl RetimeArgs {
                 heading_scale,
                 ..PathOptions::default()
             },
-            delimiter: input.delimiter(None, b','),
+            delimiter: input.delimiter(self.columns.delimiter()?, b','),
             columns: self.columns.columns()?,
-            output_delimiter: output.delimiter(None, b','),
+            output_delimiter: output.delimiter(self.columns.delimiter()?, b','),
         };
         Ok(RetimeConfig {
             robot: self.robot.clone(),
@@ -308,7 +317,7 @@ impl PlotArgs {
         });
         Ok(PlotConfig {
             robot: self.robot.clone(),
-            delimiter: input.delimiter(None, b','),
+            delimiter: input.delimiter(self.columns.delimiter()?, b','),
             columns: self.columns.columns()?,
             input,
             output: Stream::from_arg(self.output.as_ref()),
