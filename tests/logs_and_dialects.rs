@@ -230,10 +230,10 @@ fn each_row_carries_its_own_twist() {
     // The library counts the rows it wrote.
     let robot = Robot::from_yaml(ROS_OMNI).unwrap();
     let mut out = Vec::new();
-    let rows = omnidrive::tools::odometry::Odometry::new(&robot)
+    let summary = omnidrive::tools::odometry::Odometry::new(&robot)
         .run(positions.as_bytes(), &mut out, &Default::default())
         .unwrap();
-    assert_eq!(rows, 3);
+    assert_eq!(summary.rows, 3);
 }
 
 /// WPILib `MecanumDriveOdometryTest`: wheels at (±12, ±12), r = 1 (positions are distances
@@ -807,4 +807,63 @@ proptest! {
             prop_assert!((g - e).abs() <= 1e-12 * (1.0 + e.abs()), "wheel {i}: {g} vs {e}");
         }
     }
+}
+
+/// A gyro read in the wrong unit turns 180/π times as far as the wheels (or π/180 of it):
+/// odometry says so on standard error and still writes its output; a gyro in the unit it is
+/// read in, a file without a gyro and a robot that hardly turns give no warning.
+#[test]
+fn a_gyro_in_the_wrong_unit_is_warned_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = dir.path().join("omni.yaml");
+    std::fs::write(&robot, ROS_OMNI).unwrap();
+    let robot = robot.display().to_string();
+    // 4 rad/s for 1 s at 100 Hz (wheels −40 rad/s), a gyro wrapping at ±180° or ±π.
+    let spin = |deg: bool, rate: f64| -> String {
+        let mut s = String::from("t,omega_1,omega_2,omega_3,omega_4,gyro\n");
+        for k in 0..=100 {
+            let t = k as f64 / 100.0;
+            let g = (rate * t + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
+            let w = -10.0 * rate;
+            let g = if deg { g.to_degrees() } else { g };
+            s += &format!("{t},{w},{w},{w},{w},{g:?}\n");
+        }
+        s
+    };
+    let stderr = |csv: &str, extra: &[&str]| -> String {
+        let file = dir.path().join("log.csv");
+        std::fs::write(&file, csv).unwrap();
+        let file = file.display().to_string();
+        let out = omnidrive(
+            root(),
+            &[&["odometry", "--robot", &robot, &file][..], extra].concat(),
+            None,
+        );
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        assert_eq!(text(&out.stdout).lines().count(), 102);
+        text(&out.stderr)
+    };
+    let deg = ["--heading-unit", "deg"];
+    let warned = stderr(&spin(true, 4.0), &[]);
+    assert!(
+        warned.contains("the gyro turns 57.296 times as far as the wheels")
+            && warned.contains("is it in degrees? Then pass --heading-unit deg"),
+        "{warned}"
+    );
+    let warned = stderr(&spin(false, 4.0), &deg);
+    assert!(
+        warned.contains("the gyro turns 0.017 times as far as the wheels")
+            && warned.contains("is it in radians?"),
+        "{warned}"
+    );
+    assert_eq!(stderr(&spin(true, 4.0), &deg), "");
+    assert_eq!(stderr(&spin(false, 4.0), &[]), "");
+    // Turning 0.2 rad in all is too little to tell.
+    assert_eq!(stderr(&spin(true, 0.2), &[]), "");
+    let no_gyro: String = spin(true, 4.0)
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string() + "\n")
+        .collect();
+    assert_eq!(stderr(&no_gyro, &[]), "");
 }

@@ -95,10 +95,20 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
     let input = reader(&config.input)?;
     let odometry = Odometry::new(&robot);
     with_output(&config.output, |out| {
-        odometry
+        let summary = odometry
             .run(input, out, &config.options)
-            .map(|_| ())
-            .with_context(|| source.clone())
+            .with_context(|| source.clone())?;
+        if let Some(ratio) = summary.gyro_unit_suspect() {
+            let hint = if ratio > 1.0 {
+                "is it in degrees? Then pass --heading-unit deg"
+            } else {
+                "is it in radians? Then leave out --heading-unit deg"
+            };
+            exit::say(format_args!(
+                "warning: {source}: the gyro turns {ratio:.3} times as far as the wheels: {hint}"
+            ));
+        }
+        Ok(())
     })?;
     Ok(Exit::Ok)
 }

@@ -65,6 +65,30 @@ impl Default for OdometryOptions {
     }
 }
 
+/// What a run of odometry found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OdometrySummary {
+    /// Rows written.
+    pub rows: u64,
+    /// With a gyro: how far it turned the robot (Σ|Δgyro|, radians as read) and how far the
+    /// wheels did (Σ|Δφ|), over the intervals where the gyro's change in the file's own unit
+    /// is at most π (so neither a wrap at ±180° or ±π nor a spin too fast to tell counts).
+    pub turns: Option<(f64, f64)>,
+}
+
+impl OdometrySummary {
+    /// The gyro turned 180/π times as far as the wheels or π/180 of it (within a factor of
+    /// two, the wheels having turned at least half a radian): its unit is likely not the one
+    /// it was read in. Returns the ratio gyro / wheels.
+    pub fn gyro_unit_suspect(&self) -> Option<f64> {
+        let (gyro, wheels) = self.turns?;
+        let ratio = gyro / wheels;
+        let deg = 180.0 / std::f64::consts::PI;
+        let near = |r: f64| (0.5..=2.0).contains(&r);
+        (wheels >= 0.5 && (near(ratio / deg) || near(ratio * deg))).then_some(ratio)
+    }
+}
+
 /// J₀ and its pseudo-inverse for one robot.
 pub struct Odometry {
     kinematics: Kinematics,
@@ -141,7 +165,7 @@ impl Odometry {
         input: R,
         output: W,
         options: &OdometryOptions,
-    ) -> Result<u64> {
+    ) -> Result<OdometrySummary> {
         self.check_map(&options.columns)?;
         let mut reader = CsvIn::open(input, options.delimiter, &options.columns)?;
         let (t_col, source, wheel_cols) = self.columns(&reader)?;
@@ -165,6 +189,7 @@ impl Odometry {
         let delayed = source == Source::Positions || gyro_col.is_some();
         let mut first: Option<([f64; 8], u64)> = None;
         let mut rows = 0;
+        let mut turns = gyro_col.map(|_| (0.0, 0.0));
         let mut write = |values: [f64; 8], line: u64| -> Result<()> {
             finite_row(&values, &COLUMNS, line, "")?;
             rows += 1;
@@ -225,6 +250,12 @@ impl Odometry {
             let dphi = match (gyro, prev.gyro) {
                 (Some(g), Some(g0)) => {
                     let d = g - g0;
+                    if let Some((gyro_turn, wheel_turn)) = turns.as_mut()
+                        && (d / options.gyro_scale).abs() <= std::f64::consts::PI
+                    {
+                        *gyro_turn += d.abs();
+                        *wheel_turn += displacement[2].abs();
+                    }
                     d + TAU * ((displacement[2] - d) / TAU).round()
                 }
                 _ => displacement[2],
@@ -334,6 +365,6 @@ impl Odometry {
             });
         }
         writer.finish()?;
-        Ok(rows)
+        Ok(OdometrySummary { rows, turns })
     }
 }
