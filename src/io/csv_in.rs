@@ -233,17 +233,132 @@ fn describe_bad_number(bytes: &[u8]) -> String {
 mod tests {
     use super::*;
 
-    /// Lines of every record of `text`, read in chunks of `chunk` bytes.
-    fn lines(text: &[u8], chunk: usize) -> Vec<u64> {
-        struct Chunks<'a>(&'a [u8], usize);
-        impl Read for Chunks<'_> {
-            fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-                let n = self.0.len().min(self.1).min(buf.len());
-                buf[..n].copy_from_slice(&self.0[..n]);
-                self.0 = &self.0[n..];
-                Ok(n)
+    /// A source handing out at most `.1` bytes per read.
+    struct Chunks<'a>(&'a [u8], usize);
+
+    impl Read for Chunks<'_> {
+        fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+            let n = self.0.len().min(self.1).min(buf.len());
+            buf[..n].copy_from_slice(&self.0[..n]);
+            self.0 = &self.0[n..];
+            Ok(n)
+        }
+    }
+
+    /// Every record's line and fields, then the error that stopped the reading, if any.
+    type Rows = (Vec<(u64, Vec<Vec<u8>>)>, Option<String>);
+
+    /// The rows of `text` (after its header) as this reader reads them from `chunk`-byte reads.
+    fn rows(text: &[u8], delimiter: u8, chunk: usize) -> Rows {
+        let mut csv = CsvIn::new(Chunks(text, chunk), delimiter).unwrap();
+        let mut record = Record::default();
+        let mut out = Vec::new();
+        loop {
+            match csv.next_record(&mut record) {
+                Ok(Some(line)) => out.push((line, record.iter().map(<[u8]>::to_vec).collect())),
+                Ok(None) => return (out, None),
+                Err(e) => return (out, Some(e.to_string())),
             }
         }
+    }
+
+    /// The same as the crate read them before `io::records`: the csv crate over the same
+    /// [`LineEnds`], lines told from its record positions, errors mapped as they were.
+    fn rows_before(text: &[u8], delimiter: u8) -> Rows {
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(false)
+            .delimiter(delimiter)
+            .buffer_capacity(1 << 16)
+            .from_reader(LineEnds::new(text));
+        let error = |e: csv::Error, ends: &mut LineEnds<&[u8]>, feeds: &mut u64| {
+            let start = e.position().map_or(0, |p| p.byte());
+            *feeds = ends.line_feeds_before(start, *feeds);
+            match e.into_kind() {
+                csv::ErrorKind::UnequalLengths {
+                    expected_len, len, ..
+                } => format!(
+                    "line {}: {len} fields, but the header has {expected_len}",
+                    *feeds + 1
+                ),
+                other => panic!("{other:?}"),
+            }
+        };
+        reader.byte_headers().unwrap();
+        let start = reader.position().byte();
+        let mut feeds = reader.get_mut().line_feeds_before(start, 0);
+        let mut record = csv::ByteRecord::new();
+        let mut out = Vec::new();
+        loop {
+            match reader.read_byte_record(&mut record) {
+                Ok(true) => {
+                    let start = record.position().map_or(0, |p| p.byte());
+                    feeds = reader.get_mut().line_feeds_before(start, feeds);
+                    out.push((feeds + 1, record.iter().map(<[u8]>::to_vec).collect()));
+                }
+                Ok(false) => return (out, None),
+                Err(e) => return (out, Some(error(e, reader.get_mut(), &mut feeds))),
+            }
+        }
+    }
+
+    #[test]
+    fn blank_lines_split_between_two_reads_still_count() {
+        // The reader before io::records said line 3 here when the pipe's first read ended
+        // between the two CRs (the csv crate's position is where its search began).
+        let text = b"t,x,y,phi\n\r\r1\n";
+        for chunk in 1..text.len() {
+            let (_, error) = rows(text, b',', chunk);
+            assert_eq!(
+                error.as_deref(),
+                Some("line 4: 1 fields, but the header has 4"),
+                "chunk {chunk}"
+            );
+        }
+    }
+
+    proptest::proptest! {
+        /// After a header, any text of CR, LF, quotes, delimiters and blank lines gives the
+        /// rows, their physical lines and the first error the csv crate gave (read whole;
+        /// ours from reads of any size).
+        #[test]
+        fn rows_lines_and_errors_are_those_of_the_csv_crate(
+            body in proptest::collection::vec(
+                proptest::sample::select(b"1a ,;\t\r\n\n\r\n\"\xef".to_vec()), 0..300),
+            delimiter in proptest::sample::select(b",;\t".to_vec()),
+            chunk in 1usize..80,
+        ) {
+            let d = delimiter as char;
+            let text = [format!("t{d}x{d}y\n").as_bytes(), &body].concat();
+            proptest::prop_assert_eq!(rows(&text, delimiter, chunk), rows_before(&text, delimiter));
+        }
+    }
+
+    #[test]
+    fn a_bad_row_before_a_long_line_is_the_error_even_after_a_line_of_the_limit() {
+        // Line 2 is MAX_LINE bytes (allowed, the buffer grows to twice that), then 1 MiB of
+        // rows, one with a field too few, then a line too long: the short row is reported, as
+        // the csv crate's 64 KiB reads reported it, not the long line read in the same go.
+        let max = MAX_LINE as usize;
+        let mut text = b"t,x\n0,".to_vec();
+        text.extend(std::iter::repeat_n(b'7', max - 2));
+        let mut line = 2;
+        while text.len() < 2 * max + 500 {
+            line += 1;
+            text.extend(format!("\n{line},0").as_bytes());
+        }
+        text.extend(format!("\n{}\n0,", line + 1).as_bytes());
+        text.extend(std::iter::repeat_n(b'8', max + 10));
+        text.push(b'\n');
+        let (read, error) = rows(&text, b',', usize::MAX);
+        assert_eq!(read.len(), line - 1);
+        let want = format!("line {}: 1 fields, but the header has 2", line + 1);
+        assert_eq!(error, Some(want));
+        assert_eq!(rows_before(&text, b',').1, error);
+    }
+
+    /// Lines of every record of `text`, read in chunks of `chunk` bytes.
+    fn lines(text: &[u8], chunk: usize) -> Vec<u64> {
         let mut csv = CsvIn::new(Chunks(text, chunk), b',').unwrap();
         let mut record = Record::default();
         let mut out = Vec::new();

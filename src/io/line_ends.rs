@@ -8,8 +8,8 @@ use std::io::{self, Read};
 /// without line ends (/dev/zero) must not grow a record without limit.
 pub const MAX_LINE: u64 = 1 << 20;
 
-/// The reader's refusal of a line longer than [`MAX_LINE`], carried through the csv crate
-/// as an I/O error and turned back into a located [`Error::Row`].
+/// The reader's refusal of a line longer than [`MAX_LINE`], carried through the record reader
+/// (`io::records`) as an I/O error and turned back into a located [`Error::Row`].
 #[derive(Debug)]
 pub(super) struct LineTooLong {
     pub(super) line: u64,
@@ -23,16 +23,16 @@ impl std::fmt::Display for LineTooLong {
 
 impl std::error::Error for LineTooLong {}
 
-/// Hands the csv parser LF line endings only (CRLF and a lone CR become LF) and remembers
+/// Hands the record reader LF line endings only (CRLF and a lone CR become LF) and remembers
 /// where the line feeds are, so a record's physical line can be told from its byte offset:
-/// the csv crate itself counts neither blank lines nor CR-only line ends.
+/// csv_core itself counts neither blank lines nor CR-only line ends.
 pub(super) struct LineEnds<R> {
     inner: R,
     /// The last byte handed out was a CR turned into LF: a following LF is dropped.
     after_cr: bool,
     /// Bytes handed out so far.
     offset: u64,
-    /// Offsets of the line feeds handed out and not yet counted; the csv reader reads at
+    /// Offsets of the line feeds handed out and not yet counted; the record reader reads at
     /// most its buffer ahead, so this holds at most one buffer's worth.
     feeds: VecDeque<u64>,
     /// Line feeds handed out so far.
@@ -53,7 +53,7 @@ impl<R> LineEnds<R> {
         }
     }
 
-    /// `counted` plus the line feeds not counted yet before the record that the csv reader
+    /// `counted` plus the line feeds not counted yet before the record that the record reader
     /// says starts at byte `start`: those before it, and the blank lines it skipped from
     /// there (line feeds right at `start`, one after another).
     pub(super) fn line_feeds_before(&mut self, mut start: u64, mut counted: u64) -> u64 {

@@ -15,7 +15,7 @@ use std::ops::Index;
 
 use csv_core::ReadRecordResult;
 
-/// Bytes read from the source at a time (and the buffer's first size).
+/// Bytes read from the source at a time at most (and the buffer's first size).
 const CHUNK: usize = 1 << 16;
 
 /// One record: its fields' bytes (unquoted) one after another, and where each field ends.
@@ -114,6 +114,8 @@ pub(super) struct Records<R> {
     expected: Option<usize>,
     /// The stream's start was looked at for a UTF-8 byte order mark.
     bom_checked: bool,
+    /// `buf[at..searched]` has no line end (the search for one resumes there).
+    searched: usize,
 }
 
 impl<R: Read> Records<R> {
@@ -135,6 +137,7 @@ impl<R: Read> Records<R> {
             scan: !matches!(delimiter, b'"' | b'\n' | b'\r'),
             expected: None,
             bom_checked: false,
+            searched: 0,
         }
         .primed()
     }
@@ -157,12 +160,10 @@ impl<R: Read> Records<R> {
         self.base + self.at as u64
     }
 
-    /// Reads the next record into `record`; returns the stream offset where the search for it
-    /// began (blank lines before it included, as the csv crate's positions count), or `None`
-    /// at the end.
+    /// Reads the next record into `record`; returns the stream offset of its first byte (after
+    /// any blank lines before it), or `None` at the end.
     pub(super) fn read(&mut self, record: &mut Record) -> Result<Option<u64>, RecordError> {
         record.clear();
-        let start = self.offset();
         while !self.bom_checked {
             if self.filled >= 3 || self.eof {
                 if self.buf[..self.filled].starts_with(b"\xef\xbb\xbf") {
@@ -174,21 +175,27 @@ impl<R: Read> Records<R> {
             }
         }
         loop {
+            // The line end is looked for only in bytes not yet looked at (a long line read in
+            // small pieces is not searched again from its start each time).
+            let from = self.searched.max(self.at);
+            let end = memchr::memchr(b'\n', &self.buf[from..self.filled]).map(|k| from + k);
             let rest = &self.buf[self.at..self.filled];
-            let line = match memchr::memchr(b'\n', rest) {
-                Some(0) => {
+            let line = match end {
+                Some(e) if e == self.at => {
                     // A blank line between records.
                     self.at += 1;
                     continue;
                 }
-                Some(n) => &rest[..n],
+                Some(e) => &rest[..e - self.at],
                 None if self.eof && rest.is_empty() => return Ok(None),
                 None if self.eof => rest,
                 None => {
+                    self.searched = self.filled;
                     self.fill().map_err(RecordError::Io)?;
                     continue;
                 }
             };
+            let start = self.offset();
             if self.scan && memchr::memchr(b'"', line).is_none() {
                 record.bytes.extend_from_slice(line);
                 record
@@ -269,13 +276,18 @@ impl<R: Read> Records<R> {
             self.buf.copy_within(self.at..self.filled, 0);
             self.base += self.at as u64;
             self.filled -= self.at;
+            self.searched = self.searched.saturating_sub(self.at);
             self.at = 0;
         }
         if self.filled == self.buf.len() {
             self.buf.resize(2 * self.buf.len(), 0);
         }
+        // At most CHUNK bytes at a time, however large the buffer has grown, as the csv
+        // crate's 64 KiB buffer read: every complete line before a read is handed out before
+        // the read can fail (a line over MAX_LINE further on must not hide an earlier error).
+        let end = self.buf.len().min(self.filled + CHUNK);
         let n = loop {
-            match self.source.read(&mut self.buf[self.filled..]) {
+            match self.source.read(&mut self.buf[self.filled..end]) {
                 Ok(n) => break n,
                 Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
                 Err(e) => return Err(e),
@@ -304,7 +316,7 @@ mod tests {
         }
     }
 
-    /// What a reader saw: per record its fields and the offset its search began at, then
+    /// What a reader saw: per record its fields and the offset of its first byte, then
     /// the error that stopped it (offset, expected and found lengths), if any.
     type Seen = (Vec<(Vec<Vec<u8>>, u64)>, Option<(u64, u64, u64)>);
 
@@ -326,6 +338,19 @@ mod tests {
         }
     }
 
+    /// The first byte of the record the csv crate says it looked for from `position`: after
+    /// a byte order mark at the start and the blank lines it skips.
+    fn first_byte(text: &[u8], position: Option<&csv::Position>) -> u64 {
+        let mut at = position.map_or(0, |p| p.byte()) as usize;
+        if at == 0 && text.starts_with(b"\xef\xbb\xbf") {
+            at = 3;
+        }
+        while text.get(at) == Some(&b'\n') {
+            at += 1;
+        }
+        at as u64
+    }
+
     /// The csv crate's reader, as the crate read files before this module.
     fn theirs(text: &[u8], delimiter: u8) -> Seen {
         let mut reader = csv::ReaderBuilder::new()
@@ -338,7 +363,7 @@ mod tests {
         loop {
             match reader.read_byte_record(&mut record) {
                 Ok(true) => {
-                    let start = record.position().map_or(0, |p| p.byte());
+                    let start = first_byte(text, record.position());
                     seen.push((record.iter().map(<[u8]>::to_vec).collect(), start));
                 }
                 Ok(false) => return (seen, None),
@@ -348,7 +373,7 @@ mod tests {
                         expected_len,
                         len,
                     } => {
-                        let start = pos.map_or(0, |p| p.byte());
+                        let start = first_byte(text, pos.as_ref());
                         return (seen, Some((start, expected_len, len)));
                     }
                     other => panic!("{other:?}"),
@@ -401,15 +426,15 @@ mod tests {
     }
 
     #[test]
-    fn a_record_of_another_length_is_refused_where_its_search_began() {
+    fn a_record_of_another_length_is_refused_where_it_starts() {
         let text = b"a,b\n1,2\n\n3\n";
-        assert_eq!(ours(text, b',', 64, 8).1, Some((8, 2, 1)));
-        assert_eq!(theirs(text, b',').1, Some((8, 2, 1)));
+        assert_eq!(ours(text, b',', 64, 8).1, Some((9, 2, 1)));
+        assert_eq!(theirs(text, b',').1, Some((9, 2, 1)));
     }
 
     proptest! {
         /// On any LF-only text, quotes, blank lines and delimiters included, the records,
-        /// where each is looked for, and the first length error are the csv crate's, however
+        /// where each starts, and the first length error are the csv crate's, however
         /// the source is chunked and however small the buffer starts; a byte order mark at
         /// the start is dropped as the csv crate drops it.
         #[test]
