@@ -406,6 +406,31 @@ mod tests {
     }
 
     #[test]
+    fn a_quoted_record_longer_and_wider_than_its_first_room_is_read_whole() {
+        // More than 64 bytes and more than 8 fields: csv_core's output grows.
+        let long = "x".repeat(500);
+        let wide: Vec<String> = (0..30).map(|k| format!("\"{k}\"")).collect();
+        let text = format!("a\n\"{long}\"\n{}\n", wide.join(","));
+        let (seen, error) = ours(text.as_bytes(), b',', 7, 16);
+        assert_eq!(error, Some((505, 1, 30)));
+        assert_eq!(seen[1].0, [long.as_bytes().to_vec()]);
+        assert_eq!((seen.clone(), error), theirs(text.as_bytes(), b','));
+    }
+
+    #[test]
+    fn the_buffer_stays_as_small_as_the_longest_line_needs() {
+        let text: String = (0..10_000).map(|k| format!("{k},{}\n", k % 7)).collect();
+        let mut records = Records::with_buffer(text.as_bytes(), b',', 64);
+        let mut record = Record::default();
+        let mut n = 0;
+        while records.read(&mut record).unwrap().is_some() {
+            n += 1;
+        }
+        assert_eq!(n, 10_000);
+        assert_eq!(records.buf.len(), 64);
+    }
+
+    #[test]
     fn a_byte_order_mark_is_dropped_at_the_start_only() {
         let text = b"\xef\xbb\xbft,x\n\xef\xbb\xbf\"1\",2\n";
         for chunk in [1, 2, 64] {
