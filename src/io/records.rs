@@ -418,6 +418,32 @@ mod tests {
     }
 
     #[test]
+    fn an_interrupted_read_is_tried_again_and_a_failed_one_reported() {
+        /// Fails its first read with `kind`, then hands out `.0`.
+        struct Flaky<'a>(&'a [u8], Option<io::ErrorKind>);
+        impl Read for Flaky<'_> {
+            fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+                if let Some(kind) = self.1.take() {
+                    return Err(io::Error::from(kind));
+                }
+                Chunks(self.0, usize::MAX)
+                    .read(buf)
+                    .inspect(|&n| self.0 = &self.0[n..])
+            }
+        }
+        let mut record = Record::default();
+        let text = b"a,b\n1,2\n";
+        let mut records = Records::new(Flaky(text, Some(io::ErrorKind::Interrupted)), b',');
+        assert_eq!(records.read(&mut record).unwrap(), Some(0));
+        assert_eq!(records.read(&mut record).unwrap(), Some(4));
+        let mut records = Records::new(Flaky(text, Some(io::ErrorKind::Other)), b',');
+        let Err(RecordError::Io(e)) = records.read(&mut record) else {
+            panic!("the failed read is an error");
+        };
+        assert_eq!(e.kind(), io::ErrorKind::Other);
+    }
+
+    #[test]
     fn the_buffer_stays_as_small_as_the_longest_line_needs() {
         let text: String = (0..10_000).map(|k| format!("{k},{}\n", k % 7)).collect();
         let mut records = Records::with_buffer(text.as_bytes(), b',', 64);
