@@ -295,6 +295,23 @@ impl Converter {
         Ok(rows)
     }
 
+    /// [`Converter::visit`] on states already read (each with its sample's line), on the
+    /// calling thread: the same commands, and the same error for non-finite ones.
+    pub fn visit_states(
+        &self,
+        states: &[(State, u64)],
+        mut visit: impl FnMut(&State, &[f64], &[f64]) -> Result<()>,
+    ) -> Result<u64> {
+        let mut values = vec![0.0; self.columns.len()];
+        let (first, n) = (self.offsets.omega, self.kinematics.len());
+        for (s, line) in states {
+            self.row(s, *line, &mut values)?;
+            let (omega, torque) = values[first..].split_at(n);
+            visit(s, omega, torque)?;
+        }
+        Ok(states.len() as u64)
+    }
+
     /// Fills one output row for state `s` (from `line`): t, the state if emitted, ω, T.
     fn row(&self, s: &State, line: u64, values: &mut [f64]) -> Result<()> {
         values[0] = s.t;

@@ -49,6 +49,24 @@ pub fn poses<R: Read>(
     Ok(out)
 }
 
+/// Every state of a trajectory in any of its three forms, each with its sample's line: what
+/// [`poses`] keeps of them, and what `check` judges.
+pub fn states<R: Read>(
+    input: R,
+    delimiter: u8,
+    columns: &Columns,
+    path: PathOptions,
+) -> Result<Vec<(State, u64)>> {
+    let mut reader = CsvIn::open(input, delimiter, columns)?;
+    let layout = Layout::of(&reader)?;
+    let mut out = Vec::new();
+    read_states(&mut reader, &layout, path, &mut |states| {
+        out.extend_from_slice(states);
+        Ok(true)
+    })?;
+    Ok(out)
+}
+
 /// States per batch handed from the reading thread to the converting one.
 pub const BATCH: usize = 1024;
 /// Batches the reader may be ahead: memory stays bounded by BATCH·BATCHES_AHEAD states.

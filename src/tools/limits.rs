@@ -14,6 +14,7 @@ use crate::drive::Split;
 use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
 use crate::error::Result;
 use crate::model::Robot;
+use crate::path::State;
 
 /// One limit of one wheel along the path.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -114,46 +115,87 @@ pub fn check_limits<R: Read + Send>(
     converter: &Converter,
     input: R,
 ) -> Result<LimitReport> {
-    let limits = WheelLimits::of(robot);
-    let mut wheels: Vec<WheelPeaks> = robot
-        .wheels
-        .iter()
-        .zip(&limits)
-        .map(|(w, l)| WheelPeaks {
-            name: w.name.clone(),
-            peak_speed: 0.0,
-            peak_speed_t: 0.0,
-            peak_torque: None,
-            peak_torque_t: None,
-            max_speed: w.max_speed,
-            max_torque: l.max_torque,
-            limits: Limit::ALL
-                .iter()
-                .filter(|&&k| l.has(k))
-                .map(|&limit| LimitPeak {
-                    limit,
-                    value: limit_value(l, limit),
-                    peak_ratio: f64::NEG_INFINITY,
-                    peak_t: 0.0,
-                    exceeded: false,
-                    slowdown: Some(1.0),
-                })
-                .collect(),
-            within_limits: true,
-            slowdown: Some(1.0),
-        })
-        .collect();
-    let n = robot.wheels.len();
-    let (mut splits, mut states) = (vec![Split::default(); n], vec![WheelState::default(); n]);
+    let mut peaks = Peaks::new(robot);
     let samples = converter.visit(input, |s, omega, torque| {
+        peaks.add(converter, s, omega, torque);
+        Ok(())
+    })?;
+    Ok(peaks.report(samples))
+}
+
+/// [`check_limits`] on states already read (each with its sample's line), as `check` reads
+/// them from the same input with the converter's options: the same report.
+pub fn check_states(
+    robot: &Robot,
+    converter: &Converter,
+    states: &[(State, u64)],
+) -> Result<LimitReport> {
+    let mut peaks = Peaks::new(robot);
+    let samples = converter.visit_states(states, |s, omega, torque| {
+        peaks.add(converter, s, omega, torque);
+        Ok(())
+    })?;
+    Ok(peaks.report(samples))
+}
+
+/// The peaks and slowdowns so far, sample by sample.
+struct Peaks {
+    limits: Vec<WheelLimits>,
+    wheels: Vec<WheelPeaks>,
+    splits: Vec<Split>,
+    states: Vec<WheelState>,
+}
+
+impl Peaks {
+    fn new(robot: &Robot) -> Peaks {
+        let limits = WheelLimits::of(robot);
+        let wheels: Vec<WheelPeaks> = robot
+            .wheels
+            .iter()
+            .zip(&limits)
+            .map(|(w, l)| WheelPeaks {
+                name: w.name.clone(),
+                peak_speed: 0.0,
+                peak_speed_t: 0.0,
+                peak_torque: None,
+                peak_torque_t: None,
+                max_speed: w.max_speed,
+                max_torque: l.max_torque,
+                limits: Limit::ALL
+                    .iter()
+                    .filter(|&&k| l.has(k))
+                    .map(|&limit| LimitPeak {
+                        limit,
+                        value: limit_value(l, limit),
+                        peak_ratio: f64::NEG_INFINITY,
+                        peak_t: 0.0,
+                        exceeded: false,
+                        slowdown: Some(1.0),
+                    })
+                    .collect(),
+                within_limits: true,
+                slowdown: Some(1.0),
+            })
+            .collect();
+        let n = robot.wheels.len();
+        Peaks {
+            limits,
+            wheels,
+            splits: vec![Split::default(); n],
+            states: vec![WheelState::default(); n],
+        }
+    }
+
+    /// One sample: its state and the converter's wheel speeds and torques for it.
+    fn add(&mut self, converter: &Converter, s: &State, omega: &[f64], torque: &[f64]) {
         wheel_states(
             converter.drive(),
             s,
             (omega, torque),
-            &mut splits,
-            &mut states,
+            &mut self.splits,
+            &mut self.states,
         );
-        for (i, w) in wheels.iter_mut().enumerate() {
+        for (i, w) in self.wheels.iter_mut().enumerate() {
             let speed = omega[i].abs();
             if speed > w.peak_speed {
                 (w.peak_speed, w.peak_speed_t) = (speed, s.t);
@@ -163,35 +205,71 @@ pub fn check_limits<R: Read + Send>(
             {
                 (w.peak_torque, w.peak_torque_t) = (Some(t.abs()), Some(s.t));
             }
-            let state = states[i];
+            let state = self.states[i];
             for peak in &mut w.limits {
-                let ratio = limits[i].ratio(peak.limit, &state).unwrap_or(0.0);
+                let ratio = self.limits[i].ratio(peak.limit, &state).unwrap_or(0.0);
                 if ratio > peak.peak_ratio {
                     (peak.peak_ratio, peak.peak_t) = (ratio, s.t);
                 }
-                let need = limits[i].slowdown(peak.limit, &state);
+                let need = self.limits[i].slowdown(peak.limit, &state);
                 peak.slowdown = peak.slowdown.map(|k| k.max(need)).filter(|k| k.is_finite());
             }
         }
-        Ok(())
-    })?;
-    for w in &mut wheels {
-        for peak in &mut w.limits {
-            peak.exceeded = peak.peak_ratio > 1.0;
-        }
-        w.within_limits = w.limits.iter().all(|p| !p.exceeded);
-        w.slowdown = w
-            .limits
-            .iter()
-            .try_fold(1.0f64, |k, p| p.slowdown.map(|s| k.max(s)));
     }
-    let slowdown = wheels
-        .iter()
-        .try_fold(1.0f64, |k, w| w.slowdown.map(|s| k.max(s)));
-    Ok(LimitReport {
-        within_limits: wheels.iter().all(|w| w.within_limits),
-        slowdown,
-        samples,
-        wheels,
-    })
+
+    /// The report after `samples` samples.
+    fn report(self, samples: u64) -> LimitReport {
+        let mut wheels = self.wheels;
+        for w in &mut wheels {
+            for peak in &mut w.limits {
+                peak.exceeded = peak.peak_ratio > 1.0;
+            }
+            w.within_limits = w.limits.iter().all(|p| !p.exceeded);
+            w.slowdown = w
+                .limits
+                .iter()
+                .try_fold(1.0f64, |k, p| p.slowdown.map(|s| k.max(s)));
+        }
+        let slowdown = wheels
+            .iter()
+            .try_fold(1.0f64, |k, w| w.slowdown.map(|s| k.max(s)));
+        LimitReport {
+            within_limits: wheels.iter().all(|w| w.within_limits),
+            slowdown,
+            samples,
+            wheels,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::convert::Options;
+    use crate::io::Columns;
+    use crate::path::PathOptions;
+    use crate::path::read::states;
+
+    /// The report on states already read is `check`'s on the file they come from, for a pose
+    /// file and a twist file.
+    #[test]
+    fn states_already_read_give_checks_report() {
+        let robot = Robot::from_yaml(include_str!("../../robots/omni4_dc.yaml")).unwrap();
+        let converter = Converter::new(&robot, Options::default()).unwrap();
+        for text in [
+            include_str!("../../trajectories/s_curve.csv"),
+            include_str!("../../trajectories/strafe_twist.csv"),
+        ] {
+            let read = states(
+                text.as_bytes(),
+                b',',
+                &Columns::default(),
+                PathOptions::default(),
+            )
+            .unwrap();
+            let from_file = check_limits(&robot, &converter, text.as_bytes()).unwrap();
+            assert_eq!(check_states(&robot, &converter, &read).unwrap(), from_file);
+            assert!(from_file.samples > 100);
+        }
+    }
 }

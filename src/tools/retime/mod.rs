@@ -25,8 +25,8 @@ use crate::error::{Error, Result};
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
 use crate::path::PathOptions;
-use crate::path::read::poses;
-use crate::tools::limits::check_limits;
+use crate::path::read::states;
+use crate::tools::limits::check_states;
 
 use bounds::Bounds;
 use grid::Grid;
@@ -111,14 +111,16 @@ pub fn retime<R: Read, W: Write>(
                 .into(),
         });
     }
-    // Read once through the one CSV reader (its line-length guard included), keeping the
-    // bytes for the uniform slowdown of the summary.
-    let mut tee = Tee {
-        inner: &mut input,
-        copy: Vec::new(),
-    };
-    let samples = poses(&mut tee, options.delimiter, &options.columns, options.path)?;
-    let bytes = tee.copy;
+    // Read once through the one CSV reader (its line-length guard included); the states are
+    // those `check` computes from the same input, so the summary's uniform slowdown is
+    // check's own without reading the input again.
+    let states = states(
+        &mut input,
+        options.delimiter,
+        &options.columns,
+        options.path,
+    )?;
+    let samples: Vec<(f64, [f64; 3])> = states.iter().map(|(s, _)| (s.t, s.pose)).collect();
     let input_duration = samples[samples.len() - 1].0 - samples[0].0;
     let check_options = Options {
         path: options.path,
@@ -128,11 +130,11 @@ pub fn retime<R: Read, W: Write>(
     };
     let uniform = &|| -> Result<Option<f64>> {
         let converter = Converter::new(robot, check_options.clone())?;
-        let report = check_limits(robot, &converter, &bytes[..])?;
+        let report = check_states(robot, &converter, &states)?;
         Ok(report.slowdown.map(|k| k * input_duration))
     };
-    // The summary's uniform slowdown (check's own, on the input as read) on a second thread
-    // while the timing is solved; on this one when no thread is to be had.
+    // The summary's uniform slowdown on a second thread while the timing is solved; on this
+    // one when no thread is to be had.
     let (uniform, timing) = std::thread::scope(|scope| {
         match std::thread::Builder::new().spawn_scoped(scope, uniform) {
             Ok(handle) => {
@@ -297,20 +299,6 @@ fn time_path(
             .collect();
         timed.tighten_at(&at, &mut tighten);
         previous = Some(timed);
-    }
-}
-
-/// A reader that keeps a copy of what it hands out.
-struct Tee<'a, R> {
-    inner: &'a mut R,
-    copy: Vec<u8>,
-}
-
-impl<R: Read> Read for Tee<'_, R> {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let n = self.inner.read(buf)?;
-        self.copy.extend_from_slice(&buf[..n]);
-        Ok(n)
     }
 }
 
