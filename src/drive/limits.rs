@@ -236,16 +236,39 @@ impl WheelLimits {
         })
     }
 
+    /// The largest [`WheelLimits::ratio`] of the state over every limit the wheel has (0
+    /// without limits), with the motor's current and voltage computed once for both.
+    pub fn worst_ratio(&self, s: &WheelState) -> f64 {
+        let mut worst = 0.0f64;
+        for limit in [Limit::Speed, Limit::Torque, Limit::Traction, Limit::Lift] {
+            if let Some(r) = self.ratio(limit, s) {
+                worst = worst.max(r);
+            }
+        }
+        if let Some((m, battery)) = &self.motor {
+            let amps = current(m, s.torque(), s.omega, s.rolling);
+            worst = worst.max(voltage(m, s.omega, amps).abs() / battery);
+            if let Some(limit) = m.total_current_limit() {
+                worst = worst.max(amps.abs() / limit);
+            }
+        }
+        worst
+    }
+
     /// The least slowdown k ≥ 1 such that the state run k′ times slower keeps `limit` for
     /// every k′ ≥ k; infinite when no k helps (the limit is broken at rest).
-    pub fn slowdown(&self, limit: Limit, s: &WheelState) -> f64 {
+    /// `ratio` is the state's own [`WheelLimits::ratio`] to `limit`, which the caller has.
+    pub fn slowdown(&self, limit: Limit, s: &WheelState, ratio: Option<f64>) -> f64 {
         if !self.has(limit) {
             return 1.0;
         }
         // Speed is linear in x = 1/k, torque, traction and load affine in x²: such a limit
         // holds for every slower run when it holds at rest (x → 0) and as the path is (x = 1).
         let holds = |k: f64| self.ratio(limit, &s.slowed(k)).is_none_or(|r| r <= 1.0);
-        if limit != Limit::Voltage && limit != Limit::Current && holds(1.0) && holds(f64::INFINITY)
+        if limit != Limit::Voltage
+            && limit != Limit::Current
+            && ratio.is_none_or(|r| r <= 1.0)
+            && holds(f64::INFINITY)
         {
             return 1.0;
         }
@@ -381,6 +404,43 @@ impl WheelLimits {
                     *battery
                 };
                 both(pieces, l)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The worst ratio is the largest of the ratios one by one, for wheels with a motor and
+    /// a current limit, traction and lift, and without: driving, braking, lifting, at rest.
+    #[test]
+    fn worst_ratio_is_the_largest_ratio() {
+        for yaml in [
+            include_str!("../../robots/omni4_dc.yaml"),
+            include_str!("../../robots/mecanum_frc.yaml"),
+            include_str!("../../robots/ros_omni3.yaml"),
+        ] {
+            let robot = Robot::from_yaml(yaml).unwrap();
+            for l in WheelLimits::of(&robot) {
+                for k in 0..200 {
+                    let x = f64::from(k);
+                    let s = WheelState {
+                        omega: 40.0 * (0.37 * x).sin(),
+                        rolling: k % 7 != 0,
+                        dynamic_torque: 2.0 * (0.91 * x).cos(),
+                        static_torque: 0.05 * (0.13 * x).sin(),
+                        traction: 60.0 * (0.53 * x).sin(),
+                        static_load: 30.0,
+                        dynamic_load: 40.0 * (0.29 * x).cos(),
+                    };
+                    let each = Limit::ALL
+                        .iter()
+                        .filter_map(|&kind| l.ratio(kind, &s))
+                        .fold(0.0, f64::max);
+                    assert_eq!(l.worst_ratio(&s), each, "{s:?}");
+                }
             }
         }
     }

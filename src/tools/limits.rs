@@ -207,11 +207,12 @@ impl Peaks {
             }
             let state = self.states[i];
             for peak in &mut w.limits {
-                let ratio = self.limits[i].ratio(peak.limit, &state).unwrap_or(0.0);
+                let exact = self.limits[i].ratio(peak.limit, &state);
+                let ratio = exact.unwrap_or(0.0);
                 if ratio > peak.peak_ratio {
                     (peak.peak_ratio, peak.peak_t) = (ratio, s.t);
                 }
-                let need = self.limits[i].slowdown(peak.limit, &state);
+                let need = self.limits[i].slowdown(peak.limit, &state, exact);
                 peak.slowdown = peak.slowdown.map(|k| k.max(need)).filter(|k| k.is_finite());
             }
         }

@@ -3,7 +3,7 @@
 
 use crate::convert::{Converter, Options};
 use crate::drive::Split;
-use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
+use crate::drive::limits::{WheelLimits, WheelState, wheel_states};
 use std::ops::Range;
 
 use crate::error::Result;
@@ -87,7 +87,7 @@ impl<'a> Checker<'a> {
                 let worst = states
                     .iter()
                     .zip(&self.limits)
-                    .flat_map(|(st, l)| Limit::ALL.iter().filter_map(|&k| l.ratio(k, st)))
+                    .map(|(st, l)| l.worst_ratio(st))
                     .fold(0.0, f64::max);
                 if worst > 1.0 || !worst.is_finite() {
                     broken.push((row, worst));
