@@ -271,7 +271,21 @@ fn time_path(
                 ),
             ));
         }
-        let broken = check.broken(&rows)?;
+        // A round of repair changes the profile only near what it repaired: the rows around
+        // the changes are checked first, the rest once they pass (the rest keep their states
+        // but for the rounding of their shifted times, and a timing is only taken whole).
+        let broken = match &previous {
+            Some(before) if options.rate.is_none() => {
+                let near = timed.changed_rows(before, &rows);
+                let broken = check.broken_at(&rows, &near)?;
+                if broken.is_empty() {
+                    check.broken_at(&rows, &complement(&near, rows.len()))?
+                } else {
+                    broken
+                }
+            }
+            _ => check.broken(&rows)?,
+        };
         if broken.is_empty() {
             return Ok(Timing {
                 duration: timed.duration(),
@@ -300,6 +314,22 @@ fn time_path(
         timed.tighten_at(&at, &mut tighten);
         previous = Some(timed);
     }
+}
+
+/// The rows of `0..len` outside the sorted, disjoint `ranges`.
+fn complement(ranges: &[std::ops::Range<usize>], len: usize) -> Vec<std::ops::Range<usize>> {
+    let mut rest = Vec::with_capacity(ranges.len() + 1);
+    let mut from = 0;
+    for r in ranges {
+        if r.start > from {
+            rest.push(from..r.start);
+        }
+        from = r.end;
+    }
+    if from < len {
+        rest.push(from..len);
+    }
+    rest
 }
 
 /// Rows a `--rate` may ask for at most.

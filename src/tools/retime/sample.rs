@@ -4,6 +4,8 @@
 use super::bounds::Interval;
 use super::grid::{Grid, hermite};
 use super::passes::{self, Profile};
+use crate::path::PathOptions;
+use std::ops::Range;
 
 /// Every segment's profile and point times.
 pub struct Timed {
@@ -26,6 +28,11 @@ fn stencil(grid: &Grid, points: &mut dyn Iterator<Item = &usize>) -> usize {
     }
     2
 }
+
+/// Speeds² and accelerations closer than this (relative) to a previous round's are unchanged
+/// for [`Timed::changed_rows`]: a round re-solves the whole profile, and its rounding moves
+/// every point a little.
+const CHANGED: f64 = 1e-9;
 
 /// A repair aims this much below the ratio it found, so one round usually suffices.
 const REPAIR: f64 = 0.999;
@@ -167,6 +174,41 @@ impl Timed {
             along / h,
         );
         [t, q[0], q[1], q[2]]
+    }
+
+    /// The rows (written at the path's poses, sorted by time) whose state `check` computes
+    /// differently from `before`'s: those within a derivative window of a grid interval whose
+    /// speeds or acceleration changed, as sorted, disjoint ranges of row indices.
+    pub fn changed_rows(&self, before: &Timed, rows: &[[f64; 4]]) -> Vec<Range<usize>> {
+        let w = PathOptions::default().stencil.window() + 1;
+        let mut ranges: Vec<Range<usize>> = Vec::new();
+        for (j, (p, q)) in self.profiles.iter().zip(&before.profiles).enumerate() {
+            let close = |x: f64, y: f64| (x - y).abs() <= CHANGED * x.abs().max(y.abs());
+            let same = |k: usize| {
+                close(p.u[k], q.u[k]) && close(p.u[k + 1], q.u[k + 1]) && close(p.a[k], q.a[k])
+            };
+            let mut k = 0;
+            while k < p.a.len() {
+                if same(k) {
+                    k += 1;
+                    continue;
+                }
+                let from = k;
+                while k < p.a.len() && !same(k) {
+                    k += 1;
+                }
+                // Grid intervals from..k changed: the rows in their time span, and a window
+                // of rows either side.
+                let (t0, t1) = (self.times[j][from], self.times[j][k]);
+                let first = rows.partition_point(|r| r[0] < t0).saturating_sub(w);
+                let last = (rows.partition_point(|r| r[0] <= t1) + w).min(rows.len());
+                match ranges.last_mut() {
+                    Some(r) if r.end >= first => r.end = r.end.max(last),
+                    _ => ranges.push(first..last),
+                }
+            }
+        }
+        ranges
     }
 
     /// Aims lower around the samples `broken` (from, to, ratio > 1): every point whose time

@@ -29,30 +29,57 @@ impl<'a> Checker<'a> {
     /// The 0-based rows (t, x, y, φ) where a limit is exceeded, with the largest ratio to a
     /// limit there: the states `check` would compute from the file these rows make (numbers
     /// are written in their shortest round-trip form, so reading them back gives these values).
-    ///
-    /// A long file is judged in two halves on two threads. A state needs only the samples of
-    /// its derivative window (the heading is never unwrapped: the rows turn less than π from
-    /// one to the next), so each half is read with a window's worth of rows of the other one
-    /// around it and keeps only its own rows' verdicts: the same verdicts as one pass.
     pub fn broken(&self, rows: &[[f64; 4]]) -> Result<Vec<(usize, f64)>> {
-        let w = PathOptions::default().stencil.window();
-        let mid = rows.len() / 2;
-        if rows.len() < SPLIT {
-            return self.broken_in(rows, 0..rows.len());
+        self.broken_at(rows, std::slice::from_ref(&(0..rows.len())))
+    }
+
+    /// [`Checker::broken`] for the rows in `ranges` only (sorted, disjoint), in order.
+    ///
+    /// Many rows are judged in two halves on two threads. A state needs only the samples of
+    /// its derivative window (the heading is never unwrapped: the rows turn less than π from
+    /// one to the next), so each range is read with a window's worth of rows around it and
+    /// keeps only its own rows' verdicts: the same verdicts as one pass over the whole file.
+    pub fn broken_at(
+        &self,
+        rows: &[[f64; 4]],
+        ranges: &[Range<usize>],
+    ) -> Result<Vec<(usize, f64)>> {
+        let total: usize = ranges.iter().map(|r| r.len()).sum();
+        let judge = |ranges: &[Range<usize>]| -> Result<Vec<(usize, f64)>> {
+            let mut broken = Vec::new();
+            for r in ranges {
+                broken.extend(self.broken_in(rows, r.clone())?);
+            }
+            Ok(broken)
+        };
+        if total < SPLIT {
+            return judge(ranges);
+        }
+        // The first half of the rows, splitting the range where the half ends.
+        let (mut first, mut second) = (Vec::new(), Vec::new());
+        let mut seen = 0;
+        for r in ranges {
+            let cut = (r.start + (total / 2).saturating_sub(seen)).min(r.end);
+            if cut > r.start {
+                first.push(r.start..cut);
+            }
+            if cut < r.end {
+                second.push(cut..r.end);
+            }
+            seen += r.len();
         }
         let (first, second) = std::thread::scope(|scope| {
-            let second = std::thread::Builder::new()
-                .spawn_scoped(scope, || self.broken_in(rows, mid..rows.len()))
+            let handle = std::thread::Builder::new()
+                .spawn_scoped(scope, || judge(&second))
                 .ok();
-            let first = self.broken_in(rows, 0..mid);
-            let second = match second {
+            let first = judge(&first);
+            let second = match handle {
                 Some(h) => h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
-                None => self.broken_in(rows, mid..rows.len()),
+                None => judge(&second),
             };
             (first, second)
         });
         let (mut first, second) = (first?, second?);
-        debug_assert!(w < mid);
         first.extend(second);
         Ok(first)
     }
@@ -113,7 +140,8 @@ const SPLIT: usize = 4000;
 mod tests {
     use super::*;
 
-    /// Judged in two halves on two threads, a long file gets the verdicts of one pass.
+    /// Judged in two halves on two threads, or range by range, a long file gets the verdicts
+    /// of one pass.
     #[test]
     fn two_halves_judge_as_one_pass() {
         let robot = Robot::from_yaml(include_str!("../../../robots/omni4.yaml")).unwrap();
@@ -135,5 +163,17 @@ mod tests {
         let mid = rows.len() / 2;
         assert!(split.iter().any(|b| b.0 < mid) && split.iter().any(|b| b.0 >= mid));
         assert!(split.len() < rows.len(), "some rows keep the limits");
+        // Some ranges, then the rows between them: together the verdicts of one pass.
+        let ranges = [3..700, 701..702, 2200..rows.len() - 5];
+        let mut parts = check.broken_at(&rows, &ranges).unwrap();
+        assert!(
+            parts
+                .iter()
+                .all(|b| ranges.iter().any(|r| r.contains(&b.0)))
+        );
+        let rest = [0..3, 700..701, 702..2200, rows.len() - 5..rows.len()];
+        parts.extend(check.broken_at(&rows, &rest).unwrap());
+        parts.sort_by_key(|b| b.0);
+        assert_eq!(parts, whole);
     }
 }
