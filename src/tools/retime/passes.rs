@@ -84,6 +84,9 @@ pub fn profile(
     // The slope of the braking condition where the last point's secant settled: the next
     // point's first step, which then mostly lands within the tolerance at once.
     let mut slope = 1.0;
+    // The slope of the interval's width where the last point's bound was on the maximum
+    // velocity curve (`None` when it was not).
+    let mut mvc: Option<f64> = None;
     let mut at_c: Vec<Option<Option<Interval>>> = vec![None; m + 1];
     // Backward: c_k, the largest u at k that can still reach [0, c_{k+1}].
     let mut c = vec![0.0; m + 1];
@@ -127,6 +130,17 @@ pub fn profile(
         let braking = |u: f64| interval(k, u).map(|(lo, _)| u + 2.0 * d * lo - next);
         let width = |u: f64| interval(k, u).map(|(lo, hi)| hi - lo);
         let start = next.min(top);
+        // Where the point before was bound by the maximum velocity curve, this one mostly is
+        // too: its root first, by secant steps with the slope found there.
+        if let Some(w_slope) = mvc.take()
+            && let Some(w) = width(start).filter(|&w| w < 0.0)
+            && let Some((root, s)) = secant_root(&width, (start, w), start - w / w_slope, false)
+            && ok(slack(root * (1.0 - GUARD)))
+        {
+            c[k] = root * (1.0 - GUARD);
+            mvc = Some(s);
+            continue;
+        }
         let mut guess = braking(start).and_then(|f| {
             let (root, s) = secant_root(&braking, (start, f), start - f / slope, true)?;
             slope = s;
@@ -144,7 +158,10 @@ pub fn profile(
             && u < top
             && let Some(w) = width(u).filter(|&w| w < 0.0)
         {
-            guess = secant_root(&width, (u, w), u * (1.0 - 1e-6), false).map(|r| r.0);
+            guess = secant_root(&width, (u, w), u * (1.0 - 1e-6), false).map(|(root, s)| {
+                mvc = Some(s);
+                root
+            });
         }
         let guess = guess.map(|u| u * (1.0 - GUARD));
         let (from, bad) = match guess.map(|u| (u, slack(u))) {
