@@ -130,6 +130,11 @@ impl Dynamics {
         (self.radii[i] * omega).abs() >= self.standstill
     }
 
+    /// The least ω_i² at which wheel `i` rolls ((v_ε/r_i)²).
+    pub fn rolling_speed_squared(&self, i: usize) -> f64 {
+        (self.standstill / self.radii[i]).powi(2)
+    }
+
     /// s_i: sign ω_i for a rolling wheel, 0 at standstill; +1 always as printed.
     pub fn sign(&self, i: usize, omega: f64) -> f64 {
         match self.convention {

@@ -4,8 +4,8 @@
 
 use std::time::Instant;
 
-use super::bounds::Bounds;
-use super::problem::{self, Problem};
+use super::bounds::{Bounds, Lines};
+use super::problem::{self, PointLines, Problem};
 use super::sample::Timed;
 use crate::drive::limits::WheelLimits;
 use crate::error::{Error, Result};
@@ -41,13 +41,16 @@ pub fn solver_timing(
         let p = Problem::new(robot, poses)?;
         let bounds = Bounds::new(limits.clone(), p.dynamics.as_ref(), margin);
         let caps = problem::caps(&p.terms, &bounds);
+        let at_aim = PointLines::new(&p.terms, &bounds);
         let solve = Instant::now();
         let interval =
             |seg: usize, k: usize, u: f64| bounds.interval(p.terms.point(seg, k), u, 1.0);
-        let timed =
-            Timed::solve(&p.grid, &caps, &interval, None, true).map_err(|_| Error::Retime {
+        let lines = |seg: usize, k: usize, l: &mut Lines| at_aim.get(seg, k, l);
+        let timed = Timed::solve(&p.grid, &caps, &interval, &lines, None, true).map_err(|_| {
+            Error::Retime {
                 problem: "no timing keeps the limits".into(),
-            })?;
+            }
+        })?;
         let end = Instant::now();
         setup = setup.min((solve - start).as_secs_f64());
         passes = passes.min((end - solve).as_secs_f64());

@@ -15,6 +15,8 @@ pub struct Bounds<'a> {
     limits: Vec<WheelLimits>,
     /// Each wheel's motor constants as the current limits use them.
     motors: Vec<Option<Electric>>,
+    /// Some wheel has a motor.
+    electric: bool,
     dynamics: Option<&'a Dynamics>,
     /// 1 − margin.
     keep: f64,
@@ -33,6 +35,7 @@ impl<'a> Bounds<'a> {
         // `--margin 0` its rounding would otherwise break limits the profile just meets.
         let keep = (1.0 - margin) * (1.0 - 1e-9);
         Bounds {
+            electric: limits.iter().any(|l| l.motor.is_some()),
             motors: limits
                 .iter()
                 .map(|l| l.motor.as_ref().map(|(m, v)| Electric::new(m, *v, keep)))
@@ -119,7 +122,97 @@ impl<'a> Bounds<'a> {
     }
 }
 
+/// A point's limits as lines in u = ṡ², each (value at u = 0, slope): the feasible path
+/// accelerations are [max of `lower`, min of `upper`] for every u ≥ `from` (where every wheel
+/// the path turns rolls) up to the speed cap.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Lines {
+    /// The least u where the lines hold.
+    pub from: f64,
+    /// Lower ends of the accelerations.
+    pub lower: Vec<(f64, f64)>,
+    /// Upper ends.
+    pub upper: Vec<(f64, f64)>,
+}
+
+impl Lines {
+    /// The limit a·c ≤ d0 + d1·u as a line; false when c = 0 (no line: a bound on u alone).
+    #[inline]
+    fn push(&mut self, c: f64, (d0, d1): (f64, f64)) -> bool {
+        let inv = 1.0 / c;
+        if c > 0.0 {
+            self.upper.push((d0 * inv, d1 * inv));
+        } else if c < 0.0 {
+            self.lower.push((d0 * inv, d1 * inv));
+        }
+        c != 0.0
+    }
+}
+
 impl Bounds<'_> {
+    /// Whether [`Bounds::lines`] can give lines at all (no wheel has a motor).
+    pub fn has_lines(&self) -> bool {
+        !self.electric
+    }
+
+    /// [`Bounds::interval`] at one point as [`Lines`] (into `lines`, emptied first), where
+    /// every limit is affine in (a, u) once the wheels roll: torque, traction and lift. False
+    /// with a motor (its voltage limit has a term in √u) or a limit that bounds u alone.
+    pub fn lines(&self, terms: &[PathTerms], tighten: f64, lines: &mut Lines) -> bool {
+        lines.from = 0.0;
+        lines.lower.clear();
+        lines.upper.clear();
+        let Some(d) = self.dynamics else {
+            return true;
+        };
+        if self.electric {
+            return false;
+        }
+        let keep = self.keep * tighten;
+        for (i, (p, l)) in terms.iter().zip(&self.limits).enumerate() {
+            // A wheel the path turns rolls from here on (a part in 10⁹ above, for rounding);
+            // one it does not turn never rolls, and its rolling resistance is none.
+            let sign = if p.speed != 0.0 {
+                let from = d.rolling_speed_squared(i) / (p.speed * p.speed) * (1.0 + 1e-9);
+                lines.from = lines.from.max(from);
+                p.speed.signum()
+            } else {
+                0.0
+            };
+            if let Some(m) = l.max_torque {
+                // T(a) = alpha·a + bu·u + b0 within ±keep·m: both ends have the slope −bu/alpha.
+                let r = d.rolling_terms(i, sign, p.load);
+                let (alpha, bu, b0) = (p.torque[0] + r[1], p.torque[1] + r[2], r[0]);
+                if alpha == 0.0 {
+                    return false;
+                }
+                let (inv, m) = (1.0 / alpha, keep * m);
+                let (lo, hi) = ((-m - b0) * inv, (m - b0) * inv);
+                let slope = -bu * inv;
+                lines.lower.push((lo.min(hi), slope));
+                lines.upper.push((lo.max(hi), slope));
+            }
+            let [n0, na, nu] = p.load;
+            if l.lift {
+                let min_load = self.min_load + (1.0 - tighten) * l.fair_load;
+                if !lines.push(-na, (n0 - min_load, nu)) {
+                    return false;
+                }
+            }
+            if let Some(mu) = l.friction {
+                let mu = keep * mu;
+                let (ga, gu) = (p.traction[0], p.traction[1]);
+                // ±g ≤ μ·N.
+                if !(lines.push(ga - mu * na, (mu * n0, mu * nu - gu))
+                    && lines.push(-ga - mu * na, (mu * n0, mu * nu + gu)))
+                {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
     /// The wheel torques that keep a wheel's torque, current and voltage limits at wheel
     /// speed `omega` (they do not depend on the path acceleration); crossed ends when none.
     #[inline]

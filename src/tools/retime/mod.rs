@@ -28,9 +28,9 @@ use crate::path::PathOptions;
 use crate::path::read::states;
 use crate::tools::limits::check_states;
 
-use bounds::Bounds;
+use bounds::{Bounds, Lines};
 use grid::Grid;
-use problem::{Problem, Terms};
+use problem::{PointLines, Problem, Terms};
 use sample::Timed;
 use verify::Checker;
 
@@ -191,6 +191,7 @@ fn time_path(
     } = Problem::new(robot, &pose_list)?;
     let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin);
     let caps = problem::caps(&terms, &bounds);
+    let at_aim = PointLines::new(&terms, &bounds);
     let mut tighten: Vec<Vec<f64>> = caps.iter().map(|c| vec![1.0; c.len()]).collect();
     let check = Checker::new(robot)?;
     let mut repairs = 0;
@@ -198,10 +199,15 @@ fn time_path(
     loop {
         let interval =
             |seg: usize, k: usize, u: f64| bounds.interval(terms.point(seg, k), u, tighten[seg][k]);
+        let lines = |seg: usize, k: usize, l: &mut Lines| match tighten[seg][k] {
+            1.0 => at_aim.get(seg, k, l),
+            t => bounds.lines(terms.point(seg, k), t, l),
+        };
         let timed = Timed::solve(
             &grid,
             &caps,
             &interval,
+            &lines,
             previous.as_ref(),
             options.rate.is_none(),
         )

@@ -12,7 +12,7 @@
 //! handful of evaluations; bisection takes over where the voltage's √u term or the standstill
 //! rule bends it the other way.
 
-use super::bounds::Interval;
+use super::bounds::{Interval, Lines};
 use crate::error::{Error, Result};
 
 /// Root-finding steps for a point's largest u at most (bisection every third step).
@@ -45,10 +45,16 @@ pub struct Profile {
 /// Fails with the index of a point that no speed can pass. `previous`, the c of a solution
 /// under looser limits, is an upper bound that is tried first: where it still holds, it is the
 /// answer, so a round of local repair costs one test per unaffected point.
+///
+/// `lines(k, l)`, where it fills `l` and says so, gives point k's interval as lines in u
+/// ([`Lines`]): the bound
+/// there is then the solution of a small linear programme in closed form, which one
+/// evaluation of the interval confirms.
 pub fn profile(
     ds: &[f64],
     cap: &[f64],
     interval: &dyn Fn(usize, f64) -> Option<Interval>,
+    lines: &dyn Fn(usize, &mut Lines) -> bool,
     rest: (usize, usize),
     previous: Option<&[f64]>,
 ) -> Result<Profile, usize> {
@@ -67,6 +73,19 @@ pub fn profile(
             }
         }
         Some(r)
+    };
+    // The lines likewise.
+    let lines = |k: usize, l: &mut Lines| -> bool {
+        if !lines(k, l) {
+            return false;
+        }
+        for (near, at_rest) in [(k < rest.0, start), (k + rest.1 >= m, end)] {
+            if near {
+                l.lower.push((at_rest.0, 0.0));
+                l.upper.push((at_rest.1, 0.0));
+            }
+        }
+        true
     };
     // The last interval evaluated (u and the interval), and each point's interval at c_k when
     // it was the last evaluated there: the forward pass, where it runs along c, reuses it.
@@ -90,6 +109,7 @@ pub fn profile(
     let mut at_c: Vec<Option<Option<Interval>>> = vec![None; m + 1];
     // Backward: c_k, the largest u at k that can still reach [0, c_{k+1}].
     let mut c = vec![0.0; m + 1];
+    let mut l = Lines::default();
     for k in (0..m).rev() {
         if k + 1 < m {
             let (_, u, r) = last.get();
@@ -114,6 +134,20 @@ pub fn profile(
         if hint <= top && ok(slack(hint)) {
             c[k] = hint;
             continue;
+        }
+        // Where the limits are lines in u the feasible speeds are one interval, and its top
+        // is where the first pair of a lower and an upper end meet.
+        if lines(k, &mut l) {
+            // Braking to rest at most, and reaching c_{k+1} at least.
+            l.lower.push((0.0, -1.0 / (2.0 * d)));
+            l.upper.push((next / (2.0 * d), -1.0 / (2.0 * d)));
+            if let Some(u) =
+                highest(&l, top).map(|u| if u >= top { top } else { u * (1.0 - GUARD) })
+                && ok(slack(u))
+            {
+                c[k] = u;
+                continue;
+            }
         }
         // The speed cap first: the feasible speeds need not be one interval (a motor brakes
         // harder the faster it turns), and the cap is the answer wherever it holds.
@@ -212,6 +246,51 @@ pub fn profile(
         a[k] = acc;
     }
     Ok(Profile { u, a, c })
+}
+
+/// The largest u in [`lines.from`, `top`] where every lower end is at most every upper end;
+/// `None` when there is none (the bound is lower, where the lines do not hold).
+///
+/// g(u) = max lower(u) − min upper(u) is convex and piecewise linear, so Newton's steps from
+/// `top` never pass its largest root and land on it after as many steps as pieces they cross
+/// (mostly one or two).
+fn highest(lines: &Lines, top: f64) -> Option<f64> {
+    let at = |u: f64| {
+        let (mut lo, mut lo_slope) = (f64::NEG_INFINITY, 0.0);
+        for &(v, s) in &lines.lower {
+            let x = v + s * u;
+            if x > lo {
+                (lo, lo_slope) = (x, s);
+            }
+        }
+        let (mut hi, mut hi_slope) = (f64::INFINITY, 0.0);
+        for &(v, s) in &lines.upper {
+            let x = v + s * u;
+            if x < hi {
+                (hi, hi_slope) = (x, s);
+            }
+        }
+        (lo - hi, lo_slope - hi_slope)
+    };
+    let mut u = top;
+    for _ in 0..16 {
+        let (g, slope) = at(u);
+        if g <= 0.0 {
+            break;
+        }
+        if slope.is_nan() || slope <= 0.0 {
+            return None;
+        }
+        let next = u - g / slope;
+        if next.is_nan() || next >= u {
+            break;
+        }
+        u = next;
+        if u < lines.from {
+            return None;
+        }
+    }
+    (u >= lines.from).then_some(u)
 }
 
 /// A root of `f` and the slope of the last step, by secant steps from `x0` (where `f` is `f0`)
@@ -353,6 +432,7 @@ mod tests {
             &ds,
             &cap,
             &|_, u| (u <= 1.0).then_some((-2.0, 2.0)),
+            &|_, _| false,
             (2, 2),
             None,
         )
@@ -370,6 +450,7 @@ mod tests {
             &ds,
             &cap,
             &|k, _| (k != 2).then_some((-1.0, 1.0)),
+            &|_, _| false,
             (2, 2),
             None,
         )

@@ -1,7 +1,7 @@
 //! A solved timing: the profile of every segment, the time of every point, and the rows it
 //! gives, at the path's own points or resampled at a fixed rate.
 
-use super::bounds::Interval;
+use super::bounds::{Interval, Lines};
 use super::grid::{Grid, hermite};
 use super::passes::{self, Profile};
 use crate::path::PathOptions;
@@ -38,7 +38,8 @@ const CHANGED: f64 = 1e-9;
 const REPAIR: f64 = 0.999;
 
 impl Timed {
-    /// Solves every segment under `interval(segment, point, u)` and the speed² caps `caps`;
+    /// Solves every segment under `interval(segment, point, u)` (as lines where
+    /// `lines(segment, point)` gives them) and the speed² caps `caps`;
     /// fails with (segment, point) where no speed passes.
     /// `previous`, a solution under looser limits, speeds the passes up; `at_poses`: the rows
     /// are the path's poses (no `--rate`).
@@ -46,6 +47,7 @@ impl Timed {
         grid: &Grid,
         caps: &[Vec<f64>],
         interval: &dyn Fn(usize, usize, f64) -> Option<Interval>,
+        lines: &dyn Fn(usize, usize, &mut Lines) -> bool,
         previous: Option<&Timed>,
         at_poses: bool,
     ) -> std::result::Result<Timed, (usize, usize)> {
@@ -77,8 +79,15 @@ impl Timed {
                     0
                 },
             );
-            let p = passes::profile(&ds, &caps[j], &|k, u| interval(j, k, u), rest, hint)
-                .map_err(|k| (j, k))?;
+            let p = passes::profile(
+                &ds,
+                &caps[j],
+                &|k, u| interval(j, k, u),
+                &|k, l| lines(j, k, l),
+                rest,
+                hint,
+            )
+            .map_err(|k| (j, k))?;
             let t = passes::times(&ds, &p, clock).map_err(|_| (j, 0))?;
             clock = t[t.len() - 1];
             profiles.push(p);
