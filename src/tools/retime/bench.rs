@@ -4,8 +4,9 @@
 
 use std::time::Instant;
 
-use super::bounds::{Bounds, Lines};
-use super::problem::{self, PointLines, Problem};
+use super::bounds::Bounds;
+use super::lines::{Lines, PointLines};
+use super::problem::{self, Problem};
 use super::sample::Timed;
 use crate::drive::limits::WheelLimits;
 use crate::error::{Error, Result};

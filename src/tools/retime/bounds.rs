@@ -6,6 +6,7 @@
 //! (the gearbox loses driving and helps braking, the free current flows with the motion), so
 //! its voltage and current limits are an interval of torque for each u, hence of a.
 
+use super::lines::Lines;
 use crate::drive::limits::{WheelLimits, WheelState};
 use crate::drive::{Dynamics, PathTerms};
 use crate::model::Motor;
@@ -122,33 +123,6 @@ impl<'a> Bounds<'a> {
     }
 }
 
-/// A point's limits as lines in u = ṡ², each (value at u = 0, slope): the feasible path
-/// accelerations are [max of `lower`, min of `upper`] for every u ≥ `from` (where every wheel
-/// the path turns rolls) up to the speed cap.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Lines {
-    /// The least u where the lines hold.
-    pub from: f64,
-    /// Lower ends of the accelerations.
-    pub lower: Vec<(f64, f64)>,
-    /// Upper ends.
-    pub upper: Vec<(f64, f64)>,
-}
-
-impl Lines {
-    /// The limit a·c ≤ d0 + d1·u as a line; false when c = 0 (no line: a bound on u alone).
-    #[inline]
-    fn push(&mut self, c: f64, (d0, d1): (f64, f64)) -> bool {
-        let inv = 1.0 / c;
-        if c > 0.0 {
-            self.upper.push((d0 * inv, d1 * inv));
-        } else if c < 0.0 {
-            self.lower.push((d0 * inv, d1 * inv));
-        }
-        c != 0.0
-    }
-}
-
 impl Bounds<'_> {
     /// Whether [`Bounds::lines`] can give lines at all (no wheel has a motor).
     pub fn has_lines(&self) -> bool {
@@ -159,7 +133,13 @@ impl Bounds<'_> {
     /// every limit is affine in (a, u) once the wheels roll: torque, traction and lift. False
     /// with a motor (its voltage limit has a term in √u) or a limit that bounds u alone.
     pub fn lines(&self, terms: &[PathTerms], tighten: f64, lines: &mut Lines) -> bool {
+        let keep = self.keep * tighten;
         lines.from = 0.0;
+        lines.to = terms
+            .iter()
+            .zip(&self.limits)
+            .filter_map(|(p, l)| l.max_speed.map(|m| (keep * m / p.speed.abs()).powi(2)))
+            .fold(f64::INFINITY, f64::min);
         lines.lower.clear();
         lines.upper.clear();
         let Some(d) = self.dynamics else {
@@ -168,7 +148,6 @@ impl Bounds<'_> {
         if self.electric {
             return false;
         }
-        let keep = self.keep * tighten;
         for (i, (p, l)) in terms.iter().zip(&self.limits).enumerate() {
             // A wheel the path turns rolls from here on (a part in 10⁹ above, for rounding);
             // one it does not turn never rolls, and its rolling resistance is none.

@@ -10,6 +10,7 @@
 mod bench;
 mod bounds;
 mod grid;
+mod lines;
 mod passes;
 mod problem;
 mod sample;
@@ -28,9 +29,10 @@ use crate::path::PathOptions;
 use crate::path::read::states;
 use crate::tools::limits::check_states;
 
-use bounds::{Bounds, Lines};
+use bounds::Bounds;
 use grid::Grid;
-use problem::{PointLines, Problem, Terms};
+use lines::{Lines, PointLines};
+use problem::{Problem, Terms};
 use sample::Timed;
 use verify::Checker;
 

@@ -12,7 +12,8 @@
 //! handful of evaluations; bisection takes over where the voltage's √u term or the standstill
 //! rule bends it the other way.
 
-use super::bounds::{Interval, Lines};
+use super::bounds::Interval;
+use super::lines::{Lines, ends, highest};
 use crate::error::{Error, Result};
 
 /// Root-finding steps for a point's largest u at most (bisection every third step).
@@ -112,8 +113,8 @@ pub fn profile(
     let mut l = Lines::default();
     for k in (0..m).rev() {
         if k + 1 < m {
-            let (_, u, r) = last.get();
-            at_c[k + 1] = (u == c[k + 1]).then_some(r);
+            let (at, u, r) = last.get();
+            at_c[k + 1] = (at == k + 1 && u == c[k + 1]).then_some(r);
         }
         let (d, next) = (ds[k], c[k + 1]);
         // The room left for an acceleration at (k, u) that reaches [0, c_{k+1}]: ≥ 0 when
@@ -141,12 +142,19 @@ pub fn profile(
             // Braking to rest at most, and reaching c_{k+1} at least.
             l.lower.push((0.0, -1.0 / (2.0 * d)));
             l.upper.push((next / (2.0 * d), -1.0 / (2.0 * d)));
-            if let Some(u) =
-                highest(&l, top).map(|u| if u >= top { top } else { u * (1.0 - GUARD) })
-                && ok(slack(u))
-            {
-                c[k] = u;
-                continue;
+            // Below the speed cap the lines are the limits, and the guard keeps their rounding
+            // on the feasible side; at the cap the interval itself decides.
+            let top = top.min(l.to);
+            match highest(&l, top) {
+                Some(u) if u < top => {
+                    c[k] = u * (1.0 - GUARD);
+                    continue;
+                }
+                Some(_) if ok(slack(top)) => {
+                    c[k] = top;
+                    continue;
+                }
+                _ => {}
             }
         }
         // The speed cap first: the feasible speeds need not be one interval (a motor brakes
@@ -219,12 +227,18 @@ pub fn profile(
     let mut u = vec![0.0; m + 1];
     let mut a = vec![0.0; m];
     if m > 1 {
-        let (_, u, r) = last.get();
-        at_c[0] = (u == c[0]).then_some(r);
+        let (at, u, r) = last.get();
+        at_c[0] = (at == 0 && u == c[0]).then_some(r);
     }
     for k in 0..m {
         let here = match at_c[k] {
             Some(r) if u[k] == c[k] && u[k] > 0.0 => r,
+            // Within the lines' range, below the cap, the lines; the interval where they cross.
+            _ if lines(k, &mut l) && u[k] >= l.from && u[k] < l.to.min(cap[k]) => {
+                Some(ends(&l, u[k]))
+                    .filter(|r| r.0 <= r.1)
+                    .or_else(|| interval(k, u[k]))
+            }
             _ => interval(k, u[k]),
         };
         let (lo, hi) = nonempty(here).ok_or(k)?;
@@ -246,51 +260,6 @@ pub fn profile(
         a[k] = acc;
     }
     Ok(Profile { u, a, c })
-}
-
-/// The largest u in [`lines.from`, `top`] where every lower end is at most every upper end;
-/// `None` when there is none (the bound is lower, where the lines do not hold).
-///
-/// g(u) = max lower(u) − min upper(u) is convex and piecewise linear, so Newton's steps from
-/// `top` never pass its largest root and land on it after as many steps as pieces they cross
-/// (mostly one or two).
-fn highest(lines: &Lines, top: f64) -> Option<f64> {
-    let at = |u: f64| {
-        let (mut lo, mut lo_slope) = (f64::NEG_INFINITY, 0.0);
-        for &(v, s) in &lines.lower {
-            let x = v + s * u;
-            if x > lo {
-                (lo, lo_slope) = (x, s);
-            }
-        }
-        let (mut hi, mut hi_slope) = (f64::INFINITY, 0.0);
-        for &(v, s) in &lines.upper {
-            let x = v + s * u;
-            if x < hi {
-                (hi, hi_slope) = (x, s);
-            }
-        }
-        (lo - hi, lo_slope - hi_slope)
-    };
-    let mut u = top;
-    for _ in 0..16 {
-        let (g, slope) = at(u);
-        if g <= 0.0 {
-            break;
-        }
-        if slope.is_nan() || slope <= 0.0 {
-            return None;
-        }
-        let next = u - g / slope;
-        if next.is_nan() || next >= u {
-            break;
-        }
-        u = next;
-        if u < lines.from {
-            return None;
-        }
-    }
-    (u >= lines.from).then_some(u)
 }
 
 /// A root of `f` and the slope of the last step, by secant steps from `x0` (where `f` is `f0`)

@@ -1,7 +1,7 @@
 //! What the passes solve on: the path's grid and every point's wheel terms (SPEC 10's limit
 //! model along the path), shared by `retime` and the solver's own timing ([`super::bench`]).
 
-use super::bounds::{Bounds, Lines};
+use super::bounds::Bounds;
 use super::grid::Grid;
 use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL};
 use crate::error::{Error, Result};
@@ -40,69 +40,6 @@ pub fn caps(terms: &Terms, bounds: &Bounds) -> Vec<Vec<f64>> {
     (0..terms.segments())
         .map(|seg| terms.points(seg).map(|t| bounds.speed_cap(t)).collect())
         .collect()
-}
-
-/// Every point's limits as [`Lines`] at the robot's aim (before any repair), taken once like
-/// toppra's constraint coefficients; nothing for a robot whose limits are not all lines (a
-/// motor).
-pub struct PointLines {
-    segments: Vec<SegmentLines>,
-}
-
-/// The lines of one segment's points, side by side.
-struct SegmentLines {
-    /// Every point's least u (NaN where its limits are not lines).
-    from: Vec<f64>,
-    /// Point k's lower lines are `all[ends[2k]..ends[2k + 1]]`, its upper ones
-    /// `all[ends[2k + 1]..ends[2k + 2]]`.
-    ends: Vec<u32>,
-    all: Vec<(f64, f64)>,
-}
-
-impl PointLines {
-    /// The lines of every point of `terms` under `bounds`.
-    pub fn new(terms: &Terms, bounds: &Bounds) -> PointLines {
-        let mut l = Lines::default();
-        if !bounds.has_lines() {
-            return PointLines {
-                segments: Vec::new(),
-            };
-        }
-        let segments = (0..terms.segments())
-            .map(|seg| {
-                let (mut from, mut ends, mut all) = (Vec::new(), vec![0u32], Vec::new());
-                for point in terms.points(seg) {
-                    let ok = bounds.lines(point, 1.0, &mut l);
-                    from.push(if ok { l.from } else { f64::NAN });
-                    for side in [&l.lower, &l.upper] {
-                        if ok {
-                            all.extend_from_slice(side);
-                        }
-                        ends.push(u32::try_from(all.len()).unwrap_or(u32::MAX));
-                    }
-                }
-                SegmentLines { from, ends, all }
-            })
-            .collect();
-        PointLines { segments }
-    }
-
-    /// Point `k` of segment `seg` into `l`; false when its limits are not lines.
-    pub fn get(&self, seg: usize, k: usize, l: &mut Lines) -> bool {
-        let Some(SegmentLines { from, ends, all }) = self.segments.get(seg) else {
-            return false;
-        };
-        if from[k].is_nan() {
-            return false;
-        }
-        let [a, b, c] = [ends[2 * k], ends[2 * k + 1], ends[2 * k + 2]].map(|e| e as usize);
-        l.from = from[k];
-        l.lower.clear();
-        l.lower.extend_from_slice(&all[a..b]);
-        l.upper.clear();
-        l.upper.extend_from_slice(&all[b..c]);
-        true
-    }
 }
 
 /// Every point's wheel terms, per segment, each point's wheels side by side in one block (a

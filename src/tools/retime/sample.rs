@@ -1,8 +1,9 @@
 //! A solved timing: the profile of every segment, the time of every point, and the rows it
 //! gives, at the path's own points or resampled at a fixed rate.
 
-use super::bounds::{Interval, Lines};
+use super::bounds::Interval;
 use super::grid::{Grid, hermite};
+use super::lines::Lines;
 use super::passes::{self, Profile};
 use crate::path::PathOptions;
 use std::ops::Range;
