@@ -47,10 +47,16 @@ pub fn solver_timing(
         let interval =
             |seg: usize, k: usize, u: f64| bounds.interval(p.terms.point(seg, k), u, 1.0);
         let lines = |seg: usize, k: usize, l: &mut Lines| at_aim.get(seg, k, l);
-        let timed = Timed::solve(&p.grid, &caps, &interval, &lines, None, true).map_err(|_| {
-            Error::Retime {
-                problem: "no timing keeps the limits".into(),
-            }
+        let timed = Timed::solve(
+            &p.grid,
+            &caps,
+            &interval,
+            bounds.has_lines().then_some(&lines),
+            None,
+            true,
+        )
+        .map_err(|_| Error::Retime {
+            problem: "no timing keeps the limits".into(),
         })?;
         let end = Instant::now();
         setup = setup.min((solve - start).as_secs_f64());

@@ -11,6 +11,11 @@
 use super::bounds::{Bounds, Interval};
 use super::problem::Terms;
 
+/// Point k's lines into the buffer (false where its limits are not lines).
+pub type PointLinesOf<'a> = &'a dyn Fn(usize, &mut Lines) -> bool;
+/// The same for point k of segment `seg`: (seg, k, buffer).
+pub type SegmentLinesOf<'a> = &'a dyn Fn(usize, usize, &mut Lines) -> bool;
+
 /// A point's limits as lines in u = ṡ², each (value at u = 0, slope): the feasible path
 /// accelerations are [max of `lower`, min of `upper`] for every u from `from` (where every
 /// wheel the path turns rolls) to `to` (the speed limits, which are no lines).

@@ -209,7 +209,7 @@ fn time_path(
             &grid,
             &caps,
             &interval,
-            &lines,
+            bounds.has_lines().then_some(&lines),
             previous.as_ref(),
             options.rate.is_none(),
         )

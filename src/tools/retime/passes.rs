@@ -13,7 +13,7 @@
 //! rule bends it the other way.
 
 use super::bounds::Interval;
-use super::lines::{Lines, ends, highest};
+use super::lines::{Lines, PointLinesOf, ends, highest};
 use crate::error::{Error, Result};
 
 /// Root-finding steps for a point's largest u at most (bisection every third step).
@@ -55,7 +55,7 @@ pub fn profile(
     ds: &[f64],
     cap: &[f64],
     interval: &dyn Fn(usize, f64) -> Option<Interval>,
-    lines: &dyn Fn(usize, &mut Lines) -> bool,
+    lines: Option<PointLinesOf<'_>>,
     rest: (usize, usize),
     previous: Option<&[f64]>,
 ) -> Result<Profile, usize> {
@@ -77,7 +77,7 @@ pub fn profile(
     };
     // The lines likewise.
     let lines = |k: usize, l: &mut Lines| -> bool {
-        if !lines(k, l) {
+        if !lines.is_some_and(|lines| lines(k, l)) {
             return false;
         }
         for (near, at_rest) in [(k < rest.0, start), (k + rest.1 >= m, end)] {
@@ -401,7 +401,7 @@ mod tests {
             &ds,
             &cap,
             &|_, u| (u <= 1.0).then_some((-2.0, 2.0)),
-            &|_, _| false,
+            None,
             (2, 2),
             None,
         )
@@ -419,7 +419,7 @@ mod tests {
             &ds,
             &cap,
             &|k, _| (k != 2).then_some((-1.0, 1.0)),
-            &|_, _| false,
+            None,
             (2, 2),
             None,
         )

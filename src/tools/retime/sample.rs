@@ -3,7 +3,7 @@
 
 use super::bounds::Interval;
 use super::grid::{Grid, hermite};
-use super::lines::Lines;
+use super::lines::{Lines, PointLinesOf, SegmentLinesOf};
 use super::passes::{self, Profile};
 use crate::path::PathOptions;
 use std::ops::Range;
@@ -48,7 +48,7 @@ impl Timed {
         grid: &Grid,
         caps: &[Vec<f64>],
         interval: &dyn Fn(usize, usize, f64) -> Option<Interval>,
-        lines: &dyn Fn(usize, usize, &mut Lines) -> bool,
+        lines: Option<SegmentLinesOf<'_>>,
         previous: Option<&Timed>,
         at_poses: bool,
     ) -> std::result::Result<Timed, (usize, usize)> {
@@ -84,7 +84,10 @@ impl Timed {
                 &ds,
                 &caps[j],
                 &|k, u| interval(j, k, u),
-                &|k, l| lines(j, k, l),
+                lines
+                    .map(|lines| move |k: usize, l: &mut Lines| lines(j, k, l))
+                    .as_ref()
+                    .map(|f| f as PointLinesOf<'_>),
                 rest,
                 hint,
             )
