@@ -198,6 +198,8 @@ fn time_path(
     let check = Checker::new(robot)?;
     let mut repairs = 0;
     let mut previous: Option<Timed> = None;
+    // Per point: its limits are those of the previous solution (no repair there since).
+    let mut same: Vec<Vec<bool>> = caps.iter().map(|c| vec![true; c.len()]).collect();
     loop {
         let interval =
             |seg: usize, k: usize, u: f64| bounds.interval(terms.point(seg, k), u, tighten[seg][k]);
@@ -210,7 +212,7 @@ fn time_path(
             &caps,
             &interval,
             bounds.has_lines().then_some(&lines),
-            previous.as_ref(),
+            previous.as_ref().map(|p| (p, &same[..])),
             options.rate.is_none(),
         )
         .map_err(|(seg, k)| {
@@ -319,7 +321,13 @@ fn time_path(
                 (from, to, r)
             })
             .collect();
+        let before = tighten.clone();
         timed.tighten_at(&at, &mut tighten);
+        for ((same, now), before) in same.iter_mut().zip(&tighten).zip(&before) {
+            for ((s, t), b) in same.iter_mut().zip(now).zip(before) {
+                *s = t.to_bits() == b.to_bits();
+            }
+        }
         previous = Some(timed);
     }
 }

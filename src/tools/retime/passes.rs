@@ -43,9 +43,11 @@ pub struct Profile {
 /// gives the feasible accelerations at point k for speed² u (ends crossed when there are none:
 /// see [`super::bounds::Bounds::interval`]), and `cap[k]` bounds u there. `rest` (≥ 2) is the
 /// number of intervals next to each end that keep the limits of the robot at rest there too.
-/// Fails with the index of a point that no speed can pass. `previous`, the c of a solution
-/// under looser limits, is an upper bound that is tried first: where it still holds, it is the
-/// answer, so a round of local repair costs one test per unaffected point.
+/// Fails with the index of a point that no speed can pass. `previous`, a solution under looser
+/// limits, gives upper bounds that are tried first: where one still holds, it is the answer,
+/// and where the limits and the bound after a point are still the same, the point's bound and
+/// step are the same without a test, so a round of local repair costs little outside what it
+/// changed.
 ///
 /// `lines(k, l)`, where it fills `l` and says so, gives point k's interval as lines in u
 /// ([`Lines`]): the bound
@@ -57,7 +59,7 @@ pub fn profile(
     interval: &dyn Fn(usize, f64) -> Option<Interval>,
     lines: Option<PointLinesOf<'_>>,
     rest: (usize, usize),
-    previous: Option<&[f64]>,
+    previous: Option<Previous<'_>>,
 ) -> Result<Profile, usize> {
     let m = ds.len();
     // At a rest point `check` reads the acceleration off the intervals next to it (its
@@ -131,7 +133,16 @@ pub fn profile(
         };
         let ok = |g: Option<f64>| g.is_some_and(|g| g >= 0.0);
         let top = cap[k].min(U_MAX);
-        let hint = previous.map_or(f64::INFINITY, |p| p[k]);
+        // Where the last solution met the same limits and the same bound after it, its bound
+        // is this one: the search is a function of those alone.
+        if let Some(p) = previous
+            && p.same[k]
+            && next.to_bits() == p.profile.c[k + 1].to_bits()
+        {
+            c[k] = p.profile.c[k];
+            continue;
+        }
+        let hint = previous.map_or(f64::INFINITY, |p| p.profile.c[k]);
         if hint <= top && ok(slack(hint)) {
             c[k] = hint;
             continue;
@@ -224,13 +235,22 @@ pub fn profile(
         c[k] = largest_root(&slack, from, bad, step).ok_or(k)?;
     }
     // Forward: from rest, as fast as the limits and the controllable set allow.
-    let mut u = vec![0.0; m + 1];
+    let mut u = vec![0.0f64; m + 1];
     let mut a = vec![0.0; m];
     if m > 1 {
         let (at, u, r) = last.get();
         at_c[0] = (at == 0 && u == c[0]).then_some(r);
     }
     for k in 0..m {
+        // Likewise a step from the same speed under the same limits towards the same bound.
+        if let Some(p) = previous
+            && p.same[k]
+            && u[k].to_bits() == p.profile.u[k].to_bits()
+            && c[k + 1].to_bits() == p.profile.c[k + 1].to_bits()
+        {
+            (u[k + 1], a[k]) = (p.profile.u[k + 1], p.profile.a[k]);
+            continue;
+        }
         let here = match at_c[k] {
             Some(r) if u[k] == c[k] && u[k] > 0.0 => r,
             // Within the lines' range, below the cap, the lines; the interval where they cross.
@@ -366,6 +386,15 @@ fn largest_root(
         }
     }
     Some(good.0)
+}
+
+/// A solution under looser limits, and where the limits are still the same as then.
+#[derive(Clone, Copy)]
+pub struct Previous<'a> {
+    /// Its profile.
+    pub profile: &'a Profile,
+    /// Per point: the limits there are those it was solved under.
+    pub same: &'a [bool],
 }
 
 /// The times of the points of a profile over spacings `ds`, from 0.

@@ -4,7 +4,7 @@
 use super::bounds::Interval;
 use super::grid::{Grid, hermite};
 use super::lines::{Lines, PointLinesOf, SegmentLinesOf};
-use super::passes::{self, Profile};
+use super::passes::{self, Previous, Profile};
 use crate::path::PathOptions;
 use std::ops::Range;
 
@@ -42,14 +42,15 @@ impl Timed {
     /// Solves every segment under `interval(segment, point, u)` (as lines where
     /// `lines(segment, point)` gives them) and the speed² caps `caps`;
     /// fails with (segment, point) where no speed passes.
-    /// `previous`, a solution under looser limits, speeds the passes up; `at_poses`: the rows
+    /// `previous`, a solution under looser limits and per point whether the limits there are
+    /// still the same, speeds the passes up; `at_poses`: the rows
     /// are the path's poses (no `--rate`).
     pub fn solve(
         grid: &Grid,
         caps: &[Vec<f64>],
         interval: &dyn Fn(usize, usize, f64) -> Option<Interval>,
         lines: Option<SegmentLinesOf<'_>>,
-        previous: Option<&Timed>,
+        previous: Option<(&Timed, &[Vec<bool>])>,
         at_poses: bool,
     ) -> std::result::Result<Timed, (usize, usize)> {
         let mut profiles = Vec::with_capacity(grid.segments.len());
@@ -58,7 +59,10 @@ impl Timed {
         let last = grid.segments.len() - 1;
         for (j, seg) in grid.segments.iter().enumerate() {
             let ds = seg.ds();
-            let hint = previous.map(|t| &t.profiles[j].c[..]);
+            let hint = previous.map(|(t, same)| Previous {
+                profile: &t.profiles[j],
+                same: &same[j],
+            });
             // `check` reads the path's first and last samples at rest, with the acceleration of
             // the two written intervals next to them; at a reversal its stencil straddles the
             // stop (the wheels roll on either side), so only the path's ends keep the limits
