@@ -74,9 +74,16 @@ impl PointLines {
         }
         let segments = (0..terms.segments())
             .map(|seg| {
-                let (mut from, mut to, mut ends, mut all) =
-                    (Vec::new(), Vec::new(), vec![0u32], Vec::new());
+                let n = terms.points(seg).len();
+                let (mut from, mut to) = (Vec::with_capacity(n), Vec::with_capacity(n));
+                let mut ends = Vec::with_capacity(2 * n + 1);
+                ends.push(0u32);
+                // Every point has as many lines as the first, mostly.
+                let mut all = Vec::new();
                 for point in terms.points(seg) {
+                    if all.capacity() == 0 && bounds.lines(point, 1.0, &mut l) {
+                        all.reserve_exact(n * (l.lower.len() + l.upper.len()));
+                    }
                     let ok = bounds.lines(point, 1.0, &mut l);
                     from.push(if ok { l.from } else { f64::NAN });
                     to.push(l.to);
