@@ -4,7 +4,7 @@
 //!   cargo run --release --example retime_solver -- ROBOT.yaml PATH.csv [RUNS] [MARGIN]
 //!
 //! Prints the grid points, the best-of-RUNS (default 20) time of the set-up (the grid, every
-//! point's wheel terms and speed caps) and of the passes (backward and forward, the first
+//! point's wheel terms, speed caps and, without motors, its limits as lines) and of the passes (backward and forward, the first
 //! solution before `check` and its repair), in seconds, and the first solution's duration.
 
 use omnidrive::Robot;

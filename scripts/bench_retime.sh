@@ -49,8 +49,10 @@ done
 # both) gets the same poses and N grid points. Product: the whole process (read, solve,
 # verify, uniform slowdown, write), median of RUNS; toppra: compute_parameterization alone,
 # best of 3. Solver to solver: the product's passes alone (examples/retime_solver.rs: the
-# backward and forward passes of the first solution, best of 20; its set-up, the grid and the
-# wheel terms, apart) against toppra's compute_parameterization (its constraint set-up apart).
+# backward and forward passes of the first solution, best of 20; its set-up, the grid, the
+# wheel terms and, without motors, every point's limits as lines, apart, as toppra's constructor
+# takes its constraint coefficients) against toppra's compute_parameterization (its constraint
+# set-up apart).
 ref=${REF:-/work/ref/retime}
 if python3 -c "import toppra, numpy" 2>/dev/null && [ -f "$ref/toppra_ref.py" ]; then
   printf '\n%-10s %10s %10s %10s %14s %14s %8s %8s\n' gridpoints "retime s" "passes s" "set-up s" "toppra solve s" "toppra dur s" "process" "solver"

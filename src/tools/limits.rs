@@ -3,7 +3,8 @@
 //! and the least uniform slowdown that makes them all hold.
 //!
 //! The physics of one wheel at one state is [`crate::drive::limits`]; this module walks the
-//! path through [`Converter::visit`] and keeps the peaks.
+//! path through [`Converter::visit`] (or [`Converter::visit_states`], on states already read)
+//! and keeps the peaks.
 
 use std::io::Read;
 

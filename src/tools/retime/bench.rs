@@ -17,7 +17,7 @@ use crate::model::Robot;
 pub struct SolverTiming {
     /// Grid points (every segment's, the shared cusps counted once per segment).
     pub points: usize,
-    /// The grid and every point's wheel terms and speed caps.
+    /// The grid and every point's wheel terms, speed caps and (without motors) lines.
     pub setup: f64,
     /// The backward and forward passes of every segment (the first solution, before any
     /// repair).

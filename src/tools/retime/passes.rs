@@ -10,7 +10,10 @@
 //! linear in (s̈, ṡ²) the slack is piecewise linear and concave in u, so a chord lands on the
 //! feasible side and the line through two feasible points beyond the root, and a point costs a
 //! handful of evaluations; bisection takes over where the voltage's √u term or the standstill
-//! rule bends it the other way.
+//! rule bends it the other way. Where the limits are lines in u (no motor, every wheel rolling:
+//! [`super::lines`]) the bound is the top of a small linear programme instead, found in closed
+//! form, and the forward pass reads the interval off the same lines. A round of repair re-uses
+//! the previous solution wherever a point's limits and the bound after it are unchanged.
 
 use super::bounds::Interval;
 use super::lines::{Lines, PointLinesOf, ends, highest};
