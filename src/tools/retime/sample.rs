@@ -13,8 +13,6 @@ pub struct Timed {
     profiles: Vec<Profile>,
     /// Times of each segment's points, on one clock.
     times: Vec<Vec<f64>>,
-    /// Each segment's arc lengths.
-    s: Vec<Vec<f64>>,
 }
 
 /// The grid intervals from a segment's end (`points` from there) to the second written pose
@@ -101,11 +99,7 @@ impl Timed {
             profiles.push(p);
             times.push(t);
         }
-        Ok(Timed {
-            profiles,
-            times,
-            s: grid.segments.iter().map(|s| s.s.clone()).collect(),
-        })
+        Ok(Timed { profiles, times })
     }
 
     /// A point whose speed only the solver's own ceiling bounds (no limit binds there).
@@ -180,7 +174,7 @@ impl Timed {
         let (seg, k) = self.locate(t);
         let segment = &grid.segments[seg];
         let p = &self.profiles[seg];
-        let s = &self.s[seg];
+        let s = &segment.s;
         let h = s[k + 1] - s[k];
         let tau = (t - self.times[seg][k]).max(0.0);
         let along = (p.u[k].sqrt() * tau + 0.5 * p.a[k] * tau * tau).clamp(0.0, h);
