@@ -5,6 +5,7 @@
 use std::time::Instant;
 
 use super::bounds::Bounds;
+use super::lines::{Lines, PointLines};
 use super::problem::{self, Problem};
 use super::sample::Timed;
 use crate::drive::limits::WheelLimits;
@@ -16,7 +17,7 @@ use crate::model::Robot;
 pub struct SolverTiming {
     /// Grid points (every segment's, the shared cusps counted once per segment).
     pub points: usize,
-    /// The grid and every point's wheel terms and speed caps.
+    /// The grid and every point's wheel terms, speed caps and (without motors) lines.
     pub setup: f64,
     /// The backward and forward passes of every segment (the first solution, before any
     /// repair).
@@ -41,13 +42,22 @@ pub fn solver_timing(
         let p = Problem::new(robot, poses)?;
         let bounds = Bounds::new(limits.clone(), p.dynamics.as_ref(), margin);
         let caps = problem::caps(&p.terms, &bounds);
+        let at_aim = PointLines::new(&p.terms, &bounds);
         let solve = Instant::now();
         let interval =
             |seg: usize, k: usize, u: f64| bounds.interval(p.terms.point(seg, k), u, 1.0);
-        let timed =
-            Timed::solve(&p.grid, &caps, &interval, None, true).map_err(|_| Error::Retime {
-                problem: "no timing keeps the limits".into(),
-            })?;
+        let lines = |seg: usize, k: usize, l: &mut Lines| at_aim.get(seg, k, l);
+        let timed = Timed::solve(
+            &p.grid,
+            &caps,
+            &interval,
+            bounds.has_lines().then_some(&lines),
+            None,
+            true,
+        )
+        .map_err(|_| Error::Retime {
+            problem: "no timing keeps the limits".into(),
+        })?;
         let end = Instant::now();
         setup = setup.min((solve - start).as_secs_f64());
         passes = passes.min((end - solve).as_secs_f64());

@@ -10,6 +10,7 @@
 mod bench;
 mod bounds;
 mod grid;
+mod lines;
 mod passes;
 mod problem;
 mod sample;
@@ -25,11 +26,12 @@ use crate::error::{Error, Result};
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
 use crate::path::PathOptions;
-use crate::path::read::poses;
-use crate::tools::limits::check_limits;
+use crate::path::read::states;
+use crate::tools::limits::check_states;
 
 use bounds::Bounds;
 use grid::Grid;
+use lines::{Lines, PointLines};
 use problem::{Problem, Terms};
 use sample::Timed;
 use verify::Checker;
@@ -111,14 +113,16 @@ pub fn retime<R: Read, W: Write>(
                 .into(),
         });
     }
-    // Read once through the one CSV reader (its line-length guard included), keeping the
-    // bytes for the uniform slowdown of the summary.
-    let mut tee = Tee {
-        inner: &mut input,
-        copy: Vec::new(),
-    };
-    let samples = poses(&mut tee, options.delimiter, &options.columns, options.path)?;
-    let bytes = tee.copy;
+    // Read once through the one CSV reader (its line-length guard included); the states are
+    // those `check` computes from the same input, so the summary's uniform slowdown is
+    // check's own without reading the input again.
+    let states = states(
+        &mut input,
+        options.delimiter,
+        &options.columns,
+        options.path,
+    )?;
+    let samples: Vec<(f64, [f64; 3])> = states.iter().map(|(s, _)| (s.t, s.pose)).collect();
     let input_duration = samples[samples.len() - 1].0 - samples[0].0;
     let check_options = Options {
         path: options.path,
@@ -128,11 +132,11 @@ pub fn retime<R: Read, W: Write>(
     };
     let uniform = &|| -> Result<Option<f64>> {
         let converter = Converter::new(robot, check_options.clone())?;
-        let report = check_limits(robot, &converter, &bytes[..])?;
+        let report = check_states(robot, &converter, &states)?;
         Ok(report.slowdown.map(|k| k * input_duration))
     };
-    // The summary's uniform slowdown (check's own, on the input as read) on a second thread
-    // while the timing is solved; on this one when no thread is to be had.
+    // The summary's uniform slowdown on a second thread while the timing is solved; on this
+    // one when no thread is to be had.
     let (uniform, timing) = std::thread::scope(|scope| {
         match std::thread::Builder::new().spawn_scoped(scope, uniform) {
             Ok(handle) => {
@@ -189,18 +193,26 @@ fn time_path(
     } = Problem::new(robot, &pose_list)?;
     let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin);
     let caps = problem::caps(&terms, &bounds);
+    let at_aim = PointLines::new(&terms, &bounds);
     let mut tighten: Vec<Vec<f64>> = caps.iter().map(|c| vec![1.0; c.len()]).collect();
     let check = Checker::new(robot)?;
     let mut repairs = 0;
     let mut previous: Option<Timed> = None;
+    // Per point: its limits are those of the previous solution (no repair there since).
+    let mut same: Vec<Vec<bool>> = caps.iter().map(|c| vec![true; c.len()]).collect();
     loop {
         let interval =
             |seg: usize, k: usize, u: f64| bounds.interval(terms.point(seg, k), u, tighten[seg][k]);
+        let lines = |seg: usize, k: usize, l: &mut Lines| match tighten[seg][k] {
+            1.0 => at_aim.get(seg, k, l),
+            t => bounds.lines(terms.point(seg, k), t, l),
+        };
         let timed = Timed::solve(
             &grid,
             &caps,
             &interval,
-            previous.as_ref(),
+            bounds.has_lines().then_some(&lines),
+            previous.as_ref().map(|p| (p, &same[..])),
             options.rate.is_none(),
         )
         .map_err(|(seg, k)| {
@@ -269,7 +281,21 @@ fn time_path(
                 ),
             ));
         }
-        let broken = check.broken(&rows)?;
+        // A round of repair changes the profile only near what it repaired: the rows around
+        // the changes are checked first, the rest once they pass (the rest keep their states
+        // but for the rounding of their shifted times, and a timing is only taken whole).
+        let broken = match &previous {
+            Some(before) if options.rate.is_none() => {
+                let near = timed.changed_rows(before, &rows);
+                let broken = check.broken_at(&rows, &near)?;
+                if broken.is_empty() {
+                    check.broken_at(&rows, &complement(&near, rows.len()))?
+                } else {
+                    broken
+                }
+            }
+            _ => check.broken(&rows)?,
+        };
         if broken.is_empty() {
             return Ok(Timing {
                 duration: timed.duration(),
@@ -295,23 +321,31 @@ fn time_path(
                 (from, to, r)
             })
             .collect();
+        let before = tighten.clone();
         timed.tighten_at(&at, &mut tighten);
+        for ((same, now), before) in same.iter_mut().zip(&tighten).zip(&before) {
+            for ((s, t), b) in same.iter_mut().zip(now).zip(before) {
+                *s = t.to_bits() == b.to_bits();
+            }
+        }
         previous = Some(timed);
     }
 }
 
-/// A reader that keeps a copy of what it hands out.
-struct Tee<'a, R> {
-    inner: &'a mut R,
-    copy: Vec<u8>,
-}
-
-impl<R: Read> Read for Tee<'_, R> {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let n = self.inner.read(buf)?;
-        self.copy.extend_from_slice(&buf[..n]);
-        Ok(n)
+/// The rows of `0..len` outside the sorted, disjoint `ranges`.
+fn complement(ranges: &[std::ops::Range<usize>], len: usize) -> Vec<std::ops::Range<usize>> {
+    let mut rest = Vec::with_capacity(ranges.len() + 1);
+    let mut from = 0;
+    for r in ranges {
+        if r.start > from {
+            rest.push(from..r.start);
+        }
+        from = r.end;
     }
+    if from < len {
+        rest.push(from..len);
+    }
+    rest
 }
 
 /// Rows a `--rate` may ask for at most.

@@ -10,9 +10,13 @@
 //! linear in (s̈, ṡ²) the slack is piecewise linear and concave in u, so a chord lands on the
 //! feasible side and the line through two feasible points beyond the root, and a point costs a
 //! handful of evaluations; bisection takes over where the voltage's √u term or the standstill
-//! rule bends it the other way.
+//! rule bends it the other way. Where the limits are lines in u (no motor, every wheel rolling:
+//! [`super::lines`]) the bound is the top of a small linear programme instead, found in closed
+//! form, and the forward pass reads the interval off the same lines. A round of repair re-uses
+//! the previous solution wherever a point's limits and the bound after it are unchanged.
 
 use super::bounds::Interval;
+use super::lines::{Lines, PointLinesOf, ends, highest};
 use crate::error::{Error, Result};
 
 /// Root-finding steps for a point's largest u at most (bisection every third step).
@@ -42,15 +46,23 @@ pub struct Profile {
 /// gives the feasible accelerations at point k for speed² u (ends crossed when there are none:
 /// see [`super::bounds::Bounds::interval`]), and `cap[k]` bounds u there. `rest` (≥ 2) is the
 /// number of intervals next to each end that keep the limits of the robot at rest there too.
-/// Fails with the index of a point that no speed can pass. `previous`, the c of a solution
-/// under looser limits, is an upper bound that is tried first: where it still holds, it is the
-/// answer, so a round of local repair costs one test per unaffected point.
+/// Fails with the index of a point that no speed can pass. `previous`, a solution under looser
+/// limits, gives upper bounds that are tried first: where one still holds, it is the answer,
+/// and where the limits and the bound after a point are still the same, the point's bound and
+/// step are the same without a test, so a round of local repair costs little outside what it
+/// changed.
+///
+/// `lines(k, l)`, where it fills `l` and says so, gives point k's interval as lines in u
+/// ([`Lines`]): the bound
+/// there is then the solution of a small linear programme in closed form, which one
+/// evaluation of the interval confirms.
 pub fn profile(
     ds: &[f64],
     cap: &[f64],
     interval: &dyn Fn(usize, f64) -> Option<Interval>,
+    lines: Option<PointLinesOf<'_>>,
     rest: (usize, usize),
-    previous: Option<&[f64]>,
+    previous: Option<Previous<'_>>,
 ) -> Result<Profile, usize> {
     let m = ds.len();
     // At a rest point `check` reads the acceleration off the intervals next to it (its
@@ -68,6 +80,19 @@ pub fn profile(
         }
         Some(r)
     };
+    // The lines likewise.
+    let lines = |k: usize, l: &mut Lines| -> bool {
+        if !lines.is_some_and(|lines| lines(k, l)) {
+            return false;
+        }
+        for (near, at_rest) in [(k < rest.0, start), (k + rest.1 >= m, end)] {
+            if near {
+                l.lower.push((at_rest.0, 0.0));
+                l.upper.push((at_rest.1, 0.0));
+            }
+        }
+        true
+    };
     // The last interval evaluated (u and the interval), and each point's interval at c_k when
     // it was the last evaluated there: the forward pass, where it runs along c, reuses it.
     // (Asked twice in a row for the same point and u, it answers from memory.)
@@ -84,13 +109,17 @@ pub fn profile(
     // The slope of the braking condition where the last point's secant settled: the next
     // point's first step, which then mostly lands within the tolerance at once.
     let mut slope = 1.0;
+    // The slope of the interval's width where the last point's bound was on the maximum
+    // velocity curve (`None` when it was not).
+    let mut mvc: Option<f64> = None;
     let mut at_c: Vec<Option<Option<Interval>>> = vec![None; m + 1];
     // Backward: c_k, the largest u at k that can still reach [0, c_{k+1}].
     let mut c = vec![0.0; m + 1];
+    let mut l = Lines::default();
     for k in (0..m).rev() {
         if k + 1 < m {
-            let (_, u, r) = last.get();
-            at_c[k + 1] = (u == c[k + 1]).then_some(r);
+            let (at, u, r) = last.get();
+            at_c[k + 1] = (at == k + 1 && u == c[k + 1]).then_some(r);
         }
         let (d, next) = (ds[k], c[k + 1]);
         // The room left for an acceleration at (k, u) that reaches [0, c_{k+1}]: ≥ 0 when
@@ -107,10 +136,40 @@ pub fn profile(
         };
         let ok = |g: Option<f64>| g.is_some_and(|g| g >= 0.0);
         let top = cap[k].min(U_MAX);
-        let hint = previous.map_or(f64::INFINITY, |p| p[k]);
+        // Where the last solution met the same limits and the same bound after it, its bound
+        // is this one: the search is a function of those alone.
+        if let Some(p) = previous
+            && p.same[k]
+            && next.to_bits() == p.profile.c[k + 1].to_bits()
+        {
+            c[k] = p.profile.c[k];
+            continue;
+        }
+        let hint = previous.map_or(f64::INFINITY, |p| p.profile.c[k]);
         if hint <= top && ok(slack(hint)) {
             c[k] = hint;
             continue;
+        }
+        // Where the limits are lines in u the feasible speeds are one interval, and its top
+        // is where the first pair of a lower and an upper end meet.
+        if lines(k, &mut l) {
+            // Braking to rest at most, and reaching c_{k+1} at least.
+            l.lower.push((0.0, -1.0 / (2.0 * d)));
+            l.upper.push((next / (2.0 * d), -1.0 / (2.0 * d)));
+            // Below the speed cap the lines are the limits, and the guard keeps their rounding
+            // on the feasible side; at the cap the interval itself decides.
+            let top = top.min(l.to);
+            match highest(&l, top) {
+                Some(u) if u < top => {
+                    c[k] = u * (1.0 - GUARD);
+                    continue;
+                }
+                Some(_) if ok(slack(top)) => {
+                    c[k] = top;
+                    continue;
+                }
+                _ => {}
+            }
         }
         // The speed cap first: the feasible speeds need not be one interval (a motor brakes
         // harder the faster it turns), and the cap is the answer wherever it holds.
@@ -127,6 +186,17 @@ pub fn profile(
         let braking = |u: f64| interval(k, u).map(|(lo, _)| u + 2.0 * d * lo - next);
         let width = |u: f64| interval(k, u).map(|(lo, hi)| hi - lo);
         let start = next.min(top);
+        // Where the point before was bound by the maximum velocity curve, this one mostly is
+        // too: its root first, by secant steps with the slope found there.
+        if let Some(w_slope) = mvc.take()
+            && let Some(w) = width(start).filter(|&w| w < 0.0)
+            && let Some((root, s)) = secant_root(&width, (start, w), start - w / w_slope, false)
+            && ok(slack(root * (1.0 - GUARD)))
+        {
+            c[k] = root * (1.0 - GUARD);
+            mvc = Some(s);
+            continue;
+        }
         let mut guess = braking(start).and_then(|f| {
             let (root, s) = secant_root(&braking, (start, f), start - f / slope, true)?;
             slope = s;
@@ -144,7 +214,10 @@ pub fn profile(
             && u < top
             && let Some(w) = width(u).filter(|&w| w < 0.0)
         {
-            guess = secant_root(&width, (u, w), u * (1.0 - 1e-6), false).map(|r| r.0);
+            guess = secant_root(&width, (u, w), u * (1.0 - 1e-6), false).map(|(root, s)| {
+                mvc = Some(s);
+                root
+            });
         }
         let guess = guess.map(|u| u * (1.0 - GUARD));
         let (from, bad) = match guess.map(|u| (u, slack(u))) {
@@ -165,15 +238,30 @@ pub fn profile(
         c[k] = largest_root(&slack, from, bad, step).ok_or(k)?;
     }
     // Forward: from rest, as fast as the limits and the controllable set allow.
-    let mut u = vec![0.0; m + 1];
+    let mut u = vec![0.0f64; m + 1];
     let mut a = vec![0.0; m];
     if m > 1 {
-        let (_, u, r) = last.get();
-        at_c[0] = (u == c[0]).then_some(r);
+        let (at, u, r) = last.get();
+        at_c[0] = (at == 0 && u == c[0]).then_some(r);
     }
     for k in 0..m {
+        // Likewise a step from the same speed under the same limits towards the same bound.
+        if let Some(p) = previous
+            && p.same[k]
+            && u[k].to_bits() == p.profile.u[k].to_bits()
+            && c[k + 1].to_bits() == p.profile.c[k + 1].to_bits()
+        {
+            (u[k + 1], a[k]) = (p.profile.u[k + 1], p.profile.a[k]);
+            continue;
+        }
         let here = match at_c[k] {
             Some(r) if u[k] == c[k] && u[k] > 0.0 => r,
+            // Within the lines' range, below the cap, the lines; the interval where they cross.
+            _ if lines(k, &mut l) && u[k] >= l.from && u[k] < l.to.min(cap[k]) => {
+                Some(ends(&l, u[k]))
+                    .filter(|r| r.0 <= r.1)
+                    .or_else(|| interval(k, u[k]))
+            }
             _ => interval(k, u[k]),
         };
         let (lo, hi) = nonempty(here).ok_or(k)?;
@@ -303,6 +391,15 @@ fn largest_root(
     Some(good.0)
 }
 
+/// A solution under looser limits, and where the limits are still the same as then.
+#[derive(Clone, Copy)]
+pub struct Previous<'a> {
+    /// Its profile.
+    pub profile: &'a Profile,
+    /// Per point: the limits there are those it was solved under.
+    pub same: &'a [bool],
+}
+
 /// The times of the points of a profile over spacings `ds`, from 0.
 pub fn times(ds: &[f64], profile: &Profile, start: f64) -> Result<Vec<f64>> {
     let mut t = Vec::with_capacity(ds.len() + 1);
@@ -336,6 +433,7 @@ mod tests {
             &ds,
             &cap,
             &|_, u| (u <= 1.0).then_some((-2.0, 2.0)),
+            None,
             (2, 2),
             None,
         )
@@ -353,6 +451,7 @@ mod tests {
             &ds,
             &cap,
             &|k, _| (k != 2).then_some((-1.0, 1.0)),
+            None,
             (2, 2),
             None,
         )

@@ -3,15 +3,16 @@
 
 use super::bounds::Interval;
 use super::grid::{Grid, hermite};
-use super::passes::{self, Profile};
+use super::lines::{Lines, PointLinesOf, SegmentLinesOf};
+use super::passes::{self, Previous, Profile};
+use crate::path::PathOptions;
+use std::ops::Range;
 
 /// Every segment's profile and point times.
 pub struct Timed {
     profiles: Vec<Profile>,
     /// Times of each segment's points, on one clock.
     times: Vec<Vec<f64>>,
-    /// Each segment's arc lengths.
-    s: Vec<Vec<f64>>,
 }
 
 /// The grid intervals from a segment's end (`points` from there) to the second written pose
@@ -27,19 +28,27 @@ fn stencil(grid: &Grid, points: &mut dyn Iterator<Item = &usize>) -> usize {
     2
 }
 
+/// Speeds² and accelerations closer than this (relative) to a previous round's are unchanged
+/// for [`Timed::changed_rows`]: a round re-solves the whole profile, and its rounding moves
+/// every point a little.
+const CHANGED: f64 = 1e-9;
+
 /// A repair aims this much below the ratio it found, so one round usually suffices.
 const REPAIR: f64 = 0.999;
 
 impl Timed {
-    /// Solves every segment under `interval(segment, point, u)` and the speed² caps `caps`;
+    /// Solves every segment under `interval(segment, point, u)` (as lines where
+    /// `lines(segment, point)` gives them) and the speed² caps `caps`;
     /// fails with (segment, point) where no speed passes.
-    /// `previous`, a solution under looser limits, speeds the passes up; `at_poses`: the rows
+    /// `previous`, a solution under looser limits and per point whether the limits there are
+    /// still the same, speeds the passes up; `at_poses`: the rows
     /// are the path's poses (no `--rate`).
     pub fn solve(
         grid: &Grid,
         caps: &[Vec<f64>],
         interval: &dyn Fn(usize, usize, f64) -> Option<Interval>,
-        previous: Option<&Timed>,
+        lines: Option<SegmentLinesOf<'_>>,
+        previous: Option<(&Timed, &[Vec<bool>])>,
         at_poses: bool,
     ) -> std::result::Result<Timed, (usize, usize)> {
         let mut profiles = Vec::with_capacity(grid.segments.len());
@@ -48,7 +57,10 @@ impl Timed {
         let last = grid.segments.len() - 1;
         for (j, seg) in grid.segments.iter().enumerate() {
             let ds = seg.ds();
-            let hint = previous.map(|t| &t.profiles[j].c[..]);
+            let hint = previous.map(|(t, same)| Previous {
+                profile: &t.profiles[j],
+                same: &same[j],
+            });
             // `check` reads the path's first and last samples at rest, with the acceleration of
             // the two written intervals next to them; at a reversal its stencil straddles the
             // stop (the wheels roll on either side), so only the path's ends keep the limits
@@ -70,18 +82,24 @@ impl Timed {
                     0
                 },
             );
-            let p = passes::profile(&ds, &caps[j], &|k, u| interval(j, k, u), rest, hint)
-                .map_err(|k| (j, k))?;
+            let p = passes::profile(
+                &ds,
+                &caps[j],
+                &|k, u| interval(j, k, u),
+                lines
+                    .map(|lines| move |k: usize, l: &mut Lines| lines(j, k, l))
+                    .as_ref()
+                    .map(|f| f as PointLinesOf<'_>),
+                rest,
+                hint,
+            )
+            .map_err(|k| (j, k))?;
             let t = passes::times(&ds, &p, clock).map_err(|_| (j, 0))?;
             clock = t[t.len() - 1];
             profiles.push(p);
             times.push(t);
         }
-        Ok(Timed {
-            profiles,
-            times,
-            s: grid.segments.iter().map(|s| s.s.clone()).collect(),
-        })
+        Ok(Timed { profiles, times })
     }
 
     /// A point whose speed only the solver's own ceiling bounds (no limit binds there).
@@ -156,7 +174,7 @@ impl Timed {
         let (seg, k) = self.locate(t);
         let segment = &grid.segments[seg];
         let p = &self.profiles[seg];
-        let s = &self.s[seg];
+        let s = &segment.s;
         let h = s[k + 1] - s[k];
         let tau = (t - self.times[seg][k]).max(0.0);
         let along = (p.u[k].sqrt() * tau + 0.5 * p.a[k] * tau * tau).clamp(0.0, h);
@@ -167,6 +185,41 @@ impl Timed {
             along / h,
         );
         [t, q[0], q[1], q[2]]
+    }
+
+    /// The rows (written at the path's poses, sorted by time) whose state `check` computes
+    /// differently from `before`'s: those within a derivative window of a grid interval whose
+    /// speeds or acceleration changed, as sorted, disjoint ranges of row indices.
+    pub fn changed_rows(&self, before: &Timed, rows: &[[f64; 4]]) -> Vec<Range<usize>> {
+        let w = PathOptions::default().stencil.window() + 1;
+        let mut ranges: Vec<Range<usize>> = Vec::new();
+        for (j, (p, q)) in self.profiles.iter().zip(&before.profiles).enumerate() {
+            let close = |x: f64, y: f64| (x - y).abs() <= CHANGED * x.abs().max(y.abs());
+            let same = |k: usize| {
+                close(p.u[k], q.u[k]) && close(p.u[k + 1], q.u[k + 1]) && close(p.a[k], q.a[k])
+            };
+            let mut k = 0;
+            while k < p.a.len() {
+                if same(k) {
+                    k += 1;
+                    continue;
+                }
+                let from = k;
+                while k < p.a.len() && !same(k) {
+                    k += 1;
+                }
+                // Grid intervals from..k changed: the rows in their time span, and a window
+                // of rows either side.
+                let (t0, t1) = (self.times[j][from], self.times[j][k]);
+                let first = rows.partition_point(|r| r[0] < t0).saturating_sub(w);
+                let last = (rows.partition_point(|r| r[0] <= t1) + w).min(rows.len());
+                match ranges.last_mut() {
+                    Some(r) if r.end >= first => r.end = r.end.max(last),
+                    _ => ranges.push(first..last),
+                }
+            }
+        }
+        ranges
     }
 
     /// Aims lower around the samples `broken` (from, to, ratio > 1): every point whose time
