@@ -484,7 +484,11 @@ proptest! {
         let plain = Robot::from_yaml(&general_yaml(&wheels, Some((mass, 0.4, 0.0))));
         prop_assume!(plain.is_ok(), "unusable robot");
         let plain = plain.unwrap();
-        let offset = robot_with_com(&wheels, mass, [0.0, 0.0], 0.0).unwrap();
+        // robot_with_com also leaves out badly conditioned robots (condition number ≥ 1e5),
+        // which `plain` accepts: those say nothing here.
+        let offset = robot_with_com(&wheels, mass, [0.0, 0.0], 0.0);
+        prop_assume!(offset.is_some(), "badly conditioned robot");
+        let offset = offset.unwrap();
         let n = wheels.len();
         let state = State { t: 0.0, pose: [0.0, 0.0, phi], vel, acc };
         let torques = |robot: &Robot| {
