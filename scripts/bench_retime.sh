@@ -19,7 +19,15 @@ bin=target/release/omnidrive
 solver=target/release/examples/retime_solver
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
-measure() { /usr/bin/time -f "%e %M %U %S" -o "$dir/time" "$@" >/dev/null 2>&1; awk '{print $1, $2, $3 + $4}' "$dir/time"; }
+# run CMD…: prints "wall_seconds peak_kib cpu_seconds"; the wall time from a nanosecond clock
+# (GNU time's own has 10 ms steps, too coarse for the small paths), memory and CPU from GNU time.
+measure() {
+  local t0 t1
+  t0=$(date +%s%N)
+  /usr/bin/time -f "%M %U %S" -o "$dir/time" "$@" >/dev/null 2>&1
+  t1=$(date +%s%N)
+  awk -v w="$(( t1 - t0 ))" '{printf "%.4f %s %s\n", w / 1e9, $1, $2 + $3}' "$dir/time"
+}
 
 echo "machine: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 printf '\n%-16s %8s %-8s %10s %9s %9s %8s\n' robot samples program "median s" "CPU s" "peak MiB" "ratio"
@@ -35,7 +43,7 @@ for robot in robots/omni4.yaml robots/omni4_dc.yaml; do
     for p in retime convert; do
       w=$(awk '{print $1}' "$dir/$p" | median); c=$(awk '{print $3}' "$dir/$p" | median)
       m=$(awk '{print $2}' "$dir/$p" | median | awk '{printf "%.1f", $1/1024}')
-      ratio=$([ "$p" = retime ] && awk -v a="$rt" -v b="$cv" 'BEGIN {printf "%.1f", a / (b > 0 ? b : 0.001)}' || echo "")
+      ratio=$([ "$p" = retime ] && awk -v a="$rt" -v b="$cv" 'BEGIN {printf "%.2f", a / (b > 0 ? b : 0.001)}' || echo "")
       printf '%-16s %8d %-8s %10s %9s %9s %8s\n' "$(basename "$robot")" "$n" "$p" "$w" "$c" "$m" "$ratio"
     done
   done
