@@ -269,4 +269,47 @@ angle_unit: deg
         }
         assert!(checked > 300 && below_cap > 20, "{checked} {below_cap}");
     }
+
+    /// The lines taken once for every point are each point's own (`Bounds::lines` at the
+    /// aim); a robot with a motor has none.
+    #[test]
+    fn every_point_keeps_its_own_lines_and_a_motor_has_none() {
+        use super::super::problem::Problem;
+        let poses: Vec<[f64; 3]> = (0..=60)
+            .map(|k| {
+                let s = f64::from(k) / 60.0 * std::f64::consts::TAU;
+                [1.5 * s.sin(), 0.75 * (2.0 * s).sin(), 0.3 * s]
+            })
+            .collect();
+        let box_limits = "model: general\nmass: 10\ninertia: 0.2\nwheel_friction: 0.7
+wheels:
+  - {radius: 0.05, position: [0, 0.2], direction: 180, max_torque: 2, max_speed: 40}
+  - {radius: 0.05, position: [-0.173205, -0.1], direction: 300, max_torque: 2, max_speed: 40}
+  - {radius: 0.05, position: [0.173205, -0.1], direction: 60, max_torque: 2, max_speed: 40}
+angle_unit: deg
+";
+        let robot = Robot::from_yaml(box_limits).unwrap();
+        let p = Problem::new(&robot, &poses).unwrap();
+        let bounds = Bounds::new(WheelLimits::of(&robot), p.dynamics.as_ref(), 0.01);
+        let all = PointLines::new(&p.terms, &bounds);
+        let (mut got, mut want) = (Lines::default(), Lines::default());
+        let mut points = 0;
+        for seg in 0..p.terms.segments() {
+            for k in 0..p.terms.points(seg).len() {
+                assert!(bounds.lines(p.terms.point(seg, k), 1.0, &mut want));
+                assert!(all.get(seg, k, &mut got), "point {k} of segment {seg}");
+                assert_eq!(got, want);
+                points += 1;
+            }
+        }
+        assert!(points > 60, "{points}");
+        let motor = box_limits.replace(
+            "wheels:\n",
+            "motor: {type: neo550, gear_ratio: 20}\nwheels:\n",
+        );
+        let robot = Robot::from_yaml(&motor).unwrap();
+        let p = Problem::new(&robot, &poses).unwrap();
+        let bounds = Bounds::new(WheelLimits::of(&robot), p.dynamics.as_ref(), 0.01);
+        assert!(!PointLines::new(&p.terms, &bounds).get(0, 0, &mut got));
+    }
 }
