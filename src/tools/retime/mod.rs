@@ -383,3 +383,18 @@ fn binding(
         .map(|(&k, c)| (k, c as f64 / points.max(1) as f64))
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::complement;
+
+    /// The rows a repair round checks after the changed ones are every other row: with the
+    /// changed ones, the whole timing.
+    #[test]
+    fn the_rest_of_the_changed_rows_is_every_other_row() {
+        assert_eq!(complement(&[2..4, 6..7], 10), [0..2, 4..6, 7..10]);
+        assert_eq!(complement(&[0..3, 3..5], 5), []);
+        assert_eq!(complement(&[], 4), [0..4]);
+        assert_eq!(complement(&[1..9], 9), [0..1]);
+    }
+}
