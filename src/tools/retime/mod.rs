@@ -391,6 +391,7 @@ mod tests {
     /// The rows a repair round checks after the changed ones are every other row: with the
     /// changed ones, the whole timing.
     #[test]
+    #[allow(clippy::single_range_in_vec_init)] // one range of rows is what is meant
     fn the_rest_of_the_changed_rows_is_every_other_row() {
         assert_eq!(complement(&[2..4, 6..7], 10), [0..2, 4..6, 7..10]);
         assert_eq!(complement(&[0..3, 3..5], 5), []);
