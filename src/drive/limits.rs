@@ -245,9 +245,8 @@ impl WheelLimits {
                 worst = worst.max(r);
             }
         }
-        if let Some((m, battery)) = &self.motor {
-            let amps = current(m, s.torque(), s.omega, s.rolling);
-            worst = worst.max(voltage(m, s.omega, amps).abs() / battery);
+        if let (Some((amps, volts)), Some((m, battery))) = (self.electrics(s), &self.motor) {
+            worst = worst.max(volts.abs() / battery);
             if let Some(limit) = m.total_current_limit() {
                 worst = worst.max(amps.abs() / limit);
             }

@@ -233,17 +233,7 @@ fn describe_bad_number(bytes: &[u8]) -> String {
 mod tests {
     use super::*;
 
-    /// A source handing out at most `.1` bytes per read.
-    struct Chunks<'a>(&'a [u8], usize);
-
-    impl Read for Chunks<'_> {
-        fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-            let n = self.0.len().min(self.1).min(buf.len());
-            buf[..n].copy_from_slice(&self.0[..n]);
-            self.0 = &self.0[n..];
-            Ok(n)
-        }
-    }
+    use crate::io::records::tests::Chunks;
 
     /// Every record's line and fields, then the error that stopped the reading, if any.
     type Rows = (Vec<(u64, Vec<Vec<u8>>)>, Option<String>);

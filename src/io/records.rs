@@ -300,12 +300,12 @@ impl<R: Read> Records<R> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// A source handing out at most `chunk` bytes per read.
-    struct Chunks<'a>(&'a [u8], usize);
+    /// A source handing out at most `.1` bytes per read (the csv_in tests read through it too).
+    pub(in crate::io) struct Chunks<'a>(pub(in crate::io) &'a [u8], pub(in crate::io) usize);
 
     impl Read for Chunks<'_> {
         fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {

@@ -356,13 +356,33 @@ impl Electric {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::convert::{Converter, Options};
     use crate::drive::limits::{Limit, wheel_states};
     use crate::drive::{Kinematics, STANDSTILL, Split};
     use crate::model::{Convention, Robot};
     use crate::path::State;
+
+    /// The test robot of the retime unit tests: a kiwi of 10 kg on 2 N·m torque boxes, with
+    /// `body` added to the robot's keys and `wheel` to every wheel's.
+    pub(in crate::tools::retime) fn kiwi(body: &str, wheel: &str) -> Robot {
+        let wheels = [
+            ("[0, 0.2]", 180),
+            ("[-0.173205, -0.1]", 300),
+            ("[0.173205, -0.1]", 60),
+        ]
+        .map(|(at, dir)| {
+            format!(
+                "  - {{radius: 0.05, position: {at}, direction: {dir}, max_torque: 2{wheel}}}\n"
+            )
+        })
+        .concat();
+        Robot::from_yaml(&format!(
+            "model: general\nmass: 10\ninertia: 0.2\n{body}wheels:\n{wheels}angle_unit: deg\n"
+        ))
+        .unwrap()
+    }
 
     /// The ends of a point's interval are where check's own limit model (the converter's
     /// torques and loads at the state (q′·ṡ, q′·s̈ + q″·ṡ²), not the path terms) puts the
@@ -371,20 +391,7 @@ mod tests {
     /// ṡ²) moves the ends by several per cent.
     #[test]
     fn interval_ends_are_where_checks_model_meets_the_limit_with_load_transfer() {
-        let robot = Robot::from_yaml(
-            "model: general
-mass: 10
-inertia: 0.2
-rolling_resistance: 0.02
-com_height: 0.08
-wheels:
-  - {radius: 0.05, position: [0, 0.2], direction: 180, max_torque: 2}
-  - {radius: 0.05, position: [-0.173205, -0.1], direction: 300, max_torque: 2}
-  - {radius: 0.05, position: [0.173205, -0.1], direction: 60, max_torque: 2}
-angle_unit: deg
-",
-        )
-        .unwrap();
+        let robot = kiwi("rolling_resistance: 0.02\ncom_height: 0.08\n", "");
         let kinematics = Kinematics::new(&robot, Convention::Corrected);
         let dynamics = Dynamics::new(&robot, Convention::Corrected, STANDSTILL).unwrap();
         let margin = 0.01;

@@ -189,31 +189,21 @@ pub fn highest(lines: &Lines, top: f64) -> Option<f64> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::bounds::tests::kiwi;
     use super::*;
     use crate::drive::limits::WheelLimits;
     use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL};
-    use crate::model::{Convention, Robot};
+    use crate::model::Convention;
 
     /// Where they hold, the lines give the interval's ends (torque with rolling resistance on
     /// the load, traction, lift; a tightened point too), and `highest` is the largest u with
     /// room for an acceleration that reaches the next bound: a finer scan finds none above.
     #[test]
     fn lines_are_the_interval_and_highest_is_its_top() {
-        let robot = Robot::from_yaml(
-            "model: general
-mass: 10
-inertia: 0.2
-rolling_resistance: 0.02
-com_height: 0.08
-wheel_friction: 0.7
-wheels:
-  - {radius: 0.05, position: [0, 0.2], direction: 180, max_torque: 2, max_speed: 40}
-  - {radius: 0.05, position: [-0.173205, -0.1], direction: 300, max_torque: 2, max_speed: 40}
-  - {radius: 0.05, position: [0.173205, -0.1], direction: 60, max_torque: 2, max_speed: 40}
-angle_unit: deg
-",
-        )
-        .unwrap();
+        let robot = kiwi(
+            "rolling_resistance: 0.02\ncom_height: 0.08\nwheel_friction: 0.7\n",
+            ", max_speed: 40",
+        );
         let kinematics = Kinematics::new(&robot, Convention::Corrected);
         let dynamics = Dynamics::new(&robot, Convention::Corrected, STANDSTILL).unwrap();
         let bounds = Bounds::new(WheelLimits::of(&robot), Some(&dynamics), 0.01);
@@ -281,14 +271,7 @@ angle_unit: deg
                 [1.5 * s.sin(), 0.75 * (2.0 * s).sin(), 0.3 * s]
             })
             .collect();
-        let box_limits = "model: general\nmass: 10\ninertia: 0.2\nwheel_friction: 0.7
-wheels:
-  - {radius: 0.05, position: [0, 0.2], direction: 180, max_torque: 2, max_speed: 40}
-  - {radius: 0.05, position: [-0.173205, -0.1], direction: 300, max_torque: 2, max_speed: 40}
-  - {radius: 0.05, position: [0.173205, -0.1], direction: 60, max_torque: 2, max_speed: 40}
-angle_unit: deg
-";
-        let robot = Robot::from_yaml(box_limits).unwrap();
+        let robot = kiwi("wheel_friction: 0.7\n", ", max_speed: 40");
         let p = Problem::new(&robot, &poses).unwrap();
         let bounds = Bounds::new(WheelLimits::of(&robot), p.dynamics.as_ref(), 0.01);
         let all = PointLines::new(&p.terms, &bounds);
@@ -303,11 +286,10 @@ angle_unit: deg
             }
         }
         assert!(points > 60, "{points}");
-        let motor = box_limits.replace(
-            "wheels:\n",
-            "motor: {type: neo550, gear_ratio: 20}\nwheels:\n",
+        let robot = kiwi(
+            "wheel_friction: 0.7\nmotor: {type: neo550, gear_ratio: 20}\n",
+            ", max_speed: 40",
         );
-        let robot = Robot::from_yaml(&motor).unwrap();
         let p = Problem::new(&robot, &poses).unwrap();
         let bounds = Bounds::new(WheelLimits::of(&robot), p.dynamics.as_ref(), 0.01);
         assert!(!PointLines::new(&p.terms, &bounds).get(0, 0, &mut got));

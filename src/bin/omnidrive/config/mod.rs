@@ -283,6 +283,7 @@ impl RetimeArgs {
         let input = Stream::from_arg(self.input.as_ref());
         let output = Stream::from_arg(self.output.as_ref());
         let heading_scale = heading_scale(self.heading_unit);
+        let delimiter = self.columns.delimiter()?;
         let options = omnidrive::tools::retime::RetimeOptions {
             margin: self.margin,
             rate: self.rate,
@@ -291,9 +292,9 @@ impl RetimeArgs {
                 heading_scale,
                 ..PathOptions::default()
             },
-            delimiter: input.delimiter(self.columns.delimiter()?, b','),
+            delimiter: input.delimiter(delimiter, b','),
             columns: self.columns.columns()?,
-            output_delimiter: output.delimiter(self.columns.delimiter()?, b','),
+            output_delimiter: output.delimiter(delimiter, b','),
         };
         Ok(RetimeConfig {
             robot: self.robot.clone(),
