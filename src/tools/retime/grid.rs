@@ -1,24 +1,35 @@
-//! The path as a grid in its arc length s over (x, y, ρ·φ), ρ = max_i R_i, so that a spin in
-//! place has a length too: repeated poses dropped, split into rest-to-rest segments at every
-//! reversal (a cusp, where the direction of travel turns by more than 90°), with q'(s) and
-//! q''(s) at every point from the quadratic through its neighbours (SPEC 3's rule in s).
+//! The path as a grid in its parameter s over (x, y, ρ·φ), ρ = max_i R_i, so that a spin in
+//! place has a length too: s is the chord length between the poses, repeated poses dropped,
+//! split into rest-to-rest segments at every reversal (a cusp, where the direction of travel
+//! turns by more than 90°). Each segment's geometry is one C2 spline through its poses
+//! ([`Spline`]), and the grid the passes solve on refines it to about [`POINTS`] points over
+//! the whole path however many poses the input has (the poses are grid points too), with
+//! q′(s) and q″(s) from the spline.
 
-use crate::path::Stencil;
+use super::spline::Spline;
 
-/// A segment with fewer points than this is timed on a finer grid between its poses.
-const MIN_POINTS: usize = 400;
+/// The grid's points over the whole path, at least (besides the poses themselves).
+pub const POINTS: usize = 4000;
+/// And at least this many in every segment.
+const SEGMENT_POINTS: usize = 200;
+/// Two poses closer than this many units in the last place of their size are the same pose.
+const SAME_POSE: f64 = 4.0 * f64::EPSILON;
 
 /// One rest-to-rest piece of the path.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Segment {
     /// Indices into the grid's poses, in order.
     pub points: Vec<usize>,
-    /// Arc length of each point from the segment's start.
+    /// The parameter of each point from the segment's start.
     pub s: Vec<f64>,
     /// q'(s) at each point.
     pub q1: Vec<[f64; 3]>,
     /// q''(s) at each point.
     pub q2: Vec<[f64; 3]>,
+    /// The segment's geometry, through its poses.
+    pub spline: Spline,
+    /// Per point, the spline's knot interval holding it.
+    pub knot: Vec<usize>,
 }
 
 impl Segment {
@@ -26,20 +37,34 @@ impl Segment {
     pub fn ds(&self) -> Vec<f64> {
         self.s.windows(2).map(|w| w[1] - w[0]).collect()
     }
+
+    /// The pose at parameter `s` of grid interval `k` (between points k and k + 1).
+    pub fn pose_at(&self, k: usize, s: f64) -> [f64; 3] {
+        let j = self.knot[k];
+        // The knot interval of point k, or the next one where s has passed its end.
+        let j = if j + 2 < self.spline.knots().len() && s > self.spline.knots()[j + 1] {
+            self.spline.interval(s)
+        } else {
+            j
+        };
+        self.spline.eval(j, s)[0]
+    }
 }
 
 /// The path's poses (repeats dropped) and its segments.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
-    /// Kept poses, in order.
+    /// Kept poses, then the points added between them.
     pub poses: Vec<[f64; 3]>,
-    /// The input index of each kept pose (for a point added in the middle of a two-pose
-    /// segment, that of the pose before it).
+    /// The input index of each kept pose (for a point added between poses, that of the pose
+    /// before it).
     pub input: Vec<usize>,
     /// Whether each pose is one of the input's (written) or added between them (not written).
     pub shown: Vec<bool>,
     /// Rest-to-rest segments; consecutive segments share their cusp pose.
     pub segments: Vec<Segment>,
+    /// Input poses dropped as repeats of the pose before them.
+    pub dropped: usize,
 }
 
 fn chord(a: [f64; 3], b: [f64; 3], rho: f64) -> [f64; 3] {
@@ -50,26 +75,26 @@ fn norm(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
+/// Whether `b` repeats `a`: closer than a few units in the last place of their coordinates.
+fn repeats(a: [f64; 3], b: [f64; 3], rho: f64) -> bool {
+    let size = |p: [f64; 3]| p[0].abs() + p[1].abs() + rho * p[2].abs();
+    norm(chord(a, b, rho)) <= SAME_POSE * size(a).max(size(b))
+}
+
 impl Grid {
     /// The grid of `poses` with length scale `rho` (m per rad); `None` when every pose is
     /// the same (nothing to time).
     pub fn new(poses: &[[f64; 3]], rho: f64) -> Option<Grid> {
-        let scale = poses
-            .iter()
-            .map(|p| p[0].abs() + p[1].abs() + rho * p[2].abs())
-            .fold(1.0, f64::max);
         let mut kept: Vec<[f64; 3]> = Vec::with_capacity(poses.len());
         let mut input = Vec::with_capacity(poses.len());
         for (i, p) in poses.iter().enumerate() {
-            if kept
-                .last()
-                .is_some_and(|&q| norm(chord(q, *p, rho)) <= 1e-12 * scale)
-            {
+            if kept.last().is_some_and(|&q| repeats(q, *p, rho)) {
                 continue;
             }
             kept.push(*p);
             input.push(i);
         }
+        let dropped = poses.len() - kept.len();
         if kept.len() < 2 {
             return None;
         }
@@ -90,6 +115,8 @@ impl Grid {
         // Two distinct poses give one segment; its middle point is written too, so that the
         // result has the three samples a reader needs.
         let show_middle = kept.len() < 3;
+        let length: f64 = kept.windows(2).map(|w| norm(chord(w[0], w[1], rho))).sum();
+        let spacing = length / POINTS as f64;
         let mut segments = Vec::with_capacity(bounds.len());
         for (first, last) in bounds {
             let mut points: Vec<usize> = (first..=last).collect();
@@ -101,88 +128,65 @@ impl Grid {
                 shown.push(show_middle);
                 points.insert(1, kept.len() - 1);
             }
-            let coarse = segment(&kept, points, rho);
-            // A sparse path is timed on a finer grid (cubic Hermite in s between its poses,
-            // with q' from the poses): the optimum of a 3-pose line is the trapezoid, not the
-            // two-interval bang-bang of its poses. Only the input's poses are written.
-            let n = coarse.points.len();
-            let split = (MIN_POINTS - 1).div_ceil(n - 1).max(1);
-            if split == 1 {
-                segments.push(coarse);
-                continue;
+            let mut knots = vec![0.0];
+            for w in points.windows(2) {
+                let step = norm(chord(kept[w[0]], kept[w[1]], rho));
+                knots.push(knots[knots.len() - 1] + step);
             }
-            let mut points = Vec::with_capacity((n - 1) * split + 1);
-            for j in 0..n - 1 {
-                points.push(coarse.points[j]);
-                let (a, b) = (kept[coarse.points[j]], kept[coarse.points[j + 1]]);
-                let h = coarse.s[j + 1] - coarse.s[j];
-                let (da, db) = (coarse.q1[j], coarse.q1[j + 1]);
+            let spline = Spline::new(knots.clone(), points.iter().map(|&k| kept[k]).collect());
+            // Each knot interval split into steps of about `spacing`, at least SEGMENT_POINTS
+            // points in the segment.
+            let total = knots[knots.len() - 1];
+            let step = spacing.min(total / SEGMENT_POINTS as f64);
+            let mut seg = Segment {
+                points: Vec::new(),
+                s: Vec::new(),
+                q1: Vec::new(),
+                q2: Vec::new(),
+                spline,
+                knot: Vec::new(),
+            };
+            for j in 0..points.len() - 1 {
+                let h = knots[j + 1] - knots[j];
+                let split = if step > 0.0 {
+                    (h / step).ceil().clamp(1.0, 1e6) as usize
+                } else {
+                    1
+                };
+                let [_, q1, q2] = seg.spline.at_knot(j);
+                seg.push(points[j], knots[j], q1, q2, j);
                 for m in 1..split {
-                    kept.push(hermite((a, da), (b, db), h, m as f64 / split as f64));
-                    input.push(input[coarse.points[j]]);
+                    let s = knots[j] + h * m as f64 / split as f64;
+                    let [q, q1, q2] = seg.spline.eval(j, s);
+                    kept.push(q);
+                    input.push(input[points[j]]);
                     shown.push(false);
-                    points.push(kept.len() - 1);
+                    seg.push(kept.len() - 1, s, q1, q2, j);
                 }
             }
-            points.push(coarse.points[n - 1]);
-            segments.push(segment(&kept, points, rho));
+            let n = points.len() - 1;
+            let [_, q1, q2] = seg.spline.at_knot(n);
+            seg.push(points[n], knots[n], q1, q2, n - 1);
+            segments.push(seg);
         }
         Some(Grid {
             poses: kept,
             input,
             shown,
             segments,
+            dropped,
         })
     }
 }
 
-/// The cubic Hermite pose at fraction `x` of an interval of length `h` in s between the
-/// poses `a` and `b` with derivatives `da`, `db` = q'(s) there.
-pub fn hermite(
-    (a, da): ([f64; 3], [f64; 3]),
-    (b, db): ([f64; 3], [f64; 3]),
-    h: f64,
-    x: f64,
-) -> [f64; 3] {
-    let (h00, h10) = (
-        (1.0 + 2.0 * x) * (1.0 - x) * (1.0 - x),
-        x * (1.0 - x) * (1.0 - x),
-    );
-    let (h01, h11) = (x * x * (3.0 - 2.0 * x), x * x * (x - 1.0));
-    std::array::from_fn(|c| h00 * a[c] + h10 * h * da[c] + h01 * b[c] + h11 * h * db[c])
-}
-
-/// The segment of `points` (indices into `poses`, at least 3).
-fn segment(poses: &[[f64; 3]], points: Vec<usize>, rho: f64) -> Segment {
-    let mut s = vec![0.0];
-    for w in points.windows(2) {
-        let step = norm(chord(poses[w[0]], poses[w[1]], rho));
-        s.push(s[s.len() - 1] + step);
+impl Segment {
+    fn push(&mut self, point: usize, s: f64, q1: [f64; 3], q2: [f64; 3], knot: usize) {
+        self.points.push(point);
+        self.s.push(s);
+        self.q1.push(q1);
+        self.q2.push(q2);
+        self.knot.push(knot);
     }
-    // q in the path's own units; the third coordinate is φ itself.
-    let q: Vec<[f64; 3]> = points.iter().map(|&k| poses[k]).collect();
-    let n = q.len();
-    let (mut q1, mut q2) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
-    if n == 2 {
-        let d = s[1];
-        let v = std::array::from_fn(|c| (q[1][c] - q[0][c]) / d);
-        q1 = vec![v, v];
-    } else {
-        for j in 0..n {
-            let c = j.clamp(1, n - 2);
-            let (t0, t1, t2) = (s[c - 1], s[c], s[c + 1]);
-            let at = j + 1 - c; // 0, 1 or 2 within the stencil
-            let (mut w1, mut w2) = ([0.0; 3], [0.0; 3]);
-            // The three-point rule of SPEC 3, with s in place of t: it never fails.
-            let _ = Stencil::default().weights(&[t0, t1, t2], at, &mut w1, &mut w2);
-            for comp in 0..3 {
-                let f = [q[c - 1][comp], q[c][comp], q[c + 1][comp]];
-                q1[j][comp] = w1[0] * f[0] + w1[1] * f[1] + w1[2] * f[2];
-                q2[j][comp] = w2[0] * f[0] + w2[1] * f[1] + w2[2] * f[2];
-            }
-        }
-    }
-    Segment { points, s, q1, q2 }
 }
 
 #[cfg(test)]
@@ -201,7 +205,7 @@ mod tests {
         assert_eq!(g.segments[0].points[0], 0);
         assert_eq!(*g.segments[0].points.last().unwrap(), 2);
         assert_eq!(g.segments[1].points[0], 2);
-        assert!(g.segments[0].points.len() >= 400, "refined");
+        assert!(g.segments[0].points.len() >= SEGMENT_POINTS, "refined");
         assert_eq!(g.shown.iter().filter(|&&v| v).count(), 5);
         assert!((g.segments[1].q1[0][0] + 1.0).abs() < 1e-12 && g.segments[1].q1[0][1] == 0.0);
         // A spin in place has length ρ·Δφ.

@@ -45,6 +45,28 @@ impl Lines {
     }
 }
 
+impl Lines {
+    /// Adds the lines of the next point, `next`, over an interval of length `d`: the
+    /// acceleration a that leaves this point at u arrives there at v = u + 2·a·d, and each
+    /// of its limits a ≤ h₀ + h₁·v (or ≥) is a ≤ (h₀ + h₁·u)/(1 − 2·d·h₁) here (the side
+    /// flips where 1 − 2·d·h₁ < 0). False where one bounds u alone. The lines then hold
+    /// where both points' do.
+    pub fn arriving(&mut self, next: &Lines, d: f64) -> bool {
+        for &(h0, h1) in &next.upper {
+            if !self.push(1.0 - 2.0 * d * h1, (h0, h1)) {
+                return false;
+            }
+        }
+        for &(l0, l1) in &next.lower {
+            if !self.push(2.0 * d * l1 - 1.0, (-l0, -l1)) {
+                return false;
+            }
+        }
+        self.from = self.from.max(next.from);
+        true
+    }
+}
+
 /// Every point's limits as [`Lines`] at the robot's aim (before any repair), taken once like
 /// toppra's constraint coefficients; nothing for a robot whose limits are not all lines (a
 /// motor).

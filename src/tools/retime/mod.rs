@@ -14,6 +14,7 @@ mod lines;
 mod passes;
 mod problem;
 mod sample;
+mod spline;
 mod verify;
 
 pub use bench::{SolverTiming, solver_timing};

@@ -2,11 +2,54 @@
 //! gives, at the path's own points or resampled at a fixed rate.
 
 use super::bounds::Interval;
-use super::grid::{Grid, hermite};
+use super::grid::Grid;
 use super::lines::{Lines, PointLinesOf, SegmentLinesOf};
 use super::passes::{self, Previous, Profile};
 use crate::path::PathOptions;
 use std::ops::Range;
+
+/// Fixed-point steps for the ends of the accelerations that arrive at a point: each moves
+/// the end by 2·Δs·(slope of the next point's end in u) of the last move, a few per cent at
+/// most on a grid of thousands of points.
+const ARRIVING_STEPS: usize = 2;
+
+/// The accelerations `here` (those of a point at speed² `u`) that also keep the limits of the
+/// next point, `next(v)`, at the speed² v = u + 2·a·Δs they arrive with (`d` = Δs, `cap` the
+/// next point's speed² cap): each end is the fixed point a = end(v(a)), from `here`'s own
+/// end. Crossed ends where none is left; `None` where the next point breaks a limit whatever
+/// the acceleration.
+fn arriving(
+    next: &dyn Fn(f64) -> Option<Interval>,
+    here: Interval,
+    u: f64,
+    d: f64,
+    cap: f64,
+) -> Option<Interval> {
+    // The arriving speed² stays within [0, cap]: the passes keep it there themselves.
+    let top = cap * (1.0 - 1e-12);
+    let v = |a: f64| (u + 2.0 * d * a).clamp(0.0, top);
+    let brake = -u / (2.0 * d);
+    let reach = if top.is_finite() {
+        (top - u) / (2.0 * d)
+    } else {
+        f64::INFINITY
+    };
+    let start = |a: f64, fallback: f64| if a.is_finite() { a } else { fallback };
+    let (mut lo, mut hi) = (start(here.0.max(brake), 0.0), start(here.1.min(reach), 0.0));
+    let (mut lo_end, mut hi_end) = (f64::NEG_INFINITY, f64::INFINITY);
+    for _ in 0..ARRIVING_STEPS {
+        let upper = next(v(hi))?.1;
+        let lower = next(v(lo))?.0;
+        let settled = (upper - hi).abs().max((lower - lo).abs())
+            <= 1e-12 * (1.0 + upper.abs().max(lower.abs()));
+        (lo_end, hi_end) = (lower, upper);
+        if !(upper.is_finite() && lower.is_finite()) || settled {
+            break;
+        }
+        (lo, hi) = (lower.max(brake), upper.min(reach));
+    }
+    Some((here.0.max(lo_end), here.1.min(hi_end)))
+}
 
 /// Every segment's profile and point times.
 pub struct Timed {
@@ -82,14 +125,36 @@ impl Timed {
                     0
                 },
             );
+            // Every interval keeps the limits at both of its ends: the acceleration leaving a
+            // point also arrives at the next one, at the speed it reaches there.
+            let m = ds.len();
+            let cap = &caps[j];
+            let both = |k: usize, u: f64| -> Option<Interval> {
+                let here = interval(j, k, u)?;
+                if k >= m {
+                    return Some(here);
+                }
+                arriving(&|v| interval(j, k + 1, v), here, u, ds[k], cap[k + 1])
+            };
+            let next_lines = std::cell::RefCell::new(Lines::default());
+            let (ds_ref, next_ref) = (&ds, &next_lines);
+            let both_lines = lines.map(|lines| {
+                move |k: usize, l: &mut Lines| -> bool {
+                    if !lines(j, k, l) {
+                        return false;
+                    }
+                    if k >= m {
+                        return true;
+                    }
+                    let next = &mut *next_ref.borrow_mut();
+                    lines(j, k + 1, next) && l.arriving(next, ds_ref[k])
+                }
+            });
             let p = passes::profile(
                 &ds,
-                &caps[j],
-                &|k, u| interval(j, k, u),
-                lines
-                    .map(|lines| move |k: usize, l: &mut Lines| lines(j, k, l))
-                    .as_ref()
-                    .map(|f| f as PointLinesOf<'_>),
+                cap,
+                &both,
+                both_lines.as_ref().map(|f| f as PointLinesOf<'_>),
                 rest,
                 hint,
             )
@@ -168,8 +233,8 @@ impl Timed {
         (seg, k)
     }
 
-    /// The pose at time `t`: s from the interval's constant acceleration, the pose by cubic
-    /// Hermite interpolation in s with the grid's q'.
+    /// The pose at time `t`: s from the interval's constant acceleration, the pose from the
+    /// segment's spline (the geometry the profile was solved on).
     fn pose_at(&self, grid: &Grid, t: f64) -> [f64; 4] {
         let (seg, k) = self.locate(t);
         let segment = &grid.segments[seg];
@@ -178,12 +243,7 @@ impl Timed {
         let h = s[k + 1] - s[k];
         let tau = (t - self.times[seg][k]).max(0.0);
         let along = (p.u[k].sqrt() * tau + 0.5 * p.a[k] * tau * tau).clamp(0.0, h);
-        let q = hermite(
-            (grid.poses[segment.points[k]], segment.q1[k]),
-            (grid.poses[segment.points[k + 1]], segment.q1[k + 1]),
-            h,
-            along / h,
-        );
+        let q = segment.pose_at(k, s[k] + along);
         [t, q[0], q[1], q[2]]
     }
 
