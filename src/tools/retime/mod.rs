@@ -77,10 +77,18 @@ pub struct RetimeSummary {
     /// The input run by its uniform slowdown k (SPEC 10): k·input duration; `None` when no k
     /// suffices.
     pub uniform: Option<f64>,
-    /// Per limit kind, the share of the path's points where it binds (within 1 % of its aim).
+    /// Per limit kind, the share of the path's points where it binds (within 1 % of its aim,
+    /// with the acceleration leaving or arriving at the point).
     pub binding: Vec<(Limit, f64)>,
+    /// The share of the path's points where some limit binds.
+    pub bound: f64,
     /// Rounds of local repair after the first solution.
     pub repairs: usize,
+    /// The highest fraction of any limit that the written timing reaches, as `check` judges
+    /// the rows written.
+    pub peak: f64,
+    /// Input poses dropped as repeats of the pose before them (not written).
+    pub dropped: usize,
     /// Rows written.
     pub rows: usize,
 }
@@ -164,8 +172,11 @@ pub fn retime<R: Read, W: Write>(
         duration: timing.duration,
         input_duration,
         uniform,
-        binding: timing.binding,
+        binding: timing.binding.0,
+        bound: timing.binding.1,
         repairs: timing.repairs,
+        peak: timing.peak,
+        dropped: timing.dropped,
         rows: timing.rows.len(),
     })
 }
@@ -173,8 +184,10 @@ pub fn retime<R: Read, W: Write>(
 /// A timing that passes `check`.
 struct Timing {
     duration: f64,
-    binding: Vec<(Limit, f64)>,
+    binding: (Vec<(Limit, f64)>, f64),
     repairs: usize,
+    peak: f64,
+    dropped: usize,
     /// t, x, y, φ.
     rows: Vec<[f64; 4]>,
 }
@@ -196,7 +209,8 @@ fn time_path(
     let caps = problem::caps(&terms, &bounds);
     let at_aim = PointLines::new(&terms, &bounds);
     let mut tighten: Vec<Vec<f64>> = caps.iter().map(|c| vec![1.0; c.len()]).collect();
-    let check = Checker::new(robot)?;
+    let aim = repair_above(options.margin);
+    let check = Checker::new(robot, aim)?;
     let mut repairs = 0;
     let mut previous: Option<Timed> = None;
     // Per point: its limits are those of the previous solution (no repair there since).
@@ -208,9 +222,15 @@ fn time_path(
             1.0 => at_aim.get(seg, k, l),
             t => bounds.lines(terms.point(seg, k), t, l),
         };
+        // The speed caps at every point's aim (ṡ ∝ the aim of the speed limit).
+        let at_caps: Vec<Vec<f64>> = caps
+            .iter()
+            .zip(&tighten)
+            .map(|(c, t)| c.iter().zip(t).map(|(c, t)| c * t * t).collect())
+            .collect();
         let timed = Timed::solve(
             &grid,
-            &caps,
+            &at_caps,
             &interval,
             bounds.has_lines().then_some(&lines),
             previous.as_ref().map(|p| (p, &same[..])),
@@ -285,14 +305,16 @@ fn time_path(
         // A round of repair changes the profile only near what it repaired: the rows around
         // the changes are checked first, the rest once they pass (the rest keep their states
         // but for the rounding of their shifted times, and a timing is only taken whole).
-        let broken = match &previous {
+        let (broken, peak) = match &previous {
             Some(before) if options.rate.is_none() => {
                 let near = timed.changed_rows(before, &rows);
-                let broken = check.broken_at(&rows, &near)?;
+                let (broken, peak) = check.broken_at(&rows, &near)?;
                 if broken.is_empty() {
-                    check.broken_at(&rows, &complement(&near, rows.len()))?
+                    let (rest, rest_peak) =
+                        check.broken_at(&rows, &complement(&near, rows.len()))?;
+                    (rest, peak.max(rest_peak))
                 } else {
-                    broken
+                    (broken, peak)
                 }
             }
             _ => check.broken(&rows)?,
@@ -302,6 +324,8 @@ fn time_path(
                 duration: timed.duration(),
                 binding: binding(&grid, &timed, &terms, &limits, &bounds, options.margin),
                 repairs,
+                peak,
+                dropped: grid.dropped,
                 rows,
             });
         }
@@ -319,7 +343,7 @@ fn time_path(
             .map(|&(row, r)| {
                 let from = rows[row.saturating_sub(1)][0];
                 let to = rows[(row + 1).min(rows.len() - 1)][0];
-                (from, to, r)
+                (from, to, r / aim)
             })
             .collect();
         let before = tighten.clone();
@@ -349,10 +373,19 @@ fn complement(ranges: &[std::ops::Range<usize>], len: usize) -> Vec<std::ops::Ra
     rest
 }
 
+/// The fraction of a limit above which a written row is repaired: the aim 1 − margin, a part
+/// in 10⁶ above it for the rounding of `check`'s derivatives (its own threshold, 1, at
+/// `--margin 0`, where the passes aim a part in 10⁹ below it).
+fn repair_above(margin: f64) -> f64 {
+    ((1.0 - margin) * (1.0 + 1e-6)).min(1.0)
+}
+
 /// Rows a `--rate` may ask for at most.
 const MAX_ROWS: f64 = 1e8;
 
-/// Per limit kind, the share of points where some wheel is within 1 % of the aimed limit.
+/// Per limit kind, the share of points where some wheel is within 1 % of the aimed limit
+/// with the acceleration leaving the point or the one arriving there; and the share where
+/// any limit is.
 fn binding(
     grid: &Grid,
     timed: &Timed,
@@ -360,29 +393,41 @@ fn binding(
     limits: &[WheelLimits],
     bounds: &Bounds,
     margin: f64,
-) -> Vec<(Limit, f64)> {
+) -> (Vec<(Limit, f64)>, f64) {
     let mut count = [0usize; 6];
-    let mut points = 0;
+    let (mut points, mut any) = (0, 0);
     for seg in 0..grid.segments.len() {
         for (k, point) in terms.points(seg).enumerate() {
             points += 1;
             let (u, a) = timed.state(seg, k);
-            let states = bounds.wheel_states(point, u, a);
+            let arriving = timed.arriving(seg, k);
+            let states = [Some(a), arriving]
+                .into_iter()
+                .flatten()
+                .map(|a| bounds.wheel_states(point, u, a))
+                .collect::<Vec<_>>();
+            let mut bound = false;
             for (j, &kind) in Limit::ALL.iter().enumerate() {
-                let active = states.iter().zip(limits).any(|(st, l)| {
-                    l.ratio(kind, st)
-                        .is_some_and(|r| r >= (1.0 - margin) * 0.99)
+                let active = states.iter().any(|states| {
+                    states.iter().zip(limits).any(|(st, l)| {
+                        l.ratio(kind, st)
+                            .is_some_and(|r| r >= (1.0 - margin) * 0.99)
+                    })
                 });
                 count[j] += usize::from(active);
+                bound |= active;
             }
+            any += usize::from(bound);
         }
     }
-    Limit::ALL
+    let share = |c: usize| c as f64 / points.max(1) as f64;
+    let kinds = Limit::ALL
         .iter()
         .zip(count)
         .filter(|(_, c)| *c > 0)
-        .map(|(&k, c)| (k, c as f64 / points.max(1) as f64))
-        .collect()
+        .map(|(&k, c)| (k, share(c)))
+        .collect();
+    (kinds, share(any))
 }
 
 #[cfg(test)]

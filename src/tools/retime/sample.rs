@@ -77,7 +77,7 @@ fn stencil(grid: &Grid, points: &mut dyn Iterator<Item = &usize>) -> usize {
 const CHANGED: f64 = 1e-9;
 
 /// A repair aims this much below the ratio it found, so one round usually suffices.
-const REPAIR: f64 = 0.999;
+const REPAIR: f64 = 0.9995;
 
 impl Timed {
     /// Solves every segment under `interval(segment, point, u)` (as lines where
@@ -192,6 +192,11 @@ impl Timed {
         (p.u[k], p.a[k.min(p.a.len() - 1)])
     }
 
+    /// s̈ of the interval arriving at point `k` of segment `seg` (`None` at its start).
+    pub fn arriving(&self, seg: usize, k: usize) -> Option<f64> {
+        k.checked_sub(1).map(|k| self.profiles[seg].a[k])
+    }
+
     /// The rows t, x, y, φ: at the path's points, or every 1/rate s (and at the end).
     pub fn rows(&self, grid: &Grid, rate: Option<f64>) -> Vec<[f64; 4]> {
         let Some(rate) = rate else {
@@ -282,14 +287,15 @@ impl Timed {
         ranges
     }
 
-    /// Aims lower around the samples `broken` (from, to, ratio > 1): every point whose time
-    /// lies in [from, to] (the broken sample's neighbours in the output) and the points next
-    /// to them tighten once, by the worst ratio near them (at most 2 % a round, so that one
-    /// sample cannot slow a whole stretch down).
+    /// Aims lower around the samples `broken` (from, to, ratio to the aim > 1): every point
+    /// whose time lies in [from, to] (the broken sample's neighbours in the output: the grid
+    /// intervals its derivative reads) and the points next to them tighten once, by the worst
+    /// ratio near them and a little more, so that one round mostly suffices (at most 10 % a
+    /// round, so that one sample cannot slow a whole stretch down).
     pub fn tighten_at(&self, broken: &[(f64, f64, f64)], tighten: &mut [Vec<f64>]) {
         let mut factor: Vec<Vec<f64>> = tighten.iter().map(|t| vec![1.0; t.len()]).collect();
         for &(from, to, ratio) in broken {
-            let f = (REPAIR / ratio).clamp(0.98, 1.0);
+            let f = (REPAIR / ratio).clamp(0.9, 1.0);
             let ((s0, k0), (s1, k1)) = (self.locate(from), self.locate(to));
             for seg in s0..=s1 {
                 let len = tighten[seg].len();

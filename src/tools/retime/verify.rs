@@ -10,26 +10,34 @@ use crate::error::Result;
 use crate::model::Robot;
 use crate::path::{Form, PathOptions, Sample, State, StateBuilder};
 
-/// `check` with the default options, reporting the rows where some limit is broken.
+/// `check` with the default options, reporting the rows where some limit is above the aim.
 pub struct Checker<'a> {
     robot: &'a Robot,
     converter: Converter,
     limits: Vec<WheelLimits>,
+    /// A row whose largest ratio to a limit is above this is reported.
+    above: f64,
 }
 
+/// The rows above the aim (0-based, with their largest ratio to a limit) and the largest
+/// ratio of all the rows judged.
+pub type Verdicts = (Vec<(usize, f64)>, f64);
+
 impl<'a> Checker<'a> {
-    pub fn new(robot: &'a Robot) -> Result<Self> {
+    /// The checker reporting rows above `above` of some limit (1: what `check` rejects).
+    pub fn new(robot: &'a Robot, above: f64) -> Result<Self> {
         Ok(Checker {
             robot,
             converter: Converter::new(robot, Options::default())?,
             limits: WheelLimits::of(robot),
+            above,
         })
     }
 
     /// The 0-based rows (t, x, y, φ) where a limit is exceeded, with the largest ratio to a
     /// limit there: the states `check` would compute from the file these rows make (numbers
     /// are written in their shortest round-trip form, so reading them back gives these values).
-    pub fn broken(&self, rows: &[[f64; 4]]) -> Result<Vec<(usize, f64)>> {
+    pub fn broken(&self, rows: &[[f64; 4]]) -> Result<Verdicts> {
         self.broken_at(rows, std::slice::from_ref(&(0..rows.len())))
     }
 
@@ -39,18 +47,16 @@ impl<'a> Checker<'a> {
     /// its derivative window (the heading is never unwrapped: the rows turn less than π from
     /// one to the next), so each range is read with a window's worth of rows around it and
     /// keeps only its own rows' verdicts: the same verdicts as one pass over the whole file.
-    pub fn broken_at(
-        &self,
-        rows: &[[f64; 4]],
-        ranges: &[Range<usize>],
-    ) -> Result<Vec<(usize, f64)>> {
+    pub fn broken_at(&self, rows: &[[f64; 4]], ranges: &[Range<usize>]) -> Result<Verdicts> {
         let total: usize = ranges.iter().map(|r| r.len()).sum();
-        let judge = |ranges: &[Range<usize>]| -> Result<Vec<(usize, f64)>> {
-            let mut broken = Vec::new();
+        let judge = |ranges: &[Range<usize>]| -> Result<Verdicts> {
+            let (mut broken, mut peak) = (Vec::new(), 0.0f64);
             for r in ranges {
-                broken.extend(self.broken_in(rows, r.clone())?);
+                let (b, p) = self.broken_in(rows, r.clone())?;
+                broken.extend(b);
+                peak = peak.max(p);
             }
-            Ok(broken)
+            Ok((broken, peak))
         };
         if total < SPLIT {
             return judge(ranges);
@@ -79,14 +85,14 @@ impl<'a> Checker<'a> {
             };
             (first, second)
         });
-        let (mut first, second) = (first?, second?);
+        let ((mut first, p1), (second, p2)) = (first?, second?);
         first.extend(second);
-        Ok(first)
+        Ok((first, p1.max(p2)))
     }
 
     /// [`Checker::broken`] for the rows in `keep`, read with a derivative window of rows
     /// around them.
-    fn broken_in(&self, rows: &[[f64; 4]], keep: Range<usize>) -> Result<Vec<(usize, f64)>> {
+    fn broken_in(&self, rows: &[[f64; 4]], keep: Range<usize>) -> Result<Verdicts> {
         let w = PathOptions::default().stencil.window();
         let from = keep.start.saturating_sub(w);
         let to = (keep.end + w).min(rows.len());
@@ -95,7 +101,7 @@ impl<'a> Checker<'a> {
         let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
         let has_mass = self.robot.body.is_some();
         let mut builder = StateBuilder::new(Form::Pose, PathOptions::default());
-        let mut broken = Vec::new();
+        let (mut broken, mut peak) = (Vec::new(), 0.0f64);
         let mut judge = |ready: &[(State, u64)]| {
             for (s, line) in ready {
                 let row = *line as usize - 2;
@@ -116,7 +122,12 @@ impl<'a> Checker<'a> {
                     .zip(&self.limits)
                     .map(|(st, l)| l.worst_ratio(st))
                     .fold(0.0, f64::max);
-                if worst > 1.0 || !worst.is_finite() {
+                peak = if worst.is_nan() {
+                    f64::INFINITY
+                } else {
+                    peak.max(worst)
+                };
+                if worst > self.above || !worst.is_finite() {
                     broken.push((row, worst));
                 }
             }
@@ -129,7 +140,7 @@ impl<'a> Checker<'a> {
             judge(builder.push(sample, k as u64 + 2)?);
         }
         judge(builder.finish()?);
-        Ok(broken)
+        Ok((broken, peak))
     }
 }
 
@@ -145,7 +156,7 @@ mod tests {
     #[test]
     fn two_halves_judge_as_one_pass() {
         let robot = Robot::from_yaml(include_str!("../../../robots/omni4.yaml")).unwrap();
-        let check = Checker::new(&robot).unwrap();
+        let check = Checker::new(&robot, 1.0).unwrap();
         let rows: Vec<[f64; 4]> = (0..SPLIT + 501)
             .map(|k| {
                 let t = k as f64 * 0.002;
@@ -157,22 +168,24 @@ mod tests {
                 ]
             })
             .collect();
-        let split = check.broken(&rows).unwrap();
-        let whole = check.broken_in(&rows, 0..rows.len()).unwrap();
+        let (split, peak) = check.broken(&rows).unwrap();
+        let (whole, whole_peak) = check.broken_in(&rows, 0..rows.len()).unwrap();
         assert_eq!(split, whole);
+        assert_eq!(peak, whole_peak);
+        assert!(peak > 1.0 && split.iter().any(|b| b.1 == peak));
         let mid = rows.len() / 2;
         assert!(split.iter().any(|b| b.0 < mid) && split.iter().any(|b| b.0 >= mid));
         assert!(split.len() < rows.len(), "some rows keep the limits");
         // Some ranges, then the rows between them: together the verdicts of one pass.
         let ranges = [3..700, 701..702, 2200..rows.len() - 5];
-        let mut parts = check.broken_at(&rows, &ranges).unwrap();
+        let mut parts = check.broken_at(&rows, &ranges).unwrap().0;
         assert!(
             parts
                 .iter()
                 .all(|b| ranges.iter().any(|r| r.contains(&b.0)))
         );
         let rest = [0..3, 700..701, 702..2200, rows.len() - 5..rows.len()];
-        parts.extend(check.broken_at(&rows, &rest).unwrap());
+        parts.extend(check.broken_at(&rows, &rest).unwrap().0);
         parts.sort_by_key(|b| b.0);
         assert_eq!(parts, whole);
     }

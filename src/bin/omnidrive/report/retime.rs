@@ -27,8 +27,23 @@ impl fmt::Display for RetimeLine<'_> {
         if binding.is_empty() {
             write!(f, "; no limit binds")?;
         } else {
-            write!(f, "; binding over the path: {}", binding.join(", "))?;
+            write!(
+                f,
+                "; a limit binds on {:.0} % of the path ({})",
+                100.0 * s.bound,
+                binding.join(", ")
+            )?;
         }
-        write!(f, "; {} rows, {} repair rounds", s.rows, s.repairs)
+        write!(
+            f,
+            "; highest {:.2} % of a limit; {} rows, {} repair rounds",
+            100.0 * s.peak,
+            s.rows,
+            s.repairs
+        )?;
+        if s.dropped > 0 {
+            write!(f, "; {} repeated poses dropped", s.dropped)?;
+        }
+        Ok(())
     }
 }
