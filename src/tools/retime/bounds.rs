@@ -25,6 +25,12 @@ pub struct Bounds<'a> {
     min_load: f64,
 }
 
+/// The passes aim this much (relative) below 1 − margin: `check` differentiates the written
+/// samples, and the rounding of its second differences (ε·|x|/Δt², a part in 10⁶ of the
+/// acceleration where samples are 10 µs apart) would otherwise break, at `--margin 0`, limits
+/// that the profile just meets, and send the repairs after rounding noise.
+pub const AIM_BELOW: f64 = 4e-6;
+
 /// A closed interval of path accelerations.
 pub type Interval = (f64, f64);
 
@@ -32,9 +38,7 @@ impl<'a> Bounds<'a> {
     /// The bounds of `limits` (SPEC 10, per wheel) with `dynamics` (a robot with mass).
     pub fn new(limits: Vec<WheelLimits>, dynamics: Option<&'a Dynamics>, margin: f64) -> Self {
         let fair = limits.first().map_or(0.0, |l| l.fair_load);
-        // A part in 10⁹ below the aim: `check` differentiates the written samples, and at
-        // `--margin 0` its rounding would otherwise break limits the profile just meets.
-        let keep = (1.0 - margin) * (1.0 - 1e-9);
+        let keep = (1.0 - margin) * (1.0 - AIM_BELOW);
         Bounds {
             electric: limits.iter().any(|l| l.motor.is_some()),
             motors: limits
@@ -108,7 +112,7 @@ impl<'a> Bounds<'a> {
             // N(a) = na·a + (n0 + nu·u); g(a) = ga·a + gu·u.
             let (nc, gc) = (n0 + nu * u, p.traction[1] * u);
             if l.lift {
-                let min_load = self.min_load + (1.0 - tighten) * l.fair_load;
+                let min_load = self.least_load(tighten, l.fair_load, n0);
                 narrow(at_most(-na, nc - min_load))?;
             }
             if let Some(mu) = l.friction {
@@ -124,6 +128,21 @@ impl<'a> Bounds<'a> {
 }
 
 impl Bounds<'_> {
+    /// The least normal load a wheel keeps at a point whose static load (at rest) is `n0`:
+    /// the margin's share of the fair load, raised by a repair's `tighten`, but never more
+    /// than the static load itself: what no timing changes is not subject to the margin (a
+    /// centre of mass that leaves a wheel 0.46 % of its fair share at rest is drivable, if
+    /// only slowly, at the default margin of 0.5 %).
+    #[inline]
+    fn least_load(&self, tighten: f64, fair: f64, n0: f64) -> f64 {
+        let aim = self.min_load + (1.0 - tighten) * fair;
+        if n0 > 0.0 {
+            aim.min(n0 * (1.0 - 1e-9))
+        } else {
+            aim
+        }
+    }
+
     /// Whether [`Bounds::lines`] can give lines at all (no wheel has a motor).
     pub fn has_lines(&self) -> bool {
         !self.electric
@@ -173,7 +192,7 @@ impl Bounds<'_> {
             }
             let [n0, na, nu] = p.load;
             if l.lift {
-                let min_load = self.min_load + (1.0 - tighten) * l.fair_load;
+                let min_load = self.least_load(tighten, l.fair_load, n0);
                 if !lines.push(-na, (n0 - min_load, nu)) {
                     return false;
                 }

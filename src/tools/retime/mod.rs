@@ -287,8 +287,10 @@ fn time_path(
                 ),
             ));
         }
+        // At the poses the rows turn as the input did (a reader unwraps them as it did).
         if let Some(w) = rows
             .windows(2)
+            .filter(|_| options.rate.is_some())
             .find(|w| (w[1][3] - w[0][3]).abs() >= std::f64::consts::PI)
         {
             return Err(Error::option(
@@ -373,11 +375,14 @@ fn complement(ranges: &[std::ops::Range<usize>], len: usize) -> Vec<std::ops::Ra
     rest
 }
 
-/// The fraction of a limit above which a written row is repaired: the aim 1 − margin, a part
-/// in 10⁶ above it for the rounding of `check`'s derivatives (its own threshold, 1, at
-/// `--margin 0`, where the passes aim a part in 10⁹ below it).
+/// The fraction of a limit above which a written row is repaired: the aim 1 − margin, and a
+/// hundredth of the margin above it (at least a part in 10⁶) for `check`'s derivatives, whose
+/// rounding alone moves a ratio by about a part in 10⁶ where samples are 10 µs apart (ε·|x|/Δt²
+/// in the acceleration); `check`'s own threshold, 1, at `--margin 0`, where the passes aim a part
+/// in 10⁹ below it.
 fn repair_above(margin: f64) -> f64 {
-    ((1.0 - margin) * (1.0 + 1e-6)).min(1.0)
+    let aim = 1.0 - margin;
+    (aim + (1e-6 * aim).max(0.01 * margin)).min(1.0)
 }
 
 /// Rows a `--rate` may ask for at most.

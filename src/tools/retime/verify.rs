@@ -3,7 +3,7 @@
 
 use crate::convert::{Converter, Options};
 use crate::drive::Split;
-use crate::drive::limits::{WheelLimits, WheelState, wheel_states};
+use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
 use std::ops::Range;
 
 use crate::error::Result;
@@ -32,6 +32,33 @@ impl<'a> Checker<'a> {
             limits: WheelLimits::of(robot),
             above,
         })
+    }
+
+    /// A wheel's largest ratio to a limit (`worst`, all limits) as the repairs judge it: a
+    /// wheel whose static load alone (at rest) is above the aim of the lift limit is judged
+    /// against that static part instead (what no timing changes is not subject to the
+    /// margin; [`super::bounds`] keeps the load at the static one there), a part in 10⁴ of
+    /// the fair load above it for `check`'s derivatives.
+    fn judged(&self, l: &WheelLimits, st: &WheelState, worst: f64) -> f64 {
+        let Some(lift) = l.ratio(Limit::Lift, st).filter(|_| l.lift) else {
+            return worst;
+        };
+        let at_rest = 1.0 - st.static_load / l.fair_load;
+        let own = self.above.max((at_rest + 1e-4).min(1.0));
+        if own <= self.above || lift < worst {
+            return worst;
+        }
+        Limit::ALL
+            .iter()
+            .filter_map(|&k| {
+                let r = l.ratio(k, st)?;
+                Some(if k == Limit::Lift {
+                    r * self.above / own
+                } else {
+                    r
+                })
+            })
+            .fold(0.0, f64::max)
     }
 
     /// The 0-based rows (t, x, y, φ) where a limit is exceeded, with the largest ratio to a
@@ -117,18 +144,19 @@ impl<'a> Checker<'a> {
                     &mut splits,
                     &mut states,
                 );
-                let worst = states
-                    .iter()
-                    .zip(&self.limits)
-                    .map(|(st, l)| l.worst_ratio(st))
-                    .fold(0.0, f64::max);
+                let (mut worst, mut judged) = (0.0f64, 0.0f64);
+                for (st, l) in states.iter().zip(&self.limits) {
+                    let w = l.worst_ratio(st);
+                    worst = worst.max(w);
+                    judged = judged.max(self.judged(l, st, w));
+                }
                 peak = if worst.is_nan() {
                     f64::INFINITY
                 } else {
                     peak.max(worst)
                 };
-                if worst > self.above || !worst.is_finite() {
-                    broken.push((row, worst));
+                if judged > self.above || !worst.is_finite() {
+                    broken.push((row, judged));
                 }
             }
         };
