@@ -328,7 +328,7 @@ fn motor_and_load_keys_are_validated_by_name() {
         ),
         (
             robot_with("mass: 10\nwheel_friction: -0.5", ""),
-            "wheel_friction: must be ≥ 0",
+            "wheel_friction: must be a number > 0",
         ),
         (
             robot_with("mass: 10\ncom_height: -0.1", ""),

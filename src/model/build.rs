@@ -123,10 +123,22 @@ impl TryFrom<RobotSpec> for Robot {
                     }
                 };
                 let com_height = non_negative("com_height", spec.com_height.unwrap_or(0.0))?;
-                let wheel_friction = spec
-                    .wheel_friction
-                    .map(|mu| non_negative("wheel_friction", mu))
-                    .transpose()?;
+                let wheel_friction = match spec.wheel_friction {
+                    None => None,
+                    Some(mu) if mu.is_finite() && mu > 0.0 => Some(mu),
+                    Some(mu) => {
+                        let why = if mu == 0.0 {
+                            " (μ = 0 is no traction at all: no wheel could move the robot; \
+                             leave the key out to not check traction)"
+                        } else {
+                            ""
+                        };
+                        return Err(Error::key(
+                            KeyPath::top("wheel_friction"),
+                            format!("must be a number > 0, got {}{why}", num(mu)),
+                        ));
+                    }
+                };
                 let load_model = spec.center_of_mass.is_some() || spec.com_height.is_some();
                 let load_map = load_map(&wheels, center_of_mass)?;
                 Some(Body {
@@ -222,6 +234,20 @@ fn non_negative(key: &str, v: f64) -> Result<f64> {
     Ok(v)
 }
 
+/// Why a wheel name cannot be part of a column name that reads back (the reader trims
+/// names; a comma or quote splits or quotes the header; a control character is no text).
+fn unreadable_name(name: &str) -> Option<&'static str> {
+    if name.trim() != name {
+        Some("begins or ends with whitespace")
+    } else if name.contains([',', '"']) {
+        Some("holds a comma or a quote")
+    } else if name.chars().any(char::is_control) {
+        Some("holds a control character")
+    } else {
+        None
+    }
+}
+
 /// The keys each dialect needs and allows, besides `name`, `radius` and `inertia`.
 fn dialect_keys(model: ModelKind) -> (&'static [&'static str], &'static [&'static str]) {
     match model {
@@ -241,7 +267,17 @@ fn wheel_from_spec(model: ModelKind, unit: AngleUnit, i: usize, ws: &WheelSpec) 
                 "must not be empty",
             ));
         }
-        Some(n) => n.clone(),
+        Some(n) => {
+            if let Some(problem) = unreadable_name(n) {
+                return Err(Error::key(
+                    KeyPath::unnamed_wheel(i, "name"),
+                    format!(
+                        "{n:?} {problem}: its columns (omega_{n}, …) would not read back from a CSV file"
+                    ),
+                ));
+            }
+            n.clone()
+        }
         None => (i + 1).to_string(),
     };
     let at = |key: &str| KeyPath::wheel(i, &name, key);

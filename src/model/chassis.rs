@@ -127,8 +127,13 @@ pub(super) fn expand(mut spec: RobotSpec) -> Result<RobotSpec> {
             .find(|(_, p)| *p)
             .map(|(k, _)| k);
         if let Some(key) = set.or(own) {
+            // A wheel without a name is called by the name it gets (fl..rr, or 1..N).
+            let default = match spec.model {
+                ModelKind::Mecanum => names[i].to_string(),
+                _ => (i + 1).to_string(),
+            };
             return Err(Error::key(
-                KeyPath::wheel(i, ws.name.as_deref().unwrap_or(""), key),
+                KeyPath::wheel(i, ws.name.as_deref().unwrap_or(&default), key),
                 format!(
                     "not a wheel key of model {}: the chassis dimensions place every wheel (a wheel may give name, inertia, max_speed, max_torque, motor)",
                     spec.model.name()

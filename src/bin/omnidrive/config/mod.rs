@@ -284,6 +284,8 @@ impl RetimeArgs {
         let output = Stream::from_arg(self.output.as_ref());
         let heading_scale = heading_scale(self.heading_unit);
         let delimiter = self.columns.delimiter()?;
+        // As convert: standard output follows the input (a `.tsv` input gives tabs).
+        let input_delimiter = input.delimiter(delimiter, b',');
         let options = omnidrive::tools::retime::RetimeOptions {
             margin: self.margin,
             rate: self.rate,
@@ -292,9 +294,9 @@ impl RetimeArgs {
                 heading_scale,
                 ..PathOptions::default()
             },
-            delimiter: input.delimiter(delimiter, b','),
+            delimiter: input_delimiter,
             columns: self.columns.columns()?,
-            output_delimiter: output.delimiter(delimiter, b','),
+            output_delimiter: output.delimiter(delimiter, input_delimiter),
         };
         Ok(RetimeConfig {
             robot: self.robot.clone(),
