@@ -11,7 +11,7 @@ use crate::io::csv_out::finite_row;
 use crate::io::{Columns, CsvIn, RowWriter};
 use crate::model::{Convention, Robot};
 use crate::path::read::{BATCHES_AHEAD, read_states, send_states};
-use crate::path::{Layout, PathOptions, State};
+use crate::path::{Form, HeadingSpan, Layout, PathOptions, State};
 
 /// Columns written by `--emit state`, after `t`.
 pub const STATE_COLUMNS: [&str; 9] = ["x", "y", "phi", "dx", "dy", "dphi", "ddx", "ddy", "ddphi"];
@@ -106,20 +106,8 @@ struct Offsets {
 pub struct Summary {
     /// Rows written (one per sample).
     pub rows: u64,
-    /// Smallest and largest heading φ of the path (rad, unwrapped or integrated).
-    pub heading_range: (f64, f64),
-    /// Largest |φ̇| along the path, rad/s.
-    pub peak_heading_rate: f64,
-}
-
-impl Summary {
-    /// A heading that spans more than a turn at more than 20 rad/s (three turns a second) is
-    /// most likely in degrees but read as radians: a planner's yaw in degrees gives wheel
-    /// speeds in the hundreds of rad/s without a word otherwise.
-    pub fn heading_looks_like_degrees(&self) -> bool {
-        let (lo, hi) = self.heading_range;
-        hi - lo > std::f64::consts::TAU && self.peak_heading_rate > 20.0
-    }
+    /// How far and how fast the heading turned (unwrapped or integrated).
+    pub heading: HeadingSpan,
 }
 
 impl Converter {
@@ -255,8 +243,7 @@ impl Converter {
         let mut values = vec![0.0; self.columns.len()];
         let mut summary = Summary {
             rows: 0,
-            heading_range: (f64::INFINITY, f64::NEG_INFINITY),
-            peak_heading_rate: 0.0,
+            heading: HeadingSpan::default(),
         };
         let mut write = |s: &State, line: u64| -> Result<()> {
             if !header_written {
@@ -265,9 +252,7 @@ impl Converter {
             }
             self.row(s, line, &mut values)?;
             summary.rows += 1;
-            let (lo, hi) = summary.heading_range;
-            summary.heading_range = (lo.min(s.pose[2]), hi.max(s.pose[2]));
-            summary.peak_heading_rate = summary.peak_heading_rate.max(s.vel[2].abs());
+            summary.heading.push(s);
             Ok(writer.row(&values)?)
         };
         // Success means at least one row (a trajectory has ≥ 3 samples), so the header is out.
@@ -278,21 +263,22 @@ impl Converter {
 
     /// Calls `visit` with every state and its wheel commands (ω, T; T empty without mass),
     /// on the calling thread and one reading thread. Non-finite commands are an error.
+    /// Returns the rows visited and the trajectory's form.
     pub fn visit<R: Read + Send>(
         &self,
         input: R,
         mut visit: impl FnMut(&State, &[f64], &[f64]) -> Result<()>,
-    ) -> Result<u64> {
+    ) -> Result<(u64, Form)> {
         let mut values = vec![0.0; self.columns.len()];
         let (first, n) = (self.offsets.omega, self.kinematics.len());
         let mut rows = 0;
-        self.for_each_state(input, true, &mut |s, line| {
+        let form = self.for_each_state(input, true, &mut |s, line| {
             self.row(s, line, &mut values)?;
             rows += 1;
             let (omega, torque) = values[first..].split_at(n);
             visit(s, omega, torque)
         })?;
-        Ok(rows)
+        Ok((rows, form))
     }
 
     /// [`Converter::visit`] on states already read (each with its sample's line), on the
@@ -348,23 +334,24 @@ impl Converter {
         )
     }
 
-    /// Reads the trajectory and hands every state, in order, to `emit`.
+    /// Reads the trajectory and hands every state, in order, to `emit`; returns its form.
     fn for_each_state<R: Read + Send>(
         &self,
         input: R,
         two_threads: bool,
         emit: &mut dyn FnMut(&State, u64) -> Result<()>,
-    ) -> Result<()> {
+    ) -> Result<Form> {
         let mut reader = CsvIn::open(input, self.options.delimiter, &self.options.columns)?;
         let layout = Layout::of(&reader)?;
         let path = self.options.path;
         if !two_threads {
-            return read_states(&mut reader, &layout, path, &mut |states| {
+            read_states(&mut reader, &layout, path, &mut |states| {
                 for (s, line) in states {
                     emit(s, *line)?;
                 }
                 Ok(true)
-            });
+            })?;
+            return Ok(layout.form);
         }
         let spawned = std::thread::scope(|scope| -> Result<bool> {
             let (tx, rx) = mpsc::sync_channel(BATCHES_AHEAD);
@@ -382,7 +369,7 @@ impl Converter {
             Ok(true)
         })?;
         if spawned {
-            return Ok(());
+            return Ok(layout.form);
         }
         // No thread to spare (a failed spawn): the same work on this thread alone.
         read_states(&mut reader, &layout, path, &mut |states| {
@@ -390,7 +377,8 @@ impl Converter {
                 emit(s, *line)?;
             }
             Ok(true)
-        })
+        })?;
+        Ok(layout.form)
     }
 
     /// The torque map, for a robot with mass.

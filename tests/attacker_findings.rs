@@ -145,3 +145,168 @@ fn chassis_errors_name_an_unnamed_wheel_by_its_default_name() {
     let out = run(dir.path(), &["check", "--robot", &ring]);
     assert_bad_input(&out, &["wheels[2] ('3').radius: not a wheel key"]);
 }
+
+// Finding 16.
+#[test]
+fn limit_tables_and_summaries_show_tiny_and_huge_numbers_in_significant_digits() {
+    let dir = tempfile::tempdir().unwrap();
+    // Metres per nanosecond: ratios beyond 1e16.
+    let fast = write(
+        dir.path(),
+        "fast.csv",
+        "t,x,y,phi\n0,0,0,0\n1e-9,1,0,0\n2e-9,4,0,0\n3e-9,9,0,0\n",
+    );
+    let out = run(dir.path(), &["check", "--robot", &robot("omni4.yaml"), &fast]);
+    assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+    let table = text(&out.stdout);
+    assert!(table.lines().all(|l| l.len() < 120), "{table}");
+    assert!(table.contains("e17 ") && table.contains("e-9 "), "{table}");
+    assert!(
+        table.contains("slowdown: run the path 2.784e9 times slower (t → 2.784e9·t)"),
+        "{table}"
+    );
+    // Ten nanometres: a duration under 0.5 ms.
+    let tiny = write(
+        dir.path(),
+        "tiny.csv",
+        "t,x,y,phi\n0,0,0,0\n1,0.00000001,0,0\n2,0.00000002,0,0\n",
+    );
+    let out = run(
+        dir.path(),
+        &["retime", "--robot", &robot("omni4.yaml"), &tiny],
+    );
+    let summary = text(&out.stderr);
+    assert!(out.status.success(), "{summary}");
+    assert!(summary.starts_with("omnidrive: retime: 1.5"), "{summary}");
+    assert!(summary.contains("e-4 s (input 2.000 s;"), "{summary}");
+    assert!(!summary.contains(" 0 %"), "{summary}");
+}
+
+// Finding 17.
+#[test]
+fn a_verdict_on_a_full_disk_keeps_its_status_and_reports_the_write() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // no /dev/full on this system
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let eight = dir.path().join("eight.csv");
+    common::write_eight(&eight);
+    let eight = eight.display().to_string();
+    for (json, args) in [(false, vec![]), (true, vec!["--json"])] {
+        let out = common::command(
+            dir.path(),
+            &[&["check", "--robot", &robot("omni4.yaml"), &eight][..], &args].concat(),
+        )
+        .stdout(full.try_clone().unwrap())
+        .output()
+        .unwrap();
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(3), "json {json}: {stderr}");
+        assert!(
+            stderr.starts_with("omnidrive: standard output: No space left"),
+            "{stderr}"
+        );
+    }
+    // A path within the limits, unwritten, is no success.
+    let slow = write(dir.path(), "slow.csv", common::SHORT_PATH);
+    let out = common::command(
+        dir.path(),
+        &["check", "--robot", &robot("omni4.yaml"), &slow],
+    )
+    .stdout(full)
+    .output()
+    .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+}
+
+// Finding 5.
+#[test]
+fn the_slowdown_of_a_twist_file_says_to_scale_its_speeds_not_only_its_times() {
+    let dir = tempfile::tempdir().unwrap();
+    let eight = dir.path().join("eight.csv");
+    common::write_eight(&eight);
+    let out = run(
+        dir.path(),
+        &[
+            "convert",
+            "--robot",
+            &robot("omni4.yaml"),
+            eight.to_str().unwrap(),
+            "--emit",
+            "state",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let (_, rows) = common::parse_csv(&text(&out.stdout));
+    let twist = |header: &str| -> String {
+        let mut s = format!("{header}\n");
+        for r in &rows {
+            // t, then the state's dx, dy, dphi (world twist; the body twist at heading 0 is
+            // not the same motion, but a body twist file all the same).
+            s += &format!("{:?},{:?},{:?},{:?}\n", r[0], r[4], r[5], r[6]);
+        }
+        s
+    };
+    for (header, speeds) in [
+        ("t,vx,vy,omega", "divide vx, vy and omega by "),
+        ("t,vx_body,vy_body,omega", "divide vx_body, vy_body and omega by "),
+    ] {
+        let file = write(dir.path(), "twist.csv", &twist(header));
+        let out = run(dir.path(), &["check", "--robot", &robot("omni4.yaml"), &file]);
+        assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+        let table = text(&out.stdout);
+        let last = table.lines().last().unwrap();
+        assert!(
+            last.contains(speeds)
+                && last.contains("omnidrive retime")
+                && !last.contains("(t → "),
+            "{last}"
+        );
+    }
+    // A pose file keeps t → k·t.
+    let out = run(
+        dir.path(),
+        &["check", "--robot", &robot("omni4.yaml"), eight.to_str().unwrap()],
+    );
+    let table = text(&out.stdout);
+    assert!(
+        table.contains("slowdown: run the path 1.714413 times slower (t → 1.714413·t)"),
+        "{table}"
+    );
+    assert!(!table.contains("divide"), "{table}");
+}
+
+// Finding 18.
+#[test]
+fn check_and_retime_warn_of_a_heading_in_degrees_read_as_radians_as_convert_does() {
+    let planner = root().join("logs/planner_path.csv").display().to_string();
+    let map = "t=time_ms,x=X,y=pos_y,phi=yaw_deg";
+    let robot = robot("mecanum_frc.yaml");
+    let warning = "the heading spans 46 rad and turns up to 29 rad/s: is it in degrees? Then \
+                   pass --heading-unit deg";
+    for command in ["convert", "check", "retime"] {
+        let args = [
+            command,
+            "--robot",
+            &robot,
+            &planner,
+            "--map",
+            map,
+            "--time-unit",
+            "ms",
+        ];
+        let out = run(root(), &args);
+        let stderr = text(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(
+            stderr.contains(&format!("warning: {planner}: {warning}")),
+            "{command}: {stderr}"
+        );
+        let out = run(root(), &[&args[..], &["--heading-unit", "deg"]].concat());
+        assert!(
+            !text(&out.stderr).contains("is it in degrees"),
+            "{command}: {}",
+            text(&out.stderr)
+        );
+    }
+}

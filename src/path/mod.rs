@@ -3,6 +3,7 @@
 //! turn them into world-frame states ([`state`]).
 
 pub mod derivative;
+pub mod heading;
 pub mod integrate;
 pub mod least_squares;
 pub mod read;
@@ -10,5 +11,6 @@ pub mod state;
 pub mod trajectory;
 
 pub use derivative::Stencil;
+pub use heading::HeadingSpan;
 pub use state::{PathOptions, State, StateBuilder};
 pub use trajectory::{Form, Layout, Sample};

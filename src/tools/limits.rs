@@ -15,7 +15,7 @@ use crate::drive::Split;
 use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
 use crate::error::Result;
 use crate::model::Robot;
-use crate::path::State;
+use crate::path::{Form, HeadingSpan, State};
 
 /// One limit of one wheel along the path.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -74,6 +74,14 @@ pub struct LimitReport {
     pub samples: u64,
     /// Per wheel.
     pub wheels: Vec<WheelPeaks>,
+    /// The trajectory's form, when the report read it from a file (a twist file is slowed
+    /// down by scaling its speeds too, not its times alone); not in the JSON.
+    #[serde(skip)]
+    pub form: Option<Form>,
+    /// How far and how fast the heading turned: a heading in degrees read as radians shows
+    /// here; not in the JSON.
+    #[serde(skip)]
+    pub heading: HeadingSpan,
 }
 
 fn finite_or_null<S: Serializer>(v: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
@@ -117,15 +125,18 @@ pub fn check_limits<R: Read + Send>(
     input: R,
 ) -> Result<LimitReport> {
     let mut peaks = Peaks::new(robot);
-    let samples = converter.visit(input, |s, omega, torque| {
+    let (samples, form) = converter.visit(input, |s, omega, torque| {
         peaks.add(converter, s, omega, torque);
         Ok(())
     })?;
-    Ok(peaks.report(samples))
+    Ok(LimitReport {
+        form: Some(form),
+        ..peaks.report(samples)
+    })
 }
 
 /// [`check_limits`] on states already read (each with its sample's line), as `check` reads
-/// them from the same input with the converter's options: the same report.
+/// them from the same input with the converter's options: the same report, without the form.
 pub fn check_states(
     robot: &Robot,
     converter: &Converter,
@@ -145,6 +156,7 @@ struct Peaks {
     wheels: Vec<WheelPeaks>,
     splits: Vec<Split>,
     states: Vec<WheelState>,
+    heading: HeadingSpan,
 }
 
 impl Peaks {
@@ -184,11 +196,13 @@ impl Peaks {
             wheels,
             splits: vec![Split::default(); n],
             states: vec![WheelState::default(); n],
+            heading: HeadingSpan::default(),
         }
     }
 
     /// One sample: its state and the converter's wheel speeds and torques for it.
     fn add(&mut self, converter: &Converter, s: &State, omega: &[f64], torque: &[f64]) {
+        self.heading.push(s);
         wheel_states(
             converter.drive(),
             s,
@@ -240,6 +254,8 @@ impl Peaks {
             slowdown,
             samples,
             wheels,
+            form: None,
+            heading: self.heading,
         }
     }
 }
@@ -270,7 +286,16 @@ mod tests {
             )
             .unwrap();
             let from_file = check_limits(&robot, &converter, text.as_bytes()).unwrap();
-            assert_eq!(check_states(&robot, &converter, &read).unwrap(), from_file);
+            let from_states = check_states(&robot, &converter, &read).unwrap();
+            assert_eq!(from_states.form, None);
+            assert!(from_file.form.is_some());
+            assert_eq!(
+                LimitReport {
+                    form: from_file.form,
+                    ..from_states
+                },
+                from_file
+            );
             assert!(from_file.samples > 100);
         }
     }

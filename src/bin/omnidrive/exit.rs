@@ -107,16 +107,26 @@ pub fn say(message: std::fmt::Arguments<'_>) {
 
 /// Prints a verdict's report with `print`, then returns the verdict: a downstream pipe that
 /// closes early only stops the printing, it never changes the status (`diff a b | head -1`
-/// still exits 1). Other write failures are errors.
+/// still exits 1). Another write failure (a full disk) is reported on standard error and
+/// makes a success a failure (1), but keeps a verdict that is more than that (`check`'s 3: the
+/// limit is exceeded whether or not its table could be written).
 pub fn print_verdict(
     verdict: Exit,
     print: impl FnOnce(&mut dyn io::Write) -> io::Result<()>,
 ) -> anyhow::Result<Exit> {
     let mut out = io::stdout().lock();
-    match print(&mut out).and_then(|()| io::Write::flush(&mut out)) {
-        Ok(()) => Ok(verdict),
-        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Ok(verdict),
-        Err(e) => Err(e.into()),
+    Ok(verdict_after(verdict, print(&mut out).and_then(|()| io::Write::flush(&mut out))))
+}
+
+/// The status of `verdict` once its report was written with `written`.
+fn verdict_after(verdict: Exit, written: io::Result<()>) -> Exit {
+    match written {
+        Ok(()) => verdict,
+        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => verdict,
+        Err(e) => {
+            let failure = report(&anyhow::Error::from(e).context("standard output"));
+            verdict.max(failure)
+        }
     }
 }
 
@@ -138,5 +148,16 @@ mod tests {
         assert_eq!(outcome(&pipe.context("out")), Outcome::ClosedPipe);
         let other = anyhow::anyhow!("something else");
         assert_eq!(outcome(&other), Outcome::Report(Exit::Failure));
+    }
+
+    #[test]
+    fn a_failed_write_of_a_verdict_keeps_a_verdict_above_failure() {
+        let full = || Err(io::Error::other("No space left on device"));
+        assert_eq!(verdict_after(Exit::LimitExceeded, full()), Exit::LimitExceeded);
+        assert_eq!(verdict_after(Exit::Ok, full()), Exit::Failure);
+        assert_eq!(verdict_after(Exit::DIFFERENT, full()), Exit::Failure);
+        let pipe = Err(io::Error::from(io::ErrorKind::BrokenPipe));
+        assert_eq!(verdict_after(Exit::Ok, pipe), Exit::Ok);
+        assert_eq!(verdict_after(Exit::LimitExceeded, Ok(())), Exit::LimitExceeded);
     }
 }

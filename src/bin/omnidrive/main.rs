@@ -73,6 +73,9 @@ fn check(config: &CheckConfig) -> Result<Exit> {
         Converter::new(&robot, config.options.clone()).map_err(exit::Usage::from_library)?;
     let report =
         limits::check_limits(&robot, &converter, reader(input)?).with_context(|| input.name())?;
+    if config.options.path.heading_scale == 1.0 {
+        warn_degrees_read_as_radians(&input.name(), &report.heading);
+    }
     let verdict = if report.within_limits {
         Exit::Ok
     } else {
@@ -165,6 +168,9 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
         Ok(())
     })?;
     if let Some(s) = summary.filter(|_| !config.quiet) {
+        if config.options.path.heading_scale == 1.0 {
+            warn_degrees_read_as_radians(&source, &s.heading);
+        }
         exit::say(format_args!("{}", report::RetimeLine(&s)));
     }
     Ok(Exit::Ok)
@@ -296,15 +302,23 @@ fn convert_one(
             }
         })?;
         progress.rows(summary.rows);
-        if warn_degrees && summary.heading_looks_like_degrees() {
-            let (lo, hi) = summary.heading_range;
-            exit::say(format_args!(
-                "warning: {source}: the heading spans {:.0} rad and turns up to {:.0} rad/s: \
-                 is it in degrees? Then pass --heading-unit deg",
-                hi - lo,
-                summary.peak_heading_rate
-            ));
+        if warn_degrees {
+            warn_degrees_read_as_radians(&source, &summary.heading);
         }
         Ok(())
     })
+}
+
+/// Warns, as every command that reads a trajectory does, when a heading read in radians
+/// looks like degrees.
+fn warn_degrees_read_as_radians(source: &str, heading: &omnidrive::path::HeadingSpan) {
+    if heading.looks_like_degrees() {
+        let (lo, hi) = heading.range();
+        exit::say(format_args!(
+            "warning: {source}: the heading spans {:.0} rad and turns up to {:.0} rad/s: \
+             is it in degrees? Then pass --heading-unit deg",
+            hi - lo,
+            heading.peak_rate()
+        ));
+    }
 }

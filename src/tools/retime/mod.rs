@@ -25,7 +25,7 @@ use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Result};
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
-use crate::path::PathOptions;
+use crate::path::{HeadingSpan, PathOptions};
 use crate::path::read::states;
 use crate::tools::limits::check_states;
 
@@ -82,6 +82,9 @@ pub struct RetimeSummary {
     pub repairs: usize,
     /// Rows written.
     pub rows: usize,
+    /// How far and how fast the input's heading turned (a heading in degrees read as
+    /// radians shows here).
+    pub heading: HeadingSpan,
 }
 
 /// Rounds of repair before giving up.
@@ -166,6 +169,10 @@ pub fn retime<R: Read, W: Write>(
         binding: timing.binding,
         repairs: timing.repairs,
         rows: timing.rows.len(),
+        heading: states.iter().fold(HeadingSpan::default(), |mut h, (s, _)| {
+            h.push(s);
+            h
+        }),
     })
 }
 

@@ -3,16 +3,17 @@
 use std::fmt;
 
 use omnidrive::drive::limits::Limit;
+use omnidrive::path::Form;
 use omnidrive::tools::limits::LimitReport;
 
-use super::{name_width, number};
+use super::{fixed, name_width, number};
 
 /// A limit report as a table.
 pub struct LimitTable<'a>(pub &'a LimitReport);
 
 impl fmt::Display for LimitTable<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let opt = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
+        let opt = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| fixed(v, p));
         let width = name_width(self.0.wheels.iter().map(|w| w.name.as_str()));
         writeln!(
             f,
@@ -22,10 +23,10 @@ impl fmt::Display for LimitTable<'_> {
         for w in &self.0.wheels {
             writeln!(
                 f,
-                "{:<width$}  {:>12.4} {:>8.3} {:>10}  {:>12} {:>8} {:>10}  {:>6}",
+                "{:<width$}  {:>12} {:>8} {:>10}  {:>12} {:>8} {:>10}  {:>6}",
                 w.name,
-                w.peak_speed,
-                w.peak_speed_t,
+                fixed(w.peak_speed, 4),
+                fixed(w.peak_speed_t, 3),
                 opt(w.max_speed, 3),
                 opt(w.peak_torque, 4),
                 opt(w.peak_torque_t, 3),
@@ -50,18 +51,18 @@ impl fmt::Display for LimitTable<'_> {
                     Limit::Lift => "N",
                 };
                 let ratio = if l.peak_ratio.is_finite() {
-                    format!("{:.4}", l.peak_ratio)
+                    fixed(l.peak_ratio, 4)
                 } else {
                     "inf".into()
                 };
                 writeln!(
                     f,
-                    "{:<width$}  {:<8} {:>12} {:>12} {:>8.3} {:>10}  {:>6}",
+                    "{:<width$}  {:<8} {:>12} {:>12} {:>8} {:>10}  {:>6}",
                     w.name,
                     l.limit.name(),
                     format!("{} {unit}", number(l.value)),
                     ratio,
-                    l.peak_t,
+                    fixed(l.peak_t, 3),
                     opt(l.slowdown, 4),
                     if l.exceeded { "NO" } else { "yes" }
                 )?;
@@ -86,11 +87,24 @@ impl fmt::Display for LimitTable<'_> {
                             .map(move |l| format!("{} {}", w.name, l.limit.name()))
                     })
                     .collect();
-                writeln!(
-                    f,
-                    "slowdown: run the path {k:.6} times slower (t → {k:.6}·t) to stay within every limit (set by {})",
-                    binding.join(", ")
-                )
+                let k = fixed(k, 6);
+                let set_by = binding.join(", ");
+                // A twist file's times alone do not slow it down: its speeds must shrink too.
+                let speeds = match self.0.form {
+                    Some(Form::WorldTwist) => Some("vx, vy and omega"),
+                    Some(Form::BodyTwist) => Some("vx_body, vy_body and omega"),
+                    Some(Form::Pose) | None => None,
+                };
+                match speeds {
+                    None => writeln!(
+                        f,
+                        "slowdown: run the path {k} times slower (t → {k}·t) to stay within every limit (set by {set_by})"
+                    ),
+                    Some(speeds) => writeln!(
+                        f,
+                        "slowdown: run the path {k} times slower to stay within every limit (set by {set_by}): in this twist file divide {speeds} by {k} and multiply t by {k} (scaling t alone changes no speed), or give it to `omnidrive retime`"
+                    ),
+                }
             }
             Some(_) => writeln!(f, "slowdown: 1 (no slowdown needed)"),
             None => writeln!(

@@ -43,9 +43,35 @@ pub fn number(v: f64) -> String {
     }
 }
 
+/// A table's or a summary's number: `decimals` fixed decimals where they show at least one
+/// significant digit and the number is below 1e6 (`7.160`, `0.0827`), else 4 significant digits
+/// in exponent form (`4.167e-4`, `1.500e17`), so that neither a tiny value reads as 0 nor a
+/// huge one as a hundred digits.
+pub fn fixed(v: f64, decimals: usize) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (0.1f64.powi(decimals as i32)..1e6).contains(&a) {
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::number;
+    use super::{fixed, number};
+
+    #[test]
+    fn tiny_and_huge_numbers_keep_significant_digits() {
+        assert_eq!(fixed(7.16, 3), "7.160");
+        assert_eq!(fixed(13.7154, 3), "13.715");
+        assert_eq!(fixed(0.0827, 4), "0.0827");
+        assert_eq!(fixed(0.0, 3), "0.000");
+        assert_eq!(fixed(4.1666e-4, 3), "4.167e-4");
+        assert_eq!(fixed(1.5e17, 6), "1.500e17");
+        assert_eq!(fixed(-2.0e-9, 4), "-2.000e-9");
+        assert_eq!(fixed(999_999.0, 3), "999999.000");
+        assert_eq!(fixed(f64::INFINITY, 4), "inf");
+    }
 
     #[test]
     fn numbers_read_as_a_person_writes_them() {

@@ -4,6 +4,8 @@ use std::fmt;
 
 use omnidrive::tools::retime::RetimeSummary;
 
+use super::fixed;
+
 /// The summary line on standard error.
 pub struct RetimeLine<'a>(pub &'a RetimeSummary);
 
@@ -12,23 +14,71 @@ impl fmt::Display for RetimeLine<'_> {
         let s = self.0;
         write!(
             f,
-            "retime: {:.3} s (input {:.3} s; ",
-            s.duration, s.input_duration
+            "retime: {} s (input {} s; ",
+            fixed(s.duration, 3),
+            fixed(s.input_duration, 3)
         )?;
         match s.uniform {
-            Some(u) => write!(f, "uniform slowdown {u:.3} s)")?,
+            Some(u) => write!(f, "uniform slowdown {} s)", fixed(u, 3))?,
             None => write!(f, "no uniform slowdown keeps the limits)")?,
         }
+        // Only the limits that bind at a share that shows: "voltage 0 %" is not binding.
         let binding: Vec<String> = s
             .binding
             .iter()
-            .map(|(limit, share)| format!("{} {:.0} %", limit.name(), 100.0 * share))
+            .map(|(limit, share)| (limit, (100.0 * share).round()))
+            .filter(|(_, percent)| *percent > 0.0)
+            .map(|(limit, percent)| format!("{} {percent:.0} %", limit.name()))
             .collect();
-        if binding.is_empty() {
+        if !binding.is_empty() {
+            write!(f, "; binding over the path: {}", binding.join(", "))?;
+        } else if s.binding.is_empty() {
             write!(f, "; no limit binds")?;
         } else {
-            write!(f, "; binding over the path: {}", binding.join(", "))?;
+            write!(f, "; no limit binds at 0.5 % of the path or more")?;
         }
         write!(f, "; {} rows, {} repair rounds", s.rows, s.repairs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use omnidrive::drive::limits::Limit;
+    use omnidrive::path::HeadingSpan;
+
+    fn summary(duration: f64, binding: Vec<(Limit, f64)>) -> RetimeSummary {
+        RetimeSummary {
+            duration,
+            input_duration: 2.0,
+            uniform: Some(3e17),
+            binding,
+            repairs: 0,
+            rows: 3,
+            heading: HeadingSpan::default(),
+        }
+    }
+
+    #[test]
+    fn the_summary_keeps_tiny_durations_and_lists_only_limits_that_bind() {
+        let line = RetimeLine(&summary(
+            1.5344e-4,
+            vec![(Limit::Torque, 0.49), (Limit::Voltage, 0.004)],
+        ))
+        .to_string();
+        assert_eq!(
+            line,
+            "retime: 1.534e-4 s (input 2.000 s; uniform slowdown 3.000e17 s); binding over the \
+             path: torque 49 %; 3 rows, 0 repair rounds"
+        );
+        let none = RetimeLine(&summary(7.16, vec![(Limit::Voltage, 0.004)])).to_string();
+        assert!(
+            none.starts_with("retime: 7.160 s (input 2.000 s;")
+                && none.contains("; no limit binds at 0.5 % of the path or more;")
+                && !none.contains("voltage"),
+            "{none}"
+        );
+        let empty = RetimeLine(&summary(7.16, vec![])).to_string();
+        assert!(empty.contains("; no limit binds;"), "{empty}");
     }
 }

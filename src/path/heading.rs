@@ -1,0 +1,81 @@
+//! How far and how fast a path's heading turns: the sign that a heading in degrees was read
+//! as radians, which every command that reads a trajectory warns about the same way.
+
+use super::State;
+
+/// The range and the peak rate of the heading over a path's states.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadingSpan {
+    lo: f64,
+    hi: f64,
+    peak_rate: f64,
+}
+
+impl Default for HeadingSpan {
+    fn default() -> Self {
+        HeadingSpan {
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
+            peak_rate: 0.0,
+        }
+    }
+}
+
+impl HeadingSpan {
+    /// One more state.
+    pub fn push(&mut self, s: &State) {
+        self.lo = self.lo.min(s.pose[2]);
+        self.hi = self.hi.max(s.pose[2]);
+        self.peak_rate = self.peak_rate.max(s.vel[2].abs());
+    }
+
+    /// Smallest and largest heading φ (rad, unwrapped or integrated); (∞, −∞) before any state.
+    pub fn range(&self) -> (f64, f64) {
+        (self.lo, self.hi)
+    }
+
+    /// Largest |φ̇|, rad/s.
+    pub fn peak_rate(&self) -> f64 {
+        self.peak_rate
+    }
+
+    /// A heading that spans more than a turn at more than 20 rad/s (three turns a second) is
+    /// most likely in degrees but read as radians: a planner's yaw in degrees gives wheel
+    /// speeds in the hundreds of rad/s without a word otherwise.
+    pub fn looks_like_degrees(&self) -> bool {
+        self.hi - self.lo > std::f64::consts::TAU && self.peak_rate > 20.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn state(phi: f64, rate: f64) -> State {
+        State {
+            t: 0.0,
+            pose: [0.0, 0.0, phi],
+            vel: [0.0, 0.0, rate],
+            acc: [0.0; 3],
+        }
+    }
+
+    #[test]
+    fn degrees_read_as_radians_look_like_degrees() {
+        let mut span = HeadingSpan::default();
+        assert!(!span.looks_like_degrees());
+        span.push(&state(0.0, 0.0));
+        span.push(&state(90.0, 45.0));
+        assert!(span.looks_like_degrees());
+        assert_eq!((span.range(), span.peak_rate()), ((0.0, 90.0), 45.0));
+        // Two turns at 3 rad/s, or 90 rad/s over half a turn: radians.
+        let mut slow = HeadingSpan::default();
+        slow.push(&state(0.0, 3.0));
+        slow.push(&state(12.6, 3.0));
+        assert!(!slow.looks_like_degrees());
+        let mut short = HeadingSpan::default();
+        short.push(&state(0.0, 90.0));
+        short.push(&state(3.0, 90.0));
+        assert!(!short.looks_like_degrees());
+    }
+}
