@@ -156,7 +156,10 @@ fn limit_tables_and_summaries_show_tiny_and_huge_numbers_in_significant_digits()
         "fast.csv",
         "t,x,y,phi\n0,0,0,0\n1e-9,1,0,0\n2e-9,4,0,0\n3e-9,9,0,0\n",
     );
-    let out = run(dir.path(), &["check", "--robot", &robot("omni4.yaml"), &fast]);
+    let out = run(
+        dir.path(),
+        &["check", "--robot", &robot("omni4.yaml"), &fast],
+    );
     assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
     let table = text(&out.stdout);
     assert!(table.lines().all(|l| l.len() < 120), "{table}");
@@ -195,7 +198,11 @@ fn a_verdict_on_a_full_disk_keeps_its_status_and_reports_the_write() {
     for (json, args) in [(false, vec![]), (true, vec!["--json"])] {
         let out = common::command(
             dir.path(),
-            &[&["check", "--robot", &robot("omni4.yaml"), &eight][..], &args].concat(),
+            &[
+                &["check", "--robot", &robot("omni4.yaml"), &eight][..],
+                &args,
+            ]
+            .concat(),
         )
         .stdout(full.try_clone().unwrap())
         .output()
@@ -249,24 +256,33 @@ fn the_slowdown_of_a_twist_file_says_to_scale_its_speeds_not_only_its_times() {
     };
     for (header, speeds) in [
         ("t,vx,vy,omega", "divide vx, vy and omega by "),
-        ("t,vx_body,vy_body,omega", "divide vx_body, vy_body and omega by "),
+        (
+            "t,vx_body,vy_body,omega",
+            "divide vx_body, vy_body and omega by ",
+        ),
     ] {
         let file = write(dir.path(), "twist.csv", &twist(header));
-        let out = run(dir.path(), &["check", "--robot", &robot("omni4.yaml"), &file]);
+        let out = run(
+            dir.path(),
+            &["check", "--robot", &robot("omni4.yaml"), &file],
+        );
         assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
         let table = text(&out.stdout);
         let last = table.lines().last().unwrap();
         assert!(
-            last.contains(speeds)
-                && last.contains("omnidrive retime")
-                && !last.contains("(t → "),
+            last.contains(speeds) && last.contains("omnidrive retime") && !last.contains("(t → "),
             "{last}"
         );
     }
     // A pose file keeps t → k·t.
     let out = run(
         dir.path(),
-        &["check", "--robot", &robot("omni4.yaml"), eight.to_str().unwrap()],
+        &[
+            "check",
+            "--robot",
+            &robot("omni4.yaml"),
+            eight.to_str().unwrap(),
+        ],
     );
     let table = text(&out.stdout);
     assert!(
@@ -309,4 +325,157 @@ fn check_and_retime_warn_of_a_heading_in_degrees_read_as_radians_as_convert_does
             text(&out.stderr)
         );
     }
+}
+
+// Finding 7.
+#[test]
+fn a_map_of_a_name_the_command_does_not_read_is_refused_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "path.csv", common::SHORT_PATH);
+    let omni4 = robot("omni4.yaml");
+    let out = run(
+        dir.path(),
+        &["convert", "--robot", &omni4, &path, "-o", "wheels.csv"],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let trajectory = "it reads t, x, y, phi|psi|theta|yaw|heading, vx, vy, omega, vx_body, vy_body";
+    for (args, says) in [
+        (
+            vec!["retime", "--robot", &omni4, &path, "--map", "gyro=x"],
+            vec![
+                "--map gyro=x: this command does not read 'gyro' (",
+                trajectory,
+            ],
+        ),
+        (
+            vec!["check", "--robot", &omni4, &path, "--map", "gyro=x"],
+            vec!["this command does not read 'gyro' (", trajectory],
+        ),
+        (
+            vec!["convert", "--robot", &omni4, &path, "--map", "slip=y"],
+            vec!["this command does not read 'slip' (", trajectory],
+        ),
+        (
+            vec![
+                "odometry",
+                "--robot",
+                &omni4,
+                "wheels.csv",
+                "--map",
+                "phi=t",
+            ],
+            vec![
+                "--map phi=t: this command does not read 'phi' (",
+                "it reads t, omega_<wheel> or pos_<wheel>, gyro",
+            ],
+        ),
+        (
+            vec!["plot", "wheels.csv", "--map", "gyro=t", "-o", "p.svg"],
+            vec!["--map gyro=t: this command does not read 'gyro' ("],
+        ),
+    ] {
+        let out = run(dir.path(), &args);
+        assert_bad_input(&out, &says);
+        assert!(!text(&out.stderr).contains("missing column"), "{args:?}");
+    }
+    assert!(!dir.path().join("p.svg").exists());
+}
+
+/// The words of a shell line with single quotes (what a suggestion holds).
+fn shell_words(line: &str) -> Vec<String> {
+    let (mut words, mut word, mut quoted, mut any) = (Vec::new(), String::new(), false, false);
+    for c in line.chars() {
+        match c {
+            '\'' => (quoted, any) = (!quoted, true),
+            ' ' if !quoted => {
+                if any {
+                    words.push(std::mem::take(&mut word));
+                }
+                any = false;
+            }
+            c => (word, any) = (word + &c.to_string(), true),
+        }
+    }
+    if any {
+        words.push(word);
+    }
+    words
+}
+
+// Finding 8.
+#[test]
+fn the_map_suggestion_names_every_needed_column_and_can_be_followed() {
+    let dir = tempfile::tempdir().unwrap();
+    let planner = std::fs::read_to_string(root().join("logs/planner_path.csv")).unwrap();
+    let body = planner.split_once('\n').unwrap().1;
+    let mecanum = robot("mecanum.yaml");
+    let reference = run(
+        root(),
+        &[
+            "convert",
+            "--robot",
+            &mecanum,
+            "logs/planner_path.csv",
+            "--map",
+            "t=time_ms,x=X,y=pos_y,phi=yaw_deg",
+            "--time-unit",
+            "ms",
+            "--heading-unit",
+            "deg",
+        ],
+    );
+    assert!(reference.status.success(), "{}", text(&reference.stderr));
+    // Milliseconds as nanoseconds, for the stamp_ns header.
+    let in_ns: String = body
+        .lines()
+        .map(|l| {
+            let (t, rest) = l.split_once(',').unwrap();
+            format!("{}000000,{rest}\n", t)
+        })
+        .collect();
+    for (header, rows, says) in [
+        (
+            "time ms, X ,pos_y,yaw_deg",
+            body.to_string(),
+            "pass --map 't=time ms,x=X,y=pos_y,phi=yaw_deg' --time-unit ms --heading-unit deg",
+        ),
+        (
+            "stamp_ns,X,pos_y,yaw_deg",
+            in_ns,
+            "pass --map t=stamp_ns,x=X,y=pos_y,phi=yaw_deg --time-unit ns --heading-unit deg",
+        ),
+    ] {
+        let file = write(dir.path(), "log.csv", &format!("{header}\n{rows}"));
+        let out = run(dir.path(), &["convert", "--robot", &mecanum, &file]);
+        assert_bad_input(&out, &[says]);
+        let stderr = text(&out.stderr);
+        let advice = stderr.trim_end().rsplit_once("pass ").unwrap().1;
+        let args: Vec<String> = ["convert", "--robot", &mecanum, &file]
+            .iter()
+            .map(|s| s.to_string())
+            .chain(shell_words(advice))
+            .collect();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let followed = run(dir.path(), &args);
+        assert!(
+            followed.status.success(),
+            "{args:?}: {}",
+            text(&followed.stderr)
+        );
+        assert!(
+            followed.stdout == reference.stdout,
+            "{header}: other wheel speeds"
+        );
+    }
+    // A column that nothing fits is named, not left out.
+    let file = write(
+        dir.path(),
+        "log.csv",
+        &format!("clock,X,pos_y,yaw_deg\n{body}"),
+    );
+    let out = run(dir.path(), &["convert", "--robot", &mecanum, &file]);
+    assert_bad_input(
+        &out,
+        &["pass --map x=X,y=pos_y,phi=yaw_deg --heading-unit deg, and map 't' too"],
+    );
 }

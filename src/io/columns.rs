@@ -110,6 +110,19 @@ impl Columns {
         self.map.iter().map(|(o, t)| (o.as_str(), t.as_str()))
     }
 
+    /// Refuses a mapped NAME that the command never reads (`reads` is false for it; `what`
+    /// lists what it reads), before the header is looked at: `--map gyro=x` for a trajectory
+    /// would otherwise take `x` away and blame a missing `x`.
+    pub(crate) fn refuse_unread(&self, reads: impl Fn(&str) -> bool, what: &str) -> Result<()> {
+        match self.pairs().find(|(ours, _)| !reads(ours)) {
+            None => Ok(()),
+            Some((ours, theirs)) => Err(Error::option(
+                "--map",
+                format!("{ours}={theirs}: this command does not read '{ours}' (it reads {what})"),
+            )),
+        }
+    }
+
     /// The names a header stands for: a mapped column takes our name, a column that has one
     /// of the mapped names itself is set aside (renamed to nothing), every other keeps its
     /// own. Fails when a mapped column is not in the header.
@@ -231,52 +244,114 @@ fn wheel_alias(wanted: &str, lower: &str) -> bool {
         .any(|word| lower == format!("{wheel}_{word}") || lower == format!("{word}_{wheel}"))
 }
 
+/// A file's column name as it is compared with ours: lower case, every run of characters
+/// other than letters and digits one `_`, none at either end (`Time (ms)` → `time_ms`).
+fn normalised(name: &str) -> String {
+    let mut out = String::with_capacity(name.len());
+    for c in name.chars().flat_map(char::to_lowercase) {
+        if c.is_alphanumeric() {
+            out.push(c);
+        } else if !out.is_empty() && !out.ends_with('_') {
+            out.push('_');
+        }
+    }
+    out.trim_end_matches('_').to_string()
+}
+
+/// The unit words a column name may end in: time units (the `--time-unit` they need) and
+/// angle units.
+const TIME_UNITS: [(&str, Option<&str>); 6] = [
+    ("s", None),
+    ("sec", None),
+    ("ms", Some("ms")),
+    ("us", Some("us")),
+    ("µs", Some("us")),
+    ("ns", Some("ns")),
+];
+const ANGLE_UNITS: [&str; 4] = ["deg", "degrees", "rad", "radians"];
+
+/// A normalised name without a trailing unit word: the base and the word, if any.
+fn without_unit(name: &str) -> (&str, Option<&str>) {
+    match name.rsplit_once('_') {
+        Some((base, unit))
+            if !base.is_empty()
+                && (TIME_UNITS.iter().any(|(u, _)| *u == unit) || ANGLE_UNITS.contains(&unit)) =>
+        {
+            (base, Some(unit))
+        }
+        _ => (name, None),
+    }
+}
+
+/// Whether the file's column `h` likely holds our column `wanted`.
+fn likely(wanted: &str, h: &str) -> bool {
+    let name = normalised(h);
+    let (base, _) = without_unit(&name);
+    h != wanted
+        && !name.is_empty()
+        && [name.as_str(), base].into_iter().any(|n| {
+            n == wanted
+                || aliases(wanted).contains(&n)
+                || wheel_alias(wanted, n)
+                || (n
+                    .strip_prefix(wanted)
+                    .is_some_and(|rest| rest.starts_with('_'))
+                    && !PREFIXES.iter().any(|p| n.starts_with(p)))
+        })
+}
+
 /// For the columns `missing` (our names), the file columns among `header` that likely hold
-/// them, as the `--map` (and `--time-unit`) that would read them; `None` when nothing fits.
+/// them, as the `--map` (and `--time-unit`, `--heading-unit`) that would read them, naming
+/// those of `missing` that no column fits; `None` when nothing fits.
 pub fn suggest(missing: &[&str], header: &[String]) -> Option<String> {
-    let mut pairs = Vec::new();
+    let mut pairs: Vec<(&str, String)> = Vec::new();
+    let mut unfound: Vec<&str> = Vec::new();
     let mut unit = None;
     let mut degrees = false;
     for &wanted in missing {
-        let taken = |h: &String| pairs.iter().any(|(_, t): &(&str, String)| t == h);
-        let fits = |h: &String| {
-            let lower = h.to_ascii_lowercase();
-            !h.is_empty()
-                && h != wanted
-                && (lower == wanted
-                    || aliases(wanted).contains(&lower.as_str())
-                    || wheel_alias(wanted, &lower)
-                    || (lower
-                        .strip_prefix(wanted)
-                        .is_some_and(|rest| rest.starts_with('_'))
-                        && !PREFIXES.iter().any(|p| lower.starts_with(p))))
+        let taken = |h: &String| pairs.iter().any(|(_, t)| t == h);
+        let Some(h) = header.iter().find(|h| likely(wanted, h) && !taken(h)) else {
+            unfound.push(wanted);
+            continue;
         };
-        if let Some(h) = header.iter().find(|h| fits(h) && !taken(h)) {
-            if wanted == "t" {
-                let lower = h.to_ascii_lowercase();
-                unit = ["ms", "us", "ns"]
-                    .into_iter()
-                    .find(|u| lower.ends_with(&format!("_{u}")));
-            }
-            degrees |= h.to_ascii_lowercase().ends_with("_deg");
-            pairs.push((wanted, h.clone()));
+        let name = normalised(h);
+        let (_, word) = without_unit(&name);
+        if wanted == "t" {
+            unit = TIME_UNITS
+                .iter()
+                .find(|(u, _)| Some(*u) == word)
+                .and_then(|(_, flag)| *flag);
         }
+        degrees |= matches!(word, Some("deg" | "degrees"));
+        pairs.push((wanted, h.clone()));
     }
     if pairs.is_empty() {
         return None;
     }
     let list: Vec<String> = pairs.iter().map(|(o, t)| format!("{o}={t}")).collect();
+    let map = list.join(",");
+    // A name with a space or a shell character is quoted, so the line can be pasted.
+    let plain = |c: char| c.is_ascii_alphanumeric() || "_-.,=/+:@".contains(c);
+    let map = if map.chars().all(plain) {
+        map
+    } else {
+        format!("'{}'", map.replace('\'', "'\\''"))
+    };
     let files: Vec<String> = pairs.iter().map(|(_, t)| format!("'{t}'")).collect();
-    let mut text = format!(
-        "the file has {}: pass --map {}",
-        files.join(", "),
-        list.join(",")
-    );
+    let mut text = format!("the file has {}: pass --map {map}", files.join(", "));
     if let Some(u) = unit {
         text.push_str(&format!(" --time-unit {u}"));
     }
     if degrees {
         text.push_str(" --heading-unit deg");
+    }
+    if !unfound.is_empty() {
+        let names: Vec<String> = unfound.iter().map(|n| format!("'{n}'")).collect();
+        text.push_str(&format!(
+            ", and map {} too (no column looks like {})",
+            names.join(", "),
+            if unfound.len() == 1 { "it" } else { "them" }
+        ));
     }
     Some(text)
 }
@@ -304,6 +379,20 @@ mod tests {
     }
 
     #[test]
+    fn names_a_command_never_reads_are_refused_by_name() {
+        let c = Columns::default().with_map("t=time,gyro=x").unwrap();
+        let e = c
+            .refuse_unread(|n| n != "gyro", "t, x, y, phi")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "--map gyro=x: this command does not read 'gyro' (it reads t, x, y, phi)"
+        );
+        assert!(c.refuse_unread(|_| true, "").is_ok());
+    }
+
+    #[test]
     fn bad_maps_are_refused() {
         for (text, says) in [
             ("phi", "expected NAME=COLUMN"),
@@ -327,6 +416,27 @@ mod tests {
             "the file has 'time_ms', 'X', 'pos_y', 'yaw_deg': pass --map t=time_ms,x=X,y=pos_y,phi=yaw_deg --time-unit ms --heading-unit deg"
         );
         assert_eq!(suggest(&["t"], &header(&["a", "b"])), None);
+        // Spaces, capitals and unit words: every needed name, and the units they imply.
+        assert_eq!(
+            suggest(
+                &["t", "x", "y", "phi"],
+                &header(&["time ms", "X", "pos_y", "yaw_deg"])
+            )
+            .unwrap(),
+            "the file has 'time ms', 'X', 'pos_y', 'yaw_deg': pass --map 't=time ms,x=X,y=pos_y,phi=yaw_deg' --time-unit ms --heading-unit deg"
+        );
+        assert_eq!(
+            suggest(&["t", "x"], &header(&["stamp_ns", "x_m"])).unwrap(),
+            "the file has 'stamp_ns', 'x_m': pass --map t=stamp_ns,x=x_m --time-unit ns"
+        );
+        assert_eq!(
+            suggest(&["t", "x"], &header(&["Time (s)", "X"])).unwrap(),
+            "the file has 'Time (s)', 'X': pass --map 't=Time (s),x=X'"
+        );
+        assert_eq!(
+            suggest(&["t", "x", "y"], &header(&["clock", "X", "pos_y"])).unwrap(),
+            "the file has 'X', 'pos_y': pass --map x=X,y=pos_y, and map 't' too (no column looks like it)"
+        );
         assert_eq!(
             suggest(&["pos_fl", "omega_fr"], &header(&["FL_rad", "vel_fr"])).unwrap(),
             "the file has 'FL_rad', 'vel_fr': pass --map pos_fl=FL_rad,omega_fr=vel_fr"

@@ -27,6 +27,8 @@ pub struct CsvIn<R: Read> {
     time_unit: TimeUnit,
     /// The mapped columns: our name and the column's index.
     mapped: Vec<(String, usize)>,
+    /// The column map and time unit it was opened with.
+    columns: Columns,
     /// Line feeds counted before the last record's start.
     line_feeds: u64,
 }
@@ -75,6 +77,7 @@ impl<R: Read> CsvIn<R> {
             delimiter,
             time_unit: TimeUnit::S,
             mapped: Vec::new(),
+            columns: Columns::default(),
             line_feeds,
         };
         // Rows start counting after the header's own line.
@@ -99,6 +102,7 @@ impl<R: Read> CsvIn<R> {
                 Some((ours.to_string(), col))
             })
             .collect();
+        csv.columns = columns.clone();
         Ok(csv)
     }
 
@@ -115,6 +119,11 @@ impl<R: Read> CsvIn<R> {
                 ),
             )),
         }
+    }
+
+    /// The column map and time unit the file was opened with.
+    pub fn columns(&self) -> &Columns {
+        &self.columns
     }
 
     /// The trimmed column names, in file order, as commands look them up (after a map).

@@ -9,6 +9,9 @@ use crate::io::{CsvIn, TimeUnit, parse_cell};
 /// Names accepted for the heading column of the pose form.
 pub const HEADING_NAMES: [&str; 5] = ["phi", "psi", "theta", "yaw", "heading"];
 
+/// The other value columns of the three forms.
+const TWIST_NAMES: [&str; 7] = ["x", "y", "vx", "vy", "omega", "vx_body", "vy_body"];
+
 /// The three trajectory forms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Form {
@@ -77,6 +80,10 @@ impl Layout {
     /// when a header of one column holds tabs or semicolons, a hint at the `--delimiter`
     /// that would split it.
     pub fn of<R: std::io::Read>(reader: &CsvIn<R>) -> Result<Layout> {
+        reader.columns().refuse_unread(
+            |name| name == "t" || HEADING_NAMES.contains(&name) || TWIST_NAMES.contains(&name),
+            "t, x, y, phi|psi|theta|yaw|heading, vx, vy, omega, vx_body, vy_body",
+        )?;
         let header = reader.names();
         let delimiter = reader.delimiter();
         let mut layout = Layout::from_header(header).map_err(|e| match (&e, header) {

@@ -115,7 +115,10 @@ pub fn print_verdict(
     print: impl FnOnce(&mut dyn io::Write) -> io::Result<()>,
 ) -> anyhow::Result<Exit> {
     let mut out = io::stdout().lock();
-    Ok(verdict_after(verdict, print(&mut out).and_then(|()| io::Write::flush(&mut out))))
+    Ok(verdict_after(
+        verdict,
+        print(&mut out).and_then(|()| io::Write::flush(&mut out)),
+    ))
 }
 
 /// The status of `verdict` once its report was written with `written`.
@@ -153,11 +156,17 @@ mod tests {
     #[test]
     fn a_failed_write_of_a_verdict_keeps_a_verdict_above_failure() {
         let full = || Err(io::Error::other("No space left on device"));
-        assert_eq!(verdict_after(Exit::LimitExceeded, full()), Exit::LimitExceeded);
+        assert_eq!(
+            verdict_after(Exit::LimitExceeded, full()),
+            Exit::LimitExceeded
+        );
         assert_eq!(verdict_after(Exit::Ok, full()), Exit::Failure);
         assert_eq!(verdict_after(Exit::DIFFERENT, full()), Exit::Failure);
         let pipe = Err(io::Error::from(io::ErrorKind::BrokenPipe));
         assert_eq!(verdict_after(Exit::Ok, pipe), Exit::Ok);
-        assert_eq!(verdict_after(Exit::LimitExceeded, Ok(())), Exit::LimitExceeded);
+        assert_eq!(
+            verdict_after(Exit::LimitExceeded, Ok(())),
+            Exit::LimitExceeded
+        );
     }
 }

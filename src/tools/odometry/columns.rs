@@ -70,8 +70,17 @@ impl Odometry {
         ))
     }
 
-    /// Refuses a `--map` of a wheel column for a wheel the robot does not have.
+    /// Refuses a `--map` of a name odometry never reads, and of a wheel column for a wheel
+    /// the robot does not have.
     pub(super) fn check_map(&self, columns: &Columns) -> Result<()> {
+        columns.refuse_unread(
+            |name| {
+                ["t", "gyro"].contains(&name)
+                    || name.starts_with("omega_")
+                    || name.starts_with("pos_")
+            },
+            "t, omega_<wheel> or pos_<wheel>, gyro",
+        )?;
         for (ours, theirs) in columns.pairs() {
             let wheel = ours.strip_prefix("omega_").or(ours.strip_prefix("pos_"));
             if let Some(w) = wheel

@@ -227,8 +227,19 @@ impl Every {
     }
 }
 
+/// What a plot reads, for messages.
+const PLOT_READS: &str =
+    "t, omega_, torque_, current_, voltage_, load_, traction_<wheel>, x, y, phi";
+
 /// Reads a converted file.
 pub fn read(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Data> {
+    columns.refuse_unread(
+        |name| {
+            ["t", "x", "y", "phi"].contains(&name)
+                || GROUPS.iter().any(|(prefix, _, _)| name.starts_with(prefix))
+        },
+        PLOT_READS,
+    )?;
     let mut reader = CsvIn::open(input, delimiter, columns)?;
     let time_unit = reader.time_unit();
     let names = reader.names().to_vec();
@@ -256,10 +267,7 @@ pub fn read(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Data> 
         .chain(xy.into_iter().flat_map(|(a, b)| [a, b]))
         .chain(phi)
         .collect();
-    reader.check_used(
-        &wanted,
-        "t, omega_, torque_, current_, voltage_, load_, traction_<wheel>, x, y, phi",
-    )?;
+    reader.check_used(&wanted, PLOT_READS)?;
     let lines = wanted.len()
         - 1
         - if xy.is_some() {

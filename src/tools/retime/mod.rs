@@ -25,8 +25,8 @@ use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Result};
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
-use crate::path::{HeadingSpan, PathOptions};
 use crate::path::read::states;
+use crate::path::{HeadingSpan, PathOptions};
 use crate::tools::limits::check_states;
 
 use bounds::Bounds;
