@@ -479,3 +479,69 @@ fn the_map_suggestion_names_every_needed_column_and_can_be_followed() {
         &["pass --map x=X,y=pos_y,phi=yaw_deg --heading-unit deg, and map 't' too"],
     );
 }
+
+// Finding 6.
+#[test]
+fn the_gyro_unit_warning_judges_the_gyro_change_odometry_uses() {
+    let dir = tempfile::tempdir().unwrap();
+    // ros2_controllers' omni base: robot radius 1, wheel radius 0.1 (wheels −10·ω rad/s).
+    let robot = write(
+        dir.path(),
+        "omni.yaml",
+        "model: omni_ring\nwheel_count: 4\nrobot_radius: 1.0\nradius: 0.1\n",
+    );
+    let wrap = |a: f64, half: f64| (a + half).rem_euclid(2.0 * half) - half;
+    // `rows` rows 0.1 s apart turning `per_row` rad each, the gyro wrapping in its own unit.
+    let log = |per_row: f64, rows: usize, degrees: bool| -> String {
+        let w = -10.0 * per_row / 0.1;
+        let mut s = String::from("t,omega_1,omega_2,omega_3,omega_4,gyro\n");
+        for k in 0..=rows {
+            let phi = per_row * k as f64;
+            let gyro = if degrees {
+                wrap(phi.to_degrees(), 180.0)
+            } else {
+                wrap(phi, std::f64::consts::PI)
+            };
+            s += &format!("{:?},{w:?},{w:?},{w:?},{w:?},{gyro:?}\n", k as f64 / 10.0);
+        }
+        s
+    };
+    let odometry = |csv: &str, extra: &[&str]| -> (f64, String) {
+        let file = write(dir.path(), "log.csv", csv);
+        let out = run(
+            dir.path(),
+            &[&["odometry", "--robot", &robot, &file][..], extra].concat(),
+        );
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let (_, rows) = common::parse_csv(&text(&out.stdout));
+        (rows.last().unwrap()[3], text(&out.stderr))
+    };
+    let deg = ["--heading-unit", "deg"];
+    // A radian gyro that wraps at ±π, 0.99 turn per row: the right heading, and no word
+    // about a --heading-unit deg that was never given.
+    let per_row = 0.99 * std::f64::consts::TAU;
+    let (phi, said) = odometry(&log(per_row, 10, false), &[]);
+    assert!((phi - 10.0 * per_row).abs() < 1e-9, "{phi}");
+    assert_eq!(said, "");
+    // The same spin in degrees, read in degrees: as right, as quiet.
+    let (phi, said) = odometry(&log(per_row, 10, true), &deg);
+    assert!((phi - 10.0 * per_row).abs() < 1e-9, "{phi}");
+    assert_eq!(said, "");
+    // A wrapped degree gyro at 11.5° a row read as radians: warned about.
+    let per_row = 11.5f64.to_radians();
+    let rows = (10.0 / per_row).round() as usize;
+    let (_, said) = odometry(&log(per_row, rows, true), &[]);
+    assert!(
+        said.contains("the gyro turns 57.296 times as far as the wheels: is it in degrees? Then pass --heading-unit deg"),
+        "{said}"
+    );
+    let (phi, said) = odometry(&log(per_row, rows, true), &deg);
+    assert!((phi - per_row * rows as f64).abs() < 1e-9, "{phi}");
+    assert_eq!(said, "");
+    // Radians read as degrees: the hint to leave out the --heading-unit deg that was given.
+    let (_, said) = odometry(&log(per_row, rows, false), &deg);
+    assert!(
+        said.contains("the gyro turns 0.017 times as far as the wheels: is it in radians? Then leave out --heading-unit deg"),
+        "{said}"
+    );
+}

@@ -70,22 +70,78 @@ impl Default for OdometryOptions {
 pub struct OdometrySummary {
     /// Rows written.
     pub rows: u64,
-    /// With a gyro: how far it turned the robot (Σ|Δgyro|, radians as read) and how far the
-    /// wheels did (Σ|Δφ|), over the intervals where the gyro's change in the file's own unit
-    /// is at most π (so neither a wrap at ±180° or ±π nor a spin too fast to tell counts).
-    pub turns: Option<(f64, f64)>,
+    /// With a gyro: how well it explains the wheels' turning in the unit it is read in and in
+    /// the other one.
+    pub gyro: Option<GyroFit>,
 }
 
 impl OdometrySummary {
-    /// The gyro turned 180/π times as far as the wheels or π/180 of it (within a factor of
-    /// two, the wheels having turned at least half a radian): its unit is likely not the one
-    /// it was read in. Returns the ratio gyro / wheels.
+    /// The gyro read in the other unit (degrees for radians, radians for degrees) explains the
+    /// wheels' turning far better than in the unit it was read in, the wheels having turned
+    /// at least half a radian: its unit is likely not the one it was read in. Returns how far
+    /// the gyro turns as read, as a multiple of the wheels' turning (about 180/π or π/180).
     pub fn gyro_unit_suspect(&self) -> Option<f64> {
-        let (gyro, wheels) = self.turns?;
-        let ratio = gyro / wheels;
-        let deg = 180.0 / std::f64::consts::PI;
-        let near = |r: f64| (0.5..=2.0).contains(&r);
-        (wheels >= 0.5 && (near(ratio / deg) || near(ratio * deg))).then_some(ratio)
+        self.gyro?.suspect()
+    }
+}
+
+/// Radians per degree.
+const DEGREE: f64 = std::f64::consts::PI / 180.0;
+
+/// The gyro against the wheels over every interval, each gyro change taken, by whole turns,
+/// nearest the wheels' (as odometry takes it), once as read and once in the other unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GyroFit {
+    /// Radians per unit of the file as read, and in the other unit.
+    scales: (f64, f64),
+    /// Σ|Δφ| of the wheels, rad.
+    pub wheels: f64,
+    /// Σ|Δgyro − Δφ| with the gyro as read (what odometry uses), rad.
+    pub misfit: f64,
+    /// Σ|Δgyro − Δφ| with the gyro in the other unit, rad.
+    pub misfit_other: f64,
+    /// Σ|Δgyro| in the other unit, rad.
+    pub gyro_other: f64,
+}
+
+impl GyroFit {
+    /// No interval yet, for a gyro read at `scale` radians per unit: the other unit is
+    /// degrees for radians and radians otherwise.
+    fn new(scale: f64) -> Self {
+        let other = if (scale - 1.0).abs() < 0.5 {
+            DEGREE
+        } else {
+            1.0
+        };
+        GyroFit {
+            scales: (scale, other),
+            wheels: 0.0,
+            misfit: 0.0,
+            misfit_other: 0.0,
+            gyro_other: 0.0,
+        }
+    }
+
+    /// One interval: the wheels turned `wheels` (rad), the gyro `read` (rad, in the unit it
+    /// is read in). Returns the gyro's change as odometry uses it (rad).
+    fn add(&mut self, wheels: f64, read: f64) -> f64 {
+        let nearest = |d: f64| d + TAU * ((wheels - d) / TAU).round();
+        let used = nearest(read);
+        let other = nearest(read / self.scales.0 * self.scales.1);
+        self.wheels += wheels.abs();
+        self.misfit += (used - wheels).abs();
+        self.misfit_other += (other - wheels).abs();
+        self.gyro_other += other.abs();
+        used
+    }
+
+    /// See [`OdometrySummary::gyro_unit_suspect`]: the gyro as read misses the wheels by half
+    /// their turning or more, and in the other unit by a quarter of that at most.
+    fn suspect(&self) -> Option<f64> {
+        let wrong = self.wheels >= 0.5
+            && self.misfit >= 0.5 * self.wheels
+            && self.misfit_other <= 0.25 * self.misfit;
+        wrong.then(|| self.gyro_other / self.wheels * (self.scales.0 / self.scales.1))
     }
 }
 
@@ -189,7 +245,7 @@ impl Odometry {
         let delayed = source == Source::Positions || gyro_col.is_some();
         let mut first: Option<([f64; 8], u64)> = None;
         let mut rows = 0;
-        let mut turns = gyro_col.map(|_| (0.0, 0.0));
+        let mut fit = gyro_col.map(|_| GyroFit::new(options.gyro_scale));
         let mut write = |values: [f64; 8], line: u64| -> Result<()> {
             finite_row(&values, &COLUMNS, line, "")?;
             rows += 1;
@@ -246,18 +302,10 @@ impl Odometry {
                 }
             };
             // The gyro's heading change, by whole turns the one nearest the wheels': a gyro
-            // that wraps at ±180° and one that counts on both read right.
-            let dphi = match (gyro, prev.gyro) {
-                (Some(g), Some(g0)) => {
-                    let d = g - g0;
-                    if let Some((gyro_turn, wheel_turn)) = turns.as_mut()
-                        && (d / options.gyro_scale).abs() <= std::f64::consts::PI
-                    {
-                        *gyro_turn += d.abs();
-                        *wheel_turn += displacement[2].abs();
-                    }
-                    d + TAU * ((displacement[2] - d) / TAU).round()
-                }
+            // that wraps at ±180° and one that counts on both read right. (The gyro is in
+            // radians as read; the fit also tries the other one.)
+            let dphi = match (gyro, prev.gyro, fit.as_mut()) {
+                (Some(g), Some(g0), Some(fit)) => fit.add(displacement[2], g - g0),
                 _ => displacement[2],
             };
             let phi = p[2] + dphi;
@@ -365,6 +413,6 @@ impl Odometry {
             });
         }
         writer.finish()?;
-        Ok(OdometrySummary { rows, turns })
+        Ok(OdometrySummary { rows, gyro: fit })
     }
 }
