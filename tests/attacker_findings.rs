@@ -545,3 +545,31 @@ fn the_gyro_unit_warning_judges_the_gyro_change_odometry_uses() {
         "{said}"
     );
 }
+
+// Finding 9 (the check is in retime's time_path, which is being rewritten).
+#[test]
+#[ignore = "issue 20: retime rewrite"]
+fn retime_of_a_spin_of_half_a_turn_a_row_does_not_blame_a_rate_never_given() {
+    let dir = tempfile::tempdir().unwrap();
+    // A spin in place of exactly π a row: read as written (a jump of π is not unwrapped).
+    let mut spin = String::from("t,x,y,phi\n");
+    for k in 0..9 {
+        spin += &format!(
+            "{:?},0,0,{:?}\n",
+            k as f64 * 0.5,
+            k as f64 * std::f64::consts::PI
+        );
+    }
+    let path = write(dir.path(), "spin.csv", &spin);
+    let omni4 = robot("omni4.yaml");
+    let out = run(
+        dir.path(),
+        &["retime", "--robot", &omni4, &path, "-o", "fast.csv"],
+    );
+    let stderr = text(&out.stderr);
+    assert!(!stderr.contains("--rate"), "{stderr}");
+    assert!(out.status.success(), "{stderr}");
+    // The retimed spin reads back as the same motion and keeps every limit.
+    let out = run(dir.path(), &["check", "--robot", &omni4, "fast.csv"]);
+    assert!(out.status.success(), "{}", text(&out.stdout));
+}
