@@ -115,20 +115,27 @@ pub fn print_verdict(
     print: impl FnOnce(&mut dyn io::Write) -> io::Result<()>,
 ) -> anyhow::Result<Exit> {
     let mut out = io::stdout().lock();
-    Ok(verdict_after(
-        verdict,
-        print(&mut out).and_then(|()| io::Write::flush(&mut out)),
-    ))
+    let written = print(&mut out).and_then(|()| io::Write::flush(&mut out));
+    let (status, failure) = verdict_after(verdict, written);
+    if let Some(e) = failure {
+        report(&e);
+    }
+    Ok(status)
 }
 
-/// The status of `verdict` once its report was written with `written`.
-fn verdict_after(verdict: Exit, written: io::Result<()>) -> Exit {
+/// The status of `verdict` once its report was written with `written`, and the write error
+/// to report, if any.
+fn verdict_after(verdict: Exit, written: io::Result<()>) -> (Exit, Option<anyhow::Error>) {
     match written {
-        Ok(()) => verdict,
-        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => verdict,
+        Ok(()) => (verdict, None),
+        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => (verdict, None),
         Err(e) => {
-            let failure = report(&anyhow::Error::from(e).context("standard output"));
-            verdict.max(failure)
+            let e = anyhow::Error::from(e).context("standard output");
+            let failure = match outcome(&e) {
+                Outcome::Report(exit) => exit,
+                Outcome::ClosedPipe => Exit::Ok,
+            };
+            (verdict.max(failure), Some(e))
         }
     }
 }
@@ -156,17 +163,22 @@ mod tests {
     #[test]
     fn a_failed_write_of_a_verdict_keeps_a_verdict_above_failure() {
         let full = || Err(io::Error::other("No space left on device"));
+        let status = |verdict, written| {
+            let (exit, failure) = verdict_after(verdict, written);
+            (exit, failure.map(|e| format!("{e:#}")))
+        };
+        let reported = Some("standard output: No space left on device".to_string());
         assert_eq!(
-            verdict_after(Exit::LimitExceeded, full()),
-            Exit::LimitExceeded
+            status(Exit::LimitExceeded, full()),
+            (Exit::LimitExceeded, reported.clone())
         );
-        assert_eq!(verdict_after(Exit::Ok, full()), Exit::Failure);
-        assert_eq!(verdict_after(Exit::DIFFERENT, full()), Exit::Failure);
+        assert_eq!(status(Exit::Ok, full()), (Exit::Failure, reported.clone()));
+        assert_eq!(status(Exit::DIFFERENT, full()), (Exit::Failure, reported));
         let pipe = Err(io::Error::from(io::ErrorKind::BrokenPipe));
-        assert_eq!(verdict_after(Exit::Ok, pipe), Exit::Ok);
+        assert_eq!(status(Exit::Ok, pipe), (Exit::Ok, None));
         assert_eq!(
-            verdict_after(Exit::LimitExceeded, Ok(())),
-            Exit::LimitExceeded
+            status(Exit::LimitExceeded, Ok(())),
+            (Exit::LimitExceeded, None)
         );
     }
 }
