@@ -7,11 +7,12 @@
 
 use std::io::Read;
 
-use super::columns::{Columns, TimeUnit, missing_error};
+use super::columns::{Columns, TimeUnit};
 pub use super::line_ends::MAX_LINE;
 use super::line_ends::{LineEnds, LineTooLong};
 pub use super::records::Record;
 use super::records::{RecordError, Records};
+use super::suggest::missing_error;
 use crate::error::{Error, Result};
 
 /// A CSV file with a header row, read record by record into a reused [`Record`].

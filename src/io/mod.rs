@@ -6,6 +6,7 @@ pub mod csv_out;
 mod line_ends;
 pub mod pipeline;
 mod records;
+pub mod suggest;
 
 pub use columns::{Columns, TimeUnit};
 pub use csv_in::{CsvIn, Record, parse_cell, parse_number};

@@ -3,7 +3,7 @@
 use crate::io::Record;
 
 use crate::error::{Error, Result};
-use crate::io::columns::missing_error;
+use crate::io::suggest::missing_error;
 use crate::io::{CsvIn, TimeUnit, parse_cell};
 
 /// Names accepted for the heading column of the pose form.

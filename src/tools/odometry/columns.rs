@@ -5,7 +5,7 @@ use std::io::Read;
 
 use super::{Odometry, Source};
 use crate::error::{Error, Result};
-use crate::io::columns::suggest;
+use crate::io::suggest::suggest;
 use crate::io::{Columns, CsvIn};
 
 impl Odometry {

@@ -20,7 +20,6 @@ use crate::io::csv_out::finite_row;
 use crate::io::pipeline::pipeline;
 use crate::io::{Columns, CsvIn, RowWriter, parse_cell};
 use crate::model::{Convention, Robot};
-use std::f64::consts::TAU;
 
 use crate::path::integrate::check_increasing;
 
@@ -85,66 +84,6 @@ impl OdometrySummary {
     }
 }
 
-/// Radians per degree.
-const DEGREE: f64 = std::f64::consts::PI / 180.0;
-
-/// The gyro against the wheels over every interval, each gyro change taken, by whole turns,
-/// nearest the wheels' (as odometry takes it), once as read and once in the other unit.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GyroFit {
-    /// Radians per unit of the file as read, and in the other unit.
-    scales: (f64, f64),
-    /// Σ|Δφ| of the wheels, rad.
-    pub wheels: f64,
-    /// Σ|Δgyro − Δφ| with the gyro as read (what odometry uses), rad.
-    pub misfit: f64,
-    /// Σ|Δgyro − Δφ| with the gyro in the other unit, rad.
-    pub misfit_other: f64,
-    /// Σ|Δgyro| in the other unit, rad.
-    pub gyro_other: f64,
-}
-
-impl GyroFit {
-    /// No interval yet, for a gyro read at `scale` radians per unit: the other unit is
-    /// degrees for radians and radians otherwise.
-    fn new(scale: f64) -> Self {
-        let other = if (scale - 1.0).abs() < 0.5 {
-            DEGREE
-        } else {
-            1.0
-        };
-        GyroFit {
-            scales: (scale, other),
-            wheels: 0.0,
-            misfit: 0.0,
-            misfit_other: 0.0,
-            gyro_other: 0.0,
-        }
-    }
-
-    /// One interval: the wheels turned `wheels` (rad), the gyro `read` (rad, in the unit it
-    /// is read in). Returns the gyro's change as odometry uses it (rad).
-    fn add(&mut self, wheels: f64, read: f64) -> f64 {
-        let nearest = |d: f64| d + TAU * ((wheels - d) / TAU).round();
-        let used = nearest(read);
-        let other = nearest(read / self.scales.0 * self.scales.1);
-        self.wheels += wheels.abs();
-        self.misfit += (used - wheels).abs();
-        self.misfit_other += (other - wheels).abs();
-        self.gyro_other += other.abs();
-        used
-    }
-
-    /// See [`OdometrySummary::gyro_unit_suspect`]: the gyro as read misses the wheels by half
-    /// their turning or more, and in the other unit by a quarter of that at most.
-    fn suspect(&self) -> Option<f64> {
-        let wrong = self.wheels >= 0.5
-            && self.misfit >= 0.5 * self.wheels
-            && self.misfit_other <= 0.25 * self.misfit;
-        wrong.then(|| self.gyro_other / self.wheels * (self.scales.0 / self.scales.1))
-    }
-}
-
 /// J₀ and its pseudo-inverse for one robot.
 pub struct Odometry {
     kinematics: Kinematics,
@@ -172,6 +111,9 @@ struct Rows {
 }
 
 mod columns;
+mod gyro;
+
+pub use gyro::GyroFit;
 
 /// The previous row, as far as the next interval needs it.
 struct Previous {
