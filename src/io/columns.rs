@@ -1,6 +1,6 @@
 //! Files that do not use our column names or count time in seconds: `--map NAME=COLUMN` and
-//! `--time-unit`, applied once where a file is opened ([`super::CsvIn::open`]), and the
-//! suggestion of a `--map` when a column we need is missing but a likely one is there.
+//! `--time-unit`, applied once where a file is opened ([`super::CsvIn::open`]). The suggestion
+//! of a `--map` when a column we need is missing is [`super::suggest`].
 
 use crate::error::{Error, Result};
 
@@ -9,7 +9,7 @@ const NAMES: [&str; 15] = [
     "t", "x", "y", "phi", "psi", "theta", "yaw", "heading", "vx", "vy", "omega", "vx_body",
     "vy_body", "gyro", "slip",
 ];
-const PREFIXES: [&str; 7] = [
+pub(crate) const PREFIXES: [&str; 7] = [
     "omega_",
     "pos_",
     "torque_",
@@ -110,6 +110,19 @@ impl Columns {
         self.map.iter().map(|(o, t)| (o.as_str(), t.as_str()))
     }
 
+    /// Refuses a mapped NAME that the command never reads (`reads` is false for it; `what`
+    /// lists what it reads), before the header is looked at: `--map gyro=x` for a trajectory
+    /// would otherwise take `x` away and blame a missing `x`.
+    pub(crate) fn refuse_unread(&self, reads: impl Fn(&str) -> bool, what: &str) -> Result<()> {
+        match self.pairs().find(|(ours, _)| !reads(ours)) {
+            None => Ok(()),
+            Some((ours, theirs)) => Err(Error::option(
+                "--map",
+                format!("{ours}={theirs}: this command does not read '{ours}' (it reads {what})"),
+            )),
+        }
+    }
+
     /// The names a header stands for: a mapped column takes our name, a column that has one
     /// of the mapped names itself is set aside (renamed to nothing), every other keeps its
     /// own. Fails when a mapped column is not in the header.
@@ -140,147 +153,6 @@ impl Columns {
     }
 }
 
-/// The header error for a `problem` about the columns `missing` (our names), with the
-/// `--map` that would read likely columns of `header` when there are some.
-pub(crate) fn missing_error(mut problem: String, missing: &[&str], header: &[String]) -> Error {
-    if let Some(hint) = suggest(missing, header) {
-        problem.push_str("; ");
-        problem.push_str(&hint);
-    }
-    Error::header(problem)
-}
-
-/// Names files use for our columns (compared without case), besides our own.
-fn aliases(wanted: &str) -> &'static [&'static str] {
-    match wanted {
-        "t" => &[
-            "time",
-            "timestamp",
-            "stamp",
-            "time_s",
-            "seconds",
-            "sec",
-            "secs",
-            "t_s",
-            "time_ms",
-            "t_ms",
-            "timestamp_ms",
-            "time_us",
-            "timestamp_us",
-            "time_ns",
-            "timestamp_ns",
-        ],
-        "x" => &["pos_x", "position_x", "x_m", "px", "pose_x"],
-        "y" => &["pos_y", "position_y", "y_m", "py", "pose_y"],
-        "phi" => &[
-            "yaw_deg",
-            "yaw_rad",
-            "heading_deg",
-            "heading_rad",
-            "theta_deg",
-            "theta_rad",
-            "rotation",
-            "rot",
-            "angle",
-            "pose_yaw",
-            "orientation",
-        ],
-        "vx" => &["vel_x", "v_x", "velocity_x", "xdot", "x_dot"],
-        "vy" => &["vel_y", "v_y", "velocity_y", "ydot", "y_dot"],
-        "omega" => &[
-            "w",
-            "wz",
-            "omega_z",
-            "yaw_rate",
-            "angular_velocity",
-            "angular_z",
-            "vyaw",
-            "vtheta",
-            "phidot",
-            "phi_dot",
-        ],
-        "vx_body" => &["vx_robot", "forward", "vel_forward"],
-        "vy_body" => &["vy_robot", "strafe", "vel_strafe", "left"],
-        "gyro" => &[
-            "gyro_yaw",
-            "gyro_angle",
-            "gyro_deg",
-            "gyro_rad",
-            "imu_yaw",
-            "imu_heading",
-            "yaw_gyro",
-            "navx",
-        ],
-        _ => &[],
-    }
-}
-
-/// Whether `lower` (a file's column name, lower case) likely holds the wheel column `wanted`
-/// (`pos_<wheel>` or `omega_<wheel>`): the wheel's name with a word for an angle or a rate.
-fn wheel_alias(wanted: &str, lower: &str) -> bool {
-    let (wheel, words): (&str, &[&str]) = if let Some(w) = wanted.strip_prefix("pos_") {
-        (w, &["pos", "position", "rad", "enc", "encoder", "angle"])
-    } else if let Some(w) = wanted.strip_prefix("omega_") {
-        (w, &["vel", "velocity", "speed", "omega", "rate", "rad_s"])
-    } else {
-        return false;
-    };
-    let wheel = wheel.to_ascii_lowercase();
-    words
-        .iter()
-        .any(|word| lower == format!("{wheel}_{word}") || lower == format!("{word}_{wheel}"))
-}
-
-/// For the columns `missing` (our names), the file columns among `header` that likely hold
-/// them, as the `--map` (and `--time-unit`) that would read them; `None` when nothing fits.
-pub fn suggest(missing: &[&str], header: &[String]) -> Option<String> {
-    let mut pairs = Vec::new();
-    let mut unit = None;
-    let mut degrees = false;
-    for &wanted in missing {
-        let taken = |h: &String| pairs.iter().any(|(_, t): &(&str, String)| t == h);
-        let fits = |h: &String| {
-            let lower = h.to_ascii_lowercase();
-            !h.is_empty()
-                && h != wanted
-                && (lower == wanted
-                    || aliases(wanted).contains(&lower.as_str())
-                    || wheel_alias(wanted, &lower)
-                    || (lower
-                        .strip_prefix(wanted)
-                        .is_some_and(|rest| rest.starts_with('_'))
-                        && !PREFIXES.iter().any(|p| lower.starts_with(p))))
-        };
-        if let Some(h) = header.iter().find(|h| fits(h) && !taken(h)) {
-            if wanted == "t" {
-                let lower = h.to_ascii_lowercase();
-                unit = ["ms", "us", "ns"]
-                    .into_iter()
-                    .find(|u| lower.ends_with(&format!("_{u}")));
-            }
-            degrees |= h.to_ascii_lowercase().ends_with("_deg");
-            pairs.push((wanted, h.clone()));
-        }
-    }
-    if pairs.is_empty() {
-        return None;
-    }
-    let list: Vec<String> = pairs.iter().map(|(o, t)| format!("{o}={t}")).collect();
-    let files: Vec<String> = pairs.iter().map(|(_, t)| format!("'{t}'")).collect();
-    let mut text = format!(
-        "the file has {}: pass --map {}",
-        files.join(", "),
-        list.join(",")
-    );
-    if let Some(u) = unit {
-        text.push_str(&format!(" --time-unit {u}"));
-    }
-    if degrees {
-        text.push_str(" --heading-unit deg");
-    }
-    Some(text)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -304,6 +176,20 @@ mod tests {
     }
 
     #[test]
+    fn names_a_command_never_reads_are_refused_by_name() {
+        let c = Columns::default().with_map("t=time,gyro=x").unwrap();
+        let e = c
+            .refuse_unread(|n| n != "gyro", "t, x, y, phi")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "--map gyro=x: this command does not read 'gyro' (it reads t, x, y, phi)"
+        );
+        assert!(c.refuse_unread(|_| true, "").is_ok());
+    }
+
+    #[test]
     fn bad_maps_are_refused() {
         for (text, says) in [
             ("phi", "expected NAME=COLUMN"),
@@ -320,17 +206,7 @@ mod tests {
     }
 
     #[test]
-    fn suggestions_name_the_map() {
-        let h = header(&["time_ms", "X", "pos_y", "yaw_deg"]);
-        assert_eq!(
-            suggest(&["t", "x", "y", "phi"], &h).unwrap(),
-            "the file has 'time_ms', 'X', 'pos_y', 'yaw_deg': pass --map t=time_ms,x=X,y=pos_y,phi=yaw_deg --time-unit ms --heading-unit deg"
-        );
-        assert_eq!(suggest(&["t"], &header(&["a", "b"])), None);
-        assert_eq!(
-            suggest(&["pos_fl", "omega_fr"], &header(&["FL_rad", "vel_fr"])).unwrap(),
-            "the file has 'FL_rad', 'vel_fr': pass --map pos_fl=FL_rad,omega_fr=vel_fr"
-        );
+    fn times_are_divided_by_an_exact_power_of_ten() {
         assert_eq!(TimeUnit::Ms.seconds(1500.0), 1.5);
         assert_eq!(
             TimeUnit::Ns.seconds(12_500_000.0),

@@ -7,11 +7,12 @@
 
 use std::io::Read;
 
-use super::columns::{Columns, TimeUnit, missing_error};
+use super::columns::{Columns, TimeUnit};
 pub use super::line_ends::MAX_LINE;
 use super::line_ends::{LineEnds, LineTooLong};
 pub use super::records::Record;
 use super::records::{RecordError, Records};
+use super::suggest::missing_error;
 use crate::error::{Error, Result};
 
 /// A CSV file with a header row, read record by record into a reused [`Record`].
@@ -27,6 +28,8 @@ pub struct CsvIn<R: Read> {
     time_unit: TimeUnit,
     /// The mapped columns: our name and the column's index.
     mapped: Vec<(String, usize)>,
+    /// The column map and time unit it was opened with.
+    columns: Columns,
     /// Line feeds counted before the last record's start.
     line_feeds: u64,
 }
@@ -75,6 +78,7 @@ impl<R: Read> CsvIn<R> {
             delimiter,
             time_unit: TimeUnit::S,
             mapped: Vec::new(),
+            columns: Columns::default(),
             line_feeds,
         };
         // Rows start counting after the header's own line.
@@ -99,6 +103,7 @@ impl<R: Read> CsvIn<R> {
                 Some((ours.to_string(), col))
             })
             .collect();
+        csv.columns = columns.clone();
         Ok(csv)
     }
 
@@ -115,6 +120,11 @@ impl<R: Read> CsvIn<R> {
                 ),
             )),
         }
+    }
+
+    /// The column map and time unit the file was opened with.
+    pub fn columns(&self) -> &Columns {
+        &self.columns
     }
 
     /// The trimmed column names, in file order, as commands look them up (after a map).

@@ -107,16 +107,36 @@ pub fn say(message: std::fmt::Arguments<'_>) {
 
 /// Prints a verdict's report with `print`, then returns the verdict: a downstream pipe that
 /// closes early only stops the printing, it never changes the status (`diff a b | head -1`
-/// still exits 1). Other write failures are errors.
+/// still exits 1). Another write failure (a full disk) is reported on standard error and
+/// makes a success a failure (1), but keeps a verdict that is more than that (`check`'s 3: the
+/// limit is exceeded whether or not its table could be written).
 pub fn print_verdict(
     verdict: Exit,
     print: impl FnOnce(&mut dyn io::Write) -> io::Result<()>,
 ) -> anyhow::Result<Exit> {
     let mut out = io::stdout().lock();
-    match print(&mut out).and_then(|()| io::Write::flush(&mut out)) {
-        Ok(()) => Ok(verdict),
-        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Ok(verdict),
-        Err(e) => Err(e.into()),
+    let written = print(&mut out).and_then(|()| io::Write::flush(&mut out));
+    let (status, failure) = verdict_after(verdict, written);
+    if let Some(e) = failure {
+        report(&e);
+    }
+    Ok(status)
+}
+
+/// The status of `verdict` once its report was written with `written`, and the write error
+/// to report, if any.
+fn verdict_after(verdict: Exit, written: io::Result<()>) -> (Exit, Option<anyhow::Error>) {
+    match written {
+        Ok(()) => (verdict, None),
+        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => (verdict, None),
+        Err(e) => {
+            let e = anyhow::Error::from(e).context("standard output");
+            let failure = match outcome(&e) {
+                Outcome::Report(exit) => exit,
+                Outcome::ClosedPipe => Exit::Ok,
+            };
+            (verdict.max(failure), Some(e))
+        }
     }
 }
 
@@ -138,5 +158,27 @@ mod tests {
         assert_eq!(outcome(&pipe.context("out")), Outcome::ClosedPipe);
         let other = anyhow::anyhow!("something else");
         assert_eq!(outcome(&other), Outcome::Report(Exit::Failure));
+    }
+
+    #[test]
+    fn a_failed_write_of_a_verdict_keeps_a_verdict_above_failure() {
+        let full = || Err(io::Error::other("No space left on device"));
+        let status = |verdict, written| {
+            let (exit, failure) = verdict_after(verdict, written);
+            (exit, failure.map(|e| format!("{e:#}")))
+        };
+        let reported = Some("standard output: No space left on device".to_string());
+        assert_eq!(
+            status(Exit::LimitExceeded, full()),
+            (Exit::LimitExceeded, reported.clone())
+        );
+        assert_eq!(status(Exit::Ok, full()), (Exit::Failure, reported.clone()));
+        assert_eq!(status(Exit::DIFFERENT, full()), (Exit::Failure, reported));
+        let pipe = Err(io::Error::from(io::ErrorKind::BrokenPipe));
+        assert_eq!(status(Exit::Ok, pipe), (Exit::Ok, None));
+        assert_eq!(
+            status(Exit::LimitExceeded, Ok(())),
+            (Exit::LimitExceeded, None)
+        );
     }
 }

@@ -26,8 +26,8 @@ use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Result};
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
-use crate::path::PathOptions;
 use crate::path::read::states;
+use crate::path::{HeadingSpan, PathOptions};
 use crate::tools::limits::check_states;
 
 use bounds::Bounds;
@@ -91,6 +91,9 @@ pub struct RetimeSummary {
     pub dropped: usize,
     /// Rows written.
     pub rows: usize,
+    /// How far and how fast the input's heading turned (a heading in degrees read as
+    /// radians shows here).
+    pub heading: HeadingSpan,
 }
 
 /// Rounds of repair before giving up.
@@ -178,6 +181,10 @@ pub fn retime<R: Read, W: Write>(
         peak: timing.peak,
         dropped: timing.dropped,
         rows: timing.rows.len(),
+        heading: states.iter().fold(HeadingSpan::default(), |mut h, (s, _)| {
+            h.push(s);
+            h
+        }),
     })
 }
 
