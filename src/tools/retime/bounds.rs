@@ -450,13 +450,14 @@ pub(super) mod tests {
             );
             ratio(Limit::Torque).fold(0.0, f64::max)
         };
-        let aim = 1.0 - margin;
+        // The aim, and the passes' own part below it for check's rounding.
+        let aim = (1.0 - margin) * (1.0 - AIM_BELOW);
         for u in [0.3, 2.0] {
             let (lo, hi) = bounds.interval(&terms, u, 1.0).unwrap();
             assert!(lo < hi, "{lo} {hi}");
             for a in [lo, hi] {
                 assert!(
-                    (worst(u, a) - aim).abs() < 1e-6,
+                    (worst(u, a) - aim).abs() < 1e-9,
                     "u {u}, a {a}: {}",
                     worst(u, a)
                 );

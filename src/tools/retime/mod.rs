@@ -383,13 +383,13 @@ fn complement(ranges: &[std::ops::Range<usize>], len: usize) -> Vec<std::ops::Ra
 }
 
 /// The fraction of a limit above which a written row is repaired: the aim 1 − margin, and a
-/// hundredth of the margin above it (at least a part in 10⁶) for `check`'s derivatives, whose
+/// thousandth of the margin above it (at least a part in 10⁶) for `check`'s derivatives, whose
 /// rounding alone moves a ratio by about a part in 10⁶ where samples are 10 µs apart (ε·|x|/Δt²
-/// in the acceleration); `check`'s own threshold, 1, at `--margin 0`, where the passes aim a part
-/// in 10⁹ below it.
+/// in the acceleration); `check`'s own threshold, 1, at `--margin 0`, where the passes aim
+/// [`bounds::AIM_BELOW`] below it.
 fn repair_above(margin: f64) -> f64 {
     let aim = 1.0 - margin;
-    (aim + (1e-6 * aim).max(0.01 * margin)).min(1.0)
+    (aim + (1e-6 * aim).max(0.001 * margin)).min(1.0)
 }
 
 /// Rows a `--rate` may ask for at most.
