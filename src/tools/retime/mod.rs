@@ -164,6 +164,28 @@ pub fn retime<R: Read, W: Write>(
             ),
         }
     });
+    let timing = match timing {
+        Err(Error::Retime { problem })
+            if options.margin > 0.0 && problem.starts_with("no timing") =>
+        {
+            // Where it is the margin that cannot be met, say so.
+            let limits = WheelLimits::of(robot);
+            let without = RetimeOptions {
+                margin: 0.0,
+                ..options.clone()
+            };
+            Err(Error::Retime {
+                problem: match time_path(robot, &samples, limits, without) {
+                    Ok(t) => format!(
+                        "{problem}; it is the margin ({}) that cannot be met there: without it a timing of {:.3} s keeps every limit",
+                        options.margin, t.duration
+                    ),
+                    Err(_) => problem,
+                },
+            })
+        }
+        timing => timing,
+    };
     let (uniform, timing) = (uniform?, timing?);
     let mut w = RowWriter::new(output, None, options.output_delimiter);
     w.header(&["t", "x", "y", "phi"].map(String::from))?;
