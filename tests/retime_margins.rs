@@ -215,6 +215,6 @@ fn distinct_poses_are_kept_however_close_and_repeats_are_counted() {
     let close = write(dir.path(), "close.csv", &text);
     let (rows, summary) = retime(dir.path(), &["--robot", &omni4, &close]);
     assert_eq!(rows.lines().count(), 1 + 49, "{summary}");
-    assert!(summary.contains("; 1 repeated poses dropped"), "{summary}");
+    assert!(summary.contains("; 1 poses dropped (repeats"), "{summary}");
     assert!(check(dir.path(), &omni4, &rows).0);
 }

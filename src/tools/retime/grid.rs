@@ -10,6 +10,8 @@ use super::spline::Spline;
 
 /// The grid's points over the whole path, at least (besides the poses themselves).
 pub const POINTS: usize = 4000;
+/// Within this many grid steps of a segment's ends every pose is a grid point.
+const END_ZONE: f64 = 8.0;
 /// And at least this many in every segment.
 const SEGMENT_POINTS: usize = 200;
 /// Two poses closer than this many units in the last place of their size are the same pose.
@@ -30,6 +32,9 @@ pub struct Segment {
     pub spline: Spline,
     /// Per point, the spline's knot interval holding it.
     pub knot: Vec<usize>,
+    /// The spline's knots as indices into the grid's poses (the segment's poses, in order;
+    /// where poses are denser than the grid, not all of them are grid points).
+    pub knots: Vec<usize>,
 }
 
 impl Segment {
@@ -145,16 +150,26 @@ impl Grid {
                 q2: Vec::new(),
                 spline,
                 knot: Vec::new(),
+                knots: points.clone(),
             };
+            // A pose is a grid point where it is at least half a step from the last one: the
+            // grid's spacing does not follow poses denser than it, but near the segment's ends,
+            // where the robot starts and stops, every pose is one (the time lost to braking on a
+            // grid interval at rest grows as the square root of its length).
+            let mut last = f64::NEG_INFINITY;
+            let near_end = |s: f64| s <= END_ZONE * step || total - s <= END_ZONE * step;
             for j in 0..points.len() - 1 {
                 let h = knots[j + 1] - knots[j];
+                if knots[j] - last >= 0.5 * step || near_end(knots[j]) {
+                    let [_, q1, q2] = seg.spline.at_knot(j);
+                    seg.push(points[j], knots[j], q1, q2, j);
+                    last = knots[j];
+                }
                 let split = if step > 0.0 {
                     (h / step).ceil().clamp(1.0, 1e6) as usize
                 } else {
                     1
                 };
-                let [_, q1, q2] = seg.spline.at_knot(j);
-                seg.push(points[j], knots[j], q1, q2, j);
                 for m in 1..split {
                     let s = knots[j] + h * m as f64 / split as f64;
                     let [q, q1, q2] = seg.spline.eval(j, s);
@@ -162,6 +177,7 @@ impl Grid {
                     input.push(input[points[j]]);
                     shown.push(false);
                     seg.push(kept.len() - 1, s, q1, q2, j);
+                    last = s;
                 }
             }
             let n = points.len() - 1;

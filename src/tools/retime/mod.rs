@@ -87,7 +87,8 @@ pub struct RetimeSummary {
     /// The highest fraction of any limit that the written timing reaches, as `check` judges
     /// the rows written.
     pub peak: f64,
-    /// Input poses dropped as repeats of the pose before them (not written).
+    /// Input poses dropped as repeats of the pose before them, or closer to it than their
+    /// times can tell apart (not written).
     pub dropped: usize,
     /// Rows written.
     pub rows: usize,
@@ -305,7 +306,7 @@ fn time_path(
                 ),
             ));
         }
-        let rows = timed.rows(&grid, options.rate);
+        let (rows, untimed) = timed.rows(&grid, options.rate);
         if rows.len() < 3 {
             return Err(Error::option(
                 "--rate",
@@ -356,7 +357,7 @@ fn time_path(
                 binding: binding(&grid, &timed, &terms, &limits, &bounds, options.margin),
                 repairs,
                 peak,
-                dropped: grid.dropped,
+                dropped: grid.dropped + untimed,
                 rows,
             });
         }

@@ -198,20 +198,34 @@ impl Timed {
     }
 
     /// The rows t, x, y, φ: at the path's points, or every 1/rate s (and at the end).
-    pub fn rows(&self, grid: &Grid, rate: Option<f64>) -> Vec<[f64; 4]> {
+    ///
+    /// At the poses, a pose whose time does not come out after the one before (poses a few
+    /// units in the last place apart, at speed) is left out; the second number counts them.
+    pub fn rows(&self, grid: &Grid, rate: Option<f64>) -> (Vec<[f64; 4]>, usize) {
         let Some(rate) = rate else {
-            let mut rows = Vec::with_capacity(grid.poses.len());
+            let mut rows: Vec<[f64; 4]> = Vec::with_capacity(grid.poses.len());
+            let mut untimed = 0;
             for (j, seg) in grid.segments.iter().enumerate() {
                 let skip = usize::from(j > 0);
-                for (k, &p) in seg.points.iter().enumerate().skip(skip) {
+                let mut k = 0;
+                for (m, &p) in seg.knots.iter().enumerate().skip(skip) {
                     if !grid.shown[p] {
                         continue;
                     }
+                    let s = seg.spline.knots()[m];
+                    while k + 2 < seg.s.len() && seg.s[k + 1] <= s {
+                        k += 1;
+                    }
+                    let t = self.time_at(j, k, s - seg.s[k]);
+                    if rows.last().is_some_and(|r| r[0] >= t) {
+                        untimed += 1;
+                        continue;
+                    }
                     let q = grid.poses[p];
-                    rows.push([self.times[j][k], q[0], q[1], q[2]]);
+                    rows.push([t, q[0], q[1], q[2]]);
                 }
             }
-            return rows;
+            return (rows, untimed);
         };
         let total = self.duration();
         let steps = (total * rate).floor() as usize;
@@ -223,7 +237,25 @@ impl Timed {
         if total - steps as f64 / rate > 1e-9 * total.max(1.0) {
             rows.push(self.pose_at(grid, total));
         }
-        rows
+        (rows, 0)
+    }
+
+    /// The time at `along` past point `k` of segment `seg` (within its interval): the point's
+    /// own time exactly at it.
+    fn time_at(&self, seg: usize, k: usize, along: f64) -> f64 {
+        let p = &self.profiles[seg];
+        let t0 = self.times[seg][k];
+        if along <= 0.0 || k >= p.a.len() {
+            return t0;
+        }
+        // u grows linearly in s over the interval: Δt = 2·Δs/(√u₀ + √u(s)).
+        let u = (p.u[k] + 2.0 * p.a[k] * along).max(0.0);
+        let speed = p.u[k].sqrt() + u.sqrt();
+        if speed > 0.0 {
+            t0 + 2.0 * along / speed
+        } else {
+            t0
+        }
     }
 
     /// Segment and interval holding time `t`.

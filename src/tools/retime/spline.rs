@@ -132,10 +132,9 @@ fn not_a_knot(s: &[f64], q: &[[f64; 3]], m: &mut [[f64; 3]]) {
         }
     }
     m[1..n].copy_from_slice(&x);
-    for c in 0..3 {
-        m[0][c] = m[1][c] * (1.0 + h0 / h1) - m[2][c] * h0 / h1;
-        m[n][c] = m[n - 1][c] * (1.0 + ha / hb) - m[n - 2][c] * ha / hb;
-    }
+    let (m1, m2, ma, mb) = (m[1], m[2], m[n - 1], m[n - 2]);
+    m[0] = std::array::from_fn(|c| m1[c] * (1.0 + h0 / h1) - m2[c] * h0 / h1);
+    m[n] = std::array::from_fn(|c| ma[c] * (1.0 + ha / hb) - mb[c] * ha / hb);
 }
 
 #[cfg(test)]

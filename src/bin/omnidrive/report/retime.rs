@@ -50,7 +50,11 @@ impl fmt::Display for RetimeLine<'_> {
             s.repairs
         )?;
         if s.dropped > 0 {
-            write!(f, "; {} repeated poses dropped", s.dropped)?;
+            write!(
+                f,
+                "; {} poses dropped (repeats, or too close to the one before for their times to differ)",
+                s.dropped
+            )?;
         }
         Ok(())
     }
