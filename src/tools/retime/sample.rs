@@ -8,10 +8,13 @@ use super::passes::{self, Previous, Profile};
 use crate::path::PathOptions;
 use std::ops::Range;
 
-/// Fixed-point steps for the ends of the accelerations that arrive at a point: each moves
-/// the end by 2·Δs·(slope of the next point's end in u) of the last move, a few per cent at
-/// most on a grid of thousands of points.
-const ARRIVING_STEPS: usize = 2;
+/// Evaluations at most of the next point's interval for each end of the accelerations that
+/// arrive there: a fixed-point step moves the end by 2·Δs·(slope of the next point's end in u)
+/// of the last move, mostly a part in 10³ on a grid of thousands of points, so one or two
+/// settle it; more where a limit bounds the arriving speed more than the acceleration (traction
+/// at a curve, a motor braking on its back-EMF): `every_interval_keeps_the_limits_at_both_ends`
+/// measures what is left.
+const ARRIVING_STEPS: usize = 4;
 
 /// The accelerations `here` (those of a point at speed² `u`) that also keep the limits of the
 /// next point, `next(v)`, at the speed² v = u + 2·a·Δs they arrive with (`d` = Δs, `cap` the
@@ -34,21 +37,33 @@ fn arriving(
     } else {
         f64::INFINITY
     };
-    let start = |a: f64, fallback: f64| if a.is_finite() { a } else { fallback };
-    let (mut lo, mut hi) = (start(here.0.max(brake), 0.0), start(here.1.min(reach), 0.0));
-    let (mut lo_end, mut hi_end) = (f64::NEG_INFINITY, f64::INFINITY);
-    for _ in 0..ARRIVING_STEPS {
-        let upper = next(v(hi))?.1;
-        let lower = next(v(lo))?.0;
-        let settled = (upper - hi).abs().max((lower - lo).abs())
-            <= 1e-12 * (1.0 + upper.abs().max(lower.abs()));
-        (lo_end, hi_end) = (lower, upper);
-        if !(upper.is_finite() && lower.is_finite()) || settled {
+    let start = |a: f64| if a.is_finite() { a } else { 0.0 };
+    let clamp = |a: f64| a.clamp(brake, reach);
+    let hi = fixed_point(&|a| Some(next(v(a))?.1), start(here.1.min(reach)), &clamp)?;
+    let lo = fixed_point(&|a| Some(next(v(a))?.0), start(here.0.max(brake)), &clamp)?;
+    Some((here.0.max(lo), here.1.min(hi)))
+}
+
+/// The fixed point of `end` (the next point's end at the speed an acceleration arrives with)
+/// from `y0`, by plain steps until they settle or [`ARRIVING_STEPS`] are taken; `clamp` keeps
+/// the points tried within the accelerations the passes allow. (A secant step on the gap
+/// end(y) − y was tried: kinks in `end`, where a wheel stops or its motor's free current
+/// turns, sent it astray on jittered paths.)
+fn fixed_point(
+    end: &dyn Fn(f64) -> Option<f64>,
+    y0: f64,
+    clamp: &dyn Fn(f64) -> f64,
+) -> Option<f64> {
+    let mut y = y0;
+    let mut x = end(y)?;
+    for _ in 1..ARRIVING_STEPS {
+        if !x.is_finite() || (x - y).abs() <= 1e-10 * (1.0 + x.abs()) {
             break;
         }
-        (lo, hi) = (lower.max(brake), upper.min(reach));
+        y = clamp(x);
+        x = end(y)?;
     }
-    Some((here.0.max(lo_end), here.1.min(hi_end)))
+    Some(x)
 }
 
 /// Every segment's profile and point times.
@@ -342,6 +357,104 @@ impl Timed {
             for (t, f) in t.iter_mut().zip(f) {
                 *t = (*t * f).max(0.05);
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::bounds::Bounds;
+    use super::super::bounds::tests::kiwi;
+    use super::super::lines::{Lines, PointLines};
+    use super::super::problem::{self, Problem};
+    use super::*;
+    use crate::drive::limits::WheelLimits;
+
+    /// Every interval keeps the limits at both of its ends: the acceleration leaving point k
+    /// lies in its interval exactly and, at the speed it arrives with at point k + 1, in that
+    /// point's interval too (to the fixed point's steps), with and without a motor (lines, or
+    /// the interval itself), on a curve where the limits change along the path and the
+    /// arriving end binds at many points.
+    #[test]
+    fn every_interval_keeps_the_limits_at_both_ends() {
+        let poses: Vec<[f64; 3]> = (0..=120)
+            .map(|k| {
+                let s = f64::from(k) / 120.0 * std::f64::consts::TAU;
+                [1.5 * s.sin(), 0.75 * (2.0 * s).sin(), 0.4 * s]
+            })
+            .collect();
+        for body in [
+            "wheel_friction: 0.7\n",
+            "wheel_friction: 0.7\nmotor: {type: neo550, gear_ratio: 20}\n",
+        ] {
+            let robot = kiwi(body, ", max_speed: 40");
+            let p = Problem::new(&robot, &poses).unwrap();
+            let bounds = Bounds::new(WheelLimits::of(&robot), p.dynamics.as_ref(), 0.0);
+            let caps = problem::caps(&p.terms, &bounds);
+            let at_aim = PointLines::new(&p.terms, &bounds);
+            let interval =
+                |seg: usize, k: usize, u: f64| bounds.interval(p.terms.point(seg, k), u, 1.0);
+            let lines = |seg: usize, k: usize, l: &mut Lines| at_aim.get(seg, k, l);
+            let timed = Timed::solve(
+                &p.grid,
+                &caps,
+                &interval,
+                bounds.has_lines().then_some(&lines),
+                None,
+                true,
+            )
+            .unwrap();
+            let (mut checked, mut arriving_binds, mut off, mut worst) = (0, 0, 0, 0.0f64);
+            for (seg, profile) in timed.profiles.iter().enumerate() {
+                for (k, &a) in profile.a.iter().enumerate() {
+                    for (at, u) in [(k, profile.u[k]), (k + 1, profile.u[k + 1])] {
+                        let (lo, hi) = interval(seg, at, u).expect("within the speed limits");
+                        let scale = 1.0 + lo.abs().max(hi.abs());
+                        let outside = (lo - a).max(a - hi).max(0.0) / scale;
+                        checked += 1;
+                        if at == k {
+                            // The leaving end: exactly.
+                            assert!(
+                                outside <= 1e-9,
+                                "{body}interval {k}: {a} not in [{lo}, {hi}]"
+                            );
+                            continue;
+                        }
+                        // The arriving end: to its fixed point's rounding, but where the next
+                        // point's end jumps with the speed (a wheel crossing the standstill
+                        // speed, where its free current and rolling resistance switch on)
+                        // and no fixed point exists: within the jump there.
+                        off += usize::from(outside > 1e-6);
+                        worst = worst.max(outside);
+                        let (l0, h0) = interval(seg, k, profile.u[k]).unwrap();
+                        let tol = 1e-6 * scale;
+                        arriving_binds += usize::from(
+                            (hi < h0 && (a - hi).abs() <= tol)
+                                || (lo > l0 && (a - lo).abs() <= tol),
+                        );
+                    }
+                }
+            }
+            eprintln!("{body}: {off} of {checked} ends off by more than 1e-6, worst {worst:e}");
+            if bounds.has_lines() {
+                // Lines: transformed exactly, or a few fixed-point steps where a wheel reverses
+                // (2 of 8 112 ends off by more than 1e-6, worst 2.7e-6, when written).
+                assert!(worst < 1e-5, "{body}: {off} off, worst {worst:e}");
+            } else {
+                // With a motor the arriving end is missed where a wheel's end jumps as it
+                // crosses the standstill speed (83 of 8 112 ends, worst 53 %, when written):
+                // the check of the rows written and its repairs keep those limits; a bound here
+                // so that this does not grow unnoticed.
+                assert!(
+                    off * 50 <= checked,
+                    "{body}: {off} of {checked} off, worst {worst:e}"
+                );
+            }
+            assert!(checked > 400, "{checked}");
+            assert!(
+                arriving_binds > 20,
+                "{body}: the arriving end bound {arriving_binds} times"
+            );
         }
     }
 }
