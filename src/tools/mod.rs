@@ -7,5 +7,6 @@ pub mod diff;
 pub mod generate;
 pub mod limits;
 pub mod odometry;
+#[cfg(feature = "plot")]
 pub mod plot;
 pub mod retime;
