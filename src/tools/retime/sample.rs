@@ -60,7 +60,12 @@ fn fixed_point(
         if !x.is_finite() || (x - y).abs() <= 1e-10 * (1.0 + x.abs()) {
             break;
         }
-        y = clamp(x);
+        // Clamped where it was (at the speed cap, or braking to rest): nothing moves.
+        let at = clamp(x);
+        if at.to_bits() == y.to_bits() {
+            break;
+        }
+        y = at;
         x = end(y)?;
     }
     Some(x)
