@@ -1,0 +1,371 @@
+//! The rounds of a retiming: solve the profile (`passes`, through [`Timed::solve`]), write
+//! the rows, judge them as `check` would (`verify`), and where a row is above the aim, aim
+//! lower around it and solve again, until every row passes.
+
+use super::RetimeOptions;
+use super::bounds::Bounds;
+use super::grid::Grid;
+use super::lines::{Lines, PointLines};
+use super::problem::{self, Problem, Terms};
+use super::sample::Timed;
+use super::verify::{Checker, Verdicts};
+use crate::drive::limits::{Limit, WheelLimits};
+use crate::error::{Error, Result};
+use crate::model::Robot;
+
+/// Rounds of repair before giving up.
+const REPAIRS: usize = 200;
+
+/// Rows a `--rate` may ask for at most.
+const MAX_ROWS: f64 = 1e8;
+
+/// A timing that passes `check`.
+pub(super) struct Timing {
+    pub duration: f64,
+    /// Per limit kind and overall, the share of the points where it binds.
+    pub binding: (Vec<(Limit, f64)>, f64),
+    pub repairs: usize,
+    pub peak: f64,
+    pub dropped: usize,
+    /// t, x, y, φ.
+    pub rows: Vec<[f64; 4]>,
+}
+
+/// Solves the timing of `samples` (t and pose) and repairs it until `check` passes it.
+pub(super) fn time_path(
+    robot: &Robot,
+    samples: &[(f64, [f64; 3])],
+    limits: Vec<WheelLimits>,
+    options: RetimeOptions,
+) -> Result<Timing> {
+    let pose_list: Vec<[f64; 3]> = samples.iter().map(|s| s.1).collect();
+    let Problem {
+        grid,
+        dynamics,
+        terms,
+    } = Problem::new(robot, &pose_list)?;
+    let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin);
+    let caps = problem::caps(&terms, &bounds);
+    let aim = repair_above(options.margin);
+    let mut rounds = Rounds {
+        samples,
+        options: &options,
+        grid: &grid,
+        terms: &terms,
+        bounds: &bounds,
+        at_aim: PointLines::new(&terms, &bounds),
+        check: Checker::new(robot, aim)?,
+        aim,
+        tighten: caps.iter().map(|c| vec![1.0; c.len()]).collect(),
+        same: caps.iter().map(|c| vec![true; c.len()]).collect(),
+        caps,
+        repairs: 0,
+    };
+    let mut previous: Option<Timed> = None;
+    loop {
+        let timed = rounds.solve(previous.as_ref())?;
+        let (rows, untimed) = rounds.rows(&timed)?;
+        let (broken, peak) = rounds.judge(&timed, previous.as_ref(), &rows)?;
+        if broken.is_empty() {
+            return Ok(Timing {
+                duration: timed.duration(),
+                binding: binding(&grid, &timed, &terms, &limits, &bounds, options.margin),
+                repairs: rounds.repairs,
+                peak,
+                dropped: grid.dropped + untimed,
+                rows,
+            });
+        }
+        rounds.repair(&timed, &rows, &broken)?;
+        previous = Some(timed);
+    }
+}
+
+/// What the rounds of one retiming share: the path, its limits, and where a repair has aimed
+/// lower.
+struct Rounds<'a> {
+    samples: &'a [(f64, [f64; 3])],
+    options: &'a RetimeOptions,
+    grid: &'a Grid,
+    terms: &'a Terms,
+    bounds: &'a Bounds<'a>,
+    /// Every point's limits as lines at the robot's aim (none with a motor).
+    at_aim: PointLines,
+    check: Checker<'a>,
+    /// A row above this fraction of a limit is repaired.
+    aim: f64,
+    /// Per point, the factor (≤ 1) by which repairs have scaled its aim down.
+    tighten: Vec<Vec<f64>>,
+    /// Per point: its limits are those of the previous solution (no repair there since).
+    same: Vec<Vec<bool>>,
+    /// Per point, the speed² cap at the robot's aim.
+    caps: Vec<Vec<f64>>,
+    /// Rounds of repair so far.
+    repairs: usize,
+}
+
+impl Rounds<'_> {
+    /// The profile under the limits as repaired so far (`previous`, the last round's, speeds
+    /// the passes up); fails where no speed passes a point.
+    fn solve(&self, previous: Option<&Timed>) -> Result<Timed> {
+        let (bounds, terms, tighten) = (self.bounds, self.terms, &self.tighten);
+        let interval =
+            |seg: usize, k: usize, u: f64| bounds.interval(terms.point(seg, k), u, tighten[seg][k]);
+        let lines = |seg: usize, k: usize, l: &mut Lines| match tighten[seg][k] {
+            1.0 => self.at_aim.get(seg, k, l),
+            t => bounds.lines(terms.point(seg, k), t, l),
+        };
+        // The speed caps at every point's aim (ṡ ∝ the aim of the speed limit).
+        let at_caps: Vec<Vec<f64>> = self
+            .caps
+            .iter()
+            .zip(tighten)
+            .map(|(c, t)| c.iter().zip(t).map(|(c, t)| c * t * t).collect())
+            .collect();
+        let timed = Timed::solve(
+            self.grid,
+            &at_caps,
+            &interval,
+            bounds.has_lines().then_some(&lines),
+            previous.map(|p| (p, &self.same[..])),
+            self.options.rate.is_none(),
+        )
+        .map_err(|(seg, k)| self.infeasible(seg, k))?;
+        if let Some((seg, k)) = timed.unbounded() {
+            let i = self.input(seg, k);
+            return Err(Error::Retime {
+                problem: format!(
+                    "nothing bounds the speed near the path's sample {} (t = {} in the input): \
+                     none of the limits the robot file gives binds this motion",
+                    i + 1,
+                    self.samples[i].0
+                ),
+            });
+        }
+        Ok(timed)
+    }
+
+    /// The input index of point `k` of segment `seg`.
+    fn input(&self, seg: usize, k: usize) -> usize {
+        self.grid.input[self.grid.segments[seg].points[k]]
+    }
+
+    /// Why no timing passes point `k` of segment `seg`.
+    fn infeasible(&self, seg: usize, k: usize) -> Error {
+        let i = self.input(seg, k);
+        let at = format!(
+            "the path's sample {} (t = {} in the input)",
+            i + 1,
+            self.samples[i].0
+        );
+        let problem = if self.repairs == 0 {
+            format!(
+                "no timing keeps the limits at {at}: a limit is broken even at rest there, \
+                 or no acceleration that starts or stops the robot there keeps them all"
+            )
+        } else {
+            format!(
+                "after {} rounds of aiming lower where check found a limit broken, no timing keeps the limits at {at}{}",
+                self.repairs,
+                if self.options.rate.is_some() {
+                    "; a higher --rate samples the motion closely enough for check"
+                } else {
+                    ""
+                }
+            )
+        };
+        Error::Retime { problem }
+    }
+
+    /// The rows `timed` gives (and how many poses it could not time apart), refused where a
+    /// `--rate` asks for too many or too few, or turns too far between rows.
+    fn rows(&self, timed: &Timed) -> Result<(Vec<[f64; 4]>, usize)> {
+        let rate = self.options.rate;
+        if let Some(rate) = rate
+            && timed.duration() * rate > MAX_ROWS
+        {
+            return Err(Error::option(
+                "--rate",
+                format!(
+                    "({rate} Hz) asks for {:.3e} rows over {:.3} s; at most {MAX_ROWS:e}",
+                    timed.duration() * rate,
+                    timed.duration()
+                ),
+            ));
+        }
+        let (rows, untimed) = timed.rows(self.grid, rate);
+        if rows.len() < 3 {
+            return Err(Error::option(
+                "--rate",
+                format!(
+                    "gives {} samples over {:.3} s; a reader needs at least 3",
+                    rows.len(),
+                    timed.duration()
+                ),
+            ));
+        }
+        // At the poses the rows turn as the input did (a reader unwraps them as it did).
+        if let Some(w) = rows
+            .windows(2)
+            .filter(|_| rate.is_some())
+            .find(|w| (w[1][3] - w[0][3]).abs() >= std::f64::consts::PI)
+        {
+            return Err(Error::option(
+                "--rate",
+                format!(
+                    "is too low: the heading turns {:.3} rad between the samples at t = {:.4} s and {:.4} s, \
+                     which a reader would unwrap into a different motion (more than π)",
+                    w[1][3] - w[0][3],
+                    w[0][0],
+                    w[1][0]
+                ),
+            ));
+        }
+        Ok((rows, untimed))
+    }
+
+    /// The rows above the aim, and the highest fraction of a limit of all.
+    ///
+    /// A round of repair changes the profile only near what it repaired: the rows around the
+    /// changes are checked first, the rest once they pass (the rest keep their states but for
+    /// the rounding of their shifted times, and a timing is only taken whole).
+    fn judge(
+        &self,
+        timed: &Timed,
+        previous: Option<&Timed>,
+        rows: &[[f64; 4]],
+    ) -> Result<Verdicts> {
+        match previous {
+            Some(before) if self.options.rate.is_none() => {
+                let near = timed.changed_rows(before, rows);
+                let (broken, peak) = self.check.broken_at(rows, &near)?;
+                if broken.is_empty() {
+                    let (rest, rest_peak) =
+                        self.check.broken_at(rows, &complement(&near, rows.len()))?;
+                    Ok((rest, peak.max(rest_peak)))
+                } else {
+                    Ok((broken, peak))
+                }
+            }
+            _ => self.check.broken(rows),
+        }
+    }
+
+    /// Aims lower around the `broken` rows of `timed` (giving up after [`REPAIRS`] rounds).
+    fn repair(&mut self, timed: &Timed, rows: &[[f64; 4]], broken: &[(usize, f64)]) -> Result<()> {
+        self.repairs += 1;
+        if self.repairs > REPAIRS {
+            return Err(Error::Retime {
+                problem: format!(
+                    "the timing still breaks a limit after {REPAIRS} rounds of repair (first at t = {})",
+                    rows[broken[0].0][0]
+                ),
+            });
+        }
+        let at: Vec<(f64, f64, f64)> = broken
+            .iter()
+            .map(|&(row, r)| {
+                let from = rows[row.saturating_sub(1)][0];
+                let to = rows[(row + 1).min(rows.len() - 1)][0];
+                (from, to, r / self.aim)
+            })
+            .collect();
+        let before = self.tighten.clone();
+        timed.tighten_at(&at, &mut self.tighten);
+        for ((same, now), before) in self.same.iter_mut().zip(&self.tighten).zip(&before) {
+            for ((s, t), b) in same.iter_mut().zip(now).zip(before) {
+                *s = t.to_bits() == b.to_bits();
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The rows of `0..len` outside the sorted, disjoint `ranges`.
+fn complement(ranges: &[std::ops::Range<usize>], len: usize) -> Vec<std::ops::Range<usize>> {
+    let mut rest = Vec::with_capacity(ranges.len() + 1);
+    let mut from = 0;
+    for r in ranges {
+        if r.start > from {
+            rest.push(from..r.start);
+        }
+        from = r.end;
+    }
+    if from < len {
+        rest.push(from..len);
+    }
+    rest
+}
+
+/// The fraction of a limit above which a written row is repaired: the aim 1 − margin, and a
+/// thousandth of the margin above it (at least a part in 10⁶) for `check`'s derivatives, whose
+/// rounding alone moves a ratio by about a part in 10⁶ where samples are 10 µs apart (ε·|x|/Δt²
+/// in the acceleration); `check`'s own threshold, 1, at `--margin 0`, where the passes aim
+/// [`bounds::AIM_BELOW`] below it.
+fn repair_above(margin: f64) -> f64 {
+    let aim = 1.0 - margin;
+    (aim + (1e-6 * aim).max(0.001 * margin)).min(1.0)
+}
+
+/// Per limit kind, the share of points where some wheel is within 1 % of the aimed limit
+/// with the acceleration leaving the point or the one arriving there; and the share where
+/// any limit is.
+fn binding(
+    grid: &Grid,
+    timed: &Timed,
+    terms: &Terms,
+    limits: &[WheelLimits],
+    bounds: &Bounds,
+    margin: f64,
+) -> (Vec<(Limit, f64)>, f64) {
+    let mut count = [0usize; 6];
+    let (mut points, mut any) = (0, 0);
+    for seg in 0..grid.segments.len() {
+        for (k, point) in terms.points(seg).enumerate() {
+            points += 1;
+            let (u, a) = timed.state(seg, k);
+            let arriving = timed.arriving(seg, k);
+            let states = [Some(a), arriving]
+                .into_iter()
+                .flatten()
+                .map(|a| bounds.wheel_states(point, u, a))
+                .collect::<Vec<_>>();
+            let mut bound = false;
+            for (j, &kind) in Limit::ALL.iter().enumerate() {
+                let active = states.iter().any(|states| {
+                    states.iter().zip(limits).any(|(st, l)| {
+                        l.ratio(kind, st)
+                            .is_some_and(|r| r >= (1.0 - margin) * 0.99)
+                    })
+                });
+                count[j] += usize::from(active);
+                bound |= active;
+            }
+            any += usize::from(bound);
+        }
+    }
+    let share = |c: usize| c as f64 / points.max(1) as f64;
+    let kinds = Limit::ALL
+        .iter()
+        .zip(count)
+        .filter(|(_, c)| *c > 0)
+        .map(|(&k, c)| (k, share(c)))
+        .collect();
+    (kinds, share(any))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::complement;
+
+    /// The rows a repair round checks after the changed ones are every other row: with the
+    /// changed ones, the whole timing.
+    #[test]
+    #[allow(clippy::single_range_in_vec_init)] // one range of rows is what is meant
+    fn the_rest_of_the_changed_rows_is_every_other_row() {
+        assert_eq!(complement(&[2..4, 6..7], 10), [0..2, 4..6, 7..10]);
+        assert_eq!(complement(&[0..3, 3..5], 5), []);
+        assert_eq!(complement(&[], 4), [0..4]);
+        assert_eq!(complement(&[1..9], 9), [0..1]);
+    }
+}
