@@ -103,96 +103,114 @@ impl Grid {
         if kept.len() < 2 {
             return None;
         }
-        let mut bounds = Vec::new();
-        let mut start = 0;
-        for k in 1..kept.len() - 1 {
-            let (a, b) = (
-                chord(kept[k - 1], kept[k], rho),
-                chord(kept[k], kept[k + 1], rho),
-            );
-            if a[0] * b[0] + a[1] * b[1] + a[2] * b[2] < 0.0 {
-                bounds.push((start, k));
-                start = k;
-            }
-        }
-        bounds.push((start, kept.len() - 1));
-        let mut shown = vec![true; kept.len()];
+        let bounds = cusps(&kept, rho);
         // Two distinct poses give one segment; its middle point is written too, so that the
         // result has the three samples a reader needs.
         let show_middle = kept.len() < 3;
         let length: f64 = kept.windows(2).map(|w| norm(chord(w[0], w[1], rho))).sum();
-        let spacing = length / POINTS as f64;
-        let mut segments = Vec::with_capacity(bounds.len());
+        let mut grid = Grid {
+            shown: vec![true; kept.len()],
+            poses: kept,
+            input,
+            segments: Vec::with_capacity(bounds.len()),
+            dropped,
+        };
         for (first, last) in bounds {
             let mut points: Vec<usize> = (first..=last).collect();
             if points.len() == 2 {
                 // From rest to rest needs a point between: the middle of the chord.
-                let (a, b) = (kept[first], kept[last]);
-                kept.push(std::array::from_fn(|c| 0.5 * (a[c] + b[c])));
-                input.push(input[first]);
-                shown.push(show_middle);
-                points.insert(1, kept.len() - 1);
+                let (a, b) = (grid.poses[first], grid.poses[last]);
+                let middle = std::array::from_fn(|c| 0.5 * (a[c] + b[c]));
+                points.insert(1, grid.add(middle, first, show_middle));
             }
-            let mut knots = vec![0.0];
-            for w in points.windows(2) {
-                let step = norm(chord(kept[w[0]], kept[w[1]], rho));
-                knots.push(knots[knots.len() - 1] + step);
-            }
-            let spline = Spline::new(knots.clone(), points.iter().map(|&k| kept[k]).collect());
-            // Each knot interval split into steps of about `spacing`, at least SEGMENT_POINTS
-            // points in the segment.
-            let total = knots[knots.len() - 1];
-            let step = spacing.min(total / SEGMENT_POINTS as f64);
-            let mut seg = Segment {
-                points: Vec::new(),
-                s: Vec::new(),
-                q1: Vec::new(),
-                q2: Vec::new(),
-                spline,
-                knot: Vec::new(),
-                knots: points.clone(),
-            };
-            // A pose is a grid point where it is at least half a step from the last one: the
-            // grid's spacing does not follow poses denser than it, but near the segment's ends,
-            // where the robot starts and stops, every pose is one (the time lost to braking on a
-            // grid interval at rest grows as the square root of its length).
-            let mut last = f64::NEG_INFINITY;
-            let near_end = |s: f64| s <= END_ZONE * step || total - s <= END_ZONE * step;
-            for j in 0..points.len() - 1 {
-                let h = knots[j + 1] - knots[j];
-                if knots[j] - last >= 0.5 * step || near_end(knots[j]) {
-                    let [_, q1, q2] = seg.spline.at_knot(j);
-                    seg.push(points[j], knots[j], q1, q2, j);
-                    last = knots[j];
-                }
-                let split = if step > 0.0 {
-                    (h / step).ceil().clamp(1.0, 1e6) as usize
-                } else {
-                    1
-                };
-                for m in 1..split {
-                    let s = knots[j] + h * m as f64 / split as f64;
-                    let [q, q1, q2] = seg.spline.eval(j, s);
-                    kept.push(q);
-                    input.push(input[points[j]]);
-                    shown.push(false);
-                    seg.push(kept.len() - 1, s, q1, q2, j);
-                    last = s;
-                }
-            }
-            let n = points.len() - 1;
-            let [_, q1, q2] = seg.spline.at_knot(n);
-            seg.push(points[n], knots[n], q1, q2, n - 1);
-            segments.push(seg);
+            let segment = grid.segment(points, rho, length / POINTS as f64);
+            grid.segments.push(segment);
         }
-        Some(Grid {
-            poses: kept,
-            input,
-            shown,
-            segments,
-            dropped,
-        })
+        Some(grid)
     }
+
+    /// Adds a pose after the kept ones, under the input index of kept pose `of`; its index.
+    fn add(&mut self, pose: [f64; 3], of: usize, shown: bool) -> usize {
+        self.poses.push(pose);
+        self.input.push(self.input[of]);
+        self.shown.push(shown);
+        self.poses.len() - 1
+    }
+
+    /// The segment through the poses `points` (indices into the poses, at least 3): its
+    /// spline, and its grid at steps of about `spacing` (at least [`SEGMENT_POINTS`] points),
+    /// the points between poses added to the grid's poses.
+    fn segment(&mut self, points: Vec<usize>, rho: f64, spacing: f64) -> Segment {
+        let mut knots = vec![0.0];
+        for w in points.windows(2) {
+            let step = norm(chord(self.poses[w[0]], self.poses[w[1]], rho));
+            knots.push(knots[knots.len() - 1] + step);
+        }
+        let spline = Spline::new(
+            knots.clone(),
+            points.iter().map(|&k| self.poses[k]).collect(),
+        );
+        let total = knots[knots.len() - 1];
+        let step = spacing.min(total / SEGMENT_POINTS as f64);
+        let mut seg = Segment {
+            points: Vec::new(),
+            s: Vec::new(),
+            q1: Vec::new(),
+            q2: Vec::new(),
+            spline,
+            knot: Vec::new(),
+            knots: points.clone(),
+        };
+        // A pose is a grid point where it is at least half a step from the last one: the
+        // grid's spacing does not follow poses denser than it, but near the segment's ends,
+        // where the robot starts and stops, every pose is one (the time lost to braking on a
+        // grid interval at rest grows as the square root of its length).
+        let mut last = f64::NEG_INFINITY;
+        let near_end = |s: f64| s <= END_ZONE * step || total - s <= END_ZONE * step;
+        for j in 0..points.len() - 1 {
+            let h = knots[j + 1] - knots[j];
+            if knots[j] - last >= 0.5 * step || near_end(knots[j]) {
+                let [_, q1, q2] = seg.spline.at_knot(j);
+                seg.push(points[j], knots[j], q1, q2, j);
+                last = knots[j];
+            }
+            let split = if step > 0.0 {
+                (h / step).ceil().clamp(1.0, 1e6) as usize
+            } else {
+                1
+            };
+            for m in 1..split {
+                let s = knots[j] + h * m as f64 / split as f64;
+                let [q, q1, q2] = seg.spline.eval(j, s);
+                let at = self.add(q, points[j], false);
+                seg.push(at, s, q1, q2, j);
+                last = s;
+            }
+        }
+        let n = points.len() - 1;
+        let [_, q1, q2] = seg.spline.at_knot(n);
+        seg.push(points[n], knots[n], q1, q2, n - 1);
+        seg
+    }
+}
+
+/// The rest-to-rest stretches (first, last pose) of `poses`: split at every reversal, where
+/// consecutive chords point more than 90° apart.
+fn cusps(poses: &[[f64; 3]], rho: f64) -> Vec<(usize, usize)> {
+    let mut bounds = Vec::new();
+    let mut start = 0;
+    for k in 1..poses.len() - 1 {
+        let (a, b) = (
+            chord(poses[k - 1], poses[k], rho),
+            chord(poses[k], poses[k + 1], rho),
+        );
+        if a[0] * b[0] + a[1] * b[1] + a[2] * b[2] < 0.0 {
+            bounds.push((start, k));
+            start = k;
+        }
+    }
+    bounds.push((start, poses.len() - 1));
+    bounds
 }
 
 impl Segment {
