@@ -64,225 +64,364 @@ pub fn profile(
     rest: (usize, usize),
     previous: Option<Previous<'_>>,
 ) -> Result<Profile, usize> {
-    let m = ds.len();
-    // At a rest point `check` reads the acceleration off the intervals next to it (its
-    // three-point stencil over the written samples), with the robot at rest there (no rolling
-    // resistance to lean on): those intervals keep the limits of the rest point too.
-    let nonempty = |r: Option<Interval>| r.filter(|r| r.0 <= r.1);
-    let start = nonempty(interval(0, 0.0)).ok_or(0usize)?;
-    let end = nonempty(interval(m, 0.0)).ok_or(m)?;
-    let interval = |k: usize, u: f64| -> Option<Interval> {
-        let mut r = interval(k, u)?;
-        for (near, at_rest) in [(k < rest.0, start), (k + rest.1 >= m, end)] {
-            if near {
-                r = (r.0.max(at_rest.0), r.1.min(at_rest.1));
-            }
-        }
-        Some(r)
+    let passes = Passes::new(ds, cap, interval, lines, rest)?;
+    let mut backward = Backward {
+        passes: &passes,
+        previous,
+        slope: 1.0,
+        mvc: None,
+        at_c: vec![None; ds.len() + 1],
+        lines: Lines::default(),
     };
-    // The lines likewise.
-    let lines = |k: usize, l: &mut Lines| -> bool {
-        if !lines.is_some_and(|lines| lines(k, l)) {
+    let c = backward.run()?;
+    let at_c = backward.at_c;
+    passes.forward(&c, at_c, previous)
+}
+
+/// A point's interval at c_k when it was the last one evaluated there (the forward pass, where
+/// it runs along c, reuses it).
+type AtC = Vec<Option<Option<Interval>>>;
+
+/// What both passes read: the spacings, the caps, and every point's limits with the rest
+/// points' own where `check` reads them.
+struct Passes<'a> {
+    ds: &'a [f64],
+    cap: &'a [f64],
+    raw: &'a dyn Fn(usize, f64) -> Option<Interval>,
+    raw_lines: Option<PointLinesOf<'a>>,
+    rest: (usize, usize),
+    /// The accelerations of the robot at rest at the path's start and end.
+    start: Interval,
+    end: Interval,
+    /// The last interval evaluated (point, u and the interval): asked twice in a row for the
+    /// same point and u, it answers from memory.
+    last: std::cell::Cell<(usize, f64, Option<Interval>)>,
+}
+
+/// An interval with room in it.
+fn nonempty(r: Option<Interval>) -> Option<Interval> {
+    r.filter(|r| r.0 <= r.1)
+}
+
+impl<'a> Passes<'a> {
+    /// At a rest point `check` reads the acceleration off the intervals next to it (its
+    /// three-point stencil over the written samples), with the robot at rest there (no rolling
+    /// resistance to lean on): those intervals keep the limits of the rest point too.
+    fn new(
+        ds: &'a [f64],
+        cap: &'a [f64],
+        raw: &'a dyn Fn(usize, f64) -> Option<Interval>,
+        raw_lines: Option<PointLinesOf<'a>>,
+        rest: (usize, usize),
+    ) -> Result<Self, usize> {
+        let m = ds.len();
+        let start = nonempty(raw(0, 0.0)).ok_or(0usize)?;
+        let end = nonempty(raw(m, 0.0)).ok_or(m)?;
+        Ok(Passes {
+            ds,
+            cap,
+            raw,
+            raw_lines,
+            rest,
+            start,
+            end,
+            last: std::cell::Cell::new((usize::MAX, f64::NAN, None)),
+        })
+    }
+
+    /// Whether point k is next to the start, or the end, as `rest` counts.
+    fn near(&self, k: usize) -> [(bool, Interval); 2] {
+        let m = self.ds.len();
+        [
+            (k < self.rest.0, self.start),
+            (k + self.rest.1 >= m, self.end),
+        ]
+    }
+
+    /// Point k's feasible accelerations at speed² u.
+    fn interval(&self, k: usize, u: f64) -> Option<Interval> {
+        let (at, v, r) = self.last.get();
+        if at == k && v.to_bits() == u.to_bits() {
+            return r;
+        }
+        let r = (|| {
+            let mut r = (self.raw)(k, u)?;
+            for (near, at_rest) in self.near(k) {
+                if near {
+                    r = (r.0.max(at_rest.0), r.1.min(at_rest.1));
+                }
+            }
+            Some(r)
+        })();
+        self.last.set((k, u, r));
+        r
+    }
+
+    /// Point k's limits as lines into `l`, where they are.
+    fn lines(&self, k: usize, l: &mut Lines) -> bool {
+        if !self.raw_lines.is_some_and(|lines| lines(k, l)) {
             return false;
         }
-        for (near, at_rest) in [(k < rest.0, start), (k + rest.1 >= m, end)] {
+        for (near, at_rest) in self.near(k) {
             if near {
                 l.lower.push((at_rest.0, 0.0));
                 l.upper.push((at_rest.1, 0.0));
             }
         }
         true
-    };
-    // The last interval evaluated (u and the interval), and each point's interval at c_k when
-    // it was the last evaluated there: the forward pass, where it runs along c, reuses it.
-    // (Asked twice in a row for the same point and u, it answers from memory.)
-    let last = std::cell::Cell::new((usize::MAX, f64::NAN, None));
-    let interval = |k: usize, u: f64| -> Option<Interval> {
-        let (at, v, r) = last.get();
-        if at == k && v.to_bits() == u.to_bits() {
-            return r;
+    }
+
+    /// The interval last evaluated, if it was point k's at u.
+    fn remembered(&self, k: usize, u: f64) -> Option<Option<Interval>> {
+        let (at, v, r) = self.last.get();
+        (at == k && v == u).then_some(r)
+    }
+
+    /// Forward: from rest, as fast as the limits and the controllable set `c` allow.
+    fn forward(
+        &self,
+        c: &[f64],
+        mut at_c: AtC,
+        previous: Option<Previous<'_>>,
+    ) -> Result<Profile, usize> {
+        let m = self.ds.len();
+        let mut u = vec![0.0f64; m + 1];
+        let mut a = vec![0.0; m];
+        if m > 1 {
+            at_c[0] = self.remembered(0, c[0]);
         }
-        let r = interval(k, u);
-        last.set((k, u, r));
-        r
-    };
-    // The slope of the braking condition where the last point's secant settled: the next
-    // point's first step, which then mostly lands within the tolerance at once.
-    let mut slope = 1.0;
-    // The slope of the interval's width where the last point's bound was on the maximum
-    // velocity curve (`None` when it was not).
-    let mut mvc: Option<f64> = None;
-    let mut at_c: Vec<Option<Option<Interval>>> = vec![None; m + 1];
-    // Backward: c_k, the largest u at k that can still reach [0, c_{k+1}].
-    let mut c = vec![0.0; m + 1];
-    let mut l = Lines::default();
-    for k in (0..m).rev() {
-        if k + 1 < m {
-            let (at, u, r) = last.get();
-            at_c[k + 1] = (at == k + 1 && u == c[k + 1]).then_some(r);
+        let mut l = Lines::default();
+        for k in 0..m {
+            // A step from the same speed under the same limits towards the same bound is the
+            // same step.
+            if let Some(p) = previous
+                && p.same[k]
+                && u[k].to_bits() == p.profile.u[k].to_bits()
+                && c[k + 1].to_bits() == p.profile.c[k + 1].to_bits()
+            {
+                (u[k + 1], a[k]) = (p.profile.u[k + 1], p.profile.a[k]);
+                continue;
+            }
+            let here = match at_c[k] {
+                Some(r) if u[k] == c[k] && u[k] > 0.0 => r,
+                // Within the lines' range, below the cap, the lines; the interval where they
+                // cross.
+                _ if self.lines(k, &mut l) && u[k] >= l.from && u[k] < l.to.min(self.cap[k]) => {
+                    Some(ends(&l, u[k]))
+                        .filter(|r| r.0 <= r.1)
+                        .or_else(|| self.interval(k, u[k]))
+                }
+                _ => self.interval(k, u[k]),
+            };
+            let (lo, hi) = nonempty(here).ok_or(k)?;
+            (u[k + 1], a[k]) = step(u[k], c[k + 1], self.ds[k], (lo, hi));
+            if u[k + 1] == 0.0 && u[k] == 0.0 && k + 1 < m {
+                return Err(k + 1);
+            }
         }
-        let (d, next) = (ds[k], c[k + 1]);
-        // The room left for an acceleration at (k, u) that reaches [0, c_{k+1}]: ≥ 0 when
-        // there is one; `None` when some limit is broken whatever the acceleration.
-        let slack = |u: f64| -> Option<f64> {
-            let (lo, hi) = interval(k, u)?;
-            let brake = -u / (2.0 * d);
-            Some(if k + 1 == m {
-                // The last interval brakes exactly to rest.
-                (hi - brake).min(brake - lo)
-            } else {
-                hi.min((next - u) / (2.0 * d)) - lo.max(brake)
-            })
+        Ok(Profile {
+            u,
+            a,
+            c: c.to_vec(),
+        })
+    }
+}
+
+/// The step from speed² `u` over `d` towards the bound `c` with the accelerations `(lo, hi)`:
+/// the next speed² and the acceleration.
+fn step(u: f64, c: f64, d: f64, (lo, hi): Interval) -> (f64, f64) {
+    let mut acc = hi.min((c - u) / (2.0 * d)).max(lo);
+    let mut next = u + 2.0 * d * acc;
+    if next < 0.0 {
+        next = 0.0;
+        acc = -u / (2.0 * d);
+    }
+    if next > c {
+        next = c;
+        acc = (next - u) / (2.0 * d);
+    }
+    (next, acc)
+}
+
+/// The backward pass: c_k, the largest u at k that can still reach [0, c_{k+1}], with what
+/// the search at one point learns for the next.
+struct Backward<'p, 'a> {
+    passes: &'p Passes<'a>,
+    previous: Option<Previous<'p>>,
+    /// The slope of the braking condition where the last point's secant settled: the next
+    /// point's first step, which then mostly lands within the tolerance at once.
+    slope: f64,
+    /// The slope of the interval's width where the last point's bound was on the maximum
+    /// velocity curve (`None` when it was not).
+    mvc: Option<f64>,
+    at_c: AtC,
+    lines: Lines,
+}
+
+/// One point of the backward pass: point k, its spacing to the next and the next's bound.
+#[derive(Clone, Copy)]
+struct Point<'p, 'a> {
+    passes: &'p Passes<'a>,
+    k: usize,
+    d: f64,
+    next: f64,
+}
+
+impl Point<'_, '_> {
+    /// The room left for an acceleration at (k, u) that reaches [0, c_{k+1}]: ≥ 0 when there
+    /// is one; `None` when some limit is broken whatever the acceleration.
+    fn slack(&self, u: f64) -> Option<f64> {
+        let (lo, hi) = self.passes.interval(self.k, u)?;
+        let brake = -u / (2.0 * self.d);
+        Some(if self.k + 1 == self.passes.ds.len() {
+            // The last interval brakes exactly to rest.
+            (hi - brake).min(brake - lo)
+        } else {
+            hi.min((self.next - u) / (2.0 * self.d)) - lo.max(brake)
+        })
+    }
+
+    /// Braking as hard as the limits allow from u: how far past c_{k+1} it lands.
+    fn braking(&self, u: f64) -> Option<f64> {
+        self.passes
+            .interval(self.k, u)
+            .map(|(lo, _)| u + 2.0 * self.d * lo - self.next)
+    }
+
+    /// The width of the interval at u (negative where the limits leave no acceleration).
+    fn width(&self, u: f64) -> Option<f64> {
+        self.passes.interval(self.k, u).map(|(lo, hi)| hi - lo)
+    }
+}
+
+fn ok(g: Option<f64>) -> bool {
+    g.is_some_and(|g| g >= 0.0)
+}
+
+impl Backward<'_, '_> {
+    fn run(&mut self) -> Result<Vec<f64>, usize> {
+        let m = self.passes.ds.len();
+        let mut c = vec![0.0; m + 1];
+        for k in (0..m).rev() {
+            if k + 1 < m {
+                self.at_c[k + 1] = self.passes.remembered(k + 1, c[k + 1]);
+            }
+            c[k] = self.bound(k, c[k + 1])?;
+        }
+        Ok(c)
+    }
+
+    /// c_k, given c_{k+1} = `next`.
+    fn bound(&mut self, k: usize, next: f64) -> Result<f64, usize> {
+        let p = Point {
+            passes: self.passes,
+            k,
+            d: self.passes.ds[k],
+            next,
         };
-        let ok = |g: Option<f64>| g.is_some_and(|g| g >= 0.0);
-        let top = cap[k].min(U_MAX);
+        let top = self.passes.cap[k].min(U_MAX);
         // Where the last solution met the same limits and the same bound after it, its bound
         // is this one: the search is a function of those alone.
-        if let Some(p) = previous
-            && p.same[k]
-            && next.to_bits() == p.profile.c[k + 1].to_bits()
-        {
-            c[k] = p.profile.c[k];
-            continue;
-        }
-        let hint = previous.map_or(f64::INFINITY, |p| p.profile.c[k]);
-        if hint <= top && ok(slack(hint)) {
-            c[k] = hint;
-            continue;
-        }
-        // Where the limits are lines in u the feasible speeds are one interval, and its top
-        // is where the first pair of a lower and an upper end meet.
-        if lines(k, &mut l) {
-            // Braking to rest at most, and reaching c_{k+1} at least.
-            l.lower.push((0.0, -1.0 / (2.0 * d)));
-            l.upper.push((next / (2.0 * d), -1.0 / (2.0 * d)));
-            // Below the speed cap the lines are the limits, and the guard keeps their rounding
-            // on the feasible side; at the cap the interval itself decides.
-            let top = top.min(l.to);
-            match highest(&l, top) {
-                Some(u) if u < top => {
-                    c[k] = u * (1.0 - GUARD);
-                    continue;
-                }
-                Some(_) if ok(slack(top)) => {
-                    c[k] = top;
-                    continue;
-                }
-                _ => {}
+        if let Some(prev) = self.previous {
+            if prev.same[k] && next.to_bits() == prev.profile.c[k + 1].to_bits() {
+                return Ok(prev.profile.c[k]);
             }
+            let hint = prev.profile.c[k];
+            if hint <= top && ok(p.slack(hint)) {
+                return Ok(hint);
+            }
+        }
+        if let Some(u) = self.on_lines(&p, top) {
+            return Ok(u);
         }
         // The speed cap first: the feasible speeds need not be one interval (a motor brakes
         // harder the faster it turns), and the cap is the answer wherever it holds.
-        let at_top = slack(top);
+        let at_top = p.slack(top);
         if ok(at_top) {
-            c[k] = top;
-            continue;
+            return Ok(top);
         }
-        // Mostly the bound is where braking as hard as the limits allow just reaches c_{k+1}:
-        // u + 2·Δs·lo(u) = c_{k+1}, nearly linear in u (2·Δs·lo′ is small), so a few secant
-        // steps find it. Or it is where the limits leave no acceleration at all (the maximum
-        // velocity curve, hi(u) = lo(u), smooth between the limits' kinks), or the speed cap.
-        // The bracketed search confirms a guess that fails, or takes over.
-        let braking = |u: f64| interval(k, u).map(|(lo, _)| u + 2.0 * d * lo - next);
-        let width = |u: f64| interval(k, u).map(|(lo, hi)| hi - lo);
-        let start = next.min(top);
+        self.searched(&p, top, at_top)
+    }
+
+    /// Where the limits are lines in u the feasible speeds are one interval, and its top is
+    /// where the first pair of a lower and an upper end meet.
+    fn on_lines(&mut self, p: &Point<'_, '_>, top: f64) -> Option<f64> {
+        let l = &mut self.lines;
+        if !p.passes.lines(p.k, l) {
+            return None;
+        }
+        // Braking to rest at most, and reaching c_{k+1} at least.
+        l.lower.push((0.0, -1.0 / (2.0 * p.d)));
+        l.upper.push((p.next / (2.0 * p.d), -1.0 / (2.0 * p.d)));
+        // Below the speed cap the lines are the limits, and the guard keeps their rounding
+        // on the feasible side; at the cap the interval itself decides.
+        let top = top.min(l.to);
+        match highest(l, top) {
+            Some(u) if u < top => Some(u * (1.0 - GUARD)),
+            Some(_) if ok(p.slack(top)) => Some(top),
+            _ => None,
+        }
+    }
+
+    /// Mostly the bound is where braking as hard as the limits allow just reaches c_{k+1}:
+    /// u + 2·Δs·lo(u) = c_{k+1}, nearly linear in u (2·Δs·lo′ is small), so a few secant steps
+    /// find it. Or it is where the limits leave no acceleration at all (the maximum velocity
+    /// curve, hi(u) = lo(u), smooth between the limits' kinks), or the speed cap. The bracketed
+    /// search confirms a guess that fails, or takes over.
+    fn searched(&mut self, p: &Point<'_, '_>, top: f64, at_top: Option<f64>) -> Result<f64, usize> {
+        let start = p.next.min(top);
         // Where the point before was bound by the maximum velocity curve, this one mostly is
         // too: its root first, by secant steps with the slope found there.
-        if let Some(w_slope) = mvc.take()
-            && let Some(w) = width(start).filter(|&w| w < 0.0)
-            && let Some((root, s)) = secant_root(&width, (start, w), start - w / w_slope, false)
-            && ok(slack(root * (1.0 - GUARD)))
+        if let Some(w_slope) = self.mvc.take()
+            && let Some(w) = p.width(start).filter(|&w| w < 0.0)
+            && let Some((root, s)) =
+                secant_root(&|u| p.width(u), (start, w), start - w / w_slope, false)
+            && ok(p.slack(root * (1.0 - GUARD)))
         {
-            c[k] = root * (1.0 - GUARD);
-            mvc = Some(s);
-            continue;
+            self.mvc = Some(s);
+            return Ok(root * (1.0 - GUARD));
         }
-        let mut guess = braking(start).and_then(|f| {
-            let (root, s) = secant_root(&braking, (start, f), start - f / slope, true)?;
-            slope = s;
+        let mut guess = p.braking(start).and_then(|f| {
+            let (root, s) =
+                secant_root(&|u| p.braking(u), (start, f), start - f / self.slope, true)?;
+            self.slope = s;
             Some(root)
         });
         // Mostly the braking root is the answer: tried first (a feasible slack there has
         // room for an acceleration, so the limits' interval there is not empty either).
         if let Some(u) = guess.map(|u| u * (1.0 - GUARD))
-            && ok(slack(u))
+            && ok(p.slack(u))
         {
-            c[k] = u;
-            continue;
+            return Ok(u);
         }
         if let Some(u) = guess
             && u < top
-            && let Some(w) = width(u).filter(|&w| w < 0.0)
+            && let Some(w) = p.width(u).filter(|&w| w < 0.0)
         {
-            guess = secant_root(&width, (u, w), u * (1.0 - 1e-6), false).map(|(root, s)| {
-                mvc = Some(s);
-                root
-            });
+            guess =
+                secant_root(&|u| p.width(u), (u, w), u * (1.0 - 1e-6), false).map(|(root, s)| {
+                    self.mvc = Some(s);
+                    root
+                });
         }
         let guess = guess.map(|u| u * (1.0 - GUARD));
-        let (from, bad) = match guess.map(|u| (u, slack(u))) {
-            Some((u, g)) if ok(g) => {
-                c[k] = u;
-                continue;
-            }
-            Some((u, g)) if u < top => ((u * (1.0 - 1e-8)).min(next), (u, g)),
+        let (from, bad) = match guess.map(|u| (u, p.slack(u))) {
+            Some((u, g)) if ok(g) => return Ok(u),
+            Some((u, g)) if u < top => ((u * (1.0 - 1e-8)).min(p.next), (u, g)),
             _ => (start, (top, at_top)),
         };
         // Braking at the deceleration possible at c_{k+1} covers about 2·Δs·|a| of u.
-        let step = interval(k, next).map_or(0.0, |(lo, _)| -4.0 * d * lo);
+        let step = p
+            .passes
+            .interval(p.k, p.next)
+            .map_or(0.0, |(lo, _)| -4.0 * p.d * lo);
         let step = if step.is_finite() && step > 0.0 {
             step
         } else {
-            next.max(1e-12)
+            p.next.max(1e-12)
         };
-        c[k] = largest_root(&slack, from, bad, step).ok_or(k)?;
+        largest_root(&|u| p.slack(u), from, bad, step).ok_or(p.k)
     }
-    // Forward: from rest, as fast as the limits and the controllable set allow.
-    let mut u = vec![0.0f64; m + 1];
-    let mut a = vec![0.0; m];
-    if m > 1 {
-        let (at, u, r) = last.get();
-        at_c[0] = (at == 0 && u == c[0]).then_some(r);
-    }
-    for k in 0..m {
-        // Likewise a step from the same speed under the same limits towards the same bound.
-        if let Some(p) = previous
-            && p.same[k]
-            && u[k].to_bits() == p.profile.u[k].to_bits()
-            && c[k + 1].to_bits() == p.profile.c[k + 1].to_bits()
-        {
-            (u[k + 1], a[k]) = (p.profile.u[k + 1], p.profile.a[k]);
-            continue;
-        }
-        let here = match at_c[k] {
-            Some(r) if u[k] == c[k] && u[k] > 0.0 => r,
-            // Within the lines' range, below the cap, the lines; the interval where they cross.
-            _ if lines(k, &mut l) && u[k] >= l.from && u[k] < l.to.min(cap[k]) => {
-                Some(ends(&l, u[k]))
-                    .filter(|r| r.0 <= r.1)
-                    .or_else(|| interval(k, u[k]))
-            }
-            _ => interval(k, u[k]),
-        };
-        let (lo, hi) = nonempty(here).ok_or(k)?;
-        let d = ds[k];
-        let mut acc = hi.min((c[k + 1] - u[k]) / (2.0 * d)).max(lo);
-        let mut next = u[k] + 2.0 * d * acc;
-        if next < 0.0 {
-            next = 0.0;
-            acc = -u[k] / (2.0 * d);
-        }
-        if next > c[k + 1] {
-            next = c[k + 1];
-            acc = (next - u[k]) / (2.0 * d);
-        }
-        if next == 0.0 && u[k] == 0.0 && k + 1 < m {
-            return Err(k + 1);
-        }
-        u[k + 1] = next;
-        a[k] = acc;
-    }
-    Ok(Profile { u, a, c })
 }
 
 /// A root of `f` and the slope of the last step, by secant steps from `x0` (where `f` is `f0`)
