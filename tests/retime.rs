@@ -243,6 +243,49 @@ fn independent_duration(
         .sum()
 }
 
+/// The product's duration and the independent solver's on the quadratic Bézier curve
+/// through (0, 0), `c1`, `c2` with heading fixed, and whether the product's result passes
+/// check; `None` for a path too short to matter or one that turns back (the independent
+/// solver does not stop at cusps; the product does).
+fn against_independent(c1: [f64; 2], c2: [f64; 2], max_torque: f64) -> Option<(f64, f64, bool)> {
+    let (max_speed, mass) = (25.0, 12.0);
+    let (yaml, wheels) = kiwi(
+        &format!(", max_speed: {max_speed}, max_torque: {max_torque}"),
+        mass,
+    );
+    let robot = Robot::from_yaml(&yaml).unwrap();
+    let curve = |t: f64| -> [f64; 2] {
+        let m = 1.0 - t;
+        std::array::from_fn(|j| 2.0 * m * t * c1[j] + t * t * c2[j])
+    };
+    let length = (0..100)
+        .map(|k| {
+            let (a, b) = (curve(k as f64 / 100.0), curve((k + 1) as f64 / 100.0));
+            ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
+        })
+        .sum::<f64>();
+    let forward = (1..400).all(|k| {
+        let (a, b, c) = (
+            curve((k - 1) as f64 / 400.0),
+            curve(k as f64 / 400.0),
+            curve((k + 1) as f64 / 400.0),
+        );
+        (b[0] - a[0]) * (c[0] - b[0]) + (b[1] - a[1]) * (c[1] - b[1]) > 0.0
+    });
+    if length <= 0.3 || !forward {
+        return None;
+    }
+    let poses: Vec<[f64; 3]> = (0..=400)
+        .map(|k| {
+            let p = curve(k as f64 / 400.0);
+            [p[0], p[1], 0.0]
+        })
+        .collect();
+    let (summary, text) = run(&robot, &path_csv(&poses), 0.0);
+    let want = independent_duration(&wheels, mass, (max_speed, max_torque), &curve);
+    Some((summary.duration, want, passes_check(&robot, &text)))
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(12))]
 
@@ -254,36 +297,27 @@ proptest! {
         c2 in prop::array::uniform2(-1.5..1.5f64),
         max_torque in 0.2..0.8f64,
     ) {
-        let (max_speed, mass) = (25.0, 12.0);
-        let (yaml, wheels) = kiwi(&format!(", max_speed: {max_speed}, max_torque: {max_torque}"), mass);
-        let robot = Robot::from_yaml(&yaml).unwrap();
-        let curve = |t: f64| -> [f64; 2] {
-            let m = 1.0 - t;
-            std::array::from_fn(|j| 2.0 * m * t * c1[j] + t * t * c2[j])
-        };
-        let length = (0..100).map(|k| {
-            let (a, b) = (curve(k as f64 / 100.0), curve((k + 1) as f64 / 100.0));
-            ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
-        }).sum::<f64>();
-        prop_assume!(length > 0.3, "a path too short to matter");
-        // No reversal: the independent solver does not stop at cusps (the product does).
-        let forward = (1..400).all(|k| {
-            let (a, b, c) = (curve((k - 1) as f64 / 400.0), curve(k as f64 / 400.0), curve((k + 1) as f64 / 400.0));
-            (b[0] - a[0]) * (c[0] - b[0]) + (b[1] - a[1]) * (c[1] - b[1]) > 0.0
-        });
-        prop_assume!(forward, "a path that turns back");
-        let poses: Vec<[f64; 3]> = (0..=400).map(|k| {
-            let p = curve(k as f64 / 400.0);
-            [p[0], p[1], 0.0]
-        }).collect();
-        let (summary, text) = run(&robot, &path_csv(&poses), 0.0);
-        let want = independent_duration(&wheels, mass, (max_speed, max_torque), &curve);
-        prop_assert!(
-            (summary.duration - want).abs() <= 0.015 * want,
-            "retime {} s, independent {want} s", summary.duration
-        );
-        prop_assert!(passes_check(&robot, &text));
+        let run = against_independent(c1, c2, max_torque);
+        prop_assume!(run.is_some(), "a path too short to matter, or one that turns back");
+        let (duration, want, passes) = run.unwrap();
+        prop_assert!((duration - want).abs() <= 0.015 * want, "retime {duration} s, independent {want} s");
+        prop_assert!(passes);
     }
+}
+
+/// A corner the robot must nearly stop at (0.006 m/s): on a grid uniform in s the limits there
+/// change too fast between points and the timing was 2.8 % slower than the independent
+/// solver's (5.148 s against 5.007 s, found by the property test above); the grid is finer
+/// where the path turns fast.
+#[test]
+fn a_sharp_corner_is_timed_on_a_finer_grid() {
+    let (duration, want, passes) =
+        against_independent([-0.6417, 0.5603], [1.2470, -1.0368], 0.2).expect("a forward path");
+    assert!(
+        (duration - want).abs() <= 0.002 * want,
+        "retime {duration} s, independent {want} s"
+    );
+    assert!(passes);
 }
 
 #[test]

@@ -10,6 +10,11 @@ use super::spline::Spline;
 
 /// The grid's points over the whole path, at least (besides the poses themselves).
 pub const POINTS: usize = 4000;
+/// The path turns at most this much (rad) over a grid interval, where the step allows
+/// (refined 64 times at most): on the README's figure eight (curvature up to 2 /m, steps of
+/// 2.5 mm) the grid is uniform; at a sharp corner the limits change fast along the path, and
+/// a coarse grid there cost 2.5 % in time (a Bézier corner of the retime property test).
+const TURN: f64 = 0.01;
 /// Within this many grid steps of a segment's ends every pose is a grid point.
 const END_ZONE: f64 = 8.0;
 /// And at least this many in every segment.
@@ -174,8 +179,11 @@ impl Grid {
                 seg.push(points[j], knots[j], q1, q2, j);
                 last = knots[j];
             }
-            let split = if step > 0.0 {
-                (h / step).ceil().clamp(1.0, 1e6) as usize
+            // Finer where the path turns fast (a corner it must nearly stop at): at most
+            // TURN rad of turning a grid interval, down to a 64th of the step.
+            let local = step.min((TURN / seg.spline.curvature(j, rho)).max(step / 64.0));
+            let split = if local > 0.0 {
+                (h / local).ceil().clamp(1.0, 1e6) as usize
             } else {
                 1
             };

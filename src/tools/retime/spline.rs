@@ -41,6 +41,13 @@ impl Spline {
         Spline { s, q, m }
     }
 
+    /// The largest size of q″ at the two ends of knot interval `j`, the heading's scaled by
+    /// `rho` (m per rad): the path's curvature there, near enough (|q′| ≈ 1 in chord length).
+    pub fn curvature(&self, j: usize, rho: f64) -> f64 {
+        let size = |m: [f64; 3]| (m[0] * m[0] + m[1] * m[1] + (rho * m[2]).powi(2)).sqrt();
+        size(self.m[j]).max(size(self.m[j + 1]))
+    }
+
     /// The knots.
     pub fn knots(&self) -> &[f64] {
         &self.s
