@@ -1,13 +1,14 @@
 //! The numerics of SPEC 3 as properties: the derivative rule, its order of convergence, the
-//! heading unwrap and the trapezoid integration.
+//! heading unwrap and the trapezoid integration; and the pseudo-inverses of SPEC 1.3 and 2
+//! (J₀⁺, A₀⁺ and the load map's P⁺) exact to rounding.
 
 mod common;
 
 use std::f64::consts::{PI, TAU};
 
-use common::states;
+use common::{GenWheel, general_yaml, states, wheels_strategy};
 use omnidrive::path::integrate::Unwrapper;
-use omnidrive::{PathOptions, Stencil};
+use omnidrive::{Convention, PathOptions, Robot, Stencil};
 use proptest::prelude::*;
 
 fn increasing_times() -> impl Strategy<Value = Vec<f64>> {
@@ -168,4 +169,116 @@ fn unwrap_applies_to_pose_files_and_can_be_turned_off() {
         },
     );
     assert_eq!(off[1][3], -3.1);
+}
+
+/// The largest entry of X·Y − I, X 3×N and Y N×3 given as the N terms of each entry.
+fn off_identity(term: impl Fn(usize, usize, usize) -> f64, n: usize) -> f64 {
+    let mut worst = 0.0f64;
+    for i in 0..3 {
+        for j in 0..3 {
+            let sum: f64 = (0..n).map(|k| term(i, j, k)).sum();
+            worst = worst.max((sum - f64::from(u8::from(i == j))).abs());
+        }
+    }
+    worst
+}
+
+/// max|J₀⁺·J₀ − I|, max|A₀·A₀⁺ − I| (A₀ = J₀ᵀ·diag(r), the robot keeps diag(r)·A₀⁺, so
+/// A₀·A₀⁺ = J₀ᵀ·(diag(r)·A₀⁺)) and, with a mass, max|P·P⁺ − I| of the load map
+/// (P = [1; p_x − c_x; p_y − c_y]), for both conventions.
+fn inverse_errors(robot: &Robot) -> [f64; 3] {
+    let mut worst = [0.0f64; 3];
+    for convention in [Convention::Corrected, Convention::AsPrinted] {
+        let m = robot.matrices(convention);
+        let n = m.j0.len();
+        let j = off_identity(|i, j, k| m.j0_pinv[i][k] * m.j0[k][j], n);
+        let a = off_identity(|i, j, k| m.j0[k][i] * m.torque[k][j], n);
+        worst[0] = worst[0].max(j);
+        worst[1] = worst[1].max(a);
+    }
+    if let Some(body) = &robot.body {
+        let c = body.center_of_mass;
+        let p = |i: usize, k: usize| match i {
+            0 => 1.0,
+            1 => robot.wheels[k].position[0] - c[0],
+            _ => robot.wheels[k].position[1] - c[1],
+        };
+        let n = robot.wheels.len();
+        worst[2] = off_identity(|i, j, k| p(i, k) * body.load_map[k][j], n);
+    }
+    worst
+}
+
+/// The 4-wheel mecanum base of issue 20 (wheels at arbitrary positions), on which nalgebra's
+/// SVD left max|J₀⁺·J₀ − I| = 1.6e-10 and `convert | odometry` showed a slip of 1e-8 rad/s.
+const ISSUE_20_MECANUM: &str = "
+model: general
+angle_unit: deg
+mass: 20
+center_of_mass: [0.02, -0.01]
+wheels:
+  - {radius: 0.05, position: [0.31, 0.22], direction: 0, roller: -45}
+  - {radius: 0.05, position: [0.27, -0.25], direction: 0, roller: 45}
+  - {radius: 0.05, position: [-0.18, 0.29], direction: 0, roller: 45}
+  - {radius: 0.05, position: [-0.24, -0.2], direction: 0, roller: -45}
+";
+
+/// J₀⁺·J₀ = I, A₀·A₀⁺ = I and P·P⁺ = I to 1e-14 on every shipped robot and on the robot of
+/// issue 20 (all of condition number below 5).
+#[test]
+fn pseudo_inverses_are_exact_on_shipped_robots() {
+    let mut robots = vec![("issue 20".to_string(), ISSUE_20_MECANUM.to_string())];
+    for entry in std::fs::read_dir(common::root().join("robots")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "yaml") {
+            robots.push((
+                path.display().to_string(),
+                std::fs::read_to_string(&path).unwrap(),
+            ));
+        }
+    }
+    assert!(robots.len() > 8, "{} robots", robots.len());
+    for (name, text) in robots {
+        let robot = Robot::from_yaml(&text).unwrap();
+        let errors = inverse_errors(&robot);
+        assert!(errors.iter().all(|&e| e <= 1e-14), "{name}: {errors:?}");
+    }
+}
+
+/// A random `general` robot of size 10⁻³ to 10³ m whose roller axes are squeezed towards
+/// one direction by up to 10⁴: condition numbers from 1 to beyond 10⁶.
+fn conditioned_wheels() -> impl Strategy<Value = Vec<GenWheel>> {
+    (wheels_strategy(), -3.0..3.0f64, 0.0..4.0f64, -PI..PI).prop_map(
+        |(mut wheels, size, squeeze, axis)| {
+            let (k, s) = (10f64.powf(size), 10f64.powf(-squeeze));
+            for w in &mut wheels {
+                w.position = [w.position[0] * k, w.position[1] * k];
+                w.direction = axis + (w.direction + w.roller) * s - w.roller;
+            }
+            wheels
+        },
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// On random robots up to cond(J₀) = 10⁶ the pseudo-inverses are exact to rounding: a
+    /// backward-stable left inverse X of J₀ has ‖X·J₀ − I‖ of order ε·cond(J₀), which no
+    /// method beats (forming the product rounds as much); 8·ε·cond(J₀) with a floor of 1e-14
+    /// (QR measures at most 2.2·ε·cond on 4 000 such robots).
+    #[test]
+    fn pseudo_inverses_are_exact_to_rounding(
+        wheels in conditioned_wheels(),
+        mass in 1.0..50.0f64,
+    ) {
+        let robot = Robot::from_yaml(&general_yaml(&wheels, Some((mass, 1.0, 0.0))));
+        prop_assume!(robot.is_ok());
+        let robot = robot.unwrap();
+        let cond = robot.conditioning().condition_number;
+        prop_assume!(cond <= 1e6);
+        let errors = inverse_errors(&robot);
+        let tolerance = (8.0 * f64::EPSILON * cond).max(1e-14);
+        prop_assert!(errors[0] <= tolerance && errors[1] <= tolerance, "cond {cond:e}: {errors:?}");
+    }
 }

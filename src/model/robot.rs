@@ -51,8 +51,8 @@ pub struct Matrices {
 }
 
 impl Matrices {
-    /// Builds the matrices of `wheels` under `convention`; fails only if an SVD does not
-    /// converge, which for a validated robot means values too extreme to compute with.
+    /// Builds the matrices of `wheels` under `convention`; fails only if a QR decomposition
+    /// is singular, which for a validated robot means values too extreme to compute with.
     pub(crate) fn new(wheels: &[Wheel], convention: Convention) -> Result<Self> {
         let n = wheels.len();
         let j0: Vec<[f64; 3]> = wheels.iter().map(|w| w.row(convention)).collect();
@@ -76,17 +76,29 @@ impl Matrices {
     }
 }
 
-/// The Moore–Penrose pseudo-inverse, or an error when the SVD does not converge.
+/// The Moore–Penrose pseudo-inverse of a matrix of full rank (J₀, N×3, full column rank; A₀
+/// and the load matrix P, 3×N, full row rank), by Householder QR of the tall one of the matrix
+/// and its transpose: M = Q·R gives M⁺ = R⁻¹·Qᵀ, and a wide M has M⁺ = ((Mᵀ)⁺)ᵀ = Q·R⁻ᵀ.
+/// Backward stable, so J₀⁺·J₀ and A₀·A₀⁺ are I to a few ε on a well-conditioned robot
+/// (nalgebra's SVD left 1.6e-10 on a 4-wheel mecanum base of condition number 2, issue 20).
+/// Fails when R has a zero or non-finite diagonal, which for a validated robot means values
+/// too extreme to compute with.
 pub(crate) fn pseudo_inverse(m: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    if m.nrows() < m.ncols() {
+        return Ok(pseudo_inverse(&m.transpose())?.transpose());
+    }
     let fail = || Error::Unusable {
-        reason: "the singular value decomposition of J₀ does not converge (values too extreme)"
+        reason: "the QR decomposition of J₀ is singular (values too extreme to compute with)"
             .into(),
     };
-    let svd = m
-        .clone()
-        .try_svd_unordered(true, true, 5.0 * f64::EPSILON, 0)
+    let qr = m.clone().qr();
+    let r = qr.r();
+    if !r.diagonal().iter().all(|d| d.is_finite() && *d != 0.0) {
+        return Err(fail());
+    }
+    let p = r
+        .solve_upper_triangular(&qr.q().transpose())
         .ok_or_else(fail)?;
-    let p = svd.pseudo_inverse(0.0).map_err(|_| fail())?;
     if p.iter().all(|v| v.is_finite()) {
         Ok(p)
     } else {
