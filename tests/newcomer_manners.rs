@@ -286,3 +286,35 @@ fn the_readme_names_no_document_the_repository_lacks_and_installs_before_use() {
     let cargo = std::fs::read_to_string(root().join("Cargo.toml")).unwrap();
     assert!(cargo.contains("rust-version = \"1.89\"") && readme.contains("Rust 1.89"));
 }
+
+/// The README's table of motor presets is the code's (neo_vortex's free current is 3.615 A in
+/// WPILib 2026; a table written once by hand drifts).
+#[test]
+fn readme_motor_presets_are_the_codes() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let rows: Vec<Vec<String>> = readme
+        .lines()
+        .filter(|l| l.starts_with("| `"))
+        .map(|l| {
+            l.split('|')
+                .map(|c| c.trim().trim_matches('`').to_string())
+                .filter(|c| !c.is_empty())
+                .collect()
+        })
+        .collect();
+    for (name, [v_n, stall_torque, stall_current, free_current, rpm]) in
+        omnidrive::model::motor::PRESETS
+    {
+        assert_eq!(v_n, 12.0, "{name}: the README says V_n 12 V each");
+        let row = rows
+            .iter()
+            .find(|r| r[0] == name)
+            .unwrap_or_else(|| panic!("{name} is not in the README's preset table"));
+        let numbers: Vec<f64> = row[1..].iter().map(|c| c.parse().unwrap()).collect();
+        assert_eq!(
+            numbers,
+            [stall_torque, stall_current, free_current, rpm],
+            "{name}"
+        );
+    }
+}

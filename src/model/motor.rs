@@ -1,5 +1,10 @@
-//! DC motors behind gearboxes (SPEC 8): the presets of WPILib's `DCMotor`, custom motors, and
-//! the constants of the model derived once per wheel.
+//! DC motors behind gearboxes (SPEC 8): the presets (WPILib's `DCMotor` constants), custom
+//! motors, and the constants of the model derived once per wheel.
+//!
+//! The constants are WPILib's, the model is not quite its `DCMotor`: the free current is the
+//! motor's friction, k_t = τ_stall/(I_stall − I_free) (as the common FRC gearing calculators
+//! take it), where WPILib's `DCMotor.current(τ)` is τ/K_t with K_t = τ_stall/I_stall. At one
+//! torque the two currents differ by n·I_free·(s − τ_m/(n·τ_stall)).
 
 use super::spec::MotorSpec;
 use crate::error::{Error, KeyPath, Result, num};
@@ -19,7 +24,7 @@ pub struct Datasheet {
     pub free_speed_rpm: f64,
 }
 
-/// The presets (WPILib `DCMotor`): name, V_n, τ_stall, I_stall, I_free, rpm.
+/// The presets (WPILib 2026 `DCMotor`): name, V_n, τ_stall, I_stall, I_free, rpm.
 pub const PRESETS: [(&str, [f64; 5]); 11] = [
     ("cim", [12.0, 2.42, 133.0, 2.7, 5310.0]),
     ("minicim", [12.0, 1.41, 89.0, 3.0, 5840.0]),
@@ -27,7 +32,7 @@ pub const PRESETS: [(&str, [f64; 5]); 11] = [
     ("775pro", [12.0, 0.71, 134.0, 0.7, 18730.0]),
     ("neo", [12.0, 2.6, 105.0, 1.8, 5676.0]),
     ("neo550", [12.0, 0.97, 100.0, 1.4, 11000.0]),
-    ("neo_vortex", [12.0, 3.60, 211.0, 3.6, 6784.0]),
+    ("neo_vortex", [12.0, 3.60, 211.0, 3.615, 6784.0]),
     ("falcon500", [12.0, 4.69, 257.0, 1.5, 6380.0]),
     ("falcon500_foc", [12.0, 5.84, 304.0, 1.5, 6080.0]),
     ("kraken_x60", [12.0, 7.09, 366.0, 2.0, 6000.0]),

@@ -138,6 +138,11 @@ impl fmt::Display for RobotReport<'_> {
                     at_limit
                 )?;
             }
+            writeln!(
+                f,
+                "(constants from WPILib; the model counts the free current as friction, k_t = τ_stall/(I_stall − I_free), as FRC gearing calculators do; \
+                 WPILib's DCMotor, K_t = τ_stall/I_stall, draws n·I_free·(s − τ_m/(n·τ_stall)) less: a NEO at 10.71:1 and 40 A pushes 135.3 N, not 139.2 N, at a 6-inch wheel)"
+            )?;
         }
         writeln!(f)?;
         writeln!(
