@@ -652,3 +652,59 @@ fn full_disk_is_a_failure_not_bad_input() {
         "{stderr}"
     );
 }
+
+/// Motor keys that would load but make no motor (issue 20, finding 12): a free current of 0,
+/// a current limit at or below the free current, an infinite gear ratio, a count beyond 64
+/// bits; each refused by key and wheel.
+#[test]
+fn motor_keys_out_of_range() {
+    let with = |top: &str, wheel: &str| {
+        KIWI.replace("mass: 8.5", &format!("mass: 8.5\n{top}"))
+            .replace(
+                "name: left, radius: 0.05",
+                &format!("name: left, radius: 0.05{wheel}"),
+            )
+    };
+    let custom = "{type: custom, gear_ratio: 10, stall_torque: 2.6, stall_current: 105, free_current: 0, free_speed: 5676, nominal_voltage: 12}";
+    bad_robot(
+        &with(&format!("motor: {custom}"), ""),
+        &["motor.free_current: must be a finite number > 0", "got 0"],
+    );
+    bad_robot(
+        &with(
+            "",
+            &format!(
+                ", motor: {}",
+                custom.replace("free_current: 0", "free_current: -1")
+            ),
+        ),
+        &[
+            "wheels[1] ('left').motor.free_current: must be a finite number > 0",
+            "got -1",
+        ],
+    );
+    bad_robot(
+        &with("motor: {type: neo, gear_ratio: 10, current_limit: 1}", ""),
+        &["motor.current_limit: must be above the motor's free current (1.8 A), got 1 A"],
+    );
+    bad_robot(
+        &with(
+            "",
+            ", motor: {type: neo, gear_ratio: 10, current_limit: 1.8}",
+        ),
+        &[
+            "wheels[1] ('left').motor.current_limit: must be above the motor's free current (1.8 A), got 1.8 A",
+        ],
+    );
+    bad_robot(
+        &with("motor: {type: neo, gear_ratio: .inf}", ""),
+        &["motor.gear_ratio: must be a finite number > 0, got inf"],
+    );
+    bad_robot(
+        &with(
+            "",
+            ", motor: {type: neo, gear_ratio: 10, count: 100000000000000000000000000}",
+        ),
+        &["wheels[1] ('left').motor.count: must be a positive integer up to 1000000, got 1e26"],
+    );
+}

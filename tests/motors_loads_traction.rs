@@ -277,7 +277,7 @@ fn motor_and_load_keys_are_validated_by_name() {
         ),
         (
             robot_with("mass: 10\nmotor: {type: neo, gear_ratio: 0}", ""),
-            "motor.gear_ratio: must be > 0",
+            "motor.gear_ratio: must be a finite number > 0, got 0",
         ),
         (
             robot_with("mass: 10\nmotor: {type: neo}", ""),
@@ -324,7 +324,7 @@ fn motor_and_load_keys_are_validated_by_name() {
         ),
         (
             robot_with(neo, ", motor: {type: cim, gear_ratio: -1}"),
-            "wheels[0] ('a').motor.gear_ratio: must be > 0",
+            "wheels[0] ('a').motor.gear_ratio: must be a finite number > 0, got -1",
         ),
         (
             robot_with("mass: 10\nwheel_friction: -0.5", ""),

@@ -39,6 +39,9 @@ pub const PRESETS: [(&str, [f64; 5]); 11] = [
     ("kraken_x60_foc", [12.0, 9.37, 483.0, 2.0, 5800.0]),
 ];
 
+/// The most motors `count` may gear to one wheel.
+const MAX_COUNT: f64 = 1e6;
+
 /// The datasheet of a preset, by name.
 pub fn preset(name: &str) -> Option<Datasheet> {
     PRESETS
@@ -99,8 +102,13 @@ impl Motor {
             for (slot, (key, value)) in v.iter_mut().zip(custom) {
                 match value {
                     None => return bad(key, "missing (a custom motor needs all five of stall_torque, stall_current, free_current, free_speed, nominal_voltage)".into()),
-                    Some(x) if !x.is_finite() || x < 0.0 || (x == 0.0 && key != "free_current") => {
-                        return bad(key, format!("must be a number > 0, got {}", num(x)));
+                    Some(x) if !x.is_finite() || x <= 0.0 => {
+                        let why = if key == "free_current" {
+                            " (the motor's own friction: every motor draws some current unloaded)"
+                        } else {
+                            ""
+                        };
+                        return bad(key, format!("must be a finite number > 0{why}, got {}", num(x)));
                     }
                     Some(x) => *slot = x,
                 }
@@ -143,18 +151,27 @@ impl Motor {
         }
         let count = match spec.count {
             None => 1,
-            Some(c) if c.is_finite() && c >= 1.0 && c.fract() == 0.0 && c <= 1e6 => c as u32,
+            Some(c) if c.is_finite() && c >= 1.0 && c.fract() == 0.0 && c <= MAX_COUNT => c as u32,
             Some(c) => {
                 return bad(
                     "count",
-                    format!("must be a positive integer, got {}", num(c)),
+                    format!(
+                        "must be a positive integer up to {}, got {}",
+                        num(MAX_COUNT),
+                        num(c)
+                    ),
                 );
             }
         };
         let gear_ratio = match spec.gear_ratio {
             None => return bad("gear_ratio", "missing (motor turns per wheel turn)".into()),
             Some(g) if g.is_finite() && g > 0.0 => g,
-            Some(g) => return bad("gear_ratio", format!("must be > 0, got {}", num(g))),
+            Some(g) => {
+                return bad(
+                    "gear_ratio",
+                    format!("must be a finite number > 0, got {}", num(g)),
+                );
+            }
         };
         let efficiency = match spec.efficiency {
             None => 1.0,
@@ -163,11 +180,21 @@ impl Motor {
         };
         let current_limit = match spec.current_limit {
             None => None,
-            Some(c) if c.is_finite() && c > 0.0 => Some(c),
+            Some(c) if c.is_finite() && c > datasheet.free_current => Some(c),
+            Some(c) if c.is_finite() && c > 0.0 => {
+                return bad(
+                    "current_limit",
+                    format!(
+                        "must be above the motor's free current ({} A), got {} A: at or below it no current is left for torque once the motor turns",
+                        num(datasheet.free_current),
+                        num(c)
+                    ),
+                );
+            }
             Some(c) => {
                 return bad(
                     "current_limit",
-                    format!("must be a number > 0 (A per motor), got {}", num(c)),
+                    format!("must be a finite number > 0 (A per motor), got {}", num(c)),
                 );
             }
         };

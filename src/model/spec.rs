@@ -140,6 +140,16 @@ mod number {
             Ok(v as f64)
         }
 
+        // Integers beyond 64 bits (serde_yaml hands them over as 128-bit ones): the nearest
+        // f64, which the key's own check then judges by its value.
+        fn visit_i128<E>(self, v: i128) -> Result<f64, E> {
+            Ok(v as f64)
+        }
+
+        fn visit_u128<E>(self, v: u128) -> Result<f64, E> {
+            Ok(v as f64)
+        }
+
         fn visit_str<E: de::Error>(self, v: &str) -> Result<f64, E> {
             let looks_infinite = v.to_ascii_lowercase().contains("inf");
             match v.trim().parse::<f64>() {
