@@ -671,3 +671,46 @@ proptest! {
         }
     }
 }
+
+/// The slowdown a voltage limit needs grows as the gear ratio, however large (issue 20,
+/// finding 3: from 1e154 the discriminant overflowed and `check` said "slowdown: 1" beside
+/// "a limit is exceeded"; the coefficients are now scaled first).
+#[test]
+fn slowdown_is_right_for_extreme_gear_ratios() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = root().join("trajectories/s_curve.csv");
+    let per_ratio = |g: f64| {
+        let robot = dir.path().join(format!("g{g:e}.yaml"));
+        std::fs::write(
+            &robot,
+            robot_with(
+                &format!("mass: 10\nmotor: {{type: neo, gear_ratio: {g:e}}}"),
+                "",
+            ),
+        )
+        .unwrap();
+        let out = omnidrive(
+            root(),
+            &[
+                "check",
+                "--robot",
+                robot.to_str().unwrap(),
+                path.to_str().unwrap(),
+                "--json",
+            ],
+            None,
+        );
+        assert_eq!(out.status.code(), Some(3), "gear ratio {g:e}");
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(json["within_limits"], false);
+        json["slowdown"].as_f64().unwrap() / g
+    };
+    let want = per_ratio(1e10);
+    for g in [1e150, 1e154, 1e160, 1e200, 1e300] {
+        let got = per_ratio(g);
+        assert!(
+            (got - want).abs() <= 1e-12 * want,
+            "gear ratio {g:e}: k/G {got} against {want}"
+        );
+    }
+}

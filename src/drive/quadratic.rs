@@ -18,8 +18,23 @@ pub struct Piece {
 }
 
 /// The least x in [lo, hi) with p(x) > 0, if any (x = 0: broken at rest).
+///
+/// The coefficients are first scaled by a power of two that brings the largest to [1, 2):
+/// the roots are the same, bit for bit where nothing overflows, and b² − 4ac no longer
+/// overflows when a coefficient is beyond 1e154 (a gear ratio of 1e160 has a back-EMF term of
+/// that size, and the overflowed discriminant gave no root: a slowdown of 1). A coefficient
+/// that is itself infinite or NaN (a motor speed beyond f64) counts as broken from `lo` on:
+/// no slowdown that f64 can write keeps the limit, so none is claimed.
 pub fn first_violation(p: &Piece) -> Option<f64> {
     let [a, b, c] = p.c;
+    if c == f64::NEG_INFINITY && a.is_finite() && b.is_finite() {
+        return None;
+    }
+    if !(a.is_finite() && b.is_finite() && c.is_finite()) {
+        return Some(p.lo);
+    }
+    let scale = power_of_two_below(a.abs().max(b.abs()).max(c.abs()));
+    let [a, b, c] = [a, b, c].map(|v| v / scale);
     let value = |x: f64| (a * x + b) * x + c;
     let slope = |x: f64| 2.0 * a * x + b;
     let (v, d) = (value(p.lo), slope(p.lo));
@@ -50,6 +65,16 @@ pub fn first_violation(p: &Piece) -> Option<f64> {
     roots
         .into_iter()
         .find(|&r| r > p.lo && r < p.hi && slope(r) > 0.0)
+}
+
+/// The largest power of two not above `m` (1 for 0 and subnormal m, whose scaling gains
+/// nothing).
+fn power_of_two_below(m: f64) -> f64 {
+    if m < f64::MIN_POSITIVE {
+        1.0
+    } else {
+        f64::from_bits(m.to_bits() & (0x7ff << 52))
+    }
 }
 
 #[cfg(test)]
@@ -142,5 +167,36 @@ mod tests {
         assert!((x - 0.3).abs() < 1e-12, "{x}");
         // A crossing exactly at hi belongs to the next piece.
         assert_eq!(at(0.0, 0.5, [0.0, 2.0, -1.0]), None);
+    }
+
+    /// Scaling the coefficients by any power of two leaves the answer as it is, up to where
+    /// b² alone would overflow (1e160) or underflow (1e-170), and an infinite coefficient is
+    /// broken from lo on (issue 20, finding 3: a gear ratio of 1e160 gave a slowdown of 1).
+    #[test]
+    fn first_violation_is_scale_free() {
+        let cases = [
+            [8.0, 0.0, -4.0],
+            [0.0, 3.0, -1.0],
+            [-1.0, 0.8, -0.12],
+            [1e-3, 250.0, -12.0],
+            [1.0, -0.2, -0.35],
+        ];
+        for c in cases {
+            let want = first_violation(&piece(c));
+            for e in [-560, -300, -1, 1, 300, 530, 600] {
+                let s = 2f64.powi(e / 2) * 2f64.powi(e - e / 2);
+                let got = first_violation(&piece(c.map(|v| v * s)));
+                assert_eq!(got, want, "{c:?} × 2^{e}");
+            }
+        }
+        // The back-EMF line of a 1e160 gear ratio: ω_m/k_v·x − 12 > 0 from x = 12/(ω_m/k_v).
+        let x = first_violation(&piece([1e-160, 3e160, -12.0])).unwrap();
+        assert!((x - 4e-160).abs() <= 1e-15 * 4e-160, "{x:e}");
+        assert_eq!(
+            first_violation(&piece([0.0, f64::INFINITY, -12.0])),
+            Some(0.0)
+        );
+        assert_eq!(first_violation(&piece([f64::NAN, 1.0, -12.0])), Some(0.0));
+        assert_eq!(first_violation(&piece([1.0, 1.0, f64::NEG_INFINITY])), None);
     }
 }
