@@ -51,8 +51,9 @@ pub struct Matrices {
 }
 
 impl Matrices {
-    /// Builds the matrices of `wheels` under `convention`; fails only if a QR decomposition
-    /// is singular, which for a validated robot means values too extreme to compute with.
+    /// Builds the matrices of `wheels` under `convention`; fails only if neither QR nor SVD
+    /// gives a pseudo-inverse, which for a validated robot means values too extreme to compute
+    /// with.
     pub(crate) fn new(wheels: &[Wheel], convention: Convention) -> Result<Self> {
         let n = wheels.len();
         let j0: Vec<[f64; 3]> = wheels.iter().map(|w| w.row(convention)).collect();
@@ -81,28 +82,62 @@ impl Matrices {
 /// and its transpose: M = Q·R gives M⁺ = R⁻¹·Qᵀ, and a wide M has M⁺ = ((Mᵀ)⁺)ᵀ = Q·R⁻ᵀ.
 /// Backward stable, so J₀⁺·J₀ and A₀·A₀⁺ are I to a few ε on a well-conditioned robot
 /// (nalgebra's SVD left 1.6e-10 on a 4-wheel mecanum base of condition number 2, issue 20).
-/// Fails when R has a zero or non-finite diagonal, which for a validated robot means values
-/// too extreme to compute with.
+/// Where the QR's unscaled column norms underflow or overflow (rows of J₀ 1e300 apart: a
+/// wheel of radius 1e-300 beside ordinary ones), the SVD as before; an error when that fails
+/// too, which for a validated robot means values too extreme to compute with.
 pub(crate) fn pseudo_inverse(m: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     if m.nrows() < m.ncols() {
         return Ok(pseudo_inverse(&m.transpose())?.transpose());
     }
+    if let Some(p) = qr_pseudo_inverse(m) {
+        return Ok(p);
+    }
     let fail = || Error::Unusable {
-        reason: "the QR decomposition of J₀ is singular (values too extreme to compute with)"
+        reason: "the singular value decomposition of J₀ does not converge (values too extreme)"
             .into(),
     };
-    let qr = m.clone().qr();
-    let r = qr.r();
-    if !r.diagonal().iter().all(|d| d.is_finite() && *d != 0.0) {
-        return Err(fail());
-    }
-    let p = r
-        .solve_upper_triangular(&qr.q().transpose())
+    let svd = m
+        .clone()
+        .try_svd_unordered(true, true, 5.0 * f64::EPSILON, 0)
         .ok_or_else(fail)?;
+    let p = svd.pseudo_inverse(0.0).map_err(|_| fail())?;
     if p.iter().all(|v| v.is_finite()) {
         Ok(p)
     } else {
         Err(fail())
+    }
+}
+
+/// R⁻¹·Qᵀ of a tall M = Q·R, each column first scaled by a power of two near its largest
+/// entry (M = M′·C, so M⁺ = C⁻¹·M′⁺: exact, the same digits); `None` when R has a zero or
+/// non-finite diagonal or the result is not finite.
+fn qr_pseudo_inverse(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let scale: Vec<f64> = m
+        .column_iter()
+        .map(|c| power_of_two_below(c.amax()))
+        .collect();
+    let mut scaled = m.clone();
+    for (mut c, s) in scaled.column_iter_mut().zip(&scale) {
+        c /= *s;
+    }
+    let qr = scaled.qr();
+    let r = qr.r();
+    if !r.diagonal().iter().all(|d| d.is_finite() && *d != 0.0) {
+        return None;
+    }
+    let mut p = r.solve_upper_triangular(&qr.q().transpose())?;
+    for (mut row, s) in p.row_iter_mut().zip(&scale) {
+        row /= *s;
+    }
+    p.iter().all(|v| v.is_finite()).then_some(p)
+}
+
+/// The largest power of two not above `m` (1 for 0, subnormal or non-finite m).
+fn power_of_two_below(m: f64) -> f64 {
+    if m.is_finite() && m >= f64::MIN_POSITIVE {
+        f64::from_bits(m.to_bits() & (0x7ff << 52))
+    } else {
+        1.0
     }
 }
 

@@ -210,7 +210,10 @@ mod tests {
         let mut terms = vec![PathTerms::default(); 3];
         let mut l = Lines::default();
         let (mut checked, mut below_cap) = (0, 0);
-        for j in 0..40 {
+        // From j = 1: at j = 0 the path accelerates along x alone, which moves no load onto
+        // the wheel on the y axis (exactly 0 since the pseudo-inverses are QR's, issue 20): a
+        // lift bound on u alone, which has no line.
+        for j in 1..41 {
             let x = f64::from(j);
             let (pose, q1, q2) = (
                 [0.1 * x, 0.0, 0.3 * x],
