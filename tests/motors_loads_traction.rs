@@ -714,3 +714,121 @@ fn slowdown_is_right_for_extreme_gear_ratios() {
         );
     }
 }
+
+/// `check`'s report on a path text, in process.
+fn check_text(robot: &Robot, text: &str) -> omnidrive::tools::limits::LimitReport {
+    let c = omnidrive::Converter::new(robot, omnidrive::Options::default()).unwrap();
+    omnidrive::tools::limits::check_limits(robot, &c, text.as_bytes()).unwrap()
+}
+
+/// The least k ≥ 1 found by brute force: `check` on the path run k times slower, for k on a
+/// geometric grid from 1 to 1000 (steps of 2 %), then bisection between the last k that
+/// breaks a limit and the next; `None` when k = 1000 still does.
+fn brute_force_slowdown(robot: &Robot, path: &str) -> Option<f64> {
+    let within = |k: f64| check_text(robot, &retimed(path, k)).within_limits;
+    let grid: Vec<f64> = (0..=349).map(|j| 1.02f64.powi(j)).collect();
+    let Some(last) = grid.iter().rposition(|&k| !within(k)) else {
+        return Some(1.0);
+    };
+    if last + 1 == grid.len() {
+        return None;
+    }
+    let (mut bad, mut good) = (grid[last], grid[last + 1]);
+    while good - bad > 1e-12 * good {
+        let mid = 0.5 * (bad + good);
+        if within(mid) { good = mid } else { bad = mid }
+    }
+    Some(good)
+}
+
+/// A generated `gen line` path of `length` m in `duration` s.
+fn line(length: f64, duration: f64) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("line.csv");
+    let out = omnidrive(
+        root(),
+        &[
+            "gen",
+            "line",
+            "--length",
+            &length.to_string(),
+            "--duration",
+            &duration.to_string(),
+            "-o",
+            file.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    std::fs::read_to_string(file).unwrap()
+}
+
+/// The slowdown the limit `binding` of wheel `wheel` sets is the report's and a brute-force
+/// search's (to 1e-9).
+fn assert_brute_force(robot: &Robot, path: &str, wheel: &str, binding: &str) -> f64 {
+    let report = check_text(robot, path);
+    let k = report.slowdown.unwrap();
+    let want = brute_force_slowdown(robot, path).unwrap();
+    assert!(
+        (k - want).abs() <= 1e-9 * want,
+        "slowdown {k}, brute force {want}"
+    );
+    let w = report.wheels.iter().find(|w| w.name == wheel).unwrap();
+    let limit = w.limits.iter().find(|l| l.limit.name() == binding).unwrap();
+    // (to rounding: a symmetric wheel may set it a few ulps higher)
+    let own = limit.slowdown.unwrap();
+    assert!(
+        (own - k).abs() <= 1e-12 * k,
+        "{wheel} {binding} sets the slowdown: {own} of {k}"
+    );
+    k
+}
+
+/// Two more cases for the brute-force reference above (issue 20): a slowdown set by a wheel
+/// lifting (no traction or motor limit, an offset centre of mass 0.4 m up), and one set by the
+/// motor current where the torque of the binding wheel reverses (braking at k = 1, driving
+/// through the gearbox against rolling resistance at the slowdown) inside the range searched.
+#[test]
+fn slowdown_matches_a_brute_force_search_when_lift_or_a_reversing_current_binds() {
+    let wheels = "wheels:
+  - {name: a, radius: 0.05, position: [0.2, 0.2], direction: 135}
+  - {name: b, radius: 0.05, position: [-0.2, 0.2], direction: 225}
+  - {name: c, radius: 0.05, position: [-0.2, -0.2], direction: 315}
+  - {name: d, radius: 0.05, position: [0.2, -0.2], direction: 45}
+";
+    let path = line(2.0, 1.0);
+    let lifting = Robot::from_yaml(&format!(
+        "model: general\nangle_unit: deg\nmass: 40\ncenter_of_mass: [0.05, 0.02]\ncom_height: 0.4\n{wheels}"
+    ))
+    .unwrap();
+    let k = assert_brute_force(&lifting, &path, "c", "lift");
+    assert!(k > 1.2, "{k}");
+
+    let motors = Robot::from_yaml(&format!(
+        "model: general\nangle_unit: deg\nmass: 40\nrolling_resistance: 0.01\nmotor: {{type: neo, gear_ratio: 10, efficiency: 0.7, current_limit: 10}}\n{wheels}"
+    ))
+    .unwrap();
+    let k = assert_brute_force(&motors, &path, "a", "current");
+    assert!(k > 2.0, "{k}");
+    // Wheel a brakes somewhere at k = 1 and drives at the same point at the slowdown.
+    let columns = |text: &str| {
+        let mut out = Vec::new();
+        omnidrive::Converter::new(&motors, omnidrive::Options::default())
+            .unwrap()
+            .run(text.as_bytes(), &mut out)
+            .unwrap();
+        parse_csv(&String::from_utf8(out).unwrap())
+    };
+    let (header, fast) = columns(&path);
+    let (_, slow) = columns(&retimed(&path, k));
+    let (w, t) = (
+        header.iter().position(|h| h == "omega_a").unwrap(),
+        header.iter().position(|h| h == "torque_a").unwrap(),
+    );
+    assert!(
+        fast.iter()
+            .zip(&slow)
+            .any(|(f, s)| f[w] * f[t] < 0.0 && s[w] * s[t] > 0.0),
+        "no torque reversal inside the range searched"
+    );
+}

@@ -81,18 +81,13 @@ pub struct WheelState {
 }
 
 impl WheelState {
-    /// The state run k times slower (k = ∞: at rest, the static parts alone).
-    fn slowed(&self, k: f64) -> WheelState {
-        let (x, u) = if k.is_infinite() {
-            (0.0, 0.0)
-        } else {
-            (1.0 / k, 1.0 / (k * k))
-        };
+    /// The state at rest (run infinitely slower): the static parts alone.
+    fn at_rest(&self) -> WheelState {
         WheelState {
-            omega: self.omega * x,
-            dynamic_torque: self.dynamic_torque * u,
-            traction: self.traction * u,
-            dynamic_load: self.dynamic_load * u,
+            omega: 0.0,
+            dynamic_torque: 0.0,
+            traction: 0.0,
+            dynamic_load: 0.0,
             ..*self
         }
     }
@@ -263,11 +258,10 @@ impl WheelLimits {
         }
         // Speed is linear in x = 1/k, torque, traction and load affine in x²: such a limit
         // holds for every slower run when it holds at rest (x → 0) and as the path is (x = 1).
-        let holds = |k: f64| self.ratio(limit, &s.slowed(k)).is_none_or(|r| r <= 1.0);
         if limit != Limit::Voltage
             && limit != Limit::Current
             && ratio.is_none_or(|r| r <= 1.0)
-            && holds(f64::INFINITY)
+            && self.holds_near_rest(limit, s)
         {
             return 1.0;
         }
@@ -286,6 +280,18 @@ impl WheelLimits {
         } else {
             (1.0 / x).max(1.0)
         }
+    }
+
+    /// Whether `limit` holds as the run slows towards rest (x → 0⁺). That is its ratio at
+    /// rest, except for traction: at rest the wheel pushes nothing, but just short of it the
+    /// traction g·x² needs grip μ·N_i that a wheel the weight alone lifts (N_i < 0 at rest)
+    /// does not have.
+    fn holds_near_rest(&self, limit: Limit, s: &WheelState) -> bool {
+        if limit == Limit::Traction {
+            return self.clean(s.traction) == 0.0
+                || self.friction.unwrap_or(0.0) * self.clean(s.static_load) > 0.0;
+        }
+        self.ratio(limit, &s.at_rest()).is_none_or(|r| r <= 1.0)
     }
 
     /// Whether the current or voltage limit plainly holds for every slower run, without its
