@@ -1,5 +1,10 @@
-//! DC motors behind gearboxes (SPEC 8): the presets of WPILib's `DCMotor`, custom motors, and
-//! the constants of the model derived once per wheel.
+//! DC motors behind gearboxes (SPEC 8): the presets (WPILib's `DCMotor` constants), custom
+//! motors, and the constants of the model derived once per wheel.
+//!
+//! The constants are WPILib's, the model is not quite its `DCMotor`: the free current is the
+//! motor's friction, k_t = τ_stall/(I_stall − I_free) (as the common FRC gearing calculators
+//! take it), where WPILib's `DCMotor.current(τ)` is τ/K_t with K_t = τ_stall/I_stall. At one
+//! torque the two currents differ by n·I_free·(s − τ_m/(n·τ_stall)).
 
 use super::spec::MotorSpec;
 use crate::error::{Error, KeyPath, Result, num};
@@ -19,7 +24,7 @@ pub struct Datasheet {
     pub free_speed_rpm: f64,
 }
 
-/// The presets (WPILib `DCMotor`): name, V_n, τ_stall, I_stall, I_free, rpm.
+/// The presets (WPILib 2026 `DCMotor`): name, V_n, τ_stall, I_stall, I_free, rpm.
 pub const PRESETS: [(&str, [f64; 5]); 11] = [
     ("cim", [12.0, 2.42, 133.0, 2.7, 5310.0]),
     ("minicim", [12.0, 1.41, 89.0, 3.0, 5840.0]),
@@ -27,12 +32,15 @@ pub const PRESETS: [(&str, [f64; 5]); 11] = [
     ("775pro", [12.0, 0.71, 134.0, 0.7, 18730.0]),
     ("neo", [12.0, 2.6, 105.0, 1.8, 5676.0]),
     ("neo550", [12.0, 0.97, 100.0, 1.4, 11000.0]),
-    ("neo_vortex", [12.0, 3.60, 211.0, 3.6, 6784.0]),
+    ("neo_vortex", [12.0, 3.60, 211.0, 3.615, 6784.0]),
     ("falcon500", [12.0, 4.69, 257.0, 1.5, 6380.0]),
     ("falcon500_foc", [12.0, 5.84, 304.0, 1.5, 6080.0]),
     ("kraken_x60", [12.0, 7.09, 366.0, 2.0, 6000.0]),
     ("kraken_x60_foc", [12.0, 9.37, 483.0, 2.0, 5800.0]),
 ];
+
+/// The most motors `count` may gear to one wheel.
+const MAX_COUNT: f64 = 1e6;
 
 /// The datasheet of a preset, by name.
 pub fn preset(name: &str) -> Option<Datasheet> {
@@ -94,8 +102,13 @@ impl Motor {
             for (slot, (key, value)) in v.iter_mut().zip(custom) {
                 match value {
                     None => return bad(key, "missing (a custom motor needs all five of stall_torque, stall_current, free_current, free_speed, nominal_voltage)".into()),
-                    Some(x) if !x.is_finite() || x < 0.0 || (x == 0.0 && key != "free_current") => {
-                        return bad(key, format!("must be a number > 0, got {}", num(x)));
+                    Some(x) if !x.is_finite() || x <= 0.0 => {
+                        let why = if key == "free_current" {
+                            " (the motor's own friction: every motor draws some current unloaded)"
+                        } else {
+                            ""
+                        };
+                        return bad(key, format!("must be a finite number > 0{why}, got {}", num(x)));
                     }
                     Some(x) => *slot = x,
                 }
@@ -138,18 +151,27 @@ impl Motor {
         }
         let count = match spec.count {
             None => 1,
-            Some(c) if c.is_finite() && c >= 1.0 && c.fract() == 0.0 && c <= 1e6 => c as u32,
+            Some(c) if c.is_finite() && c >= 1.0 && c.fract() == 0.0 && c <= MAX_COUNT => c as u32,
             Some(c) => {
                 return bad(
                     "count",
-                    format!("must be a positive integer, got {}", num(c)),
+                    format!(
+                        "must be a positive integer up to {}, got {}",
+                        num(MAX_COUNT),
+                        num(c)
+                    ),
                 );
             }
         };
         let gear_ratio = match spec.gear_ratio {
             None => return bad("gear_ratio", "missing (motor turns per wheel turn)".into()),
             Some(g) if g.is_finite() && g > 0.0 => g,
-            Some(g) => return bad("gear_ratio", format!("must be > 0, got {}", num(g))),
+            Some(g) => {
+                return bad(
+                    "gear_ratio",
+                    format!("must be a finite number > 0, got {}", num(g)),
+                );
+            }
         };
         let efficiency = match spec.efficiency {
             None => 1.0,
@@ -158,11 +180,21 @@ impl Motor {
         };
         let current_limit = match spec.current_limit {
             None => None,
-            Some(c) if c.is_finite() && c > 0.0 => Some(c),
+            Some(c) if c.is_finite() && c > datasheet.free_current => Some(c),
+            Some(c) if c.is_finite() && c > 0.0 => {
+                return bad(
+                    "current_limit",
+                    format!(
+                        "must be above the motor's free current ({} A), got {} A: at or below it no current is left for torque once the motor turns",
+                        num(datasheet.free_current),
+                        num(c)
+                    ),
+                );
+            }
             Some(c) => {
                 return bad(
                     "current_limit",
-                    format!("must be a number > 0 (A per motor), got {}", num(c)),
+                    format!("must be a finite number > 0 (A per motor), got {}", num(c)),
                 );
             }
         };
