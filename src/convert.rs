@@ -2,19 +2,20 @@
 //! streamed, holding only the derivative window.
 
 use std::io::{Read, Write};
-use std::sync::mpsc;
 
 use crate::drive::electrics::{current, voltage};
 use crate::drive::{Dynamics, Kinematics, STANDSTILL};
 use crate::error::{Error, Result};
 use crate::io::csv_out::finite_row;
-use crate::io::{Columns, CsvIn, RowWriter};
+use crate::io::pipeline::pipeline;
+use crate::io::schema::{ACCELERATION, POSE, TIME, VELOCITY};
+use crate::io::{Columns, CsvIn, RowWriter, WheelGroup};
 use crate::model::{Convention, Robot};
-use crate::path::read::{BATCHES_AHEAD, read_states, send_states};
+use crate::path::read::{read_batches, read_states};
 use crate::path::{Form, HeadingSpan, Layout, PathOptions, State};
 
-/// Columns written by `--emit state`, after `t`.
-pub const STATE_COLUMNS: [&str; 9] = ["x", "y", "phi", "dx", "dy", "dphi", "ddx", "ddy", "ddphi"];
+/// Columns written by `--emit state`, after `t` (the schema's, [`crate::io::schema`]).
+pub use crate::io::schema::STATE_COLUMNS;
 
 /// Everything that shapes a conversion besides the robot.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,6 +62,18 @@ pub struct Emit {
     pub electrical: bool,
     /// `load_<name>` then `traction_<name>`, after those (needs `mass`).
     pub loads: bool,
+}
+
+impl Emit {
+    /// The wheel column groups of a row, in order: ω, T with `torques`, and those emitted.
+    pub fn groups(self, torques: bool) -> impl Iterator<Item = WheelGroup> {
+        WheelGroup::ALL.into_iter().filter(move |g| match g {
+            WheelGroup::Omega => true,
+            WheelGroup::Torque => torques,
+            WheelGroup::Current | WheelGroup::Voltage => self.electrical,
+            WheelGroup::Load | WheelGroup::Traction => self.loads,
+        })
+    }
 }
 
 impl Offsets {
@@ -156,24 +169,12 @@ impl Converter {
                 "loads needs `mass` in the robot file",
             ));
         }
-        let mut columns = vec!["t".to_string()];
+        let mut columns = vec![TIME.to_string()];
         if emit.state {
             columns.extend(STATE_COLUMNS.iter().map(|c| c.to_string()));
         }
-        let mut group = |prefix: &str| {
-            columns.extend(robot.wheels.iter().map(|w| format!("{prefix}_{}", w.name)));
-        };
-        group("omega");
-        if dynamics.is_some() {
-            group("torque");
-        }
-        if emit.electrical {
-            group("current");
-            group("voltage");
-        }
-        if emit.loads {
-            group("load");
-            group("traction");
+        for group in emit.groups(dynamics.is_some()) {
+            columns.extend(robot.wheels.iter().map(|w| group.column(&w.name)));
         }
         Ok(Converter {
             offsets: Offsets::new(kinematics.len(), emit, dynamics.is_some()),
@@ -302,9 +303,9 @@ impl Converter {
     fn row(&self, s: &State, line: u64, values: &mut [f64]) -> Result<()> {
         values[0] = s.t;
         if self.options.emit.state {
-            values[1..4].copy_from_slice(&s.pose);
-            values[4..7].copy_from_slice(&s.vel);
-            values[7..10].copy_from_slice(&s.acc);
+            values[POSE].copy_from_slice(&s.pose);
+            values[VELOCITY].copy_from_slice(&s.vel);
+            values[ACCELERATION].copy_from_slice(&s.acc);
         }
         let at = self.offsets;
         let n = self.kinematics.len();
@@ -344,40 +345,28 @@ impl Converter {
         let mut reader = CsvIn::open(input, self.options.delimiter, &self.options.columns)?;
         let layout = Layout::of(&reader)?;
         let path = self.options.path;
-        if !two_threads {
+        if two_threads {
+            // Reading, parsing and differentiating on a second thread, a few batches ahead.
+            let (reader, layout) = (&mut reader, &layout);
+            pipeline(
+                |send: &mut dyn FnMut(Vec<(State, u64)>) -> bool| {
+                    read_batches(reader, layout, path, send)
+                },
+                &mut |batch: Vec<(State, u64)>| {
+                    for (s, line) in &batch {
+                        emit(s, *line)?;
+                    }
+                    Ok(())
+                },
+            )?;
+        } else {
             read_states(&mut reader, &layout, path, &mut |states| {
                 for (s, line) in states {
                     emit(s, *line)?;
                 }
                 Ok(true)
             })?;
-            return Ok(layout.form);
         }
-        let spawned = std::thread::scope(|scope| -> Result<bool> {
-            let (tx, rx) = mpsc::sync_channel(BATCHES_AHEAD);
-            let (reader, layout) = (&mut reader, &layout);
-            let spawn = std::thread::Builder::new()
-                .spawn_scoped(scope, move || send_states(reader, layout, path, tx));
-            if spawn.is_err() {
-                return Ok(false);
-            }
-            for batch in rx {
-                for (s, line) in batch? {
-                    emit(&s, line)?;
-                }
-            }
-            Ok(true)
-        })?;
-        if spawned {
-            return Ok(layout.form);
-        }
-        // No thread to spare (a failed spawn): the same work on this thread alone.
-        read_states(&mut reader, &layout, path, &mut |states| {
-            for (s, line) in states {
-                emit(s, *line)?;
-            }
-            Ok(true)
-        })?;
         Ok(layout.form)
     }
 

@@ -2,21 +2,13 @@
 //! `--time-unit`, applied once where a file is opened ([`super::CsvIn::open`]). The suggestion
 //! of a `--map` when a column we need is missing is [`super::suggest`].
 
+use super::schema::WHEEL_PREFIXES as PREFIXES;
 use crate::error::{Error, Result};
 
 /// Names a file's columns may be mapped to: every column a command reads, by name or prefix.
 const NAMES: [&str; 15] = [
     "t", "x", "y", "phi", "psi", "theta", "yaw", "heading", "vx", "vy", "omega", "vx_body",
     "vy_body", "gyro", "slip",
-];
-pub(crate) const PREFIXES: [&str; 7] = [
-    "omega_",
-    "pos_",
-    "torque_",
-    "current_",
-    "voltage_",
-    "load_",
-    "traction_",
 ];
 
 /// The unit of a file's time column.

@@ -1,4 +1,5 @@
-//! CSV in and out: the one reader ([`csv_in`]) and the one writer ([`csv_out`]) of the crate.
+//! CSV in and out: the one reader ([`csv_in`]) and the one writer ([`csv_out`]) of the crate,
+//! the columns of a converted file ([`schema`]), and reading on a second thread ([`pipeline`]).
 
 pub mod columns;
 pub mod csv_in;
@@ -6,8 +7,10 @@ pub mod csv_out;
 mod line_ends;
 pub mod pipeline;
 mod records;
+pub mod schema;
 pub mod suggest;
 
 pub use columns::{Columns, TimeUnit};
 pub use csv_in::{CsvIn, Record, parse_cell, parse_number};
 pub use csv_out::RowWriter;
+pub use schema::WheelGroup;

@@ -1,5 +1,6 @@
-//! Reading on a second thread: a producer parses the file into batches on its own thread
-//! while this one works on the batch before (convert's arrangement, for any command).
+//! Work on a second thread, or here when no thread can be spawned: the one place that spawns
+//! one. [`pipeline`] streams batches from a producer (parsing a file) to this thread (convert,
+//! odometry); [`join`] runs two independent computations side by side.
 
 use std::sync::mpsc;
 
@@ -38,17 +39,45 @@ where
         return Ok(());
     }
     let mut failed = None;
-    let result = produce(&mut |batch| match consume(batch) {
-        Ok(()) => true,
-        Err(e) => {
-            failed = Some(e);
-            false
+    let result = produce(&mut |batch| {
+        if failed.is_some() {
+            return false;
+        }
+        match consume(batch) {
+            Ok(()) => true,
+            Err(e) => {
+                failed = Some(e);
+                false
+            }
         }
     });
     match failed {
         Some(e) => Err(e),
         None => result,
     }
+}
+
+/// Runs `there` on a second thread while `here` runs on this one, and returns both results;
+/// when no thread can be spawned, both run here. A panic on the second thread resumes here.
+pub fn join<A, B, RA, RB>(there: A, here: B) -> (RA, RB)
+where
+    A: Fn() -> RA + Sync,
+    RA: Send,
+    B: FnOnce() -> RB,
+{
+    let there = &there;
+    std::thread::scope(
+        |scope| match std::thread::Builder::new().spawn_scoped(scope, there) {
+            Ok(handle) => {
+                let here = here();
+                let there = handle
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                (there, here)
+            }
+            Err(_) => (there(), here()),
+        },
+    )
 }
 
 #[cfg(test)]
@@ -91,5 +120,12 @@ mod tests {
         );
         assert!(matches!(result, Err(Error::Empty)));
         assert!(produced < 1_000_000, "{produced}");
+    }
+
+    #[test]
+    fn join_returns_both_results_in_their_places() {
+        let data: Vec<u64> = (1..=1000).collect();
+        let (sum, count) = join(|| data.iter().sum::<u64>(), || data.len());
+        assert_eq!((sum, count), (500_500, 1000));
     }
 }

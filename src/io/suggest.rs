@@ -2,7 +2,7 @@
 //! missing but a likely one is there: file names are compared without case, spaces or
 //! punctuation, and without a trailing unit word.
 
-use super::columns::PREFIXES;
+use super::schema::WHEEL_PREFIXES as PREFIXES;
 use crate::error::Error;
 
 /// The header error for a `problem` about the columns `missing` (our names), with the

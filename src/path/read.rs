@@ -2,7 +2,6 @@
 //! states ([`read_states`]) and for those that need the path's poses ([`poses`]).
 
 use std::io::Read;
-use std::sync::mpsc::SyncSender;
 
 use super::state::{PathOptions, State, StateBuilder};
 use super::trajectory::Layout;
@@ -67,36 +66,34 @@ pub fn states<R: Read>(
     Ok(out)
 }
 
-/// States per batch handed from the reading thread to the converting one.
+/// States per batch [`read_batches`] hands on.
 pub const BATCH: usize = 1024;
-/// Batches the reader may be ahead: memory stays bounded by BATCH·BATCHES_AHEAD states.
-pub const BATCHES_AHEAD: usize = 4;
 
-pub type Batch = Result<Vec<(State, u64)>>;
-
-/// [`read_states`] on the reading thread: states go out in batches, then the first error
-/// (after the states before it). Stops early when the receiver hangs up.
-pub fn send_states<R: Read>(
+/// [`read_states`] in batches of about [`BATCH`] states handed to `send`, which returns false
+/// to stop (the producer of [`crate::io::pipeline::pipeline`], to read on a second thread):
+/// the last batch is partial, and an error comes after the states before it.
+pub fn read_batches<R: Read>(
     reader: &mut CsvIn<R>,
     layout: &Layout,
     path: PathOptions,
-    tx: SyncSender<Batch>,
-) {
+    send: &mut dyn FnMut(Vec<(State, u64)>) -> bool,
+) -> Result<()> {
     // Not sized by the window: a window larger than the file must not allocate up front.
     let capacity = BATCH + 16;
     let mut batch = Vec::with_capacity(capacity);
+    let mut open = true;
     let result = read_states(reader, layout, path, &mut |states| {
         batch.extend_from_slice(states);
         if batch.len() >= BATCH {
             let full = std::mem::replace(&mut batch, Vec::with_capacity(capacity));
-            // A failed send: the converting thread stopped (its own error, or a closed pipe).
-            return Ok(tx.send(Ok(full)).is_ok());
+            // Refused: the consumer stopped (its own error, or a closed pipe).
+            open = send(full);
+            return Ok(open);
         }
         Ok(true)
     });
-    if tx.send(Ok(batch)).is_ok()
-        && let Err(e) = result
-    {
-        let _ = tx.send(Err(e));
+    if open {
+        send(batch);
     }
+    result
 }

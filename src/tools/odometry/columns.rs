@@ -5,8 +5,12 @@ use std::io::Read;
 
 use super::{Odometry, Source};
 use crate::error::{Error, Result};
+use crate::io::schema::{POSITION_PREFIX, TIME};
 use crate::io::suggest::suggest;
-use crate::io::{Columns, CsvIn};
+use crate::io::{Columns, CsvIn, WheelGroup};
+
+/// The gyro column odometry reads besides the wheels.
+pub(super) const GYRO: &str = "gyro";
 
 impl Odometry {
     /// The time column and the wheel columns of `reader`: positions when every `pos_<name>`
@@ -20,12 +24,12 @@ impl Odometry {
         let names = |prefix: &str| -> Vec<String> {
             self.wheels.iter().map(|w| format!("{prefix}{w}")).collect()
         };
-        let (pos, omega) = (names("pos_"), names("omega_"));
+        let (pos, omega) = (names(POSITION_PREFIX), names(WheelGroup::Omega.prefix()));
         let found = |names: &[String]| -> Vec<Option<usize>> {
             names.iter().map(|n| reader.find(n)).collect()
         };
         let (pos_cols, omega_cols) = (found(&pos), found(&omega));
-        let t = reader.find("t");
+        let t = reader.find(TIME);
         let complete = |cols: &[Option<usize>]| cols.iter().copied().collect::<Option<Vec<_>>>();
         let chosen = match (complete(&pos_cols), complete(&omega_cols)) {
             (Some(cols), _) => Some((Source::Positions, cols)),
@@ -37,7 +41,7 @@ impl Odometry {
         }
         let mut missing: Vec<String> = Vec::new();
         if t.is_none() {
-            missing.push("t".into());
+            missing.push(TIME.into());
         }
         if chosen.is_none() {
             let absent = |names: &'_ [String], cols: &[Option<usize>]| -> Vec<String> {
@@ -75,14 +79,16 @@ impl Odometry {
     pub(super) fn check_map(&self, columns: &Columns) -> Result<()> {
         columns.refuse_unread(
             |name| {
-                ["t", "gyro"].contains(&name)
-                    || name.starts_with("omega_")
-                    || name.starts_with("pos_")
+                [TIME, GYRO].contains(&name)
+                    || name.starts_with(WheelGroup::Omega.prefix())
+                    || name.starts_with(POSITION_PREFIX)
             },
             "t, omega_<wheel> or pos_<wheel>, gyro",
         )?;
         for (ours, theirs) in columns.pairs() {
-            let wheel = ours.strip_prefix("omega_").or(ours.strip_prefix("pos_"));
+            let wheel = WheelGroup::Omega
+                .wheel_of(ours)
+                .or(ours.strip_prefix(POSITION_PREFIX));
             if let Some(w) = wheel
                 && !self.wheels.iter().any(|n| n == w)
             {

@@ -14,14 +14,10 @@
 use std::io::{Read, Write};
 
 use crate::drive::Kinematics;
-use crate::error::{Error, Result};
-use crate::frame::{arc, to_world};
-use crate::io::csv_out::finite_row;
+use crate::error::Result;
 use crate::io::pipeline::pipeline;
-use crate::io::{Columns, CsvIn, RowWriter, parse_cell};
+use crate::io::{Columns, CsvIn, RowWriter, TimeUnit, parse_cell};
 use crate::model::{Convention, Robot};
-
-use crate::path::integrate::check_increasing;
 
 /// Output columns.
 pub const COLUMNS: [&str; 8] = ["t", "x", "y", "phi", "dx", "dy", "dphi", "slip"];
@@ -112,23 +108,11 @@ struct Rows {
 
 mod columns;
 mod gyro;
+mod track;
 
+use columns::GYRO;
 pub use gyro::GyroFit;
-
-/// The previous row, as far as the next interval needs it.
-struct Previous {
-    t: f64,
-    line: u64,
-    pose: [f64; 3],
-    /// Speeds: the row's body twist and its world velocity; positions: unused.
-    twist: [f64; 3],
-    world: [f64; 2],
-    /// Positions: the row's wheel angles.
-    angles: Vec<f64>,
-    gyro: Option<f64>,
-    /// (sin φ, cos φ) of the row's heading.
-    sc: (f64, f64),
-}
+use track::Track;
 
 impl Odometry {
     /// Prepares `robot` (corrected convention).
@@ -166,195 +150,100 @@ impl Odometry {
     ) -> Result<OdometrySummary> {
         self.check_map(&options.columns)?;
         let mut reader = CsvIn::open(input, options.delimiter, &options.columns)?;
-        let (t_col, source, wheel_cols) = self.columns(&reader)?;
-        let gyro_col = reader.find("gyro");
-        let used: Vec<usize> = std::iter::once(t_col)
-            .chain(wheel_cols.iter().copied())
-            .chain(gyro_col)
+        let used = self.used(&reader)?;
+        let mut writer = RowWriter::new(output, None, options.delimiter);
+        writer.header(&COLUMNS.map(String::from))?;
+        let n = used.wheels.len();
+        let shape = (used.source, n, used.gyro.is_some());
+        let mut track = Track::new(self, options, shape, writer);
+        // Parsing on a second thread, integrating here.
+        pipeline(
+            |send: &mut dyn FnMut(Rows) -> bool| used.read(&mut reader, send),
+            &mut |batch: Rows| {
+                let stride = used.stride();
+                for (&line, cells) in batch.lines.iter().zip(batch.data.chunks_exact(stride)) {
+                    let gyro = used.gyro.map(|_| cells[1 + n]);
+                    track.row(line, cells[0], &cells[1..1 + n], gyro)?;
+                }
+                Ok(())
+            },
+        )?;
+        let (rows, gyro) = track.finish()?;
+        Ok(OdometrySummary { rows, gyro })
+    }
+}
+
+/// The columns of a wheel file odometry reads, and how its cells are read.
+struct Used {
+    t: usize,
+    source: Source,
+    wheels: Vec<usize>,
+    gyro: Option<usize>,
+    /// The file's own names of its columns, for messages.
+    labels: Vec<String>,
+    time_unit: TimeUnit,
+}
+
+impl Odometry {
+    /// The columns of `reader` odometry reads: `t`, the wheels, an optional `gyro`; fails
+    /// when one is missing or when the file has columns the map leaves unread.
+    fn used<R: Read>(&self, reader: &CsvIn<R>) -> Result<Used> {
+        let (t, source, wheels) = self.columns(reader)?;
+        let gyro = reader.find(GYRO);
+        let used: Vec<usize> = std::iter::once(t)
+            .chain(wheels.iter().copied())
+            .chain(gyro)
             .collect();
         let reads: Vec<&str> = used.iter().map(|&c| reader.names()[c].as_str()).collect();
         reader.check_used(&used, &reads.join(", "))?;
-        let labels: Vec<String> = reader.labels().to_vec();
-        let time_unit = reader.time_unit();
+        Ok(Used {
+            t,
+            source,
+            wheels,
+            gyro,
+            labels: reader.labels().to_vec(),
+            time_unit: reader.time_unit(),
+        })
+    }
+}
 
-        let mut writer = RowWriter::new(output, None, options.delimiter);
-        writer.header(&COLUMNS.map(String::from))?;
-        let n = wheel_cols.len();
-        let (mut scratch, mut delta) = (vec![0.0; n], vec![0.0; n]);
-        let mut previous: Option<Previous> = None;
-        // With positions or a gyro the first row waits for the first interval, whose twist
-        // (positions) or heading rate (gyro) it takes.
-        let delayed = source == Source::Positions || gyro_col.is_some();
-        let mut first: Option<([f64; 8], u64)> = None;
-        let mut rows = 0;
-        let mut fit = gyro_col.map(|_| GyroFit::new(options.gyro_scale));
-        let mut write = |values: [f64; 8], line: u64| -> Result<()> {
-            finite_row(&values, &COLUMNS, line, "")?;
-            rows += 1;
-            Ok(writer.row(&values)?)
-        };
-        let start_sc = options.start[2].sin_cos();
-        let mut row = |line: u64, t: f64, values: &[f64], gyro: Option<f64>| -> Result<()> {
-            let gyro = gyro.map(|g| g * options.gyro_scale);
-            let Some(prev) = previous.as_mut() else {
-                let pose = options.start;
-                let (twist, world, slip) = match source {
-                    Source::Speeds => {
-                        let (u, slip) = self.body_twist(values, &mut scratch);
-                        (u, to_world(start_sc, [u[0], u[1]]), slip)
-                    }
-                    Source::Positions => ([0.0; 3], [0.0; 2], 0.0),
-                };
-                let out = [
-                    t, pose[0], pose[1], pose[2], world[0], world[1], twist[2], slip,
-                ];
-                if delayed {
-                    first = Some((out, line));
-                } else {
-                    write(out, line)?;
-                }
-                previous = Some(Previous {
-                    t,
-                    line,
-                    pose,
-                    twist,
-                    world,
-                    angles: values.to_vec(),
-                    gyro,
-                    sc: start_sc,
-                });
-                return Ok(());
-            };
-            check_increasing(t, line, prev.t, prev.line)?;
-            let dt = t - prev.t;
-            let p = prev.pose;
-            // The interval's body displacement (dx, dy, dθ) and the row's outputs.
-            let (displacement, twist, slip) = match source {
-                Source::Speeds => {
-                    let (u, slip) = self.body_twist(values, &mut scratch);
-                    let d = [0, 1, 2].map(|k| 0.5 * (prev.twist[k] + u[k]) * dt);
-                    (d, u, slip)
-                }
-                Source::Positions => {
-                    for ((d, v), a) in delta.iter_mut().zip(values).zip(&prev.angles) {
-                        *d = v - a;
-                    }
-                    let (d, slip) = self.body_twist(&delta, &mut scratch);
-                    (d, d.map(|v| v / dt), slip / dt)
-                }
-            };
-            // The gyro's heading change, by whole turns the one nearest the wheels': a gyro
-            // that wraps at ±180° and one that counts on both read right. (The gyro is in
-            // radians as read; the fit also tries the other one.)
-            let dphi = match (gyro, prev.gyro, fit.as_mut()) {
-                (Some(g), Some(g0), Some(fit)) => fit.add(displacement[2], g - g0),
-                _ => displacement[2],
-            };
-            let phi = p[2] + dphi;
-            let sc = phi.sin_cos();
-            let (xy, world) = match (options.integration, source) {
-                (Integration::ExactArc, _) => {
-                    let step = to_world(prev.sc, arc([displacement[0], displacement[1], dphi]));
-                    let world = to_world(sc, [twist[0], twist[1]]);
-                    ([p[0] + step[0], p[1] + step[1]], world)
-                }
-                (Integration::Trapezoid, Source::Speeds) => {
-                    let world = to_world(sc, [twist[0], twist[1]]);
-                    let xy = [0, 1].map(|k| p[k] + 0.5 * (prev.world[k] + world[k]) * dt);
-                    (xy, world)
-                }
-                (Integration::Trapezoid, Source::Positions) => {
-                    let v = [twist[0], twist[1]];
-                    let (a, b) = (to_world(prev.sc, v), to_world(sc, v));
-                    let xy = [0, 1].map(|k| p[k] + 0.5 * (a[k] + b[k]) * dt);
-                    (xy, v)
-                }
-            };
-            let pose = [xy[0], xy[1], phi];
-            let world = if source == Source::Positions {
-                [(pose[0] - p[0]) / dt, (pose[1] - p[1]) / dt]
-            } else {
-                world
-            };
-            let rate = if gyro.is_some() { dphi / dt } else { twist[2] };
-            if let Some((mut values, line0)) = first.take() {
-                if source == Source::Positions {
-                    values[4..].copy_from_slice(&[world[0], world[1], rate, slip]);
-                } else {
-                    values[6] = rate;
-                }
-                write(values, line0)?;
-            }
-            write(
-                [t, pose[0], pose[1], pose[2], world[0], world[1], rate, slip],
-                line,
-            )?;
-            prev.t = t;
-            prev.line = line;
-            prev.pose = pose;
-            prev.twist = twist;
-            prev.world = world;
-            prev.angles.copy_from_slice(values);
-            prev.gyro = gyro;
-            prev.sc = sc;
-            Ok(())
-        };
-        // Parsing on a second thread, integrating here: batches of rows, each t, the wheels
-        // and the gyro (when there is one).
-        let stride = 1 + n + usize::from(gyro_col.is_some());
+impl Used {
+    /// Numbers per row in a batch: t, the wheels, the gyro when there is one.
+    fn stride(&self) -> usize {
+        1 + self.wheels.len() + usize::from(self.gyro.is_some())
+    }
+
+    /// Parses every row of `reader` into batches of [`ROWS_PER_BATCH`] handed to `send`
+    /// (false: stop), the last one partial.
+    fn read<R: Read>(
+        &self,
+        reader: &mut CsvIn<R>,
+        send: &mut dyn FnMut(Rows) -> bool,
+    ) -> Result<()> {
         let mut record = crate::io::Record::default();
-        let produce = |send: &mut dyn FnMut(Rows) -> bool| -> Result<()> {
-            loop {
-                let mut batch = Rows {
-                    lines: Vec::with_capacity(ROWS_PER_BATCH),
-                    data: Vec::with_capacity(ROWS_PER_BATCH * stride),
-                };
-                while batch.lines.len() < ROWS_PER_BATCH {
-                    let Some(line) = reader.next_record(&mut record)? else {
-                        send(batch);
-                        return Ok(());
-                    };
-                    let cell = |c: usize| parse_cell(&record[c], line, &labels[c]);
-                    batch.data.push(time_unit.seconds(cell(t_col)?));
-                    for &c in &wheel_cols {
-                        batch.data.push(cell(c)?);
-                    }
-                    if let Some(c) = gyro_col {
-                        batch.data.push(cell(c)?);
-                    }
-                    batch.lines.push(line);
-                }
-                if !send(batch) {
+        loop {
+            let mut batch = Rows {
+                lines: Vec::with_capacity(ROWS_PER_BATCH),
+                data: Vec::with_capacity(ROWS_PER_BATCH * self.stride()),
+            };
+            while batch.lines.len() < ROWS_PER_BATCH {
+                let Some(line) = reader.next_record(&mut record)? else {
+                    send(batch);
                     return Ok(());
+                };
+                let cell = |c: usize| parse_cell(&record[c], line, &self.labels[c]);
+                batch.data.push(self.time_unit.seconds(cell(self.t)?));
+                for &c in &self.wheels {
+                    batch.data.push(cell(c)?);
                 }
+                if let Some(c) = self.gyro {
+                    batch.data.push(cell(c)?);
+                }
+                batch.lines.push(line);
             }
-        };
-        pipeline(produce, &mut |batch: Rows| {
-            for (&line, cells) in batch.lines.iter().zip(batch.data.chunks_exact(stride)) {
-                let gyro = gyro_col.map(|_| cells[1 + n]);
-                row(line, cells[0], &cells[1..1 + n], gyro)?;
+            if !send(batch) {
+                return Ok(());
             }
-            Ok(())
-        })?;
-        if previous.is_none() {
-            return Err(Error::TooShort {
-                samples: 0,
-                needed: 1,
-                reason: "odometry integrates the rows of the file",
-            });
         }
-        if first.is_some() {
-            return Err(Error::TooShort {
-                samples: 1,
-                needed: 2,
-                reason: if source == Source::Positions {
-                    "encoder positions give a motion only between two rows"
-                } else {
-                    "a gyro gives a heading rate only between two rows"
-                },
-            });
-        }
-        writer.finish()?;
-        Ok(OdometrySummary { rows, gyro: fit })
     }
 }

@@ -5,7 +5,8 @@
 use std::io::Read;
 
 use crate::error::{Error, Result};
-use crate::io::{Columns, CsvIn, parse_cell};
+use crate::io::schema::{POSE_COLUMNS, TIME};
+use crate::io::{Columns, CsvIn, WheelGroup, parse_cell};
 
 /// Points drawn per line at most (two per bucket).
 pub const MAX_POINTS: usize = 4000;
@@ -14,41 +15,41 @@ pub const MAX_POINTS: usize = 4000;
 /// spans with room for ticks, and fails (or never finishes) near the end of the f64 range.
 pub const MAX_PLOTTED: f64 = 1e300;
 
-/// The column groups, in panel order: prefix, panel title, axis label.
-pub const GROUPS: [(&str, &str, &str); 6] = [
-    ("omega_", "Wheel speeds", "wheel speed ω [rad/s]"),
-    ("torque_", "Wheel torques", "wheel torque T [N·m]"),
-    ("current_", "Motor currents", "current I [A]"),
-    ("voltage_", "Motor voltages", "voltage V [V]"),
-    ("load_", "Normal loads", "normal load N [N]"),
-    ("traction_", "Traction", "traction g [N]"),
+/// The column groups, in panel order: group, panel title, axis label.
+pub const GROUPS: [(WheelGroup, &str, &str); 6] = [
+    (WheelGroup::Omega, "Wheel speeds", "wheel speed ω [rad/s]"),
+    (WheelGroup::Torque, "Wheel torques", "wheel torque T [N·m]"),
+    (WheelGroup::Current, "Motor currents", "current I [A]"),
+    (WheelGroup::Voltage, "Motor voltages", "voltage V [V]"),
+    (WheelGroup::Load, "Normal loads", "normal load N [N]"),
+    (WheelGroup::Traction, "Traction", "traction g [N]"),
 ];
 
-/// Limits drawn as horizontal lines at ±value, per column group prefix.
+/// Limits drawn as horizontal lines at ±value, per column group.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PlotLimits {
-    /// (group prefix, label, value) for every distinct limit.
-    pub lines: Vec<(&'static str, String, f64)>,
+    /// (group, label, value) for every distinct limit.
+    pub lines: Vec<(WheelGroup, String, f64)>,
 }
 
 impl PlotLimits {
     /// The limits `robot` gives: max_speed, max_torque, the battery voltage and the current
     /// limit (of all the motors of a wheel), each distinct value once.
     pub fn of(robot: &crate::model::Robot) -> PlotLimits {
-        let mut lines: Vec<(&'static str, String, f64)> = Vec::new();
-        let mut add = |prefix: &'static str, label: &str, v: Option<f64>| {
+        let mut lines: Vec<(WheelGroup, String, f64)> = Vec::new();
+        let mut add = |group: WheelGroup, label: &str, v: Option<f64>| {
             if let Some(v) = v
-                && !lines.iter().any(|(p, _, x)| *p == prefix && *x == v)
+                && !lines.iter().any(|(g, _, x)| *g == group && *x == v)
             {
-                lines.push((prefix, label.to_string(), v));
+                lines.push((group, label.to_string(), v));
             }
         };
         for (i, w) in robot.wheels.iter().enumerate() {
-            add("omega_", "max_speed", w.max_speed);
-            add("torque_", "max_torque", w.max_torque);
-            add("voltage_", "battery", robot.battery_for(i));
+            add(WheelGroup::Omega, "max_speed", w.max_speed);
+            add(WheelGroup::Torque, "max_torque", w.max_torque);
+            add(WheelGroup::Voltage, "battery", robot.battery_for(i));
             add(
-                "current_",
+                WheelGroup::Current,
                 "current limit",
                 w.motor.as_ref().and_then(|m| m.total_current_limit()),
             );
@@ -67,7 +68,7 @@ pub struct Series {
 pub struct Panel {
     pub title: &'static str,
     pub axis: &'static str,
-    pub prefix: &'static str,
+    pub group: WheelGroup,
     pub series: Vec<Series>,
 }
 
@@ -231,115 +232,174 @@ impl Every {
 const PLOT_READS: &str =
     "t, omega_, torque_, current_, voltage_, load_, traction_<wheel>, x, y, phi";
 
+/// The columns of a converted file a plot reads, found in its header.
+struct Found {
+    /// The header's names (after the column map).
+    names: Vec<String>,
+    /// Per group of [`GROUPS`], its columns and their wheels.
+    groups: Vec<Vec<(usize, String)>>,
+    /// The path's x and y, and the heading with them.
+    xy: Option<(usize, usize)>,
+    phi: Option<usize>,
+    /// Every column read per row: t, the wheel columns group by group, x, y, phi.
+    wanted: Vec<usize>,
+}
+
+impl Found {
+    /// The columns of `reader`'s header: `t` and at least the `omega_` group, or an error.
+    fn of<R: Read>(reader: &CsvIn<R>) -> Result<Found> {
+        let names = reader.names().to_vec();
+        let find = |n: &str| names.iter().position(|h| h == n);
+        let t_col = find(TIME).ok_or_else(|| reader.missing(&[TIME], "a plot's time axis"))?;
+        let groups: Vec<Vec<(usize, String)>> = GROUPS
+            .iter()
+            .map(|(group, _, _)| {
+                names
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, n)| group.wheel_of(n).map(|w| (i, w.to_string())))
+                    .collect()
+            })
+            .collect();
+        if groups[0].is_empty() {
+            return Err(Error::header(
+                "no omega_<name> columns: expected the output of `omnidrive convert`",
+            ));
+        }
+        let [x, y, phi] = POSE_COLUMNS;
+        let xy = find(x).zip(find(y));
+        let phi = find(phi).filter(|_| xy.is_some());
+        let wanted: Vec<usize> = std::iter::once(t_col)
+            .chain(groups.iter().flatten().map(|c| c.0))
+            .chain(xy.into_iter().flat_map(|(a, b)| [a, b]))
+            .chain(phi)
+            .collect();
+        reader.check_used(&wanted, PLOT_READS)?;
+        Ok(Found {
+            names,
+            groups,
+            xy,
+            phi,
+            wanted,
+        })
+    }
+
+    /// The lines against time: every wheel column.
+    fn lines(&self) -> usize {
+        self.groups.iter().map(Vec::len).sum()
+    }
+}
+
+/// The thinned lines and path of the rows read so far.
+struct Thinned {
+    lines: Vec<MinMax>,
+    path: Every,
+    rows: u64,
+    t: (f64, f64),
+}
+
+impl Thinned {
+    fn new(lines: usize) -> Thinned {
+        Thinned {
+            lines: vec![MinMax::new(); lines],
+            path: Every {
+                step: 1,
+                seen: 0,
+                rows: Vec::new(),
+                last: None,
+            },
+            rows: 0,
+            t: (0.0, 0.0),
+        }
+    }
+
+    /// One row: `values` as [`Found::wanted`] orders them, t in seconds.
+    fn push(&mut self, found: &Found, t: f64, values: &[f64]) {
+        self.t = if self.rows == 0 {
+            (t, t)
+        } else {
+            (self.t.0, t)
+        };
+        self.rows += 1;
+        for (m, &v) in self.lines.iter_mut().zip(&values[1..]) {
+            m.push((t, v));
+        }
+        if found.xy.is_some() {
+            let k = 1 + self.lines.len();
+            let phi = found.phi.map_or(0.0, |_| values[k + 2]);
+            self.path.push([values[k], values[k + 1], phi]);
+        }
+    }
+
+    /// The panels and the path, once at least two rows are in.
+    fn into_data(self, found: &Found) -> Result<Data> {
+        if self.rows < 2 {
+            return Err(Error::TooShort {
+                samples: self.rows,
+                needed: 2,
+                reason: "a plot draws lines between rows",
+            });
+        }
+        let mut lines = self.lines.iter();
+        let mut panels = Vec::new();
+        for (columns, &(group, title, axis)) in found.groups.iter().zip(&GROUPS) {
+            let series: Vec<Series> = columns
+                .iter()
+                .zip(lines.by_ref())
+                .map(|((_, name), line)| Series {
+                    name: name.clone(),
+                    points: line.points(),
+                })
+                .collect();
+            if !series.is_empty() {
+                panels.push(Panel {
+                    title,
+                    axis,
+                    group,
+                    series,
+                });
+            }
+        }
+        let path = found.xy.map(|_| {
+            let rows = self.path.rows();
+            PathData {
+                x: rows.iter().map(|r| r[0]).collect(),
+                y: rows.iter().map(|r| r[1]).collect(),
+                phi: found.phi.map(|_| rows.iter().map(|r| r[2]).collect()),
+            }
+        });
+        Ok(Data {
+            t: self.t,
+            panels,
+            path,
+        })
+    }
+}
+
 /// Reads a converted file.
 pub fn read(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Data> {
     columns.refuse_unread(
         |name| {
-            ["t", "x", "y", "phi"].contains(&name)
-                || GROUPS.iter().any(|(prefix, _, _)| name.starts_with(prefix))
+            [TIME].iter().chain(&POSE_COLUMNS).any(|c| *c == name)
+                || GROUPS
+                    .iter()
+                    .any(|(group, _, _)| group.wheel_of(name).is_some())
         },
         PLOT_READS,
     )?;
     let mut reader = CsvIn::open(input, delimiter, columns)?;
     let time_unit = reader.time_unit();
-    let names = reader.names().to_vec();
-    let find = |n: &str| names.iter().position(|h| h == n);
-    let t_col = find("t").ok_or_else(|| reader.missing(&["t"], "a plot's time axis"))?;
-    let groups: Vec<Vec<(usize, String)>> = GROUPS
-        .iter()
-        .map(|(prefix, _, _)| {
-            names
-                .iter()
-                .enumerate()
-                .filter_map(|(i, n)| n.strip_prefix(prefix).map(|w| (i, w.to_string())))
-                .collect()
-        })
-        .collect();
-    if groups[0].is_empty() {
-        return Err(Error::header(
-            "no omega_<name> columns: expected the output of `omnidrive convert`",
-        ));
-    }
-    let xy = find("x").zip(find("y"));
-    let phi = find("phi").filter(|_| xy.is_some());
-    let wanted: Vec<usize> = std::iter::once(t_col)
-        .chain(groups.iter().flatten().map(|c| c.0))
-        .chain(xy.into_iter().flat_map(|(a, b)| [a, b]))
-        .chain(phi)
-        .collect();
-    reader.check_used(&wanted, PLOT_READS)?;
-    let lines = wanted.len()
-        - 1
-        - if xy.is_some() {
-            2 + usize::from(phi.is_some())
-        } else {
-            0
-        };
-    let mut thin: Vec<MinMax> = vec![MinMax::new(); lines];
-    let mut path = Every {
-        step: 1,
-        seen: 0,
-        rows: Vec::new(),
-        last: None,
-    };
-    let (mut rows, mut t_range) = (0u64, (0.0, 0.0));
+    let found = Found::of(&reader)?;
+    let mut thinned = Thinned::new(found.lines());
     let mut record = crate::io::Record::default();
-    let mut values = vec![0.0; wanted.len()];
+    let mut values = vec![0.0; found.wanted.len()];
     while let Some(line) = reader.next_record(&mut record)? {
-        for (v, &c) in values.iter_mut().zip(&wanted) {
-            *v = plottable(&record[c], line, &names[c])?;
+        for (v, &c) in values.iter_mut().zip(&found.wanted) {
+            *v = plottable(&record[c], line, &found.names[c])?;
         }
-        let t = time_unit.seconds(values[0]);
-        t_range = if rows == 0 { (t, t) } else { (t_range.0, t) };
-        rows += 1;
-        for (m, &v) in thin.iter_mut().zip(&values[1..]) {
-            m.push((t, v));
-        }
-        if xy.is_some() {
-            let k = 1 + lines;
-            path.push([values[k], values[k + 1], phi.map_or(0.0, |_| values[k + 2])]);
-        }
+        thinned.push(&found, time_unit.seconds(values[0]), &values);
     }
-    if rows < 2 {
-        return Err(Error::TooShort {
-            samples: rows,
-            needed: 2,
-            reason: "a plot draws lines between rows",
-        });
-    }
-    let mut next = 0;
-    let mut panels = Vec::new();
-    for (group, &(prefix, title, axis)) in groups.iter().zip(&GROUPS) {
-        let mut series = Vec::new();
-        for (_, name) in group {
-            series.push(Series {
-                name: name.clone(),
-                points: thin[next].points(),
-            });
-            next += 1;
-        }
-        if !series.is_empty() {
-            panels.push(Panel {
-                title,
-                axis,
-                prefix,
-                series,
-            });
-        }
-    }
-    let path = xy.map(|_| {
-        let rows = path.rows();
-        PathData {
-            x: rows.iter().map(|r| r[0]).collect(),
-            y: rows.iter().map(|r| r[1]).collect(),
-            phi: phi.map(|_| rows.iter().map(|r| r[2]).collect()),
-        }
-    });
-    Ok(Data {
-        t: t_range,
-        panels,
-        path,
-    })
+    thinned.into_data(&found)
 }
 
 #[cfg(test)]

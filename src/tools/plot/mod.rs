@@ -18,7 +18,7 @@ use data::{Data, Panel, PathData, Series};
 pub use data::{MAX_PLOTTED, MAX_POINTS, PlotLimits};
 
 use crate::error::{Error, Result};
-use crate::io::Columns;
+use crate::io::{Columns, WheelGroup};
 
 /// Line colours (the "tab10" palette), one per wheel.
 const COLOURS: [RGBColor; 10] = [
@@ -97,10 +97,10 @@ pub fn plot(
         let root = root.titled(title, ("sans-serif", 22)).map_err(plot_error)?;
         let areas = root.split_evenly((panels, 1));
         for (area, panel) in areas.iter().zip(&data.panels) {
-            let lines: Vec<&(&str, String, f64)> = limits
+            let lines: Vec<&(WheelGroup, String, f64)> = limits
                 .lines
                 .iter()
-                .filter(|(prefix, _, _)| *prefix == panel.prefix)
+                .filter(|(group, _, _)| *group == panel.group)
                 .collect();
             time_panel(area, &data, panel, &lines)?;
         }
@@ -120,7 +120,7 @@ fn time_panel(
     area: &Area<'_>,
     data: &Data,
     panel: &Panel,
-    limits: &[&(&str, String, f64)],
+    limits: &[&(WheelGroup, String, f64)],
 ) -> Result<()> {
     let values = panel
         .series
