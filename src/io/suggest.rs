@@ -2,7 +2,7 @@
 //! missing but a likely one is there: file names are compared without case, spaces or
 //! punctuation, and without a trailing unit word.
 
-use super::schema::WHEEL_PREFIXES as PREFIXES;
+use super::schema::{POSITION_PREFIX, WHEEL_PREFIXES as PREFIXES, WheelGroup};
 use crate::error::Error;
 
 /// The header error for a `problem` about the columns `missing` (our names), with the
@@ -83,9 +83,9 @@ fn aliases(wanted: &str) -> &'static [&'static str] {
 /// Whether `lower` (a file's column name, lower case) likely holds the wheel column `wanted`
 /// (`pos_<wheel>` or `omega_<wheel>`): the wheel's name with a word for an angle or a rate.
 fn wheel_alias(wanted: &str, lower: &str) -> bool {
-    let (wheel, words): (&str, &[&str]) = if let Some(w) = wanted.strip_prefix("pos_") {
+    let (wheel, words): (&str, &[&str]) = if let Some(w) = wanted.strip_prefix(POSITION_PREFIX) {
         (w, &["pos", "position", "rad", "enc", "encoder", "angle"])
-    } else if let Some(w) = wanted.strip_prefix("omega_") {
+    } else if let Some(w) = WheelGroup::Omega.wheel_of(wanted) {
         (w, &["vel", "velocity", "speed", "omega", "rate", "rad_s"])
     } else {
         return false;

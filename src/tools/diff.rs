@@ -95,6 +95,9 @@ impl DiffReport {
     }
 }
 
+/// A compared column: its name and its index in the expected and in the actual file.
+type Pair = (String, usize, usize);
+
 /// Compares `expected` with `actual`, on all columns or on `columns` only.
 pub fn compare<A: Read, B: Read>(
     expected: A,
@@ -105,47 +108,12 @@ pub fn compare<A: Read, B: Read>(
 ) -> Result<DiffReport> {
     let mut re = CsvIn::new(expected, delimiter).map_err(|e| in_file("expected", e))?;
     let mut ra = CsvIn::new(actual, delimiter).map_err(|e| in_file("actual", e))?;
-    let (he, ha) = (re.names().to_vec(), ra.names().to_vec());
     let mut report = DiffReport::default();
-    let pairs: Vec<(String, usize, usize)> = match columns {
-        None => {
-            if he != ha {
-                report.header_mismatch = Some(format!(
-                    "headers differ: expected [{}], actual [{}]",
-                    he.join(","),
-                    ha.join(",")
-                ));
-                return Ok(report);
-            }
-            he.iter()
-                .enumerate()
-                .map(|(i, c)| (c.clone(), i, i))
-                .collect()
-        }
-        Some(cols) => {
-            let mut pairs = Vec::new();
-            for c in cols {
-                match (
-                    he.iter().position(|h| h == c),
-                    ha.iter().position(|h| h == c),
-                ) {
-                    (Some(i), Some(j)) => pairs.push((c.clone(), i, j)),
-                    (None, None) => {
-                        return Err(crate::Error::option(
-                            "--columns",
-                            format!("names '{c}', a column neither file has"),
-                        ));
-                    }
-                    (e, _) => {
-                        report.header_mismatch = Some(format!(
-                            "column '{c}' is missing from the {} file",
-                            if e.is_none() { "expected" } else { "actual" }
-                        ));
-                        return Ok(report);
-                    }
-                }
-            }
-            pairs
+    let pairs = match pairs(re.names(), ra.names(), columns)? {
+        Ok(pairs) => pairs,
+        Err(mismatch) => {
+            report.header_mismatch = Some(mismatch);
+            return Ok(report);
         }
     };
     report.worst = pairs
@@ -159,53 +127,119 @@ pub fn compare<A: Read, B: Read>(
         .collect();
     let (mut a, mut b) = (Record::default(), Record::default());
     loop {
-        let line_e = re.next_record(&mut a).map_err(|e| in_file("expected", e))?;
-        let line_a = ra.next_record(&mut b).map_err(|e| in_file("actual", e))?;
+        let line_e = next(&mut re, &mut a, "expected")?;
+        let line_a = next(&mut ra, &mut b, "actual")?;
         report.rows.0 += u64::from(line_e.is_some());
         report.rows.1 += u64::from(line_a.is_some());
         let Some((line, _)) = line_e.zip(line_a) else {
             // Count the rest of the longer file.
-            while re
-                .next_record(&mut a)
-                .map_err(|e| in_file("expected", e))?
-                .is_some()
-            {
-                report.rows.0 += 1;
-            }
-            while ra
-                .next_record(&mut b)
-                .map_err(|e| in_file("actual", e))?
-                .is_some()
-            {
-                report.rows.1 += 1;
-            }
+            report.rows.0 += rest(&mut re, &mut a, "expected")?;
+            report.rows.1 += rest(&mut ra, &mut b, "actual")?;
             return Ok(report);
         };
+        report.row(&pairs, line, (&a, &b), tolerance);
+    }
+}
+
+/// The next record of one file, its errors naming the file.
+fn next<R: Read>(
+    reader: &mut CsvIn<R>,
+    record: &mut Record,
+    which: &'static str,
+) -> Result<Option<u64>> {
+    reader.next_record(record).map_err(|e| in_file(which, e))
+}
+
+/// The records left in one file.
+fn rest<R: Read>(reader: &mut CsvIn<R>, record: &mut Record, which: &'static str) -> Result<u64> {
+    let mut rows = 0;
+    while next(reader, record, which)?.is_some() {
+        rows += 1;
+    }
+    Ok(rows)
+}
+
+/// The columns compared, from the two headers: all of them when they are the same, or
+/// `columns`; the inner `Err` says how the headers do not match. A chosen column neither
+/// file has is an error of the option.
+fn pairs(
+    he: &[String],
+    ha: &[String],
+    columns: Option<&[String]>,
+) -> Result<std::result::Result<Vec<Pair>, String>> {
+    let Some(cols) = columns else {
+        if he != ha {
+            return Ok(Err(format!(
+                "headers differ: expected [{}], actual [{}]",
+                he.join(","),
+                ha.join(",")
+            )));
+        }
+        return Ok(Ok(he
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c.clone(), i, i))
+            .collect()));
+    };
+    let mut pairs = Vec::new();
+    for c in cols {
+        match (
+            he.iter().position(|h| h == c),
+            ha.iter().position(|h| h == c),
+        ) {
+            (Some(i), Some(j)) => pairs.push((c.clone(), i, j)),
+            (None, None) => {
+                return Err(crate::Error::option(
+                    "--columns",
+                    format!("names '{c}', a column neither file has"),
+                ));
+            }
+            (e, _) => {
+                return Ok(Err(format!(
+                    "column '{c}' is missing from the {} file",
+                    if e.is_none() { "expected" } else { "actual" }
+                )));
+            }
+        }
+    }
+    Ok(Ok(pairs))
+}
+
+impl Tolerance {
+    /// Whether two cells agree, and |a − e| when both are numbers (infinite for NaN against
+    /// a number); text cells agree when they are the same text.
+    fn judge(&self, te: &[u8], ta: &[u8]) -> (bool, Option<f64>) {
+        match (parse_number(te), parse_number(ta)) {
+            (Some(e), Some(x)) => {
+                // Identical cells are equal, infinities and NaN included: no error at all.
+                let identical = e == x || (e.is_nan() && x.is_nan());
+                let err = if identical { 0.0 } else { (x - e).abs() };
+                // An infinite error is never within tolerance, even of an infinite cell.
+                let same = identical || (err.is_finite() && err <= self.atol + self.rtol * e.abs());
+                (same, Some(if err.is_nan() { f64::INFINITY } else { err }))
+            }
+            _ => (te == ta, None),
+        }
+    }
+}
+
+impl DiffReport {
+    /// One row of each file at `line`: every compared cell judged and counted.
+    fn row(&mut self, pairs: &[Pair], line: u64, (a, b): (&Record, &Record), tolerance: Tolerance) {
         for (k, (name, i, j)) in pairs.iter().enumerate() {
             let (te, ta) = (a[*i].trim_ascii(), b[*j].trim_ascii());
-            report.cells += 1;
-            let (same, error) = match (parse_number(te), parse_number(ta)) {
-                (Some(e), Some(x)) => {
-                    // Identical cells are equal, infinities and NaN included: no error at all.
-                    let identical = e == x || (e.is_nan() && x.is_nan());
-                    let err = if identical { 0.0 } else { (x - e).abs() };
-                    // An infinite error is never within tolerance, even of an infinite cell.
-                    let same = identical
-                        || (err.is_finite() && err <= tolerance.atol + tolerance.rtol * e.abs());
-                    (same, Some(if err.is_nan() { f64::INFINITY } else { err }))
-                }
-                _ => (te == ta, None),
-            };
-            let worst = &mut report.worst[k];
+            self.cells += 1;
+            let (same, error) = tolerance.judge(te, ta);
+            let worst = &mut self.worst[k];
             if let Some(err) = error.filter(|&e| e > worst.error) {
                 worst.error = err;
                 worst.line = line;
             }
             if !same {
                 worst.differing += 1;
-                report.differing += 1;
-                if report.first.len() < FIRST {
-                    report.first.push(CellDiff {
+                self.differing += 1;
+                if self.first.len() < FIRST {
+                    self.first.push(CellDiff {
                         line,
                         column: name.clone(),
                         expected: String::from_utf8_lossy(te).into_owned(),
