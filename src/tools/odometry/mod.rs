@@ -247,3 +247,17 @@ impl Used {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::schema::{STATE_COLUMNS, TIME};
+
+    /// Odometry's output reads back as a path: t, then the schema's pose and velocity names.
+    #[test]
+    fn output_columns_are_the_schemas_time_pose_and_velocity() {
+        assert_eq!(COLUMNS[0], TIME);
+        assert_eq!(COLUMNS[1..7], STATE_COLUMNS[..6]);
+        assert_eq!(COLUMNS[7], "slip");
+    }
+}
