@@ -11,7 +11,7 @@ use super::spline::Spline;
 /// The grid's points over the whole path, at least (besides the poses themselves).
 pub const POINTS: usize = 4000;
 /// The path turns at most this much (rad) over a grid interval, where the step allows
-/// (refined 64 times at most): on the README's figure eight (curvature up to 2 /m, steps of
+/// (refined 16 times at most): on the README's figure eight (curvature up to 2 /m, steps of
 /// 2.5 mm) the grid is uniform; at a sharp corner the limits change fast along the path, and
 /// a coarse grid there cost 2.5 % in time (a Bézier corner of the retime property test).
 const TURN: f64 = 0.01;
@@ -180,8 +180,8 @@ impl Grid {
                 last = knots[j];
             }
             // Finer where the path turns fast (a corner it must nearly stop at): at most
-            // TURN rad of turning a grid interval, down to a 64th of the step.
-            let local = step.min((TURN / seg.spline.curvature(j, rho)).max(step / 64.0));
+            // TURN rad of turning a grid interval, down to a 16th of the step.
+            let local = step.min((TURN / seg.spline.curvature(j, rho)).max(step / 16.0));
             let split = if local > 0.0 {
                 (h / local).ceil().clamp(1.0, 1e6) as usize
             } else {
