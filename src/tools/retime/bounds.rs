@@ -182,7 +182,13 @@ impl Bounds<'_> {
                 let r = d.rolling_terms(i, sign, p.load);
                 let (alpha, bu, b0) = (p.torque[0] + r[1], p.torque[1] + r[2], r[0]);
                 if alpha == 0.0 {
-                    return false;
+                    // No acceleration turns this wheel's torque here: |bu·u + b0| ≤ m bounds
+                    // u alone (an exact zero, on a symmetric robot, since the QR).
+                    let m = keep * m;
+                    if !(lines.push(0.0, (m - b0, -bu)) && lines.push(0.0, (m + b0, bu))) {
+                        return false;
+                    }
+                    continue;
                 }
                 let (inv, m) = (1.0 / alpha, keep * m);
                 let (lo, hi) = ((-m - b0) * inv, (m - b0) * inv);

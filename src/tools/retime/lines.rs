@@ -32,7 +32,9 @@ pub struct Lines {
 }
 
 impl Lines {
-    /// The limit a·c ≤ d0 + d1·u as a line; false when c = 0 (no line: a bound on u alone).
+    /// The limit a·c ≤ d0 + d1·u as a line; where c = 0 it bounds u alone, and narrows the
+    /// range [`Lines::from`, `Lines::to`] where the lines hold (below it, or above, the
+    /// interval itself decides). False where it holds for no u at all.
     #[inline]
     pub fn push(&mut self, c: f64, (d0, d1): (f64, f64)) -> bool {
         let inv = 1.0 / c;
@@ -40,8 +42,14 @@ impl Lines {
             self.upper.push((d0 * inv, d1 * inv));
         } else if c < 0.0 {
             self.lower.push((d0 * inv, d1 * inv));
+        } else if d1 < 0.0 {
+            self.to = self.to.min(-d0 / d1);
+        } else if d1 > 0.0 {
+            self.from = self.from.max(-d0 / d1);
+        } else {
+            return d0 >= 0.0;
         }
-        c != 0.0
+        true
     }
 }
 
@@ -232,10 +240,10 @@ mod tests {
         let mut terms = vec![PathTerms::default(); 3];
         let mut l = Lines::default();
         let (mut checked, mut below_cap) = (0, 0);
-        // From j = 1: at j = 0 the path accelerates along x alone, which moves no load onto
-        // the wheel on the y axis (exactly 0 since the pseudo-inverses are QR's, issue 20): a
-        // lift bound on u alone, which has no line.
-        for j in 1..41 {
+        // At j = 0 the path accelerates along x alone, which moves no load onto the wheel on
+        // the y axis (exactly 0 since the pseudo-inverses are QR's): a lift bound on u alone,
+        // which narrows the lines' range instead of being one.
+        for j in 0..40 {
             let x = f64::from(j);
             let (pose, q1, q2) = (
                 [0.1 * x, 0.0, 0.3 * x],

@@ -206,7 +206,7 @@ impl<'a> Passes<'a> {
                 Some(r) if u[k] == c[k] && u[k] > 0.0 => r,
                 // Within the lines' range, below the cap, the lines; the interval where they
                 // cross.
-                _ if self.lines(k, &mut l) && u[k] >= l.from && u[k] < l.to.min(self.cap[k]) => {
+                _ if self.lines(k, &mut l) && u[k] >= l.from && u[k] <= l.to.min(self.cap[k]) => {
                     Some(ends(&l, u[k]))
                         .filter(|r| r.0 <= r.1)
                         .or_else(|| self.interval(k, u[k]))
@@ -358,7 +358,16 @@ impl Backward<'_, '_> {
         let top = top.min(l.to);
         match highest(l, top) {
             Some(u) if u < top => Some(u * (1.0 - GUARD)),
-            Some(_) if ok(p.slack(top)) => Some(top),
+            // At the cap itself the lines still are the limits (the speed limit holds there
+            // with equality; the guard below it keeps its rounding on the feasible side).
+            Some(_)
+                if top >= l.from && {
+                    let (lo, hi) = ends(l, top);
+                    lo <= hi
+                } =>
+            {
+                Some(top * (1.0 - GUARD))
+            }
             _ => None,
         }
     }
