@@ -30,7 +30,8 @@ fn arriving(
 ) -> Option<Interval> {
     // The arriving speed² stays within [0, cap]: the passes keep it there themselves.
     let top = cap * (1.0 - 1e-12);
-    let v = |a: f64| (u + 2.0 * d * a).clamp(0.0, top);
+    // max/min rather than clamp, which panics on a NaN bound.
+    let v = |a: f64| (u + 2.0 * d * a).max(0.0).min(top);
     let brake = -u / (2.0 * d);
     let reach = if top.is_finite() {
         (top - u) / (2.0 * d)
@@ -38,7 +39,7 @@ fn arriving(
         f64::INFINITY
     };
     let start = |a: f64| if a.is_finite() { a } else { 0.0 };
-    let clamp = |a: f64| a.clamp(brake, reach);
+    let clamp = |a: f64| a.max(brake).min(reach);
     let hi = fixed_point(&|a| Some(next(v(a))?.1), start(here.1.min(reach)), &clamp)?;
     let lo = fixed_point(&|a| Some(next(v(a))?.0), start(here.0.max(brake)), &clamp)?;
     Some((here.0.max(lo), here.1.min(hi)))
