@@ -398,21 +398,6 @@ fn convert_and_check(robot: &str, emit: &str) -> ((Vec<String>, Vec<Vec<f64>>), 
     (columns, json)
 }
 
-/// The limit `limit` of wheel `wheel` in `check --json`.
-fn limit_of<'a>(json: &'a serde_json::Value, wheel: &str, limit: &str) -> &'a serde_json::Value {
-    json["wheels"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|w| w["name"] == wheel)
-        .unwrap()["limits"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|l| l["limit"] == limit)
-        .unwrap()
-}
-
 const SQUARE: &str = "wheels:
   - {name: a, radius: 0.05, position: [0.2, 0.2], direction: 135}
   - {name: b, radius: 0.05, position: [-0.2, 0.2], direction: 225}

@@ -139,18 +139,7 @@ fn slowdown_matches_the_brute_force_reference() {
             (None, None) => {}
             _ => panic!("{robot} × {path}: slowdown {got:?}, reference {want:?}"),
         }
-        let binding = json["wheels"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|w| w["name"] == wheel)
-            .unwrap()["limits"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|l| l["limit"] == limit)
-            .unwrap()
-            .clone();
+        let binding = limit_of(&json, wheel, limit).clone();
         // The limit the reference names as binding is the one that sets our slowdown.
         assert_eq!(
             binding["slowdown"], json["slowdown"],

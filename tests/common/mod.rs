@@ -213,3 +213,22 @@ pub fn retimed(path: &str, k: f64) -> String {
     }
     text
 }
+
+/// The limit `limit` of wheel `wheel` in `check --json`.
+pub fn limit_of<'a>(
+    json: &'a serde_json::Value,
+    wheel: &str,
+    limit: &str,
+) -> &'a serde_json::Value {
+    json["wheels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|w| w["name"] == wheel)
+        .unwrap()["limits"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["limit"] == limit)
+        .unwrap()
+}

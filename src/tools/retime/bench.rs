@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use super::bounds::Bounds;
-use super::lines::{Lines, PointLines};
+use super::lines::PointLines;
 use super::problem::{self, Problem};
 use super::sample::Timed;
 use crate::drive::limits::WheelLimits;
@@ -44,20 +44,10 @@ pub fn solver_timing(
         let caps = problem::caps(&p.terms, &bounds);
         let at_aim = PointLines::new(&p.terms, &bounds);
         let solve = Instant::now();
-        let interval =
-            |seg: usize, k: usize, u: f64| bounds.interval(p.terms.point(seg, k), u, 1.0);
-        let lines = |seg: usize, k: usize, l: &mut Lines| at_aim.get(seg, k, l);
-        let timed = Timed::solve(
-            &p.grid,
-            &caps,
-            &interval,
-            bounds.has_lines().then_some(&lines),
-            None,
-            true,
-        )
-        .map_err(|_| Error::Retime {
-            problem: "no timing keeps the limits".into(),
-        })?;
+        let timed =
+            Timed::at_aim(&p, &bounds, (&caps, &at_aim), true).map_err(|_| Error::Retime {
+                problem: "no timing keeps the limits".into(),
+            })?;
         let end = Instant::now();
         setup = setup.min((solve - start).as_secs_f64());
         passes = passes.min((end - solve).as_secs_f64());

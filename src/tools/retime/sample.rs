@@ -1,10 +1,12 @@
 //! A solved timing: the profile of every segment, the time of every point, and the rows it
 //! gives, at the path's own points or resampled at a fixed rate.
 
+use super::bounds::Bounds;
 use super::bounds::Interval;
 use super::grid::Grid;
-use super::lines::{Lines, PointLinesOf, SegmentLinesOf};
+use super::lines::{Lines, PointLines, PointLinesOf, SegmentLinesOf};
 use super::passes::{self, Previous, Profile};
+use super::problem::Problem;
 use crate::path::PathOptions;
 use std::ops::Range;
 
@@ -188,6 +190,28 @@ impl Timed {
         Ok(Timed { profiles, times })
     }
 
+    /// The first solution, at the robot's aim (no repair yet), of `problem`'s path under
+    /// `bounds`, with its speed² `caps` and lines `at_aim` ([`super::problem::caps`],
+    /// [`PointLines::new`]): what [`super::bench`] times and the tests read.
+    pub fn at_aim(
+        problem: &Problem,
+        bounds: &Bounds,
+        (caps, at_aim): (&[Vec<f64>], &PointLines),
+        at_poses: bool,
+    ) -> std::result::Result<Timed, (usize, usize)> {
+        let terms = &problem.terms;
+        let interval = |seg: usize, k: usize, u: f64| bounds.interval(terms.point(seg, k), u, 1.0);
+        let lines = |seg: usize, k: usize, l: &mut Lines| at_aim.get(seg, k, l);
+        Timed::solve(
+            &problem.grid,
+            caps,
+            &interval,
+            bounds.has_lines().then_some(&lines),
+            None,
+            at_poses,
+        )
+    }
+
     /// A point whose speed only the solver's own ceiling bounds (no limit binds there).
     pub fn unbounded(&self) -> Option<(usize, usize)> {
         self.profiles.iter().enumerate().find_map(|(j, p)| {
@@ -369,10 +393,8 @@ impl Timed {
 
 #[cfg(test)]
 mod tests {
-    use super::super::bounds::Bounds;
     use super::super::bounds::tests::kiwi;
-    use super::super::lines::{Lines, PointLines};
-    use super::super::problem::{self, Problem};
+    use super::super::problem;
     use super::*;
     use crate::drive::limits::WheelLimits;
 
@@ -396,20 +418,13 @@ mod tests {
             let robot = kiwi(body, ", max_speed: 40");
             let p = Problem::new(&robot, &poses).unwrap();
             let bounds = Bounds::new(WheelLimits::of(&robot), p.dynamics.as_ref(), 0.0);
-            let caps = problem::caps(&p.terms, &bounds);
-            let at_aim = PointLines::new(&p.terms, &bounds);
+            let (caps, at_aim) = (
+                problem::caps(&p.terms, &bounds),
+                PointLines::new(&p.terms, &bounds),
+            );
+            let timed = Timed::at_aim(&p, &bounds, (&caps, &at_aim), true).unwrap();
             let interval =
                 |seg: usize, k: usize, u: f64| bounds.interval(p.terms.point(seg, k), u, 1.0);
-            let lines = |seg: usize, k: usize, l: &mut Lines| at_aim.get(seg, k, l);
-            let timed = Timed::solve(
-                &p.grid,
-                &caps,
-                &interval,
-                bounds.has_lines().then_some(&lines),
-                None,
-                true,
-            )
-            .unwrap();
             let (mut checked, mut arriving_binds, mut off, mut worst) = (0, 0, 0, 0.0f64);
             for (seg, profile) in timed.profiles.iter().enumerate() {
                 for (k, &a) in profile.a.iter().enumerate() {
