@@ -10,10 +10,8 @@
 //! the step; elsewhere each window gets its own weights ([`least_squares`]).
 
 use super::least_squares::{self, Scratch};
+pub use super::least_squares::{MAX_ORDER, Singular};
 use crate::error::{Error, Result};
-
-/// The highest polynomial degree of a least-squares window.
-pub const MAX_ORDER: usize = 10;
 
 /// A derivative rule: window W (odd) and polynomial degree P, W > P ≥ 2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -258,10 +256,6 @@ fn three_point(t: &[f64], at: usize, d1: &mut [f64], d2: &mut [f64]) {
         2.0 / (h2 * (h1 + h2)),
     ]);
 }
-
-/// The least-squares fit of a window is singular: its times are too close to tell apart.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Singular;
 
 #[cfg(test)]
 mod tests {

@@ -11,7 +11,13 @@
 
 use nalgebra::DMatrix;
 
-use super::derivative::Singular;
+/// The highest polynomial degree of a least-squares window: above it a polynomial cannot be
+/// fitted reliably in double precision.
+pub const MAX_ORDER: usize = 10;
+
+/// The least-squares fit of a window is singular: its times are too close to tell apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Singular;
 
 /// Below this share of its column that the lower degrees do not explain, a degree is left to
 /// the QR: far above the QR's own singular threshold (1e-12), far below what a sane grid gives
@@ -243,7 +249,7 @@ mod tests {
         /// degree 4), for every degree up to the maximum.
         #[test]
         fn orthogonal_weights_are_exact_on_their_degree(
-            (p, shares, _, step) in window(crate::path::derivative::MAX_ORDER),
+            (p, shares, _, step) in window(MAX_ORDER),
             c in prop::collection::vec(-3.0..3.0f64, 11),
         ) {
             let t = grid(0.0, step, &shares);
