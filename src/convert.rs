@@ -5,7 +5,7 @@ use std::io::{Read, Write};
 
 use crate::drive::electrics::{current, voltage};
 use crate::drive::{Dynamics, Kinematics, STANDSTILL};
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Lacks, OptionProblem, Range, Result, Unit, Why};
 use crate::io::csv_out::finite_row;
 use crate::io::pipeline::pipeline;
 use crate::io::schema::{ACCELERATION, POSE, TIME, VELOCITY};
@@ -129,8 +129,13 @@ impl Converter {
     pub fn new(robot: &Robot, options: Options) -> Result<Self> {
         if !(options.standstill.is_finite() && options.standstill >= 0.0) {
             return Err(Error::option(
-                "--standstill",
-                format!("must be a speed ≥ 0 (m/s), got {}", options.standstill),
+                Field::Standstill,
+                OptionProblem::OutOfRange {
+                    value: options.standstill,
+                    range: Range::AtLeast(0.0),
+                    unit: Unit::MetresPerSecond,
+                    why: Why::None,
+                },
             ));
         }
         let kinematics = Kinematics::new(robot, options.convention);
@@ -146,15 +151,15 @@ impl Converter {
                 .collect();
             if !missing.is_empty() || dynamics.is_none() {
                 return Err(Error::option(
-                    "--emit",
-                    format!(
-                        "electrical needs `mass` and a `motor` on every wheel; {}",
-                        if missing.is_empty() {
-                            "the robot file has no mass".to_string()
+                    Field::EmitElectrical,
+                    OptionProblem::Needs {
+                        motors: true,
+                        lacks: if missing.is_empty() {
+                            Lacks::Mass
                         } else {
-                            format!("no motor on wheel {}", missing.join(", "))
-                        }
-                    ),
+                            Lacks::Motors(missing.iter().map(|m| m.to_string()).collect())
+                        },
+                    },
                 ));
             }
             motors = robot
@@ -165,8 +170,11 @@ impl Converter {
         }
         if emit.loads && dynamics.is_none() {
             return Err(Error::option(
-                "--emit",
-                "loads needs `mass` in the robot file",
+                Field::EmitLoads,
+                OptionProblem::Needs {
+                    motors: false,
+                    lacks: Lacks::Mass,
+                },
             ));
         }
         let mut columns = vec![TIME.to_string()];

@@ -11,6 +11,15 @@
 use std::fmt;
 use std::io;
 
+mod option;
+mod retime;
+
+pub use option::{
+    Field, HeaderHint, Lacks, MapProblem, MapSuggestion, OptionProblem, Overflow, Range, Unit,
+    Why,
+};
+pub use retime::{RetimeProblem, Sample};
+
 /// Result alias used throughout the library.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
@@ -110,10 +119,12 @@ pub enum Error {
     Empty,
 
     /// The header row does not have the columns a command needs.
-    #[error("line 1 (header): {problem}")]
+    #[error("line 1 (header): {problem}{}", hint.as_ref().map(|h| format!("; {h}")).unwrap_or_default())]
     Header {
-        /// What is missing or repeated.
+        /// What is missing or repeated (free text: the names a header lacks or repeats).
         problem: String,
+        /// An option that would read it, when one likely would.
+        hint: Option<HeaderHint>,
     },
 
     /// One cell of a CSV file is bad.
@@ -161,19 +172,21 @@ pub enum Error {
     },
 
     /// An option (of the library's options structs) is out of range or contradicts another.
-    #[error("{option} {problem}")]
+    /// The message names the field (`RetimeOptions::margin must be …`); a caller with names
+    /// of its own renders `problem` with [`OptionProblem::named`].
+    #[error("{field} {problem}")]
     Option {
-        /// The option as the command line spells it, e.g. `--window`.
-        option: &'static str,
-        /// What is wrong.
-        problem: String,
+        /// The field of the options struct that holds the option.
+        field: Field,
+        /// What is wrong with its value.
+        problem: OptionProblem,
     },
 
     /// The path cannot be retimed: no limits to time it by, or none that any timing keeps.
     #[error("{problem}")]
     Retime {
         /// Why.
-        problem: String,
+        problem: RetimeProblem,
     },
 
     /// A computation that is not the user's input failed (drawing a plot).
@@ -229,14 +242,16 @@ impl Error {
     pub(crate) fn header(problem: impl Into<String>) -> Self {
         Error::Header {
             problem: problem.into(),
+            hint: None,
         }
     }
 
-    pub(crate) fn option(option: &'static str, problem: impl Into<String>) -> Self {
-        Error::Option {
-            option,
-            problem: problem.into(),
-        }
+    pub(crate) fn option(field: Field, problem: OptionProblem) -> Self {
+        Error::Option { field, problem }
+    }
+
+    pub(crate) fn retime(problem: RetimeProblem) -> Self {
+        Error::Retime { problem }
     }
 }
 

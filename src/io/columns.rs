@@ -3,7 +3,7 @@
 //! of a `--map` when a column we need is missing is [`super::suggest`].
 
 use super::schema::WHEEL_PREFIXES as PREFIXES;
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, MapProblem, OptionProblem, Result};
 
 /// Names a file's columns may be mapped to: every column a command reads, by name or prefix.
 const NAMES: [&str; 15] = [
@@ -34,9 +34,22 @@ impl TimeUnit {
             "us" | "µs" => Ok(TimeUnit::Us),
             "ns" => Ok(TimeUnit::Ns),
             _ => Err(Error::option(
-                "--time-unit",
-                format!("expected s, ms, us or ns, got \"{text}\""),
+                Field::TimeUnit,
+                OptionProblem::Unknown {
+                    text: text.to_string(),
+                    expected: &["s", "ms", "us", "ns"],
+                },
             )),
+        }
+    }
+
+    /// The unit as [`TimeUnit::parse`] reads it: `ms`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TimeUnit::S => "s",
+            TimeUnit::Ms => "ms",
+            TimeUnit::Us => "us",
+            TimeUnit::Ns => "ns",
         }
     }
 
@@ -50,6 +63,11 @@ impl TimeUnit {
             TimeUnit::Ns => t / 1e9,
         }
     }
+}
+
+/// The names a column map may map to, and the prefixes of wheel columns (for messages).
+pub(crate) fn mappable() -> (&'static [&'static str], &'static [&'static str]) {
+    (&NAMES, &PREFIXES)
 }
 
 /// How a file's header is read: which file column stands for which of our names, and the
@@ -67,30 +85,41 @@ impl Columns {
     /// with commas). NAME must be one of ours; neither side may appear twice.
     pub fn with_map(mut self, text: &str) -> Result<Columns> {
         for pair in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-            let bad = |problem: String| Error::option("--map", format!("{pair}: {problem}"));
+            let bad = |problem| {
+                Error::option(
+                    Field::Map,
+                    OptionProblem::Map {
+                        entry: pair.to_string(),
+                        problem,
+                    },
+                )
+            };
             let Some((ours, theirs)) = pair.split_once('=') else {
-                return Err(bad("expected NAME=COLUMN".into()));
+                return Err(bad(MapProblem::NotAPair));
             };
             let (ours, theirs) = (ours.trim(), theirs.trim());
             if theirs.is_empty() {
-                return Err(bad("the file's column name is empty".into()));
+                return Err(bad(MapProblem::EmptyColumn));
             }
             if !NAMES.contains(&ours)
                 && !PREFIXES
                     .iter()
                     .any(|p| ours.len() > p.len() && ours.starts_with(p))
             {
-                return Err(bad(format!(
-                    "'{ours}' is not a column omnidrive reads (one of {}, or {}<wheel>)",
-                    NAMES.join(", "),
-                    PREFIXES.join("<wheel>, ")
-                )));
+                return Err(bad(MapProblem::NotOurs {
+                    name: ours.to_string(),
+                }));
             }
             if self.map.iter().any(|(o, _)| o == ours) {
-                return Err(bad(format!("'{ours}' is mapped twice")));
+                return Err(bad(MapProblem::MappedTwice {
+                    name: ours.to_string(),
+                }));
             }
             if let Some((o, _)) = self.map.iter().find(|(_, t)| t == theirs) {
-                return Err(bad(format!("column '{theirs}' is already mapped to '{o}'")));
+                return Err(bad(MapProblem::ColumnTaken {
+                    column: theirs.to_string(),
+                    by: o.clone(),
+                }));
             }
             self.map.push((ours.to_string(), theirs.to_string()));
         }
@@ -109,8 +138,14 @@ impl Columns {
         match self.pairs().find(|(ours, _)| !reads(ours)) {
             None => Ok(()),
             Some((ours, theirs)) => Err(Error::option(
-                "--map",
-                format!("{ours}={theirs}: this command does not read '{ours}' (it reads {what})"),
+                Field::Map,
+                OptionProblem::Map {
+                    entry: format!("{ours}={theirs}"),
+                    problem: MapProblem::NotRead {
+                        name: ours.to_string(),
+                        reads: what.to_string(),
+                    },
+                },
             )),
         }
     }
@@ -122,11 +157,14 @@ impl Columns {
         for (ours, theirs) in self.pairs() {
             if !header.iter().any(|h| h == theirs) {
                 return Err(Error::option(
-                    "--map",
-                    format!(
-                        "{ours}={theirs}: the file has no column '{theirs}' (its columns: {})",
-                        header.join(", ")
-                    ),
+                    Field::Map,
+                    OptionProblem::Map {
+                        entry: format!("{ours}={theirs}"),
+                        problem: MapProblem::NoColumn {
+                            column: theirs.to_string(),
+                            header: header.to_vec(),
+                        },
+                    },
                 ));
             }
         }
@@ -176,7 +214,7 @@ mod tests {
             .to_string();
         assert_eq!(
             e,
-            "--map gyro=x: this command does not read 'gyro' (it reads t, x, y, phi)"
+            "Columns::map gyro=x: this command does not read 'gyro' (it reads t, x, y, phi)"
         );
         assert!(c.refuse_unread(|_| true, "").is_ok());
     }

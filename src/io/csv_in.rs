@@ -13,7 +13,7 @@ use super::line_ends::{LineEnds, LineTooLong};
 pub use super::records::Record;
 use super::records::{RecordError, Records};
 use super::suggest::missing_error;
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, MapProblem, OptionProblem, Result};
 
 /// A CSV file with a header row, read record by record into a reused [`Record`].
 pub struct CsvIn<R: Read> {
@@ -113,11 +113,14 @@ impl<R: Read> CsvIn<R> {
         match self.mapped.iter().find(|(_, col)| !used.contains(col)) {
             None => Ok(()),
             Some((ours, col)) => Err(Error::option(
-                "--map",
-                format!(
-                    "{ours}={}: this command does not read '{ours}' here (it reads {reads})",
-                    self.labels[*col]
-                ),
+                Field::Map,
+                OptionProblem::Map {
+                    entry: format!("{ours}={}", self.labels[*col]),
+                    problem: MapProblem::NotReadHere {
+                        name: ours.clone(),
+                        reads: reads.to_string(),
+                    },
+                },
             )),
         }
     }

@@ -3,16 +3,16 @@
 //! punctuation, and without a trailing unit word.
 
 use super::schema::{POSITION_PREFIX, WHEEL_PREFIXES as PREFIXES, WheelGroup};
-use crate::error::Error;
+use super::TimeUnit;
+use crate::error::{Error, HeaderHint, MapSuggestion};
 
 /// The header error for a `problem` about the columns `missing` (our names), with the
 /// `--map` that would read likely columns of `header` when there are some.
-pub(crate) fn missing_error(mut problem: String, missing: &[&str], header: &[String]) -> Error {
-    if let Some(hint) = suggest(missing, header) {
-        problem.push_str("; ");
-        problem.push_str(&hint);
+pub(crate) fn missing_error(problem: String, missing: &[&str], header: &[String]) -> Error {
+    Error::Header {
+        problem,
+        hint: suggest(missing, header).map(HeaderHint::Map),
     }
-    Error::header(problem)
 }
 
 /// Names files use for our columns (compared without case), besides our own.
@@ -112,13 +112,13 @@ fn normalised(name: &str) -> String {
 
 /// The unit words a column name may end in: time units (the `--time-unit` they need) and
 /// angle units.
-const TIME_UNITS: [(&str, Option<&str>); 6] = [
+const TIME_UNITS: [(&str, Option<TimeUnit>); 6] = [
     ("s", None),
     ("sec", None),
-    ("ms", Some("ms")),
-    ("us", Some("us")),
-    ("µs", Some("us")),
-    ("ns", Some("ns")),
+    ("ms", Some(TimeUnit::Ms)),
+    ("us", Some(TimeUnit::Us)),
+    ("µs", Some(TimeUnit::Us)),
+    ("ns", Some(TimeUnit::Ns)),
 ];
 const ANGLE_UNITS: [&str; 4] = ["deg", "degrees", "rad", "radians"];
 
@@ -153,9 +153,9 @@ fn likely(wanted: &str, h: &str) -> bool {
 }
 
 /// For the columns `missing` (our names), the file columns among `header` that likely hold
-/// them, as the `--map` (and `--time-unit`, `--heading-unit`) that would read them, naming
-/// those of `missing` that no column fits; `None` when nothing fits.
-pub fn suggest(missing: &[&str], header: &[String]) -> Option<String> {
+/// them, as the column map (and time unit, heading unit) that would read them, naming those
+/// of `missing` that no column fits; `None` when nothing fits.
+pub fn suggest(missing: &[&str], header: &[String]) -> Option<MapSuggestion> {
     let mut pairs: Vec<(&str, String)> = Vec::new();
     let mut unfound: Vec<&str> = Vec::new();
     let mut unit = None;
@@ -180,32 +180,12 @@ pub fn suggest(missing: &[&str], header: &[String]) -> Option<String> {
     if pairs.is_empty() {
         return None;
     }
-    let list: Vec<String> = pairs.iter().map(|(o, t)| format!("{o}={t}")).collect();
-    let map = list.join(",");
-    // A name with a space or a shell character is quoted, so the line can be pasted.
-    let plain = |c: char| c.is_ascii_alphanumeric() || "_-.,=/+:@".contains(c);
-    let map = if map.chars().all(plain) {
-        map
-    } else {
-        format!("'{}'", map.replace('\'', "'\\''"))
-    };
-    let files: Vec<String> = pairs.iter().map(|(_, t)| format!("'{t}'")).collect();
-    let mut text = format!("the file has {}: pass --map {map}", files.join(", "));
-    if let Some(u) = unit {
-        text.push_str(&format!(" --time-unit {u}"));
-    }
-    if degrees {
-        text.push_str(" --heading-unit deg");
-    }
-    if !unfound.is_empty() {
-        let names: Vec<String> = unfound.iter().map(|n| format!("'{n}'")).collect();
-        text.push_str(&format!(
-            ", and map {} too (no column looks like {})",
-            names.join(", "),
-            if unfound.len() == 1 { "it" } else { "them" }
-        ));
-    }
-    Some(text)
+    Some(MapSuggestion {
+        pairs: pairs.into_iter().map(|(o, t)| (o.to_string(), t)).collect(),
+        time_unit: unit,
+        degrees,
+        unfound: unfound.into_iter().map(String::from).collect(),
+    })
 }
 
 #[cfg(test)]
@@ -216,38 +196,54 @@ mod tests {
         names.iter().map(|n| n.to_string()).collect()
     }
 
+    /// The suggestion as the library words it (the binary's words, with flags and shell
+    /// quoting, are tested with its rendering in `src/bin/omnidrive/flags.rs`).
+    fn said(missing: &[&str], names: &[&str]) -> Option<String> {
+        suggest(missing, &header(names)).map(|s| HeaderHint::Map(s).to_string())
+    }
+
     #[test]
     fn suggestions_name_the_map() {
-        let h = header(&["time_ms", "X", "pos_y", "yaw_deg"]);
+        let s = suggest(&["t", "x", "y", "phi"], &header(&["time_ms", "X", "pos_y", "yaw_deg"]));
+        let pairs = [("t", "time_ms"), ("x", "X"), ("y", "pos_y"), ("phi", "yaw_deg")];
         assert_eq!(
-            suggest(&["t", "x", "y", "phi"], &h).unwrap(),
-            "the file has 'time_ms', 'X', 'pos_y', 'yaw_deg': pass --map t=time_ms,x=X,y=pos_y,phi=yaw_deg --time-unit ms --heading-unit deg"
+            s,
+            Some(MapSuggestion {
+                pairs: pairs.map(|(o, t)| (o.to_string(), t.to_string())).to_vec(),
+                time_unit: Some(TimeUnit::Ms),
+                degrees: true,
+                unfound: Vec::new(),
+            })
+        );
+        assert_eq!(
+            said(&["t", "x", "y", "phi"], &["time_ms", "X", "pos_y", "yaw_deg"]).unwrap(),
+            "the file has 'time_ms', 'X', 'pos_y', 'yaw_deg': set Columns::map \
+             t=time_ms,x=X,y=pos_y,phi=yaw_deg, Columns::time_unit ms, \
+             PathOptions::heading_scale for degrees"
         );
         assert_eq!(suggest(&["t"], &header(&["a", "b"])), None);
         // Spaces, capitals and unit words: every needed name, and the units they imply.
         assert_eq!(
-            suggest(
-                &["t", "x", "y", "phi"],
-                &header(&["time ms", "X", "pos_y", "yaw_deg"])
-            )
-            .unwrap(),
-            "the file has 'time ms', 'X', 'pos_y', 'yaw_deg': pass --map 't=time ms,x=X,y=pos_y,phi=yaw_deg' --time-unit ms --heading-unit deg"
+            said(&["t", "x", "y", "phi"], &["time ms", "X", "pos_y", "yaw_deg"]).unwrap(),
+            "the file has 'time ms', 'X', 'pos_y', 'yaw_deg': set Columns::map \
+             t=time ms,x=X,y=pos_y,phi=yaw_deg, Columns::time_unit ms, \
+             PathOptions::heading_scale for degrees"
         );
         assert_eq!(
-            suggest(&["t", "x"], &header(&["stamp_ns", "x_m"])).unwrap(),
-            "the file has 'stamp_ns', 'x_m': pass --map t=stamp_ns,x=x_m --time-unit ns"
+            said(&["t", "x"], &["stamp_ns", "x_m"]).unwrap(),
+            "the file has 'stamp_ns', 'x_m': set Columns::map t=stamp_ns,x=x_m, Columns::time_unit ns"
         );
         assert_eq!(
-            suggest(&["t", "x"], &header(&["Time (s)", "X"])).unwrap(),
-            "the file has 'Time (s)', 'X': pass --map 't=Time (s),x=X'"
+            said(&["t", "x"], &["Time (s)", "X"]).unwrap(),
+            "the file has 'Time (s)', 'X': set Columns::map t=Time (s),x=X"
         );
         assert_eq!(
-            suggest(&["t", "x", "y"], &header(&["clock", "X", "pos_y"])).unwrap(),
-            "the file has 'X', 'pos_y': pass --map x=X,y=pos_y, and map 't' too (no column looks like it)"
+            said(&["t", "x", "y"], &["clock", "X", "pos_y"]).unwrap(),
+            "the file has 'X', 'pos_y': set Columns::map x=X,y=pos_y, and map 't' too (no column looks like it)"
         );
         assert_eq!(
-            suggest(&["pos_fl", "omega_fr"], &header(&["FL_rad", "vel_fr"])).unwrap(),
-            "the file has 'FL_rad', 'vel_fr': pass --map pos_fl=FL_rad,omega_fr=vel_fr"
+            said(&["pos_fl", "omega_fr"], &["FL_rad", "vel_fr"]).unwrap(),
+            "the file has 'FL_rad', 'vel_fr': set Columns::map pos_fl=FL_rad,omega_fr=vel_fr"
         );
     }
 }

@@ -10,7 +10,7 @@
 //! the step; elsewhere each window gets its own weights ([`least_squares`]).
 
 use super::least_squares::{self, Scratch};
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, OptionProblem, Range, Result, Unit, Why};
 
 /// The highest polynomial degree of a least-squares window.
 pub const MAX_ORDER: usize = 10;
@@ -33,33 +33,46 @@ impl Default for Stencil {
     }
 }
 
+/// The error of an `order` outside `range`.
+fn order_range(order: usize, range: Range, why: Why) -> Error {
+    Error::option(
+        Field::Order,
+        OptionProblem::OutOfRange {
+            value: order as f64,
+            range,
+            unit: Unit::None,
+            why,
+        },
+    )
+}
+
 impl Stencil {
     /// A validated rule.
     pub fn new(window: usize, order: usize) -> Result<Self> {
         if window.is_multiple_of(2) {
             return Err(Error::option(
-                "--window",
-                format!("must be odd, got {window}"),
+                Field::Window,
+                OptionProblem::Even { value: window },
             ));
         }
         if order < 2 {
-            return Err(Error::option(
-                "--order",
-                format!("must be at least 2 (accelerations need a second derivative), got {order}"),
-            ));
+            return Err(order_range(order, Range::AtLeast(2.0), Why::SecondDerivative));
         }
         if order > MAX_ORDER {
-            return Err(Error::option(
-                "--order",
-                format!(
-                    "must be at most {MAX_ORDER} (a polynomial of higher degree cannot be fitted reliably in double precision), got {order}"
-                ),
+            return Err(order_range(
+                order,
+                Range::AtMost(MAX_ORDER as f64),
+                Why::DoublePrecision,
             ));
         }
         if order >= window {
             return Err(Error::option(
-                "--order",
-                format!("({order}) must be less than --window ({window})"),
+                Field::Order,
+                OptionProblem::NotBelow {
+                    value: order,
+                    other: Field::Window,
+                    limit: window,
+                },
             ));
         }
         Ok(Stencil {

@@ -2,7 +2,7 @@
 
 use crate::io::Record;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, HeaderHint, Result};
 use crate::io::suggest::missing_error;
 use crate::io::{CsvIn, TimeUnit, parse_cell};
 
@@ -87,15 +87,15 @@ impl Layout {
         let header = reader.names();
         let delimiter = reader.delimiter();
         let mut layout = Layout::from_header(header).map_err(|e| match (&e, header) {
-            (Error::Header { problem }, [only]) => {
-                let hint = [(b'\t', "tab"), (b';', ";")]
+            (Error::Header { problem, .. }, [only]) => {
+                match [b'\t', b';']
                     .into_iter()
-                    .find(|(d, _)| *d != delimiter && only.contains(*d as char));
-                match hint {
-                    Some((_, name)) => Error::header(format!(
-                        "{problem}; the header is one column holding '{}': pass --delimiter {name}",
-                        if name == "tab" { "\\t" } else { ";" }
-                    )),
+                    .find(|d| *d != delimiter && only.contains(*d as char))
+                {
+                    Some(d) => Error::Header {
+                        problem: problem.clone(),
+                        hint: Some(HeaderHint::Delimiter(d)),
+                    },
                     None => e,
                 }
             }

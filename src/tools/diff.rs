@@ -20,12 +20,17 @@ pub struct Tolerance {
     pub atol: f64,
 }
 
+impl Tolerance {
+    /// The default tolerances, which `omnidrive diff` shows as its defaults.
+    pub const DEFAULT: Tolerance = Tolerance {
+        rtol: 1e-9,
+        atol: 1e-12,
+    };
+}
+
 impl Default for Tolerance {
     fn default() -> Self {
-        Tolerance {
-            rtol: 1e-9,
-            atol: 1e-12,
-        }
+        Tolerance::DEFAULT
     }
 }
 
@@ -190,8 +195,8 @@ fn pairs(
             (Some(i), Some(j)) => pairs.push((c.clone(), i, j)),
             (None, None) => {
                 return Err(crate::Error::option(
-                    "--columns",
-                    format!("names '{c}', a column neither file has"),
+                    crate::error::Field::DiffColumns,
+                    crate::error::OptionProblem::NoSuchColumn { column: c.clone() },
                 ));
             }
             (e, _) => {
@@ -303,7 +308,10 @@ mod tests {
             b',',
         )
         .unwrap_err();
-        assert!(e.to_string().starts_with("--columns names 'nope'"), "{e}");
+        assert!(
+            e.to_string().starts_with("diff::columns names 'nope'"),
+            "{e}"
+        );
         let cols = ["x".to_string()];
         let r = compare(
             &b"t,x\n0,1\n"[..],

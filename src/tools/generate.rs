@@ -7,7 +7,7 @@
 
 use std::f64::consts::TAU;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, OptionProblem, Overflow, Range, Result, Unit, Why};
 use crate::path::integrate::Unwrapper;
 
 /// The shapes `gen` knows.
@@ -54,12 +54,24 @@ pub fn quintic(tau: f64) -> f64 {
 impl PathSpec {
     /// Checks the numbers and returns the number of samples.
     pub fn samples(&self) -> Result<u64> {
-        let bad = |option: &'static str, what: &str| Err(Error::option(option, what));
+        let bad = |field, problem| Err(Error::option(field, problem));
+        let range = |value, range, unit| OptionProblem::OutOfRange {
+            value,
+            range,
+            unit,
+            why: Why::None,
+        };
         if !(self.duration.is_finite() && self.duration > 0.0) {
-            return bad("--duration", "must be a positive number of seconds");
+            return bad(
+                Field::Duration,
+                range(self.duration, Range::Positive, Unit::Seconds),
+            );
         }
         if !(self.rate.is_finite() && self.rate > 0.0) {
-            return bad("--rate", "must be a positive number of samples per second");
+            return bad(
+                Field::GenRate,
+                range(self.rate, Range::Positive, Unit::SamplesPerSecond),
+            );
         }
         let size = match self.shape {
             Shape::Line { length } => length,
@@ -67,12 +79,12 @@ impl PathSpec {
             Shape::Spin { turns } => turns,
         };
         if !size.is_finite() {
-            let option = match self.shape {
-                Shape::Line { .. } => "--length",
-                Shape::Circle { .. } | Shape::Lemniscate { .. } => "--radius",
-                Shape::Spin { .. } => "--turns",
+            let field = match self.shape {
+                Shape::Line { .. } => Field::Length,
+                Shape::Circle { .. } | Shape::Lemniscate { .. } => Field::Radius,
+                Shape::Spin { .. } => Field::Turns,
             };
-            return bad(option, "must be a finite number");
+            return bad(field, range(size, Range::Finite, Unit::None));
         }
         // The largest coordinate or heading the shape reaches must be a number too.
         let extent = match self.shape {
@@ -84,33 +96,41 @@ impl PathSpec {
         if !extent.is_finite() {
             return match self.shape {
                 Shape::Circle { .. } | Shape::Lemniscate { .. } => bad(
-                    "--radius",
-                    "is too large: the path's coordinates overflow (at most about 1e308 m across)",
+                    Field::Radius,
+                    OptionProblem::Overflows {
+                        what: Overflow::Coordinates,
+                    },
                 ),
                 _ => bad(
-                    "--turns",
-                    "is too large: the heading 2π·turns overflows (at most about 2.8e307)",
+                    Field::Turns,
+                    OptionProblem::Overflows {
+                        what: Overflow::Heading,
+                    },
                 ),
             };
         }
         let steps = self.duration * self.rate;
         let intervals = steps.round();
         if (steps - intervals).abs() > 1e-9 * intervals.max(1.0) {
-            return Err(Error::option(
-                "--rate",
-                format!(
-                    "({} Hz) does not divide --duration ({} s) into whole steps ({steps} of them); \
-                     choose a rate that does, such as {} Hz",
-                    self.rate,
-                    self.duration,
-                    intervals.max(1.0) / self.duration
-                ),
-            ));
+            return bad(
+                Field::GenRate,
+                OptionProblem::NotWholeSteps {
+                    rate: self.rate,
+                    other: Field::Duration,
+                    duration: self.duration,
+                    steps,
+                    suggestion: intervals.max(1.0) / self.duration,
+                },
+            );
         }
         if !(2.0..=1e9).contains(&intervals) {
             return bad(
-                "--rate",
-                "times --duration must give between 3 and 10⁹ + 1 samples",
+                Field::GenRate,
+                OptionProblem::SampleCount {
+                    other: Field::Duration,
+                    min: 3,
+                    max: 1_000_000_001,
+                },
             );
         }
         Ok(intervals as u64 + 1)

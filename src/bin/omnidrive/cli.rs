@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use omnidrive::tools::diff::Tolerance;
 
 mod examples;
 mod values;
@@ -155,8 +156,8 @@ pub struct PathArgs {
     pub as_printed: bool,
 
     /// Contact speed |r·ω| (m/s) below which a wheel is at rest: no rolling resistance.
-    #[arg(long, default_value = "1e-3", value_name = "V")]
-    pub standstill: f64,
+    #[arg(long, default_value_t = Sci(omnidrive::drive::STANDSTILL), value_name = "V")]
+    pub standstill: Sci,
 
     #[command(flatten)]
     pub columns: ColumnArgs,
@@ -173,11 +174,11 @@ pub struct DiffArgs {
     #[arg(long, short = 'q')]
     pub quiet: bool,
     /// Relative tolerance.
-    #[arg(long, default_value = "1e-9", value_name = "R")]
-    pub rtol: f64,
+    #[arg(long, default_value_t = Sci(Tolerance::DEFAULT.rtol), value_name = "R")]
+    pub rtol: Sci,
     /// Absolute tolerance.
-    #[arg(long, default_value = "1e-12", value_name = "A")]
-    pub atol: f64,
+    #[arg(long, default_value_t = Sci(Tolerance::DEFAULT.atol), value_name = "A")]
+    pub atol: Sci,
     /// Compare only these columns (comma-separated names).
     #[arg(long, value_delimiter = ',', value_name = "C1,C2,…")]
     pub columns: Option<Vec<String>>,

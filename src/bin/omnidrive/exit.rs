@@ -34,9 +34,9 @@ impl Usage {
         Usage(message.into())
     }
 
-    /// A library error about an option, reported as usage.
+    /// A library error about an option, reported as usage (naming the flags).
     pub fn from_library(e: omnidrive::Error) -> Self {
-        Usage(e.to_string())
+        Usage(crate::flags::message(&e))
     }
 }
 
@@ -92,7 +92,7 @@ pub fn report(err: &anyhow::Error) -> Exit {
     match outcome(err) {
         Outcome::ClosedPipe => Exit::Ok,
         Outcome::Report(exit) => {
-            say(format_args!("{err:#}"));
+            say(format_args!("{}", crate::flags::render(err)));
             exit
         }
     }

@@ -8,6 +8,7 @@ mod cli;
 mod config;
 mod exit;
 mod files;
+mod flags;
 mod progress;
 mod report;
 

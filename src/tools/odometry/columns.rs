@@ -4,7 +4,7 @@
 use std::io::Read;
 
 use super::{Odometry, Source};
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, MapProblem, OptionProblem, Result};
 use crate::io::schema::{POSITION_PREFIX, TIME};
 use crate::io::suggest::suggest;
 use crate::io::{Columns, CsvIn, WheelGroup};
@@ -93,11 +93,14 @@ impl Odometry {
                 && !self.wheels.iter().any(|n| n == w)
             {
                 return Err(Error::option(
-                    "--map",
-                    format!(
-                        "{ours}={theirs}: the robot has no wheel '{w}' (its wheels: {})",
-                        self.wheels.join(", ")
-                    ),
+                    Field::Map,
+                    OptionProblem::Map {
+                        entry: format!("{ours}={theirs}"),
+                        problem: MapProblem::NoWheel {
+                            wheel: w.to_string(),
+                            wheels: self.wheels.clone(),
+                        },
+                    },
                 ));
             }
         }

@@ -9,7 +9,7 @@ use super::lines::PointLines;
 use super::problem::{self, Problem};
 use super::sample::Timed;
 use crate::drive::limits::WheelLimits;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, RetimeProblem};
 use crate::model::Robot;
 
 /// Best-of-runs times of the solver, s.
@@ -45,9 +45,7 @@ pub fn solver_timing(
         let at_aim = PointLines::new(&p.terms, &bounds);
         let solve = Instant::now();
         let timed =
-            Timed::at_aim(&p, &bounds, (&caps, &at_aim), true).map_err(|_| Error::Retime {
-                problem: "no timing keeps the limits".into(),
-            })?;
+            Timed::at_aim(&p, &bounds, (&caps, &at_aim), true).map_err(|_| Error::retime(RetimeProblem::NoTiming))?;
         let end = Instant::now();
         setup = setup.min((solve - start).as_secs_f64());
         passes = passes.min((end - solve).as_secs_f64());

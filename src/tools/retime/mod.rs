@@ -24,7 +24,7 @@ use std::io::{Read, Write};
 
 use crate::convert::{Converter, Options};
 use crate::drive::limits::{Limit, WheelLimits};
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, OptionProblem, Range, Result, RetimeProblem, Unit, Why};
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
 use crate::path::read::states;
@@ -165,28 +165,50 @@ pub fn retime<R: Read, W: Write>(
     })
 }
 
+impl RetimeOptions {
+    /// Fails unless the margin is in [0, 0.5) and the rate, if any, is a positive number.
+    pub fn check(&self) -> Result<()> {
+        check_numbers(self)
+    }
+}
+
 /// The options' margin and rate, and some limit to time by: every wheel's limits.
 fn validate(robot: &Robot, options: &RetimeOptions) -> Result<Vec<WheelLimits>> {
+    check_numbers(options)?;
+    let limits = WheelLimits::of(robot);
+    if !limits.iter().any(|l| Limit::ALL.iter().any(|&k| l.has(k))) {
+        return Err(Error::retime(RetimeProblem::NoLimits));
+    }
+    Ok(limits)
+}
+
+/// [`RetimeOptions::check`].
+fn check_numbers(options: &RetimeOptions) -> Result<()> {
     if !(0.0..0.5).contains(&options.margin) {
-        return Err(Error::option("--margin", "must be in [0, 0.5)"));
+        return Err(Error::option(
+            Field::Margin,
+            OptionProblem::OutOfRange {
+                value: options.margin,
+                range: Range::HalfOpen(0.0, 0.5),
+                unit: Unit::Fraction,
+                why: Why::None,
+            },
+        ));
     }
     if let Some(r) = options.rate
         && !(r.is_finite() && r > 0.0)
     {
         return Err(Error::option(
-            "--rate",
-            "must be a positive number of samples per second",
+            Field::RetimeRate,
+            OptionProblem::OutOfRange {
+                value: r,
+                range: Range::Positive,
+                unit: Unit::SamplesPerSecond,
+                why: Why::None,
+            },
         ));
     }
-    let limits = WheelLimits::of(robot);
-    if !limits.iter().any(|l| Limit::ALL.iter().any(|&k| l.has(k))) {
-        return Err(Error::Retime {
-            problem: "nothing bounds the speed: the robot file gives no max_speed, max_torque, \
-                      motor or wheel_friction (and no mass for the motor and traction limits)"
-                .into(),
-        });
-    }
-    Ok(limits)
+    Ok(())
 }
 
 /// Where no timing keeps the limits at the margin but one does without it, says so.
@@ -197,22 +219,28 @@ fn explain_margin(
     timing: Result<rounds::Timing>,
 ) -> Result<rounds::Timing> {
     match timing {
-        Err(Error::Retime { problem })
-            if options.margin > 0.0 && problem.starts_with("no timing") =>
-        {
+        Err(Error::Retime {
+            problem:
+                RetimeProblem::Infeasible {
+                    at,
+                    repairs: 0,
+                    resampled,
+                    without_margin: None,
+                },
+        }) if options.margin > 0.0 => {
             let without = RetimeOptions {
                 margin: 0.0,
                 ..options.clone()
             };
-            Err(Error::Retime {
-                problem: match time_path(robot, samples, WheelLimits::of(robot), without) {
-                    Ok(t) => format!(
-                        "{problem}; it is the margin ({}) that cannot be met there: without it a timing of {:.3} s keeps every limit",
-                        options.margin, t.duration
-                    ),
-                    Err(_) => problem,
-                },
-            })
+            let without_margin = time_path(robot, samples, WheelLimits::of(robot), without)
+                .ok()
+                .map(|t| (options.margin, t.duration));
+            Err(Error::retime(RetimeProblem::Infeasible {
+                at,
+                repairs: 0,
+                resampled,
+                without_margin,
+            }))
         }
         timing => timing,
     }

@@ -4,7 +4,7 @@
 use super::bounds::Bounds;
 use super::grid::Grid;
 use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, RetimeProblem};
 use crate::model::{Convention, Robot};
 
 /// A path ready for the passes.
@@ -21,9 +21,7 @@ impl Problem {
     /// The grid of `poses` for `robot` and its wheel terms.
     pub fn new(robot: &Robot, poses: &[[f64; 3]]) -> Result<Problem> {
         let grid =
-            Grid::new(poses, robot.max_distance().max(1e-9)).ok_or_else(|| Error::Retime {
-                problem: "every pose is the same: there is no path to time".into(),
-            })?;
+            Grid::new(poses, robot.max_distance().max(1e-9)).ok_or(Error::retime(RetimeProblem::NoPath))?;
         let kinematics = Kinematics::new(robot, Convention::Corrected);
         let dynamics = Dynamics::new(robot, Convention::Corrected, STANDSTILL);
         let terms = point_terms(&grid, &kinematics, dynamics.as_ref());

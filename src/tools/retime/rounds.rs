@@ -10,7 +10,7 @@ use super::problem::{self, Problem, Terms};
 use super::sample::Timed;
 use super::verify::{Checker, Verdicts};
 use crate::drive::limits::{Limit, WheelLimits};
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, OptionProblem, Result, RetimeProblem, Sample};
 use crate::model::Robot;
 
 /// Rounds of repair before giving up.
@@ -133,14 +133,9 @@ impl Rounds<'_> {
         .map_err(|(seg, k)| self.infeasible(seg, k))?;
         if let Some((seg, k)) = timed.unbounded() {
             let i = self.input(seg, k);
-            return Err(Error::Retime {
-                problem: format!(
-                    "nothing bounds the speed near the path's sample {} (t = {} in the input): \
-                     none of the limits the robot file gives binds this motion",
-                    i + 1,
-                    self.samples[i].0
-                ),
-            });
+            return Err(Error::retime(RetimeProblem::Unbounded {
+                at: self.sample(i),
+            }));
         }
         Ok(timed)
     }
@@ -150,31 +145,22 @@ impl Rounds<'_> {
         self.grid.input[self.grid.segments[seg].points[k]]
     }
 
+    /// Input sample `i` as a message names it.
+    fn sample(&self, i: usize) -> Sample {
+        Sample {
+            number: i + 1,
+            t: self.samples[i].0,
+        }
+    }
+
     /// Why no timing passes point `k` of segment `seg`.
     fn infeasible(&self, seg: usize, k: usize) -> Error {
-        let i = self.input(seg, k);
-        let at = format!(
-            "the path's sample {} (t = {} in the input)",
-            i + 1,
-            self.samples[i].0
-        );
-        let problem = if self.repairs == 0 {
-            format!(
-                "no timing keeps the limits at {at}: a limit is broken even at rest there, \
-                 or no acceleration that starts or stops the robot there keeps them all"
-            )
-        } else {
-            format!(
-                "after {} rounds of aiming lower where check found a limit broken, no timing keeps the limits at {at}{}",
-                self.repairs,
-                if self.options.rate.is_some() {
-                    "; a higher --rate samples the motion closely enough for check"
-                } else {
-                    ""
-                }
-            )
-        };
-        Error::Retime { problem }
+        Error::retime(RetimeProblem::Infeasible {
+            at: self.sample(self.input(seg, k)),
+            repairs: self.repairs,
+            resampled: self.options.rate.is_some(),
+            without_margin: None,
+        })
     }
 
     /// The rows `timed` gives (and how many poses it could not time apart), refused where a
@@ -185,23 +171,24 @@ impl Rounds<'_> {
             && timed.duration() * rate > MAX_ROWS
         {
             return Err(Error::option(
-                "--rate",
-                format!(
-                    "({rate} Hz) asks for {:.3e} rows over {:.3} s; at most {MAX_ROWS:e}",
-                    timed.duration() * rate,
-                    timed.duration()
-                ),
+                Field::RetimeRate,
+                OptionProblem::TooManyRows {
+                    rate,
+                    rows: timed.duration() * rate,
+                    duration: timed.duration(),
+                    max: MAX_ROWS,
+                },
             ));
         }
         let (rows, untimed) = timed.rows(self.grid, rate);
         if rows.len() < 3 {
             return Err(Error::option(
-                "--rate",
-                format!(
-                    "gives {} samples over {:.3} s; a reader needs at least 3",
-                    rows.len(),
-                    timed.duration()
-                ),
+                Field::RetimeRate,
+                OptionProblem::TooFewRows {
+                    rows: rows.len(),
+                    duration: timed.duration(),
+                    min: 3,
+                },
             ));
         }
         // At the poses the rows turn as the input did (a reader unwraps them as it did).
@@ -211,14 +198,12 @@ impl Rounds<'_> {
             .find(|w| (w[1][3] - w[0][3]).abs() >= std::f64::consts::PI)
         {
             return Err(Error::option(
-                "--rate",
-                format!(
-                    "is too low: the heading turns {:.3} rad between the samples at t = {:.4} s and {:.4} s, \
-                     which a reader would unwrap into a different motion (more than π)",
-                    w[1][3] - w[0][3],
-                    w[0][0],
-                    w[1][0]
-                ),
+                Field::RetimeRate,
+                OptionProblem::HeadingJump {
+                    turn: w[1][3] - w[0][3],
+                    from: w[0][0],
+                    to: w[1][0],
+                },
             ));
         }
         Ok((rows, untimed))
@@ -255,12 +240,10 @@ impl Rounds<'_> {
     fn repair(&mut self, timed: &Timed, rows: &[[f64; 4]], broken: &[(usize, f64)]) -> Result<()> {
         self.repairs += 1;
         if self.repairs > REPAIRS {
-            return Err(Error::Retime {
-                problem: format!(
-                    "the timing still breaks a limit after {REPAIRS} rounds of repair (first at t = {})",
-                    rows[broken[0].0][0]
-                ),
-            });
+            return Err(Error::retime(RetimeProblem::StillBroken {
+                rounds: REPAIRS,
+                t: rows[broken[0].0][0],
+            }));
         }
         let at: Vec<(f64, f64, f64)> = broken
             .iter()

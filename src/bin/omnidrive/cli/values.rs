@@ -55,3 +55,27 @@ pub enum HeadingRule {
     /// Along the path's tangent.
     Tangent,
 }
+
+/// A number given on the command line, shown in exponent form (`1e-9`, as a default in the
+/// help) where that is shorter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sci(pub f64);
+
+impl std::str::FromStr for Sci {
+    type Err = std::num::ParseFloatError;
+
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        text.parse().map(Sci)
+    }
+}
+
+impl std::fmt::Display for Sci {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (plain, exponent) = (self.0.to_string(), format!("{:e}", self.0));
+        f.write_str(if exponent.len() < plain.len() {
+            &exponent
+        } else {
+            &plain
+        })
+    }
+}

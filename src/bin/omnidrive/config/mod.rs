@@ -201,7 +201,7 @@ impl PathArgs {
                 heading_scale,
                 unwrap: !self.no_unwrap,
             },
-            standstill: self.standstill,
+            standstill: self.standstill.0,
             convention: if self.as_printed {
                 Convention::AsPrinted
             } else {
@@ -267,19 +267,6 @@ impl OdometryArgs {
 impl RetimeArgs {
     /// Checks the arguments.
     pub fn config(&self) -> Result<RetimeConfig> {
-        if !(0.0..0.5).contains(&self.margin) {
-            return Err(Usage::new(format!(
-                "--margin: expected a fraction in [0, 0.5), got {}",
-                self.margin
-            )));
-        }
-        if let Some(r) = self.rate
-            && !(r.is_finite() && r > 0.0)
-        {
-            return Err(Usage::new(format!(
-                "--rate: expected a positive number of samples per second, got {r}"
-            )));
-        }
         let input = Stream::from_arg(self.input.as_ref());
         let output = Stream::from_arg(self.output.as_ref());
         let heading_scale = heading_scale(self.heading_unit);
@@ -298,6 +285,8 @@ impl RetimeArgs {
             columns: self.columns.columns()?,
             output_delimiter: output.delimiter(delimiter, input_delimiter),
         };
+        // The library's rules, checked before any file is opened.
+        options.check().map_err(Usage::from_library)?;
         Ok(RetimeConfig {
             robot: self.robot.clone(),
             input,
@@ -385,8 +374,8 @@ impl DiffArgs {
             actual,
             quiet: self.quiet,
             tolerance: Tolerance {
-                rtol: self.rtol,
-                atol: self.atol,
+                rtol: self.rtol.0,
+                atol: self.atol.0,
             },
             columns: self.columns.clone(),
         })

@@ -1,0 +1,139 @@
+//! Why a path cannot be retimed, typed: the library's message names its fields, the binary
+//! renders the same problem with its flags ([`RetimeProblem::named`]).
+
+use std::fmt;
+
+use super::Field;
+
+/// Where on the input path a problem is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// 1-based index of the input's sample.
+    pub number: usize,
+    /// Its time in the input, s.
+    pub t: f64,
+}
+
+impl fmt::Display for Sample {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "the path's sample {} (t = {} in the input)", self.number, self.t)
+    }
+}
+
+/// Why the path cannot be retimed.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq)]
+pub enum RetimeProblem {
+    /// The robot file gives no limit to time by.
+    NoLimits,
+    /// Every pose is the same.
+    NoPath,
+    /// No limit binds the motion near a sample.
+    Unbounded {
+        /// Where.
+        at: Sample,
+    },
+    /// No timing keeps the limits at a sample (the solver found none).
+    Infeasible {
+        /// Where.
+        at: Sample,
+        /// Rounds of repair before (0: the first solution failed).
+        repairs: usize,
+        /// The path was resampled at [`Field::RetimeRate`] (a higher one may help).
+        resampled: bool,
+        /// Without the margin, a timing of this duration (s) keeps every limit.
+        without_margin: Option<(f64, f64)>,
+    },
+    /// The timing still breaks a limit after the rounds of repair.
+    StillBroken {
+        /// Rounds of repair done.
+        rounds: usize,
+        /// Time of the first broken row, s.
+        t: f64,
+    },
+    /// No timing keeps the limits (the solver benchmark's first solution).
+    NoTiming,
+}
+
+impl RetimeProblem {
+    /// The message, naming fields with `name` (the library's names are [`Field`]'s
+    /// `Display`; the binary passes its flags).
+    pub fn named<'a, F>(&'a self, name: &'a F) -> impl fmt::Display + 'a
+    where
+        F: Fn(Field) -> String,
+    {
+        Named(self, name)
+    }
+}
+
+impl fmt::Display for RetimeProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        Named(self, &|field: Field| field.to_string()).fmt(f)
+    }
+}
+
+/// A problem rendered with a naming of fields.
+struct Named<'a, F>(&'a RetimeProblem, &'a F);
+
+impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            RetimeProblem::NoLimits => write!(
+                f,
+                "nothing bounds the speed: the robot file gives no max_speed, max_torque, \
+                 motor or wheel_friction (and no mass for the motor and traction limits)"
+            ),
+            RetimeProblem::NoPath => write!(f, "every pose is the same: there is no path to time"),
+            RetimeProblem::Unbounded { at } => write!(
+                f,
+                "nothing bounds the speed near {at}: none of the limits the robot file gives \
+                 binds this motion"
+            ),
+            RetimeProblem::Infeasible {
+                at,
+                repairs: 0,
+                without_margin,
+                ..
+            } => {
+                write!(
+                    f,
+                    "no timing keeps the limits at {at}: a limit is broken even at rest there, \
+                     or no acceleration that starts or stops the robot there keeps them all"
+                )?;
+                if let Some((margin, duration)) = without_margin {
+                    write!(
+                        f,
+                        "; it is the margin ({margin}) that cannot be met there: without it a \
+                         timing of {duration:.3} s keeps every limit"
+                    )?;
+                }
+                Ok(())
+            }
+            RetimeProblem::Infeasible {
+                at,
+                repairs,
+                resampled,
+                ..
+            } => {
+                write!(
+                    f,
+                    "after {repairs} rounds of aiming lower where check found a limit broken, \
+                     no timing keeps the limits at {at}"
+                )?;
+                if *resampled {
+                    write!(
+                        f,
+                        "; a higher {} samples the motion closely enough for check",
+                        (self.1)(Field::RetimeRate)
+                    )?;
+                }
+                Ok(())
+            }
+            RetimeProblem::StillBroken { rounds, t } => write!(
+                f,
+                "the timing still breaks a limit after {rounds} rounds of repair (first at t = {t})"
+            ),
+            RetimeProblem::NoTiming => write!(f, "no timing keeps the limits"),
+        }
+    }
+}
