@@ -339,7 +339,7 @@ impl Converter {
             values,
             &self.columns,
             line,
-            " (a time step too small, or a radius or mass too extreme?)",
+            crate::error::Suspect::Extremes,
         )
     }
 

@@ -11,9 +11,11 @@
 use std::fmt;
 use std::io;
 
+mod located;
 mod option;
 mod retime;
 
+pub use located::{CellProblem, RowProblem, Suspect, UnusableReason};
 pub use option::{
     Field, HeaderHint, Lacks, MapProblem, MapSuggestion, OptionProblem, Overflow, Range, Unit,
     Why,
@@ -103,7 +105,8 @@ pub enum Error {
     Key {
         /// Where: the wheel, if any, and the key.
         key: KeyPath,
-        /// What is wrong with it.
+        /// What is wrong with it (free text: some fifty rules of the robot file, each with
+        /// the value and the bound it breaks; the key path is the typed part).
         problem: String,
     },
 
@@ -111,7 +114,7 @@ pub enum Error {
     #[error("unusable robot: {reason}")]
     Unusable {
         /// Which condition of the criterion fails.
-        reason: String,
+        reason: UnusableReason,
     },
 
     /// A CSV file has no header row at all.
@@ -128,7 +131,7 @@ pub enum Error {
     },
 
     /// One cell of a CSV file is bad.
-    #[error("line {line}, column '{column}': {problem}")]
+    #[error("line {line}, column '{column}': {}", problem.describe(value))]
     Cell {
         /// Physical 1-based line, the header being line 1.
         line: u64,
@@ -136,8 +139,8 @@ pub enum Error {
         column: String,
         /// The cell as written (lossy UTF-8, trimmed).
         value: String,
-        /// What is wrong, with the offending value quoted.
-        problem: String,
+        /// What is wrong with it.
+        problem: CellProblem,
     },
 
     /// A whole row is bad, or a value computed from it is not finite.
@@ -146,7 +149,7 @@ pub enum Error {
         /// Physical 1-based line, the header being line 1.
         line: u64,
         /// What is wrong.
-        problem: String,
+        problem: RowProblem,
     },
 
     /// The least-squares derivative fit over the window around a sample is singular.
@@ -194,7 +197,7 @@ pub enum Error {
     Internal {
         /// What was being done.
         what: &'static str,
-        /// What went wrong.
+        /// What went wrong (free text: the plotting library's message).
         problem: String,
     },
 

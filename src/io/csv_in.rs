@@ -13,7 +13,7 @@ use super::line_ends::{LineEnds, LineTooLong};
 pub use super::records::Record;
 use super::records::{RecordError, Records};
 use super::suggest::missing_error;
-use crate::error::{Error, Field, MapProblem, OptionProblem, Result};
+use crate::error::{CellProblem, Error, Field, MapProblem, OptionProblem, Result, RowProblem};
 
 /// A CSV file with a header row, read record by record into a reused [`Record`].
 pub struct CsvIn<R: Read> {
@@ -190,10 +190,7 @@ fn read_error<R>(e: RecordError, ends: &mut LineEnds<R>, line_feeds: &mut u64) -
         RecordError::Io(io) => match io.get_ref().and_then(|e| e.downcast_ref::<LineTooLong>()) {
             Some(long) => Error::Row {
                 line: long.line,
-                problem: format!(
-                    "longer than {} MiB; not a CSV row (is this a trajectory file?)",
-                    MAX_LINE >> 20
-                ),
+                problem: RowProblem::TooLong { mib: MAX_LINE >> 20 },
             },
             None => Error::Io(io),
         },
@@ -205,7 +202,10 @@ fn read_error<R>(e: RecordError, ends: &mut LineEnds<R>, line_feeds: &mut u64) -
             *line_feeds = ends.line_feeds_before(start, *line_feeds);
             Error::Row {
                 line: *line_feeds + 1,
-                problem: format!("{len} fields, but the header has {expected}"),
+                problem: RowProblem::Fields {
+                    fields: len,
+                    header: expected,
+                },
             }
         }
     }
@@ -231,14 +231,14 @@ pub fn parse_cell(raw: &[u8], line: u64, column: &str) -> Result<f64> {
 }
 
 /// Why a cell is not a usable number (the slow path, for the message).
-fn describe_bad_number(bytes: &[u8]) -> String {
+fn describe_bad_number(bytes: &[u8]) -> CellProblem {
     let Ok(text) = std::str::from_utf8(bytes) else {
-        return format!("{} is not UTF-8 text", String::from_utf8_lossy(bytes));
+        return CellProblem::NotUtf8;
     };
     match text.parse::<f64>() {
-        _ if text.is_empty() => "empty, expected a number".into(),
-        Ok(_) => format!("\"{text}\" is not a finite number"),
-        Err(_) => format!("\"{text}\" is not a number"),
+        _ if text.is_empty() => CellProblem::Empty,
+        Ok(_) => CellProblem::NotFinite,
+        Err(_) => CellProblem::NotANumber,
     }
 }
 

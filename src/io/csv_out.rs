@@ -21,22 +21,22 @@ pub struct RowWriter<W: Write> {
 }
 
 /// Refuses a row of results holding an infinity or a NaN, naming its first such column
-/// (`columns` name the values in order) and `hint` at the cause.
+/// (`columns` name the values in order) and what it suggests.
 pub fn finite_row<S: AsRef<str>>(
     values: &[f64],
     columns: &[S],
     line: u64,
-    hint: &str,
+    suspect: crate::error::Suspect,
 ) -> crate::error::Result<()> {
     match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(k) => Err(crate::error::Error::Row {
             line,
-            problem: format!(
-                "column '{}' comes out as {}{hint}",
-                columns[k].as_ref(),
-                values[k]
-            ),
+            problem: crate::error::RowProblem::NotFinite {
+                column: columns[k].as_ref().to_string(),
+                value: values[k],
+                suspect,
+            },
         }),
     }
 }

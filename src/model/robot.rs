@@ -93,8 +93,7 @@ pub(crate) fn pseudo_inverse(m: &DMatrix<f64>) -> Result<DMatrix<f64>> {
         return Ok(p);
     }
     let fail = || Error::Unusable {
-        reason: "the singular value decomposition of J₀ does not converge (values too extreme)"
-            .into(),
+        reason: crate::error::UnusableReason::NoDecomposition,
     };
     let svd = m
         .clone()

@@ -9,14 +9,14 @@ use super::robot::Robot;
 use super::robot::{conditioning, max_distance};
 use super::spec::{AngleUnit, WheelSpec};
 use super::wheel::{Convention, Wheel};
-use crate::error::{Error, KeyPath, Result, num};
+use crate::error::{Error, KeyPath, Result, UnusableReason, num};
 
 /// The controllability criterion of document section 3, then the rank of J₀ as a catch-all.
 pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
     let n = wheels.len();
     if n < 3 {
         return Err(Error::Unusable {
-            reason: format!("needs at least 3 wheels, the file has {n}"),
+            reason: UnusableReason::TooFewWheels { wheels: n },
         });
     }
     let a0 = wheels[0].axis_angle();
@@ -25,10 +25,9 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
         .all(|w| (w.axis_angle() - a0).sin().abs() <= 1e-9)
     {
         return Err(Error::Unusable {
-            reason: format!(
-                "the roller axes of all wheels are parallel (at {:.3}° in the body frame), so no wheel can drive across them",
-                a0.to_degrees().rem_euclid(180.0)
-            ),
+            reason: UnusableReason::ParallelRollers {
+                degrees: a0.to_degrees().rem_euclid(180.0),
+            },
         });
     }
     // Collinear contact points: the scatter of the points about their mean has a null direction.
@@ -55,8 +54,7 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
     let small = 0.5 * (trace - (trace * trace - 4.0 * det).max(0.0).sqrt());
     if small <= (1e-9f64).powi(2) * n as f64 {
         return Err(Error::Unusable {
-            reason: "all contact points lie on one straight line (document section 3 criterion)"
-                .into(),
+            reason: UnusableReason::Collinear,
         });
     }
     // Rank of J₀ with the rows freed of 1/(r·cos δ) and the spin column of its length unit:
@@ -69,10 +67,10 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
     }));
     if c.rank < 3 {
         return Err(Error::Unusable {
-            reason: format!(
-                "J₀ has rank {} < 3 (singular values {:.3e}, {:.3e}, {:.3e}): the wheels' lines of action meet in one point or are parallel",
-                c.rank, c.singular_values[0], c.singular_values[1], c.singular_values[2]
-            ),
+            reason: UnusableReason::Rank {
+                rank: c.rank,
+                singular_values: [c.singular_values[0], c.singular_values[1], c.singular_values[2]],
+            },
         });
     }
     // The same rows in metres: a robot whose size is lost next to its wheels' (contact points
@@ -83,13 +81,14 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
     }));
     if metres.rank < 3 {
         return Err(Error::Unusable {
-            reason: format!(
-                "J₀ is numerically singular (singular values {:.3e}, {:.3e}, {:.3e}): the contact points, {:.3e} m from the centre at most, are too close to it for the spin to be told from the wheels' speeds",
-                metres.singular_values[0],
-                metres.singular_values[1],
-                metres.singular_values[2],
-                scale
-            ),
+            reason: UnusableReason::TooSmall {
+                singular_values: [
+                    metres.singular_values[0],
+                    metres.singular_values[1],
+                    metres.singular_values[2],
+                ],
+                scale,
+            },
         });
     }
     Ok(())

@@ -3,7 +3,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use crate::error::{Error, Result, num};
+use crate::error::{Error, Result, RowProblem};
 use crate::frame::to_world;
 
 /// Running state of numpy.unwrap, one sample at a time.
@@ -40,11 +40,11 @@ pub fn check_increasing(t: f64, line: u64, prev_t: f64, prev_line: u64) -> Resul
     }
     Err(Error::Row {
         line,
-        problem: format!(
-            "t = {} does not increase (previous sample, line {prev_line}, has t = {})",
-            num(t),
-            num(prev_t)
-        ),
+        problem: RowProblem::NotIncreasing {
+            t,
+            previous_line: prev_line,
+            previous_t: prev_t,
+        },
     })
 }
 

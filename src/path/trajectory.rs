@@ -2,7 +2,7 @@
 
 use crate::io::Record;
 
-use crate::error::{Error, HeaderHint, Result};
+use crate::error::{Error, HeaderHint, Result, RowProblem};
 use crate::io::suggest::missing_error;
 use crate::io::{CsvIn, TimeUnit, parse_cell};
 
@@ -203,7 +203,10 @@ impl Layout {
         if record.len() != self.width {
             return Err(Error::Row {
                 line,
-                problem: format!("{} fields, but the header has {}", record.len(), self.width),
+                problem: RowProblem::Fields {
+                    fields: record.len(),
+                    header: self.width,
+                },
             });
         }
         let mut v = [0.0; 4];

@@ -78,7 +78,7 @@ impl<'a, W: Write> Track<'a, W> {
     }
 
     fn write(&mut self, values: Out, line: u64) -> Result<()> {
-        finite_row(&values, &COLUMNS, line, "")?;
+        finite_row(&values, &COLUMNS, line, crate::error::Suspect::Nothing)?;
         self.rows += 1;
         Ok(self.writer.row(&values)?)
     }

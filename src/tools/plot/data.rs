@@ -96,10 +96,7 @@ fn plottable(raw: &[u8], line: u64, column: &str) -> Result<f64> {
         line,
         column: column.to_string(),
         value: crate::error::num(v),
-        problem: format!(
-            "{} is too large to plot (at most {MAX_PLOTTED:e} in magnitude)",
-            crate::error::num(v)
-        ),
+        problem: crate::error::CellProblem::TooLarge { max: MAX_PLOTTED },
     })
 }
 
