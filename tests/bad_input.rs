@@ -548,6 +548,54 @@ fn missing_robot_file() {
 
 // ---- bad options ----
 
+/// The library names its options' fields (`RetimeOptions::margin`); the command line's
+/// messages name the flags that set them, the flags of the problem's other fields too.
+#[test]
+fn option_errors_name_the_flags() {
+    let env = Env::new();
+    for (args, says) in [
+        (
+            &["--standstill=-1"][..],
+            "--standstill must be a speed ≥ 0 (m/s), got -1",
+        ),
+        (
+            &["--order", "1"],
+            "--order must be at least 2 (accelerations need a second derivative), got 1",
+        ),
+        (
+            &["--emit", "electrical"],
+            "--emit electrical needs `mass` and a `motor` on every wheel; no motor on wheel \
+             front, left, right",
+        ),
+    ] {
+        let mut full = vec!["--robot", "robot.yaml", "path.csv"];
+        full.extend_from_slice(args);
+        assert_bad_input(&env, &full, &[], &[says]);
+    }
+    for (args, says) in [
+        (
+            &["retime", "--robot", "robot.yaml", "path.csv", "--margin", "0.7"][..],
+            "omnidrive: --margin must be a fraction in [0, 0.5), got 0.7\n",
+        ),
+        (
+            &["retime", "--robot", "robot.yaml", "path.csv", "--rate=-1"],
+            "omnidrive: --rate must be a positive number of samples per second, got -1\n",
+        ),
+        (
+            &["gen", "line", "--duration", "0"],
+            "omnidrive: --duration must be a positive number of seconds, got 0\n",
+        ),
+        (
+            &["gen", "line", "--duration", "1", "--rate", "1"],
+            "omnidrive: --rate times --duration must give between 3 and 10⁹ + 1 samples\n",
+        ),
+    ] {
+        let out = env.run(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_eq!(String::from_utf8_lossy(&out.stderr), says, "{args:?}");
+    }
+}
+
 #[test]
 fn conflicting_options() {
     let env = Env::new();

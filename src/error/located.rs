@@ -206,3 +206,120 @@ impl fmt::Display for Described<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::Error;
+    use super::*;
+
+    #[test]
+    fn each_unusable_reason_reads_as_before() {
+        let sv = [2.0, 1.0, 1e-20];
+        for (reason, says) in [
+            (
+                UnusableReason::TooFewWheels { wheels: 2 },
+                "needs at least 3 wheels, the file has 2",
+            ),
+            (
+                UnusableReason::ParallelRollers { degrees: 90.0 },
+                "the roller axes of all wheels are parallel (at 90.000° in the body frame), so no \
+                 wheel can drive across them",
+            ),
+            (
+                UnusableReason::Collinear,
+                "all contact points lie on one straight line (document section 3 criterion)",
+            ),
+            (
+                UnusableReason::Rank {
+                    rank: 2,
+                    singular_values: sv,
+                },
+                "J₀ has rank 2 < 3 (singular values 2.000e0, 1.000e0, 1.000e-20): the wheels' \
+                 lines of action meet in one point or are parallel",
+            ),
+            (
+                UnusableReason::TooSmall {
+                    singular_values: sv,
+                    scale: 1e-300,
+                },
+                "J₀ is numerically singular (singular values 2.000e0, 1.000e0, 1.000e-20): the \
+                 contact points, 1.000e-300 m from the centre at most, are too close to it for \
+                 the spin to be told from the wheels' speeds",
+            ),
+            (
+                UnusableReason::NoDecomposition,
+                "the singular value decomposition of J₀ does not converge (values too extreme)",
+            ),
+        ] {
+            let e = Error::Unusable { reason };
+            assert_eq!(e.to_string(), format!("unusable robot: {says}"));
+        }
+    }
+
+    #[test]
+    fn each_row_problem_reads_as_before() {
+        for (problem, says) in [
+            (
+                RowProblem::Fields {
+                    fields: 3,
+                    header: 4,
+                },
+                "line 9: 3 fields, but the header has 4",
+            ),
+            (
+                RowProblem::TooLong { mib: 16 },
+                "line 9: longer than 16 MiB; not a CSV row (is this a trajectory file?)",
+            ),
+            (
+                RowProblem::NotIncreasing {
+                    t: 0.5,
+                    previous_line: 8,
+                    previous_t: 0.5,
+                },
+                "line 9: t = 0.5 does not increase (previous sample, line 8, has t = 0.5)",
+            ),
+            (
+                RowProblem::NotFinite {
+                    column: "torque_1".into(),
+                    value: f64::NAN,
+                    suspect: Suspect::Extremes,
+                },
+                "line 9: column 'torque_1' comes out as NaN (a time step too small, or a radius \
+                 or mass too extreme?)",
+            ),
+            (
+                RowProblem::NotFinite {
+                    column: "x".into(),
+                    value: f64::INFINITY,
+                    suspect: Suspect::Nothing,
+                },
+                "line 9: column 'x' comes out as inf",
+            ),
+        ] {
+            assert_eq!(Error::Row { line: 9, problem }.to_string(), says);
+        }
+    }
+
+    #[test]
+    fn each_cell_problem_reads_as_before() {
+        for (problem, value, says) in [
+            (CellProblem::NotUtf8, "a\u{fffd}", "a\u{fffd} is not UTF-8 text"),
+            (CellProblem::Empty, "", "empty, expected a number"),
+            (CellProblem::NotFinite, "inf", "\"inf\" is not a finite number"),
+            (CellProblem::NotANumber, "1.2.3", "\"1.2.3\" is not a number"),
+            (
+                CellProblem::TooLarge { max: 1e300 },
+                "1e301",
+                "1e301 is too large to plot (at most 1e300 in magnitude)",
+            ),
+        ] {
+            let e = Error::Cell {
+                line: 43,
+                column: "x".into(),
+                value: value.into(),
+                problem,
+            };
+            assert_eq!(e.to_string(), format!("line 43, column 'x': {says}"));
+        }
+    }
+}

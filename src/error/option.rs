@@ -631,3 +631,431 @@ impl MapSuggestion {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Error, RetimeProblem, Sample};
+    use super::*;
+
+    /// One of each problem, with the message the library gives it after `field`.
+    fn every_problem() -> Vec<(Field, OptionProblem, &'static str)> {
+        let entry = |problem| OptionProblem::Map {
+            entry: "x=X".into(),
+            problem,
+        };
+        let names = |n: &[&str]| n.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        let out_of_range = |value, range, unit, why| OptionProblem::OutOfRange {
+            value,
+            range,
+            unit,
+            why,
+        };
+        let list = vec![
+            (
+                Field::Standstill,
+                out_of_range(-1.0, Range::AtLeast(0.0), Unit::MetresPerSecond, Why::None),
+                "Options::standstill must be a speed ≥ 0 (m/s), got -1",
+            ),
+            (
+                Field::Standstill,
+                out_of_range(0.0, Range::Positive, Unit::MetresPerSecond, Why::None),
+                "Options::standstill must be a speed > 0 (m/s), got 0",
+            ),
+            (
+                Field::Order,
+                out_of_range(1.0, Range::AtLeast(2.0), Unit::None, Why::SecondDerivative),
+                "Stencil::order must be at least 2 (accelerations need a second derivative), got 1",
+            ),
+            (
+                Field::Order,
+                out_of_range(31.0, Range::AtMost(30.0), Unit::None, Why::DoublePrecision),
+                "Stencil::order must be at most 30 (a polynomial of higher degree cannot be \
+                 fitted reliably in double precision), got 31",
+            ),
+            (
+                Field::Duration,
+                out_of_range(0.0, Range::Positive, Unit::Seconds, Why::None),
+                "PathSpec::duration must be a positive number of seconds, got 0",
+            ),
+            (
+                Field::RetimeRate,
+                out_of_range(-2.0, Range::Positive, Unit::SamplesPerSecond, Why::None),
+                "RetimeOptions::rate must be a positive number of samples per second, got -2",
+            ),
+            (
+                Field::Radius,
+                out_of_range(f64::INFINITY, Range::Finite, Unit::None, Why::None),
+                "Shape::radius must be a finite number, got inf",
+            ),
+            (
+                Field::Margin,
+                out_of_range(0.5, Range::HalfOpen(0.0, 0.5), Unit::Fraction, Why::None),
+                "RetimeOptions::margin must be a fraction in [0, 0.5), got 0.5",
+            ),
+            (
+                Field::Margin,
+                out_of_range(0.5, Range::HalfOpen(0.0, 0.5), Unit::None, Why::None),
+                "RetimeOptions::margin must be in [0, 0.5), got 0.5",
+            ),
+            (
+                Field::Window,
+                OptionProblem::Even { value: 4 },
+                "Stencil::window must be odd, got 4",
+            ),
+            (
+                Field::Order,
+                OptionProblem::NotBelow {
+                    value: 5,
+                    other: Field::Window,
+                    limit: 5,
+                },
+                "Stencil::order (5) must be less than Stencil::window (5)",
+            ),
+            (
+                Field::Radius,
+                OptionProblem::Overflows {
+                    what: Overflow::Coordinates,
+                },
+                "Shape::radius is too large: the path's coordinates overflow (at most about \
+                 1e308 m across)",
+            ),
+            (
+                Field::Turns,
+                OptionProblem::Overflows {
+                    what: Overflow::Heading,
+                },
+                "Shape::turns is too large: the heading 2π·turns overflows (at most about 2.8e307)",
+            ),
+            (
+                Field::TimeUnit,
+                OptionProblem::Unknown {
+                    text: "h".into(),
+                    expected: &["s", "ms", "us", "ns"],
+                },
+                "Columns::time_unit expected s, ms, us or ns, got \"h\"",
+            ),
+            (
+                Field::EmitElectrical,
+                OptionProblem::Needs {
+                    motors: true,
+                    lacks: Lacks::Motors(names(&["fl", "fr"])),
+                },
+                "Emit::electrical needs `mass` and a `motor` on every wheel; no motor on wheel fl, fr",
+            ),
+            (
+                Field::EmitElectrical,
+                OptionProblem::Needs {
+                    motors: true,
+                    lacks: Lacks::Mass,
+                },
+                "Emit::electrical needs `mass` and a `motor` on every wheel; the robot file has no mass",
+            ),
+            (
+                Field::EmitLoads,
+                OptionProblem::Needs {
+                    motors: false,
+                    lacks: Lacks::Mass,
+                },
+                "Emit::loads needs `mass` in the robot file",
+            ),
+            (
+                Field::GenRate,
+                OptionProblem::NotWholeSteps {
+                    rate: 10.0,
+                    other: Field::Duration,
+                    duration: 1.05,
+                    steps: 10.5,
+                    suggestion: 10.0 / 1.05,
+                },
+                "PathSpec::rate (10 Hz) does not divide PathSpec::duration (1.05 s) into whole \
+                 steps (10.5 of them); choose a rate that does, such as 9.523809523809524 Hz",
+            ),
+            (
+                Field::GenRate,
+                OptionProblem::SampleCount {
+                    other: Field::Duration,
+                    min: 3,
+                    max: 1_000_000_001,
+                },
+                "PathSpec::rate times PathSpec::duration must give between 3 and 10⁹ + 1 samples",
+            ),
+            (
+                Field::RetimeRate,
+                OptionProblem::TooManyRows {
+                    rate: 1e9,
+                    rows: 2e9,
+                    duration: 2.0,
+                    max: 1e8,
+                },
+                "RetimeOptions::rate (1000000000 Hz) asks for 2.000e9 rows over 2.000 s; at most 1e8",
+            ),
+            (
+                Field::RetimeRate,
+                OptionProblem::TooFewRows {
+                    rows: 2,
+                    duration: 1.0,
+                    min: 3,
+                },
+                "RetimeOptions::rate gives 2 samples over 1.000 s; a reader needs at least 3",
+            ),
+            (
+                Field::RetimeRate,
+                OptionProblem::HeadingJump {
+                    turn: 3.5,
+                    from: 1.0,
+                    to: 2.0,
+                },
+                "RetimeOptions::rate is too low: the heading turns 3.500 rad between the samples \
+                 at t = 1.0000 s and 2.0000 s, which a reader would unwrap into a different motion \
+                 (more than π)",
+            ),
+            (
+                Field::DiffColumns,
+                OptionProblem::NoSuchColumn {
+                    column: "nope".into(),
+                },
+                "diff::columns names 'nope', a column neither file has",
+            ),
+            (
+                Field::Map,
+                entry(MapProblem::NotAPair),
+                "Columns::map x=X: expected NAME=COLUMN",
+            ),
+            (
+                Field::Map,
+                entry(MapProblem::EmptyColumn),
+                "Columns::map x=X: the file's column name is empty",
+            ),
+            (
+                Field::Map,
+                entry(MapProblem::NotOurs { name: "q".into() }),
+                "Columns::map x=X: 'q' is not a column omnidrive reads (one of t, x, y, phi, \
+                 psi, theta, yaw, heading, vx, vy, omega, vx_body, vy_body, gyro, slip, or \
+                 omega_<wheel>, pos_<wheel>, torque_<wheel>, current_<wheel>, voltage_<wheel>, \
+                 load_<wheel>, traction_<wheel>)",
+            ),
+            (
+                Field::Map,
+                entry(MapProblem::MappedTwice { name: "x".into() }),
+                "Columns::map x=X: 'x' is mapped twice",
+            ),
+            (
+                Field::Map,
+                entry(MapProblem::ColumnTaken {
+                    column: "X".into(),
+                    by: "y".into(),
+                }),
+                "Columns::map x=X: column 'X' is already mapped to 'y'",
+            ),
+            (
+                Field::Map,
+                entry(MapProblem::NotRead {
+                    name: "x".into(),
+                    reads: "t, gyro".into(),
+                }),
+                "Columns::map x=X: this command does not read 'x' (it reads t, gyro)",
+            ),
+            (
+                Field::Map,
+                entry(MapProblem::NotReadHere {
+                    name: "x".into(),
+                    reads: "t, vx".into(),
+                }),
+                "Columns::map x=X: this command does not read 'x' here (it reads t, vx)",
+            ),
+            (
+                Field::Map,
+                entry(MapProblem::NoColumn {
+                    column: "X".into(),
+                    header: names(&["t", "a"]),
+                }),
+                "Columns::map x=X: the file has no column 'X' (its columns: t, a)",
+            ),
+            (
+                Field::Map,
+                entry(MapProblem::NoWheel {
+                    wheel: "9".into(),
+                    wheels: names(&["1", "2", "3"]),
+                }),
+                "Columns::map x=X: the robot has no wheel '9' (its wheels: 1, 2, 3)",
+            ),
+        ];
+        // Every variant is listed: a new one fails to compile here until it is.
+        for (_, p, _) in &list {
+            match p {
+                OptionProblem::OutOfRange { .. }
+                | OptionProblem::Even { .. }
+                | OptionProblem::NotBelow { .. }
+                | OptionProblem::Overflows { .. }
+                | OptionProblem::Unknown { .. }
+                | OptionProblem::Needs { .. }
+                | OptionProblem::NotWholeSteps { .. }
+                | OptionProblem::SampleCount { .. }
+                | OptionProblem::TooManyRows { .. }
+                | OptionProblem::TooFewRows { .. }
+                | OptionProblem::HeadingJump { .. }
+                | OptionProblem::Map { .. }
+                | OptionProblem::NoSuchColumn { .. } => {}
+            }
+        }
+        list
+    }
+
+    #[test]
+    fn each_option_problem_reads_as_the_library_words_it() {
+        for (field, problem, says) in every_problem() {
+            assert_eq!(Error::Option { field, problem }.to_string(), says);
+        }
+    }
+
+    /// A caller's own names replace the library's, for the field the problem refers to too.
+    #[test]
+    fn a_caller_names_the_other_field_in_its_terms() {
+        let problem = OptionProblem::NotBelow {
+            value: 5,
+            other: Field::Window,
+            limit: 5,
+        };
+        let kwarg = |f: Field| f.name().to_string();
+        assert_eq!(
+            problem.named(&kwarg).to_string(),
+            "(5) must be less than window (5)"
+        );
+    }
+
+    fn every_retime_problem() -> Vec<(RetimeProblem, &'static str)> {
+        let at = Sample { number: 7, t: 0.6 };
+        vec![
+            (
+                RetimeProblem::NoLimits,
+                "nothing bounds the speed: the robot file gives no max_speed, max_torque, motor \
+                 or wheel_friction (and no mass for the motor and traction limits)",
+            ),
+            (
+                RetimeProblem::NoPath,
+                "every pose is the same: there is no path to time",
+            ),
+            (
+                RetimeProblem::Unbounded { at },
+                "nothing bounds the speed near the path's sample 7 (t = 0.6 in the input): none \
+                 of the limits the robot file gives binds this motion",
+            ),
+            (
+                RetimeProblem::Infeasible {
+                    at,
+                    repairs: 0,
+                    resampled: true,
+                    without_margin: None,
+                },
+                "no timing keeps the limits at the path's sample 7 (t = 0.6 in the input): a \
+                 limit is broken even at rest there, or no acceleration that starts or stops the \
+                 robot there keeps them all",
+            ),
+            (
+                RetimeProblem::Infeasible {
+                    at,
+                    repairs: 0,
+                    resampled: false,
+                    without_margin: Some((0.1, 2.5)),
+                },
+                "no timing keeps the limits at the path's sample 7 (t = 0.6 in the input): a \
+                 limit is broken even at rest there, or no acceleration that starts or stops the \
+                 robot there keeps them all; it is the margin (0.1) that cannot be met there: \
+                 without it a timing of 2.500 s keeps every limit",
+            ),
+            (
+                RetimeProblem::Infeasible {
+                    at,
+                    repairs: 3,
+                    resampled: true,
+                    without_margin: None,
+                },
+                "after 3 rounds of aiming lower where check found a limit broken, no timing \
+                 keeps the limits at the path's sample 7 (t = 0.6 in the input); a higher \
+                 RetimeOptions::rate samples the motion closely enough for check",
+            ),
+            (
+                RetimeProblem::Infeasible {
+                    at,
+                    repairs: 3,
+                    resampled: false,
+                    without_margin: None,
+                },
+                "after 3 rounds of aiming lower where check found a limit broken, no timing \
+                 keeps the limits at the path's sample 7 (t = 0.6 in the input)",
+            ),
+            (
+                RetimeProblem::StillBroken { rounds: 40, t: 1.5 },
+                "the timing still breaks a limit after 40 rounds of repair (first at t = 1.5)",
+            ),
+            (RetimeProblem::NoTiming, "no timing keeps the limits"),
+        ]
+    }
+
+    #[test]
+    fn each_retime_problem_reads_as_the_library_words_it() {
+        for (problem, says) in every_retime_problem() {
+            assert_eq!(Error::Retime { problem }.to_string(), says);
+        }
+    }
+
+    fn every_hint() -> Vec<(HeaderHint, &'static str)> {
+        vec![
+            (
+                HeaderHint::Delimiter(b'\t'),
+                "the header is one column holding '\\t': set Options::delimiter to tab",
+            ),
+            (
+                HeaderHint::Delimiter(b';'),
+                "the header is one column holding ';': set Options::delimiter to ;",
+            ),
+            (
+                HeaderHint::Map(MapSuggestion {
+                    pairs: vec![("t".into(), "time_ns".into()), ("phi".into(), "yaw".into())],
+                    time_unit: Some(TimeUnit::Ns),
+                    degrees: true,
+                    unfound: vec!["x".into(), "y".into()],
+                }),
+                "the file has 'time_ns', 'yaw': set Columns::map t=time_ns,phi=yaw, \
+                 Columns::time_unit ns, PathOptions::heading_scale for degrees, and map 'x', \
+                 'y' too (no column looks like them)",
+            ),
+        ]
+    }
+
+    #[test]
+    fn each_header_hint_reads_as_the_library_words_it() {
+        for (hint, says) in every_hint() {
+            assert_eq!(hint.to_string(), says);
+            let e = Error::Header {
+                problem: "missing column 'x'".into(),
+                hint: Some(hint),
+            };
+            assert_eq!(e.to_string(), format!("line 1 (header): missing column 'x'; {says}"));
+        }
+    }
+
+    /// The library names fields, never the command line's flags (a Python caller passing
+    /// `standstill=-1` reads about `standstill`), in every problem on every field.
+    #[test]
+    fn no_library_message_names_a_flag() {
+        let mut messages: Vec<String> = Vec::new();
+        for (_, problem, _) in every_problem() {
+            for field in Field::ALL {
+                messages.push(
+                    Error::Option {
+                        field,
+                        problem: problem.clone(),
+                    }
+                    .to_string(),
+                );
+            }
+        }
+        messages.extend(every_retime_problem().into_iter().map(|(p, _)| p.to_string()));
+        messages.extend(every_hint().into_iter().map(|(h, _)| h.to_string()));
+        for m in &messages {
+            assert!(!m.contains("--"), "{m}");
+        }
+        assert!(messages.len() > Field::ALL.len() * 20);
+    }
+}

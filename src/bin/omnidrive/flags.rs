@@ -137,6 +137,25 @@ mod tests {
         assert_eq!(render(&plain), format!("{plain:#}"));
     }
 
+    #[test]
+    fn retime_problems_name_the_flags() {
+        let e = Error::Retime {
+            problem: omnidrive::error::RetimeProblem::Infeasible {
+                at: omnidrive::error::Sample { number: 7, t: 0.6 },
+                repairs: 3,
+                resampled: true,
+                without_margin: None,
+            },
+        };
+        assert_eq!(
+            message(&e),
+            "after 3 rounds of aiming lower where check found a limit broken, no timing keeps \
+             the limits at the path's sample 7 (t = 0.6 in the input); a higher --rate samples \
+             the motion closely enough for check"
+        );
+        assert!(e.to_string().contains("a higher RetimeOptions::rate samples"), "{e}");
+    }
+
     fn header(names: &[&str]) -> Vec<String> {
         names.iter().map(|n| n.to_string()).collect()
     }
