@@ -335,12 +335,7 @@ impl Converter {
                 d.loads_at(sin_cos, s, load, traction);
             }
         }
-        finite_row(
-            values,
-            &self.columns,
-            line,
-            crate::error::Suspect::Extremes,
-        )
+        finite_row(values, &self.columns, line, crate::error::Suspect::Extremes)
     }
 
     /// Reads the trajectory and hands every state, in order, to `emit`; returns its form.

@@ -17,8 +17,7 @@ mod retime;
 
 pub use located::{CellProblem, RowProblem, Suspect, UnusableReason};
 pub use option::{
-    Field, HeaderHint, Lacks, MapProblem, MapSuggestion, OptionProblem, Overflow, Range, Unit,
-    Why,
+    Field, HeaderHint, Lacks, MapProblem, MapSuggestion, OptionProblem, Overflow, Range, Unit, Why,
 };
 pub use retime::{RetimeProblem, Sample};
 

@@ -574,7 +574,14 @@ fn option_errors_name_the_flags() {
     }
     for (args, says) in [
         (
-            &["retime", "--robot", "robot.yaml", "path.csv", "--margin", "0.7"][..],
+            &[
+                "retime",
+                "--robot",
+                "robot.yaml",
+                "path.csv",
+                "--margin",
+                "0.7",
+            ][..],
             "omnidrive: --margin must be a fraction in [0, 0.5), got 0.7\n",
         ),
         (

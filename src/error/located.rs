@@ -201,7 +201,10 @@ impl fmt::Display for Described<'_> {
             CellProblem::NotFinite => write!(f, "\"{value}\" is not a finite number"),
             CellProblem::NotANumber => write!(f, "\"{value}\" is not a number"),
             CellProblem::TooLarge { max } => {
-                write!(f, "{value} is too large to plot (at most {max:e} in magnitude)")
+                write!(
+                    f,
+                    "{value} is too large to plot (at most {max:e} in magnitude)"
+                )
             }
         }
     }
@@ -303,10 +306,22 @@ mod tests {
     #[test]
     fn each_cell_problem_reads_as_before() {
         for (problem, value, says) in [
-            (CellProblem::NotUtf8, "a\u{fffd}", "a\u{fffd} is not UTF-8 text"),
+            (
+                CellProblem::NotUtf8,
+                "a\u{fffd}",
+                "a\u{fffd} is not UTF-8 text",
+            ),
             (CellProblem::Empty, "", "empty, expected a number"),
-            (CellProblem::NotFinite, "inf", "\"inf\" is not a finite number"),
-            (CellProblem::NotANumber, "1.2.3", "\"1.2.3\" is not a number"),
+            (
+                CellProblem::NotFinite,
+                "inf",
+                "\"inf\" is not a finite number",
+            ),
+            (
+                CellProblem::NotANumber,
+                "1.2.3",
+                "\"1.2.3\" is not a number",
+            ),
             (
                 CellProblem::TooLarge { max: 1e300 },
                 "1e301",

@@ -46,7 +46,7 @@ pub enum Field {
     Radius,
     /// `turns` of [`crate::tools::generate::Shape::Spin`].
     Turns,
-    /// The `columns` that [`crate::tools::diff::diff`] compares.
+    /// The `columns` that [`crate::tools::diff::compare`] compares (shown as `diff::columns`).
     DiffColumns,
 }
 
@@ -627,7 +627,11 @@ impl MapSuggestion {
         format!(
             ", and map {} too (no column looks like {})",
             names.join(", "),
-            if self.unfound.len() == 1 { "it" } else { "them" }
+            if self.unfound.len() == 1 {
+                "it"
+            } else {
+                "them"
+            }
         )
     }
 }
@@ -1031,7 +1035,10 @@ mod tests {
                 problem: "missing column 'x'".into(),
                 hint: Some(hint),
             };
-            assert_eq!(e.to_string(), format!("line 1 (header): missing column 'x'; {says}"));
+            assert_eq!(
+                e.to_string(),
+                format!("line 1 (header): missing column 'x'; {says}")
+            );
         }
     }
 
@@ -1051,7 +1058,11 @@ mod tests {
                 );
             }
         }
-        messages.extend(every_retime_problem().into_iter().map(|(p, _)| p.to_string()));
+        messages.extend(
+            every_retime_problem()
+                .into_iter()
+                .map(|(p, _)| p.to_string()),
+        );
         messages.extend(every_hint().into_iter().map(|(h, _)| h.to_string()));
         for m in &messages {
             assert!(!m.contains("--"), "{m}");

@@ -16,7 +16,11 @@ pub struct Sample {
 
 impl fmt::Display for Sample {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "the path's sample {} (t = {} in the input)", self.number, self.t)
+        write!(
+            f,
+            "the path's sample {} (t = {} in the input)",
+            self.number, self.t
+        )
     }
 }
 

@@ -190,7 +190,9 @@ fn read_error<R>(e: RecordError, ends: &mut LineEnds<R>, line_feeds: &mut u64) -
         RecordError::Io(io) => match io.get_ref().and_then(|e| e.downcast_ref::<LineTooLong>()) {
             Some(long) => Error::Row {
                 line: long.line,
-                problem: RowProblem::TooLong { mib: MAX_LINE >> 20 },
+                problem: RowProblem::TooLong {
+                    mib: MAX_LINE >> 20,
+                },
             },
             None => Error::Io(io),
         },

@@ -2,8 +2,8 @@
 //! missing but a likely one is there: file names are compared without case, spaces or
 //! punctuation, and without a trailing unit word.
 
-use super::schema::{POSITION_PREFIX, WHEEL_PREFIXES as PREFIXES, WheelGroup};
 use super::TimeUnit;
+use super::schema::{POSITION_PREFIX, WHEEL_PREFIXES as PREFIXES, WheelGroup};
 use crate::error::{Error, HeaderHint, MapSuggestion};
 
 /// The header error for a `problem` about the columns `missing` (our names), with the
@@ -204,8 +204,16 @@ mod tests {
 
     #[test]
     fn suggestions_name_the_map() {
-        let s = suggest(&["t", "x", "y", "phi"], &header(&["time_ms", "X", "pos_y", "yaw_deg"]));
-        let pairs = [("t", "time_ms"), ("x", "X"), ("y", "pos_y"), ("phi", "yaw_deg")];
+        let s = suggest(
+            &["t", "x", "y", "phi"],
+            &header(&["time_ms", "X", "pos_y", "yaw_deg"]),
+        );
+        let pairs = [
+            ("t", "time_ms"),
+            ("x", "X"),
+            ("y", "pos_y"),
+            ("phi", "yaw_deg"),
+        ];
         assert_eq!(
             s,
             Some(MapSuggestion {
@@ -216,7 +224,11 @@ mod tests {
             })
         );
         assert_eq!(
-            said(&["t", "x", "y", "phi"], &["time_ms", "X", "pos_y", "yaw_deg"]).unwrap(),
+            said(
+                &["t", "x", "y", "phi"],
+                &["time_ms", "X", "pos_y", "yaw_deg"]
+            )
+            .unwrap(),
             "the file has 'time_ms', 'X', 'pos_y', 'yaw_deg': set Columns::map \
              t=time_ms,x=X,y=pos_y,phi=yaw_deg, Columns::time_unit ms, \
              PathOptions::heading_scale for degrees"
@@ -224,7 +236,11 @@ mod tests {
         assert_eq!(suggest(&["t"], &header(&["a", "b"])), None);
         // Spaces, capitals and unit words: every needed name, and the units they imply.
         assert_eq!(
-            said(&["t", "x", "y", "phi"], &["time ms", "X", "pos_y", "yaw_deg"]).unwrap(),
+            said(
+                &["t", "x", "y", "phi"],
+                &["time ms", "X", "pos_y", "yaw_deg"]
+            )
+            .unwrap(),
             "the file has 'time ms', 'X', 'pos_y', 'yaw_deg': set Columns::map \
              t=time ms,x=X,y=pos_y,phi=yaw_deg, Columns::time_unit ms, \
              PathOptions::heading_scale for degrees"

@@ -69,7 +69,11 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
         return Err(Error::Unusable {
             reason: UnusableReason::Rank {
                 rank: c.rank,
-                singular_values: [c.singular_values[0], c.singular_values[1], c.singular_values[2]],
+                singular_values: [
+                    c.singular_values[0],
+                    c.singular_values[1],
+                    c.singular_values[2],
+                ],
             },
         });
     }

@@ -56,7 +56,11 @@ impl Stencil {
             ));
         }
         if order < 2 {
-            return Err(order_range(order, Range::AtLeast(2.0), Why::SecondDerivative));
+            return Err(order_range(
+                order,
+                Range::AtLeast(2.0),
+                Why::SecondDerivative,
+            ));
         }
         if order > MAX_ORDER {
             return Err(order_range(

@@ -117,7 +117,10 @@ mod tests {
     fn option_errors_name_the_flags() {
         let e = Stencil::new(5, 5).unwrap_err();
         assert_eq!(message(&e), "--order (5) must be less than --window (5)");
-        assert_eq!(e.to_string(), "Stencil::order (5) must be less than Stencil::window (5)");
+        assert_eq!(
+            e.to_string(),
+            "Stencil::order (5) must be less than Stencil::window (5)"
+        );
         let e = anyhow::Error::from(Stencil::new(4, 2).unwrap_err()).context("path.csv");
         assert_eq!(render(&e), "path.csv: --window must be odd, got 4");
         let boxed = Error::InFile {
@@ -153,7 +156,11 @@ mod tests {
              the limits at the path's sample 7 (t = 0.6 in the input); a higher --rate samples \
              the motion closely enough for check"
         );
-        assert!(e.to_string().contains("a higher RetimeOptions::rate samples"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("a higher RetimeOptions::rate samples"),
+            "{e}"
+        );
     }
 
     fn header(names: &[&str]) -> Vec<String> {
@@ -167,12 +174,18 @@ mod tests {
     #[test]
     fn suggestions_name_the_flags_ready_to_paste() {
         assert_eq!(
-            said(&["t", "x", "y", "phi"], &["time_ms", "X", "pos_y", "yaw_deg"]),
+            said(
+                &["t", "x", "y", "phi"],
+                &["time_ms", "X", "pos_y", "yaw_deg"]
+            ),
             "the file has 'time_ms', 'X', 'pos_y', 'yaw_deg': pass --map t=time_ms,x=X,y=pos_y,phi=yaw_deg --time-unit ms --heading-unit deg"
         );
         // Spaces, capitals and unit words: every needed name, and the units they imply.
         assert_eq!(
-            said(&["t", "x", "y", "phi"], &["time ms", "X", "pos_y", "yaw_deg"]),
+            said(
+                &["t", "x", "y", "phi"],
+                &["time ms", "X", "pos_y", "yaw_deg"]
+            ),
             "the file has 'time ms', 'X', 'pos_y', 'yaw_deg': pass --map 't=time ms,x=X,y=pos_y,phi=yaw_deg' --time-unit ms --heading-unit deg"
         );
         assert_eq!(

@@ -44,8 +44,8 @@ pub fn solver_timing(
         let caps = problem::caps(&p.terms, &bounds);
         let at_aim = PointLines::new(&p.terms, &bounds);
         let solve = Instant::now();
-        let timed =
-            Timed::at_aim(&p, &bounds, (&caps, &at_aim), true).map_err(|_| Error::retime(RetimeProblem::NoTiming))?;
+        let timed = Timed::at_aim(&p, &bounds, (&caps, &at_aim), true)
+            .map_err(|_| Error::retime(RetimeProblem::NoTiming))?;
         let end = Instant::now();
         setup = setup.min((solve - start).as_secs_f64());
         passes = passes.min((end - solve).as_secs_f64());

@@ -20,8 +20,8 @@ pub struct Problem {
 impl Problem {
     /// The grid of `poses` for `robot` and its wheel terms.
     pub fn new(robot: &Robot, poses: &[[f64; 3]]) -> Result<Problem> {
-        let grid =
-            Grid::new(poses, robot.max_distance().max(1e-9)).ok_or(Error::retime(RetimeProblem::NoPath))?;
+        let grid = Grid::new(poses, robot.max_distance().max(1e-9))
+            .ok_or(Error::retime(RetimeProblem::NoPath))?;
         let kinematics = Kinematics::new(robot, Convention::Corrected);
         let dynamics = Dynamics::new(robot, Convention::Corrected, STANDSTILL);
         let terms = point_terms(&grid, &kinematics, dynamics.as_ref());
