@@ -351,6 +351,16 @@ pub enum OptionProblem {
 }
 
 impl OptionProblem {
+    /// A number `value` outside `range`, for no reason the message need give.
+    pub fn out_of_range(value: f64, range: Range, unit: Unit) -> Self {
+        OptionProblem::OutOfRange {
+            value,
+            range,
+            unit,
+            why: Why::None,
+        }
+    }
+
     /// The message, naming any other field with `name` (the library's own names are
     /// [`Field`]'s `Display`; the binary passes its flags). It follows the name of the field
     /// itself: `<field> <message>`.
@@ -382,17 +392,7 @@ impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
                 why,
             } => {
                 range_text(f, *range, *unit)?;
-                match why {
-                    Why::None => {}
-                    Why::SecondDerivative => {
-                        write!(f, " (accelerations need a second derivative)")?
-                    }
-                    Why::DoublePrecision => write!(
-                        f,
-                        " (a polynomial of higher degree cannot be fitted reliably in double precision)"
-                    )?,
-                }
-                write!(f, ", got {value}")
+                write!(f, "{why}, got {value}")
             }
             OptionProblem::Even { value } => write!(f, "must be odd, got {value}"),
             OptionProblem::NotBelow {
@@ -400,16 +400,7 @@ impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
                 other,
                 limit,
             } => write!(f, "({value}) must be less than {} ({limit})", name(*other)),
-            OptionProblem::Overflows { what } => match what {
-                Overflow::Coordinates => write!(
-                    f,
-                    "is too large: the path's coordinates overflow (at most about 1e308 m across)"
-                ),
-                Overflow::Heading => write!(
-                    f,
-                    "is too large: the heading 2π·turns overflows (at most about 2.8e307)"
-                ),
-            },
+            OptionProblem::Overflows { what } => write!(f, "is too large: {what}"),
             OptionProblem::Unknown { text, expected } => {
                 let (last, rest) = expected.split_last().unwrap_or((&"", &[]));
                 write!(f, "expected ")?;
@@ -418,18 +409,12 @@ impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
                 }
                 write!(f, "{last}, got \"{text}\"")
             }
-            OptionProblem::Needs { motors, lacks } => {
-                if *motors {
-                    write!(f, "needs `mass` and a `motor` on every wheel; ")?;
-                    match lacks {
-                        Lacks::Mass => write!(f, "the robot file has no mass"),
-                        Lacks::Motors(wheels) => {
-                            write!(f, "no motor on wheel {}", wheels.join(", "))
-                        }
-                    }
-                } else {
-                    write!(f, "needs `mass` in the robot file")
-                }
+            OptionProblem::Needs {
+                motors: true,
+                lacks,
+            } => write!(f, "needs `mass` and a `motor` on every wheel; {lacks}"),
+            OptionProblem::Needs { motors: false, .. } => {
+                write!(f, "needs `mass` in the robot file")
             }
             OptionProblem::NotWholeSteps {
                 rate,
@@ -475,6 +460,43 @@ impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
             OptionProblem::NoSuchColumn { column } => {
                 write!(f, "names '{column}', a column neither file has")
             }
+        }
+    }
+}
+
+impl fmt::Display for Why {
+    /// The reason in parentheses after a space, or nothing.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Why::None => Ok(()),
+            Why::SecondDerivative => write!(f, " (accelerations need a second derivative)"),
+            Why::DoublePrecision => write!(
+                f,
+                " (a polynomial of higher degree cannot be fitted reliably in double precision)"
+            ),
+        }
+    }
+}
+
+impl fmt::Display for Overflow {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Overflow::Coordinates => write!(
+                f,
+                "the path's coordinates overflow (at most about 1e308 m across)"
+            ),
+            Overflow::Heading => {
+                write!(f, "the heading 2π·turns overflows (at most about 2.8e307)")
+            }
+        }
+    }
+}
+
+impl fmt::Display for Lacks {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Lacks::Mass => write!(f, "the robot file has no mass"),
+            Lacks::Motors(wheels) => write!(f, "no motor on wheel {}", wheels.join(", ")),
         }
     }
 }

@@ -69,11 +69,7 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
         return Err(Error::Unusable {
             reason: UnusableReason::Rank {
                 rank: c.rank,
-                singular_values: [
-                    c.singular_values[0],
-                    c.singular_values[1],
-                    c.singular_values[2],
-                ],
+                singular_values: c.singular_values,
             },
         });
     }
@@ -86,11 +82,7 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
     if metres.rank < 3 {
         return Err(Error::Unusable {
             reason: UnusableReason::TooSmall {
-                singular_values: [
-                    metres.singular_values[0],
-                    metres.singular_values[1],
-                    metres.singular_values[2],
-                ],
+                singular_values: metres.singular_values,
                 scale,
             },
         });

@@ -7,7 +7,7 @@
 
 use std::f64::consts::TAU;
 
-use crate::error::{Error, Field, OptionProblem, Overflow, Range, Result, Unit, Why};
+use crate::error::{Error, Field, OptionProblem, Overflow, Range, Result, Unit};
 use crate::path::integrate::Unwrapper;
 
 /// The shapes `gen` knows.
@@ -55,23 +55,14 @@ impl PathSpec {
     /// Checks the numbers and returns the number of samples.
     pub fn samples(&self) -> Result<u64> {
         let bad = |field, problem| Err(Error::option(field, problem));
-        let range = |value, range, unit| OptionProblem::OutOfRange {
-            value,
-            range,
-            unit,
-            why: Why::None,
-        };
+        let range = OptionProblem::out_of_range;
         if !(self.duration.is_finite() && self.duration > 0.0) {
-            return bad(
-                Field::Duration,
-                range(self.duration, Range::Positive, Unit::Seconds),
-            );
+            let problem = range(self.duration, Range::Positive, Unit::Seconds);
+            return bad(Field::Duration, problem);
         }
         if !(self.rate.is_finite() && self.rate > 0.0) {
-            return bad(
-                Field::GenRate,
-                range(self.rate, Range::Positive, Unit::SamplesPerSecond),
-            );
+            let problem = range(self.rate, Range::Positive, Unit::SamplesPerSecond);
+            return bad(Field::GenRate, problem);
         }
         let size = match self.shape {
             Shape::Line { length } => length,
