@@ -121,12 +121,12 @@ pub enum Error {
     Empty,
 
     /// The header row does not have the columns a command needs.
-    #[error("line 1 (header): {problem}{}", hint.as_ref().map(|h| format!("; {h}")).unwrap_or_default())]
+    #[error("line 1 (header): {problem}{}", hints.iter().map(|h| format!("; {h}")).collect::<String>())]
     Header {
         /// What is missing or repeated (free text: the names a header lacks or repeats).
         problem: String,
-        /// An option that would read it, when one likely would.
-        hint: Option<HeaderHint>,
+        /// Options that would likely read it, in the order the message gives them.
+        hints: Vec<HeaderHint>,
     },
 
     /// One cell of a CSV file is bad.
@@ -244,7 +244,7 @@ impl Error {
     pub(crate) fn header(problem: impl Into<String>) -> Self {
         Error::Header {
             problem: problem.into(),
-            hint: None,
+            hints: Vec::new(),
         }
     }
 

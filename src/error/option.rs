@@ -1055,7 +1055,7 @@ mod tests {
             assert_eq!(hint.to_string(), says);
             let e = Error::Header {
                 problem: "missing column 'x'".into(),
-                hint: Some(hint),
+                hints: vec![hint],
             };
             assert_eq!(
                 e.to_string(),

@@ -11,7 +11,10 @@ use crate::error::{Error, HeaderHint, MapSuggestion};
 pub(crate) fn missing_error(problem: String, missing: &[&str], header: &[String]) -> Error {
     Error::Header {
         problem,
-        hint: suggest(missing, header).map(HeaderHint::Map),
+        hints: suggest(missing, header)
+            .map(HeaderHint::Map)
+            .into_iter()
+            .collect(),
     }
 }
 

@@ -86,20 +86,15 @@ impl Layout {
         )?;
         let header = reader.names();
         let delimiter = reader.delimiter();
-        let mut layout = Layout::from_header(header).map_err(|e| match (&e, header) {
-            (Error::Header { problem, .. }, [only]) => {
-                match [b'\t', b';']
+        let mut layout = Layout::from_header(header).map_err(|mut e| {
+            if let (Error::Header { hints, .. }, [only]) = (&mut e, header)
+                && let Some(d) = [b'\t', b';']
                     .into_iter()
                     .find(|d| *d != delimiter && only.contains(*d as char))
-                {
-                    Some(d) => Error::Header {
-                        problem: problem.clone(),
-                        hint: Some(HeaderHint::Delimiter(d)),
-                    },
-                    None => e,
-                }
+            {
+                hints.push(HeaderHint::Delimiter(d));
             }
-            _ => e,
+            e
         })?;
         for (name, &c) in layout.names.iter_mut().zip(&layout.index) {
             *name = reader.labels()[c].clone();

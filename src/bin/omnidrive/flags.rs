@@ -37,10 +37,10 @@ pub fn message(e: &Error) -> String {
     match e {
         Error::Option { field, problem } => format!("{} {}", flag(*field), problem.named(&flag)),
         Error::Retime { problem } => problem.named(&flag).to_string(),
-        Error::Header {
-            problem,
-            hint: Some(h),
-        } => format!("line 1 (header): {problem}; {}", hint(h)),
+        Error::Header { problem, hints } => {
+            let hints: String = hints.iter().map(|h| format!("; {}", hint(h))).collect();
+            format!("line 1 (header): {problem}{hints}")
+        }
         Error::InFile { which, source } => format!("{which} file: {}", message(source)),
         e => e.to_string(),
     }
