@@ -132,11 +132,11 @@ pub struct ConvertArgs {
 #[derive(Debug, Args)]
 pub struct PathArgs {
     /// Samples in the derivative window (odd); 3 is the exact three-point quadratic.
-    #[arg(long, default_value_t = 3, value_name = "W")]
+    #[arg(long, default_value_t = omnidrive::Stencil::default().window(), value_name = "W")]
     pub window: usize,
 
     /// Degree of the least-squares polynomial over the window (2 ≤ P < W).
-    #[arg(long, default_value_t = 2, value_name = "P")]
+    #[arg(long, default_value_t = omnidrive::Stencil::default().order(), value_name = "P")]
     pub order: usize,
 
     /// Start pose X,Y,PHI for integrating twist input (PHI in the heading unit).
@@ -278,7 +278,11 @@ pub struct RetimeArgs {
     pub rate: Option<f64>,
 
     /// Aim at (1 − M) of every limit.
-    #[arg(long, default_value = "0.005", value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = omnidrive::tools::retime::RetimeOptions::default().margin,
+        value_name = "M"
+    )]
     pub margin: f64,
 
     /// No summary on standard error.
