@@ -1,6 +1,7 @@
-//! Files that do not use our column names or count time in seconds: `--map NAME=COLUMN` and
-//! `--time-unit`, applied once where a file is opened ([`super::CsvIn::open`]). The suggestion
-//! of a `--map` when a column we need is missing is [`super::suggest`].
+//! Files that do not use our column names or count time in seconds: a column map
+//! `NAME=COLUMN` and a time unit (the CLI's `--map`, `--time-unit`), applied once where a file
+//! is opened ([`super::CsvIn::open`]). The suggestion of a map when a column we need is
+//! missing is [`super::suggest`].
 
 use super::schema::WHEEL_PREFIXES as PREFIXES;
 use crate::error::{Error, Field, MapProblem, OptionProblem, Result};
@@ -81,7 +82,7 @@ pub struct Columns {
 }
 
 impl Columns {
-    /// Parses a `--map` value, `NAME=COLUMN[,NAME=COLUMN…]` (several `--map` may be joined
+    /// Parses a column map, `NAME=COLUMN[,NAME=COLUMN…]` (several CLI `--map` may be joined
     /// with commas). NAME must be one of ours; neither side may appear twice.
     pub fn with_map(mut self, text: &str) -> Result<Columns> {
         for pair in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {

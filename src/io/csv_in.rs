@@ -107,7 +107,7 @@ impl<R: Read> CsvIn<R> {
         Ok(csv)
     }
 
-    /// Refuses a `--map` entry for a column the command does not read (of `used`): a map
+    /// Refuses a column map entry for a column the command does not read (of `used`): a map
     /// that is accepted must not be silently ignored. `reads` names what it reads.
     pub fn check_used(&self, used: &[usize], reads: &str) -> Result<()> {
         match self.mapped.iter().find(|(_, col)| !used.contains(col)) {
@@ -151,7 +151,7 @@ impl<R: Read> CsvIn<R> {
     }
 
     /// `missing column …` for `wanted` (our names), with what the command needs and the
-    /// `--map` that would read a likely column of the file.
+    /// column map that would read a likely column of the file.
     pub fn missing(&self, wanted: &[&str], needs: &str) -> Error {
         let list: Vec<String> = wanted.iter().map(|w| format!("'{w}'")).collect();
         let problem = format!("missing column {} ({needs})", list.join(", "));

@@ -1,4 +1,4 @@
-//! The suggestion of a `--map` (and `--time-unit`, `--heading-unit`) when a column we need is
+//! The suggestion of a column map (and time unit, heading unit) when a column we need is
 //! missing but a likely one is there: file names are compared without case, spaces or
 //! punctuation, and without a trailing unit word.
 
@@ -7,7 +7,7 @@ use super::schema::{POSITION_PREFIX, WHEEL_PREFIXES as PREFIXES, WheelGroup};
 use crate::error::{Error, HeaderHint, MapSuggestion};
 
 /// The header error for a `problem` about the columns `missing` (our names), with the
-/// `--map` that would read likely columns of `header` when there are some.
+/// column map that would read likely columns of `header` when there are some.
 pub(crate) fn missing_error(problem: String, missing: &[&str], header: &[String]) -> Error {
     Error::Header {
         problem,

@@ -77,7 +77,7 @@ pub struct Layout {
 impl Layout {
     /// The layout of the file `reader` opened ([`Layout::from_header`] on its names, after
     /// any column map), reading times in its time unit and naming cells as the file does;
-    /// when a header of one column holds tabs or semicolons, a hint at the `--delimiter`
+    /// when a header of one column holds tabs or semicolons, a hint at the delimiter
     /// that would split it.
     pub fn of<R: std::io::Read>(reader: &CsvIn<R>) -> Result<Layout> {
         reader.columns().refuse_unread(
