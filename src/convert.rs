@@ -5,7 +5,7 @@ use std::io::{Read, Write};
 
 use crate::drive::electrics::{current, voltage};
 use crate::drive::{Dynamics, Kinematics, STANDSTILL};
-use crate::error::{Error, Field, Lacks, OptionProblem, Range, Result, Unit, Why};
+use crate::error::{Error, Field, Lacks, OptionProblem, Range, Result, Unit};
 use crate::io::csv_out::finite_row;
 use crate::io::pipeline::pipeline;
 use crate::io::schema::{ACCELERATION, POSE, TIME, VELOCITY};
@@ -128,15 +128,9 @@ impl Converter {
     /// a wheel without a motor, or `loads` of a robot without mass.
     pub fn new(robot: &Robot, options: Options) -> Result<Self> {
         if !(options.standstill.is_finite() && options.standstill >= 0.0) {
-            return Err(Error::option(
-                Field::Standstill,
-                OptionProblem::OutOfRange {
-                    value: options.standstill,
-                    range: Range::AtLeast(0.0),
-                    unit: Unit::MetresPerSecond,
-                    why: Why::None,
-                },
-            ));
+            let (value, range) = (options.standstill, Range::AtLeast(0.0));
+            let problem = OptionProblem::out_of_range(value, range, Unit::MetresPerSecond);
+            return Err(Error::option(Field::Standstill, problem));
         }
         let kinematics = Kinematics::new(robot, options.convention);
         let dynamics = Dynamics::new(robot, options.convention, options.standstill);

@@ -24,7 +24,7 @@ use std::io::{Read, Write};
 
 use crate::convert::{Converter, Options};
 use crate::drive::limits::{Limit, WheelLimits};
-use crate::error::{Error, Field, OptionProblem, Range, Result, RetimeProblem, Unit, Why};
+use crate::error::{Error, Field, OptionProblem, Range, Result, RetimeProblem, Unit};
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
 use crate::path::read::states;
@@ -168,47 +168,29 @@ pub fn retime<R: Read, W: Write>(
 impl RetimeOptions {
     /// Fails unless the margin is in [0, 0.5) and the rate, if any, is a positive number.
     pub fn check(&self) -> Result<()> {
-        check_numbers(self)
+        if !(0.0..0.5).contains(&self.margin) {
+            let range = Range::HalfOpen(0.0, 0.5);
+            let problem = OptionProblem::out_of_range(self.margin, range, Unit::Fraction);
+            return Err(Error::option(Field::Margin, problem));
+        }
+        if let Some(r) = self.rate
+            && !(r.is_finite() && r > 0.0)
+        {
+            let problem = OptionProblem::out_of_range(r, Range::Positive, Unit::SamplesPerSecond);
+            return Err(Error::option(Field::RetimeRate, problem));
+        }
+        Ok(())
     }
 }
 
 /// The options' margin and rate, and some limit to time by: every wheel's limits.
 fn validate(robot: &Robot, options: &RetimeOptions) -> Result<Vec<WheelLimits>> {
-    check_numbers(options)?;
+    options.check()?;
     let limits = WheelLimits::of(robot);
     if !limits.iter().any(|l| Limit::ALL.iter().any(|&k| l.has(k))) {
         return Err(Error::retime(RetimeProblem::NoLimits));
     }
     Ok(limits)
-}
-
-/// [`RetimeOptions::check`].
-fn check_numbers(options: &RetimeOptions) -> Result<()> {
-    if !(0.0..0.5).contains(&options.margin) {
-        return Err(Error::option(
-            Field::Margin,
-            OptionProblem::OutOfRange {
-                value: options.margin,
-                range: Range::HalfOpen(0.0, 0.5),
-                unit: Unit::Fraction,
-                why: Why::None,
-            },
-        ));
-    }
-    if let Some(r) = options.rate
-        && !(r.is_finite() && r > 0.0)
-    {
-        return Err(Error::option(
-            Field::RetimeRate,
-            OptionProblem::OutOfRange {
-                value: r,
-                range: Range::Positive,
-                unit: Unit::SamplesPerSecond,
-                why: Why::None,
-            },
-        ));
-    }
-    Ok(())
 }
 
 /// Where no timing keeps the limits at the margin but one does without it, says so.
