@@ -5,7 +5,7 @@ use std::io::{Read, Write};
 
 use crate::drive::electrics::{current, voltage};
 use crate::drive::{Dynamics, Kinematics, STANDSTILL};
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Lacks, OptionProblem, Range, Result, Unit};
 use crate::io::csv_out::finite_row;
 use crate::io::pipeline::pipeline;
 use crate::io::schema::{ACCELERATION, POSE, TIME, VELOCITY};
@@ -128,10 +128,9 @@ impl Converter {
     /// a wheel without a motor, or `loads` of a robot without mass.
     pub fn new(robot: &Robot, options: Options) -> Result<Self> {
         if !(options.standstill.is_finite() && options.standstill >= 0.0) {
-            return Err(Error::option(
-                "--standstill",
-                format!("must be a speed ≥ 0 (m/s), got {}", options.standstill),
-            ));
+            let (value, range) = (options.standstill, Range::AtLeast(0.0));
+            let problem = OptionProblem::out_of_range(value, range, Unit::MetresPerSecond);
+            return Err(Error::option(Field::Standstill, problem));
         }
         let kinematics = Kinematics::new(robot, options.convention);
         let dynamics = Dynamics::new(robot, options.convention, options.standstill);
@@ -146,15 +145,15 @@ impl Converter {
                 .collect();
             if !missing.is_empty() || dynamics.is_none() {
                 return Err(Error::option(
-                    "--emit",
-                    format!(
-                        "electrical needs `mass` and a `motor` on every wheel; {}",
-                        if missing.is_empty() {
-                            "the robot file has no mass".to_string()
+                    Field::EmitElectrical,
+                    OptionProblem::Needs {
+                        motors: true,
+                        lacks: if missing.is_empty() {
+                            Lacks::Mass
                         } else {
-                            format!("no motor on wheel {}", missing.join(", "))
-                        }
-                    ),
+                            Lacks::Motors(missing.iter().map(|m| m.to_string()).collect())
+                        },
+                    },
                 ));
             }
             motors = robot
@@ -165,8 +164,11 @@ impl Converter {
         }
         if emit.loads && dynamics.is_none() {
             return Err(Error::option(
-                "--emit",
-                "loads needs `mass` in the robot file",
+                Field::EmitLoads,
+                OptionProblem::Needs {
+                    motors: false,
+                    lacks: Lacks::Mass,
+                },
             ));
         }
         let mut columns = vec![TIME.to_string()];
@@ -327,12 +329,7 @@ impl Converter {
                 d.loads_at(sin_cos, s, load, traction);
             }
         }
-        finite_row(
-            values,
-            &self.columns,
-            line,
-            " (a time step too small, or a radius or mass too extreme?)",
-        )
+        finite_row(values, &self.columns, line, crate::error::Suspect::Extremes)
     }
 
     /// Reads the trajectory and hands every state, in order, to `emit`; returns its form.

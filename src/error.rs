@@ -11,6 +11,16 @@
 use std::fmt;
 use std::io;
 
+mod located;
+mod option;
+mod retime;
+
+pub use located::{CellProblem, RowProblem, Suspect, UnusableReason};
+pub use option::{
+    Field, HeaderHint, Lacks, MapProblem, MapSuggestion, OptionProblem, Overflow, Range, Unit, Why,
+};
+pub use retime::{RetimeProblem, Sample};
+
 /// Result alias used throughout the library.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
@@ -94,7 +104,8 @@ pub enum Error {
     Key {
         /// Where: the wheel, if any, and the key.
         key: KeyPath,
-        /// What is wrong with it.
+        /// What is wrong with it (free text: some fifty rules of the robot file, each with
+        /// the value and the bound it breaks; the key path is the typed part).
         problem: String,
     },
 
@@ -102,7 +113,7 @@ pub enum Error {
     #[error("unusable robot: {reason}")]
     Unusable {
         /// Which condition of the criterion fails.
-        reason: String,
+        reason: UnusableReason,
     },
 
     /// A CSV file has no header row at all.
@@ -110,14 +121,16 @@ pub enum Error {
     Empty,
 
     /// The header row does not have the columns a command needs.
-    #[error("line 1 (header): {problem}")]
+    #[error("line 1 (header): {problem}{}", hints.iter().map(|h| format!("; {h}")).collect::<String>())]
     Header {
-        /// What is missing or repeated.
+        /// What is missing or repeated (free text: the names a header lacks or repeats).
         problem: String,
+        /// Options that would likely read it, in the order the message gives them.
+        hints: Vec<HeaderHint>,
     },
 
     /// One cell of a CSV file is bad.
-    #[error("line {line}, column '{column}': {problem}")]
+    #[error("line {line}, column '{column}': {}", problem.describe(value))]
     Cell {
         /// Physical 1-based line, the header being line 1.
         line: u64,
@@ -125,8 +138,8 @@ pub enum Error {
         column: String,
         /// The cell as written (lossy UTF-8, trimmed).
         value: String,
-        /// What is wrong, with the offending value quoted.
-        problem: String,
+        /// What is wrong with it.
+        problem: CellProblem,
     },
 
     /// A whole row is bad, or a value computed from it is not finite.
@@ -135,7 +148,7 @@ pub enum Error {
         /// Physical 1-based line, the header being line 1.
         line: u64,
         /// What is wrong.
-        problem: String,
+        problem: RowProblem,
     },
 
     /// The least-squares derivative fit over the window around a sample is singular.
@@ -161,19 +174,21 @@ pub enum Error {
     },
 
     /// An option (of the library's options structs) is out of range or contradicts another.
-    #[error("{option} {problem}")]
+    /// The message names the field (`RetimeOptions::margin must be …`); a caller with names
+    /// of its own renders `problem` with [`OptionProblem::named`].
+    #[error("{field} {problem}")]
     Option {
-        /// The option as the command line spells it, e.g. `--window`.
-        option: &'static str,
-        /// What is wrong.
-        problem: String,
+        /// The field of the options struct that holds the option.
+        field: Field,
+        /// What is wrong with its value.
+        problem: OptionProblem,
     },
 
     /// The path cannot be retimed: no limits to time it by, or none that any timing keeps.
     #[error("{problem}")]
     Retime {
         /// Why.
-        problem: String,
+        problem: RetimeProblem,
     },
 
     /// A computation that is not the user's input failed (drawing a plot).
@@ -181,7 +196,7 @@ pub enum Error {
     Internal {
         /// What was being done.
         what: &'static str,
-        /// What went wrong.
+        /// What went wrong (free text: the plotting library's message).
         problem: String,
     },
 
@@ -229,14 +244,16 @@ impl Error {
     pub(crate) fn header(problem: impl Into<String>) -> Self {
         Error::Header {
             problem: problem.into(),
+            hints: Vec::new(),
         }
     }
 
-    pub(crate) fn option(option: &'static str, problem: impl Into<String>) -> Self {
-        Error::Option {
-            option,
-            problem: problem.into(),
-        }
+    pub(crate) fn option(field: Field, problem: OptionProblem) -> Self {
+        Error::Option { field, problem }
+    }
+
+    pub(crate) fn retime(problem: RetimeProblem) -> Self {
+        Error::Retime { problem }
     }
 }
 

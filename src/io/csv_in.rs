@@ -13,7 +13,7 @@ use super::line_ends::{LineEnds, LineTooLong};
 pub use super::records::Record;
 use super::records::{RecordError, Records};
 use super::suggest::missing_error;
-use crate::error::{Error, Result};
+use crate::error::{CellProblem, Error, Field, MapProblem, OptionProblem, Result, RowProblem};
 
 /// A CSV file with a header row, read record by record into a reused [`Record`].
 pub struct CsvIn<R: Read> {
@@ -107,17 +107,20 @@ impl<R: Read> CsvIn<R> {
         Ok(csv)
     }
 
-    /// Refuses a `--map` entry for a column the command does not read (of `used`): a map
+    /// Refuses a column map entry for a column the command does not read (of `used`): a map
     /// that is accepted must not be silently ignored. `reads` names what it reads.
     pub fn check_used(&self, used: &[usize], reads: &str) -> Result<()> {
         match self.mapped.iter().find(|(_, col)| !used.contains(col)) {
             None => Ok(()),
             Some((ours, col)) => Err(Error::option(
-                "--map",
-                format!(
-                    "{ours}={}: this command does not read '{ours}' here (it reads {reads})",
-                    self.labels[*col]
-                ),
+                Field::Map,
+                OptionProblem::Map {
+                    entry: format!("{ours}={}", self.labels[*col]),
+                    problem: MapProblem::NotReadHere {
+                        name: ours.clone(),
+                        reads: reads.to_string(),
+                    },
+                },
             )),
         }
     }
@@ -148,7 +151,7 @@ impl<R: Read> CsvIn<R> {
     }
 
     /// `missing column …` for `wanted` (our names), with what the command needs and the
-    /// `--map` that would read a likely column of the file.
+    /// column map that would read a likely column of the file.
     pub fn missing(&self, wanted: &[&str], needs: &str) -> Error {
         let list: Vec<String> = wanted.iter().map(|w| format!("'{w}'")).collect();
         let problem = format!("missing column {} ({needs})", list.join(", "));
@@ -187,10 +190,9 @@ fn read_error<R>(e: RecordError, ends: &mut LineEnds<R>, line_feeds: &mut u64) -
         RecordError::Io(io) => match io.get_ref().and_then(|e| e.downcast_ref::<LineTooLong>()) {
             Some(long) => Error::Row {
                 line: long.line,
-                problem: format!(
-                    "longer than {} MiB; not a CSV row (is this a trajectory file?)",
-                    MAX_LINE >> 20
-                ),
+                problem: RowProblem::TooLong {
+                    mib: MAX_LINE >> 20,
+                },
             },
             None => Error::Io(io),
         },
@@ -202,7 +204,10 @@ fn read_error<R>(e: RecordError, ends: &mut LineEnds<R>, line_feeds: &mut u64) -
             *line_feeds = ends.line_feeds_before(start, *line_feeds);
             Error::Row {
                 line: *line_feeds + 1,
-                problem: format!("{len} fields, but the header has {expected}"),
+                problem: RowProblem::Fields {
+                    fields: len,
+                    header: expected,
+                },
             }
         }
     }
@@ -228,14 +233,14 @@ pub fn parse_cell(raw: &[u8], line: u64, column: &str) -> Result<f64> {
 }
 
 /// Why a cell is not a usable number (the slow path, for the message).
-fn describe_bad_number(bytes: &[u8]) -> String {
+fn describe_bad_number(bytes: &[u8]) -> CellProblem {
     let Ok(text) = std::str::from_utf8(bytes) else {
-        return format!("{} is not UTF-8 text", String::from_utf8_lossy(bytes));
+        return CellProblem::NotUtf8;
     };
     match text.parse::<f64>() {
-        _ if text.is_empty() => "empty, expected a number".into(),
-        Ok(_) => format!("\"{text}\" is not a finite number"),
-        Err(_) => format!("\"{text}\" is not a number"),
+        _ if text.is_empty() => CellProblem::Empty,
+        Ok(_) => CellProblem::NotFinite,
+        Err(_) => CellProblem::NotANumber,
     }
 }
 

@@ -2,7 +2,7 @@
 
 use crate::io::Record;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, HeaderHint, Result, RowProblem};
 use crate::io::suggest::missing_error;
 use crate::io::{CsvIn, TimeUnit, parse_cell};
 
@@ -77,7 +77,7 @@ pub struct Layout {
 impl Layout {
     /// The layout of the file `reader` opened ([`Layout::from_header`] on its names, after
     /// any column map), reading times in its time unit and naming cells as the file does;
-    /// when a header of one column holds tabs or semicolons, a hint at the `--delimiter`
+    /// when a header of one column holds tabs or semicolons, a hint at the delimiter
     /// that would split it.
     pub fn of<R: std::io::Read>(reader: &CsvIn<R>) -> Result<Layout> {
         reader.columns().refuse_unread(
@@ -86,20 +86,15 @@ impl Layout {
         )?;
         let header = reader.names();
         let delimiter = reader.delimiter();
-        let mut layout = Layout::from_header(header).map_err(|e| match (&e, header) {
-            (Error::Header { problem }, [only]) => {
-                let hint = [(b'\t', "tab"), (b';', ";")]
+        let mut layout = Layout::from_header(header).map_err(|mut e| {
+            if let (Error::Header { hints, .. }, [only]) = (&mut e, header)
+                && let Some(d) = [b'\t', b';']
                     .into_iter()
-                    .find(|(d, _)| *d != delimiter && only.contains(*d as char));
-                match hint {
-                    Some((_, name)) => Error::header(format!(
-                        "{problem}; the header is one column holding '{}': pass --delimiter {name}",
-                        if name == "tab" { "\\t" } else { ";" }
-                    )),
-                    None => e,
-                }
+                    .find(|d| *d != delimiter && only.contains(*d as char))
+            {
+                hints.push(HeaderHint::Delimiter(d));
             }
-            _ => e,
+            e
         })?;
         for (name, &c) in layout.names.iter_mut().zip(&layout.index) {
             *name = reader.labels()[c].clone();
@@ -203,7 +198,10 @@ impl Layout {
         if record.len() != self.width {
             return Err(Error::Row {
                 line,
-                problem: format!("{} fields, but the header has {}", record.len(), self.width),
+                problem: RowProblem::Fields {
+                    fields: record.len(),
+                    header: self.width,
+                },
             });
         }
         let mut v = [0.0; 4];

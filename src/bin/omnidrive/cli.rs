@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use omnidrive::tools::diff::Tolerance;
 
 mod examples;
 mod values;
@@ -131,11 +132,11 @@ pub struct ConvertArgs {
 #[derive(Debug, Args)]
 pub struct PathArgs {
     /// Samples in the derivative window (odd); 3 is the exact three-point quadratic.
-    #[arg(long, default_value_t = 3, value_name = "W")]
+    #[arg(long, default_value_t = omnidrive::Stencil::default().window(), value_name = "W")]
     pub window: usize,
 
     /// Degree of the least-squares polynomial over the window (2 ≤ P < W).
-    #[arg(long, default_value_t = 2, value_name = "P")]
+    #[arg(long, default_value_t = omnidrive::Stencil::default().order(), value_name = "P")]
     pub order: usize,
 
     /// Start pose X,Y,PHI for integrating twist input (PHI in the heading unit).
@@ -155,8 +156,8 @@ pub struct PathArgs {
     pub as_printed: bool,
 
     /// Contact speed |r·ω| (m/s) below which a wheel is at rest: no rolling resistance.
-    #[arg(long, default_value = "1e-3", value_name = "V")]
-    pub standstill: f64,
+    #[arg(long, default_value_t = Sci(omnidrive::drive::STANDSTILL), value_name = "V")]
+    pub standstill: Sci,
 
     #[command(flatten)]
     pub columns: ColumnArgs,
@@ -173,11 +174,11 @@ pub struct DiffArgs {
     #[arg(long, short = 'q')]
     pub quiet: bool,
     /// Relative tolerance.
-    #[arg(long, default_value = "1e-9", value_name = "R")]
-    pub rtol: f64,
+    #[arg(long, default_value_t = Sci(Tolerance::DEFAULT.rtol), value_name = "R")]
+    pub rtol: Sci,
     /// Absolute tolerance.
-    #[arg(long, default_value = "1e-12", value_name = "A")]
-    pub atol: f64,
+    #[arg(long, default_value_t = Sci(Tolerance::DEFAULT.atol), value_name = "A")]
+    pub atol: Sci,
     /// Compare only these columns (comma-separated names).
     #[arg(long, value_delimiter = ',', value_name = "C1,C2,…")]
     pub columns: Option<Vec<String>>,
@@ -277,7 +278,11 @@ pub struct RetimeArgs {
     pub rate: Option<f64>,
 
     /// Aim at (1 − M) of every limit.
-    #[arg(long, default_value = "0.005", value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = omnidrive::tools::retime::RetimeOptions::default().margin,
+        value_name = "M"
+    )]
     pub margin: f64,
 
     /// No summary on standard error.

@@ -24,7 +24,7 @@ use std::io::{Read, Write};
 
 use crate::convert::{Converter, Options};
 use crate::drive::limits::{Limit, WheelLimits};
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, OptionProblem, Range, Result, RetimeProblem, Unit};
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
 use crate::path::read::states;
@@ -165,26 +165,30 @@ pub fn retime<R: Read, W: Write>(
     })
 }
 
+impl RetimeOptions {
+    /// Fails unless the margin is in [0, 0.5) and the rate, if any, is a positive number.
+    pub fn check(&self) -> Result<()> {
+        if !(0.0..0.5).contains(&self.margin) {
+            let range = Range::HalfOpen(0.0, 0.5);
+            let problem = OptionProblem::out_of_range(self.margin, range, Unit::Fraction);
+            return Err(Error::option(Field::Margin, problem));
+        }
+        if let Some(r) = self.rate
+            && !(r.is_finite() && r > 0.0)
+        {
+            let problem = OptionProblem::out_of_range(r, Range::Positive, Unit::SamplesPerSecond);
+            return Err(Error::option(Field::RetimeRate, problem));
+        }
+        Ok(())
+    }
+}
+
 /// The options' margin and rate, and some limit to time by: every wheel's limits.
 fn validate(robot: &Robot, options: &RetimeOptions) -> Result<Vec<WheelLimits>> {
-    if !(0.0..0.5).contains(&options.margin) {
-        return Err(Error::option("--margin", "must be in [0, 0.5)"));
-    }
-    if let Some(r) = options.rate
-        && !(r.is_finite() && r > 0.0)
-    {
-        return Err(Error::option(
-            "--rate",
-            "must be a positive number of samples per second",
-        ));
-    }
+    options.check()?;
     let limits = WheelLimits::of(robot);
     if !limits.iter().any(|l| Limit::ALL.iter().any(|&k| l.has(k))) {
-        return Err(Error::Retime {
-            problem: "nothing bounds the speed: the robot file gives no max_speed, max_torque, \
-                      motor or wheel_friction (and no mass for the motor and traction limits)"
-                .into(),
-        });
+        return Err(Error::retime(RetimeProblem::NoLimits));
     }
     Ok(limits)
 }
@@ -197,22 +201,28 @@ fn explain_margin(
     timing: Result<rounds::Timing>,
 ) -> Result<rounds::Timing> {
     match timing {
-        Err(Error::Retime { problem })
-            if options.margin > 0.0 && problem.starts_with("no timing") =>
-        {
+        Err(Error::Retime {
+            problem:
+                RetimeProblem::Infeasible {
+                    at,
+                    repairs: 0,
+                    resampled,
+                    without_margin: None,
+                },
+        }) if options.margin > 0.0 => {
             let without = RetimeOptions {
                 margin: 0.0,
                 ..options.clone()
             };
-            Err(Error::Retime {
-                problem: match time_path(robot, samples, WheelLimits::of(robot), without) {
-                    Ok(t) => format!(
-                        "{problem}; it is the margin ({}) that cannot be met there: without it a timing of {:.3} s keeps every limit",
-                        options.margin, t.duration
-                    ),
-                    Err(_) => problem,
-                },
-            })
+            let without_margin = time_path(robot, samples, WheelLimits::of(robot), without)
+                .ok()
+                .map(|t| (options.margin, t.duration));
+            Err(Error::retime(RetimeProblem::Infeasible {
+                at,
+                repairs: 0,
+                resampled,
+                without_margin,
+            }))
         }
         timing => timing,
     }
