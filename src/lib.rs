@@ -46,6 +46,8 @@ pub mod model;
 pub mod path;
 pub mod tools;
 
+pub(crate) mod tolerance;
+
 pub use convert::{Converter, Options, Summary};
 pub use error::{Error, Result};
 pub use model::{Convention, ModelKind, Robot, Wheel};

@@ -18,6 +18,7 @@ use super::electrics::{current, friction_sign, motor_torque, voltage};
 use super::kinematics::Kinematics;
 use crate::model::{Motor, Robot};
 use crate::path::State;
+use crate::tolerance::{LIMIT, NEGLIGIBLE_FORCE, ROUNDING_GUARD};
 
 /// The kinds of limit a wheel can have, in the order reports list them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -192,11 +193,11 @@ impl WheelLimits {
         Some((amps, voltage(m, s.omega, amps)))
     }
 
-    /// A force of a rounding error's size (below 1e-9 of M·g/N) is zero: a centre of mass
-    /// exactly on the line between two wheels leaves the third with 1e-13 N of load and of
-    /// traction, whose ratio is noise.
+    /// A force of a rounding error's size (below [`NEGLIGIBLE_FORCE`] of M·g/N) is zero: a
+    /// centre of mass exactly on the line between two wheels leaves the third with 1e-13 N of
+    /// load and of traction, whose ratio is noise.
     fn clean(&self, force: f64) -> f64 {
-        if force.abs() <= 1e-9 * self.fair_load {
+        if force.abs() <= NEGLIGIBLE_FORCE * self.fair_load {
             0.0
         } else {
             force
@@ -260,7 +261,7 @@ impl WheelLimits {
         // holds for every slower run when it holds at rest (x → 0) and as the path is (x = 1).
         if limit != Limit::Voltage
             && limit != Limit::Current
-            && ratio.is_none_or(|r| r <= 1.0)
+            && ratio.is_none_or(|r| r <= LIMIT)
             && self.holds_near_rest(limit, s)
         {
             return 1.0;
@@ -291,13 +292,13 @@ impl WheelLimits {
             return self.clean(s.traction) == 0.0
                 || self.friction.unwrap_or(0.0) * self.clean(s.static_load) > 0.0;
         }
-        self.ratio(limit, &s.at_rest()).is_none_or(|r| r <= 1.0)
+        self.ratio(limit, &s.at_rest()).is_none_or(|r| r <= LIMIT)
     }
 
     /// Whether the current or voltage limit plainly holds for every slower run, without its
     /// pieces: the current I(T(x)) is monotone in x (T = D·x² + S, I(T) nondecreasing, the
     /// free current's sense as at k = 1), so its extremes are at rest and at k = 1; the voltage
-    /// is at most |G·ω/k_v| + R·max|I| in size. A part in 10⁹ of headroom keeps this a
+    /// is at most |G·ω/k_v| + R·max|I| in size. [`ROUNDING_GUARD`] of headroom keeps this a
     /// shortcut of the exact answer, never a different one.
     fn electrics_hold(&self, limit: Limit, s: &WheelState) -> bool {
         let Some((m, battery)) = &self.motor else {
@@ -306,7 +307,7 @@ impl WheelLimits {
         let free = friction_sign(s.torque(), s.omega, s.rolling) * m.total_free_current();
         let amps = |t: f64| (motor_torque(m, t, s.omega) / m.kt + free).abs();
         let most = amps(s.static_torque).max(amps(s.torque()));
-        let headroom = 1.0 - 1e-9;
+        let headroom = 1.0 - ROUNDING_GUARD;
         match limit {
             Limit::Current => m
                 .total_current_limit()

@@ -14,9 +14,13 @@ use nalgebra::DMatrix;
 use super::derivative::Singular;
 
 /// Below this share of its column that the lower degrees do not explain, a degree is left to
-/// the QR: far above the QR's own singular threshold (1e-12), far below what a sane grid gives
+/// the QR: far above the QR's own singular threshold ([`SINGULAR`]), far below what a sane grid gives
 /// (about 1e-3 for degree 10 on an even grid).
 const WELL_CONDITIONED: f64 = 1e-6;
+/// A column whose part the earlier columns do not explain is below this share of its size is
+/// a rounding error's worth (ε times the window's few dozen terms, and some): the fit is
+/// singular.
+const SINGULAR: f64 = 1e-12;
 
 /// Four times within a few ulps and one far away: no cubic fits them (for the tests).
 #[cfg(test)]
@@ -166,7 +170,7 @@ pub fn qr(
     // R_kk is the part of column k that the earlier columns do not explain: when it is a
     // rounding error's worth of the column, the fit cannot tell the times apart.
     for k in 0..=order {
-        if r[(k, k)].abs() <= 1e-12 * v.column(k).norm() {
+        if r[(k, k)].abs() <= SINGULAR * v.column(k).norm() {
             return Err(Singular);
         }
     }

@@ -16,6 +16,7 @@ use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
 use crate::error::Result;
 use crate::model::Robot;
 use crate::path::{Form, HeadingSpan, State};
+use crate::tolerance::LIMIT;
 
 /// One limit of one wheel along the path.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -238,7 +239,7 @@ impl Peaks {
         let mut wheels = self.wheels;
         for w in &mut wheels {
             for peak in &mut w.limits {
-                peak.exceeded = peak.peak_ratio > 1.0;
+                peak.exceeded = peak.peak_ratio > LIMIT;
             }
             w.within_limits = w.limits.iter().all(|p| !p.exceeded);
             w.slowdown = w

@@ -10,6 +10,7 @@ use super::lines::Lines;
 use crate::drive::limits::{WheelLimits, WheelState};
 use crate::drive::{Dynamics, PathTerms};
 use crate::model::Motor;
+use crate::tolerance::{AIM_BELOW, ROUNDING_GUARD};
 
 /// The limits of every wheel, each aimed at (1 − margin) of its value.
 pub struct Bounds<'a> {
@@ -25,12 +26,6 @@ pub struct Bounds<'a> {
     min_load: f64,
 }
 
-/// The passes aim this much (relative) below 1 − margin: `check` differentiates the written
-/// samples, and the rounding of its second differences (ε·|x|/Δt², a part in 10⁶ of the
-/// acceleration where samples are 10 µs apart) would otherwise break, at `--margin 0`, limits
-/// that the profile just meets, and send the repairs after rounding noise.
-pub const AIM_BELOW: f64 = 4e-6;
-
 /// A closed interval of path accelerations.
 pub type Interval = (f64, f64);
 
@@ -38,6 +33,7 @@ impl<'a> Bounds<'a> {
     /// The bounds of `limits` (SPEC 10, per wheel) with `dynamics` (a robot with mass).
     pub fn new(limits: Vec<WheelLimits>, dynamics: Option<&'a Dynamics>, margin: f64) -> Self {
         let fair = limits.first().map_or(0.0, |l| l.fair_load);
+        // The passes aim below 1 − margin, by what check's rounding needs.
         let keep = (1.0 - margin) * (1.0 - AIM_BELOW);
         Bounds {
             electric: limits.iter().any(|l| l.motor.is_some()),
@@ -92,7 +88,13 @@ impl<'a> Bounds<'a> {
             let torque = self.torque_bounds(i, omega, rolling, (keep, tight));
             // Below v_ε `check` drops the rolling resistance (SPEC 2); a wheel the path turns
             // must keep its limits both ways there, so that creeping under v_ε is no way
-            // around rolling resistance, and braking to rest cannot lean on it.
+            // around rolling resistance, and braking to rest cannot lean on it. "Turns" is an
+            // exact nonzero q′ here, on purpose: a rounding-sized q′ (a wheel the motion does
+            // not turn) only adds the rolling resistance's side to this wheel's limits, which
+            // is conservative, never a limit check breaks; exactly 0 (the QR pseudo-inverses
+            // give exact zeros on symmetric robots) is a wheel no speed turns, which check
+            // never sees rolling. A scaled test would have to prove the reverse: that the
+            // wheel stays under v_ε at every speed the passes may reach.
             let (first, second) = match rolling {
                 true => (omega.signum(), None),
                 false if p.speed != 0.0 => (0.0, Some(p.speed.signum())),
@@ -137,7 +139,7 @@ impl Bounds<'_> {
     fn least_load(&self, tighten: f64, fair: f64, n0: f64) -> f64 {
         let aim = self.min_load + (1.0 - tighten) * fair;
         if n0 > 0.0 {
-            aim.min(n0 * (1.0 - 1e-9))
+            aim.min(n0 * (1.0 - ROUNDING_GUARD))
         } else {
             aim
         }
@@ -168,10 +170,12 @@ impl Bounds<'_> {
             return false;
         }
         for (i, (p, l)) in terms.iter().zip(&self.limits).enumerate() {
-            // A wheel the path turns rolls from here on (a part in 10⁹ above, for rounding);
-            // one it does not turn never rolls, and its rolling resistance is none.
+            // A wheel the path turns rolls from here on (a guard above, for rounding);
+            // one it does not turn never rolls, and its rolling resistance is none. An exact
+            // test, as in `interval`: a rounding-sized q′ puts `from` beyond any reachable u,
+            // where the lines are not used and the interval decides, which is only slower.
             let sign = if p.speed != 0.0 {
-                let from = d.rolling_speed_squared(i) / (p.speed * p.speed) * (1.0 + 1e-9);
+                let from = d.rolling_speed_squared(i) / (p.speed * p.speed) * (1.0 + ROUNDING_GUARD);
                 lines.from = lines.from.max(from);
                 p.speed.signum()
             } else {

@@ -18,16 +18,26 @@
 use super::bounds::Interval;
 use super::lines::{Lines, PointLinesOf, ends, highest};
 use crate::error::{Error, Result};
+use crate::tolerance;
 
 /// Root-finding steps for a point's largest u at most (bisection every third step).
 const STEPS: usize = 200;
 /// A point's largest u is found to this relative accuracy.
-const TOLERANCE: f64 = 1e-10;
+const TOLERANCE: f64 = tolerance::SOLVED;
 /// A secant step this small (relative) has settled; its root is taken [`GUARD`] lower, so
 /// that the step's own error and rounding leave it on the feasible side.
-const SETTLED: f64 = 1e-7;
-/// See [`SETTLED`].
-const GUARD: f64 = 1e-9;
+const SETTLED: f64 = tolerance::SECANT_SETTLED;
+/// See [`SETTLED`]; the lines' top is taken as much lower, for their rounding.
+const GUARD: f64 = tolerance::ROUNDING_GUARD;
+/// The second point of the secant on the interval's width below a braking root that left no
+/// room (relative): close, since the maximum velocity curve is mostly just below it.
+const WIDTH_PROBE: f64 = 1e-6;
+/// Below a guessed root that failed, the bracketed search starts this much lower (relative),
+/// where it is mostly feasible.
+const BELOW_GUESS: f64 = 1e-8;
+/// The bracketed search's least first step in u, where the next point is at rest and its
+/// braking gives no scale.
+const LEAST_STEP: f64 = 1e-12;
 /// The largest u considered: ṡ ≤ 10⁶ m/s.
 pub const U_MAX: f64 = 1e12;
 
@@ -408,7 +418,7 @@ impl Backward<'_, '_> {
             && let Some(w) = p.width(u).filter(|&w| w < 0.0)
         {
             guess =
-                secant_root(&|u| p.width(u), (u, w), u * (1.0 - 1e-6), false).map(|(root, s)| {
+                secant_root(&|u| p.width(u), (u, w), u * (1.0 - WIDTH_PROBE), false).map(|(root, s)| {
                     self.mvc = Some(s);
                     root
                 });
@@ -416,7 +426,7 @@ impl Backward<'_, '_> {
         let guess = guess.map(|u| u * (1.0 - GUARD));
         let (from, bad) = match guess.map(|u| (u, p.slack(u))) {
             Some((u, g)) if ok(g) => return Ok(u),
-            Some((u, g)) if u < top => ((u * (1.0 - 1e-8)).min(p.next), (u, g)),
+            Some((u, g)) if u < top => ((u * (1.0 - BELOW_GUESS)).min(p.next), (u, g)),
             _ => (start, (top, at_top)),
         };
         // Braking at the deceleration possible at c_{k+1} covers about 2·Δs·|a| of u.
@@ -427,7 +437,7 @@ impl Backward<'_, '_> {
         let step = if step.is_finite() && step > 0.0 {
             step
         } else {
-            p.next.max(1e-12)
+            p.next.max(LEAST_STEP)
         };
         largest_root(&|u| p.slack(u), from, bad, step).ok_or(p.k)
     }

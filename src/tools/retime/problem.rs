@@ -7,6 +7,10 @@ use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL};
 use crate::error::{Error, Result};
 use crate::model::{Convention, Robot};
 
+/// The least ρ (m) that turns a spin into path length: a robot whose wheels all sit at its
+/// centre still gives a spin in place a length.
+const LEAST_RHO: f64 = 1e-9;
+
 /// A path ready for the passes.
 pub struct Problem {
     /// The grid of the poses.
@@ -21,7 +25,7 @@ impl Problem {
     /// The grid of `poses` for `robot` and its wheel terms.
     pub fn new(robot: &Robot, poses: &[[f64; 3]]) -> Result<Problem> {
         let grid =
-            Grid::new(poses, robot.max_distance().max(1e-9)).ok_or_else(|| Error::Retime {
+            Grid::new(poses, robot.max_distance().max(LEAST_RHO)).ok_or_else(|| Error::Retime {
                 problem: "every pose is the same: there is no path to time".into(),
             })?;
         let kinematics = Kinematics::new(robot, Convention::Corrected);

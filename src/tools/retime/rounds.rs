@@ -12,6 +12,7 @@ use super::verify::{Checker, Verdicts};
 use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Result};
 use crate::model::Robot;
+use crate::tolerance::{CHECK_NOISE, LIMIT};
 
 /// Rounds of repair before giving up.
 const REPAIRS: usize = 200;
@@ -56,7 +57,7 @@ pub(super) fn time_path(
         at_aim: PointLines::new(&terms, &bounds),
         check: Checker::new(robot, aim)?,
         aim,
-        tighten: caps.iter().map(|c| vec![1.0; c.len()]).collect(),
+        tighten: caps.iter().map(|c| vec![None; c.len()]).collect(),
         same: caps.iter().map(|c| vec![true; c.len()]).collect(),
         caps,
         repairs: 0,
@@ -94,8 +95,9 @@ struct Rounds<'a> {
     check: Checker<'a>,
     /// A row above this fraction of a limit is repaired.
     aim: f64,
-    /// Per point, the factor (≤ 1) by which repairs have scaled its aim down.
-    tighten: Vec<Vec<f64>>,
+    /// Per point, the factor (< 1) by which repairs have scaled its aim down; `None` where
+    /// no repair has (the robot's aim, whose lines [`Rounds::at_aim`] holds).
+    tighten: Vec<Vec<Option<f64>>>,
     /// Per point: its limits are those of the previous solution (no repair there since).
     same: Vec<Vec<bool>>,
     /// Per point, the speed² cap at the robot's aim.
@@ -109,18 +111,24 @@ impl Rounds<'_> {
     /// the passes up); fails where no speed passes a point.
     fn solve(&self, previous: Option<&Timed>) -> Result<Timed> {
         let (bounds, terms, tighten) = (self.bounds, self.terms, &self.tighten);
-        let interval =
-            |seg: usize, k: usize, u: f64| bounds.interval(terms.point(seg, k), u, tighten[seg][k]);
+        let interval = |seg: usize, k: usize, u: f64| {
+            bounds.interval(terms.point(seg, k), u, tighten[seg][k].unwrap_or(1.0))
+        };
         let lines = |seg: usize, k: usize, l: &mut Lines| match tighten[seg][k] {
-            1.0 => self.at_aim.get(seg, k, l),
-            t => bounds.lines(terms.point(seg, k), t, l),
+            None => self.at_aim.get(seg, k, l),
+            Some(t) => bounds.lines(terms.point(seg, k), t, l),
         };
         // The speed caps at every point's aim (ṡ ∝ the aim of the speed limit).
         let at_caps: Vec<Vec<f64>> = self
             .caps
             .iter()
             .zip(tighten)
-            .map(|(c, t)| c.iter().zip(t).map(|(c, t)| c * t * t).collect())
+            .map(|(c, t)| {
+                c.iter()
+                    .zip(t)
+                    .map(|(c, t)| t.map_or(*c, |t| c * t * t))
+                    .collect()
+            })
             .collect();
         let timed = Timed::solve(
             self.grid,
@@ -274,7 +282,7 @@ impl Rounds<'_> {
         timed.tighten_at(&at, &mut self.tighten);
         for ((same, now), before) in self.same.iter_mut().zip(&self.tighten).zip(&before) {
             for ((s, t), b) in same.iter_mut().zip(now).zip(before) {
-                *s = t.to_bits() == b.to_bits();
+                *s = t.map(f64::to_bits) == b.map(f64::to_bits);
             }
         }
         Ok(())
@@ -298,13 +306,12 @@ fn complement(ranges: &[std::ops::Range<usize>], len: usize) -> Vec<std::ops::Ra
 }
 
 /// The fraction of a limit above which a written row is repaired: the aim 1 − margin, and a
-/// thousandth of the margin above it (at least a part in 10⁶) for `check`'s derivatives, whose
-/// rounding alone moves a ratio by about a part in 10⁶ where samples are 10 µs apart (ε·|x|/Δt²
-/// in the acceleration); `check`'s own threshold, 1, at `--margin 0`, where the passes aim
-/// [`bounds::AIM_BELOW`] below it.
+/// thousandth of the margin above it (at least [`CHECK_NOISE`]) for `check`'s derivatives,
+/// whose rounding alone moves a ratio by that much; `check`'s own threshold, [`LIMIT`], at
+/// `--margin 0`, where the passes aim [`crate::tolerance::AIM_BELOW`] below it.
 fn repair_above(margin: f64) -> f64 {
     let aim = 1.0 - margin;
-    (aim + (1e-6 * aim).max(0.001 * margin)).min(1.0)
+    (aim + (CHECK_NOISE * aim).max(0.001 * margin)).min(LIMIT)
 }
 
 /// Per limit kind, the share of points where some wheel is within 1 % of the aimed limit

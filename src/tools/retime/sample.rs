@@ -8,7 +8,12 @@ use super::lines::{Lines, PointLines, PointLinesOf, SegmentLinesOf};
 use super::passes::{self, Previous, Profile};
 use super::problem::Problem;
 use crate::path::PathOptions;
+use crate::tolerance::SOLVED;
 use std::ops::Range;
+
+/// The arriving speed² is kept this much (relative) below the next point's cap, so that the
+/// rounding of ω = q′·√v does not break the speed limit that made the cap (a few ε).
+const BELOW_CAP: f64 = 1e-12;
 
 /// Evaluations at most of the next point's interval for each end of the accelerations that
 /// arrive there: a fixed-point step moves the end by 2·Δs·(slope of the next point's end in u)
@@ -31,7 +36,7 @@ fn arriving(
     cap: f64,
 ) -> Option<Interval> {
     // The arriving speed² stays within [0, cap]: the passes keep it there themselves.
-    let top = cap * (1.0 - 1e-12);
+    let top = cap * (1.0 - BELOW_CAP);
     // max/min rather than clamp, which panics on a NaN bound.
     let v = |a: f64| (u + 2.0 * d * a).max(0.0).min(top);
     let brake = -u / (2.0 * d);
@@ -60,7 +65,7 @@ fn fixed_point(
     let mut y = y0;
     let mut x = end(y)?;
     for _ in 1..ARRIVING_STEPS {
-        if !x.is_finite() || (x - y).abs() <= 1e-10 * (1.0 + x.abs()) {
+        if !x.is_finite() || (x - y).abs() <= SOLVED * (1.0 + x.abs()) {
             break;
         }
         // Clamped where it was (at the speed cap, or braking to rest): nothing moves.
@@ -98,6 +103,9 @@ fn stencil(grid: &Grid, points: &mut dyn Iterator<Item = &usize>) -> usize {
 /// for [`Timed::changed_rows`]: a round re-solves the whole profile, and its rounding moves
 /// every point a little.
 const CHANGED: f64 = 1e-9;
+
+/// Times this close (relative to the duration, or 1 s) are the same for `--rate`'s last row.
+const SAME_TIME: f64 = 1e-9;
 
 /// A repair aims this much below the ratio it found, so one round usually suffices.
 const REPAIR: f64 = 0.9995;
@@ -279,7 +287,8 @@ impl Timed {
             let t = i as f64 / rate;
             rows.push(self.pose_at(grid, t));
         }
-        if total - steps as f64 / rate > 1e-9 * total.max(1.0) {
+        // The end as a row of its own unless the last row is at it but for rounding.
+        if total - steps as f64 / rate > SAME_TIME * total.max(1.0) {
             rows.push(self.pose_at(grid, total));
         }
         (rows, 0)
@@ -369,8 +378,10 @@ impl Timed {
     /// intervals its derivative reads) and the points next to them tighten once, by the worst
     /// ratio near them and a little more, so that one round mostly suffices (at most 10 % a
     /// round, so that one sample cannot slow a whole stretch down).
-    pub fn tighten_at(&self, broken: &[(f64, f64, f64)], tighten: &mut [Vec<f64>]) {
-        let mut factor: Vec<Vec<f64>> = tighten.iter().map(|t| vec![1.0; t.len()]).collect();
+    /// `tighten` is per point the factor repairs have scaled the aim by so far (`None`: none).
+    pub fn tighten_at(&self, broken: &[(f64, f64, f64)], tighten: &mut [Vec<Option<f64>>]) {
+        let mut factor: Vec<Vec<Option<f64>>> =
+            tighten.iter().map(|t| vec![None; t.len()]).collect();
         for &(from, to, ratio) in broken {
             let f = (REPAIR / ratio).clamp(0.9, 1.0);
             let ((s0, k0), (s1, k1)) = (self.locate(from), self.locate(to));
@@ -379,13 +390,15 @@ impl Timed {
                 let lo = if seg == s0 { k0.saturating_sub(1) } else { 0 };
                 let hi = if seg == s1 { (k1 + 3).min(len) } else { len };
                 for x in &mut factor[seg][lo..hi] {
-                    *x = x.min(f);
+                    *x = Some(x.unwrap_or(1.0).min(f));
                 }
             }
         }
         for (t, f) in tighten.iter_mut().zip(factor) {
             for (t, f) in t.iter_mut().zip(f) {
-                *t = (*t * f).max(0.05);
+                if let Some(f) = f {
+                    *t = Some((t.unwrap_or(1.0) * f).max(0.05));
+                }
             }
         }
     }

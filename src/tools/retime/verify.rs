@@ -9,6 +9,7 @@ use std::ops::Range;
 use crate::error::Result;
 use crate::model::Robot;
 use crate::path::{Form, PathOptions, Sample, State, StateBuilder};
+use crate::tolerance::{LIMIT, STATIC_LIFT_ROOM};
 
 /// `check` with the default options, reporting the rows where some limit is above the aim.
 pub struct Checker<'a> {
@@ -37,14 +38,14 @@ impl<'a> Checker<'a> {
     /// A wheel's largest ratio to a limit (`worst`, all limits) as the repairs judge it: a
     /// wheel whose static load alone (at rest) is above the aim of the lift limit is judged
     /// against that static part instead (what no timing changes is not subject to the
-    /// margin; [`super::bounds`] keeps the load at the static one there), a part in 10⁴ of
-    /// the fair load above it for `check`'s derivatives.
+    /// margin; [`super::bounds`] keeps the load at the static one there), [`STATIC_LIFT_ROOM`]
+    /// of the fair load above it for `check`'s derivatives.
     fn judged(&self, l: &WheelLimits, st: &WheelState, worst: f64) -> f64 {
         let Some(lift) = l.ratio(Limit::Lift, st).filter(|_| l.lift) else {
             return worst;
         };
         let at_rest = 1.0 - st.static_load / l.fair_load;
-        let own = self.above.max((at_rest + 1e-4).min(1.0));
+        let own = self.above.max((at_rest + STATIC_LIFT_ROOM).min(LIMIT));
         if own <= self.above || lift < worst {
             return worst;
         }
@@ -184,7 +185,7 @@ mod tests {
     #[test]
     fn two_halves_judge_as_one_pass() {
         let robot = Robot::from_yaml(include_str!("../../../robots/omni4.yaml")).unwrap();
-        let check = Checker::new(&robot, 1.0).unwrap();
+        let check = Checker::new(&robot, LIMIT).unwrap();
         let rows: Vec<[f64; 4]> = (0..SPLIT + 501)
             .map(|k| {
                 let t = k as f64 * 0.002;
