@@ -1,6 +1,15 @@
 //! Frames (SPEC 1): rotations between the world frame and the body frame at heading φ, given
 //! (sin φ, cos φ) so that one sin/cos pair per sample serves every use.
 
+/// The frame a velocity is given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Frame {
+    /// The world frame (x, y fixed on the ground).
+    World,
+    /// The body frame at the robot's heading.
+    Body,
+}
+
 /// Rotates a world-frame vector into the body frame at heading φ, given (sin φ, cos φ).
 #[inline]
 pub fn to_body((s, c): (f64, f64), v: [f64; 2]) -> [f64; 2] {

@@ -6,7 +6,7 @@ mod common;
 
 use common::{TRAJECTORIES, kiwi};
 use omnidrive::error::Error;
-use omnidrive::path::least_squares;
+use omnidrive::path::{HeadingUnit, least_squares};
 use omnidrive::{Converter, Options, PathOptions, Stencil};
 
 /// The window options worth comparing: the README's, the benchmark's, a high degree.
@@ -17,14 +17,14 @@ fn states(trajectory: &str, stencil: Stencil) -> Vec<Vec<f64>> {
     let text =
         std::fs::read_to_string(common::root().join(format!("trajectories/{trajectory}.csv")))
             .unwrap();
-    let heading_scale = if trajectory.ends_with("_deg") {
-        std::f64::consts::PI / 180.0
+    let heading_unit = if trajectory.ends_with("_deg") {
+        HeadingUnit::Degrees
     } else {
-        1.0
+        HeadingUnit::Radians
     };
     let path = PathOptions {
         stencil,
-        heading_scale,
+        heading_unit,
         ..PathOptions::default()
     };
     common::states(&text, path)

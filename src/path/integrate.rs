@@ -4,7 +4,7 @@
 use std::f64::consts::{PI, TAU};
 
 use crate::error::{Error, Result, num};
-use crate::frame::to_world;
+use crate::frame::{Frame, to_world};
 
 /// Running state of numpy.unwrap, one sample at a time.
 #[derive(Debug, Clone, Copy, Default)]
@@ -67,14 +67,17 @@ impl Integrator {
         }
     }
 
-    /// The pose and world twist at time `t`, given the velocity `v` (body frame if `body`)
-    /// and heading rate `omega` there.
-    pub fn next(&mut self, t: f64, v: [f64; 2], omega: f64, body: bool) -> ([f64; 3], [f64; 3]) {
+    /// The pose and world twist at time `t`, given the velocity `v` (in `frame`) and heading
+    /// rate `omega` there.
+    pub fn next(&mut self, t: f64, v: [f64; 2], omega: f64, frame: Frame) -> ([f64; 3], [f64; 3]) {
         let phi = match self.previous {
             None => self.start[2],
             Some((t0, p, w)) => p[2] + 0.5 * (w[2] + omega) * (t - t0),
         };
-        let [vx, vy] = if body { to_world(phi.sin_cos(), v) } else { v };
+        let [vx, vy] = match frame {
+            Frame::Body => to_world(phi.sin_cos(), v),
+            Frame::World => v,
+        };
         let (x, y) = match self.previous {
             None => (self.start[0], self.start[1]),
             Some((t0, p, w)) => {

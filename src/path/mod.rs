@@ -12,5 +12,5 @@ pub mod trajectory;
 
 pub use derivative::Stencil;
 pub use heading::HeadingSpan;
-pub use state::{PathOptions, State, StateBuilder};
+pub use state::{HeadingUnit, PathOptions, State, StateBuilder};
 pub use trajectory::{Form, Layout, Sample};

@@ -11,6 +11,7 @@ use super::derivative::{Stencil, Weights};
 use super::integrate::{Integrator, Unwrapper, check_increasing};
 use super::trajectory::{Form, Sample};
 use crate::error::{Error, Result};
+use crate::frame::Frame;
 
 /// The world-frame state of the cart at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -25,6 +26,26 @@ pub struct State {
     pub acc: [f64; 3],
 }
 
+/// The unit of a file's heading (pose form) or of its omega (twist forms).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum HeadingUnit {
+    /// Radians (rad, rad/s).
+    #[default]
+    Radians,
+    /// Degrees (deg, deg/s).
+    Degrees,
+}
+
+impl HeadingUnit {
+    /// The factor taking this unit to radians (1 or π/180).
+    pub fn scale(self) -> f64 {
+        match self {
+            HeadingUnit::Radians => 1.0,
+            HeadingUnit::Degrees => 1f64.to_radians(),
+        }
+    }
+}
+
 /// How samples become states.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathOptions {
@@ -32,8 +53,8 @@ pub struct PathOptions {
     pub stencil: Stencil,
     /// Start pose for the twist forms: x, y (m), φ (rad).
     pub start: [f64; 3],
-    /// Factor taking the file's heading unit to radians (1 or π/180).
-    pub heading_scale: f64,
+    /// The file's heading unit.
+    pub heading_unit: HeadingUnit,
     /// Unwrap jumps of the heading larger than π (pose form).
     pub unwrap: bool,
 }
@@ -43,7 +64,7 @@ impl Default for PathOptions {
         PathOptions {
             stencil: Stencil::default(),
             start: [0.0; 3],
-            heading_scale: 1.0,
+            heading_unit: HeadingUnit::Radians,
             unwrap: true,
         }
     }
@@ -138,7 +159,7 @@ impl StateBuilder {
         if let Some(p) = self.slots.back() {
             check_increasing(s.t, line, p.t, p.line)?;
         }
-        let scale = self.options.heading_scale;
+        let scale = self.options.heading_unit.scale();
         let [a, b, c] = s.values;
         let (pose, vel) = match self.form {
             Form::Pose => {
@@ -150,8 +171,8 @@ impl StateBuilder {
                 };
                 ([a, b, phi], [0.0; 3])
             }
-            Form::WorldTwist => self.integrator.next(s.t, [a, b], c * scale, false),
-            Form::BodyTwist => self.integrator.next(s.t, [a, b], c * scale, true),
+            Form::WorldTwist => self.integrator.next(s.t, [a, b], c * scale, Frame::World),
+            Form::BodyTwist => self.integrator.next(s.t, [a, b], c * scale, Frame::Body),
         };
         Ok(Slot {
             t: s.t,

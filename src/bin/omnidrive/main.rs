@@ -27,6 +27,7 @@ use exit::{BadInput, Exit};
 use files::{load_robot, reader, with_output};
 use omnidrive::Converter;
 use omnidrive::io::RowWriter;
+use omnidrive::path::HeadingUnit;
 use omnidrive::tools::{diff, limits, odometry::Odometry};
 use progress::Progress;
 use report::{DiffText, LimitTable, RobotReport};
@@ -73,7 +74,7 @@ fn check(config: &CheckConfig) -> Result<Exit> {
         Converter::new(&robot, config.options.clone()).map_err(exit::Usage::from_library)?;
     let report =
         limits::check_limits(&robot, &converter, reader(input)?).with_context(|| input.name())?;
-    if config.options.path.heading_scale == 1.0 {
+    if config.options.path.heading_unit == HeadingUnit::Radians {
         warn_degrees_read_as_radians(&input.name(), &report.heading);
     }
     let verdict = if report.within_limits {
@@ -168,7 +169,7 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
         Ok(())
     })?;
     if let Some(s) = summary.filter(|_| !config.quiet) {
-        if config.options.path.heading_scale == 1.0 {
+        if config.options.path.heading_unit == HeadingUnit::Radians {
             warn_degrees_read_as_radians(&source, &s.heading);
         }
         exit::say(format_args!("{}", report::RetimeLine(&s)));
@@ -223,9 +224,17 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
     }
     let workers = config.threads.min(config.jobs.len()).max(1);
     // Each conversion can use a reading thread of its own when there are threads to spare.
-    let two_threads = config.threads >= 2 * workers;
+    let reading = if config.threads >= 2 * workers {
+        Reading::OwnThread
+    } else {
+        Reading::ThisThread
+    };
     let progress = Progress::new(config);
-    let warn_degrees = !config.quiet && config.options.path.heading_scale == 1.0;
+    let degrees = if !config.quiet && config.options.path.heading_unit == HeadingUnit::Radians {
+        Degrees::Warn
+    } else {
+        Degrees::Quiet
+    };
     if !config.quiet {
         for warning in robot.warnings() {
             exit::say(format_args!(
@@ -237,22 +246,14 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
     if config.jobs.len() == 1 {
         let converter = Converter::new(&robot, config.job_options(&config.jobs[0]))
             .map_err(exit::Usage::from_library)?;
-        convert_one(
-            &converter,
-            &config.jobs[0],
-            two_threads,
-            &progress,
-            warn_degrees,
-        )?;
+        convert_one(&converter, &config.jobs[0], reading, &progress, degrees)?;
         progress.finish();
         return Ok(Exit::Ok);
     }
     let run_job = |job: &Job| {
         let done = Converter::new(&robot, config.job_options(job))
             .map_err(|e| exit::Usage::from_library(e).into())
-            .and_then(|converter| {
-                convert_one(&converter, job, two_threads, &progress, warn_degrees)
-            });
+            .and_then(|converter| convert_one(&converter, job, reading, &progress, degrees));
         progress.file_done();
         done
     };
@@ -278,21 +279,36 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
     Ok(status)
 }
 
-/// Converts one file; `warn_degrees` reports a heading that looks like degrees read as radians.
+/// Where a conversion reads and parses its input.
+#[derive(Clone, Copy)]
+enum Reading {
+    /// On a reading thread of its own.
+    OwnThread,
+    /// On the converting thread.
+    ThisThread,
+}
+
+/// Whether a conversion reports a heading that looks like degrees read as radians.
+#[derive(Clone, Copy, PartialEq)]
+enum Degrees {
+    Warn,
+    Quiet,
+}
+
+/// Converts one file, reading as `reading` says and warning as `degrees` says.
 fn convert_one(
     converter: &Converter,
     job: &Job,
-    two_threads: bool,
+    reading: Reading,
     progress: &Progress,
-    warn_degrees: bool,
+    degrees: Degrees,
 ) -> Result<()> {
     let source = job.input.name();
     let input = progress.wrap(reader(&job.input)?);
     with_output(&job.output, |out| {
-        let summary = if two_threads {
-            converter.run(input, out)
-        } else {
-            converter.run_on_one_thread(input, out)
+        let summary = match reading {
+            Reading::OwnThread => converter.run(input, out),
+            Reading::ThisThread => converter.run_on_one_thread(input, out),
         };
         let summary = summary.map_err(|e| {
             if files::is_output_failure(&e) {
@@ -302,7 +318,7 @@ fn convert_one(
             }
         })?;
         progress.rows(summary.rows);
-        if warn_degrees {
+        if degrees == Degrees::Warn {
             warn_degrees_read_as_radians(&source, &summary.heading);
         }
         Ok(())

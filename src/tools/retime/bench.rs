@@ -7,7 +7,7 @@ use std::time::Instant;
 use super::bounds::Bounds;
 use super::lines::PointLines;
 use super::problem::{self, Problem};
-use super::sample::Timed;
+use super::sample::{Timed, Written};
 use crate::drive::limits::WheelLimits;
 use crate::error::{Error, Result};
 use crate::model::Robot;
@@ -45,8 +45,10 @@ pub fn solver_timing(
         let at_aim = PointLines::new(&p.terms, &bounds);
         let solve = Instant::now();
         let timed =
-            Timed::at_aim(&p, &bounds, (&caps, &at_aim), true).map_err(|_| Error::Retime {
-                problem: "no timing keeps the limits".into(),
+            Timed::at_aim(&p, &bounds, (&caps, &at_aim), Written::AtPoses).map_err(|_| {
+                Error::Retime {
+                    problem: "no timing keeps the limits".into(),
+                }
             })?;
         let end = Instant::now();
         setup = setup.min((solve - start).as_secs_f64());

@@ -175,7 +175,8 @@ impl Bounds<'_> {
             // test, as in `interval`: a rounding-sized q′ puts `from` beyond any reachable u,
             // where the lines are not used and the interval decides, which is only slower.
             let sign = if p.speed != 0.0 {
-                let from = d.rolling_speed_squared(i) / (p.speed * p.speed) * (1.0 + ROUNDING_GUARD);
+                let from =
+                    d.rolling_speed_squared(i) / (p.speed * p.speed) * (1.0 + ROUNDING_GUARD);
                 lines.from = lines.from.max(from);
                 p.speed.signum()
             } else {

@@ -393,16 +393,24 @@ impl Backward<'_, '_> {
         // too: its root first, by secant steps with the slope found there.
         if let Some(w_slope) = self.mvc.take()
             && let Some(w) = p.width(start).filter(|&w| w < 0.0)
-            && let Some((root, s)) =
-                secant_root(&|u| p.width(u), (start, w), start - w / w_slope, false)
+            && let Some((root, s)) = secant_root(
+                &|u| p.width(u),
+                (start, w),
+                start - w / w_slope,
+                Crossing::Downwards,
+            )
             && ok(p.slack(root * (1.0 - GUARD)))
         {
             self.mvc = Some(s);
             return Ok(root * (1.0 - GUARD));
         }
         let mut guess = p.braking(start).and_then(|f| {
-            let (root, s) =
-                secant_root(&|u| p.braking(u), (start, f), start - f / self.slope, true)?;
+            let (root, s) = secant_root(
+                &|u| p.braking(u),
+                (start, f),
+                start - f / self.slope,
+                Crossing::Upwards,
+            )?;
             self.slope = s;
             Some(root)
         });
@@ -417,11 +425,16 @@ impl Backward<'_, '_> {
             && u < top
             && let Some(w) = p.width(u).filter(|&w| w < 0.0)
         {
-            guess =
-                secant_root(&|u| p.width(u), (u, w), u * (1.0 - WIDTH_PROBE), false).map(|(root, s)| {
-                    self.mvc = Some(s);
-                    root
-                });
+            guess = secant_root(
+                &|u| p.width(u),
+                (u, w),
+                u * (1.0 - WIDTH_PROBE),
+                Crossing::Downwards,
+            )
+            .map(|(root, s)| {
+                self.mvc = Some(s);
+                root
+            });
         }
         let guess = guess.map(|u| u * (1.0 - GUARD));
         let (from, bad) = match guess.map(|u| (u, p.slack(u))) {
@@ -443,22 +456,31 @@ impl Backward<'_, '_> {
     }
 }
 
+/// How a function crosses zero at the root [`secant_root`] looks for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Crossing {
+    /// From below to above (braking: landing past c_{k+1} as u grows).
+    Upwards,
+    /// From above to below (the interval's width, closing as u grows).
+    Downwards,
+}
+
 /// A root of `f` and the slope of the last step, by secant steps from `x0` (where `f` is `f0`)
-/// and `x1` where `f` crosses zero upwards (`rising`) or downwards (`None` when they do not
-/// settle within a few steps, leave u ≥ 0 or find a crossing the other way, which is no upper
-/// end of the feasible speeds).
+/// and `x1` where `f` crosses zero as `crossing` says (`None` when they do not settle within a
+/// few steps, leave u ≥ 0 or find a crossing the other way, which is no upper end of the
+/// feasible speeds).
 fn secant_root(
     f: &dyn Fn(f64) -> Option<f64>,
     (x0, f0): (f64, f64),
     x1: f64,
-    rising: bool,
+    crossing: Crossing,
 ) -> Option<(f64, f64)> {
     let (mut x0, mut f0, mut x1) = (x0, f0, x1);
     for _ in 0..8 {
         let f1 = f(x1)?;
         let slope = (f1 - f0) / (x1 - x0);
         let x2 = x1 - f1 / slope;
-        if !(x2 >= 0.0 && x2.is_finite()) || (slope > 0.0) != rising {
+        if !(x2 >= 0.0 && x2.is_finite()) || (slope > 0.0) != (crossing == Crossing::Upwards) {
             return None;
         }
         if (x2 - x1).abs() <= SETTLED * x2 {

@@ -7,7 +7,7 @@ use super::bounds::Bounds;
 use super::grid::Grid;
 use super::lines::{Lines, PointLines};
 use super::problem::{self, Problem, Terms};
-use super::sample::Timed;
+use super::sample::{Timed, Written};
 use super::verify::{Checker, Verdicts};
 use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Result};
@@ -136,7 +136,10 @@ impl Rounds<'_> {
             &interval,
             bounds.has_lines().then_some(&lines),
             previous.map(|p| (p, &self.same[..])),
-            self.options.rate.is_none(),
+            match self.options.rate {
+                None => Written::AtPoses,
+                Some(_) => Written::AtRate,
+            },
         )
         .map_err(|(seg, k)| self.infeasible(seg, k))?;
         if let Some((seg, k)) = timed.unbounded() {

@@ -79,6 +79,16 @@ fn fixed_point(
     Some(x)
 }
 
+/// Where the rows of a timing are written: what `check`'s stencil reads next to the path's
+/// ends depends on it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Written {
+    /// At the path's own poses (no `--rate`).
+    AtPoses,
+    /// Resampled every 1/rate s (`--rate`).
+    AtRate,
+}
+
 /// Every segment's profile and point times.
 pub struct Timed {
     profiles: Vec<Profile>,
@@ -115,15 +125,14 @@ impl Timed {
     /// `lines(segment, point)` gives them) and the speed² caps `caps`;
     /// fails with (segment, point) where no speed passes.
     /// `previous`, a solution under looser limits and per point whether the limits there are
-    /// still the same, speeds the passes up; `at_poses`: the rows
-    /// are the path's poses (no `--rate`).
+    /// still the same, speeds the passes up; `written`: where the rows will be.
     pub fn solve(
         grid: &Grid,
         caps: &[Vec<f64>],
         interval: &dyn Fn(usize, usize, f64) -> Option<Interval>,
         lines: Option<SegmentLinesOf<'_>>,
         previous: Option<(&Timed, &[Vec<bool>])>,
-        at_poses: bool,
+        written: Written,
     ) -> std::result::Result<Timed, (usize, usize)> {
         let mut profiles = Vec::with_capacity(grid.segments.len());
         let mut times = Vec::with_capacity(grid.segments.len());
@@ -141,8 +150,9 @@ impl Timed {
             // of the robot at rest.
             // Resampled at a rate, the written intervals are not the poses': two grid intervals
             // there, and the repairs see to the rest.
-            let span = |points: &mut dyn Iterator<Item = &usize>| {
-                if at_poses { stencil(grid, points) } else { 2 }
+            let span = |points: &mut dyn Iterator<Item = &usize>| match written {
+                Written::AtPoses => stencil(grid, points),
+                Written::AtRate => 2,
             };
             let rest = (
                 if j == 0 {
@@ -205,7 +215,7 @@ impl Timed {
         problem: &Problem,
         bounds: &Bounds,
         (caps, at_aim): (&[Vec<f64>], &PointLines),
-        at_poses: bool,
+        written: Written,
     ) -> std::result::Result<Timed, (usize, usize)> {
         let terms = &problem.terms;
         let interval = |seg: usize, k: usize, u: f64| bounds.interval(terms.point(seg, k), u, 1.0);
@@ -216,7 +226,7 @@ impl Timed {
             &interval,
             bounds.has_lines().then_some(&lines),
             None,
-            at_poses,
+            written,
         )
     }
 
@@ -435,7 +445,7 @@ mod tests {
                 problem::caps(&p.terms, &bounds),
                 PointLines::new(&p.terms, &bounds),
             );
-            let timed = Timed::at_aim(&p, &bounds, (&caps, &at_aim), true).unwrap();
+            let timed = Timed::at_aim(&p, &bounds, (&caps, &at_aim), Written::AtPoses).unwrap();
             let interval =
                 |seg: usize, k: usize, u: f64| bounds.interval(p.terms.point(seg, k), u, 1.0);
             let (mut checked, mut arriving_binds, mut off, mut worst) = (0, 0, 0, 0.0f64);

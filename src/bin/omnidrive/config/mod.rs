@@ -120,11 +120,11 @@ pub struct DiffConfig {
     pub delimiter: u8,
 }
 
-/// The factor taking `unit` to radians.
-fn heading_scale(unit: HeadingUnit) -> f64 {
+/// The library's heading unit for the command line's.
+fn heading_unit(unit: HeadingUnit) -> omnidrive::path::HeadingUnit {
     match unit {
-        HeadingUnit::Rad => 1.0,
-        HeadingUnit::Deg => 1f64.to_radians(),
+        HeadingUnit::Rad => omnidrive::path::HeadingUnit::Radians,
+        HeadingUnit::Deg => omnidrive::path::HeadingUnit::Degrees,
     }
 }
 
@@ -193,12 +193,12 @@ impl PathArgs {
     /// The conversion options these arguments describe.
     pub(super) fn options(&self) -> Result<Options> {
         let stencil = Stencil::new(self.window, self.order).map_err(Usage::from_library)?;
-        let heading_scale = heading_scale(self.heading_unit);
+        let heading_unit = heading_unit(self.heading_unit);
         Ok(Options {
             path: PathOptions {
                 stencil,
                 start: parse_start(self.start.as_deref(), self.heading_unit)?,
-                heading_scale,
+                heading_unit,
                 unwrap: !self.no_unwrap,
             },
             standstill: self.standstill,
@@ -251,7 +251,7 @@ impl OdometryArgs {
                 Integrator::Exact => Integration::ExactArc,
                 Integrator::Trapezoid => Integration::Trapezoid,
             },
-            gyro_scale: heading_scale(self.heading_unit),
+            gyro_scale: heading_unit(self.heading_unit).scale(),
             delimiter: input.delimiter(self.columns.delimiter()?, b','),
             columns: self.columns.columns()?,
         };
@@ -282,7 +282,7 @@ impl RetimeArgs {
         }
         let input = Stream::from_arg(self.input.as_ref());
         let output = Stream::from_arg(self.output.as_ref());
-        let heading_scale = heading_scale(self.heading_unit);
+        let heading_unit = heading_unit(self.heading_unit);
         let delimiter = self.columns.delimiter()?;
         // As convert: standard output follows the input (a `.tsv` input gives tabs).
         let input_delimiter = input.delimiter(delimiter, b',');
@@ -291,7 +291,7 @@ impl RetimeArgs {
             rate: self.rate,
             path: PathOptions {
                 start: parse_start(self.start.as_deref(), self.heading_unit)?,
-                heading_scale,
+                heading_unit,
                 ..PathOptions::default()
             },
             delimiter: input_delimiter,
