@@ -25,6 +25,7 @@ use std::io::{Read, Write};
 use crate::convert::{Converter, Options};
 use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Result};
+use crate::io::pipeline::join;
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
 use crate::path::read::states;
@@ -125,20 +126,8 @@ pub fn retime<R: Read, W: Write>(
     };
     // The summary's uniform slowdown on a second thread while the timing is solved; on this
     // one when no thread is to be had.
-    let (uniform, timing) = std::thread::scope(|scope| {
-        match std::thread::Builder::new().spawn_scoped(scope, uniform) {
-            Ok(handle) => {
-                let timing = time_path(robot, &samples, limits, options.clone());
-                let uniform = handle
-                    .join()
-                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-                (uniform, timing)
-            }
-            Err(_) => (
-                uniform(),
-                time_path(robot, &samples, limits, options.clone()),
-            ),
-        }
+    let (uniform, timing) = join(uniform, || {
+        time_path(robot, &samples, limits, options.clone())
     });
     let timing = explain_margin(robot, &samples, &options, timing);
     let (uniform, timing) = (uniform?, timing?);

@@ -7,6 +7,7 @@ use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
 use std::ops::Range;
 
 use crate::error::Result;
+use crate::io::pipeline::join;
 use crate::model::Robot;
 use crate::path::{Form, PathOptions, Sample, State, StateBuilder};
 use crate::tolerance::{LIMIT, STATIC_LIFT_ROOM};
@@ -102,17 +103,7 @@ impl<'a> Checker<'a> {
             }
             seen += r.len();
         }
-        let (first, second) = std::thread::scope(|scope| {
-            let handle = std::thread::Builder::new()
-                .spawn_scoped(scope, || judge(&second))
-                .ok();
-            let first = judge(&first);
-            let second = match handle {
-                Some(h) => h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
-                None => judge(&second),
-            };
-            (first, second)
-        });
+        let (second, first) = join(|| judge(&second), || judge(&first));
         let ((mut first, p1), (second, p2)) = (first?, second?);
         first.extend(second);
         Ok((first, p1.max(p2)))
