@@ -61,6 +61,73 @@ pub(crate) const NEGLIGIBLE_FORCE: f64 = 1e-9;
 /// the default margin (0.005) so that the margin still means something there.
 pub(crate) const STATIC_LIFT_ROOM: f64 = 1e-4;
 
+/// The orderings between the tolerances above, each (what it guarantees, the smaller, the
+/// larger), as the tests check them.
+#[cfg(test)]
+const ORDERINGS: &[(&str, f64, f64)] = &[
+    (
+        "retime's aim at --margin 0, moved by twice check's noise, the iterations' residual and \
+         a guard, stays inside check's threshold",
+        LIMIT * (1.0 - AIM_BELOW) * (1.0 + 2.0 * (CHECK_NOISE + SOLVED + ROUNDING_GUARD)),
+        LIMIT,
+    ),
+    (
+        "the aim leaves room for check's noise twice",
+        2.0 * CHECK_NOISE,
+        AIM_BELOW,
+    ),
+    (
+        "the iterations' residual shows nowhere",
+        100.0 * SOLVED,
+        CHECK_NOISE,
+    ),
+    (
+        "a rounding guard costs no visible speed",
+        100.0 * ROUNDING_GUARD,
+        CHECK_NOISE,
+    ),
+    (
+        "a negligible force is far below check's noise",
+        100.0 * NEGLIGIBLE_FORCE,
+        CHECK_NOISE,
+    ),
+    (
+        "a rounding guard is far above rounding",
+        1e4 * f64::EPSILON,
+        ROUNDING_GUARD,
+    ),
+    (
+        "a negligible force is far above rounding",
+        1e4 * f64::EPSILON,
+        NEGLIGIBLE_FORCE,
+    ),
+    (
+        "the iterations' accuracy is above rounding",
+        1e4 * f64::EPSILON,
+        SOLVED,
+    ),
+    (
+        "the guard covers what a settled secant step misses",
+        100.0 * SECANT_SETTLED * SECANT_SETTLED,
+        ROUNDING_GUARD,
+    ),
+    (
+        "a settled secant step is inside the aim",
+        SECANT_SETTLED,
+        AIM_BELOW,
+    ),
+    (
+        "the static load's room covers check's noise",
+        10.0 * CHECK_NOISE,
+        STATIC_LIFT_ROOM,
+    ),
+    (
+        "the static load's room is inside the default margin",
+        STATIC_LIFT_ROOM,
+        0.005,
+    ),
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -70,22 +137,11 @@ mod tests {
     /// far below the aim.
     #[test]
     fn retimes_aim_stays_below_checks_threshold_by_more_than_its_noise() {
-        // retime's aim at `--margin 0`, moved by check's noise, the iterations' residual and a
-        // guard, is still inside check's threshold, with room for as much again.
-        let aim = LIMIT * (1.0 - AIM_BELOW);
-        assert!(aim * (1.0 + 2.0 * (CHECK_NOISE + SOLVED + ROUNDING_GUARD)) < LIMIT);
-        assert!(AIM_BELOW > 2.0 * CHECK_NOISE);
-        // The iterations and the guards cost nothing the aim or check's noise would show.
-        assert!(SOLVED < CHECK_NOISE / 100.0);
-        assert!(ROUNDING_GUARD < CHECK_NOISE / 100.0);
-        assert!(NEGLIGIBLE_FORCE < CHECK_NOISE / 100.0);
-        // The guards are far above rounding, and cover a settled secant step's error.
-        for guard in [ROUNDING_GUARD, NEGLIGIBLE_FORCE, SOLVED] {
-            assert!(guard > 1e4 * f64::EPSILON, "{guard:e}");
+        for &(what, smaller, larger) in ORDERINGS {
+            assert!(
+                smaller < larger,
+                "{what}: {smaller:e} is not below {larger:e}"
+            );
         }
-        assert!(SECANT_SETTLED * SECANT_SETTLED < ROUNDING_GUARD / 100.0);
-        assert!(SECANT_SETTLED < AIM_BELOW);
-        // The static load's room covers check's noise and stays inside the default margin.
-        assert!(STATIC_LIFT_ROOM > 10.0 * CHECK_NOISE && STATIC_LIFT_ROOM < 0.005);
     }
 }

@@ -366,7 +366,34 @@ fn binding(
 
 #[cfg(test)]
 mod tests {
-    use super::complement;
+    use super::{complement, repair_above};
+    use crate::tolerance::{AIM_BELOW, CHECK_NOISE, LIMIT};
+
+    /// A row is repaired above the margin's aim plus check's noise, never above check's own
+    /// threshold, and the passes' aim (AIM_BELOW lower) plus that noise is not repaired: at
+    /// `--margin 0` the threshold is check's own.
+    #[test]
+    fn repairs_start_above_the_passes_aim_and_noise_and_never_above_checks_threshold() {
+        assert_eq!(repair_above(0.0), LIMIT);
+        for margin in [0.0, 1e-9, 1e-6, 1e-4, 0.001, 0.005, 0.05, 0.2, 0.499] {
+            let above = repair_above(margin);
+            let aim = 1.0 - margin;
+            let passes = aim * (1.0 - AIM_BELOW);
+            assert!(above <= LIMIT, "{margin}: {above}");
+            assert!(passes * (1.0 + CHECK_NOISE) < above, "{margin}: {above}");
+            assert!(
+                above >= (aim * (1.0 + CHECK_NOISE)).min(LIMIT),
+                "{margin}: {above}"
+            );
+            // Within a thousandth of the margin (or check's noise) of the aim, to the rounding
+            // of the sum near 1.
+            let room = (0.001 * margin).max(CHECK_NOISE * aim);
+            assert!(
+                above - aim <= room + 2.0 * f64::EPSILON,
+                "{margin}: {above}"
+            );
+        }
+    }
 
     /// The rows a repair round checks after the changed ones are every other row: with the
     /// changed ones, the whole timing.
