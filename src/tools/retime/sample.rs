@@ -97,8 +97,12 @@ pub struct Timed {
 }
 
 /// The grid intervals from a segment's end (`points` from there) to the second written pose
-/// after it: those `check`'s stencil at the end reads (at least 2).
-fn stencil(grid: &Grid, points: &mut dyn Iterator<Item = &usize>) -> usize {
+/// after it: those `check`'s stencil at the end reads (at least 2; 2 at a rate, where the
+/// written intervals are not the poses').
+fn stencil(grid: &Grid, written: Written, points: &mut dyn Iterator<Item = &usize>) -> usize {
+    if written == Written::AtRate {
+        return 2;
+    }
     let mut shown = 0;
     for (k, &p) in points.enumerate().skip(1) {
         shown += usize::from(grid.shown[p]);
@@ -150,10 +154,7 @@ impl Timed {
             // of the robot at rest.
             // Resampled at a rate, the written intervals are not the poses': two grid intervals
             // there, and the repairs see to the rest.
-            let span = |points: &mut dyn Iterator<Item = &usize>| match written {
-                Written::AtPoses => stencil(grid, points),
-                Written::AtRate => 2,
-            };
+            let span = |points: &mut dyn Iterator<Item = &usize>| stencil(grid, written, points);
             let rest = (
                 if j == 0 {
                     span(&mut seg.points.iter())
