@@ -17,6 +17,9 @@ use crate::tolerance::{CHECK_NOISE, LIMIT};
 /// Rounds of repair before giving up.
 const REPAIRS: usize = 200;
 
+/// A limit binds at a point (for the summary) from this share of its aim.
+const BINDS: f64 = 0.99;
+
 /// Rows a `--rate` may ask for at most.
 const MAX_ROWS: f64 = 1e8;
 
@@ -345,7 +348,7 @@ fn binding(
                 let active = states.iter().any(|states| {
                     states.iter().zip(limits).any(|(st, l)| {
                         l.ratio(kind, st)
-                            .is_some_and(|r| r >= (1.0 - margin) * 0.99)
+                            .is_some_and(|r| r >= (1.0 - margin) * BINDS)
                     })
                 });
                 count[j] += usize::from(active);
