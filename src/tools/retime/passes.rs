@@ -623,6 +623,30 @@ mod tests {
         assert_eq!((p.u[0], p.u[n]), (0.0, 0.0));
     }
 
+    /// The secant finds a root crossing the way it is asked for and refuses one crossing the
+    /// other way (no upper end of the feasible speeds), a step to u < 0 or to infinity, and a
+    /// function that fails on the way.
+    #[test]
+    fn secant_root_finds_only_the_crossing_asked_for() {
+        let rising = |x: f64| Some(x - 2.0);
+        let falling = |x: f64| Some(2.0 - x);
+        let (up, down) = (Crossing::Upwards, Crossing::Downwards);
+        assert_eq!(secant_root(&rising, (0.0, -2.0), 1.0, up), Some((2.0, 1.0)));
+        assert_eq!(secant_root(&falling, (0.0, 2.0), 1.0, down), Some((2.0, -1.0)));
+        assert_eq!(secant_root(&rising, (0.0, -2.0), 1.0, down), None);
+        assert_eq!(secant_root(&falling, (0.0, 2.0), 1.0, up), None);
+        // The root of x + 1 is at u = −1.
+        assert_eq!(secant_root(&|x| Some(x + 1.0), (0.0, 1.0), 1.0, up), None);
+        // A constant steps to infinity.
+        assert_eq!(secant_root(&|_| Some(1.0), (0.0, 1.0), 1.0, down), None);
+        // A function undefined from 1.5 on, before the root at 2.
+        let short = |x: f64| (x < 1.5).then_some(x - 2.0);
+        assert_eq!(secant_root(&short, (0.0, -2.0), 1.0, up), None);
+        // A curved rising function: settled within SETTLED of its root, √2.
+        let (root, slope) = secant_root(&|x| Some(x * x - 2.0), (1.0, -1.0), 2.0, up).unwrap();
+        assert!((root - 2f64.sqrt()).abs() < 1e-12 && (slope - 2.0 * root).abs() < 1e-3);
+    }
+
     #[test]
     fn a_point_no_speed_passes_is_named() {
         let ds = vec![1.0; 4];
