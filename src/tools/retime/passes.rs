@@ -637,7 +637,8 @@ mod tests {
         assert_eq!(secant_root(&falling, (0.0, 2.0), 1.0, up), None);
         // The root of x + 1 is at u = −1.
         assert_eq!(secant_root(&|x| Some(x + 1.0), (0.0, 1.0), 1.0, up), None);
-        // A constant steps to infinity.
+        // A constant steps to +∞ (−1 below zero) or −∞ (+1 above it).
+        assert_eq!(secant_root(&|_| Some(-1.0), (0.0, -1.0), 1.0, down), None);
         assert_eq!(secant_root(&|_| Some(1.0), (0.0, 1.0), 1.0, down), None);
         // A function undefined from 1.5 on, before the root at 2.
         let short = |x: f64| (x < 1.5).then_some(x - 2.0);
