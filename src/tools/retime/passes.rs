@@ -632,7 +632,10 @@ mod tests {
         let falling = |x: f64| Some(2.0 - x);
         let (up, down) = (Crossing::Upwards, Crossing::Downwards);
         assert_eq!(secant_root(&rising, (0.0, -2.0), 1.0, up), Some((2.0, 1.0)));
-        assert_eq!(secant_root(&falling, (0.0, 2.0), 1.0, down), Some((2.0, -1.0)));
+        assert_eq!(
+            secant_root(&falling, (0.0, 2.0), 1.0, down),
+            Some((2.0, -1.0))
+        );
         assert_eq!(secant_root(&rising, (0.0, -2.0), 1.0, down), None);
         assert_eq!(secant_root(&falling, (0.0, 2.0), 1.0, up), None);
         // The root of x + 1 is at u = −1.
