@@ -18,16 +18,26 @@
 use super::bounds::Interval;
 use super::lines::{Lines, PointLinesOf, ends, highest};
 use crate::error::{Error, Result};
+use crate::tolerance;
 
 /// Root-finding steps for a point's largest u at most (bisection every third step).
 const STEPS: usize = 200;
 /// A point's largest u is found to this relative accuracy.
-const TOLERANCE: f64 = 1e-10;
+const TOLERANCE: f64 = tolerance::SOLVED;
 /// A secant step this small (relative) has settled; its root is taken [`GUARD`] lower, so
 /// that the step's own error and rounding leave it on the feasible side.
-const SETTLED: f64 = 1e-7;
-/// See [`SETTLED`].
-const GUARD: f64 = 1e-9;
+const SETTLED: f64 = tolerance::SECANT_SETTLED;
+/// See [`SETTLED`]; the lines' top is taken as much lower, for their rounding.
+const GUARD: f64 = tolerance::ROUNDING_GUARD;
+/// The second point of the secant on the interval's width below a braking root that left no
+/// room (relative): close, since the maximum velocity curve is mostly just below it.
+const WIDTH_PROBE: f64 = 1e-6;
+/// Below a guessed root that failed, the bracketed search starts this much lower (relative),
+/// where it is mostly feasible.
+const BELOW_GUESS: f64 = 1e-8;
+/// The bracketed search's least first step in u, where the next point is at rest and its
+/// braking gives no scale.
+const LEAST_STEP: f64 = 1e-12;
 /// The largest u considered: ṡ ≤ 10⁶ m/s.
 pub const U_MAX: f64 = 1e12;
 
@@ -383,16 +393,24 @@ impl Backward<'_, '_> {
         // too: its root first, by secant steps with the slope found there.
         if let Some(w_slope) = self.mvc.take()
             && let Some(w) = p.width(start).filter(|&w| w < 0.0)
-            && let Some((root, s)) =
-                secant_root(&|u| p.width(u), (start, w), start - w / w_slope, false)
+            && let Some((root, s)) = secant_root(
+                &|u| p.width(u),
+                (start, w),
+                start - w / w_slope,
+                Crossing::Downwards,
+            )
             && ok(p.slack(root * (1.0 - GUARD)))
         {
             self.mvc = Some(s);
             return Ok(root * (1.0 - GUARD));
         }
         let mut guess = p.braking(start).and_then(|f| {
-            let (root, s) =
-                secant_root(&|u| p.braking(u), (start, f), start - f / self.slope, true)?;
+            let (root, s) = secant_root(
+                &|u| p.braking(u),
+                (start, f),
+                start - f / self.slope,
+                Crossing::Upwards,
+            )?;
             self.slope = s;
             Some(root)
         });
@@ -407,16 +425,21 @@ impl Backward<'_, '_> {
             && u < top
             && let Some(w) = p.width(u).filter(|&w| w < 0.0)
         {
-            guess =
-                secant_root(&|u| p.width(u), (u, w), u * (1.0 - 1e-6), false).map(|(root, s)| {
-                    self.mvc = Some(s);
-                    root
-                });
+            guess = secant_root(
+                &|u| p.width(u),
+                (u, w),
+                u * (1.0 - WIDTH_PROBE),
+                Crossing::Downwards,
+            )
+            .map(|(root, s)| {
+                self.mvc = Some(s);
+                root
+            });
         }
         let guess = guess.map(|u| u * (1.0 - GUARD));
         let (from, bad) = match guess.map(|u| (u, p.slack(u))) {
             Some((u, g)) if ok(g) => return Ok(u),
-            Some((u, g)) if u < top => ((u * (1.0 - 1e-8)).min(p.next), (u, g)),
+            Some((u, g)) if u < top => ((u * (1.0 - BELOW_GUESS)).min(p.next), (u, g)),
             _ => (start, (top, at_top)),
         };
         // Braking at the deceleration possible at c_{k+1} covers about 2·Δs·|a| of u.
@@ -427,28 +450,37 @@ impl Backward<'_, '_> {
         let step = if step.is_finite() && step > 0.0 {
             step
         } else {
-            p.next.max(1e-12)
+            p.next.max(LEAST_STEP)
         };
         largest_root(&|u| p.slack(u), from, bad, step).ok_or(p.k)
     }
 }
 
+/// How a function crosses zero at the root [`secant_root`] looks for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Crossing {
+    /// From below to above (braking: landing past c_{k+1} as u grows).
+    Upwards,
+    /// From above to below (the interval's width, closing as u grows).
+    Downwards,
+}
+
 /// A root of `f` and the slope of the last step, by secant steps from `x0` (where `f` is `f0`)
-/// and `x1` where `f` crosses zero upwards (`rising`) or downwards (`None` when they do not
-/// settle within a few steps, leave u ≥ 0 or find a crossing the other way, which is no upper
-/// end of the feasible speeds).
+/// and `x1` where `f` crosses zero as `crossing` says (`None` when they do not settle within a
+/// few steps, leave u ≥ 0 or find a crossing the other way, which is no upper end of the
+/// feasible speeds).
 fn secant_root(
     f: &dyn Fn(f64) -> Option<f64>,
     (x0, f0): (f64, f64),
     x1: f64,
-    rising: bool,
+    crossing: Crossing,
 ) -> Option<(f64, f64)> {
     let (mut x0, mut f0, mut x1) = (x0, f0, x1);
     for _ in 0..8 {
         let f1 = f(x1)?;
         let slope = (f1 - f0) / (x1 - x0);
         let x2 = x1 - f1 / slope;
-        if !(x2 >= 0.0 && x2.is_finite()) || (slope > 0.0) != rising {
+        if !(x2 >= 0.0 && x2.is_finite()) || (slope > 0.0) != (crossing == Crossing::Upwards) {
             return None;
         }
         if (x2 - x1).abs() <= SETTLED * x2 {
@@ -589,6 +621,34 @@ mod tests {
         let t = times(&ds, &p, 0.0).unwrap();
         assert!((t[n] - 10.5).abs() < 1e-3, "{}", t[n]);
         assert_eq!((p.u[0], p.u[n]), (0.0, 0.0));
+    }
+
+    /// The secant finds a root crossing the way it is asked for and refuses one crossing the
+    /// other way (no upper end of the feasible speeds), a step to u < 0 or to infinity, and a
+    /// function that fails on the way.
+    #[test]
+    fn secant_root_finds_only_the_crossing_asked_for() {
+        let rising = |x: f64| Some(x - 2.0);
+        let falling = |x: f64| Some(2.0 - x);
+        let (up, down) = (Crossing::Upwards, Crossing::Downwards);
+        assert_eq!(secant_root(&rising, (0.0, -2.0), 1.0, up), Some((2.0, 1.0)));
+        assert_eq!(
+            secant_root(&falling, (0.0, 2.0), 1.0, down),
+            Some((2.0, -1.0))
+        );
+        assert_eq!(secant_root(&rising, (0.0, -2.0), 1.0, down), None);
+        assert_eq!(secant_root(&falling, (0.0, 2.0), 1.0, up), None);
+        // The root of x + 1 is at u = −1.
+        assert_eq!(secant_root(&|x| Some(x + 1.0), (0.0, 1.0), 1.0, up), None);
+        // A constant steps to +∞ (−1 below zero) or −∞ (+1 above it).
+        assert_eq!(secant_root(&|_| Some(-1.0), (0.0, -1.0), 1.0, down), None);
+        assert_eq!(secant_root(&|_| Some(1.0), (0.0, 1.0), 1.0, down), None);
+        // A function undefined from 1.5 on, before the root at 2.
+        let short = |x: f64| (x < 1.5).then_some(x - 2.0);
+        assert_eq!(secant_root(&short, (0.0, -2.0), 1.0, up), None);
+        // A curved rising function: settled within SETTLED of its root, √2.
+        let (root, slope) = secant_root(&|x| Some(x * x - 2.0), (1.0, -1.0), 2.0, up).unwrap();
+        assert!((root - 2f64.sqrt()).abs() < 1e-12 && (slope - 2.0 * root).abs() < 1e-3);
     }
 
     #[test]

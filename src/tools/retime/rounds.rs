@@ -7,14 +7,18 @@ use super::bounds::Bounds;
 use super::grid::Grid;
 use super::lines::{Lines, PointLines};
 use super::problem::{self, Problem, Terms};
-use super::sample::Timed;
+use super::sample::{Timed, Written};
 use super::verify::{Checker, Verdicts};
 use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Field, OptionProblem, Result, RetimeProblem, Sample};
 use crate::model::Robot;
+use crate::tolerance::{CHECK_NOISE, LIMIT};
 
 /// Rounds of repair before giving up.
 const REPAIRS: usize = 200;
+
+/// A limit binds at a point (for the summary) from this share of its aim.
+const BINDS: f64 = 0.99;
 
 /// Rows a `--rate` may ask for at most.
 const MAX_ROWS: f64 = 1e8;
@@ -56,7 +60,7 @@ pub(super) fn time_path(
         at_aim: PointLines::new(&terms, &bounds),
         check: Checker::new(robot, aim)?,
         aim,
-        tighten: caps.iter().map(|c| vec![1.0; c.len()]).collect(),
+        tighten: caps.iter().map(|c| vec![None; c.len()]).collect(),
         same: caps.iter().map(|c| vec![true; c.len()]).collect(),
         caps,
         repairs: 0,
@@ -94,8 +98,9 @@ struct Rounds<'a> {
     check: Checker<'a>,
     /// A row above this fraction of a limit is repaired.
     aim: f64,
-    /// Per point, the factor (≤ 1) by which repairs have scaled its aim down.
-    tighten: Vec<Vec<f64>>,
+    /// Per point, the factor (< 1) by which repairs have scaled its aim down; `None` where
+    /// no repair has (the robot's aim, whose lines [`Rounds::at_aim`] holds).
+    tighten: Vec<Vec<Option<f64>>>,
     /// Per point: its limits are those of the previous solution (no repair there since).
     same: Vec<Vec<bool>>,
     /// Per point, the speed² cap at the robot's aim.
@@ -109,18 +114,24 @@ impl Rounds<'_> {
     /// the passes up); fails where no speed passes a point.
     fn solve(&self, previous: Option<&Timed>) -> Result<Timed> {
         let (bounds, terms, tighten) = (self.bounds, self.terms, &self.tighten);
-        let interval =
-            |seg: usize, k: usize, u: f64| bounds.interval(terms.point(seg, k), u, tighten[seg][k]);
+        let interval = |seg: usize, k: usize, u: f64| {
+            bounds.interval(terms.point(seg, k), u, tighten[seg][k].unwrap_or(1.0))
+        };
         let lines = |seg: usize, k: usize, l: &mut Lines| match tighten[seg][k] {
-            1.0 => self.at_aim.get(seg, k, l),
-            t => bounds.lines(terms.point(seg, k), t, l),
+            None => self.at_aim.get(seg, k, l),
+            Some(t) => bounds.lines(terms.point(seg, k), t, l),
         };
         // The speed caps at every point's aim (ṡ ∝ the aim of the speed limit).
         let at_caps: Vec<Vec<f64>> = self
             .caps
             .iter()
             .zip(tighten)
-            .map(|(c, t)| c.iter().zip(t).map(|(c, t)| c * t * t).collect())
+            .map(|(c, t)| {
+                c.iter()
+                    .zip(t)
+                    .map(|(c, t)| t.map_or(*c, |t| c * t * t))
+                    .collect()
+            })
             .collect();
         let timed = Timed::solve(
             self.grid,
@@ -128,7 +139,10 @@ impl Rounds<'_> {
             &interval,
             bounds.has_lines().then_some(&lines),
             previous.map(|p| (p, &self.same[..])),
-            self.options.rate.is_none(),
+            match self.options.rate {
+                None => Written::AtPoses,
+                Some(_) => Written::AtRate,
+            },
         )
         .map_err(|(seg, k)| self.infeasible(seg, k))?;
         if let Some((seg, k)) = timed.unbounded() {
@@ -257,7 +271,7 @@ impl Rounds<'_> {
         timed.tighten_at(&at, &mut self.tighten);
         for ((same, now), before) in self.same.iter_mut().zip(&self.tighten).zip(&before) {
             for ((s, t), b) in same.iter_mut().zip(now).zip(before) {
-                *s = t.to_bits() == b.to_bits();
+                *s = t.map(f64::to_bits) == b.map(f64::to_bits);
             }
         }
         Ok(())
@@ -281,13 +295,12 @@ fn complement(ranges: &[std::ops::Range<usize>], len: usize) -> Vec<std::ops::Ra
 }
 
 /// The fraction of a limit above which a written row is repaired: the aim 1 − margin, and a
-/// thousandth of the margin above it (at least a part in 10⁶) for `check`'s derivatives, whose
-/// rounding alone moves a ratio by about a part in 10⁶ where samples are 10 µs apart (ε·|x|/Δt²
-/// in the acceleration); `check`'s own threshold, 1, at `--margin 0`, where the passes aim
-/// [`bounds::AIM_BELOW`] below it.
+/// thousandth of the margin above it (at least [`CHECK_NOISE`]) for `check`'s derivatives,
+/// whose rounding alone moves a ratio by that much; `check`'s own threshold, [`LIMIT`], at
+/// `--margin 0`, where the passes aim [`crate::tolerance::AIM_BELOW`] below it.
 fn repair_above(margin: f64) -> f64 {
     let aim = 1.0 - margin;
-    (aim + (1e-6 * aim).max(0.001 * margin)).min(1.0)
+    (aim + (CHECK_NOISE * aim).max(0.001 * margin)).min(LIMIT)
 }
 
 /// Per limit kind, the share of points where some wheel is within 1 % of the aimed limit
@@ -318,7 +331,7 @@ fn binding(
                 let active = states.iter().any(|states| {
                     states.iter().zip(limits).any(|(st, l)| {
                         l.ratio(kind, st)
-                            .is_some_and(|r| r >= (1.0 - margin) * 0.99)
+                            .is_some_and(|r| r >= (1.0 - margin) * BINDS)
                     })
                 });
                 count[j] += usize::from(active);
@@ -339,7 +352,34 @@ fn binding(
 
 #[cfg(test)]
 mod tests {
-    use super::complement;
+    use super::{complement, repair_above};
+    use crate::tolerance::{AIM_BELOW, CHECK_NOISE, LIMIT};
+
+    /// A row is repaired above the margin's aim plus check's noise, never above check's own
+    /// threshold, and the passes' aim (AIM_BELOW lower) plus that noise is not repaired: at
+    /// `--margin 0` the threshold is check's own.
+    #[test]
+    fn repairs_start_above_the_passes_aim_and_noise_and_never_above_checks_threshold() {
+        assert_eq!(repair_above(0.0), LIMIT);
+        for margin in [0.0, 1e-9, 1e-6, 1e-4, 0.001, 0.005, 0.05, 0.2, 0.499] {
+            let above = repair_above(margin);
+            let aim = 1.0 - margin;
+            let passes = aim * (1.0 - AIM_BELOW);
+            assert!(above <= LIMIT, "{margin}: {above}");
+            assert!(passes * (1.0 + CHECK_NOISE) < above, "{margin}: {above}");
+            assert!(
+                above >= (aim * (1.0 + CHECK_NOISE)).min(LIMIT),
+                "{margin}: {above}"
+            );
+            // Within a thousandth of the margin (or check's noise) of the aim, to the rounding
+            // of the sum near 1.
+            let room = (0.001 * margin).max(CHECK_NOISE * aim);
+            assert!(
+                above - aim <= room + 2.0 * f64::EPSILON,
+                "{margin}: {above}"
+            );
+        }
+    }
 
     /// The rows a repair round checks after the changed ones are every other row: with the
     /// changed ones, the whole timing.

@@ -7,8 +7,10 @@ use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
 use std::ops::Range;
 
 use crate::error::Result;
+use crate::io::pipeline::join;
 use crate::model::Robot;
 use crate::path::{Form, PathOptions, Sample, State, StateBuilder};
+use crate::tolerance::{LIMIT, STATIC_LIFT_ROOM};
 
 /// `check` with the default options, reporting the rows where some limit is above the aim.
 pub struct Checker<'a> {
@@ -37,14 +39,14 @@ impl<'a> Checker<'a> {
     /// A wheel's largest ratio to a limit (`worst`, all limits) as the repairs judge it: a
     /// wheel whose static load alone (at rest) is above the aim of the lift limit is judged
     /// against that static part instead (what no timing changes is not subject to the
-    /// margin; [`super::bounds`] keeps the load at the static one there), a part in 10⁴ of
-    /// the fair load above it for `check`'s derivatives.
+    /// margin; [`super::bounds`] keeps the load at the static one there), [`STATIC_LIFT_ROOM`]
+    /// of the fair load above it for `check`'s derivatives.
     fn judged(&self, l: &WheelLimits, st: &WheelState, worst: f64) -> f64 {
         let Some(lift) = l.ratio(Limit::Lift, st).filter(|_| l.lift) else {
             return worst;
         };
         let at_rest = 1.0 - st.static_load / l.fair_load;
-        let own = self.above.max((at_rest + 1e-4).min(1.0));
+        let own = self.above.max((at_rest + STATIC_LIFT_ROOM).min(LIMIT));
         if own <= self.above || lift < worst {
             return worst;
         }
@@ -101,17 +103,7 @@ impl<'a> Checker<'a> {
             }
             seen += r.len();
         }
-        let (first, second) = std::thread::scope(|scope| {
-            let handle = std::thread::Builder::new()
-                .spawn_scoped(scope, || judge(&second))
-                .ok();
-            let first = judge(&first);
-            let second = match handle {
-                Some(h) => h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
-                None => judge(&second),
-            };
-            (first, second)
-        });
+        let (second, first) = join(|| judge(&second), || judge(&first));
         let ((mut first, p1), (second, p2)) = (first?, second?);
         first.extend(second);
         Ok((first, p1.max(p2)))
@@ -184,7 +176,7 @@ mod tests {
     #[test]
     fn two_halves_judge_as_one_pass() {
         let robot = Robot::from_yaml(include_str!("../../../robots/omni4.yaml")).unwrap();
-        let check = Checker::new(&robot, 1.0).unwrap();
+        let check = Checker::new(&robot, LIMIT).unwrap();
         let rows: Vec<[f64; 4]> = (0..SPLIT + 501)
             .map(|k| {
                 let t = k as f64 * 0.002;
