@@ -12,7 +12,8 @@ use super::motor::Motor;
 use super::robot::{Body, Matrices, Robot, STANDARD_GRAVITY, max_distance, pseudo_inverse};
 use super::spec::{AngleUnit, RobotSpec, WheelSpec};
 use super::usable::{check_usable, warnings};
-use super::wheel::{Convention, ModelKind, Wheel};
+use super::dialect::ModelKind;
+use super::wheel::{Convention, Wheel};
 use crate::error::{Error, KeyPath, Result, num};
 
 /// Why a key that only torques use is refused in a robot file without `mass`.

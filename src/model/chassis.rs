@@ -12,7 +12,7 @@
 //!   r·ω_i = sin θ_i·v_x − cos θ_i·v_y − R·ω (ros2_controllers' `omni_wheel_drive_controller`).
 
 use super::spec::{RobotSpec, WheelSpec};
-use super::wheel::ModelKind;
+use super::dialect::ModelKind;
 use crate::error::{Error, KeyPath, Result, num};
 
 /// The most wheels an omni_ring may have.

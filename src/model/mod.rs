@@ -3,6 +3,7 @@
 
 pub mod build;
 mod chassis;
+pub mod dialect;
 pub mod motor;
 pub mod robot;
 pub mod spec;
@@ -12,4 +13,5 @@ pub mod wheel;
 pub use motor::Motor;
 pub use robot::{Body, Conditioning, Matrices, Robot, STANDARD_GRAVITY};
 pub use spec::AngleUnit;
-pub use wheel::{Convention, ModelKind, Wheel};
+pub use dialect::ModelKind;
+pub use wheel::{Convention, Wheel};

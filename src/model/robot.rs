@@ -5,7 +5,8 @@
 use nalgebra::DMatrix;
 
 use super::spec;
-use super::wheel::{Convention, ModelKind, Wheel};
+use super::dialect::ModelKind;
+use super::wheel::{Convention, Wheel};
 use crate::error::{Error, Result};
 
 /// Standard gravity, m/s², used when the robot file gives none.

@@ -7,7 +7,7 @@
 
 use serde::Deserialize;
 
-use super::wheel::ModelKind;
+use super::dialect::ModelKind;
 use crate::error::{Error, Result, num};
 
 /// Parses a robot file's text into its schema; serde_yaml's message and location are kept.
