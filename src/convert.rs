@@ -139,7 +139,7 @@ impl Converter {
         let mut motors = Vec::new();
         if emit.electrical {
             let missing: Vec<&str> = robot
-                .wheels
+                .wheels()
                 .iter()
                 .filter(|w| w.motor.is_none())
                 .map(|w| w.name.as_str())
@@ -158,7 +158,7 @@ impl Converter {
                 ));
             }
             motors = robot
-                .wheels
+                .wheels()
                 .iter()
                 .filter_map(|w| w.motor.clone())
                 .collect();
@@ -174,7 +174,7 @@ impl Converter {
             columns.extend(STATE_COLUMNS.iter().map(|c| c.to_string()));
         }
         for group in emit.groups(dynamics.is_some()) {
-            columns.extend(robot.wheels.iter().map(|w| group.column(&w.name)));
+            columns.extend(robot.wheels().iter().map(|w| group.column(&w.name)));
         }
         Ok(Converter {
             offsets: Offsets::new(kinematics.len(), emit, dynamics.is_some()),

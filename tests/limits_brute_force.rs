@@ -26,7 +26,7 @@ wheels:
 "
     ))
     .unwrap();
-    robot.wheels[0].motor.clone().unwrap()
+    robot.wheels()[0].motor.clone().unwrap()
 }
 
 /// The limits of a wheel with everything: speed, torque, a motor at `battery`, traction, lift.

@@ -367,8 +367,8 @@ fn motor_and_load_keys_are_validated_by_name() {
     ))
     .unwrap();
     let (own, shared) = (
-        robot.wheels[0].motor.as_ref().unwrap(),
-        robot.wheels[1].motor.as_ref().unwrap(),
+        robot.wheels()[0].motor.as_ref().unwrap(),
+        robot.wheels()[1].motor.as_ref().unwrap(),
     );
     assert_eq!(
         (own.kind.as_str(), own.gear_ratio, own.count, own.efficiency),
@@ -454,7 +454,7 @@ proptest! {
         kin.wheel_speeds(q0[2], state.vel, &mut omega);
         d.torques(&kin, &state, &omega, &mut torque);
         let power: f64 = torque.iter().zip(&omega).map(|(t, o)| t * o).sum();
-        let body_inertia = robot.body.as_ref().unwrap().inertia;
+        let body_inertia = robot.body().as_ref().unwrap().inertia();
         let want = mass * (a_c[0] * v_c[0] + a_c[1] * v_c[1]) + body_inertia * state.acc[2] * state.vel[2];
         let pscale = mass * (a_c[0].abs() + a_c[1].abs() + state.acc[2].abs() + 1.0)
             * (v_c[0].abs() + v_c[1].abs() + state.vel[2].abs() + 1.0);

@@ -196,15 +196,15 @@ fn inverse_errors(robot: &Robot) -> [f64; 3] {
         worst[0] = worst[0].max(j);
         worst[1] = worst[1].max(a);
     }
-    if let Some(body) = &robot.body {
-        let c = body.center_of_mass;
+    if let Some(body) = robot.body() {
+        let c = body.center_of_mass();
         let p = |i: usize, k: usize| match i {
             0 => 1.0,
-            1 => robot.wheels[k].position[0] - c[0],
-            _ => robot.wheels[k].position[1] - c[1],
+            1 => robot.wheels()[k].position[0] - c[0],
+            _ => robot.wheels()[k].position[1] - c[1],
         };
-        let n = robot.wheels.len();
-        worst[2] = off_identity(|i, j, k| p(i, k) * body.load_map[k][j], n);
+        let n = robot.wheels().len();
+        worst[2] = off_identity(|i, j, k| p(i, k) * body.load_map()[k][j], n);
     }
     worst
 }

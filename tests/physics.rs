@@ -282,8 +282,8 @@ fn as_printed_differs_exactly_where_the_errata_say() {
     for name in ["kiwi", "mecanum"] {
         let text = std::fs::read_to_string(format!("{root}/robots/{name}.yaml")).unwrap();
         let robot = Robot::from_yaml(&text).unwrap();
-        let body = robot.body.clone().unwrap();
-        let n = robot.wheels.len();
+        let body = robot.body().unwrap();
+        let n = robot.wheels().len();
         let run = |convention| {
             let options = Options {
                 convention,
@@ -301,7 +301,7 @@ fn as_printed_differs_exactly_where_the_errata_say() {
             parse_csv(&String::from_utf8(out).unwrap()).1
         };
         let (fixed, printed) = (run(Convention::Corrected), run(Convention::AsPrinted));
-        let friction = body.mass * body.gravity * body.rolling_resistance / n as f64;
+        let friction = body.mass() * body.gravity() * body.rolling_resistance() / n as f64;
         for (c, p) in fixed.iter().zip(&printed) {
             assert_eq!(
                 c[..10],
@@ -309,7 +309,7 @@ fn as_printed_differs_exactly_where_the_errata_say() {
                 "the state does not depend on the convention"
             );
             let dphi = c[6];
-            for (i, w) in robot.wheels.iter().enumerate() {
+            for (i, w) in robot.wheels().iter().enumerate() {
                 let (oc, op) = (c[10 + i], p[10 + i]);
                 if name == "kiwi" {
                     assert_eq!(oc, op, "omni wheel speeds are unaffected");

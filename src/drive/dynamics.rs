@@ -88,17 +88,17 @@ impl Dynamics {
     /// The torque map of `robot` under `convention` with standstill speed `standstill` (m/s),
     /// or `None` for a robot without mass.
     pub fn new(robot: &Robot, convention: Convention, standstill: f64) -> Option<Self> {
-        let body = robot.body.as_ref()?;
-        let n = robot.wheels.len();
-        let radii: Vec<f64> = robot.wheels.iter().map(|w| w.radius).collect();
+        let body = robot.body()?;
+        let n = robot.wheels().len();
+        let radii: Vec<f64> = robot.wheels().iter().map(|w| w.radius).collect();
         let force_rows = robot.matrices(convention).torque.clone();
-        let weight = body.mass * body.gravity * body.rolling_resistance;
+        let weight = body.mass() * body.gravity() * body.rolling_resistance();
         let static_load = (0..n)
             .map(|i| {
-                if body.load_model {
-                    body.load_map[i][0] * (body.mass * body.gravity)
+                if body.load_model() {
+                    body.load_map()[i][0] * (body.mass() * body.gravity())
                 } else {
-                    body.mass * body.gravity / n as f64
+                    body.mass() * body.gravity() / n as f64
                 }
             })
             .collect();
@@ -106,22 +106,22 @@ impl Dynamics {
             force_rows,
             resistance: radii.iter().map(|r| weight / (n as f64 * r)).collect(),
             traction_scale: robot
-                .wheels
+                .wheels()
                 .iter()
                 .map(|w| 1.0 / (w.radius * w.roller.cos()))
                 .collect(),
             radii,
-            wheel_inertia: robot.wheels.iter().map(|w| w.inertia).collect(),
-            mass: body.mass,
-            body_inertia: body.inertia,
+            wheel_inertia: robot.wheels().iter().map(|w| w.inertia).collect(),
+            mass: body.mass(),
+            body_inertia: body.inertia(),
             convention,
             standstill,
-            com: body.center_of_mass,
-            load_model: body.load_model,
-            load_map: body.load_map.clone(),
+            com: body.center_of_mass(),
+            load_model: body.load_model(),
+            load_map: body.load_map().to_vec(),
             static_load,
-            height_mass: body.com_height * body.mass,
-            eta: body.rolling_resistance,
+            height_mass: body.com_height() * body.mass(),
+            eta: body.rolling_resistance(),
         })
     }
 

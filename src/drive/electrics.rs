@@ -61,7 +61,7 @@ angle_unit: deg
 "
         ))
         .unwrap();
-        robot.wheels[0].motor.clone().unwrap()
+        robot.wheels()[0].motor.clone().unwrap()
     }
 
     /// Both datasheet corners hold exactly at the nominal voltage: free speed at zero torque

@@ -151,20 +151,20 @@ pub struct WheelLimits {
 impl WheelLimits {
     /// The limits of every wheel of `robot`; with `mass`, the motors and traction apply.
     pub fn of(robot: &Robot) -> Vec<WheelLimits> {
-        let n = robot.wheels.len() as f64;
+        let n = robot.wheels().len() as f64;
         robot
-            .wheels
+            .wheels()
             .iter()
             .enumerate()
             .map(|(i, w)| {
-                let body = robot.body.as_ref();
+                let body = robot.body();
                 WheelLimits {
                     max_speed: w.max_speed,
                     max_torque: body.and(w.max_torque),
                     motor: body.and(w.motor.clone()).zip(robot.battery_for(i)),
-                    friction: body.and_then(|b| b.wheel_friction),
-                    lift: body.is_some_and(|b| b.load_model),
-                    fair_load: body.map_or(0.0, |b| b.mass * b.gravity / n),
+                    friction: body.and_then(|b| b.wheel_friction()),
+                    lift: body.is_some_and(|b| b.load_model()),
+                    fair_load: body.map_or(0.0, |b| b.mass() * b.gravity() / n),
                 }
             })
             .collect()

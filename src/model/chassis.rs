@@ -11,8 +11,8 @@
 //!   counter-clockwise from the body x axis, rolling clockwise along the circle, so that
 //!   r·ω_i = sin θ_i·v_x − cos θ_i·v_y − R·ω (ros2_controllers' `omni_wheel_drive_controller`).
 
-use super::spec::{RobotSpec, WheelSpec};
 use super::dialect::ModelKind;
+use super::spec::{RobotSpec, WheelSpec};
 use crate::error::{Error, KeyPath, Result, num};
 
 /// The most wheels an omni_ring may have.
@@ -21,6 +21,43 @@ const MAX_RING: f64 = 1000.0;
 /// `spec` with a chassis dialect's wheels written out as general wheels; other dialects
 /// unchanged, except that they may not use the chassis keys.
 pub(super) fn expand(mut spec: RobotSpec) -> Result<RobotSpec> {
+    refuse_foreign_keys(&spec)?;
+    let geometry = match spec.model {
+        ModelKind::Mecanum => mecanum(&spec)?,
+        ModelKind::OmniRing => omni_ring(&spec)?,
+        _ => return Ok(spec),
+    };
+    let radius = positive("radius", spec.radius, spec.model)?;
+    let n = geometry.len();
+    if spec.wheels.is_empty() {
+        spec.wheels = vec![WheelSpec::default(); n];
+    }
+    if spec.wheels.len() != n {
+        return Err(Error::key(
+            KeyPath::top("wheels"),
+            format!(
+                "model {} has {n} wheels, the file lists {}",
+                spec.model.name(),
+                spec.wheels.len()
+            ),
+        ));
+    }
+    let model = spec.model;
+    for (i, (ws, placed)) in spec.wheels.iter_mut().zip(geometry).enumerate() {
+        place(model, i, ws, placed, radius)?;
+    }
+    Ok(spec)
+}
+
+/// A wheel's place on a chassis: contact point, rolling direction, roller angle (the last
+/// two in the file's unit).
+type Placement = ([f64; 2], f64, f64);
+
+/// The mecanum wheels' names, in the order the file lists them.
+const MECANUM_NAMES: [&str; 4] = ["fl", "fr", "rl", "rr"];
+
+/// A chassis key given in a model it does not belong to.
+fn refuse_foreign_keys(spec: &RobotSpec) -> Result<()> {
     // Each chassis key and the dialects it belongs to (`radius`: both chassis dialects).
     let chassis = [ModelKind::Mecanum, ModelKind::OmniRing];
     let keys: [(&str, bool, &[ModelKind]); 6] = [
@@ -46,122 +83,124 @@ pub(super) fn expand(mut spec: RobotSpec) -> Result<RobotSpec> {
             ));
         }
     }
-    let unit = spec.angle_unit;
-    let geometry: Vec<([f64; 2], f64, f64)> = match spec.model {
-        ModelKind::Mecanum => {
-            let lx = positive("wheelbase", spec.wheelbase, spec.model)? / 2.0;
-            let ly = positive("track", spec.track, spec.model)? / 2.0;
-            let x = unit.right_angle() / 2.0;
-            vec![
-                ([lx, ly], 0.0, -x),
-                ([lx, -ly], 0.0, x),
-                ([-lx, ly], 0.0, x),
-                ([-lx, -ly], 0.0, -x),
-            ]
-        }
-        ModelKind::OmniRing => {
-            let n = match spec.wheel_count {
-                Some(n) if n.fract() == 0.0 && (3.0..=MAX_RING).contains(&n) => n as usize,
-                Some(n) => {
-                    return Err(Error::key(
-                        KeyPath::top("wheel_count"),
-                        format!(
-                            "must be a whole number from 3 to {MAX_RING}, got {}",
-                            num(n)
-                        ),
-                    ));
-                }
-                None => {
-                    return Err(Error::key(
-                        KeyPath::top("wheel_count"),
-                        "missing (model omni_ring needs it)",
-                    ));
-                }
-            };
-            let r = positive("robot_radius", spec.robot_radius, spec.model)?;
-            let offset = match spec.wheel_offset.unwrap_or(0.0) {
-                v if v.is_finite() => v,
-                v => {
-                    return Err(Error::key(
-                        KeyPath::top("wheel_offset"),
-                        format!("must be a finite angle, got {}", num(v)),
-                    ));
-                }
-            };
-            let full = 4.0 * unit.right_angle();
-            (0..n)
-                .map(|i| {
-                    let theta = offset + full * i as f64 / n as f64;
-                    let (s, c) = unit.to_rad(theta).sin_cos();
-                    ([r * c, r * s], theta - unit.right_angle(), 0.0)
-                })
-                .collect()
-        }
-        _ => return Ok(spec),
-    };
-    let radius = positive("radius", spec.radius, spec.model)?;
-    let n = geometry.len();
-    if spec.wheels.is_empty() {
-        spec.wheels = vec![WheelSpec::default(); n];
-    }
-    if spec.wheels.len() != n {
-        return Err(Error::key(
-            KeyPath::top("wheels"),
-            format!(
-                "model {} has {n} wheels, the file lists {}",
-                spec.model.name(),
-                spec.wheels.len()
-            ),
-        ));
-    }
-    let names = ["fl", "fr", "rl", "rr"];
-    for (i, (ws, (position, direction, roller))) in spec.wheels.iter_mut().zip(geometry).enumerate()
-    {
-        let set = ws
-            .dialect_keys()
-            .into_iter()
-            .find(|(_, present)| *present)
-            .map(|(k, _)| k);
-        let own = [("radius", ws.radius.is_some())]
-            .into_iter()
-            .find(|(_, p)| *p)
-            .map(|(k, _)| k);
-        if let Some(key) = set.or(own) {
-            // A wheel without a name is called by the name it gets (fl..rr, or 1..N).
-            let default = match spec.model {
-                ModelKind::Mecanum => names[i].to_string(),
-                _ => (i + 1).to_string(),
-            };
+    Ok(())
+}
+
+/// The four wheels of a mecanum base, fl, fr, rl, rr.
+fn mecanum(spec: &RobotSpec) -> Result<Vec<Placement>> {
+    let lx = positive("wheelbase", spec.wheelbase, spec.model)? / 2.0;
+    let ly = positive("track", spec.track, spec.model)? / 2.0;
+    let x = spec.angle_unit.right_angle() / 2.0;
+    Ok(vec![
+        ([lx, ly], 0.0, -x),
+        ([lx, -ly], 0.0, x),
+        ([-lx, ly], 0.0, x),
+        ([-lx, -ly], 0.0, -x),
+    ])
+}
+
+/// The wheels of an omni ring, counter-clockwise from `wheel_offset`.
+fn omni_ring(spec: &RobotSpec) -> Result<Vec<Placement>> {
+    let n = match spec.wheel_count {
+        Some(n) if n.fract() == 0.0 && (3.0..=MAX_RING).contains(&n) => n as usize,
+        Some(n) => {
             return Err(Error::key(
-                KeyPath::wheel(i, ws.name.as_deref().unwrap_or(&default), key),
+                KeyPath::top("wheel_count"),
                 format!(
-                    "not a wheel key of model {}: the chassis dimensions place every wheel (a wheel may give name, inertia, max_speed, max_torque, motor)",
-                    spec.model.name()
+                    "must be a whole number from 3 to {MAX_RING}, got {}",
+                    num(n)
                 ),
             ));
         }
-        if spec.model == ModelKind::Mecanum {
-            match ws.name.as_deref() {
-                None => ws.name = Some(names[i].to_string()),
-                Some(name) if names.contains(&name) && name != names[i] => {
-                    return Err(Error::key(
-                        KeyPath::wheel(i, name, "name"),
-                        format!(
-                            "the mecanum wheels are listed in the order fl, fr, rl, rr: entry {} sits at {}, not {name}",
-                            i + 1,
-                            names[i]
-                        ),
-                    ));
-                }
-                Some(_) => {}
-            }
+        None => {
+            return Err(Error::key(
+                KeyPath::top("wheel_count"),
+                "missing (model omni_ring needs it)",
+            ));
         }
-        ws.radius = Some(radius);
-        ws.position = Some(position);
-        ws.direction = Some(direction);
-        ws.roller = Some(roller);
+    };
+    let r = positive("robot_radius", spec.robot_radius, spec.model)?;
+    let offset = match spec.wheel_offset.unwrap_or(0.0) {
+        v if v.is_finite() => v,
+        v => {
+            return Err(Error::key(
+                KeyPath::top("wheel_offset"),
+                format!("must be a finite angle, got {}", num(v)),
+            ));
+        }
+    };
+    let unit = spec.angle_unit;
+    let full = 4.0 * unit.right_angle();
+    Ok((0..n)
+        .map(|i| {
+            let theta = offset + full * i as f64 / n as f64;
+            let (s, c) = unit.to_rad(theta).sin_cos();
+            ([r * c, r * s], theta - unit.right_angle(), 0.0)
+        })
+        .collect())
+}
+
+/// Writes chassis wheel `i` into `ws` as a general wheel; the file may give it only a name,
+/// its inertia, limits and motor.
+fn place(
+    model: ModelKind,
+    i: usize,
+    ws: &mut WheelSpec,
+    (position, direction, roller): Placement,
+    radius: f64,
+) -> Result<()> {
+    let set = ws
+        .dialect_keys()
+        .into_iter()
+        .find(|(_, present)| *present)
+        .map(|(k, _)| k);
+    let own = [("radius", ws.radius.is_some())]
+        .into_iter()
+        .find(|(_, p)| *p)
+        .map(|(k, _)| k);
+    if let Some(key) = set.or(own) {
+        // A wheel without a name is called by the name it gets (fl..rr, or 1..N).
+        let default = match model {
+            ModelKind::Mecanum => MECANUM_NAMES[i].to_string(),
+            _ => (i + 1).to_string(),
+        };
+        return Err(Error::key(
+            KeyPath::wheel(i, ws.name.as_deref().unwrap_or(&default), key),
+            format!(
+                "not a wheel key of model {}: the chassis dimensions place every wheel (a wheel may give name, inertia, max_speed, max_torque, motor)",
+                model.name()
+            ),
+        ));
     }
-    Ok(spec)
+    if model == ModelKind::Mecanum {
+        mecanum_name(i, ws)?;
+    }
+    ws.radius = Some(radius);
+    ws.position = Some(position);
+    ws.direction = Some(direction);
+    ws.roller = Some(roller);
+    Ok(())
+}
+
+/// Mecanum wheel `i` is named by its corner when the file does not name it; a corner's name
+/// on another corner is refused.
+fn mecanum_name(i: usize, ws: &mut WheelSpec) -> Result<()> {
+    let names = MECANUM_NAMES;
+    match ws.name.as_deref() {
+        None => ws.name = Some(names[i].to_string()),
+        Some(name) if names.contains(&name) && name != names[i] => {
+            return Err(Error::key(
+                KeyPath::wheel(i, name, "name"),
+                format!(
+                    "the mecanum wheels are listed in the order fl, fr, rl, rr: entry {} sits at {}, not {name}",
+                    i + 1,
+                    names[i]
+                ),
+            ));
+        }
+        Some(_) => {}
+    }
+    Ok(())
 }
 
 /// What the file wrote for wheel `i` of a chassis dialect (`None` for the other dialects),

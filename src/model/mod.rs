@@ -2,6 +2,7 @@
 //! general [`Wheel`]s, whose geometry-only matrices are built once ([`robot`]).
 
 pub mod build;
+mod builder;
 mod chassis;
 pub mod dialect;
 pub mod motor;
@@ -10,8 +11,9 @@ pub mod spec;
 pub mod usable;
 pub mod wheel;
 
+pub use builder::RobotBuilder;
+pub use dialect::ModelKind;
 pub use motor::Motor;
 pub use robot::{Body, Conditioning, Matrices, Robot, STANDARD_GRAVITY};
-pub use spec::AngleUnit;
-pub use dialect::ModelKind;
+pub use spec::{AngleUnit, MotorSpec, RobotSpec, WheelSpec};
 pub use wheel::{Convention, Wheel};

@@ -4,8 +4,8 @@
 
 use nalgebra::DMatrix;
 
-use super::spec;
 use super::dialect::ModelKind;
+use super::spec;
 use super::wheel::{Convention, Wheel};
 use crate::error::{Error, Result};
 
@@ -13,34 +13,81 @@ use crate::error::{Error, Result};
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
 /// Mass properties of the cart; present only when the robot file gives a mass.
+///
+/// The fields are private: the load map is derived from the wheels' contact points and the
+/// centre of mass, and the defaults are recorded beside the values they produced.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Body {
+    pub(super) mass: f64,
+    pub(super) inertia: f64,
+    pub(super) inertia_is_default: bool,
+    pub(super) rolling_resistance: f64,
+    pub(super) gravity: f64,
+    pub(super) center_of_mass: [f64; 2],
+    pub(super) com_height: f64,
+    pub(super) load_model: bool,
+    pub(super) wheel_friction: Option<f64>,
+    pub(super) load_map: Vec<[f64; 3]>,
+}
+
+impl Body {
     /// Mass M, kg.
-    pub mass: f64,
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
     /// Moment of inertia J_r about the centre, kg·m².
-    pub inertia: f64,
-    /// True when `inertia` is the default ½·M·max R_i² (equation 2.3).
-    pub inertia_is_default: bool,
+    pub fn inertia(&self) -> f64 {
+        self.inertia
+    }
+
+    /// True when [`Body::inertia`] is the default ½·M·max R_i² (equation 2.3).
+    pub fn inertia_is_default(&self) -> bool {
+        self.inertia_is_default
+    }
+
     /// Rolling resistance η, m.
-    pub rolling_resistance: f64,
+    pub fn rolling_resistance(&self) -> f64 {
+        self.rolling_resistance
+    }
+
     /// Gravity g, m/s².
-    pub gravity: f64,
+    pub fn gravity(&self) -> f64 {
+        self.gravity
+    }
+
     /// Centre of mass (c_x, c_y) in the body frame, m from the path's reference point.
-    pub center_of_mass: [f64; 2],
+    pub fn center_of_mass(&self) -> [f64; 2] {
+        self.center_of_mass
+    }
+
     /// Height h of the centre of mass, m.
-    pub com_height: f64,
-    /// True when `center_of_mass` or `com_height` is given: the normal loads follow the
+    pub fn com_height(&self) -> f64 {
+        self.com_height
+    }
+
+    /// True when the centre of mass or its height is given: the normal loads follow the
     /// weight's position and the inertial moments (SPEC 9) instead of M·g/N each.
-    pub load_model: bool,
+    pub fn load_model(&self) -> bool {
+        self.load_model
+    }
+
     /// Friction coefficient μ of the wheels on the floor, if given.
-    pub wheel_friction: Option<f64>,
+    pub fn wheel_friction(&self) -> Option<f64> {
+        self.wheel_friction
+    }
+
     /// Rows of P⁺ (N×3): N_i = row_i · (M·g, −h·M·a_x, −h·M·a_y), a the body-frame
     /// acceleration of the centre of mass (SPEC 9, minimum norm for N > 3).
-    pub load_map: Vec<[f64; 3]>,
+    pub fn load_map(&self) -> &[[f64; 3]] {
+        &self.load_map
+    }
 }
 
 /// The geometry-only matrices of one convention, row by row.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Matrices {
     /// Rows of J₀ (N×3): ω_i = row_i · (u, v, φ̇), body-frame twist.
     pub j0: Vec<[f64; 3]>,
@@ -143,29 +190,33 @@ fn power_of_two_below(m: f64) -> f64 {
 }
 
 /// A robot that has passed every check and can follow any path.
+///
+/// Built only by validation ([`Robot::from_yaml`], [`Robot::builder`], `TryFrom<RobotSpec>`);
+/// the fields are private because the matrices are computed once from the wheels, and a
+/// wheel changed afterwards would leave them stale.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
     /// Name from the file, if any.
-    pub name: Option<String>,
+    pub(super) name: Option<String>,
     /// The dialect the file was written in.
-    pub model: ModelKind,
+    pub(super) model: ModelKind,
     /// The wheels, N ≥ 3.
-    pub wheels: Vec<Wheel>,
+    pub(super) wheels: Vec<Wheel>,
     /// Mass properties; `None` means kinematics only.
-    pub body: Option<Body>,
-    /// V_b, the voltage available to every motor, if the file gives it (else each motor's
-    /// nominal voltage).
-    pub battery: Option<f64>,
+    pub(super) body: Option<Body>,
+    /// V_b, the voltage available to every motor, if the file gives it.
+    pub(super) battery: Option<f64>,
     /// J₀ and friends with the corrected equations.
-    pub(crate) corrected: Matrices,
+    pub(super) corrected: Matrices,
     /// The same with equation 4.7 as printed.
-    pub(crate) as_printed: Matrices,
+    pub(super) as_printed: Matrices,
     /// What looks like a mistake in the file but is not an error.
-    pub(crate) warnings: Vec<String>,
+    pub(super) warnings: Vec<String>,
 }
 
 /// Singular-value summary of J₀.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct Conditioning {
     /// Numerical rank (singular values above a relative 1e-10).
     pub rank: usize,
@@ -179,6 +230,32 @@ impl Robot {
     /// Parses and validates a robot description in YAML.
     pub fn from_yaml(text: &str) -> Result<Robot> {
         Robot::try_from(spec::parse(text)?)
+    }
+
+    /// Name from the file, if any.
+    pub fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+
+    /// The dialect the robot was described in.
+    pub fn model(&self) -> ModelKind {
+        self.model
+    }
+
+    /// The wheels, N ≥ 3, in the file's order.
+    pub fn wheels(&self) -> &[Wheel] {
+        &self.wheels
+    }
+
+    /// Mass properties; `None` means kinematics only.
+    pub fn body(&self) -> Option<&Body> {
+        self.body.as_ref()
+    }
+
+    /// V_b, the voltage available to every motor, if the file gives it (else each motor's
+    /// nominal voltage, see [`Robot::battery_for`]).
+    pub fn battery(&self) -> Option<f64> {
+        self.battery
     }
 
     /// The geometry-only matrices for `convention`.
@@ -204,11 +281,6 @@ impl Robot {
     /// rollers that are probably mirrored); the binary prints these unless `--quiet`.
     pub fn warnings(&self) -> &[String] {
         &self.warnings
-    }
-
-    /// True when every wheel has a motor (the `electrical` columns need one on each).
-    pub fn has_motors(&self) -> bool {
-        self.wheels.iter().all(|w| w.motor.is_some())
     }
 
     /// V_b for wheel `i`: the file's `battery`, else its motor's nominal voltage.

@@ -204,6 +204,7 @@ impl AngleUnit {
 /// The whole robot file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct RobotSpec {
     /// Free-form robot name.
     pub name: Option<String>,
@@ -262,9 +263,48 @@ pub struct RobotSpec {
     pub wheels: Vec<WheelSpec>,
 }
 
+impl RobotSpec {
+    /// A robot of dialect `model` with nothing else given: angles in radians, no wheels.
+    pub fn new(model: ModelKind) -> Self {
+        RobotSpec {
+            name: None,
+            model,
+            angle_unit: AngleUnit::default(),
+            mass: None,
+            inertia: None,
+            rolling_resistance: None,
+            gravity: None,
+            motor: None,
+            battery: None,
+            wheel_friction: None,
+            center_of_mass: None,
+            com_height: None,
+            wheelbase: None,
+            track: None,
+            radius: None,
+            wheel_count: None,
+            robot_radius: None,
+            wheel_offset: None,
+            wheels: Vec::new(),
+        }
+    }
+}
+
+/// Setters of optional keys for building a spec in code, each named as its key.
+macro_rules! keys {
+    ($($(#[$doc:meta])* $key:ident: $ty:ty;)*) => {$(
+        $(#[$doc])*
+        pub fn $key(mut self, value: $ty) -> Self {
+            self.$key = Some(value);
+            self
+        }
+    )*};
+}
+
 /// A DC motor behind a gearbox (SPEC 8), as written in the file.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct MotorSpec {
     /// A preset name of the table, or `custom`.
     #[serde(rename = "type")]
@@ -301,6 +341,7 @@ pub struct MotorSpec {
 /// One wheel as written in the file; which keys are allowed depends on the model.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct WheelSpec {
     /// Name used in column names; default "1".."N".
     pub name: Option<String>,
@@ -341,7 +382,94 @@ pub struct WheelSpec {
     pub motor: Option<MotorSpec>,
 }
 
+impl MotorSpec {
+    /// A motor of preset `kind` (or `custom`, whose datasheet keys are then required).
+    pub fn new(kind: impl Into<String>) -> Self {
+        MotorSpec {
+            kind: Some(kind.into()),
+            ..MotorSpec::default()
+        }
+    }
+
+    keys! {
+        /// Motors geared to the wheel (key `count`).
+        count: f64;
+        /// G, motor turns per wheel turn (key `gear_ratio`).
+        gear_ratio: f64;
+        /// Gearbox efficiency η_g (key `efficiency`).
+        efficiency: f64;
+        /// Current limit per motor, A (key `current_limit`).
+        current_limit: f64;
+        /// custom: stall torque, N·m.
+        stall_torque: f64;
+        /// custom: stall current, A.
+        stall_current: f64;
+        /// custom: free current, A.
+        free_current: f64;
+        /// custom: free speed, rpm.
+        free_speed: f64;
+        /// custom: nominal voltage, V.
+        nominal_voltage: f64;
+    }
+}
+
 impl WheelSpec {
+    /// An omni wheel (`model: omni`): radius r, distance R, angles α and θ.
+    pub fn omni(radius: f64, distance: f64, alpha: f64, theta: f64) -> Self {
+        WheelSpec {
+            radius: Some(radius),
+            distance: Some(distance),
+            alpha: Some(alpha),
+            theta: Some(theta),
+            ..WheelSpec::default()
+        }
+    }
+
+    /// A roller wheel (`model: roller`): radius r, distance R, angles α and δ.
+    pub fn roller_wheel(radius: f64, distance: f64, alpha: f64, delta: f64) -> Self {
+        WheelSpec {
+            radius: Some(radius),
+            distance: Some(distance),
+            alpha: Some(alpha),
+            delta: Some(delta),
+            ..WheelSpec::default()
+        }
+    }
+
+    /// A general wheel (`model: general`): radius, contact point and rolling direction; its
+    /// roller angle by [`WheelSpec::roller`] (default 0).
+    pub fn general(radius: f64, position: [f64; 2], direction: f64) -> Self {
+        WheelSpec {
+            radius: Some(radius),
+            position: Some(position),
+            direction: Some(direction),
+            ..WheelSpec::default()
+        }
+    }
+
+    /// The wheel's name, used in column names.
+    pub fn name(mut self, name: impl Into<String>) -> Self {
+        self.name = Some(name.into());
+        self
+    }
+
+    /// The wheel's own motor, replacing the robot's.
+    pub fn motor(mut self, motor: MotorSpec) -> Self {
+        self.motor = Some(motor);
+        self
+    }
+
+    keys! {
+        /// general: roller angle δ_i.
+        roller: f64;
+        /// Wheel-and-rotor inertia J_w,i, kg·m².
+        inertia: f64;
+        /// Motor speed limit, rad/s.
+        max_speed: f64;
+        /// Motor torque limit, N·m.
+        max_torque: f64;
+    }
+
     /// The geometry keys of a wheel as written, angles with their unit.
     pub(crate) fn as_written(&self, unit: AngleUnit) -> String {
         let angle = |v: f64| match unit {

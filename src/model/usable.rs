@@ -19,6 +19,13 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
             reason: format!("needs at least 3 wheels, the file has {n}"),
         });
     }
+    check_axes(wheels)?;
+    check_contact_points(wheels)?;
+    check_rank(wheels)
+}
+
+/// The roller axes are not all parallel.
+fn check_axes(wheels: &[Wheel]) -> Result<()> {
     let a0 = wheels[0].axis_angle();
     if wheels
         .iter()
@@ -31,7 +38,13 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
             ),
         });
     }
-    // Collinear contact points: the scatter of the points about their mean has a null direction.
+    Ok(())
+}
+
+/// The contact points are not all on one line: the scatter of the points about their mean
+/// has no null direction.
+fn check_contact_points(wheels: &[Wheel]) -> Result<()> {
+    let n = wheels.len();
     // The points are measured in units of the robot's size first, so that neither squares of
     // huge distances overflow nor those of tiny ones underflow.
     let scale = max_distance(wheels);
@@ -59,6 +72,13 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
                 .into(),
         });
     }
+    Ok(())
+}
+
+/// J₀ has rank 3, in the robot's own length unit and in metres.
+fn check_rank(wheels: &[Wheel]) -> Result<()> {
+    let n = wheels.len();
+    let scale = max_distance(wheels);
     // Rank of J₀ with the rows freed of 1/(r·cos δ) and the spin column of its length unit:
     // the same rank, but not hidden by one extreme radius.
     let c = conditioning(&DMatrix::from_fn(n, 3, |i, j| {

@@ -21,7 +21,14 @@ pub enum Convention {
 }
 
 /// A wheel in the body frame. Angles are radians, counter-clockwise positive.
+///
+/// The fields are public to read: a wheel derives nothing from them (its row of J₀ is
+/// computed on each call), a robot hands its wheels out only by shared reference, and no
+/// function takes a wheel in, so a changed copy can never leave a robot's matrices stale.
+/// `#[non_exhaustive]` keeps wheels from being made outside the crate without validation
+/// (use [`crate::Robot::builder`]) and lets the wheel gain fields.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Wheel {
     /// Name used in column names (`omega_<name>`).
     pub name: String,

@@ -163,7 +163,7 @@ impl Peaks {
     fn new(robot: &Robot) -> Peaks {
         let limits = WheelLimits::of(robot);
         let wheels: Vec<WheelPeaks> = robot
-            .wheels
+            .wheels()
             .iter()
             .zip(&limits)
             .map(|(w, l)| WheelPeaks {
@@ -190,7 +190,7 @@ impl Peaks {
                 slowdown: Some(1.0),
             })
             .collect();
-        let n = robot.wheels.len();
+        let n = robot.wheels().len();
         Peaks {
             limits,
             wheels,

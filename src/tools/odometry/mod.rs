@@ -120,7 +120,7 @@ impl Odometry {
         Odometry {
             kinematics: Kinematics::new(robot, Convention::Corrected),
             pinv: robot.matrices(Convention::Corrected).j0_pinv.clone(),
-            wheels: robot.wheels.iter().map(|w| w.name.clone()).collect(),
+            wheels: robot.wheels().iter().map(|w| w.name.clone()).collect(),
         }
     }
 

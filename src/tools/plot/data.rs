@@ -44,7 +44,7 @@ impl PlotLimits {
                 lines.push((group, label.to_string(), v));
             }
         };
-        for (i, w) in robot.wheels.iter().enumerate() {
+        for (i, w) in robot.wheels().iter().enumerate() {
             add(WheelGroup::Omega, "max_speed", w.max_speed);
             add(WheelGroup::Torque, "max_torque", w.max_torque);
             add(WheelGroup::Voltage, "battery", robot.battery_for(i));

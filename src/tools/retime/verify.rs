@@ -123,10 +123,10 @@ impl<'a> Checker<'a> {
         let w = PathOptions::default().stencil.window();
         let from = keep.start.saturating_sub(w);
         let to = (keep.end + w).min(rows.len());
-        let n = self.robot.wheels.len();
+        let n = self.robot.wheels().len();
         let (mut splits, mut states) = (vec![Split::default(); n], vec![WheelState::default(); n]);
         let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
-        let has_mass = self.robot.body.is_some();
+        let has_mass = self.robot.body().is_some();
         let mut builder = StateBuilder::new(Form::Pose, PathOptions::default());
         let (mut broken, mut peak) = (Vec::new(), 0.0f64);
         let mut judge = |ready: &[(State, u64)]| {

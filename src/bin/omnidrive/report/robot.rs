@@ -27,21 +27,21 @@ impl<'a> RobotReport<'a> {
 impl fmt::Display for RobotReport<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let r = self.robot;
-        let model = r.model.name();
+        let model = r.model().name();
         writeln!(
             f,
             "robot {}: model {model}, {} wheels",
-            r.name.as_deref().unwrap_or("(unnamed)"),
-            r.wheels.len()
+            r.name().unwrap_or("(unnamed)"),
+            r.wheels().len()
         )?;
-        let width = name_width(r.wheels.iter().map(|w| w.name.as_str()));
+        let width = name_width(r.wheels().iter().map(|w| w.name.as_str()));
         writeln!(f)?;
         writeln!(
             f,
             "{:<width$}  {:>9}  {:>9}  {:>13}  {:>12}  {:>10}  as written",
             "wheel", "x [m]", "y [m]", "rolling [deg]", "roller [deg]", "radius [m]"
         )?;
-        for w in &r.wheels {
+        for w in r.wheels() {
             writeln!(
                 f,
                 "{:<width$}  {:>9.4}  {:>9.4}  {:>13.2}  {:>12.2}  {:>10.4}  {}",
@@ -65,37 +65,37 @@ impl fmt::Display for RobotReport<'_> {
             c.singular_values[1],
             c.singular_values[2]
         )?;
-        match &r.body {
+        match r.body() {
             None => writeln!(f, "no mass given: kinematics only, no torques")?,
             Some(b) => writeln!(
                 f,
                 "mass {} kg, body inertia {} kg·m²{}, rolling resistance {} m, gravity {} m/s²",
-                number(b.mass),
-                number(b.inertia),
-                if b.inertia_is_default {
+                number(b.mass()),
+                number(b.inertia()),
+                if b.inertia_is_default() {
                     " (default ½·M·max R²)"
                 } else {
                     ""
                 },
-                number(b.rolling_resistance),
-                number(b.gravity)
+                number(b.rolling_resistance()),
+                number(b.gravity())
             )?,
         }
-        if let Some(b) = &r.body {
-            if b.load_model {
+        if let Some(b) = r.body() {
+            if b.load_model() {
                 writeln!(
                     f,
                     "normal loads: centre of mass at ({}, {}) m, {} m above the floor",
-                    number(b.center_of_mass[0]),
-                    number(b.center_of_mass[1]),
-                    number(b.com_height)
+                    number(b.center_of_mass()[0]),
+                    number(b.center_of_mass()[1]),
+                    number(b.com_height())
                 )?;
             }
-            if let Some(mu) = b.wheel_friction {
+            if let Some(mu) = b.wheel_friction() {
                 writeln!(f, "wheel friction μ = {}", number(mu))?;
             }
         }
-        if r.wheels.iter().any(|w| w.motor.is_some()) {
+        if r.wheels().iter().any(|w| w.motor.is_some()) {
             writeln!(f)?;
             writeln!(f, "motors, as the wheel feels them at the battery voltage:")?;
             writeln!(
@@ -109,7 +109,7 @@ impl fmt::Display for RobotReport<'_> {
                 "stall T [N·m]",
                 "F at limit [N]"
             )?;
-            for (i, w) in r.wheels.iter().enumerate() {
+            for (i, w) in r.wheels().iter().enumerate() {
                 let (Some(m), Some(vb)) = (&w.motor, r.battery_for(i)) else {
                     writeln!(f, "{:<width$}  (no motor)", w.name)?;
                     continue;
@@ -154,7 +154,7 @@ impl fmt::Display for RobotReport<'_> {
             "{:<width$}  {:>14}  {:>14}  {:>16}",
             "wheel", "+x 1 m/s fwd", "+y 1 m/s left", "+phi 1 rad/s ccw"
         )?;
-        for (w, row) in r.wheels.iter().zip(&r.matrices(Convention::Corrected).j0) {
+        for (w, row) in r.wheels().iter().zip(&r.matrices(Convention::Corrected).j0) {
             writeln!(
                 f,
                 "{:<width$}  {:>14.4}  {:>14.4}  {:>16.4}",
