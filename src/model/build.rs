@@ -514,3 +514,121 @@ impl WheelKeys {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn keys() -> WheelKeys {
+        WheelKeys {
+            index: 2,
+            name: "left".into(),
+        }
+    }
+
+    #[test]
+    fn wheel_keys_name_the_wheel_and_the_key() {
+        let k = keys();
+        assert_eq!(
+            k.radius(Some(-0.1)).unwrap_err().to_string(),
+            "wheels[2] ('left').radius: must be > 0, got -0.1"
+        );
+        assert_eq!(
+            k.radius(None).unwrap_err().to_string(),
+            "wheels[2] ('left').radius: missing"
+        );
+        assert_eq!(k.radius(Some(0.05)).unwrap(), 0.05);
+        assert_eq!(k.finite("alpha", None).unwrap(), 0.0);
+        assert!(k.finite("alpha", Some(f64::NAN)).is_err());
+        assert_eq!(k.limit("max_speed", None).unwrap(), None);
+        assert_eq!(k.limit("max_speed", Some(3.0)).unwrap(), Some(3.0));
+        assert_eq!(
+            k.limit("max_speed", Some(0.0)).unwrap_err().to_string(),
+            "wheels[2] ('left').max_speed: must be a number > 0, got 0"
+        );
+    }
+
+    #[test]
+    fn placement_follows_each_dialects_angles() {
+        let k = keys();
+        // Omni: θ = -90° puts the contact point on +x, rolling at α + 90°.
+        let omni = WheelSpec::omni(0.05, 0.2, 0.0, -90.0);
+        let (p, dir, dialect) = k.placement(ModelKind::Omni, AngleUnit::Deg, &omni).unwrap();
+        assert!((p[0] - 0.2).abs() < 1e-15 && p[1].abs() < 1e-15, "{p:?}");
+        assert_eq!((dir, dialect), (FRAC_PI_2, ModelKind::Omni));
+        // Roller: α from the x axis to the contact point, rolling along x.
+        let roller = WheelSpec::roller_wheel(0.05, 0.2, 90.0, 45.0);
+        let (p, dir, dialect) = k
+            .placement(ModelKind::Roller, AngleUnit::Deg, &roller)
+            .unwrap();
+        assert!(p[0].abs() < 1e-15 && (p[1] - 0.2).abs() < 1e-15, "{p:?}");
+        assert_eq!((dir, dialect), (0.0, ModelKind::Roller));
+        assert_eq!(
+            k.roller(ModelKind::Roller, AngleUnit::Deg, &roller)
+                .unwrap(),
+            45f64.to_radians()
+        );
+        let flat = WheelSpec::roller_wheel(0.05, 0.2, 90.0, 90.0);
+        assert!(
+            k.roller(ModelKind::Roller, AngleUnit::Deg, &flat)
+                .unwrap_err()
+                .to_string()
+                .starts_with("wheels[2] ('left').delta: roller angle must be strictly between")
+        );
+    }
+
+    #[test]
+    fn an_overflowing_row_blames_the_radius_or_the_distance() {
+        let k = keys();
+        let ws = WheelSpec::general(1e-300, [1e10, 0.0], 1.0);
+        let mut wheel = wheel_from_spec(ModelKind::General, AngleUnit::Rad, 0, &ws).unwrap_err();
+        assert!(wheel.to_string().contains("position: "), "{wheel}");
+        let tiny = WheelSpec::general(1e-320, [0.1, 0.0], 1.0);
+        wheel = wheel_from_spec(ModelKind::General, AngleUnit::Rad, 0, &tiny).unwrap_err();
+        assert!(wheel.to_string().contains("radius: "), "{wheel}");
+        let fine = WheelSpec::general(0.05, [0.1, 0.0], 1.0);
+        let w = wheel_from_spec(ModelKind::General, AngleUnit::Rad, 0, &fine).unwrap();
+        assert!(k.check_row(ModelKind::General, &w).is_ok());
+    }
+
+    #[test]
+    fn body_keys_are_checked_one_by_one() {
+        assert_eq!(center_of_mass(None).unwrap(), [0.0; 2]);
+        assert_eq!(center_of_mass(Some([0.1, -0.2])).unwrap(), [0.1, -0.2]);
+        assert!(center_of_mass(Some([f64::INFINITY, 0.0])).is_err());
+        assert_eq!(wheel_friction(None).unwrap(), None);
+        assert_eq!(wheel_friction(Some(0.7)).unwrap(), Some(0.7));
+        assert!(
+            wheel_friction(Some(0.0))
+                .unwrap_err()
+                .to_string()
+                .contains("μ = 0 is no traction")
+        );
+        assert!(
+            !wheel_friction(Some(-1.0))
+                .unwrap_err()
+                .to_string()
+                .contains("μ = 0")
+        );
+        assert!(check_weight(1.0, 9.8, 0.01).is_ok());
+        assert!(
+            check_weight(1e308, 9.8, 0.0)
+                .unwrap_err()
+                .to_string()
+                .starts_with("mass: ")
+        );
+        assert!(
+            check_weight(1e300, 9.8, 1e10)
+                .unwrap_err()
+                .to_string()
+                .starts_with("rolling_resistance: ")
+        );
+        assert_eq!(battery(None, &[]).unwrap(), None);
+        assert!(
+            battery(Some(12.0), &[])
+                .unwrap_err()
+                .to_string()
+                .contains("no wheel has a `motor`")
+        );
+    }
+}

@@ -243,3 +243,84 @@ fn positive(key: &str, v: Option<f64>, model: ModelKind) -> Result<f64> {
         )),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(model: ModelKind) -> RobotSpec {
+        RobotSpec::new(model)
+    }
+
+    #[test]
+    fn chassis_keys_belong_to_their_dialects() {
+        let mut s = spec(ModelKind::Omni);
+        s.track = Some(0.3);
+        assert_eq!(
+            refuse_foreign_keys(&s).unwrap_err().to_string(),
+            "track: not a key of model omni (it belongs to model mecanum)"
+        );
+        let mut s = spec(ModelKind::Mecanum);
+        s.radius = Some(0.05);
+        s.track = Some(0.3);
+        assert!(refuse_foreign_keys(&s).is_ok());
+        s.wheel_count = Some(4.0);
+        assert!(refuse_foreign_keys(&s).is_err());
+    }
+
+    #[test]
+    fn a_ring_places_its_wheels_counter_clockwise_rolling_clockwise() {
+        let mut s = spec(ModelKind::OmniRing);
+        s.angle_unit = super::super::spec::AngleUnit::Deg;
+        s.wheel_count = Some(4.0);
+        s.robot_radius = Some(0.2);
+        s.wheel_offset = Some(90.0);
+        let ring = omni_ring(&s).unwrap();
+        assert_eq!(ring.len(), 4);
+        let ([x, y], direction, roller) = ring[0];
+        assert!(x.abs() < 1e-15 && (y - 0.2).abs() < 1e-15, "{x} {y}");
+        assert_eq!((direction, roller), (0.0, 0.0));
+        assert_eq!(ring[1].1, 90.0);
+        s.wheel_count = Some(2.0);
+        assert!(omni_ring(&s).is_err());
+    }
+
+    #[test]
+    fn mecanum_wheels_take_their_corner_names() {
+        let mut ws = WheelSpec::default();
+        mecanum_name(2, &mut ws).unwrap();
+        assert_eq!(ws.name.as_deref(), Some("rl"));
+        let mut ws = WheelSpec::default().name("fl");
+        assert!(
+            mecanum_name(1, &mut ws)
+                .unwrap_err()
+                .to_string()
+                .contains("entry 2 sits at fr, not fl")
+        );
+        let mut ws = WheelSpec::default().name("left front");
+        mecanum_name(0, &mut ws).unwrap();
+        assert_eq!(ws.name.as_deref(), Some("left front"));
+        let mut ws = WheelSpec::default().inertia(1e-4);
+        place(
+            ModelKind::Mecanum,
+            3,
+            &mut ws,
+            ([-0.2, -0.1], 0.0, -45.0),
+            0.05,
+        )
+        .unwrap();
+        assert_eq!(ws.position, Some([-0.2, -0.1]));
+        assert_eq!((ws.radius, ws.roller), (Some(0.05), Some(-45.0)));
+        let mut given = WheelSpec::default().roller(10.0);
+        assert!(
+            place(
+                ModelKind::Mecanum,
+                0,
+                &mut given,
+                ([0.2, 0.1], 0.0, 45.0),
+                0.05
+            )
+            .is_err()
+        );
+    }
+}

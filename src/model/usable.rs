@@ -148,3 +148,72 @@ pub(crate) fn warnings(specs: &[WheelSpec], unit: AngleUnit, robot: &Robot) -> V
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ModelKind;
+
+    fn wheel(position: [f64; 2], direction: f64) -> Wheel {
+        Wheel {
+            name: "w".into(),
+            position,
+            direction,
+            roller: 0.0,
+            radius: 0.05,
+            inertia: 0.0,
+            dialect: ModelKind::General,
+            max_speed: None,
+            max_torque: None,
+            motor: None,
+            as_written: String::new(),
+        }
+    }
+
+    #[test]
+    fn each_criterion_refuses_its_own_robot() {
+        let square = [
+            wheel([0.2, 0.0], 1.6),
+            wheel([0.0, 0.2], 3.1),
+            wheel([-0.2, 0.0], -1.5),
+        ];
+        assert!(check_usable(&square).is_ok());
+        let parallel = [
+            wheel([0.2, 0.0], 0.0),
+            wheel([0.0, 0.2], 0.0),
+            wheel([-0.2, 0.1], std::f64::consts::PI),
+        ];
+        assert!(
+            check_axes(&parallel)
+                .unwrap_err()
+                .to_string()
+                .contains("parallel")
+        );
+        assert!(check_contact_points(&parallel).is_ok());
+        let line = [
+            wheel([0.2, 0.0], 1.0),
+            wheel([0.0, 0.0], 2.0),
+            wheel([-0.2, 0.0], 3.0),
+        ];
+        assert!(check_axes(&line).is_ok());
+        assert!(
+            check_contact_points(&line)
+                .unwrap_err()
+                .to_string()
+                .contains("one straight line")
+        );
+        // Rolling radially: every line of action through the centre.
+        let radial = [
+            wheel([0.2, 0.0], 0.0),
+            wheel([0.0, 0.2], std::f64::consts::FRAC_PI_2),
+            wheel([-0.2, -0.1], (-0.1f64).atan2(-0.2)),
+        ];
+        assert!(check_contact_points(&radial).is_ok());
+        assert!(
+            check_rank(&radial)
+                .unwrap_err()
+                .to_string()
+                .contains("rank 2 < 3")
+        );
+    }
+}
