@@ -3,8 +3,8 @@
 //! refused when it cannot follow an arbitrary path (document section 3, SPEC 1.4).
 //!
 //! Each step is its own function, in the order the checks run (the first bad key is the one
-//! reported): the chassis written out as wheels, each wheel ([`wheel_from_spec`]), the wheel
-//! set ([`check_usable`]), the body, the battery, then the warnings.
+//! reported): the chassis written out as wheels, each wheel (`wheel_from_spec`), the wheel
+//! set (`check_usable`), the body, the battery, then the warnings.
 
 use std::collections::HashSet;
 use std::f64::consts::FRAC_PI_2;
