@@ -1,5 +1,6 @@
 //! The robot model: the file's schema ([`spec`]) is validated into a [`Robot`] ([`build`]) of
-//! general [`Wheel`]s, whose geometry-only matrices are built once ([`robot`]).
+//! general [`Wheel`]s, whose geometry-only matrices are built once ([`robot`]). In code the
+//! same schema is filled by [`Robot::builder`] and checked by the same validator.
 
 pub mod build;
 mod builder;

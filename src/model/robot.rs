@@ -17,7 +17,6 @@ pub const STANDARD_GRAVITY: f64 = 9.80665;
 /// The fields are private: the load map is derived from the wheels' contact points and the
 /// centre of mass, and the defaults are recorded beside the values they produced.
 #[derive(Debug, Clone, PartialEq)]
-#[non_exhaustive]
 pub struct Body {
     pub(super) mass: f64,
     pub(super) inertia: f64,

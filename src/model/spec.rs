@@ -1,7 +1,8 @@
 //! The robot description file (SPEC 4.1), exactly as written on disk.
 //!
 //! These are plain serde types: every key optional where the file may omit it, angles in the
-//! file's unit. [`crate::Robot`] is built from them by `TryFrom` (in `build`), which validates
+//! file's unit; the setters fill them in code for [`crate::Robot::builder`].
+//! [`crate::Robot`] is built from them by `TryFrom` (in `build`), which validates
 //! every value and converts the three dialects into the one wheel model; the math never sees
 //! this module. This is the only place that knows the file is YAML.
 
