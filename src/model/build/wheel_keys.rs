@@ -259,6 +259,31 @@ impl WheelKeys {
 mod tests {
     use super::*;
 
+    #[test]
+    fn a_wheel_is_named_by_the_file_or_by_its_number() {
+        let named = |name: &str| wheel_name(1, &WheelSpec::default().name(name));
+        assert_eq!(wheel_name(1, &WheelSpec::default()).unwrap(), "2");
+        assert_eq!(named("left").unwrap(), "left");
+        assert_eq!(
+            named(" ").unwrap_err().to_string(),
+            "wheels[1].name: must not be empty"
+        );
+        for (name, problem) in [
+            (" left", "begins or ends with whitespace"),
+            ("a,b", "holds a comma or a quote"),
+            ("a\"b", "holds a comma or a quote"),
+            ("a\u{7}b", "holds a control character"),
+        ] {
+            let err = named(name).unwrap_err().to_string();
+            assert_eq!(
+                err,
+                format!(
+                    "wheels[1].name: {name:?} {problem}: its columns (omega_{name}, …) would not read back from a CSV file"
+                )
+            );
+        }
+    }
+
     fn keys() -> WheelKeys {
         WheelKeys {
             index: 2,
