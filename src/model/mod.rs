@@ -1,15 +1,20 @@
 //! The robot model: the file's schema ([`spec`]) is validated into a [`Robot`] ([`build`]) of
-//! general [`Wheel`]s, whose geometry-only matrices are built once ([`robot`]).
+//! general [`Wheel`]s, whose geometry-only matrices are built once ([`robot`]). In code the
+//! same schema is filled by [`Robot::builder`] and checked by the same validator.
 
 pub mod build;
+mod builder;
 mod chassis;
+pub mod dialect;
 pub mod motor;
 pub mod robot;
 pub mod spec;
 pub mod usable;
 pub mod wheel;
 
+pub use builder::RobotBuilder;
+pub use dialect::ModelKind;
 pub use motor::Motor;
 pub use robot::{Body, Conditioning, Matrices, Robot, STANDARD_GRAVITY};
-pub use spec::AngleUnit;
-pub use wheel::{Convention, ModelKind, Wheel};
+pub use spec::{AngleUnit, MotorSpec, RobotSpec, WheelSpec};
+pub use wheel::{Convention, Wheel};

@@ -19,6 +19,13 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
             reason: UnusableReason::TooFewWheels { wheels: n },
         });
     }
+    check_axes(wheels)?;
+    check_contact_points(wheels)?;
+    check_rank(wheels)
+}
+
+/// The roller axes are not all parallel.
+fn check_axes(wheels: &[Wheel]) -> Result<()> {
     let a0 = wheels[0].axis_angle();
     if wheels
         .iter()
@@ -30,7 +37,13 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
             },
         });
     }
-    // Collinear contact points: the scatter of the points about their mean has a null direction.
+    Ok(())
+}
+
+/// The contact points are not all on one line: the scatter of the points about their mean
+/// has no null direction.
+fn check_contact_points(wheels: &[Wheel]) -> Result<()> {
+    let n = wheels.len();
     // The points are measured in units of the robot's size first, so that neither squares of
     // huge distances overflow nor those of tiny ones underflow.
     let scale = max_distance(wheels);
@@ -57,6 +70,13 @@ pub(crate) fn check_usable(wheels: &[Wheel]) -> Result<()> {
             reason: UnusableReason::Collinear,
         });
     }
+    Ok(())
+}
+
+/// J₀ has rank 3, in the robot's own length unit and in metres.
+fn check_rank(wheels: &[Wheel]) -> Result<()> {
+    let n = wheels.len();
+    let scale = max_distance(wheels);
     // Rank of J₀ with the rows freed of 1/(r·cos δ) and the spin column of its length unit:
     // the same rank, but not hidden by one extreme radius.
     let c = conditioning(&DMatrix::from_fn(n, 3, |i, j| {
@@ -122,4 +142,73 @@ pub(crate) fn warnings(specs: &[WheelSpec], unit: AngleUnit, robot: &Robot) -> V
         ));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ModelKind;
+
+    fn wheel(position: [f64; 2], direction: f64) -> Wheel {
+        Wheel {
+            name: "w".into(),
+            position,
+            direction,
+            roller: 0.0,
+            radius: 0.05,
+            inertia: 0.0,
+            dialect: ModelKind::General,
+            max_speed: None,
+            max_torque: None,
+            motor: None,
+            as_written: String::new(),
+        }
+    }
+
+    #[test]
+    fn each_criterion_refuses_its_own_robot() {
+        let square = [
+            wheel([0.2, 0.0], 1.6),
+            wheel([0.0, 0.2], 3.1),
+            wheel([-0.2, 0.0], -1.5),
+        ];
+        assert!(check_usable(&square).is_ok());
+        let parallel = [
+            wheel([0.2, 0.0], 0.0),
+            wheel([0.0, 0.2], 0.0),
+            wheel([-0.2, 0.1], std::f64::consts::PI),
+        ];
+        assert!(
+            check_axes(&parallel)
+                .unwrap_err()
+                .to_string()
+                .contains("parallel")
+        );
+        assert!(check_contact_points(&parallel).is_ok());
+        let line = [
+            wheel([0.2, 0.0], 1.0),
+            wheel([0.0, 0.0], 2.0),
+            wheel([-0.2, 0.0], 3.0),
+        ];
+        assert!(check_axes(&line).is_ok());
+        assert!(
+            check_contact_points(&line)
+                .unwrap_err()
+                .to_string()
+                .contains("one straight line")
+        );
+        // Rolling radially: every line of action through the centre.
+        let radial = [
+            wheel([0.2, 0.0], 0.0),
+            wheel([0.0, 0.2], std::f64::consts::FRAC_PI_2),
+            wheel([-0.2, -0.1], (-0.1f64).atan2(-0.2)),
+        ];
+        assert!(check_contact_points(&radial).is_ok());
+        assert!(
+            check_rank(&radial)
+                .unwrap_err()
+                .to_string()
+                .contains("rank 2 < 3")
+        );
+    }
 }

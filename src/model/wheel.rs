@@ -7,51 +7,8 @@
 //! its row of the Jacobian J₀; nothing downstream knows which dialect a wheel came from,
 //! except the one `--as-printed` sign of equation 4.7.
 
-use serde::Deserialize;
-
+use super::dialect::ModelKind;
 use super::motor::Motor;
-
-/// The robot-file dialect (SPEC 4.1): the `model` key of a robot, and where each wheel came from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ModelKind {
-    /// Omni wheels, document sections 1–2: α, θ from the body y axis.
-    Omni,
-    /// Roller (mecanum-type) wheels, document sections 3–4: α from the body x axis, roller
-    /// angle δ.
-    Roller,
-    /// Contact point, rolling direction and roller angle given directly (SPEC 1.3).
-    General,
-    /// The standard four-wheel mecanum base from `wheelbase`, `track` and `radius`, rollers
-    /// forming an X seen from above (ros2_controllers' `mecanum_drive_controller`).
-    Mecanum,
-    /// `wheel_count` omni wheels equally spaced on a circle of `robot_radius`, rolling
-    /// tangentially (ros2_controllers' `omni_wheel_drive_controller`).
-    #[serde(rename = "omni_ring")]
-    OmniRing,
-}
-
-impl ModelKind {
-    /// The name as the robot file writes it.
-    pub fn name(self) -> &'static str {
-        match self {
-            ModelKind::Omni => "omni",
-            ModelKind::Roller => "roller",
-            ModelKind::General => "general",
-            ModelKind::Mecanum => "mecanum",
-            ModelKind::OmniRing => "omni_ring",
-        }
-    }
-
-    /// The dialect its wheels are described in: a chassis dialect (mecanum, omni_ring)
-    /// writes general wheels.
-    pub fn wheels(self) -> ModelKind {
-        match self {
-            ModelKind::Mecanum | ModelKind::OmniRing => ModelKind::General,
-            other => other,
-        }
-    }
-}
 
 /// Which form of the document's equations to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -64,7 +21,14 @@ pub enum Convention {
 }
 
 /// A wheel in the body frame. Angles are radians, counter-clockwise positive.
+///
+/// The fields are public to read: a wheel derives nothing from them (its row of J₀ is
+/// computed on each call), a robot hands its wheels out only by shared reference, and no
+/// function takes a wheel in, so a changed copy can never leave a robot's matrices stale.
+/// `#[non_exhaustive]` keeps wheels from being made outside the crate without validation
+/// (use [`crate::Robot::builder`]) and lets the wheel gain fields.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Wheel {
     /// Name used in column names (`omega_<name>`).
     pub name: String,
