@@ -6,7 +6,7 @@
 //! (the gearbox loses driving and helps braking, the free current flows with the motion), so
 //! its voltage and current limits are an interval of torque for each u, hence of a.
 
-use super::lines::Lines;
+use super::lines::{Interval, Lines};
 use crate::drive::limits::{WheelLimits, WheelState};
 use crate::drive::{Dynamics, PathTerms};
 use crate::model::Motor;
@@ -25,9 +25,6 @@ pub struct Bounds<'a> {
     /// The least load kept on a wheel: margin · M·g/N.
     min_load: f64,
 }
-
-/// A closed interval of path accelerations.
-pub type Interval = (f64, f64);
 
 impl<'a> Bounds<'a> {
     /// The bounds of `limits` (SPEC 10, per wheel) with `dynamics` (a robot with mass).

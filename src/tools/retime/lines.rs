@@ -8,8 +8,8 @@
 //! [`PointLines`] takes every point's lines once, before the passes, as toppra takes its
 //! constraint coefficients.
 
-use super::bounds::{Bounds, Interval};
-use super::problem::Terms;
+/// A closed interval of path accelerations.
+pub type Interval = (f64, f64);
 
 /// Point k's lines into the buffer (false where its limits are not lines).
 pub type PointLinesOf<'a> = &'a dyn Fn(usize, &mut Lines) -> bool;
@@ -94,45 +94,46 @@ struct SegmentLines {
 }
 
 impl PointLines {
-    /// The lines of every point of `terms` under `bounds`.
-    pub fn new(terms: &Terms, bounds: &Bounds) -> PointLines {
-        let mut l = Lines::default();
-        if !bounds.has_lines() {
-            return PointLines {
-                segments: Vec::new(),
-            };
+    /// No lines at all: the robot's limits are not lines.
+    pub fn none() -> PointLines {
+        PointLines {
+            segments: Vec::new(),
         }
-        let segments = (0..terms.segments())
-            .map(|seg| {
-                let n = terms.points(seg).len();
-                let (mut from, mut to) = (Vec::with_capacity(n), Vec::with_capacity(n));
-                let mut ends = Vec::with_capacity(2 * n + 1);
-                ends.push(0u32);
-                // Every point has as many lines as the first, mostly.
-                let mut all = Vec::new();
-                for point in terms.points(seg) {
-                    if all.capacity() == 0 && bounds.lines(point, 1.0, &mut l) {
-                        all.reserve_exact(n * (l.lower.len() + l.upper.len()));
-                    }
-                    let ok = bounds.lines(point, 1.0, &mut l);
-                    from.push(if ok { l.from } else { f64::NAN });
-                    to.push(l.to);
-                    for side in [&l.lower, &l.upper] {
-                        if ok {
-                            all.extend_from_slice(side);
-                        }
-                        ends.push(u32::try_from(all.len()).unwrap_or(u32::MAX));
-                    }
-                }
-                SegmentLines {
-                    from,
-                    to,
-                    ends,
-                    all,
-                }
-            })
-            .collect();
-        PointLines { segments }
+    }
+
+    /// Begins the next segment, of `points` points.
+    pub fn start_segment(&mut self, points: usize) {
+        let mut ends = Vec::with_capacity(2 * points + 1);
+        ends.push(0u32);
+        self.segments.push(SegmentLines {
+            from: Vec::with_capacity(points),
+            to: Vec::with_capacity(points),
+            ends,
+            all: Vec::new(),
+        });
+    }
+
+    /// The current segment's next point: its lines where `are_lines` (its limits are lines),
+    /// else only its largest u, `l.to`.
+    pub fn push(&mut self, l: &Lines, are_lines: bool) {
+        let Some(seg) = self.segments.last_mut() else {
+            return;
+        };
+        // Every point has as many lines as the first, mostly.
+        if are_lines && seg.all.capacity() == 0 {
+            let points = seg.from.capacity();
+            seg.all
+                .reserve_exact(points * (l.lower.len() + l.upper.len()));
+        }
+        seg.from.push(if are_lines { l.from } else { f64::NAN });
+        seg.to.push(l.to);
+        for side in [&l.lower, &l.upper] {
+            if are_lines {
+                seg.all.extend_from_slice(side);
+            }
+            seg.ends
+                .push(u32::try_from(seg.all.len()).unwrap_or(u32::MAX));
+        }
     }
 
     /// Point `k` of segment `seg` into `l`; false when its limits are not lines.
@@ -219,6 +220,7 @@ pub fn highest(lines: &Lines, top: f64) -> Option<f64> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::bounds::Bounds;
     use super::super::bounds::tests::kiwi;
     use super::*;
     use crate::drive::limits::WheelLimits;

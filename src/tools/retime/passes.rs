@@ -15,8 +15,7 @@
 //! form, and the forward pass reads the interval off the same lines. A round of repair re-uses
 //! the previous solution wherever a point's limits and the bound after it are unchanged.
 
-use super::bounds::Interval;
-use super::lines::{Lines, PointLinesOf, ends, highest};
+use super::lines::{Interval, Lines, PointLinesOf, ends, highest};
 use crate::error::{Error, Result};
 use crate::tolerance;
 

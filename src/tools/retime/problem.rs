@@ -3,6 +3,7 @@
 
 use super::bounds::Bounds;
 use super::grid::Grid;
+use super::lines::{Lines, PointLines};
 use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL};
 use crate::error::{Error, Result, RetimeProblem};
 use crate::model::{Convention, Robot};
@@ -97,5 +98,24 @@ fn point_terms(grid: &Grid, kinematics: &Kinematics, dynamics: Option<&Dynamics>
     Terms {
         wheels: n,
         segments,
+    }
+}
+
+impl PointLines {
+    /// The lines of every point of `terms` under `bounds` at the robot's aim.
+    pub fn new(terms: &Terms, bounds: &Bounds) -> PointLines {
+        let mut all = PointLines::none();
+        if !bounds.has_lines() {
+            return all;
+        }
+        let mut l = Lines::default();
+        for seg in 0..terms.segments() {
+            all.start_segment(terms.points(seg).len());
+            for point in terms.points(seg) {
+                let are_lines = bounds.lines(point, 1.0, &mut l);
+                all.push(&l, are_lines);
+            }
+        }
+        all
     }
 }

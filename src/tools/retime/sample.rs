@@ -2,9 +2,8 @@
 //! gives, at the path's own points or resampled at a fixed rate.
 
 use super::bounds::Bounds;
-use super::bounds::Interval;
 use super::grid::Grid;
-use super::lines::{Lines, PointLines, PointLinesOf, SegmentLinesOf};
+use super::lines::{Interval, Lines, PointLines, PointLinesOf, SegmentLinesOf};
 use super::passes::{self, Previous, Profile};
 use super::problem::Problem;
 use crate::path::PathOptions;
