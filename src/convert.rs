@@ -3,13 +3,13 @@
 
 use std::io::{Read, Write};
 
-use crate::drive::electrics::{current, voltage};
 use crate::drive::{Dynamics, Kinematics, STANDSTILL};
 use crate::error::{Error, Result};
 use crate::io::csv_out::finite_row;
 use crate::io::pipeline::pipeline;
 use crate::io::schema::{ACCELERATION, POSE, TIME, VELOCITY};
 use crate::io::{Columns, CsvIn, RowWriter, WheelGroup};
+use crate::model::motor::Motion;
 use crate::model::{Convention, Robot};
 use crate::path::read::{read_batches, read_states};
 use crate::path::{Form, HeadingSpan, Layout, PathOptions, State};
@@ -317,9 +317,10 @@ impl Converter {
             if self.options.emit.electrical {
                 let (currents, volts) = rest.split_at_mut(n);
                 for (i, motor) in self.motors.iter().enumerate() {
-                    let amps = current(motor, torque[i], omega[i], d.rolls(i, omega[i]));
+                    let motion = Motion::rolling_if(d.rolls(i, omega[i]));
+                    let amps = motor.current(torque[i], omega[i], motion);
                     currents[i] = amps;
-                    volts[i] = voltage(motor, omega[i], amps);
+                    volts[i] = motor.voltage(omega[i], amps);
                 }
             }
             if self.options.emit.loads {

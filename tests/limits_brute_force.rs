@@ -71,17 +71,17 @@ fn spec_ratio(l: &WheelLimits, limit: Limit, s: &WheelState, x: f64) -> f64 {
         Limit::Torque => torque.abs() / l.max_torque.unwrap(),
         Limit::Voltage | Limit::Current => {
             let (m, battery) = l.motor.as_ref().unwrap();
-            let n = f64::from(m.count);
+            let n = f64::from(m.count());
             let tau = if torque * now.omega >= 0.0 {
-                torque / (m.gear_ratio * m.efficiency)
+                torque / (m.gear_ratio() * m.efficiency())
             } else {
-                torque * m.efficiency / m.gear_ratio
+                torque * m.efficiency() / m.gear_ratio()
             };
-            let amps = tau / m.kt + sense * n * m.datasheet.free_current;
+            let amps = tau / m.kt() + sense * n * m.datasheet().free_current;
             if limit == Limit::Current {
-                amps.abs() / (n * m.current_limit.unwrap())
+                amps.abs() / (n * m.current_limit().unwrap())
             } else {
-                (m.gear_ratio * now.omega / m.kv + m.resistance * amps).abs() / battery
+                (m.gear_ratio() * now.omega / m.kv() + m.resistance() * amps).abs() / battery
             }
         }
         Limit::Traction => {
@@ -231,17 +231,17 @@ proptest! {
 /// The state of a NEO wheel at speed `omega` whose current at k = 1 is `ratio` times the
 /// current limit, all of it inertial torque of sign `sign` (driving when sign·ω > 0).
 fn at_current_ratio(m: &Motor, omega: f64, sign: f64, ratio: f64) -> WheelState {
-    let n = f64::from(m.count);
-    let free = n * m.datasheet.free_current;
-    let limit = n * m.current_limit.unwrap();
+    let n = f64::from(m.count());
+    let free = n * m.datasheet().free_current;
+    let limit = n * m.current_limit().unwrap();
     let rolling = omega != 0.0;
     let sense = if rolling { omega.signum() } else { sign };
     // I = τ_m/k_t + sense·free = sign·ratio·limit.
-    let tau = (sign * ratio * limit - sense * free) * m.kt;
+    let tau = (sign * ratio * limit - sense * free) * m.kt();
     let torque = if tau * omega >= 0.0 {
-        tau * m.gear_ratio * m.efficiency
+        tau * m.gear_ratio() * m.efficiency()
     } else {
-        tau * m.gear_ratio / m.efficiency
+        tau * m.gear_ratio() / m.efficiency()
     };
     WheelState {
         omega,
@@ -281,15 +281,15 @@ fn a_barely_broken_motor_limit_needs_a_slowdown() {
     // Voltage: at speed ω the back-EMF plus R·I just above and just below the battery.
     for sign in [1.0, -1.0] {
         let omega = 40.0;
-        let emf = m.gear_ratio * omega / m.kv;
+        let emf = m.gear_ratio() * omega / m.kv();
         for (ratio, needs) in [(1.0 + 1e-10, true), (1.0 - 1e-10, false)] {
             // R·I = ratio·V_b − emf, I = τ_m/k_t + n·I_free.
-            let amps = (ratio * 12.0 - emf) / m.resistance;
-            let tau = (amps - m.total_free_current()) * m.kt;
+            let amps = (ratio * 12.0 - emf) / m.resistance();
+            let tau = (amps - m.total_free_current()) * m.kt();
             let torque = if tau * omega >= 0.0 {
-                tau * m.gear_ratio * m.efficiency
+                tau * m.gear_ratio() * m.efficiency()
             } else {
-                tau * m.gear_ratio / m.efficiency
+                tau * m.gear_ratio() / m.efficiency()
             };
             let s = WheelState {
                 omega: omega * sign,

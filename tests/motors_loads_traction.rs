@@ -371,11 +371,11 @@ fn motor_and_load_keys_are_validated_by_name() {
         robot.wheels[1].motor.as_ref().unwrap(),
     );
     assert_eq!(
-        (own.kind.as_str(), own.gear_ratio, own.count, own.efficiency),
+        (own.kind(), own.gear_ratio(), own.count(), own.efficiency()),
         ("cim", 7.0, 2, 1.0)
     );
     assert_eq!(
-        (shared.kind.as_str(), shared.gear_ratio, shared.count),
+        (shared.kind(), shared.gear_ratio(), shared.count()),
         ("neo", 10.0, 1)
     );
 }

@@ -302,10 +302,11 @@ fn readme_motor_presets_are_the_codes() {
                 .collect()
         })
         .collect();
-    for (name, [v_n, stall_torque, stall_current, free_current, rpm]) in
-        omnidrive::model::motor::PRESETS
-    {
-        assert_eq!(v_n, 12.0, "{name}: the README says V_n 12 V each");
+    for (name, d) in omnidrive::model::motor::PRESETS {
+        assert_eq!(
+            d.nominal_voltage, 12.0,
+            "{name}: the README says V_n 12 V each"
+        );
         let row = rows
             .iter()
             .find(|r| r[0] == name)
@@ -313,7 +314,12 @@ fn readme_motor_presets_are_the_codes() {
         let numbers: Vec<f64> = row[1..].iter().map(|c| c.parse().unwrap()).collect();
         assert_eq!(
             numbers,
-            [stall_torque, stall_current, free_current, rpm],
+            [
+                d.stall_torque,
+                d.stall_current,
+                d.free_current,
+                d.free_speed_rpm
+            ],
             "{name}"
         );
     }

@@ -14,8 +14,8 @@ use smallvec::{SmallVec, smallvec};
 use super::quadratic::{Piece, Pieces, first_violation};
 
 use super::dynamics::{Dynamics, Split};
-use super::electrics::{current, friction_sign, motor_torque, voltage};
 use super::kinematics::Kinematics;
+use crate::model::motor::Motion;
 use crate::model::{Motor, Robot};
 use crate::path::State;
 
@@ -101,6 +101,11 @@ impl WheelState {
     pub fn load(&self) -> f64 {
         self.static_load + self.dynamic_load
     }
+
+    /// Whether the wheel rolls, as the motor model reads it.
+    fn motion(&self) -> Motion {
+        Motion::rolling_if(self.rolling)
+    }
 }
 
 /// Every wheel's [`WheelState`] at state `s`, given the wheel speeds and torques computed for it
@@ -179,7 +184,7 @@ impl WheelLimits {
             Limit::Current => self
                 .motor
                 .as_ref()
-                .is_some_and(|(m, _)| m.current_limit.is_some()),
+                .is_some_and(|(m, _)| m.current_limit().is_some()),
             Limit::Traction => self.friction.is_some(),
             Limit::Lift => self.lift,
         }
@@ -188,8 +193,8 @@ impl WheelLimits {
     /// Current (A) and voltage (V) of the motor in state `s`.
     fn electrics(&self, s: &WheelState) -> Option<(f64, f64)> {
         let (m, _) = self.motor.as_ref()?;
-        let amps = current(m, s.torque(), s.omega, s.rolling);
-        Some((amps, voltage(m, s.omega, amps)))
+        let amps = m.current(s.torque(), s.omega, s.motion());
+        Some((amps, m.voltage(s.omega, amps)))
     }
 
     /// A force of a rounding error's size (below 1e-9 of M·g/N) is zero: a centre of mass
@@ -303,8 +308,8 @@ impl WheelLimits {
         let Some((m, battery)) = &self.motor else {
             return false;
         };
-        let free = friction_sign(s.torque(), s.omega, s.rolling) * m.total_free_current();
-        let amps = |t: f64| (motor_torque(m, t, s.omega) / m.kt + free).abs();
+        let free = m.free_current(s.torque(), s.omega, s.motion());
+        let amps = |t: f64| (m.motor_torque_current(m.torque(t, s.omega)) + free).abs();
         let most = amps(s.static_torque).max(amps(s.torque()));
         let headroom = 1.0 - 1e-9;
         match limit {
@@ -312,7 +317,7 @@ impl WheelLimits {
                 .total_current_limit()
                 .is_some_and(|c| most <= headroom * c),
             Limit::Voltage => {
-                (m.gear_ratio * s.omega / m.kv).abs() + m.resistance * most <= headroom * battery
+                m.back_emf(s.omega).abs() + m.resistive_voltage(most) <= headroom * battery
             }
             _ => false,
         }
@@ -320,30 +325,6 @@ impl WheelLimits {
 
     /// The limit as pieces p(x) ≤ 0 over (0, 1].
     fn constraints(&self, limit: Limit, s: &WheelState) -> Pieces {
-        let whole = |c: [f64; 3]| Piece {
-            lo: 0.0,
-            hi: 1.0,
-            c,
-        };
-        // |q| ≤ L as q − L ≤ 0 and −q − L ≤ 0, on each piece of q.
-        let both = |pieces: Pieces, l: f64| -> Pieces {
-            pieces
-                .into_iter()
-                .flat_map(|p| {
-                    let [a, b, c] = p.c;
-                    [
-                        Piece {
-                            c: [a, b, c - l],
-                            ..p
-                        },
-                        Piece {
-                            c: [-a, -b, -c - l],
-                            ..p
-                        },
-                    ]
-                })
-                .collect()
-        };
         match limit {
             Limit::Speed => both(
                 smallvec![whole([0.0, s.omega, 0.0])],
@@ -366,52 +347,102 @@ impl WheelLimits {
                 Pieces::new()
             }
             Limit::Lift => smallvec![whole([-s.dynamic_load, 0.0, -s.static_load])],
-            Limit::Current | Limit::Voltage => {
-                let Some((m, battery)) = &self.motor else {
-                    return Pieces::new();
-                };
-                let free = friction_sign(s.torque(), s.omega, s.rolling) * m.total_free_current();
-                // Pieces of constant gearbox direction: T(x) = D·x² + S changes sign at most once.
-                let (d, st) = (s.dynamic_torque, s.static_torque);
-                let mut cuts: SmallVec<[f64; 3]> = smallvec![0.0, 1.0];
-                if d != 0.0 && -st / d > 0.0 && -st / d < 1.0 {
-                    cuts.insert(1, (-st / d).sqrt());
-                }
-                let pieces: Pieces = cuts
-                    .windows(2)
-                    .map(|w| {
-                        let mid = 0.5 * (w[0] + w[1]);
-                        // τ_m per unit wheel torque on this piece.
-                        let per = motor_torque(m, d * mid * mid + st, s.omega * mid)
-                            / (d * mid * mid + st);
-                        let per = if per.is_finite() {
-                            per
-                        } else {
-                            motor_torque(m, 1.0, s.omega) // T = 0 at mid: either rule gives 0
-                        };
-                        let i = [per * d / m.kt, 0.0, per * st / m.kt + free];
-                        let c = if limit == Limit::Current {
-                            i
-                        } else {
-                            let back_emf = m.gear_ratio * s.omega / m.kv;
-                            [m.resistance * i[0], back_emf, m.resistance * i[2]]
-                        };
-                        Piece {
-                            lo: w[0],
-                            hi: w[1],
-                            c,
-                        }
-                    })
-                    .collect();
-                let l = if limit == Limit::Current {
-                    m.total_current_limit().unwrap_or(f64::INFINITY)
-                } else {
-                    *battery
-                };
-                both(pieces, l)
-            }
+            Limit::Current | Limit::Voltage => self.electric_constraints(limit, s),
         }
     }
+
+    /// The current or voltage limit as pieces, one per direction of the gearbox.
+    fn electric_constraints(&self, limit: Limit, s: &WheelState) -> Pieces {
+        let Some((m, battery)) = &self.motor else {
+            return Pieces::new();
+        };
+        let free = m.free_current(s.torque(), s.omega, s.motion());
+        let pieces: Pieces = gearbox_pieces(s)
+            .windows(2)
+            .map(|w| {
+                let i = current_on_piece(m, s, free, 0.5 * (w[0] + w[1]));
+                let c = if limit == Limit::Current {
+                    i
+                } else {
+                    let back_emf = m.back_emf(s.omega);
+                    [
+                        m.resistive_voltage(i[0]),
+                        back_emf,
+                        m.resistive_voltage(i[2]),
+                    ]
+                };
+                Piece {
+                    lo: w[0],
+                    hi: w[1],
+                    c,
+                }
+            })
+            .collect();
+        let l = if limit == Limit::Current {
+            m.total_current_limit().unwrap_or(f64::INFINITY)
+        } else {
+            *battery
+        };
+        both(pieces, l)
+    }
+}
+
+/// p(x) = c₀·x² + c₁·x + c₂ over all of (0, 1].
+fn whole(c: [f64; 3]) -> Piece {
+    Piece {
+        lo: 0.0,
+        hi: 1.0,
+        c,
+    }
+}
+
+/// |q| ≤ L as q − L ≤ 0 and −q − L ≤ 0, on each piece of q.
+fn both(pieces: Pieces, l: f64) -> Pieces {
+    pieces
+        .into_iter()
+        .flat_map(|p| {
+            let [a, b, c] = p.c;
+            [
+                Piece {
+                    c: [a, b, c - l],
+                    ..p
+                },
+                Piece {
+                    c: [-a, -b, -c - l],
+                    ..p
+                },
+            ]
+        })
+        .collect()
+}
+
+/// The ends of the pieces of constant gearbox direction over [0, 1]: T(x) = D·x² + S changes
+/// sign at most once.
+fn gearbox_pieces(s: &WheelState) -> SmallVec<[f64; 3]> {
+    let (d, st) = (s.dynamic_torque, s.static_torque);
+    let mut cuts: SmallVec<[f64; 3]> = smallvec![0.0, 1.0];
+    if d != 0.0 && -st / d > 0.0 && -st / d < 1.0 {
+        cuts.insert(1, (-st / d).sqrt());
+    }
+    cuts
+}
+
+/// The current I(x) = i₀·x² + i₂ on the piece of constant gearbox direction around `mid`,
+/// with the free current `free` in its sense at k = 1.
+fn current_on_piece(m: &Motor, s: &WheelState, free: f64, mid: f64) -> [f64; 3] {
+    let (d, st) = (s.dynamic_torque, s.static_torque);
+    // τ_m per unit wheel torque on this piece.
+    let per = m.torque(d * mid * mid + st, s.omega * mid) / (d * mid * mid + st);
+    let per = if per.is_finite() {
+        per
+    } else {
+        m.torque(1.0, s.omega) // T = 0 at mid: either rule gives 0
+    };
+    [
+        m.motor_torque_current(per * d),
+        0.0,
+        m.motor_torque_current(per * st) + free,
+    ]
 }
 
 #[cfg(test)]

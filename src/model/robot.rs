@@ -213,7 +213,7 @@ impl Robot {
     /// V_b for wheel `i`: the file's `battery`, else its motor's nominal voltage.
     pub fn battery_for(&self, i: usize) -> Option<f64> {
         let motor = self.wheels[i].motor.as_ref()?;
-        Some(self.battery.unwrap_or(motor.datasheet.nominal_voltage))
+        Some(self.battery.unwrap_or(motor.datasheet().nominal_voltage))
     }
 }
 

@@ -10,6 +10,7 @@ use super::lines::Lines;
 use crate::drive::limits::{WheelLimits, WheelState};
 use crate::drive::{Dynamics, PathTerms};
 use crate::model::Motor;
+use crate::model::motor::{CurrentLaw, Motion};
 
 /// The limits of every wheel, each aimed at (1 − margin) of its value.
 pub struct Bounds<'a> {
@@ -233,20 +234,25 @@ impl Bounds<'_> {
             torque = (-keep * m, keep * m);
         }
         if let Some(e) = &self.motors[i] {
-            let emf = e.emf * omega;
+            let (emf, g, free) = (
+                e.law.emf_per_speed(),
+                e.law.conductance(),
+                e.law.free_current(),
+            );
+            let emf = emf * omega;
             let v = keep * e.battery;
-            let mut amps = ((-v - emf) * e.conductance, (v - emf) * e.conductance);
+            let mut amps = ((-v - emf) * g, (v - emf) * g);
             if let Some((aim, headroom)) = e.current_aim {
                 // Tightening takes from the headroom above the free current, never below it
                 // (a limit just above the free current would otherwise close altogether).
-                let c = if aim > e.free {
-                    e.free + tight * headroom
+                let c = if aim > free {
+                    free + tight * headroom
                 } else {
                     aim
                 };
                 amps = (amps.0.max(-c), amps.1.min(c));
             }
-            let t = e.torque_range(omega, rolling, amps);
+            let t = e.law.torque_range(omega, Motion::rolling_if(rolling), amps);
             torque = (torque.0.max(t.0), torque.1.min(t.1));
         }
         torque
@@ -309,74 +315,22 @@ fn linear_range(alpha: f64, beta: f64, (lo, hi): Interval) -> Option<Interval> {
 
 /// A wheel's motor (SPEC 8) with the constants the bounds need taken once.
 struct Electric {
-    /// G/k_v: the back-EMF per rad/s of wheel speed.
-    emf: f64,
-    /// 1/R.
-    conductance: f64,
+    /// The motor's current as the bounds invert it.
+    law: CurrentLaw,
     /// V_b.
     battery: f64,
-    /// n·I_free.
-    free: f64,
     /// n·current_limit at the robot's aim, and how far that is above the free current.
     current_aim: Option<(f64, f64)>,
-    /// Wheel torque per ampere above the free current, driving (G·η_g·k_t) and braking
-    /// (G·k_t/η_g).
-    per_amp: (f64, f64),
 }
 
 impl Electric {
     fn new(m: &Motor, battery: f64, keep: f64) -> Self {
         let free = m.total_free_current();
         Electric {
-            emf: m.gear_ratio / m.kv,
-            conductance: 1.0 / m.resistance,
+            law: m.current_law(),
             battery,
-            free,
             current_aim: m.total_current_limit().map(|c| (keep * c, keep * c - free)),
-            per_amp: (
-                m.gear_ratio * m.efficiency * m.kt,
-                m.gear_ratio * m.kt / m.efficiency,
-            ),
         }
-    }
-
-    /// The wheel torques T whose motor current I(T) lies in `amps`, at wheel speed `omega`.
-    ///
-    /// I(T) = τ_m(T)/k_t + s_m·n·I_free is nondecreasing in T, linear on each side of T = 0
-    /// and possibly jumping at 0 (a standing wheel's free current follows the sign of T).
-    /// Crossed ends (lo > hi) give crossed ends.
-    fn torque_range(&self, omega: f64, rolling: bool, (lo, hi): Interval) -> Interval {
-        let (drive, brake) = self.per_amp;
-        // Torque per ampere for T > 0 and T < 0: driving when T·ω ≥ 0 (SPEC 8).
-        let (kp, kn) = if omega < 0.0 {
-            (brake, drive)
-        } else if omega > 0.0 {
-            (drive, brake)
-        } else {
-            (drive, drive)
-        };
-        // The free current's offset for T > 0, T = 0, T < 0.
-        let (fp, f0, fneg) = if rolling {
-            let f = omega.signum() * self.free;
-            (f, f, f)
-        } else {
-            (self.free, 0.0, -self.free)
-        };
-        let t_hi = if fp <= hi {
-            (hi - fp) * kp
-        } else if f0 <= hi {
-            0.0
-        } else {
-            ((hi - fneg) * kn).min(0.0)
-        };
-        let t_lo = if fneg >= lo {
-            (lo - fneg) * kn
-        } else if f0 >= lo {
-            0.0
-        } else {
-            ((lo - fp) * kp).max(0.0)
-        };
-        (t_lo, t_hi)
     }
 }
 

@@ -13,8 +13,22 @@ pub struct LimitTable<'a>(pub &'a LimitReport);
 
 impl fmt::Display for LimitTable<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let opt = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| fixed(v, p));
         let width = name_width(self.0.wheels.iter().map(|w| w.name.as_str()));
+        self.peaks(f, width)?;
+        writeln!(f)?;
+        self.limits(f, width)?;
+        self.verdict(f)
+    }
+}
+
+/// An optional value with `p` decimals, `-` without one.
+fn opt(v: Option<f64>, p: usize) -> String {
+    v.map_or("-".to_string(), |v| fixed(v, p))
+}
+
+impl LimitTable<'_> {
+    /// Each wheel's peak speed and torque against its own limits.
+    fn peaks(&self, f: &mut fmt::Formatter<'_>, width: usize) -> fmt::Result {
         writeln!(
             f,
             "{:<width$}  {:>12} {:>8} {:>10}  {:>12} {:>8} {:>10}  {:>6}",
@@ -34,7 +48,11 @@ impl fmt::Display for LimitTable<'_> {
                 if w.within_limits { "yes" } else { "NO" }
             )?;
         }
-        writeln!(f)?;
+        Ok(())
+    }
+
+    /// Each wheel's limits: value, peak ratio, its time and the slowdown it needs.
+    fn limits(&self, f: &mut fmt::Formatter<'_>, width: usize) -> fmt::Result {
         writeln!(
             f,
             "{:<width$}  {:<8} {:>12} {:>12} {:>8} {:>10}  {:>6}",
@@ -68,6 +86,11 @@ impl fmt::Display for LimitTable<'_> {
                 )?;
             }
         }
+        Ok(())
+    }
+
+    /// Whether every limit holds, and the slowdown that would make them.
+    fn verdict(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let verdict = if self.0.within_limits {
             "every wheel within its limits"
         } else {

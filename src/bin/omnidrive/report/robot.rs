@@ -26,6 +26,23 @@ impl<'a> RobotReport<'a> {
 
 impl fmt::Display for RobotReport<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let width = name_width(self.robot.wheels.iter().map(|w| w.name.as_str()));
+        self.wheels(f, width)?;
+        writeln!(f)?;
+        self.conditioning(f)?;
+        self.body(f)?;
+        if self.robot.wheels.iter().any(|w| w.motor.is_some()) {
+            writeln!(f)?;
+            self.motors(f, width)?;
+        }
+        writeln!(f)?;
+        self.unit_motions(f, width)
+    }
+}
+
+impl RobotReport<'_> {
+    /// The robot's name and model, and each wheel's geometry as the file wrote it.
+    fn wheels(&self, f: &mut fmt::Formatter<'_>, width: usize) -> fmt::Result {
         let r = self.robot;
         let model = r.model.name();
         writeln!(
@@ -34,7 +51,6 @@ impl fmt::Display for RobotReport<'_> {
             r.name.as_deref().unwrap_or("(unnamed)"),
             r.wheels.len()
         )?;
-        let width = name_width(r.wheels.iter().map(|w| w.name.as_str()));
         writeln!(f)?;
         writeln!(
             f,
@@ -54,7 +70,11 @@ impl fmt::Display for RobotReport<'_> {
                 w.as_written
             )?;
         }
-        writeln!(f)?;
+        Ok(())
+    }
+
+    /// How well J₀ is conditioned.
+    fn conditioning(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let c = self.conditioning;
         writeln!(
             f,
@@ -64,87 +84,93 @@ impl fmt::Display for RobotReport<'_> {
             c.singular_values[0],
             c.singular_values[1],
             c.singular_values[2]
+        )
+    }
+
+    /// The mass and what it brings: inertia, rolling resistance, loads, friction.
+    fn body(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Some(b) = &self.robot.body else {
+            return writeln!(f, "no mass given: kinematics only, no torques");
+        };
+        writeln!(
+            f,
+            "mass {} kg, body inertia {} kg·m²{}, rolling resistance {} m, gravity {} m/s²",
+            number(b.mass),
+            number(b.inertia),
+            if b.inertia_is_default {
+                " (default ½·M·max R²)"
+            } else {
+                ""
+            },
+            number(b.rolling_resistance),
+            number(b.gravity)
         )?;
-        match &r.body {
-            None => writeln!(f, "no mass given: kinematics only, no torques")?,
-            Some(b) => writeln!(
+        if b.load_model {
+            writeln!(
                 f,
-                "mass {} kg, body inertia {} kg·m²{}, rolling resistance {} m, gravity {} m/s²",
-                number(b.mass),
-                number(b.inertia),
-                if b.inertia_is_default {
-                    " (default ½·M·max R²)"
-                } else {
-                    ""
-                },
-                number(b.rolling_resistance),
-                number(b.gravity)
-            )?,
+                "normal loads: centre of mass at ({}, {}) m, {} m above the floor",
+                number(b.center_of_mass[0]),
+                number(b.center_of_mass[1]),
+                number(b.com_height)
+            )?;
         }
-        if let Some(b) = &r.body {
-            if b.load_model {
-                writeln!(
-                    f,
-                    "normal loads: centre of mass at ({}, {}) m, {} m above the floor",
-                    number(b.center_of_mass[0]),
-                    number(b.center_of_mass[1]),
-                    number(b.com_height)
-                )?;
-            }
-            if let Some(mu) = b.wheel_friction {
-                writeln!(f, "wheel friction μ = {}", number(mu))?;
-            }
+        if let Some(mu) = b.wheel_friction {
+            writeln!(f, "wheel friction μ = {}", number(mu))?;
         }
-        if r.wheels.iter().any(|w| w.motor.is_some()) {
-            writeln!(f)?;
-            writeln!(f, "motors, as the wheel feels them at the battery voltage:")?;
+        Ok(())
+    }
+
+    /// Each wheel's motor as the wheel feels it: free speed, stall torque and the force at
+    /// the current limit at the battery voltage.
+    fn motors(&self, f: &mut fmt::Formatter<'_>, width: usize) -> fmt::Result {
+        let r = self.robot;
+        writeln!(f, "motors, as the wheel feels them at the battery voltage:")?;
+        writeln!(
+            f,
+            "{:<width$}  {:<16} {:>7} {:>7}  {:>14}  {:>14}  {:>16}",
+            "wheel",
+            "motor",
+            "gear",
+            "V_b [V]",
+            "free ω [rad/s]",
+            "stall T [N·m]",
+            "F at limit [N]"
+        )?;
+        for (i, w) in r.wheels.iter().enumerate() {
+            let (Some(m), Some(vb)) = (&w.motor, r.battery_for(i)) else {
+                writeln!(f, "{:<width$}  (no motor)", w.name)?;
+                continue;
+            };
+            let at_limit = m
+                .torque_at_current_limit()
+                .map_or("-".to_string(), |t| number(t / w.radius));
+            let motor = if m.count() > 1 {
+                format!("{} × {}", m.count(), m.kind())
+            } else {
+                m.kind().to_string()
+            };
             writeln!(
                 f,
                 "{:<width$}  {:<16} {:>7} {:>7}  {:>14}  {:>14}  {:>16}",
-                "wheel",
-                "motor",
-                "gear",
-                "V_b [V]",
-                "free ω [rad/s]",
-                "stall T [N·m]",
-                "F at limit [N]"
-            )?;
-            for (i, w) in r.wheels.iter().enumerate() {
-                let (Some(m), Some(vb)) = (&w.motor, r.battery_for(i)) else {
-                    writeln!(f, "{:<width$}  (no motor)", w.name)?;
-                    continue;
-                };
-                let free = m.total_free_current();
-                // Free speed: V_b = ω_m/k_v + R·n·I_free; stall: I = V_b/R at rest.
-                let free_speed = m.kv * (vb - m.resistance * free) / m.gear_ratio;
-                let stall = m.kt * (vb / m.resistance - free) * m.gear_ratio * m.efficiency;
-                let at_limit = m.total_current_limit().map_or("-".to_string(), |c| {
-                    number(m.kt * (c - free) * m.gear_ratio * m.efficiency / w.radius)
-                });
-                let motor = if m.count > 1 {
-                    format!("{} × {}", m.count, m.kind)
-                } else {
-                    m.kind.clone()
-                };
-                writeln!(
-                    f,
-                    "{:<width$}  {:<16} {:>7} {:>7}  {:>14}  {:>14}  {:>16}",
-                    w.name,
-                    motor,
-                    number(m.gear_ratio),
-                    number(vb),
-                    number(free_speed),
-                    number(stall),
-                    at_limit
-                )?;
-            }
-            writeln!(
-                f,
-                "(constants from WPILib; the model counts the free current as friction, k_t = τ_stall/(I_stall − I_free), as FRC gearing calculators do; \
-                 WPILib's DCMotor, K_t = τ_stall/I_stall, draws n·I_free·(s − τ_m/(n·τ_stall)) less: a NEO at 10.71:1 and 40 A pushes 135.3 N, not 139.2 N, at a 6-inch wheel)"
+                w.name,
+                motor,
+                number(m.gear_ratio()),
+                number(vb),
+                number(m.free_speed(vb)),
+                number(m.stall_torque(vb)),
+                at_limit
             )?;
         }
-        writeln!(f)?;
+        writeln!(
+            f,
+            "(constants from WPILib; the model counts the free current as friction, k_t = τ_stall/(I_stall − I_free), as FRC gearing calculators do; \
+             WPILib's DCMotor, K_t = τ_stall/I_stall, draws n·I_free·(s − τ_m/(n·τ_stall)) less: a NEO at 10.71:1 and 40 A pushes 135.3 N, not 139.2 N, at a 6-inch wheel)"
+        )
+    }
+
+    /// The wheel speeds for unit motions, to check the signs against the real robot.
+    fn unit_motions(&self, f: &mut fmt::Formatter<'_>, width: usize) -> fmt::Result {
+        let r = self.robot;
         writeln!(
             f,
             "wheel speeds [rad/s] for unit motions at heading 0 (check the signs on the real robot):"
