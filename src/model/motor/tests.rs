@@ -131,10 +131,9 @@ fn free_current_flows_in_the_sense_of_motion() {
     assert_eq!(Motion::rolling_if(false), Motion::Standing);
 }
 
-/// A library user's builder gives the file's motor, defaults included, and its errors name
-/// the field at fault.
+/// A library user's builder gives the file's motor, defaults included.
 #[test]
-fn the_builder_validates_as_the_file_does() {
+fn the_builder_gives_the_files_motor() {
     let built = Motor::preset("neo")
         .unwrap()
         .count(2)
@@ -171,6 +170,11 @@ fn the_builder_validates_as_the_file_does() {
         ("custom", 1, 1.0, None)
     );
     assert!(Motor::preset("neo9000").is_none());
+}
+
+/// The builder's errors name the field at fault, as the file's name its key.
+#[test]
+fn the_builders_errors_name_the_field() {
     let neo = preset("neo").unwrap();
     let error = |b: MotorBuilder| b.build().unwrap_err().to_string();
     assert_eq!(
