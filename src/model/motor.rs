@@ -110,7 +110,7 @@ impl Motor {
         [resistance, kv, kt]
             .iter()
             .all(|v| v.is_finite() && *v > 0.0)
-            .then(|| Motor {
+            .then_some(Motor {
                 kind,
                 datasheet,
                 count,
