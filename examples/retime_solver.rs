@@ -11,7 +11,7 @@ use omnidrive::Robot;
 use omnidrive::io::Columns;
 use omnidrive::path::PathOptions;
 use omnidrive::path::read::poses;
-use omnidrive::tools::retime::solver_timing;
+use omnidrive::retime::solver_timing;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -11,8 +11,10 @@
 //! states ──drive::kinematics / drive::dynamics──▶ ω_i, T_i ──io::csv_out──▶ CSV rows
 //! ```
 //!
-//! [`Converter`] ties it together; [`tools`] holds what goes beyond the document (odometry,
-//! the limit check, sample paths, golden-file comparison, plots).
+//! [`Converter`] ties it together. Whether and how fast a robot can drive a path are
+//! [`check`] (the limit check, SPEC 10) and [`retime`] (time-optimal retiming, SPEC 11);
+//! [`tools`] holds the rest of what goes beyond the document (odometry, sample paths,
+//! golden-file comparison, plots).
 //!
 //! ```
 //! use omnidrive::{Converter, Options, Robot};
@@ -37,6 +39,7 @@
 //! # Ok::<(), omnidrive::Error>(())
 //! ```
 
+pub mod check;
 pub mod convert;
 pub mod drive;
 pub mod error;
@@ -44,6 +47,7 @@ pub mod frame;
 pub mod io;
 pub mod model;
 pub mod path;
+pub mod retime;
 pub mod tools;
 
 pub(crate) mod tolerance;

@@ -10,7 +10,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
 use std::path::Path;
 
-/// Module path (`tools::retime::bounds`) of every library source file.
+/// Module path (`retime::bounds`) of every library source file.
 fn modules(src: &Path) -> BTreeMap<String, String> {
     let mut out = BTreeMap::new();
     let mut stack = vec![src.to_path_buf()];
@@ -220,12 +220,12 @@ fn the_scanner_reads_use_trees_and_inline_paths() {
             "crate::path::derivative::MAX_ORDER",
         ]
     );
-    let known: BTreeSet<String> = ["tools", "tools::retime", "tools::retime::lines", "drive"]
+    let known: BTreeSet<String> = ["tools", "retime", "retime::lines", "drive"]
         .map(String::from)
         .into();
     assert_eq!(
-        target("tools::retime::bounds", "super::lines::Lines", &known).as_deref(),
-        Some("tools::retime::lines")
+        target("retime::bounds", "super::lines::Lines", &known).as_deref(),
+        Some("retime::lines")
     );
     assert_eq!(
         target("x", "crate::drive::a", &known).as_deref(),

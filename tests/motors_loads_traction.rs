@@ -617,7 +617,7 @@ proptest! {
         let robot = robot.unwrap();
         let check = |text: &str| {
             let c = omnidrive::Converter::new(&robot, omnidrive::Options::default()).unwrap();
-            omnidrive::tools::limits::check_limits(&robot, &c, text.as_bytes()).unwrap()
+            omnidrive::check::check_limits(&robot, &c, text.as_bytes()).unwrap()
         };
         let report = check(&smooth_csv(&coef, 200, 2.0, 1.0));
         let k = report.slowdown;
@@ -705,9 +705,9 @@ fn slowdown_is_right_for_extreme_gear_ratios() {
 }
 
 /// `check`'s report on a path text, in process.
-fn check_text(robot: &Robot, text: &str) -> omnidrive::tools::limits::LimitReport {
+fn check_text(robot: &Robot, text: &str) -> omnidrive::check::LimitReport {
     let c = omnidrive::Converter::new(robot, omnidrive::Options::default()).unwrap();
-    omnidrive::tools::limits::check_limits(robot, &c, text.as_bytes()).unwrap()
+    omnidrive::check::check_limits(robot, &c, text.as_bytes()).unwrap()
 }
 
 /// The least k ≥ 1 found by brute force: `check` on the path run k times slower, for k on a

@@ -6,9 +6,9 @@ mod common;
 
 use common::*;
 use nalgebra::{DMatrix, Vector3};
+use omnidrive::check::check_limits;
 use omnidrive::drive::limits::Limit;
-use omnidrive::tools::limits::check_limits;
-use omnidrive::tools::retime::{RetimeOptions, RetimeSummary, retime};
+use omnidrive::retime::{RetimeOptions, RetimeSummary, retime};
 use omnidrive::{Converter, Options, Robot};
 use proptest::prelude::*;
 

@@ -166,9 +166,9 @@ proptest! {
         // Timed at the input's poses first; resampled only when that gives at most 20 000
         // rows (a mutated path may take days, and 10 M rows in debug take minutes).
         let timed = |rate: Option<f64>| {
-            let options = omnidrive::tools::retime::RetimeOptions { rate, ..Default::default() };
+            let options = omnidrive::retime::RetimeOptions { rate, ..Default::default() };
             let mut out = Vec::new();
-            omnidrive::tools::retime::retime(&robot, text.as_bytes(), &mut out, options)
+            omnidrive::retime::retime(&robot, text.as_bytes(), &mut out, options)
                 .ok()
                 .map(|summary| (summary, out))
         };
@@ -191,7 +191,7 @@ proptest! {
                 last = v[0];
             }
             let c = Converter::new(&robot, Options::default()).unwrap();
-            let report = omnidrive::tools::limits::check_limits(&robot, &c, csv.as_bytes()).unwrap();
+            let report = omnidrive::check::check_limits(&robot, &c, csv.as_bytes()).unwrap();
             prop_assert!(report.within_limits, "retime output breaks a limit");
         }
     }

@@ -30,11 +30,11 @@ pub enum Field {
     Map,
     /// [`crate::io::Columns::time_unit`] (as [`TimeUnit::parse`] reads it).
     TimeUnit,
-    /// [`crate::PathOptions::heading_scale`]: the unit of a file's heading.
+    /// [`crate::PathOptions::heading_unit`]: the unit of a file's heading.
     HeadingScale,
-    /// [`crate::tools::retime::RetimeOptions::margin`].
+    /// [`crate::retime::RetimeOptions::margin`].
     Margin,
-    /// [`crate::tools::retime::RetimeOptions::rate`].
+    /// [`crate::retime::RetimeOptions::rate`].
     RetimeRate,
     /// [`crate::tools::generate::PathSpec::duration`].
     Duration,
@@ -540,7 +540,7 @@ impl fmt::Display for MapProblem {
             MapProblem::NotAPair => write!(f, "expected NAME=COLUMN"),
             MapProblem::EmptyColumn => write!(f, "the file's column name is empty"),
             MapProblem::NotOurs { name } => {
-                let (names, prefixes) = crate::io::columns::mappable();
+                let (names, prefixes) = crate::io::column_map::mappable();
                 write!(
                     f,
                     "'{name}' is not a column omnidrive reads (one of {}, or {}<wheel>)",

@@ -7,7 +7,7 @@
 
 use std::io::Read;
 
-use super::columns::{Columns, TimeUnit};
+use super::column_map::{Columns, TimeUnit};
 pub use super::line_ends::MAX_LINE;
 use super::line_ends::{LineEnds, LineTooLong};
 pub use super::records::Record;

@@ -1,12 +1,11 @@
 //! Tools beyond the document, built on [`crate::io`], [`crate::path`] and [`crate::drive`]:
-//! the way back from wheel speeds to a path ([`odometry`]), the limit check of a path
-//! ([`limits`]), its time-optimal retiming ([`retime`]), sample paths ([`generate`]),
-//! golden-file comparison ([`diff`]) and plots (`plot`, with the `plot` feature).
+//! the way back from wheel speeds to a path ([`odometry`]), sample paths ([`generate`]),
+//! golden-file comparison ([`diff`]) and plots (`plot`, with the `plot` feature). The limit
+//! check and the retiming, which answer whether and how fast a robot can drive a path, are
+//! [`crate::check`] and [`crate::retime`].
 
 pub mod diff;
 pub mod generate;
-pub mod limits;
 pub mod odometry;
 #[cfg(feature = "plot")]
 pub mod plot;
-pub mod retime;

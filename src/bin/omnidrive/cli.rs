@@ -280,7 +280,7 @@ pub struct RetimeArgs {
     /// Aim at (1 − M) of every limit.
     #[arg(
         long,
-        default_value_t = omnidrive::tools::retime::RetimeOptions::default().margin,
+        default_value_t = omnidrive::retime::RetimeOptions::default().margin,
         value_name = "M"
     )]
     pub margin: f64,

@@ -27,9 +27,10 @@ use config::{
 use exit::{BadInput, Exit};
 use files::{load_robot, reader, with_output};
 use omnidrive::Converter;
+use omnidrive::check;
 use omnidrive::io::RowWriter;
 use omnidrive::path::HeadingUnit;
-use omnidrive::tools::{diff, limits, odometry::Odometry};
+use omnidrive::tools::{diff, odometry::Odometry};
 use progress::Progress;
 use report::{DiffText, LimitTable, RobotReport};
 
@@ -74,7 +75,7 @@ fn check(config: &CheckConfig) -> Result<Exit> {
     let converter =
         Converter::new(&robot, config.options.clone()).map_err(exit::Usage::from_library)?;
     let report =
-        limits::check_limits(&robot, &converter, reader(input)?).with_context(|| input.name())?;
+        check::check_limits(&robot, &converter, reader(input)?).with_context(|| input.name())?;
     if config.options.path.heading_unit == HeadingUnit::Radians {
         warn_degrees_read_as_radians(&input.name(), &report.heading);
     }
@@ -164,7 +165,7 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
     let mut summary = None;
     with_output(&config.output, |out| {
         summary = Some(
-            omnidrive::tools::retime::retime(&robot, input, out, config.options.clone())
+            omnidrive::retime::retime(&robot, input, out, config.options.clone())
                 .with_context(|| source.clone())?,
         );
         Ok(())

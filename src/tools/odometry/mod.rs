@@ -106,12 +106,12 @@ struct Rows {
     data: Vec<f64>,
 }
 
-mod columns;
 mod gyro;
+mod inputs;
 mod track;
 
-use columns::GYRO;
 pub use gyro::GyroFit;
+use inputs::GYRO;
 use track::Track;
 
 impl Odometry {

@@ -15,9 +15,9 @@ use crate::cli::{
 };
 use crate::exit::Usage;
 
-mod convert;
+mod convert_jobs;
 
-pub use convert::{ConvertConfig, Job};
+pub use convert_jobs::{ConvertConfig, Job};
 
 type Result<T> = std::result::Result<T, Usage>;
 
@@ -87,7 +87,7 @@ pub struct RetimeConfig {
     pub input: Stream,
     pub output: Stream,
     pub quiet: bool,
-    pub options: omnidrive::tools::retime::RetimeOptions,
+    pub options: omnidrive::retime::RetimeOptions,
 }
 
 /// A checked `plot` invocation.
@@ -273,7 +273,7 @@ impl RetimeArgs {
         let delimiter = self.columns.delimiter()?;
         // As convert: standard output follows the input (a `.tsv` input gives tabs).
         let input_delimiter = input.delimiter(delimiter, b',');
-        let options = omnidrive::tools::retime::RetimeOptions {
+        let options = omnidrive::retime::RetimeOptions {
             margin: self.margin,
             rate: self.rate,
             path: PathOptions {

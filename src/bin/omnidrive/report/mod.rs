@@ -1,12 +1,12 @@
 //! Renderers of the library's reports as text for a person.
 
+pub mod check;
 pub mod diff;
-pub mod limits;
 pub mod retime;
 pub mod robot;
 
+pub use check::LimitTable;
 pub use diff::DiffText;
-pub use limits::LimitTable;
 pub use retime::RetimeLine;
 pub use robot::RobotReport;
 

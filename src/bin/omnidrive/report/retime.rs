@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use omnidrive::tools::retime::RetimeSummary;
+use omnidrive::retime::RetimeSummary;
 
 use super::fixed;
 

@@ -347,7 +347,7 @@ pub(super) mod tests {
 
     /// The test robot of the retime unit tests: a kiwi of 10 kg on 2 N·m torque boxes, with
     /// `body` added to the robot's keys and `wheel` to every wheel's.
-    pub(in crate::tools::retime) fn kiwi(body: &str, wheel: &str) -> Robot {
+    pub(in crate::retime) fn kiwi(body: &str, wheel: &str) -> Robot {
         let wheels = [
             ("[0, 0.2]", 180),
             ("[-0.173205, -0.1]", 300),

@@ -2,9 +2,9 @@
 
 use std::fmt;
 
+use omnidrive::check::LimitReport;
 use omnidrive::drive::limits::Limit;
 use omnidrive::path::Form;
-use omnidrive::tools::limits::LimitReport;
 
 use super::{fixed, name_width, number};
 

@@ -22,6 +22,7 @@ pub use bench::{SolverTiming, solver_timing};
 
 use std::io::{Read, Write};
 
+use crate::check::check_states;
 use crate::convert::{Converter, Options};
 use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Field, OptionProblem, Range, Result, RetimeProblem, Unit};
@@ -30,7 +31,6 @@ use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
 use crate::path::read::states;
 use crate::path::{HeadingSpan, PathOptions};
-use crate::tools::limits::check_states;
 
 use rounds::time_path;
 

@@ -175,7 +175,7 @@ mod tests {
     /// of one pass.
     #[test]
     fn two_halves_judge_as_one_pass() {
-        let robot = Robot::from_yaml(include_str!("../../../robots/omni4.yaml")).unwrap();
+        let robot = Robot::from_yaml(include_str!("../../robots/omni4.yaml")).unwrap();
         let check = Checker::new(&robot, LIMIT).unwrap();
         let rows: Vec<[f64; 4]> = (0..SPLIT + 501)
             .map(|k| {

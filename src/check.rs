@@ -273,11 +273,11 @@ mod tests {
     /// file and a twist file.
     #[test]
     fn states_already_read_give_checks_report() {
-        let robot = Robot::from_yaml(include_str!("../../robots/omni4_dc.yaml")).unwrap();
+        let robot = Robot::from_yaml(include_str!("../robots/omni4_dc.yaml")).unwrap();
         let converter = Converter::new(&robot, Options::default()).unwrap();
         for text in [
-            include_str!("../../trajectories/s_curve.csv"),
-            include_str!("../../trajectories/strafe_twist.csv"),
+            include_str!("../trajectories/s_curve.csv"),
+            include_str!("../trajectories/strafe_twist.csv"),
         ] {
             let read = states(
                 text.as_bytes(),
