@@ -333,6 +333,18 @@ mod tests {
                 .unwrap(),
             45f64.to_radians()
         );
+        let centre = WheelSpec::omni(0.05, 0.0, 0.0, 0.0);
+        let (p, _, _) = k
+            .placement(ModelKind::Omni, AngleUnit::Deg, &centre)
+            .unwrap();
+        assert_eq!(p, [-0.0, 0.0]);
+        let behind = WheelSpec::omni(0.05, -0.2, 0.0, 0.0);
+        assert_eq!(
+            k.placement(ModelKind::Omni, AngleUnit::Deg, &behind)
+                .unwrap_err()
+                .to_string(),
+            "wheels[2] ('left').distance: must be ≥ 0, got -0.2"
+        );
         let flat = WheelSpec::roller_wheel(0.05, 0.2, 90.0, 90.0);
         assert!(
             k.roller(ModelKind::Roller, AngleUnit::Deg, &flat)
