@@ -188,9 +188,9 @@ impl Converter {
         })
     }
 
-    /// The wheel speeds, and the torque map of a robot with mass.
-    pub fn drive(&self) -> (&Kinematics, Option<&Dynamics>) {
-        (&self.kinematics, self.dynamics.as_ref())
+    /// The wheel-speed map.
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kinematics
     }
 
     /// The output header.

@@ -394,7 +394,7 @@ pub(super) mod tests {
             let (mut splits, mut states) =
                 (vec![Split::default(); 3], vec![WheelState::default(); 3]);
             wheel_states(
-                converter.drive(),
+                (converter.kinematics(), converter.dynamics()),
                 &s,
                 (&omega, &torque),
                 &mut splits,
