@@ -14,6 +14,7 @@ if [[ "${1:-}" == --list ]]; then
     exit 0
 fi
 echo "$items" | awk '
+    /^#\[non_exhaustive\] / { k["of them #[non_exhaustive]"]++; sub(/^#\[non_exhaustive\] /, "") }
     /^pub mod /                  { k["modules"]++; next }
     /^pub struct /               { k["structs"]++; next }
     /^pub enum /                 { k["enums"]++; next }
@@ -25,7 +26,6 @@ echo "$items" | awk '
     /^pub [^ ]*::[a-z_][a-z0-9_]*: / { k["fields"]++; next }
     /^pub [^ ]*::[A-Z][A-Za-z0-9]*(\(|$| \{)/ { k["variants"]++; next }
     /^impl/                      { k["trait impls and impl blocks"]++; next }
-    /^#\[non_exhaustive\]/       { k["#[non_exhaustive] marks"]++; next }
     { k["other lines"]++ }
     END { for (x in k) printf "%6d %s\n", k[x], x }' | sort -rn
 echo "$items" | grep -Ecv '^(impl|#\[)' | awk '{printf "%6d public paths in all (cargo-public-api lists a re-exported item once more under its re-export)\n", $1}'

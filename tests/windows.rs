@@ -6,7 +6,7 @@ mod common;
 
 use common::{TRAJECTORIES, kiwi};
 use omnidrive::error::Error;
-use omnidrive::path::{HeadingUnit, least_squares};
+use omnidrive::path::HeadingUnit;
 use omnidrive::{Converter, Options, PathOptions, Stencil};
 
 /// The window options worth comparing: the README's, the benchmark's, a high degree.
@@ -49,7 +49,10 @@ fn fast_windows_equal_the_qr_on_every_shipped_trajectory() {
             let (mut d1, mut d2) = (vec![0.0; w], vec![0.0; w]);
             for k in 0..n {
                 let lo = k.saturating_sub(w / 2).min(n - w);
-                least_squares::qr(&times[lo..lo + w], k - lo, p, &mut d1, &mut d2).unwrap();
+                stencil
+                    .qr_reference()
+                    .weights(&times[lo..lo + w], k - lo, &mut d1, &mut d2)
+                    .unwrap();
                 // (weights, sample column, derivative column)
                 let mut checks = vec![];
                 for c in 0..3 {

@@ -3,7 +3,7 @@
 //! J(φ) = J₀ · diag(Rot(−φ), 1), so J₀ is built once per robot and each sample only rotates
 //! the world-frame velocity into the body frame (one sin/cos pair) and takes N dot products.
 
-pub use crate::frame::{to_body, to_world};
+use crate::frame::to_body;
 use crate::model::{Convention, Robot};
 
 /// J₀ of a robot, row by row.

@@ -1,12 +1,12 @@
-//! The drive physics: wheel speeds from the cart's motion ([`kinematics`], equations 1.10 and
-//! 4.7), wheel torques, normal loads and traction from its acceleration ([`dynamics`],
+//! The drive physics: wheel speeds from the cart's motion (`kinematics`, equations 1.10 and
+//! 4.7), wheel torques, normal loads and traction from its acceleration (`dynamics`,
 //! equations 2.2–2.17 and SPEC 9), and the limit model of a wheel at one state ([`limits`],
 //! SPEC 10), whose motors' current and voltage are [`Motor`](crate::model::Motor)'s (SPEC 8).
 
-pub mod dynamics;
-pub mod kinematics;
+pub(crate) mod dynamics;
+pub(crate) mod kinematics;
 pub mod limits;
-pub mod quadratic;
+pub(crate) mod quadratic;
 
 pub use dynamics::{Dynamics, PathTerms, STANDSTILL, Split};
 pub use kinematics::Kinematics;

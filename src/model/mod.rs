@@ -1,16 +1,16 @@
-//! The robot model: the file's schema ([`spec`]) is validated into a [`Robot`] ([`build`]) of
-//! general [`Wheel`]s, whose geometry-only matrices are built once ([`robot`]). In code the
+//! The robot model: the file's schema (`spec`) is validated into a [`Robot`] (`build`) of
+//! general [`Wheel`]s, whose geometry-only matrices are built once (`robot`). In code the
 //! same schema is filled by [`Robot::builder`] and checked by the same validator.
 
-pub mod build;
+pub(crate) mod build;
 mod builder;
 mod chassis;
-pub mod dialect;
+pub(crate) mod dialect;
 pub mod motor;
-pub mod robot;
-pub mod spec;
-pub mod usable;
-pub mod wheel;
+pub(crate) mod robot;
+pub(crate) mod spec;
+pub(crate) mod usable;
+pub(crate) mod wheel;
 
 pub use builder::RobotBuilder;
 pub use dialect::ModelKind;

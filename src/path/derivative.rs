@@ -7,7 +7,7 @@
 //!
 //! [`Weights`] serves a stream of windows: on a uniform stretch of the grid the least-squares
 //! weights are constants (Savitzky–Golay), computed once per window position and divided by
-//! the step; elsewhere each window gets its own weights ([`least_squares`]).
+//! the step; elsewhere each window gets its own weights (`least_squares`).
 
 use super::least_squares::{self, Scratch};
 pub use super::least_squares::{MAX_ORDER, Singular};

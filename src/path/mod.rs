@@ -1,14 +1,14 @@
-//! The path: trajectory files ([`trajectory`]) give samples; the heading is unwrapped or the
-//! pose integrated ([`integrate`]); derivatives ([`derivative`]) over a window of samples
-//! turn them into world-frame states ([`state`]).
+//! The path: trajectory files (`trajectory`) give samples; the heading is unwrapped or the
+//! pose integrated ([`integrate`]); derivatives (`derivative`) over a window of samples
+//! turn them into world-frame states (`state`).
 
-pub mod derivative;
-pub mod heading;
+pub(crate) mod derivative;
+pub(crate) mod heading;
 pub mod integrate;
-pub mod least_squares;
+pub(crate) mod least_squares;
 pub mod read;
-pub mod state;
-pub mod trajectory;
+pub(crate) mod state;
+pub(crate) mod trajectory;
 
 pub use derivative::Stencil;
 pub use heading::HeadingSpan;

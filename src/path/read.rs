@@ -70,7 +70,7 @@ pub fn states<R: Read>(
 pub const BATCH: usize = 1024;
 
 /// [`read_states`] in batches of about [`BATCH`] states handed to `send`, which returns false
-/// to stop (the producer of [`crate::io::pipeline::pipeline`], to read on a second thread):
+/// to stop (the producer of `io::pipeline`, to read on a second thread):
 /// the last batch is partial, and an error comes after the states before it.
 pub fn read_batches<R: Read>(
     reader: &mut CsvIn<R>,

@@ -103,7 +103,7 @@ fn map_hint(s: &MapSuggestion) -> String {
 mod tests {
     use super::*;
     use omnidrive::Stencil;
-    use omnidrive::io::suggest::suggest;
+    use omnidrive::io::suggest;
 
     #[test]
     fn every_field_has_a_flag() {
