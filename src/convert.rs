@@ -305,9 +305,9 @@ impl Converter {
     fn row(&self, s: &State, line: u64, values: &mut [f64]) -> Result<()> {
         values[0] = s.t;
         if self.options.emit.state {
-            values[POSE].copy_from_slice(&s.pose);
-            values[VELOCITY].copy_from_slice(&s.vel);
-            values[ACCELERATION].copy_from_slice(&s.acc);
+            values[POSE].copy_from_slice(&s.pose.0);
+            values[VELOCITY].copy_from_slice(&s.vel.0);
+            values[ACCELERATION].copy_from_slice(&s.acc.0);
         }
         let at = self.offsets;
         let n = self.kinematics.len();

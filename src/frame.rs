@@ -1,5 +1,75 @@
 //! Frames (SPEC 1): rotations between the world frame and the body frame at heading φ, given
-//! (sin φ, cos φ) so that one sin/cos pair per sample serves every use.
+//! (sin φ, cos φ) so that one sin/cos pair per sample serves every use; and the three-number
+//! quantities whose frame matters, as types ([`Pose`], [`WorldTwist`], [`WorldAccel`],
+//! [`BodyTwist`]), so that a body twist is not passed where a world velocity is meant.
+
+use std::ops::{Index, IndexMut};
+
+/// Three numbers with a frame: a newtype over `[f64; 3]`, indexed like the array.
+macro_rules! triple {
+    ($(#[$doc:meta])* $name:ident) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        pub struct $name(pub [f64; 3]);
+
+        impl Index<usize> for $name {
+            type Output = f64;
+            #[inline]
+            fn index(&self, i: usize) -> &f64 {
+                &self.0[i]
+            }
+        }
+
+        impl IndexMut<usize> for $name {
+            #[inline]
+            fn index_mut(&mut self, i: usize) -> &mut f64 {
+                &mut self.0[i]
+            }
+        }
+
+        impl From<[f64; 3]> for $name {
+            fn from(v: [f64; 3]) -> Self {
+                $name(v)
+            }
+        }
+    };
+}
+
+triple!(
+    /// A pose in the world frame: x, y (m) and heading φ (rad).
+    Pose
+);
+triple!(
+    /// A velocity in the world frame: ẋ, ẏ (m/s) and φ̇ (rad/s).
+    WorldTwist
+);
+triple!(
+    /// An acceleration in the world frame: ẍ, ÿ (m/s²) and φ̈ (rad/s²).
+    WorldAccel
+);
+triple!(
+    /// A twist in the body frame at heading φ: (u, v) = Rot(−φ)·(ẋ, ẏ) (m/s) and φ̇ (rad/s),
+    /// the u of equations 1.10 and 4.7.
+    BodyTwist
+);
+
+impl WorldTwist {
+    /// The same motion in the body frame at heading φ, given (sin φ, cos φ).
+    #[inline]
+    pub fn to_body(self, sin_cos: (f64, f64)) -> BodyTwist {
+        let [u, v] = to_body(sin_cos, [self[0], self[1]]);
+        BodyTwist([u, v, self[2]])
+    }
+}
+
+impl BodyTwist {
+    /// The same motion in the world frame at heading φ, given (sin φ, cos φ).
+    #[inline]
+    pub fn to_world(self, sin_cos: (f64, f64)) -> WorldTwist {
+        let [x, y] = to_world(sin_cos, [self[0], self[1]]);
+        WorldTwist([x, y, self[2]])
+    }
+}
 
 /// The frame a velocity is given in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,6 +126,20 @@ mod tests {
             assert!((y - (b * 0.3 - a * 0.7)).abs() < 1e-15, "{d}");
         }
         assert_eq!(arc([0.3, -0.7, 0.0]), [0.3, -0.7]);
+    }
+
+    /// A twist taken to the body frame and back is the same twist; the rate is unchanged.
+    #[test]
+    fn twists_change_frame_and_back() {
+        let sc = 0.7f64.sin_cos();
+        let w = WorldTwist([0.3, -1.2, 0.4]);
+        let b = w.to_body(sc);
+        assert_eq!(b[2], 0.4);
+        assert_eq!([b[0], b[1]], to_body(sc, [0.3, -1.2]));
+        let back = b.to_world(sc);
+        for i in 0..3 {
+            assert!((back[i] - w[i]).abs() < 1e-15, "{back:?}");
+        }
     }
 
     #[test]

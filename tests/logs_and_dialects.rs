@@ -781,7 +781,7 @@ proptest! {
             "model: mecanum\nwheelbase: {base:?}\ntrack: {track:?}\nradius: {r:?}\n"
         ));
         let mut omega = [0.0; 4];
-        k.apply([vx, vy, w], &mut omega);
+        k.apply(omnidrive::frame::BodyTwist([vx, vy, w]), &mut omega);
         let l = (base + track) / 2.0;
         let want = [(vx - vy - l * w) / r, (vx + vy + l * w) / r, (vx + vy - l * w) / r, (vx - vy + l * w) / r];
         for (g, e) in omega.iter().zip(want) {
@@ -800,7 +800,7 @@ proptest! {
             "model: omni_ring\nwheel_count: {n}\nrobot_radius: {big_r:?}\nradius: {r:?}\nwheel_offset: {offset:?}\n"
         ));
         let mut omega = vec![0.0; n];
-        k.apply([vx, vy, w], &mut omega);
+        k.apply(omnidrive::frame::BodyTwist([vx, vy, w]), &mut omega);
         for (i, g) in omega.iter().enumerate() {
             let theta = offset + std::f64::consts::TAU * i as f64 / n as f64;
             let e = (theta.sin() * vx - theta.cos() * vy - big_r * w) / r;

@@ -422,9 +422,9 @@ proptest! {
         let (q0, qp, qm) = (pose(t), pose(t + h_fd), pose(t - h_fd));
         let state = State {
             t,
-            pose: q0,
-            vel: std::array::from_fn(|j| (qp[j] - qm[j]) / (2.0 * h_fd)),
-            acc: std::array::from_fn(|j| (qp[j] - 2.0 * q0[j] + qm[j]) / (h_fd * h_fd)),
+            pose: q0.into(),
+            vel: std::array::from_fn(|j| (qp[j] - qm[j]) / (2.0 * h_fd)).into(),
+            acc: std::array::from_fn(|j| (qp[j] - 2.0 * q0[j] + qm[j]) / (h_fd * h_fd)).into(),
         };
         let centre = |q: [f64; 3]| {
             let (s, c) = q[2].sin_cos();
@@ -479,12 +479,12 @@ proptest! {
         prop_assume!(offset.is_some(), "badly conditioned robot");
         let offset = offset.unwrap();
         let n = wheels.len();
-        let state = State { t: 0.0, pose: [0.0, 0.0, phi], vel, acc };
+        let state = State { t: 0.0, pose: [0.0, 0.0, phi].into(), vel: vel.into(), acc: acc.into() };
         let torques = |robot: &Robot| {
             let kin = Kinematics::new(robot, Convention::Corrected);
             let d = Dynamics::new(robot, Convention::Corrected, STANDSTILL).unwrap();
             let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
-            kin.wheel_speeds(phi, vel, &mut omega);
+            kin.wheel_speeds(phi, vel.into(), &mut omega);
             d.torques(&kin, &state, &omega, &mut torque);
             torque
         };
@@ -525,9 +525,9 @@ proptest! {
         let u = sdot * sdot;
         let state = State {
             t: 0.0,
-            pose,
-            vel: q1.map(|v| v * sdot),
-            acc: std::array::from_fn(|j| q1[j] * sddot + q2[j] * u),
+            pose: pose.into(),
+            vel: q1.map(|v| v * sdot).into(),
+            acc: std::array::from_fn(|j| q1[j] * sddot + q2[j] * u).into(),
         };
         let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
         kin.wheel_speeds(pose[2], state.vel, &mut omega);
@@ -653,7 +653,7 @@ proptest! {
         let d = Dynamics::new(&plain, Convention::Corrected, STANDSTILL).unwrap();
         let n = wheels.len();
         let (mut load, mut traction) = (vec![0.0; n], vec![0.0; n]);
-        let state = State { t: 0.0, pose: [0.0, 0.0, 0.3], vel: [1.0, 0.5, 0.2], acc: [2.0, -1.0, 3.0] };
+        let state = State { t: 0.0, pose: [0.0, 0.0, 0.3].into(), vel: [1.0, 0.5, 0.2].into(), acc: [2.0, -1.0, 3.0].into() };
         d.loads_at(state.pose[2].sin_cos(), &state, &mut load, &mut traction);
         for l in load {
             prop_assert!((l - mass * 9.80665 / n as f64).abs() <= 1e-12 * mass * 10.0);

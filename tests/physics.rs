@@ -9,6 +9,7 @@ use std::f64::consts::PI;
 use common::*;
 use omnidrive::drive::Dynamics;
 use omnidrive::drive::Kinematics;
+use omnidrive::frame::{Pose, WorldAccel, WorldTwist};
 use omnidrive::{Convention, Converter, Options, Robot, State};
 use proptest::prelude::*;
 
@@ -153,7 +154,7 @@ proptest! {
         let robot = robot.unwrap();
         let kin = Kinematics::new(&robot, Convention::Corrected);
         let mut omega = vec![0.0; wheels.len()];
-        kin.wheel_speeds(phi, twist, &mut omega);
+        kin.wheel_speeds(phi, WorldTwist(twist), &mut omega);
         for (w, om) in wheels.iter().zip(&omega) {
             let (p, tangent, axis) = world_geometry(w, phi);
             // Velocity of the body point over the contact, minus the wheel's own rolling.
@@ -183,8 +184,8 @@ proptest! {
         let dynamics = Dynamics::new(&robot, Convention::Corrected, omnidrive::drive::STANDSTILL).unwrap();
         let n = wheels.len();
         let (mut omega, mut torque) = (vec![0.0; n], vec![0.0; n]);
-        kin.wheel_speeds(phi, vel, &mut omega);
-        let state = State { t: 0.0, pose: [0.3, -0.2, phi], vel, acc };
+        kin.wheel_speeds(phi, WorldTwist(vel), &mut omega);
+        let state = State { t: 0.0, pose: Pose([0.3, -0.2, phi]), vel: WorldTwist(vel), acc: WorldAccel(acc) };
         dynamics.torques(&kin, &state, &omega, &mut torque);
         let force = [mass * acc[0], mass * acc[1], inertia * acc[2]];
         let mut af = [0.0; 3];
@@ -262,13 +263,13 @@ proptest! {
         );
         let robot = Robot::from_yaml(&yaml).unwrap();
         let mut omega = [0.0; 4];
-        Kinematics::new(&robot, Convention::Corrected).wheel_speeds(0.7, [0.0, 0.0, rate], &mut omega);
+        Kinematics::new(&robot, Convention::Corrected).wheel_speeds(0.7, WorldTwist([0.0, 0.0, rate]), &mut omega);
         // The textbook mecanum inverse kinematics: ω = ∓(a + b)·φ̇ / r.
         let want = (a + b) * rate / r;
         for (got, sign) in omega.iter().zip([-1.0, 1.0, -1.0, 1.0]) {
             assert_close(*got, sign * want, want, "spin wheel speed");
         }
-        Kinematics::new(&robot, Convention::AsPrinted).wheel_speeds(0.7, [0.0, 0.0, rate], &mut omega);
+        Kinematics::new(&robot, Convention::AsPrinted).wheel_speeds(0.7, WorldTwist([0.0, 0.0, rate]), &mut omega);
         prop_assert!(omega[0] > 0.0 && omega[2] > 0.0 && omega[1] < 0.0 && omega[3] < 0.0);
     }
 }

@@ -9,7 +9,7 @@
 //! J_w,i·ω̇_i with ω̇ the exact derivative along the path.
 
 use super::kinematics::Kinematics;
-use crate::frame::to_body;
+use crate::frame::{Pose, WorldAccel, WorldTwist, to_body};
 use crate::model::{Convention, Robot};
 use crate::path::State;
 
@@ -220,9 +220,9 @@ impl Dynamics {
         let [u, v] = to_body(sc, [q1[0], q1[1]]);
         let at = |vel, acc| State {
             t: 0.0,
-            pose,
-            vel,
-            acc,
+            pose: Pose(pose),
+            vel: WorldTwist(vel),
+            acc: WorldAccel(acc),
         };
         let (sa, su) = (at([0.0; 3], q1), at(q1, q2));
         let (wa, wu) = (self.wrench(sc, &sa), self.wrench(sc, &su));

@@ -3,7 +3,7 @@
 //! J(φ) = J₀ · diag(Rot(−φ), 1), so J₀ is built once per robot and each sample only rotates
 //! the world-frame velocity into the body frame (one sin/cos pair) and takes N dot products.
 
-use crate::frame::to_body;
+use crate::frame::{BodyTwist, WorldTwist};
 use crate::model::{Convention, Robot};
 
 /// J₀ of a robot, row by row.
@@ -37,21 +37,20 @@ impl Kinematics {
 
     /// ω = J₀ · u for a body-frame twist u = (u, v, φ̇).
     #[inline]
-    pub fn apply(&self, u: [f64; 3], out: &mut [f64]) {
+    pub fn apply(&self, u: BodyTwist, out: &mut [f64]) {
         for (o, r) in out.iter_mut().zip(&self.rows) {
             *o = r[0] * u[0] + r[1] * u[1] + r[2] * u[2];
         }
     }
 
     /// Wheel speeds ω_i (rad/s) at heading φ for the world-frame twist (ẋ, ẏ, φ̇).
-    pub fn wheel_speeds(&self, phi: f64, twist: [f64; 3], out: &mut [f64]) {
+    pub fn wheel_speeds(&self, phi: f64, twist: WorldTwist, out: &mut [f64]) {
         self.wheel_speeds_at(phi.sin_cos(), twist, out);
     }
 
     /// [`Kinematics::wheel_speeds`] with (sin φ, cos φ) already computed.
     #[inline]
-    pub fn wheel_speeds_at(&self, sin_cos: (f64, f64), twist: [f64; 3], out: &mut [f64]) {
-        let [u, v] = to_body(sin_cos, [twist[0], twist[1]]);
-        self.apply([u, v, twist[2]], out);
+    pub fn wheel_speeds_at(&self, sin_cos: (f64, f64), twist: WorldTwist, out: &mut [f64]) {
+        self.apply(twist.to_body(sin_cos), out);
     }
 }

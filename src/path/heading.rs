@@ -50,13 +50,14 @@ impl HeadingSpan {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::frame::{Pose, WorldAccel, WorldTwist};
 
     fn state(phi: f64, rate: f64) -> State {
         State {
             t: 0.0,
-            pose: [0.0, 0.0, phi],
-            vel: [0.0, 0.0, rate],
-            acc: [0.0; 3],
+            pose: Pose([0.0, 0.0, phi]),
+            vel: WorldTwist([0.0, 0.0, rate]),
+            acc: WorldAccel([0.0; 3]),
         }
     }
 

@@ -42,7 +42,7 @@ pub fn poses<R: Read>(
     let layout = Layout::of(&reader)?;
     let mut out = Vec::new();
     read_states(&mut reader, &layout, path, &mut |states| {
-        out.extend(states.iter().map(|(s, _)| (s.t, s.pose)));
+        out.extend(states.iter().map(|(s, _)| (s.t, s.pose.0)));
         Ok(true)
     })?;
     Ok(out)

@@ -11,7 +11,7 @@ use super::derivative::{Stencil, Weights};
 use super::integrate::{Integrator, Unwrapper, check_increasing};
 use super::trajectory::{Form, Sample};
 use crate::error::{Error, Result};
-use crate::frame::Frame;
+use crate::frame::{Frame, Pose, WorldAccel, WorldTwist};
 
 /// The world-frame state of the cart at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -19,11 +19,11 @@ pub struct State {
     /// Time, s.
     pub t: f64,
     /// x, y (m) and heading φ (rad, unwrapped or integrated).
-    pub pose: [f64; 3],
+    pub pose: Pose,
     /// ẋ, ẏ (m/s), φ̇ (rad/s).
-    pub vel: [f64; 3],
+    pub vel: WorldTwist,
     /// ẍ, ÿ (m/s²), φ̈ (rad/s²).
-    pub acc: [f64; 3],
+    pub acc: WorldAccel,
 }
 
 /// The unit of a file's heading (pose form) or of its omega (twist forms).
@@ -202,7 +202,7 @@ impl StateBuilder {
             })?;
         let mut state = State {
             t: here.t,
-            pose: here.pose,
+            pose: Pose(here.pose),
             ..State::default()
         };
         match self.form {
@@ -213,17 +213,17 @@ impl StateBuilder {
                         state.acc[c] += w2 * slot.pose[c];
                     }
                 }
-                state.vel = state.vel.map(|v| v * weights.k1);
-                state.acc = state.acc.map(|a| a * weights.k2);
+                state.vel = WorldTwist(state.vel.0.map(|v| v * weights.k1));
+                state.acc = WorldAccel(state.acc.0.map(|a| a * weights.k2));
             }
             Form::WorldTwist | Form::BodyTwist => {
-                state.vel = here.vel;
+                state.vel = WorldTwist(here.vel);
                 for (slot, w1) in self.slots.iter().zip(weights.d1) {
                     for c in 0..3 {
                         state.acc[c] += w1 * slot.vel[c];
                     }
                 }
-                state.acc = state.acc.map(|a| a * weights.k1);
+                state.acc = WorldAccel(state.acc.0.map(|a| a * weights.k1));
             }
         }
         self.ready.push((state, here.line));

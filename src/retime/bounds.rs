@@ -342,6 +342,7 @@ pub(super) mod tests {
     use crate::convert::{Converter, Options};
     use crate::drive::limits::{Limit, wheel_states};
     use crate::drive::{Kinematics, STANDSTILL, Split};
+    use crate::frame::{Pose, WorldAccel, WorldTwist};
     use crate::model::{Convention, Robot};
     use crate::path::State;
 
@@ -385,9 +386,9 @@ pub(super) mod tests {
         let worst = |u: f64, a: f64| {
             let s = State {
                 t: 0.0,
-                pose,
-                vel: q1.map(|v| v * u.sqrt()),
-                acc: std::array::from_fn(|c| q1[c] * a + q2[c] * u),
+                pose: Pose(pose),
+                vel: WorldTwist(q1.map(|v| v * u.sqrt())),
+                acc: WorldAccel(std::array::from_fn(|c| q1[c] * a + q2[c] * u)),
             };
             let (mut omega, mut torque) = (vec![0.0; 3], vec![0.0; 3]);
             converter.commands(&s, &mut omega, &mut torque);

@@ -111,7 +111,7 @@ pub fn retime<R: Read, W: Write>(
         &options.columns,
         options.path,
     )?;
-    let samples: Vec<(f64, [f64; 3])> = states.iter().map(|(s, _)| (s.t, s.pose)).collect();
+    let samples: Vec<(f64, [f64; 3])> = states.iter().map(|(s, _)| (s.t, s.pose.0)).collect();
     let input_duration = samples[samples.len() - 1].0 - samples[0].0;
     let check_options = Options {
         path: options.path,

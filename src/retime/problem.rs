@@ -6,6 +6,7 @@ use super::grid::Grid;
 use super::lines::{Lines, PointLines};
 use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL};
 use crate::error::{Error, Result, RetimeProblem};
+use crate::frame::WorldTwist;
 use crate::model::{Convention, Robot};
 
 /// The least ρ (m) that turns a spin into path length: a robot whose wheels all sit at its
@@ -85,7 +86,7 @@ fn point_terms(grid: &Grid, kinematics: &Kinematics, dynamics: Option<&Dynamics>
                 match dynamics {
                     Some(d) => d.path_terms(kinematics, pose, (seg.q1[j], seg.q2[j]), out),
                     None => {
-                        kinematics.wheel_speeds(pose[2], seg.q1[j], &mut w);
+                        kinematics.wheel_speeds(pose[2], WorldTwist(seg.q1[j]), &mut w);
                         for (o, &w) in out.iter_mut().zip(&w) {
                             o.speed = w;
                         }

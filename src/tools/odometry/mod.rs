@@ -15,6 +15,7 @@ use std::io::{Read, Write};
 
 use crate::drive::Kinematics;
 use crate::error::Result;
+use crate::frame::BodyTwist;
 use crate::io::pipeline::pipeline;
 use crate::io::{Columns, CsvIn, RowWriter, TimeUnit, parse_cell};
 use crate::model::{Convention, Robot};
@@ -125,9 +126,9 @@ impl Odometry {
     }
 
     /// Body twist u = J₀⁺·ω and the slip ‖ω − J₀·u‖.
-    pub fn body_twist(&self, omega: &[f64], scratch: &mut [f64]) -> ([f64; 3], f64) {
+    pub fn body_twist(&self, omega: &[f64], scratch: &mut [f64]) -> (BodyTwist, f64) {
         let dot = |r: &[f64]| r.iter().zip(omega).map(|(a, b)| a * b).sum::<f64>();
-        let u = [dot(&self.pinv[0]), dot(&self.pinv[1]), dot(&self.pinv[2])];
+        let u = BodyTwist([dot(&self.pinv[0]), dot(&self.pinv[1]), dot(&self.pinv[2])]);
         self.kinematics.apply(u, scratch);
         let slip = omega
             .iter()

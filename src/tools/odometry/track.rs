@@ -5,7 +5,7 @@ use std::io::Write;
 
 use super::{COLUMNS, GyroFit, Integration, Odometry, OdometryOptions, Source};
 use crate::error::{Error, Result};
-use crate::frame::{arc, to_world};
+use crate::frame::{BodyTwist, arc, to_world};
 use crate::io::RowWriter;
 use crate::io::csv_out::finite_row;
 use crate::path::integrate::check_increasing;
@@ -19,7 +19,7 @@ struct Previous {
     line: u64,
     pose: [f64; 3],
     /// Speeds: the row's body twist and its world velocity; positions: unused.
-    twist: [f64; 3],
+    twist: BodyTwist,
     world: [f64; 2],
     /// Positions: the row's wheel angles.
     angles: Vec<f64>,
@@ -32,7 +32,7 @@ struct Previous {
 /// slip.
 struct Motion {
     displacement: [f64; 3],
-    twist: [f64; 3],
+    twist: BodyTwist,
     slip: f64,
 }
 
@@ -109,7 +109,7 @@ impl<'a, W: Write> Track<'a, W> {
                 let (u, slip) = self.odometry.body_twist(values, &mut self.scratch);
                 (u, to_world(start_sc, [u[0], u[1]]), slip)
             }
-            Source::Positions => ([0.0; 3], [0.0; 2], 0.0),
+            Source::Positions => (BodyTwist::default(), [0.0; 2], 0.0),
         };
         let out = [
             t, pose[0], pose[1], pose[2], world[0], world[1], twist[2], slip,
@@ -200,8 +200,8 @@ impl<'a, W: Write> Track<'a, W> {
                 }
                 let (d, slip) = self.odometry.body_twist(&self.delta, &mut self.scratch);
                 Motion {
-                    displacement: d,
-                    twist: d.map(|v| v / dt),
+                    displacement: d.0,
+                    twist: BodyTwist(d.0.map(|v| v / dt)),
                     slip: slip / dt,
                 }
             }
