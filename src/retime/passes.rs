@@ -622,6 +622,52 @@ mod tests {
         assert_eq!((p.u[0], p.u[n]), (0.0, 0.0));
     }
 
+    /// Limits that allow no forward push from rest (a ≤ 0 everywhere): the forward pass cannot
+    /// leave the first point and names the point where it stays at rest.
+    #[test]
+    fn a_path_that_cannot_start_is_refused_where_it_sticks() {
+        let n = 10;
+        let ds = vec![0.1; n];
+        let cap = vec![1.0; n + 1];
+        let stuck = profile(&ds, &cap, &|_, _| Some((-2.0, 0.0)), None, (0, 0), None);
+        assert_eq!(stuck.err(), Some(1));
+    }
+
+    /// A step's acceleration is the one that carries u to the next speed², u' = u + 2·d·a, in
+    /// every branch: within the interval, clamped at rest (a braking bound beyond stopping)
+    /// and clamped at the bound c; the dense poses' times are interpolated with it.
+    #[test]
+    fn a_step_acceleration_carries_u_to_the_next_speed() {
+        let cases = [
+            // (u, c, d, (lo, hi)): free, capped by c, stopped by a hard braking bound.
+            (1.0, 4.0, 0.5, (-1.0, 1.0)),
+            (1.0, 1.2, 0.5, (-1.0, 1.0)),
+            (1.0, 4.0, 0.25, (-3.0, -2.5)),
+            // u + 2·d·(c − u)/(2·d) rounds one ulp above c here: the clamp at c.
+            (0.6767899420285044, 1.282522098058718, 0.3, (-1.0, 5.0)),
+        ];
+        for (u, c, d, r) in cases {
+            let (next, a) = step(u, c, d, r);
+            assert!((0.0..=c).contains(&next), "{u} {c} {d} {r:?}: {next}");
+            assert!(
+                (next - (u + 2.0 * d * a)).abs() <= 1e-15,
+                "{u} {c} {d} {r:?}: {next} {a}"
+            );
+        }
+        // Braking at −3 from u = 1 over 0.25 would reach −0.5: it stops, at a = −2.
+        assert_eq!(step(1.0, 4.0, 0.25, (-3.0, -2.5)), (0.0, -2.0));
+        // Towards c = 1.2 from 1 over 0.5 the acceleration is the one that reaches it.
+        let (next, a) = step(1.0, 1.2, 0.5, (-1.0, 1.0));
+        assert_eq!(next, 1.2);
+        assert!((a - 0.2).abs() < 1e-15, "{a}");
+        let (u, c) = (0.6767899420285044, 1.282522098058718);
+        assert!(
+            u + 2.0 * 0.3 * ((c - u) / (2.0 * 0.3)) > c,
+            "the case rounds above c"
+        );
+        assert_eq!(step(u, c, 0.3, (-1.0, 5.0)).0, c);
+    }
+
     /// The secant finds a root crossing the way it is asked for and refuses one crossing the
     /// other way (no upper end of the feasible speeds), a step to u < 0 or to infinity, and a
     /// function that fails on the way.
