@@ -114,8 +114,70 @@ fn expand(prefix: &str, tree: &str, out: &mut Vec<String>) {
     }
 }
 
-/// The module a path names: the longest known module prefix, `super` resolved from `from`.
-fn target(from: &str, path: &str, known: &BTreeSet<String>) -> Option<String> {
+/// Items a module re-exports (`pub use child::Item;`): (module, item) → the path it names.
+type Reexports = BTreeMap<(String, String), String>;
+
+/// Every module's `pub use` items, each with the full path (`crate::…`) it re-exports.
+fn reexports(modules: &BTreeMap<String, String>) -> Reexports {
+    let mut out = Reexports::new();
+    for (name, code) in modules {
+        for stmt in code.split("pub use ").skip(1) {
+            let Some(tree) = stmt.split(';').next() else {
+                continue;
+            };
+            let mut items = Vec::new();
+            expand("", tree, &mut items);
+            for item in items {
+                let (path, alias) = match item.split_once(" as ") {
+                    Some((p, a)) => (p.trim().to_string(), a.trim().to_string()),
+                    None => {
+                        let p = item.trim().to_string();
+                        let last = p.rsplit("::").next().unwrap_or("").to_string();
+                        (p, last)
+                    }
+                };
+                let full = if path.starts_with("crate::") || path.starts_with("super::") {
+                    path
+                } else {
+                    let rel = path.trim_start_matches("self::");
+                    if name.is_empty() {
+                        format!("crate::{rel}")
+                    } else {
+                        format!("crate::{name}::{rel}")
+                    }
+                };
+                out.insert((name.clone(), alias), full);
+            }
+        }
+    }
+    out
+}
+
+/// The module a path names: the longest known module prefix, `super` resolved from `from`,
+/// and an item that module re-exports followed to the module that defines it.
+fn target(from: &str, path: &str, known: &BTreeSet<String>, again: &Reexports) -> Option<String> {
+    let (module, item) = module_of(from, path, known)?;
+    let Some(item) = item else {
+        return Some(module);
+    };
+    match again.get(&(module.clone(), item)) {
+        // A re-export is resolved from the module that declares it.
+        Some(full) if full != path => target(&module_child(&module), full, known, again),
+        _ => Some(module),
+    }
+}
+
+/// A name for a file inside `module`, so that `super::` in its paths means `module`'s parent.
+fn module_child(module: &str) -> String {
+    if module.is_empty() {
+        "_".to_string()
+    } else {
+        format!("{module}::_")
+    }
+}
+
+/// The longest known module prefix of a path, and the segment after it (an item), if any.
+fn module_of(from: &str, path: &str, known: &BTreeSet<String>) -> Option<(String, Option<String>)> {
     let mut parts: Vec<&str> = if from.is_empty() {
         vec![]
     } else {
@@ -141,17 +203,17 @@ fn target(from: &str, path: &str, known: &BTreeSet<String>) -> Option<String> {
         }
         _ => return None,
     }
-    let mut best = None;
+    let mut best = known.contains(&here.join("::")).then(|| here.join("::"));
     for s in segs {
         here.push(s.to_string());
         let name = here.join("::");
         if known.contains(&name) {
             best = Some(name);
         } else {
-            break;
+            return best.map(|b| (b, Some(s.to_string())));
         }
     }
-    best
+    best.map(|b| (b, None))
 }
 
 /// One module is the other or its ancestor.
@@ -160,15 +222,14 @@ fn on_one_branch(a: &str, b: &str) -> bool {
     inside(a, b) || inside(b, a)
 }
 
-#[test]
-fn no_module_uses_a_module_that_uses_it_back() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let modules = modules(&src);
+/// The uses between modules (re-exports followed to the defining module) and every circle.
+fn circles(modules: &BTreeMap<String, String>) -> (usize, Vec<String>) {
     let known: BTreeSet<String> = modules.keys().cloned().collect();
+    let again = reexports(modules);
     let mut edges: BTreeMap<&str, BTreeSet<String>> = BTreeMap::new();
-    for (name, code) in &modules {
+    for (name, code) in modules {
         for p in paths(code) {
-            if let Some(t) = target(name, &p, &known)
+            if let Some(t) = target(name, &p, &known, &again)
                 && !on_one_branch(name, &t)
             {
                 edges.entry(name).or_default().insert(t);
@@ -192,15 +253,42 @@ fn no_module_uses_a_module_that_uses_it_back() {
             }
         }
     }
-    assert!(
-        edges.values().map(BTreeSet::len).sum::<usize>() > 20,
-        "the scan found too few uses: {edges:?}"
-    );
+    (edges.values().map(BTreeSet::len).sum(), circles)
+}
+
+#[test]
+fn no_module_uses_a_module_that_uses_it_back() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let (uses, circles) = circles(&modules(&src));
+    assert!(uses > 20, "the scan found too few uses: {uses}");
     assert!(
         circles.is_empty(),
         "import circles:\n{}",
         circles.join("\n")
     );
+}
+
+/// A circle through a re-export is a circle: `b` uses `a::X`, which `a` re-exports from
+/// `a::inner`, which uses `b`.
+#[test]
+fn a_circle_through_a_reexport_is_found() {
+    let modules: BTreeMap<String, String> = [
+        ("", "pub mod a;\npub mod b;"),
+        ("a", "mod inner;\npub use inner::X;"),
+        ("a::inner", "use crate::b::Y;\npub struct X;"),
+        ("b", "use crate::a::X;\npub struct Y;"),
+    ]
+    .map(|(m, c)| (m.to_string(), c.to_string()))
+    .into();
+    let (_, found) = circles(&modules);
+    assert!(
+        found.contains(&"a::inner → b → a::inner".to_string()),
+        "{found:?}"
+    );
+    // Without the use back there is none.
+    let mut apart = modules.clone();
+    apart.insert("a::inner".into(), "pub struct X;".into());
+    assert!(circles(&apart).1.is_empty());
 }
 
 /// The scanner itself: a use tree, a nested group, `super` and an inline path.
@@ -224,11 +312,17 @@ fn the_scanner_reads_use_trees_and_inline_paths() {
         .map(String::from)
         .into();
     assert_eq!(
-        target("retime::bounds", "super::lines::Lines", &known).as_deref(),
+        target(
+            "retime::bounds",
+            "super::lines::Lines",
+            &known,
+            &Reexports::new()
+        )
+        .as_deref(),
         Some("retime::lines")
     );
     assert_eq!(
-        target("x", "crate::drive::a", &known).as_deref(),
+        target("x", "crate::drive::a", &known, &Reexports::new()).as_deref(),
         Some("drive")
     );
 }

@@ -7,7 +7,6 @@
 use std::fmt;
 
 use super::num;
-use crate::io::TimeUnit;
 
 /// An option, as the field of the library's options struct (or the argument of its
 /// validating constructor) that holds it.
@@ -28,7 +27,7 @@ pub enum Field {
     Delimiter,
     /// The column map of [`crate::io::Columns::with_map`].
     Map,
-    /// [`crate::io::Columns::time_unit`] (as [`TimeUnit::parse`] reads it).
+    /// [`crate::io::Columns::time_unit`] (as `TimeUnit::parse` reads it).
     TimeUnit,
     /// [`crate::PathOptions::heading_unit`]: the unit of a file's heading.
     HeadingScale,
@@ -540,7 +539,7 @@ impl fmt::Display for MapProblem {
             MapProblem::NotAPair => write!(f, "expected NAME=COLUMN"),
             MapProblem::EmptyColumn => write!(f, "the file's column name is empty"),
             MapProblem::NotOurs { name } => {
-                let (names, prefixes) = crate::io::column_map::mappable();
+                use crate::io::schema::{MAPPABLE as names, WHEEL_PREFIXES as prefixes};
                 write!(
                     f,
                     "'{name}' is not a column omnidrive reads (one of {}, or {}<wheel>)",
@@ -589,8 +588,9 @@ pub enum HeaderHint {
 pub struct MapSuggestion {
     /// (our name, the file's column) for [`Field::Map`].
     pub pairs: Vec<(String, String)>,
-    /// The time unit the time column's name says, for [`Field::TimeUnit`].
-    pub time_unit: Option<TimeUnit>,
+    /// The time unit the time column's name says, for [`Field::TimeUnit`], as
+    /// `TimeUnit::parse` reads it (`ms`): a name, so that errors do not depend on the readers.
+    pub time_unit: Option<&'static str>,
     /// A column's name says degrees: [`Field::HeadingScale`] should be π/180.
     pub degrees: bool,
     /// Names still missing that no column looks like.
@@ -622,7 +622,7 @@ impl fmt::Display for HeaderHint {
                 let map: Vec<String> = s.pairs.iter().map(|(o, t)| format!("{o}={t}")).collect();
                 write!(f, "{}: set {} {}", s.files(), Field::Map, map.join(","))?;
                 if let Some(u) = s.time_unit {
-                    write!(f, ", {} {}", Field::TimeUnit, u.name())?;
+                    write!(f, ", {} {u}", Field::TimeUnit)?;
                 }
                 if s.degrees {
                     write!(f, ", {} for degrees", Field::HeadingScale)?;
@@ -1038,7 +1038,7 @@ mod tests {
             (
                 HeaderHint::Map(MapSuggestion {
                     pairs: vec![("t".into(), "time_ns".into()), ("phi".into(), "yaw".into())],
-                    time_unit: Some(TimeUnit::Ns),
+                    time_unit: Some("ns"),
                     degrees: true,
                     unfound: vec!["x".into(), "y".into()],
                 }),

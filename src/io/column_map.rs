@@ -3,14 +3,8 @@
 //! is opened ([`super::CsvIn::open`]). The suggestion of a map when a column we need is
 //! missing is [`super::suggest`].
 
-use super::schema::WHEEL_PREFIXES as PREFIXES;
+use super::schema::{MAPPABLE as NAMES, WHEEL_PREFIXES as PREFIXES};
 use crate::error::{Error, Field, MapProblem, OptionProblem, Result};
-
-/// Names a file's columns may be mapped to: every column a command reads, by name or prefix.
-const NAMES: [&str; 15] = [
-    "t", "x", "y", "phi", "psi", "theta", "yaw", "heading", "vx", "vy", "omega", "vx_body",
-    "vy_body", "gyro", "slip",
-];
 
 /// The unit of a file's time column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -64,11 +58,6 @@ impl TimeUnit {
             TimeUnit::Ns => t / 1e9,
         }
     }
-}
-
-/// The names a column map may map to, and the prefixes of wheel columns (for messages).
-pub(crate) fn mappable() -> (&'static [&'static str], &'static [&'static str]) {
-    (&NAMES, &PREFIXES)
 }
 
 /// How a file's header is read: which file column stands for which of our names, and the

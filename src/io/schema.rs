@@ -7,6 +7,13 @@
 
 use std::ops::Range;
 
+/// Names a file's columns may be mapped to (`Columns::with_map`): every column a command reads
+/// by name; wheel columns go by [`WHEEL_PREFIXES`].
+pub const MAPPABLE: [&str; 15] = [
+    "t", "x", "y", "phi", "psi", "theta", "yaw", "heading", "vx", "vy", "omega", "vx_body",
+    "vy_body", "gyro", "slip",
+];
+
 /// The time column, first in every file omnidrive reads or writes.
 pub const TIME: &str = "t";
 

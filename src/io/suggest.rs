@@ -185,7 +185,7 @@ pub fn suggest(missing: &[&str], header: &[String]) -> Option<MapSuggestion> {
     }
     Some(MapSuggestion {
         pairs: pairs.into_iter().map(|(o, t)| (o.to_string(), t)).collect(),
-        time_unit: unit,
+        time_unit: unit.map(TimeUnit::name),
         degrees,
         unfound: unfound.into_iter().map(String::from).collect(),
     })
@@ -221,7 +221,7 @@ mod tests {
             s,
             Some(MapSuggestion {
                 pairs: pairs.map(|(o, t)| (o.to_string(), t.to_string())).to_vec(),
-                time_unit: Some(TimeUnit::Ms),
+                time_unit: Some("ms"),
                 degrees: true,
                 unfound: Vec::new(),
             })

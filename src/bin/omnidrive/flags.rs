@@ -91,7 +91,7 @@ fn map_hint(s: &MapSuggestion) -> String {
     };
     let mut text = format!("{}: pass {} {map}", s.files(), flag(Field::Map));
     if let Some(u) = s.time_unit {
-        text.push_str(&format!(" {} {}", flag(Field::TimeUnit), u.name()));
+        text.push_str(&format!(" {} {}", flag(Field::TimeUnit), u));
     }
     if s.degrees {
         text.push_str(&format!(" {} deg", flag(Field::HeadingScale)));
