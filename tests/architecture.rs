@@ -168,10 +168,10 @@ fn no_module_uses_a_module_that_uses_it_back() {
     let mut edges: BTreeMap<&str, BTreeSet<String>> = BTreeMap::new();
     for (name, code) in &modules {
         for p in paths(code) {
-            if let Some(t) = target(name, &p, &known) {
-                if !on_one_branch(name, &t) {
-                    edges.entry(name).or_default().insert(t);
-                }
+            if let Some(t) = target(name, &p, &known)
+                && !on_one_branch(name, &t)
+            {
+                edges.entry(name).or_default().insert(t);
             }
         }
     }

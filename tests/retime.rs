@@ -320,6 +320,28 @@ fn a_sharp_corner_is_timed_on_a_finer_grid() {
     assert!(passes);
 }
 
+/// A corner nearly stopped at, where the torque limits of the point after a grid point change
+/// with its speed² far faster than an acceleration can follow (2·Δs·|∂a/∂u| ≫ 1): the fixed
+/// point of the accelerations that keep both ends of an interval was missed (its steps swung
+/// wider), the interval at a speed the backward pass had found controllable came out empty,
+/// and retime refused the path ("no timing keeps the limits" at sample 112, found by the
+/// property test above, though stopping there keeps every limit); now 5.233 s against the
+/// independent solver's 5.229 s.
+#[test]
+fn a_corner_whose_limits_change_faster_than_the_step_is_timed() {
+    let (duration, want, passes) = against_independent(
+        [-0.7207034817341937, 0.6851800606238186],
+        [1.1845146279769547, -1.0596035248356408],
+        0.2,
+    )
+    .expect("a forward path");
+    assert!(
+        (duration - want).abs() <= 0.002 * want,
+        "retime {duration} s, independent {want} s"
+    );
+    assert!(passes);
+}
+
 #[test]
 fn tighter_limits_are_never_faster_and_retiming_twice_keeps_the_duration() {
     // A figure eight timed from rest to rest (quintic time scaling), so that the uniform

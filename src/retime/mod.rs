@@ -7,6 +7,7 @@
 //! so the result is then checked exactly as `omnidrive check` would check it, and where a limit
 //! is broken the speed there is capped lower and the profile solved again, until it passes.
 
+mod arriving;
 mod bench;
 mod bounds;
 mod grid;

@@ -1,82 +1,14 @@
 //! A solved timing: the profile of every segment, the time of every point, and the rows it
 //! gives, at the path's own points or resampled at a fixed rate.
 
+use super::arriving::arriving;
 use super::bounds::Bounds;
 use super::grid::Grid;
 use super::lines::{Interval, Lines, PointLines, PointLinesOf, SegmentLinesOf};
 use super::passes::{self, Previous, Profile};
 use super::problem::Problem;
 use crate::path::PathOptions;
-use crate::tolerance::SOLVED;
 use std::ops::Range;
-
-/// The arriving speed² is kept this much (relative) below the next point's cap, so that the
-/// rounding of ω = q′·√v does not break the speed limit that made the cap (a few ε).
-const BELOW_CAP: f64 = 1e-12;
-
-/// Evaluations at most of the next point's interval for each end of the accelerations that
-/// arrive there: a fixed-point step moves the end by 2·Δs·(slope of the next point's end in u)
-/// of the last move, mostly a part in 10³ on a grid of thousands of points, so one or two
-/// settle it; more where a limit bounds the arriving speed more than the acceleration (traction
-/// at a curve, a motor braking on its back-EMF): `every_interval_keeps_the_limits_at_both_ends`
-/// measures what is left.
-const ARRIVING_STEPS: usize = 4;
-
-/// The accelerations `here` (those of a point at speed² `u`) that also keep the limits of the
-/// next point, `next(v)`, at the speed² v = u + 2·a·Δs they arrive with (`d` = Δs, `cap` the
-/// next point's speed² cap): each end is the fixed point a = end(v(a)), from `here`'s own
-/// end. Crossed ends where none is left; `None` where the next point breaks a limit whatever
-/// the acceleration.
-fn arriving(
-    next: &dyn Fn(f64) -> Option<Interval>,
-    here: Interval,
-    u: f64,
-    d: f64,
-    cap: f64,
-) -> Option<Interval> {
-    // The arriving speed² stays within [0, cap]: the passes keep it there themselves.
-    let top = cap * (1.0 - BELOW_CAP);
-    // max/min rather than clamp, which panics on a NaN bound.
-    let v = |a: f64| (u + 2.0 * d * a).max(0.0).min(top);
-    let brake = -u / (2.0 * d);
-    let reach = if top.is_finite() {
-        (top - u) / (2.0 * d)
-    } else {
-        f64::INFINITY
-    };
-    let start = |a: f64| if a.is_finite() { a } else { 0.0 };
-    let clamp = |a: f64| a.max(brake).min(reach);
-    let hi = fixed_point(&|a| Some(next(v(a))?.1), start(here.1.min(reach)), &clamp)?;
-    let lo = fixed_point(&|a| Some(next(v(a))?.0), start(here.0.max(brake)), &clamp)?;
-    Some((here.0.max(lo), here.1.min(hi)))
-}
-
-/// The fixed point of `end` (the next point's end at the speed an acceleration arrives with)
-/// from `y0`, by plain steps until they settle or [`ARRIVING_STEPS`] are taken; `clamp` keeps
-/// the points tried within the accelerations the passes allow. (A secant step on the gap
-/// end(y) − y was tried: kinks in `end`, where a wheel stops or its motor's free current
-/// turns, sent it astray on jittered paths.)
-fn fixed_point(
-    end: &dyn Fn(f64) -> Option<f64>,
-    y0: f64,
-    clamp: &dyn Fn(f64) -> f64,
-) -> Option<f64> {
-    let mut y = y0;
-    let mut x = end(y)?;
-    for _ in 1..ARRIVING_STEPS {
-        if !x.is_finite() || (x - y).abs() <= SOLVED * (1.0 + x.abs()) {
-            break;
-        }
-        // Clamped where it was (at the speed cap, or braking to rest): nothing moves.
-        let at = clamp(x);
-        if at.to_bits() == y.to_bits() {
-            break;
-        }
-        y = at;
-        x = end(y)?;
-    }
-    Some(x)
-}
 
 /// Where the rows of a timing are written: what `check`'s stencil reads next to the path's
 /// ends depends on it.
