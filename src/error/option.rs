@@ -30,7 +30,7 @@ pub enum Field {
     /// [`crate::io::Columns::time_unit`] (as `TimeUnit::parse` reads it).
     TimeUnit,
     /// [`crate::PathOptions::heading_unit`]: the unit of a file's heading.
-    HeadingScale,
+    HeadingUnit,
     /// [`crate::retime::RetimeOptions::margin`].
     Margin,
     /// [`crate::retime::RetimeOptions::rate`].
@@ -60,7 +60,7 @@ impl Field {
         Field::Delimiter,
         Field::Map,
         Field::TimeUnit,
-        Field::HeadingScale,
+        Field::HeadingUnit,
         Field::Margin,
         Field::RetimeRate,
         Field::Duration,
@@ -78,7 +78,7 @@ impl Field {
             Field::Standstill | Field::Delimiter => "Options",
             Field::EmitElectrical | Field::EmitLoads => "Emit",
             Field::Map | Field::TimeUnit => "Columns",
-            Field::HeadingScale => "PathOptions",
+            Field::HeadingUnit => "PathOptions",
             Field::Margin | Field::RetimeRate => "RetimeOptions",
             Field::Duration | Field::GenRate => "PathSpec",
             Field::Length | Field::Radius | Field::Turns => "Shape",
@@ -97,7 +97,7 @@ impl Field {
             Field::Delimiter => "delimiter",
             Field::Map => "map",
             Field::TimeUnit => "time_unit",
-            Field::HeadingScale => "heading_scale",
+            Field::HeadingUnit => "heading_unit",
             Field::Margin => "margin",
             Field::RetimeRate | Field::GenRate => "rate",
             Field::Duration => "duration",
@@ -591,7 +591,7 @@ pub struct MapSuggestion {
     /// The time unit the time column's name says, for [`Field::TimeUnit`], as
     /// `TimeUnit::parse` reads it (`ms`): a name, so that errors do not depend on the readers.
     pub time_unit: Option<&'static str>,
-    /// A column's name says degrees: [`Field::HeadingScale`] should be π/180.
+    /// A column's name says degrees: [`Field::HeadingUnit`] should be `HeadingUnit::Degrees`.
     pub degrees: bool,
     /// Names still missing that no column looks like.
     pub unfound: Vec<String>,
@@ -625,7 +625,7 @@ impl fmt::Display for HeaderHint {
                     write!(f, ", {} {u}", Field::TimeUnit)?;
                 }
                 if s.degrees {
-                    write!(f, ", {} for degrees", Field::HeadingScale)?;
+                    write!(f, ", {} Degrees", Field::HeadingUnit)?;
                 }
                 write!(f, "{}", s.unfound_text())
             }
@@ -1043,7 +1043,7 @@ mod tests {
                     unfound: vec!["x".into(), "y".into()],
                 }),
                 "the file has 'time_ns', 'yaw': set Columns::map t=time_ns,phi=yaw, \
-                 Columns::time_unit ns, PathOptions::heading_scale for degrees, and map 'x', \
+                 Columns::time_unit ns, PathOptions::heading_unit Degrees, and map 'x', \
                  'y' too (no column looks like them)",
             ),
         ]

@@ -234,7 +234,7 @@ mod tests {
             .unwrap(),
             "the file has 'time_ms', 'X', 'pos_y', 'yaw_deg': set Columns::map \
              t=time_ms,x=X,y=pos_y,phi=yaw_deg, Columns::time_unit ms, \
-             PathOptions::heading_scale for degrees"
+             PathOptions::heading_unit Degrees"
         );
         assert_eq!(suggest(&["t"], &header(&["a", "b"])), None);
         // Spaces, capitals and unit words: every needed name, and the units they imply.
@@ -246,7 +246,7 @@ mod tests {
             .unwrap(),
             "the file has 'time ms', 'X', 'pos_y', 'yaw_deg': set Columns::map \
              t=time ms,x=X,y=pos_y,phi=yaw_deg, Columns::time_unit ms, \
-             PathOptions::heading_scale for degrees"
+             PathOptions::heading_unit Degrees"
         );
         assert_eq!(
             said(&["t", "x"], &["stamp_ns", "x_m"]).unwrap(),

@@ -18,7 +18,7 @@ pub fn flag(field: Field) -> String {
         Field::Delimiter => "--delimiter",
         Field::Map => "--map",
         Field::TimeUnit => "--time-unit",
-        Field::HeadingScale => "--heading-unit",
+        Field::HeadingUnit => "--heading-unit",
         Field::Margin => "--margin",
         Field::RetimeRate | Field::GenRate => "--rate",
         Field::Duration => "--duration",
@@ -94,7 +94,7 @@ fn map_hint(s: &MapSuggestion) -> String {
         text.push_str(&format!(" {} {}", flag(Field::TimeUnit), u));
     }
     if s.degrees {
-        text.push_str(&format!(" {} deg", flag(Field::HeadingScale)));
+        text.push_str(&format!(" {} deg", flag(Field::HeadingUnit)));
     }
     text + &s.unfound_text()
 }
