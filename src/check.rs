@@ -205,7 +205,7 @@ impl Peaks {
     fn add(&mut self, converter: &Converter, s: &State, omega: &[f64], torque: &[f64]) {
         self.heading.push(s);
         wheel_states(
-            (converter.kinematics(), converter.dynamics()),
+            converter.dynamics(),
             s,
             (omega, torque),
             &mut self.splits,

@@ -14,7 +14,6 @@ use smallvec::{SmallVec, smallvec};
 use super::quadratic::{Piece, Pieces, first_violation};
 
 use super::dynamics::{Dynamics, Split};
-use super::kinematics::Kinematics;
 use crate::model::motor::Motion;
 use crate::model::{Motor, Robot};
 use crate::path::State;
@@ -112,13 +111,12 @@ impl WheelState {
 /// Every wheel's [`WheelState`] at state `s`, given the wheel speeds and torques computed for it
 /// (`torque` empty without mass); `splits` is scratch of one entry per wheel.
 pub fn wheel_states(
-    drive: (&Kinematics, Option<&Dynamics>),
+    dynamics: Option<&Dynamics>,
     s: &State,
     (omega, torque): (&[f64], &[f64]),
     splits: &mut [Split],
     out: &mut [WheelState],
 ) {
-    let (_, dynamics) = drive;
     if let Some(d) = dynamics {
         d.split_at(s.pose[2].sin_cos(), s, omega, splits);
     }

@@ -395,7 +395,7 @@ pub(super) mod tests {
             let (mut splits, mut states) =
                 (vec![Split::default(); 3], vec![WheelState::default(); 3]);
             wheel_states(
-                (converter.kinematics(), converter.dynamics()),
+                converter.dynamics(),
                 &s,
                 (&omega, &torque),
                 &mut splits,

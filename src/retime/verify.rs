@@ -130,7 +130,7 @@ impl<'a> Checker<'a> {
                 self.converter.commands(s, &mut omega, &mut torque);
                 let torque = if has_mass { &torque[..] } else { &[][..] };
                 wheel_states(
-                    (self.converter.kinematics(), self.converter.dynamics()),
+                    self.converter.dynamics(),
                     s,
                     (&omega, torque),
                     &mut splits,
