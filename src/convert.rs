@@ -67,7 +67,7 @@ pub struct Emit {
 impl Emit {
     /// The wheel column groups of a row, in order: ω, T with `torques`, and those emitted.
     pub fn groups(self, torques: bool) -> impl Iterator<Item = WheelGroup> {
-        WheelGroup::ALL.into_iter().filter(move |g| match g {
+        WheelGroup::ALL.iter().copied().filter(move |g| match g {
             WheelGroup::Omega => true,
             WheelGroup::Torque => torques,
             WheelGroup::Current | WheelGroup::Voltage => self.electrical,

@@ -86,6 +86,7 @@ impl fmt::Display for KeyPath {
 
 /// What went wrong, and where.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// The robot file is not valid YAML, or does not have the expected shape (unknown,
     /// missing or mistyped keys). The message is serde_yaml's, which names the key path.

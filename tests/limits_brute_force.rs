@@ -103,7 +103,7 @@ fn spec_ratio(l: &WheelLimits, limit: Limit, s: &WheelState, x: f64) -> f64 {
 /// a little faster than it does. Returns the slowdowns.
 fn check_against_brute_force(l: &WheelLimits, s: &WheelState) -> Vec<(Limit, f64)> {
     let mut out = Vec::new();
-    for limit in Limit::ALL.into_iter().filter(|&limit| l.has(limit)) {
+    for limit in Limit::ALL.iter().copied().filter(|&limit| l.has(limit)) {
         let ratio = l.ratio(limit, s).unwrap();
         let want = spec_ratio(l, limit, s, 1.0);
         assert!(

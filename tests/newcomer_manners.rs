@@ -302,7 +302,7 @@ fn readme_motor_presets_are_the_codes() {
                 .collect()
         })
         .collect();
-    for (name, d) in omnidrive::model::motor::PRESETS {
+    for &(name, d) in omnidrive::model::motor::PRESETS {
         assert_eq!(
             d.nominal_voltage, 12.0,
             "{name}: the README says V_n 12 V each"

@@ -22,6 +22,8 @@ use crate::tolerance::{LIMIT, NEGLIGIBLE_FORCE, ROUNDING_GUARD};
 /// The kinds of limit a wheel can have, in the order reports list them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+// Not #[non_exhaustive]: a new limit (the battery's brownout) should stop every report and
+// test that matches on the limits from compiling until it handles it.
 pub enum Limit {
     /// |ω_i| ≤ max_speed.
     Speed,
@@ -39,7 +41,7 @@ pub enum Limit {
 
 impl Limit {
     /// Every kind, in report order.
-    pub const ALL: [Limit; 6] = [
+    pub const ALL: &'static [Limit] = &[
         Limit::Speed,
         Limit::Torque,
         Limit::Voltage,

@@ -51,7 +51,7 @@ pub enum Field {
 
 impl Field {
     /// Every field, for callers that map each one (and for tests that they do).
-    pub const ALL: [Field; 17] = [
+    pub const ALL: &'static [Field] = &[
         Field::Window,
         Field::Order,
         Field::Standstill,
@@ -1070,7 +1070,7 @@ mod tests {
     fn no_library_message_names_a_flag() {
         let mut messages: Vec<String> = Vec::new();
         for (_, problem, _) in every_problem() {
-            for field in Field::ALL {
+            for &field in Field::ALL {
                 messages.push(
                     Error::Option {
                         field,

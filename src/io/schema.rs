@@ -8,7 +8,7 @@
 use std::ops::Range;
 
 /// Names a file's columns may be mapped to (`Columns::with_map`): every column a command reads
-/// by name; wheel columns go by [`WHEEL_PREFIXES`].
+/// by name; wheel columns go by their prefixes (`omega_`, `pos_`, …).
 pub const MAPPABLE: [&str; 15] = [
     "t", "x", "y", "phi", "psi", "theta", "yaw", "heading", "vx", "vy", "omega", "vx_body",
     "vy_body", "gyro", "slip",
@@ -54,7 +54,7 @@ pub enum WheelGroup {
 
 impl WheelGroup {
     /// Every group, in the order their columns come in a row.
-    pub const ALL: [WheelGroup; 6] = [
+    pub const ALL: &'static [WheelGroup] = &[
         WheelGroup::Omega,
         WheelGroup::Torque,
         WheelGroup::Current,

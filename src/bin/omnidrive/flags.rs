@@ -107,7 +107,7 @@ mod tests {
 
     #[test]
     fn every_field_has_a_flag() {
-        for field in Field::ALL {
+        for &field in Field::ALL {
             let f = flag(field);
             assert!(f.starts_with("--"), "{field}: {f}");
         }

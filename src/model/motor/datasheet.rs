@@ -21,7 +21,7 @@ pub struct Datasheet {
 
 /// The presets by name (WPILib 2026 `DCMotor`; SPEC 8's table).
 #[rustfmt::skip]
-pub const PRESETS: [(&str, Datasheet); 11] = [
+pub const PRESETS: &[(&str, Datasheet)] = &[
     ("cim",            Datasheet { nominal_voltage: 12.0, stall_torque: 2.42, stall_current: 133.0, free_current: 2.7,   free_speed_rpm: 5310.0 }),
     ("minicim",        Datasheet { nominal_voltage: 12.0, stall_torque: 1.41, stall_current: 89.0,  free_current: 3.0,   free_speed_rpm: 5840.0 }),
     ("bag",            Datasheet { nominal_voltage: 12.0, stall_torque: 0.43, stall_current: 53.0,  free_current: 1.8,   free_speed_rpm: 13180.0 }),
