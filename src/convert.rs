@@ -64,6 +64,15 @@ pub struct Emit {
     pub loads: bool,
 }
 
+/// Where a conversion reads and parses its input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reading {
+    /// On a reading thread of its own, a few batches ahead of the wheel commands.
+    OwnThread,
+    /// On the converting thread (for running many conversions side by side).
+    ThisThread,
+}
+
 impl Emit {
     /// The wheel column groups of a row, in order: ω, T with `torques`, and those emitted.
     pub fn groups(self, torques: bool) -> impl Iterator<Item = WheelGroup> {
@@ -219,7 +228,7 @@ impl Converter {
     /// of the wheel commands and the formatting, so the two halves of the work share two cores.
     /// [`Converter::run_on_one_thread`] gives the same bytes on the calling thread alone.
     pub fn run<R: Read + Send, W: Write>(&self, input: R, output: W) -> Result<Summary> {
-        self.run_with(input, output, true)
+        self.run_with(input, output, Reading::OwnThread)
     }
 
     /// [`Converter::run`] without the reading thread, for running many conversions side by side.
@@ -228,14 +237,14 @@ impl Converter {
         input: R,
         output: W,
     ) -> Result<Summary> {
-        self.run_with(input, output, false)
+        self.run_with(input, output, Reading::ThisThread)
     }
 
     fn run_with<R: Read + Send, W: Write>(
         &self,
         input: R,
         output: W,
-        two_threads: bool,
+        reading: Reading,
     ) -> Result<Summary> {
         let mut writer = RowWriter::new(
             output,
@@ -259,7 +268,7 @@ impl Converter {
             Ok(writer.row(&values)?)
         };
         // Success means at least one row (a trajectory has ≥ 3 samples), so the header is out.
-        self.for_each_state(input, two_threads, &mut write)?;
+        self.for_each_state(input, reading, &mut write)?;
         writer.finish()?;
         Ok(summary)
     }
@@ -275,7 +284,7 @@ impl Converter {
         let mut values = vec![0.0; self.columns.len()];
         let (first, n) = (self.offsets.omega, self.kinematics.len());
         let mut rows = 0;
-        let form = self.for_each_state(input, true, &mut |s, line| {
+        let form = self.for_each_state(input, Reading::OwnThread, &mut |s, line| {
             self.row(s, line, &mut values)?;
             rows += 1;
             let (omega, torque) = values[first..].split_at(n);
@@ -337,13 +346,13 @@ impl Converter {
     fn for_each_state<R: Read + Send>(
         &self,
         input: R,
-        two_threads: bool,
+        reading: Reading,
         emit: &mut dyn FnMut(&State, u64) -> Result<()>,
     ) -> Result<Form> {
         let mut reader = CsvIn::open(input, self.options.delimiter, &self.options.columns)?;
         let layout = Layout::of(&reader)?;
         let path = self.options.path;
-        if two_threads {
+        if reading == Reading::OwnThread {
             // Reading, parsing and differentiating on a second thread, a few batches ahead.
             let (reader, layout) = (&mut reader, &layout);
             pipeline(

@@ -126,7 +126,9 @@ impl Grid {
                 // From rest to rest needs a point between: the middle of the chord.
                 let (a, b) = (grid.poses[first], grid.poses[last]);
                 let middle = std::array::from_fn(|c| 0.5 * (a[c] + b[c]));
-                points.insert(1, grid.add(middle, first, show_middle));
+                let at = grid.add(middle, first);
+                grid.shown[at] = show_middle;
+                points.insert(1, at);
             }
             let segment = grid.segment(points, rho, length / POINTS as f64);
             grid.segments.push(segment);
@@ -134,11 +136,12 @@ impl Grid {
         Some(grid)
     }
 
-    /// Adds a pose after the kept ones, under the input index of kept pose `of`; its index.
-    fn add(&mut self, pose: [f64; 3], of: usize, shown: bool) -> usize {
+    /// Adds a grid pose after the kept ones, under the input index of kept pose `of`, not
+    /// shown in the output (only kept poses are); its index.
+    fn add(&mut self, pose: [f64; 3], of: usize) -> usize {
         self.poses.push(pose);
         self.input.push(self.input[of]);
-        self.shown.push(shown);
+        self.shown.push(false);
         self.poses.len() - 1
     }
 
@@ -190,7 +193,7 @@ impl Grid {
             for m in 1..split {
                 let s = knots[j] + h * m as f64 / split as f64;
                 let [q, q1, q2] = seg.spline.eval(j, s);
-                let at = self.add(q, points[j], false);
+                let at = self.add(q, points[j]);
                 seg.push(at, s, q1, q2, j);
                 last = s;
             }

@@ -28,6 +28,7 @@ use exit::{BadInput, Exit};
 use files::{load_robot, reader, with_output};
 use omnidrive::Converter;
 use omnidrive::check;
+use omnidrive::convert::Reading;
 use omnidrive::io::RowWriter;
 use omnidrive::path::HeadingUnit;
 use omnidrive::tools::{diff, odometry::Odometry};
@@ -279,15 +280,6 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
         ));
     }
     Ok(status)
-}
-
-/// Where a conversion reads and parses its input.
-#[derive(Clone, Copy)]
-enum Reading {
-    /// On a reading thread of its own.
-    OwnThread,
-    /// On the converting thread.
-    ThisThread,
 }
 
 /// Whether a conversion reports a heading that looks like degrees read as radians.
