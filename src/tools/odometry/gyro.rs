@@ -2,6 +2,8 @@
 
 use std::f64::consts::TAU;
 
+use crate::path::HeadingUnit;
+
 /// Radians per degree.
 const DEGREE: f64 = std::f64::consts::PI / 180.0;
 
@@ -22,16 +24,15 @@ pub struct GyroFit {
 }
 
 impl GyroFit {
-    /// No interval yet, for a gyro read at `scale` radians per unit: the other unit is
-    /// degrees for radians and radians otherwise.
-    pub(super) fn new(scale: f64) -> Self {
-        let other = if (scale - 1.0).abs() < 0.5 {
-            DEGREE
-        } else {
-            1.0
+    /// No interval yet, for a gyro read in `unit`: the other unit is degrees for radians
+    /// and radians for degrees.
+    pub(super) fn new(unit: HeadingUnit) -> Self {
+        let other = match unit {
+            HeadingUnit::Radians => DEGREE,
+            HeadingUnit::Degrees => 1.0,
         };
         GyroFit {
-            scales: (scale, other),
+            scales: (unit.scale(), other),
             wheels: 0.0,
             misfit: 0.0,
             misfit_other: 0.0,
@@ -70,8 +71,8 @@ mod tests {
     /// one read right is not, even spinning nearly a turn between rows.
     #[test]
     fn a_gyro_is_suspect_when_the_other_unit_explains_the_wheels() {
-        let run = |scale: f64, read_per_row: f64, wheels_per_row: f64| {
-            let mut fit = GyroFit::new(scale);
+        let run = |unit: HeadingUnit, read_per_row: f64, wheels_per_row: f64| {
+            let mut fit = GyroFit::new(unit);
             for _ in 0..10 {
                 fit.add(wheels_per_row, read_per_row);
             }
@@ -79,13 +80,13 @@ mod tests {
         };
         let turn = 0.99 * TAU;
         // As read (radians), the wrapped change −0.01 turn is a 0.99 turn forward.
-        assert_eq!(run(1.0, turn - TAU, turn), None);
-        let deg = run(1.0, 0.2f64.to_degrees(), 0.2).unwrap();
+        assert_eq!(run(HeadingUnit::Radians, turn - TAU, turn), None);
+        let deg = run(HeadingUnit::Radians, 0.2f64.to_degrees(), 0.2).unwrap();
         assert!((deg - 1.0 / DEGREE).abs() < 1e-9, "{deg}");
-        let rad = run(DEGREE, 0.2 * DEGREE, 0.2).unwrap();
+        let rad = run(HeadingUnit::Degrees, 0.2 * DEGREE, 0.2).unwrap();
         assert!((rad - DEGREE).abs() < 1e-12, "{rad}");
-        assert_eq!(run(DEGREE, 0.2, 0.2), None);
+        assert_eq!(run(HeadingUnit::Degrees, 0.2, 0.2), None);
         // Too little turning to tell.
-        assert_eq!(run(1.0, 0.04f64.to_degrees(), 0.04), None);
+        assert_eq!(run(HeadingUnit::Radians, 0.04f64.to_degrees(), 0.04), None);
     }
 }

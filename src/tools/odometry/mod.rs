@@ -19,6 +19,7 @@ use crate::frame::BodyTwist;
 use crate::io::pipeline::pipeline;
 use crate::io::{Columns, CsvIn, RowWriter, TimeUnit, parse_cell};
 use crate::model::{Convention, Robot};
+use crate::path::HeadingUnit;
 
 /// Output columns.
 pub const COLUMNS: [&str; 8] = ["t", "x", "y", "phi", "dx", "dy", "dphi", "slip"];
@@ -41,8 +42,8 @@ pub struct OdometryOptions {
     pub start: [f64; 3],
     /// Exact arc or trapezoid.
     pub integration: Integration,
-    /// Radians per unit of the `gyro` column.
-    pub gyro_scale: f64,
+    /// The unit of the `gyro` column.
+    pub gyro_unit: HeadingUnit,
     /// Field delimiter of input and output.
     pub delimiter: u8,
     /// Column map and time unit of the input.
@@ -54,7 +55,7 @@ impl Default for OdometryOptions {
         OdometryOptions {
             start: [0.0; 3],
             integration: Integration::ExactArc,
-            gyro_scale: 1.0,
+            gyro_unit: HeadingUnit::Radians,
             delimiter: b',',
             columns: Columns::default(),
         }

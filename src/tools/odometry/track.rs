@@ -73,7 +73,7 @@ impl<'a, W: Write> Track<'a, W> {
             delayed: source == Source::Positions || gyro,
             first: None,
             rows: 0,
-            fit: gyro.then(|| GyroFit::new(options.gyro_scale)),
+            fit: gyro.then(|| GyroFit::new(options.gyro_unit)),
         }
     }
 
@@ -91,7 +91,7 @@ impl<'a, W: Write> Track<'a, W> {
         values: &[f64],
         gyro: Option<f64>,
     ) -> Result<()> {
-        let gyro = gyro.map(|g| g * self.options.gyro_scale);
+        let gyro = gyro.map(|g| g * self.options.gyro_unit.scale());
         let Some(mut prev) = self.previous.take() else {
             return self.start(line, t, values, gyro);
         };

@@ -251,7 +251,7 @@ impl OdometryArgs {
                 Integrator::Exact => Integration::ExactArc,
                 Integrator::Trapezoid => Integration::Trapezoid,
             },
-            gyro_scale: heading_unit(self.heading_unit).scale(),
+            gyro_unit: heading_unit(self.heading_unit),
             delimiter: input.delimiter(self.columns.delimiter()?, b','),
             columns: self.columns.columns()?,
         };
