@@ -79,7 +79,7 @@ proptest! {
         for &t in &times {
             text += &format!("{t:?},{:?},0,{:?}\n", b, a + b * t);
         }
-        let path = PathOptions { start: [1.0, 2.0, phi0], ..PathOptions::default() };
+        let path = PathOptions { start: [1.0, 2.0, phi0].into(), ..PathOptions::default() };
         for (row, &t) in states(&text, path).iter().zip(&times) {
             let phi = phi0 + a * t + 0.5 * b * t * t;
             prop_assert!((row[3] - phi).abs() < 1e-10 * (1.0 + phi.abs()), "phi {} vs {}", row[3], phi);

@@ -4,7 +4,7 @@
 use std::f64::consts::{PI, TAU};
 
 use crate::error::{Error, Result, RowProblem};
-use crate::frame::{Frame, to_world};
+use crate::frame::{Frame, Pose, WorldTwist, to_world};
 
 /// Running state of numpy.unwrap, one sample at a time.
 #[derive(Debug, Clone, Copy, Default)]
@@ -53,14 +53,14 @@ pub fn check_increasing(t: f64, line: u64, prev_t: f64, prev_line: u64) -> Resul
 /// new heading when the twist is a body twist), then x and y.
 #[derive(Debug, Clone, Copy)]
 pub struct Integrator {
-    start: [f64; 3],
+    start: Pose,
     /// Time, pose and world twist of the previous sample.
     previous: Option<(f64, [f64; 3], [f64; 3])>,
 }
 
 impl Integrator {
     /// Starts at pose `start` (x, y, φ in radians) at the first sample.
-    pub fn new(start: [f64; 3]) -> Self {
+    pub fn new(start: Pose) -> Self {
         Integrator {
             start,
             previous: None,
@@ -69,7 +69,7 @@ impl Integrator {
 
     /// The pose and world twist at time `t`, given the velocity `v` (in `frame`) and heading
     /// rate `omega` there.
-    pub fn next(&mut self, t: f64, v: [f64; 2], omega: f64, frame: Frame) -> ([f64; 3], [f64; 3]) {
+    pub fn next(&mut self, t: f64, v: [f64; 2], omega: f64, frame: Frame) -> (Pose, WorldTwist) {
         let phi = match self.previous {
             None => self.start[2],
             Some((t0, p, w)) => p[2] + 0.5 * (w[2] + omega) * (t - t0),
@@ -87,7 +87,7 @@ impl Integrator {
         };
         let (pose, twist) = ([x, y, phi], [vx, vy, omega]);
         self.previous = Some((t, pose, twist));
-        (pose, twist)
+        (Pose(pose), WorldTwist(twist))
     }
 }
 

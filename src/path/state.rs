@@ -52,7 +52,7 @@ pub struct PathOptions {
     /// Derivative rule.
     pub stencil: Stencil,
     /// Start pose for the twist forms: x, y (m), φ (rad).
-    pub start: [f64; 3],
+    pub start: Pose,
     /// The file's heading unit.
     pub heading_unit: HeadingUnit,
     /// Unwrap jumps of the heading larger than π (pose form).
@@ -63,7 +63,7 @@ impl Default for PathOptions {
     fn default() -> Self {
         PathOptions {
             stencil: Stencil::default(),
-            start: [0.0; 3],
+            start: Pose([0.0; 3]),
             heading_unit: HeadingUnit::Radians,
             unwrap: true,
         }
@@ -73,9 +73,9 @@ impl Default for PathOptions {
 #[derive(Debug, Clone, Copy)]
 struct Slot {
     t: f64,
-    pose: [f64; 3],
+    pose: Pose,
     /// World twist (twist forms only).
-    vel: [f64; 3],
+    vel: WorldTwist,
     line: u64,
 }
 
@@ -169,7 +169,7 @@ impl StateBuilder {
                 } else {
                     phi
                 };
-                ([a, b, phi], [0.0; 3])
+                (Pose([a, b, phi]), WorldTwist::default())
             }
             Form::WorldTwist => self.integrator.next(s.t, [a, b], c * scale, Frame::World),
             Form::BodyTwist => self.integrator.next(s.t, [a, b], c * scale, Frame::Body),
@@ -202,7 +202,7 @@ impl StateBuilder {
             })?;
         let mut state = State {
             t: here.t,
-            pose: Pose(here.pose),
+            pose: here.pose,
             ..State::default()
         };
         match self.form {
@@ -217,7 +217,7 @@ impl StateBuilder {
                 state.acc = WorldAccel(state.acc.0.map(|a| a * weights.k2));
             }
             Form::WorldTwist | Form::BodyTwist => {
-                state.vel = WorldTwist(here.vel);
+                state.vel = here.vel;
                 for (slot, w1) in self.slots.iter().zip(weights.d1) {
                     for c in 0..3 {
                         state.acc[c] += w1 * slot.vel[c];

@@ -15,7 +15,7 @@ use std::io::{Read, Write};
 
 use crate::drive::Kinematics;
 use crate::error::Result;
-use crate::frame::BodyTwist;
+use crate::frame::{BodyTwist, Pose};
 use crate::io::pipeline::pipeline;
 use crate::io::{Columns, CsvIn, RowWriter, TimeUnit, parse_cell};
 use crate::model::{Convention, Robot};
@@ -39,7 +39,7 @@ pub enum Integration {
 #[derive(Debug, Clone, PartialEq)]
 pub struct OdometryOptions {
     /// Pose at the first row: x, y, φ in radians.
-    pub start: [f64; 3],
+    pub start: Pose,
     /// Exact arc or trapezoid.
     pub integration: Integration,
     /// The unit of the `gyro` column.
@@ -53,7 +53,7 @@ pub struct OdometryOptions {
 impl Default for OdometryOptions {
     fn default() -> Self {
         OdometryOptions {
-            start: [0.0; 3],
+            start: Pose([0.0; 3]),
             integration: Integration::ExactArc,
             gyro_unit: HeadingUnit::Radians,
             delimiter: b',',

@@ -102,7 +102,7 @@ impl<'a, W: Write> Track<'a, W> {
 
     /// The first row: at the start pose, written now or when the first interval is in.
     fn start(&mut self, line: u64, t: f64, values: &[f64], gyro: Option<f64>) -> Result<()> {
-        let pose = self.options.start;
+        let pose = self.options.start.0;
         let start_sc = pose[2].sin_cos();
         let (twist, world, slip) = match self.source {
             Source::Speeds => {

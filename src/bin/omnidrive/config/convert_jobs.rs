@@ -146,7 +146,7 @@ mod tests {
     #[test]
     fn start_accepts_negative_numbers_in_the_heading_unit() {
         let c = convert(&["--start", "-1,2,90", "--heading-unit", "deg"]).unwrap();
-        assert_eq!(c.options.path.start, [-1.0, 2.0, 90f64.to_radians()]);
+        assert_eq!(c.options.path.start.0, [-1.0, 2.0, 90f64.to_radians()]);
         assert_eq!(
             c.jobs,
             [Job {

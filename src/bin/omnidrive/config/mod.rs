@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use omnidrive::frame::Pose;
 use omnidrive::io::Columns;
 use omnidrive::tools::diff::Tolerance;
 use omnidrive::tools::generate::{Heading, PathSpec, Shape};
@@ -129,9 +130,9 @@ fn heading_unit(unit: HeadingUnit) -> omnidrive::path::HeadingUnit {
 }
 
 /// Parses `--start X,Y,PHI`, PHI in `unit`, into metres and radians.
-pub fn parse_start(text: Option<&str>, unit: HeadingUnit) -> Result<[f64; 3]> {
+pub fn parse_start(text: Option<&str>, unit: HeadingUnit) -> Result<Pose> {
     let Some(text) = text else {
-        return Ok([0.0; 3]);
+        return Ok(Pose::default());
     };
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     let nums: Vec<f64> = parts.iter().filter_map(|p| p.parse().ok()).collect();
@@ -144,7 +145,7 @@ pub fn parse_start(text: Option<&str>, unit: HeadingUnit) -> Result<[f64; 3]> {
         HeadingUnit::Rad => nums[2],
         HeadingUnit::Deg => nums[2].to_radians(),
     };
-    Ok([nums[0], nums[1], phi])
+    Ok(Pose([nums[0], nums[1], phi]))
 }
 
 /// Parses a `--delimiter` value.
