@@ -19,7 +19,7 @@ pub use located::{CellProblem, RowProblem, Suspect, UnusableReason};
 pub use option::{
     Field, HeaderHint, Lacks, MapProblem, MapSuggestion, OptionProblem, Overflow, Range, Unit, Why,
 };
-pub use retime::{RetimeProblem, Sample};
+pub use retime::{InputSample, RetimeProblem};
 
 /// Result alias used throughout the library.
 pub type Result<T, E = Error> = std::result::Result<T, E>;

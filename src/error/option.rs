@@ -660,7 +660,7 @@ impl MapSuggestion {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Error, RetimeProblem, Sample};
+    use super::super::{Error, InputSample, RetimeProblem};
     use super::*;
 
     /// One of each problem, with the message the library gives it after `field`.
@@ -950,7 +950,7 @@ mod tests {
     }
 
     fn every_retime_problem() -> Vec<(RetimeProblem, &'static str)> {
-        let at = Sample { number: 7, t: 0.6 };
+        let at = InputSample { number: 7, t: 0.6 };
         vec![
             (
                 RetimeProblem::NoLimits,

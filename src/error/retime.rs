@@ -7,14 +7,14 @@ use super::Field;
 
 /// Where on the input path a problem is.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
+pub struct InputSample {
     /// 1-based index of the input's sample.
     pub number: usize,
     /// Its time in the input, s.
     pub t: f64,
 }
 
-impl fmt::Display for Sample {
+impl fmt::Display for InputSample {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
@@ -35,12 +35,12 @@ pub enum RetimeProblem {
     /// No limit binds the motion near a sample.
     Unbounded {
         /// Where.
-        at: Sample,
+        at: InputSample,
     },
     /// No timing keeps the limits at a sample (the solver found none).
     Infeasible {
         /// Where.
-        at: Sample,
+        at: InputSample,
         /// Rounds of repair before (0: the first solution failed).
         repairs: usize,
         /// The path was resampled at [`Field::RetimeRate`] (a higher one may help).

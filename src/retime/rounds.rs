@@ -10,7 +10,7 @@ use super::problem::{self, Problem, Terms};
 use super::sample::{Timed, Written};
 use super::verify::{Checker, Verdicts};
 use crate::drive::limits::{Limit, WheelLimits};
-use crate::error::{Error, Field, OptionProblem, Result, RetimeProblem, Sample};
+use crate::error::{Error, Field, InputSample, OptionProblem, Result, RetimeProblem};
 use crate::model::Robot;
 use crate::tolerance::{CHECK_NOISE, LIMIT};
 
@@ -160,8 +160,8 @@ impl Rounds<'_> {
     }
 
     /// Input sample `i` as a message names it.
-    fn sample(&self, i: usize) -> Sample {
-        Sample {
+    fn sample(&self, i: usize) -> InputSample {
+        InputSample {
             number: i + 1,
             t: self.samples[i].0,
         }
