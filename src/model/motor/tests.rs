@@ -326,7 +326,9 @@ proptest! {
     fn torque_range_inverts_the_current(
         m in any_motor(), t in -50.0..50.0f64, w in -50.0..50.0f64, rolls in any::<bool>(),
     ) {
-        let w = if rolls { w } else { 0.0 };
+        // A standing wheel may still creep (below the standstill speed): its speed is drawn
+        // small, not zero, so the gearbox's direction (the sign of T·ω) is exercised there too.
+        let w = if rolls { w } else { w * 1e-4 };
         let motion = Motion::rolling_if(rolls);
         let i = m.current(t, w, motion);
         let (lo, hi) = m.current_law().torque_range(w, motion, (i - 1e-6, i + 1e-6));
