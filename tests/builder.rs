@@ -275,3 +275,46 @@ proptest! {
         }
     }
 }
+
+/// A built `Motor` goes on a robot as the file's motor does: the kiwi with its NEO 550 built by
+/// `Motor::preset` is the shipped kiwi, and a custom motor survives the way through the file
+/// schema unchanged (`Motor` → `MotorSpec` → the validator → the same `Motor`).
+#[test]
+fn a_built_motor_goes_on_a_robot_as_the_files_motor() {
+    use omnidrive::model::Motor;
+    use omnidrive::model::motor::Datasheet;
+    let neo550 = Motor::preset("neo550")
+        .unwrap()
+        .gear_ratio(20.0)
+        .efficiency(0.85)
+        .current_limit(20.0)
+        .build()
+        .unwrap();
+    let built = kiwi_builder().motor(neo550).build().unwrap();
+    assert_eq!(built, shipped("kiwi.yaml"));
+
+    let sheet = Datasheet {
+        nominal_voltage: 12.0,
+        stall_torque: 3.1,
+        stall_current: 180.0,
+        free_current: 2.2,
+        free_speed_rpm: 6100.0,
+    };
+    let custom = Motor::builder(sheet)
+        .count(2)
+        .gear_ratio(8.45)
+        .efficiency(0.9)
+        .current_limit(35.0)
+        .build()
+        .unwrap();
+    let robot = kiwi_builder().motor(custom.clone()).build().unwrap();
+    for w in robot.wheels() {
+        assert_eq!(w.motor.as_ref(), Some(&custom), "{}", w.name);
+    }
+    // And it is validated there once more: a wheel's own custom motor with a bad ratio is
+    // refused by the same key as in a file.
+    let mut spec = omnidrive::model::MotorSpec::from(&custom);
+    spec.gear_ratio = Some(-1.0);
+    let err = kiwi_builder().motor(spec).build().unwrap_err().to_string();
+    assert!(err.contains("motor.gear_ratio"), "{err}");
+}

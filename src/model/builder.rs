@@ -89,9 +89,10 @@ impl RobotBuilder {
         self
     }
 
-    /// Every wheel's motor, unless the wheel gives its own (key `motor`).
-    pub fn motor(mut self, motor: MotorSpec) -> Self {
-        self.spec.motor = Some(motor);
+    /// Every wheel's motor, unless the wheel gives its own (key `motor`): its keys, or a built
+    /// [`crate::model::Motor`].
+    pub fn motor(mut self, motor: impl Into<MotorSpec>) -> Self {
+        self.spec.motor = Some(motor.into());
         self
     }
 

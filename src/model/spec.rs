@@ -454,9 +454,10 @@ impl WheelSpec {
         self
     }
 
-    /// The wheel's own motor, replacing the robot's.
-    pub fn motor(mut self, motor: MotorSpec) -> Self {
-        self.motor = Some(motor);
+    /// The wheel's own motor, replacing the robot's: its keys, or a built
+    /// [`crate::model::Motor`].
+    pub fn motor(mut self, motor: impl Into<MotorSpec>) -> Self {
+        self.motor = Some(motor.into());
         self
     }
 

@@ -21,6 +21,34 @@ pub struct MotorBuilder {
     current_limit: Option<f64>,
 }
 
+/// A built motor as a robot file would write it: its preset (or `custom` with the datasheet),
+/// count, gear ratio, efficiency and current limit. So a [`Motor`] goes on a robot through
+/// `RobotBuilder::motor` or `WheelSpec::motor`, and is validated there once more, as a file's.
+impl From<&Motor> for MotorSpec {
+    fn from(m: &Motor) -> MotorSpec {
+        let mut spec = MotorSpec::new(m.kind());
+        spec.count = Some(f64::from(m.count()));
+        spec.gear_ratio = Some(m.gear_ratio());
+        spec.efficiency = Some(m.efficiency());
+        spec.current_limit = m.current_limit();
+        if m.kind() == "custom" {
+            let d = m.datasheet();
+            spec.stall_torque = Some(d.stall_torque);
+            spec.stall_current = Some(d.stall_current);
+            spec.free_current = Some(d.free_current);
+            spec.free_speed = Some(d.free_speed_rpm);
+            spec.nominal_voltage = Some(d.nominal_voltage);
+        }
+        spec
+    }
+}
+
+impl From<Motor> for MotorSpec {
+    fn from(m: Motor) -> MotorSpec {
+        MotorSpec::from(&m)
+    }
+}
+
 impl Motor {
     /// A motor of datasheet `datasheet` (its kind `custom`).
     pub fn builder(datasheet: Datasheet) -> MotorBuilder {
