@@ -311,6 +311,12 @@ fn a_built_motor_goes_on_a_robot_as_the_files_motor() {
     for w in robot.wheels() {
         assert_eq!(w.motor.as_ref(), Some(&custom), "{}", w.name);
     }
+    assert_eq!(robot.battery_for(0), Some(12.0));
+    assert_eq!(
+        robot.battery_for(robot.wheels().len()),
+        None,
+        "no such wheel"
+    );
     // And it is validated there once more: a wheel's own custom motor with a bad ratio is
     // refused by the same key as in a file.
     let mut spec = omnidrive::model::MotorSpec::from(&custom);

@@ -252,11 +252,14 @@ impl Motor {
     }
 
     /// The wheel's stall torque (N·m) at `bus_voltage`: the torque at rest drawing V_b/R.
+    /// Below R·n·I_free (the voltage the free current alone needs) it is negative: such a bus
+    /// cannot even turn the motors unloaded.
     pub fn stall_torque(&self, bus_voltage: f64) -> f64 {
         self.torque_at_current(self.stall_current(bus_voltage))
     }
 
-    /// The wheel's free speed (rad/s) at `bus_voltage`: V_b = G·ω/k_v + R·n·I_free.
+    /// The wheel's free speed (rad/s) at `bus_voltage`: V_b = G·ω/k_v + R·n·I_free; negative
+    /// below R·n·I_free, where the motors stand.
     pub fn free_speed(&self, bus_voltage: f64) -> f64 {
         self.kv * (bus_voltage - self.resistance * self.total_free_current()) / self.gear_ratio
     }

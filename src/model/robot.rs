@@ -281,9 +281,10 @@ impl Robot {
         &self.warnings
     }
 
-    /// V_b for wheel `i`: the file's `battery`, else its motor's nominal voltage.
+    /// V_b for wheel `i`: the file's `battery`, else its motor's nominal voltage; `None` for
+    /// a wheel without a motor, or no wheel `i`.
     pub fn battery_for(&self, i: usize) -> Option<f64> {
-        let motor = self.wheels[i].motor.as_ref()?;
+        let motor = self.wheels.get(i)?.motor.as_ref()?;
         Some(self.battery.unwrap_or(motor.datasheet().nominal_voltage))
     }
 }
