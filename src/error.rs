@@ -11,14 +11,16 @@
 use std::fmt;
 use std::io;
 
+mod columns;
+mod field;
 mod located;
 mod option;
 mod retime;
 
+pub use columns::{HeaderHint, MapProblem, MapSuggestion};
+pub use field::Field;
 pub use located::{CellProblem, RowProblem, Suspect, UnusableReason};
-pub use option::{
-    Field, HeaderHint, Lacks, MapProblem, MapSuggestion, OptionProblem, Overflow, Range, Unit, Why,
-};
+pub use option::{Lacks, OptionProblem, Overflow, Range, Unit, Why};
 pub use retime::{InputSample, RetimeProblem};
 
 /// Result alias used throughout the library.
