@@ -255,6 +255,17 @@ impl Error {
         Error::Option { field, problem }
     }
 
+    /// A bad entry `entry` (`NAME=COLUMN`) of the column map.
+    pub(crate) fn map_entry(entry: impl Into<String>, problem: MapProblem) -> Self {
+        Error::option(
+            Field::Map,
+            OptionProblem::Map {
+                entry: entry.into(),
+                problem,
+            },
+        )
+    }
+
     pub(crate) fn retime(problem: RetimeProblem) -> Self {
         Error::Retime { problem }
     }

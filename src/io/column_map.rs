@@ -75,15 +75,7 @@ impl Columns {
     /// with commas). NAME must be one of ours; neither side may appear twice.
     pub fn with_map(mut self, text: &str) -> Result<Columns> {
         for pair in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-            let bad = |problem| {
-                Error::option(
-                    Field::Map,
-                    OptionProblem::Map {
-                        entry: pair.to_string(),
-                        problem,
-                    },
-                )
-            };
+            let bad = |problem| Error::map_entry(pair, problem);
             let Some((ours, theirs)) = pair.split_once('=') else {
                 return Err(bad(MapProblem::NotAPair));
             };
@@ -127,14 +119,11 @@ impl Columns {
     pub(crate) fn refuse_unread(&self, reads: impl Fn(&str) -> bool, what: &str) -> Result<()> {
         match self.pairs().find(|(ours, _)| !reads(ours)) {
             None => Ok(()),
-            Some((ours, theirs)) => Err(Error::option(
-                Field::Map,
-                OptionProblem::Map {
-                    entry: format!("{ours}={theirs}"),
-                    problem: MapProblem::NotRead {
-                        name: ours.to_string(),
-                        reads: what.to_string(),
-                    },
+            Some((ours, theirs)) => Err(Error::map_entry(
+                format!("{ours}={theirs}"),
+                MapProblem::NotRead {
+                    name: ours.to_string(),
+                    reads: what.to_string(),
                 },
             )),
         }
@@ -146,14 +135,11 @@ impl Columns {
     pub(crate) fn rename(&self, header: &[String]) -> Result<Vec<String>> {
         for (ours, theirs) in self.pairs() {
             if !header.iter().any(|h| h == theirs) {
-                return Err(Error::option(
-                    Field::Map,
-                    OptionProblem::Map {
-                        entry: format!("{ours}={theirs}"),
-                        problem: MapProblem::NoColumn {
-                            column: theirs.to_string(),
-                            header: header.to_vec(),
-                        },
+                return Err(Error::map_entry(
+                    format!("{ours}={theirs}"),
+                    MapProblem::NoColumn {
+                        column: theirs.to_string(),
+                        header: header.to_vec(),
                     },
                 ));
             }

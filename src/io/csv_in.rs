@@ -13,7 +13,7 @@ use super::line_ends::{LineEnds, LineTooLong};
 pub use super::records::Record;
 use super::records::{RecordError, Records};
 use super::suggest::missing_error;
-use crate::error::{CellProblem, Error, Field, MapProblem, OptionProblem, Result, RowProblem};
+use crate::error::{CellProblem, Error, MapProblem, Result, RowProblem};
 
 /// A CSV file with a header row, read record by record into a reused [`Record`].
 pub struct CsvIn<R: Read> {
@@ -112,14 +112,11 @@ impl<R: Read> CsvIn<R> {
     pub fn check_used(&self, used: &[usize], reads: &str) -> Result<()> {
         match self.mapped.iter().find(|(_, col)| !used.contains(col)) {
             None => Ok(()),
-            Some((ours, col)) => Err(Error::option(
-                Field::Map,
-                OptionProblem::Map {
-                    entry: format!("{ours}={}", self.labels[*col]),
-                    problem: MapProblem::NotReadHere {
-                        name: ours.clone(),
-                        reads: reads.to_string(),
-                    },
+            Some((ours, col)) => Err(Error::map_entry(
+                format!("{ours}={}", self.labels[*col]),
+                MapProblem::NotReadHere {
+                    name: ours.clone(),
+                    reads: reads.to_string(),
                 },
             )),
         }

@@ -4,7 +4,7 @@
 use std::io::Read;
 
 use super::{Odometry, Source};
-use crate::error::{Error, Field, MapProblem, OptionProblem, Result};
+use crate::error::{Error, MapProblem, Result};
 use crate::io::schema::{POSITION_PREFIX, TIME};
 use crate::io::suggest::suggest;
 use crate::io::{Columns, CsvIn, WheelGroup};
@@ -92,14 +92,11 @@ impl Odometry {
             if let Some(w) = wheel
                 && !self.wheels.iter().any(|n| n == w)
             {
-                return Err(Error::option(
-                    Field::Map,
-                    OptionProblem::Map {
-                        entry: format!("{ours}={theirs}"),
-                        problem: MapProblem::NoWheel {
-                            wheel: w.to_string(),
-                            wheels: self.wheels.clone(),
-                        },
+                return Err(Error::map_entry(
+                    format!("{ours}={theirs}"),
+                    MapProblem::NoWheel {
+                        wheel: w.to_string(),
+                        wheels: self.wheels.clone(),
                     },
                 ));
             }
