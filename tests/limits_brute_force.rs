@@ -366,21 +366,7 @@ fn a_barely_broken_limit_without_a_motor_needs_a_slowdown() {
 fn convert_and_check(robot: &str, emit: &str) -> ((Vec<String>, Vec<Vec<f64>>), serde_json::Value) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("r.yaml"), robot).unwrap();
-    let made = omnidrive(
-        dir.path(),
-        &[
-            "gen",
-            "line",
-            "--length",
-            "2",
-            "--duration",
-            "1",
-            "-o",
-            "line.csv",
-        ],
-        None,
-    );
-    assert!(made.status.success(), "{}", text(&made.stderr));
+    gen_line(dir.path(), "1");
     let out = omnidrive(
         dir.path(),
         &["convert", "--robot", "r.yaml", "line.csv", "--emit", emit],

@@ -584,21 +584,7 @@ fn a_current_limit_just_above_the_free_current_still_retimes() {
         "model: omni\nangle_unit: deg\nmass: 14.0\nmotor: {type: neo, gear_ratio: 12, current_limit: 2.2}\nwheels:\n  - {radius: 0.0508, distance: 0.26, theta: -45, alpha: 45, inertia: 3.0e-4}\n  - {radius: 0.0508, distance: 0.26, theta: 45, alpha: 135, inertia: 3.0e-4}\n  - {radius: 0.0508, distance: 0.26, theta: 135, alpha: 225, inertia: 3.0e-4}\n  - {radius: 0.0508, distance: 0.26, theta: -135, alpha: -45, inertia: 3.0e-4}\n",
     )
     .unwrap();
-    let out = omnidrive(
-        dir.path(),
-        &[
-            "gen",
-            "line",
-            "--length",
-            "2",
-            "--duration",
-            "4",
-            "-o",
-            "line.csv",
-        ],
-        None,
-    );
-    assert!(out.status.success());
+    gen_line(dir.path(), "4");
     let (code, out, err) = retime_in(dir.path(), &["--robot", "cl.yaml", "line.csv"]);
     assert_eq!(code, Some(0), "{err}");
     assert_eq!(check_in(dir.path(), "cl.yaml", &out), Some(0));

@@ -136,6 +136,28 @@ pub fn root() -> &'static std::path::Path {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// `omnidrive gen line --length 2 --duration SECONDS -o line.csv` in `dir`: a 2 m line from
+/// rest to rest; panics with the binary's message if it fails.
+#[allow(dead_code)] // not every test crate draws lines
+pub fn gen_line(dir: &std::path::Path, seconds: &str) {
+    let args = [
+        "gen",
+        "line",
+        "--length",
+        "2",
+        "--duration",
+        seconds,
+        "-o",
+        "line.csv",
+    ];
+    let made = omnidrive(dir, &args, None);
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+}
+
 /// Runs the binary in `dir` with `args`, feeding `stdin` (or nothing) to it.
 pub fn omnidrive(
     dir: &std::path::Path,
