@@ -346,6 +346,17 @@ pub(super) mod tests {
     use crate::model::{Convention, Robot};
     use crate::path::State;
 
+    /// A figure eight of `n` + 1 poses, turning `spin` rad per loop as it goes: limits that
+    /// change along the path.
+    pub(in crate::retime) fn eight(n: u32, spin: f64) -> Vec<[f64; 3]> {
+        (0..=n)
+            .map(|k| {
+                let s = f64::from(k) / f64::from(n) * std::f64::consts::TAU;
+                [1.5 * s.sin(), 0.75 * (2.0 * s).sin(), spin * s]
+            })
+            .collect()
+    }
+
     /// The test robot of the retime unit tests: a kiwi of 10 kg on 2 N·m torque boxes, with
     /// `body` added to the robot's keys and `wheel` to every wheel's.
     pub(in crate::retime) fn kiwi(body: &str, wheel: &str) -> Robot {

@@ -221,7 +221,7 @@ pub fn highest(lines: &Lines, top: f64) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::super::bounds::Bounds;
-    use super::super::bounds::tests::kiwi;
+    use super::super::bounds::tests::{eight, kiwi};
     use super::*;
     use crate::drive::limits::WheelLimits;
     use crate::drive::{Dynamics, Kinematics, PathTerms, STANDSTILL};
@@ -300,12 +300,7 @@ mod tests {
     #[test]
     fn every_point_keeps_its_own_lines_and_a_motor_has_none() {
         use super::super::problem::Problem;
-        let poses: Vec<[f64; 3]> = (0..=60)
-            .map(|k| {
-                let s = f64::from(k) / 60.0 * std::f64::consts::TAU;
-                [1.5 * s.sin(), 0.75 * (2.0 * s).sin(), 0.3 * s]
-            })
-            .collect();
+        let poses = eight(60, 0.3);
         let robot = kiwi("wheel_friction: 0.7\n", ", max_speed: 40");
         let p = Problem::new(&robot, &poses).unwrap();
         let bounds = Bounds::new(WheelLimits::of(&robot), p.dynamics.as_ref(), 0.01);

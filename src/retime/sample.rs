@@ -348,7 +348,7 @@ impl Timed {
 
 #[cfg(test)]
 mod tests {
-    use super::super::bounds::tests::kiwi;
+    use super::super::bounds::tests::{eight, kiwi};
     use super::super::problem;
     use super::*;
     use crate::drive::limits::WheelLimits;
@@ -360,12 +360,7 @@ mod tests {
     /// arriving end binds at many points.
     #[test]
     fn every_interval_keeps_the_limits_at_both_ends() {
-        let poses: Vec<[f64; 3]> = (0..=120)
-            .map(|k| {
-                let s = f64::from(k) / 120.0 * std::f64::consts::TAU;
-                [1.5 * s.sin(), 0.75 * (2.0 * s).sin(), 0.4 * s]
-            })
-            .collect();
+        let poses = eight(120, 0.4);
         for body in [
             "wheel_friction: 0.7\n",
             "wheel_friction: 0.7\nmotor: {type: neo550, gear_ratio: 20}\n",
