@@ -11,16 +11,20 @@
 use std::fmt;
 use std::io;
 
+mod choreo;
 mod columns;
 mod field;
 mod located;
 mod option;
+mod pathplanner;
+mod planner;
 mod retime;
 
 pub use columns::{HeaderHint, MapProblem, MapSuggestion};
 pub use field::Field;
 pub use located::{CellProblem, RowProblem, Suspect, UnusableReason};
 pub use option::{Lacks, OptionProblem, Overflow, Range, Unit, Why};
+pub use planner::{ChoreoProblem, JsonAt, PathPlannerProblem, PlannerFile, PlannerProblem};
 pub use retime::{InputSample, RetimeProblem};
 
 /// Result alias used throughout the library.
@@ -194,6 +198,17 @@ pub enum Error {
         problem: RetimeProblem,
     },
 
+    /// A planner's file (Choreo `.traj`, PathPlanner `.path`) cannot be read or used.
+    #[error("{file}: {at}: {problem}")]
+    Planner {
+        /// Whose file.
+        file: PlannerFile,
+        /// Where in it.
+        at: JsonAt,
+        /// What is wrong.
+        problem: PlannerProblem,
+    },
+
     /// A computation that is not the user's input failed (drawing a plot).
     #[error("{what}: {problem}")]
     Internal {
@@ -264,6 +279,10 @@ impl Error {
                 problem,
             },
         )
+    }
+
+    pub(crate) fn planner(file: PlannerFile, at: JsonAt, problem: PlannerProblem) -> Self {
+        Error::Planner { file, at, problem }
     }
 
     pub(crate) fn retime(problem: RetimeProblem) -> Self {

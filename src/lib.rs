@@ -47,6 +47,7 @@ pub mod frame;
 pub mod io;
 pub mod model;
 pub mod path;
+pub mod planner;
 pub mod retime;
 pub mod tools;
 

@@ -1,0 +1,1 @@
+//! Choreo trajectories (`.traj`, schema version 3): read and written.
