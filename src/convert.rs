@@ -246,6 +246,33 @@ impl Converter {
         output: W,
         reading: Reading,
     ) -> Result<Summary> {
+        self.write_rows(output, |emit| {
+            self.for_each_state(input, reading, emit).map(|_| ())
+        })
+    }
+
+    /// Converts states already read (each with its sample's line or index), such as a
+    /// planner's trajectory ([`crate::planner`]) whose velocities and accelerations are given,
+    /// writing the output CSV to `output` as [`Converter::run`] does.
+    pub fn run_states<W: Write>(&self, states: &[(State, u64)], output: W) -> Result<Summary> {
+        if states.is_empty() {
+            return Err(Error::TooShort {
+                samples: 0,
+                needed: 1,
+                reason: "a row to write",
+            });
+        }
+        self.write_rows(output, |emit| {
+            states.iter().try_for_each(|(s, line)| emit(s, *line))
+        })
+    }
+
+    /// Writes the header and a row for every state `states` hands to its callback.
+    fn write_rows<W: Write>(
+        &self,
+        output: W,
+        states: impl FnOnce(&mut dyn FnMut(&State, u64) -> Result<()>) -> Result<()>,
+    ) -> Result<Summary> {
         let mut writer = RowWriter::new(
             output,
             self.options.precision,
@@ -268,7 +295,7 @@ impl Converter {
             Ok(writer.row(&values)?)
         };
         // Success means at least one row (a trajectory has ≥ 3 samples), so the header is out.
-        self.for_each_state(input, reading, &mut write)?;
+        states(&mut write)?;
         writer.finish()?;
         Ok(summary)
     }
@@ -380,5 +407,43 @@ impl Converter {
     /// The torque map, for a robot with mass.
     pub fn dynamics(&self) -> Option<&Dynamics> {
         self.dynamics.as_ref()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// States already read convert to the bytes the file gives, every column group emitted.
+    #[test]
+    fn states_already_read_convert_as_their_file_does() {
+        let robot = Robot::from_yaml(include_str!("../robots/omni4_dc.yaml")).unwrap();
+        let options = Options {
+            emit: Emit {
+                state: true,
+                electrical: true,
+                loads: true,
+            },
+            ..Options::default()
+        };
+        let converter = Converter::new(&robot, options).unwrap();
+        let text = include_str!("../trajectories/s_curve.csv");
+        let states = crate::path::read::states(
+            text.as_bytes(),
+            b',',
+            &Columns::default(),
+            PathOptions::default(),
+        )
+        .unwrap();
+        let (mut from_file, mut from_states) = (Vec::new(), Vec::new());
+        let a = converter.run(text.as_bytes(), &mut from_file).unwrap();
+        let b = converter.run_states(&states, &mut from_states).unwrap();
+        assert_eq!(a, b);
+        assert!(a.rows > 100);
+        assert_eq!(from_file, from_states);
+        assert!(matches!(
+            converter.run_states(&[], Vec::new()),
+            Err(Error::TooShort { samples: 0, .. })
+        ));
     }
 }
