@@ -256,6 +256,17 @@ impl Robot {
         self.battery
     }
 
+    /// This robot with `volts` as V_b where its file gives no `battery` and a wheel has a
+    /// motor (a PathPlanner path's `nominalVoltage`); as it is otherwise, and for `volts`
+    /// that is not a number > 0.
+    pub fn with_default_battery(mut self, volts: f64) -> Robot {
+        let has_motor = self.wheels.iter().any(|w| w.motor.is_some());
+        if self.battery.is_none() && has_motor && volts.is_finite() && volts > 0.0 {
+            self.battery = Some(volts);
+        }
+        self
+    }
+
     /// The geometry-only matrices for `convention`.
     pub fn matrices(&self, convention: Convention) -> &Matrices {
         match convention {
@@ -334,6 +345,22 @@ wheels:
         let names: Vec<_> = robot.wheels.iter().map(|w| w.name.as_str()).collect();
         assert_eq!(names, ["1", "2", "3"]);
         assert_eq!(robot.conditioning().rank, 3);
+    }
+
+    /// A default battery fills only a robot with motors whose file gives none.
+    #[test]
+    fn a_default_battery_never_overrides_the_file() {
+        let frc = Robot::from_yaml(include_str!("../../robots/mecanum_frc.yaml")).unwrap();
+        assert_eq!(frc.battery(), Some(12.0));
+        assert_eq!(frc.clone().with_default_battery(10.0).battery(), Some(12.0));
+        let mut without = frc.clone();
+        without.battery = None;
+        assert_eq!(without.battery_for(0), Some(12.0));
+        let nominal = without.clone().with_default_battery(11.5);
+        assert_eq!((nominal.battery(), nominal.battery_for(3)), (Some(11.5), Some(11.5)));
+        assert_eq!(without.clone().with_default_battery(-1.0).battery(), None);
+        let kiwi = Robot::from_yaml(KIWI).unwrap().with_default_battery(12.0);
+        assert_eq!(kiwi.battery(), None);
     }
 
     #[test]
