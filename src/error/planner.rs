@@ -85,6 +85,10 @@ pub enum PlannerProblem {
         /// The version read.
         expected: &'static str,
     },
+    /// A path without timing (PathPlanner's) where a timed trajectory is needed.
+    Untimed,
+    /// A CSV file where a planner's file was to be read.
+    NotAPlannersFile,
     /// A problem particular to Choreo's files.
     Choreo(ChoreoProblem),
     /// A problem particular to PathPlanner's files.
@@ -108,6 +112,11 @@ impl fmt::Display for PlannerProblem {
                     "version {found} is not known; this reader reads {expected}"
                 )
             }
+            PlannerProblem::Untimed => f.write_str(
+                "a PathPlanner path has no timing: retime it (under its own constraints and \
+                 the robot's limits), then convert or check the result",
+            ),
+            PlannerProblem::NotAPlannersFile => f.write_str("a CSV file, not a planner's file"),
             PlannerProblem::Choreo(p) => write!(f, "{p}"),
             PlannerProblem::PathPlanner(p) => write!(f, "{p}"),
         }

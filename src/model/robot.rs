@@ -357,7 +357,10 @@ wheels:
         without.battery = None;
         assert_eq!(without.battery_for(0), Some(12.0));
         let nominal = without.clone().with_default_battery(11.5);
-        assert_eq!((nominal.battery(), nominal.battery_for(3)), (Some(11.5), Some(11.5)));
+        assert_eq!(
+            (nominal.battery(), nominal.battery_for(3)),
+            (Some(11.5), Some(11.5))
+        );
         assert_eq!(without.clone().with_default_battery(-1.0).battery(), None);
         let kiwi = Robot::from_yaml(KIWI).unwrap().with_default_battery(12.0);
         assert_eq!(kiwi.battery(), None);

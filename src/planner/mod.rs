@@ -52,6 +52,17 @@ impl Format {
     }
 }
 
+/// How a planner's file is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ReadOptions {
+    /// Only this split (0-based) of a Choreo trajectory: the samples between two of its
+    /// split points.
+    pub split: Option<usize>,
+    /// Differentiate a Choreo trajectory's poses instead of taking its velocities and
+    /// accelerations as given.
+    pub differentiate: bool,
+}
+
 /// Reads all of `input`, refusing more than [`MAX_BYTES`] without holding more than that.
 pub fn read_limited<R: Read>(input: R, file: PlannerFile) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();

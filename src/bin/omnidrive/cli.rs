@@ -89,6 +89,20 @@ pub struct ColumnArgs {
     pub delimiter: Option<String>,
 }
 
+/// Which form a trajectory file comes in, for every command that reads one.
+#[derive(Debug, Args)]
+pub struct FormatArgs {
+    /// The trajectory's format; default: by its extension (`.traj` Choreo, `.path`
+    /// PathPlanner, anything else CSV), CSV on standard input.
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub format: Option<FormatName>,
+
+    /// Read only split K (0 = the first) of a Choreo trajectory, a segment between two
+    /// of its split points.
+    #[arg(long, value_name = "K")]
+    pub split: Option<usize>,
+}
+
 /// Arguments of `omnidrive convert`.
 #[derive(Debug, Args)]
 pub struct ConvertArgs {
@@ -123,6 +137,9 @@ pub struct ConvertArgs {
     #[command(flatten)]
     pub path: PathArgs,
 
+    #[command(flatten)]
+    pub format: FormatArgs,
+
     /// Write P decimals instead of the shortest round-trip form.
     #[arg(long, value_name = "P")]
     pub precision: Option<usize>,
@@ -150,6 +167,11 @@ pub struct PathArgs {
     /// Do not unwrap heading jumps larger than π.
     #[arg(long)]
     pub no_unwrap: bool,
+
+    /// Differentiate a Choreo trajectory's poses instead of using its velocities and
+    /// accelerations as given.
+    #[arg(long)]
+    pub differentiate: bool,
 
     /// Use equations 4.7 and 2.16 exactly as printed in the document (see the README's errata).
     #[arg(long)]
@@ -204,6 +226,9 @@ pub struct CheckArgs {
 
     #[command(flatten)]
     pub path: PathArgs,
+
+    #[command(flatten)]
+    pub format: FormatArgs,
 }
 
 /// Arguments of `omnidrive odometry`.
@@ -250,12 +275,16 @@ pub struct PlotArgs {
     /// Title above the panels (default: the input's file name).
     #[arg(long)]
     pub title: Option<String>,
-    /// The robot the file was converted for: its limits are drawn.
+    /// The robot the file was converted for: its limits are drawn. A Choreo trajectory is
+    /// converted for it first.
     #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
     pub robot: Option<PathBuf>,
 
     #[command(flatten)]
     pub columns: ColumnArgs,
+
+    #[command(flatten)]
+    pub format: FormatArgs,
 }
 
 /// Arguments of `omnidrive retime`.
@@ -299,6 +328,14 @@ pub struct RetimeArgs {
 
     #[command(flatten)]
     pub columns: ColumnArgs,
+
+    #[command(flatten)]
+    pub format: FormatArgs,
+
+    /// Time a PathPlanner path by the robot's limits alone, not by the path's own
+    /// constraints (globalConstraints, constraintZones, the start and goal speeds).
+    #[arg(long)]
+    pub ignore_path_constraints: bool,
 }
 
 /// Arguments of `omnidrive gen`.

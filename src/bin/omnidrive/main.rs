@@ -75,8 +75,8 @@ fn check(config: &CheckConfig) -> Result<Exit> {
     };
     let converter =
         Converter::new(&robot, config.options.clone()).map_err(exit::Usage::from_library)?;
-    let report =
-        check::check_limits(&robot, &converter, reader(input)?).with_context(|| input.name())?;
+    let report = check::check_limits(&robot, &converter, reader(&input.stream)?)
+        .with_context(|| input.name())?;
     if config.options.path.heading_unit == HeadingUnit::Radians {
         warn_degrees_read_as_radians(&input.name(), &report.heading);
     }
@@ -133,6 +133,7 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
     files::refuse_overwrite(
         config
             .input
+            .stream
             .path()
             .into_iter()
             .chain(config.robot.as_deref()),
@@ -143,7 +144,7 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
         None => omnidrive::tools::plot::PlotLimits::default(),
     };
     let source = config.input.name();
-    let input = reader(&config.input)?;
+    let input = reader(&config.input.stream)?;
     with_output(&config.output, |out| {
         let svg = omnidrive::tools::plot::plot(
             input,
@@ -159,10 +160,10 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
 }
 
 fn retime(config: &RetimeConfig) -> Result<Exit> {
-    refuse_overwrite(&config.input, &config.robot, &config.output)?;
+    refuse_overwrite(&config.input.stream, &config.robot, &config.output)?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
-    let input = reader(&config.input)?;
+    let input = reader(&config.input.stream)?;
     let mut summary = None;
     with_output(&config.output, |out| {
         summary = Some(

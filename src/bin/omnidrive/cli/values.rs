@@ -79,3 +79,14 @@ impl std::fmt::Display for Sci {
         })
     }
 }
+
+/// The form a trajectory file comes in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FormatName {
+    /// CSV with a header row (pose, world twist or body twist).
+    Csv,
+    /// A Choreo trajectory (`.traj`, schema version 3, swerve samples).
+    Choreo,
+    /// A PathPlanner path (`.path`, version 2025.0): geometry and constraints, no timing.
+    Pathplanner,
+}

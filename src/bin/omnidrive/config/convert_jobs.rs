@@ -3,8 +3,9 @@
 use std::path::PathBuf;
 
 use omnidrive::Options;
+use omnidrive::planner::{Format, ReadOptions};
 
-use super::{Result, Stream};
+use super::{Result, Source, Stream};
 use crate::cli::{ConvertArgs, Emit};
 use crate::exit::Usage;
 
@@ -13,6 +14,19 @@ use crate::exit::Usage;
 pub struct Job {
     pub input: Stream,
     pub output: Stream,
+    /// The input's format.
+    pub format: Format,
+}
+
+impl Job {
+    /// The input as a source read with `planner`.
+    pub fn source(&self, planner: ReadOptions) -> Source {
+        Source {
+            stream: self.input.clone(),
+            format: self.format,
+            planner,
+        }
+    }
 }
 
 /// A checked `convert` invocation.
@@ -27,6 +41,8 @@ pub struct ConvertConfig {
     pub quiet: bool,
     /// An explicit `--delimiter`.
     pub delimiter: Option<u8>,
+    /// How a planner's file is read.
+    pub planner: ReadOptions,
     pub options: Options,
 }
 
@@ -49,6 +65,13 @@ impl ConvertArgs {
             )));
         }
         let jobs = self.plan()?;
+        // `--split` and `--differentiate` are refused for an input they do not apply to.
+        let planner = jobs
+            .iter()
+            .map(|j| self.format.source(j.input.clone(), self.path.differentiate))
+            .collect::<Result<Vec<Source>>>()?
+            .first()
+            .map_or(ReadOptions::default(), |s| s.planner);
         let threads = match self.jobs {
             Some(0) => return Err(Usage::new("--jobs must be at least 1")),
             Some(j) => j,
@@ -61,6 +84,7 @@ impl ConvertArgs {
             out_dir: self.out_dir.clone(),
             quiet: self.quiet,
             delimiter: self.path.columns.delimiter()?,
+            planner,
             options: Options {
                 emit: omnidrive::convert::Emit {
                     state: self.emit.contains(&Emit::State),
@@ -92,6 +116,7 @@ impl ConvertArgs {
             }
             let output = Stream::from_arg(self.output.as_ref());
             return Ok(vec![Job {
+                format: self.format.format_of(&inputs[0]),
                 input: inputs[0].clone(),
                 output,
             }]);
@@ -107,7 +132,15 @@ impl ConvertArgs {
             let Some(name) = path.file_name() else {
                 return Err(Usage::new(format!("{}: not a file name", path.display())));
             };
-            if let Some(first) = seen.insert(name.to_owned(), path.clone()) {
+            let format = self.format.format_of(&input);
+            // A planner's file converts to CSV: `path.traj` gives `DIR/path.csv`.
+            let name = match format {
+                Format::Csv => name.to_owned(),
+                _ => std::path::Path::new(name)
+                    .with_extension("csv")
+                    .into_os_string(),
+            };
+            if let Some(first) = seen.insert(name.clone(), path.clone()) {
                 return Err(Usage::new(format!(
                     "{} and {} would both be written to {}",
                     first.display(),
@@ -117,6 +150,7 @@ impl ConvertArgs {
             }
             jobs.push(Job {
                 output: Stream::File(dir.join(name)),
+                format,
                 input,
             });
         }
@@ -151,7 +185,8 @@ mod tests {
             c.jobs,
             [Job {
                 input: Stream::Std,
-                output: Stream::Std
+                output: Stream::Std,
+                format: Format::Csv,
             }]
         );
     }
@@ -164,6 +199,34 @@ mod tests {
         assert!(e.contains("would both be written to out/x.csv"), "{e}");
         assert!(convert(&["a.csv", "b.csv"]).is_err());
         assert!(convert(&["a.csv", "b.csv", "-o", "c.csv"]).is_err());
+    }
+
+    #[test]
+    fn a_planners_file_converts_to_csv_and_only_it_takes_split() {
+        let c = convert(&["a/x.traj", "b/y.csv", "--out-dir", "out"]).unwrap();
+        assert_eq!(c.jobs[0].output, Stream::File("out/x.csv".into()));
+        assert_eq!(c.jobs[0].format, Format::Choreo);
+        assert_eq!(c.jobs[1].format, Format::Csv);
+        let e = convert(&["a/x.traj", "a/x.csv", "--out-dir", "out"]).unwrap_err();
+        assert!(e.contains("would both be written to out/x.csv"), "{e}");
+        let c = convert(&["x.traj", "--split", "1", "--differentiate"]).unwrap();
+        assert_eq!(
+            c.planner,
+            ReadOptions {
+                split: Some(1),
+                differentiate: true
+            }
+        );
+        let e = convert(&["x.csv", "--split", "1"]).unwrap_err();
+        assert!(e.contains("--split applies to a Choreo trajectory"), "{e}");
+        let e = convert(&["-", "--differentiate"]).unwrap_err();
+        assert!(e.contains("<stdin> is read as CSV"), "{e}");
+        let c = convert(&["-", "--format", "choreo", "--split", "0"]).unwrap();
+        assert_eq!(c.jobs[0].format, Format::Choreo);
+        assert_eq!(
+            convert(&["x.path"]).unwrap().jobs[0].format,
+            Format::PathPlanner
+        );
     }
 
     #[test]

@@ -10,9 +10,11 @@ use omnidrive::tools::generate::{Heading, PathSpec, Shape};
 use omnidrive::tools::odometry::{Integration, OdometryOptions};
 use omnidrive::{Convention, Options, PathOptions, Stencil};
 
+use omnidrive::planner::{Format, ReadOptions};
+
 use crate::cli::{
-    CheckArgs, ColumnArgs, DiffArgs, GenArgs, HeadingRule, HeadingUnit, Integrator, OdometryArgs,
-    PathArgs, PlotArgs, RetimeArgs, ShapeName, TimeUnit,
+    CheckArgs, ColumnArgs, DiffArgs, FormatArgs, FormatName, GenArgs, HeadingRule, HeadingUnit,
+    Integrator, OdometryArgs, PathArgs, PlotArgs, RetimeArgs, ShapeName, TimeUnit,
 };
 use crate::exit::Usage;
 
@@ -61,12 +63,73 @@ impl Stream {
     }
 }
 
+/// A trajectory to read: where from, in which format, and how a planner's file is read.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Source {
+    pub stream: Stream,
+    pub format: Format,
+    pub planner: ReadOptions,
+}
+
+impl Source {
+    /// Name for messages.
+    pub fn name(&self) -> String {
+        self.stream.name()
+    }
+}
+
+impl FormatArgs {
+    /// The format of `stream`: `--format` if given, else by the file's extension (CSV for
+    /// standard input).
+    pub fn format_of(&self, stream: &Stream) -> Format {
+        match (self.format, stream) {
+            (Some(FormatName::Csv), _) => Format::Csv,
+            (Some(FormatName::Choreo), _) => Format::Choreo,
+            (Some(FormatName::Pathplanner), _) => Format::PathPlanner,
+            (None, Stream::File(p)) => Format::of_name(p),
+            (None, Stream::Std) => Format::Csv,
+        }
+    }
+
+    /// The source `stream` is, read with `--split` and `differentiate`: those two are
+    /// refused for a file they do not apply to.
+    pub fn source(&self, stream: Stream, differentiate: bool) -> Result<Source> {
+        let format = self.format_of(&stream);
+        let name = stream.name();
+        if format != Format::Choreo {
+            let flag = match (self.split, differentiate) {
+                (Some(_), _) => Some("--split"),
+                (None, true) => Some("--differentiate"),
+                (None, false) => None,
+            };
+            if let Some(flag) = flag {
+                return Err(Usage::new(format!(
+                    "{flag} applies to a Choreo trajectory (.traj or --format choreo); {name} \
+                     is read as {}",
+                    match format {
+                        Format::PathPlanner => "a PathPlanner path",
+                        _ => "CSV",
+                    }
+                )));
+            }
+        }
+        Ok(Source {
+            stream,
+            format,
+            planner: ReadOptions {
+                split: self.split,
+                differentiate,
+            },
+        })
+    }
+}
+
 /// A checked `check` invocation.
 #[derive(Debug)]
 pub struct CheckConfig {
     pub robot: PathBuf,
     /// The trajectory to check the limits on, if any.
-    pub trajectory: Option<Stream>,
+    pub trajectory: Option<Source>,
     pub json: bool,
     /// Conversion options, the trajectory's delimiter included.
     pub options: Options,
@@ -85,7 +148,9 @@ pub struct OdometryConfig {
 #[derive(Debug)]
 pub struct RetimeConfig {
     pub robot: PathBuf,
-    pub input: Stream,
+    pub input: Source,
+    /// Time a PathPlanner path by the robot alone.
+    pub ignore_path_constraints: bool,
     pub output: Stream,
     pub quiet: bool,
     pub options: omnidrive::retime::RetimeOptions,
@@ -95,7 +160,7 @@ pub struct RetimeConfig {
 #[derive(Debug)]
 pub struct PlotConfig {
     pub robot: Option<PathBuf>,
-    pub input: Stream,
+    pub input: Source,
     pub output: Stream,
     pub title: String,
     pub delimiter: u8,
@@ -233,6 +298,19 @@ impl CheckArgs {
         if let Some(t) = &trajectory {
             options.delimiter = t.delimiter(columns.delimiter()?, b',');
         }
+        let differentiate = self.path.differentiate;
+        let trajectory = match trajectory {
+            Some(t) => Some(self.format.source(t, differentiate)?),
+            None if self.format.format.is_some()
+                || self.format.split.is_some()
+                || differentiate =>
+            {
+                return Err(Usage::new(
+                    "--format, --split and --differentiate read a trajectory: give one",
+                ));
+            }
+            None => None,
+        };
         Ok(CheckConfig {
             robot: self.robot.clone(),
             trajectory,
@@ -290,7 +368,8 @@ impl RetimeArgs {
         options.check().map_err(Usage::from_library)?;
         Ok(RetimeConfig {
             robot: self.robot.clone(),
-            input,
+            input: self.format.source(input, false)?,
+            ignore_path_constraints: self.ignore_path_constraints,
             output,
             quiet: self.quiet,
             options,
@@ -312,7 +391,7 @@ impl PlotArgs {
             robot: self.robot.clone(),
             delimiter: input.delimiter(self.columns.delimiter()?, b','),
             columns: self.columns.columns()?,
-            input,
+            input: self.format.source(input, false)?,
             output: Stream::from_arg(self.output.as_ref()),
             title,
         })
