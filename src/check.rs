@@ -31,6 +31,8 @@ pub struct LimitPeak {
     pub peak_ratio: f64,
     /// Time of the peak, s.
     pub peak_t: f64,
+    /// Time of the first sample where the limit is broken, s (null where it holds).
+    pub first_exceeded_t: Option<f64>,
     /// The limit is broken somewhere.
     pub exceeded: bool,
     /// The least slowdown this limit alone needs; null when none helps.
@@ -183,6 +185,7 @@ impl Peaks {
                         value: limit_value(l, limit),
                         peak_ratio: f64::NEG_INFINITY,
                         peak_t: 0.0,
+                        first_exceeded_t: None,
                         exceeded: false,
                         slowdown: Some(1.0),
                     })
@@ -227,6 +230,9 @@ impl Peaks {
                 let ratio = exact.unwrap_or(0.0);
                 if ratio > peak.peak_ratio {
                     (peak.peak_ratio, peak.peak_t) = (ratio, s.t);
+                }
+                if ratio > LIMIT && peak.first_exceeded_t.is_none() {
+                    peak.first_exceeded_t = Some(s.t);
                 }
                 let need = self.limits[i].slowdown(peak.limit, &state, exact);
                 peak.slowdown = peak.slowdown.map(|k| k.max(need)).filter(|k| k.is_finite());
@@ -299,5 +305,48 @@ mod tests {
             );
             assert!(from_file.samples > 100);
         }
+    }
+
+    /// A broken limit's first time is the first sample that breaks it: the samples before it
+    /// keep that limit, and with it they do not.
+    #[test]
+    fn a_broken_limit_is_first_broken_where_its_samples_start_breaking_it() {
+        let robot = Robot::from_yaml(include_str!("../robots/mecanum_frc.yaml")).unwrap();
+        let converter = Converter::new(&robot, Options::default()).unwrap();
+        // The S-curve run in a quarter of its time.
+        let text = include_str!("../trajectories/s_curve.csv");
+        let mut read = states(
+            text.as_bytes(),
+            b',',
+            &Columns::default(),
+            PathOptions::default(),
+        )
+        .unwrap();
+        for (s, _) in &mut read {
+            s.t /= 4.0;
+            s.vel = crate::frame::WorldTwist(s.vel.0.map(|v| v * 4.0));
+            s.acc = crate::frame::WorldAccel(s.acc.0.map(|a| a * 16.0));
+        }
+        let report = check_states(&robot, &converter, &read).unwrap();
+        let mut broken = 0;
+        for (w, wheel) in report.wheels.iter().enumerate() {
+            for (l, peak) in wheel.limits.iter().enumerate() {
+                assert_eq!(peak.exceeded, peak.first_exceeded_t.is_some());
+                let Some(first) = peak.first_exceeded_t else {
+                    continue;
+                };
+                broken += 1;
+                assert!(first <= peak.peak_t);
+                let at = read.iter().position(|(s, _)| s.t == first).unwrap();
+                let before = check_states(&robot, &converter, &read[..at]).unwrap();
+                let through = check_states(&robot, &converter, &read[..=at]).unwrap();
+                assert!(!before.wheels[w].limits[l].exceeded);
+                assert_eq!(through.wheels[w].limits[l].first_exceeded_t, Some(first));
+            }
+        }
+        assert!(
+            broken > 0,
+            "the FRC robot breaks a limit on the S-curve in 2.5 s"
+        );
     }
 }
