@@ -9,7 +9,7 @@
 //! J_w,i·ω̇_i with ω̇ the exact derivative along the path.
 
 use super::kinematics::Kinematics;
-use crate::frame::{Pose, WorldAccel, WorldTwist, to_body};
+use crate::frame::{Pose, WorldAccel, WorldTwist, to_body, to_world};
 use crate::model::{Convention, Robot};
 use crate::path::State;
 
@@ -29,6 +29,8 @@ pub struct Dynamics {
     resistance: Vec<f64>,
     /// J_w,i.
     wheel_inertia: Vec<f64>,
+    /// (cos, sin) of each roller axis β_i + δ_i in the body frame.
+    axes: Vec<[f64; 2]>,
     mass: f64,
     body_inertia: f64,
     convention: Convention,
@@ -112,6 +114,14 @@ impl Dynamics {
                 .collect(),
             radii,
             wheel_inertia: robot.wheels().iter().map(|w| w.inertia).collect(),
+            axes: robot
+                .wheels()
+                .iter()
+                .map(|w| {
+                    let (sin, cos) = w.axis_angle().sin_cos();
+                    [cos, sin]
+                })
+                .collect(),
             mass: body.mass(),
             body_inertia: body.inertia(),
             convention,
@@ -185,6 +195,19 @@ impl Dynamics {
             let [n0, n1] = self.load(i, &wrench);
             load[i] = n0 + n1;
             traction[i] = self.traction(i, &wrench);
+        }
+    }
+
+    /// Each wheel's push on the robot in the world frame (N, x and y) at state `s`: the
+    /// traction g_i along its roller axis l_i (SPEC 9), rotated by φ. With f = A⁺·F the pushes
+    /// sum to F = M·a_c and their moments about the body origin to M_t; Choreo's module forces.
+    pub fn pushes(&self, s: &State, out: &mut [[f64; 2]]) {
+        let sc = s.pose[2].sin_cos();
+        let wrench = self.wrench(sc, s);
+        for (i, push) in out.iter_mut().enumerate() {
+            let g = self.traction(i, &wrench);
+            let [lx, ly] = self.axes[i];
+            *push = to_world(sc, [g * lx, g * ly]);
         }
     }
 

@@ -1,4 +1,4 @@
-//! What can be wrong with a Choreo `.traj` beyond its JSON shape.
+//! What can be wrong with a Choreo `.traj` beyond its JSON shape, read or written.
 
 use std::fmt;
 
@@ -6,14 +6,84 @@ use std::fmt;
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub enum ChoreoProblem {
-    /// The trajectory has no samples.
-    NoSamples,
+    /// Fewer than two samples: no motion to follow.
+    TooFewSamples {
+        /// How many the file has.
+        found: usize,
+    },
+    /// The samples are not of a swerve drive (`sampleType` Differential, or none).
+    SampleType {
+        /// The `sampleType` the file gives (`null` for none).
+        found: String,
+    },
+    /// A sample's time is not after the one before.
+    TimeNotIncreasing {
+        /// Its time, s.
+        t: f64,
+        /// The previous sample's, s.
+        previous: f64,
+    },
+    /// A split is not a sample index after the one before with a segment of two samples.
+    BadSplit {
+        /// The split's sample index.
+        index: usize,
+        /// How many samples the trajectory has.
+        samples: usize,
+    },
+    /// A split was asked for that the trajectory does not have.
+    NoSplit {
+        /// The 0-based split asked for.
+        split: usize,
+        /// How many splits there are.
+        count: usize,
+    },
+    /// A value to write is NaN or infinite (JSON has no such numbers).
+    NotFinite {
+        /// The value.
+        value: f64,
+    },
+    /// A sample to write has module forces of a length other than 4.
+    ModuleForces {
+        /// The length given.
+        found: usize,
+    },
 }
 
 impl fmt::Display for ChoreoProblem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ChoreoProblem::NoSamples => f.write_str("the trajectory has no samples"),
+            ChoreoProblem::TooFewSamples { found } => write!(
+                f,
+                "the trajectory has {found} sample{}; at least 2 are needed",
+                if *found == 1 { "" } else { "s" }
+            ),
+            ChoreoProblem::SampleType { found } => write!(
+                f,
+                "sampleType {found} is not read; only Swerve samples (x, y, heading, vx, vy, \
+                 omega, ax, ay, alpha) are"
+            ),
+            ChoreoProblem::TimeNotIncreasing { t, previous } => write!(
+                f,
+                "t = {t} s does not come after the previous sample's {previous} s"
+            ),
+            ChoreoProblem::BadSplit { index, samples } => write!(
+                f,
+                "split at sample {index} is not after the previous split and before the last \
+                 of the {samples} samples"
+            ),
+            ChoreoProblem::NoSplit { split, count } => write!(
+                f,
+                "there is no split {split}: the trajectory has {count} split{} (0 to {})",
+                if *count == 1 { "" } else { "s" },
+                count.saturating_sub(1)
+            ),
+            ChoreoProblem::NotFinite { value } => {
+                write!(f, "{value} cannot be written: JSON numbers are finite")
+            }
+            ChoreoProblem::ModuleForces { found } => write!(
+                f,
+                "{found} module forces given; Choreo takes 4 (FL, FR, BL, BR)"
+            ),
         }
     }
 }

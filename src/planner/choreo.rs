@@ -1,1 +1,0 @@
-//! Choreo trajectories (`.traj`, schema version 3): read and written.

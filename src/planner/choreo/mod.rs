@@ -1,0 +1,263 @@
+//! Choreo trajectories (`.traj`, schema version 3): read ([`read`]) into the crate's states,
+//! and written ([`write`]) from a retimed path for ChoreoLib and PathPlannerLib to follow.
+//!
+//! A v3 file is `{name, version: 3, snapshot, params, trajectory: {config, sampleType,
+//! waypoints, samples, splits}, events}` (Choreo's `src-core/src/spec/trajectory.rs`). Only
+//! `name`, `version` and `trajectory`'s `sampleType`, `waypoints`, `samples` and `splits` are
+//! read; the `config` block is Choreo's own swerve model, not the robot, and is ignored with
+//! every other field Choreo may add. Samples are in the field frame, SI, rounded by Choreo to
+//! 1e-5.
+
+mod modules;
+mod write;
+
+pub use modules::{ModuleMap, NoForces};
+pub use write::{Config, Written, write};
+
+use serde::Deserialize;
+
+use crate::error::{ChoreoProblem, Error, JsonAt, PlannerFile, PlannerProblem, Result};
+use crate::frame::{Pose, WorldAccel, WorldTwist};
+use crate::path::State;
+use crate::path::integrate::Unwrapper;
+
+/// The schema version read and written.
+pub const VERSION: u32 = 3;
+
+/// A Choreo swerve trajectory as read.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Trajectory {
+    /// The trajectory's name (Choreo keeps it equal to the file's stem).
+    pub name: String,
+    /// The samples, in time order, heading unwrapped into a continuous angle.
+    pub samples: Vec<Sample>,
+    /// Times of the waypoints, s.
+    pub waypoints: Vec<f64>,
+    /// Index of the first sample of each split (segment), increasing, starting at 0; `[0]`
+    /// when the file has none.
+    pub splits: Vec<usize>,
+}
+
+/// One swerve sample: field frame, SI.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Position x, m.
+    pub x: f64,
+    /// Position y, m.
+    pub y: f64,
+    /// Heading, rad (unwrapped once read).
+    pub heading: f64,
+    /// Velocity x, m/s.
+    pub vx: f64,
+    /// Velocity y, m/s.
+    pub vy: f64,
+    /// Angular velocity, rad/s.
+    pub omega: f64,
+    /// Acceleration x, m/s².
+    pub ax: f64,
+    /// Acceleration y, m/s².
+    pub ay: f64,
+    /// Angular acceleration, rad/s².
+    pub alpha: f64,
+    /// Module forces x, N, field frame, in Choreo's order FL, FR, BL, BR (4 when written).
+    #[serde(default)]
+    pub fx: Vec<f64>,
+    /// Module forces y, N, field frame, same order.
+    #[serde(default)]
+    pub fy: Vec<f64>,
+}
+
+/// Reads a Choreo v3 swerve trajectory from the whole file `bytes`.
+///
+/// Refused: invalid JSON (line and column), a missing or mistyped field (its JSON path), a
+/// version other than 3, a `sampleType` other than `Swerve`, fewer than 2 samples, a time not
+/// after the one before, splits that are not increasing sample indices with at least two
+/// samples in each segment.
+pub fn read(bytes: &[u8]) -> Result<Trajectory> {
+    // The version and sample type first: another version's or a differential file's
+    // samples would otherwise be refused for a field they never had.
+    let head: Head = crate::planner::parse(bytes, PlannerFile::Choreo)?;
+    if head.version != VERSION {
+        return Err(problem(
+            "version",
+            PlannerProblem::Version {
+                found: head.version.to_string(),
+                expected: "3",
+            },
+        ));
+    }
+    let kind = head.trajectory.sample_type;
+    if kind.as_deref() != Some("Swerve") {
+        return Err(choreo(
+            "trajectory.sampleType",
+            ChoreoProblem::SampleType {
+                found: kind.unwrap_or_else(|| "null".into()),
+            },
+        ));
+    }
+    let doc: Document = crate::planner::parse(bytes, PlannerFile::Choreo)?;
+    let mut samples = doc.trajectory.samples;
+    check_samples(&samples)?;
+    let splits = check_splits(doc.trajectory.splits, samples.len())?;
+    let mut unwrap = Unwrapper::default();
+    for s in &mut samples {
+        s.heading = unwrap.next(s.heading);
+    }
+    Ok(Trajectory {
+        name: doc.name,
+        samples,
+        waypoints: doc.trajectory.waypoints,
+        splits,
+    })
+}
+
+impl Trajectory {
+    /// The samples of `split`: all of them for `None`; for `Some(k)` the 0-based segment k,
+    /// from its first sample to the next segment's first inclusive (ChoreoLib's `getSplit`:
+    /// the split waypoint ends one segment and starts the next). Times stay as in the file.
+    pub fn segment(&self, split: Option<usize>) -> Result<&[Sample]> {
+        let Some(k) = split else {
+            return Ok(&self.samples);
+        };
+        let Some(&start) = self.splits.get(k) else {
+            return Err(choreo(
+                "trajectory.splits",
+                ChoreoProblem::NoSplit {
+                    split: k,
+                    count: self.splits.len(),
+                },
+            ));
+        };
+        let end = self
+            .splits
+            .get(k + 1)
+            .map_or(self.samples.len(), |&next| next + 1);
+        Ok(&self.samples[start..end])
+    }
+
+    /// World-frame states as given (pose = x, y, heading unwrapped; vel = vx, vy, omega;
+    /// acc = ax, ay, alpha), each with its 0-based sample index in the whole trajectory.
+    pub fn states(&self, split: Option<usize>) -> Result<Vec<(State, u64)>> {
+        let first = self.first_index(split);
+        Ok(self
+            .segment(split)?
+            .iter()
+            .zip(first..)
+            .map(|(s, i)| {
+                let state = State {
+                    t: s.t,
+                    pose: Pose([s.x, s.y, s.heading]),
+                    vel: WorldTwist([s.vx, s.vy, s.omega]),
+                    acc: WorldAccel([s.ax, s.ay, s.alpha]),
+                };
+                (state, i)
+            })
+            .collect())
+    }
+
+    /// Only the poses (t, [x, y, heading unwrapped]), for differentiating them instead.
+    pub fn poses(&self, split: Option<usize>) -> Result<Vec<(f64, [f64; 3])>> {
+        Ok(self
+            .segment(split)?
+            .iter()
+            .map(|s| (s.t, [s.x, s.y, s.heading]))
+            .collect())
+    }
+
+    /// The index of `split`'s first sample (0 for the whole trajectory or no such split).
+    fn first_index(&self, split: Option<usize>) -> u64 {
+        split
+            .and_then(|k| self.splits.get(k))
+            .map_or(0, |&i| i as u64)
+    }
+}
+
+/// What is read before the rest: the version and the sample type.
+#[derive(Deserialize)]
+struct Head {
+    version: serde_json::Value,
+    trajectory: HeadTrajectory,
+}
+
+#[derive(Deserialize)]
+struct HeadTrajectory {
+    #[serde(rename = "sampleType")]
+    sample_type: Option<String>,
+}
+
+/// The fields read of a v3 document; serde skips the others.
+#[derive(Deserialize)]
+struct Document {
+    name: String,
+    trajectory: DocTrajectory,
+}
+
+#[derive(Deserialize)]
+struct DocTrajectory {
+    waypoints: Vec<f64>,
+    samples: Vec<Sample>,
+    #[serde(default)]
+    splits: Vec<usize>,
+}
+
+/// At least two samples, each later than the one before.
+fn check_samples(samples: &[Sample]) -> Result<()> {
+    if samples.len() < 2 {
+        return Err(choreo(
+            "trajectory.samples",
+            ChoreoProblem::TooFewSamples {
+                found: samples.len(),
+            },
+        ));
+    }
+    for (i, pair) in samples.windows(2).enumerate() {
+        if pair[1].t <= pair[0].t {
+            return Err(choreo(
+                format!("trajectory.samples[{}].t", i + 1),
+                ChoreoProblem::TimeNotIncreasing {
+                    t: pair[1].t,
+                    previous: pair[0].t,
+                },
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The splits with 0 first (ChoreoLib adds it when missing), increasing, each segment
+/// holding at least two samples of `count`.
+fn check_splits(mut splits: Vec<usize>, count: usize) -> Result<Vec<usize>> {
+    let added = splits.first() != Some(&0);
+    if added {
+        splits.insert(0, 0);
+    }
+    for (k, pair) in splits.windows(2).enumerate() {
+        let (start, next) = (pair[0], pair[1]);
+        if next <= start || next + 1 >= count {
+            return Err(choreo(
+                format!("trajectory.splits[{}]", k + 1 - usize::from(added)),
+                ChoreoProblem::BadSplit {
+                    index: next,
+                    samples: count,
+                },
+            ));
+        }
+    }
+    Ok(splits)
+}
+
+/// A problem at the JSON path `at` of a Choreo file.
+fn problem(at: impl Into<String>, problem: PlannerProblem) -> Error {
+    Error::planner(PlannerFile::Choreo, JsonAt::path(at), problem)
+}
+
+/// A Choreo-particular problem at the JSON path `at`.
+fn choreo(at: impl Into<String>, p: ChoreoProblem) -> Error {
+    problem(at, PlannerProblem::Choreo(p))
+}
+
+#[cfg(test)]
+mod tests;
