@@ -79,12 +79,12 @@ pub fn too_large(file: PlannerFile, bytes: u64) -> Error {
 pub(crate) fn parse<T: DeserializeOwned>(bytes: &[u8], file: PlannerFile) -> Result<T> {
     let mut de = serde_json::Deserializer::from_slice(bytes);
     let value: T = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        // serde_path_to_error ends the path with `?` where the parser failed before knowing
+        // the key; the line and column say where, so the known part is kept alone.
         let path = e.path().to_string();
-        json_error(
-            file,
-            if path == "." { String::new() } else { path },
-            e.into_inner(),
-        )
+        let path = path.strip_suffix('?').unwrap_or(&path);
+        let path = path.strip_suffix('.').unwrap_or(path).to_string();
+        json_error(file, path, e.into_inner())
     })?;
     de.end().map_err(|e| json_error(file, String::new(), e))?;
     Ok(value)
