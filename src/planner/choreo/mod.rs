@@ -12,7 +12,7 @@ mod modules;
 mod write;
 
 pub use modules::{ModuleMap, NoForces};
-pub use write::{Config, Written, write};
+pub use write::{Bumper, Config, Module, Written, write};
 
 use serde::Deserialize;
 
