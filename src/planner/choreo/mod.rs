@@ -1,5 +1,5 @@
 //! Choreo trajectories (`.traj`, schema version 3): read ([`read`]) into the crate's states,
-//! and written ([`write`]) from a retimed path for ChoreoLib and PathPlannerLib to follow.
+//! and written ([`write()`]) from a retimed path for ChoreoLib and PathPlannerLib to follow.
 //!
 //! A v3 file is `{name, version: 3, snapshot, params, trajectory: {config, sampleType,
 //! waypoints, samples, splits}, events}` (Choreo's `src-core/src/spec/trajectory.rs`). Only
