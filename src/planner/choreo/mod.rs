@@ -70,6 +70,28 @@ pub struct Sample {
     pub fy: Vec<f64>,
 }
 
+impl Sample {
+    /// The sample of the world-frame state `s` with module forces (fx, fy) in Choreo's order
+    /// FL, FR, BL, BR (e.g. [`ModuleMap::forces`]).
+    pub fn of(s: &State, (fx, fy): ([f64; 4], [f64; 4])) -> Sample {
+        let ([x, y, heading], [vx, vy, omega], [ax, ay, alpha]) = (s.pose.0, s.vel.0, s.acc.0);
+        Sample {
+            t: s.t,
+            x,
+            y,
+            heading,
+            vx,
+            vy,
+            omega,
+            ax,
+            ay,
+            alpha,
+            fx: fx.to_vec(),
+            fy: fy.to_vec(),
+        }
+    }
+}
+
 /// Reads a Choreo v3 swerve trajectory from the whole file `bytes`.
 ///
 /// Refused: invalid JSON (line and column), a missing or mistyped field (its JSON path), a
