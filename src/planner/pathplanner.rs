@@ -1,1 +1,0 @@
-//! PathPlanner paths (`.path`, version 2025.0): the geometry, the heading and the constraints.
