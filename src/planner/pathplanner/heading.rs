@@ -15,11 +15,7 @@ use super::sample::Sampled;
 /// `a` wrapped into (−π, π].
 fn wrap(a: f64) -> f64 {
     let w = a.rem_euclid(TAU);
-    if w > PI {
-        w - TAU
-    } else {
-        w
-    }
+    if w > PI { w - TAU } else { w }
 }
 
 /// The turn from `from` to `to` in (−π, π], computed as wpimath's `to - from` is (a rotation

@@ -33,6 +33,7 @@ mod tests;
 
 use crate::error::{Error, JsonAt, PathPlannerProblem, PlannerFile, PlannerProblem, Result};
 
+use sample::Dialect;
 use spec::{ConstraintsSpec, PathFile, PointSpec, Versioned};
 
 /// The major version read (PathPlannerLib takes any `2025.x`).
@@ -106,11 +107,16 @@ pub struct ConstraintZone {
 /// Reads a `.path` file's bytes: checks the version and every number, then samples the curve
 /// and its heading as PathPlannerLib does.
 pub fn read(bytes: &[u8]) -> Result<Path> {
+    read_as(bytes, Dialect::Upstream)
+}
+
+/// [`read`], sampling as `dialect`'s PathPlannerLib does.
+fn read_as(bytes: &[u8], dialect: Dialect) -> Result<Path> {
     let Versioned { version } = crate::planner::parse(bytes, PlannerFile::PathPlanner)?;
     check_version(&version)?;
     let file: PathFile = crate::planner::parse(bytes, PlannerFile::PathPlanner)?;
     let curve = Curve::try_from_file(&file)?;
-    let points = sample::points(&curve);
+    let points = sample::points(&curve, dialect);
     let headings = heading::headings(&points, curve.start_rotation);
     let points = points
         .iter()
@@ -222,8 +228,13 @@ impl Curve {
         for (i, t) in file.rotation_targets.iter().enumerate() {
             let at = format!("rotationTargets[{i}]");
             targets.push(Target {
-                pos: on_path(t.waypoint_relative_pos, last, &format!("{at}.waypointRelativePos"))?,
-                rotation: finite(t.rotation_degrees, &format!("{at}.rotationDegrees"))?.to_radians(),
+                pos: on_path(
+                    t.waypoint_relative_pos,
+                    last,
+                    &format!("{at}.waypointRelativePos"),
+                )?,
+                rotation: finite(t.rotation_degrees, &format!("{at}.rotationDegrees"))?
+                    .to_radians(),
             });
         }
         targets.sort_by(|a, b| a.pos.total_cmp(&b.pos));

@@ -1,15 +1,23 @@
-//! PathPlannerLib's points along a path (`PathPlannerPath._createPath` and
-//! `_precalcValues`, PathPlannerLib 2026.1), step for step: the same arithmetic in the same
-//! order, so that every comparison it makes (a spacing over 0.25 m, a curve radius under
-//! 0.5 m) comes out the same and the points are the same ones, not merely nearby.
+//! PathPlannerLib's points along a path (`PathPlannerPath.createPath` and `precalcValues`,
+//! PathPlannerLib 2026.1), step for step: the same arithmetic in the same order, so that every
+//! comparison it makes (a spacing over 0.25 m, a curve radius under 0.5 m) comes out the same
+//! and the points are the same ones, not merely nearby.
 //!
 //! The walk steps the waypoint-relative position by 0.05 and corrects the step so the points
 //! lie about 0.2 m apart; a rotation target gets a point of its own (or the nearest point
 //! within 0.001); the end point is retried until it is not too far from the one before; then
 //! points inside a point-towards zone get a target facing the zone's field point, and tight
-//! curves get extra points. Where PathPlannerLib's code reads oddly (its loop over the points
-//! runs over the count before insertions; `i += 4` in a Python `for` has no effect) the port
-//! keeps it: matching is the point.
+//! curves get extra points.
+//!
+//! PathPlannerLib is three libraries. Java and C++ (the ones robots run, and the same code) are
+//! followed ([`Dialect::Upstream`]). The Python port (robotpy-pathplannerlib, the one the
+//! fixtures come from) differs in two places, kept here as [`Dialect::Python`] so the tests can
+//! check every other line against it: its end loop stops after the first correction of a
+//! too-far end point, so a path whose last step is long ends short of its last waypoint (0.59 m
+//! on the `long_line` fixture), and steps by 0.05 instead of the last true step; and its loop
+//! adding points on tight curves runs over the count before the insertions and revisits the
+//! points it added (`i += 4` in a Python `for` does nothing), giving them their own zone's
+//! constraints where upstream gives them the middle point's.
 
 use super::{Constraints, Curve};
 
@@ -17,6 +25,16 @@ use super::{Constraints, Curve};
 const INCREMENT: f64 = 0.05;
 /// PathPlannerLib's `targetSpacing`: the distance aimed at between points, m.
 const SPACING: f64 = 0.2;
+
+/// Which PathPlannerLib's sampling to follow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Dialect {
+    /// Java and C++ (the same code): what robots run.
+    Upstream,
+    /// robotpy-pathplannerlib's Python port, where it differs (the fixtures' reference).
+    #[cfg_attr(not(test), allow(dead_code))]
+    Python,
+}
 
 /// A point as the sampler builds it.
 #[derive(Debug, Clone)]
@@ -85,16 +103,20 @@ impl Curve {
 
 /// PathPlannerLib's points of `curve`, with their distances, the point-towards and goal
 /// targets set.
-pub(super) fn points(curve: &Curve) -> Vec<Sampled> {
+pub(super) fn points(curve: &Curve, dialect: Dialect) -> Vec<Sampled> {
     let mut walk = Walk {
         curve,
+        dialect,
         points: vec![curve.point(0.0, None)],
         unadded: curve.targets.iter().copied().collect(),
     };
     let pos = walk.middle();
     walk.end(pos);
     let mut points = walk.points;
-    refine(curve, &mut points);
+    match dialect {
+        Dialect::Upstream => refine(curve, &mut points),
+        Dialect::Python => refine_python(curve, &mut points),
+    }
     for i in 1..points.len() {
         points[i].distance =
             points[i - 1].distance + dist(points[i - 1].position, points[i].position);
@@ -108,6 +130,7 @@ pub(super) fn points(curve: &Curve) -> Vec<Sampled> {
 /// The walk along the curve: the points so far and the rotation targets not yet placed.
 struct Walk<'a> {
     curve: &'a Curve,
+    dialect: Dialect,
     points: Vec<Sampled>,
     unadded: std::collections::VecDeque<super::Target>,
 }
@@ -199,21 +222,27 @@ impl Walk<'_> {
                 return;
             }
             let prev_pos = pos - true_increment;
-            // PathPlannerLib's `invalid`: it is cleared only when a too-far end point was
-            // corrected at the first try, so that point ends the path; otherwise the loop
-            // runs again, and the point at the last waypoint (distance 0) stops it.
-            let mut again = true;
+            // Upstream stops once the end point is close enough, after adding it; the Python
+            // port stops after a correction that needed no halving, before reaching the end.
+            let mut again = self.dialect == Dialect::Python;
             if distance - SPACING > SPACING * 0.25 {
-                let correct = (SPACING * INCREMENT) / distance;
-                pos = pos - INCREMENT + correct;
+                let step = match self.dialect {
+                    Dialect::Upstream => true_increment,
+                    Dialect::Python => INCREMENT,
+                };
+                let correct = (SPACING * step) / distance;
+                pos = pos - step + correct;
                 true_increment = correct;
                 position = self.curve.at(pos);
                 if dist(self.last_position(), position) - SPACING > SPACING * 0.25 {
                     pos -= correct * 0.5;
                     true_increment = correct * 0.5;
                     position = self.curve.at(pos);
-                } else {
+                } else if self.dialect == Dialect::Python {
                     again = false;
+                }
+                if self.dialect == Dialect::Upstream {
+                    again = true;
                 }
             }
             if let Some(t) = self.unadded.front().copied() {
@@ -234,50 +263,95 @@ impl Walk<'_> {
     }
 }
 
-/// `a + (b - a)·t` (PathPlannerLib's `floatLerp`).
+/// `a + (b - a)·t` (PathPlannerLib's `floatLerp`, WPILib's `MathUtil.interpolate`).
 fn float_lerp(a: f64, b: f64, t: f64) -> f64 {
     a + (b - a) * t
 }
 
-/// The last loop of `_createPath`: a point inside a point-towards zone gets a target facing
-/// the zone's field point, and where three points lie on a circle under 0.5 m (0.25 m) of
-/// radius two (four) points are added around the middle one. As in PathPlannerLib the loop
-/// runs over the indices the list had before it, so the points it adds shift later ones past
-/// its end.
+/// The last loop of `createPath`, upstream: a point inside a point-towards zone gets a target
+/// facing the zone's field point, and where three points lie on a circle under 0.5 m (0.25 m)
+/// of radius, two (four) points are added around the middle one, with its constraints; the
+/// loop goes on after the points it added.
 fn refine(curve: &Curve, points: &mut Vec<Sampled>) {
+    let mut i = 1;
+    while i + 1 < points.len() {
+        face_zone(curve, &mut points[i]);
+        let constraints = points[i].constraints;
+        let added = densify(curve, points, i, |_| constraints);
+        i += added + 1;
+    }
+}
+
+/// The same loop in the Python port: over the indices the list had before it, so the points
+/// it adds are visited (and may add more) and shift later ones past its end; an added point
+/// gets its own position's constraints.
+fn refine_python(curve: &Curve, points: &mut Vec<Sampled>) {
     let count = points.len();
     for i in 1..count.saturating_sub(1) {
-        let here = points[i].waypoint_pos;
-        if let Some(zone) = curve
-            .towards
-            .iter()
-            .find(|z| z.from <= here && here <= z.to)
-        {
-            let p = points[i].position;
-            let facing = (zone.field[1] - p[1]).atan2(zone.field[0] - p[0]);
-            points[i].target = Some(facing + zone.offset);
-        }
-        let r = radius(points[i - 1].position, points[i].position, points[i + 1].position);
-        if !r.is_finite() {
-            continue;
-        }
-        let (before, here, after) = (
-            points[i - 1].waypoint_pos,
-            points[i].waypoint_pos,
-            points[i + 1].waypoint_pos,
-        );
-        if r < 0.25 {
-            let b1 = curve.point(float_lerp(before, here, 0.33), None);
-            let b2 = curve.point(float_lerp(before, here, 0.67), None);
-            let a1 = curve.point(float_lerp(here, after, 0.33), None);
-            let a2 = curve.point(float_lerp(here, after, 0.67), None);
-            points.splice(i..i, [b1, b2]);
-            points.splice(i + 3..i + 3, [a1, a2]);
-        } else if r < 0.5 {
-            let b = curve.point(float_lerp(before, here, 0.5), None);
-            let a = curve.point(float_lerp(here, after, 0.5), None);
-            points.insert(i, b);
-            points.insert(i + 2, a);
-        }
+        face_zone(curve, &mut points[i]);
+        densify(curve, points, i, |pos| curve.constraints_at(pos));
+    }
+}
+
+/// Sets `point`'s target to face the first point-towards zone holding it, if any.
+fn face_zone(curve: &Curve, point: &mut Sampled) {
+    let here = point.waypoint_pos;
+    if let Some(zone) = curve
+        .towards
+        .iter()
+        .find(|z| z.from <= here && here <= z.to)
+    {
+        let p = point.position;
+        let facing = (zone.field[1] - p[1]).atan2(zone.field[0] - p[0]);
+        point.target = Some(facing + zone.offset);
+    }
+}
+
+/// Where `points[i - 1]`, `points[i]`, `points[i + 1]` lie on a circle under 0.5 m of radius,
+/// adds a point halfway on each side of `points[i]` in waypoint units; under 0.25 m, two at a
+/// third and two thirds. Returns how many it added; `constraints` gives theirs by position.
+fn densify(
+    curve: &Curve,
+    points: &mut Vec<Sampled>,
+    i: usize,
+    constraints: impl Fn(f64) -> Constraints,
+) -> usize {
+    let r = radius(
+        points[i - 1].position,
+        points[i].position,
+        points[i + 1].position,
+    );
+    if !r.is_finite() {
+        return 0;
+    }
+    let (before, here, after) = (
+        points[i - 1].waypoint_pos,
+        points[i].waypoint_pos,
+        points[i + 1].waypoint_pos,
+    );
+    let new = |pos: f64| Sampled {
+        constraints: constraints(pos),
+        ..curve.point(pos, None)
+    };
+    if r < 0.25 {
+        let b = [
+            new(float_lerp(before, here, 0.33)),
+            new(float_lerp(before, here, 0.67)),
+        ];
+        let a = [
+            new(float_lerp(here, after, 0.33)),
+            new(float_lerp(here, after, 0.67)),
+        ];
+        points.splice(i..i, b);
+        points.splice(i + 3..i + 3, a);
+        4
+    } else if r < 0.5 {
+        let b = new(float_lerp(before, here, 0.5));
+        let a = new(float_lerp(here, after, 0.5));
+        points.insert(i, b);
+        points.insert(i + 2, a);
+        2
+    } else {
+        0
     }
 }
