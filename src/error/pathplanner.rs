@@ -22,6 +22,15 @@ pub enum PathPlannerProblem {
         /// The value found.
         value: f64,
     },
+    /// A coordinate farther from the field's origin than the reader takes (the sampler steps
+    /// about 0.2 m at a time; a path kilometres long is a mistake, and one of 1e15 m would never
+    /// end).
+    TooFar {
+        /// The value found, m.
+        value: f64,
+        /// The most taken, m.
+        limit: f64,
+    },
     /// A constraint that must be positive is zero or negative.
     NotPositive {
         /// The value found.
@@ -61,6 +70,12 @@ impl fmt::Display for PathPlannerProblem {
             PathPlannerProblem::NotFinite { value } => {
                 write!(f, "is {}; it must be a finite number", num(*value))
             }
+            PathPlannerProblem::TooFar { value, limit } => write!(
+                f,
+                "is {} m; a coordinate must lie within {} m of the origin",
+                num(*value),
+                num(*limit)
+            ),
             PathPlannerProblem::NotPositive { value } => {
                 write!(f, "is {}; it must be positive", num(*value))
             }

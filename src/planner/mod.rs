@@ -82,7 +82,12 @@ pub(crate) fn parse<T: DeserializeOwned>(bytes: &[u8], file: PlannerFile) -> Res
         let path = e.path().to_string();
         json_error(
             file,
-            if path == "." { String::new() } else { path },
+            // serde_path_to_error says "." for the document and "?" where it lost track.
+            if path == "." || path == "?" {
+                String::new()
+            } else {
+                path
+            },
             e.into_inner(),
         )
     })?;

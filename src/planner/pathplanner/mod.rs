@@ -39,6 +39,12 @@ use spec::{ConstraintsSpec, PathFile, PointSpec, Versioned};
 /// The major version read (PathPlannerLib takes any `2025.x`).
 const VERSION_MAJOR: &str = "2025";
 
+/// The farthest a waypoint's anchor or control point may lie from the origin, m: 10 km, far
+/// beyond any field, near enough that the sampler's steps (0.2 m over a segment's length in
+/// waypoint units) stay far above a double's resolution and a path has at most some 10⁵
+/// points per segment.
+pub const MAX_COORDINATE: f64 = 1.0e4;
+
 /// A PathPlanner path as a robot following it sees it: points along the curve with the heading
 /// and the constraints at each, and the speeds at its ends.
 #[non_exhaustive]
@@ -218,10 +224,10 @@ impl Curve {
         for k in 0..last {
             let (a, b) = (&file.waypoints[k], &file.waypoints[k + 1]);
             segments.push([
-                point(&a.anchor, &format!("waypoints[{k}].anchor"))?,
+                waypoint_point(&a.anchor, &format!("waypoints[{k}].anchor"))?,
                 control(a.next_control, &format!("waypoints[{k}].nextControl"))?,
                 control(b.prev_control, &format!("waypoints[{}].prevControl", k + 1))?,
-                point(&b.anchor, &format!("waypoints[{}].anchor", k + 1))?,
+                waypoint_point(&b.anchor, &format!("waypoints[{}].anchor", k + 1))?,
             ]);
         }
         let mut targets = Vec::with_capacity(file.rotation_targets.len());
@@ -329,10 +335,27 @@ fn point(p: &PointSpec, at: &str) -> Result<[f64; 2]> {
     ])
 }
 
+/// A waypoint's point at `at`: finite, and within [`MAX_COORDINATE`] of the origin.
+fn waypoint_point(p: &PointSpec, at: &str) -> Result<[f64; 2]> {
+    let xy = point(p, at)?;
+    for (v, axis) in xy.iter().zip(["x", "y"]) {
+        if v.abs() > MAX_COORDINATE {
+            return Err(bad(
+                format!("{at}.{axis}"),
+                PathPlannerProblem::TooFar {
+                    value: *v,
+                    limit: MAX_COORDINATE,
+                },
+            ));
+        }
+    }
+    Ok(xy)
+}
+
 /// A control point a segment needs, at `at`.
 fn control(p: Option<PointSpec>, at: &str) -> Result<[f64; 2]> {
     match p {
-        Some(p) => point(&p, at),
+        Some(p) => waypoint_point(&p, at),
         None => Err(bad(at, PathPlannerProblem::MissingControl)),
     }
 }

@@ -1,7 +1,5 @@
-//! The reader against PathPlannerLib's own numbers (the fixtures of
-//! `scripts/pathplanner_fixture.py`), its bad-input errors, and the geometry as properties.
-
-use std::f64::consts::{PI, TAU};
+//! The reader against PathPlannerLib's own numbers: the fixtures
+//! `scripts/pathplanner_fixture.py` made with robotpy-pathplannerlib 2026.1.2.
 
 use super::*;
 
@@ -29,11 +27,6 @@ const FIXTURES: [(&str, &str); 8] = [
         "trajectories/frc_mecanum_example.path",
     ),
 ];
-
-fn file(relative: &str) -> Vec<u8> {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
 
 /// One row of a fixture: x, y, rotation (rad, wrapped), distance, waypoint position, the
 /// constraints' five numbers (SI, rad) and `unlimited`.
@@ -64,11 +57,6 @@ fn fixture(name: &str) -> Vec<Row> {
             }
         })
         .collect()
-}
-
-fn wrap(a: f64) -> f64 {
-    let w = a.rem_euclid(TAU);
-    if w > PI { w - TAU } else { w }
 }
 
 fn limits(c: &Constraints) -> [f64; 5] {
