@@ -2,29 +2,45 @@
 //! computed the way PathPlannerLib computes them, so that a path read here has the points a
 //! robot running PathPlannerLib would follow.
 //!
-//! What is read, and how (the reference is PathPlannerLib 2026.1, `path.py` and
-//! `trajectory.py`; the test fixtures under `tests/data/pathplanner/` are its numbers):
+//! What is read, and how (the reference is PathPlannerLib 2026.1: its Java and C++, which
+//! robots run, and its Python port robotpy-pathplannerlib 2026.1.2, whose numbers are the test
+//! fixtures under `tests/data/pathplanner/`, made by `scripts/pathplanner_fixture.py`):
 //! - **Geometry**: each pair of neighbouring waypoints is a cubic Bézier (anchor, nextControl,
 //!   the next waypoint's prevControl, its anchor). The points are PathPlannerLib's
 //!   `getAllPathPoints()`: the same waypoint-relative steps (0.05, corrected towards a 0.2 m
-//!   spacing), the points it inserts at rotation targets and on tight curves, the same count
-//!   ([`sample`]).
+//!   spacing), the points it inserts at rotation targets and on tight curves, the same count,
+//!   the same arithmetic (module `sample`). Where the Python port differs from Java and C++ (a long
+//!   last step, points added on tight curves) the reader follows Java and C++; the Python
+//!   port's path can stop short of its last waypoint (by 0.59 m on the `long_line` fixture).
+//!   As in PathPlannerLib, the last point is the last anchor or within 1 cm of it (an end point
+//!   that close to the one before is dropped), and its `waypoint_pos` can pass the last
+//!   waypoint's index by a fraction of a step (the curve is clamped there).
+//! - **A control point on its anchor** is no error: the points are positions on the curve and
+//!   no derivative is taken, so the curve's direction there is its limit (towards the
+//!   segment's next distinct control point), as in PathPlannerLib.
 //! - **Heading**: the robot's rotation. PathPlannerLib blends, by distance along the path and
 //!   with a cosine, from one rotation target to the next, the shorter way round; the first
 //!   target is `idealStartingState.rotation` at the first point, the last
 //!   `goalEndState.rotation` at the last; every point inside a point-towards zone is a target
 //!   (the direction to the zone's field point plus its `rotationOffset`). Here the result is
-//!   unwrapped so that it is continuous ([`heading`]).
+//!   unwrapped so that it is continuous (module `heading`). Where PathPlannerLib divides zero by
+//!   zero (a rotation target within 0.001 of the start) the point takes the target's rotation.
 //! - **Constraints**: at each point the first constraint zone (in file order) whose
 //!   waypoint-relative span holds the point, else the global ones; `unlimited` global
 //!   constraints are infinite (a zone's `unlimited` flag is kept but its numbers are used, as
-//!   PathPlannerLib does).
+//!   PathPlannerLib does). Angular limits are read in degrees and given in radians.
 //! - **Ignored**: `eventMarkers` (commands, no geometry), `folder`, `isLocked`, `linkedName`,
 //!   `useDefaultConstraints` (PathPlannerLib reads `globalConstraints` whatever it says) and
 //!   `reversed` (it turns only a differential drive's pose; a holonomic robot's heading is the
 //!   one above). PathPlannerLib's alliance flipping and mirroring make new paths from a read
 //!   one and are not applied.
+//!
+//! Refused, each with its place in the file: another version than 2025.x, fewer than two
+//! waypoints, a null control point a segment needs, a coordinate beyond [`MAX_COORDINATE`], a
+//! limit or voltage not positive (limits may be anything finite when `unlimited`), a negative
+//! speed, a rotation target or zone off the path or ending before it starts.
 
+mod curve;
 mod heading;
 mod sample;
 mod spec;
@@ -33,8 +49,9 @@ mod tests;
 
 use crate::error::{Error, JsonAt, PathPlannerProblem, PlannerFile, PlannerProblem, Result};
 
+use curve::Curve;
 use sample::Dialect;
-use spec::{ConstraintsSpec, PathFile, PointSpec, Versioned};
+use spec::{PathFile, Versioned};
 
 /// The major version read (PathPlannerLib takes any `2025.x`).
 const VERSION_MAJOR: &str = "2025";
@@ -174,251 +191,4 @@ fn bad(path: impl Into<String>, problem: PathPlannerProblem) -> Error {
         JsonAt::path(path),
         PlannerProblem::PathPlanner(problem),
     )
-}
-
-/// A rotation target at a waypoint-relative position, rad.
-#[derive(Debug, Clone, Copy)]
-struct Target {
-    pos: f64,
-    rotation: f64,
-}
-
-/// A point-towards zone: face `field` plus `offset` (rad) from `from` to `to`.
-#[derive(Debug, Clone, Copy)]
-struct PointTowards {
-    field: [f64; 2],
-    offset: f64,
-    from: f64,
-    to: f64,
-}
-
-/// The validated file: what the sampler and the heading need, SI and radians.
-#[derive(Debug, Clone)]
-struct Curve {
-    /// Per segment k: anchor k, its nextControl, anchor k+1's prevControl, anchor k+1.
-    segments: Vec<[[f64; 2]; 4]>,
-    /// Sorted by position (a stable sort, as PathPlannerLib's).
-    targets: Vec<Target>,
-    towards: Vec<PointTowards>,
-    global: Constraints,
-    zones: Vec<ConstraintZone>,
-    start_rotation: f64,
-    end_rotation: f64,
-    start_speed: f64,
-    end_speed: f64,
-}
-
-impl Curve {
-    /// Validates `file` (every number finite, at least two waypoints, the control points each
-    /// segment needs, positive constraints, positions on the path) into a curve.
-    fn try_from_file(file: &PathFile) -> Result<Curve> {
-        let n = file.waypoints.len();
-        if n < 2 {
-            return Err(bad(
-                "waypoints",
-                PathPlannerProblem::TooFewWaypoints { found: n },
-            ));
-        }
-        let last = n - 1;
-        let mut segments = Vec::with_capacity(last);
-        for k in 0..last {
-            let (a, b) = (&file.waypoints[k], &file.waypoints[k + 1]);
-            segments.push([
-                waypoint_point(&a.anchor, &format!("waypoints[{k}].anchor"))?,
-                control(a.next_control, &format!("waypoints[{k}].nextControl"))?,
-                control(b.prev_control, &format!("waypoints[{}].prevControl", k + 1))?,
-                waypoint_point(&b.anchor, &format!("waypoints[{}].anchor", k + 1))?,
-            ]);
-        }
-        let mut targets = Vec::with_capacity(file.rotation_targets.len());
-        for (i, t) in file.rotation_targets.iter().enumerate() {
-            let at = format!("rotationTargets[{i}]");
-            targets.push(Target {
-                pos: on_path(
-                    t.waypoint_relative_pos,
-                    last,
-                    &format!("{at}.waypointRelativePos"),
-                )?,
-                rotation: finite(t.rotation_degrees, &format!("{at}.rotationDegrees"))?
-                    .to_radians(),
-            });
-        }
-        targets.sort_by(|a, b| a.pos.total_cmp(&b.pos));
-        let mut towards = Vec::with_capacity(file.point_towards_zones.len());
-        for (i, z) in file.point_towards_zones.iter().enumerate() {
-            let at = format!("pointTowardsZones[{i}]");
-            let (from, to) = span(
-                z.min_waypoint_relative_pos,
-                z.max_waypoint_relative_pos,
-                last,
-                &at,
-            )?;
-            towards.push(PointTowards {
-                field: point(&z.field_position, &format!("{at}.fieldPosition"))?,
-                offset: finite(z.rotation_offset, &format!("{at}.rotationOffset"))?.to_radians(),
-                from,
-                to,
-            });
-        }
-        let mut global = constraints(&file.global_constraints, "globalConstraints")?;
-        if global.unlimited {
-            // PathPlannerLib's PathConstraints.unlimitedConstraints(nominalVoltage).
-            global = Constraints {
-                max_velocity: f64::INFINITY,
-                max_acceleration: f64::INFINITY,
-                max_angular_velocity: f64::INFINITY,
-                max_angular_acceleration: f64::INFINITY,
-                ..global
-            };
-        }
-        let mut zones = Vec::with_capacity(file.constraint_zones.len());
-        for (i, z) in file.constraint_zones.iter().enumerate() {
-            let at = format!("constraintZones[{i}]");
-            let (from, to) = span(
-                z.min_waypoint_relative_pos,
-                z.max_waypoint_relative_pos,
-                last,
-                &at,
-            )?;
-            zones.push(ConstraintZone {
-                from,
-                to,
-                constraints: constraints(&z.constraints, &format!("{at}.constraints"))?,
-            });
-        }
-        let start = &file.ideal_starting_state;
-        let goal = &file.goal_end_state;
-        Ok(Curve {
-            segments,
-            targets,
-            towards,
-            global,
-            zones,
-            start_rotation: finite(start.rotation, "idealStartingState.rotation")?.to_radians(),
-            end_rotation: finite(goal.rotation, "goalEndState.rotation")?.to_radians(),
-            start_speed: speed(start.velocity, "idealStartingState.velocity")?,
-            end_speed: speed(goal.velocity, "goalEndState.velocity")?,
-        })
-    }
-
-    /// The waypoints' anchors.
-    fn segments_anchors(&self) -> Vec<[f64; 2]> {
-        let mut anchors: Vec<[f64; 2]> = self.segments.iter().map(|s| s[0]).collect();
-        anchors.extend(self.segments.last().map(|s| s[3]));
-        anchors
-    }
-
-    /// The constraints at waypoint-relative position `pos`: the first zone holding it, else
-    /// the global ones.
-    fn constraints_at(&self, pos: f64) -> Constraints {
-        self.zones
-            .iter()
-            .find(|z| z.from <= pos && pos <= z.to)
-            .map_or(self.global, |z| z.constraints)
-    }
-}
-
-/// `v` at `at`, refused unless finite.
-fn finite(v: f64, at: &str) -> Result<f64> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(bad(at, PathPlannerProblem::NotFinite { value: v }))
-    }
-}
-
-/// A field point at `at`, both coordinates finite.
-fn point(p: &PointSpec, at: &str) -> Result<[f64; 2]> {
-    Ok([
-        finite(p.x, &format!("{at}.x"))?,
-        finite(p.y, &format!("{at}.y"))?,
-    ])
-}
-
-/// A waypoint's point at `at`: finite, and within [`MAX_COORDINATE`] of the origin.
-fn waypoint_point(p: &PointSpec, at: &str) -> Result<[f64; 2]> {
-    let xy = point(p, at)?;
-    for (v, axis) in xy.iter().zip(["x", "y"]) {
-        if v.abs() > MAX_COORDINATE {
-            return Err(bad(
-                format!("{at}.{axis}"),
-                PathPlannerProblem::TooFar {
-                    value: *v,
-                    limit: MAX_COORDINATE,
-                },
-            ));
-        }
-    }
-    Ok(xy)
-}
-
-/// A control point a segment needs, at `at`.
-fn control(p: Option<PointSpec>, at: &str) -> Result<[f64; 2]> {
-    match p {
-        Some(p) => waypoint_point(&p, at),
-        None => Err(bad(at, PathPlannerProblem::MissingControl)),
-    }
-}
-
-/// A speed at `at`, finite and not negative.
-fn speed(v: f64, at: &str) -> Result<f64> {
-    let v = finite(v, at)?;
-    if v < 0.0 {
-        Err(bad(at, PathPlannerProblem::Negative { value: v }))
-    } else {
-        Ok(v)
-    }
-}
-
-/// A limit at `at`, finite and positive.
-fn positive(v: f64, at: &str) -> Result<f64> {
-    let v = finite(v, at)?;
-    if v > 0.0 {
-        Ok(v)
-    } else {
-        Err(bad(at, PathPlannerProblem::NotPositive { value: v }))
-    }
-}
-
-/// A waypoint-relative position at `at`, between 0 and `last`.
-fn on_path(v: f64, last: usize, at: &str) -> Result<f64> {
-    let v = finite(v, at)?;
-    if (0.0..=last as f64).contains(&v) {
-        Ok(v)
-    } else {
-        Err(bad(at, PathPlannerProblem::OutsidePath { value: v, last }))
-    }
-}
-
-/// A zone's `minWaypointRelativePos` and `maxWaypointRelativePos` at `at`, on the path and in
-/// order.
-fn span(from: f64, to: f64, last: usize, at: &str) -> Result<(f64, f64)> {
-    let from = on_path(from, last, &format!("{at}.minWaypointRelativePos"))?;
-    let to = on_path(to, last, &format!("{at}.maxWaypointRelativePos"))?;
-    if to < from {
-        return Err(bad(at, PathPlannerProblem::ZoneBackwards { from, to }));
-    }
-    Ok((from, to))
-}
-
-/// Constraints at `at`, SI: positive limits, and a positive voltage. With `unlimited` the
-/// limits are not used and any finite number is taken.
-fn constraints(c: &ConstraintsSpec, at: &str) -> Result<Constraints> {
-    let limit = |v: f64, name: &str| {
-        let at = format!("{at}.{name}");
-        if c.unlimited {
-            finite(v, &at)
-        } else {
-            positive(v, &at)
-        }
-    };
-    Ok(Constraints {
-        max_velocity: limit(c.max_velocity, "maxVelocity")?,
-        max_acceleration: limit(c.max_acceleration, "maxAcceleration")?,
-        max_angular_velocity: limit(c.max_angular_velocity, "maxAngularVelocity")?.to_radians(),
-        max_angular_acceleration: limit(c.max_angular_acceleration, "maxAngularAcceleration")?
-            .to_radians(),
-        nominal_voltage: positive(c.nominal_voltage, &format!("{at}.nominalVoltage"))?,
-        unlimited: c.unlimited,
-    })
 }

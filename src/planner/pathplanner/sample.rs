@@ -19,7 +19,8 @@
 //! points it added (`i += 4` in a Python `for` does nothing), giving them their own zone's
 //! constraints where upstream gives them the middle point's.
 
-use super::{Constraints, Curve};
+use super::Constraints;
+use super::curve::{Curve, Target};
 
 /// PathPlannerLib's `targetIncrement`: the step in waypoint units.
 const INCREMENT: f64 = 0.05;
@@ -132,7 +133,7 @@ struct Walk<'a> {
     curve: &'a Curve,
     dialect: Dialect,
     points: Vec<Sampled>,
-    unadded: std::collections::VecDeque<super::Target>,
+    unadded: std::collections::VecDeque<Target>,
 }
 
 impl Walk<'_> {
@@ -245,12 +246,16 @@ impl Walk<'_> {
                     again = true;
                 }
             }
-            if let Some(t) = self.unadded.front().copied() {
-                if (t.pos - prev_pos).abs() <= (t.pos - pos).abs() {
-                    self.unadded.pop_front();
-                    let last = self.points.len() - 1;
-                    self.points[last].target = Some(t.rotation);
-                }
+            // A target left over goes on the point before, if nearer to it than to this one.
+            if let Some(t) = self
+                .unadded
+                .front()
+                .copied()
+                .filter(|t| (t.pos - prev_pos).abs() <= (t.pos - pos).abs())
+            {
+                self.unadded.pop_front();
+                let last = self.points.len() - 1;
+                self.points[last].target = Some(t.rotation);
             }
             let mut point = self.curve.point(pos, None);
             point.position = position;

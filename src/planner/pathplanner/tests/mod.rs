@@ -23,10 +23,16 @@ fn wrap(a: f64) -> f64 {
     }
 }
 
+/// Waypoints as (prevControl, anchor, nextControl), `None` for a null control point.
+type Waypoints = [Waypoint];
+
+/// One waypoint as (prevControl, anchor, nextControl).
+type Waypoint = (Option<[f64; 2]>, [f64; 2], Option<[f64; 2]>);
+
 /// A path document: waypoints as (prev, anchor, next) with `None` at the ends, the starting
 /// and goal rotations (deg), and rotation targets (position, deg).
 fn doc(
-    waypoints: &[(Option<[f64; 2]>, [f64; 2], Option<[f64; 2]>)],
+    waypoints: &Waypoints,
     start_deg: f64,
     goal_deg: f64,
     targets: &[(f64, f64)],

@@ -15,11 +15,9 @@ fn bernstein(p: &[[f64; 2]; 4], t: f64) -> [f64; 2] {
     [c(0), c(1)]
 }
 
-type Waypoints = Vec<(Option<[f64; 2]>, [f64; 2], Option<[f64; 2]>)>;
-
 /// 2 to 5 waypoints on a 16.5 m × 8.1 m field, with control points up to 2 m from their
 /// anchors, some exactly on them.
-fn waypoints() -> impl Strategy<Value = Waypoints> {
+fn waypoints() -> impl Strategy<Value = Vec<Waypoint>> {
     let coordinate = (0.0..16.5f64, 0.0..8.1f64);
     let offset = prop_oneof![
         1 => Just((0.0, 0.0)),
@@ -117,7 +115,7 @@ fn a_control_point_on_its_anchor_keeps_the_tangent() {
     // A smooth S whose first nextControl, last prevControl and a middle prevControl are
     // their anchors. The curve's derivative vanishes there, but its direction has a limit
     // (towards the segment's other control point) and the points follow it.
-    let w: Waypoints = vec![
+    let w = [
         (None, [1.0, 1.0], Some([1.0, 1.0])),
         (Some([3.0, 2.0]), [3.0, 2.0], Some([4.0, 2.5])),
         (Some([6.0, 3.0]), [6.0, 3.0], None),
@@ -152,7 +150,7 @@ fn a_control_point_on_its_anchor_keeps_the_tangent() {
 fn a_target_at_the_start_takes_the_first_point() {
     // PathPlannerLib divides zero by zero here (Java: a NaN rotation; Python: an exception);
     // the reader gives the first point the target's rotation.
-    let w: Waypoints = vec![
+    let w = [
         (None, [1.0, 1.0], Some([2.0, 1.0])),
         (Some([3.0, 1.0]), [4.0, 1.0], None),
     ];
