@@ -14,8 +14,12 @@ It writes, under tests/data/pathplanner/, for each case NAME:
   constraints, SI with angles in rad as PathPlannerLib holds them) and the robot rotation of
   the same point in the ideal trajectory (`getIdealTrajectory(config)`, whose states are the
   points one for one; the rotation, rad, wrapped as wpimath's Rotation2d gives it).
-It also writes trajectories/frc_mecanum_example.path (the shipped example) and its fixture
-tests/data/pathplanner/frc_mecanum_example.csv.
+- NAME.upstream.csv, the same columns from PathPlannerLib's Java code (the code robots run;
+  the Python port differs from it in two places, see src/planner/pathplanner/sample.rs): its
+  createPath and generateStates' rotation copied into scripts/pathplanner_upstream/Upstream.java
+  with the WPILib geometry it uses, run by `java` (OpenJDK 17) when there is one.
+It also writes trajectories/frc_mecanum_example.path (the shipped example) and its fixtures
+tests/data/pathplanner/frc_mecanum_example.csv and .upstream.csv.
 
 Floats are written with repr(), which round-trips exactly. The robot config only matters to the
 trajectory's timing, never to its rotations (they depend on the points alone); it is a 54 kg
@@ -24,6 +28,8 @@ base with NEOs through 10.71:1, 40 A, wheel friction 1.0.
 import json
 import math
 import os
+import shutil
+import subprocess
 import sys
 import tempfile
 from importlib.metadata import version
@@ -192,8 +198,53 @@ def fixture(name, doc, path_out):
         f.write(",".join(HEADER) + "\n")
         for r in rows:
             f.write(",".join(repr(float(v)) if i < 10 else str(v) for i, v in enumerate(r)) + "\n")
+    upstream(name, doc)
     print(f"{name}: {len(rows)} points, {points[-1].distanceAlongPath:.3f} m, ends at "
           f"({points[-1].position.x:.4f}, {points[-1].position.y:.4f})")
+
+
+def upstream(name, doc):
+    """NAME.upstream.csv from the Java harness, if java is on the PATH."""
+    java = shutil.which("java")
+    if java is None:
+        print("no java: upstream fixtures not made", file=sys.stderr)
+        return
+    nan = float("nan")
+
+    def c(j):
+        return [j["maxVelocity"], j["maxAcceleration"], j["maxAngularVelocity"],
+                j["maxAngularAcceleration"], j["nominalVoltage"], int(j["unlimited"])]
+
+    lines = [["W", len(doc["waypoints"])]]
+    for w in doc["waypoints"]:
+        prev, nxt = w["prevControl"] or {"x": nan, "y": nan}, w["nextControl"] or {"x": nan, "y": nan}
+        lines.append([w["anchor"]["x"], w["anchor"]["y"], prev["x"], prev["y"], nxt["x"], nxt["y"]])
+    lines.append(["T", len(doc["rotationTargets"])])
+    lines += [[t["waypointRelativePos"], t["rotationDegrees"]] for t in doc["rotationTargets"]]
+    lines.append(["Z", len(doc["constraintZones"])])
+    lines += [[z["minWaypointRelativePos"], z["maxWaypointRelativePos"]] + c(z["constraints"])
+              for z in doc["constraintZones"]]
+    lines.append(["P", len(doc["pointTowardsZones"])])
+    lines += [[z["fieldPosition"]["x"], z["fieldPosition"]["y"], z["minWaypointRelativePos"],
+               z["maxWaypointRelativePos"], z["rotationOffset"]] for z in doc["pointTowardsZones"]]
+    lines.append(["G"] + c(doc["globalConstraints"]))
+    lines.append(["S", doc["idealStartingState"]["rotation"], doc["goalEndState"]["rotation"]])
+    text = "\n".join(" ".join(v if isinstance(v, str) else repr(float(v)) if not isinstance(v, int)
+                               else str(v) for v in line) for line in lines) + "\n"
+    with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as f:
+        f.write(text)
+    try:
+        harness = os.path.join(root, "scripts", "pathplanner_upstream", "Upstream.java")
+        out = subprocess.run([java, harness, f.name], check=True, capture_output=True,
+                             text=True).stdout
+    finally:
+        os.unlink(f.name)
+    jv = subprocess.run([java, "-version"], capture_output=True, text=True).stderr.splitlines()[0]
+    with open(os.path.join(out_dir, name + ".upstream.csv"), "w") as f:
+        f.write("# PathPlannerLib 2026.1 Java (scripts/pathplanner_upstream/Upstream.java, %s): "
+                "the points and rotations of %s.path\n" % (jv, name))
+        f.write(",".join(HEADER) + "\n")
+        f.write(out.replace("Infinity", "inf"))
 
 
 os.makedirs(out_dir, exist_ok=True)

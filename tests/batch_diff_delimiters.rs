@@ -12,12 +12,16 @@ fn omnidrive(dir: &Path, args: &[&str]) -> Output {
     common::omnidrive(dir, args, None)
 }
 
-/// A folder with copies of every shipped trajectory.
+/// A folder with copies of every shipped CSV trajectory (a planner's path, untimed, is no
+/// input for convert).
 fn batch_folder() -> (tempfile::TempDir, Vec<String>) {
     let dir = tempfile::tempdir().unwrap();
     let mut names = Vec::new();
     for entry in fs::read_dir(root().join("trajectories")).unwrap() {
         let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "csv") {
+            continue;
+        }
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         fs::copy(&path, dir.path().join(&name)).unwrap();
         names.push(name);

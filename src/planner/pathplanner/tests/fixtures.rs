@@ -1,5 +1,6 @@
 //! The reader against PathPlannerLib's own numbers: the fixtures
-//! `scripts/pathplanner_fixture.py` made with robotpy-pathplannerlib 2026.1.2.
+//! `scripts/pathplanner_fixture.py` made with robotpy-pathplannerlib 2026.1.2 (`NAME.csv`) and
+//! with PathPlannerLib's Java code (`NAME.upstream.csv`).
 
 use super::*;
 
@@ -40,6 +41,7 @@ struct Row {
     unlimited: bool,
 }
 
+/// The fixture `tests/data/pathplanner/{name}.csv`.
 fn fixture(name: &str) -> Vec<Row> {
     let text = String::from_utf8(file(&format!("tests/data/pathplanner/{name}.csv"))).unwrap();
     text.lines()
@@ -94,29 +96,45 @@ fn differences(name: &str, path: &Path, rows: &[Row]) -> [f64; 5] {
     worst
 }
 
-#[test]
-fn the_python_dialect_gives_pathplannerlibs_points_and_rotations() {
+/// The worst differences over all fixtures, reading as `dialect` and comparing with the
+/// fixtures named `{name}{suffix}`.
+fn worst_over_fixtures(dialect: Dialect, suffix: &str) -> [f64; 5] {
     let mut worst = [0.0f64; 5];
     for (name, path_file) in FIXTURES {
-        let path = read_as(&file(path_file), Dialect::Python).unwrap();
-        let d = differences(name, &path, &fixture(name));
-        println!("{name}: {} points, worst {d:?}", path.points.len());
+        let path = read_as(&file(path_file), dialect).unwrap();
+        let d = differences(name, &path, &fixture(&format!("{name}{suffix}")));
+        println!("{name}{suffix}: {} points, worst {d:?}", path.points.len());
         for k in 0..5 {
             worst[k] = worst[k].max(d[k]);
         }
     }
     println!(
-        "all fixtures: position {:e} m, heading {:e} rad, distance {:e} m, waypoint pos {:e}, constraints {:e} (relative)",
+        "all fixtures {dialect:?}: position {:e} m, heading {:e} rad, distance {:e} m, \
+         waypoint pos {:e}, constraints {:e} (relative)",
         worst[0], worst[1], worst[2], worst[3], worst[4]
     );
-    // The same arithmetic in the same order: positions, distances and waypoint positions are
-    // PathPlannerLib's to the bit or nearly; headings pass through sin, cos and atan2, where a
-    // libm may round differently in the last place.
+    worst
+}
+
+/// The same arithmetic in the same order: positions, distances and waypoint positions are
+/// PathPlannerLib's to the bit or nearly; headings pass through sin, cos and atan2, where a
+/// libm may round differently in the last place.
+fn assert_close(worst: [f64; 5]) {
     assert!(worst[0] <= 1e-12, "position {:e}", worst[0]);
     assert!(worst[1] <= 1e-9, "heading {:e}", worst[1]);
     assert!(worst[2] <= 1e-12, "distance {:e}", worst[2]);
     assert!(worst[3] <= 1e-15, "waypoint position {:e}", worst[3]);
     assert!(worst[4] <= 1e-15, "constraints {:e}", worst[4]);
+}
+
+#[test]
+fn the_python_dialect_gives_the_python_ports_points_and_rotations() {
+    assert_close(worst_over_fixtures(Dialect::Python, ""));
+}
+
+#[test]
+fn the_reader_gives_the_java_codes_points_and_rotations() {
+    assert_close(worst_over_fixtures(Dialect::Upstream, ".upstream"));
 }
 
 #[test]
