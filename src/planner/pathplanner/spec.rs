@@ -9,10 +9,39 @@
 use serde::Deserialize;
 
 /// Just the version, read before the rest so that another version's shape is reported as
-/// its version and not as a missing field.
-#[derive(Debug, Deserialize)]
+/// its version and not as a missing field. Only a JSON object is taken (serde's derived
+/// structs also take an array, by position, which no `.path` is).
+#[derive(Debug)]
 pub(super) struct Versioned {
     pub version: serde_json::Value,
+}
+
+impl<'de> Deserialize<'de> for Versioned {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = Versioned;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a PathPlanner path (a JSON object)")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<Versioned, A::Error> {
+                let mut version = None;
+                while let Some(key) = map.next_key::<String>()? {
+                    if key == "version" {
+                        version = Some(map.next_value()?);
+                    } else {
+                        map.next_value::<serde::de::IgnoredAny>()?;
+                    }
+                }
+                let version = version.ok_or_else(|| serde::de::Error::missing_field("version"))?;
+                Ok(Versioned { version })
+            }
+        }
+        d.deserialize_map(Visitor)
+    }
 }
 
 /// A `.path` file, version 2025.
@@ -33,6 +62,7 @@ pub(super) struct PathFile {
 
 /// A field point, m.
 #[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(expecting = "a point {\"x\": m, \"y\": m}")]
 pub(super) struct PointSpec {
     pub x: f64,
     pub y: f64,

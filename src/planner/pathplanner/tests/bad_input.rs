@@ -130,6 +130,23 @@ fn another_version_is_refused_by_its_version() {
 }
 
 #[test]
+fn a_document_of_the_wrong_shape_says_what_was_expected() {
+    assert_eq!(
+        message(&serde_json::json!([1, 2])),
+        "PathPlanner path: line 1: invalid type: sequence, expected a PathPlanner path (a JSON \
+         object)"
+    );
+    let mut d = line();
+    d["waypoints"][0]["anchor"] = serde_json::json!("here");
+    assert!(
+        message(&d)
+            .ends_with("invalid type: string \"here\", expected a point {\"x\": m, \"y\": m}"),
+        "{}",
+        message(&d)
+    );
+}
+
+#[test]
 fn one_waypoint_is_too_few() {
     let d = doc(&[(None, [1.0, 1.0], None)], 0.0, 0.0, &[]);
     assert_eq!(
