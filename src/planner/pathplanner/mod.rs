@@ -89,11 +89,14 @@ pub struct PathPoint {
     pub x: f64,
     /// Field position, m.
     pub y: f64,
-    /// The robot's rotation, rad, continuous (unwrapped) along the path.
+    /// The robot's rotation, rad, continuous (unwrapped) along the path; it starts at
+    /// `idealStartingState.rotation` as the file gives it (270° is 4.71 rad, not −1.57).
     pub heading: f64,
     /// Distance along the path from the start, m: the summed distances between the points.
     pub distance: f64,
-    /// Position in waypoint units (0 at the first waypoint, 1 at the second…).
+    /// Position in waypoint units (0 at the first waypoint, 1 at the second…; the segment a
+    /// point is on is its floor). The last point's may pass the last waypoint's index by a
+    /// fraction of a step, as in PathPlannerLib.
     pub waypoint_pos: f64,
     /// The constraints in force here (a zone's, or the global ones).
     pub constraints: Constraints,

@@ -176,3 +176,29 @@ fn upstream_and_python_agree_except_where_the_python_port_differs() {
         }
     }
 }
+
+#[test]
+fn the_shipped_example_is_an_frc_path() {
+    let path = read(&file("trajectories/frc_mecanum_example.path")).unwrap();
+    // On a 2025 FRC field (16.54 m × 8.07 m), 0.4 m from its walls (a robot's half width).
+    for p in &path.points {
+        assert!(
+            (0.4..=16.14).contains(&p.x) && (0.4..=7.67).contains(&p.y),
+            "{}, {}",
+            p.x,
+            p.y
+        );
+    }
+    assert_eq!(path.global.max_velocity, 4.0);
+    assert_eq!(path.global.max_acceleration, 3.0);
+    assert_eq!(path.zones.len(), 1);
+    let end = path.points.last().unwrap();
+    // 180° to −54°, turning 234° the short way: −126° net, continuously.
+    let turned = end.heading - path.points[0].heading;
+    assert!(
+        (turned.to_degrees() + 126.0).abs() < 1e-9,
+        "{}",
+        turned.to_degrees()
+    );
+    assert!((6.9..7.1).contains(&end.distance), "{}", end.distance);
+}
