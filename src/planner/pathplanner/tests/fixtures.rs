@@ -193,10 +193,11 @@ fn the_shipped_example_is_an_frc_path() {
     assert_eq!(path.global.max_acceleration, 3.0);
     assert_eq!(path.zones.len(), 1);
     let end = path.points.last().unwrap();
-    // 180° to −54°, turning 234° the short way: −126° net, continuously.
+    // 180° → 150° → 60° → −54°, each leg the short way round: −234° in all, continuously
+    // (not the +126° of the ends alone).
     let turned = end.heading - path.points[0].heading;
     assert!(
-        (turned.to_degrees() + 126.0).abs() < 1e-9,
+        (turned.to_degrees() + 234.0).abs() < 1e-9,
         "{}",
         turned.to_degrees()
     );
