@@ -25,7 +25,7 @@ pub use field::Field;
 pub use located::{CellProblem, RowProblem, Suspect, UnusableReason};
 pub use option::{Lacks, OptionProblem, Overflow, Range, Unit, Why};
 pub use planner::{ChoreoProblem, JsonAt, PathPlannerProblem, PlannerFile, PlannerProblem};
-pub use retime::{InputSample, RetimeProblem};
+pub use retime::{InputSample, PathEnd, RetimeProblem};
 
 /// Result alias used throughout the library.
 pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -30,6 +30,18 @@ pub enum Field {
     Margin,
     /// [`crate::retime::RetimeOptions::rate`].
     RetimeRate,
+    /// [`crate::retime::PlannerLimits::max_velocity`].
+    MaxVelocity,
+    /// [`crate::retime::PlannerLimits::max_acceleration`].
+    MaxAcceleration,
+    /// [`crate::retime::PlannerLimits::max_angular_velocity`].
+    MaxAngularVelocity,
+    /// [`crate::retime::PlannerLimits::max_angular_acceleration`].
+    MaxAngularAcceleration,
+    /// [`crate::retime::RetimeOptions::start_speed`].
+    StartSpeed,
+    /// [`crate::retime::RetimeOptions::end_speed`].
+    EndSpeed,
     /// [`crate::tools::generate::PathSpec::duration`].
     Duration,
     /// [`crate::tools::generate::PathSpec::rate`].
@@ -58,6 +70,12 @@ impl Field {
         Field::HeadingUnit,
         Field::Margin,
         Field::RetimeRate,
+        Field::MaxVelocity,
+        Field::MaxAcceleration,
+        Field::MaxAngularVelocity,
+        Field::MaxAngularAcceleration,
+        Field::StartSpeed,
+        Field::EndSpeed,
         Field::Duration,
         Field::GenRate,
         Field::Length,
@@ -74,7 +92,13 @@ impl Field {
             Field::EmitElectrical | Field::EmitLoads => "Emit",
             Field::Map | Field::TimeUnit => "Columns",
             Field::HeadingUnit => "PathOptions",
-            Field::Margin | Field::RetimeRate => "RetimeOptions",
+            Field::Margin | Field::RetimeRate | Field::StartSpeed | Field::EndSpeed => {
+                "RetimeOptions"
+            }
+            Field::MaxVelocity
+            | Field::MaxAcceleration
+            | Field::MaxAngularVelocity
+            | Field::MaxAngularAcceleration => "PlannerLimits",
             Field::Duration | Field::GenRate => "PathSpec",
             Field::Length | Field::Radius | Field::Turns => "Shape",
             Field::DiffColumns => "diff",
@@ -96,6 +120,12 @@ impl Field {
             Field::Margin => "margin",
             Field::RetimeRate | Field::GenRate => "rate",
             Field::Duration => "duration",
+            Field::MaxVelocity => "max_velocity",
+            Field::MaxAcceleration => "max_acceleration",
+            Field::MaxAngularVelocity => "max_angular_velocity",
+            Field::MaxAngularAcceleration => "max_angular_acceleration",
+            Field::StartSpeed => "start_speed",
+            Field::EndSpeed => "end_speed",
             Field::Length => "length",
             Field::Radius => "radius",
             Field::Turns => "turns",

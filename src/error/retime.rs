@@ -24,6 +24,33 @@ impl fmt::Display for InputSample {
     }
 }
 
+/// One end of the path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PathEnd {
+    /// Its first pose ([`Field::StartSpeed`]).
+    Start,
+    /// Its last pose ([`Field::EndSpeed`]).
+    End,
+}
+
+impl PathEnd {
+    /// `start` or `end`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PathEnd::Start => "start",
+            PathEnd::End => "end",
+        }
+    }
+
+    /// The option that sets the speed there.
+    pub fn field(self) -> Field {
+        match self {
+            PathEnd::Start => Field::StartSpeed,
+            PathEnd::End => Field::EndSpeed,
+        }
+    }
+}
+
 /// Why the path cannot be retimed.
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
@@ -57,6 +84,41 @@ pub enum RetimeProblem {
     },
     /// No timing keeps the limits (the solver benchmark's first solution).
     NoTiming,
+    /// A speed at an end of the path where it only turns in place (no reference point speed
+    /// to give).
+    SpinAtEnd {
+        /// Which end.
+        end: PathEnd,
+        /// The speed asked for, m/s.
+        speed: f64,
+    },
+    /// A speed at an end of the path that the limits there do not allow.
+    EndTooFast {
+        /// Which end.
+        end: PathEnd,
+        /// The speed asked for, m/s.
+        speed: f64,
+        /// The highest speed the limits allow there, m/s (0: none).
+        most: f64,
+    },
+    /// The limits do not let the path reach its end speed by its end.
+    EndUnreached {
+        /// The end speed asked for, m/s.
+        speed: f64,
+        /// The highest speed the path can end at, m/s.
+        reached: f64,
+    },
+    /// A limit zone outside the path, or ending before it starts.
+    BadZone {
+        /// The zone's index in the options' list (0-based).
+        zone: usize,
+        /// Its first and last input sample (0-based).
+        from: usize,
+        /// See `from`.
+        to: usize,
+        /// The input's samples.
+        samples: usize,
+    },
 }
 
 impl RetimeProblem {
@@ -138,6 +200,36 @@ impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
                 "the timing still breaks a limit after {rounds} rounds of repair (first at t = {t})"
             ),
             RetimeProblem::NoTiming => write!(f, "no timing keeps the limits"),
+            RetimeProblem::SpinAtEnd { end, speed } => write!(
+                f,
+                "{} {speed} m/s: the path only turns in place at its {}, where it has no speed \
+                 along the path to give",
+                (self.1)(end.field()),
+                end.name()
+            ),
+            RetimeProblem::EndTooFast { end, speed, most } => write!(
+                f,
+                "{} {speed} m/s is more than the limits allow at the path's {} ({most:.4} m/s \
+                 at most)",
+                (self.1)(end.field()),
+                end.name()
+            ),
+            RetimeProblem::EndUnreached { speed, reached } => write!(
+                f,
+                "{} {speed} m/s cannot be reached: the limits let the path end at {reached:.4} \
+                 m/s at most",
+                (self.1)(Field::EndSpeed)
+            ),
+            RetimeProblem::BadZone {
+                zone,
+                from,
+                to,
+                samples,
+            } => write!(
+                f,
+                "limit zone {zone} (samples {from} to {to}) is not a stretch of the path's \
+                 {samples} samples (0-based, from ≤ to)"
+            ),
         }
     }
 }

@@ -50,6 +50,11 @@ impl Segment {
 
     /// The pose at parameter `s` of grid interval `k` (between points k and k + 1).
     pub fn pose_at(&self, k: usize, s: f64) -> [f64; 3] {
+        self.at(k, s)[0]
+    }
+
+    /// The pose q, q′ and q″ at parameter `s` of grid interval `k`.
+    pub fn at(&self, k: usize, s: f64) -> [[f64; 3]; 3] {
         let j = self.knot[k];
         // The knot interval of point k, or the next one where s has passed its end.
         let j = if j + 2 < self.spline.knots().len() && s > self.spline.knots()[j + 1] {
@@ -57,7 +62,7 @@ impl Segment {
         } else {
             j
         };
-        self.spline.eval(j, s)[0]
+        self.spline.eval(j, s)
     }
 }
 

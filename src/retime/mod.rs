@@ -13,6 +13,7 @@ mod bounds;
 mod grid;
 mod lines;
 mod passes;
+mod planner;
 mod problem;
 mod rounds;
 mod sample;
@@ -20,6 +21,7 @@ mod spline;
 mod verify;
 
 pub use bench::{SolverTiming, solver_timing};
+pub use planner::{LimitZone, PlannerLimit, PlannerLimits};
 
 use std::io::{Read, Write};
 
@@ -27,11 +29,12 @@ use crate::check::check_states;
 use crate::convert::{Converter, Options};
 use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Field, OptionProblem, Range, Result, RetimeProblem, Unit};
+use crate::frame::{Pose, WorldAccel, WorldTwist};
 use crate::io::pipeline::join;
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
 use crate::path::read::states;
-use crate::path::{HeadingSpan, PathOptions};
+use crate::path::{HeadingSpan, PathOptions, State};
 
 use rounds::time_path;
 
@@ -50,6 +53,20 @@ pub struct RetimeOptions {
     pub columns: Columns,
     /// Field delimiter of the output.
     pub output_delimiter: u8,
+    /// A path planner's limits on the path's reference point, everywhere but in `zones`;
+    /// kept exactly, without the margin.
+    pub planner: PlannerLimits,
+    /// Stretches of the path with planner limits of their own.
+    pub zones: Vec<LimitZone>,
+    /// The reference point's speed at the path's first pose, m/s along the path (≥ 0; 0:
+    /// from rest).
+    pub start_speed: f64,
+    /// The reference point's speed at the path's last pose, m/s along the path (≥ 0; 0: to
+    /// rest). The timing ends at exactly this speed, or fails where the limits cannot.
+    pub end_speed: f64,
+    /// Write the model's own world twist and acceleration (vx, vy, omega, ax, ay, alpha; SI,
+    /// rad) after t, x, y, phi.
+    pub emit_twist: bool,
 }
 
 impl Default for RetimeOptions {
@@ -61,6 +78,11 @@ impl Default for RetimeOptions {
             delimiter: b',',
             columns: Columns::default(),
             output_delimiter: b',',
+            planner: PlannerLimits::default(),
+            zones: Vec::new(),
+            start_speed: 0.0,
+            end_speed: 0.0,
+            emit_twist: false,
         }
     }
 }
@@ -70,14 +92,16 @@ impl Default for RetimeOptions {
 pub struct RetimeSummary {
     /// Duration of the new timing, s.
     pub duration: f64,
-    /// Duration of the input's own timing, s.
-    pub input_duration: f64,
+    /// Duration of the input's own timing, s (`None`: the input carries no timing).
+    pub input_duration: Option<f64>,
     /// The input run by its uniform slowdown k (SPEC 10): k·input duration; `None` when no k
-    /// suffices.
+    /// suffices, or the input carries no timing.
     pub uniform: Option<f64>,
     /// Per limit kind, the share of the path's points where it binds (within 1 % of its aim,
     /// with the acceleration leaving or arriving at the point).
     pub binding: Vec<(Limit, f64)>,
+    /// The same for the planner's limits (within 1 % of the limit).
+    pub planner_binding: Vec<(PlannerLimit, f64)>,
     /// The share of the path's points where some limit binds.
     pub bound: f64,
     /// Rounds of local repair after the first solution.
@@ -95,14 +119,38 @@ pub struct RetimeSummary {
     pub heading: HeadingSpan,
 }
 
-/// Retimes the path read from `input` for `robot`, writing `t,x,y,phi` to `output`.
+/// A retiming with its rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Retimed {
+    /// What the retiming found.
+    pub summary: RetimeSummary,
+    /// The rows written, in time order.
+    pub rows: Vec<TimedRow>,
+}
+
+/// One row of a retiming: its time, the pose, and the model's own motion there (q′·ṡ and
+/// q′·s̈ + q″·ṡ² of the profile solved, not numeric derivatives of the rows).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimedRow {
+    /// Time from the start, s.
+    pub t: f64,
+    /// x, y (m), φ (rad).
+    pub pose: Pose,
+    /// World twist ẋ, ẏ (m/s), φ̇ (rad/s).
+    pub vel: WorldTwist,
+    /// World acceleration ẍ, ÿ (m/s²), φ̈ (rad/s²).
+    pub acc: WorldAccel,
+}
+
+/// Retimes the path read from `input` for `robot`, writing `t,x,y,phi` (and the twist with
+/// [`RetimeOptions::emit_twist`]) to `output`.
 pub fn retime<R: Read, W: Write>(
     robot: &Robot,
     mut input: R,
     output: W,
     options: RetimeOptions,
 ) -> Result<RetimeSummary> {
-    let limits = validate(robot, &options)?;
+    validate(robot, &options)?;
     // Read once through the one CSV reader (its line-length guard included); the states are
     // those `check` computes from the same input, so the summary's uniform slowdown is
     // check's own without reading the input again.
@@ -112,6 +160,65 @@ pub fn retime<R: Read, W: Write>(
         &options.columns,
         options.path,
     )?;
+    let (delimiter, twist) = (options.output_delimiter, options.emit_twist);
+    let retimed = retime_states(robot, &states, true, options)?;
+    write_rows(output, delimiter, twist, &retimed.rows)?;
+    Ok(retimed.summary)
+}
+
+/// Writes `rows` as CSV: t, x, y, phi, and with `twist` vx, vy, omega, ax, ay, alpha.
+fn write_rows<W: Write>(output: W, delimiter: u8, twist: bool, rows: &[TimedRow]) -> Result<()> {
+    let mut w = RowWriter::new(output, None, delimiter);
+    let names: &[&str] = if twist {
+        &[
+            "t", "x", "y", "phi", "vx", "vy", "omega", "ax", "ay", "alpha",
+        ]
+    } else {
+        &["t", "x", "y", "phi"]
+    };
+    w.header(&names.iter().map(|n| n.to_string()).collect::<Vec<_>>())?;
+    let mut values = Vec::with_capacity(names.len());
+    for r in rows {
+        values.clear();
+        values.push(r.t);
+        values.extend_from_slice(&r.pose.0);
+        if twist {
+            values.extend_from_slice(&r.vel.0);
+            values.extend_from_slice(&r.acc.0);
+        }
+        w.row(&values)?;
+    }
+    w.finish()?;
+    Ok(())
+}
+
+/// Retimes the path of `states` (their poses, in order; each with its input line, as the
+/// readers give them) for `robot`. `timed`: whether the states' times are the input's own
+/// timing (a trajectory), or carry none (a planner's path), when the summary has no input
+/// duration and no uniform slowdown.
+pub fn retime_states(
+    robot: &Robot,
+    states: &[(State, u64)],
+    timed: bool,
+    options: RetimeOptions,
+) -> Result<Retimed> {
+    let limits = validate(robot, &options)?;
+    if states.is_empty() {
+        return Err(Error::retime(RetimeProblem::NoPath));
+    }
+    if let Some((zone, z)) = options
+        .zones
+        .iter()
+        .enumerate()
+        .find(|(_, z)| z.from > z.to || z.to >= states.len())
+    {
+        return Err(Error::retime(RetimeProblem::BadZone {
+            zone,
+            from: z.from,
+            to: z.to,
+            samples: states.len(),
+        }));
+    }
     let samples: Vec<(f64, [f64; 3])> = states.iter().map(|(s, _)| (s.t, s.pose.0)).collect();
     let input_duration = samples[samples.len() - 1].0 - samples[0].0;
     let check_options = Options {
@@ -121,8 +228,11 @@ pub fn retime<R: Read, W: Write>(
         ..Options::default()
     };
     let uniform = &|| -> Result<Option<f64>> {
+        if !timed {
+            return Ok(None);
+        }
         let converter = Converter::new(robot, check_options.clone())?;
-        let report = check_states(robot, &converter, &states)?;
+        let report = check_states(robot, &converter, states)?;
         Ok(report.slowdown.map(|k| k * input_duration))
     };
     // The summary's uniform slowdown on a second thread while the timing is solved; on this
@@ -132,27 +242,34 @@ pub fn retime<R: Read, W: Write>(
     });
     let timing = explain_margin(robot, &samples, &options, timing);
     let (uniform, timing) = (uniform?, timing?);
-    let mut w = RowWriter::new(output, None, options.output_delimiter);
-    w.header(&["t", "x", "y", "phi"].map(String::from))?;
-    for r in &timing.rows {
-        w.row(r)?;
-    }
-    w.finish()?;
-    Ok(RetimeSummary {
+    let rows: Vec<TimedRow> = timing
+        .rows
+        .iter()
+        .zip(&timing.motion)
+        .map(|(r, (vel, acc))| TimedRow {
+            t: r[0],
+            pose: Pose([r[1], r[2], r[3]]),
+            vel: WorldTwist(*vel),
+            acc: WorldAccel(*acc),
+        })
+        .collect();
+    let summary = RetimeSummary {
         duration: timing.duration,
-        input_duration,
+        input_duration: timed.then_some(input_duration),
         uniform,
         binding: timing.binding.0,
+        planner_binding: timing.planner_binding,
         bound: timing.binding.1,
         repairs: timing.repairs,
         peak: timing.peak,
         dropped: timing.dropped,
-        rows: timing.rows.len(),
+        rows: rows.len(),
         heading: states.iter().fold(HeadingSpan::default(), |mut h, (s, _)| {
             h.push(s);
             h
         }),
-    })
+    };
+    Ok(Retimed { summary, rows })
 }
 
 impl RetimeOptions {
@@ -169,15 +286,31 @@ impl RetimeOptions {
             let problem = OptionProblem::out_of_range(r, Range::Positive, Unit::SamplesPerSecond);
             return Err(Error::option(Field::RetimeRate, problem));
         }
+        for (field, v) in [
+            (Field::StartSpeed, self.start_speed),
+            (Field::EndSpeed, self.end_speed),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                let problem =
+                    OptionProblem::out_of_range(v, Range::AtLeast(0.0), Unit::MetresPerSecond);
+                return Err(Error::option(field, problem));
+            }
+        }
+        self.planner.check()?;
+        for z in &self.zones {
+            z.limits.check()?;
+        }
         Ok(())
     }
 }
 
-/// The options' margin and rate, and some limit to time by: every wheel's limits.
+/// The options' margin, rate, speeds and planner limits, and some limit to time by: every
+/// wheel's limits, or a planner's.
 fn validate(robot: &Robot, options: &RetimeOptions) -> Result<Vec<WheelLimits>> {
     options.check()?;
     let limits = WheelLimits::of(robot);
-    if !limits.iter().any(|l| Limit::ALL.iter().any(|&k| l.has(k))) {
+    let planner = !options.planner.is_empty() || options.zones.iter().any(|z| !z.limits.is_empty());
+    if !planner && !limits.iter().any(|l| Limit::ALL.iter().any(|&k| l.has(k))) {
         return Err(Error::retime(RetimeProblem::NoLimits));
     }
     Ok(limits)

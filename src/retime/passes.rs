@@ -72,8 +72,9 @@ pub fn profile(
     lines: Option<PointLinesOf<'_>>,
     rest: (usize, usize),
     previous: Option<Previous<'_>>,
+    ends: (f64, f64),
 ) -> Result<Profile, usize> {
-    let passes = Passes::new(ds, cap, interval, lines, rest)?;
+    let passes = Passes::new(ds, cap, interval, lines, rest, ends)?;
     let mut backward = Backward {
         passes: &passes,
         previous,
@@ -99,9 +100,11 @@ struct Passes<'a> {
     raw: &'a dyn Fn(usize, f64) -> Option<Interval>,
     raw_lines: Option<PointLinesOf<'a>>,
     rest: (usize, usize),
-    /// The accelerations of the robot at rest at the path's start and end.
+    /// The accelerations of the robot at the path's start and end, at its speeds there.
     start: Interval,
     end: Interval,
+    /// u at the start and the end (0: at rest).
+    ends: (f64, f64),
     /// The last interval evaluated (point, u and the interval): asked twice in a row for the
     /// same point and u, it answers from memory.
     last: std::cell::Cell<(usize, f64, Option<Interval>)>,
@@ -122,10 +125,11 @@ impl<'a> Passes<'a> {
         raw: &'a dyn Fn(usize, f64) -> Option<Interval>,
         raw_lines: Option<PointLinesOf<'a>>,
         rest: (usize, usize),
+        ends: (f64, f64),
     ) -> Result<Self, usize> {
         let m = ds.len();
-        let start = nonempty(raw(0, 0.0)).ok_or(0usize)?;
-        let end = nonempty(raw(m, 0.0)).ok_or(m)?;
+        let start = nonempty(raw(0, ends.0)).ok_or(0usize)?;
+        let end = nonempty(raw(m, ends.1)).ok_or(m)?;
         Ok(Passes {
             ds,
             cap,
@@ -134,6 +138,7 @@ impl<'a> Passes<'a> {
             rest,
             start,
             end,
+            ends,
             last: std::cell::Cell::new((usize::MAX, f64::NAN, None)),
         })
     }
@@ -196,6 +201,11 @@ impl<'a> Passes<'a> {
         let m = self.ds.len();
         let mut u = vec![0.0f64; m + 1];
         let mut a = vec![0.0; m];
+        // From the start speed, which the controllable set must hold.
+        if self.ends.0 > c[0] {
+            return Err(0);
+        }
+        u[0] = self.ends.0;
         if m > 1 {
             at_c[0] = self.remembered(0, c[0]);
         }
@@ -282,12 +292,14 @@ impl Point<'_, '_> {
     fn slack(&self, u: f64) -> Option<f64> {
         let (lo, hi) = self.passes.interval(self.k, u)?;
         let brake = -u / (2.0 * self.d);
-        Some(if self.k + 1 == self.passes.ds.len() {
-            // The last interval brakes exactly to rest.
-            (hi - brake).min(brake - lo)
-        } else {
-            hi.min((self.next - u) / (2.0 * self.d)) - lo.max(brake)
-        })
+        Some(
+            if self.k + 1 == self.passes.ds.len() && self.passes.ends.1 == 0.0 {
+                // The last interval brakes exactly to rest.
+                (hi - brake).min(brake - lo)
+            } else {
+                hi.min((self.next - u) / (2.0 * self.d)) - lo.max(brake)
+            },
+        )
     }
 
     /// Braking as hard as the limits allow from u: how far past c_{k+1} it lands.
@@ -311,6 +323,8 @@ impl Backward<'_, '_> {
     fn run(&mut self) -> Result<Vec<f64>, usize> {
         let m = self.passes.ds.len();
         let mut c = vec![0.0; m + 1];
+        // At most the end speed at the end (the forward pass reaches it where it can).
+        c[m] = self.passes.ends.1;
         for k in (0..m).rev() {
             if k + 1 < m {
                 self.at_c[k + 1] = self.passes.remembered(k + 1, c[k + 1]);
@@ -615,6 +629,7 @@ mod tests {
             None,
             (2, 2),
             None,
+            (0.0, 0.0),
         )
         .unwrap();
         let t = times(&ds, &p, 0.0).unwrap();
@@ -629,7 +644,15 @@ mod tests {
         let n = 10;
         let ds = vec![0.1; n];
         let cap = vec![1.0; n + 1];
-        let stuck = profile(&ds, &cap, &|_, _| Some((-2.0, 0.0)), None, (0, 0), None);
+        let stuck = profile(
+            &ds,
+            &cap,
+            &|_, _| Some((-2.0, 0.0)),
+            None,
+            (0, 0),
+            None,
+            (0.0, 0.0),
+        );
         assert_eq!(stuck.err(), Some(1));
     }
 
@@ -707,6 +730,7 @@ mod tests {
             None,
             (2, 2),
             None,
+            (0.0, 0.0),
         )
         .unwrap_err();
         assert_eq!(e, 2);

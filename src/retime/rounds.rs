@@ -6,11 +6,12 @@ use super::RetimeOptions;
 use super::bounds::Bounds;
 use super::grid::Grid;
 use super::lines::{Lines, PointLines};
+use super::planner::{Planner, PlannerLimit};
 use super::problem::{self, Problem, Terms};
 use super::sample::{Timed, Written};
 use super::verify::{Checker, Verdicts};
 use crate::drive::limits::{Limit, WheelLimits};
-use crate::error::{Error, Field, InputSample, OptionProblem, Result, RetimeProblem};
+use crate::error::{Error, Field, InputSample, OptionProblem, PathEnd, Result, RetimeProblem};
 use crate::model::Robot;
 use crate::tolerance::{CHECK_NOISE, LIMIT};
 
@@ -33,7 +34,15 @@ pub(super) struct Timing {
     pub dropped: usize,
     /// t, x, y, φ.
     pub rows: Vec<[f64; 4]>,
+    /// The model's world twist and acceleration at each row.
+    pub motion: Vec<([f64; 3], [f64; 3])>,
+    /// Per planner limit, the share of the points where it binds.
+    pub planner_binding: Vec<(PlannerLimit, f64)>,
 }
+
+/// A planner limit the model's own profile exceeds by more than this (relative) is an
+/// internal error: the passes keep them exactly, but for rounding.
+const PLANNER_ROUNDING: f64 = 1e-9;
 
 /// Solves the timing of `samples` (t and pose) and repairs it until `check` passes it.
 pub(super) fn time_path(
@@ -50,6 +59,8 @@ pub(super) fn time_path(
     } = Problem::new(robot, &pose_list)?;
     let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin);
     let caps = problem::caps(&terms, &bounds);
+    let planner = Planner::new(&grid, &options.planner, &options.zones);
+    let ends = end_speeds(&grid, &options)?;
     let aim = repair_above(options.margin);
     let mut rounds = Rounds {
         samples,
@@ -63,6 +74,8 @@ pub(super) fn time_path(
         tighten: caps.iter().map(|c| vec![None; c.len()]).collect(),
         same: caps.iter().map(|c| vec![true; c.len()]).collect(),
         caps,
+        planner: planner.as_ref(),
+        ends,
         repairs: 0,
     };
     let mut previous: Option<Timed> = None;
@@ -71,13 +84,19 @@ pub(super) fn time_path(
         let (rows, untimed) = rounds.rows(&timed)?;
         let (broken, peak) = rounds.judge(&timed, previous.as_ref(), &rows)?;
         if broken.is_empty() {
+            let planner_binding = match &planner {
+                Some(p) => planner_binding(&grid, &timed, p)?,
+                None => Vec::new(),
+            };
             return Ok(Timing {
                 duration: timed.duration(),
                 binding: binding(&grid, &timed, &terms, &limits, &bounds, options.margin),
                 repairs: rounds.repairs,
                 peak,
                 dropped: grid.dropped + untimed,
+                motion: timed.motion(&grid, &rows),
                 rows,
+                planner_binding,
             });
         }
         rounds.repair(&timed, &rows, &broken)?;
@@ -105,6 +124,10 @@ struct Rounds<'a> {
     same: Vec<Vec<bool>>,
     /// Per point, the speed² cap at the robot's aim.
     caps: Vec<Vec<f64>>,
+    /// The planner's limits (none set: `None`), which no repair tightens.
+    planner: Option<&'a Planner>,
+    /// ṡ² at the path's first and last point.
+    ends: (f64, f64),
     /// Rounds of repair so far.
     repairs: usize,
 }
@@ -114,22 +137,39 @@ impl Rounds<'_> {
     /// the passes up); fails where no speed passes a point.
     fn solve(&self, previous: Option<&Timed>) -> Result<Timed> {
         let (bounds, terms, tighten) = (self.bounds, self.terms, &self.tighten);
+        let planner = self.planner;
         let interval = |seg: usize, k: usize, u: f64| {
-            bounds.interval(terms.point(seg, k), u, tighten[seg][k].unwrap_or(1.0))
+            let r = bounds.interval(terms.point(seg, k), u, tighten[seg][k].unwrap_or(1.0))?;
+            match planner {
+                None => Some(r),
+                Some(p) => p.narrow(seg, k, u, r),
+            }
         };
-        let lines = |seg: usize, k: usize, l: &mut Lines| match tighten[seg][k] {
-            None => self.at_aim.get(seg, k, l),
-            Some(t) => bounds.lines(terms.point(seg, k), t, l),
+        let lines = |seg: usize, k: usize, l: &mut Lines| {
+            let are = match tighten[seg][k] {
+                None => self.at_aim.get(seg, k, l),
+                Some(t) => bounds.lines(terms.point(seg, k), t, l),
+            };
+            if are && let Some(p) = planner {
+                p.push_lines(seg, k, l);
+            }
+            are
         };
         // The speed caps at every point's aim (ṡ ∝ the aim of the speed limit).
+        // The planner's caps are no aim of the robot's: no repair scales them.
         let at_caps: Vec<Vec<f64>> = self
             .caps
             .iter()
             .zip(tighten)
-            .map(|(c, t)| {
+            .enumerate()
+            .map(|(seg, (c, t))| {
                 c.iter()
                     .zip(t)
-                    .map(|(c, t)| t.map_or(*c, |t| c * t * t))
+                    .enumerate()
+                    .map(|(k, (c, t))| {
+                        let c = t.map_or(*c, |t| c * t * t);
+                        planner.map_or(c, |p| c.min(p.cap(seg, k)))
+                    })
                     .collect()
             })
             .collect();
@@ -143,8 +183,10 @@ impl Rounds<'_> {
                 None => Written::AtPoses,
                 Some(_) => Written::AtRate,
             },
+            self.ends,
         )
         .map_err(|(seg, k)| self.infeasible(seg, k))?;
+        self.end_reached(&timed)?;
         if let Some((seg, k)) = timed.unbounded() {
             let i = self.input(seg, k);
             return Err(Error::retime(RetimeProblem::Unbounded {
@@ -152,6 +194,26 @@ impl Rounds<'_> {
             }));
         }
         Ok(timed)
+    }
+
+    /// Fails where the timing ends slower than the end speed asked for (the passes end at
+    /// most at it, and at it wherever the limits let them).
+    fn end_reached(&self, timed: &Timed) -> Result<()> {
+        let want = self.ends.1;
+        if want == 0.0 {
+            return Ok(());
+        }
+        let seg = self.grid.segments.len() - 1;
+        let last = self.grid.segments[seg].s.len() - 1;
+        let (u, _) = timed.state(seg, last);
+        if u >= want * (1.0 - PLANNER_ROUNDING) {
+            return Ok(());
+        }
+        let scale = self.options.end_speed / want.sqrt();
+        Err(Error::retime(RetimeProblem::EndUnreached {
+            speed: self.options.end_speed,
+            reached: u.sqrt() * scale,
+        }))
     }
 
     /// The input index of point `k` of segment `seg`.
@@ -276,6 +338,73 @@ impl Rounds<'_> {
         }
         Ok(())
     }
+}
+
+/// ṡ² at the path's first and last point for the options' speeds of the reference point
+/// there; fails where one is asked of an end that only turns in place.
+fn end_speeds(grid: &Grid, options: &RetimeOptions) -> Result<(f64, f64)> {
+    let segs = &grid.segments;
+    let (first, last) = (&segs[0], &segs[segs.len() - 1]);
+    let at = |q1: [f64; 3], speed: f64, end: PathEnd| -> Result<f64> {
+        if speed == 0.0 {
+            return Ok(0.0);
+        }
+        let along = q1[0].hypot(q1[1]);
+        if along == 0.0 {
+            return Err(Error::retime(RetimeProblem::SpinAtEnd { end, speed }));
+        }
+        Ok((speed / along).powi(2))
+    };
+    Ok((
+        at(first.q1[0], options.start_speed, PathEnd::Start)?,
+        at(last.q1[last.q1.len() - 1], options.end_speed, PathEnd::End)?,
+    ))
+}
+
+/// Per planner limit, the share of points where the model's own profile is within 1 % of
+/// it (with the acceleration leaving or arriving at the point); fails where it is above
+/// it, but for rounding.
+fn planner_binding(
+    grid: &Grid,
+    timed: &Timed,
+    planner: &Planner,
+) -> Result<Vec<(PlannerLimit, f64)>> {
+    let mut count = [0usize; 4];
+    let mut points = 0;
+    for (seg, s) in grid.segments.iter().enumerate() {
+        for k in 0..s.points.len() {
+            points += 1;
+            let (u, a) = timed.state(seg, k);
+            let mut binds = [false; 4];
+            for a in [Some(a), timed.arriving(seg, k)].into_iter().flatten() {
+                for (kind, r) in planner.ratios(seg, k, u, a) {
+                    if r > 1.0 + PLANNER_ROUNDING {
+                        return Err(Error::Internal {
+                            what: "retime",
+                            problem: format!(
+                                "the profile is at {r} of the {} at a path point",
+                                kind.name()
+                            ),
+                        });
+                    }
+                    let j = PlannerLimit::ALL
+                        .iter()
+                        .position(|&x| x == kind)
+                        .unwrap_or(0);
+                    binds[j] |= r >= BINDS;
+                }
+            }
+            for (c, b) in count.iter_mut().zip(binds) {
+                *c += usize::from(b);
+            }
+        }
+    }
+    Ok(PlannerLimit::ALL
+        .iter()
+        .zip(count)
+        .filter(|(_, c)| *c > 0)
+        .map(|(&k, c)| (k, c as f64 / points.max(1) as f64))
+        .collect())
 }
 
 /// The rows of `0..len` outside the sorted, disjoint `ranges`.

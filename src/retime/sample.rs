@@ -68,6 +68,7 @@ impl Timed {
         lines: Option<SegmentLinesOf<'_>>,
         previous: Option<(&Timed, &[Vec<bool>])>,
         written: Written,
+        ends: (f64, f64),
     ) -> std::result::Result<Timed, (usize, usize)> {
         let mut profiles = Vec::with_capacity(grid.segments.len());
         let mut times = Vec::with_capacity(grid.segments.len());
@@ -130,6 +131,10 @@ impl Timed {
                 both_lines.as_ref().map(|f| f as PointLinesOf<'_>),
                 rest,
                 hint,
+                (
+                    if j == 0 { ends.0 } else { 0.0 },
+                    if j == last { ends.1 } else { 0.0 },
+                ),
             )
             .map_err(|k| (j, k))?;
             let t = passes::times(&ds, &p, clock).map_err(|_| (j, 0))?;
@@ -159,6 +164,7 @@ impl Timed {
             bounds.has_lines().then_some(&lines),
             None,
             written,
+            (0.0, 0.0),
         )
     }
 
@@ -278,6 +284,30 @@ impl Timed {
         let along = (p.u[k].sqrt() * tau + 0.5 * p.a[k] * tau * tau).clamp(0.0, h);
         let q = segment.pose_at(k, s[k] + along);
         [t, q[0], q[1], q[2]]
+    }
+
+    /// The model's own world twist q′·ṡ and acceleration q′·s̈ + q″·ṡ² at the time of each
+    /// of `rows` (from [`Timed::rows`]): on the interval holding it, at the s its constant
+    /// acceleration reaches then, from the segment's spline.
+    pub fn motion(&self, grid: &Grid, rows: &[[f64; 4]]) -> Vec<([f64; 3], [f64; 3])> {
+        rows.iter()
+            .map(|r| {
+                let (seg, k) = self.locate(r[0]);
+                let segment = &grid.segments[seg];
+                let p = &self.profiles[seg];
+                let s = &segment.s;
+                let h = s[k + 1] - s[k];
+                let tau = (r[0] - self.times[seg][k]).max(0.0);
+                let along = (p.u[k].sqrt() * tau + 0.5 * p.a[k] * tau * tau).clamp(0.0, h);
+                let [_, q1, q2] = segment.at(k, s[k] + along);
+                let (u, a) = ((p.u[k] + 2.0 * p.a[k] * along).max(0.0), p.a[k]);
+                let v = u.sqrt();
+                (
+                    q1.map(|q| q * v),
+                    std::array::from_fn(|c| q1[c] * a + q2[c] * u),
+                )
+            })
+            .collect()
     }
 
     /// The rows (written at the path's poses, sorted by time) whose state `check` computes

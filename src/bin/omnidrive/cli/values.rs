@@ -38,6 +38,13 @@ pub enum Emit {
     Loads,
 }
 
+/// Extra column groups of `omnidrive retime`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RetimeEmit {
+    /// vx, vy, omega, ax, ay, alpha (world frame, SI, rad) after t, x, y, phi: the model's own.
+    Twist,
+}
+
 /// Shapes of `omnidrive gen`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ShapeName {

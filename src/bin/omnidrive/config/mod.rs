@@ -274,6 +274,11 @@ impl RetimeArgs {
         let delimiter = self.columns.delimiter()?;
         // As convert: standard output follows the input (a `.tsv` input gives tabs).
         let input_delimiter = input.delimiter(delimiter, b',');
+        // The angular limits in the heading unit, the library's in radians.
+        let angular = |v: f64| match self.heading_unit {
+            HeadingUnit::Rad => v,
+            HeadingUnit::Deg => v.to_radians(),
+        };
         let options = omnidrive::retime::RetimeOptions {
             margin: self.margin,
             rate: self.rate,
@@ -285,6 +290,16 @@ impl RetimeArgs {
             delimiter: input_delimiter,
             columns: self.columns.columns()?,
             output_delimiter: output.delimiter(delimiter, input_delimiter),
+            planner: omnidrive::retime::PlannerLimits {
+                max_velocity: self.max_velocity,
+                max_acceleration: self.max_acceleration,
+                max_angular_velocity: self.max_angular_velocity.map(angular),
+                max_angular_acceleration: self.max_angular_acceleration.map(angular),
+            },
+            zones: Vec::new(),
+            start_speed: self.start_speed,
+            end_speed: self.end_speed,
+            emit_twist: self.emit.contains(&crate::cli::RetimeEmit::Twist),
         };
         // The library's rules, checked before any file is opened.
         options.check().map_err(Usage::from_library)?;

@@ -12,15 +12,20 @@ pub struct RetimeLine<'a>(pub &'a RetimeSummary);
 impl fmt::Display for RetimeLine<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let s = self.0;
-        write!(
-            f,
-            "retime: {} s (input {} s; ",
-            fixed(s.duration, 3),
-            fixed(s.input_duration, 3)
-        )?;
-        match s.uniform {
-            Some(u) => write!(f, "uniform slowdown {} s)", fixed(u, 3))?,
-            None => write!(f, "no uniform slowdown keeps the limits)")?,
+        write!(f, "retime: {} s (", fixed(s.duration, 3))?;
+        match (s.input_duration, s.uniform) {
+            (None, _) => write!(f, "the input has no timing)")?,
+            (Some(d), Some(u)) => write!(
+                f,
+                "input {} s; uniform slowdown {} s)",
+                fixed(d, 3),
+                fixed(u, 3)
+            )?,
+            (Some(d), None) => write!(
+                f,
+                "input {} s; no uniform slowdown keeps the limits)",
+                fixed(d, 3)
+            )?,
         }
         // Only the limits that bind at a share that shows: "voltage 0 %" is not binding.
         let binding: Vec<String> = s
@@ -30,6 +35,16 @@ impl fmt::Display for RetimeLine<'_> {
             .filter(|(_, percent)| *percent > 0.0)
             .map(|(limit, percent)| format!("{} {percent:.0} %", limit.name()))
             .collect();
+        let planner: Vec<String> = s
+            .planner_binding
+            .iter()
+            .map(|(limit, share)| (limit, (100.0 * share).round()))
+            .filter(|(_, percent)| *percent > 0.0)
+            .map(|(limit, percent)| format!("{} {percent:.0} %", limit.name()))
+            .collect();
+        if !planner.is_empty() {
+            write!(f, "; the planner's limits bind ({})", planner.join(", "))?;
+        }
         if !binding.is_empty() {
             write!(
                 f,
@@ -69,10 +84,11 @@ mod tests {
     fn summary(duration: f64, binding: Vec<(Limit, f64)>) -> RetimeSummary {
         RetimeSummary {
             duration,
-            input_duration: 2.0,
+            input_duration: Some(2.0),
             uniform: Some(3e17),
             bound: binding.iter().map(|b| b.1).fold(0.0, f64::max),
             binding,
+            planner_binding: vec![],
             repairs: 0,
             peak: 0.995,
             dropped: 0,

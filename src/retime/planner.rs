@@ -1,0 +1,274 @@
+//! A path planner's limits (PathPlanner's global constraints and constraint zones, Choreo's
+//! caps) along the path: like the wheel limits of SPEC 10, each is a constraint on
+//! (s̈, ṡ²) at a point, here on the path's reference point (x, y) and its heading φ.
+//!
+//! With q(s) = (p(s), φ(s)) the path and ′ its derivative in s, the reference point moves at
+//! v = p′·ṡ: its speed |p′|·ṡ, its tangential acceleration (the rate of change of that speed)
+//! |p′|·s̈ + (p′·p″/|p′|)·ṡ², its heading turns at φ′·ṡ and accelerates by φ′·s̈ + φ″·ṡ².
+//! The speeds are caps on ṡ²; the accelerations are lines in (s̈, ṡ²), two per limit.
+
+use super::grid::Grid;
+use super::lines::{Interval, Lines};
+use crate::error::{Error, Field, OptionProblem, Range, Result, Unit};
+
+/// The limits a path planner puts on the path's reference point, kept exactly (the retime
+/// margin, which is room for `check`'s numeric derivatives on the wheel limits, does not
+/// apply to them). `None`: no such limit.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlannerLimits {
+    /// The reference point's speed |(ẋ, ẏ)|, m/s.
+    pub max_velocity: Option<f64>,
+    /// The reference point's tangential acceleration d|v|/dt = |p′|·s̈ + (p′·p″/|p′|)·ṡ², in
+    /// m/s² either way (speeding up and braking): the acceleration along the direction of
+    /// travel, as PathPlannerLib's `maxAccelerationMpsSq` (its passes clamp the chassis'
+    /// acceleration from the modules' pushes along their direction of travel and advance the
+    /// speed by v² = v₀² + 2·a·d along the path; the centripetal part is left to friction,
+    /// here the wheel limits).
+    pub max_acceleration: Option<f64>,
+    /// The heading's rate |φ̇|, rad/s.
+    pub max_angular_velocity: Option<f64>,
+    /// The heading's acceleration |φ̈| = |φ′·s̈ + φ″·ṡ²|, rad/s².
+    pub max_angular_acceleration: Option<f64>,
+}
+
+/// Planner limits that replace the global ones ([`super::RetimeOptions::planner`]) over a
+/// stretch of the path (a PathPlanner constraint zone).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitZone {
+    /// The first input sample of the stretch (0-based index into the input's samples).
+    pub from: usize,
+    /// The last input sample of the stretch (inclusive, ≥ `from`).
+    pub to: usize,
+    /// The limits there (in place of the global ones; where zones overlap, the first listed).
+    pub limits: PlannerLimits,
+}
+
+/// One of the planner's limits, as the summary names it.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PlannerLimit {
+    /// [`PlannerLimits::max_velocity`].
+    Velocity,
+    /// [`PlannerLimits::max_acceleration`].
+    Acceleration,
+    /// [`PlannerLimits::max_angular_velocity`].
+    AngularVelocity,
+    /// [`PlannerLimits::max_angular_acceleration`].
+    AngularAcceleration,
+}
+
+impl PlannerLimit {
+    /// Every kind, in the summary's order.
+    pub const ALL: [PlannerLimit; 4] = [
+        PlannerLimit::Velocity,
+        PlannerLimit::Acceleration,
+        PlannerLimit::AngularVelocity,
+        PlannerLimit::AngularAcceleration,
+    ];
+
+    /// The name in messages: `max velocity`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerLimit::Velocity => "max velocity",
+            PlannerLimit::Acceleration => "max acceleration",
+            PlannerLimit::AngularVelocity => "max angular velocity",
+            PlannerLimit::AngularAcceleration => "max angular acceleration",
+        }
+    }
+
+    /// The option field that sets it.
+    pub fn field(self) -> Field {
+        match self {
+            PlannerLimit::Velocity => Field::MaxVelocity,
+            PlannerLimit::Acceleration => Field::MaxAcceleration,
+            PlannerLimit::AngularVelocity => Field::MaxAngularVelocity,
+            PlannerLimit::AngularAcceleration => Field::MaxAngularAcceleration,
+        }
+    }
+}
+
+impl PlannerLimits {
+    /// Whether no limit is set.
+    pub fn is_empty(&self) -> bool {
+        self.all().iter().all(|(_, v)| v.is_none())
+    }
+
+    /// Each limit with its kind.
+    fn all(&self) -> [(PlannerLimit, Option<f64>); 4] {
+        [
+            (PlannerLimit::Velocity, self.max_velocity),
+            (PlannerLimit::Acceleration, self.max_acceleration),
+            (PlannerLimit::AngularVelocity, self.max_angular_velocity),
+            (
+                PlannerLimit::AngularAcceleration,
+                self.max_angular_acceleration,
+            ),
+        ]
+    }
+
+    /// Fails unless every limit set is a finite number > 0.
+    pub fn check(&self) -> Result<()> {
+        for (kind, v) in self.all() {
+            if let Some(v) = v
+                && !(v.is_finite() && v > 0.0)
+            {
+                let unit = match kind {
+                    PlannerLimit::Velocity => Unit::MetresPerSecond,
+                    _ => Unit::None,
+                };
+                let problem = OptionProblem::out_of_range(v, Range::Positive, unit);
+                return Err(Error::option(kind.field(), problem));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// An acceleration limit at a point: |ca·s̈ + cu·ṡ²| ≤ most, with ca ≠ 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Line {
+    ca: f64,
+    cu: f64,
+    most: f64,
+    kind: PlannerLimit,
+}
+
+/// The planner's limits at one point.
+#[derive(Debug, Clone, PartialEq, Default)]
+struct PointLimits {
+    /// The largest ṡ² (∞ without).
+    cap: f64,
+    /// The speed limits c·ṡ ≤ most: (kind, c, most).
+    speeds: Vec<(PlannerLimit, f64, f64)>,
+    /// The acceleration limits (those with ca = 0 are in the cap too).
+    lines: Vec<Line>,
+}
+
+/// Every point's planner limits, per segment of the grid.
+pub struct Planner {
+    segments: Vec<Vec<PointLimits>>,
+}
+
+impl Planner {
+    /// The limits at every point of `grid`: `global`, or a zone's where one holds the point
+    /// (by its input sample: a grid point added between samples i and i + 1 is in a zone that
+    /// holds both). `None` when no limit is set anywhere.
+    pub fn new(grid: &Grid, global: &PlannerLimits, zones: &[LimitZone]) -> Option<Planner> {
+        if global.is_empty() && zones.iter().all(|z| z.limits.is_empty()) {
+            return None;
+        }
+        let segments = grid
+            .segments
+            .iter()
+            .map(|seg| {
+                (0..seg.points.len())
+                    .map(|k| {
+                        let p = seg.points[k];
+                        let (i, shown) = (grid.input[p], grid.shown[p]);
+                        let limits = zones
+                            .iter()
+                            .find(|z| z.from <= i && (i < z.to || (shown && i == z.to)))
+                            .map_or(global, |z| &z.limits);
+                        point_limits(limits, seg.q1[k], seg.q2[k])
+                    })
+                    .collect()
+            })
+            .collect();
+        Some(Planner { segments })
+    }
+
+    /// The largest ṡ² at point `k` of segment `seg`.
+    pub fn cap(&self, seg: usize, k: usize) -> f64 {
+        self.segments[seg][k].cap
+    }
+
+    /// `r`, an interval of s̈ at point `k` of segment `seg` for ṡ² = `u`, narrowed to the
+    /// planner's limits there (ends crossed where they leave none); `None` above the cap.
+    #[inline]
+    pub fn narrow(&self, seg: usize, k: usize, u: f64, r: Interval) -> Option<Interval> {
+        let p = &self.segments[seg][k];
+        if u > p.cap {
+            return None;
+        }
+        let (mut lo, mut hi) = r;
+        for l in p.lines.iter().filter(|l| l.ca != 0.0) {
+            let (a, b) = ((-l.most - l.cu * u) / l.ca, (l.most - l.cu * u) / l.ca);
+            let (a, b) = if l.ca > 0.0 { (a, b) } else { (b, a) };
+            lo = if a > lo { a } else { lo };
+            hi = if b < hi { b } else { hi };
+        }
+        Some((lo, hi))
+    }
+
+    /// Adds the planner's limits at point `k` of segment `seg` to `lines`.
+    pub fn push_lines(&self, seg: usize, k: usize, lines: &mut Lines) {
+        let p = &self.segments[seg][k];
+        lines.to = lines.to.min(p.cap);
+        for l in p.lines.iter().filter(|l| l.ca != 0.0) {
+            // ca·a ≤ most − cu·u and −ca·a ≤ most + cu·u; ca ≠ 0, so both are lines.
+            lines.push(l.ca, (l.most, -l.cu));
+            lines.push(-l.ca, (l.most, l.cu));
+        }
+    }
+
+    /// The planner's limits at point `k` of segment `seg` for (ṡ², s̈) = (u, a): each kind
+    /// with its ratio to its limit.
+    pub fn ratios(&self, seg: usize, k: usize, u: f64, a: f64) -> Vec<(PlannerLimit, f64)> {
+        let p = &self.segments[seg][k];
+        let mut out: Vec<(PlannerLimit, f64)> = Vec::with_capacity(4);
+        for &(kind, c, most) in &p.speeds {
+            out.push((kind, c * u.max(0.0).sqrt() / most));
+        }
+        for l in &p.lines {
+            out.push((l.kind, (l.ca * a + l.cu * u).abs() / l.most));
+        }
+        out
+    }
+}
+
+/// The limits at a point with path derivatives q′ = `q1`, q″ = `q2` (x, y, φ per unit s).
+fn point_limits(limits: &PlannerLimits, q1: [f64; 3], q2: [f64; 3]) -> PointLimits {
+    let speed = q1[0].hypot(q1[1]);
+    let mut p = PointLimits {
+        cap: f64::INFINITY,
+        speeds: Vec::new(),
+        lines: Vec::new(),
+    };
+    if let Some(v) = limits.max_velocity
+        && speed > 0.0
+    {
+        p.speed(speed, v, PlannerLimit::Velocity);
+    }
+    if let Some(w) = limits.max_angular_velocity
+        && q1[2] != 0.0
+    {
+        p.speed(q1[2].abs(), w, PlannerLimit::AngularVelocity);
+    }
+    if let Some(acc) = limits.max_acceleration
+        && speed > 0.0
+    {
+        let along = (q1[0] * q2[0] + q1[1] * q2[1]) / speed;
+        p.line(speed, along, acc, PlannerLimit::Acceleration);
+    }
+    if let Some(alpha) = limits.max_angular_acceleration {
+        p.line(q1[2], q2[2], alpha, PlannerLimit::AngularAcceleration);
+    }
+    p
+}
+
+impl PointLimits {
+    /// The speed limit c·ṡ ≤ most (c > 0).
+    fn speed(&mut self, c: f64, most: f64, kind: PlannerLimit) {
+        self.cap = self.cap.min((most / c).powi(2));
+        self.speeds.push((kind, c, most));
+    }
+
+    /// The limit |ca·s̈ + cu·ṡ²| ≤ most.
+    fn line(&mut self, ca: f64, cu: f64, most: f64, kind: PlannerLimit) {
+        if ca == 0.0 && cu != 0.0 {
+            // No s̈ turns it here: |cu·ṡ²| ≤ most bounds the speed alone.
+            self.cap = self.cap.min(most / cu.abs());
+        }
+        self.lines.push(Line { ca, cu, most, kind });
+    }
+}
