@@ -331,6 +331,20 @@ impl Backward<'_, '_> {
             }
             c[k] = self.bound(k, c[k + 1])?;
         }
+        // A start speed the searches' guards left just above c_0 (at a speed cap, where the
+        // bound is taken a little lower for rounding) is the bound where it passes itself.
+        let u0 = self.passes.ends.0;
+        if u0 > c[0] {
+            let p = Point {
+                passes: self.passes,
+                k: 0,
+                d: self.passes.ds[0],
+                next: c[1],
+            };
+            if ok(p.slack(u0)) {
+                c[0] = u0;
+            }
+        }
         Ok(c)
     }
 

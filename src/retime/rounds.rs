@@ -60,7 +60,7 @@ pub(super) fn time_path(
     let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin);
     let caps = problem::caps(&terms, &bounds);
     let planner = Planner::new(&grid, &options.planner, &options.zones);
-    let ends = end_speeds(&grid, &options)?;
+    let ends = end_speeds(&grid, &options, &caps, planner.as_ref())?;
     let aim = repair_above(options.margin);
     let mut rounds = Rounds {
         samples,
@@ -341,23 +341,39 @@ impl Rounds<'_> {
 }
 
 /// ṡ² at the path's first and last point for the options' speeds of the reference point
-/// there; fails where one is asked of an end that only turns in place.
-fn end_speeds(grid: &Grid, options: &RetimeOptions) -> Result<(f64, f64)> {
-    let segs = &grid.segments;
-    let (first, last) = (&segs[0], &segs[segs.len() - 1]);
-    let at = |q1: [f64; 3], speed: f64, end: PathEnd| -> Result<f64> {
+/// there; fails where one is asked of an end that only turns in place, or is above what
+/// the speed limits there allow (`caps`, the wheels', and the planner's).
+fn end_speeds(
+    grid: &Grid,
+    options: &RetimeOptions,
+    caps: &[Vec<f64>],
+    planner: Option<&Planner>,
+) -> Result<(f64, f64)> {
+    let segs = grid.segments.len() - 1;
+    let last = grid.segments[segs].q1.len() - 1;
+    let at = |(seg, k): (usize, usize), speed: f64, end: PathEnd| -> Result<f64> {
         if speed == 0.0 {
             return Ok(0.0);
         }
+        let q1 = grid.segments[seg].q1[k];
         let along = q1[0].hypot(q1[1]);
         if along == 0.0 {
             return Err(Error::retime(RetimeProblem::SpinAtEnd { end, speed }));
         }
-        Ok((speed / along).powi(2))
+        let u = (speed / along).powi(2);
+        let cap = planner.map_or(caps[seg][k], |p| caps[seg][k].min(p.cap(seg, k)));
+        if u > cap {
+            return Err(Error::retime(RetimeProblem::EndTooFast {
+                end,
+                speed,
+                most: cap.sqrt() * along,
+            }));
+        }
+        Ok(u)
     };
     Ok((
-        at(first.q1[0], options.start_speed, PathEnd::Start)?,
-        at(last.q1[last.q1.len() - 1], options.end_speed, PathEnd::End)?,
+        at((0, 0), options.start_speed, PathEnd::Start)?,
+        at((segs, last), options.end_speed, PathEnd::End)?,
     ))
 }
 

@@ -298,28 +298,38 @@ pub struct RetimeArgs {
     pub start: Option<String>,
 
     /// Largest speed of the path's reference point (x, y), m/s; kept exactly (no margin).
-    #[arg(long, value_name = "M/S")]
+    #[arg(long, value_name = "M/S", allow_hyphen_values = true)]
     pub max_velocity: Option<f64>,
 
     /// Largest tangential acceleration of the reference point (the rate of change of its
     /// speed, as PathPlanner's maxAcceleration), m/s²; kept exactly.
-    #[arg(long, value_name = "M/S²")]
+    #[arg(long, value_name = "M/S²", allow_hyphen_values = true)]
     pub max_acceleration: Option<f64>,
 
     /// Largest turning rate of the heading, in the heading unit per second; kept exactly.
-    #[arg(long, value_name = "UNIT/S")]
+    #[arg(long, value_name = "UNIT/S", allow_hyphen_values = true)]
     pub max_angular_velocity: Option<f64>,
 
     /// Largest angular acceleration of the heading, in the heading unit per s²; kept exactly.
-    #[arg(long, value_name = "UNIT/S²")]
+    #[arg(long, value_name = "UNIT/S²", allow_hyphen_values = true)]
     pub max_angular_acceleration: Option<f64>,
 
     /// Speed of the reference point at the path's first pose, m/s along the path.
-    #[arg(long, default_value_t = 0.0, value_name = "M/S")]
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "M/S",
+        allow_hyphen_values = true
+    )]
     pub start_speed: f64,
 
     /// Speed of the reference point at the path's last pose, m/s along the path.
-    #[arg(long, default_value_t = 0.0, value_name = "M/S")]
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "M/S",
+        allow_hyphen_values = true
+    )]
     pub end_speed: f64,
 
     /// Extra column groups: twist (vx, vy, omega, ax, ay, alpha after t, x, y, phi).
