@@ -130,6 +130,53 @@ fn a_straight_line_takes_the_trapezoid_time() {
     assert!(passes_check(&robot, &text));
 }
 
+/// With speeds at its ends the wheels' trapezoid still is the closed form, the rows written
+/// pass `check` (whose one-sided stencils read the moving ends), and a planner's velocity
+/// below the wheels' cruise speed takes over.
+#[test]
+fn a_line_with_speeds_at_its_ends_takes_the_trapezoid_time_and_passes_check() {
+    let BoxedLine { yaml, v, a, .. } = boxed_line();
+    let robot = Robot::from_yaml(&yaml).unwrap();
+    let length = 3.0;
+    let poses: Vec<[f64; 3]> = (0..=3000)
+        .map(|k| [k as f64 * length / 3000.0, 0.0, 0.0])
+        .collect();
+    let trapezoid = |v: f64, (v0, v1): (f64, f64)| {
+        let (up, down) = ((v * v - v0 * v0) / (2.0 * a), (v * v - v1 * v1) / (2.0 * a));
+        assert!(up + down < length, "cruises");
+        (v - v0) / a + (length - up - down) / v + (v - v1) / a
+    };
+    for (ends, planner_v) in [
+        ((0.3 * v, 0.6 * v), None),
+        ((0.5 * v, 0.2 * v), Some(0.8 * v)),
+    ] {
+        let mut out = Vec::new();
+        let options = RetimeOptions {
+            margin: 0.0,
+            start_speed: ends.0,
+            end_speed: ends.1,
+            planner: omnidrive::retime::PlannerLimits {
+                max_velocity: planner_v,
+                ..Default::default()
+            },
+            ..RetimeOptions::default()
+        };
+        let summary = retime(&robot, path_csv(&poses).as_bytes(), &mut out, options).unwrap();
+        let want = trapezoid(planner_v.unwrap_or(v), ends);
+        let error = (summary.duration - want).abs() / want;
+        eprintln!(
+            "{ends:?}, {planner_v:?}: {} s vs {want} s ({error:e})",
+            summary.duration
+        );
+        assert!(
+            error <= 1e-3,
+            "{} s vs the trapezoid's {want} s",
+            summary.duration
+        );
+        assert!(passes_check(&robot, &String::from_utf8(out).unwrap()));
+    }
+}
+
 #[test]
 fn a_spin_in_place_takes_the_trapezoid_time() {
     let (max_speed, max_torque, mass) = (20.0, 0.3, 10.0);

@@ -1,11 +1,21 @@
 //! `omnidrive retime` (SPEC 11): the fastest timing of a path's geometry that keeps every limit
-//! of SPEC 10, from rest to rest.
+//! of SPEC 10, from rest to rest or between given speeds at the ends, and a path planner's
+//! limits on the path's reference point where given ([`PlannerLimits`], [`LimitZone`]).
 //!
 //! The poses (`grid`) are timed by reachability on the path's own points (`passes`) under
 //! the limits as intervals of path acceleration (`bounds`). `convert`'s numeric derivatives
 //! of the timed samples are not the model's (they overshoot where the acceleration switches),
 //! so the result is then checked exactly as `omnidrive check` would check it, and where a limit
 //! is broken the speed there is capped lower and the profile solved again, until it passes.
+//!
+//! The planner's limits are constraints on (s̈, ṡ²) like the wheels' (`planner`), kept
+//! exactly rather than at the margin, and verified on the model's own profile: at every grid
+//! point with the acceleration leaving and the one arriving (to rounding, 1e-9, else an
+//! internal error), which the rows' [`TimedRow`] motion follows (rows between grid points,
+//! at a `rate` or where poses are denser than the grid, read the spline's own derivatives
+//! there: within a few parts in a million on a curve, exactly on a line). `check`'s numeric
+//! derivatives of the rows are not held to them: they smear every step of the acceleration
+//! over the stencil, which a planner's follower (fed the model's twist) never sees.
 
 mod arriving;
 mod bench;
@@ -41,7 +51,8 @@ use rounds::time_path;
 /// How to retime.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RetimeOptions {
-    /// Aim at (1 − margin) of every limit.
+    /// Aim at (1 − margin) of every wheel limit (room for `check`'s numeric derivatives; the
+    /// planner's limits are kept exactly).
     pub margin: f64,
     /// Resample every 1/rate s instead of timing the input's poses.
     pub rate: Option<f64>,

@@ -269,7 +269,8 @@ pub struct RetimeArgs {
     #[arg(value_name = "PATH.csv")]
     pub input: Option<PathBuf>,
 
-    /// Output CSV (t,x,y,phi); `-` or none writes standard output.
+    /// Output CSV (t,x,y,phi, and the twist with --emit twist); `-` or none writes standard
+    /// output.
     #[arg(long, short = 'o', value_name = "OUT.csv")]
     pub output: Option<PathBuf>,
 
@@ -277,7 +278,7 @@ pub struct RetimeArgs {
     #[arg(long, value_name = "HZ")]
     pub rate: Option<f64>,
 
-    /// Aim at (1 − M) of every limit.
+    /// Aim at (1 − M) of every wheel limit (the --max-* limits are kept exactly).
     #[arg(
         long,
         default_value_t = omnidrive::retime::RetimeOptions::default().margin,
