@@ -272,3 +272,105 @@ impl PointLimits {
         self.lines.push(Line { ca, cu, most, kind });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::lines::ends;
+    use super::*;
+
+    /// Every limit, at a point of a curve that turns as it goes.
+    fn all() -> PlannerLimits {
+        PlannerLimits {
+            max_velocity: Some(1.5),
+            max_acceleration: Some(2.0),
+            max_angular_velocity: Some(3.0),
+            max_angular_acceleration: Some(4.0),
+        }
+    }
+
+    /// The tangential acceleration and the heading's, from the motion itself: v = p′·ṡ,
+    /// acc = p′·s̈ + p″·ṡ², d|v|/dt = v·acc/|v|.
+    fn from_motion(q1: [f64; 3], q2: [f64; 3], u: f64, a: f64) -> [f64; 4] {
+        let v: Vec<f64> = q1.iter().map(|q| q * u.sqrt()).collect();
+        let acc: Vec<f64> = (0..3).map(|c| q1[c] * a + q2[c] * u).collect();
+        let speed = v[0].hypot(v[1]);
+        let tangential = (v[0] * acc[0] + v[1] * acc[1]) / speed;
+        [speed, tangential, v[2], acc[2]]
+    }
+
+    /// The interval's ends are where an acceleration limit, judged on the motion itself,
+    /// is met exactly, inside it both are below; the lines give the same ends; the cap is
+    /// where a speed is met.
+    #[test]
+    fn the_ends_are_where_the_motion_meets_a_limit_and_the_lines_agree() {
+        let (q1, q2) = ([0.6, -0.5, 0.9], [0.7, 1.1, -2.0]);
+        let p = point_limits(&all(), q1, q2);
+        let planner = Planner {
+            segments: vec![vec![p.clone()]],
+        };
+        let most = [1.5, 2.0, 3.0, 4.0];
+        let worst = |u: f64, a: f64| {
+            let m = from_motion(q1, q2, u, a);
+            [m[1].abs() / most[1], m[3].abs() / most[3]]
+        };
+        // (At rest the tangent of the motion is not defined; the lines are the same there.)
+        for u in [1e-6, 0.3, 1.2, 2.0] {
+            let (lo, hi) = planner
+                .narrow(0, 0, u, (f64::NEG_INFINITY, f64::INFINITY))
+                .unwrap();
+            assert!(lo < hi, "{u}: {lo} {hi}");
+            for a in [lo, hi] {
+                let w = worst(u, a);
+                assert!((w[0].max(w[1]) - 1.0).abs() < 1e-12, "{u} {a}: {w:?}");
+            }
+            let w = worst(u, 0.5 * (lo + hi));
+            assert!(w[0] < 1.0 && w[1] < 1.0, "{w:?}");
+            // The ratios the summary reads are those of the motion.
+            let m = from_motion(q1, q2, u, hi);
+            for (kind, r) in planner.ratios(0, 0, u, hi) {
+                let j = PlannerLimit::ALL.iter().position(|&k| k == kind).unwrap();
+                assert!((r - m[j].abs() / most[j]).abs() < 1e-12, "{kind:?}");
+            }
+            let mut l = Lines {
+                to: f64::INFINITY,
+                ..Lines::default()
+            };
+            planner.push_lines(0, 0, &mut l);
+            let (a, b) = ends(&l, u);
+            assert!((a - lo).abs() < 1e-12 && (b - hi).abs() < 1e-12, "{u}");
+            assert_eq!(l.to, p.cap);
+        }
+        // At the cap one speed limit is met, and above it the point is refused.
+        let m = from_motion(q1, q2, p.cap, 0.0);
+        let r = (m[0] / most[0]).max(m[2].abs() / most[2]);
+        assert!((r - 1.0).abs() < 1e-12, "{r}");
+        assert!(
+            planner
+                .narrow(0, 0, p.cap * (1.0 + 1e-12), (-1.0, 1.0))
+                .is_none()
+        );
+    }
+
+    /// Where the path only turns (p′ = 0) the reference point's limits say nothing; where
+    /// the heading's rate is 0 but it curves, its acceleration caps the speed alone.
+    #[test]
+    fn a_spin_has_no_linear_limits_and_a_heading_at_rest_caps_the_speed() {
+        let spin = point_limits(&all(), [0.0, 0.0, 2.0], [0.0, 0.0, 0.0]);
+        assert_eq!(spin.cap, (3.0f64 / 2.0).powi(2));
+        assert_eq!(spin.lines.len(), 1);
+        let turning = point_limits(&all(), [1.0, 0.0, 0.0], [0.0, 0.0, 8.0]);
+        // |φ″·ṡ²| ≤ 4: ṡ² ≤ 0.5, below the velocity's 2.25.
+        assert_eq!(turning.cap, 0.5);
+        assert!(PlannerLimits::default().is_empty() && !all().is_empty());
+        let bad = PlannerLimits {
+            max_angular_acceleration: Some(f64::NAN),
+            ..all()
+        };
+        assert!(
+            bad.check()
+                .unwrap_err()
+                .to_string()
+                .contains("max_angular_acceleration")
+        );
+    }
+}

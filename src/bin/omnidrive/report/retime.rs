@@ -42,9 +42,6 @@ impl fmt::Display for RetimeLine<'_> {
             .filter(|(_, percent)| *percent > 0.0)
             .map(|(limit, percent)| format!("{} {percent:.0} %", limit.name()))
             .collect();
-        if !planner.is_empty() {
-            write!(f, "; the planner's limits bind ({})", planner.join(", "))?;
-        }
         if !binding.is_empty() {
             write!(
                 f,
@@ -56,6 +53,9 @@ impl fmt::Display for RetimeLine<'_> {
             write!(f, "; no limit binds")?;
         } else {
             write!(f, "; no limit binds at 0.5 % of the path or more")?;
+        }
+        if !planner.is_empty() {
+            write!(f, "; the planner's limits bind ({})", planner.join(", "))?;
         }
         write!(
             f,
@@ -80,6 +80,7 @@ mod tests {
     use super::*;
     use omnidrive::drive::limits::Limit;
     use omnidrive::path::HeadingSpan;
+    use omnidrive::retime::PlannerLimit;
 
     fn summary(duration: f64, binding: Vec<(Limit, f64)>) -> RetimeSummary {
         RetimeSummary {
@@ -118,5 +119,26 @@ mod tests {
         );
         let empty = RetimeLine(&summary(7.16, vec![])).to_string();
         assert!(empty.contains("; no limit binds;"), "{empty}");
+    }
+
+    /// A path without timing says so in place of its duration and slowdown, and the
+    /// planner's limits that bind are named.
+    #[test]
+    fn an_untimed_path_and_the_planners_limits_that_bind_are_named() {
+        let mut s = summary(3.25, vec![(Limit::Torque, 0.2)]);
+        s.input_duration = None;
+        s.uniform = None;
+        s.planner_binding = vec![
+            (PlannerLimit::Velocity, 0.61),
+            (PlannerLimit::AngularAcceleration, 0.001),
+        ];
+        let line = RetimeLine(&s).to_string();
+        assert!(
+            line.starts_with(
+                "retime: 3.250 s (the input has no timing); a limit binds on 20 % of the path \
+                 (torque 20 %); the planner's limits bind (max velocity 61 %);"
+            ),
+            "{line}"
+        );
     }
 }
