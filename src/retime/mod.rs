@@ -46,7 +46,7 @@ use crate::model::Robot;
 use crate::path::read::states;
 use crate::path::{HeadingSpan, PathOptions, State};
 
-use rounds::time_path;
+use rounds::{Motion, time_path};
 
 /// How to retime.
 #[derive(Debug, Clone, PartialEq)]
@@ -172,35 +172,30 @@ pub fn retime<R: Read, W: Write>(
         options.path,
     )?;
     let (delimiter, twist) = (options.output_delimiter, options.emit_twist);
-    let retimed = retime_states(robot, &states, true, options)?;
-    write_rows(output, delimiter, twist, &retimed.rows)?;
-    Ok(retimed.summary)
-}
-
-/// Writes `rows` as CSV: t, x, y, phi, and with `twist` vx, vy, omega, ax, ay, alpha.
-fn write_rows<W: Write>(output: W, delimiter: u8, twist: bool, rows: &[TimedRow]) -> Result<()> {
+    // The model's motion only where it is written: the plain rows are the timing's own.
+    let motion = if twist { Motion::With } else { Motion::Without };
+    let (summary, timing) = solve(robot, &states, true, options, motion)?;
     let mut w = RowWriter::new(output, None, delimiter);
-    let names: &[&str] = if twist {
-        &[
+    if twist {
+        let names = [
             "t", "x", "y", "phi", "vx", "vy", "omega", "ax", "ay", "alpha",
-        ]
-    } else {
-        &["t", "x", "y", "phi"]
-    };
-    w.header(&names.iter().map(|n| n.to_string()).collect::<Vec<_>>())?;
-    let mut values = Vec::with_capacity(names.len());
-    for r in rows {
-        values.clear();
-        values.push(r.t);
-        values.extend_from_slice(&r.pose.0);
-        if twist {
-            values.extend_from_slice(&r.vel.0);
-            values.extend_from_slice(&r.acc.0);
+        ];
+        w.header(&names.map(String::from))?;
+        let mut values = [0.0; 10];
+        for (r, (vel, acc)) in timing.rows.iter().zip(&timing.motion) {
+            values[..4].copy_from_slice(r);
+            values[4..7].copy_from_slice(vel);
+            values[7..].copy_from_slice(acc);
+            w.row(&values)?;
         }
-        w.row(&values)?;
+    } else {
+        w.header(&["t", "x", "y", "phi"].map(String::from))?;
+        for r in &timing.rows {
+            w.row(r)?;
+        }
     }
     w.finish()?;
-    Ok(())
+    Ok(summary)
 }
 
 /// Retimes the path of `states` (their poses, in order; each with its input line, as the
@@ -213,6 +208,30 @@ pub fn retime_states(
     timed: bool,
     options: RetimeOptions,
 ) -> Result<Retimed> {
+    let (summary, timing) = solve(robot, states, timed, options, Motion::With)?;
+    let rows = timing
+        .rows
+        .iter()
+        .zip(&timing.motion)
+        .map(|(r, (vel, acc))| TimedRow {
+            t: r[0],
+            pose: Pose([r[1], r[2], r[3]]),
+            vel: WorldTwist(*vel),
+            acc: WorldAccel(*acc),
+        })
+        .collect();
+    Ok(Retimed { summary, rows })
+}
+
+/// [`retime_states`]: the summary and the timing, with the model's motion at its rows or
+/// without.
+fn solve(
+    robot: &Robot,
+    states: &[(State, u64)],
+    timed: bool,
+    options: RetimeOptions,
+    motion: Motion,
+) -> Result<(RetimeSummary, rounds::Timing)> {
     let limits = validate(robot, &options)?;
     if states.is_empty() {
         return Err(Error::retime(RetimeProblem::NoPath));
@@ -249,38 +268,27 @@ pub fn retime_states(
     // The summary's uniform slowdown on a second thread while the timing is solved; on this
     // one when no thread is to be had.
     let (uniform, timing) = join(uniform, || {
-        time_path(robot, &samples, limits, options.clone())
+        time_path(robot, &samples, limits, options.clone(), motion)
     });
     let timing = explain_margin(robot, &samples, &options, timing);
-    let (uniform, timing) = (uniform?, timing?);
-    let rows: Vec<TimedRow> = timing
-        .rows
-        .iter()
-        .zip(&timing.motion)
-        .map(|(r, (vel, acc))| TimedRow {
-            t: r[0],
-            pose: Pose([r[1], r[2], r[3]]),
-            vel: WorldTwist(*vel),
-            acc: WorldAccel(*acc),
-        })
-        .collect();
+    let (uniform, mut timing) = (uniform?, timing?);
     let summary = RetimeSummary {
         duration: timing.duration,
         input_duration: timed.then_some(input_duration),
         uniform,
-        binding: timing.binding.0,
-        planner_binding: timing.planner_binding,
+        binding: std::mem::take(&mut timing.binding.0),
+        planner_binding: std::mem::take(&mut timing.planner_binding),
         bound: timing.binding.1,
         repairs: timing.repairs,
         peak: timing.peak,
         dropped: timing.dropped,
-        rows: rows.len(),
+        rows: timing.rows.len(),
         heading: states.iter().fold(HeadingSpan::default(), |mut h, (s, _)| {
             h.push(s);
             h
         }),
     };
-    Ok(Retimed { summary, rows })
+    Ok((summary, timing))
 }
 
 impl RetimeOptions {
@@ -348,7 +356,8 @@ fn explain_margin(
                 margin: 0.0,
                 ..options.clone()
             };
-            let without_margin = time_path(robot, samples, WheelLimits::of(robot), without)
+            let limits = WheelLimits::of(robot);
+            let without_margin = time_path(robot, samples, limits, without, Motion::Without)
                 .ok()
                 .map(|t| (options.margin, t.duration));
             Err(Error::retime(RetimeProblem::Infeasible {

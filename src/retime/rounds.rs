@@ -34,7 +34,7 @@ pub(super) struct Timing {
     pub dropped: usize,
     /// t, x, y, φ.
     pub rows: Vec<[f64; 4]>,
-    /// The model's world twist and acceleration at each row.
+    /// The model's world twist and acceleration at each row (none with [`Motion::Without`]).
     pub motion: Vec<([f64; 3], [f64; 3])>,
     /// Per planner limit, the share of the points where it binds.
     pub planner_binding: Vec<(PlannerLimit, f64)>,
@@ -44,12 +44,22 @@ pub(super) struct Timing {
 /// internal error: the passes keep them exactly, but for rounding.
 const PLANNER_ROUNDING: f64 = 1e-9;
 
+/// Whether a timing gives the model's motion at its rows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Motion {
+    /// [`Timing::motion`] holds every row's.
+    With,
+    /// [`Timing::motion`] is empty (the rows alone are written).
+    Without,
+}
+
 /// Solves the timing of `samples` (t and pose) and repairs it until `check` passes it.
 pub(super) fn time_path(
     robot: &Robot,
     samples: &[(f64, [f64; 3])],
     limits: Vec<WheelLimits>,
     options: RetimeOptions,
+    motion: Motion,
 ) -> Result<Timing> {
     let pose_list: Vec<[f64; 3]> = samples.iter().map(|s| s.1).collect();
     let Problem {
@@ -94,7 +104,10 @@ pub(super) fn time_path(
                 repairs: rounds.repairs,
                 peak,
                 dropped: grid.dropped + untimed,
-                motion: timed.motion(&grid, &rows),
+                motion: match motion {
+                    Motion::With => timed.motion(&grid, &rows),
+                    Motion::Without => Vec::new(),
+                },
                 rows,
                 planner_binding,
             });
