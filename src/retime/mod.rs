@@ -1,11 +1,21 @@
 //! `omnidrive retime` (SPEC 11): the fastest timing of a path's geometry that keeps every limit
-//! of SPEC 10, from rest to rest.
+//! of SPEC 10, from rest to rest or between given speeds at the ends, and a path planner's
+//! limits on the path's reference point where given ([`PlannerLimits`], [`LimitZone`]).
 //!
 //! The poses (`grid`) are timed by reachability on the path's own points (`passes`) under
 //! the limits as intervals of path acceleration (`bounds`). `convert`'s numeric derivatives
 //! of the timed samples are not the model's (they overshoot where the acceleration switches),
 //! so the result is then checked exactly as `omnidrive check` would check it, and where a limit
 //! is broken the speed there is capped lower and the profile solved again, until it passes.
+//!
+//! The planner's limits are constraints on (s̈, ṡ²) like the wheels' (`planner`), kept
+//! exactly rather than at the margin, and verified on the model's own profile: at every grid
+//! point with the acceleration leaving and the one arriving (to rounding, 1e-9, else an
+//! internal error), which the rows' [`TimedRow`] motion follows (rows between grid points,
+//! at a `rate` or where poses are denser than the grid, read the spline's own derivatives
+//! there: within a few parts in a million on a curve, exactly on a line). `check`'s numeric
+//! derivatives of the rows are not held to them: they smear every step of the acceleration
+//! over the stencil, which a planner's follower (fed the model's twist) never sees.
 
 mod arriving;
 mod bench;
@@ -13,6 +23,7 @@ mod bounds;
 mod grid;
 mod lines;
 mod passes;
+mod planner;
 mod problem;
 mod rounds;
 mod sample;
@@ -20,6 +31,7 @@ mod spline;
 mod verify;
 
 pub use bench::{SolverTiming, solver_timing};
+pub use planner::{LimitZone, PlannerLimit, PlannerLimits};
 
 use std::io::{Read, Write};
 
@@ -27,18 +39,20 @@ use crate::check::check_states;
 use crate::convert::{Converter, Options};
 use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Field, OptionProblem, Range, Result, RetimeProblem, Unit};
+use crate::frame::{Pose, WorldAccel, WorldTwist};
 use crate::io::pipeline::join;
 use crate::io::{Columns, RowWriter};
 use crate::model::Robot;
 use crate::path::read::states;
-use crate::path::{HeadingSpan, PathOptions};
+use crate::path::{HeadingSpan, PathOptions, State};
 
-use rounds::time_path;
+use rounds::{Motion, time_path};
 
 /// How to retime.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RetimeOptions {
-    /// Aim at (1 − margin) of every limit.
+    /// Aim at (1 − margin) of every wheel limit (room for `check`'s numeric derivatives; the
+    /// planner's limits are kept exactly).
     pub margin: f64,
     /// Resample every 1/rate s instead of timing the input's poses.
     pub rate: Option<f64>,
@@ -50,6 +64,20 @@ pub struct RetimeOptions {
     pub columns: Columns,
     /// Field delimiter of the output.
     pub output_delimiter: u8,
+    /// A path planner's limits on the path's reference point, everywhere but in `zones`;
+    /// kept exactly, without the margin.
+    pub planner: PlannerLimits,
+    /// Stretches of the path with planner limits of their own.
+    pub zones: Vec<LimitZone>,
+    /// The reference point's speed at the path's first pose, m/s along the path (≥ 0; 0:
+    /// from rest).
+    pub start_speed: f64,
+    /// The reference point's speed at the path's last pose, m/s along the path (≥ 0; 0: to
+    /// rest). The timing ends at exactly this speed, or fails where the limits cannot.
+    pub end_speed: f64,
+    /// Write the model's own world twist and acceleration (vx, vy, omega, ax, ay, alpha; SI,
+    /// rad) after t, x, y, phi.
+    pub emit_twist: bool,
 }
 
 impl Default for RetimeOptions {
@@ -61,6 +89,11 @@ impl Default for RetimeOptions {
             delimiter: b',',
             columns: Columns::default(),
             output_delimiter: b',',
+            planner: PlannerLimits::default(),
+            zones: Vec::new(),
+            start_speed: 0.0,
+            end_speed: 0.0,
+            emit_twist: false,
         }
     }
 }
@@ -70,14 +103,16 @@ impl Default for RetimeOptions {
 pub struct RetimeSummary {
     /// Duration of the new timing, s.
     pub duration: f64,
-    /// Duration of the input's own timing, s.
-    pub input_duration: f64,
+    /// Duration of the input's own timing, s (`None`: the input carries no timing).
+    pub input_duration: Option<f64>,
     /// The input run by its uniform slowdown k (SPEC 10): k·input duration; `None` when no k
-    /// suffices.
+    /// suffices, or the input carries no timing.
     pub uniform: Option<f64>,
     /// Per limit kind, the share of the path's points where it binds (within 1 % of its aim,
     /// with the acceleration leaving or arriving at the point).
     pub binding: Vec<(Limit, f64)>,
+    /// The same for the planner's limits (within 1 % of the limit).
+    pub planner_binding: Vec<(PlannerLimit, f64)>,
     /// The share of the path's points where some limit binds.
     pub bound: f64,
     /// Rounds of local repair after the first solution.
@@ -95,14 +130,38 @@ pub struct RetimeSummary {
     pub heading: HeadingSpan,
 }
 
-/// Retimes the path read from `input` for `robot`, writing `t,x,y,phi` to `output`.
+/// A retiming with its rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Retimed {
+    /// What the retiming found.
+    pub summary: RetimeSummary,
+    /// The rows written, in time order.
+    pub rows: Vec<TimedRow>,
+}
+
+/// One row of a retiming: its time, the pose, and the model's own motion there (q′·ṡ and
+/// q′·s̈ + q″·ṡ² of the profile solved, not numeric derivatives of the rows).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimedRow {
+    /// Time from the start, s.
+    pub t: f64,
+    /// x, y (m), φ (rad).
+    pub pose: Pose,
+    /// World twist ẋ, ẏ (m/s), φ̇ (rad/s).
+    pub vel: WorldTwist,
+    /// World acceleration ẍ, ÿ (m/s²), φ̈ (rad/s²).
+    pub acc: WorldAccel,
+}
+
+/// Retimes the path read from `input` for `robot`, writing `t,x,y,phi` (and the twist with
+/// [`RetimeOptions::emit_twist`]) to `output`.
 pub fn retime<R: Read, W: Write>(
     robot: &Robot,
     mut input: R,
     output: W,
     options: RetimeOptions,
 ) -> Result<RetimeSummary> {
-    let limits = validate(robot, &options)?;
+    validate(robot, &options)?;
     // Read once through the one CSV reader (its line-length guard included); the states are
     // those `check` computes from the same input, so the summary's uniform slowdown is
     // check's own without reading the input again.
@@ -112,6 +171,84 @@ pub fn retime<R: Read, W: Write>(
         &options.columns,
         options.path,
     )?;
+    let (delimiter, twist) = (options.output_delimiter, options.emit_twist);
+    // The model's motion only where it is written: the plain rows are the timing's own.
+    let motion = if twist { Motion::With } else { Motion::Without };
+    let (summary, timing) = solve(robot, &states, true, options, motion)?;
+    let mut w = RowWriter::new(output, None, delimiter);
+    if twist {
+        let names = [
+            "t", "x", "y", "phi", "vx", "vy", "omega", "ax", "ay", "alpha",
+        ];
+        w.header(&names.map(String::from))?;
+        let mut values = [0.0; 10];
+        for (r, (vel, acc)) in timing.rows.iter().zip(&timing.motion) {
+            values[..4].copy_from_slice(r);
+            values[4..7].copy_from_slice(vel);
+            values[7..].copy_from_slice(acc);
+            w.row(&values)?;
+        }
+    } else {
+        w.header(&["t", "x", "y", "phi"].map(String::from))?;
+        for r in &timing.rows {
+            w.row(r)?;
+        }
+    }
+    w.finish()?;
+    Ok(summary)
+}
+
+/// Retimes the path of `states` (their poses, in order; each with its input line, as the
+/// readers give them) for `robot`. `timed`: whether the states' times are the input's own
+/// timing (a trajectory), or carry none (a planner's path), when the summary has no input
+/// duration and no uniform slowdown.
+pub fn retime_states(
+    robot: &Robot,
+    states: &[(State, u64)],
+    timed: bool,
+    options: RetimeOptions,
+) -> Result<Retimed> {
+    let (summary, timing) = solve(robot, states, timed, options, Motion::With)?;
+    let rows = timing
+        .rows
+        .iter()
+        .zip(&timing.motion)
+        .map(|(r, (vel, acc))| TimedRow {
+            t: r[0],
+            pose: Pose([r[1], r[2], r[3]]),
+            vel: WorldTwist(*vel),
+            acc: WorldAccel(*acc),
+        })
+        .collect();
+    Ok(Retimed { summary, rows })
+}
+
+/// [`retime_states`]: the summary and the timing, with the model's motion at its rows or
+/// without.
+fn solve(
+    robot: &Robot,
+    states: &[(State, u64)],
+    timed: bool,
+    options: RetimeOptions,
+    motion: Motion,
+) -> Result<(RetimeSummary, rounds::Timing)> {
+    let limits = validate(robot, &options)?;
+    if states.is_empty() {
+        return Err(Error::retime(RetimeProblem::NoPath));
+    }
+    if let Some((zone, z)) = options
+        .zones
+        .iter()
+        .enumerate()
+        .find(|(_, z)| z.from > z.to || z.to >= states.len())
+    {
+        return Err(Error::retime(RetimeProblem::BadZone {
+            zone,
+            from: z.from,
+            to: z.to,
+            samples: states.len(),
+        }));
+    }
     let samples: Vec<(f64, [f64; 3])> = states.iter().map(|(s, _)| (s.t, s.pose.0)).collect();
     let input_duration = samples[samples.len() - 1].0 - samples[0].0;
     let check_options = Options {
@@ -121,28 +258,26 @@ pub fn retime<R: Read, W: Write>(
         ..Options::default()
     };
     let uniform = &|| -> Result<Option<f64>> {
+        if !timed {
+            return Ok(None);
+        }
         let converter = Converter::new(robot, check_options.clone())?;
-        let report = check_states(robot, &converter, &states)?;
+        let report = check_states(robot, &converter, states)?;
         Ok(report.slowdown.map(|k| k * input_duration))
     };
     // The summary's uniform slowdown on a second thread while the timing is solved; on this
     // one when no thread is to be had.
     let (uniform, timing) = join(uniform, || {
-        time_path(robot, &samples, limits, options.clone())
+        time_path(robot, &samples, limits, options.clone(), motion)
     });
     let timing = explain_margin(robot, &samples, &options, timing);
-    let (uniform, timing) = (uniform?, timing?);
-    let mut w = RowWriter::new(output, None, options.output_delimiter);
-    w.header(&["t", "x", "y", "phi"].map(String::from))?;
-    for r in &timing.rows {
-        w.row(r)?;
-    }
-    w.finish()?;
-    Ok(RetimeSummary {
+    let (uniform, mut timing) = (uniform?, timing?);
+    let summary = RetimeSummary {
         duration: timing.duration,
-        input_duration,
+        input_duration: timed.then_some(input_duration),
         uniform,
-        binding: timing.binding.0,
+        binding: std::mem::take(&mut timing.binding.0),
+        planner_binding: std::mem::take(&mut timing.planner_binding),
         bound: timing.binding.1,
         repairs: timing.repairs,
         peak: timing.peak,
@@ -152,7 +287,8 @@ pub fn retime<R: Read, W: Write>(
             h.push(s);
             h
         }),
-    })
+    };
+    Ok((summary, timing))
 }
 
 impl RetimeOptions {
@@ -169,15 +305,31 @@ impl RetimeOptions {
             let problem = OptionProblem::out_of_range(r, Range::Positive, Unit::SamplesPerSecond);
             return Err(Error::option(Field::RetimeRate, problem));
         }
+        for (field, v) in [
+            (Field::StartSpeed, self.start_speed),
+            (Field::EndSpeed, self.end_speed),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                let problem =
+                    OptionProblem::out_of_range(v, Range::AtLeast(0.0), Unit::MetresPerSecond);
+                return Err(Error::option(field, problem));
+            }
+        }
+        self.planner.check()?;
+        for z in &self.zones {
+            z.limits.check()?;
+        }
         Ok(())
     }
 }
 
-/// The options' margin and rate, and some limit to time by: every wheel's limits.
+/// The options' margin, rate, speeds and planner limits, and some limit to time by: every
+/// wheel's limits, or a planner's.
 fn validate(robot: &Robot, options: &RetimeOptions) -> Result<Vec<WheelLimits>> {
     options.check()?;
     let limits = WheelLimits::of(robot);
-    if !limits.iter().any(|l| Limit::ALL.iter().any(|&k| l.has(k))) {
+    let planner = !options.planner.is_empty() || options.zones.iter().any(|z| !z.limits.is_empty());
+    if !planner && !limits.iter().any(|l| Limit::ALL.iter().any(|&k| l.has(k))) {
         return Err(Error::retime(RetimeProblem::NoLimits));
     }
     Ok(limits)
@@ -204,7 +356,8 @@ fn explain_margin(
                 margin: 0.0,
                 ..options.clone()
             };
-            let without_margin = time_path(robot, samples, WheelLimits::of(robot), without)
+            let limits = WheelLimits::of(robot);
+            let without_margin = time_path(robot, samples, limits, without, Motion::Without)
                 .ok()
                 .map(|t| (options.margin, t.duration));
             Err(Error::retime(RetimeProblem::Infeasible {

@@ -12,19 +12,31 @@ pub struct RetimeLine<'a>(pub &'a RetimeSummary);
 impl fmt::Display for RetimeLine<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let s = self.0;
-        write!(
-            f,
-            "retime: {} s (input {} s; ",
-            fixed(s.duration, 3),
-            fixed(s.input_duration, 3)
-        )?;
-        match s.uniform {
-            Some(u) => write!(f, "uniform slowdown {} s)", fixed(u, 3))?,
-            None => write!(f, "no uniform slowdown keeps the limits)")?,
+        write!(f, "retime: {} s (", fixed(s.duration, 3))?;
+        match (s.input_duration, s.uniform) {
+            (None, _) => write!(f, "the input has no timing)")?,
+            (Some(d), Some(u)) => write!(
+                f,
+                "input {} s; uniform slowdown {} s)",
+                fixed(d, 3),
+                fixed(u, 3)
+            )?,
+            (Some(d), None) => write!(
+                f,
+                "input {} s; no uniform slowdown keeps the limits)",
+                fixed(d, 3)
+            )?,
         }
         // Only the limits that bind at a share that shows: "voltage 0 %" is not binding.
         let binding: Vec<String> = s
             .binding
+            .iter()
+            .map(|(limit, share)| (limit, (100.0 * share).round()))
+            .filter(|(_, percent)| *percent > 0.0)
+            .map(|(limit, percent)| format!("{} {percent:.0} %", limit.name()))
+            .collect();
+        let planner: Vec<String> = s
+            .planner_binding
             .iter()
             .map(|(limit, share)| (limit, (100.0 * share).round()))
             .filter(|(_, percent)| *percent > 0.0)
@@ -41,6 +53,9 @@ impl fmt::Display for RetimeLine<'_> {
             write!(f, "; no limit binds")?;
         } else {
             write!(f, "; no limit binds at 0.5 % of the path or more")?;
+        }
+        if !planner.is_empty() {
+            write!(f, "; the planner's limits bind ({})", planner.join(", "))?;
         }
         write!(
             f,
@@ -65,14 +80,16 @@ mod tests {
     use super::*;
     use omnidrive::drive::limits::Limit;
     use omnidrive::path::HeadingSpan;
+    use omnidrive::retime::PlannerLimit;
 
     fn summary(duration: f64, binding: Vec<(Limit, f64)>) -> RetimeSummary {
         RetimeSummary {
             duration,
-            input_duration: 2.0,
+            input_duration: Some(2.0),
             uniform: Some(3e17),
             bound: binding.iter().map(|b| b.1).fold(0.0, f64::max),
             binding,
+            planner_binding: vec![],
             repairs: 0,
             peak: 0.995,
             dropped: 0,
@@ -102,5 +119,26 @@ mod tests {
         );
         let empty = RetimeLine(&summary(7.16, vec![])).to_string();
         assert!(empty.contains("; no limit binds;"), "{empty}");
+    }
+
+    /// A path without timing says so in place of its duration and slowdown, and the
+    /// planner's limits that bind are named.
+    #[test]
+    fn an_untimed_path_and_the_planners_limits_that_bind_are_named() {
+        let mut s = summary(3.25, vec![(Limit::Torque, 0.2)]);
+        s.input_duration = None;
+        s.uniform = None;
+        s.planner_binding = vec![
+            (PlannerLimit::Velocity, 0.61),
+            (PlannerLimit::AngularAcceleration, 0.001),
+        ];
+        let line = RetimeLine(&s).to_string();
+        assert!(
+            line.starts_with(
+                "retime: 3.250 s (the input has no timing); a limit binds on 20 % of the path \
+                 (torque 20 %); the planner's limits bind (max velocity 61 %);"
+            ),
+            "{line}"
+        );
     }
 }
