@@ -11,9 +11,10 @@ NEOs through 10.71:1, 40 A, 6-inch wheels with μ = 1.0, modules at the wheels, 
 at the NEO's free speed, 12 V nominal). Its trajectory is written as a Choreo v3 `.traj`
 (trajectories/frc_mecanum_example.traj) sampled every 20 ms as a robot follows it
 (PathPlannerTrajectory.sample) and at its end:
-- t, x, y, heading, vx, vy, omega as PathPlannerLib gives them (field frame, SI);
-- ax, ay, alpha by central differences of its speeds (one-sided at the ends): PathPlannerLib
-  keeps no chassis acceleration;
+- t, x, y, heading from a C2 cubic spline in time through PathPlannerLib's own states (its
+  points on the path, at its times; at rest at both ends), vx, vy, omega and ax, ay, alpha
+  its derivatives (field frame, SI): PathPlannerLib's own sampling is linear between states,
+  a kink at each, and it keeps no chassis acceleration;
 - fx, fy: each module's force in the field frame (PathPlannerLib's robot-relative
   feedforward forces, rotated by the heading), modules FL, FR, BL, BR;
 - every number rounded to 1e-5, as Choreo writes them.
@@ -27,9 +28,11 @@ import sys
 import tempfile
 from importlib.metadata import version
 
+import numpy as np
 import pathplannerlib.path as pplpath
 from pathplannerlib.config import ModuleConfig, RobotConfig
 from pathplannerlib.path import PathPlannerPath
+from scipy.interpolate import CubicSpline
 from wpimath.geometry import Translation2d
 from wpimath.system.plant import DCMotor
 
@@ -61,57 +64,56 @@ with tempfile.TemporaryDirectory() as deploy:
     PathPlannerPath.clearPathCache()
     path = PathPlannerPath.fromPathFile(name)
     traj = path.getIdealTrajectory(config)
-# Sampled every 20 ms, as robot code follows it (PathPlannerTrajectory.sample interpolates
-# between its states), and at its end.
-total = traj.getTotalTimeSeconds()
-steps = math.floor(total / 0.02 + 1e-9)
-times = [k * 0.02 for k in range(steps + 1)] + ([total] if total - steps * 0.02 > 1e-6 else [])
-states = [traj.sample(tk) for tk in times]
-
-
-def r5(v):
-    return round(v, 5) + 0.0  # no -0.0
-
-
-t = [s.timeSeconds for s in states]
-v = [(s.fieldSpeeds.vx, s.fieldSpeeds.vy, s.fieldSpeeds.omega) for s in states]
-
-
-def rate(i, k):
-    lo, hi = max(i - 1, 0), min(i + 1, len(states) - 1)
-    return (v[hi][k] - v[lo][k]) / (t[hi] - t[lo])
-
-
-# A continuous heading, as Choreo writes it.
-headings, last = [], None
-for s in states:
+# PathPlannerLib's own states lie on the path's Bézier curves at its own times, but it
+# interpolates linearly between them (PathPlannerTrajectory.sample), which puts a kink in
+# the path at every state. A Choreo trajectory is smooth, so the example is a C2 cubic spline
+# in time through the states (at rest at both ends, as the path is), sampled every 20 ms and
+# at the end, with its own derivatives as the velocities and accelerations.
+own = traj.getStates()
+t_own = np.array([s.timeSeconds for s in own])
+heading_own, last = [], None
+for s in own:
     h = s.pose.rotation().radians()
     if last is not None:
         h += 2 * math.pi * round((last - h) / (2 * math.pi))
-    headings.append(h)
+    heading_own.append(h)
     last = h
+splines = [CubicSpline(t_own, np.array(values), bc_type="clamped") for values in (
+    [s.pose.X() for s in own], [s.pose.Y() for s in own], heading_own)]
+total = float(t_own[-1])
+steps = math.floor(total / 0.02 + 1e-9)
+times = [k * 0.02 for k in range(steps + 1)] + ([total] if total - steps * 0.02 > 1e-6 else [])
+
+
+def r5(v):
+    return round(float(v), 5) + 0.0  # no -0.0
+
 
 samples = []
-for i, s in enumerate(states):
+for tk in times:
+    x, y, h = (float(sp(tk)) for sp in splines)
+    v = [float(sp(tk, 1)) for sp in splines]
+    a = [float(sp(tk, 2)) for sp in splines]
+    # PathPlannerLib's module forces at the same time, rotated into the field frame.
+    state = traj.sample(tk)
+    ff = state.feedforwards
+    c, sn = math.cos(h), math.sin(h)
     fx, fy = [], []
-    c, sn = math.cos(s.pose.rotation().radians()), math.sin(s.pose.rotation().radians())
     for m in range(4):
-        ff = s.feedforwards
         rx = ff.robotRelativeForcesXNewtons[m] if ff else 0.0
         ry = ff.robotRelativeForcesYNewtons[m] if ff else 0.0
         fx.append(r5(c * rx - sn * ry))
         fy.append(r5(sn * rx + c * ry))
     samples.append({
-        "t": r5(t[i]), "x": r5(s.pose.X()), "y": r5(s.pose.Y()), "heading": r5(headings[i]),
-        "vx": r5(v[i][0]), "vy": r5(v[i][1]), "omega": r5(v[i][2]),
-        "ax": r5(rate(i, 0)), "ay": r5(rate(i, 1)), "alpha": r5(rate(i, 2)),
+        "t": r5(tk), "x": r5(x), "y": r5(y), "heading": r5(h),
+        "vx": r5(v[0]), "vy": r5(v[1]), "omega": r5(v[2]),
+        "ax": r5(a[0]), "ay": r5(a[1]), "alpha": r5(a[2]),
         "fx": fx, "fy": fy,
     })
 
 # The time each waypoint is reached: the first of PathPlannerLib's own states at or past its
 # waypoint position.
 waypoints = []
-own = traj.getStates()
 count = round(own[-1].waypointRelativePos) + 1
 for w in range(count):
     i = next(i for i, p in enumerate(own) if p.waypointRelativePos >= w - 1e-9)
@@ -141,5 +143,5 @@ with open(out, "w") as f:
     f.write(f'  "waypoints": {json.dumps(waypoints)},\n  "samples": [\n')
     f.write(",\n".join("   " + json.dumps(s) for s in samples))
     f.write('\n  ],\n  "splits": [0]\n },\n "events": []\n}\n')
-print(f"{out}: PathPlannerLib's timing, {len(samples)} samples, {t[-1]:.4f} s, "
+print(f"{out}: PathPlannerLib's timing, {len(samples)} samples, {total:.4f} s, "
       f"waypoints at {waypoints}")

@@ -202,6 +202,11 @@ impl Converter {
         &self.kinematics
     }
 
+    /// The options it converts with.
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+
     /// The output header.
     pub fn columns(&self) -> &[String] {
         &self.columns

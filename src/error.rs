@@ -199,7 +199,7 @@ pub enum Error {
     },
 
     /// A planner's file (Choreo `.traj`, PathPlanner `.path`) cannot be read or used.
-    #[error("{file}: {at}: {problem}")]
+    #[error("{file}: {}{problem}", at.lead())]
     Planner {
         /// Whose file.
         file: PlannerFile,

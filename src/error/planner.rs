@@ -47,6 +47,17 @@ impl JsonAt {
     }
 }
 
+impl JsonAt {
+    /// The place followed by `: `, or nothing for the whole file.
+    pub(crate) fn lead(&self) -> String {
+        if self.path.is_empty() && self.line.is_none() {
+            String::new()
+        } else {
+            format!("{self}: ")
+        }
+    }
+}
+
 impl fmt::Display for JsonAt {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let place = match (self.line, self.column) {
@@ -113,8 +124,8 @@ impl fmt::Display for PlannerProblem {
                 )
             }
             PlannerProblem::Untimed => f.write_str(
-                "a PathPlanner path has no timing: retime it (under its own constraints and \
-                 the robot's limits), then convert or check the result",
+                "it has no timing: retime it (under its own constraints and the robot's \
+                 limits), then convert or check the result",
             ),
             PlannerProblem::NotAPlannersFile => f.write_str("a CSV file, not a planner's file"),
             PlannerProblem::Choreo(p) => write!(f, "{p}"),

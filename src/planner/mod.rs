@@ -8,6 +8,9 @@
 
 pub mod choreo;
 pub mod pathplanner;
+mod planned;
+
+pub use planned::{Planned, Timed, read};
 
 use std::io::Read;
 use std::path::Path;

@@ -43,7 +43,12 @@ impl Planned {
 /// Reads a planner's file of `format` (not [`Format::Csv`]) from `bytes`: a Choreo
 /// trajectory's states as given, or with `options.differentiate` differentiated from its
 /// poses by `path.stencil`; a PathPlanner path as it is.
-pub fn read(bytes: &[u8], format: Format, options: ReadOptions, path: PathOptions) -> Result<Planned> {
+pub fn read(
+    bytes: &[u8],
+    format: Format,
+    options: ReadOptions,
+    path: PathOptions,
+) -> Result<Planned> {
     match format {
         Format::Choreo => {
             let trajectory = choreo::read(bytes)?;

@@ -9,6 +9,7 @@ mod config;
 mod exit;
 mod files;
 mod flags;
+mod planned;
 mod progress;
 mod report;
 
@@ -32,8 +33,9 @@ use omnidrive::convert::Reading;
 use omnidrive::io::RowWriter;
 use omnidrive::path::HeadingUnit;
 use omnidrive::tools::{diff, odometry::Odometry};
+use planned::{Input, RetimeJob};
 use progress::Progress;
-use report::{DiffText, LimitTable, RobotReport};
+use report::{DiffText, LimitTable, PlannerContext, PlannerLines, RobotReport};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -75,10 +77,23 @@ fn check(config: &CheckConfig) -> Result<Exit> {
     };
     let converter =
         Converter::new(&robot, config.options.clone()).map_err(exit::Usage::from_library)?;
-    let report = check::check_limits(&robot, &converter, reader(&input.stream)?)
-        .with_context(|| input.name())?;
+    let name = input.name();
+    let (report, context) = match planned::open(input, config.options.path, |r| r)? {
+        Input::Csv(reader) => {
+            let report =
+                check::check_limits(&robot, &converter, reader).with_context(|| name.clone())?;
+            (report, None)
+        }
+        Input::Planned(p) => {
+            let timed = p.timed().with_context(|| name.clone())?;
+            let report = check::check_states(&robot, &converter, &timed.states)
+                .with_context(|| name.clone())?;
+            let context = PlannerContext::new("Choreo", &timed, &robot, &config.options.path);
+            (report, Some(context))
+        }
+    };
     if config.options.path.heading_unit == HeadingUnit::Radians {
-        warn_degrees_read_as_radians(&input.name(), &report.heading);
+        warn_degrees_read_as_radians(&name, &report.heading);
     }
     let verdict = if report.within_limits {
         Exit::Ok
@@ -87,10 +102,18 @@ fn check(config: &CheckConfig) -> Result<Exit> {
     };
     exit::print_verdict(verdict, |out| {
         if config.json {
-            serde_json::to_writer_pretty(&mut *out, &report).map_err(io::Error::from)?;
+            let mut value = serde_json::to_value(&report).map_err(io::Error::from)?;
+            if let (Some(c), Some(map)) = (&context, value.as_object_mut()) {
+                map.insert("planner".into(), c.json(&report));
+            }
+            serde_json::to_writer_pretty(&mut *out, &value).map_err(io::Error::from)?;
             writeln!(out)
         } else {
-            write!(out, "{}", LimitTable(&report))
+            write!(out, "{}", LimitTable(&report))?;
+            match &context {
+                Some(c) => write!(out, "{}", PlannerLines(&report, c)),
+                None => Ok(()),
+            }
         }
     })
 }
@@ -144,16 +167,26 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
         None => omnidrive::tools::plot::PlotLimits::default(),
     };
     let source = config.input.name();
-    let input = reader(&config.input.stream)?;
+    let (input, delimiter, columns): (Box<dyn io::Read + Send>, u8, omnidrive::io::Columns) =
+        match planned::open(&config.input, omnidrive::PathOptions::default(), |r| r)? {
+            Input::Csv(reader) => (reader, config.delimiter, config.columns.clone()),
+            Input::Planned(p) => {
+                let Some(path) = &config.robot else {
+                    return Err(exit::Usage::new(
+                        "plot draws a converted file: a planner's trajectory needs --robot \
+                         to be converted for",
+                    )
+                    .into());
+                };
+                let timed = p.timed().with_context(|| source.clone())?;
+                let csv = planned::convert_for_plot(&load_robot(path)?, &timed.states)
+                    .with_context(|| source.clone())?;
+                (Box::new(io::Cursor::new(csv)), b',', Default::default())
+            }
+        };
     with_output(&config.output, |out| {
-        let svg = omnidrive::tools::plot::plot(
-            input,
-            config.delimiter,
-            &config.columns,
-            &config.title,
-            &limits,
-        )
-        .with_context(|| source.clone())?;
+        let svg = omnidrive::tools::plot::plot(input, delimiter, &columns, &config.title, &limits)
+            .with_context(|| source.clone())?;
         Ok(out.write_all(svg.as_bytes())?)
     })?;
     Ok(Exit::Ok)
@@ -163,15 +196,69 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
     refuse_overwrite(&config.input.stream, &config.robot, &config.output)?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
-    let input = reader(&config.input.stream)?;
-    let mut summary = None;
-    with_output(&config.output, |out| {
-        summary = Some(
-            omnidrive::retime::retime(&robot, input, out, config.options.clone())
-                .with_context(|| source.clone())?,
-        );
-        Ok(())
-    })?;
+    let input = planned::open(&config.input, config.options.path, |r| r)?;
+    let traj_out = planned::writes_traj(&config.output);
+    let summary = match input {
+        // CSV to CSV streams through the library's own retime.
+        Input::Csv(reader) if !traj_out => {
+            let mut summary = None;
+            with_output(&config.output, |out| {
+                summary = Some(
+                    omnidrive::retime::retime(&robot, reader, out, config.options.clone())
+                        .with_context(|| source.clone())?,
+                );
+                Ok(())
+            })?;
+            summary
+        }
+        input => {
+            let name = config.input.stream.path().map_or("omnidrive".into(), |p| {
+                p.file_stem()
+                    .map_or(source.clone(), |s| s.to_string_lossy().into())
+            });
+            let job = RetimeJob::new(
+                input,
+                name,
+                robot,
+                config.options.clone(),
+                config.ignore_path_constraints,
+                &config.given,
+            )
+            .with_context(|| source.clone())?;
+            let retimed = omnidrive::retime::retime_states(
+                &job.robot,
+                &job.states,
+                job.timed,
+                job.options.clone(),
+            )
+            .with_context(|| source.clone())?;
+            let mut note = None;
+            with_output(&config.output, |out| {
+                if traj_out {
+                    note = planned::write_traj(
+                        out,
+                        &job.robot,
+                        &job.poses(),
+                        &retimed.rows,
+                        &job.marks,
+                    )?;
+                } else {
+                    let options = &job.options;
+                    planned::write_csv(
+                        out,
+                        options.output_delimiter,
+                        options.emit_twist,
+                        &retimed.rows,
+                    )?;
+                }
+                Ok(())
+            })?;
+            if let Some(note) = note.filter(|_| !config.quiet) {
+                exit::say(format_args!("note: {}: {note}", config.output.name()));
+            }
+            Some(retimed.summary)
+        }
+    };
     if let Some(s) = summary.filter(|_| !config.quiet) {
         if config.options.path.heading_unit == HeadingUnit::Radians {
             warn_degrees_read_as_radians(&source, &s.heading);
@@ -250,14 +337,23 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
     if config.jobs.len() == 1 {
         let converter = Converter::new(&robot, config.job_options(&config.jobs[0]))
             .map_err(exit::Usage::from_library)?;
-        convert_one(&converter, &config.jobs[0], reading, &progress, degrees)?;
+        convert_one(
+            &converter,
+            &config.jobs[0],
+            config.planner,
+            reading,
+            &progress,
+            degrees,
+        )?;
         progress.finish();
         return Ok(Exit::Ok);
     }
     let run_job = |job: &Job| {
         let done = Converter::new(&robot, config.job_options(job))
             .map_err(|e| exit::Usage::from_library(e).into())
-            .and_then(|converter| convert_one(&converter, job, reading, &progress, degrees));
+            .and_then(|converter| {
+                convert_one(&converter, job, config.planner, reading, &progress, degrees)
+            });
         progress.file_done();
         done
     };
@@ -290,20 +386,28 @@ enum Degrees {
     Quiet,
 }
 
-/// Converts one file, reading as `reading` says and warning as `degrees` says.
+/// Converts one file, reading as `reading` and `planner` say and warning as `degrees` says.
 fn convert_one(
     converter: &Converter,
     job: &Job,
+    planner: omnidrive::planner::ReadOptions,
     reading: Reading,
     progress: &Progress,
     degrees: Degrees,
 ) -> Result<()> {
     let source = job.input.name();
-    let input = progress.wrap(reader(&job.input)?);
+    let options = converter.options();
+    let input = planned::open(&job.source(planner), options.path, |r| progress.wrap(r))?;
     with_output(&job.output, |out| {
-        let summary = match reading {
-            Reading::OwnThread => converter.run(input, out),
-            Reading::ThisThread => converter.run_on_one_thread(input, out),
+        let summary = match input {
+            Input::Csv(input) => match reading {
+                Reading::OwnThread => converter.run(input, out),
+                Reading::ThisThread => converter.run_on_one_thread(input, out),
+            },
+            Input::Planned(p) => {
+                let timed = p.timed().with_context(|| source.clone())?;
+                converter.run_states(&timed.states, out)
+            }
         };
         let summary = summary.map_err(|e| {
             if files::is_output_failure(&e) {

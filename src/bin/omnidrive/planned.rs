@@ -5,11 +5,12 @@
 use std::io::{Read, Write};
 
 use anyhow::{Context, Result};
-use omnidrive::Robot;
+use omnidrive::drive::{Dynamics, STANDSTILL};
 use omnidrive::path::{PathOptions, State};
 use omnidrive::planner::pathplanner::{Constraints, Path as PlannerPath};
 use omnidrive::planner::{self, Format, Planned, choreo};
 use omnidrive::retime::{LimitZone, PlannerLimits, RetimeOptions, TimedRow};
+use omnidrive::{Convention, Robot};
 
 use crate::config::{Source, Stream};
 use crate::files::reader;
@@ -42,7 +43,8 @@ pub fn open(
         return Err(anyhow::Error::from(planner::too_large(file, meta.len())).context(name));
     }
     let bytes = planner::read_limited(input, file).with_context(|| name.clone())?;
-    let planned = planner::read(&bytes, source.format, source.planner, path).with_context(|| name)?;
+    let planned =
+        planner::read(&bytes, source.format, source.planner, path).with_context(|| name)?;
     Ok(Input::Planned(planned))
 }
 
@@ -79,7 +81,11 @@ fn limits(c: &Constraints) -> PlannerLimits {
 /// `options` with a PathPlanner path's own constraints: the global ones where the command
 /// line gives none, its constraint zones as runs of points, its start and goal speeds unless
 /// the command line gives them.
-pub fn path_options(path: &PlannerPath, mut options: RetimeOptions, given: &Given) -> RetimeOptions {
+pub fn path_options(
+    path: &PlannerPath,
+    mut options: RetimeOptions,
+    given: &Given,
+) -> RetimeOptions {
     let global = limits(&path.global);
     let flags = options.planner;
     options.planner = PlannerLimits {
@@ -180,7 +186,7 @@ pub fn write_traj(
         .map(|j| rows[j].t)
         .collect();
     let splits = marks_in_rows(input, &marks.splits, rows, rho);
-    let (samples, note) = choreo::samples_of(robot, rows);
+    let (samples, note) = samples_of(robot, rows);
     let written = choreo::Written {
         name: marks.name.clone(),
         samples,
@@ -192,7 +198,191 @@ pub fn write_traj(
     Ok(note)
 }
 
+/// Choreo's samples of `rows`: the model's motion, and each wheel's push as a module force
+/// where the wheels map to Choreo's four modules; the note says why not where they do not.
+fn samples_of(robot: &Robot, rows: &[TimedRow]) -> (Vec<choreo::Sample>, Option<String>) {
+    let map = choreo::ModuleMap::of(robot);
+    let dynamics = Dynamics::new(robot, Convention::Corrected, STANDSTILL);
+    let samples = rows
+        .iter()
+        .map(|r| {
+            let s = State {
+                t: r.t,
+                pose: r.pose,
+                vel: r.vel,
+                acc: r.acc,
+            };
+            let forces = dynamics
+                .as_ref()
+                .map_or(([0.0; 4], [0.0; 4]), |d| map.forces(d, &s));
+            choreo::Sample::of(&s, forces)
+        })
+        .collect();
+    (samples, map.note().map(|n| n.to_string()))
+}
+
 /// Whether `stream` is to be written as a Choreo trajectory (a `.traj` file).
 pub fn writes_traj(stream: &Stream) -> bool {
     matches!(stream, Stream::File(p) if Format::of_name(p) == Format::Choreo)
+}
+
+/// What `retime` times: the states (with whether their times are a timing), the robot and
+/// options they are timed with, and what a Choreo output keeps of the input.
+pub struct RetimeJob {
+    pub states: Vec<(State, u64)>,
+    pub timed: bool,
+    pub robot: Robot,
+    pub options: RetimeOptions,
+    pub marks: Marks,
+}
+
+impl RetimeJob {
+    /// The job for `input`: a CSV file's states, a Choreo trajectory's, or a PathPlanner
+    /// path's points under its own constraints (unless `ignore_path`) with its nominal
+    /// voltage as the battery where the robot file gives none.
+    pub fn new(
+        input: Input,
+        name: String,
+        robot: Robot,
+        mut options: RetimeOptions,
+        ignore_path: bool,
+        given: &Given,
+    ) -> omnidrive::Result<RetimeJob> {
+        let (states, timed, marks, robot) = match input {
+            Input::Csv(reader) => {
+                let states = omnidrive::path::read::states(
+                    reader,
+                    options.delimiter,
+                    &options.columns,
+                    options.path,
+                )?;
+                let marks = Marks::ends(name, states.len());
+                (states, true, marks, robot)
+            }
+            Input::Planned(Planned::Timed(t)) => {
+                let marks = Marks::of_trajectory(&t);
+                (t.states, true, marks, robot)
+            }
+            Input::Planned(Planned::Untimed(path)) => {
+                let states = path_states(&path);
+                let waypoints = (0..path.waypoints.len())
+                    .map(|k| {
+                        let at = k as f64 - 1e-9;
+                        path.points.partition_point(|p| p.waypoint_pos < at)
+                    })
+                    .map(|i| i.min(states.len() - 1))
+                    .collect();
+                let marks = Marks {
+                    name,
+                    waypoints,
+                    splits: vec![0],
+                };
+                let robot = if ignore_path {
+                    robot
+                } else {
+                    options = path_options(&path, options, given);
+                    robot.with_default_battery(path.global.nominal_voltage)
+                };
+                (states, false, marks, robot)
+            }
+        };
+        Ok(RetimeJob {
+            states,
+            timed,
+            robot,
+            options,
+            marks,
+        })
+    }
+
+    /// The input's poses, in order.
+    pub fn poses(&self) -> Vec<[f64; 3]> {
+        self.states.iter().map(|(s, _)| s.pose.0).collect()
+    }
+}
+
+impl Marks {
+    /// A trajectory's own ends as its only waypoints, named `name`.
+    fn ends(name: String, states: usize) -> Marks {
+        Marks {
+            name,
+            waypoints: vec![0, states.saturating_sub(1)],
+            splits: vec![0],
+        }
+    }
+
+    /// A Choreo trajectory's waypoints (those within the split read) and split starts, as
+    /// indices of its states.
+    fn of_trajectory(t: &planner::Timed) -> Marks {
+        let times: Vec<f64> = t.states.iter().map(|(s, _)| s.t).collect();
+        let (first, last) = (times[0], times[times.len() - 1]);
+        let waypoints = t
+            .trajectory
+            .waypoints
+            .iter()
+            .filter(|&&w| w >= first - 1e-9 && w <= last + 1e-9)
+            .map(|&w| {
+                times
+                    .partition_point(|&s| s < w - 1e-9)
+                    .min(times.len() - 1)
+            })
+            .collect();
+        let splits = match t.split {
+            Some(_) => vec![0],
+            None => t.trajectory.splits.clone(),
+        };
+        Marks {
+            name: t.trajectory.name.clone(),
+            waypoints,
+            splits,
+        }
+    }
+}
+
+/// `states` converted for `robot` as `plot` draws them: the state, and the motors' and the
+/// loads' columns where the robot has them.
+pub fn convert_for_plot(robot: &Robot, states: &[(State, u64)]) -> omnidrive::Result<Vec<u8>> {
+    let has_motors = robot.wheels().iter().all(|w| w.motor.is_some());
+    let options = omnidrive::Options {
+        emit: omnidrive::convert::Emit {
+            state: true,
+            electrical: has_motors && robot.body().is_some(),
+            loads: robot.body().is_some(),
+        },
+        ..omnidrive::Options::default()
+    };
+    let mut csv = Vec::new();
+    omnidrive::Converter::new(robot, options)?.run_states(states, &mut csv)?;
+    Ok(csv)
+}
+
+/// Writes retimed `rows` as retime's CSV: t, x, y, phi, and with `twist` the motion.
+pub fn write_csv(
+    out: &mut dyn Write,
+    delimiter: u8,
+    twist: bool,
+    rows: &[TimedRow],
+) -> omnidrive::Result<()> {
+    let mut w = omnidrive::io::RowWriter::new(out, None, delimiter);
+    let names: &[&str] = if twist {
+        &[
+            "t", "x", "y", "phi", "vx", "vy", "omega", "ax", "ay", "alpha",
+        ]
+    } else {
+        &["t", "x", "y", "phi"]
+    };
+    w.header(&names.iter().map(|n| n.to_string()).collect::<Vec<_>>())?;
+    let mut values = Vec::with_capacity(names.len());
+    for r in rows {
+        values.clear();
+        values.push(r.t);
+        values.extend_from_slice(&r.pose.0);
+        if twist {
+            values.extend_from_slice(&r.vel.0);
+            values.extend_from_slice(&r.acc.0);
+        }
+        w.row(&values)?;
+    }
+    w.finish()?;
+    Ok(())
 }

@@ -151,6 +151,8 @@ pub struct RetimeConfig {
     pub input: Source,
     /// Time a PathPlanner path by the robot alone.
     pub ignore_path_constraints: bool,
+    /// Which of a path's own settings the command line gives.
+    pub given: crate::planned::Given,
     pub output: Stream,
     pub quiet: bool,
     pub options: omnidrive::retime::RetimeOptions,
@@ -385,6 +387,10 @@ impl RetimeArgs {
             robot: self.robot.clone(),
             input: self.format.source(input, false)?,
             ignore_path_constraints: self.ignore_path_constraints,
+            given: crate::planned::Given {
+                start_speed: self.start_speed != 0.0,
+                end_speed: self.end_speed != 0.0,
+            },
             output,
             quiet: self.quiet,
             options,

@@ -2,11 +2,13 @@
 
 pub mod check;
 pub mod diff;
+pub mod planner;
 pub mod retime;
 pub mod robot;
 
 pub use check::LimitTable;
 pub use diff::DiffText;
+pub use planner::{PlannerContext, PlannerLines};
 pub use retime::RetimeLine;
 pub use robot::RobotReport;
 

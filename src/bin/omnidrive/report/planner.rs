@@ -4,8 +4,12 @@
 
 use std::fmt;
 
+use omnidrive::Robot;
 use omnidrive::check::LimitReport;
-use omnidrive::path::State;
+use omnidrive::path::{PathOptions, State};
+use omnidrive::planner::Timed;
+use omnidrive::retime::{RetimeOptions, retime_states};
+use serde_json::{Value, json};
 
 use super::fixed;
 
@@ -26,6 +30,79 @@ pub struct PlannerContext {
 }
 
 impl PlannerContext {
+    /// The context of the trajectory `timed` of `planner` for `robot`, retimed with the
+    /// path options it was read with.
+    pub fn new(planner: &'static str, timed: &Timed, robot: &Robot, path: &PathOptions) -> Self {
+        let options = RetimeOptions {
+            path: *path,
+            ..RetimeOptions::default()
+        };
+        let retimed = retime_states(robot, &timed.states, true, options)
+            .map(|r| r.summary.duration)
+            .map_err(|e| e.to_string());
+        PlannerContext {
+            planner,
+            name: timed.trajectory.name.clone(),
+            split: timed.split,
+            along: PlannerContext::along(&timed.states),
+            waypoints: timed.trajectory.waypoints.clone(),
+            retimed,
+        }
+    }
+
+    /// The same as JSON, beside the limit report's own fields.
+    pub fn json(&self, report: &LimitReport) -> Value {
+        let duration = self.duration();
+        let breaks: Vec<Value> = self
+            .broken(report)
+            .into_iter()
+            .map(|b| {
+                json!({
+                    "wheel": b.wheel,
+                    "limit": b.limit,
+                    "first_exceeded_t": b.t,
+                    "distance": self.distance_at(b.t),
+                    "after_waypoint": self.waypoint_before(b.t).map(|(i, _)| i),
+                    "peak_ratio": b.ratio.is_finite().then_some(b.ratio),
+                    "peak_t": b.peak_t,
+                })
+            })
+            .collect();
+        json!({
+            "planner": self.planner,
+            "name": self.name,
+            "split": self.split,
+            "duration": duration,
+            "length": self.along.last().map_or(0.0, |a| a.1),
+            "waypoints": self.waypoints,
+            "breaks": breaks,
+            "slowed_duration": report.slowdown.map(|k| k * duration),
+            "retimed_duration": self.retimed.as_ref().ok(),
+            "retime_error": self.retimed.as_ref().err(),
+        })
+    }
+
+    /// Every broken limit, first broken first.
+    fn broken<'a>(&self, report: &'a LimitReport) -> Vec<Broken<'a>> {
+        let mut broken: Vec<Broken<'a>> = report
+            .wheels
+            .iter()
+            .flat_map(|w| {
+                w.limits.iter().filter_map(move |l| {
+                    l.first_exceeded_t.map(|t| Broken {
+                        t,
+                        wheel: &w.name,
+                        limit: l.limit.name(),
+                        ratio: l.peak_ratio,
+                        peak_t: l.peak_t,
+                    })
+                })
+            })
+            .collect();
+        broken.sort_by(|a, b| a.t.total_cmp(&b.t));
+        broken
+    }
+
     /// The distance travelled at each state's time (the reference point's path length).
     pub fn along(states: &[(State, u64)]) -> Vec<(f64, f64)> {
         let mut d = 0.0;
@@ -64,6 +141,15 @@ impl PlannerContext {
     }
 }
 
+/// A broken limit of a wheel: where it first breaks, and its peak.
+struct Broken<'a> {
+    t: f64,
+    wheel: &'a str,
+    limit: &'static str,
+    ratio: f64,
+    peak_t: f64,
+}
+
 /// The planner's lines of a check.
 pub struct PlannerLines<'a>(pub &'a LimitReport, pub &'a PlannerContext);
 
@@ -81,51 +167,48 @@ impl fmt::Display for PlannerLines<'_> {
             fixed(c.along.last().map_or(0.0, |a| a.1), 3),
             c.waypoints.len()
         )?;
-        let mut broken: Vec<(f64, String, &str, f64, f64)> = report
-            .wheels
-            .iter()
-            .flat_map(|w| {
-                w.limits.iter().filter_map(move |l| {
-                    l.first_exceeded_t
-                        .map(|t| (t, w.name.clone(), l.limit.name(), l.peak_ratio, l.peak_t))
-                })
-            })
-            .collect();
-        broken.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for (t, wheel, limit, ratio, peak_t) in &broken {
-            let after = match c.waypoint_before(*t) {
+        for b in c.broken(report) {
+            let after = match c.waypoint_before(b.t) {
                 Some((i, tw)) => format!(", after waypoint {i} (t = {} s)", fixed(tw, 3)),
                 None => String::new(),
             };
-            let ratio = if ratio.is_finite() {
-                format!("{}×", fixed(*ratio, 3))
+            let ratio = if b.ratio.is_finite() {
+                format!("{}×", fixed(b.ratio, 3))
             } else {
                 "a lifting wheel".into()
             };
             writeln!(
                 f,
-                "  {wheel} {limit}: broken from t = {} s, {} m along the path{after}; peak {ratio} the limit at t = {} s",
-                fixed(*t, 3),
-                fixed(c.distance_at(*t), 3),
-                fixed(*peak_t, 3),
+                "  {} {}: broken from t = {} s, {} m along the path{after}; peak {ratio} the limit at t = {} s",
+                b.wheel,
+                b.limit,
+                fixed(b.t, 3),
+                fixed(c.distance_at(b.t), 3),
+                fixed(b.peak_t, 3),
             )?;
         }
-        let planner = c.planner;
         match report.slowdown {
             Some(k) if k > 1.0 => write!(
                 f,
-                "slowed down {}×: {} s instead of {planner}'s {} s",
+                "slowed down {}×: {} s instead of the trajectory's {} s",
                 fixed(k, 4),
                 fixed(k * duration, 3),
                 fixed(duration, 3)
             )?,
-            Some(_) => write!(f, "{planner}'s {} s keep every limit", fixed(duration, 3))?,
-            None => write!(f, "no slowdown of {planner}'s timing keeps every limit")?,
+            Some(_) => write!(
+                f,
+                "the trajectory's {} s keep every limit",
+                fixed(duration, 3)
+            )?,
+            None => write!(
+                f,
+                "no slowdown of the trajectory's timing keeps every limit"
+            )?,
         }
         match &c.retimed {
             Ok(d) => writeln!(
                 f,
-                "; retimed for this robot: {} s ({}× {planner}'s; `omnidrive retime -o FAST.traj`)",
+                "; retimed for this robot: {} s ({}× the trajectory's; `omnidrive retime -o FAST.traj`)",
                 fixed(*d, 3),
                 fixed(d / duration, 3)
             ),
