@@ -5,7 +5,7 @@
 use super::RetimeOptions;
 use super::bounds::Bounds;
 use super::grid::Grid;
-use super::lines::{Lines, PointLines};
+use super::lines::{Lines, PointLines, SegmentLinesOf};
 use super::planner::{Planner, PlannerLimit};
 use super::problem::{self, Problem, Terms};
 use super::sample::{Timed, Written};
@@ -151,22 +151,30 @@ impl Rounds<'_> {
     fn solve(&self, previous: Option<&Timed>) -> Result<Timed> {
         let (bounds, terms, tighten) = (self.bounds, self.terms, &self.tighten);
         let planner = self.planner;
-        let interval = |seg: usize, k: usize, u: f64| {
-            let r = bounds.interval(terms.point(seg, k), u, tighten[seg][k].unwrap_or(1.0))?;
-            match planner {
-                None => Some(r),
-                Some(p) => p.narrow(seg, k, u, r),
-            }
+        let wheels = |seg: usize, k: usize, u: f64| {
+            bounds.interval(terms.point(seg, k), u, tighten[seg][k].unwrap_or(1.0))
         };
-        let lines = |seg: usize, k: usize, l: &mut Lines| {
-            let are = match tighten[seg][k] {
-                None => self.at_aim.get(seg, k, l),
-                Some(t) => bounds.lines(terms.point(seg, k), t, l),
-            };
+        let wheel_lines = |seg: usize, k: usize, l: &mut Lines| match tighten[seg][k] {
+            None => self.at_aim.get(seg, k, l),
+            Some(t) => bounds.lines(terms.point(seg, k), t, l),
+        };
+        // With a planner's limits, theirs narrow the wheels'; without, the wheels' alone (a
+        // tight loop: no test per call).
+        let with_planner = |seg: usize, k: usize, u: f64| {
+            let r = wheels(seg, k, u)?;
+            planner.map_or(Some(r), |p| p.narrow(seg, k, u, r))
+        };
+        let with_planner_lines = |seg: usize, k: usize, l: &mut Lines| {
+            let are = wheel_lines(seg, k, l);
             if are && let Some(p) = planner {
                 p.push_lines(seg, k, l);
             }
             are
+        };
+        type Interval<'f> = &'f dyn Fn(usize, usize, f64) -> Option<super::lines::Interval>;
+        let (interval, lines): (Interval<'_>, SegmentLinesOf<'_>) = match planner {
+            None => (&wheels, &wheel_lines),
+            Some(_) => (&with_planner, &with_planner_lines),
         };
         // The speed caps at every point's aim (ṡ ∝ the aim of the speed limit).
         // The planner's caps are no aim of the robot's: no repair scales them.
@@ -189,8 +197,8 @@ impl Rounds<'_> {
         let timed = Timed::solve(
             self.grid,
             &at_caps,
-            &interval,
-            bounds.has_lines().then_some(&lines),
+            interval,
+            bounds.has_lines().then_some(lines),
             previous.map(|p| (p, &self.same[..])),
             match self.options.rate {
                 None => Written::AtPoses,
