@@ -200,6 +200,15 @@ impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
                 "the timing still breaks a limit after {rounds} rounds of repair (first at t = {t})"
             ),
             RetimeProblem::NoTiming => write!(f, "no timing keeps the limits"),
+            planner => self.planner(planner, f),
+        }
+    }
+}
+
+impl<F: Fn(Field) -> String> Named<'_, F> {
+    /// The problems of the planner's limits and the path's end speeds.
+    fn planner(&self, problem: &RetimeProblem, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match problem {
             RetimeProblem::SpinAtEnd { end, speed } => write!(
                 f,
                 "{} {speed} m/s: the path only turns in place at its {}, where it has no speed \
@@ -230,6 +239,7 @@ impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
                 "limit zone {zone} (samples {from} to {to}) is not a stretch of the path's \
                  {samples} samples (0-based, from ≤ to)"
             ),
+            _ => Ok(()),
         }
     }
 }

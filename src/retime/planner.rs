@@ -9,6 +9,7 @@
 
 use super::grid::Grid;
 use super::lines::{Interval, Lines};
+use super::sample::Timed;
 use crate::error::{Error, Field, OptionProblem, Range, Result, Unit};
 
 /// The limits a path planner puts on the path's reference point, kept exactly (the retime
@@ -124,6 +125,13 @@ impl PlannerLimits {
     }
 }
 
+/// A planner limit the model's own profile exceeds by more than this (relative) is an
+/// internal error: the passes keep them exactly, but for rounding.
+pub(super) const PLANNER_ROUNDING: f64 = 1e-9;
+
+/// A limit binds at a point (for the summary) from this share of it, as the wheels' do.
+const BINDS: f64 = 0.99;
+
 /// An acceleration limit at a point: |ca·s̈ + cu·ṡ²| ≤ most, with ca ≠ 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Line {
@@ -223,6 +231,50 @@ impl Planner {
             out.push((l.kind, (l.ca * a + l.cu * u).abs() / l.most));
         }
         out
+    }
+}
+
+impl Planner {
+    /// Per planner limit, the share of points where the model's own profile is within 1 % of
+    /// it (with the acceleration leaving or arriving at the point); fails where it is above
+    /// it, but for rounding.
+    pub fn binding(&self, grid: &Grid, timed: &Timed) -> Result<Vec<(PlannerLimit, f64)>> {
+        let mut count = [0usize; 4];
+        let mut points = 0;
+        for (seg, s) in grid.segments.iter().enumerate() {
+            for k in 0..s.points.len() {
+                points += 1;
+                let (u, a) = timed.state(seg, k);
+                let mut binds = [false; 4];
+                for a in [Some(a), timed.arriving(seg, k)].into_iter().flatten() {
+                    for (kind, r) in self.ratios(seg, k, u, a) {
+                        if r > 1.0 + PLANNER_ROUNDING {
+                            return Err(Error::Internal {
+                                what: "retime",
+                                problem: format!(
+                                    "the profile is at {r} of the {} at a path point",
+                                    kind.name()
+                                ),
+                            });
+                        }
+                        let j = PlannerLimit::ALL
+                            .iter()
+                            .position(|&x| x == kind)
+                            .unwrap_or(0);
+                        binds[j] |= r >= BINDS;
+                    }
+                }
+                for (c, b) in count.iter_mut().zip(binds) {
+                    *c += usize::from(b);
+                }
+            }
+        }
+        Ok(PlannerLimit::ALL
+            .iter()
+            .zip(count)
+            .filter(|(_, c)| *c > 0)
+            .map(|(&k, c)| (k, c as f64 / points.max(1) as f64))
+            .collect())
     }
 }
 

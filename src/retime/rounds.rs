@@ -4,6 +4,7 @@
 
 use super::RetimeOptions;
 use super::bounds::Bounds;
+use super::ends;
 use super::grid::Grid;
 use super::lines::{Lines, PointLines, SegmentLinesOf};
 use super::planner::{Planner, PlannerLimit};
@@ -11,7 +12,7 @@ use super::problem::{self, Problem, Terms};
 use super::sample::{Timed, Written};
 use super::verify::{Checker, Verdicts};
 use crate::drive::limits::{Limit, WheelLimits};
-use crate::error::{Error, Field, InputSample, OptionProblem, PathEnd, Result, RetimeProblem};
+use crate::error::{Error, Field, InputSample, OptionProblem, Result, RetimeProblem};
 use crate::model::Robot;
 use crate::tolerance::{CHECK_NOISE, LIMIT};
 
@@ -40,10 +41,6 @@ pub(super) struct Timing {
     pub planner_binding: Vec<(PlannerLimit, f64)>,
 }
 
-/// A planner limit the model's own profile exceeds by more than this (relative) is an
-/// internal error: the passes keep them exactly, but for rounding.
-const PLANNER_ROUNDING: f64 = 1e-9;
-
 /// Whether a timing gives the model's motion at its rows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Motion {
@@ -70,7 +67,7 @@ pub(super) fn time_path(
     let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin);
     let caps = problem::caps(&terms, &bounds);
     let planner = Planner::new(&grid, &options.planner, &options.zones);
-    let ends = end_speeds(&grid, &options, &caps, planner.as_ref())?;
+    let ends = ends::speeds(&grid, &options, &caps, planner.as_ref())?;
     let aim = repair_above(options.margin);
     let mut rounds = Rounds {
         samples,
@@ -95,7 +92,7 @@ pub(super) fn time_path(
         let (broken, peak) = rounds.judge(&timed, previous.as_ref(), &rows)?;
         if broken.is_empty() {
             let planner_binding = match &planner {
-                Some(p) => planner_binding(&grid, &timed, p)?,
+                Some(p) => p.binding(&grid, &timed)?,
                 None => Vec::new(),
             };
             return Ok(Timing {
@@ -207,7 +204,7 @@ impl Rounds<'_> {
             self.ends,
         )
         .map_err(|(seg, k)| self.infeasible(seg, k))?;
-        self.end_reached(&timed)?;
+        ends::reached(self.grid, &timed, self.ends, self.options.end_speed)?;
         if let Some((seg, k)) = timed.unbounded() {
             let i = self.input(seg, k);
             return Err(Error::retime(RetimeProblem::Unbounded {
@@ -215,26 +212,6 @@ impl Rounds<'_> {
             }));
         }
         Ok(timed)
-    }
-
-    /// Fails where the timing ends slower than the end speed asked for (the passes end at
-    /// most at it, and at it wherever the limits let them).
-    fn end_reached(&self, timed: &Timed) -> Result<()> {
-        let want = self.ends.1;
-        if want == 0.0 {
-            return Ok(());
-        }
-        let seg = self.grid.segments.len() - 1;
-        let last = self.grid.segments[seg].s.len() - 1;
-        let (u, _) = timed.state(seg, last);
-        if u >= want * (1.0 - PLANNER_ROUNDING) {
-            return Ok(());
-        }
-        let scale = self.options.end_speed / want.sqrt();
-        Err(Error::retime(RetimeProblem::EndUnreached {
-            speed: self.options.end_speed,
-            reached: u.sqrt() * scale,
-        }))
     }
 
     /// The input index of point `k` of segment `seg`.
@@ -359,89 +336,6 @@ impl Rounds<'_> {
         }
         Ok(())
     }
-}
-
-/// ṡ² at the path's first and last point for the options' speeds of the reference point
-/// there; fails where one is asked of an end that only turns in place, or is above what
-/// the speed limits there allow (`caps`, the wheels', and the planner's).
-fn end_speeds(
-    grid: &Grid,
-    options: &RetimeOptions,
-    caps: &[Vec<f64>],
-    planner: Option<&Planner>,
-) -> Result<(f64, f64)> {
-    let segs = grid.segments.len() - 1;
-    let last = grid.segments[segs].q1.len() - 1;
-    let at = |(seg, k): (usize, usize), speed: f64, end: PathEnd| -> Result<f64> {
-        if speed == 0.0 {
-            return Ok(0.0);
-        }
-        let q1 = grid.segments[seg].q1[k];
-        let along = q1[0].hypot(q1[1]);
-        if along == 0.0 {
-            return Err(Error::retime(RetimeProblem::SpinAtEnd { end, speed }));
-        }
-        let u = (speed / along).powi(2);
-        let cap = planner.map_or(caps[seg][k], |p| caps[seg][k].min(p.cap(seg, k)));
-        if u > cap {
-            return Err(Error::retime(RetimeProblem::EndTooFast {
-                end,
-                speed,
-                most: cap.sqrt() * along,
-            }));
-        }
-        Ok(u)
-    };
-    Ok((
-        at((0, 0), options.start_speed, PathEnd::Start)?,
-        at((segs, last), options.end_speed, PathEnd::End)?,
-    ))
-}
-
-/// Per planner limit, the share of points where the model's own profile is within 1 % of
-/// it (with the acceleration leaving or arriving at the point); fails where it is above
-/// it, but for rounding.
-fn planner_binding(
-    grid: &Grid,
-    timed: &Timed,
-    planner: &Planner,
-) -> Result<Vec<(PlannerLimit, f64)>> {
-    let mut count = [0usize; 4];
-    let mut points = 0;
-    for (seg, s) in grid.segments.iter().enumerate() {
-        for k in 0..s.points.len() {
-            points += 1;
-            let (u, a) = timed.state(seg, k);
-            let mut binds = [false; 4];
-            for a in [Some(a), timed.arriving(seg, k)].into_iter().flatten() {
-                for (kind, r) in planner.ratios(seg, k, u, a) {
-                    if r > 1.0 + PLANNER_ROUNDING {
-                        return Err(Error::Internal {
-                            what: "retime",
-                            problem: format!(
-                                "the profile is at {r} of the {} at a path point",
-                                kind.name()
-                            ),
-                        });
-                    }
-                    let j = PlannerLimit::ALL
-                        .iter()
-                        .position(|&x| x == kind)
-                        .unwrap_or(0);
-                    binds[j] |= r >= BINDS;
-                }
-            }
-            for (c, b) in count.iter_mut().zip(binds) {
-                *c += usize::from(b);
-            }
-        }
-    }
-    Ok(PlannerLimit::ALL
-        .iter()
-        .zip(count)
-        .filter(|(_, c)| *c > 0)
-        .map(|(&k, c)| (k, c as f64 / points.max(1) as f64))
-        .collect())
 }
 
 /// The rows of `0..len` outside the sorted, disjoint `ranges`.

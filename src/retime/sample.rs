@@ -3,7 +3,7 @@
 
 use super::arriving::arriving;
 use super::bounds::Bounds;
-use super::grid::Grid;
+use super::grid::{Grid, Segment};
 use super::lines::{Interval, Lines, PointLines, PointLinesOf, SegmentLinesOf};
 use super::passes::{self, Previous, Profile};
 use super::problem::Problem;
@@ -55,6 +55,30 @@ const SAME_TIME: f64 = 1e-9;
 /// A repair aims this much below the ratio it found, so one round usually suffices.
 const REPAIR: f64 = 0.9995;
 
+/// The intervals next to segment `seg`'s start and end that keep the limits of the robot at
+/// rest (or at its end speeds), where those ends are the path's (`ends`).
+///
+/// `check` reads the path's first and last samples at rest, with the acceleration of the two
+/// written intervals next to them; at a reversal its stencil straddles the stop (the wheels
+/// roll on either side), so only the path's ends keep the limits of the robot at rest.
+/// Resampled at a rate, the written intervals are not the poses': two grid intervals there,
+/// and the repairs see to the rest.
+fn rest(grid: &Grid, written: Written, seg: &Segment, ends: (bool, bool)) -> (usize, usize) {
+    let span = |points: &mut dyn Iterator<Item = &usize>| stencil(grid, written, points);
+    (
+        if ends.0 {
+            span(&mut seg.points.iter())
+        } else {
+            0
+        },
+        if ends.1 {
+            span(&mut seg.points.iter().rev())
+        } else {
+            0
+        },
+    )
+}
+
 impl Timed {
     /// Solves every segment under `interval(segment, point, u)` (as lines where
     /// `lines(segment, point)` gives them) and the speed² caps `caps`;
@@ -80,25 +104,7 @@ impl Timed {
                 profile: &t.profiles[j],
                 same: &same[j],
             });
-            // `check` reads the path's first and last samples at rest, with the acceleration of
-            // the two written intervals next to them; at a reversal its stencil straddles the
-            // stop (the wheels roll on either side), so only the path's ends keep the limits
-            // of the robot at rest.
-            // Resampled at a rate, the written intervals are not the poses': two grid intervals
-            // there, and the repairs see to the rest.
-            let span = |points: &mut dyn Iterator<Item = &usize>| stencil(grid, written, points);
-            let rest = (
-                if j == 0 {
-                    span(&mut seg.points.iter())
-                } else {
-                    0
-                },
-                if j == last {
-                    span(&mut seg.points.iter().rev())
-                } else {
-                    0
-                },
-            );
+            let rest = rest(grid, written, seg, (j == 0, j == last));
             // Every interval keeps the limits at both of its ends: the acceleration leaving a
             // point also arrives at the next one, at the speed it reaches there.
             let m = ds.len();
