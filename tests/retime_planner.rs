@@ -11,6 +11,7 @@ use omnidrive::path::State;
 use omnidrive::retime::{
     LimitZone, PlannerLimit, PlannerLimits, RetimeOptions, Retimed, TimedRow, retime, retime_states,
 };
+use proptest::prelude::*;
 
 /// A kiwi of 10 kg whose wheel limits are far from anything the tests ask (1000 rad/s,
 /// 1000 N·m): the planner's limits alone bind.
@@ -210,6 +211,22 @@ fn a_zone_lowers_the_speed_on_its_stretch_of_a_line() {
             assert!(r.vel.0[0] <= slow * (1.0 + 1e-9), "{r:?}");
         }
     }
+    // A zone past the path's end, or backwards, is refused by its index.
+    for (from, to) in [(2000, 3001), (2000, 1000)] {
+        let mut options = planner(limits(Some(v), Some(a), None, None), (0.0, 0.0));
+        options.zones = vec![LimitZone {
+            from,
+            to,
+            limits: limits(Some(slow), None, None, None),
+        }];
+        let e = retime_states(&far_kiwi(), &states(&line(3.0, 3000)), false, options).unwrap_err();
+        assert!(
+            e.to_string().contains(&format!(
+                "limit zone 0 (samples {from} to {to}) is not a stretch of the path's 3001 samples"
+            )),
+            "{e}"
+        );
+    }
 }
 
 #[test]
@@ -327,6 +344,20 @@ fn end_speeds_the_limits_do_not_allow_are_refused_by_name() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("cannot be reached"), "{e}");
+    // A start speed the path cannot slow down from in 0.1 m at 1 m/s².
+    let l3 = limits(Some(3.0), Some(1.0), None, None);
+    let e = retime_states(
+        &robot,
+        &states(&line(0.1, 100)),
+        false,
+        planner(l3, (2.0, 0.0)),
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("RetimeOptions::start_speed 2 m/s: no timing"),
+        "{e}"
+    );
     let bad = RetimeOptions {
         planner: limits(Some(-1.0), None, None, None),
         ..RetimeOptions::default()
@@ -427,4 +458,62 @@ fn kiwi_robot(limits: &str) -> (String, ()) {
         format!("model: general\nmass: 10\ninertia: 0.2\nwheels:\n{wheels}"),
         (),
     )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    /// On a curve that turns as it goes, with the wheels' limits binding too: tightening any
+    /// one planner limit never makes the timing faster, and the rows keep every limit.
+    #[test]
+    fn tightening_any_planner_limit_is_never_faster(
+        v in 0.8f64..2.5,
+        a in 1.0f64..5.0,
+        w in 1.0f64..4.0,
+        alpha in 2.0f64..10.0,
+        which in 0usize..4,
+        by in 0.3f64..0.95,
+        bend in 0.2f64..1.0,
+        ends in (0.0f64..0.4, 0.0f64..0.4),
+    ) {
+        let poses: Vec<[f64; 3]> = (0..=300)
+            .map(|k| {
+                let s = k as f64 / 300.0;
+                [2.0 * s, bend * (3.0 * s).sin(), 1.5 * s]
+            })
+            .collect();
+        let (yaml, _) = kiwi_robot(", max_speed: 60, max_torque: 1.5");
+        let robot = Robot::from_yaml(&yaml).unwrap();
+        let loose = limits(Some(v), Some(a), Some(w), Some(alpha));
+        let mut tight = loose;
+        let field = [
+            &mut tight.max_velocity,
+            &mut tight.max_acceleration,
+            &mut tight.max_angular_velocity,
+            &mut tight.max_angular_acceleration,
+        ]
+        .into_iter()
+        .nth(which)
+        .unwrap();
+        *field = field.map(|x| x * by);
+        let time = |l: PlannerLimits| {
+            let options = RetimeOptions {
+                planner: l,
+                start_speed: ends.0,
+                end_speed: ends.1,
+                ..RetimeOptions::default()
+            };
+            retime_states(&robot, &states(&poses), false, options).map(|r| {
+                let worst = worst_ratios(&r.rows, &l);
+                (r.summary.duration, worst)
+            })
+        };
+        // An end speed a tighter limit cannot keep is refused, not timed.
+        let Ok((loose_d, loose_w)) = time(loose) else { return Ok(()) };
+        prop_assert!(loose_w.iter().all(|&r| r <= 1.0 + 1e-5), "{:?}", loose_w);
+        if let Ok((tight_d, tight_w)) = time(tight) {
+            prop_assert!(tight_w.iter().all(|&r| r <= 1.0 + 1e-5), "{:?}", tight_w);
+            prop_assert!(tight_d >= loose_d * (1.0 - 1e-9), "{} < {}", tight_d, loose_d);
+        }
+    }
 }

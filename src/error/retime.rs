@@ -101,6 +101,12 @@ pub enum RetimeProblem {
         /// The highest speed the limits allow there, m/s (0: none).
         most: f64,
     },
+    /// No timing from the start speed keeps the limits (it cannot slow down in time, or the
+    /// limits break at that speed at the start).
+    StartUnkept {
+        /// The start speed asked for, m/s.
+        speed: f64,
+    },
     /// The limits do not let the path reach its end speed by its end.
     EndUnreached {
         /// The end speed asked for, m/s.
@@ -200,7 +206,11 @@ impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
                 "the timing still breaks a limit after {rounds} rounds of repair (first at t = {t})"
             ),
             RetimeProblem::NoTiming => write!(f, "no timing keeps the limits"),
-            planner => self.planner(planner, f),
+            planner @ (RetimeProblem::SpinAtEnd { .. }
+            | RetimeProblem::EndTooFast { .. }
+            | RetimeProblem::StartUnkept { .. }
+            | RetimeProblem::EndUnreached { .. }
+            | RetimeProblem::BadZone { .. }) => self.planner(planner, f),
         }
     }
 }
@@ -223,6 +233,12 @@ impl<F: Fn(Field) -> String> Named<'_, F> {
                 (self.1)(end.field()),
                 end.name()
             ),
+            RetimeProblem::StartUnkept { speed } => write!(
+                f,
+                "{} {speed} m/s: no timing from that speed keeps the limits (the path cannot \
+                 slow down from it in time, or a limit is broken at it at the start)",
+                (self.1)(Field::StartSpeed)
+            ),
             RetimeProblem::EndUnreached { speed, reached } => write!(
                 f,
                 "{} {speed} m/s cannot be reached: the limits let the path end at {reached:.4} \
@@ -239,7 +255,8 @@ impl<F: Fn(Field) -> String> Named<'_, F> {
                 "limit zone {zone} (samples {from} to {to}) is not a stretch of the path's \
                  {samples} samples (0-based, from ≤ to)"
             ),
-            _ => Ok(()),
+            // Only the problems above are passed here.
+            other => write!(f, "{other:?}"),
         }
     }
 }

@@ -229,6 +229,11 @@ impl Rounds<'_> {
 
     /// Why no timing passes point `k` of segment `seg`.
     fn infeasible(&self, seg: usize, k: usize) -> Error {
+        if (seg, k) == (0, 0) && self.ends.0 > 0.0 {
+            return Error::retime(RetimeProblem::StartUnkept {
+                speed: self.options.start_speed,
+            });
+        }
         Error::retime(RetimeProblem::Infeasible {
             at: self.sample(self.input(seg, k)),
             repairs: self.repairs,
