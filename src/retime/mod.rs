@@ -202,7 +202,9 @@ pub fn retime<R: Read, W: Write>(
 /// Retimes the path of `states` (their poses, in order; each with its input line, as the
 /// readers give them) for `robot`. `timed`: whether the states' times are the input's own
 /// timing (a trajectory), or carry none (a planner's path), when the summary has no input
-/// duration and no uniform slowdown.
+/// duration and no uniform slowdown (their times then only name samples in messages; the
+/// geometry is the poses' alone either way). The rows' motion is the model's own: what a
+/// follower is fed (`retime` writes it with [`RetimeOptions::emit_twist`]).
 pub fn retime_states(
     robot: &Robot,
     states: &[(State, u64)],

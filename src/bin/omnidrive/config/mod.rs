@@ -274,10 +274,11 @@ impl RetimeArgs {
         let delimiter = self.columns.delimiter()?;
         // As convert: standard output follows the input (a `.tsv` input gives tabs).
         let input_delimiter = input.delimiter(delimiter, b',');
-        // The angular limits in the heading unit, the library's in radians.
+        // The angular limits in the heading unit, the library's in radians; a value the library
+        // refuses is passed as typed, so that its message shows it.
         let angular = |v: f64| match self.heading_unit {
-            HeadingUnit::Rad => v,
-            HeadingUnit::Deg => v.to_radians(),
+            HeadingUnit::Deg if v.is_finite() && v > 0.0 => v.to_radians(),
+            _ => v,
         };
         let options = omnidrive::retime::RetimeOptions {
             margin: self.margin,
