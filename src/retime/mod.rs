@@ -176,27 +176,56 @@ pub fn retime<R: Read, W: Write>(
     // The model's motion only where it is written: the plain rows are the timing's own.
     let motion = if twist { Motion::With } else { Motion::Without };
     let (summary, timing) = solve(robot, &states, true, options, motion)?;
+    let motion = twist.then_some(&timing.motion);
+    let rows = timing.rows.iter().enumerate().map(|(i, r)| {
+        let motion = motion.map(|m| m[i]);
+        (*r, motion)
+    });
+    write_rows(output, delimiter, twist, rows)?;
+    Ok(summary)
+}
+
+/// Writes retimed `rows` as [`retime`] does, with `delimiter`: t, x, y, phi, and with
+/// `twist` the model's motion vx, vy, omega, ax, ay, alpha.
+pub fn write_csv<W: Write>(output: W, delimiter: u8, twist: bool, rows: &[TimedRow]) -> Result<()> {
+    let rows = rows.iter().map(|r| {
+        let [x, y, phi] = r.pose.0;
+        ([r.t, x, y, phi], twist.then_some((r.vel.0, r.acc.0)))
+    });
+    write_rows(output, delimiter, twist, rows)
+}
+
+/// The CSV of rows (t, x, y, φ) with their motion where `twist` asks for it.
+fn write_rows<W: Write>(
+    output: W,
+    delimiter: u8,
+    twist: bool,
+    rows: impl Iterator<Item = ([f64; 4], Option<([f64; 3], [f64; 3])>)>,
+) -> Result<()> {
     let mut w = RowWriter::new(output, None, delimiter);
-    if twist {
-        let names = [
+    let names: &[&str] = if twist {
+        &[
             "t", "x", "y", "phi", "vx", "vy", "omega", "ax", "ay", "alpha",
-        ];
-        w.header(&names.map(String::from))?;
-        let mut values = [0.0; 10];
-        for (r, (vel, acc)) in timing.rows.iter().zip(&timing.motion) {
-            values[..4].copy_from_slice(r);
-            values[4..7].copy_from_slice(vel);
-            values[7..].copy_from_slice(acc);
-            w.row(&values)?;
-        }
+        ]
     } else {
-        w.header(&["t", "x", "y", "phi"].map(String::from))?;
-        for r in &timing.rows {
-            w.row(r)?;
-        }
+        &["t", "x", "y", "phi"]
+    };
+    w.header(&names.iter().map(|n| n.to_string()).collect::<Vec<_>>())?;
+    let mut values = [0.0; 10];
+    for (r, motion) in rows {
+        values[..4].copy_from_slice(&r);
+        let width = match motion {
+            Some((vel, acc)) => {
+                values[4..7].copy_from_slice(&vel);
+                values[7..].copy_from_slice(&acc);
+                10
+            }
+            None => 4,
+        };
+        w.row(&values[..width])?;
     }
     w.finish()?;
-    Ok(summary)
+    Ok(())
 }
 
 /// Retimes the path of `states` (their poses, in order; each with its input line, as the

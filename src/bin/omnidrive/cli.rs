@@ -344,23 +344,15 @@ pub struct RetimeArgs {
     #[arg(long, value_name = "UNIT/S²", allow_hyphen_values = true)]
     pub max_angular_acceleration: Option<f64>,
 
-    /// Speed of the reference point at the path's first pose, m/s along the path.
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        value_name = "M/S",
-        allow_hyphen_values = true
-    )]
-    pub start_speed: f64,
+    /// Speed of the reference point at the path's first pose, m/s along the path; default 0
+    /// (a PathPlanner path's own idealStartingState.velocity).
+    #[arg(long, value_name = "M/S", allow_hyphen_values = true)]
+    pub start_speed: Option<f64>,
 
-    /// Speed of the reference point at the path's last pose, m/s along the path.
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        value_name = "M/S",
-        allow_hyphen_values = true
-    )]
-    pub end_speed: f64,
+    /// Speed of the reference point at the path's last pose, m/s along the path; default 0
+    /// (a PathPlanner path's own goalEndState.velocity).
+    #[arg(long, value_name = "M/S", allow_hyphen_values = true)]
+    pub end_speed: Option<f64>,
 
     /// Extra column groups: twist (vx, vy, omega, ax, ay, alpha after t, x, y, phi).
     #[arg(long, value_enum, value_delimiter = ',', value_name = "GROUPS")]

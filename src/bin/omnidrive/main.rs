@@ -244,7 +244,7 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
                     )?;
                 } else {
                     let options = &job.options;
-                    planned::write_csv(
+                    omnidrive::retime::write_csv(
                         out,
                         options.output_delimiter,
                         options.emit_twist,

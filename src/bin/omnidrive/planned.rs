@@ -355,34 +355,3 @@ pub fn convert_for_plot(robot: &Robot, states: &[(State, u64)]) -> omnidrive::Re
     omnidrive::Converter::new(robot, options)?.run_states(states, &mut csv)?;
     Ok(csv)
 }
-
-/// Writes retimed `rows` as retime's CSV: t, x, y, phi, and with `twist` the motion.
-pub fn write_csv(
-    out: &mut dyn Write,
-    delimiter: u8,
-    twist: bool,
-    rows: &[TimedRow],
-) -> omnidrive::Result<()> {
-    let mut w = omnidrive::io::RowWriter::new(out, None, delimiter);
-    let names: &[&str] = if twist {
-        &[
-            "t", "x", "y", "phi", "vx", "vy", "omega", "ax", "ay", "alpha",
-        ]
-    } else {
-        &["t", "x", "y", "phi"]
-    };
-    w.header(&names.iter().map(|n| n.to_string()).collect::<Vec<_>>())?;
-    let mut values = Vec::with_capacity(names.len());
-    for r in rows {
-        values.clear();
-        values.push(r.t);
-        values.extend_from_slice(&r.pose.0);
-        if twist {
-            values.extend_from_slice(&r.vel.0);
-            values.extend_from_slice(&r.acc.0);
-        }
-        w.row(&values)?;
-    }
-    w.finish()?;
-    Ok(())
-}

@@ -378,8 +378,8 @@ impl RetimeArgs {
                 max_angular_acceleration: self.max_angular_acceleration.map(angular),
             },
             zones: Vec::new(),
-            start_speed: self.start_speed,
-            end_speed: self.end_speed,
+            start_speed: self.start_speed.unwrap_or(0.0),
+            end_speed: self.end_speed.unwrap_or(0.0),
             emit_twist: self.emit.contains(&crate::cli::RetimeEmit::Twist),
         };
         // The library's rules, checked before any file is opened.
@@ -389,8 +389,8 @@ impl RetimeArgs {
             input: self.format.source(input, false)?,
             ignore_path_constraints: self.ignore_path_constraints,
             given: crate::planned::Given {
-                start_speed: self.start_speed != 0.0,
-                end_speed: self.end_speed != 0.0,
+                start_speed: self.start_speed.is_some(),
+                end_speed: self.end_speed.is_some(),
             },
             output,
             quiet: self.quiet,
