@@ -12,7 +12,7 @@ at the NEO's free speed, 12 V nominal). Its trajectory is written as a Choreo v3
 (trajectories/frc_mecanum_example.traj) sampled every 20 ms as a robot follows it
 (PathPlannerTrajectory.sample) and at its end:
 - t, x, y, heading from a C2 cubic spline in time through PathPlannerLib's own states (its
-  points on the path, at its times; at rest at both ends), vx, vy, omega and ax, ay, alpha
+  points on the path, at its times; at its end states' speeds), vx, vy, omega and ax, ay, alpha
   its derivatives (field frame, SI): PathPlannerLib's own sampling is linear between states,
   a kink at each, and it keeps no chassis acceleration;
 - fx, fy: each module's force in the field frame (PathPlannerLib's robot-relative
@@ -67,9 +67,11 @@ with tempfile.TemporaryDirectory() as deploy:
 # PathPlannerLib's own states lie on the path's Bézier curves at its own times, but it
 # interpolates linearly between them (PathPlannerTrajectory.sample), which puts a kink in
 # the path at every state. A Choreo trajectory is smooth, so the example is a C2 cubic spline
-# in time through the states (at rest at both ends, as the path is), sampled every 20 ms and
+# in time through the states (moving at the ends as its end states do), sampled every 20 ms and
 # at the end, with its own derivatives as the velocities and accelerations.
 own = traj.getStates()
+# States at one time (a zero-length step) are one point of the spline.
+own = [s for i, s in enumerate(own) if i == 0 or s.timeSeconds > own[i - 1].timeSeconds]
 t_own = np.array([s.timeSeconds for s in own])
 heading_own, last = [], None
 for s in own:
@@ -78,8 +80,11 @@ for s in own:
         h += 2 * math.pi * round((last - h) / (2 * math.pi))
     heading_own.append(h)
     last = h
-splines = [CubicSpline(t_own, np.array(values), bc_type="clamped") for values in (
-    [s.pose.X() for s in own], [s.pose.Y() for s in own], heading_own)]
+# The ends move as PathPlannerLib's end states do (the path's start and goal speeds).
+ends = [(s.fieldSpeeds.vx, s.fieldSpeeds.vy, s.fieldSpeeds.omega) for s in (own[0], own[-1])]
+splines = [CubicSpline(t_own, np.array(values), bc_type=((1, ends[0][c]), (1, ends[1][c])))
+           for c, values in enumerate(([s.pose.X() for s in own], [s.pose.Y() for s in own],
+                                       heading_own))]
 total = float(t_own[-1])
 steps = math.floor(total / 0.02 + 1e-9)
 times = [k * 0.02 for k in range(steps + 1)] + ([total] if total - steps * 0.02 > 1e-6 else [])

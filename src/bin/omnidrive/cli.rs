@@ -54,12 +54,15 @@ pub enum Command {
     /// Generate a sample path (pose form) that starts and ends at rest.
     #[command(after_long_help = GEN_EXAMPLES)]
     Gen(GenArgs),
-    /// Give a path the fastest timing that keeps every limit of the robot, rest to rest.
+    /// Give a path the fastest timing that keeps every limit of the robot (and a planner's).
     ///
-    /// Keeps the geometry (the poses; a twist file is integrated first) and ignores the input's
-    /// timing. Writes t,x,y,phi (phi in radians, whatever --heading-unit the input had) at
-    /// the input's poses with new times, or every 1/HZ s with --rate. The result passes `omnidrive check` with the same robot. A summary (new and
-    /// input duration, the uniform slowdown's duration, the limits that bind) goes to standard
+    /// Keeps the geometry (the poses; a twist file is integrated first; a Choreo trajectory's
+    /// poses; a PathPlanner path's points) and ignores the input's timing; from rest to rest
+    /// unless --start-speed/--end-speed (or a PathPlanner path) say otherwise. Writes
+    /// t,x,y,phi (phi in radians, whatever --heading-unit the input had) at the input's poses
+    /// with new times, or every 1/HZ s with --rate; a Choreo trajectory for `-o NAME.traj`.
+    /// The result passes `omnidrive check` with the same robot. A summary (new and input
+    /// duration, the uniform slowdown's duration, the limits that bind) goes to standard
     /// error. Exit status 2 when the robot gives no limits or no timing can keep them.
     #[command(after_long_help = RETIME_EXAMPLES)]
     Retime(RetimeArgs),
@@ -110,7 +113,8 @@ pub struct ConvertArgs {
     #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
     pub robot: PathBuf,
 
-    /// Trajectory CSV files; `-` or none reads standard input. Several need --out-dir.
+    /// Trajectory files (CSV, or Choreo `.traj`); `-` or none reads standard input. Several
+    /// need --out-dir.
     #[arg(value_name = "TRAJ.csv")]
     pub inputs: Vec<PathBuf>,
 
@@ -216,7 +220,8 @@ pub struct CheckArgs {
     #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
     pub robot: PathBuf,
 
-    /// A trajectory to check against the wheels' max_speed and max_torque (`-`: standard input).
+    /// A trajectory (CSV, or Choreo `.traj`) to check against the robot's limits (`-`:
+    /// standard input).
     #[arg(value_name = "TRAJ.csv")]
     pub trajectory: Option<PathBuf>,
 
@@ -266,7 +271,8 @@ pub struct OdometryArgs {
 /// Arguments of `omnidrive plot`.
 #[derive(Debug, Args)]
 pub struct PlotArgs {
-    /// Output of `omnidrive convert`; `-` or none reads standard input.
+    /// Output of `omnidrive convert`, or a Choreo `.traj` (converted for --robot first); `-`
+    /// or none reads standard input.
     #[arg(value_name = "OUT.csv")]
     pub input: Option<PathBuf>,
     /// The SVG file to write; `-` or none writes standard output.
@@ -294,12 +300,13 @@ pub struct RetimeArgs {
     #[arg(long, short = 'r', value_name = "ROBOT.yaml")]
     pub robot: PathBuf,
 
-    /// The path: any trajectory form; `-` or none reads standard input.
+    /// The path: any trajectory form, a Choreo `.traj` or a PathPlanner `.path`; `-` or none
+    /// reads standard input.
     #[arg(value_name = "PATH.csv")]
     pub input: Option<PathBuf>,
 
-    /// Output CSV (t,x,y,phi, and the twist with --emit twist); `-` or none writes standard
-    /// output.
+    /// Output CSV (t,x,y,phi, and the twist with --emit twist), or a Choreo trajectory for a
+    /// name ending in `.traj`; `-` or none writes standard output.
     #[arg(long, short = 'o', value_name = "OUT.csv")]
     pub output: Option<PathBuf>,
 

@@ -130,34 +130,32 @@ pub struct Given {
     pub end_speed: bool,
 }
 
-/// The cumulative length of a sequence of poses, turning counted at the robot's size
-/// `rho` (so a spin in place has a length): how a waypoint of the input is found again in
-/// the retimed rows.
-fn lengths(poses: impl Iterator<Item = [f64; 3]>, rho: f64) -> Vec<f64> {
-    let mut d = 0.0;
-    let mut last: Option<[f64; 3]> = None;
-    poses
-        .map(|p| {
-            if let Some(q) = last {
-                d += (p[0] - q[0]).hypot(p[1] - q[1]) + rho * (p[2] - q[2]).abs();
-            }
-            last = Some(p);
-            d
-        })
-        .collect()
-}
-
-/// Where the input's marks (waypoints, split starts: indices of input states) fall in the
-/// retimed rows: the row index at the same length along the path.
+/// Where the input's marks (waypoints, split starts: increasing indices of input poses)
+/// fall in the retimed rows: for each, the row nearest its pose (turning counted at the
+/// robot's size `rho`), searched forward from the row of the mark before, so that a path
+/// that comes back near itself keeps its order; the ends are the ends.
 fn marks_in_rows(input: &[[f64; 3]], marks: &[usize], rows: &[TimedRow], rho: f64) -> Vec<usize> {
-    let a = lengths(input.iter().copied(), rho);
-    let b = lengths(rows.iter().map(|r| r.pose.0), rho);
+    let last_input = input.len() - 1;
+    let mut from = 0;
     marks
         .iter()
         .map(|&m| {
-            let target = a[m.min(a.len() - 1)];
-            let j = b.partition_point(|&d| d < target - 1e-9 * (1.0 + target));
-            j.min(rows.len() - 1)
+            let j = match m.min(last_input) {
+                0 => 0,
+                m if m == last_input => rows.len() - 1,
+                m => {
+                    let q = input[m];
+                    let apart = |r: &TimedRow| {
+                        let p = r.pose.0;
+                        (p[0] - q[0]).hypot(p[1] - q[1]) + rho * (p[2] - q[2]).abs()
+                    };
+                    (from..rows.len())
+                        .min_by(|&a, &b| apart(&rows[a]).total_cmp(&apart(&rows[b])))
+                        .unwrap_or(from)
+                }
+            };
+            from = j;
+            j
         })
         .collect()
 }

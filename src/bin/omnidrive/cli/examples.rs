@@ -25,7 +25,8 @@ Exit status with a trajectory: 0 when every limit holds, 3 when one is exceeded.
 
 Examples:
   omnidrive check --robot robots/mecanum.yaml
-  omnidrive check --robot robots/mecanum.yaml trajectories/s_curve.csv --json";
+  omnidrive check --robot robots/mecanum.yaml trajectories/s_curve.csv --json
+  omnidrive check --robot robots/mecanum_frc.yaml trajectories/frc_mecanum_example.traj";
 
 pub const ODOMETRY_EXAMPLES: &str = "\
 Input: t and, for every wheel, omega_<name> (rad/s) or pos_<name> (accumulated wheel angle,
@@ -44,7 +45,9 @@ Examples:
 pub const RETIME_EXAMPLES: &str = "\
 Examples:
   omnidrive gen lemniscate --radius 1.5 --duration 8 --heading tangent | omnidrive retime --robot robots/omni4_dc.yaml -o fast.csv
-  omnidrive retime --robot robots/omni4.yaml planned.csv --rate 100 | omnidrive convert --robot robots/omni4.yaml";
+  omnidrive retime --robot robots/omni4.yaml planned.csv --rate 100 | omnidrive convert --robot robots/omni4.yaml
+  omnidrive retime --robot robots/mecanum_frc.yaml trajectories/frc_mecanum_example.path --rate 50 -o fast.traj
+  omnidrive retime --robot robots/mecanum.yaml line.csv --max-velocity 1.5 --max-acceleration 2 --end-speed 0.5";
 
 pub const GEN_EXAMPLES: &str = "\
 Examples:
