@@ -286,7 +286,7 @@ fn the_slowdown_of_a_twist_file_says_to_scale_its_speeds_not_only_its_times() {
     );
     let table = text(&out.stdout);
     assert!(
-        table.contains("slowdown: run the path 1.714413 times slower (t → 1.714413·t)"),
+        table.contains("slowdown: run the path 1.714414 times slower (t → 1.714414·t)"),
         "{table}"
     );
     assert!(!table.contains("divide"), "{table}");

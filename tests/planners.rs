@@ -359,3 +359,146 @@ fn the_readmes_planner_section_shows_what_the_commands_print() {
     }
     assert_eq!(commands, 3);
 }
+
+/// The command line's planner limits add to a path's own: inside a constraint zone too the
+/// tighter holds; a zone marked `unlimited` keeps its numbers (as PathPlannerLib reads it).
+#[test]
+fn flags_and_zones_both_hold_and_an_unlimited_zone_keeps_its_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = root().join(FRC).display().to_string();
+    let speeds = |path: &str, extra: &[&str]| -> Vec<f64> {
+        let mut args = vec![
+            "retime", "-r", &robot, path, "--emit", "twist", "-o", "out.csv",
+        ];
+        args.extend_from_slice(extra);
+        let out = omnidrive(dir.path(), &args, None);
+        assert!(out.status.success(), "{path}: {}", text(&out.stderr));
+        let (_, rows) = parse_csv(&std::fs::read_to_string(dir.path().join("out.csv")).unwrap());
+        rows.iter().map(|r| r[4].hypot(r[5])).collect()
+    };
+    let zones = root().join("tests/data/pathplanner/constraint_zones.path");
+    let zones = zones.to_str().unwrap();
+    let own = speeds(zones, &[]);
+    let fastest = own.iter().copied().fold(0.0, f64::max);
+    let cap = 0.8 * fastest;
+    let capped = speeds(zones, &["--max-velocity", &cap.to_string()]);
+    let over = capped.iter().copied().fold(0.0, f64::max);
+    assert!(over <= cap * (1.0 + 1e-9), "{over} > {cap}");
+    // A looser flag than the path's own changes nothing.
+    let loose = speeds(zones, &["--max-velocity", "100"]);
+    assert_eq!(loose, own);
+
+    let example = std::fs::read_to_string(root().join(PATH)).unwrap();
+    let marked = example.replacen(
+        "\"nominalVoltage\": 12.0,\n    \"unlimited\": false",
+        "\"nominalVoltage\": 12.0,\n    \"unlimited\": true",
+        1,
+    );
+    assert_ne!(marked, example, "the example's zone is marked unlimited");
+    std::fs::write(dir.path().join("marked.path"), marked).unwrap();
+    let tail = speeds("marked.path", &[]);
+    let tail = &tail[tail.len() - 3..];
+    assert!(tail.iter().all(|&v| v <= 1.5 * (1.0 + 1e-9)), "{tail:?}");
+}
+
+/// A split of a Choreo trajectory is retimed from and to its own speeds at its ends, so that
+/// it joins its neighbours; where the robot cannot keep them, the error says whose they are.
+#[test]
+fn a_split_keeps_its_speeds_at_its_ends() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = root().join(FRC).display().to_string();
+    // The example (PathPlanner's timing, too fast for the robot) split at its waypoints.
+    let text = std::fs::read_to_string(root().join(TRAJ)).unwrap();
+    let split = text.replacen("\"splits\": [0]", "\"splits\": [0, 70, 118]", 1);
+    assert_ne!(split, text);
+    std::fs::write(dir.path().join("split.traj"), split).unwrap();
+    let out = omnidrive(
+        dir.path(),
+        &[
+            "retime",
+            "-r",
+            &robot,
+            "split.traj",
+            "--split",
+            "1",
+            "-o",
+            "s.csv",
+        ],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let e = text_of(&out.stderr);
+    assert!(e.contains("the input's own speeds at its ends"), "{e}");
+    // Slowed down by check's factor, the same split is drivable from its own speeds.
+    let k: f64 = {
+        let json = omnidrive(
+            dir.path(),
+            &["check", "-r", &robot, "split.traj", "--json"],
+            None,
+        );
+        let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+        v["slowdown"].as_f64().unwrap() * 1.05
+    };
+    let slowed = slow_down(
+        &std::fs::read_to_string(dir.path().join("split.traj")).unwrap(),
+        k,
+    );
+    std::fs::write(dir.path().join("slow.traj"), slowed).unwrap();
+    let out = omnidrive(
+        dir.path(),
+        &[
+            "retime",
+            "-r",
+            &robot,
+            "slow.traj",
+            "--split",
+            "1",
+            "--emit",
+            "twist",
+            "-o",
+            "s.csv",
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", text_of(&out.stderr));
+    let (_, rows) = parse_csv(&std::fs::read_to_string(dir.path().join("s.csv")).unwrap());
+    let samples = traj_samples(&std::fs::read_to_string(dir.path().join("slow.traj")).unwrap());
+    let speed = |s: &serde_json::Value| s["vx"].as_f64().unwrap().hypot(s["vy"].as_f64().unwrap());
+    let (first, last) = (rows.first().unwrap(), rows.last().unwrap());
+    assert!((first[4].hypot(first[5]) - speed(&samples[70])).abs() < 1e-6 * speed(&samples[70]));
+    assert!((last[4].hypot(last[5]) - speed(&samples[118])).abs() < 1e-6 * speed(&samples[118]));
+    assert!(speed(&samples[70]) > 0.5 && speed(&samples[118]) > 0.5);
+}
+
+/// Standard output or error as text.
+fn text_of(bytes: &[u8]) -> String {
+    text(bytes)
+}
+
+/// A Choreo trajectory's text run `k` times slower: times ×k, speeds ÷k, accelerations and
+/// forces' inertial parts ÷k² (the forces are left as they are: they are not read).
+fn slow_down(text: &str, k: f64) -> String {
+    let mut doc: serde_json::Value = serde_json::from_str(text).unwrap();
+    for s in doc["trajectory"]["samples"].as_array_mut().unwrap() {
+        for (key, power) in [
+            ("t", -1),
+            ("vx", 1),
+            ("vy", 1),
+            ("omega", 1),
+            ("ax", 2),
+            ("ay", 2),
+            ("alpha", 2),
+        ] {
+            let v = s[key].as_f64().unwrap();
+            s[key] = serde_json::json!(v / k.powi(power));
+        }
+    }
+    let waypoints: Vec<f64> = doc["trajectory"]["waypoints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_f64().unwrap() * k)
+        .collect();
+    doc["trajectory"]["waypoints"] = serde_json::json!(waypoints);
+    doc.to_string()
+}

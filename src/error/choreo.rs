@@ -13,7 +13,7 @@ pub enum ChoreoProblem {
     },
     /// The samples are not of a swerve drive (`sampleType` Differential, or none).
     SampleType {
-        /// The `sampleType` the file gives (`null` for none).
+        /// The `sampleType` the file gives (`missing` where it gives none).
         found: String,
     },
     /// A sample's time is not after the one before.
@@ -36,6 +36,20 @@ pub enum ChoreoProblem {
         split: usize,
         /// How many splits there are.
         count: usize,
+    },
+    /// A sample's value is beyond what a robot on a field can have.
+    OutOfRange {
+        /// The value.
+        value: f64,
+        /// The largest magnitude read for it.
+        most: f64,
+    },
+    /// A waypoint's time is before the one before it, or outside the samples' times.
+    BadWaypoint {
+        /// Its time, s.
+        t: f64,
+        /// The samples' first and last times, s.
+        span: (f64, f64),
     },
     /// A value to write is NaN or infinite (JSON has no such numbers).
     NotFinite {
@@ -76,6 +90,17 @@ impl fmt::Display for ChoreoProblem {
                 "there is no split {split}: the trajectory has {count} split{} (0 to {})",
                 if *count == 1 { "" } else { "s" },
                 count.saturating_sub(1)
+            ),
+            ChoreoProblem::OutOfRange { value, most } => write!(
+                f,
+                "{value} is beyond what a robot on a field can have (at most {most} in \
+                 magnitude is read)"
+            ),
+            ChoreoProblem::BadWaypoint { t, span } => write!(
+                f,
+                "a waypoint at t = {t} s is before the waypoint before it, or outside the \
+                 samples' times ({} to {} s)",
+                span.0, span.1
             ),
             ChoreoProblem::NotFinite { value } => {
                 write!(f, "{value} cannot be written: JSON numbers are finite")

@@ -212,13 +212,8 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
             summary
         }
         input => {
-            let name = config.input.stream.path().map_or("omnidrive".into(), |p| {
-                p.file_stem()
-                    .map_or(source.clone(), |s| s.to_string_lossy().into())
-            });
             let job = RetimeJob::new(
                 input,
-                name,
                 robot,
                 config.options.clone(),
                 config.ignore_path_constraints,
@@ -231,12 +226,23 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
                 job.timed,
                 job.options.clone(),
             )
+            .map_err(|e| {
+                let error = anyhow::Error::from(e);
+                match job.own_speeds(&config.given) {
+                    Some(note) => error.context(note),
+                    None => error,
+                }
+            })
             .with_context(|| source.clone())?;
             let mut note = None;
             with_output(&config.output, |out| {
                 if traj_out {
+                    // Choreo keeps a trajectory's name equal to its file's stem.
+                    let name = config.output.path().and_then(|p| p.file_stem());
+                    let name = name.map_or("omnidrive".into(), |s| s.to_string_lossy());
                     note = planned::write_traj(
                         out,
+                        &name,
                         &job.robot,
                         &job.poses(),
                         &retimed.rows,

@@ -65,37 +65,43 @@ pub fn path_states(path: &PlannerPath) -> Vec<(State, u64)> {
         .collect()
 }
 
-/// The planner limits of a PathPlanner path's constraints (none where `unlimited`).
+/// The planner limits of a PathPlanner path's constraints: their numbers, none where
+/// infinite (the reader makes `unlimited` global constraints infinite; a zone's `unlimited`
+/// flag is ignored and its numbers used, as PathPlannerLib does).
 fn limits(c: &Constraints) -> PlannerLimits {
-    if c.unlimited {
-        return PlannerLimits::default();
-    }
+    let finite = |v: f64| v.is_finite().then_some(v);
     PlannerLimits {
-        max_velocity: Some(c.max_velocity),
-        max_acceleration: Some(c.max_acceleration),
-        max_angular_velocity: Some(c.max_angular_velocity),
-        max_angular_acceleration: Some(c.max_angular_acceleration),
+        max_velocity: finite(c.max_velocity),
+        max_acceleration: finite(c.max_acceleration),
+        max_angular_velocity: finite(c.max_angular_velocity),
+        max_angular_acceleration: finite(c.max_angular_acceleration),
     }
 }
 
-/// `options` with a PathPlanner path's own constraints: the global ones where the command
-/// line gives none, its constraint zones as runs of points, its start and goal speeds unless
-/// the command line gives them.
+/// Each of `a`'s and `b`'s limits, the tighter where both set one.
+fn tighter(a: PlannerLimits, b: PlannerLimits) -> PlannerLimits {
+    let min = |x: Option<f64>, y: Option<f64>| match (x, y) {
+        (Some(x), Some(y)) => Some(x.min(y)),
+        (x, y) => x.or(y),
+    };
+    PlannerLimits {
+        max_velocity: min(a.max_velocity, b.max_velocity),
+        max_acceleration: min(a.max_acceleration, b.max_acceleration),
+        max_angular_velocity: min(a.max_angular_velocity, b.max_angular_velocity),
+        max_angular_acceleration: min(a.max_angular_acceleration, b.max_angular_acceleration),
+    }
+}
+
+/// `options` with a PathPlanner path's own constraints: the global ones, and its constraint
+/// zones as runs of points, each with the command line's limits where those are tighter;
+/// its start and goal speeds unless the command line gives them.
 pub fn path_options(
     path: &PlannerPath,
     mut options: RetimeOptions,
     given: &Given,
 ) -> RetimeOptions {
-    let global = limits(&path.global);
     let flags = options.planner;
-    options.planner = PlannerLimits {
-        max_velocity: flags.max_velocity.or(global.max_velocity),
-        max_acceleration: flags.max_acceleration.or(global.max_acceleration),
-        max_angular_velocity: flags.max_angular_velocity.or(global.max_angular_velocity),
-        max_angular_acceleration: flags
-            .max_angular_acceleration
-            .or(global.max_angular_acceleration),
-    };
+    options.planner = tighter(flags, limits(&path.global));
     // Runs of points whose constraints are not the global ones: PathPlanner's zones, as
     // the points resolved them.
     let mut zones: Vec<LimitZone> = Vec::new();
@@ -103,7 +109,7 @@ pub fn path_options(
         if p.constraints == path.global {
             continue;
         }
-        let here = limits(&p.constraints);
+        let here = tighter(flags, limits(&p.constraints));
         match zones.last_mut() {
             Some(z) if z.to + 1 == i && z.limits == here => z.to = i,
             _ => zones.push(LimitZone {
@@ -160,19 +166,20 @@ fn marks_in_rows(input: &[[f64; 3]], marks: &[usize], rows: &[TimedRow], rho: f6
         .collect()
 }
 
-/// What a retimed Choreo trajectory keeps of its input: its name, and its waypoints and
-/// split starts as indices of the input's states.
+/// What a retimed Choreo trajectory keeps of its input: its waypoints and split starts as
+/// indices of the input's states.
 pub struct Marks {
-    pub name: String,
     pub waypoints: Vec<usize>,
     pub splits: Vec<usize>,
 }
 
-/// Writes `rows` (retimed from the input poses `input`) as a Choreo trajectory for `robot`,
-/// its waypoints and splits where the input had them; returns a note for the user when the
-/// module forces could not be given.
+/// Writes `rows` (retimed from the input poses `input`) as a Choreo trajectory named `name`
+/// (Choreo keeps a trajectory's name equal to its file's stem) for `robot`, its waypoints and
+/// splits where the input had them; returns a note for the user when the module forces could
+/// not be given.
 pub fn write_traj(
     out: &mut dyn Write,
+    name: &str,
     robot: &Robot,
     input: &[[f64; 3]],
     rows: &[TimedRow],
@@ -186,7 +193,7 @@ pub fn write_traj(
     let splits = marks_in_rows(input, &marks.splits, rows, rho);
     let (samples, note) = samples_of(robot, rows);
     let written = choreo::Written {
-        name: marks.name.clone(),
+        name: name.to_string(),
         samples,
         waypoints,
         splits,
@@ -240,7 +247,6 @@ impl RetimeJob {
     /// voltage as the battery where the robot file gives none.
     pub fn new(
         input: Input,
-        name: String,
         robot: Robot,
         mut options: RetimeOptions,
         ignore_path: bool,
@@ -254,11 +260,18 @@ impl RetimeJob {
                     &options.columns,
                     options.path,
                 )?;
-                let marks = Marks::ends(name, states.len());
+                let marks = Marks::ends(states.len());
                 (states, true, marks, robot)
             }
             Input::Planned(Planned::Timed(t)) => {
                 let marks = Marks::of_trajectory(&t);
+                let (start, end) = end_speeds(&t.states);
+                if !given.start_speed {
+                    options.start_speed = start;
+                }
+                if !given.end_speed {
+                    options.end_speed = end;
+                }
                 (t.states, true, marks, robot)
             }
             Input::Planned(Planned::Untimed(path)) => {
@@ -271,7 +284,6 @@ impl RetimeJob {
                     .map(|i| i.min(states.len() - 1))
                     .collect();
                 let marks = Marks {
-                    name,
                     waypoints,
                     splits: vec![0],
                 };
@@ -293,17 +305,41 @@ impl RetimeJob {
         })
     }
 
+    /// Where the speeds at the ends are the input's own (a PathPlanner path's, a Choreo
+    /// trajectory's) and not at rest, a note saying so, for an error of the retiming.
+    pub fn own_speeds(&self, given: &Given) -> Option<String> {
+        let (start, end) = (self.options.start_speed, self.options.end_speed);
+        let own = (!given.start_speed && start > 0.0) || (!given.end_speed && end > 0.0);
+        own.then(|| {
+            format!(
+                "timed from {} m/s to {} m/s, the input's own speeds at its ends \
+                 (--start-speed and --end-speed set others)",
+                crate::report::number(start),
+                crate::report::number(end)
+            )
+        })
+    }
+
     /// The input's poses, in order.
     pub fn poses(&self) -> Vec<[f64; 3]> {
         self.states.iter().map(|(s, _)| s.pose.0).collect()
     }
 }
 
+/// The reference point's speeds at the ends of a trajectory's states: a split of a Choreo
+/// trajectory (or a whole one) that starts or ends moving is retimed to join its neighbours.
+pub fn end_speeds(states: &[(State, u64)]) -> (f64, f64) {
+    let speed = |s: &State| s.vel[0].hypot(s.vel[1]);
+    match (states.first(), states.last()) {
+        (Some(a), Some(b)) => (speed(&a.0), speed(&b.0)),
+        _ => (0.0, 0.0),
+    }
+}
+
 impl Marks {
-    /// A trajectory's own ends as its only waypoints, named `name`.
-    fn ends(name: String, states: usize) -> Marks {
+    /// A trajectory's own ends as its only waypoints.
+    fn ends(states: usize) -> Marks {
         Marks {
-            name,
             waypoints: vec![0, states.saturating_sub(1)],
             splits: vec![0],
         }
@@ -329,11 +365,7 @@ impl Marks {
             Some(_) => vec![0],
             None => t.trajectory.splits.clone(),
         };
-        Marks {
-            name: t.trajectory.name.clone(),
-            waypoints,
-            splits,
-        }
+        Marks { waypoints, splits }
     }
 }
 

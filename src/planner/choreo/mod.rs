@@ -20,6 +20,7 @@ use crate::error::{ChoreoProblem, Error, JsonAt, PlannerFile, PlannerProblem, Re
 use crate::frame::{Pose, WorldAccel, WorldTwist};
 use crate::path::State;
 use crate::path::integrate::Unwrapper;
+use crate::planner::pathplanner::MAX_COORDINATE;
 
 /// The schema version read and written.
 pub const VERSION: u32 = 3;
@@ -101,6 +102,17 @@ impl Sample {
 pub fn read(bytes: &[u8]) -> Result<Trajectory> {
     // The version and sample type first: another version's or a differential file's
     // samples would otherwise be refused for a field they never had.
+    // serde reads a struct from an array too: a document that is no object is refused first.
+    if bytes
+        .iter()
+        .find(|b| !b.is_ascii_whitespace())
+        .is_some_and(|&b| b != b'{')
+    {
+        return Err(problem(
+            "",
+            PlannerProblem::Shape("a Choreo trajectory is a JSON object".into()),
+        ));
+    }
     let head: Head = crate::planner::parse(bytes, PlannerFile::Choreo)?;
     if head.version != VERSION {
         return Err(problem(
@@ -111,18 +123,22 @@ pub fn read(bytes: &[u8]) -> Result<Trajectory> {
             },
         ));
     }
-    let kind = head.trajectory.sample_type;
-    if kind.as_deref() != Some("Swerve") {
+    let kind = match head.trajectory.sample_type {
+        Some(serde_json::Value::String(kind)) if kind == "Swerve" => None,
+        Some(serde_json::Value::String(kind)) => Some(kind),
+        Some(other) => Some(other.to_string()),
+        None => Some("missing".into()),
+    };
+    if let Some(found) = kind {
         return Err(choreo(
             "trajectory.sampleType",
-            ChoreoProblem::SampleType {
-                found: kind.unwrap_or_else(|| "null".into()),
-            },
+            ChoreoProblem::SampleType { found },
         ));
     }
     let doc: Document = crate::planner::parse(bytes, PlannerFile::Choreo)?;
     let mut samples = doc.trajectory.samples;
     check_samples(&samples)?;
+    check_waypoints(&doc.trajectory.waypoints, &samples)?;
     let splits = check_splits(doc.trajectory.splits, samples.len())?;
     let mut unwrap = Unwrapper::default();
     for s in &mut samples {
@@ -206,8 +222,17 @@ struct Head {
 
 #[derive(Deserialize)]
 struct HeadTrajectory {
-    #[serde(rename = "sampleType")]
-    sample_type: Option<String>,
+    /// `None` when missing (a JSON `null` is `Some(Null)`).
+    #[serde(rename = "sampleType", default, deserialize_with = "present")]
+    sample_type: Option<serde_json::Value>,
+}
+
+/// A field's value, `null` included, as present (`#[serde(default)]` makes a missing one
+/// `None`).
+fn present<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<serde_json::Value>, D::Error> {
+    serde_json::Value::deserialize(d).map(Some)
 }
 
 /// The fields read of a v3 document; serde skips the others.
@@ -225,7 +250,7 @@ struct DocTrajectory {
     splits: Vec<usize>,
 }
 
-/// At least two samples, each later than the one before.
+/// At least two samples, each later than the one before, every value within [`MOST`].
 fn check_samples(samples: &[Sample]) -> Result<()> {
     if samples.len() < 2 {
         return Err(choreo(
@@ -235,6 +260,7 @@ fn check_samples(samples: &[Sample]) -> Result<()> {
             },
         ));
     }
+    check_ranges(samples)?;
     for (i, pair) in samples.windows(2).enumerate() {
         if pair[1].t <= pair[0].t {
             return Err(choreo(
@@ -245,6 +271,62 @@ fn check_samples(samples: &[Sample]) -> Result<()> {
                 },
             ));
         }
+    }
+    Ok(())
+}
+
+/// The largest magnitude read of a sample's other values (s, rad, m/s, rad/s, m/s², rad/s²,
+/// N; its position has PathPlanner's [`MAX_COORDINATE`]): far beyond any robot on a field,
+/// near enough that no product of them overflows.
+pub const MAX_VALUE: f64 = 1e6;
+
+/// Every value of every sample within its bound.
+fn check_ranges(samples: &[Sample]) -> Result<()> {
+    for (i, s) in samples.iter().enumerate() {
+        let named = [
+            ("x", s.x, MAX_COORDINATE),
+            ("y", s.y, MAX_COORDINATE),
+            ("t", s.t, MAX_VALUE),
+            ("heading", s.heading, MAX_VALUE),
+            ("vx", s.vx, MAX_VALUE),
+            ("vy", s.vy, MAX_VALUE),
+            ("omega", s.omega, MAX_VALUE),
+            ("ax", s.ax, MAX_VALUE),
+            ("ay", s.ay, MAX_VALUE),
+            ("alpha", s.alpha, MAX_VALUE),
+        ]
+        .map(|(name, v, most)| (name.to_string(), v, most));
+        let forces = [("fx", &s.fx), ("fy", &s.fy)]
+            .into_iter()
+            .flat_map(|(name, f)| {
+                f.iter()
+                    .enumerate()
+                    .map(move |(k, &v)| (format!("{name}[{k}]"), v, MAX_VALUE))
+            });
+        for (name, value, most) in named.into_iter().chain(forces) {
+            if value.abs() > most {
+                return Err(choreo(
+                    format!("trajectory.samples[{i}].{name}"),
+                    ChoreoProblem::OutOfRange { value, most },
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The waypoints' times in order, within the samples' (to Choreo's rounding, 1e-5 s).
+fn check_waypoints(waypoints: &[f64], samples: &[Sample]) -> Result<()> {
+    let span = (samples[0].t, samples[samples.len() - 1].t);
+    let mut previous = f64::NEG_INFINITY;
+    for (i, &t) in waypoints.iter().enumerate() {
+        if t < previous || t < span.0 - 1e-5 || t > span.1 + 1e-5 {
+            return Err(choreo(
+                format!("trajectory.waypoints[{i}]"),
+                ChoreoProblem::BadWaypoint { t, span },
+            ));
+        }
+        previous = t;
     }
     Ok(())
 }

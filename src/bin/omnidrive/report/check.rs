@@ -6,7 +6,7 @@ use omnidrive::check::LimitReport;
 use omnidrive::drive::limits::Limit;
 use omnidrive::path::Form;
 
-use super::{fixed, name_width, number};
+use super::{factor_up, fixed, name_width, number};
 
 /// A limit report as a table.
 pub struct LimitTable<'a>(pub &'a LimitReport);
@@ -81,7 +81,7 @@ impl LimitTable<'_> {
                     format!("{} {unit}", number(l.value)),
                     ratio,
                     fixed(l.peak_t, 3),
-                    opt(l.slowdown, 4),
+                    l.slowdown.map_or("-".to_string(), |k| factor_up(k, 4)),
                     if l.exceeded { "NO" } else { "yes" }
                 )?;
             }
@@ -110,7 +110,7 @@ impl LimitTable<'_> {
                             .map(move |l| format!("{} {}", w.name, l.limit.name()))
                     })
                     .collect();
-                let k = fixed(k, 6);
+                let k = factor_up(k, 6);
                 let set_by = binding.join(", ");
                 // A twist file's times alone do not slow it down: its speeds must shrink too.
                 let speeds = match self.0.form {

@@ -58,9 +58,32 @@ pub fn fixed(v: f64, decimals: usize) -> String {
     }
 }
 
+/// A slowdown factor k ≥ 1 with `decimals` decimals, rounded up: a path run the printed
+/// number of times slower keeps its limits too (rounded to nearest, 1.1450070669 printed
+/// as 1.145007 is not enough).
+pub fn factor_up(k: f64, decimals: usize) -> String {
+    let scale = 10f64.powi(decimals as i32);
+    let up = (k * scale).ceil() / scale;
+    // The division can land a unit in the last place below k·scale's ceiling.
+    let up = if up < k { up + 1.0 / scale } else { up };
+    fixed(up, decimals)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::{fixed, number};
+    use super::{factor_up, fixed, number};
+
+    #[test]
+    fn a_slowdown_factor_is_rounded_up() {
+        assert_eq!(factor_up(1.1450070669, 6), "1.145008");
+        assert_eq!(factor_up(1.0000000001, 6), "1.000001");
+        assert_eq!(factor_up(1.198371, 6), "1.198371");
+        assert_eq!(factor_up(1.19837, 4), "1.1984");
+        for k in [1.1450070669f64, 1.3, 2.0 / 3.0 + 1.0, 1.0 + 1e-12] {
+            let printed: f64 = factor_up(k, 6).parse().unwrap();
+            assert!(printed >= k, "{k}");
+        }
+    }
 
     #[test]
     fn tiny_and_huge_numbers_keep_significant_digits() {

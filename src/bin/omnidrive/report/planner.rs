@@ -33,13 +33,17 @@ impl PlannerContext {
     /// The context of the trajectory `timed` of `planner` for `robot`, retimed with the
     /// path options it was read with.
     pub fn new(planner: &'static str, timed: &Timed, robot: &Robot, path: &PathOptions) -> Self {
+        // As `retime` would time it: at the trajectory's own speeds at its ends.
+        let (start_speed, end_speed) = crate::planned::end_speeds(&timed.states);
         let options = RetimeOptions {
             path: *path,
+            start_speed,
+            end_speed,
             ..RetimeOptions::default()
         };
         let retimed = retime_states(robot, &timed.states, true, options)
             .map(|r| r.summary.duration)
-            .map_err(|e| e.to_string());
+            .map_err(|e| crate::flags::message(&e));
         PlannerContext {
             planner,
             name: timed.trajectory.name.clone(),
@@ -191,7 +195,7 @@ impl fmt::Display for PlannerLines<'_> {
             Some(k) if k > 1.0 => write!(
                 f,
                 "slowed down {}×: {} s instead of the trajectory's {} s",
-                fixed(k, 4),
+                super::factor_up(k, 4),
                 fixed(k * duration, 3),
                 fixed(duration, 3)
             )?,

@@ -79,7 +79,14 @@ fn a_differential_file_and_other_versions_are_refused_naming_what_they_are() {
         "Choreo trajectory: version: version \"v2025.0.0\" is not known; this reader reads 3"
     );
     let never_generated = doc("[]", "[]").replace("\"Swerve\"", "null");
-    assert!(message(&never_generated).contains("sampleType null is not read"));
+    assert!(message(&never_generated).contains("trajectory.sampleType: sampleType null is not"));
+    let missing = doc("[]", "[]").replace("\"sampleType\":\"Swerve\",", "");
+    assert!(message(&missing).contains("trajectory.sampleType: sampleType missing is not"));
+    // No object at all (serde would read a struct from an array).
+    assert_eq!(
+        message("[3, {\"trajectory\": {\"sampleType\": \"Swerve\"}}]"),
+        "Choreo trajectory: a Choreo trajectory is a JSON object"
+    );
 }
 
 #[test]
@@ -242,4 +249,34 @@ fn choreos_generator_writes_module_forces_in_its_own_fl_bl_br_fr_order() {
     let choreolib = moment([[a, a], [a, -a], [-a, a], [-a, -a]]);
     assert!((trajopt - inertia * s.alpha).abs() < 0.01, "{trajopt}");
     assert!((choreolib - inertia * s.alpha).abs() > 20.0, "{choreolib}");
+}
+
+/// Values no robot on a field has, and waypoints out of order or outside the samples' times,
+/// are refused at their place (a 1e308 acceleration made NaN torques downstream).
+#[test]
+fn absurd_values_and_waypoints_are_refused_at_their_place() {
+    let two = format!("[{},{}]", at("0", 0.0), at("1", 0.0));
+    let far = doc(&two, "[0]").replacen("\"x\":0", "\"x\":2e4", 1);
+    assert_eq!(
+        message(&far),
+        "Choreo trajectory: trajectory.samples[0].x: 20000 is beyond what a robot on a field \
+         can have (at most 10000 in magnitude is read)"
+    );
+    let hard = doc(&two, "[0]").replacen("\"ax\":0", "\"ax\":1e308", 2);
+    assert!(message(&hard).starts_with("Choreo trajectory: trajectory.samples[0].ax: "));
+    let force = doc(&two, "[0]").replacen("\"fy\":[0,0,0,0]", "\"fy\":[0,0,-3e6,0]", 1);
+    assert!(message(&force).starts_with("Choreo trajectory: trajectory.samples[0].fy[2]: "));
+    let late = doc(&two, "[0]").replace("\"waypoints\":[0.0]", "\"waypoints\":[0.0,5]");
+    assert_eq!(
+        message(&late),
+        "Choreo trajectory: trajectory.waypoints[1]: a waypoint at t = 5 s is before the \
+         waypoint before it, or outside the samples' times (0 to 1 s)"
+    );
+    let back = doc(&two, "[0]").replace("\"waypoints\":[0.0]", "\"waypoints\":[0.5,0.2]");
+    assert!(message(&back).starts_with("Choreo trajectory: trajectory.waypoints[1]: "));
+    let edge = doc(&two, "[0]").replace("\"waypoints\":[0.0]", "\"waypoints\":[0,0.5,1.000001]");
+    assert_eq!(
+        read(edge.as_bytes()).unwrap().waypoints,
+        [0.0, 0.5, 1.000001]
+    );
 }

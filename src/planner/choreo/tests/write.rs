@@ -224,7 +224,8 @@ proptest! {
             .map(|&(dt, turn, free)| {
                 t += dt;
                 heading += turn;
-                let free = if free.is_finite() { free } else { 0.0 };
+                // Any digits, within the reader's bounds (positions 1e4 m, the rest 1e6).
+                let free = if free.is_finite() { free % 1e3 } else { 0.0 };
                 let [a, b, c] = [free, free / 3.0, -free * 1e-10];
                 Sample {
                     t, x: a, y: b, heading, vx: c, vy: dt * 7.1, omega: turn / dt,
