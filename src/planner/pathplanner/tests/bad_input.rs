@@ -176,6 +176,23 @@ fn a_missing_control_point_is_named() {
 }
 
 #[test]
+fn a_coordinate_at_the_limit_is_taken() {
+    let mut d = line();
+    d["waypoints"][2]["prevControl"]["y"] = serde_json::json!(-MAX_COORDINATE);
+    assert!(read_doc(&d).is_ok());
+}
+
+#[test]
+fn a_zone_of_one_position_is_taken() {
+    let mut d = line();
+    d["pointTowardsZones"] = serde_json::json!([{
+        "fieldPosition": {"x": 0.0, "y": 5.5}, "rotationOffset": 0.0,
+        "minWaypointRelativePos": 1.0, "maxWaypointRelativePos": 1.0, "name": "speaker"
+    }]);
+    assert!(read_doc(&d).is_ok());
+}
+
+#[test]
 fn a_coordinate_too_far_away_is_refused_before_sampling() {
     let mut d = line();
     d["waypoints"][2]["prevControl"]["y"] = serde_json::json!(-1e15);
@@ -216,9 +233,19 @@ fn a_limit_must_be_positive_unless_unlimited() {
     d["globalConstraints"]["unlimited"] = serde_json::json!(true);
     d["globalConstraints"]["maxVelocity"] = serde_json::json!(0.0);
     let path = read_doc(&d).unwrap();
-    assert_eq!(path.global.max_velocity, f64::INFINITY);
-    assert_eq!(path.points[3].constraints.max_acceleration, f64::INFINITY);
-    assert_eq!(path.global.nominal_voltage, 12.0);
+    for c in [path.global, path.points[3].constraints] {
+        assert_eq!(
+            [
+                c.max_velocity,
+                c.max_acceleration,
+                c.max_angular_velocity,
+                c.max_angular_acceleration
+            ],
+            [f64::INFINITY; 4]
+        );
+        assert_eq!(c.nominal_voltage, 12.0);
+        assert!(c.unlimited);
+    }
 
     let mut d = line();
     d["constraintZones"] = serde_json::json!([{

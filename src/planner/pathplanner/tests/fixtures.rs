@@ -86,7 +86,17 @@ fn differences(name: &str, path: &Path, rows: &[Row]) -> [f64; 5] {
             limits(&p.constraints)
                 .iter()
                 .zip(r.limits)
-                .map(|(a, b)| if a == &b { 0.0 } else { ((a - b) / b).abs() })
+                .map(|(a, b)| {
+                    if *a == b {
+                        0.0
+                    } else if a.is_infinite() || b.is_infinite() {
+                        // Unlimited on one side only (their quotient would be NaN, which
+                        // a max passes over).
+                        f64::INFINITY
+                    } else {
+                        ((a - b) / b).abs()
+                    }
+                })
                 .fold(0.0, f64::max),
         ];
         for k in 0..5 {
