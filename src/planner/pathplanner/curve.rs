@@ -61,47 +61,9 @@ impl Curve {
                 waypoint_point(&b.anchor, &format!("waypoints[{}].anchor", k + 1))?,
             ]);
         }
-        let mut targets = Vec::with_capacity(file.rotation_targets.len());
-        for (i, t) in file.rotation_targets.iter().enumerate() {
-            let at = format!("rotationTargets[{i}]");
-            targets.push(Target {
-                pos: on_path(
-                    t.waypoint_relative_pos,
-                    last,
-                    &format!("{at}.waypointRelativePos"),
-                )?,
-                rotation: finite(t.rotation_degrees, &format!("{at}.rotationDegrees"))?
-                    .to_radians(),
-            });
-        }
-        targets.sort_by(|a, b| a.pos.total_cmp(&b.pos));
-        let mut towards = Vec::with_capacity(file.point_towards_zones.len());
-        for (i, z) in file.point_towards_zones.iter().enumerate() {
-            let at = format!("pointTowardsZones[{i}]");
-            let (from, to) = span(
-                z.min_waypoint_relative_pos,
-                z.max_waypoint_relative_pos,
-                last,
-                &at,
-            )?;
-            towards.push(PointTowards {
-                field: point(&z.field_position, &format!("{at}.fieldPosition"))?,
-                offset: finite(z.rotation_offset, &format!("{at}.rotationOffset"))?.to_radians(),
-                from,
-                to,
-            });
-        }
-        let mut global = constraints(&file.global_constraints, "globalConstraints")?;
-        if global.unlimited {
-            // PathPlannerLib's PathConstraints.unlimitedConstraints(nominalVoltage).
-            global = Constraints {
-                max_velocity: f64::INFINITY,
-                max_acceleration: f64::INFINITY,
-                max_angular_velocity: f64::INFINITY,
-                max_angular_acceleration: f64::INFINITY,
-                ..global
-            };
-        }
+        let targets = targets(file, last)?;
+        let towards = towards(file, last)?;
+        let global = global(file)?;
         let mut zones = Vec::with_capacity(file.constraint_zones.len());
         for (i, z) in file.constraint_zones.iter().enumerate() {
             let at = format!("constraintZones[{i}]");
@@ -147,6 +109,62 @@ impl Curve {
             .find(|z| z.from <= pos && pos <= z.to)
             .map_or(self.global, |z| z.constraints)
     }
+}
+
+/// The rotation targets, rad, sorted by position (a stable sort, as PathPlannerLib's).
+fn targets(file: &PathFile, last: usize) -> Result<Vec<Target>> {
+    let mut targets = Vec::with_capacity(file.rotation_targets.len());
+    for (i, t) in file.rotation_targets.iter().enumerate() {
+        let at = format!("rotationTargets[{i}]");
+        targets.push(Target {
+            pos: on_path(
+                t.waypoint_relative_pos,
+                last,
+                &format!("{at}.waypointRelativePos"),
+            )?,
+            rotation: finite(t.rotation_degrees, &format!("{at}.rotationDegrees"))?.to_radians(),
+        });
+    }
+    targets.sort_by(|a, b| a.pos.total_cmp(&b.pos));
+    Ok(targets)
+}
+
+/// The point-towards zones, rad.
+fn towards(file: &PathFile, last: usize) -> Result<Vec<PointTowards>> {
+    let mut towards = Vec::with_capacity(file.point_towards_zones.len());
+    for (i, z) in file.point_towards_zones.iter().enumerate() {
+        let at = format!("pointTowardsZones[{i}]");
+        let (from, to) = span(
+            z.min_waypoint_relative_pos,
+            z.max_waypoint_relative_pos,
+            last,
+            &at,
+        )?;
+        towards.push(PointTowards {
+            field: point(&z.field_position, &format!("{at}.fieldPosition"))?,
+            offset: finite(z.rotation_offset, &format!("{at}.rotationOffset"))?.to_radians(),
+            from,
+            to,
+        });
+    }
+    Ok(towards)
+}
+
+/// The global constraints; infinite limits when `unlimited` (PathPlannerLib's
+/// `PathConstraints.unlimitedConstraints(nominalVoltage)`).
+fn global(file: &PathFile) -> Result<Constraints> {
+    let global = constraints(&file.global_constraints, "globalConstraints")?;
+    Ok(if global.unlimited {
+        Constraints {
+            max_velocity: f64::INFINITY,
+            max_acceleration: f64::INFINITY,
+            max_angular_velocity: f64::INFINITY,
+            max_angular_acceleration: f64::INFINITY,
+            ..global
+        }
+    } else {
+        global
+    })
 }
 
 /// `v` at `at`, refused unless finite.
