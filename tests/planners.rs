@@ -407,98 +407,54 @@ fn flags_and_zones_both_hold_and_an_unlimited_zone_keeps_its_numbers() {
 fn a_split_keeps_its_speeds_at_its_ends() {
     let dir = tempfile::tempdir().unwrap();
     let robot = root().join(FRC).display().to_string();
-    // The example (PathPlanner's timing, too fast for the robot) split at its waypoints.
+    // The example (PathPlanner's timing, too fast for the robot) split where it is fastest
+    // (sample 62, 3.10 m/s) and at sample 118 (1.72 m/s).
     let text = std::fs::read_to_string(root().join(TRAJ)).unwrap();
-    let split = text.replacen("\"splits\": [0]", "\"splits\": [0, 70, 118]", 1);
+    let split = text.replacen("\"splits\": [0]", "\"splits\": [0, 62, 118]", 1);
     assert_ne!(split, text);
-    std::fs::write(dir.path().join("split.traj"), split).unwrap();
-    let out = omnidrive(
-        dir.path(),
-        &[
+    std::fs::write(dir.path().join("split.traj"), &split).unwrap();
+    let samples = traj_samples(&split);
+    let speed = |s: &serde_json::Value| s["vx"].as_f64().unwrap().hypot(s["vy"].as_f64().unwrap());
+    let retime = |k: &str| {
+        let args = [
             "retime",
             "-r",
             &robot,
             "split.traj",
             "--split",
-            "1",
-            "-o",
-            "s.csv",
-        ],
-        None,
-    );
-    assert_eq!(out.status.code(), Some(2));
-    let e = text_of(&out.stderr);
-    assert!(e.contains("the input's own speeds at its ends"), "{e}");
-    // Slowed down by check's factor, the same split is drivable from its own speeds.
-    let k: f64 = {
-        let json = omnidrive(
-            dir.path(),
-            &["check", "-r", &robot, "split.traj", "--json"],
-            None,
-        );
-        let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
-        v["slowdown"].as_f64().unwrap() * 1.05
-    };
-    let slowed = slow_down(
-        &std::fs::read_to_string(dir.path().join("split.traj")).unwrap(),
-        k,
-    );
-    std::fs::write(dir.path().join("slow.traj"), slowed).unwrap();
-    let out = omnidrive(
-        dir.path(),
-        &[
-            "retime",
-            "-r",
-            &robot,
-            "slow.traj",
-            "--split",
-            "1",
+            k,
             "--emit",
             "twist",
             "-o",
             "s.csv",
-        ],
-        None,
+        ];
+        omnidrive(dir.path(), &args, None)
+    };
+    // From 3.10 m/s the robot cannot brake in time for the limits: refused, saying whose
+    // speed that is.
+    let fast = retime("1");
+    assert_eq!(fast.status.code(), Some(2));
+    let e = text_of(&fast.stderr);
+    assert!(
+        e.contains("timed from 3.10012 m/s to 1.72474 m/s, the input's own speeds"),
+        "{e}"
     );
-    assert!(out.status.success(), "{}", text_of(&out.stderr));
+    // The last split starts at 1.72 m/s and ends at rest, as the trajectory does.
+    let last = retime("2");
+    assert!(last.status.success(), "{}", text_of(&last.stderr));
     let (_, rows) = parse_csv(&std::fs::read_to_string(dir.path().join("s.csv")).unwrap());
-    let samples = traj_samples(&std::fs::read_to_string(dir.path().join("slow.traj")).unwrap());
-    let speed = |s: &serde_json::Value| s["vx"].as_f64().unwrap().hypot(s["vy"].as_f64().unwrap());
-    let (first, last) = (rows.first().unwrap(), rows.last().unwrap());
-    assert!((first[4].hypot(first[5]) - speed(&samples[70])).abs() < 1e-6 * speed(&samples[70]));
-    assert!((last[4].hypot(last[5]) - speed(&samples[118])).abs() < 1e-6 * speed(&samples[118]));
-    assert!(speed(&samples[70]) > 0.5 && speed(&samples[118]) > 0.5);
+    let (first, end) = (rows.first().unwrap(), rows.last().unwrap());
+    let want = speed(&samples[118]);
+    assert!(
+        (first[4].hypot(first[5]) - want).abs() < 1e-6 * want,
+        "{first:?}"
+    );
+    assert!(end[4].hypot(end[5]) < 1e-6, "{end:?}");
+    let check = omnidrive(dir.path(), &["check", "-r", &robot, "s.csv"], None);
+    assert_eq!(check.status.code(), Some(0), "{}", text_of(&check.stdout));
 }
 
 /// Standard output or error as text.
 fn text_of(bytes: &[u8]) -> String {
     text(bytes)
-}
-
-/// A Choreo trajectory's text run `k` times slower: times ×k, speeds ÷k, accelerations and
-/// forces' inertial parts ÷k² (the forces are left as they are: they are not read).
-fn slow_down(text: &str, k: f64) -> String {
-    let mut doc: serde_json::Value = serde_json::from_str(text).unwrap();
-    for s in doc["trajectory"]["samples"].as_array_mut().unwrap() {
-        for (key, power) in [
-            ("t", -1),
-            ("vx", 1),
-            ("vy", 1),
-            ("omega", 1),
-            ("ax", 2),
-            ("ay", 2),
-            ("alpha", 2),
-        ] {
-            let v = s[key].as_f64().unwrap();
-            s[key] = serde_json::json!(v / k.powi(power));
-        }
-    }
-    let waypoints: Vec<f64> = doc["trajectory"]["waypoints"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|w| w.as_f64().unwrap() * k)
-        .collect();
-    doc["trajectory"]["waypoints"] = serde_json::json!(waypoints);
-    doc.to_string()
 }
