@@ -87,6 +87,7 @@ fn check(config: &CheckConfig) -> Result<Exit> {
         Input::Planned(p) => {
             let timed = p.timed().with_context(|| name.clone())?;
             let report = check::check_states(&robot, &converter, &timed.states)
+                .map_err(planned::at_sample)
                 .with_context(|| name.clone())?;
             let context = PlannerContext::new("Choreo", &timed, &robot, &config.options.path);
             (report, Some(context))
@@ -405,23 +406,29 @@ fn convert_one(
     let options = converter.options();
     let input = planned::open(&job.source(planner), options.path, |r| progress.wrap(r))?;
     with_output(&job.output, |out| {
+        // A failure to write is the output's, not the input's: no input name on it.
+        let located = |e: omnidrive::Error, planner: bool| {
+            if files::is_output_failure(&e) {
+                anyhow::Error::from(e)
+            } else if planner {
+                planned::at_sample(e).context(source.clone())
+            } else {
+                anyhow::Error::from(e).context(source.clone())
+            }
+        };
         let summary = match input {
             Input::Csv(input) => match reading {
                 Reading::OwnThread => converter.run(input, out),
                 Reading::ThisThread => converter.run_on_one_thread(input, out),
-            },
+            }
+            .map_err(|e| located(e, false))?,
             Input::Planned(p) => {
                 let timed = p.timed().with_context(|| source.clone())?;
-                converter.run_states(&timed.states, out)
+                converter
+                    .run_states(&timed.states, out)
+                    .map_err(|e| located(e, true))?
             }
         };
-        let summary = summary.map_err(|e| {
-            if files::is_output_failure(&e) {
-                anyhow::Error::from(e)
-            } else {
-                anyhow::Error::from(e).context(source.clone())
-            }
-        })?;
         progress.rows(summary.rows);
         if degrees == Degrees::Warn {
             warn_degrees_read_as_radians(&source, &summary.heading);

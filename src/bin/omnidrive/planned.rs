@@ -385,3 +385,42 @@ pub fn convert_for_plot(robot: &Robot, states: &[(State, u64)]) -> omnidrive::Re
     omnidrive::Converter::new(robot, options)?.run_states(states, &mut csv)?;
     Ok(csv)
 }
+
+/// A conversion's error at a state of a planner's trajectory: a row's problem is told at the
+/// sample it comes from (`trajectory.samples[150]`), not at a line the file does not have.
+pub fn at_sample(e: omnidrive::Error) -> anyhow::Error {
+    match e {
+        omnidrive::Error::Row { line, problem } => {
+            crate::exit::BadInput(format!("trajectory.samples[{line}]: {problem}")).into()
+        }
+        e => e.into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use omnidrive::error::{RowProblem, Suspect};
+
+    /// A row's problem in a planner's states names the sample, every other error passes as
+    /// it is.
+    #[test]
+    fn a_rows_problem_is_told_at_its_sample() {
+        let row = omnidrive::Error::Row {
+            line: 150,
+            problem: RowProblem::NotFinite {
+                column: "torque_fl".into(),
+                value: f64::NAN,
+                suspect: Suspect::Extremes,
+            },
+        };
+        let shown = at_sample(row).to_string();
+        assert!(shown.starts_with("trajectory.samples[150]: "), "{shown}");
+        assert!(shown.contains("torque_fl"), "{shown}");
+        let other = omnidrive::Error::Empty;
+        assert_eq!(
+            at_sample(other).to_string(),
+            omnidrive::Error::Empty.to_string()
+        );
+    }
+}
