@@ -198,14 +198,38 @@ impl Planner {
         if u > p.cap {
             return None;
         }
-        let (mut lo, mut hi) = r;
+        let mut r = r;
         for l in p.lines.iter().filter(|l| l.ca != 0.0) {
-            let (a, b) = ((-l.most - l.cu * u) / l.ca, (l.most - l.cu * u) / l.ca);
-            let (a, b) = if l.ca > 0.0 { (a, b) } else { (b, a) };
-            lo = if a > lo { a } else { lo };
-            hi = if b < hi { b } else { hi };
+            r = within(l.ca, l.cu, l.most, u, r);
         }
-        Some((lo, hi))
+        Some(r)
+    }
+
+    /// `r`, the accelerations that leave a point at speed² `u` over `d` towards point `k` of
+    /// segment `seg`, narrowed to those that keep the planner's limits at point k with the
+    /// speed² they arrive with, v = u + 2·a·d (ends crossed where they leave none).
+    ///
+    /// Each limit there, |ca·a + cu·v| ≤ most, is |(ca + 2·d·cu)·a + cu·u| ≤ most here: a
+    /// line in a again, so it is kept exactly, as [`Lines::arriving`] keeps the lines. The
+    /// wheels' arriving ends are fixed points found by steps ([`super::arriving`]), whose
+    /// residual `check` catches in the rows and the repairs mend; nothing repairs a planner
+    /// limit, and where the line is steep in u (2·d·|cu| above |ca|: a heading's acceleration
+    /// whose φ′ passes through 0 while φ″ does not) the steps swing wider instead of settling.
+    /// The speed caps (and the lines with ca = 0, which are in them) the passes keep
+    /// themselves: the next point's speed² is at most its bound.
+    #[inline]
+    pub fn arriving(&self, seg: usize, k: usize, u: f64, d: f64, r: Interval) -> Interval {
+        let mut r = r;
+        for l in self.segments[seg][k].lines.iter().filter(|l| l.ca != 0.0) {
+            let ca = l.ca + 2.0 * d * l.cu;
+            if ca != 0.0 {
+                r = within(ca, l.cu, l.most, u, r);
+            } else if (l.cu * u).abs() > l.most {
+                // No acceleration moves it: this u breaks the limit there whatever a is.
+                return (f64::INFINITY, f64::NEG_INFINITY);
+            }
+        }
+        r
     }
 
     /// Adds the planner's limits at point `k` of segment `seg` to `lines`.
@@ -276,6 +300,14 @@ impl Planner {
             .map(|(&k, c)| (k, c as f64 / points.max(1) as f64))
             .collect())
     }
+}
+
+/// `(lo, hi)` narrowed to the accelerations a with |ca·a + cu·u| ≤ most (ca ≠ 0).
+#[inline]
+fn within(ca: f64, cu: f64, most: f64, u: f64, (lo, hi): Interval) -> Interval {
+    let (a, b) = ((-most - cu * u) / ca, (most - cu * u) / ca);
+    let (a, b) = if ca > 0.0 { (a, b) } else { (b, a) };
+    (if a > lo { a } else { lo }, if b < hi { b } else { hi })
 }
 
 /// The limits at a point with path derivatives q′ = `q1`, q″ = `q2` (x, y, φ per unit s).

@@ -6,10 +6,10 @@ use super::RetimeOptions;
 use super::bounds::Bounds;
 use super::ends;
 use super::grid::Grid;
-use super::lines::{Lines, PointLines, SegmentLinesOf};
+use super::lines::{Lines, PointLines};
 use super::planner::{Planner, PlannerLimit};
 use super::problem::{self, Problem, Terms};
-use super::sample::{Timed, Written};
+use super::sample::{Limits, Timed, Written};
 use super::verify::{Checker, Verdicts};
 use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Field, InputSample, OptionProblem, Result, RetimeProblem};
@@ -155,24 +155,6 @@ impl Rounds<'_> {
             None => self.at_aim.get(seg, k, l),
             Some(t) => bounds.lines(terms.point(seg, k), t, l),
         };
-        // With a planner's limits, theirs narrow the wheels'; without, the wheels' alone (a
-        // tight loop: no test per call).
-        let with_planner = |seg: usize, k: usize, u: f64| {
-            let r = wheels(seg, k, u)?;
-            planner.map_or(Some(r), |p| p.narrow(seg, k, u, r))
-        };
-        let with_planner_lines = |seg: usize, k: usize, l: &mut Lines| {
-            let are = wheel_lines(seg, k, l);
-            if are && let Some(p) = planner {
-                p.push_lines(seg, k, l);
-            }
-            are
-        };
-        type Interval<'f> = &'f dyn Fn(usize, usize, f64) -> Option<super::lines::Interval>;
-        let (interval, lines): (Interval<'_>, SegmentLinesOf<'_>) = match planner {
-            None => (&wheels, &wheel_lines),
-            Some(_) => (&with_planner, &with_planner_lines),
-        };
         // The speed caps at every point's aim (ṡ ∝ the aim of the speed limit).
         // The planner's caps are no aim of the robot's: no repair scales them.
         let at_caps: Vec<Vec<f64>> = self
@@ -191,11 +173,15 @@ impl Rounds<'_> {
                     .collect()
             })
             .collect();
+        let limits = Limits {
+            wheels: &wheels,
+            lines: bounds.has_lines().then_some(&wheel_lines),
+            planner,
+        };
         let timed = Timed::solve(
             self.grid,
             &at_caps,
-            interval,
-            bounds.has_lines().then_some(lines),
+            limits,
             previous.map(|p| (p, &self.same[..])),
             match self.options.rate {
                 None => Written::AtPoses,

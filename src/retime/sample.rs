@@ -6,6 +6,7 @@ use super::bounds::Bounds;
 use super::grid::{Grid, Segment};
 use super::lines::{Interval, Lines, PointLines, PointLinesOf, SegmentLinesOf};
 use super::passes::{self, Previous, Profile};
+use super::planner::Planner;
 use super::problem::Problem;
 use crate::path::PathOptions;
 use std::ops::Range;
@@ -18,6 +19,18 @@ pub enum Written {
     AtPoses,
     /// Resampled every 1/rate s (`--rate`).
     AtRate,
+}
+
+/// What the passes keep at every point of the grid (segment, point).
+#[derive(Clone, Copy)]
+pub struct Limits<'a> {
+    /// The wheels' accelerations at (segment, point, ṡ²) (ends crossed where none is left).
+    pub wheels: &'a dyn Fn(usize, usize, f64) -> Option<Interval>,
+    /// The wheels' limits as lines, where they are (none with a motor).
+    pub lines: Option<SegmentLinesOf<'a>>,
+    /// A path planner's limits (`None`: none set), which narrow the wheels' at every point,
+    /// leaving it and arriving there.
+    pub planner: Option<&'a Planner>,
 }
 
 /// Every segment's profile and point times.
@@ -80,20 +93,23 @@ fn rest(grid: &Grid, written: Written, seg: &Segment, ends: (bool, bool)) -> (us
 }
 
 impl Timed {
-    /// Solves every segment under `interval(segment, point, u)` (as lines where
-    /// `lines(segment, point)` gives them) and the speed² caps `caps`;
-    /// fails with (segment, point) where no speed passes.
+    /// Solves every segment under `limits` and the speed² caps `caps`; fails with
+    /// (segment, point) where no speed passes.
     /// `previous`, a solution under looser limits and per point whether the limits there are
     /// still the same, speeds the passes up; `written`: where the rows will be.
     pub fn solve(
         grid: &Grid,
         caps: &[Vec<f64>],
-        interval: &dyn Fn(usize, usize, f64) -> Option<Interval>,
-        lines: Option<SegmentLinesOf<'_>>,
+        limits: Limits<'_>,
         previous: Option<(&Timed, &[Vec<bool>])>,
         written: Written,
         ends: (f64, f64),
     ) -> std::result::Result<Timed, (usize, usize)> {
+        let Limits {
+            wheels,
+            lines,
+            planner,
+        } = limits;
         let mut profiles = Vec::with_capacity(grid.segments.len());
         let mut times = Vec::with_capacity(grid.segments.len());
         let mut clock = 0.0;
@@ -106,28 +122,47 @@ impl Timed {
             });
             let rest = rest(grid, written, seg, (j == 0, j == last));
             // Every interval keeps the limits at both of its ends: the acceleration leaving a
-            // point also arrives at the next one, at the speed it reaches there.
+            // point also arrives at the next one, at the speed it reaches there. The planner's
+            // limits there are lines in that acceleration, kept exactly; the wheels' are not
+            // (a motor), and their fixed point is searched for.
             let m = ds.len();
             let cap = &caps[j];
             let both = |k: usize, u: f64| -> Option<Interval> {
-                let here = interval(j, k, u)?;
+                let here = wheels(j, k, u)?;
+                let Some(planner) = planner else {
+                    if k >= m {
+                        return Some(here);
+                    }
+                    return arriving(&|v| wheels(j, k + 1, v), here, u, ds[k], cap[k + 1]);
+                };
+                let here = planner.narrow(j, k, u, here)?;
                 if k >= m {
                     return Some(here);
                 }
-                arriving(&|v| interval(j, k + 1, v), here, u, ds[k], cap[k + 1])
+                let here = planner.arriving(j, k + 1, u, ds[k], here);
+                arriving(&|v| wheels(j, k + 1, v), here, u, ds[k], cap[k + 1])
+            };
+            // The lines of a point: the wheels', where they are, with the planner's.
+            let point_lines = |k: usize, l: &mut Lines| -> bool {
+                let Some(lines) = lines else { return false };
+                let are = lines(j, k, l);
+                if are && let Some(p) = planner {
+                    p.push_lines(j, k, l);
+                }
+                are
             };
             let next_lines = std::cell::RefCell::new(Lines::default());
-            let (ds_ref, next_ref) = (&ds, &next_lines);
-            let both_lines = lines.map(|lines| {
+            let (ds_ref, next_ref, point_ref) = (&ds, &next_lines, &point_lines);
+            let both_lines = lines.map(|_| {
                 move |k: usize, l: &mut Lines| -> bool {
-                    if !lines(j, k, l) {
+                    if !point_ref(k, l) {
                         return false;
                     }
                     if k >= m {
                         return true;
                     }
                     let next = &mut *next_ref.borrow_mut();
-                    lines(j, k + 1, next) && l.arriving(next, ds_ref[k])
+                    point_ref(k + 1, next) && l.arriving(next, ds_ref[k])
                 }
             });
             let p = passes::profile(
@@ -163,11 +198,15 @@ impl Timed {
         let terms = &problem.terms;
         let interval = |seg: usize, k: usize, u: f64| bounds.interval(terms.point(seg, k), u, 1.0);
         let lines = |seg: usize, k: usize, l: &mut Lines| at_aim.get(seg, k, l);
+        let limits = Limits {
+            wheels: &interval,
+            lines: bounds.has_lines().then_some(&lines),
+            planner: None,
+        };
         Timed::solve(
             &problem.grid,
             caps,
-            &interval,
-            bounds.has_lines().then_some(&lines),
+            limits,
             None,
             written,
             (0.0, 0.0),
