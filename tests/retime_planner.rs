@@ -517,3 +517,91 @@ proptest! {
         }
     }
 }
+
+/// The largest of each planner limit over a PathPlanner fixture's points, as PathPlannerLib
+/// gave them (its companion CSV: max_velocity, max_acceleration, max_angular_velocity,
+/// max_angular_acceleration in SI, and `unlimited`): [v, a, ω, α], ∞ where a point has none.
+fn fixture_limits(csv: &str) -> [f64; 4] {
+    let mut most = [0.0f64; 4];
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let columns = [
+        "max_velocity",
+        "max_acceleration",
+        "max_angular_velocity",
+        "max_angular_acceleration",
+    ]
+    .map(column);
+    let unlimited = column("unlimited");
+    for line in lines {
+        let fields: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        for (m, &c) in most.iter_mut().zip(&columns) {
+            let v = if fields[unlimited] != 0.0 {
+                f64::INFINITY
+            } else {
+                fields[c]
+            };
+            *m = m.max(v);
+        }
+    }
+    most
+}
+
+/// Every committed PathPlanner fixture, retimed under its own constraints for the FRC mecanum
+/// robot and the omni base on DC motors (with motors the passes find the accelerations that
+/// arrive at a point by steps, and a point-towards zone makes the heading's acceleration a
+/// near cap on the speed there, steeper than the steps follow): retime succeeds (it fails
+/// where its own profile breaks a planner limit at either end of an interval), `check` passes
+/// what it wrote, and the model's motion at every row keeps the largest of the path's limits.
+#[test]
+fn every_pathplanner_fixture_retimes_under_its_own_constraints_and_passes_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let fixtures = root().join("tests/data/pathplanner");
+    let mut paths: Vec<_> = std::fs::read_dir(&fixtures)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "path"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 7, "{paths:?}");
+    for robot in ["robots/mecanum_frc.yaml", "robots/omni4_dc.yaml"] {
+        let robot = root().join(robot).display().to_string();
+        for path in &paths {
+            let name = path.display().to_string();
+            let args = [
+                "retime", "-r", &robot, &name, "--emit", "twist", "-o", "out.csv",
+            ];
+            let retimed = omnidrive(dir.path(), &args, None);
+            let stderr = text(&retimed.stderr);
+            assert!(retimed.status.success(), "{robot} {name}: {stderr}");
+            let checked = omnidrive(dir.path(), &["check", "-r", &robot, "out.csv"], None);
+            assert!(
+                checked.status.success(),
+                "{robot} {name}: {}",
+                text(&checked.stderr)
+            );
+            let most =
+                fixture_limits(&std::fs::read_to_string(path.with_extension("csv")).unwrap());
+            let out = std::fs::read_to_string(dir.path().join("out.csv")).unwrap();
+            let (_, rows) = parse_csv(&out);
+            assert!(rows.len() > 10, "{robot} {name}");
+            for r in &rows {
+                let (speed, w) = (r[4].hypot(r[5]), r[6].abs());
+                let tangential = if speed > 0.0 {
+                    (r[4] * r[7] + r[5] * r[8]) / speed
+                } else {
+                    0.0
+                };
+                let values = [speed, tangential.abs(), w, r[9].abs()];
+                for (v, m) in values.iter().zip(most) {
+                    assert!(
+                        *v <= m * (1.0 + 1e-9),
+                        "{robot} {name} at t = {}: {v} > {m}",
+                        r[0]
+                    );
+                }
+            }
+        }
+    }
+}

@@ -435,6 +435,113 @@ mod tests {
         );
     }
 
+    /// One point holding the line |ca·s̈ + cu·ṡ²| ≤ most alone.
+    fn one_line(ca: f64, cu: f64, most: f64) -> Planner {
+        let line = Line {
+            ca,
+            cu,
+            most,
+            kind: PlannerLimit::AngularAcceleration,
+        };
+        Planner {
+            segments: vec![vec![PointLimits {
+                cap: f64::INFINITY,
+                speeds: Vec::new(),
+                lines: vec![line],
+            }]],
+        }
+    }
+
+    /// The ratio to the line of the acceleration a leaving speed² u over d, at the speed² it
+    /// arrives with.
+    fn arrives_at(ca: f64, cu: f64, most: f64, (u, d, a): (f64, f64, f64)) -> f64 {
+        (ca * a + cu * (u + 2.0 * d * a)).abs() / most
+    }
+
+    /// The traced point of point_towards.path on the FRC mecanum robot (seg 0, k 3175 of
+    /// 4 098): φ′ near 0 while φ″ is not, so the heading's acceleration is nearly a cap on ṡ²
+    /// and the accelerations allowed move by cu/ca ≈ −239 per unit of u; across the interval
+    /// (Δs = 2.07 mm) that is a step 2·Δs·239 ≈ 1 times its own size, where steps towards a
+    /// fixed point do not settle. The arriving ends meet the line exactly, as the next point
+    /// judges it, and what lies inside keeps it.
+    #[test]
+    fn the_arriving_ends_of_a_steep_line_meet_it_at_the_next_point() {
+        let (ca, cu, most) = (0.01578, -3.768, 12.566370614359172);
+        let planner = one_line(ca, cu, most);
+        let d = 2.073e-3;
+        assert!(2.0 * d * cu.abs() / ca > 0.98, "steep");
+        for u in [3.2, 3.32, 3.329, 3.3335] {
+            let (lo, hi) = planner.arriving(0, 0, u, d, (-5.0, 5.0));
+            assert!(lo < hi, "{u}: {lo} {hi}");
+            for a in [lo, hi] {
+                let r = arrives_at(ca, cu, most, (u, d, a));
+                // At an end the line, unless the end is the interval's own.
+                assert!(r <= 1.0 + 1e-14, "{u} {a}: {r}");
+                assert!(a.abs() == 5.0 || r >= 1.0 - 1e-12, "{u} {a}: {r}");
+            }
+            for t in [0.1, 0.5, 0.9] {
+                let a = lo + t * (hi - lo);
+                assert!(arrives_at(ca, cu, most, (u, d, a)) <= 1.0, "{u} {a}");
+            }
+            // Just past an end that is the line's, the next point breaks it.
+            for (end, past) in [(lo, lo - 1e-6), (hi, hi + 1e-6)] {
+                if end.abs() < 5.0 {
+                    assert!(arrives_at(ca, cu, most, (u, d, past)) > 1.0, "{u} {past}");
+                }
+            }
+        }
+    }
+
+    proptest::proptest! {
+        /// Any line, gentle or steep (2·Δs·|cu| above |ca|, where the side it bounds flips),
+        /// any speed: the accelerations the arriving step leaves keep the line at the next
+        /// point to rounding, and those it takes away break it.
+        #[test]
+        fn the_arriving_step_keeps_a_line_exactly(
+            ca in -2.0f64..2.0,
+            cu in -8.0f64..8.0,
+            most in 0.5f64..20.0,
+            u in 0.0f64..6.0,
+            d in 1e-4f64..0.05,
+            t in 0.0f64..1.0,
+        ) {
+            proptest::prop_assume!(ca != 0.0);
+            let planner = one_line(ca, cu, most);
+            let (lo, hi) = planner.arriving(0, 0, u, d, (-1e3, 1e3));
+            // The line in a at this point: |A·a + cu·u| ≤ most, A = ca + 2·d·cu.
+            let scale = 1.0 + (cu * u).abs() / most;
+            if lo <= hi {
+                for a in [lo, hi, lo + t * (hi - lo)] {
+                    let r = arrives_at(ca, cu, most, (u, d, a));
+                    proptest::prop_assert!(r <= 1.0 + 1e-14 * scale, "{} {}: {}", lo, hi, r);
+                }
+            } else {
+                // Nothing left: the interval's own accelerations all break it.
+                for a in [-1e3, 1e3, -1e3 + t * 2e3] {
+                    let r = arrives_at(ca, cu, most, (u, d, a));
+                    proptest::prop_assert!(r >= 1.0 - 1e-12 * scale, "{}", r);
+                }
+            }
+            for past in [lo - 1e-6 * (1.0 + lo.abs()), hi + 1e-6 * (1.0 + hi.abs())] {
+                if lo <= hi && past.abs() < 1e3 && (past < lo || past > hi) {
+                    let r = arrives_at(ca, cu, most, (u, d, past));
+                    proptest::prop_assert!(r > 1.0 - 1e-12 * scale, "{}: {}", past, r);
+                }
+            }
+        }
+    }
+
+    /// Where 2·d·cu = −ca the arriving speed cancels the acceleration's part: the line is a
+    /// bound on this point's speed² alone, all or nothing.
+    #[test]
+    fn a_line_that_the_arriving_speed_cancels_bounds_the_speed_alone() {
+        let planner = one_line(1.0, -2.0, 3.0);
+        // ca + 2·d·cu = 1 − 2·0.25·2 = 0: |−2·u| ≤ 3.
+        assert_eq!(planner.arriving(0, 0, 1.0, 0.25, (-1.0, 2.0)), (-1.0, 2.0));
+        let (lo, hi) = planner.arriving(0, 0, 2.0, 0.25, (-1.0, 2.0));
+        assert!(lo > hi, "{lo} {hi}");
+    }
+
     /// Where the path only turns (p′ = 0) the reference point's limits say nothing; where
     /// the heading's rate is 0 but it curves, its acceleration caps the speed alone.
     #[test]

@@ -203,14 +203,7 @@ impl Timed {
             lines: bounds.has_lines().then_some(&lines),
             planner: None,
         };
-        Timed::solve(
-            &problem.grid,
-            caps,
-            limits,
-            None,
-            written,
-            (0.0, 0.0),
-        )
+        Timed::solve(&problem.grid, caps, limits, None, written, (0.0, 0.0))
     }
 
     /// A point whose speed only the solver's own ceiling bounds (no limit binds there).
@@ -427,6 +420,7 @@ mod tests {
     use super::super::problem;
     use super::*;
     use crate::drive::limits::WheelLimits;
+    use crate::retime::PlannerLimits;
 
     /// Every interval keeps the limits at both of its ends: the acceleration leaving point k
     /// lies in its interval exactly and, at the speed it arrives with at point k + 1, in that
@@ -502,5 +496,65 @@ mod tests {
                 "{body}: the arriving end bound {arriving_binds} times"
             );
         }
+    }
+
+    /// A heading whose rate passes through 0 while it still curves (φ = (x − 1)², as a
+    /// PathPlanner point-towards zone turns): there the heading's acceleration limit is nearly
+    /// a cap on ṡ², steeper in u than steps towards a fixed point follow. With a motor (no
+    /// lines: the passes' own intervals) the profile keeps it at both ends of every interval,
+    /// to rounding, and it binds on the arriving side where it is steep.
+    #[test]
+    fn a_steep_planner_line_is_kept_at_both_ends_of_every_interval() {
+        let poses: Vec<[f64; 3]> = (0..=400)
+            .map(|k| {
+                let x = 2.0 * f64::from(k) / 400.0;
+                [x, 0.0, (x - 1.0).powi(2)]
+            })
+            .collect();
+        let robot = kiwi(
+            "motor: {type: neo550, gear_ratio: 10}\n",
+            ", max_speed: 200",
+        );
+        let p = Problem::new(&robot, &poses).unwrap();
+        let bounds = Bounds::new(WheelLimits::of(&robot), p.dynamics.as_ref(), 0.0);
+        assert!(!bounds.has_lines());
+        let limits = PlannerLimits {
+            max_angular_acceleration: Some(2.0),
+            ..PlannerLimits::default()
+        };
+        let planner = Planner::new(&p.grid, &limits, &[]).unwrap();
+        let caps: Vec<Vec<f64>> = problem::caps(&p.terms, &bounds)
+            .iter()
+            .enumerate()
+            .map(|(seg, c)| {
+                let cap = |(k, c): (usize, &f64)| c.min(planner.cap(seg, k));
+                c.iter().enumerate().map(cap).collect()
+            })
+            .collect();
+        let wheels = |seg: usize, k: usize, u: f64| bounds.interval(p.terms.point(seg, k), u, 1.0);
+        let limits = Limits {
+            wheels: &wheels,
+            lines: None,
+            planner: Some(&planner),
+        };
+        let timed = Timed::solve(&p.grid, &caps, limits, None, Written::AtPoses, (0.0, 0.0))
+            .expect("a timing");
+        let (mut worst, mut steep_binds) = (0.0f64, 0);
+        for (seg, s) in p.grid.segments.iter().enumerate() {
+            for k in 1..s.points.len() {
+                let (u, _) = timed.state(seg, k);
+                let a = timed.arriving(seg, k).unwrap();
+                let r = planner.ratios(seg, k, u, a)[0].1;
+                worst = worst.max(r);
+                // Steep: the allowed acceleration moves by more than itself across the
+                // interval arriving here (2·Δs·|φ″| > |φ′|).
+                let (q1, q2) = (s.q1[k][2], s.q2[k][2]);
+                let steep = 2.0 * (s.s[k] - s.s[k - 1]) * q2.abs() > q1.abs();
+                steep_binds += usize::from(steep && r > 0.999);
+            }
+        }
+        assert!(worst <= 1.0 + 1e-12, "{worst}");
+        assert!(steep_binds >= 2, "{steep_binds}");
+        planner.binding(&p.grid, &timed).expect("within rounding");
     }
 }
