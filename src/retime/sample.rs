@@ -110,6 +110,20 @@ impl Timed {
             lines,
             planner,
         } = limits;
+        // A point's lines: the wheels', where they are, with the planner's.
+        let with_planner_lines = lines.zip(planner).map(|(lines, p)| {
+            move |seg: usize, k: usize, l: &mut Lines| -> bool {
+                let are = lines(seg, k, l);
+                if are {
+                    p.push_lines(seg, k, l);
+                }
+                are
+            }
+        });
+        let lines: Option<SegmentLinesOf<'_>> = match &with_planner_lines {
+            Some(f) => Some(f),
+            None => lines,
+        };
         let mut profiles = Vec::with_capacity(grid.segments.len());
         let mut times = Vec::with_capacity(grid.segments.len());
         let mut clock = 0.0;
@@ -127,48 +141,48 @@ impl Timed {
             // (a motor), and their fixed point is searched for.
             let m = ds.len();
             let cap = &caps[j];
-            let both = |k: usize, u: f64| -> Option<Interval> {
+            let (ds_ref, cap_ref) = (&ds, cap);
+            let wheels_only = |k: usize, u: f64| -> Option<Interval> {
                 let here = wheels(j, k, u)?;
-                let Some(planner) = planner else {
-                    if k >= m {
-                        return Some(here);
-                    }
-                    return arriving(&|v| wheels(j, k + 1, v), here, u, ds[k], cap[k + 1]);
-                };
-                let here = planner.narrow(j, k, u, here)?;
                 if k >= m {
                     return Some(here);
                 }
-                let here = planner.arriving(j, k + 1, u, ds[k], here);
                 arriving(&|v| wheels(j, k + 1, v), here, u, ds[k], cap[k + 1])
             };
-            // The lines of a point: the wheels', where they are, with the planner's.
-            let point_lines = |k: usize, l: &mut Lines| -> bool {
-                let Some(lines) = lines else { return false };
-                let are = lines(j, k, l);
-                if are && let Some(p) = planner {
-                    p.push_lines(j, k, l);
+            let with_planner = planner.map(|p| {
+                move |k: usize, u: f64| -> Option<Interval> {
+                    let here = p.narrow(j, k, u, wheels(j, k, u)?)?;
+                    if k >= m {
+                        return Some(here);
+                    }
+                    let (d, cap) = (ds_ref[k], cap_ref[k + 1]);
+                    let here = p.arriving(j, k + 1, u, d, here);
+                    arriving(&|v| wheels(j, k + 1, v), here, u, d, cap)
                 }
-                are
+            });
+            // Two closures rather than a test per call: the passes call it in a tight loop.
+            let both: &dyn Fn(usize, f64) -> Option<Interval> = match &with_planner {
+                Some(f) => f,
+                None => &wheels_only,
             };
             let next_lines = std::cell::RefCell::new(Lines::default());
-            let (ds_ref, next_ref, point_ref) = (&ds, &next_lines, &point_lines);
-            let both_lines = lines.map(|_| {
+            let next_ref = &next_lines;
+            let both_lines = lines.map(|lines| {
                 move |k: usize, l: &mut Lines| -> bool {
-                    if !point_ref(k, l) {
+                    if !lines(j, k, l) {
                         return false;
                     }
                     if k >= m {
                         return true;
                     }
                     let next = &mut *next_ref.borrow_mut();
-                    point_ref(k + 1, next) && l.arriving(next, ds_ref[k])
+                    lines(j, k + 1, next) && l.arriving(next, ds_ref[k])
                 }
             });
             let p = passes::profile(
                 &ds,
                 cap,
-                &both,
+                both,
                 both_lines.as_ref().map(|f| f as PointLinesOf<'_>),
                 rest,
                 hint,
