@@ -9,7 +9,6 @@
 
 use super::grid::Grid;
 use super::lines::{Interval, Lines};
-use super::sample::Timed;
 use crate::error::{Error, Field, OptionProblem, Range, Result, Unit};
 
 /// The limits a path planner puts on the path's reference point, kept exactly (the retime
@@ -152,6 +151,10 @@ struct PointLimits {
     lines: Vec<Line>,
 }
 
+/// A timing's profile at point `k` of segment `seg`, (seg, k): (ṡ², s̈ leaving) and the s̈
+/// arriving (`None` at a segment's start).
+pub type Profile<'a> = dyn Fn(usize, usize) -> ((f64, f64), Option<f64>) + 'a;
+
 /// Every point's planner limits, per segment of the grid.
 pub struct Planner {
     segments: Vec<Vec<PointLimits>>,
@@ -261,16 +264,17 @@ impl Planner {
 impl Planner {
     /// Per planner limit, the share of points where the model's own profile is within 1 % of
     /// it (with the acceleration leaving or arriving at the point); fails where it is above
-    /// it, but for rounding.
-    pub fn binding(&self, grid: &Grid, timed: &Timed) -> Result<Vec<(PlannerLimit, f64)>> {
+    /// it, but for rounding. `profile(seg, k)`: (ṡ², s̈) at point `k` of segment `seg` and
+    /// the s̈ arriving there (a timing's `state` and `arriving`).
+    pub fn binding(&self, grid: &Grid, profile: &Profile<'_>) -> Result<Vec<(PlannerLimit, f64)>> {
         let mut count = [0usize; 4];
         let mut points = 0;
         for (seg, s) in grid.segments.iter().enumerate() {
             for k in 0..s.points.len() {
                 points += 1;
-                let (u, a) = timed.state(seg, k);
+                let ((u, a), arriving) = profile(seg, k);
                 let mut binds = [false; 4];
-                for a in [Some(a), timed.arriving(seg, k)].into_iter().flatten() {
+                for a in [Some(a), arriving].into_iter().flatten() {
                     for (kind, r) in self.ratios(seg, k, u, a) {
                         if r > 1.0 + PLANNER_ROUNDING {
                             return Err(Error::Internal {

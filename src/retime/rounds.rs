@@ -92,7 +92,9 @@ pub(super) fn time_path(
         let (broken, peak) = rounds.judge(&timed, previous.as_ref(), &rows)?;
         if broken.is_empty() {
             let planner_binding = match &planner {
-                Some(p) => p.binding(&grid, &timed)?,
+                Some(p) => p.binding(&grid, &|seg, k| {
+                    (timed.state(seg, k), timed.arriving(seg, k))
+                })?,
                 None => Vec::new(),
             };
             return Ok(Timing {

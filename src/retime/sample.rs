@@ -569,6 +569,7 @@ mod tests {
         }
         assert!(worst <= 1.0 + 1e-12, "{worst}");
         assert!(steep_binds >= 2, "{steep_binds}");
-        planner.binding(&p.grid, &timed).expect("within rounding");
+        let profile = |seg: usize, k: usize| (timed.state(seg, k), timed.arriving(seg, k));
+        planner.binding(&p.grid, &profile).expect("within rounding");
     }
 }
