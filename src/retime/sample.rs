@@ -340,7 +340,8 @@ impl Timed {
 
     /// The model's own world twist q′·ṡ and acceleration q′·s̈ + q″·ṡ² at the time of each
     /// of `rows` (from [`Timed::rows`]): on the interval holding it, at the s its constant
-    /// acceleration reaches then, from the segment's spline.
+    /// acceleration reaches then, from the segment's spline; at a segment's end, the end's own
+    /// speed (at rest exactly where it stops).
     pub fn motion(&self, grid: &Grid, rows: &[[f64; 4]]) -> Vec<([f64; 3], [f64; 3])> {
         rows.iter()
             .map(|r| {
@@ -350,9 +351,16 @@ impl Timed {
                 let s = &segment.s;
                 let h = s[k + 1] - s[k];
                 let tau = (r[0] - self.times[seg][k]).max(0.0);
-                let along = (p.u[k].sqrt() * tau + 0.5 * p.a[k] * tau * tau).clamp(0.0, h);
+                // At (or after) the interval's end, the end point's own speed: recomputed from
+                // the start's, a stop may keep a speed of rounding (10⁻⁹ m/s).
+                let (along, u) = if r[0] >= self.times[seg][k + 1] {
+                    (h, p.u[k + 1])
+                } else {
+                    let along = (p.u[k].sqrt() * tau + 0.5 * p.a[k] * tau * tau).clamp(0.0, h);
+                    (along, (p.u[k] + 2.0 * p.a[k] * along).max(0.0))
+                };
                 let [_, q1, q2] = segment.at(k, s[k] + along);
-                let (u, a) = ((p.u[k] + 2.0 * p.a[k] * along).max(0.0), p.a[k]);
+                let a = p.a[k];
                 let v = u.sqrt();
                 (
                     q1.map(|q| q * v),
