@@ -31,7 +31,9 @@ const ARRIVING_STEPS: usize = 4;
 /// acceleration, the steps tried bracket the fixed point (one keeps the end, one past it does
 /// not) and bisection finds it. Only there: elsewhere the steps' end stands as it was (one
 /// too loose is caught by `check` and repaired, one too tight but not empty only slows the
-/// timing), and so do the timings it gave.
+/// timing), and so do the timings it gave. A planner's limits, which nothing repairs, are no
+/// part of `next`: they are lines in the acceleration, kept exactly before
+/// (`Planner::arriving`).
 pub fn arriving(
     next: &dyn Fn(f64) -> Option<Interval>,
     here: Interval,

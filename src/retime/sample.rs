@@ -25,12 +25,73 @@ pub enum Written {
 #[derive(Clone, Copy)]
 pub struct Limits<'a> {
     /// The wheels' accelerations at (segment, point, ṡ²) (ends crossed where none is left).
-    pub wheels: &'a dyn Fn(usize, usize, f64) -> Option<Interval>,
+    pub wheels: Wheels<'a>,
     /// The wheels' limits as lines, where they are (none with a motor).
     pub lines: Option<SegmentLinesOf<'a>>,
     /// A path planner's limits (`None`: none set), which narrow the wheels' at every point,
     /// leaving it and arriving there.
     pub planner: Option<&'a Planner>,
+}
+
+/// A point's accelerations at a speed² under a segment's limits (segment, point, ṡ²).
+type Wheels<'a> = &'a dyn Fn(usize, usize, f64) -> Option<Interval>;
+
+/// Point k's accelerations at speed² u that keep the limits of one segment's point k and, at
+/// the speed² they arrive with, those of point k + 1: every interval keeps the limits at both
+/// of its ends.
+#[derive(Clone, Copy)]
+struct BothEnds<'a> {
+    wheels: Wheels<'a>,
+    seg: usize,
+    ds: &'a [f64],
+    cap: &'a [f64],
+}
+
+impl BothEnds<'_> {
+    /// Under the wheels' limits alone: the arriving end is a fixed point, searched for.
+    #[inline]
+    fn wheels(&self, k: usize, u: f64) -> Option<Interval> {
+        let (seg, wheels) = (self.seg, self.wheels);
+        let here = wheels(seg, k, u)?;
+        if k >= self.ds.len() {
+            return Some(here);
+        }
+        arriving(
+            &|v| wheels(seg, k + 1, v),
+            here,
+            u,
+            self.ds[k],
+            self.cap[k + 1],
+        )
+    }
+
+    /// With a planner's limits too: at point k + 1 they are lines in the acceleration that
+    /// leaves k, kept exactly; the wheels' fixed point is searched for within them.
+    #[inline]
+    fn with_planner(&self, p: &Planner, k: usize, u: f64) -> Option<Interval> {
+        let (seg, wheels) = (self.seg, self.wheels);
+        let here = p.narrow(seg, k, u, wheels(seg, k, u)?)?;
+        if k >= self.ds.len() {
+            return Some(here);
+        }
+        let (d, cap) = (self.ds[k], self.cap[k + 1]);
+        let here = p.arriving(seg, k + 1, u, d, here);
+        arriving(&|v| wheels(seg, k + 1, v), here, u, d, cap)
+    }
+}
+
+/// A point's lines: the wheels', where they are, with the planner's.
+fn with_planner<'a>(
+    lines: SegmentLinesOf<'a>,
+    planner: &'a Planner,
+) -> impl Fn(usize, usize, &mut Lines) -> bool + 'a {
+    move |seg: usize, k: usize, l: &mut Lines| -> bool {
+        let are = lines(seg, k, l);
+        if are {
+            planner.push_lines(seg, k, l);
+        }
+        are
+    }
 }
 
 /// Every segment's profile and point times.
@@ -110,16 +171,7 @@ impl Timed {
             lines,
             planner,
         } = limits;
-        // A point's lines: the wheels', where they are, with the planner's.
-        let with_planner_lines = lines.zip(planner).map(|(lines, p)| {
-            move |seg: usize, k: usize, l: &mut Lines| -> bool {
-                let are = lines(seg, k, l);
-                if are {
-                    p.push_lines(seg, k, l);
-                }
-                are
-            }
-        });
+        let with_planner_lines = lines.zip(planner).map(|(l, p)| with_planner(l, p));
         let lines: Option<SegmentLinesOf<'_>> = match &with_planner_lines {
             Some(f) => Some(f),
             None => lines,
@@ -135,31 +187,16 @@ impl Timed {
                 same: &same[j],
             });
             let rest = rest(grid, written, seg, (j == 0, j == last));
-            // Every interval keeps the limits at both of its ends: the acceleration leaving a
-            // point also arrives at the next one, at the speed it reaches there. The planner's
-            // limits there are lines in that acceleration, kept exactly; the wheels' are not
-            // (a motor), and their fixed point is searched for.
             let m = ds.len();
             let cap = &caps[j];
-            let (ds_ref, cap_ref) = (&ds, cap);
-            let wheels_only = |k: usize, u: f64| -> Option<Interval> {
-                let here = wheels(j, k, u)?;
-                if k >= m {
-                    return Some(here);
-                }
-                arriving(&|v| wheels(j, k + 1, v), here, u, ds[k], cap[k + 1])
+            let at = BothEnds {
+                wheels,
+                seg: j,
+                ds: &ds,
+                cap,
             };
-            let with_planner = planner.map(|p| {
-                move |k: usize, u: f64| -> Option<Interval> {
-                    let here = p.narrow(j, k, u, wheels(j, k, u)?)?;
-                    if k >= m {
-                        return Some(here);
-                    }
-                    let (d, cap) = (ds_ref[k], cap_ref[k + 1]);
-                    let here = p.arriving(j, k + 1, u, d, here);
-                    arriving(&|v| wheels(j, k + 1, v), here, u, d, cap)
-                }
-            });
+            let wheels_only = |k: usize, u: f64| at.wheels(k, u);
+            let with_planner = planner.map(|p| move |k: usize, u: f64| at.with_planner(p, k, u));
             // Two closures rather than a test per call: the passes call it in a tight loop.
             let both: &dyn Fn(usize, f64) -> Option<Interval> = match &with_planner {
                 Some(f) => f,
@@ -176,7 +213,7 @@ impl Timed {
                         return true;
                     }
                     let next = &mut *next_ref.borrow_mut();
-                    lines(j, k + 1, next) && l.arriving(next, ds_ref[k])
+                    lines(j, k + 1, next) && l.arriving(next, at.ds[k])
                 }
             });
             let p = passes::profile(
