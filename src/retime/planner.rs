@@ -9,7 +9,6 @@
 
 use super::grid::Grid;
 use super::lines::{Interval, Lines};
-use super::sample::Timed;
 use crate::error::{Error, Field, OptionProblem, Range, Result, Unit};
 
 /// The limits a path planner puts on the path's reference point, kept exactly (the retime
@@ -152,6 +151,10 @@ struct PointLimits {
     lines: Vec<Line>,
 }
 
+/// A timing's profile at point `k` of segment `seg`, (seg, k): (ṡ², s̈ leaving) and the s̈
+/// arriving (`None` at a segment's start).
+pub type Profile<'a> = dyn Fn(usize, usize) -> ((f64, f64), Option<f64>) + 'a;
+
 /// Every point's planner limits, per segment of the grid.
 pub struct Planner {
     segments: Vec<Vec<PointLimits>>,
@@ -198,14 +201,38 @@ impl Planner {
         if u > p.cap {
             return None;
         }
-        let (mut lo, mut hi) = r;
+        let mut r = r;
         for l in p.lines.iter().filter(|l| l.ca != 0.0) {
-            let (a, b) = ((-l.most - l.cu * u) / l.ca, (l.most - l.cu * u) / l.ca);
-            let (a, b) = if l.ca > 0.0 { (a, b) } else { (b, a) };
-            lo = if a > lo { a } else { lo };
-            hi = if b < hi { b } else { hi };
+            r = within(l.ca, l.cu, l.most, u, r);
         }
-        Some((lo, hi))
+        Some(r)
+    }
+
+    /// `r`, the accelerations that leave a point at speed² `u` over `d` towards point `k` of
+    /// segment `seg`, narrowed to those that keep the planner's limits at point k with the
+    /// speed² they arrive with, v = u + 2·a·d (ends crossed where they leave none).
+    ///
+    /// Each limit there, |ca·a + cu·v| ≤ most, is |(ca + 2·d·cu)·a + cu·u| ≤ most here: a
+    /// line in a again, so it is kept exactly, as [`Lines::arriving`] keeps the lines. The
+    /// wheels' arriving ends are fixed points found by steps ([`super::arriving`]), whose
+    /// residual `check` catches in the rows and the repairs mend; nothing repairs a planner
+    /// limit, and where the line is steep in u (2·d·|cu| above |ca|: a heading's acceleration
+    /// whose φ′ passes through 0 while φ″ does not) the steps swing wider instead of settling.
+    /// The speed caps (and the lines with ca = 0, which are in them) the passes keep
+    /// themselves: the next point's speed² is at most its bound.
+    #[inline]
+    pub fn arriving(&self, seg: usize, k: usize, u: f64, d: f64, r: Interval) -> Interval {
+        let mut r = r;
+        for l in self.segments[seg][k].lines.iter().filter(|l| l.ca != 0.0) {
+            let ca = l.ca + 2.0 * d * l.cu;
+            if ca != 0.0 {
+                r = within(ca, l.cu, l.most, u, r);
+            } else if (l.cu * u).abs() > l.most {
+                // No acceleration moves it: this u breaks the limit there whatever a is.
+                return (f64::INFINITY, f64::NEG_INFINITY);
+            }
+        }
+        r
     }
 
     /// Adds the planner's limits at point `k` of segment `seg` to `lines`.
@@ -237,16 +264,17 @@ impl Planner {
 impl Planner {
     /// Per planner limit, the share of points where the model's own profile is within 1 % of
     /// it (with the acceleration leaving or arriving at the point); fails where it is above
-    /// it, but for rounding.
-    pub fn binding(&self, grid: &Grid, timed: &Timed) -> Result<Vec<(PlannerLimit, f64)>> {
+    /// it, but for rounding. `profile(seg, k)`: (ṡ², s̈) at point `k` of segment `seg` and
+    /// the s̈ arriving there (a timing's `state` and `arriving`).
+    pub fn binding(&self, grid: &Grid, profile: &Profile<'_>) -> Result<Vec<(PlannerLimit, f64)>> {
         let mut count = [0usize; 4];
         let mut points = 0;
         for (seg, s) in grid.segments.iter().enumerate() {
             for k in 0..s.points.len() {
                 points += 1;
-                let (u, a) = timed.state(seg, k);
+                let ((u, a), arriving) = profile(seg, k);
                 let mut binds = [false; 4];
-                for a in [Some(a), timed.arriving(seg, k)].into_iter().flatten() {
+                for a in [Some(a), arriving].into_iter().flatten() {
                     for (kind, r) in self.ratios(seg, k, u, a) {
                         if r > 1.0 + PLANNER_ROUNDING {
                             return Err(Error::Internal {
@@ -276,6 +304,14 @@ impl Planner {
             .map(|(&k, c)| (k, c as f64 / points.max(1) as f64))
             .collect())
     }
+}
+
+/// `(lo, hi)` narrowed to the accelerations a with |ca·a + cu·u| ≤ most (ca ≠ 0).
+#[inline]
+fn within(ca: f64, cu: f64, most: f64, u: f64, (lo, hi): Interval) -> Interval {
+    let (a, b) = ((-most - cu * u) / ca, (most - cu * u) / ca);
+    let (a, b) = if ca > 0.0 { (a, b) } else { (b, a) };
+    (if a > lo { a } else { lo }, if b < hi { b } else { hi })
 }
 
 /// The limits at a point with path derivatives q′ = `q1`, q″ = `q2` (x, y, φ per unit s).
@@ -401,6 +437,113 @@ mod tests {
                 .narrow(0, 0, p.cap * (1.0 + 1e-12), (-1.0, 1.0))
                 .is_none()
         );
+    }
+
+    /// One point holding the line |ca·s̈ + cu·ṡ²| ≤ most alone.
+    fn one_line(ca: f64, cu: f64, most: f64) -> Planner {
+        let line = Line {
+            ca,
+            cu,
+            most,
+            kind: PlannerLimit::AngularAcceleration,
+        };
+        Planner {
+            segments: vec![vec![PointLimits {
+                cap: f64::INFINITY,
+                speeds: Vec::new(),
+                lines: vec![line],
+            }]],
+        }
+    }
+
+    /// The ratio to the line of the acceleration a leaving speed² u over d, at the speed² it
+    /// arrives with.
+    fn arrives_at(ca: f64, cu: f64, most: f64, (u, d, a): (f64, f64, f64)) -> f64 {
+        (ca * a + cu * (u + 2.0 * d * a)).abs() / most
+    }
+
+    /// The traced point of point_towards.path on the FRC mecanum robot (seg 0, k 3175 of
+    /// 4 098): φ′ near 0 while φ″ is not, so the heading's acceleration is nearly a cap on ṡ²
+    /// and the accelerations allowed move by cu/ca ≈ −239 per unit of u; across the interval
+    /// (Δs = 2.07 mm) that is a step 2·Δs·239 ≈ 1 times its own size, where steps towards a
+    /// fixed point do not settle. The arriving ends meet the line exactly, as the next point
+    /// judges it, and what lies inside keeps it.
+    #[test]
+    fn the_arriving_ends_of_a_steep_line_meet_it_at_the_next_point() {
+        let (ca, cu, most) = (0.01578, -3.768, 12.566370614359172);
+        let planner = one_line(ca, cu, most);
+        let d = 2.073e-3;
+        assert!(2.0 * d * cu.abs() / ca > 0.98, "steep");
+        for u in [3.2, 3.32, 3.329, 3.3335] {
+            let (lo, hi) = planner.arriving(0, 0, u, d, (-5.0, 5.0));
+            assert!(lo < hi, "{u}: {lo} {hi}");
+            for a in [lo, hi] {
+                let r = arrives_at(ca, cu, most, (u, d, a));
+                // At an end the line, unless the end is the interval's own.
+                assert!(r <= 1.0 + 1e-14, "{u} {a}: {r}");
+                assert!(a.abs() == 5.0 || r >= 1.0 - 1e-12, "{u} {a}: {r}");
+            }
+            for t in [0.1, 0.5, 0.9] {
+                let a = lo + t * (hi - lo);
+                assert!(arrives_at(ca, cu, most, (u, d, a)) <= 1.0, "{u} {a}");
+            }
+            // Just past an end that is the line's, the next point breaks it.
+            for (end, past) in [(lo, lo - 1e-6), (hi, hi + 1e-6)] {
+                if end.abs() < 5.0 {
+                    assert!(arrives_at(ca, cu, most, (u, d, past)) > 1.0, "{u} {past}");
+                }
+            }
+        }
+    }
+
+    proptest::proptest! {
+        /// Any line, gentle or steep (2·Δs·|cu| above |ca|, where the side it bounds flips),
+        /// any speed: the accelerations the arriving step leaves keep the line at the next
+        /// point to rounding, and those it takes away break it.
+        #[test]
+        fn the_arriving_step_keeps_a_line_exactly(
+            ca in -2.0f64..2.0,
+            cu in -8.0f64..8.0,
+            most in 0.5f64..20.0,
+            u in 0.0f64..6.0,
+            d in 1e-4f64..0.05,
+            t in 0.0f64..1.0,
+        ) {
+            proptest::prop_assume!(ca != 0.0);
+            let planner = one_line(ca, cu, most);
+            let (lo, hi) = planner.arriving(0, 0, u, d, (-1e3, 1e3));
+            // The line in a at this point: |A·a + cu·u| ≤ most, A = ca + 2·d·cu.
+            let scale = 1.0 + (cu * u).abs() / most;
+            if lo <= hi {
+                for a in [lo, hi, lo + t * (hi - lo)] {
+                    let r = arrives_at(ca, cu, most, (u, d, a));
+                    proptest::prop_assert!(r <= 1.0 + 1e-14 * scale, "{} {}: {}", lo, hi, r);
+                }
+            } else {
+                // Nothing left: the interval's own accelerations all break it.
+                for a in [-1e3, 1e3, -1e3 + t * 2e3] {
+                    let r = arrives_at(ca, cu, most, (u, d, a));
+                    proptest::prop_assert!(r >= 1.0 - 1e-12 * scale, "{}", r);
+                }
+            }
+            for past in [lo - 1e-6 * (1.0 + lo.abs()), hi + 1e-6 * (1.0 + hi.abs())] {
+                if lo <= hi && past.abs() < 1e3 && (past < lo || past > hi) {
+                    let r = arrives_at(ca, cu, most, (u, d, past));
+                    proptest::prop_assert!(r > 1.0 - 1e-12 * scale, "{}: {}", past, r);
+                }
+            }
+        }
+    }
+
+    /// Where 2·d·cu = −ca the arriving speed cancels the acceleration's part: the line is a
+    /// bound on this point's speed² alone, all or nothing.
+    #[test]
+    fn a_line_that_the_arriving_speed_cancels_bounds_the_speed_alone() {
+        let planner = one_line(1.0, -2.0, 3.0);
+        // ca + 2·d·cu = 1 − 2·0.25·2 = 0: |−2·u| ≤ 3.
+        assert_eq!(planner.arriving(0, 0, 1.0, 0.25, (-1.0, 2.0)), (-1.0, 2.0));
+        let (lo, hi) = planner.arriving(0, 0, 2.0, 0.25, (-1.0, 2.0));
+        assert!(lo > hi, "{lo} {hi}");
     }
 
     /// Where the path only turns (p′ = 0) the reference point's limits say nothing; where

@@ -6,6 +6,7 @@ use super::bounds::Bounds;
 use super::grid::{Grid, Segment};
 use super::lines::{Interval, Lines, PointLines, PointLinesOf, SegmentLinesOf};
 use super::passes::{self, Previous, Profile};
+use super::planner::Planner;
 use super::problem::Problem;
 use crate::path::PathOptions;
 use std::ops::Range;
@@ -18,6 +19,79 @@ pub enum Written {
     AtPoses,
     /// Resampled every 1/rate s (`--rate`).
     AtRate,
+}
+
+/// What the passes keep at every point of the grid (segment, point).
+#[derive(Clone, Copy)]
+pub struct Limits<'a> {
+    /// The wheels' accelerations at (segment, point, ṡ²) (ends crossed where none is left).
+    pub wheels: Wheels<'a>,
+    /// The wheels' limits as lines, where they are (none with a motor).
+    pub lines: Option<SegmentLinesOf<'a>>,
+    /// A path planner's limits (`None`: none set), which narrow the wheels' at every point,
+    /// leaving it and arriving there.
+    pub planner: Option<&'a Planner>,
+}
+
+/// A point's accelerations at a speed² under a segment's limits (segment, point, ṡ²).
+type Wheels<'a> = &'a dyn Fn(usize, usize, f64) -> Option<Interval>;
+
+/// Point k's accelerations at speed² u that keep the limits of one segment's point k and, at
+/// the speed² they arrive with, those of point k + 1: every interval keeps the limits at both
+/// of its ends.
+#[derive(Clone, Copy)]
+struct BothEnds<'a> {
+    wheels: Wheels<'a>,
+    seg: usize,
+    ds: &'a [f64],
+    cap: &'a [f64],
+}
+
+impl BothEnds<'_> {
+    /// Under the wheels' limits alone: the arriving end is a fixed point, searched for.
+    #[inline]
+    fn wheels(&self, k: usize, u: f64) -> Option<Interval> {
+        let (seg, wheels) = (self.seg, self.wheels);
+        let here = wheels(seg, k, u)?;
+        if k >= self.ds.len() {
+            return Some(here);
+        }
+        arriving(
+            &|v| wheels(seg, k + 1, v),
+            here,
+            u,
+            self.ds[k],
+            self.cap[k + 1],
+        )
+    }
+
+    /// With a planner's limits too: at point k + 1 they are lines in the acceleration that
+    /// leaves k, kept exactly; the wheels' fixed point is searched for within them.
+    #[inline]
+    fn with_planner(&self, p: &Planner, k: usize, u: f64) -> Option<Interval> {
+        let (seg, wheels) = (self.seg, self.wheels);
+        let here = p.narrow(seg, k, u, wheels(seg, k, u)?)?;
+        if k >= self.ds.len() {
+            return Some(here);
+        }
+        let (d, cap) = (self.ds[k], self.cap[k + 1]);
+        let here = p.arriving(seg, k + 1, u, d, here);
+        arriving(&|v| wheels(seg, k + 1, v), here, u, d, cap)
+    }
+}
+
+/// A point's lines: the wheels', where they are, with the planner's.
+fn with_planner<'a>(
+    lines: SegmentLinesOf<'a>,
+    planner: &'a Planner,
+) -> impl Fn(usize, usize, &mut Lines) -> bool + 'a {
+    move |seg: usize, k: usize, l: &mut Lines| -> bool {
+        let are = lines(seg, k, l);
+        if are {
+            planner.push_lines(seg, k, l);
+        }
+        are
+    }
 }
 
 /// Every segment's profile and point times.
@@ -80,20 +154,28 @@ fn rest(grid: &Grid, written: Written, seg: &Segment, ends: (bool, bool)) -> (us
 }
 
 impl Timed {
-    /// Solves every segment under `interval(segment, point, u)` (as lines where
-    /// `lines(segment, point)` gives them) and the speed² caps `caps`;
-    /// fails with (segment, point) where no speed passes.
+    /// Solves every segment under `limits` and the speed² caps `caps`; fails with
+    /// (segment, point) where no speed passes.
     /// `previous`, a solution under looser limits and per point whether the limits there are
     /// still the same, speeds the passes up; `written`: where the rows will be.
     pub fn solve(
         grid: &Grid,
         caps: &[Vec<f64>],
-        interval: &dyn Fn(usize, usize, f64) -> Option<Interval>,
-        lines: Option<SegmentLinesOf<'_>>,
+        limits: Limits<'_>,
         previous: Option<(&Timed, &[Vec<bool>])>,
         written: Written,
         ends: (f64, f64),
     ) -> std::result::Result<Timed, (usize, usize)> {
+        let Limits {
+            wheels,
+            lines,
+            planner,
+        } = limits;
+        let with_planner_lines = lines.zip(planner).map(|(l, p)| with_planner(l, p));
+        let lines: Option<SegmentLinesOf<'_>> = match &with_planner_lines {
+            Some(f) => Some(f),
+            None => lines,
+        };
         let mut profiles = Vec::with_capacity(grid.segments.len());
         let mut times = Vec::with_capacity(grid.segments.len());
         let mut clock = 0.0;
@@ -105,19 +187,23 @@ impl Timed {
                 same: &same[j],
             });
             let rest = rest(grid, written, seg, (j == 0, j == last));
-            // Every interval keeps the limits at both of its ends: the acceleration leaving a
-            // point also arrives at the next one, at the speed it reaches there.
             let m = ds.len();
             let cap = &caps[j];
-            let both = |k: usize, u: f64| -> Option<Interval> {
-                let here = interval(j, k, u)?;
-                if k >= m {
-                    return Some(here);
-                }
-                arriving(&|v| interval(j, k + 1, v), here, u, ds[k], cap[k + 1])
+            let at = BothEnds {
+                wheels,
+                seg: j,
+                ds: &ds,
+                cap,
+            };
+            let wheels_only = |k: usize, u: f64| at.wheels(k, u);
+            let with_planner = planner.map(|p| move |k: usize, u: f64| at.with_planner(p, k, u));
+            // Two closures rather than a test per call: the passes call it in a tight loop.
+            let both: &dyn Fn(usize, f64) -> Option<Interval> = match &with_planner {
+                Some(f) => f,
+                None => &wheels_only,
             };
             let next_lines = std::cell::RefCell::new(Lines::default());
-            let (ds_ref, next_ref) = (&ds, &next_lines);
+            let next_ref = &next_lines;
             let both_lines = lines.map(|lines| {
                 move |k: usize, l: &mut Lines| -> bool {
                     if !lines(j, k, l) {
@@ -127,13 +213,13 @@ impl Timed {
                         return true;
                     }
                     let next = &mut *next_ref.borrow_mut();
-                    lines(j, k + 1, next) && l.arriving(next, ds_ref[k])
+                    lines(j, k + 1, next) && l.arriving(next, at.ds[k])
                 }
             });
             let p = passes::profile(
                 &ds,
                 cap,
-                &both,
+                both,
                 both_lines.as_ref().map(|f| f as PointLinesOf<'_>),
                 rest,
                 hint,
@@ -163,15 +249,12 @@ impl Timed {
         let terms = &problem.terms;
         let interval = |seg: usize, k: usize, u: f64| bounds.interval(terms.point(seg, k), u, 1.0);
         let lines = |seg: usize, k: usize, l: &mut Lines| at_aim.get(seg, k, l);
-        Timed::solve(
-            &problem.grid,
-            caps,
-            &interval,
-            bounds.has_lines().then_some(&lines),
-            None,
-            written,
-            (0.0, 0.0),
-        )
+        let limits = Limits {
+            wheels: &interval,
+            lines: bounds.has_lines().then_some(&lines),
+            planner: None,
+        };
+        Timed::solve(&problem.grid, caps, limits, None, written, (0.0, 0.0))
     }
 
     /// A point whose speed only the solver's own ceiling bounds (no limit binds there).
@@ -294,7 +377,8 @@ impl Timed {
 
     /// The model's own world twist q′·ṡ and acceleration q′·s̈ + q″·ṡ² at the time of each
     /// of `rows` (from [`Timed::rows`]): on the interval holding it, at the s its constant
-    /// acceleration reaches then, from the segment's spline.
+    /// acceleration reaches then, from the segment's spline; at a segment's end, the end's own
+    /// speed (at rest exactly where it stops).
     pub fn motion(&self, grid: &Grid, rows: &[[f64; 4]]) -> Vec<([f64; 3], [f64; 3])> {
         rows.iter()
             .map(|r| {
@@ -304,9 +388,16 @@ impl Timed {
                 let s = &segment.s;
                 let h = s[k + 1] - s[k];
                 let tau = (r[0] - self.times[seg][k]).max(0.0);
-                let along = (p.u[k].sqrt() * tau + 0.5 * p.a[k] * tau * tau).clamp(0.0, h);
+                // At (or after) the interval's end, the end point's own speed: recomputed from
+                // the start's, a stop may keep a speed of rounding (10⁻⁹ m/s).
+                let (along, u) = if r[0] >= self.times[seg][k + 1] {
+                    (h, p.u[k + 1])
+                } else {
+                    let along = (p.u[k].sqrt() * tau + 0.5 * p.a[k] * tau * tau).clamp(0.0, h);
+                    (along, (p.u[k] + 2.0 * p.a[k] * along).max(0.0))
+                };
                 let [_, q1, q2] = segment.at(k, s[k] + along);
-                let (u, a) = ((p.u[k] + 2.0 * p.a[k] * along).max(0.0), p.a[k]);
+                let a = p.a[k];
                 let v = u.sqrt();
                 (
                     q1.map(|q| q * v),
@@ -388,6 +479,7 @@ mod tests {
     use super::super::problem;
     use super::*;
     use crate::drive::limits::WheelLimits;
+    use crate::retime::PlannerLimits;
 
     /// Every interval keeps the limits at both of its ends: the acceleration leaving point k
     /// lies in its interval exactly and, at the speed it arrives with at point k + 1, in that
@@ -463,5 +555,66 @@ mod tests {
                 "{body}: the arriving end bound {arriving_binds} times"
             );
         }
+    }
+
+    /// A heading whose rate passes through 0 while it still curves (φ = (x − 1)², as a
+    /// PathPlanner point-towards zone turns): there the heading's acceleration limit is nearly
+    /// a cap on ṡ², steeper in u than steps towards a fixed point follow. With a motor (no
+    /// lines: the passes' own intervals) the profile keeps it at both ends of every interval,
+    /// to rounding, and it binds on the arriving side where it is steep.
+    #[test]
+    fn a_steep_planner_line_is_kept_at_both_ends_of_every_interval() {
+        let poses: Vec<[f64; 3]> = (0..=400)
+            .map(|k| {
+                let x = 2.0 * f64::from(k) / 400.0;
+                [x, 0.0, (x - 1.0).powi(2)]
+            })
+            .collect();
+        let robot = kiwi(
+            "motor: {type: neo550, gear_ratio: 10}\n",
+            ", max_speed: 200",
+        );
+        let p = Problem::new(&robot, &poses).unwrap();
+        let bounds = Bounds::new(WheelLimits::of(&robot), p.dynamics.as_ref(), 0.0);
+        assert!(!bounds.has_lines());
+        let limits = PlannerLimits {
+            max_angular_acceleration: Some(2.0),
+            ..PlannerLimits::default()
+        };
+        let planner = Planner::new(&p.grid, &limits, &[]).unwrap();
+        let caps: Vec<Vec<f64>> = problem::caps(&p.terms, &bounds)
+            .iter()
+            .enumerate()
+            .map(|(seg, c)| {
+                let cap = |(k, c): (usize, &f64)| c.min(planner.cap(seg, k));
+                c.iter().enumerate().map(cap).collect()
+            })
+            .collect();
+        let wheels = |seg: usize, k: usize, u: f64| bounds.interval(p.terms.point(seg, k), u, 1.0);
+        let limits = Limits {
+            wheels: &wheels,
+            lines: None,
+            planner: Some(&planner),
+        };
+        let timed = Timed::solve(&p.grid, &caps, limits, None, Written::AtPoses, (0.0, 0.0))
+            .expect("a timing");
+        let (mut worst, mut steep_binds) = (0.0f64, 0);
+        for (seg, s) in p.grid.segments.iter().enumerate() {
+            for k in 1..s.points.len() {
+                let (u, _) = timed.state(seg, k);
+                let a = timed.arriving(seg, k).unwrap();
+                let r = planner.ratios(seg, k, u, a)[0].1;
+                worst = worst.max(r);
+                // Steep: the allowed acceleration moves by more than itself across the
+                // interval arriving here (2·Δs·|φ″| > |φ′|).
+                let (q1, q2) = (s.q1[k][2], s.q2[k][2]);
+                let steep = 2.0 * (s.s[k] - s.s[k - 1]) * q2.abs() > q1.abs();
+                steep_binds += usize::from(steep && r > 0.999);
+            }
+        }
+        assert!(worst <= 1.0 + 1e-12, "{worst}");
+        assert!(steep_binds >= 2, "{steep_binds}");
+        let profile = |seg: usize, k: usize| (timed.state(seg, k), timed.arriving(seg, k));
+        planner.binding(&p.grid, &profile).expect("within rounding");
     }
 }
