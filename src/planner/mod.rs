@@ -9,8 +9,10 @@
 pub mod choreo;
 pub mod pathplanner;
 mod planned;
+mod retimed;
 
 pub use planned::{Planned, Timed, read};
+pub use retimed::{Marks, choreo_of};
 
 use std::io::Read;
 use std::path::Path;

@@ -34,7 +34,7 @@ impl PlannerContext {
     /// path options it was read with.
     pub fn new(planner: &'static str, timed: &Timed, robot: &Robot, path: &PathOptions) -> Self {
         // As `retime` would time it: at the trajectory's own speeds at its ends.
-        let (start_speed, end_speed) = crate::planned::end_speeds(&timed.states);
+        let (start_speed, end_speed) = timed.end_speeds();
         let options = RetimeOptions {
             path: *path,
             start_speed,
