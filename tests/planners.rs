@@ -134,27 +134,57 @@ fn check_and_retime_agree_on_a_choreo_trajectory() {
     let last = samples.last().unwrap();
     assert!((last["t"].as_f64().unwrap() - retimed_in_check).abs() < 1e-9);
     assert_eq!(waypoints[3].as_f64(), last["t"].as_f64());
-    // The module forces of a 4-wheel robot with mass are its wheels' pushes: at a sample,
-    // they sum to the mass times the acceleration of the centre of mass (about the frame
-    // centre's, the centre of mass being 4.5 cm from it).
-    let s = &samples[samples.len() / 3];
-    let sum = |k: &str| -> f64 {
-        s[k].as_array()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_f64().unwrap())
-            .sum()
-    };
-    let (ax, ay) = (s["ax"].as_f64().unwrap(), s["ay"].as_f64().unwrap());
-    assert!(sum("fx").abs() + sum("fy").abs() > 1.0);
+    // The module forces of a 4-wheel robot with mass are the forces its wheels put on it:
+    // at every sample they sum to M·a_c (a_c the centre of mass's acceleration, SPEC 9, the
+    // centre of mass at (−0.04, 0.02) m) and their moments about the frame centre to
+    // J·φ̈ + M·(c_w × a_c), each module at its own wheel (FL (0.275, 0.25), FR, BL, BR; the
+    // file gives the wheels' positions to 6 digits, hence the moments' tolerance).
+    let (m, j, c) = (54.0, 0.5 * 54.0 * 0.371652f64.powi(2), [-0.04, 0.02]);
+    let wheels = [
+        [0.275, 0.25],
+        [0.275, -0.25],
+        [-0.275, 0.25],
+        [-0.275, -0.25],
+    ];
+    let (mut sums, mut moments, mut largest) = (0.0f64, 0.0f64, 0.0f64);
+    for s in &samples {
+        let get = |k: &str| s[k].as_f64().unwrap();
+        let forces = |k: &str| -> Vec<f64> {
+            s[k].as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect()
+        };
+        let (fx, fy) = (forces("fx"), forces("fy"));
+        let (sin, cos) = get("heading").sin_cos();
+        let rot = |v: [f64; 2]| [cos * v[0] - sin * v[1], sin * v[0] + cos * v[1]];
+        let (w, alpha) = (get("omega"), get("alpha"));
+        let (r1, r2) = (rot([-c[1], c[0]]), rot(c));
+        let a = [
+            get("ax") + alpha * r1[0] - w * w * r2[0],
+            get("ay") + alpha * r1[1] - w * w * r2[1],
+        ];
+        let sum = [fx.iter().sum::<f64>(), fy.iter().sum::<f64>()];
+        sums = sums
+            .max((sum[0] - m * a[0]).abs())
+            .max((sum[1] - m * a[1]).abs());
+        largest = largest.max(sum[0].abs()).max(sum[1].abs());
+        let moment: f64 = (0..4)
+            .map(|i| {
+                let p = rot(wheels[i]);
+                p[0] * fy[i] - p[1] * fx[i]
+            })
+            .sum();
+        let want = j * alpha + m * (r2[0] * a[1] - r2[1] * a[0]);
+        moments = moments.max((moment - want).abs());
+    }
     assert!(
-        (sum("fx") - 54.0 * ax).abs() < 0.1 * 54.0 * (1.0 + ax.abs()),
-        "{s}"
+        largest > 100.0,
+        "the robot accelerates hard somewhere: {largest} N"
     );
-    assert!(
-        (sum("fy") - 54.0 * ay).abs() < 0.1 * 54.0 * (1.0 + ay.abs()),
-        "{s}"
-    );
+    assert!(sums < 1e-9, "forces against M·a_c: {sums} N");
+    assert!(moments < 1e-3, "moments against the wrench: {moments} N·m");
 }
 
 /// retime times a PathPlanner path under its own constraints: its max velocity everywhere,
@@ -212,6 +242,13 @@ fn a_pathplanner_path_is_timed_under_its_own_constraints() {
     assert!(free.status.success(), "{}", text(&free.stderr));
     assert!(summary_duration(&text(&free.stderr)) < summary_duration(&stderr));
 
+    // A path has points, not times: where no timing keeps the limits, the point is named
+    // without a time the file does not have (the zone allows 1.5 m/s before the end).
+    let too_fast = run(&["retime", "-r", FRC, PATH, "--end-speed", "3", "-o", csv]);
+    assert_eq!(too_fast.status.code(), Some(2));
+    let e = text(&too_fast.stderr);
+    assert!(!e.contains("t = ") && !e.contains("in the input"), "{e}");
+
     for command in ["convert", "check"] {
         let refused = run(&[command, "-r", FRC, PATH]);
         assert_eq!(refused.status.code(), Some(2));
@@ -261,7 +298,7 @@ fn splits_and_refusals() {
 fn bad_planner_files_are_located_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let robot = root().join(FRC).display().to_string();
-    let cases: [(&str, String, &str); 5] = [
+    let cases: [(&str, String, &str); 6] = [
         ("broken.traj", "{\"version\": 3,\n \"trajectory\": {,}}".into(), "line 2, column 17"),
         (
             "typed.traj",
@@ -281,6 +318,15 @@ fn bad_planner_files_are_located_and_write_nothing() {
             "two waypoints",
         ),
         ("empty.path", String::new(), "line 1: not valid JSON"),
+        // A zone's numbers are used even where it says `unlimited` (as in PathPlannerLib).
+        (
+            "zone.path",
+            std::fs::read_to_string(root().join(PATH))
+                .unwrap()
+                .replacen("\"maxVelocity\": 1.5,", "\"maxVelocity\": -1,", 1)
+                .replacen("\"nominalVoltage\": 12.0,\n    \"unlimited\": false", "\"nominalVoltage\": 12.0,\n    \"unlimited\": true", 1),
+            "constraintZones[0].constraints.maxVelocity",
+        ),
     ];
     for (name, body, place) in &cases {
         std::fs::write(dir.path().join(name), body).unwrap();

@@ -136,7 +136,7 @@ fn a_line_under_velocity_and_acceleration_is_the_trapezoid_with_speeds_at_its_en
             got.summary.duration
         );
         assert!(
-            error <= 1e-4,
+            error <= 1e-6,
             "{ends:?}: {} vs {want}",
             got.summary.duration
         );
@@ -163,7 +163,7 @@ fn a_line_under_velocity_and_acceleration_is_the_trapezoid_with_speeds_at_its_en
         "triangle: {} s vs {want} s ({error:e})",
         got.summary.duration
     );
-    assert!(error <= 1e-4, "{} vs {want}", got.summary.duration);
+    assert!(error <= 1e-6, "{} vs {want}", got.summary.duration);
 }
 
 #[test]
@@ -177,7 +177,7 @@ fn a_spin_in_place_under_angular_velocity_and_acceleration_is_the_trapezoid() {
     let want = trapezoid(turn, w, alpha, (0.0, 0.0));
     let error = (got.summary.duration - want).abs() / want;
     eprintln!("spin: {} s vs {want} s ({error:e})", got.summary.duration);
-    assert!(error <= 1e-4, "{} vs {want}", got.summary.duration);
+    assert!(error <= 1e-6, "{} vs {want}", got.summary.duration);
     let worst = worst_ratios(&got.rows, &l);
     assert!(
         worst[2] <= 1.0 + 1e-9 && worst[3] <= 1.0 + 1e-9,
@@ -205,7 +205,7 @@ fn a_zone_lowers_the_speed_on_its_stretch_of_a_line() {
     let want = 2.0 * trapezoid(1.0, v, a, (0.0, slow)) + 1.0 / slow;
     let error = (got.summary.duration - want).abs() / want;
     eprintln!("zone: {} s vs {want} s ({error:e})", got.summary.duration);
-    assert!(error <= 1e-4, "{} vs {want}", got.summary.duration);
+    assert!(error <= 1e-6, "{} vs {want}", got.summary.duration);
     for r in &got.rows {
         if (1.0..=2.0).contains(&r.pose.0[0]) {
             assert!(r.vel.0[0] <= slow * (1.0 + 1e-9), "{r:?}");

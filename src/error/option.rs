@@ -664,7 +664,10 @@ mod tests {
     }
 
     fn every_retime_problem() -> Vec<(RetimeProblem, &'static str)> {
-        let at = InputSample { number: 7, t: 0.6 };
+        let at = InputSample {
+            number: 7,
+            t: Some(0.6),
+        };
         vec![
             (
                 RetimeProblem::NoLimits,

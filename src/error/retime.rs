@@ -10,17 +10,32 @@ use super::Field;
 pub struct InputSample {
     /// 1-based index of the input's sample.
     pub number: usize,
-    /// Its time in the input, s.
-    pub t: f64,
+    /// Its time in the input, s; `None` for an input without timing (a planner's path).
+    pub t: Option<f64>,
 }
 
 impl fmt::Display for InputSample {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "the path's sample {} (t = {} in the input)",
-            self.number, self.t
-        )
+        match self.t {
+            Some(t) => write!(
+                f,
+                "the path's sample {} (t = {t} in the input)",
+                self.number
+            ),
+            None => write!(f, "the path's point {}", self.number),
+        }
+    }
+}
+
+impl RetimeProblem {
+    /// The same problem at input samples without times (an input whose times carry no
+    /// timing).
+    pub(crate) fn untimed(mut self) -> RetimeProblem {
+        match &mut self {
+            RetimeProblem::Unbounded { at } | RetimeProblem::Infeasible { at, .. } => at.t = None,
+            _ => {}
+        }
+        self
     }
 }
 
@@ -215,35 +230,46 @@ impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
     }
 }
 
+/// A speed with at most six decimals, as a person writes it (a path's own 3.05857973409228
+/// m/s reads 3.05858).
+fn short(v: f64) -> String {
+    let text = format!("{v:.6}");
+    text.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 impl<F: Fn(Field) -> String> Named<'_, F> {
     /// The problems of the planner's limits and the path's end speeds.
     fn planner(&self, problem: &RetimeProblem, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match problem {
             RetimeProblem::SpinAtEnd { end, speed } => write!(
                 f,
-                "{} {speed} m/s: the path only turns in place at its {}, where it has no speed \
+                "{} {} m/s: the path only turns in place at its {}, where it has no speed \
                  along the path to give",
                 (self.1)(end.field()),
+                short(*speed),
                 end.name()
             ),
             RetimeProblem::EndTooFast { end, speed, most } => write!(
                 f,
-                "{} {speed} m/s is more than the limits allow at the path's {} ({most:.4} m/s \
+                "{} {} m/s is more than the limits allow at the path's {} ({most:.4} m/s \
                  at most)",
                 (self.1)(end.field()),
+                short(*speed),
                 end.name()
             ),
             RetimeProblem::StartUnkept { speed } => write!(
                 f,
-                "{} {speed} m/s: no timing from that speed keeps the limits (the path cannot \
+                "{} {} m/s: no timing from that speed keeps the limits (the path cannot \
                  slow down from it in time, or a limit is broken at it at the start)",
-                (self.1)(Field::StartSpeed)
+                (self.1)(Field::StartSpeed),
+                short(*speed)
             ),
             RetimeProblem::EndUnreached { speed, reached } => write!(
                 f,
-                "{} {speed} m/s cannot be reached: the limits let the path end at {reached:.4} \
+                "{} {} m/s cannot be reached: the limits let the path end at {reached:.4} \
                  m/s at most",
-                (self.1)(Field::EndSpeed)
+                (self.1)(Field::EndSpeed),
+                short(*speed)
             ),
             RetimeProblem::BadZone {
                 zone,

@@ -53,7 +53,8 @@ pub fn read(
         Format::Choreo => {
             let trajectory = choreo::read(bytes)?;
             let states = if options.differentiate {
-                differentiated(&trajectory.poses(options.split)?, path)?
+                let first = trajectory.first_index(options.split);
+                differentiated(&trajectory.poses(options.split)?, first, path)?
             } else {
                 trajectory.states(options.split)?
             };
@@ -73,8 +74,12 @@ pub fn read(
 }
 
 /// The states of `poses` (t and a continuous pose, radians) by `path.stencil`, each with
-/// its 0-based index.
-fn differentiated(poses: &[(f64, [f64; 3])], path: PathOptions) -> Result<Vec<(State, u64)>> {
+/// its 0-based index in the file's samples (the first is `first`).
+fn differentiated(
+    poses: &[(f64, [f64; 3])],
+    first: u64,
+    path: PathOptions,
+) -> Result<Vec<(State, u64)>> {
     let options = PathOptions {
         heading_unit: HeadingUnit::Radians,
         ..path
@@ -82,7 +87,7 @@ fn differentiated(poses: &[(f64, [f64; 3])], path: PathOptions) -> Result<Vec<(S
     let mut builder = StateBuilder::new(Form::Pose, options);
     let mut states = Vec::with_capacity(poses.len());
     for (i, &(t, values)) in poses.iter().enumerate() {
-        states.extend_from_slice(builder.push(Sample { t, values }, i as u64)?);
+        states.extend_from_slice(builder.push(Sample { t, values }, first + i as u64)?);
     }
     states.extend_from_slice(builder.finish()?);
     Ok(states)

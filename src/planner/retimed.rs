@@ -11,6 +11,10 @@ use crate::model::{Convention, Robot};
 use crate::path::State;
 use crate::retime::{LimitZone, PlannerLimits, RetimeOptions, TimedRow};
 
+/// Times this close (s) are the same waypoint's: below Choreo's 1e-5 s rounding, above a
+/// double's resolution of the times of a match.
+const SAME_TIME: f64 = 1e-9;
+
 impl Path {
     /// Its points as states for [`crate::retime::retime_states`] (with `timed` false): their
     /// poses, and times that only order them (a path has no timing).
@@ -68,6 +72,7 @@ impl Path {
         let last = self.points.len().saturating_sub(1);
         (0..self.waypoints.len())
             .map(|k| {
+                // A waypoint position reached but for rounding.
                 let at = k as f64 - 1e-9;
                 self.points
                     .partition_point(|p| p.waypoint_pos < at)
@@ -105,6 +110,34 @@ fn tighter(a: PlannerLimits, b: PlannerLimits) -> PlannerLimits {
 }
 
 impl Timed {
+    /// `options` with the trajectory's own speeds at its ends ([`Timed::end_speeds`]),
+    /// except where `kept` (start, end) says the options' own speed is to be kept.
+    pub fn retime_options(&self, mut options: RetimeOptions, kept: (bool, bool)) -> RetimeOptions {
+        let (start, end) = self.end_speeds();
+        if !kept.0 {
+            options.start_speed = start;
+        }
+        if !kept.1 {
+            options.end_speed = end;
+        }
+        options
+    }
+
+    /// The times of the waypoints within the states read (a split holds only some), to
+    /// Choreo's rounding.
+    pub fn waypoints(&self) -> Vec<f64> {
+        let (first, last) = match (self.states.first(), self.states.last()) {
+            (Some(a), Some(b)) => (a.0.t, b.0.t),
+            _ => return Vec::new(),
+        };
+        self.trajectory
+            .waypoints
+            .iter()
+            .copied()
+            .filter(|&w| w >= first - SAME_TIME && w <= last + SAME_TIME)
+            .collect()
+    }
+
     /// The reference point's speeds at the ends of the states read: a split of a Choreo
     /// trajectory (or a whole one) that starts or ends moving is retimed to join its
     /// neighbours.

@@ -302,7 +302,11 @@ fn solve(
     let (uniform, timing) = join(uniform, || {
         time_path(robot, &samples, limits, options.clone(), motion)
     });
-    let timing = explain_margin(robot, &samples, &options, timing);
+    let timing = explain_margin(robot, &samples, &options, timing).map_err(|e| match e {
+        // An input without timing has no times to show where.
+        Error::Retime { problem } if !timed => Error::retime(problem.untimed()),
+        e => e,
+    });
     let (uniform, mut timing) = (uniform?, timing?);
     let summary = RetimeSummary {
         duration: timing.duration,

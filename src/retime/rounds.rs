@@ -211,7 +211,7 @@ impl Rounds<'_> {
     fn sample(&self, i: usize) -> InputSample {
         InputSample {
             number: i + 1,
-            t: self.samples[i].0,
+            t: Some(self.samples[i].0),
         }
     }
 

@@ -352,12 +352,12 @@ pub struct RetimeArgs {
     pub max_angular_acceleration: Option<f64>,
 
     /// Speed of the reference point at the path's first pose, m/s along the path; default 0
-    /// (a PathPlanner path's own idealStartingState.velocity).
+    /// (a PathPlanner path's own idealStartingState.velocity, a Choreo trajectory's own).
     #[arg(long, value_name = "M/S", allow_hyphen_values = true)]
     pub start_speed: Option<f64>,
 
     /// Speed of the reference point at the path's last pose, m/s along the path; default 0
-    /// (a PathPlanner path's own goalEndState.velocity).
+    /// (a PathPlanner path's own goalEndState.velocity, a Choreo trajectory's own).
     #[arg(long, value_name = "M/S", allow_hyphen_values = true)]
     pub end_speed: Option<f64>,
 

@@ -150,7 +150,10 @@ mod tests {
     fn retime_problems_name_the_flags() {
         let e = Error::Retime {
             problem: omnidrive::error::RetimeProblem::Infeasible {
-                at: omnidrive::error::InputSample { number: 7, t: 0.6 },
+                at: omnidrive::error::InputSample {
+                    number: 7,
+                    t: Some(0.6),
+                },
                 repairs: 3,
                 resampled: true,
                 without_margin: None,

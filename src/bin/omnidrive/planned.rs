@@ -53,6 +53,13 @@ pub struct Given {
     pub end_speed: bool,
 }
 
+impl Given {
+    /// The (start, end) speeds the command line gave, kept over an input's own.
+    pub fn kept(&self) -> (bool, bool) {
+        (self.start_speed, self.end_speed)
+    }
+}
+
 /// Writes `rows` (retimed from the input poses `input`) as a Choreo trajectory named `name`
 /// for `robot`, with the input's `marks`; returns a note for the user when the module forces
 /// could not be given.
@@ -108,13 +115,7 @@ impl RetimeJob {
             }
             Input::Planned(Planned::Timed(t)) => {
                 let marks = Marks::of_trajectory(&t);
-                let (start, end) = t.end_speeds();
-                if !given.start_speed {
-                    options.start_speed = start;
-                }
-                if !given.end_speed {
-                    options.end_speed = end;
-                }
+                options = t.retime_options(options, given.kept());
                 (t.states, true, marks, robot)
             }
             Input::Planned(Planned::Untimed(path)) => {
@@ -123,7 +124,7 @@ impl RetimeJob {
                 let robot = if ignore_path {
                     robot
                 } else {
-                    options = path.retime_options(options, (given.start_speed, given.end_speed));
+                    options = path.retime_options(options, given.kept());
                     robot.with_default_battery(path.global.nominal_voltage)
                 };
                 (states, false, marks, robot)

@@ -206,7 +206,7 @@ impl Trajectory {
     }
 
     /// The index of `split`'s first sample (0 for the whole trajectory or no such split).
-    fn first_index(&self, split: Option<usize>) -> u64 {
+    pub(crate) fn first_index(&self, split: Option<usize>) -> u64 {
         split
             .and_then(|k| self.splits.get(k))
             .map_or(0, |&i| i as u64)

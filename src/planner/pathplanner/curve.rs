@@ -76,7 +76,7 @@ impl Curve {
             zones.push(ConstraintZone {
                 from,
                 to,
-                constraints: constraints(&z.constraints, &format!("{at}.constraints"))?,
+                constraints: constraints(&z.constraints, &format!("{at}.constraints"), true)?,
             });
         }
         let start = &file.ideal_starting_state;
@@ -153,7 +153,7 @@ fn towards(file: &PathFile, last: usize) -> Result<Vec<PointTowards>> {
 /// The global constraints; infinite limits when `unlimited` (PathPlannerLib's
 /// `PathConstraints.unlimitedConstraints(nominalVoltage)`).
 fn global(file: &PathFile) -> Result<Constraints> {
-    let global = constraints(&file.global_constraints, "globalConstraints")?;
+    let global = constraints(&file.global_constraints, "globalConstraints", false)?;
     Ok(if global.unlimited {
         Constraints {
             max_velocity: f64::INFINITY,
@@ -250,12 +250,13 @@ fn span(from: f64, to: f64, last: usize, at: &str) -> Result<(f64, f64)> {
     Ok((from, to))
 }
 
-/// Constraints at `at`, SI: positive limits, and a positive voltage. With `unlimited` the
-/// limits are not used and any finite number is taken.
-fn constraints(c: &ConstraintsSpec, at: &str) -> Result<Constraints> {
+/// Constraints at `at`, SI: positive limits, and a positive voltage. With `unlimited`
+/// global constraints the limits are not used and any finite number is taken; a zone's are
+/// used whatever its flag (as PathPlannerLib does), so they must be positive (`zone`).
+fn constraints(c: &ConstraintsSpec, at: &str, zone: bool) -> Result<Constraints> {
     let limit = |v: f64, name: &str| {
         let at = format!("{at}.{name}");
-        if c.unlimited {
+        if c.unlimited && !zone {
             finite(v, &at)
         } else {
             positive(v, &at)

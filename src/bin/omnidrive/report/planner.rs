@@ -34,22 +34,32 @@ impl PlannerContext {
     /// path options it was read with.
     pub fn new(planner: &'static str, timed: &Timed, robot: &Robot, path: &PathOptions) -> Self {
         // As `retime` would time it: at the trajectory's own speeds at its ends.
-        let (start_speed, end_speed) = timed.end_speeds();
-        let options = RetimeOptions {
+        let path_only = RetimeOptions {
             path: *path,
-            start_speed,
-            end_speed,
             ..RetimeOptions::default()
         };
+        let options = timed.retime_options(path_only, (false, false));
+        let (start_speed, end_speed) = (options.start_speed, options.end_speed);
         let retimed = retime_states(robot, &timed.states, true, options)
             .map(|r| r.summary.duration)
-            .map_err(|e| crate::flags::message(&e));
+            .map_err(|e| {
+                // The speeds at the ends are the trajectory's own, not an option of check's.
+                if start_speed > 0.0 || end_speed > 0.0 {
+                    format!(
+                        "none from the trajectory's own speeds at its ends ({} and {} m/s)",
+                        super::number(start_speed),
+                        super::number(end_speed)
+                    )
+                } else {
+                    crate::flags::message(&e)
+                }
+            });
         PlannerContext {
             planner,
             name: timed.trajectory.name.clone(),
             split: timed.split,
             along: PlannerContext::along(&timed.states),
-            waypoints: timed.trajectory.waypoints.clone(),
+            waypoints: timed.waypoints(),
             retimed,
         }
     }

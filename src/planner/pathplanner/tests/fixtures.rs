@@ -131,7 +131,7 @@ fn worst_over_fixtures(dialect: Dialect, suffix: &str) -> [f64; 5] {
 /// libm may round differently in the last place.
 fn assert_close(worst: [f64; 5]) {
     assert!(worst[0] <= 1e-12, "position {:e}", worst[0]);
-    assert!(worst[1] <= 1e-9, "heading {:e}", worst[1]);
+    assert!(worst[1] <= 1e-14, "heading {:e}", worst[1]);
     assert!(worst[2] <= 1e-12, "distance {:e}", worst[2]);
     assert!(worst[3] <= 1e-15, "waypoint position {:e}", worst[3]);
     assert!(worst[4] <= 1e-15, "constraints {:e}", worst[4]);
