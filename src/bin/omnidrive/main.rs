@@ -212,59 +212,7 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
             })?;
             summary
         }
-        input => {
-            let job = RetimeJob::new(
-                input,
-                robot,
-                config.options.clone(),
-                config.ignore_path_constraints,
-                &config.given,
-            )
-            .with_context(|| source.clone())?;
-            let retimed = omnidrive::retime::retime_states(
-                &job.robot,
-                &job.states,
-                job.timed,
-                job.options.clone(),
-            )
-            .map_err(|e| {
-                let error = anyhow::Error::from(e);
-                match job.own_speeds(&config.given) {
-                    Some(note) => error.context(note),
-                    None => error,
-                }
-            })
-            .with_context(|| source.clone())?;
-            let mut note = None;
-            with_output(&config.output, |out| {
-                if traj_out {
-                    // Choreo keeps a trajectory's name equal to its file's stem.
-                    let name = config.output.path().and_then(|p| p.file_stem());
-                    let name = name.map_or("omnidrive".into(), |s| s.to_string_lossy());
-                    note = planned::write_traj(
-                        out,
-                        &name,
-                        &job.robot,
-                        &job.poses(),
-                        &retimed.rows,
-                        &job.marks,
-                    )?;
-                } else {
-                    let options = &job.options;
-                    omnidrive::retime::write_csv(
-                        out,
-                        options.output_delimiter,
-                        options.emit_twist,
-                        &retimed.rows,
-                    )?;
-                }
-                Ok(())
-            })?;
-            if let Some(note) = note.filter(|_| !config.quiet) {
-                exit::say(format_args!("note: {}: {note}", config.output.name()));
-            }
-            Some(retimed.summary)
-        }
+        input => Some(retime_job(config, robot, input, traj_out)?),
     };
     if let Some(s) = summary.filter(|_| !config.quiet) {
         if config.options.path.heading_unit == HeadingUnit::Radians {
@@ -273,6 +221,54 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
         exit::say(format_args!("{}", report::RetimeLine(&s)));
     }
     Ok(Exit::Ok)
+}
+
+/// Retimes an input read whole (a planner's file, or CSV for a `.traj` output) and writes
+/// the rows as CSV or, with `traj_out`, as a Choreo trajectory.
+fn retime_job(
+    config: &RetimeConfig,
+    robot: omnidrive::Robot,
+    input: Input,
+    traj_out: bool,
+) -> Result<omnidrive::retime::RetimeSummary> {
+    let source = config.input.name();
+    let job = RetimeJob::new(
+        input,
+        robot,
+        config.options.clone(),
+        config.ignore_path_constraints,
+        &config.given,
+    )
+    .with_context(|| source.clone())?;
+    let retimed =
+        omnidrive::retime::retime_states(&job.robot, &job.states, job.timed, job.options.clone())
+            .map_err(|e| {
+                let error = anyhow::Error::from(e);
+                match job.own_speeds(&config.given) {
+                    Some(note) => error.context(note),
+                    None => error,
+                }
+            })
+            .with_context(|| source.clone())?;
+    let mut note = None;
+    with_output(&config.output, |out| {
+        if traj_out {
+            // Choreo keeps a trajectory's name equal to its file's stem.
+            let name = config.output.path().and_then(|p| p.file_stem());
+            let name = name.map_or("omnidrive".into(), |s| s.to_string_lossy());
+            let (poses, rows) = (job.poses(), &retimed.rows);
+            note = planned::write_traj(out, &name, &job.robot, &poses, rows, &job.marks)?;
+        } else {
+            let options = &job.options;
+            let (delimiter, twist) = (options.output_delimiter, options.emit_twist);
+            omnidrive::retime::write_csv(out, delimiter, twist, &retimed.rows)?;
+        }
+        Ok(())
+    })?;
+    if let Some(note) = note.filter(|_| !config.quiet) {
+        exit::say(format_args!("note: {}: {note}", config.output.name()));
+    }
+    Ok(retimed.summary)
 }
 
 fn generate(config: &GenConfig) -> Result<Exit> {
