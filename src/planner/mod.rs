@@ -25,6 +25,7 @@ use crate::error::{Error, JsonAt, PlannerFile, PlannerProblem, Result};
 pub const MAX_BYTES: u64 = 256 * 1024 * 1024;
 
 /// The form a trajectory file comes in.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Format {
     /// CSV (SPEC 4.2).
