@@ -321,4 +321,29 @@ mod tests {
         );
         assert_eq!(Marks::of_path(&path).waypoints.len(), 4);
     }
+
+    /// Two zones with the same limits apart are two stretches: the points between them keep
+    /// the global limits.
+    #[test]
+    fn zones_with_the_same_limits_apart_stay_apart() {
+        let zone = r#""constraintZones": [
+    {
+      "name": "Early",
+      "minWaypointRelativePos": 0.5,
+      "maxWaypointRelativePos": 1.0,
+      "constraints": {"maxVelocity": 1.5, "maxAcceleration": 2.0, "maxAngularVelocity": 360.0,
+        "maxAngularAcceleration": 540.0, "nominalVoltage": 12.0, "unlimited": false}
+    },"#;
+        let text = EXAMPLE.replacen("\"constraintZones\": [", zone, 1);
+        assert_ne!(text, EXAMPLE);
+        let path = super::super::pathplanner::read(text.as_bytes()).unwrap();
+        let options = path.retime_options(RetimeOptions::default(), (false, false));
+        assert_eq!(options.zones.len(), 2, "{:?}", options.zones);
+        let (early, late) = (options.zones[0], options.zones[1]);
+        assert_eq!(early.limits, late.limits);
+        assert!(early.to + 1 < late.from);
+        for p in &path.points[early.to + 1..late.from] {
+            assert_eq!(p.constraints, path.global);
+        }
+    }
 }
