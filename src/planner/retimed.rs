@@ -346,4 +346,52 @@ mod tests {
             assert_eq!(p.constraints, path.global);
         }
     }
+
+    /// A Choreo trajectory's waypoints are its samples at their times (Choreo puts one
+    /// there), and a "retiming" whose rows are those very states keeps every waypoint at its
+    /// own time and sample.
+    #[test]
+    fn waypoints_are_found_at_their_samples_and_again_in_the_rows() {
+        let bytes = include_bytes!("../../tests/data/choreo/swerve.traj");
+        let options = super::super::ReadOptions::default();
+        let timed = super::super::read(
+            bytes,
+            super::super::Format::Choreo,
+            options,
+            Default::default(),
+        )
+        .unwrap()
+        .timed()
+        .unwrap();
+        let marks = Marks::of_trajectory(&timed);
+        assert_eq!(marks.waypoints, [0, 27, 54]);
+        assert_eq!(marks.splits, [0]);
+        let robot = Robot::from_yaml(include_str!("../../robots/mecanum_frc.yaml")).unwrap();
+        let rows: Vec<TimedRow> = timed
+            .states
+            .iter()
+            .map(|(s, _)| TimedRow {
+                t: s.t,
+                pose: s.pose,
+                vel: s.vel,
+                acc: s.acc,
+            })
+            .collect();
+        let poses: Vec<[f64; 3]> = rows.iter().map(|r| r.pose.0).collect();
+        let (written, note) = choreo_of(&robot, "again", &poses, &rows, &marks);
+        assert_eq!(written.waypoints, timed.trajectory.waypoints);
+        assert_eq!(written.splits, [0]);
+        assert_eq!(written.name, "again");
+        assert!(note.is_none());
+        // Marks in the middle are matched by pose, not sent to an end (where the robot moves:
+        // samples 27 to 54 span 0.35 ms at rest, their poses the same to Choreo's rounding).
+        let middle = Marks {
+            waypoints: vec![0, 10, 20, 54],
+            splits: vec![0, 15],
+        };
+        let (written, _) = choreo_of(&robot, "again", &poses, &rows, &middle);
+        let at = |i: usize| rows[i].t;
+        assert_eq!(written.waypoints, [at(0), at(10), at(20), at(54)]);
+        assert_eq!(written.splits, [0, 15]);
+    }
 }
