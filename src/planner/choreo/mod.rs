@@ -280,36 +280,35 @@ fn check_samples(samples: &[Sample]) -> Result<()> {
 /// near enough that no product of them overflows.
 pub const MAX_VALUE: f64 = 1e6;
 
-/// Every value of every sample within its bound.
+/// Every value of every sample within its bound (the value's name is spelled out only for
+/// the error: a file may hold millions of samples).
 fn check_ranges(samples: &[Sample]) -> Result<()> {
+    const NAMES: [&str; 10] = [
+        "x", "y", "t", "heading", "vx", "vy", "omega", "ax", "ay", "alpha",
+    ];
     for (i, s) in samples.iter().enumerate() {
-        let named = [
-            ("x", s.x, MAX_COORDINATE),
-            ("y", s.y, MAX_COORDINATE),
-            ("t", s.t, MAX_VALUE),
-            ("heading", s.heading, MAX_VALUE),
-            ("vx", s.vx, MAX_VALUE),
-            ("vy", s.vy, MAX_VALUE),
-            ("omega", s.omega, MAX_VALUE),
-            ("ax", s.ax, MAX_VALUE),
-            ("ay", s.ay, MAX_VALUE),
-            ("alpha", s.alpha, MAX_VALUE),
-        ]
-        .map(|(name, v, most)| (name.to_string(), v, most));
+        let values = [
+            s.x, s.y, s.t, s.heading, s.vx, s.vy, s.omega, s.ax, s.ay, s.alpha,
+        ];
+        let named = values.iter().enumerate().map(|(k, &v)| {
+            let most = if k < 2 { MAX_COORDINATE } else { MAX_VALUE };
+            (v, most, NAMES[k], None)
+        });
         let forces = [("fx", &s.fx), ("fy", &s.fy)]
             .into_iter()
             .flat_map(|(name, f)| {
                 f.iter()
                     .enumerate()
-                    .map(move |(k, &v)| (format!("{name}[{k}]"), v, MAX_VALUE))
+                    .map(move |(k, &v)| (v, MAX_VALUE, name, Some(k)))
             });
-        for (name, value, most) in named.into_iter().chain(forces) {
-            if value.abs() > most {
-                return Err(choreo(
-                    format!("trajectory.samples[{i}].{name}"),
-                    ChoreoProblem::OutOfRange { value, most },
-                ));
-            }
+        if let Some((value, most, name, k)) =
+            named.chain(forces).find(|&(v, most, ..)| v.abs() > most)
+        {
+            let index = k.map_or(String::new(), |k| format!("[{k}]"));
+            return Err(choreo(
+                format!("trajectory.samples[{i}].{name}{index}"),
+                ChoreoProblem::OutOfRange { value, most },
+            ));
         }
     }
     Ok(())
