@@ -118,7 +118,7 @@ impl PlannerContext {
     }
 
     /// The distance travelled at each state's time (the reference point's path length).
-    pub fn along(states: &[(State, u64)]) -> Vec<(f64, f64)> {
+    fn along(states: &[(State, u64)]) -> Vec<(f64, f64)> {
         let mut d = 0.0;
         let mut last: Option<[f64; 2]> = None;
         states
