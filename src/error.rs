@@ -11,21 +11,27 @@
 use std::fmt;
 use std::io;
 
+mod bag;
 mod choreo;
 mod columns;
 mod field;
 mod located;
+mod log;
 mod option;
 mod pathplanner;
 mod planner;
 mod retime;
+mod wpilog;
 
+pub use bag::{BagError, BagProblem};
 pub use columns::{HeaderHint, MapProblem, MapSuggestion};
 pub use field::Field;
 pub use located::{CellProblem, RowProblem, Suspect, UnusableReason};
+pub use log::LogProblem;
 pub use option::{Lacks, OptionProblem, Overflow, Range, Unit, Why};
 pub use planner::{ChoreoProblem, JsonAt, PathPlannerProblem, PlannerFile, PlannerProblem};
 pub use retime::{InputSample, PathEnd, RetimeProblem};
+pub use wpilog::{WpilogError, WpilogProblem};
 
 /// Result alias used throughout the library.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
@@ -208,6 +214,18 @@ pub enum Error {
         /// What is wrong.
         problem: PlannerProblem,
     },
+
+    /// A WPILib data log cannot be read or used.
+    #[error("{0}")]
+    Wpilog(#[from] WpilogError),
+
+    /// A ROS 2 bag cannot be read, used or written.
+    #[error("{0}")]
+    Bag(#[from] BagError),
+
+    /// The signals read from a log cannot be put on one clock.
+    #[error("{0}")]
+    Log(LogProblem),
 
     /// A computation that is not the user's input failed (drawing a plot).
     #[error("{what}: {problem}")]

@@ -45,6 +45,7 @@ pub mod drive;
 pub mod error;
 pub mod frame;
 pub mod io;
+pub mod log;
 pub mod model;
 pub mod path;
 pub mod planner;

@@ -9,9 +9,11 @@ pub(crate) mod pipeline;
 mod records;
 pub mod schema;
 pub(crate) mod suggest;
+mod table;
 
 pub use column_map::{Columns, TimeUnit};
 pub use csv_in::{CsvIn, Record, parse_cell, parse_number};
 pub use csv_out::RowWriter;
 pub use schema::WheelGroup;
 pub use suggest::suggest;
+pub use table::Table;
