@@ -1,0 +1,333 @@
+//! The MCAP container: a file mapped into memory (its pages are the kernel's, not the heap,
+//! so a multi-GB bag costs no more memory than the chunk being read), its channels, and its
+//! messages streamed chunk by chunk; and rosbag2 folders (metadata.yaml naming the files).
+
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::path::Path;
+
+use mcap::McapError;
+use mcap::read::{ChunkFlattener, Options, Summary};
+use mcap::records::Record;
+use memmap2::Mmap;
+use serde::Deserialize;
+
+use crate::error::{BagError, BagProblem};
+
+/// What an MCAP file starts (and ends) with.
+const MAGIC: &[u8] = mcap::MAGIC;
+
+/// One `.mcap` file, mapped.
+pub struct Source {
+    /// Its name inside a rosbag2 folder (for errors), None for a bag of one file.
+    pub name: Option<String>,
+    /// The file's bytes; None for an empty file, which cannot be mapped.
+    map: Option<Mmap>,
+    /// How many bytes are read: all but a cut-off record at the end.
+    end: usize,
+    /// The report of a file cut short, read up to its last whole record.
+    pub damage: Option<BagError>,
+    /// Its channels.
+    pub channels: BTreeMap<u16, Channel>,
+}
+
+/// One channel of a file: a topic, its type and encodings, and its messages' count and span.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Channel {
+    /// The topic.
+    pub topic: String,
+    /// The schema's name (the message type) and encoding; None without a schema.
+    pub schema: Option<(String, String)>,
+    /// The messages' encoding (`cdr`).
+    pub message_encoding: String,
+    /// The order the file first names it in.
+    pub order: usize,
+    /// Messages.
+    pub count: u64,
+    /// First and last log time, ns.
+    pub span: Option<(u64, u64)>,
+}
+
+impl std::fmt::Debug for Source {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Source")
+            .field("name", &self.name)
+            .field("end", &self.end)
+            .field("damage", &self.damage)
+            .field("channels", &self.channels)
+            .finish()
+    }
+}
+
+impl Source {
+    /// Maps the file at `path` and reads its channels (from the summary section when it
+    /// has one, else by reading it through).
+    pub fn open(path: &Path, name: Option<String>) -> Result<Source, BagError> {
+        let mut source = Source::read(path).map_err(|e| match &name {
+            Some(n) => e.in_file(n.clone()),
+            None => e,
+        })?;
+        source.name = name;
+        Ok(source)
+    }
+
+    /// [`Source::open`], without the name.
+    fn read(path: &Path) -> Result<Source, BagError> {
+        let file = File::open(path).map_err(|e| io_error(path, &e))?;
+        let length = file.metadata().map_err(|e| io_error(path, &e))?.len();
+        let map = if length == 0 {
+            None
+        } else {
+            // SAFETY: the map is only read. A bag changed by another process while it is read
+            // gives wrong bytes, as any reader would, never memory unsafety in safe code reading
+            // a &[u8] beyond what the kernel maps (the length is fixed at mapping).
+            Some(unsafe { Mmap::map(&file) }.map_err(|e| io_error(path, &e))?)
+        };
+        let mut source = Source {
+            name: None,
+            map,
+            end: 0,
+            damage: None,
+            channels: BTreeMap::new(),
+        };
+        source.check_ends()?;
+        source.read_channels()?;
+        Ok(source)
+    }
+
+    /// The whole file.
+    fn whole(&self) -> &[u8] {
+        self.map.as_deref().unwrap_or(&[])
+    }
+
+    /// The bytes read: the file up to its last whole record.
+    pub fn bytes(&self) -> &[u8] {
+        &self.whole()[..self.end]
+    }
+
+    /// An error in this file.
+    pub fn locate(&self, e: BagError) -> BagError {
+        match &self.name {
+            Some(n) if e.file.is_none() => e.in_file(n.clone()),
+            _ => e,
+        }
+    }
+
+    /// Checks the start magic, and the end magic: a file without it was cut short, and is
+    /// read up to the end of its last whole record.
+    fn check_ends(&mut self) -> Result<(), BagError> {
+        let whole = self.whole();
+        if !whole.starts_with(MAGIC) {
+            return Err(BagError::new(BagProblem::NotMcap {
+                found: whole[..whole.len().min(8)].to_vec(),
+            }));
+        }
+        let length = whole.len();
+        if length >= 2 * MAGIC.len() && whole.ends_with(MAGIC) {
+            self.end = length;
+            return Ok(());
+        }
+        // Records are an opcode, a u64 length and that many bytes: walk them to the last one
+        // that ends inside the file.
+        let mut at = MAGIC.len();
+        while let Some(head) = whole.get(at..at + 9) {
+            let len = u64::from_le_bytes(head[1..9].try_into().expect("8 bytes"));
+            match (at as u64 + 9).checked_add(len) {
+                Some(next) if next <= length as u64 => at = next as usize,
+                _ => break,
+            }
+        }
+        self.end = at;
+        self.damage = Some(BagError::new(BagProblem::Truncated {
+            kept: at as u64,
+            length: length as u64,
+        }));
+        Ok(())
+    }
+
+    /// The channels, their message counts and spans.
+    fn read_channels(&mut self) -> Result<(), BagError> {
+        if self.damage.is_none()
+            && let Ok(Some(summary)) = Summary::read(self.whole())
+            && let Some(channels) = from_summary(&summary, self.whole())
+        {
+            self.channels = channels;
+            return Ok(());
+        }
+        let mut schemas: BTreeMap<u16, (String, String)> = BTreeMap::new();
+        let mut channels = BTreeMap::new();
+        self.records(|record| {
+            match record {
+                Record::Schema { header, .. } => {
+                    schemas.insert(header.id, (header.name, header.encoding));
+                }
+                Record::Channel(c) => {
+                    let order = channels.len();
+                    channels.entry(c.id).or_insert(Channel {
+                        topic: c.topic,
+                        schema: schemas.get(&c.schema_id).cloned(),
+                        message_encoding: c.message_encoding,
+                        order,
+                        count: 0,
+                        span: None,
+                    });
+                }
+                Record::Message { header, .. } => {
+                    if let Some(c) = channels.get_mut(&header.channel_id) {
+                        c.count += 1;
+                        let t = header.log_time;
+                        c.span = Some(c.span.map_or((t, t), |(a, b)| (a.min(t), b.max(t))));
+                    }
+                }
+                _ => {}
+            }
+            Ok(())
+        })?;
+        self.channels = channels;
+        Ok(())
+    }
+
+    /// Every record of the data section, chunks unpacked one at a time, up to the data end
+    /// record (or the last whole record of a file cut short).
+    pub fn records(
+        &self,
+        mut each: impl FnMut(Record<'_>) -> Result<(), BagError>,
+    ) -> Result<(), BagError> {
+        let reader = ChunkFlattener::new_with_options(self.bytes(), Options::IgnoreEndMagic.into())
+            .map_err(container)?;
+        for record in reader {
+            match record.map_err(container)? {
+                Record::DataEnd(_) => break,
+                record => each(record)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// The messages of the channels `wanted` picks (by id; None skips the channel, undecoded),
+    /// each with its log time, in file order.
+    pub fn messages<S: Copy>(
+        &self,
+        wanted: &BTreeMap<u16, S>,
+        mut each: impl FnMut(S, u64, &[u8]) -> Result<(), BagError>,
+    ) -> Result<(), BagError> {
+        self.records(|record| {
+            if let Record::Message { header, data } = record
+                && let Some(&slot) = wanted.get(&header.channel_id)
+            {
+                let data: &[u8] = match &data {
+                    Cow::Borrowed(d) => d,
+                    Cow::Owned(d) => d,
+                };
+                each(slot, header.log_time, data)?;
+            }
+            Ok(())
+        })
+    }
+}
+
+/// The channels of a file with a summary whose statistics and message indexes give every
+/// channel's count and span without reading a chunk; None when the summary lacks them.
+fn from_summary(summary: &Summary, whole: &[u8]) -> Option<BTreeMap<u16, Channel>> {
+    let stats = summary.stats.as_ref()?;
+    let mut spans: BTreeMap<u16, (u64, u64)> = BTreeMap::new();
+    for index in &summary.chunk_indexes {
+        for (channel, entries) in summary.read_message_indexes(whole, index).ok()? {
+            for e in entries {
+                let t = e.log_time;
+                spans
+                    .entry(channel.id)
+                    .and_modify(|s| *s = (s.0.min(t), s.1.max(t)))
+                    .or_insert((t, t));
+            }
+        }
+    }
+    let mut channels = BTreeMap::new();
+    for (order, (id, c)) in summary
+        .channels
+        .iter()
+        .collect::<BTreeMap<_, _>>()
+        .into_iter()
+        .enumerate()
+    {
+        let count = stats.channel_message_counts.get(id).copied().unwrap_or(0);
+        let span = spans.get(id).copied();
+        if count > 0 && span.is_none() {
+            // Messages outside chunks are not indexed: read the file through instead.
+            return None;
+        }
+        channels.insert(
+            *id,
+            Channel {
+                topic: c.topic.clone(),
+                schema: c
+                    .schema
+                    .as_ref()
+                    .map(|s| (s.name.clone(), s.encoding.clone())),
+                message_encoding: c.message_encoding.clone(),
+                order,
+                count,
+                span,
+            },
+        );
+    }
+    Some(channels)
+}
+
+/// The MCAP reader's error as ours.
+fn container(e: McapError) -> BagError {
+    BagError::new(match e {
+        McapError::UnsupportedCompression(codec) => BagProblem::Compression { codec },
+        McapError::BadMagic => BagProblem::Container("bad magic inside the file".into()),
+        e => BagProblem::Container(e.to_string()),
+    })
+}
+
+/// An I/O error on `path`.
+fn io_error(path: &Path, e: &std::io::Error) -> BagError {
+    BagError::new(BagProblem::Io(format!("{}: {e}", path.display())))
+}
+
+/// A rosbag2 folder's metadata.yaml, the parts read.
+#[derive(Debug, Deserialize)]
+struct Metadata {
+    rosbag2_bagfile_information: Information,
+}
+
+/// `rosbag2_bagfile_information`.
+#[derive(Debug, Deserialize)]
+struct Information {
+    storage_identifier: String,
+    relative_file_paths: Vec<String>,
+}
+
+/// The `.mcap` files of the rosbag2 folder `dir`, in the order its metadata lists them.
+pub fn folder_files(dir: &Path) -> Result<Vec<(std::path::PathBuf, String)>, BagError> {
+    let meta = dir.join("metadata.yaml");
+    let text = match std::fs::read_to_string(&meta) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(BagError::new(BagProblem::NoMetadata));
+        }
+        Err(e) => return Err(io_error(&meta, &e)),
+    };
+    let info = serde_yaml::from_str::<Metadata>(&text)
+        .map_err(|e| BagError::new(BagProblem::Metadata(e.to_string())))?
+        .rosbag2_bagfile_information;
+    if info.storage_identifier != "mcap" {
+        return Err(BagError::new(BagProblem::Storage {
+            found: info.storage_identifier,
+        }));
+    }
+    if info.relative_file_paths.is_empty() {
+        return Err(BagError::new(BagProblem::Metadata(
+            "relative_file_paths lists no file".into(),
+        )));
+    }
+    Ok(info
+        .relative_file_paths
+        .into_iter()
+        .map(|name| (dir.join(&name), name))
+        .collect())
+}

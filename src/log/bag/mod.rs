@@ -1,0 +1,488 @@
+//! ROS 2 bags: `.mcap` files and rosbag2 folders (metadata.yaml and its `.mcap` files), the
+//! messages decoded from CDR; and bags written from our results (wheel joint states,
+//! odometry).
+//!
+//! - [`container`]: the MCAP file mapped, its channels, its messages chunk by chunk; rosbag2
+//!   folders.
+//! - [`messages`]: the message types as serde structs, and CDR.
+//! - `pick`: which number of which message a [`Want`] names.
+//! - `write`: bags of our results.
+//!
+//! Message types read: nav_msgs/msg/Path, nav_msgs/msg/Odometry,
+//! geometry_msgs/msg/PoseStamped, geometry_msgs/msg/TwistStamped, geometry_msgs/msg/Twist,
+//! sensor_msgs/msg/JointState, sensor_msgs/msg/Imu.
+
+pub mod container;
+pub mod messages;
+mod pick;
+mod write;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use container::Source;
+use messages::{Flat, JointState, Kind, PathMsg};
+use pick::{Part, Pick};
+
+use super::{Inventory, Item, Series, Stamp, Want};
+use crate::error::{BagError, BagProblem, Result};
+
+pub use write::{JointRow, OdomRow, write_joint_states, write_odometry};
+
+/// The message types read, by their schema names.
+pub const READ_TYPES: [&str; 7] = [
+    "nav_msgs/msg/Path",
+    "nav_msgs/msg/Odometry",
+    "geometry_msgs/msg/PoseStamped",
+    "geometry_msgs/msg/TwistStamped",
+    "geometry_msgs/msg/Twist",
+    "sensor_msgs/msg/JointState",
+    "sensor_msgs/msg/Imu",
+];
+
+/// A bag opened for reading: one `.mcap` file or a rosbag2 folder.
+#[derive(Debug)]
+pub struct Bag {
+    /// Its files, in the order the metadata lists them.
+    sources: Vec<Source>,
+}
+
+impl Bag {
+    /// Opens the `.mcap` file or rosbag2 folder at `path`. A file cut short is read up to its
+    /// last whole record, and reported by [`Bag::damage`].
+    pub fn open(path: &Path) -> Result<Bag> {
+        let sources = if path.is_dir() {
+            container::folder_files(path)?
+                .into_iter()
+                .map(|(file, name)| Source::open(&file, Some(name)))
+                .collect::<std::result::Result<Vec<_>, _>>()?
+        } else {
+            vec![Source::open(path, None)?]
+        };
+        Ok(Bag { sources })
+    }
+
+    /// What the bag was read despite: files cut short (each read up to its last whole
+    /// record), one report each, for the caller to pass on.
+    pub fn damage(&self) -> Vec<&BagError> {
+        self.sources
+            .iter()
+            .filter_map(|s| s.damage.as_ref())
+            .collect()
+    }
+
+    /// The bag's topics: name, message type, count, first and last log time (from the
+    /// summary section when the file has one, else by reading it through once, at
+    /// [`Bag::open`]).
+    pub fn inventory(&self) -> Result<Inventory> {
+        let mut items: Vec<Item> = Vec::new();
+        for source in &self.sources {
+            let mut channels: Vec<_> = source.channels.values().collect();
+            channels.sort_by_key(|c| c.order);
+            for c in channels {
+                let span = c.span.map(|(a, b)| (ns(a), ns(b)));
+                match items.iter_mut().find(|i| i.name == c.topic) {
+                    Some(item) => {
+                        item.count += c.count;
+                        item.span = match (item.span, span) {
+                            (Some((a, b)), Some((c, d))) => Some((a.min(c), b.max(d))),
+                            (s, None) | (None, s) => s,
+                        };
+                    }
+                    None => items.push(Item {
+                        name: c.topic.clone(),
+                        kind: c
+                            .schema
+                            .as_ref()
+                            .map_or_else(|| "(no schema)".to_string(), |s| s.0.clone()),
+                        count: c.count,
+                        span,
+                    }),
+                }
+            }
+        }
+        Ok(Inventory {
+            kind: "ROS 2 bag",
+            items,
+        })
+    }
+
+    /// The series `wants` name, timed by `stamp`. Only the wanted topics' messages are
+    /// decoded; the others are skipped by channel. Times are in increasing order: messages
+    /// are taken in log-time order (sorted when the file's chunks are not), and with header
+    /// stamps a stamp out of order or repeated in a topic is an error at that message.
+    pub fn series(&self, wants: &[Want], stamp: Stamp) -> Result<Vec<Series>> {
+        let mut topics: Vec<Wanted> = Vec::new();
+        let mut slots = Vec::with_capacity(wants.len());
+        for want in wants {
+            let (topic, _) = pick::split(&want.signal);
+            let kind = self.kind(topic)?;
+            let pick = pick::pick(want, kind, topic)?;
+            let t = match topics.iter().position(|w| w.topic == topic) {
+                Some(t) => t,
+                None => {
+                    topics.push(Wanted::new(topic, kind));
+                    topics.len() - 1
+                }
+            };
+            topics[t].picks.push(pick);
+            slots.push((t, topics[t].picks.len() - 1));
+        }
+        self.read(&mut topics)?;
+        let mut out = Vec::with_capacity(wants.len());
+        for (want, (t, p)) in wants.iter().zip(slots) {
+            let w = &topics[t];
+            let (times, order) = w.times(stamp)?;
+            let values = match &order {
+                Some(order) => order.iter().map(|&i| w.values[p][i]).collect(),
+                None => w.values[p].clone(),
+            };
+            out.push(Series {
+                ours: want.ours.clone(),
+                signal: want.signal.clone(),
+                times,
+                values,
+            });
+        }
+        Ok(out)
+    }
+
+    /// A whole trajectory from one topic (`--topic`): for a Path, Odometry or PoseStamped
+    /// the series `x`, `y`, `phi`; for a TwistStamped or Twist `vx_body`, `vy_body`, `omega`.
+    /// All on the same times.
+    ///
+    /// A Path is one message holding the whole path, and a planner republishes it as it
+    /// replans: only the topic's last Path (by log time) is read. Its rows are its poses, timed
+    /// by the poses' own stamps whatever `stamp` says (the message's log time is one time for
+    /// all); a Path whose stamps are all zero has times 0, 1, 2, … ns and
+    /// [`Trajectory::timed`] false (geometry only, for `retime`).
+    pub fn trajectory(&self, topic: &str, stamp: Stamp) -> Result<Trajectory> {
+        let kind = self.kind(topic)?;
+        let names = match kind {
+            Kind::Path => return self.path(topic),
+            Kind::Odometry | Kind::PoseStamped => ["x", "y", "phi"],
+            Kind::TwistStamped | Kind::Twist => ["vx_body", "vy_body", "omega"],
+            Kind::JointState | Kind::Imu => {
+                return Err(BagError::on(
+                    topic,
+                    BagProblem::WrongType {
+                        found: kind.name().into(),
+                        expected: TRAJECTORY_TYPES.to_vec(),
+                    },
+                )
+                .into());
+            }
+        };
+        let wants: Vec<Want> = names.iter().map(|n| Want::new(*n, topic)).collect();
+        Ok(Trajectory {
+            series: self.series(&wants, stamp)?,
+            timed: true,
+        })
+    }
+
+    /// The poses of the last Path on `topic`.
+    fn path(&self, topic: &str) -> Result<Trajectory> {
+        // The latest message by log time, later in the file on a tie; its index in the topic.
+        let mut last: Option<(u64, u64, Vec<u8>)> = None;
+        let mut k = 0;
+        for source in &self.sources {
+            let wanted = source_channels(source, topic);
+            source
+                .messages(&wanted, |(), log, data| {
+                    if last.as_ref().is_none_or(|(t, _, _)| log >= *t) {
+                        last = Some((log, k, data.to_vec()));
+                    }
+                    k += 1;
+                    Ok(())
+                })
+                .map_err(|e| source.locate(e))?;
+        }
+        let Some((_, k, data)) = last else {
+            return Err(BagError::on(
+                topic,
+                BagProblem::Unsupported("the topic has no message".into()),
+            )
+            .into());
+        };
+        let at = |p: BagProblem| BagError::on(topic, p).at_message(k);
+        let path: PathMsg = messages::decode(&data).map_err(at)?;
+        let timed = path.poses.iter().any(|p| p.header.stamp.ns() != 0);
+        let mut times = Vec::with_capacity(path.poses.len());
+        for (i, pose) in path.poses.iter().enumerate() {
+            let t = if timed {
+                pose.header.stamp.ns()
+            } else {
+                i as i64
+            };
+            if let Some(&previous) = times.last()
+                && t <= previous
+            {
+                return Err(at(BagProblem::StampOrder { previous, stamp: t }).into());
+            }
+            times.push(t);
+        }
+        let column = |ours: &str, f: &dyn Fn(&messages::Pose) -> f64| Series {
+            ours: ours.to_string(),
+            signal: topic.to_string(),
+            times: times.clone(),
+            values: path.poses.iter().map(|p| f(&p.pose)).collect(),
+        };
+        Ok(Trajectory {
+            series: vec![
+                column("x", &|p| p.position.x),
+                column("y", &|p| p.position.y),
+                column("phi", &|p| p.orientation.yaw()),
+            ],
+            timed,
+        })
+    }
+
+    /// The message type of `topic`, checked in every file that has it: a ROS 2 schema, CDR
+    /// messages, a type that is read, the same in every file.
+    fn kind(&self, topic: &str) -> Result<Kind> {
+        let mut found: Option<Kind> = None;
+        for source in &self.sources {
+            for c in source.channels.values().filter(|c| c.topic == topic) {
+                let kind = channel_kind(c, || self.bag_types()).map_err(|e| source.locate(e))?;
+                if found.is_some_and(|f| f != kind) {
+                    return Err(source
+                        .locate(BagError::on(
+                            topic,
+                            BagProblem::WrongType {
+                                found: kind.name().into(),
+                                expected: vec![found.expect("checked").name()],
+                            },
+                        ))
+                        .into());
+                }
+                found = Some(kind);
+            }
+        }
+        found.ok_or_else(|| {
+            let present = self
+                .inventory()
+                .map(|i| i.items.into_iter().map(|i| i.name).collect())
+                .unwrap_or_default();
+            BagError::on(topic, BagProblem::TopicAbsent { present }).into()
+        })
+    }
+
+    /// The bag's message types, each once, in the order of its topics.
+    fn bag_types(&self) -> Vec<String> {
+        let mut types: Vec<String> = Vec::new();
+        for item in self.inventory().map(|i| i.items).unwrap_or_default() {
+            if !types.contains(&item.kind) {
+                types.push(item.kind);
+            }
+        }
+        types
+    }
+
+    /// Reads the numbers of `topics` from every file.
+    fn read(&self, topics: &mut [Wanted]) -> Result<()> {
+        let mut flat = Flat::default();
+        for source in &self.sources {
+            let mut wanted = BTreeMap::new();
+            for (t, w) in topics.iter().enumerate() {
+                for (id, _) in source.channels.iter().filter(|(_, c)| c.topic == w.topic) {
+                    wanted.insert(*id, t);
+                }
+            }
+            source
+                .messages(&wanted, |t, log, data| topics[t].push(log, data, &mut flat))
+                .map_err(|e| source.locate(e))?;
+        }
+        Ok(())
+    }
+}
+
+/// The types `--topic` reads.
+const TRAJECTORY_TYPES: [&str; 5] = [
+    "nav_msgs/msg/Path",
+    "nav_msgs/msg/Odometry",
+    "geometry_msgs/msg/PoseStamped",
+    "geometry_msgs/msg/TwistStamped",
+    "geometry_msgs/msg/Twist",
+];
+
+/// The channels of `source` on `topic`.
+fn source_channels(source: &Source, topic: &str) -> BTreeMap<u16, ()> {
+    source
+        .channels
+        .iter()
+        .filter(|(_, c)| c.topic == topic)
+        .map(|(id, _)| (*id, ()))
+        .collect()
+}
+
+/// The kind of a channel's messages, with its schema and encodings checked.
+fn channel_kind(
+    c: &container::Channel,
+    bag_types: impl FnOnce() -> Vec<String>,
+) -> std::result::Result<Kind, BagError> {
+    let on = |p| BagError::on(&c.topic, p);
+    let Some((name, encoding)) = &c.schema else {
+        return Err(on(BagProblem::NoSchema));
+    };
+    if !matches!(encoding.as_str(), "ros2msg" | "ros2idl") {
+        return Err(on(BagProblem::Encoding {
+            found: format!("schema encoding '{encoding}'"),
+        }));
+    }
+    if c.message_encoding != "cdr" {
+        return Err(on(BagProblem::Encoding {
+            found: format!("message encoding '{}'", c.message_encoding),
+        }));
+    }
+    Kind::from_name(name).ok_or_else(|| {
+        on(BagProblem::UnknownType {
+            found: name.clone(),
+            bag_types: bag_types(),
+        })
+    })
+}
+
+/// A log time (u64 ns) as our i64 ns; MCAP times beyond 2262 do not occur in a recording.
+fn ns(t: u64) -> i64 {
+    i64::try_from(t).unwrap_or(i64::MAX)
+}
+
+/// One wanted topic: its picks and, as read, each message's times and the picked numbers.
+#[derive(Debug)]
+struct Wanted {
+    topic: String,
+    kind: Kind,
+    picks: Vec<Pick>,
+    /// Log time of each message, ns.
+    log: Vec<i64>,
+    /// Header stamp of each message, ns (empty for a Twist).
+    header: Vec<i64>,
+    /// One column per pick.
+    values: Vec<Vec<f64>>,
+    /// Whether the log times came in order (so no sort is needed).
+    in_order: bool,
+}
+
+impl Wanted {
+    fn new(topic: &str, kind: Kind) -> Wanted {
+        Wanted {
+            topic: topic.to_string(),
+            kind,
+            picks: Vec::new(),
+            log: Vec::new(),
+            header: Vec::new(),
+            values: Vec::new(),
+            in_order: true,
+        }
+    }
+
+    /// Decodes one message and keeps its picked numbers.
+    fn push(
+        &mut self,
+        log: u64,
+        data: &[u8],
+        flat: &mut Flat,
+    ) -> std::result::Result<(), BagError> {
+        let k = self.log.len() as u64;
+        let at = |p: BagProblem| BagError::on(&self.topic, p).at_message(k);
+        if self.values.len() < self.picks.len() {
+            self.values.resize(self.picks.len(), Vec::new());
+        }
+        let log = ns(log);
+        if self.log.last().is_some_and(|&l| log < l) {
+            self.in_order = false;
+        }
+        let stamp = if self.kind == Kind::JointState {
+            let m: JointState = messages::decode(data).map_err(at)?;
+            for (pick, column) in self.picks.iter().zip(&mut self.values) {
+                column.push(joint_value(&m, pick).map_err(at)?);
+            }
+            Some(m.header.stamp.ns())
+        } else {
+            messages::decode_flat(self.kind, data, flat).map_err(at)?;
+            for (pick, column) in self.picks.iter().zip(&mut self.values) {
+                column.push(match *pick {
+                    Pick::Leaf(i) => flat.leaves[i],
+                    Pick::Yaw(i) => messages::Quaternion {
+                        x: flat.leaves[i],
+                        y: flat.leaves[i + 1],
+                        z: flat.leaves[i + 2],
+                        w: flat.leaves[i + 3],
+                    }
+                    .yaw(),
+                    Pick::Joint { .. } => unreachable!("joints are picked from JointStates only"),
+                });
+            }
+            flat.stamp
+        };
+        self.log.push(log);
+        if let Some(s) = stamp {
+            self.header.push(s);
+        }
+        Ok(())
+    }
+
+    /// The messages' times by `stamp`, in log-time order, and that order when it is not the
+    /// file's (for the columns); header stamps checked to increase.
+    fn times(&self, stamp: Stamp) -> Result<(Vec<i64>, Option<Vec<usize>>)> {
+        let order: Option<Vec<usize>> = (!self.in_order).then(|| {
+            let mut order: Vec<usize> = (0..self.log.len()).collect();
+            order.sort_by_key(|&i| self.log[i]);
+            order
+        });
+        let use_header = stamp == Stamp::Header && self.kind.has_header();
+        let source = if use_header { &self.header } else { &self.log };
+        let times: Vec<i64> = match &order {
+            Some(order) => order.iter().map(|&i| source[i]).collect(),
+            None => source.clone(),
+        };
+        if use_header && let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(BagError::on(
+                &self.topic,
+                BagProblem::StampOrder {
+                    previous: times[k],
+                    stamp: times[k + 1],
+                },
+            )
+            .at_message(k as u64 + 1)
+            .into());
+        }
+        Ok((times, order))
+    }
+}
+
+/// A joint's position, velocity or effort in one JointState.
+fn joint_value(m: &JointState, pick: &Pick) -> std::result::Result<f64, BagProblem> {
+    let Pick::Joint { name, part } = pick else {
+        unreachable!("a JointState is read by joint");
+    };
+    let Some(i) = m.name.iter().position(|n| n == name) else {
+        return Err(BagProblem::JointAbsent {
+            joint: name.clone(),
+            present: m.name.clone(),
+        });
+    };
+    let values = match part {
+        Part::Position => &m.position,
+        Part::Velocity => &m.velocity,
+        Part::Effort => &m.effort,
+    };
+    values.get(i).copied().ok_or_else(|| {
+        BagProblem::BadMessage(format!(
+            "joint '{name}' has no {}: the message's {} array has {} values for {} joints",
+            part.name(),
+            part.name(),
+            values.len(),
+            m.name.len()
+        ))
+    })
+}
+
+/// A whole trajectory read from one topic.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Its series, all on the same times.
+    pub series: Vec<Series>,
+    /// False for a Path without stamps: the poses are geometry only.
+    pub timed: bool,
+}
