@@ -193,3 +193,430 @@ fn imu_yaw_and_header_or_log_time() {
     assert_eq!(cmd[0].times, rows.iter().map(|r| r.log).collect::<Vec<_>>());
     assert_eq!(cmd[0].values, column(rows, 2));
 }
+
+#[test]
+fn the_last_plan_is_the_trajectory_of_a_path() {
+    let truth = truth();
+    let rows = &truth["/plan"];
+    for name in ["omni3.mcap", "omni3"] {
+        let bag = Bag::open(&data(name)).unwrap();
+        let t = bag.trajectory("/plan", Stamp::Header).unwrap();
+        assert!(!t.timed);
+        let names: Vec<&str> = t.series.iter().map(|s| s.ours.as_str()).collect();
+        assert_eq!(names, ["x", "y", "phi"]);
+        // The second plan (41 poses), not the stale first one (11).
+        assert_eq!(t.series[0].times, (0..41).collect::<Vec<i64>>());
+        assert_eq!(t.series[0].values, column(rows, 0));
+        assert_eq!(t.series[1].values, column(rows, 1));
+        for (a, b) in t.series[2].values.iter().zip(column(rows, 2)) {
+            assert!((a - b).abs() < 1e-15, "{a} {b}");
+        }
+    }
+}
+
+#[test]
+fn trajectories_of_odometry_and_twist() {
+    let truth = truth();
+    let bag = Bag::open(&data("omni3.mcap")).unwrap();
+    let odom = bag.trajectory("/odom", Stamp::Log).unwrap();
+    let rows = &truth["/odom"];
+    assert!(odom.timed);
+    assert_eq!(odom.series[0].ours, "x");
+    assert_eq!(odom.series[0].values, column(rows, 0));
+    assert_eq!(odom.series[1].values, column(rows, 1));
+    assert_eq!(
+        odom.series[2].times,
+        rows.iter().map(|r| r.log).collect::<Vec<_>>()
+    );
+    let cmd = bag.trajectory("/cmd_vel", Stamp::Header).unwrap();
+    let rows = &truth["/cmd_vel"];
+    let names: Vec<&str> = cmd.series.iter().map(|s| s.ours.as_str()).collect();
+    assert_eq!(names, ["vx_body", "vy_body", "omega"]);
+    for (i, s) in cmd.series.iter().enumerate() {
+        assert_eq!(s.values, column(rows, i));
+    }
+    let e = bag_error(bag.trajectory("/joint_states", Stamp::Header).unwrap_err());
+    assert!(matches!(e.problem, BagProblem::WrongType { .. }), "{e}");
+}
+
+/// A want that fails, as its error.
+fn fails(bag: &Bag, ours: &str, signal: &str) -> BagError {
+    bag_error(
+        bag.series(&[Want::new(ours, signal)], Stamp::Header)
+            .unwrap_err(),
+    )
+}
+
+#[test]
+fn absent_topics_joints_fields_and_unknown_types_are_named() {
+    let bag = Bag::open(&data("omni3.mcap")).unwrap();
+    let e = fails(&bag, "x", "/odometry");
+    assert_eq!(e.topic.as_deref(), Some("/odometry"));
+    match &e.problem {
+        BagProblem::TopicAbsent { present } => {
+            assert!(present.contains(&"/odom".to_string()), "{e}");
+            assert_eq!(present.len(), 6);
+        }
+        _ => panic!("{e}"),
+    }
+    let e = fails(&bag, "pos_1", "/joint_states.wheel_9_joint");
+    assert_eq!(e.message, Some(0));
+    assert_eq!(
+        e.problem,
+        BagProblem::JointAbsent {
+            joint: "wheel_9_joint".into(),
+            present: vec![
+                "wheel_1_joint".into(),
+                "wheel_2_joint".into(),
+                "wheel_3_joint".into()
+            ],
+        }
+    );
+    let e = fails(&bag, "x", "/odom.pose.x");
+    assert!(
+        matches!(&e.problem, BagProblem::FieldAbsent { fields, .. } if fields.contains(&"pose.pose.position.x".to_string())),
+        "{e}"
+    );
+    let e = fails(&bag, "gyro", "/cmd_vel");
+    assert!(
+        matches!(&e.problem, BagProblem::FieldAbsent { field, .. } if field.is_empty()),
+        "{e}"
+    );
+    let e = fails(&bag, "x", "/chatter");
+    match &e.problem {
+        BagProblem::UnknownType { found, bag_types } => {
+            assert_eq!(found, "std_msgs/msg/String");
+            assert!(bag_types.contains(&"sensor_msgs/msg/Imu".to_string()));
+            assert!(e.to_string().contains("nav_msgs/msg/Path"), "{e}");
+        }
+        _ => panic!("{e}"),
+    }
+}
+
+#[test]
+fn odd_messages_of_a_real_writer() {
+    let bag = Bag::open(&data("odd.mcap")).unwrap();
+    // A repeated header stamp, located, with --log-time suggested; the log times are fine.
+    let e = fails(&bag, "x", "/odom");
+    assert_eq!((e.topic.as_deref(), e.message), (Some("/odom"), Some(3)));
+    assert!(matches!(e.problem, BagProblem::StampOrder { previous, stamp } if previous == stamp));
+    assert!(e.to_string().contains("--log-time"), "{e}");
+    let by_log = bag.series(&[Want::new("x", "/odom")], Stamp::Log).unwrap();
+    assert_eq!(by_log[0].values, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    let e = fails(&bag, "x", "/odom_json");
+    assert!(
+        matches!(&e.problem, BagProblem::Encoding { found } if found.contains("jsonschema")),
+        "{e}"
+    );
+    let e = fails(&bag, "x", "/short");
+    assert_eq!(e.problem, BagProblem::TooShort { length: 20 });
+    assert_eq!(e.message, Some(0));
+    // Big-endian CDR.
+    let be = bag.trajectory("/twist_be", Stamp::Header).unwrap();
+    let values: Vec<f64> = be.series.iter().map(|s| s.values[0]).collect();
+    assert_eq!(values, [1.25, -0.5, 0.75]);
+    assert_eq!(be.series[0].times, [1_000_000_000]);
+}
+
+/// `bytes` as a bag file in a fresh temporary folder.
+fn temp_bag(bytes: &[u8]) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bag.mcap");
+    std::fs::write(&path, bytes).unwrap();
+    (dir, path)
+}
+
+#[test]
+fn a_wrong_magic_is_not_an_mcap_file() {
+    let mut bytes = std::fs::read(data("omni3.mcap")).unwrap();
+    bytes[1] = b'X';
+    let (_dir, path) = temp_bag(&bytes);
+    let e = bag_error(Bag::open(&path).unwrap_err());
+    assert_eq!(
+        e.problem,
+        BagProblem::NotMcap {
+            found: vec![0x89, b'X', b'C', b'A', b'P', b'0', b'\r', b'\n']
+        }
+    );
+    let (_dir, path) = temp_bag(b"");
+    let e = bag_error(Bag::open(&path).unwrap_err());
+    assert!(e.to_string().contains("empty"), "{e}");
+    let (_dir, path) = temp_bag(b"time,x\n0,1\n");
+    assert!(matches!(
+        bag_error(Bag::open(&path).unwrap_err()).problem,
+        BagProblem::NotMcap { .. }
+    ));
+}
+
+#[test]
+fn a_truncated_bag_ends_at_its_last_whole_chunk_and_says_so() {
+    let truth = truth();
+    let rows = &truth["/joint_states"];
+    let whole = std::fs::read(data("omni3.mcap")).unwrap();
+    for cut in [whole.len() / 3, whole.len() * 2 / 3, whole.len() - 3] {
+        let (_dir, path) = temp_bag(&whole[..cut]);
+        let bag = Bag::open(&path).unwrap();
+        let damage = bag.damage();
+        assert_eq!(damage.len(), 1);
+        match damage[0].problem {
+            BagProblem::Truncated { kept, length } => {
+                assert_eq!(length, cut as u64);
+                assert!(kept <= length && kept > 8, "{}", damage[0]);
+            }
+            ref p => panic!("{p}"),
+        }
+        let got = series(
+            &bag,
+            &[("pos_2", "/joint_states.wheel_2_joint")],
+            Stamp::Header,
+        );
+        let n = got[0].values.len();
+        // What is read is what was written, up to a whole chunk: a prefix of the messages.
+        assert!(n > 0 && n <= rows.len(), "{n}");
+        assert_eq!(got[0].values, column(&rows[..n], 1));
+        if cut < whole.len() / 2 {
+            assert!(n < rows.len());
+        }
+        let inv = bag.inventory().unwrap();
+        let js = inv
+            .items
+            .iter()
+            .find(|i| i.name == "/joint_states")
+            .unwrap();
+        assert_eq!(js.count, n as u64);
+    }
+}
+
+#[test]
+fn an_unknown_codec_is_named() {
+    let mut bytes = std::fs::read(data("omni3.mcap")).unwrap();
+    // Every chunk (and chunk index) names its codec: rename zstd to a codec of the same length.
+    let mut renamed = 0;
+    for i in 0..bytes.len() - 4 {
+        if &bytes[i..i + 4] == b"zstd" {
+            bytes[i..i + 4].copy_from_slice(b"brot");
+            renamed += 1;
+        }
+    }
+    assert!(renamed > 2);
+    let (_dir, path) = temp_bag(&bytes);
+    let e = match Bag::open(&path) {
+        Err(e) => bag_error(e),
+        Ok(bag) => fails(&bag, "x", "/odom"),
+    };
+    assert_eq!(
+        e.problem,
+        BagProblem::Compression {
+            codec: "brot".into()
+        }
+    );
+}
+
+#[test]
+fn rosbag2_folders_without_metadata_or_in_sqlite3() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(data("omni3.mcap"), dir.path().join("omni3_0.mcap")).unwrap();
+    let e = bag_error(Bag::open(dir.path()).unwrap_err());
+    assert_eq!(e.problem, BagProblem::NoMetadata);
+    let meta = std::fs::read_to_string(data("omni3/metadata.yaml")).unwrap();
+    std::fs::write(
+        dir.path().join("metadata.yaml"),
+        meta.replace("storage_identifier: mcap", "storage_identifier: sqlite3"),
+    )
+    .unwrap();
+    let e = bag_error(Bag::open(dir.path()).unwrap_err());
+    assert_eq!(
+        e.problem,
+        BagProblem::Storage {
+            found: "sqlite3".into()
+        }
+    );
+    assert!(e.to_string().contains("ros2 bag convert"), "{e}");
+    // Two files, read in the metadata's order: the same file twice doubles every topic, and a
+    // file missing is named.
+    std::fs::write(
+        dir.path().join("metadata.yaml"),
+        meta.replace("  - omni3.mcap\n", "  - omni3_0.mcap\n  - omni3_0.mcap\n"),
+    )
+    .unwrap();
+    let bag = Bag::open(dir.path()).unwrap();
+    let inv = bag.inventory().unwrap();
+    assert_eq!(
+        inv.items.iter().find(|i| i.name == "/odom").unwrap().count,
+        402
+    );
+    std::fs::write(
+        dir.path().join("metadata.yaml"),
+        meta.replace("  - omni3.mcap\n", "  - gone.mcap\n"),
+    )
+    .unwrap();
+    let e = bag_error(Bag::open(dir.path()).unwrap_err());
+    assert_eq!(e.file.as_deref(), Some("gone.mcap"));
+    assert!(matches!(e.problem, BagProblem::Io(_)));
+}
+
+fn wheels() -> Vec<String> {
+    vec!["1".into(), "2".into(), "3".into()]
+}
+
+fn joint_rows() -> Vec<JointRow> {
+    (0..300)
+        .map(|k| {
+            let t = 1_700_000_000_000_000_000 + k * 10_000_000;
+            let x = k as f64 * 0.37;
+            JointRow {
+                t,
+                velocity: vec![x.sin(), -x.cos() * 1e3, 1.0 / (1.0 + x)],
+                effort: vec![0.1 * x, -0.2, f64::MIN_POSITIVE],
+            }
+        })
+        .collect()
+}
+
+fn odom_rows() -> Vec<OdomRow> {
+    (0..300)
+        .map(|k| {
+            let x = k as f64 * 0.011;
+            OdomRow {
+                t: 5_000_000 * k,
+                pose: [x.cos() * 3.0, x.sin(), (3.0 * x).sin() * 3.0],
+                twist: [0.5 - x, 1.0 / 3.0, -x * x],
+            }
+        })
+        .collect()
+}
+
+fn written_joints(rows: &[JointRow]) -> Vec<u8> {
+    let mut out = Cursor::new(Vec::new());
+    write_joint_states(&mut out, &wheels(), &mut rows.iter().cloned()).unwrap();
+    out.into_inner()
+}
+
+fn written_odometry(rows: &[OdomRow]) -> Vec<u8> {
+    let mut out = Cursor::new(Vec::new());
+    write_odometry(&mut out, &mut rows.iter().copied()).unwrap();
+    out.into_inner()
+}
+
+#[test]
+fn joint_states_written_read_back_bit_equal() {
+    let rows = joint_rows();
+    let bytes = written_joints(&rows);
+    assert_eq!(
+        bytes,
+        written_joints(&rows),
+        "the same rows, the same bytes"
+    );
+    let (_dir, path) = temp_bag(&bytes);
+    let bag = Bag::open(&path).unwrap();
+    let inv = bag.inventory().unwrap();
+    assert_eq!(inv.items.len(), 1);
+    assert_eq!(inv.items[0].name, "/omnidrive/wheels");
+    assert_eq!(inv.items[0].kind, "sensor_msgs/msg/JointState");
+    assert_eq!(inv.items[0].count, 300);
+    for stamp in [Stamp::Header, Stamp::Log] {
+        let got = series(
+            &bag,
+            &[
+                ("omega_1", "/omnidrive/wheels.1"),
+                ("omega_3", "/omnidrive/wheels.3"),
+                ("T_2", "/omnidrive/wheels.2.effort"),
+                ("T_3", "/omnidrive/wheels.3"),
+            ],
+            stamp,
+        );
+        let times: Vec<i64> = rows.iter().map(|r| r.t).collect();
+        assert_eq!(got[0].times, times);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let col = |f: &dyn Fn(&JointRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+        assert_eq!(bits(&got[0].values), bits(&col(&|r| r.velocity[0])));
+        assert_eq!(bits(&got[1].values), bits(&col(&|r| r.velocity[2])));
+        assert_eq!(bits(&got[2].values), bits(&col(&|r| r.effort[1])));
+        assert_eq!(bits(&got[3].values), bits(&col(&|r| r.effort[2])));
+    }
+    // No positions are written: asking for one names the gap.
+    let e = fails(&bag, "pos_1", "/omnidrive/wheels.1");
+    assert!(e.to_string().contains("position"), "{e}");
+}
+
+#[test]
+fn odometry_written_read_back_bit_equal() {
+    let rows = odom_rows();
+    let bytes = written_odometry(&rows);
+    assert_eq!(
+        bytes,
+        written_odometry(&rows),
+        "the same rows, the same bytes"
+    );
+    let (_dir, path) = temp_bag(&bytes);
+    let bag = Bag::open(&path).unwrap();
+    let got = series(
+        &bag,
+        &[
+            ("x", "/omnidrive/odom"),
+            ("y", "/omnidrive/odom"),
+            ("vx_body", "/omnidrive/odom"),
+            ("vy_body", "/omnidrive/odom"),
+            ("omega", "/omnidrive/odom"),
+            ("qz", "/omnidrive/odom.pose.pose.orientation.z"),
+            ("qw", "/omnidrive/odom.pose.pose.orientation.w"),
+            ("phi", "/omnidrive/odom"),
+        ],
+        Stamp::Header,
+    );
+    let col = |f: &dyn Fn(&OdomRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    assert_eq!(got[0].times, rows.iter().map(|r| r.t).collect::<Vec<_>>());
+    assert_eq!(got[0].values, col(&|r| r.pose[0]));
+    assert_eq!(got[1].values, col(&|r| r.pose[1]));
+    assert_eq!(got[2].values, col(&|r| r.twist[0]));
+    assert_eq!(got[3].values, col(&|r| r.twist[1]));
+    assert_eq!(got[4].values, col(&|r| r.twist[2]));
+    assert_eq!(got[5].values, col(&|r| (r.pose[2] / 2.0).sin()));
+    assert_eq!(got[6].values, col(&|r| (r.pose[2] / 2.0).cos()));
+    for (a, r) in got[7].values.iter().zip(&rows) {
+        let want = r.pose[2].sin().atan2(r.pose[2].cos());
+        assert!((a - want).abs() < 1e-14, "{a} {want}");
+    }
+    let traj = bag.trajectory("/omnidrive/odom", Stamp::Log).unwrap();
+    assert_eq!(traj.series[0].values, col(&|r| r.pose[0]));
+}
+
+#[test]
+fn messages_logged_out_of_order_are_sorted_by_log_time() {
+    // Rows written in blocks of 50 from the last block to the first: chunks out of order.
+    let rows = joint_rows();
+    let mut shuffled: Vec<JointRow> = Vec::new();
+    for block in rows.chunks(50).rev() {
+        shuffled.extend_from_slice(block);
+    }
+    let (_dir, path) = temp_bag(&written_joints(&shuffled));
+    let bag = Bag::open(&path).unwrap();
+    for stamp in [Stamp::Header, Stamp::Log] {
+        let got = series(&bag, &[("omega_2", "/omnidrive/wheels.2")], stamp);
+        assert_eq!(got[0].times, rows.iter().map(|r| r.t).collect::<Vec<_>>());
+        assert_eq!(
+            got[0].values,
+            rows.iter().map(|r| r.velocity[1]).collect::<Vec<_>>()
+        );
+    }
+}
+
+#[test]
+fn writing_refuses_rows_that_do_not_fit() {
+    let mut out = Cursor::new(Vec::new());
+    let bad = JointRow {
+        t: 0,
+        velocity: vec![1.0, 2.0],
+        effort: vec![],
+    };
+    let e =
+        bag_error(write_joint_states(&mut out, &wheels(), &mut std::iter::once(bad)).unwrap_err());
+    assert_eq!(e.message, Some(0));
+    let mut out = Cursor::new(Vec::new());
+    let early = OdomRow {
+        t: -1,
+        ..OdomRow::default()
+    };
+    let e = bag_error(write_odometry(&mut out, &mut std::iter::once(early)).unwrap_err());
+    assert_eq!(e.topic.as_deref(), Some("/omnidrive/odom"));
+}

@@ -464,12 +464,14 @@ mod tests {
         want.extend_from_slice(&1.5f64.to_le_bytes());
         assert_eq!(&bytes[..want.len()], &want[..]);
         assert_eq!(bytes.len(), 4 + 16 + 7 * 8);
-        // A frame id of 4 characters (5 bytes with its NUL) needs 3 bytes of padding.
+        // A frame id of 4 characters (5 bytes with its NUL) ends the string at body byte 17:
+        // 7 bytes of padding put x at 24.
         let mut longer = m.clone();
         longer.header.frame_id = "odom".into();
         encode(&longer, &mut bytes).unwrap();
-        assert_eq!(bytes.len(), 4 + 17 + 3 + 7 * 8);
-        assert_eq!(&bytes[21..24], &[0, 0, 0]);
+        assert_eq!(bytes.len(), 4 + 17 + 7 + 7 * 8);
+        assert_eq!(&bytes[21..28], &[0; 7]);
+        assert_eq!(&bytes[28..36], &1.5f64.to_le_bytes());
         assert_eq!(decode::<PoseStamped>(&bytes).unwrap(), longer);
     }
 
