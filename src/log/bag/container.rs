@@ -2,17 +2,17 @@
 //! so a multi-GB bag costs no more memory than the chunk being read), its channels, and its
 //! messages streamed chunk by chunk; and rosbag2 folders (metadata.yaml naming the files).
 
-use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::path::Path;
 
 use mcap::McapError;
-use mcap::read::{ChunkFlattener, Options, Summary};
-use mcap::records::Record;
+use mcap::read::{Summary, parse_record};
+use mcap::records::{Record, op};
 use memmap2::Mmap;
 use serde::Deserialize;
 
+use super::records::{message, walk};
 use crate::error::{BagError, BagProblem};
 
 /// What an MCAP file starts (and ends) with.
@@ -30,6 +30,9 @@ pub struct Source {
     pub damage: Option<BagError>,
     /// Its channels.
     pub channels: BTreeMap<u16, Channel>,
+    /// Its summary, when it indexes every message: then only the chunks holding a wanted
+    /// channel are decompressed.
+    summary: Option<Summary>,
 }
 
 /// One channel of a file: a topic, its type and encodings, and its messages' count and span.
@@ -90,6 +93,7 @@ impl Source {
             end: 0,
             damage: None,
             channels: BTreeMap::new(),
+            summary: None,
         };
         source.check_ends()?;
         source.read_channels()?;
@@ -101,9 +105,9 @@ impl Source {
         self.map.as_deref().unwrap_or(&[])
     }
 
-    /// The bytes read: the file up to its last whole record.
-    pub fn bytes(&self) -> &[u8] {
-        &self.whole()[..self.end]
+    /// The records read: the file after its start magic, up to its last whole record.
+    fn data(&self) -> &[u8] {
+        &self.whole()[MAGIC.len()..self.end]
     }
 
     /// An error in this file.
@@ -153,30 +157,34 @@ impl Source {
             && let Some(channels) = from_summary(&summary, self.whole())
         {
             self.channels = channels;
+            self.summary = Some(summary);
             return Ok(());
         }
         let mut schemas: BTreeMap<u16, (String, String)> = BTreeMap::new();
         let mut channels = BTreeMap::new();
-        self.records(|record| {
-            match record {
-                Record::Schema { header, .. } => {
-                    schemas.insert(header.id, (header.name, header.encoding));
-                }
-                Record::Channel(c) => {
-                    let order = channels.len();
-                    channels.entry(c.id).or_insert(Channel {
-                        topic: c.topic,
-                        schema: schemas.get(&c.schema_id).cloned(),
-                        message_encoding: c.message_encoding,
-                        order,
-                        count: 0,
-                        span: None,
-                    });
-                }
-                Record::Message { header, .. } => {
-                    if let Some(c) = channels.get_mut(&header.channel_id) {
+        walk(std::iter::once(self.data()), |opcode, body| {
+            match opcode {
+                op::SCHEMA | op::CHANNEL => match parse_record(opcode, body).map_err(container)? {
+                    Record::Schema { header, .. } => {
+                        schemas.insert(header.id, (header.name, header.encoding));
+                    }
+                    Record::Channel(c) => {
+                        let order = channels.len();
+                        channels.entry(c.id).or_insert(Channel {
+                            topic: c.topic,
+                            schema: schemas.get(&c.schema_id).cloned(),
+                            message_encoding: c.message_encoding,
+                            order,
+                            count: 0,
+                            span: None,
+                        });
+                    }
+                    _ => {}
+                },
+                op::MESSAGE => {
+                    let (id, t, _) = message(body)?;
+                    if let Some(c) = channels.get_mut(&id) {
                         c.count += 1;
-                        let t = header.log_time;
                         c.span = Some(c.span.map_or((t, t), |(a, b)| (a.min(t), b.max(t))));
                     }
                 }
@@ -188,42 +196,44 @@ impl Source {
         Ok(())
     }
 
-    /// Every record of the data section, chunks unpacked one at a time, up to the data end
-    /// record (or the last whole record of a file cut short).
-    pub fn records(
-        &self,
-        mut each: impl FnMut(Record<'_>) -> Result<(), BagError>,
-    ) -> Result<(), BagError> {
-        let reader = ChunkFlattener::new_with_options(self.bytes(), Options::IgnoreEndMagic.into())
-            .map_err(container)?;
-        for record in reader {
-            match record.map_err(container)? {
-                Record::DataEnd(_) => break,
-                record => each(record)?,
-            }
-        }
-        Ok(())
-    }
-
     /// The messages of the channels `wanted` picks (by id; None skips the channel, undecoded),
-    /// each with its log time, in file order.
+    /// each with its log time, in file order. With a summary, only the chunks that hold a
+    /// wanted channel are read.
     pub fn messages<S: Copy>(
         &self,
         wanted: &BTreeMap<u16, S>,
         mut each: impl FnMut(S, u64, &[u8]) -> Result<(), BagError>,
     ) -> Result<(), BagError> {
-        self.records(|record| {
-            if let Record::Message { header, data } = record
-                && let Some(&slot) = wanted.get(&header.channel_id)
-            {
-                let data: &[u8] = match &data {
-                    Cow::Borrowed(d) => d,
-                    Cow::Owned(d) => d,
-                };
-                each(slot, header.log_time, data)?;
+        let on_record = |opcode: u8, body: &[u8]| {
+            if opcode == op::MESSAGE {
+                let (id, t, data) = message(body)?;
+                if let Some(&slot) = wanted.get(&id) {
+                    each(slot, t, data)?;
+                }
             }
             Ok(())
-        })
+        };
+        match &self.summary {
+            Some(summary) => {
+                let whole = self.whole();
+                let chunks = summary
+                    .chunk_indexes
+                    .iter()
+                    .filter(|i| {
+                        i.message_index_offsets
+                            .keys()
+                            .any(|id| wanted.contains_key(id))
+                    })
+                    .map(|i| {
+                        let start = usize::try_from(i.chunk_start_offset).unwrap_or(usize::MAX);
+                        let end = start
+                            .saturating_add(usize::try_from(i.chunk_length).unwrap_or(usize::MAX));
+                        whole.get(start..end).unwrap_or(&[])
+                    });
+                walk(chunks, on_record)
+            }
+            None => walk(std::iter::once(self.data()), on_record),
+        }
     }
 }
 
@@ -232,8 +242,10 @@ impl Source {
 fn from_summary(summary: &Summary, whole: &[u8]) -> Option<BTreeMap<u16, Channel>> {
     let stats = summary.stats.as_ref()?;
     let mut spans: BTreeMap<u16, (u64, u64)> = BTreeMap::new();
+    let mut indexed: BTreeMap<u16, u64> = BTreeMap::new();
     for index in &summary.chunk_indexes {
         for (channel, entries) in summary.read_message_indexes(whole, index).ok()? {
+            *indexed.entry(channel.id).or_default() += entries.len() as u64;
             for e in entries {
                 let t = e.log_time;
                 spans
@@ -253,7 +265,7 @@ fn from_summary(summary: &Summary, whole: &[u8]) -> Option<BTreeMap<u16, Channel
     {
         let count = stats.channel_message_counts.get(id).copied().unwrap_or(0);
         let span = spans.get(id).copied();
-        if count > 0 && span.is_none() {
+        if indexed.get(id).copied().unwrap_or(0) != count {
             // Messages outside chunks are not indexed: read the file through instead.
             return None;
         }

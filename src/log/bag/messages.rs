@@ -331,29 +331,93 @@ pub struct Flat {
     pub leaves: Vec<f64>,
 }
 
-/// Decodes a flat message of `kind` (not a Path or a JointState) into `out`.
+/// A string read and dropped (a frame id): nothing allocated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Skipped;
+
+impl<'de> Deserialize<'de> for Skipped {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Skipped, D::Error> {
+        struct Drop;
+        impl serde::de::Visitor<'_> for Drop {
+            type Value = ();
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a string")
+            }
+            fn visit_str<E: serde::de::Error>(self, _: &str) -> Result<(), E> {
+                Ok(())
+            }
+        }
+        d.deserialize_str(Drop).map(|()| Skipped)
+    }
+}
+
+/// A Header as the flat reads take it: the stamp, the frame id skipped.
+#[derive(Deserialize)]
+struct StampOnly {
+    stamp: Time,
+    _frame_id: Skipped,
+}
+
+/// An Odometry up to its twist: the twist's covariance, last, is not read (a check of the
+/// length stands for it).
+#[derive(Deserialize)]
+struct OdometryRead {
+    header: StampOnly,
+    _child_frame_id: Skipped,
+    pose: PoseWithCovariance,
+    twist: Twist,
+}
+
+/// An Imu up to its linear acceleration (its covariance, last, not read).
+#[derive(Deserialize)]
+struct ImuRead {
+    header: StampOnly,
+    orientation: Quaternion,
+    _orientation_covariance: [f64; 9],
+    angular_velocity: Vector3,
+    _angular_velocity_covariance: [f64; 9],
+    linear_acceleration: Vector3,
+}
+
+/// A PoseStamped, its frame id skipped.
+#[derive(Deserialize)]
+struct PoseStampedRead {
+    header: StampOnly,
+    pose: Pose,
+}
+
+/// A TwistStamped, its frame id skipped.
+#[derive(Deserialize)]
+struct TwistStampedRead {
+    header: StampOnly,
+    twist: Twist,
+}
+
+/// Decodes a flat message of `kind` (not a Path or a JointState) into `out`. Only the
+/// numbers a flat message offers are read: frame ids are skipped without being copied, and
+/// the last covariance of an Odometry or Imu only checked to be there.
 pub fn decode_flat(kind: Kind, data: &[u8], out: &mut Flat) -> Result<(), BagProblem> {
     out.leaves.clear();
     let v = |p: Vector3| [p.x, p.y, p.z];
     let q = |q: Quaternion| [q.x, q.y, q.z, q.w];
     match kind {
         Kind::Odometry => {
-            let m: Odometry = decode(data)?;
+            let m: OdometryRead = decode_prefix(data, 36 * 8)?;
             out.stamp = Some(m.header.stamp.ns());
-            let (pose, twist) = (m.pose.pose, m.twist.twist);
+            let (pose, twist) = (m.pose.pose, m.twist);
             out.leaves.extend(v(pose.position));
             out.leaves.extend(q(pose.orientation));
             out.leaves.extend(v(twist.linear));
             out.leaves.extend(v(twist.angular));
         }
         Kind::PoseStamped => {
-            let m: PoseStamped = decode(data)?;
+            let m: PoseStampedRead = decode(data)?;
             out.stamp = Some(m.header.stamp.ns());
             out.leaves.extend(v(m.pose.position));
             out.leaves.extend(q(m.pose.orientation));
         }
         Kind::TwistStamped => {
-            let m: TwistStamped = decode(data)?;
+            let m: TwistStampedRead = decode(data)?;
             out.stamp = Some(m.header.stamp.ns());
             out.leaves.extend(v(m.twist.linear));
             out.leaves.extend(v(m.twist.angular));
@@ -365,7 +429,7 @@ pub fn decode_flat(kind: Kind, data: &[u8], out: &mut Flat) -> Result<(), BagPro
             out.leaves.extend(v(m.angular));
         }
         Kind::Imu => {
-            let m: Imu = decode(data)?;
+            let m: ImuRead = decode_prefix(data, 9 * 8)?;
             out.stamp = Some(m.header.stamp.ns());
             out.leaves.extend(q(m.orientation));
             out.leaves.extend(v(m.angular_velocity));
@@ -392,6 +456,12 @@ pub enum Endian {
 
 /// Decodes one CDR message: the encapsulation header, then `T` in its byte order.
 pub fn decode<T: DeserializeOwned>(data: &[u8]) -> Result<T, BagProblem> {
+    decode_prefix(data, 0)
+}
+
+/// [`decode`] of a message whose last `rest` bytes (fixed-size fields, already aligned) are
+/// not read, only checked to be there.
+fn decode_prefix<T: DeserializeOwned>(data: &[u8], rest: usize) -> Result<T, BagProblem> {
     let too_short = || BagProblem::TooShort {
         length: data.len() as u64,
     };
@@ -411,6 +481,7 @@ pub fn decode<T: DeserializeOwned>(data: &[u8]) -> Result<T, BagProblem> {
         Endian::Little => cdr_encoding::from_bytes::<T, LittleEndian>(body),
     };
     match decoded {
+        Ok((_, used)) if body.len() < used + rest => Err(too_short()),
         Ok((value, _)) => Ok(value),
         Err(cdr_encoding::Error::Eof) => Err(too_short()),
         Err(e) => Err(BagProblem::BadMessage(e.to_string())),
@@ -503,6 +574,83 @@ mod tests {
             decode::<Time>(&[0, 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]),
             Err(BagProblem::BadMessage(_))
         ));
+    }
+
+    /// The flat reads skip frame ids and the last covariance: the numbers are the full
+    /// decode's, and a message missing its last byte is still too short.
+    #[test]
+    fn flat_reads_agree_with_the_full_structs() {
+        let m = Odometry {
+            header: Header {
+                stamp: Time { sec: 5, nanosec: 6 },
+                frame_id: "odom".into(),
+            },
+            child_frame_id: "base_link_x".into(),
+            pose: PoseWithCovariance {
+                pose: Pose {
+                    position: Vector3 {
+                        x: 1.0,
+                        y: 2.0,
+                        z: 3.0,
+                    },
+                    orientation: Quaternion {
+                        x: 0.1,
+                        y: 0.2,
+                        z: 0.3,
+                        w: 0.4,
+                    },
+                },
+                covariance: [[7.0; 6]; 6],
+            },
+            twist: TwistWithCovariance {
+                twist: Twist {
+                    linear: Vector3 {
+                        x: 4.0,
+                        y: 5.0,
+                        z: 6.0,
+                    },
+                    angular: Vector3 {
+                        x: 7.0,
+                        y: 8.0,
+                        z: 9.0,
+                    },
+                },
+                covariance: [[1.0; 6]; 6],
+            },
+        };
+        let mut bytes = Vec::new();
+        encode(&m, &mut bytes).unwrap();
+        let mut flat = Flat::default();
+        decode_flat(Kind::Odometry, &bytes, &mut flat).unwrap();
+        assert_eq!(flat.stamp, Some(5_000_000_006));
+        let want: Vec<f64> = (1..=3)
+            .map(f64::from)
+            .chain([0.1, 0.2, 0.3, 0.4])
+            .chain((4..=9).map(f64::from))
+            .collect();
+        assert_eq!(flat.leaves, want);
+        assert_eq!(
+            decode_flat(Kind::Odometry, &bytes[..bytes.len() - 1], &mut flat),
+            Err(BagProblem::TooShort {
+                length: bytes.len() as u64 - 1
+            })
+        );
+        let imu = Imu {
+            header: m.header.clone(),
+            orientation: m.pose.pose.orientation,
+            orientation_covariance: [1.0; 9],
+            angular_velocity: m.twist.twist.angular,
+            angular_velocity_covariance: [2.0; 9],
+            linear_acceleration: m.twist.twist.linear,
+            linear_acceleration_covariance: [3.0; 9],
+        };
+        encode(&imu, &mut bytes).unwrap();
+        decode_flat(Kind::Imu, &bytes, &mut flat).unwrap();
+        assert_eq!(
+            flat.leaves,
+            [0.1, 0.2, 0.3, 0.4, 7.0, 8.0, 9.0, 4.0, 5.0, 6.0]
+        );
+        assert!(decode_flat(Kind::Imu, &bytes[..bytes.len() - 8], &mut flat).is_err());
     }
 
     #[test]

@@ -2,8 +2,8 @@
 //! messages decoded from CDR; and bags written from our results (wheel joint states,
 //! odometry).
 //!
-//! - [`container`]: the MCAP file mapped, its channels, its messages chunk by chunk; rosbag2
-//!   folders.
+//! - `container`: the MCAP file mapped, its channels, its messages chunk by chunk; rosbag2
+//!   folders. `records`: the data section's records walked in place.
 //! - [`messages`]: the message types as serde structs, and CDR.
 //! - `pick`: which number of which message a [`Want`] names.
 //! - `write`: bags of our results.
@@ -12,9 +12,10 @@
 //! geometry_msgs/msg/PoseStamped, geometry_msgs/msg/TwistStamped, geometry_msgs/msg/Twist,
 //! sensor_msgs/msg/JointState, sensor_msgs/msg/Imu.
 
-pub mod container;
+mod container;
 pub mod messages;
 mod pick;
+mod records;
 mod write;
 
 use std::collections::BTreeMap;

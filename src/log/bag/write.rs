@@ -211,11 +211,14 @@ struct Out<W: Write + Seek> {
 impl<W: Write + Seek> Out<W> {
     fn new(out: W, schema: &str, definition: &str, topic: &'static str) -> Result<Out<W>> {
         let failed = |e: McapError| BagError::on(topic, written(e));
-        // zstd at its default level, one thread: the same rows give the same bytes.
+        // zstd at its default level without worker threads: multithreaded zstd's bytes may
+        // differ from single-threaded zstd's, and the writer defaults to one worker per core,
+        // so the same rows would give other bytes on another machine.
         let mut writer = WriteOptions::new()
             .profile("ros2")
             .library(concat!("omnidrive ", env!("CARGO_PKG_VERSION")))
             .compression(Some(Compression::Zstd))
+            .compression_threads(0)
             .create(out)
             .map_err(failed)?;
         let schema = writer

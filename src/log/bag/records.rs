@@ -1,0 +1,239 @@
+//! The records of an MCAP data section, walked in place: each record is an opcode, a u64
+//! length and its body, and a chunk's records are its body's, decompressed whole into one
+//! reused buffer. Nothing is copied per record, which is what makes reading a bag as fast as
+//! reading its numbers from CSV; the mcap crate still parses the schema and channel records
+//! and the summary.
+
+use std::io::Read;
+
+use mcap::records::op;
+
+use crate::error::{BagError, BagProblem};
+
+/// The largest chunk decompressed: a corrupt size cannot make us allocate more (real
+/// recorders write chunks of a few MiB).
+const MAX_CHUNK: u64 = 1 << 32;
+
+/// Walks the records of `pieces` (each a run of whole records: the data section after the
+/// magic, or chunk records one after another), chunks unpacked, up to the data end record,
+/// calling `each` with each record's opcode and body.
+pub fn walk<'a>(
+    pieces: impl Iterator<Item = &'a [u8]>,
+    mut each: impl FnMut(u8, &[u8]) -> Result<(), BagError>,
+) -> Result<(), BagError> {
+    let mut unpacker = Unpacker::default();
+    for piece in pieces {
+        let mut at = 0;
+        while let Some((opcode, body)) = next(piece, &mut at, "file")? {
+            match opcode {
+                op::DATA_END => return Ok(()),
+                op::CHUNK => {
+                    let records = unpacker.unpack(body)?;
+                    let mut inner = 0;
+                    while let Some((opcode, body)) = next(records, &mut inner, "chunk")? {
+                        each(opcode, body)?;
+                    }
+                }
+                _ => each(opcode, body)?,
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The record at `*at` in `bytes`, moving `*at` past it; None at the end.
+fn next<'b>(
+    bytes: &'b [u8],
+    at: &mut usize,
+    within: &str,
+) -> Result<Option<(u8, &'b [u8])>, BagError> {
+    let Some(rest) = bytes.get(*at..).filter(|r| !r.is_empty()) else {
+        return Ok(None);
+    };
+    let past = || {
+        BagError::new(BagProblem::Container(format!(
+            "a record runs past the end of its {within}"
+        )))
+    };
+    let head = rest.get(..9).ok_or_else(past)?;
+    let len = u64::from_le_bytes(head[1..9].try_into().expect("8 bytes"));
+    let body = usize::try_from(len)
+        .ok()
+        .and_then(|len| rest.get(9..9usize.checked_add(len)?))
+        .ok_or_else(past)?;
+    *at += 9 + body.len();
+    Ok(Some((head[0], body)))
+}
+
+/// Decompresses chunks into one buffer, reused.
+#[derive(Default)]
+struct Unpacker {
+    buffer: Vec<u8>,
+    zstd: Option<zstd::bulk::Decompressor<'static>>,
+}
+
+impl Unpacker {
+    /// The records of a chunk record's `body`.
+    fn unpack<'b>(&'b mut self, body: &'b [u8]) -> Result<&'b [u8], BagError> {
+        let bad = |what: &str| BagError::new(BagProblem::Container(format!("a chunk {what}")));
+        // message_start_time u64, message_end_time u64, uncompressed_size u64,
+        // uncompressed_crc u32, compression (u32 length, UTF-8), records (u64 length, bytes).
+        let fixed = body
+            .get(..32)
+            .ok_or_else(|| bad("shorter than its header"))?;
+        let size = u64::from_le_bytes(fixed[16..24].try_into().expect("8 bytes"));
+        let name_len = u32::from_le_bytes(fixed[28..32].try_into().expect("4 bytes")) as usize;
+        let name = body
+            .get(32..32 + name_len)
+            .ok_or_else(|| bad("shorter than its header"))?;
+        let after = 32 + name_len;
+        let records_len = body
+            .get(after..after + 8)
+            .map(|b| u64::from_le_bytes(b.try_into().expect("8 bytes")))
+            .ok_or_else(|| bad("shorter than its header"))?;
+        let records = usize::try_from(records_len)
+            .ok()
+            .and_then(|n| body.get(after + 8..(after + 8).checked_add(n)?))
+            .ok_or_else(|| bad("whose records run past its end"))?;
+        if name.is_empty() {
+            return Ok(records);
+        }
+        if size > MAX_CHUNK {
+            return Err(bad(&format!(
+                "of {size} bytes uncompressed, beyond {MAX_CHUNK}"
+            )));
+        }
+        let size = size as usize;
+        self.buffer.clear();
+        self.buffer.reserve(size);
+        let failed = |e: std::io::Error| bad(&format!("that does not decompress: {e}"));
+        match name {
+            b"zstd" => {
+                let zstd = match &mut self.zstd {
+                    Some(z) => z,
+                    None => self
+                        .zstd
+                        .insert(zstd::bulk::Decompressor::new().map_err(failed)?),
+                };
+                zstd.decompress_to_buffer(records, &mut self.buffer)
+                    .map_err(failed)?;
+            }
+            b"lz4" => {
+                lz4::Decoder::new(records)
+                    .map_err(failed)?
+                    .take(size as u64 + 1)
+                    .read_to_end(&mut self.buffer)
+                    .map_err(failed)?;
+            }
+            other => {
+                return Err(BagError::new(BagProblem::Compression {
+                    codec: String::from_utf8_lossy(other).into_owned(),
+                }));
+            }
+        }
+        if self.buffer.len() != size {
+            return Err(bad(&format!(
+                "that decompresses to {} bytes, not the {size} it says",
+                self.buffer.len()
+            )));
+        }
+        Ok(&self.buffer)
+    }
+}
+
+/// A message record's channel, log time and data.
+pub fn message(body: &[u8]) -> Result<(u16, u64, &[u8]), BagError> {
+    // channel_id u16, sequence u32, log_time u64, publish_time u64, then the data.
+    if body.len() < 22 {
+        return Err(BagError::new(BagProblem::Container(format!(
+            "a message record of {} bytes, shorter than a message header (22)",
+            body.len()
+        ))));
+    }
+    let id = u16::from_le_bytes([body[0], body[1]]);
+    let log_time = u64::from_le_bytes(body[6..14].try_into().expect("8 bytes"));
+    Ok((id, log_time, &body[22..]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(opcode: u8, body: &[u8]) -> Vec<u8> {
+        let mut out = vec![opcode];
+        out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        out.extend_from_slice(body);
+        out
+    }
+
+    fn chunk(codec: &str, records: &[u8], stored: &[u8]) -> Vec<u8> {
+        let mut body = vec![0; 16];
+        body.extend_from_slice(&(records.len() as u64).to_le_bytes());
+        body.extend_from_slice(&0u32.to_le_bytes());
+        body.extend_from_slice(&(codec.len() as u32).to_le_bytes());
+        body.extend_from_slice(codec.as_bytes());
+        body.extend_from_slice(&(stored.len() as u64).to_le_bytes());
+        body.extend_from_slice(stored);
+        record(op::CHUNK, &body)
+    }
+
+    fn opcodes(bytes: &[u8]) -> Result<Vec<(u8, usize)>, BagError> {
+        let mut seen = Vec::new();
+        walk(std::iter::once(bytes), |op, body| {
+            seen.push((op, body.len()));
+            Ok(())
+        })?;
+        Ok(seen)
+    }
+
+    #[test]
+    fn chunks_of_every_codec_are_unpacked_and_data_end_ends() {
+        let inner = [record(op::MESSAGE, &[0; 30]), record(op::CHANNEL, &[1; 5])].concat();
+        let zstd = zstd::bulk::compress(&inner, 3).unwrap();
+        let mut lz4 = lz4::EncoderBuilder::new().build(Vec::new()).unwrap();
+        std::io::Write::write_all(&mut lz4, &inner).unwrap();
+        let lz4 = lz4.finish().0;
+        let file = [
+            record(op::SCHEMA, &[2; 3]),
+            chunk("", &inner, &inner),
+            chunk("zstd", &inner, &zstd),
+            chunk("lz4", &inner, &lz4),
+            record(op::DATA_END, &[0; 4]),
+            record(op::FOOTER, &[0; 20]),
+        ]
+        .concat();
+        let inner_ops = [(op::MESSAGE, 30), (op::CHANNEL, 5)];
+        let want: Vec<(u8, usize)> = std::iter::once((op::SCHEMA, 3))
+            .chain(inner_ops.iter().copied().cycle().take(6))
+            .collect();
+        assert_eq!(opcodes(&file).unwrap(), want);
+    }
+
+    #[test]
+    fn damage_is_an_error_not_a_panic() {
+        let inner = record(op::MESSAGE, &[0; 30]);
+        let cases = [
+            chunk("brotli", &inner, &inner),
+            chunk("zstd", &inner, b"not zstd at all"),
+            chunk("", &inner, &inner[..20]),
+            record(op::MESSAGE, &[0; 30])[..20].to_vec(),
+        ];
+        for (k, case) in cases.iter().enumerate() {
+            let e = opcodes(case).unwrap_err();
+            if k == 0 {
+                assert_eq!(
+                    e.problem,
+                    BagProblem::Compression {
+                        codec: "brotli".into()
+                    }
+                );
+            }
+        }
+        assert!(message(&[0; 21]).is_err());
+        let mut body = vec![7, 0, 1, 0, 0, 0];
+        body.extend_from_slice(&42u64.to_le_bytes());
+        body.extend_from_slice(&[0; 8]);
+        body.push(9);
+        assert_eq!(message(&body).unwrap(), (7, 42, &[9u8][..]));
+    }
+}
