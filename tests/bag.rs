@@ -274,12 +274,12 @@ fn absent_topics_joints_fields_and_unknown_types_are_named() {
     );
     let e = fails(&bag, "x", "/odom.pose.x");
     assert!(
-        matches!(&e.problem, BagProblem::FieldAbsent { fields, .. } if fields.contains(&"pose.pose.position.x".to_string())),
+        matches!(&e.problem, BagProblem::FieldAbsent(a) if a.fields.contains(&"pose.pose.position.x".to_string())),
         "{e}"
     );
     let e = fails(&bag, "gyro", "/cmd_vel");
     assert!(
-        matches!(&e.problem, BagProblem::FieldAbsent { field, .. } if field.is_empty()),
+        matches!(&e.problem, BagProblem::FieldAbsent(a) if a.field.is_empty() && a.ours == "gyro"),
         "{e}"
     );
     let e = fails(&bag, "x", "/chatter");

@@ -99,17 +99,8 @@ pub enum BagProblem {
         present: Vec<String>,
     },
     /// A field path that the message type does not have, or no field given where the type
-    /// has no default for our column.
-    FieldAbsent {
-        /// Our column name.
-        ours: String,
-        /// The field path asked for (empty: none given).
-        field: String,
-        /// The message type.
-        kind: String,
-        /// The fields it has.
-        fields: Vec<String>,
-    },
+    /// has no default for our column (boxed: the error stays small).
+    FieldAbsent(Box<MissingField>),
     /// A channel has no schema, so its message type is unknown.
     NoSchema,
     /// A channel's schema is not a ROS 2 message definition, or its messages are not CDR.
@@ -182,25 +173,19 @@ impl fmt::Display for BagProblem {
                 "no joint '{joint}' in the JointState; its joints are {}",
                 list(present)
             ),
-            BagProblem::FieldAbsent {
-                ours,
-                field,
-                kind,
-                fields,
-            } if field.is_empty() => write!(
+            BagProblem::FieldAbsent(a) if a.field.is_empty() => write!(
                 f,
-                "a {kind} has no field read as '{ours}' by default: name one ({})",
-                fields.join(", ")
+                "a {} has no field read as '{}' by default: name one ({})",
+                a.kind,
+                a.ours,
+                a.fields.join(", ")
             ),
-            BagProblem::FieldAbsent {
-                field,
-                kind,
-                fields,
-                ..
-            } => write!(
+            BagProblem::FieldAbsent(a) => write!(
                 f,
-                "a {kind} has no field '{field}'; its fields are {}",
-                fields.join(", ")
+                "a {} has no field '{}'; its fields are {}",
+                a.kind,
+                a.field,
+                a.fields.join(", ")
             ),
             BagProblem::NoSchema => {
                 f.write_str("the channel has no schema, so its message type is unknown")
@@ -233,6 +218,19 @@ impl fmt::Display for BagProblem {
             BagProblem::Io(text) => f.write_str(text),
         }
     }
+}
+
+/// A field that a message type does not have: [`BagProblem::FieldAbsent`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MissingField {
+    /// Our column name.
+    pub ours: String,
+    /// The field path asked for (empty: none given).
+    pub field: String,
+    /// The message type.
+    pub kind: String,
+    /// The fields it has.
+    pub fields: Vec<String>,
 }
 
 /// `a, b, c`, or `none` for an empty list.

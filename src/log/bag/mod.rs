@@ -4,26 +4,30 @@
 //!
 //! - `container`: the MCAP file mapped, its channels, its messages chunk by chunk; rosbag2
 //!   folders. `records`: the data section's records walked in place.
-//! - [`messages`]: the message types as serde structs, and CDR.
+//! - [`messages`]: the message types as serde structs; `cdr`: their bytes.
 //! - `pick`: which number of which message a [`Want`] names.
+//! - `wanted`: a wanted topic's numbers as they are read.
 //! - `write`: bags of our results.
 //!
 //! Message types read: nav_msgs/msg/Path, nav_msgs/msg/Odometry,
 //! geometry_msgs/msg/PoseStamped, geometry_msgs/msg/TwistStamped, geometry_msgs/msg/Twist,
 //! sensor_msgs/msg/JointState, sensor_msgs/msg/Imu.
 
+mod cdr;
 mod container;
 pub mod messages;
 mod pick;
 mod records;
+mod wanted;
 mod write;
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use cdr::Flat;
 use container::Source;
-use messages::{Flat, JointState, Kind, PathMsg};
-use pick::{Part, Pick};
+use messages::{Kind, PathMsg};
+use wanted::{Wanted, ns};
 
 use super::{Inventory, Item, Series, Stamp, Want};
 use crate::error::{BagError, BagProblem, Result};
@@ -340,142 +344,6 @@ fn channel_kind(
             found: name.clone(),
             bag_types: bag_types(),
         })
-    })
-}
-
-/// A log time (u64 ns) as our i64 ns; MCAP times beyond 2262 do not occur in a recording.
-fn ns(t: u64) -> i64 {
-    i64::try_from(t).unwrap_or(i64::MAX)
-}
-
-/// One wanted topic: its picks and, as read, each message's times and the picked numbers.
-#[derive(Debug)]
-struct Wanted {
-    topic: String,
-    kind: Kind,
-    picks: Vec<Pick>,
-    /// Log time of each message, ns.
-    log: Vec<i64>,
-    /// Header stamp of each message, ns (empty for a Twist).
-    header: Vec<i64>,
-    /// One column per pick.
-    values: Vec<Vec<f64>>,
-    /// Whether the log times came in order (so no sort is needed).
-    in_order: bool,
-}
-
-impl Wanted {
-    fn new(topic: &str, kind: Kind) -> Wanted {
-        Wanted {
-            topic: topic.to_string(),
-            kind,
-            picks: Vec::new(),
-            log: Vec::new(),
-            header: Vec::new(),
-            values: Vec::new(),
-            in_order: true,
-        }
-    }
-
-    /// Decodes one message and keeps its picked numbers.
-    fn push(
-        &mut self,
-        log: u64,
-        data: &[u8],
-        flat: &mut Flat,
-    ) -> std::result::Result<(), BagError> {
-        let k = self.log.len() as u64;
-        let at = |p: BagProblem| BagError::on(&self.topic, p).at_message(k);
-        if self.values.len() < self.picks.len() {
-            self.values.resize(self.picks.len(), Vec::new());
-        }
-        let log = ns(log);
-        if self.log.last().is_some_and(|&l| log < l) {
-            self.in_order = false;
-        }
-        let stamp = if self.kind == Kind::JointState {
-            let m: JointState = messages::decode(data).map_err(at)?;
-            for (pick, column) in self.picks.iter().zip(&mut self.values) {
-                column.push(joint_value(&m, pick).map_err(at)?);
-            }
-            Some(m.header.stamp.ns())
-        } else {
-            messages::decode_flat(self.kind, data, flat).map_err(at)?;
-            for (pick, column) in self.picks.iter().zip(&mut self.values) {
-                column.push(match *pick {
-                    Pick::Leaf(i) => flat.leaves[i],
-                    Pick::Yaw(i) => messages::Quaternion {
-                        x: flat.leaves[i],
-                        y: flat.leaves[i + 1],
-                        z: flat.leaves[i + 2],
-                        w: flat.leaves[i + 3],
-                    }
-                    .yaw(),
-                    Pick::Joint { .. } => unreachable!("joints are picked from JointStates only"),
-                });
-            }
-            flat.stamp
-        };
-        self.log.push(log);
-        if let Some(s) = stamp {
-            self.header.push(s);
-        }
-        Ok(())
-    }
-
-    /// The messages' times by `stamp`, in log-time order, and that order when it is not the
-    /// file's (for the columns); header stamps checked to increase.
-    fn times(&self, stamp: Stamp) -> Result<(Vec<i64>, Option<Vec<usize>>)> {
-        let order: Option<Vec<usize>> = (!self.in_order).then(|| {
-            let mut order: Vec<usize> = (0..self.log.len()).collect();
-            order.sort_by_key(|&i| self.log[i]);
-            order
-        });
-        let use_header = stamp == Stamp::Header && self.kind.has_header();
-        let source = if use_header { &self.header } else { &self.log };
-        let times: Vec<i64> = match &order {
-            Some(order) => order.iter().map(|&i| source[i]).collect(),
-            None => source.clone(),
-        };
-        if use_header && let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(BagError::on(
-                &self.topic,
-                BagProblem::StampOrder {
-                    previous: times[k],
-                    stamp: times[k + 1],
-                },
-            )
-            .at_message(k as u64 + 1)
-            .into());
-        }
-        Ok((times, order))
-    }
-}
-
-/// A joint's position, velocity or effort in one JointState.
-fn joint_value(m: &JointState, pick: &Pick) -> std::result::Result<f64, BagProblem> {
-    let Pick::Joint { name, part } = pick else {
-        unreachable!("a JointState is read by joint");
-    };
-    let Some(i) = m.name.iter().position(|n| n == name) else {
-        return Err(BagProblem::JointAbsent {
-            joint: name.clone(),
-            present: m.name.clone(),
-        });
-    };
-    let values = match part {
-        Part::Position => &m.position,
-        Part::Velocity => &m.velocity,
-        Part::Effort => &m.effort,
-    };
-    values.get(i).copied().ok_or_else(|| {
-        BagProblem::BadMessage(format!(
-            "joint '{name}' has no {}: the message's {} array has {} values for {} joints",
-            part.name(),
-            part.name(),
-            values.len(),
-            m.name.len()
-        ))
     })
 }
 

@@ -2,7 +2,7 @@
 //! JointState joint, or the default field for our column name.
 
 use super::messages::Kind;
-use crate::error::{BagError, BagProblem};
+use crate::error::{BagError, BagProblem, MissingField};
 use crate::log::Want;
 
 /// A part of a JointState joint.
@@ -57,12 +57,12 @@ pub fn pick(want: &Want, kind: Kind, topic: &str) -> Result<Pick, BagError> {
     let absent = |fields: Vec<String>| {
         BagError::on(
             topic,
-            BagProblem::FieldAbsent {
+            BagProblem::FieldAbsent(Box::new(MissingField {
                 ours: want.ours.clone(),
                 field: field.to_string(),
                 kind: kind.name().to_string(),
                 fields,
-            },
+            })),
         )
     };
     match kind {
