@@ -125,6 +125,10 @@ fn joint_states_by_joint_name() {
         assert_eq!(got[3].values, column(rows, 5));
         assert_eq!(got[0].ours, "pos_1");
         assert_eq!(got[0].signal, "/joint_states.wheel_1_joint");
+        // A joint's name alone is a joint of the bag's one JointState topic.
+        let short = series(&bag, &[("omega_2", "wheel_2_joint")], Stamp::Log);
+        assert_eq!(short[0].values, column(rows, 4));
+        assert_eq!(short[0].signal, "/joint_states.wheel_2_joint");
     }
 }
 
@@ -272,6 +276,9 @@ fn absent_topics_joints_fields_and_unknown_types_are_named() {
             ],
         }
     );
+    // A topic without its slash is not taken for a joint.
+    let e = fails(&bag, "x", "odom");
+    assert!(matches!(e.problem, BagProblem::TopicAbsent { .. }), "{e}");
     let e = fails(&bag, "x", "/odom.pose.x");
     assert!(
         matches!(&e.problem, BagProblem::FieldAbsent(a) if a.fields.contains(&"pose.pose.position.x".to_string())),

@@ -119,7 +119,11 @@ impl Bag {
     pub fn series(&self, wants: &[Want], stamp: Stamp) -> Result<Vec<Series>> {
         let mut topics: Vec<Wanted> = Vec::new();
         let mut slots = Vec::with_capacity(wants.len());
+        let mut signals = Vec::with_capacity(wants.len());
         for want in wants {
+            let full = self.joint_shorthand(want);
+            let want = full.as_ref().unwrap_or(want);
+            signals.push(want.signal.clone());
             let (topic, _) = pick::split(&want.signal);
             let kind = self.kind(topic)?;
             let pick = pick::pick(want, kind, topic)?;
@@ -135,7 +139,7 @@ impl Bag {
         }
         self.read(&mut topics)?;
         let mut out = Vec::with_capacity(wants.len());
-        for (want, (t, p)) in wants.iter().zip(slots) {
+        for ((want, signal), (t, p)) in wants.iter().zip(signals).zip(slots) {
             let w = &topics[t];
             let (times, order) = w.times(stamp)?;
             let values = match &order {
@@ -144,7 +148,7 @@ impl Bag {
             };
             out.push(Series {
                 ours: want.ours.clone(),
-                signal: want.signal.clone(),
+                signal,
                 times,
                 values,
             });
@@ -183,6 +187,31 @@ impl Bag {
             series: self.series(&wants, stamp)?,
             timed: true,
         })
+    }
+
+    /// A joint's name alone (`--map pos_fl=front_left_wheel_joint`) as that joint of the
+    /// bag's one JointState topic: when the signal is no topic (ROS topics start with `/`)
+    /// and the bag has exactly one JointState topic.
+    fn joint_shorthand(&self, want: &Want) -> Option<Want> {
+        let slashed = format!("/{}", pick::split(&want.signal).0);
+        let topics = || self.sources.iter().flat_map(|s| s.channels.values());
+        if want.signal.starts_with('/') || topics().any(|c| c.topic == slashed) {
+            // A topic written without its slash is refused as absent, listing the topics.
+            return None;
+        }
+        let mut joint_topics = topics()
+            .filter(|c| {
+                c.schema.as_ref().and_then(|s| Kind::from_name(&s.0)) == Some(Kind::JointState)
+            })
+            .map(|c| c.topic.as_str());
+        let topic = joint_topics.next()?;
+        if joint_topics.any(|t| t != topic) {
+            return None;
+        }
+        Some(Want::new(
+            want.ours.clone(),
+            format!("{topic}.{}", want.signal),
+        ))
     }
 
     /// The poses of the last Path on `topic`.
