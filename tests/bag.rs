@@ -627,3 +627,96 @@ fn writing_refuses_rows_that_do_not_fit() {
     let e = bag_error(write_odometry(&mut out, &mut std::iter::once(early)).unwrap_err());
     assert_eq!(e.topic.as_deref(), Some("/omnidrive/odom"));
 }
+
+#[test]
+fn no_rows_make_an_empty_but_valid_bag() {
+    let (_dir, path) = temp_bag(&written_odometry(&[]));
+    let bag = Bag::open(&path).unwrap();
+    let inv = bag.inventory().unwrap();
+    assert_eq!(inv.items[0].count, 0);
+    assert_eq!(inv.items[0].span, None);
+    let got = series(&bag, &[("x", "/omnidrive/odom")], Stamp::Header);
+    assert!(got[0].times.is_empty() && got[0].values.is_empty());
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+    /// Any finite or not numbers, any increasing times: written, then read through the
+    /// container, bit-equal.
+    #[test]
+    fn any_joint_rows_read_back_bit_equal(
+        steps in proptest::collection::vec((1i64..10_000_000_000, proptest::prelude::any::<[f64; 3]>(), proptest::prelude::any::<bool>()), 1..200),
+    ) {
+        let mut t = 0;
+        let rows: Vec<JointRow> = steps
+            .iter()
+            .map(|(dt, v, effort)| {
+                t += dt;
+                JointRow { t, velocity: v.to_vec(), effort: if *effort { v.iter().map(|x| -x).collect() } else { vec![] } }
+            })
+            .collect();
+        // A JointState's effort array is empty or full in every message of our writer; ask
+        // for efforts only when every row has them.
+        let (_dir, path) = temp_bag(&written_joints(&rows));
+        let bag = Bag::open(&path).unwrap();
+        let got = series(&bag, &[("omega_1", "/omnidrive/wheels.1"), ("omega_3", "/omnidrive/wheels.3")], Stamp::Header);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        proptest::prop_assert_eq!(&got[0].times, &rows.iter().map(|r| r.t).collect::<Vec<_>>());
+        proptest::prop_assert_eq!(bits(&got[0].values), bits(&rows.iter().map(|r| r.velocity[0]).collect::<Vec<_>>()));
+        proptest::prop_assert_eq!(bits(&got[1].values), bits(&rows.iter().map(|r| r.velocity[2]).collect::<Vec<_>>()));
+        if rows.iter().all(|r| !r.effort.is_empty()) {
+            let e = series(&bag, &[("T_2", "/omnidrive/wheels.2.effort")], Stamp::Log);
+            proptest::prop_assert_eq!(bits(&e[0].values), bits(&rows.iter().map(|r| r.effort[1]).collect::<Vec<_>>()));
+        }
+    }
+}
+
+/// Every read of `path`, for the damage test: errors are fine, panics are not.
+fn read_all(path: &Path) -> Result<usize, Error> {
+    let bag = Bag::open(path)?;
+    let inv = bag.inventory()?;
+    let mut n = 0;
+    for item in &inv.items {
+        let ours = if item.kind.contains("JointState") {
+            "pos_1"
+        } else {
+            "x"
+        };
+        let signal = if item.kind.contains("JointState") {
+            format!("{}.wheel_1_joint", item.name)
+        } else {
+            item.name.clone()
+        };
+        match bag.series(&[Want::new(ours, signal)], Stamp::Log) {
+            Ok(s) => n += s[0].values.len(),
+            Err(e) => assert!(!e.to_string().is_empty()),
+        }
+        if let Ok(t) = bag.trajectory(&item.name, Stamp::Header) {
+            n += t.series.len();
+        }
+    }
+    Ok(n)
+}
+
+#[test]
+fn damaged_bytes_anywhere_give_errors_never_panics() {
+    for name in ["odd.mcap", "omni3_lz4.mcap"] {
+        let whole = std::fs::read(data(name)).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bag.mcap");
+        let (mut errors, mut cases) = (0, 0);
+        let step = whole.len() / 50 + 1;
+        for at in (0..whole.len()).step_by(step) {
+            for flip in [0xff_u8, 0x01] {
+                let mut bytes = whole.clone();
+                bytes[at] ^= flip;
+                std::fs::write(&path, &bytes).unwrap();
+                cases += 1;
+                if read_all(&path).is_err() {
+                    errors += 1;
+                }
+            }
+        }
+        assert!(errors > 0 && errors < cases, "{name}: {errors} of {cases}");
+    }
+}

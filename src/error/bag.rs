@@ -116,6 +116,8 @@ pub enum BagProblem {
     /// A CDR message that cannot be decoded for another reason (its encapsulation header,
     /// a string that is not UTF-8).
     BadMessage(String),
+    /// A topic without any message, where one is needed (a Path).
+    NoMessage,
     /// A header stamp that is not after the previous message's in the same topic.
     StampOrder {
         /// The previous message's stamp, ns.
@@ -199,6 +201,7 @@ impl fmt::Display for BagProblem {
                 "the CDR message ends before its last field ({length} bytes)"
             ),
             BagProblem::BadMessage(text) => write!(f, "the CDR message cannot be decoded: {text}"),
+            BagProblem::NoMessage => f.write_str("the topic has no message"),
             BagProblem::StampOrder { previous, stamp } => write!(
                 f,
                 "header stamp {stamp} ns is {} the previous message's {previous} ns; read the log time instead with --log-time",

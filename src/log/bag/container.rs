@@ -228,6 +228,7 @@ impl Source {
                         let start = usize::try_from(i.chunk_start_offset).unwrap_or(usize::MAX);
                         let end = start
                             .saturating_add(usize::try_from(i.chunk_length).unwrap_or(usize::MAX));
+                        // In range: from_summary checked every chunk index.
                         whole.get(start..end).unwrap_or(&[])
                     });
                 walk(chunks, on_record)
@@ -244,6 +245,10 @@ fn from_summary(summary: &Summary, whole: &[u8]) -> Option<BTreeMap<u16, Channel
     let mut spans: BTreeMap<u16, (u64, u64)> = BTreeMap::new();
     let mut indexed: BTreeMap<u16, u64> = BTreeMap::new();
     for index in &summary.chunk_indexes {
+        let end = index.chunk_start_offset.checked_add(index.chunk_length)?;
+        if end > whole.len() as u64 {
+            return None;
+        }
         for (channel, entries) in summary.read_message_indexes(whole, index).ok()? {
             *indexed.entry(channel.id).or_default() += entries.len() as u64;
             for e in entries {

@@ -134,8 +134,7 @@ impl Bag {
                     topics.len() - 1
                 }
             };
-            topics[t].picks.push(pick);
-            slots.push((t, topics[t].picks.len() - 1));
+            slots.push((t, topics[t].add(pick)));
         }
         self.read(&mut topics)?;
         let mut out = Vec::with_capacity(wants.len());
@@ -232,11 +231,7 @@ impl Bag {
                 .map_err(|e| source.locate(e))?;
         }
         let Some((_, k, data)) = last else {
-            return Err(BagError::on(
-                topic,
-                BagProblem::Unsupported("the topic has no message".into()),
-            )
-            .into());
+            return Err(BagError::on(topic, BagProblem::NoMessage).into());
         };
         let at = |p: BagProblem| BagError::on(topic, p).at_message(k);
         let path: PathMsg = messages::decode(&data).map_err(at)?;

@@ -17,7 +17,7 @@ pub(super) fn ns(t: u64) -> i64 {
 pub(super) struct Wanted {
     pub(super) topic: String,
     kind: Kind,
-    pub(super) picks: Vec<Pick>,
+    picks: Vec<Pick>,
     /// Log time of each message, ns.
     log: Vec<i64>,
     /// Header stamp of each message, ns (empty for a Twist).
@@ -41,6 +41,13 @@ impl Wanted {
         }
     }
 
+    /// Adds a pick, and its column; returns its index.
+    pub(super) fn add(&mut self, pick: Pick) -> usize {
+        self.picks.push(pick);
+        self.values.push(Vec::new());
+        self.picks.len() - 1
+    }
+
     /// Decodes one message and keeps its picked numbers.
     pub(super) fn push(
         &mut self,
@@ -50,9 +57,6 @@ impl Wanted {
     ) -> std::result::Result<(), BagError> {
         let k = self.log.len() as u64;
         let at = |p: BagProblem| BagError::on(&self.topic, p).at_message(k);
-        if self.values.len() < self.picks.len() {
-            self.values.resize(self.picks.len(), Vec::new());
-        }
         let log = ns(log);
         if self.log.last().is_some_and(|&l| log < l) {
             self.in_order = false;
