@@ -316,3 +316,26 @@ impl Kind {
         self != Kind::Twist
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_kind_by_its_name_and_the_list_read() {
+        let names: Vec<&str> = KINDS.iter().map(|k| k.name()).collect();
+        assert_eq!(names, crate::log::bag::READ_TYPES);
+        for k in KINDS {
+            assert_eq!(Kind::from_name(k.name()), Some(k));
+        }
+        assert_eq!(Kind::from_name("nav_msgs/Odometry"), Some(Kind::Odometry));
+        assert_eq!(Kind::from_name("std_msgs/msg/String"), None);
+        // Leaves name distinct fields.
+        for k in KINDS {
+            let mut leaves = k.leaves().to_vec();
+            leaves.sort();
+            leaves.dedup();
+            assert_eq!(leaves.len(), k.leaves().len());
+        }
+    }
+}

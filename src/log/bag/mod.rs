@@ -32,7 +32,10 @@ use wanted::{Wanted, ns};
 use super::{Inventory, Item, Series, Stamp, Want};
 use crate::error::{BagError, BagProblem, Result};
 
-pub use write::{JointRow, OdomRow, write_joint_states, write_odometry};
+pub use write::{
+    JOINT_STATE_DEFINITION, JointRow, ODOM_TOPIC, ODOMETRY_DEFINITION, OdomRow, WHEELS_TOPIC,
+    write_joint_states, write_odometry,
+};
 
 /// The message types read, by their schema names.
 pub const READ_TYPES: [&str; 7] = [

@@ -146,3 +146,65 @@ fn joint_value(m: &JointState, pick: &Pick) -> std::result::Result<f64, BagProbl
         ))
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::log::bag::messages::{Header, PoseStamped, Time};
+
+    /// PoseStampeds of x = k stamped `stamps` (s), logged at 10 + k s.
+    fn wanted(stamps: &[i32]) -> Wanted {
+        let mut w = Wanted::new("/pose", Kind::PoseStamped);
+        w.add(Pick::Leaf(0));
+        let (mut flat, mut bytes) = (Flat::default(), Vec::new());
+        for (k, &sec) in stamps.iter().enumerate() {
+            let mut m = PoseStamped {
+                header: Header {
+                    stamp: Time { sec, nanosec: 0 },
+                    frame_id: "map".into(),
+                },
+                ..PoseStamped::default()
+            };
+            m.pose.position.x = k as f64;
+            cdr::encode(&m, &mut bytes).unwrap();
+            w.push((10 + k as u64) * 1_000_000_000, &bytes, &mut flat)
+                .unwrap();
+        }
+        w
+    }
+
+    #[test]
+    fn a_stamp_before_the_previous_is_located() {
+        let w = wanted(&[1, 3, 2, 4]);
+        let e = match w.times(Stamp::Header).unwrap_err() {
+            crate::Error::Bag(e) => e,
+            other => panic!("{other}"),
+        };
+        assert_eq!((e.topic.as_deref(), e.message), (Some("/pose"), Some(2)));
+        assert!(e.to_string().contains("is before the previous"), "{e}");
+        let (times, order) = w.times(Stamp::Log).unwrap();
+        assert_eq!(times, [10, 11, 12, 13].map(|s| s * 1_000_000_000));
+        assert_eq!(order, None);
+        assert_eq!(w.values[0], [0.0, 1.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    fn messages_logged_out_of_order_come_sorted_with_their_numbers() {
+        let mut w = wanted(&[1, 2]);
+        let mut flat = Flat::default();
+        let mut bytes = Vec::new();
+        let m = PoseStamped {
+            header: Header {
+                stamp: Time { sec: 0, nanosec: 5 },
+                frame_id: String::new(),
+            },
+            ..PoseStamped::default()
+        };
+        cdr::encode(&m, &mut bytes).unwrap();
+        // Logged before both.
+        w.push(3, &bytes, &mut flat).unwrap();
+        let (times, order) = w.times(Stamp::Header).unwrap();
+        assert_eq!(times, [5, 1_000_000_000, 2_000_000_000]);
+        assert_eq!(order, Some(vec![2, 0, 1]));
+    }
+}
