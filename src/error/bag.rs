@@ -78,6 +78,8 @@ pub enum BagProblem {
         found: String,
         /// The message types the bag has.
         bag_types: Vec<String>,
+        /// The message types that are read.
+        read: &'static [&'static str],
     },
     /// A topic's type is read, but not for this use (a JointState as a trajectory).
     WrongType {
@@ -158,10 +160,14 @@ impl fmt::Display for BagProblem {
                 f,
                 "a chunk is compressed with '{codec}', which is not read (zstd, lz4 and uncompressed chunks are)"
             ),
-            BagProblem::UnknownType { found, bag_types } => write!(
+            BagProblem::UnknownType {
+                found,
+                bag_types,
+                read,
+            } => write!(
                 f,
                 "message type {found} is not read (the types read are {}); the bag has {}",
-                crate::log::bag::READ_TYPES.join(", "),
+                read.join(", "),
                 bag_types.join(", ")
             ),
             BagProblem::WrongType { found, expected } => {

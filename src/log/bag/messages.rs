@@ -1,10 +1,8 @@
 //! The ROS 2 messages read and written, as serde structs in each message's exact field order
 //! (the field order is the wire format: CDR carries no names), and the message types read.
-//! [`decode`] and [`encode`] give and take their CDR bytes.
+//! [`super::decode`] and [`super::encode`] give and take their CDR bytes.
 
 use serde::{Deserialize, Serialize};
-
-pub use super::cdr::{decode, encode};
 
 /// builtin_interfaces/msg/Time.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

@@ -4,7 +4,8 @@
 //!
 //! - `container`: the MCAP file mapped, its channels, its messages chunk by chunk; rosbag2
 //!   folders. `records`: the data section's records walked in place.
-//! - [`messages`]: the message types as serde structs; `cdr`: their bytes.
+//! - [`messages`]: the message types as serde structs; `cdr`: their bytes ([`decode`],
+//!   [`encode`]).
 //! - `pick`: which number of which message a [`Want`] names.
 //! - `wanted`: a wanted topic's numbers as they are read.
 //! - `write`: bags of our results.
@@ -25,6 +26,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use cdr::Flat;
+pub use cdr::{decode, encode};
 use container::Source;
 use messages::{Kind, PathMsg};
 use wanted::{Wanted, ns};
@@ -237,7 +239,7 @@ impl Bag {
             return Err(BagError::on(topic, BagProblem::NoMessage).into());
         };
         let at = |p: BagProblem| BagError::on(topic, p).at_message(k);
-        let path: PathMsg = messages::decode(&data).map_err(at)?;
+        let path: PathMsg = cdr::decode(&data).map_err(at)?;
         let timed = path.poses.iter().any(|p| p.header.stamp.ns() != 0);
         let mut times = Vec::with_capacity(path.poses.len());
         for (i, pose) in path.poses.iter().enumerate() {
@@ -370,6 +372,7 @@ fn channel_kind(
         on(BagProblem::UnknownType {
             found: name.clone(),
             bag_types: bag_types(),
+            read: &READ_TYPES,
         })
     })
 }

@@ -62,7 +62,7 @@ impl Wanted {
             self.in_order = false;
         }
         let stamp = if self.kind == Kind::JointState {
-            let m: JointState = messages::decode(data).map_err(at)?;
+            let m: JointState = cdr::decode(data).map_err(at)?;
             for (pick, column) in self.picks.iter().zip(&mut self.values) {
                 column.push(joint_value(&m, pick).map_err(at)?);
             }

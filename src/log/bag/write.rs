@@ -10,7 +10,7 @@ use mcap::records::MessageHeader;
 use mcap::{Compression, McapError, WriteOptions, Writer};
 
 use super::messages::{
-    self, Header, JointState, Odometry, Pose, PoseWithCovariance, Quaternion, Time, Twist,
+    Header, JointState, Odometry, Pose, PoseWithCovariance, Quaternion, Time, Twist,
     TwistWithCovariance, Vector3,
 };
 use crate::error::{BagError, BagProblem, Result};
@@ -246,7 +246,7 @@ impl<W: Write + Seek> Out<W> {
     /// Writes one message, logged at `t` (already checked to be a stamp, so not negative).
     fn put<T: serde::Serialize>(&mut self, t: i64, m: &T) -> Result<()> {
         let k = self.sequence;
-        messages::encode(m, &mut self.buffer).map_err(|p| self.at(p, k))?;
+        super::cdr::encode(m, &mut self.buffer).map_err(|p| self.at(p, k))?;
         let header = MessageHeader {
             channel_id: self.channel,
             sequence: k,
