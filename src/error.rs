@@ -23,7 +23,7 @@ mod planner;
 mod retime;
 mod wpilog;
 
-pub use bag::{BagError, BagProblem, MissingField};
+pub use bag::{BagError, BagProblem, MissingField, READ_TYPES};
 pub use columns::{HeaderHint, MapProblem, MapSuggestion};
 pub use field::Field;
 pub use located::{CellProblem, RowProblem, Suspect, UnusableReason};

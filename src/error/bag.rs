@@ -3,6 +3,18 @@
 
 use std::fmt;
 
+/// The ROS 2 message types read from bags, by their schema names (here rather than in
+/// `log::bag` so that its errors can list them without the error module using the reader).
+pub const READ_TYPES: [&str; 7] = [
+    "nav_msgs/msg/Path",
+    "nav_msgs/msg/Odometry",
+    "geometry_msgs/msg/PoseStamped",
+    "geometry_msgs/msg/TwistStamped",
+    "geometry_msgs/msg/Twist",
+    "sensor_msgs/msg/JointState",
+    "sensor_msgs/msg/Imu",
+];
+
 /// A bag that cannot be read or used.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BagError {
@@ -78,8 +90,6 @@ pub enum BagProblem {
         found: String,
         /// The message types the bag has.
         bag_types: Vec<String>,
-        /// The message types that are read.
-        read: &'static [&'static str],
     },
     /// A topic's type is read, but not for this use (a JointState as a trajectory).
     WrongType {
@@ -160,14 +170,10 @@ impl fmt::Display for BagProblem {
                 f,
                 "a chunk is compressed with '{codec}', which is not read (zstd, lz4 and uncompressed chunks are)"
             ),
-            BagProblem::UnknownType {
-                found,
-                bag_types,
-                read,
-            } => write!(
+            BagProblem::UnknownType { found, bag_types } => write!(
                 f,
                 "message type {found} is not read (the types read are {}); the bag has {}",
-                read.join(", "),
+                READ_TYPES.join(", "),
                 bag_types.join(", ")
             ),
             BagProblem::WrongType { found, expected } => {

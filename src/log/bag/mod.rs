@@ -32,23 +32,13 @@ use messages::{Kind, PathMsg};
 use wanted::{Wanted, ns};
 
 use super::{Inventory, Item, Series, Stamp, Want};
+pub use crate::error::READ_TYPES;
 use crate::error::{BagError, BagProblem, Result};
 
 pub use write::{
     JOINT_STATE_DEFINITION, JointRow, ODOM_TOPIC, ODOMETRY_DEFINITION, OdomRow, WHEELS_TOPIC,
     write_joint_states, write_odometry,
 };
-
-/// The message types read, by their schema names.
-pub const READ_TYPES: [&str; 7] = [
-    "nav_msgs/msg/Path",
-    "nav_msgs/msg/Odometry",
-    "geometry_msgs/msg/PoseStamped",
-    "geometry_msgs/msg/TwistStamped",
-    "geometry_msgs/msg/Twist",
-    "sensor_msgs/msg/JointState",
-    "sensor_msgs/msg/Imu",
-];
 
 /// A bag opened for reading: one `.mcap` file or a rosbag2 folder.
 #[derive(Debug)]
@@ -372,7 +362,6 @@ fn channel_kind(
         on(BagProblem::UnknownType {
             found: name.clone(),
             bag_types: bag_types(),
-            read: &READ_TYPES,
         })
     })
 }
