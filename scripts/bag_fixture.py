@@ -28,7 +28,8 @@ Written under tests/data/bags/:
   at 0.5 s: 41 poses of the true path every 0.1 s, stamps zero), /chatter (std_msgs/String,
   a type the reader does not decode).
 - omni3_lz4.mcap: the same messages in lz4 chunks.
-- omni3/ (rosbag2 folder: metadata.yaml, omni3.mcap) by rosbags' Writer: the same messages.
+- omni3/ (rosbag2 folder: metadata.yaml, omni3.mcap) by rosbags' Writer: the same messages,
+  in zstd chunks (its storage compression).
 - odd.mcap: the bad inputs a real writer can make: /odom with a header stamp repeated at its
   message 3, /odom_json (message encoding json), /short (an Odometry of 20 bytes), /twist_be
   (a Twist encoded big endian: vx 1.25, vy −0.5, ω 0.75, logged at 1 s).
@@ -50,7 +51,7 @@ from importlib.metadata import version
 from mcap.writer import CompressionType
 from mcap.writer import Writer as RawWriter
 from mcap_ros2.writer import Writer as Ros2Writer
-from rosbags.rosbag2 import StoragePlugin
+from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin
 from rosbags.rosbag2 import Writer as Rosbag2Writer
 from rosbags.typesys import Stores, get_typestore
 
@@ -237,7 +238,10 @@ def rosbags_message(kind, value):
 def write_folder(path, msgs):
     if os.path.exists(path):
         shutil.rmtree(path)
-    with Rosbag2Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as w:
+    w = Rosbag2Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+    # zstd chunks, as `ros2 bag record --storage-preset-profile zstd_fast` writes them.
+    w.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+    with w:
         conns = {}
         for topic, kind, log, msg, _ in msgs:
             if topic not in conns:
