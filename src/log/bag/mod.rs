@@ -132,18 +132,23 @@ impl Bag {
             slots.push((t, topics[t].add(pick)));
         }
         self.read(&mut topics)?;
+        // Each topic's times once; each column is one want's, so it is moved out, not copied.
+        let timed = topics
+            .iter()
+            .map(|w| w.times(stamp))
+            .collect::<Result<Vec<_>>>()?;
         let mut out = Vec::with_capacity(wants.len());
         for ((want, signal), (t, p)) in wants.iter().zip(signals).zip(slots) {
-            let w = &topics[t];
-            let (times, order) = w.times(stamp)?;
-            let values = match &order {
-                Some(order) => order.iter().map(|&i| w.values[p][i]).collect(),
-                None => w.values[p].clone(),
+            let (times, order) = &timed[t];
+            let column = std::mem::take(&mut topics[t].values[p]);
+            let values = match order {
+                Some(order) => order.iter().map(|&i| column[i]).collect(),
+                None => column,
             };
             out.push(Series {
                 ours: want.ours.clone(),
                 signal,
-                times,
+                times: times.clone(),
                 values,
             });
         }
