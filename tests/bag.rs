@@ -276,6 +276,8 @@ fn absent_topics_joints_fields_and_unknown_types_are_named() {
             ],
         }
     );
+    let e = fails(&bag, "x", "/plan");
+    assert_eq!(e.problem, BagProblem::PathAsColumn);
     // A topic without its slash is not taken for a joint.
     let e = fails(&bag, "x", "odom");
     assert!(matches!(e.problem, BagProblem::TopicAbsent { .. }), "{e}");

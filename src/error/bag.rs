@@ -98,6 +98,8 @@ pub enum BagProblem {
         /// The types that would do.
         expected: Vec<&'static str>,
     },
+    /// A Path topic asked for as a column: a Path is a whole path, read as a trajectory.
+    PathAsColumn,
     /// No topic of that name.
     TopicAbsent {
         /// The topics the bag has.
@@ -176,9 +178,14 @@ impl fmt::Display for BagProblem {
                 READ_TYPES.join(", "),
                 bag_types.join(", ")
             ),
-            BagProblem::WrongType { found, expected } => {
-                write!(f, "message type {found} is not one of {}", expected.join(", "))
-            }
+            BagProblem::WrongType { found, expected } => write!(
+                f,
+                "message type {found} cannot be read here; one of {} is needed",
+                expected.join(", ")
+            ),
+            BagProblem::PathAsColumn => f.write_str(
+                "a nav_msgs/msg/Path holds a whole path: it is read as a trajectory (--topic), not as a column",
+            ),
             BagProblem::TopicAbsent { present } => {
                 write!(f, "no such topic; the bag has {}", list(present))
             }

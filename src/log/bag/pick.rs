@@ -66,15 +66,7 @@ pub fn pick(want: &Want, kind: Kind, topic: &str) -> Result<Pick, BagError> {
         )
     };
     match kind {
-        Kind::Path => Err(BagError::on(
-            topic,
-            BagProblem::WrongType {
-                found: kind.name().into(),
-                expected: vec![
-                    "a message of one sample (a Path is read whole, as a trajectory: --topic)",
-                ],
-            },
-        )),
+        Kind::Path => Err(BagError::on(topic, BagProblem::PathAsColumn)),
         Kind::JointState => joint(want, field).ok_or_else(|| {
             absent(vec![
                 "JOINT (its position for pos_*, velocity for omega_*)".into(),
