@@ -194,20 +194,7 @@ impl fmt::Display for BagProblem {
                 "no joint '{joint}' in the JointState; its joints are {}",
                 list(present)
             ),
-            BagProblem::FieldAbsent(a) if a.field.is_empty() => write!(
-                f,
-                "a {} has no field read as '{}' by default: name one ({})",
-                a.kind,
-                a.ours,
-                a.fields.join(", ")
-            ),
-            BagProblem::FieldAbsent(a) => write!(
-                f,
-                "a {} has no field '{}'; its fields are {}",
-                a.kind,
-                a.field,
-                a.fields.join(", ")
-            ),
+            BagProblem::FieldAbsent(a) => a.fmt(f),
             BagProblem::NoSchema => {
                 f.write_str("the channel has no schema, so its message type is unknown")
             }
@@ -253,6 +240,25 @@ pub struct MissingField {
     pub kind: String,
     /// The fields it has.
     pub fields: Vec<String>,
+}
+
+impl fmt::Display for MissingField {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (kind, fields) = (&self.kind, self.fields.join(", "));
+        if self.field.is_empty() {
+            let ours = &self.ours;
+            write!(
+                f,
+                "a {kind} has no field read as '{ours}' by default: name one ({fields})"
+            )
+        } else {
+            let field = &self.field;
+            write!(
+                f,
+                "a {kind} has no field '{field}'; its fields are {fields}"
+            )
+        }
+    }
 }
 
 /// `a, b, c`, or `none` for an empty list.
