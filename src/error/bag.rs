@@ -214,7 +214,7 @@ impl fmt::Display for BagProblem {
                 if stamp == previous { "the same as" } else { "before" }
             ),
             BagProblem::NoMetadata => f.write_str(
-                "a folder without metadata.yaml is not a rosbag2 bag (give the folder of a bag, or one .mcap file)",
+                "a folder without metadata.yaml is not a rosbag2 bag; a recording cut off before it ended has none: give its .mcap file, or rebuild the metadata with `ros2 bag reindex`",
             ),
             BagProblem::Metadata(text) => write!(f, "metadata.yaml: {text}"),
             BagProblem::Storage { found } if found == "sqlite3" => f.write_str(
