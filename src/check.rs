@@ -6,7 +6,7 @@
 //! path through [`Converter::visit`] (or [`Converter::visit_states`], on states already read)
 //! and keeps the peaks.
 
-use std::io::Read;
+use crate::io::Source;
 
 use serde::{Serialize, Serializer};
 
@@ -122,10 +122,10 @@ fn limit_value(l: &WheelLimits, limit: Limit) -> f64 {
 }
 
 /// Converts the path from `input` with `converter` (built for `robot`) and checks the limits.
-pub fn check_limits<R: Read + Send>(
+pub fn check_limits<S: Source<Reader: Send>>(
     robot: &Robot,
     converter: &Converter,
-    input: R,
+    input: S,
 ) -> Result<LimitReport> {
     let mut peaks = Peaks::new(robot);
     let (samples, form) = converter.visit(input, |s, omega, torque| {

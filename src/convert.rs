@@ -1,14 +1,15 @@
 //! The conversion: trajectory CSV rows → samples → states → wheel commands → CSV rows,
 //! streamed, holding only the derivative window.
 
-use std::io::{Read, Write};
+use crate::io::Source;
+use std::io::Write;
 
 use crate::drive::{Dynamics, Kinematics, STANDSTILL};
 use crate::error::{Error, Field, Lacks, OptionProblem, Range, Result, Unit};
 use crate::io::csv_out::finite_row;
 use crate::io::pipeline::pipeline;
 use crate::io::schema::{ACCELERATION, POSE, TIME, VELOCITY};
-use crate::io::{Columns, CsvIn, RowWriter, WheelGroup};
+use crate::io::{Columns, RowWriter, WheelGroup};
 use crate::model::motor::Motion;
 use crate::model::{Convention, Robot};
 use crate::path::read::{read_batches, read_states};
@@ -232,22 +233,22 @@ impl Converter {
     /// Reading, parsing and differentiating run on a thread of their own, a few batches ahead
     /// of the wheel commands and the formatting, so the two halves of the work share two cores.
     /// [`Converter::run_on_one_thread`] gives the same bytes on the calling thread alone.
-    pub fn run<R: Read + Send, W: Write>(&self, input: R, output: W) -> Result<Summary> {
+    pub fn run<S: Source<Reader: Send>, W: Write>(&self, input: S, output: W) -> Result<Summary> {
         self.run_with(input, output, Reading::OwnThread)
     }
 
     /// [`Converter::run`] without the reading thread, for running many conversions side by side.
-    pub fn run_on_one_thread<R: Read + Send, W: Write>(
+    pub fn run_on_one_thread<S: Source<Reader: Send>, W: Write>(
         &self,
-        input: R,
+        input: S,
         output: W,
     ) -> Result<Summary> {
         self.run_with(input, output, Reading::ThisThread)
     }
 
-    fn run_with<R: Read + Send, W: Write>(
+    fn run_with<S: Source<Reader: Send>, W: Write>(
         &self,
-        input: R,
+        input: S,
         output: W,
         reading: Reading,
     ) -> Result<Summary> {
@@ -308,9 +309,9 @@ impl Converter {
     /// Calls `visit` with every state and its wheel commands (ω, T; T empty without mass),
     /// on the calling thread and one reading thread. Non-finite commands are an error.
     /// Returns the rows visited and the trajectory's form.
-    pub fn visit<R: Read + Send>(
+    pub fn visit<S: Source<Reader: Send>>(
         &self,
-        input: R,
+        input: S,
         mut visit: impl FnMut(&State, &[f64], &[f64]) -> Result<()>,
     ) -> Result<(u64, Form)> {
         let mut values = vec![0.0; self.columns.len()];
@@ -375,13 +376,13 @@ impl Converter {
     }
 
     /// Reads the trajectory and hands every state, in order, to `emit`; returns its form.
-    fn for_each_state<R: Read + Send>(
+    fn for_each_state<S: Source<Reader: Send>>(
         &self,
-        input: R,
+        input: S,
         reading: Reading,
         emit: &mut dyn FnMut(&State, u64) -> Result<()>,
     ) -> Result<Form> {
-        let mut reader = CsvIn::open(input, self.options.delimiter, &self.options.columns)?;
+        let mut reader = input.open_rows(self.options.delimiter, &self.options.columns)?;
         let layout = Layout::of(&reader)?;
         let path = self.options.path;
         if reading == Reading::OwnThread {

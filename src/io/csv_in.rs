@@ -7,6 +7,7 @@
 
 use std::io::Read;
 
+use super::Table;
 use super::column_map::{Columns, TimeUnit};
 pub use super::line_ends::MAX_LINE;
 use super::line_ends::{LineEnds, LineTooLong};
@@ -15,9 +16,10 @@ use super::records::{RecordError, Records};
 use super::suggest::missing_error;
 use crate::error::{CellProblem, Error, MapProblem, Result, RowProblem};
 
-/// A CSV file with a header row, read record by record into a reused [`Record`].
+/// A CSV file with a header row, read record by record into a reused [`Record`]; or a
+/// [`Table`]'s rows, read the same way ([`CsvIn::table`]).
 pub struct CsvIn<R: Read> {
-    reader: Records<LineEnds<R>>,
+    reader: Backend<R>,
     /// The names commands look up: the header's, renamed by a column map.
     names: Vec<String>,
     /// The names as the file writes them, for messages.
@@ -34,7 +36,95 @@ pub struct CsvIn<R: Read> {
     line_feeds: u64,
 }
 
+/// Where the records come from.
+enum Backend<R> {
+    /// A CSV text.
+    Text(Records<LineEnds<R>>),
+    /// A table's rows; `next` is the next row's index.
+    Table { table: Table, next: usize },
+}
+
+impl<R: Read> Backend<R> {
+    fn text(&mut self) -> &mut Records<LineEnds<R>> {
+        match self {
+            Backend::Text(records) => records,
+            Backend::Table { .. } => unreachable!("a table's rows are never read as text"),
+        }
+    }
+}
+
+/// What every command reads a trajectory or a log from: a CSV text (any [`Read`]) or a
+/// [`Table`], opened with a delimiter and a column map.
+pub trait Source {
+    /// The reader of the text.
+    type Reader: Read;
+
+    /// Opens the rows: [`CsvIn::open`] for a text, [`CsvIn::table`] for a table.
+    fn open_rows(self, delimiter: u8, columns: &Columns) -> Result<CsvIn<Self::Reader>>;
+}
+
+impl<R: Read> Source for R {
+    type Reader = R;
+
+    fn open_rows(self, delimiter: u8, columns: &Columns) -> Result<CsvIn<R>> {
+        CsvIn::open(self, delimiter, columns)
+    }
+}
+
+impl Source for Table {
+    type Reader = std::io::Empty;
+
+    fn open_rows(self, _: u8, columns: &Columns) -> Result<CsvIn<std::io::Empty>> {
+        CsvIn::table(self, columns)
+    }
+}
+
+/// A text or a table, chosen at run time (the command line's input).
+pub enum Rows<R> {
+    /// CSV text.
+    Text(R),
+    /// Numbers already (a log).
+    Table(Table),
+}
+
+impl<R: Read> Source for Rows<R> {
+    type Reader = R;
+
+    fn open_rows(self, delimiter: u8, columns: &Columns) -> Result<CsvIn<R>> {
+        match self {
+            Rows::Text(input) => CsvIn::open(input, delimiter, columns),
+            Rows::Table(table) => CsvIn::table(table, columns),
+        }
+    }
+}
+
 impl<R: Read> CsvIn<R> {
+    /// A table's rows, read as a file's records: the table's names are already ours (a log's
+    /// reader applied the column map), times are in seconds, and each row's "line" is its
+    /// 1-based index plus one, as if the names were a header. `columns` only tells which
+    /// names were mapped, so that a mapped name the command does not read is refused as it
+    /// is for a file ([`CsvIn::check_used`]).
+    pub fn table(table: Table, columns: &Columns) -> Result<Self> {
+        let names = table.names().to_vec();
+        let mapped = columns
+            .pairs()
+            .filter_map(|(ours, _)| {
+                let col = names.iter().position(|n| n == ours)?;
+                Some((ours.to_string(), col))
+            })
+            .collect();
+        Ok(CsvIn {
+            reader: Backend::Table { table, next: 0 },
+            labels: names.clone(),
+            names,
+            delimiter: b',',
+            time_unit: TimeUnit::S,
+            mapped,
+            columns: columns.clone(),
+            line_feeds: 0,
+        })
+    }
+
     /// Opens `input` with fields separated by `delimiter` and reads its header row.
     ///
     /// Fails with [`Error::Empty`] when there is no header, and with [`Error::Header`] when a
@@ -72,7 +162,7 @@ impl<R: Read> CsvIn<R> {
             names.push(name.to_string());
         }
         let mut csv = CsvIn {
-            reader,
+            reader: Backend::Text(reader),
             labels: names.clone(),
             names,
             delimiter,
@@ -82,9 +172,10 @@ impl<R: Read> CsvIn<R> {
             line_feeds,
         };
         // Rows start counting after the header's own line.
-        let start = csv.reader.offset();
+        let start = csv.reader.text().offset();
         csv.line_feeds = csv
             .reader
+            .text()
             .source_mut()
             .line_feeds_before(start, csv.line_feeds);
         Ok(csv)
@@ -162,20 +253,30 @@ impl<R: Read> CsvIn<R> {
 
     /// Reads the next record into `record`; returns its physical line, or `None` at the end.
     pub fn next_record(&mut self, record: &mut Record) -> Result<Option<u64>> {
-        match self.reader.read(record) {
+        let reader = match &mut self.reader {
+            Backend::Text(reader) => reader,
+            Backend::Table { table, next } => {
+                if *next >= table.rows() {
+                    return Ok(None);
+                }
+                let row = *next;
+                *next += 1;
+                let columns = table.columns();
+                for (slot, column) in record.numbers_mut(columns.len()).iter_mut().zip(columns) {
+                    *slot = column[row];
+                }
+                return Ok(Some(row as u64 + 2));
+            }
+        };
+        match reader.read(record) {
             Ok(Some(start)) => {
-                self.line_feeds = self
-                    .reader
+                self.line_feeds = reader
                     .source_mut()
                     .line_feeds_before(start, self.line_feeds);
                 Ok(Some(self.line_feeds + 1))
             }
             Ok(None) => Ok(None),
-            Err(e) => Err(read_error(
-                e,
-                self.reader.source_mut(),
-                &mut self.line_feeds,
-            )),
+            Err(e) => Err(read_error(e, reader.source_mut(), &mut self.line_feeds)),
         }
     }
 }

@@ -12,7 +12,7 @@ pub(crate) mod suggest;
 mod table;
 
 pub use column_map::{Columns, TimeUnit};
-pub use csv_in::{CsvIn, Record, parse_cell, parse_number};
+pub use csv_in::{CsvIn, Record, Rows, Source, parse_cell, parse_number};
 pub use csv_out::RowWriter;
 pub use schema::WheelGroup;
 pub use suggest::suggest;

@@ -18,14 +18,17 @@ use csv_core::ReadRecordResult;
 /// Bytes read from the source at a time at most (and the buffer's first size).
 const CHUNK: usize = 1 << 16;
 
-/// One record: its fields' bytes (unquoted) one after another, and where each field ends.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+/// One record: its fields' bytes (unquoted) one after another, and where each field ends;
+/// or, for a row of a [`Table`](super::Table), its numbers as they are.
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Record {
     bytes: Vec<u8>,
     ends: Vec<usize>,
     /// Bytes between one field's end and the next one's start: 1 for a line split where its
     /// delimiters are (they stay in `bytes`), 0 for csv_core's unquoted output.
     gap: usize,
+    /// A table's row: the fields are these numbers, and there are no bytes.
+    numbers: Option<Vec<f64>>,
 }
 
 impl Record {
@@ -41,7 +44,40 @@ impl Record {
 
     /// The number of fields.
     pub fn len(&self) -> usize {
-        self.ends.len()
+        match &self.numbers {
+            Some(numbers) => numbers.len(),
+            None => self.ends.len(),
+        }
+    }
+
+    /// Field `k` as a finite number: a table's number as it is, a cell's text parsed
+    /// ([`parse_cell`](super::parse_cell)); `line` and `column` locate it for the message.
+    pub fn number(&self, k: usize, line: u64, column: &str) -> crate::error::Result<f64> {
+        match &self.numbers {
+            Some(numbers) => {
+                let v = numbers[k];
+                if v.is_finite() {
+                    Ok(v)
+                } else {
+                    Err(crate::error::Error::Cell {
+                        line,
+                        column: column.to_string(),
+                        value: v.to_string(),
+                        problem: crate::error::CellProblem::NotFinite,
+                    })
+                }
+            }
+            None => super::parse_cell(&self[k], line, column),
+        }
+    }
+
+    /// Makes this record a table's row of `len` numbers, to be filled in.
+    pub(super) fn numbers_mut(&mut self, len: usize) -> &mut [f64] {
+        self.bytes.clear();
+        self.ends.clear();
+        let numbers = self.numbers.get_or_insert_with(Vec::new);
+        numbers.resize(len, 0.0);
+        numbers
     }
 
     /// True for a record without fields.
@@ -66,6 +102,7 @@ impl Record {
     }
 
     fn clear(&mut self) {
+        self.numbers = None;
         self.bytes.clear();
         self.ends.clear();
         self.gap = 0;

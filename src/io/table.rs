@@ -34,3 +34,75 @@ impl Table {
         self.columns.first().map_or(0, Vec::len)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tools::odometry::{Odometry, OdometryOptions};
+    use crate::{Converter, Options, Robot};
+
+    const KIWI: &str = "model: omni
+angle_unit: deg
+mass: 3
+wheels:
+  - {name: a, radius: 0.05, distance: 0.2, alpha: 90, theta: 0}
+  - {name: b, radius: 0.05, distance: 0.2, alpha: 210, theta: 120}
+  - {name: c, radius: 0.05, distance: 0.2, alpha: 330, theta: 240}
+";
+
+    /// The table and the CSV text of the same numbers (Rust prints a double's shortest text
+    /// that reads back as the same double).
+    fn both(names: &[&str], rows: &[Vec<f64>]) -> (Table, String) {
+        let columns = (0..names.len())
+            .map(|c| rows.iter().map(|r| r[c]).collect())
+            .collect();
+        let table = Table::new(names.iter().map(|n| n.to_string()).collect(), columns);
+        let mut text = names.join(",") + "\n";
+        for r in rows {
+            let cells: Vec<String> = r.iter().map(f64::to_string).collect();
+            text += &(cells.join(",") + "\n");
+        }
+        (table, text)
+    }
+
+    proptest::proptest! {
+        /// A table converts, and drives odometry, to the very bytes its numbers give as text.
+        #[test]
+        fn a_table_reads_as_the_text_of_its_numbers(
+            steps in proptest::collection::vec((0.001f64..0.1, -1.0f64..1.0, -1.0f64..1.0, -3.0f64..3.0), 8..40),
+        ) {
+            let robot = Robot::from_yaml(KIWI).unwrap();
+            let mut t = 0.0;
+            let rows: Vec<Vec<f64>> = steps.iter().map(|&(dt, x, y, phi)| { t += dt; vec![t, x, y, phi] }).collect();
+            let (table, text) = both(&["t", "x", "y", "phi"], &rows);
+            let converter = Converter::new(&robot, Options::default()).unwrap();
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            converter.run(table, &mut a).unwrap();
+            converter.run(text.as_bytes(), &mut b).unwrap();
+            proptest::prop_assert_eq!(&a, &b);
+            proptest::prop_assert!(a.len() > 100);
+
+            let wheels: Vec<Vec<f64>> = rows.iter().map(|r| vec![r[0], r[1] * 9.0, r[2] * 7.0, r[3], r[1] + r[3]]).collect();
+            let (table, text) = both(&["t", "pos_a", "pos_b", "pos_c", "gyro"], &wheels);
+            let odometry = Odometry::new(&robot);
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            odometry.run(table, &mut a, &OdometryOptions::default()).unwrap();
+            odometry.run(text.as_bytes(), &mut b, &OdometryOptions::default()).unwrap();
+            proptest::prop_assert_eq!(&a, &b);
+        }
+    }
+
+    #[test]
+    fn a_tables_bad_number_is_located_at_its_row() {
+        let rows = [0.0, 0.1, 0.2].map(|t| vec![t, 0.0, 0.0, 0.0]);
+        let (mut table, _) = both(&["t", "x", "y", "phi"], &rows);
+        table.columns[2][1] = f64::NAN;
+        let robot = Robot::from_yaml(KIWI).unwrap();
+        let e = Converter::new(&robot, Options::default())
+            .unwrap()
+            .run(table, Vec::new())
+            .unwrap_err()
+            .to_string();
+        assert_eq!(e, "line 3, column 'y': \"NaN\" is not a finite number");
+    }
+}

@@ -1,6 +1,7 @@
 //! Reading a whole trajectory: CSV rows → samples → states, for the commands that stream the
 //! states ([`read_states`]) and for those that need the path's poses ([`poses`]).
 
+use crate::io::Source;
 use std::io::Read;
 
 use super::state::{PathOptions, State, StateBuilder};
@@ -32,13 +33,13 @@ pub fn read_states<R: Read>(
 
 /// The time and pose (x, y, unwrapped or integrated φ) of every sample of a trajectory in any
 /// of its three forms.
-pub fn poses<R: Read>(
-    input: R,
+pub fn poses<S: Source>(
+    input: S,
     delimiter: u8,
     columns: &Columns,
     path: PathOptions,
 ) -> Result<Vec<(f64, [f64; 3])>> {
-    let mut reader = CsvIn::open(input, delimiter, columns)?;
+    let mut reader = input.open_rows(delimiter, columns)?;
     let layout = Layout::of(&reader)?;
     let mut out = Vec::new();
     read_states(&mut reader, &layout, path, &mut |states| {
@@ -50,13 +51,13 @@ pub fn poses<R: Read>(
 
 /// Every state of a trajectory in any of its three forms, each with its sample's line: what
 /// [`poses`] keeps of them, and what `check` judges.
-pub fn states<R: Read>(
-    input: R,
+pub fn states<S: Source>(
+    input: S,
     delimiter: u8,
     columns: &Columns,
     path: PathOptions,
 ) -> Result<Vec<(State, u64)>> {
-    let mut reader = CsvIn::open(input, delimiter, columns)?;
+    let mut reader = input.open_rows(delimiter, columns)?;
     let layout = Layout::of(&reader)?;
     let mut out = Vec::new();
     read_states(&mut reader, &layout, path, &mut |states| {

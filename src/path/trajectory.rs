@@ -4,7 +4,7 @@ use crate::io::Record;
 
 use crate::error::{Error, HeaderHint, Result, RowProblem};
 use crate::io::suggest::missing_error;
-use crate::io::{CsvIn, TimeUnit, parse_cell};
+use crate::io::{CsvIn, TimeUnit};
 
 /// Names accepted for the heading column of the pose form.
 pub const HEADING_NAMES: [&str; 5] = ["phi", "psi", "theta", "yaw", "heading"];
@@ -215,7 +215,7 @@ impl Layout {
     }
 
     fn number(&self, record: &Record, k: usize, line: u64) -> Result<f64> {
-        parse_cell(&record[self.index[k]], line, &self.names[k])
+        record.number(self.index[k], line, &self.names[k])
     }
 }
 

@@ -34,7 +34,8 @@ mod verify;
 pub use bench::{SolverTiming, solver_timing};
 pub use planner::{LimitZone, PlannerLimit, PlannerLimits};
 
-use std::io::{Read, Write};
+use crate::io::Source;
+use std::io::Write;
 
 use crate::check::check_states;
 use crate::convert::{Converter, Options};
@@ -156,9 +157,9 @@ pub struct TimedRow {
 
 /// Retimes the path read from `input` for `robot`, writing `t,x,y,phi` (and the twist with
 /// [`RetimeOptions::emit_twist`]) to `output`.
-pub fn retime<R: Read, W: Write>(
+pub fn retime<S: Source, W: Write>(
     robot: &Robot,
-    mut input: R,
+    input: S,
     output: W,
     options: RetimeOptions,
 ) -> Result<RetimeSummary> {
@@ -166,12 +167,7 @@ pub fn retime<R: Read, W: Write>(
     // Read once through the one CSV reader (its line-length guard included); the states are
     // those `check` computes from the same input, so the summary's uniform slowdown is
     // check's own without reading the input again.
-    let states = states(
-        &mut input,
-        options.delimiter,
-        &options.columns,
-        options.path,
-    )?;
+    let states = states(input, options.delimiter, &options.columns, options.path)?;
     let (delimiter, twist) = (options.output_delimiter, options.emit_twist);
     // The model's motion only where it is written: the plain rows are the timing's own.
     let motion = if twist { Motion::With } else { Motion::Without };

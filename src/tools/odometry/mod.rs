@@ -11,13 +11,14 @@
 //! `slip`: zero for consistent wheels, and for N > 3 a sign of slipping or mis-configured
 //! wheels (for N = 3 every set of wheel speeds is some rigid motion).
 
+use crate::io::Source as Input;
 use std::io::{Read, Write};
 
 use crate::drive::Kinematics;
 use crate::error::Result;
 use crate::frame::{BodyTwist, Pose};
 use crate::io::pipeline::pipeline;
-use crate::io::{Columns, CsvIn, RowWriter, TimeUnit, parse_cell};
+use crate::io::{Columns, CsvIn, RowWriter, TimeUnit};
 use crate::model::{Convention, Robot};
 use crate::path::HeadingUnit;
 
@@ -144,14 +145,14 @@ impl Odometry {
     /// `t,x,y,phi,dx,dy,dphi,slip` to `output`. `dx, dy, dphi` are the wheels' twist in the
     /// world frame: at the row for speeds, over the interval ending at the row for positions
     /// (the first row takes the first interval's); `slip` likewise, in rad/s.
-    pub fn run<R: Read + Send, W: Write>(
+    pub fn run<S: Input<Reader: Send>, W: Write>(
         &self,
-        input: R,
+        input: S,
         output: W,
         options: &OdometryOptions,
     ) -> Result<OdometrySummary> {
         self.check_map(&options.columns)?;
-        let mut reader = CsvIn::open(input, options.delimiter, &options.columns)?;
+        let mut reader = input.open_rows(options.delimiter, &options.columns)?;
         let used = self.used(&reader)?;
         let mut writer = RowWriter::new(output, None, options.delimiter);
         writer.header(&COLUMNS.map(String::from))?;
@@ -233,7 +234,7 @@ impl Used {
                     send(batch);
                     return Ok(());
                 };
-                let cell = |c: usize| parse_cell(&record[c], line, &self.labels[c]);
+                let cell = |c: usize| record.number(c, line, &self.labels[c]);
                 batch.data.push(self.time_unit.seconds(cell(self.t)?));
                 for &c in &self.wheels {
                     batch.data.push(cell(c)?);

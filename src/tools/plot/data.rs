@@ -6,7 +6,7 @@ use std::io::Read;
 
 use crate::error::{Error, Result};
 use crate::io::schema::{POSE_COLUMNS, TIME};
-use crate::io::{Columns, CsvIn, WheelGroup, parse_cell};
+use crate::io::{Columns, CsvIn, Record, WheelGroup};
 
 /// Points drawn per line at most (two per bucket).
 pub const MAX_POINTS: usize = 4000;
@@ -87,8 +87,8 @@ pub struct Data {
 }
 
 /// One cell as a finite number within ±[`MAX_PLOTTED`].
-fn plottable(raw: &[u8], line: u64, column: &str) -> Result<f64> {
-    let v = parse_cell(raw, line, column)?;
+fn plottable(record: &Record, k: usize, line: u64, column: &str) -> Result<f64> {
+    let v = record.number(k, line, column)?;
     if v.abs() <= MAX_PLOTTED {
         return Ok(v);
     }
@@ -392,7 +392,7 @@ pub fn read(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Data> 
     let mut values = vec![0.0; found.wanted.len()];
     while let Some(line) = reader.next_record(&mut record)? {
         for (v, &c) in values.iter_mut().zip(&found.wanted) {
-            *v = plottable(&record[c], line, &found.names[c])?;
+            *v = plottable(&record, c, line, &found.names[c])?;
         }
         thinned.push(&found, time_unit.seconds(values[0]), &values);
     }
