@@ -37,6 +37,9 @@ pub struct CsvIn<R: Read> {
 }
 
 /// Where the records come from.
+// One per reader, not per record: boxing the text's reader would only add an indirection to
+// every read.
+#[allow(clippy::large_enum_variant)]
 enum Backend<R> {
     /// A CSV text.
     Text(Records<LineEnds<R>>),
