@@ -35,23 +35,43 @@ pub enum Format {
     Choreo,
     /// A PathPlanner path, `.path`.
     PathPlanner,
+    /// A WPILib data log, `.wpilog` ([`crate::log::wpilog`]).
+    Wpilog,
+    /// A ROS 2 bag: an `.mcap` file or a rosbag2 folder ([`crate::log::bag`]).
+    Bag,
 }
 
 impl Format {
-    /// The format a file's name says: `.traj` is Choreo's, `.path` PathPlanner's, anything
-    /// else (and no name) CSV.
+    /// The format a file's name says: `.traj` is Choreo's, `.path` PathPlanner's, `.wpilog`
+    /// a data log, `.mcap` a bag, anything else (and no name) CSV. (A rosbag2 folder is told
+    /// by its `metadata.yaml`, not by its name: [`Format::of_path`].)
     pub fn of_name(path: &Path) -> Format {
         match path.extension().and_then(|e| e.to_str()) {
             Some(e) if e.eq_ignore_ascii_case("traj") => Format::Choreo,
             Some(e) if e.eq_ignore_ascii_case("path") => Format::PathPlanner,
+            Some(e) if e.eq_ignore_ascii_case("wpilog") => Format::Wpilog,
+            Some(e) if e.eq_ignore_ascii_case("mcap") => Format::Bag,
             _ => Format::Csv,
         }
     }
 
-    /// The planner whose file this is (`None` for CSV).
+    /// [`Format::of_name`], and a folder holding a `metadata.yaml` is a rosbag2 bag.
+    pub fn of_path(path: &Path) -> Format {
+        if path.is_dir() && path.join("metadata.yaml").is_file() {
+            return Format::Bag;
+        }
+        Format::of_name(path)
+    }
+
+    /// True for a robot's log (a data log or a bag), read into a table of signals.
+    pub fn is_log(self) -> bool {
+        matches!(self, Format::Wpilog | Format::Bag)
+    }
+
+    /// The planner whose file this is (`None` for CSV and logs).
     pub fn planner(self) -> Option<PlannerFile> {
         match self {
-            Format::Csv => None,
+            Format::Csv | Format::Wpilog | Format::Bag => None,
             Format::Choreo => Some(PlannerFile::Choreo),
             Format::PathPlanner => Some(PlannerFile::PathPlanner),
         }

@@ -65,7 +65,7 @@ pub fn read(
             }))
         }
         Format::PathPlanner => Ok(Planned::Untimed(pathplanner::read(bytes)?)),
-        Format::Csv => Err(Error::planner(
+        Format::Csv | Format::Wpilog | Format::Bag => Err(Error::planner(
             PlannerFile::Choreo,
             JsonAt::default(),
             PlannerProblem::NotAPlannersFile,

@@ -66,6 +66,15 @@ pub enum Command {
     /// error. Exit status 2 when the robot gives no limits or no timing can keep them.
     #[command(after_long_help = RETIME_EXAMPLES)]
     Retime(RetimeArgs),
+    /// List a robot log's entries (a WPILib .wpilog) or topics (a ROS 2 bag: .mcap or a
+    /// rosbag2 folder): name, type, count, first and last time. What to run first, to write
+    /// the --map that reads it.
+    #[command(after_long_help = INSPECT_EXAMPLES)]
+    Inspect {
+        /// The log: FILE.wpilog, FILE.mcap or a rosbag2 folder.
+        #[arg(value_name = "LOG")]
+        log: PathBuf,
+    },
     /// Print a shell completion script.
     Completions {
         /// The shell.
@@ -90,6 +99,24 @@ pub struct ColumnArgs {
     /// files ending in `.tsv`.
     #[arg(long, value_name = "CHAR")]
     pub delimiter: Option<String>,
+
+    /// A log's rows are the times of this mapped entry or topic (default: the first mapped);
+    /// the others are interpolated at those times.
+    #[arg(long, value_name = "SIGNAL")]
+    pub clock: Option<String>,
+
+    /// Hold a log's values from sample to sample instead of interpolating them.
+    #[arg(long)]
+    pub hold: bool,
+
+    /// The whole trajectory from one topic of a bag (nav_msgs/Path, Odometry, PoseStamped,
+    /// TwistStamped, Twist).
+    #[arg(long, value_name = "TOPIC")]
+    pub topic: Option<String>,
+
+    /// Time a bag's messages by when they were logged, not by their header stamps.
+    #[arg(long)]
+    pub log_time: bool,
 }
 
 /// Which form a trajectory file comes in, for every command that reads one.

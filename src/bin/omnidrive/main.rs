@@ -9,6 +9,7 @@ mod config;
 mod exit;
 mod files;
 mod flags;
+mod logs;
 mod planned;
 mod progress;
 mod report;
@@ -30,7 +31,7 @@ use files::{load_robot, reader, with_output};
 use omnidrive::Converter;
 use omnidrive::check;
 use omnidrive::convert::Reading;
-use omnidrive::io::RowWriter;
+use omnidrive::io::{RowWriter, Rows};
 use omnidrive::path::HeadingUnit;
 use omnidrive::tools::{diff, odometry::Odometry};
 use planned::{Input, RetimeJob};
@@ -47,6 +48,7 @@ fn main() -> ExitCode {
         Command::Retime(args) => run(args.config(), retime),
         Command::Plot(args) => run(args.config(), plot),
         Command::Diff(args) => run(args.config(), diff),
+        Command::Inspect { log } => inspect(&log),
         Command::Completions { shell } => files::completions(shell, &mut Cli::command()),
     };
     let exit = match result {
@@ -54,6 +56,13 @@ fn main() -> ExitCode {
         Err(err) => exit::report(&err),
     };
     ExitCode::from(exit as u8)
+}
+
+fn inspect(log: &std::path::Path) -> Result<Exit> {
+    let mut out = io::stdout().lock();
+    logs::inspect(log, &mut out)?;
+    out.flush()?;
+    Ok(Exit::Ok)
 }
 
 /// Runs `command` on a checked config, or fails with the config's usage error.
@@ -79,9 +88,10 @@ fn check(config: &CheckConfig) -> Result<Exit> {
         Converter::new(&robot, config.options.clone()).map_err(exit::Usage::from_library)?;
     let name = input.name();
     let (report, context) = match planned::open(input, config.options.path, |r| r)? {
-        Input::Csv(reader) => {
-            let report =
-                check::check_limits(&robot, &converter, reader).with_context(|| name.clone())?;
+        Input::Rows(reader, at) => {
+            let report = check::check_limits(&robot, &converter, reader)
+                .map_err(|e| at.locate(e))
+                .with_context(|| name.clone())?;
             (report, None)
         }
         Input::Planned(p) => {
@@ -120,14 +130,21 @@ fn check(config: &CheckConfig) -> Result<Exit> {
 }
 
 fn odometry(config: &OdometryConfig) -> Result<Exit> {
-    refuse_overwrite(&config.input, &config.robot, &config.output)?;
+    refuse_overwrite(&config.input.stream, &config.robot, &config.output)?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
-    let input = reader(&config.input)?;
+    let path = omnidrive::PathOptions {
+        heading_unit: config.options.gyro_unit,
+        ..omnidrive::PathOptions::default()
+    };
+    let Input::Rows(input, at) = planned::open(&config.input, path, |r| r)? else {
+        return Err(exit::Usage::new("odometry reads wheel positions or speeds").into());
+    };
     let odometry = Odometry::new(&robot);
     with_output(&config.output, |out| {
         let summary = odometry
             .run(input, out, &config.options)
+            .map_err(|e| at.locate(e))
             .with_context(|| source.clone())?;
         if let Some(ratio) = summary.gyro_unit_suspect() {
             let hint = if ratio > 1.0 {
@@ -170,7 +187,23 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
     let source = config.input.name();
     let (input, delimiter, columns): (Box<dyn io::Read + Send>, u8, omnidrive::io::Columns) =
         match planned::open(&config.input, omnidrive::PathOptions::default(), |r| r)? {
-            Input::Csv(reader) => (reader, config.delimiter, config.columns.clone()),
+            Input::Rows(Rows::Text(reader), _) => (reader, config.delimiter, config.columns.clone()),
+            Input::Rows(Rows::Table(table), at) => {
+                let Some(path) = &config.robot else {
+                    return Err(exit::Usage::new(
+                        "plot draws a converted file: a robot's log needs --robot to be \
+                         converted for",
+                    )
+                    .into());
+                };
+                let robot = load_robot(path)?;
+                let mut csv = Vec::new();
+                Converter::new(&robot, planned::plot_options(&robot))
+                    .and_then(|c| c.run(table, &mut csv))
+                    .map_err(|e| at.locate(e))
+                    .with_context(|| source.clone())?;
+                (Box::new(io::Cursor::new(csv)), b',', Default::default())
+            }
             Input::Planned(p) => {
                 let Some(path) = &config.robot else {
                     return Err(exit::Usage::new(
@@ -201,11 +234,12 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
     let traj_out = planned::writes_traj(&config.output);
     let summary = match input {
         // CSV to CSV streams through the library's own retime.
-        Input::Csv(reader) if !traj_out => {
+        Input::Rows(reader, at) if !traj_out && at.timed => {
             let mut summary = None;
             with_output(&config.output, |out| {
                 summary = Some(
                     omnidrive::retime::retime(&robot, reader, out, config.options.clone())
+                        .map_err(|e| at.locate(e))
                         .with_context(|| source.clone())?,
                 );
                 Ok(())
@@ -343,7 +377,7 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
         convert_one(
             &converter,
             &config.jobs[0],
-            config.planner,
+            (config.planner, &config.log),
             reading,
             &progress,
             degrees,
@@ -355,7 +389,8 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
         let done = Converter::new(&robot, config.job_options(job))
             .map_err(|e| exit::Usage::from_library(e).into())
             .and_then(|converter| {
-                convert_one(&converter, job, config.planner, reading, &progress, degrees)
+                let how = (config.planner, &config.log);
+                convert_one(&converter, job, how, reading, &progress, degrees)
             });
         progress.file_done();
         done
@@ -393,14 +428,14 @@ enum Degrees {
 fn convert_one(
     converter: &Converter,
     job: &Job,
-    planner: omnidrive::planner::ReadOptions,
+    (planner, log): (omnidrive::planner::ReadOptions, &logs::LogOptions),
     reading: Reading,
     progress: &Progress,
     degrees: Degrees,
 ) -> Result<()> {
     let source = job.input.name();
     let options = converter.options();
-    let input = planned::open(&job.source(planner), options.path, |r| progress.wrap(r))?;
+    let input = planned::open(&job.source(planner, log), options.path, |r| progress.wrap(r))?;
     with_output(&job.output, |out| {
         // A failure to write is the output's, not the input's: no input name on it.
         let located = |e: omnidrive::Error, planner: bool| {
@@ -413,11 +448,17 @@ fn convert_one(
             }
         };
         let summary = match input {
-            Input::Csv(input) => match reading {
+            Input::Rows(input, at) => match reading {
                 Reading::OwnThread => converter.run(input, out),
                 Reading::ThisThread => converter.run_on_one_thread(input, out),
             }
-            .map_err(|e| located(e, false))?,
+            .map_err(|e| {
+                if files::is_output_failure(&e) {
+                    anyhow::Error::from(e)
+                } else {
+                    at.locate(e).context(source.clone())
+                }
+            })?,
             Input::Planned(p) => {
                 let timed = p.timed().with_context(|| source.clone())?;
                 converter

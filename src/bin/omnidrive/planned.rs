@@ -11,27 +11,63 @@ use omnidrive::planner::{self, Format, Marks, Planned, choreo};
 use omnidrive::retime::{RetimeOptions, TimedRow};
 
 use crate::config::{Source, Stream};
+use crate::logs::RowTimes;
+use omnidrive::io::Rows;
 use crate::files::reader;
 
 /// A trajectory as a command reads it.
 pub enum Input {
-    /// CSV, to be streamed.
-    Csv(Box<dyn Read + Send>),
+    /// Rows: CSV text to be streamed, or a robot log's table; `At` locates an error in them.
+    Rows(Rows<Box<dyn Read + Send>>, At),
     /// A planner's file, read whole.
     Planned(Planned),
 }
 
+/// Where an error in the rows is: at a line of a CSV file, or at a time of a log.
+#[derive(Debug, Clone, Default)]
+pub struct At {
+    log: Option<RowTimes>,
+    /// False for a log's planned path without stamps (geometry only).
+    pub timed: bool,
+}
+
+impl At {
+    /// The command's error `e`, told where it is.
+    pub fn locate(&self, e: omnidrive::Error) -> anyhow::Error {
+        match &self.log {
+            Some(times) => times.locate(e),
+            None => e.into(),
+        }
+    }
+}
+
 /// Opens `source` in its format (a planner's file is read whole, and one over
-/// [`planner::MAX_BYTES`] is refused before reading); `wrap` wraps the reader (a progress
-/// bar).
+/// [`planner::MAX_BYTES`] is refused before reading; a log is read into a table of our
+/// columns); `wrap` wraps the reader (a progress bar).
 pub fn open(
     source: &Source,
     path: PathOptions,
     wrap: impl FnOnce(Box<dyn Read + Send>) -> Box<dyn Read + Send>,
 ) -> Result<Input> {
+    if source.format.is_log() {
+        let turn = match path.heading_unit {
+            omnidrive::path::HeadingUnit::Degrees => 360.0,
+            omnidrive::path::HeadingUnit::Radians => std::f64::consts::TAU,
+        };
+        let rows = crate::logs::read(source, turn)?;
+        let at = At {
+            log: Some(rows.at),
+            timed: rows.timed,
+        };
+        return Ok(Input::Rows(Rows::Table(rows.table), at));
+    }
     let input = wrap(reader(&source.stream)?);
     let Some(file) = source.format.planner() else {
-        return Ok(Input::Csv(input));
+        let at = At {
+            log: None,
+            timed: true,
+        };
+        return Ok(Input::Rows(Rows::Text(input), at));
     };
     let name = source.name();
     if let Stream::File(p) = &source.stream
@@ -101,17 +137,18 @@ impl RetimeJob {
         mut options: RetimeOptions,
         ignore_path: bool,
         given: &Given,
-    ) -> omnidrive::Result<RetimeJob> {
+    ) -> Result<RetimeJob> {
         let (states, timed, marks, robot) = match input {
-            Input::Csv(reader) => {
+            Input::Rows(reader, at) => {
                 let states = omnidrive::path::read::states(
                     reader,
                     options.delimiter,
                     &options.columns,
                     options.path,
-                )?;
+                )
+                .map_err(|e| at.locate(e))?;
                 let marks = Marks::ends(states.len());
-                (states, true, marks, robot)
+                (states, at.timed, marks, robot)
             }
             Input::Planned(Planned::Timed(t)) => {
                 let marks = Marks::of_trajectory(&t);
@@ -163,18 +200,23 @@ impl RetimeJob {
 /// `states` converted for `robot` as `plot` draws them: the state, and the motors' and the
 /// loads' columns where the robot has them.
 pub fn convert_for_plot(robot: &Robot, states: &[(State, u64)]) -> omnidrive::Result<Vec<u8>> {
+    let mut csv = Vec::new();
+    omnidrive::Converter::new(robot, plot_options(robot))?.run_states(states, &mut csv)?;
+    Ok(csv)
+}
+
+/// The options `plot` converts a trajectory with for `robot`: the state, and the motors'
+/// and the loads' columns where the robot has them.
+pub fn plot_options(robot: &Robot) -> omnidrive::Options {
     let has_motors = robot.wheels().iter().all(|w| w.motor.is_some());
-    let options = omnidrive::Options {
+    omnidrive::Options {
         emit: omnidrive::convert::Emit {
             state: true,
             electrical: has_motors && robot.body().is_some(),
             loads: robot.body().is_some(),
         },
         ..omnidrive::Options::default()
-    };
-    let mut csv = Vec::new();
-    omnidrive::Converter::new(robot, options)?.run_states(states, &mut csv)?;
-    Ok(csv)
+    }
 }
 
 /// A conversion's error at a state of a planner's trajectory: a row's problem is told at the

@@ -58,3 +58,8 @@ pub const DIFF_EXAMPLES: &str = "\
 Examples:
   omnidrive diff tests/golden/wheels.csv wheels.csv
   omnidrive diff expected.csv actual.csv --rtol 1e-6 --columns omega_fl,omega_fr";
+
+pub const INSPECT_EXAMPLES: &str = "\
+Examples:
+  omnidrive inspect tests/data/logs/mecanum.wpilog
+  omnidrive inspect tests/data/bags/omni3.mcap";

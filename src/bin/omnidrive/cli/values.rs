@@ -96,4 +96,8 @@ pub enum FormatName {
     Choreo,
     /// A PathPlanner path (`.path`, version 2025.0): geometry and constraints, no timing.
     Pathplanner,
+    /// A WPILib data log (`.wpilog`); entries named with --map.
+    Wpilog,
+    /// A ROS 2 bag (`.mcap` or a rosbag2 folder); topics named with --topic or --map.
+    Bag,
 }

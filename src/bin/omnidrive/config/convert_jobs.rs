@@ -8,6 +8,7 @@ use omnidrive::planner::{Format, ReadOptions};
 use super::{Result, Source, Stream};
 use crate::cli::{ConvertArgs, Emit};
 use crate::exit::Usage;
+use crate::logs::LogOptions;
 
 /// One file to convert and where its result goes.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -19,12 +20,13 @@ pub struct Job {
 }
 
 impl Job {
-    /// The input as a source read with `planner`.
-    pub fn source(&self, planner: ReadOptions) -> Source {
+    /// The input as a source read with `planner`, and a log with `log`.
+    pub fn source(&self, planner: ReadOptions, log: &LogOptions) -> Source {
         Source {
             stream: self.input.clone(),
             format: self.format,
             planner,
+            log: log.clone(),
         }
     }
 }
@@ -43,6 +45,8 @@ pub struct ConvertConfig {
     pub delimiter: Option<u8>,
     /// How a planner's file is read.
     pub planner: ReadOptions,
+    /// How a log's signals become rows.
+    pub log: LogOptions,
     pub options: Options,
 }
 
@@ -66,12 +70,22 @@ impl ConvertArgs {
         }
         let jobs = self.plan()?;
         // `--split` and `--differentiate` are refused for an input they do not apply to.
-        let planner = jobs
+        let columns = &self.path.columns;
+        let sources = jobs
             .iter()
-            .map(|j| self.format.source(j.input.clone(), self.path.differentiate))
-            .collect::<Result<Vec<Source>>>()?
+            .map(|j| {
+                self.format
+                    .source(j.input.clone(), self.path.differentiate)?
+                    .with_log(columns)
+            })
+            .collect::<Result<Vec<Source>>>()?;
+        let planner = sources
             .first()
             .map_or(ReadOptions::default(), |s| s.planner);
+        let log = LogOptions {
+            quiet: self.quiet,
+            ..columns.log_options(&columns.columns()?)
+        };
         let threads = match self.jobs {
             Some(0) => return Err(Usage::new("--jobs must be at least 1")),
             Some(j) => j,
@@ -85,6 +99,7 @@ impl ConvertArgs {
             quiet: self.quiet,
             delimiter: self.path.columns.delimiter()?,
             planner,
+            log,
             options: Options {
                 emit: omnidrive::convert::Emit {
                     state: self.emit.contains(&Emit::State),

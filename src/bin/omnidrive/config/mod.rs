@@ -17,6 +17,7 @@ use crate::cli::{
     Integrator, OdometryArgs, PathArgs, PlotArgs, RetimeArgs, ShapeName, TimeUnit,
 };
 use crate::exit::Usage;
+use crate::logs::LogOptions;
 
 mod convert_jobs;
 
@@ -69,12 +70,21 @@ pub struct Source {
     pub stream: Stream,
     pub format: Format,
     pub planner: ReadOptions,
+    /// How a log's signals become rows.
+    pub log: LogOptions,
 }
 
 impl Source {
     /// Name for messages.
     pub fn name(&self) -> String {
         self.stream.name()
+    }
+
+    /// The source with the log flags of `args` (refused where they do not apply).
+    pub fn with_log(mut self, args: &ColumnArgs) -> Result<Source> {
+        args.check_for(self.format, &self.name())?;
+        self.log = args.log_options(&args.columns()?);
+        Ok(self)
     }
 }
 
@@ -86,7 +96,9 @@ impl FormatArgs {
             (Some(FormatName::Csv), _) => Format::Csv,
             (Some(FormatName::Choreo), _) => Format::Choreo,
             (Some(FormatName::Pathplanner), _) => Format::PathPlanner,
-            (None, Stream::File(p)) => Format::of_name(p),
+            (Some(FormatName::Wpilog), _) => Format::Wpilog,
+            (Some(FormatName::Bag), _) => Format::Bag,
+            (None, Stream::File(p)) => Format::of_path(p),
             (None, Stream::Std) => Format::Csv,
         }
     }
@@ -120,6 +132,7 @@ impl FormatArgs {
                 split: self.split,
                 differentiate,
             },
+            log: LogOptions::default(),
         })
     }
 }
@@ -139,7 +152,7 @@ pub struct CheckConfig {
 #[derive(Debug)]
 pub struct OdometryConfig {
     pub robot: PathBuf,
-    pub input: Stream,
+    pub input: Source,
     pub output: Stream,
     pub options: OdometryOptions,
 }
@@ -302,7 +315,11 @@ impl CheckArgs {
         }
         let differentiate = self.path.differentiate;
         let trajectory = match trajectory {
-            Some(t) => Some(self.format.source(t, differentiate)?),
+            Some(t) => Some(
+                self.format
+                    .source(t, differentiate)?
+                    .with_log(&self.path.columns)?,
+            ),
             None if self.format.format.is_some()
                 || self.format.split.is_some()
                 || differentiate =>
@@ -336,6 +353,23 @@ impl OdometryArgs {
             delimiter: input.delimiter(self.columns.delimiter()?, b','),
             columns: self.columns.columns()?,
         };
+        let format = match &input {
+            Stream::File(p) => Format::of_path(p),
+            Stream::Std => Format::Csv,
+        };
+        if format.planner().is_some() {
+            return Err(Usage::new(format!(
+                "odometry reads wheel positions or speeds: {} is a planner's file",
+                input.name()
+            )));
+        }
+        let input = Source {
+            stream: input,
+            format,
+            planner: ReadOptions::default(),
+            log: LogOptions::default(),
+        }
+        .with_log(&self.columns)?;
         Ok(OdometryConfig {
             robot: self.robot.clone(),
             input,
@@ -386,7 +420,7 @@ impl RetimeArgs {
         options.check().map_err(Usage::from_library)?;
         Ok(RetimeConfig {
             robot: self.robot.clone(),
-            input: self.format.source(input, false)?,
+            input: self.format.source(input, false)?.with_log(&self.columns)?,
             ignore_path_constraints: self.ignore_path_constraints,
             given: crate::planned::Given {
                 start_speed: self.start_speed.is_some(),
@@ -413,7 +447,7 @@ impl PlotArgs {
             robot: self.robot.clone(),
             delimiter: input.delimiter(self.columns.delimiter()?, b','),
             columns: self.columns.columns()?,
-            input: self.format.source(input, false)?,
+            input: self.format.source(input, false)?.with_log(&self.columns)?,
             output: Stream::from_arg(self.output.as_ref()),
             title,
         })

@@ -1,0 +1,351 @@
+//! Robot logs on the command line: a data log or a bag read into a table of our columns
+//! (`--map`, `--topic`, `--clock`, `--hold`, `--log-time`), which every command then reads as
+//! it reads a CSV file; errors in those rows told at the log's time, not at a line; and
+//! `inspect`, what a user runs first.
+
+use std::io::Read;
+
+use anyhow::{Context, Result};
+use omnidrive::io::{Columns, Table};
+use omnidrive::log::{self, AlignOptions, Aligned, Clock, Inventory, Series, Stamp, Want, bag};
+use omnidrive::planner::Format;
+
+use crate::cli::ColumnArgs;
+use crate::config::{Source, Stream};
+use crate::exit::{BadInput, Usage};
+
+/// How a log's signals become rows: the column map (our name, the entry or topic), the
+/// clock, and the rest of the log flags.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct LogOptions {
+    /// (our name, the entry or topic and field), from `--map`.
+    pub map: Vec<(String, String)>,
+    pub clock: Option<String>,
+    pub hold: bool,
+    pub topic: Option<String>,
+    pub stamp: Stamp,
+    /// No warnings (convert's `--quiet`).
+    pub quiet: bool,
+}
+
+impl ColumnArgs {
+    /// The log flags, with the column map already parsed into `columns`.
+    pub fn log_options(&self, columns: &Columns) -> LogOptions {
+        LogOptions {
+            map: columns
+                .pairs()
+                .map(|(o, t)| (o.to_string(), t.to_string()))
+                .collect(),
+            clock: self.clock.clone(),
+            hold: self.hold,
+            topic: self.topic.clone(),
+            stamp: if self.log_time {
+                Stamp::Log
+            } else {
+                Stamp::Header
+            },
+            quiet: false,
+        }
+    }
+
+    /// Refuses the log flags for an input that is not a log, and the CSV flags for one that
+    /// is.
+    pub fn check_for(&self, format: Format, name: &str) -> std::result::Result<(), Usage> {
+        let log_flag = [
+            (self.clock.is_some(), "--clock"),
+            (self.hold, "--hold"),
+            (self.topic.is_some(), "--topic"),
+            (self.log_time, "--log-time"),
+        ];
+        if !format.is_log() {
+            if let Some((_, flag)) = log_flag.iter().find(|(given, _)| *given) {
+                return Err(Usage::new(format!(
+                    "{flag} reads a robot log (.wpilog, .mcap or a rosbag2 folder); {name} is \
+                     not one"
+                )));
+            }
+            return Ok(());
+        }
+        let csv_flag = [
+            (self.time_unit != crate::cli::TimeUnit::S, "--time-unit"),
+            (self.delimiter.is_some(), "--delimiter"),
+        ];
+        if let Some((_, flag)) = csv_flag.iter().find(|(given, _)| *given) {
+            return Err(Usage::new(format!(
+                "{flag} applies to CSV; {name} is a robot log (its times are its own)"
+            )));
+        }
+        if format == Format::Wpilog && (self.topic.is_some() || self.log_time) {
+            let flag = if self.topic.is_some() {
+                "--topic"
+            } else {
+                "--log-time"
+            };
+            return Err(Usage::new(format!(
+                "{flag} reads a ROS 2 bag; {name} is a WPILib data log: name its entries with \
+                 --map"
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// A log's rows as a command reads them, and what locates an error in them.
+pub struct LogRows {
+    pub table: Table,
+    pub at: RowTimes,
+    /// False for a planned Path without stamps: geometry only (for `retime`).
+    pub timed: bool,
+}
+
+/// Each row's time, and the signal whose times the rows are.
+#[derive(Debug, Clone)]
+pub struct RowTimes {
+    clock: String,
+    t: Vec<f64>,
+}
+
+impl RowTimes {
+    /// A command's error at a row of a log's table, told at the row's time and clock sample
+    /// (the table's "line" is the row's index plus two, as if it had a header).
+    pub fn locate(&self, e: omnidrive::Error) -> anyhow::Error {
+        let at = |line: u64| {
+            let row = line.saturating_sub(2) as usize;
+            match self.t.get(row) {
+                Some(t) => format!("t = {t} s (row {} on the clock '{}')", row + 1, self.clock),
+                None => format!("row {}", row + 1),
+            }
+        };
+        match e {
+            omnidrive::Error::Row { line, problem } => {
+                BadInput(format!("{}: {problem}", at(line))).into()
+            }
+            omnidrive::Error::Cell {
+                line,
+                column,
+                value,
+                problem,
+            } => BadInput(format!(
+                "{}, column '{column}': {}",
+                at(line),
+                problem.describe(&value)
+            ))
+            .into(),
+            e => e.into(),
+        }
+    }
+}
+
+/// Reads the log `source` into rows of our columns, warning (unless `quiet`) about rows
+/// dropped at the ends. `turn` is a full turn in the heading unit (angles are unwrapped by
+/// it).
+pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
+    let name = source.name();
+    let options = &source.log;
+    let wants: Vec<Want> = options
+        .map
+        .iter()
+        .map(|(ours, signal)| Want::new(ours, signal))
+        .collect();
+    if let Some((ours, _)) = options.map.iter().find(|(o, _)| o == "t") {
+        return Err(Usage::new(format!(
+            "--map {ours}=…: a log's times are its own timestamps; map its other columns"
+        ))
+        .into());
+    }
+    let (series, timed) = match source.format {
+        Format::Wpilog => {
+            if wants.is_empty() {
+                let bytes = whole(&source.stream)?;
+                let inventory = log::wpilog::inventory(&bytes).with_context(|| name.clone())?;
+                return Err(BadInput(unmapped(&name, &inventory, false)).into());
+            }
+            let bytes = whole(&source.stream)?;
+            let series = log::wpilog::series(&bytes, &wants).with_context(|| name.clone())?;
+            (series, true)
+        }
+        Format::Bag => read_bag(source, &wants)?,
+        _ => unreachable!("only logs are read here"),
+    };
+    let clock = match (&options.clock, &options.topic) {
+        (Some(c), _) => Clock::Of(c.clone()),
+        (None, _) => Clock::First,
+    };
+    let aligned = log::align(
+        series,
+        &AlignOptions {
+            clock,
+            hold: options.hold,
+            turn,
+            from_first_row: source.format == Format::Bag,
+        },
+    )
+    .with_context(|| name.clone())?;
+    if !options.quiet {
+        warn_dropped(&name, &aligned);
+    }
+    let Aligned { table, clock, .. } = aligned;
+    let t = table.columns()[0].clone();
+    Ok(LogRows {
+        table,
+        at: RowTimes { clock, t },
+        timed,
+    })
+}
+
+/// The series of a bag: `--topic`'s trajectory first (its times are the clock unless
+/// `--clock` says otherwise), then the mapped signals.
+fn read_bag(source: &Source, wants: &[Want]) -> Result<(Vec<Series>, bool)> {
+    let name = source.name();
+    let options = &source.log;
+    let Stream::File(path) = &source.stream else {
+        return Err(Usage::new(
+            "a ROS 2 bag is read from its file or folder, not from standard input",
+        )
+        .into());
+    };
+    let bag = bag::Bag::open(path).with_context(|| name.clone())?;
+    let mut series = Vec::new();
+    let mut timed = true;
+    if let Some(topic) = &options.topic {
+        let trajectory = bag
+            .trajectory(topic, options.stamp)
+            .with_context(|| name.clone())?;
+        timed = trajectory.timed;
+        series = trajectory.series;
+        if !timed {
+            // A Path without stamps: its poses one second apart, geometry only.
+            for s in &mut series {
+                for (k, t) in s.times.iter_mut().enumerate() {
+                    *t = k as i64 * 1_000_000_000;
+                }
+            }
+        }
+    } else if wants.is_empty() {
+        let inventory = bag.inventory().with_context(|| name.clone())?;
+        return Err(BadInput(unmapped(&name, &inventory, true)).into());
+    }
+    if !wants.is_empty() {
+        let mapped = bag
+            .series(wants, options.stamp)
+            .with_context(|| name.clone())?;
+        series.extend(mapped);
+    }
+    Ok((series, timed))
+}
+
+/// A data log's bytes, whole (a file, or standard input).
+fn whole(stream: &Stream) -> Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    crate::files::reader(stream)?
+        .read_to_end(&mut bytes)
+        .with_context(|| stream.name())?;
+    Ok(bytes)
+}
+
+/// The error for a log read without a map: what it holds, and how to say which is which.
+fn unmapped(name: &str, inventory: &Inventory, bag: bool) -> String {
+    let how = if bag {
+        "say which topic is the trajectory with --topic, or which topics and fields are our \
+         columns with --map (e.g. --map pos_fl=/joint_states.front_left_wheel_joint,\
+         gyro=/imu/data)"
+    } else {
+        "say which entries are our columns with --map (e.g. --map \
+         x=/Odometry/Robot.translation.x,pos_fl=/Drive/FL/Position,gyro=/Gyro/Yaw)"
+    };
+    let mut text = format!("{name} is a {}: {how}; it holds:", inventory.kind);
+    for item in inventory.items.iter().take(20) {
+        text += &format!("\n  {} ({}, {})", item.name, item.kind, item.count);
+    }
+    if inventory.items.len() > 20 {
+        text += &format!("\n  … and {} more (omnidrive inspect lists them all)", inventory.items.len() - 20);
+    }
+    text
+}
+
+/// Warns about the rows of the clock dropped at the ends because a signal had no sample
+/// around them.
+fn warn_dropped(name: &str, aligned: &Aligned) {
+    for d in &aligned.dropped {
+        crate::exit::say(format_args!(
+            "warning: {name}: {} rows of '{}' before the first sample of '{}' and {} after its \
+             last were dropped (not extrapolated)",
+            d.start, aligned.clock, d.signal, d.end
+        ));
+    }
+}
+
+/// `omnidrive inspect`: a log's entries or a bag's topics, with their types, counts and
+/// time spans.
+pub fn inspect(path: &std::path::Path, out: &mut dyn std::io::Write) -> Result<()> {
+    let name = path.display().to_string();
+    let inventory = match Format::of_path(path) {
+        Format::Wpilog => {
+            let bytes = whole(&Stream::File(path.to_path_buf()))?;
+            log::wpilog::inventory(&bytes).with_context(|| name.clone())?
+        }
+        Format::Bag => bag::Bag::open(path)
+            .and_then(|b| b.inventory())
+            .with_context(|| name.clone())?,
+        _ => {
+            return Err(BadInput(format!(
+                "{name}: inspect reads a WPILib data log (.wpilog) or a ROS 2 bag (.mcap, or \
+                 a rosbag2 folder)"
+            ))
+            .into());
+        }
+    };
+    write!(out, "{}", InventoryTable(&inventory))?;
+    Ok(())
+}
+
+/// An inventory as `inspect` prints it: one line per entry or topic, in columns.
+struct InventoryTable<'a>(&'a Inventory);
+
+impl std::fmt::Display for InventoryTable<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let inventory = self.0;
+        let what = if inventory.kind.contains("bag") {
+            "topic"
+        } else {
+            "entry"
+        };
+        writeln!(f, "{}: {} {what}s", inventory.kind, inventory.items.len())?;
+        let seconds = |ns: i64| format!("{:.6}", ns as f64 / 1e9);
+        let rows: Vec<[String; 5]> = inventory
+            .items
+            .iter()
+            .map(|i| {
+                let (first, last) = match i.span {
+                    Some((a, b)) => (seconds(a), seconds(b)),
+                    None => ("-".into(), "-".into()),
+                };
+                [i.name.clone(), i.kind.clone(), i.count.to_string(), first, last]
+            })
+            .collect();
+        let head = [what, "type", "count", "first (s)", "last (s)"].map(String::from);
+        let mut width = head.clone().map(|h| h.chars().count());
+        for r in &rows {
+            for (w, cell) in width.iter_mut().zip(r) {
+                *w = (*w).max(cell.chars().count());
+            }
+        }
+        for r in std::iter::once(&head).chain(&rows) {
+            let line = format!(
+                "{:<w0$}  {:<w1$}  {:>w2$}  {:>w3$}  {:>w4$}",
+                r[0],
+                r[1],
+                r[2],
+                r[3],
+                r[4],
+                w0 = width[0],
+                w1 = width[1],
+                w2 = width[2],
+                w3 = width[3],
+                w4 = width[4]
+            );
+            writeln!(f, "{}", line.trim_end())?;
+        }
+        Ok(())
+    }
+}
