@@ -103,6 +103,8 @@ pub struct LogRows {
 pub struct RowTimes {
     clock: String,
     t: Vec<f64>,
+    /// What `t` counts from, ns (a bag's first row; 0 for a data log).
+    pub origin: i64,
 }
 
 impl RowTimes {
@@ -184,11 +186,16 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
     if !options.quiet {
         warn_dropped(&name, &aligned);
     }
+    let origin = if source.format == Format::Bag {
+        aligned.first
+    } else {
+        0
+    };
     let Aligned { table, clock, .. } = aligned;
     let t = table.columns()[0].clone();
     Ok(LogRows {
         table,
-        at: RowTimes { clock, t },
+        at: RowTimes { clock, t, origin },
         timed,
     })
 }
@@ -258,7 +265,10 @@ fn unmapped(name: &str, inventory: &Inventory, bag: bool) -> String {
         text += &format!("\n  {} ({}, {})", item.name, item.kind, item.count);
     }
     if inventory.items.len() > 20 {
-        text += &format!("\n  … and {} more (omnidrive inspect lists them all)", inventory.items.len() - 20);
+        text += &format!(
+            "\n  … and {} more (omnidrive inspect lists them all)",
+            inventory.items.len() - 20
+        );
     }
     text
 }
@@ -320,7 +330,13 @@ impl std::fmt::Display for InventoryTable<'_> {
                     Some((a, b)) => (seconds(a), seconds(b)),
                     None => ("-".into(), "-".into()),
                 };
-                [i.name.clone(), i.kind.clone(), i.count.to_string(), first, last]
+                [
+                    i.name.clone(),
+                    i.kind.clone(),
+                    i.count.to_string(),
+                    first,
+                    last,
+                ]
             })
             .collect();
         let head = [what, "type", "count", "first (s)", "last (s)"].map(String::from);
@@ -348,4 +364,112 @@ impl std::fmt::Display for InventoryTable<'_> {
         }
         Ok(())
     }
+}
+
+/// True when `stream` is a file named `.mcap`: a command writes a bag there.
+pub fn writes_bag(stream: &Stream) -> bool {
+    matches!(stream, Stream::File(p) if Format::of_name(p) == Format::Bag)
+}
+
+/// The columns of a CSV written by a command, by name, and its rows.
+struct Written {
+    names: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Written {
+    fn read(csv: &[u8], delimiter: u8) -> omnidrive::Result<Written> {
+        let mut reader = omnidrive::io::CsvIn::new(csv, delimiter)?;
+        let names = reader.names().to_vec();
+        let mut record = omnidrive::io::Record::default();
+        let mut rows = Vec::new();
+        while let Some(line) = reader.next_record(&mut record)? {
+            let row = (0..names.len())
+                .map(|k| record.number(k, line, &names[k]))
+                .collect::<omnidrive::Result<Vec<f64>>>()?;
+            rows.push(row);
+        }
+        Ok(Written { names, rows })
+    }
+
+    fn column(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+}
+
+/// Seconds as the nanoseconds of a message's stamp, counted from `origin` (ns).
+fn stamp(t: f64, origin: i64) -> i64 {
+    origin + (t * 1e9).round() as i64
+}
+
+/// `convert`'s CSV (t, omega_<wheel>…, torque_<wheel>…) written as a bag of JointState
+/// messages on `/omnidrive/wheels`, stamped `origin` + t.
+pub fn write_wheels(
+    (csv, delimiter): (&[u8], u8),
+    origin: i64,
+    out: &mut dyn std::io::Write,
+) -> Result<()> {
+    let written = Written::read(csv, delimiter)?;
+    let wheels: Vec<String> = written
+        .names
+        .iter()
+        .filter_map(|n| n.strip_prefix("omega_").map(str::to_string))
+        .collect();
+    let column = |prefix: &str| -> Vec<usize> {
+        wheels
+            .iter()
+            .filter_map(|w| written.column(&format!("{prefix}{w}")))
+            .collect()
+    };
+    let (omega, torque) = (column("omega_"), column("torque_"));
+    let t = written.column("t").unwrap_or(0);
+    let mut rows = written.rows.iter().map(|r| bag::JointRow {
+        t: stamp(r[t], origin),
+        velocity: omega.iter().map(|&k| r[k]).collect(),
+        effort: torque.iter().map(|&k| r[k]).collect(),
+    });
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    bag::write_joint_states(&mut bytes, &wheels, &mut rows)?;
+    out.write_all(bytes.get_ref())?;
+    Ok(())
+}
+
+/// `odometry`'s CSV (t, x, y, phi, dx, dy, dphi: the twist in the world frame) written as a
+/// bag of Odometry messages on `/omnidrive/odom`, the twist turned into the body frame as ROS
+/// wants it, stamped `origin` + t.
+pub fn write_odometry(
+    (csv, delimiter): (&[u8], u8),
+    origin: i64,
+    out: &mut dyn std::io::Write,
+) -> Result<()> {
+    let written = Written::read(csv, delimiter)?;
+    let k = ["t", "x", "y", "phi", "dx", "dy", "dphi"].map(|n| written.column(n));
+    let [
+        Some(t),
+        Some(x),
+        Some(y),
+        Some(phi),
+        Some(dx),
+        Some(dy),
+        Some(dphi),
+    ] = k
+    else {
+        anyhow::bail!("odometry's output lacks a column of t,x,y,phi,dx,dy,dphi");
+    };
+    let mut rows = written.rows.iter().map(|r| {
+        let (sin, cos) = r[phi].sin_cos();
+        bag::OdomRow {
+            t: stamp(r[t], origin),
+            pose: [r[x], r[y], r[phi]],
+            twist: [
+                cos * r[dx] + sin * r[dy],
+                -sin * r[dx] + cos * r[dy],
+                r[dphi],
+            ],
+        }
+    });
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    bag::write_odometry(&mut bytes, &mut rows)?;
+    out.write_all(bytes.get_ref())?;
+    Ok(())
 }

@@ -141,11 +141,17 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
         return Err(exit::Usage::new("odometry reads wheel positions or speeds").into());
     };
     let odometry = Odometry::new(&robot);
+    let bag_out = logs::writes_bag(&config.output);
     with_output(&config.output, |out| {
+        let mut csv = Vec::new();
+        let to: &mut dyn Write = if bag_out { &mut csv } else { out };
         let summary = odometry
-            .run(input, out, &config.options)
+            .run(input, to, &config.options)
             .map_err(|e| at.locate(e))
             .with_context(|| source.clone())?;
+        if bag_out {
+            logs::write_odometry((&csv, config.options.delimiter), at.origin(), out)?;
+        }
         if let Some(ratio) = summary.gyro_unit_suspect() {
             let hint = if ratio > 1.0 {
                 "is it in degrees? Then pass --heading-unit deg"
@@ -187,7 +193,9 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
     let source = config.input.name();
     let (input, delimiter, columns): (Box<dyn io::Read + Send>, u8, omnidrive::io::Columns) =
         match planned::open(&config.input, omnidrive::PathOptions::default(), |r| r)? {
-            Input::Rows(Rows::Text(reader), _) => (reader, config.delimiter, config.columns.clone()),
+            Input::Rows(Rows::Text(reader), _) => {
+                (reader, config.delimiter, config.columns.clone())
+            }
             Input::Rows(Rows::Table(table), at) => {
                 let Some(path) = &config.robot else {
                     return Err(exit::Usage::new(
@@ -435,37 +443,42 @@ fn convert_one(
 ) -> Result<()> {
     let source = job.input.name();
     let options = converter.options();
-    let input = planned::open(&job.source(planner, log), options.path, |r| progress.wrap(r))?;
+    let input = planned::open(&job.source(planner, log), options.path, |r| {
+        progress.wrap(r)
+    })?;
+    let bag_out = logs::writes_bag(&job.output);
     with_output(&job.output, |out| {
         // A failure to write is the output's, not the input's: no input name on it.
-        let located = |e: omnidrive::Error, planner: bool| {
+        let located = |e: omnidrive::Error, at: &dyn Fn(omnidrive::Error) -> anyhow::Error| {
             if files::is_output_failure(&e) {
                 anyhow::Error::from(e)
-            } else if planner {
-                planned::at_sample(e).context(source.clone())
             } else {
-                anyhow::Error::from(e).context(source.clone())
+                at(e).context(source.clone())
             }
         };
-        let summary = match input {
-            Input::Rows(input, at) => match reading {
-                Reading::OwnThread => converter.run(input, out),
-                Reading::ThisThread => converter.run_on_one_thread(input, out),
-            }
-            .map_err(|e| {
-                if files::is_output_failure(&e) {
-                    anyhow::Error::from(e)
-                } else {
-                    at.locate(e).context(source.clone())
+        // A bag is written from the CSV rows once they are all converted.
+        let mut csv = Vec::new();
+        let to: &mut dyn Write = if bag_out { &mut csv } else { out };
+        let (summary, origin) = match input {
+            Input::Rows(input, at) => {
+                let summary = match reading {
+                    Reading::OwnThread => converter.run(input, to),
+                    Reading::ThisThread => converter.run_on_one_thread(input, to),
                 }
-            })?,
+                .map_err(|e| located(e, &|e| at.locate(e)))?;
+                (summary, at.origin())
+            }
             Input::Planned(p) => {
                 let timed = p.timed().with_context(|| source.clone())?;
-                converter
-                    .run_states(&timed.states, out)
-                    .map_err(|e| located(e, true))?
+                let summary = converter
+                    .run_states(&timed.states, to)
+                    .map_err(|e| located(e, &planned::at_sample))?;
+                (summary, 0)
             }
         };
+        if bag_out {
+            logs::write_wheels((&csv, options.output_delimiter), origin, out)?;
+        }
         progress.rows(summary.rows);
         if degrees == Degrees::Warn {
             warn_degrees_read_as_radians(&source, &summary.heading);

@@ -11,9 +11,9 @@ use omnidrive::planner::{self, Format, Marks, Planned, choreo};
 use omnidrive::retime::{RetimeOptions, TimedRow};
 
 use crate::config::{Source, Stream};
+use crate::files::reader;
 use crate::logs::RowTimes;
 use omnidrive::io::Rows;
-use crate::files::reader;
 
 /// A trajectory as a command reads it.
 pub enum Input {
@@ -32,6 +32,11 @@ pub struct At {
 }
 
 impl At {
+    /// What the rows' `t` counts from, ns: a bag's first row, else 0.
+    pub fn origin(&self) -> i64 {
+        self.log.as_ref().map_or(0, |l| l.origin)
+    }
+
     /// The command's error `e`, told where it is.
     pub fn locate(&self, e: omnidrive::Error) -> anyhow::Error {
         match &self.log {
