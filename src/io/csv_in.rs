@@ -8,13 +8,14 @@
 use std::io::Read;
 
 use super::Table;
+pub use super::cell::{parse_cell, parse_number};
 use super::column_map::{Columns, TimeUnit};
 pub use super::line_ends::MAX_LINE;
 use super::line_ends::{LineEnds, LineTooLong};
 pub use super::records::Record;
 use super::records::{RecordError, Records};
 use super::suggest::missing_error;
-use crate::error::{CellProblem, Error, MapProblem, Result, RowProblem};
+use crate::error::{Error, MapProblem, Result, RowProblem};
 
 /// A CSV file with a header row, read record by record into a reused [`Record`]; or a
 /// [`Table`]'s rows, read the same way ([`CsvIn::table`]).
@@ -311,37 +312,6 @@ fn read_error<R>(e: RecordError, ends: &mut LineEnds<R>, line_feeds: &mut u64) -
                 },
             }
         }
-    }
-}
-
-/// Parses one cell as any number, infinities and NaN included (for comparing files).
-pub fn parse_number(raw: &[u8]) -> Option<f64> {
-    fast_float2::parse::<f64, _>(raw.trim_ascii()).ok()
-}
-
-/// Parses one cell as a finite number; `line` and `column` locate it for the message.
-pub fn parse_cell(raw: &[u8], line: u64, column: &str) -> Result<f64> {
-    let bytes = raw.trim_ascii();
-    match fast_float2::parse::<f64, _>(bytes) {
-        Ok(x) if x.is_finite() => Ok(x),
-        _ => Err(Error::Cell {
-            line,
-            column: column.to_string(),
-            value: String::from_utf8_lossy(bytes).into_owned(),
-            problem: describe_bad_number(bytes),
-        }),
-    }
-}
-
-/// Why a cell is not a usable number (the slow path, for the message).
-fn describe_bad_number(bytes: &[u8]) -> CellProblem {
-    let Ok(text) = std::str::from_utf8(bytes) else {
-        return CellProblem::NotUtf8;
-    };
-    match text.parse::<f64>() {
-        _ if text.is_empty() => CellProblem::Empty,
-        Ok(_) => CellProblem::NotFinite,
-        Err(_) => CellProblem::NotANumber,
     }
 }
 

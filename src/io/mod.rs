@@ -1,6 +1,7 @@
 //! CSV in and out: the one reader (`csv_in`) and the one writer (`csv_out`) of the crate,
 //! the columns of a converted file ([`schema`]), and reading on a second thread (`pipeline`).
 
+mod cell;
 pub(crate) mod column_map;
 pub(crate) mod csv_in;
 pub(crate) mod csv_out;

@@ -67,7 +67,7 @@ impl Record {
                     })
                 }
             }
-            None => super::parse_cell(&self[k], line, column),
+            None => super::cell::parse_cell(&self[k], line, column),
         }
     }
 

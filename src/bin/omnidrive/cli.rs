@@ -87,7 +87,9 @@ pub enum Command {
 #[derive(Debug, Args)]
 pub struct ColumnArgs {
     /// The file's column for each of ours, NAME=COLUMN[,NAME=COLUMN…]: t, x, y, phi, vx, vy,
-    /// omega, vx_body, vy_body, omega_<wheel>, pos_<wheel>, gyro.
+    /// omega, vx_body, vy_body, omega_<wheel>, pos_<wheel>, gyro. For a robot log, the entry
+    /// or topic and field: x=/Odometry/Robot.translation.x, pos_fl=/Drive/FL/Position,
+    /// pos_a=/joint_states.wheel_a_joint, gyro=/imu/data (`omnidrive inspect` lists them).
     #[arg(long, value_name = "NAME=COLUMN,…")]
     pub map: Vec<String>,
 

@@ -302,11 +302,15 @@ impl CheckArgs {
         if trajectory.is_none()
             && (!columns.map.is_empty()
                 || columns.time_unit != TimeUnit::S
-                || columns.delimiter.is_some())
+                || columns.delimiter.is_some()
+                || columns.clock.is_some()
+                || columns.hold
+                || columns.topic.is_some()
+                || columns.log_time)
         {
             return Err(Usage::new(
-                "--map, --time-unit and --delimiter read a trajectory: give one (or `-` for \
-                 standard input)",
+                "--map, --time-unit, --delimiter and the log flags read a trajectory: give one \
+                 (or `-` for standard input)",
             ));
         }
         let mut options = self.path.options()?;
