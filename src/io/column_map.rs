@@ -72,7 +72,9 @@ pub struct Columns {
 
 impl Columns {
     /// Parses a column map, `NAME=COLUMN[,NAME=COLUMN…]` (several CLI `--map` may be joined
-    /// with commas). NAME must be one of ours; neither side may appear twice.
+    /// with commas). NAME must be one of ours and appear once. A file's column may stand for
+    /// one name only ([`Columns::rename`] refuses it twice), but a log's entry may stand for
+    /// several (`x=/Odometry/Robot,y=/Odometry/Robot`: each takes its own field).
     pub fn with_map(mut self, text: &str) -> Result<Columns> {
         for pair in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
             let bad = |problem| Error::map_entry(pair, problem);
@@ -95,12 +97,6 @@ impl Columns {
             if self.map.iter().any(|(o, _)| o == ours) {
                 return Err(bad(MapProblem::MappedTwice {
                     name: ours.to_string(),
-                }));
-            }
-            if let Some((o, _)) = self.map.iter().find(|(_, t)| t == theirs) {
-                return Err(bad(MapProblem::ColumnTaken {
-                    column: theirs.to_string(),
-                    by: o.clone(),
                 }));
             }
             self.map.push((ours.to_string(), theirs.to_string()));
@@ -133,6 +129,17 @@ impl Columns {
     /// of the mapped names itself is set aside (renamed to nothing), every other keeps its
     /// own. Fails when a mapped column is not in the header.
     pub(crate) fn rename(&self, header: &[String]) -> Result<Vec<String>> {
+        for (k, (ours, theirs)) in self.pairs().enumerate() {
+            if let Some((o, _)) = self.pairs().take(k).find(|(_, t)| *t == theirs) {
+                return Err(Error::map_entry(
+                    format!("{ours}={theirs}"),
+                    MapProblem::ColumnTaken {
+                        column: theirs.to_string(),
+                        by: o.to_string(),
+                    },
+                ));
+            }
+        }
         for (ours, theirs) in self.pairs() {
             if !header.iter().any(|h| h == theirs) {
                 return Err(Error::map_entry(
@@ -201,7 +208,6 @@ mod tests {
             ("phi", "expected NAME=COLUMN"),
             ("phy=yaw", "not a column omnidrive reads"),
             ("x=a,x=b", "mapped twice"),
-            ("x=a,y=a", "already mapped"),
             ("x=", "empty"),
             ("omega_=w", "not a column"),
         ] {
@@ -209,6 +215,10 @@ mod tests {
             assert!(e.contains(says), "{text}: {e}");
         }
         assert!(Columns::default().with_map("pos_fl=enc0").is_ok());
+        // One column of a file for two names is refused where a header is read.
+        let shared = Columns::default().with_map("x=a,y=a").unwrap();
+        let e = shared.rename(&header(&["t", "a"])).unwrap_err().to_string();
+        assert!(e.contains("already mapped"), "{e}");
     }
 
     #[test]
