@@ -89,6 +89,7 @@ fn check(config: &CheckConfig) -> Result<Exit> {
     let name = input.name();
     let (report, context) = match planned::open(input, config.options.path, |r| r)? {
         Input::Rows(reader, at) => {
+            at.require_timing(&name)?;
             let report = check::check_limits(&robot, &converter, reader)
                 .map_err(|e| at.locate(e))
                 .with_context(|| name.clone())?;
@@ -140,6 +141,7 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
     let Input::Rows(input, at) = planned::open(&config.input, path, |r| r)? else {
         return Err(exit::Usage::new("odometry reads wheel positions or speeds").into());
     };
+    at.require_timing(&source)?;
     let odometry = Odometry::new(&robot);
     let bag_out = logs::writes_bag(&config.output);
     with_output(&config.output, |out| {
@@ -197,6 +199,7 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
                 (reader, config.delimiter, config.columns.clone())
             }
             Input::Rows(Rows::Table(table), at) => {
+                at.require_timing(&source)?;
                 let Some(path) = &config.robot else {
                     return Err(exit::Usage::new(
                         "plot draws a converted file: a robot's log needs --robot to be \
@@ -461,6 +464,7 @@ fn convert_one(
         let to: &mut dyn Write = if bag_out { &mut csv } else { out };
         let (summary, origin) = match input {
             Input::Rows(input, at) => {
+                at.require_timing(&source)?;
                 let summary = match reading {
                     Reading::OwnThread => converter.run(input, to),
                     Reading::ThisThread => converter.run_on_one_thread(input, to),

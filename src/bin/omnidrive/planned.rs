@@ -32,6 +32,18 @@ pub struct At {
 }
 
 impl At {
+    /// Refuses rows without a timing (a planned path without stamps) for a command other
+    /// than `retime`.
+    pub fn require_timing(&self, name: &str) -> Result<()> {
+        if self.timed {
+            return Ok(());
+        }
+        Err(crate::exit::BadInput(format!(
+            "{name}: the path has no stamps (geometry only): `omnidrive retime` times it"
+        ))
+        .into())
+    }
+
     /// What the rows' `t` counts from, ns: a bag's first row, else 0.
     pub fn origin(&self) -> i64 {
         self.log.as_ref().map_or(0, |l| l.origin)
