@@ -1,0 +1,336 @@
+//! WPILib DataLog files (`.wpilog`, DataLog v1.0 of WPILib's `datalog.adoc`; AdvantageKit
+//! writes the same format), with `struct:` entries decoded by the schemas the file carries
+//! (`struct.adoc`, in its `/.schema/struct:NAME` entries).
+//!
+//! Two passes over the bytes, both cheap: the first reads only record headers and control
+//! and schema records (what [`inventory`] lists), the second decodes the wanted entries'
+//! records alone, each through an extractor (payload shape, byte offset, number type) worked
+//! out once per entry and schema. Nothing is allocated per record beyond the output.
+
+mod records;
+mod resolve;
+mod schema;
+
+use records::{Control, Cut, Ids, Records, control, records_start};
+use resolve::{Extract, Misfit, entry_of, extract};
+use schema::Schemas;
+
+use super::{Inventory, Item, Series, Want};
+use crate::error::{Result, WpilogError, WpilogProblem};
+
+/// The prefix of the names of the entries that carry struct schemas.
+const SCHEMA_PREFIX: &str = "/.schema/struct:";
+
+/// The entries of the log in `bytes`, in the order the file first starts them (an entry
+/// started again, with the same name and type, is one item). A log cut short lists the
+/// records before the cut.
+pub fn inventory(bytes: &[u8]) -> Result<Inventory> {
+    let scan = Scan::of(bytes)?;
+    let mut items: Vec<Item> = Vec::new();
+    for started in &scan.starts {
+        let span = match started.span {
+            Some((a, b)) => Some((ns(a, started)?, ns(b, started)?)),
+            None => None,
+        };
+        match items
+            .iter_mut()
+            .find(|i| i.name == started.name && i.kind == started.kind)
+        {
+            Some(item) => {
+                item.count += started.count;
+                item.span = match (item.span, span) {
+                    (Some((a, b)), Some((c, d))) => Some((a.min(c), b.max(d))),
+                    (a, b) => a.or(b),
+                };
+            }
+            None => items.push(Item {
+                name: started.name.clone(),
+                kind: started.kind.clone(),
+                count: started.count,
+                span,
+            }),
+        }
+    }
+    Ok(Inventory {
+        kind: "WPILib data log",
+        items,
+    })
+}
+
+/// What [`read`] gives: the series, and where the file was cut short, if it was.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Read {
+    /// One series per want, in the wants' order.
+    pub series: Vec<Series>,
+    /// The byte offset of a record the file ends inside: the records before it are read,
+    /// and the caller should say so.
+    pub truncated_at: Option<u64>,
+}
+
+/// The series `wants` name, decoded from the log in `bytes` (only the wanted entries'
+/// records): one [`Series`] per want, in order, times in ns (the log's µs × 1000), sorted by
+/// time stably (equal times are kept). An error if the log is cut short: [`read`] reads up to
+/// the cut.
+///
+/// A want's signal is an entry name, the longest of the file's that is a prefix of it followed
+/// by its end, `.` or `[`; what follows is a field path into a struct entry
+/// (`/Odometry/Robot.translation.x`, nested structs and fixed arrays: `.arr[2]`) or an element
+/// of an array entry (`/Drive/Positions[1]` of a `double[]`, `float[]`, `int64[]`,
+/// `boolean[]`; `/Poses[1].rotation.value` of a `struct:Pose2d[]`). A scalar entry (`double`,
+/// `float`, `int64`, `boolean`) needs nothing after its name.
+///
+/// A struct entry mapped without a field gives the one numeric field our column's name picks,
+/// tried in this order: the field whose name (or path) is ours (a Pose2d's `translation.x`
+/// for `x`, a Translation2d's `y` for `y`, a ChassisSpeeds's `vx`, `vy`, `omega`); for an angle
+/// (`phi`, `heading`, `theta`, `yaw`, `gyro`) the one field under a `rotation` (a Pose2d's
+/// `rotation.value`); for a wheel's column (`pos_<w>`, `omega_<w>`, `v_<w>`) the field named
+/// `<w>`, or its long name for `fl`, `fr`, `rl`, `rr` (`front_left` … `rear_right` of
+/// MecanumDriveWheelPositions and MecanumDriveWheelSpeeds; `bl`, `br` as rear); else the
+/// struct's only numeric field (a Rotation2d's `value`). Otherwise the error lists the fields.
+/// Values are as recorded: WPILib's wheel positions are metres, our `pos_<w>` radians.
+pub fn series(bytes: &[u8], wants: &[Want]) -> Result<Vec<Series>> {
+    let read = read(bytes, wants)?;
+    if read.truncated_at.is_some() {
+        let cut = Scan::of(bytes)?.cut.expect("the same cut");
+        return Err(cut.error().into());
+    }
+    Ok(read.series)
+}
+
+/// [`series`], up to the end of the last whole record of a log cut short (reported in
+/// [`Read::truncated_at`]).
+pub fn read(bytes: &[u8], wants: &[Want]) -> Result<Read> {
+    let mut scan = Scan::of(bytes)?;
+    let plans = scan.plans(wants)?;
+    let mut out: Vec<Series> = wants
+        .iter()
+        .map(|w| Series {
+            ours: w.ours.clone(),
+            signal: w.signal.clone(),
+            ..Series::default()
+        })
+        .collect();
+    for (k, plan) in plans.iter().enumerate() {
+        for e in plan {
+            out[e.want].times.reserve(scan.starts[k].count as usize);
+            out[e.want].values.reserve(scan.starts[k].count as usize);
+        }
+    }
+    decode(bytes, &scan, &plans, &mut out)?;
+    for s in &mut out {
+        sort_by_time(s);
+    }
+    Ok(Read {
+        series: out,
+        truncated_at: scan.cut.map(|c| c.offset as u64),
+    })
+}
+
+/// The second pass: every wanted record's numbers onto the end of their series.
+fn decode(bytes: &[u8], scan: &Scan, plans: &[Vec<Extract>], out: &mut [Series]) -> Result<()> {
+    let mut records = Records::new(bytes, scan.first);
+    let mut ids = Ids::default();
+    let mut starts = 0u32;
+    while let Ok(Some(r)) = records.next_record() {
+        if r.id == 0 {
+            // Checked by the first pass.
+            match control(r.payload) {
+                Ok(Control::Start { id, .. }) => {
+                    ids.start(id, starts);
+                    starts += 1;
+                }
+                Ok(Control::Finish { id }) => {
+                    ids.finish(id);
+                }
+                _ => {}
+            }
+            continue;
+        }
+        let Some(k) = ids.get(r.id) else { continue };
+        let plan = &plans[k as usize];
+        if plan.is_empty() {
+            continue;
+        }
+        let started = &scan.starts[k as usize];
+        let t = ns(r.micros, started).map_err(|e| WpilogError {
+            offset: r.offset as u64,
+            ..e
+        })?;
+        for e in plan {
+            let value = e.read(r.payload).map_err(|misfit| {
+                let problem = match misfit {
+                    Misfit::Size { expected } => WpilogProblem::PayloadSize {
+                        kind: started.kind.clone(),
+                        size: r.payload.len(),
+                        expected,
+                    },
+                    Misfit::NoElement { len } => WpilogProblem::NoElement {
+                        index: e.index,
+                        len,
+                    },
+                };
+                WpilogError::at(r.offset as u64, problem).in_entry(&started.name)
+            })?;
+            let s = &mut out[e.want];
+            s.times.push(t);
+            s.values.push(value);
+        }
+    }
+    Ok(())
+}
+
+/// `micros` as ns.
+fn ns(micros: u64, started: &Started) -> Result<i64, WpilogError> {
+    i64::try_from(micros)
+        .ok()
+        .and_then(|m| m.checked_mul(1000))
+        .ok_or_else(|| {
+            WpilogError::at(
+                started.offset as u64,
+                WpilogProblem::TimeTooLarge { micros },
+            )
+            .in_entry(&started.name)
+        })
+}
+
+/// `s` in time order, equal times in the file's order.
+fn sort_by_time(s: &mut Series) {
+    if s.times.is_sorted() {
+        return;
+    }
+    let mut order: Vec<usize> = (0..s.times.len()).collect();
+    order.sort_by_key(|&k| s.times[k]);
+    s.times = order.iter().map(|&k| s.times[k]).collect();
+    s.values = order.iter().map(|&k| s.values[k]).collect();
+}
+
+/// One Start record's entry and what its records hold.
+#[derive(Debug, Clone)]
+struct Started {
+    name: String,
+    kind: String,
+    count: u64,
+    /// Its earliest and latest timestamp, µs.
+    span: Option<(u64, u64)>,
+    /// Byte offset of its Start record.
+    offset: usize,
+    /// The struct whose schema it carries (`/.schema/struct:NAME`).
+    schema_of: Option<String>,
+}
+
+/// The first pass: every Start, with its records' count and span, and the schemas.
+struct Scan {
+    /// The first record's offset.
+    first: usize,
+    starts: Vec<Started>,
+    schemas: Schemas,
+    /// Where the file ends inside a record, if it does.
+    cut: Option<Cut>,
+}
+
+impl Scan {
+    fn of(bytes: &[u8]) -> Result<Scan, WpilogError> {
+        let first = records_start(bytes)?;
+        let mut scan = Scan {
+            first,
+            starts: Vec::new(),
+            schemas: Schemas::default(),
+            cut: None,
+        };
+        let mut records = Records::new(bytes, first);
+        let mut ids = Ids::default();
+        loop {
+            let r = match records.next_record() {
+                Ok(Some(r)) => r,
+                Ok(None) => break,
+                Err(cut) => {
+                    scan.cut = Some(cut);
+                    break;
+                }
+            };
+            let at = |problem| WpilogError::at(r.offset as u64, problem);
+            if r.id == 0 {
+                match control(r.payload).map_err(at)? {
+                    Control::Start { id, name, kind } => {
+                        ids.start(id, scan.starts.len() as u32);
+                        scan.starts.push(Started {
+                            name: name.to_owned(),
+                            kind: kind.to_owned(),
+                            count: 0,
+                            span: None,
+                            offset: r.offset,
+                            schema_of: name.strip_prefix(SCHEMA_PREFIX).map(str::to_owned),
+                        });
+                    }
+                    Control::Finish { id } => {
+                        if !ids.finish(id) {
+                            return Err(at(WpilogProblem::BadControl {
+                                why: format!("it finishes entry id {id}, which is not started"),
+                            }));
+                        }
+                    }
+                    Control::Metadata => {}
+                }
+                continue;
+            }
+            let k = ids
+                .get(r.id)
+                .ok_or_else(|| at(WpilogProblem::NotStarted { id: r.id }))?;
+            let started = &mut scan.starts[k as usize];
+            started.count += 1;
+            started.span = Some(match started.span {
+                Some((a, b)) => (a.min(r.micros), b.max(r.micros)),
+                None => (r.micros, r.micros),
+            });
+            if let Some(name) = &started.schema_of {
+                let text = std::str::from_utf8(r.payload).map_err(|_| {
+                    at(WpilogProblem::BadSchema {
+                        name: name.clone(),
+                        why: "its text is not UTF-8".into(),
+                    })
+                    .in_entry(&started.name)
+                })?;
+                scan.schemas.add(name, text.to_owned());
+            }
+        }
+        Ok(scan)
+    }
+
+    /// For every start, what to read of its records for `wants` (nothing for most).
+    fn plans(&mut self, wants: &[Want]) -> Result<Vec<Vec<Extract>>, WpilogError> {
+        let mut plans: Vec<Vec<Extract>> = vec![Vec::new(); self.starts.len()];
+        let mut names: Vec<&str> = Vec::new();
+        for s in &self.starts {
+            if !names.contains(&s.name.as_str()) {
+                names.push(&s.name);
+            }
+        }
+        let names: Vec<String> = names.into_iter().map(str::to_owned).collect();
+        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        for (w, want) in wants.iter().enumerate() {
+            let Some((entry, rest)) = entry_of(&want.signal, &refs) else {
+                let present = refs
+                    .iter()
+                    .filter(|n| !n.starts_with(SCHEMA_PREFIX))
+                    .map(|n| (*n).to_owned())
+                    .collect();
+                return Err(WpilogError::at(
+                    self.first as u64,
+                    WpilogProblem::EntryAbsent {
+                        signal: want.signal.clone(),
+                        present,
+                    },
+                ));
+            };
+            for (k, started) in self.starts.iter().enumerate() {
+                if started.name != entry {
+                    continue;
+                }
+                let e = extract(w, &want.ours, &started.kind, rest, &mut self.schemas)
+                    .map_err(|p| WpilogError::at(started.offset as u64, p).in_entry(entry))?;
+                plans[k].push(e);
+            }
+        }
+        Ok(plans)
+    }
+}

@@ -1,0 +1,541 @@
+//! Struct schemas as WPILib's `struct.adoc` defines them (`double x;double y`, nested struct
+//! types, fixed arrays, enums, bit-fields), read from the text a log carries, and flattened
+//! into the numeric leaves a field path names (`translation.x`, `arr[2]`).
+
+use std::collections::HashMap;
+
+use crate::error::WpilogProblem;
+
+/// A number's encoding in a payload.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Prim {
+    Bool,
+    I8,
+    I16,
+    I32,
+    I64,
+    U8,
+    U16,
+    U32,
+    U64,
+    F32,
+    F64,
+}
+
+impl Prim {
+    /// The type of a struct member named `name`, `None` for `char` and struct types.
+    fn of(name: &str) -> Option<Prim> {
+        Some(match name {
+            "bool" => Prim::Bool,
+            "int8" => Prim::I8,
+            "int16" => Prim::I16,
+            "int32" => Prim::I32,
+            "int64" => Prim::I64,
+            "uint8" => Prim::U8,
+            "uint16" => Prim::U16,
+            "uint32" => Prim::U32,
+            "uint64" => Prim::U64,
+            "float" | "float32" => Prim::F32,
+            "double" | "float64" => Prim::F64,
+            _ => return None,
+        })
+    }
+
+    /// Its size, bytes.
+    pub fn size(self) -> usize {
+        match self {
+            Prim::Bool | Prim::I8 | Prim::U8 => 1,
+            Prim::I16 | Prim::U16 => 2,
+            Prim::I32 | Prim::U32 | Prim::F32 => 4,
+            Prim::I64 | Prim::U64 | Prim::F64 => 8,
+        }
+    }
+
+    fn signed(self) -> bool {
+        matches!(self, Prim::I8 | Prim::I16 | Prim::I32 | Prim::I64)
+    }
+
+    fn is_integer(self) -> bool {
+        !matches!(self, Prim::F32 | Prim::F64)
+    }
+}
+
+/// A bit-field inside its storage: the lowest bit and the width.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Bits {
+    pub shift: u8,
+    pub width: u8,
+}
+
+/// Where one number sits in a struct's bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Leaf {
+    /// Byte offset of the number (or of a bit-field's storage).
+    pub at: usize,
+    /// Its encoding (a bit-field's storage type).
+    pub prim: Prim,
+    /// The bits of a bit-field.
+    pub bits: Option<Bits>,
+}
+
+impl Leaf {
+    /// The number in `bytes`, which hold at least `at + size` bytes.
+    #[inline]
+    pub fn read(&self, bytes: &[u8]) -> f64 {
+        let at = self.at;
+        macro_rules! le {
+            ($t:ty) => {
+                <$t>::from_le_bytes(
+                    bytes[at..at + std::mem::size_of::<$t>()]
+                        .try_into()
+                        .expect("size"),
+                )
+            };
+        }
+        if let Some(bits) = self.bits {
+            let raw = match self.prim.size() {
+                1 => u64::from(bytes[at]),
+                2 => u64::from(le!(u16)),
+                4 => u64::from(le!(u32)),
+                _ => le!(u64),
+            };
+            let field = (raw >> bits.shift) & mask(bits.width);
+            return if self.prim.signed() && field >> (bits.width - 1) == 1 {
+                // Sign-extend: shift the field's top bit to the word's top and back.
+                let unused = 64 - u32::from(bits.width);
+                (((field << unused) as i64) >> unused) as f64
+            } else {
+                field as f64
+            };
+        }
+        match self.prim {
+            Prim::Bool => f64::from(u8::from(bytes[at] != 0)),
+            Prim::I8 => f64::from(bytes[at] as i8),
+            Prim::U8 => f64::from(bytes[at]),
+            Prim::I16 => f64::from(le!(i16)),
+            Prim::U16 => f64::from(le!(u16)),
+            Prim::I32 => f64::from(le!(i32)),
+            Prim::U32 => f64::from(le!(u32)),
+            Prim::I64 => le!(i64) as f64,
+            Prim::U64 => le!(u64) as f64,
+            Prim::F32 => f64::from(le!(f32)),
+            Prim::F64 => le!(f64),
+        }
+    }
+}
+
+fn mask(width: u8) -> u64 {
+    if width >= 64 {
+        u64::MAX
+    } else {
+        (1u64 << width) - 1
+    }
+}
+
+/// A struct flattened: its size and its numeric leaves by path, in schema order.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Layout {
+    /// The struct's size, bytes.
+    pub size: usize,
+    /// Every number in it: its path (`translation.x`, `arr[1]`) and where it is.
+    pub leaves: Vec<(String, Leaf)>,
+}
+
+impl Layout {
+    /// The leaf at `path`.
+    pub fn leaf(&self, path: &str) -> Option<Leaf> {
+        self.leaves.iter().find(|(p, _)| p == path).map(|&(_, l)| l)
+    }
+
+    /// The paths of its leaves, for messages.
+    pub fn paths(&self) -> Vec<String> {
+        self.leaves.iter().map(|(p, _)| p.clone()).collect()
+    }
+}
+
+/// The struct schemas of a log, by struct name, flattened on first use.
+#[derive(Debug, Default)]
+pub(super) struct Schemas {
+    texts: HashMap<String, String>,
+    layouts: HashMap<String, Layout>,
+}
+
+/// How deep structs may nest (a cycle in the schemas stops here).
+const DEPTH: usize = 32;
+
+impl Schemas {
+    /// `text` is the schema of struct `name` (a later one replaces an earlier).
+    pub fn add(&mut self, name: &str, text: String) {
+        self.texts.insert(name.to_owned(), text);
+        self.layouts.remove(name);
+    }
+
+    /// The struct names the log has a schema for, sorted.
+    pub fn names(&self) -> Vec<String> {
+        let mut names: Vec<String> = self.texts.keys().cloned().collect();
+        names.sort();
+        names
+    }
+
+    /// The layout of struct `name`.
+    pub fn layout(&mut self, name: &str) -> Result<&Layout, WpilogProblem> {
+        if !self.layouts.contains_key(name) {
+            let layout = self.flatten(name, 0)?;
+            self.layouts.insert(name.to_owned(), layout);
+        }
+        Ok(&self.layouts[name])
+    }
+
+    fn flatten(&self, name: &str, depth: usize) -> Result<Layout, WpilogProblem> {
+        let Some(text) = self.texts.get(name) else {
+            return Err(WpilogProblem::UnknownStruct {
+                name: name.to_owned(),
+                known: self.names(),
+            });
+        };
+        if depth > DEPTH {
+            return Err(WpilogProblem::BadSchema {
+                name: name.to_owned(),
+                why: format!("structs nest deeper than {DEPTH} (a cycle?)"),
+            });
+        }
+        let bad = |why: String| WpilogProblem::BadSchema {
+            name: name.to_owned(),
+            why,
+        };
+        let mut packer = Packer::default();
+        for decl in text.split(';').map(str::trim).filter(|d| !d.is_empty()) {
+            let member = Member::parse(decl).map_err(|why| bad(format!("'{decl}': {why}")))?;
+            packer
+                .push(&member, |inner| self.flatten(inner, depth + 1).map(Some))
+                .map_err(|e| match e {
+                    Pushed::Bad(why) => bad(format!("'{decl}': {why}")),
+                    Pushed::Inner(problem) => problem,
+                })?;
+        }
+        Ok(packer.done())
+    }
+}
+
+/// One declaration of a schema: `double x`, `int8 a[4]`, `enum {a=1} uint8 m:3`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct Member<'a> {
+    kind: &'a str,
+    name: &'a str,
+    count: Option<usize>,
+    bits: Option<u8>,
+}
+
+impl<'a> Member<'a> {
+    fn parse(decl: &'a str) -> Result<Member<'a>, String> {
+        let mut rest = decl;
+        let has_enum = if let Some(after) = rest.strip_prefix("enum") {
+            rest = after.trim_start();
+            if !rest.starts_with('{') {
+                return Err("'enum' without '{…}'".into());
+            }
+            true
+        } else {
+            rest.starts_with('{')
+        };
+        if has_enum {
+            let close = rest.find('}').ok_or("an enum without its '}'")?;
+            rest = rest[close + 1..].trim_start();
+        }
+        let split = rest
+            .find(char::is_whitespace)
+            .ok_or("a type without a member name")?;
+        let (kind, tail) = (&rest[..split], rest[split..].trim());
+        let number = |s: &str, what: &str| -> Result<usize, String> {
+            s.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("{what} '{}' is not a whole number", s.trim()))
+        };
+        let (name, count, bits) = if let Some(open) = tail.find('[') {
+            let inner = tail[open + 1..]
+                .strip_suffix(']')
+                .ok_or("an array size without its ']'")?;
+            (
+                tail[..open].trim(),
+                Some(number(inner, "array size")?),
+                None,
+            )
+        } else if let Some(colon) = tail.find(':') {
+            let width = number(&tail[colon + 1..], "bit-field width")?;
+            let width = u8::try_from(width).map_err(|_| "bit-field too wide".to_string())?;
+            (tail[..colon].trim(), None, Some(width))
+        } else {
+            (tail, None, None)
+        };
+        if name.is_empty() || name.contains(char::is_whitespace) {
+            return Err(format!("'{name}' is not a member name"));
+        }
+        if has_enum && !Prim::of(kind).is_some_and(Prim::is_integer) {
+            return Err(format!("an enum of type '{kind}' (integers only)"));
+        }
+        Ok(Member {
+            kind,
+            name,
+            count,
+            bits,
+        })
+    }
+}
+
+enum Pushed {
+    Bad(String),
+    Inner(WpilogProblem),
+}
+
+/// Lays out members one after another, packing adjacent bit-fields as `struct.adoc` says.
+#[derive(Debug, Default)]
+struct Packer {
+    size: usize,
+    leaves: Vec<(String, Leaf)>,
+    /// The open bit-field storage: its type, offset and the bits used.
+    open: Option<(Prim, usize, u8)>,
+}
+
+impl Packer {
+    fn push(
+        &mut self,
+        m: &Member<'_>,
+        inner: impl Fn(&str) -> Result<Option<Layout>, WpilogProblem>,
+    ) -> Result<(), Pushed> {
+        let prim = Prim::of(m.kind);
+        if let Some(width) = m.bits {
+            let prim = prim
+                .filter(|p| p.is_integer())
+                .ok_or_else(|| Pushed::Bad(format!("a bit-field of type '{}'", m.kind)))?;
+            return self.bitfield(m.name, prim, width);
+        }
+        self.open = None;
+        let count = m.count.unwrap_or(1);
+        let path = |k: usize| match m.count {
+            Some(_) => format!("{}[{k}]", m.name),
+            None => m.name.to_owned(),
+        };
+        if let Some(prim) = prim {
+            for k in 0..count {
+                let at = self.size + k * prim.size();
+                self.leaves.push((
+                    path(k),
+                    Leaf {
+                        at,
+                        prim,
+                        bits: None,
+                    },
+                ));
+            }
+            self.size += count * prim.size();
+        } else if m.kind == "char" {
+            // Text: no number to read, so no leaf.
+            self.size += count;
+        } else {
+            let layout = inner(m.kind).map_err(Pushed::Inner)?.expect("a layout");
+            for k in 0..count {
+                let base = self.size + k * layout.size;
+                for (p, leaf) in &layout.leaves {
+                    let leaf = Leaf {
+                        at: base + leaf.at,
+                        ..*leaf
+                    };
+                    self.leaves.push((format!("{}.{p}", path(k)), leaf));
+                }
+            }
+            self.size += count * layout.size;
+        }
+        Ok(())
+    }
+
+    fn bitfield(&mut self, name: &str, prim: Prim, width: u8) -> Result<(), Pushed> {
+        let bits = 8 * prim.size() as u8;
+        if width == 0 || width > bits || (prim == Prim::Bool && width != 1) {
+            return Err(Pushed::Bad(format!("{width} bits do not fit its type")));
+        }
+        // A bool joins any open storage it fits; an integer only one of its own width.
+        let fits = |&(open, _, used): &(Prim, usize, u8)| {
+            (prim == Prim::Bool || open.size() == prim.size())
+                && used + width <= 8 * open.size() as u8
+        };
+        let (storage, at, used) = match self.open.filter(fits) {
+            Some(open) => open,
+            None => {
+                let storage = if prim == Prim::Bool { Prim::U8 } else { prim };
+                let at = self.size;
+                self.size += storage.size();
+                (storage, at, 0)
+            }
+        };
+        // The storage's signedness is the member's own (a bool or uint reads unsigned).
+        let as_read = match (prim, storage.size()) {
+            (Prim::Bool, 1) => Prim::U8,
+            (Prim::Bool, 2) => Prim::U16,
+            (Prim::Bool, 4) => Prim::U32,
+            (Prim::Bool, _) => Prim::U64,
+            _ => prim,
+        };
+        self.leaves.push((
+            name.to_owned(),
+            Leaf {
+                at,
+                prim: as_read,
+                bits: Some(Bits { shift: used, width }),
+            },
+        ));
+        self.open = Some((storage, at, used + width));
+        Ok(())
+    }
+
+    fn done(self) -> Layout {
+        Layout {
+            size: self.size,
+            leaves: self.leaves,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn schemas(defs: &[(&str, &str)]) -> Schemas {
+        let mut s = Schemas::default();
+        for (name, text) in defs {
+            s.add(name, (*text).to_owned());
+        }
+        s
+    }
+
+    fn at(layout: &Layout) -> Vec<(&str, usize)> {
+        layout
+            .leaves
+            .iter()
+            .map(|(p, l)| (p.as_str(), l.at))
+            .collect()
+    }
+
+    #[test]
+    fn wpilibs_pose2d_schema_nests_by_name() {
+        let mut s = schemas(&[
+            ("Pose2d", "Translation2d translation;Rotation2d rotation"),
+            ("Translation2d", "double x;double y"),
+            ("Rotation2d", "double value"),
+        ]);
+        let pose = s.layout("Pose2d").unwrap();
+        assert_eq!(pose.size, 24);
+        assert_eq!(
+            at(pose),
+            [
+                ("translation.x", 0),
+                ("translation.y", 8),
+                ("rotation.value", 16)
+            ]
+        );
+    }
+
+    #[test]
+    fn the_specs_layouts_come_out_as_written() {
+        // struct.adoc: `char c; Inner s; bool b` with Inner `int16 i; int8 x` is 5 bytes.
+        let mut s = schemas(&[
+            ("Outer", "char c; Inner s; bool b;"),
+            ("Inner", "int16 i;int8 x"),
+        ]);
+        let outer = s.layout("Outer").unwrap();
+        assert_eq!(outer.size, 5);
+        assert_eq!(at(outer), [("s.i", 1), ("s.x", 3), ("b", 4)]);
+        let mut s = schemas(&[("A", " double arr[ 4 ] ;; enum {a=1, b=2,} int8 val ")]);
+        let a = s.layout("A").unwrap();
+        assert_eq!(a.size, 33);
+        assert_eq!(a.leaf("arr[3]").unwrap().at, 24);
+        assert_eq!(a.leaf("val").unwrap().prim, Prim::I8);
+    }
+
+    #[test]
+    fn bit_fields_pack_as_the_spec_shows() {
+        // `int16 a:4; uint16 b:5; bool c:1; int16 d:7` is 4 bytes: bbbbaaaa 000000cb 0ddddddd 0.
+        let mut s = schemas(&[("B", "int16 a:4; uint16 b:5; bool c:1; int16 d:7")]);
+        let b = s.layout("B").unwrap();
+        assert_eq!(b.size, 4);
+        let bytes = [0b1011_0101u8, 0b0000_0011, 0b0010_0001, 0];
+        let read = |p: &str| b.leaf(p).unwrap().read(&bytes);
+        assert_eq!(read("a"), 5.0);
+        assert_eq!(read("b"), 0b11011 as f64);
+        assert_eq!(read("c"), 1.0);
+        assert_eq!(read("d"), 33.0);
+        // d is a signed 7-bit field: its top bit set reads negative.
+        assert_eq!(b.leaf("d").unwrap().read(&[0, 0, 0b0100_0001, 0]), -63.0);
+        // `int8 a:4; int16 b:4` is 3 bytes; `bool a:1; bool b:1; int8 c:2` 1 byte.
+        assert_eq!(
+            schemas(&[("C", "int8 a:4;int16 b:4")])
+                .layout("C")
+                .unwrap()
+                .size,
+            3
+        );
+        let mut s = schemas(&[("D", "bool a:1;bool b:1;int8 c:2")]);
+        let d = s.layout("D").unwrap();
+        assert_eq!(d.size, 1);
+        // A signed bit-field reads negative: c = 0b11 is -1.
+        assert_eq!(d.leaf("c").unwrap().read(&[0b1110]), -1.0);
+        assert_eq!(
+            schemas(&[("E", "bool a:1;bool b:1;int16 c:2")])
+                .layout("E")
+                .unwrap()
+                .size,
+            3
+        );
+    }
+
+    #[test]
+    fn every_integer_and_float_reads_little_endian() {
+        let mut s = schemas(&[(
+            "N",
+            "int8 a;uint8 b;int16 c;uint16 d;int32 e;uint32 f;int64 g;uint64 h;float i;double j;bool k",
+        )]);
+        let n = s.layout("N").unwrap().clone();
+        let mut bytes = vec![];
+        bytes.extend((-2i8).to_le_bytes());
+        bytes.extend(200u8.to_le_bytes());
+        bytes.extend((-300i16).to_le_bytes());
+        bytes.extend(60000u16.to_le_bytes());
+        bytes.extend((-70000i32).to_le_bytes());
+        bytes.extend(4_000_000_000u32.to_le_bytes());
+        bytes.extend((-5_000_000_000i64).to_le_bytes());
+        bytes.extend(9_000_000_000u64.to_le_bytes());
+        bytes.extend(1.5f32.to_le_bytes());
+        bytes.extend((-2.25f64).to_le_bytes());
+        bytes.push(1);
+        assert_eq!(n.size, bytes.len());
+        let got: Vec<f64> = n.leaves.iter().map(|(_, l)| l.read(&bytes)).collect();
+        assert_eq!(
+            got,
+            [
+                -2.0, 200.0, -300.0, 60000.0, -70000.0, 4e9, -5e9, 9e9, 1.5, -2.25, 1.0
+            ]
+        );
+    }
+
+    #[test]
+    fn bad_schemas_are_named() {
+        let mut s = schemas(&[
+            ("P", "Missing m"),
+            ("Q", "double"),
+            ("R", "R r"),
+            ("S", "double v:3"),
+        ]);
+        assert_eq!(
+            s.layout("P").unwrap_err(),
+            WpilogProblem::UnknownStruct {
+                name: "Missing".into(),
+                known: vec!["P".into(), "Q".into(), "R".into(), "S".into()]
+            }
+        );
+        for name in ["Q", "R", "S"] {
+            assert!(
+                matches!(s.layout(name).unwrap_err(), WpilogProblem::BadSchema { .. }),
+                "{name}"
+            );
+        }
+    }
+}
