@@ -352,25 +352,32 @@ fn a_log_cut_short_reads_to_its_last_whole_record_and_says_where() {
     let good = fixture();
     let wants = [
         Want::new("gyro", "/Gyro/Yaw"),
-        Want::new("x", "/Odometry/Robot"),
+        Want::new("v", "/PDH/Voltage"),
     ];
     let whole = wpilog::read(&good, &wants).unwrap();
     assert_eq!(whole.truncated_at, None);
-    // The file's last record is a 24-byte Pose2d... or another slow entry's: cut 3 bytes off.
+    // The file's last record is the voltage's (the script writes it last): cut 3 bytes off.
     let cut = &good[..good.len() - 3];
     let read = wpilog::read(cut, &wants).unwrap();
     let at = read.truncated_at.expect("reported");
     assert!(at < cut.len() as u64 && at > cut.len() as u64 - 40, "{at}");
-    let lost: usize = whole
-        .series
-        .iter()
-        .zip(&read.series)
-        .map(|(a, b)| a.times.len() - b.times.len())
-        .sum();
-    assert!(lost <= 1, "only the cut record is lost: {lost}");
+    // Only the cut record is lost: each series is the whole one, or it less one sample.
+    let mut lost = 0;
     for (a, b) in whole.series.iter().zip(&read.series) {
-        assert_eq!(&a.values[..b.values.len()].len(), &b.values.len());
+        if a == b {
+            continue;
+        }
+        lost += 1;
+        assert_eq!(a.times.len(), b.times.len() + 1);
+        let gone = (0..b.times.len())
+            .find(|&k| a.times[k] != b.times[k])
+            .unwrap_or(b.times.len());
+        let mut less = a.clone();
+        less.times.remove(gone);
+        less.values.remove(gone);
+        assert_eq!(&less, b);
     }
+    assert_eq!(lost, 1, "the last record is a wanted entry's");
     let e = refusal(cut, &wants);
     assert_eq!(e.offset, at);
     assert!(e.to_string().contains("the file ends inside a record ("));

@@ -11,6 +11,8 @@ mod records;
 mod resolve;
 mod schema;
 
+use std::collections::{HashMap, HashSet};
+
 use records::{Control, Cut, Ids, Records, control, records_start};
 use resolve::{Extract, Misfit, entry_of, extract};
 use schema::Schemas;
@@ -27,28 +29,30 @@ const SCHEMA_PREFIX: &str = "/.schema/struct:";
 pub fn inventory(bytes: &[u8]) -> Result<Inventory> {
     let scan = Scan::of(bytes)?;
     let mut items: Vec<Item> = Vec::new();
+    let mut seen: HashMap<(&str, &str), usize> = HashMap::new();
     for started in &scan.starts {
         let span = match started.span {
             Some((a, b)) => Some((ns(a, started)?, ns(b, started)?)),
             None => None,
         };
-        match items
-            .iter_mut()
-            .find(|i| i.name == started.name && i.kind == started.kind)
-        {
-            Some(item) => {
+        match seen.get(&(started.name.as_str(), started.kind.as_str())) {
+            Some(&k) => {
+                let item = &mut items[k];
                 item.count += started.count;
                 item.span = match (item.span, span) {
                     (Some((a, b)), Some((c, d))) => Some((a.min(c), b.max(d))),
                     (a, b) => a.or(b),
                 };
             }
-            None => items.push(Item {
-                name: started.name.clone(),
-                kind: started.kind.clone(),
-                count: started.count,
-                span,
-            }),
+            None => {
+                seen.insert((&started.name, &started.kind), items.len());
+                items.push(Item {
+                    name: started.name.clone(),
+                    kind: started.kind.clone(),
+                    count: started.count,
+                    span,
+                });
+            }
         }
     }
     Ok(Inventory {
@@ -89,17 +93,21 @@ pub struct Read {
 /// struct's only numeric field (a Rotation2d's `value`). Otherwise the error lists the fields.
 /// Values are as recorded: WPILib's wheel positions are metres, our `pos_<w>` radians.
 pub fn series(bytes: &[u8], wants: &[Want]) -> Result<Vec<Series>> {
-    let read = read(bytes, wants)?;
-    if read.truncated_at.is_some() {
-        let cut = Scan::of(bytes)?.cut.expect("the same cut");
-        return Err(cut.error().into());
+    let (read, cut) = read_to_cut(bytes, wants)?;
+    match cut {
+        Some(cut) => Err(cut.error().into()),
+        None => Ok(read.series),
     }
-    Ok(read.series)
 }
 
 /// [`series`], up to the end of the last whole record of a log cut short (reported in
 /// [`Read::truncated_at`]).
 pub fn read(bytes: &[u8], wants: &[Want]) -> Result<Read> {
+    read_to_cut(bytes, wants).map(|(read, _)| read)
+}
+
+/// [`read`], and the cut.
+fn read_to_cut(bytes: &[u8], wants: &[Want]) -> Result<(Read, Option<Cut>)> {
     let mut scan = Scan::of(bytes)?;
     let plans = scan.plans(wants)?;
     let mut out: Vec<Series> = wants
@@ -120,10 +128,11 @@ pub fn read(bytes: &[u8], wants: &[Want]) -> Result<Read> {
     for s in &mut out {
         sort_by_time(s);
     }
-    Ok(Read {
+    let read = Read {
         series: out,
         truncated_at: scan.cut.map(|c| c.offset as u64),
-    })
+    };
+    Ok((read, scan.cut))
 }
 
 /// The second pass: every wanted record's numbers onto the end of their series.
@@ -299,9 +308,10 @@ impl Scan {
     /// For every start, what to read of its records for `wants` (nothing for most).
     fn plans(&mut self, wants: &[Want]) -> Result<Vec<Vec<Extract>>, WpilogError> {
         let mut plans: Vec<Vec<Extract>> = vec![Vec::new(); self.starts.len()];
+        let mut seen: HashSet<&str> = HashSet::new();
         let mut names: Vec<&str> = Vec::new();
         for s in &self.starts {
-            if !names.contains(&s.name.as_str()) {
+            if seen.insert(&s.name) {
                 names.push(&s.name);
             }
         }

@@ -47,11 +47,11 @@ impl Extract {
                 Ok(self.leaf.read(payload))
             }
             Shape::Array(stride) => {
-                if payload.len() % stride != 0 {
+                if !payload.len().is_multiple_of(stride) {
                     return Err(Misfit::Size { expected: stride });
                 }
-                let start = self.index * stride;
-                if start + stride > payload.len() {
+                let start = self.index.saturating_mul(stride);
+                if start.saturating_add(stride) > payload.len() {
                     return Err(Misfit::NoElement {
                         len: payload.len() / stride,
                     });

@@ -162,6 +162,11 @@ pub(super) struct Schemas {
 
 /// How deep structs may nest (a cycle in the schemas stops here).
 const DEPTH: usize = 32;
+/// The most numbers a struct may hold: nested arrays multiply, and a hostile schema of a
+/// few bytes could otherwise ask for billions.
+const LEAVES: usize = 1 << 16;
+/// The largest struct: a record's payload size is a 32-bit number.
+const SIZE: usize = u32::MAX as usize;
 
 impl Schemas {
     /// `text` is the schema of struct `name` (a later one replaces an earlier).
@@ -215,6 +220,23 @@ impl Schemas {
         }
         Ok(packer.done())
     }
+}
+
+/// `count` items of `size` bytes after `size_so_far`, if that stays within [`SIZE`].
+fn grown(size_so_far: usize, count: usize, size: usize) -> Result<usize, Pushed> {
+    count
+        .checked_mul(size)
+        .and_then(|n| n.checked_add(size_so_far))
+        .filter(|&n| n <= SIZE)
+        .ok_or_else(|| Pushed::Bad(format!("larger than {SIZE} bytes")))
+}
+
+/// That `leaves` numbers are not too many.
+fn few(leaves: usize) -> Result<(), Pushed> {
+    if leaves > LEAVES {
+        return Err(Pushed::Bad(format!("more than {LEAVES} numbers")));
+    }
+    Ok(())
 }
 
 /// One declaration of a schema: `double x`, `int8 a[4]`, `enum {a=1} uint8 m:3`.
@@ -316,6 +338,8 @@ impl Packer {
             None => m.name.to_owned(),
         };
         if let Some(prim) = prim {
+            let size = grown(self.size, count, prim.size())?;
+            few(self.leaves.len().saturating_add(count))?;
             for k in 0..count {
                 let at = self.size + k * prim.size();
                 self.leaves.push((
@@ -327,12 +351,17 @@ impl Packer {
                     },
                 ));
             }
-            self.size += count * prim.size();
+            self.size = size;
         } else if m.kind == "char" {
             // Text: no number to read, so no leaf.
-            self.size += count;
+            self.size = grown(self.size, count, 1)?;
         } else {
             let layout = inner(m.kind).map_err(Pushed::Inner)?.expect("a layout");
+            let size = grown(self.size, count, layout.size)?;
+            few(self
+                .leaves
+                .len()
+                .saturating_add(count.saturating_mul(layout.leaves.len())))?;
             for k in 0..count {
                 let base = self.size + k * layout.size;
                 for (p, leaf) in &layout.leaves {
@@ -343,7 +372,7 @@ impl Packer {
                     self.leaves.push((format!("{}.{p}", path(k)), leaf));
                 }
             }
-            self.size += count * layout.size;
+            self.size = size;
         }
         Ok(())
     }
@@ -363,7 +392,7 @@ impl Packer {
             None => {
                 let storage = if prim == Prim::Bool { Prim::U8 } else { prim };
                 let at = self.size;
-                self.size += storage.size();
+                self.size = grown(self.size, 1, storage.size())?;
                 (storage, at, 0)
             }
         };
@@ -531,6 +560,22 @@ mod tests {
                 known: vec!["P".into(), "Q".into(), "R".into(), "S".into()]
             }
         );
+        // Nested arrays multiply: 1000 × 1000 doubles is refused, not laid out.
+        let mut big = schemas(&[
+            ("Big", "Row r[1000]"),
+            ("Row", "double v[1000]"),
+            ("Huge", "char c[18446744073709551615]; char d[2]"),
+        ]);
+        assert_eq!(big.layout("Row").unwrap().leaves.len(), 1000);
+        for name in ["Big", "Huge"] {
+            assert!(
+                matches!(
+                    big.layout(name).unwrap_err(),
+                    WpilogProblem::BadSchema { .. }
+                ),
+                "{name}"
+            );
+        }
         for name in ["Q", "R", "S"] {
             assert!(
                 matches!(s.layout(name).unwrap_err(), WpilogProblem::BadSchema { .. }),
