@@ -7,6 +7,7 @@
 //! records alone, each through an extractor (payload shape, byte offset, number type) worked
 //! out once per entry and schema. Nothing is allocated per record beyond the output.
 
+mod pack;
 mod records;
 mod resolve;
 mod schema;

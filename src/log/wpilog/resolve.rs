@@ -108,30 +108,7 @@ pub(super) fn extract(
     schemas: &mut Schemas,
 ) -> Result<Extract, WpilogProblem> {
     if let Some((prim, array)) = numeric(kind) {
-        let leaf = Leaf {
-            at: 0,
-            prim,
-            bits: None,
-        };
-        return match (array, rest, element(rest)) {
-            (false, "", _) => Ok(Extract {
-                want,
-                shape: Shape::Fixed(prim.size()),
-                index: 0,
-                leaf,
-            }),
-            (true, _, Some((index, ""))) => Ok(Extract {
-                want,
-                shape: Shape::Array(prim.size()),
-                index,
-                leaf,
-            }),
-            (true, "", _) => Err(WpilogProblem::ElementNeeded { kind: kind.into() }),
-            _ => Err(WpilogProblem::NoFields {
-                kind: kind.into(),
-                field: rest.into(),
-            }),
-        };
+        return scalar(want, kind, prim, array, rest);
     }
     let Some(name) = kind.strip_prefix("struct:") else {
         return Err(WpilogProblem::WrongType {
@@ -150,31 +127,21 @@ pub(super) fn extract(
             why: "it has no bytes".into(),
         });
     }
-    let (shape, index, path) = if array {
-        match element(rest) {
-            Some((index, path)) => (Shape::Array(layout.size), index, path),
-            None if rest.is_empty() => {
-                return Err(WpilogProblem::ElementNeeded { kind: kind.into() });
-            }
-            None => {
-                return Err(WpilogProblem::FieldAbsent {
-                    field: rest.into(),
-                    name: name.into(),
-                    fields: layout.paths(),
-                });
-            }
+    let absent = |field: &str| WpilogProblem::FieldAbsent {
+        field: field.into(),
+        name: name.into(),
+        fields: layout.paths(),
+    };
+    let (shape, index, path) = match (array, element(rest)) {
+        (false, _) => (Shape::Fixed(layout.size), 0, rest),
+        (true, Some((index, path))) => (Shape::Array(layout.size), index, path),
+        (true, None) if rest.is_empty() => {
+            return Err(WpilogProblem::ElementNeeded { kind: kind.into() });
         }
-    } else {
-        (Shape::Fixed(layout.size), 0, rest)
+        (true, None) => return Err(absent(rest)),
     };
     let leaf = match path.strip_prefix('.') {
-        Some(path) => layout
-            .leaf(path)
-            .ok_or_else(|| WpilogProblem::FieldAbsent {
-                field: path.into(),
-                name: name.into(),
-                fields: layout.paths(),
-            })?,
+        Some(path) => layout.leaf(path).ok_or_else(|| absent(path))?,
         None if path.is_empty() => {
             default_leaf(ours, layout).ok_or_else(|| WpilogProblem::FieldNeeded {
                 ours: ours.into(),
@@ -182,13 +149,7 @@ pub(super) fn extract(
                 fields: layout.paths(),
             })?
         }
-        None => {
-            return Err(WpilogProblem::FieldAbsent {
-                field: path.into(),
-                name: name.into(),
-                fields: layout.paths(),
-            });
-        }
+        None => return Err(absent(path)),
     };
     Ok(Extract {
         want,
@@ -196,6 +157,40 @@ pub(super) fn extract(
         index,
         leaf,
     })
+}
+
+/// What to read of a scalar entry (`array` false) or an array of scalars.
+fn scalar(
+    want: usize,
+    kind: &str,
+    prim: Prim,
+    array: bool,
+    rest: &str,
+) -> Result<Extract, WpilogProblem> {
+    let leaf = Leaf {
+        at: 0,
+        prim,
+        bits: None,
+    };
+    match (array, rest, element(rest)) {
+        (false, "", _) => Ok(Extract {
+            want,
+            shape: Shape::Fixed(prim.size()),
+            index: 0,
+            leaf,
+        }),
+        (true, _, Some((index, ""))) => Ok(Extract {
+            want,
+            shape: Shape::Array(prim.size()),
+            index,
+            leaf,
+        }),
+        (true, "", _) => Err(WpilogProblem::ElementNeeded { kind: kind.into() }),
+        _ => Err(WpilogProblem::NoFields {
+            kind: kind.into(),
+            field: rest.into(),
+        }),
+    }
 }
 
 /// Our names of an angle: a field under `rotation` is theirs.
