@@ -26,8 +26,9 @@ pub struct AlignOptions {
     /// The turn of an angle in its unit (2π for radians, 360 for degrees): angles are
     /// unwrapped by it before they are interpolated. 0 means 2π.
     pub turn: f64,
-    /// `t` counts from the first row kept (a bag's epoch stamps), not from the log's zero.
-    pub from_first_row: bool,
+    /// `t` counts from the clock's first sample (a bag's epoch stamps), kept or not, so that
+    /// mapping one more signal never shifts the times; not from the log's zero.
+    pub from_clock_start: bool,
 }
 
 /// Rows of the clock dropped because a signal has no sample around them.
@@ -48,9 +49,9 @@ pub struct Aligned {
     pub table: Table,
     /// The signal whose times are the rows.
     pub clock: String,
-    /// The time of the first row kept, ns (subtracted from `t` with
-    /// [`AlignOptions::from_first_row`]).
-    pub first: i64,
+    /// What `t` counts from, ns: the clock's first sample with
+    /// [`AlignOptions::from_clock_start`], else 0.
+    pub origin: i64,
     /// The rows dropped at the ends, per signal that dropped any.
     pub dropped: Vec<Dropped>,
 }
@@ -117,7 +118,11 @@ pub fn align(mut series: Vec<Series>, options: &AlignOptions) -> Result<Aligned>
         }));
     }
     let rows = &times[from..to];
-    let origin = if options.from_first_row { rows[0] } else { 0 };
+    let origin = if options.from_clock_start {
+        times[0]
+    } else {
+        0
+    };
     let mut names = vec![crate::io::schema::TIME.to_string()];
     let mut columns = vec![
         rows.iter()
@@ -131,7 +136,7 @@ pub fn align(mut series: Vec<Series>, options: &AlignOptions) -> Result<Aligned>
     Ok(Aligned {
         table: Table::new(names, columns),
         clock: clock_series.signal.clone(),
-        first: rows[0],
+        origin,
         dropped,
     })
 }
@@ -232,17 +237,18 @@ mod tests {
                 end: 1
             }]
         );
-        assert_eq!((a.clock.as_str(), a.first), ("/pos_a", 10));
+        assert_eq!((a.clock.as_str(), a.origin), ("/pos_a", 0));
         let held = AlignOptions {
             hold: true,
-            from_first_row: true,
+            from_clock_start: true,
             ..AlignOptions::default()
         };
         let clock = series("pos_a", &[0, 10, 20, 30, 40], &[0.0, 1.0, 2.0, 3.0, 4.0]);
         let gyro = series("gyro", &[5, 25, 35], &[1.0, 3.0, 2.0]);
         let a = align(vec![clock, gyro], &held).unwrap();
         assert_eq!(column(&a, "gyro"), [1.0, 1.0, 3.0]);
-        assert_eq!(column(&a, "t"), [0.0, 10e-9, 20e-9]);
+        assert_eq!(column(&a, "t"), [10e-9, 20e-9, 30e-9]);
+        assert_eq!(a.origin, 0);
     }
 
     #[test]

@@ -102,8 +102,10 @@ pub struct LogRows {
 #[derive(Debug, Clone)]
 pub struct RowTimes {
     clock: String,
+    /// The table's column names.
+    names: Vec<String>,
     t: Vec<f64>,
-    /// What `t` counts from, ns (a bag's first row; 0 for a data log).
+    /// What `t` counts from, ns (a bag's clock's first sample; 0 for a data log).
     pub origin: i64,
 }
 
@@ -131,6 +133,13 @@ impl RowTimes {
                 "{}, column '{column}': {}",
                 at(line),
                 problem.describe(&value)
+            ))
+            .into(),
+            // The table's names are the mapped ones: a missing column is a name to map.
+            omnidrive::Error::Header { problem, .. } => BadInput(format!(
+                "the columns read from the log ({}): {problem}; map the others with --map \
+                 NAME=ENTRY[.FIELD] or NAME=TOPIC[.FIELD]",
+                self.names.join(", ")
             ))
             .into(),
             e => e.into(),
@@ -179,23 +188,25 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
             clock,
             hold: options.hold,
             turn,
-            from_first_row: source.format == Format::Bag,
+            from_clock_start: source.format == Format::Bag,
         },
     )
     .with_context(|| name.clone())?;
     if !options.quiet {
         warn_dropped(&name, &aligned);
     }
-    let origin = if source.format == Format::Bag {
-        aligned.first
-    } else {
-        0
-    };
+    let origin = aligned.origin;
     let Aligned { table, clock, .. } = aligned;
     let t = table.columns()[0].clone();
+    let names = table.names().to_vec();
     Ok(LogRows {
         table,
-        at: RowTimes { clock, t, origin },
+        at: RowTimes {
+            clock,
+            names,
+            t,
+            origin,
+        },
         timed,
     })
 }
@@ -276,11 +287,21 @@ fn unmapped(name: &str, inventory: &Inventory, bag: bool) -> String {
 /// Warns about the rows of the clock dropped at the ends because a signal had no sample
 /// around them.
 fn warn_dropped(name: &str, aligned: &Aligned) {
+    let rows = |n: usize| {
+        if n == 1 {
+            "1 row".into()
+        } else {
+            format!("{n} rows")
+        }
+    };
     for d in &aligned.dropped {
         crate::exit::say(format_args!(
-            "warning: {name}: {} rows of '{}' before the first sample of '{}' and {} after its \
+            "warning: {name}: {} of '{}' before the first sample of '{}' and {} after its \
              last were dropped (not extrapolated)",
-            d.start, aligned.clock, d.signal, d.end
+            rows(d.start),
+            aligned.clock,
+            d.signal,
+            rows(d.end)
         ));
     }
 }
@@ -315,12 +336,14 @@ struct InventoryTable<'a>(&'a Inventory);
 impl std::fmt::Display for InventoryTable<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let inventory = self.0;
-        let what = if inventory.kind.contains("bag") {
-            "topic"
+        let (what, many) = if inventory.kind.contains("bag") {
+            ("topic", "topics")
         } else {
-            "entry"
+            ("entry", "entries")
         };
-        writeln!(f, "{}: {} {what}s", inventory.kind, inventory.items.len())?;
+        let count = inventory.items.len();
+        let said = if count == 1 { what } else { many };
+        writeln!(f, "{}: {count} {said}", inventory.kind)?;
         let seconds = |ns: i64| format!("{:.6}", ns as f64 / 1e9);
         let rows: Vec<[String; 5]> = inventory
             .items

@@ -44,7 +44,7 @@ impl At {
         .into())
     }
 
-    /// What the rows' `t` counts from, ns: a bag's first row, else 0.
+    /// What the rows' `t` counts from, ns: a bag's clock's first sample, else 0.
     pub fn origin(&self) -> i64 {
         self.log.as_ref().map_or(0, |l| l.origin)
     }
