@@ -217,11 +217,11 @@ pub enum Error {
 
     /// A WPILib data log cannot be read or used.
     #[error("{0}")]
-    Wpilog(#[from] WpilogError),
+    Wpilog(Box<WpilogError>),
 
     /// A ROS 2 bag cannot be read, used or written.
     #[error("{0}")]
-    Bag(#[from] BagError),
+    Bag(Box<BagError>),
 
     /// The signals read from a log cannot be put on one clock.
     #[error("{0}")]
@@ -248,6 +248,19 @@ pub enum Error {
     /// Reading or writing failed.
     #[error(transparent)]
     Io(#[from] io::Error),
+}
+
+// Boxed: a located log error is large, and every Result of the crate carries an Error.
+impl From<WpilogError> for Error {
+    fn from(e: WpilogError) -> Self {
+        Error::Wpilog(Box::new(e))
+    }
+}
+
+impl From<BagError> for Error {
+    fn from(e: BagError) -> Self {
+        Error::Bag(Box::new(e))
+    }
 }
 
 impl Error {
