@@ -367,42 +367,10 @@ fn a_planner_file_over_256_mib_is_refused_before_reading() {
 #[cfg(unix)]
 #[test]
 fn the_readmes_planner_section_shows_what_the_commands_print() {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let start = readme
-        .find("### From PathPlanner or Choreo to a mecanum robot")
-        .unwrap();
-    let end = start + readme[start..].find("\n### ").unwrap();
-    let section = &readme[start..end];
-    let dir = tempfile::tempdir().unwrap();
-    for folder in ["robots", "trajectories"] {
-        std::os::unix::fs::symlink(root().join(folder), dir.path().join(folder)).unwrap();
-    }
-    let mut commands = 0;
-    for block in section.split("```console\n").skip(1) {
-        let block = &block[..block.find("```").unwrap()];
-        let mut lines = block.lines().peekable();
-        while let Some(line) = lines.next() {
-            let command = line.strip_prefix("$ omnidrive ").expect("a command line");
-            let mut shown = Vec::new();
-            while let Some(l) = lines.next_if(|l| !l.starts_with("$ ")) {
-                shown.push(l);
-            }
-            let (command, tail) = match command.split_once(" | tail -") {
-                Some((c, n)) => (c, Some(n.parse::<usize>().unwrap())),
-                None => (command, None),
-            };
-            let args: Vec<&str> = command.split(' ').collect();
-            let out = omnidrive(dir.path(), &args, None);
-            let printed = text(&out.stdout) + &text(&out.stderr);
-            let printed: Vec<&str> = printed.lines().collect();
-            let printed = match tail {
-                Some(n) => &printed[printed.len().saturating_sub(n)..],
-                None => &printed[..],
-            };
-            assert_eq!(printed, &shown[..], "{command}");
-            commands += 1;
-        }
-    }
+    let commands = common::run_readme_section(
+        "### From PathPlanner or Choreo to a mecanum robot",
+        &["robots", "trajectories"],
+    );
     assert_eq!(commands, 3);
 }
 

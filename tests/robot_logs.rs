@@ -423,3 +423,14 @@ fn bad_logs_and_flags_are_refused_and_nothing_is_written() {
         assert!(!std::path::Path::new(out).exists(), "{args:?} wrote {out}");
     }
 }
+
+/// The README's section on robot logs shows what its commands print.
+#[cfg(unix)]
+#[test]
+fn the_readmes_log_section_shows_what_the_commands_print() {
+    let commands = common::run_readme_section(
+        "### From a robot log: WPILib `.wpilog` and ROS 2 bags",
+        &["robots", "tests"],
+    );
+    assert_eq!(commands, 6);
+}

@@ -254,3 +254,51 @@ pub fn limit_of<'a>(
         .find(|l| l["limit"] == limit)
         .unwrap()
 }
+
+/// Runs every `$ omnidrive …` line of the console blocks of the README's section `title` in a
+/// folder holding links to the repository's `folders`, and asserts that each prints what the
+/// block shows (standard output, then standard error; `| tail -N` keeps the last N lines);
+/// returns how many commands ran. A block's commands run in order in the same folder, so
+/// one may read what another wrote.
+#[cfg(unix)]
+pub fn run_readme_section(title: &str, folders: &[&str]) -> usize {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let start = readme.find(title).expect(title);
+    let end = start
+        + 1
+        + readme[start + 1..]
+            .find("\n### ")
+            .unwrap_or(readme.len() - start - 1);
+    let section = &readme[start..end];
+    let dir = tempfile::tempdir().unwrap();
+    for folder in folders {
+        std::os::unix::fs::symlink(root().join(folder), dir.path().join(folder)).unwrap();
+    }
+    let mut commands = 0;
+    for block in section.split("```console\n").skip(1) {
+        let block = &block[..block.find("```").unwrap()];
+        let mut lines = block.lines().peekable();
+        while let Some(line) = lines.next() {
+            let command = line.strip_prefix("$ omnidrive ").expect("a command line");
+            let mut shown = Vec::new();
+            while let Some(l) = lines.next_if(|l| !l.starts_with("$ ")) {
+                shown.push(l);
+            }
+            let (command, tail) = match command.split_once(" | tail -") {
+                Some((c, n)) => (c, Some(n.parse::<usize>().unwrap())),
+                None => (command, None),
+            };
+            let args: Vec<&str> = command.split(' ').collect();
+            let out = omnidrive(dir.path(), &args, None);
+            let printed = text(&out.stdout) + &text(&out.stderr);
+            let printed: Vec<&str> = printed.lines().collect();
+            let printed = match tail {
+                Some(n) => &printed[printed.len().saturating_sub(n)..],
+                None => &printed[..],
+            };
+            assert_eq!(printed, &shown[..], "{command}");
+            commands += 1;
+        }
+    }
+    commands
+}
