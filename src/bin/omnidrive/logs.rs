@@ -172,8 +172,14 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
                 return Err(BadInput(unmapped(&name, &inventory, false)).into());
             }
             let bytes = whole(&source.stream)?;
-            let series = log::wpilog::series(&bytes, &wants).with_context(|| name.clone())?;
-            (series, true)
+            let read = log::wpilog::read(&bytes, &wants).with_context(|| name.clone())?;
+            if let (Some(at), false) = (read.truncated_at, options.quiet) {
+                crate::exit::say(format_args!(
+                    "warning: {name}: the log is cut short inside the record at byte {at}: \
+                     read up to the record before it"
+                ));
+            }
+            (read.series, true)
         }
         Format::Bag => read_bag(source, &wants)?,
         _ => unreachable!("only logs are read here"),
@@ -223,6 +229,11 @@ fn read_bag(source: &Source, wants: &[Want]) -> Result<(Vec<Series>, bool)> {
         .into());
     };
     let bag = bag::Bag::open(path).with_context(|| name.clone())?;
+    if !options.quiet {
+        for damage in bag.damage() {
+            crate::exit::say(format_args!("warning: {name}: {damage}"));
+        }
+    }
     let mut series = Vec::new();
     let mut timed = true;
     if let Some(topic) = &options.topic {
@@ -287,21 +298,33 @@ fn unmapped(name: &str, inventory: &Inventory, bag: bool) -> String {
 /// Warns about the rows of the clock dropped at the ends because a signal had no sample
 /// around them.
 fn warn_dropped(name: &str, aligned: &Aligned) {
-    let rows = |n: usize| {
+    let rows = |n: usize| -> String {
         if n == 1 {
             "1 row".into()
         } else {
             format!("{n} rows")
         }
     };
+    let clock = &aligned.clock;
     for d in &aligned.dropped {
+        let signal = &d.signal;
+        let said = match (d.start, d.end) {
+            (n, 0) => format!(
+                "{} of '{clock}' before the first sample of '{signal}'",
+                rows(n)
+            ),
+            (0, n) => format!(
+                "{} of '{clock}' after the last sample of '{signal}'",
+                rows(n)
+            ),
+            (a, b) => format!(
+                "{} of '{clock}' before the first sample of '{signal}' and {} after its last",
+                rows(a),
+                rows(b)
+            ),
+        };
         crate::exit::say(format_args!(
-            "warning: {name}: {} of '{}' before the first sample of '{}' and {} after its \
-             last were dropped (not extrapolated)",
-            rows(d.start),
-            aligned.clock,
-            d.signal,
-            rows(d.end)
+            "warning: {name}: dropped {said} (not extrapolated)"
         ));
     }
 }
@@ -315,9 +338,13 @@ pub fn inspect(path: &std::path::Path, out: &mut dyn std::io::Write) -> Result<(
             let bytes = whole(&Stream::File(path.to_path_buf()))?;
             log::wpilog::inventory(&bytes).with_context(|| name.clone())?
         }
-        Format::Bag => bag::Bag::open(path)
-            .and_then(|b| b.inventory())
-            .with_context(|| name.clone())?,
+        Format::Bag => {
+            let bag = bag::Bag::open(path).with_context(|| name.clone())?;
+            for damage in bag.damage() {
+                crate::exit::say(format_args!("warning: {name}: {damage}"));
+            }
+            bag.inventory().with_context(|| name.clone())?
+        }
         _ => {
             return Err(BadInput(format!(
                 "{name}: inspect reads a WPILib data log (.wpilog) or a ROS 2 bag (.mcap, or \
