@@ -608,8 +608,9 @@ proptest! {
     }
 }
 
-/// How fast a million records decode: `cargo test --release --test wpilog -- --ignored
-/// --nocapture decode_speed`.
+/// How fast a million rows decode, against the same rows read from CSV by the crate's CSV
+/// reader (in memory both): `cargo test --release --test wpilog -- --ignored --nocapture
+/// decode_speed`.
 #[test]
 #[ignore = "a measurement, run by hand"]
 fn decode_speed() {
@@ -625,23 +626,56 @@ fn decode_speed() {
     for (k, name) in names.iter().enumerate() {
         log.start(k as u32 + 1, name, "double");
     }
+    let mut csv = String::from("t,pos_fl,pos_fr,pos_rl,pos_rr,gyro\n");
     for r in 0..rows {
+        let t = 1_000_000 + r * 10_000;
+        csv += &format!("{}", t as f64 * 1e-6);
         for k in 0..names.len() as u32 {
-            log.double(k + 1, 1_000_000 + r * 10_000, r as f64 * 0.001);
+            let v = (r as f64 * 0.001 + f64::from(k)).sin();
+            log.double(k + 1, t, v);
+            csv += &format!(",{v}");
         }
+        csv += "\n";
     }
     let bytes = log.bytes();
     let wants: Vec<Want> = names.iter().map(|n| Want::new("v", *n)).collect();
-    let start = std::time::Instant::now();
-    let got = wpilog::series(&bytes, &wants).unwrap();
-    let spent = start.elapsed().as_secs_f64();
-    assert_eq!(got[4].times.len(), rows as usize);
+    // The best of five: the machine is shared.
+    let best = |f: &dyn Fn()| {
+        (0..5)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                f();
+                start.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let scan_s = best(&|| {
+        wpilog::inventory(&bytes).unwrap();
+    });
+    let log_s = best(&|| {
+        let got = wpilog::series(&bytes, &wants).unwrap();
+        assert_eq!(got[4].times.len(), rows as usize);
+    });
+    println!("the first pass alone (inventory): {scan_s:.3} s");
+    let csv_s = best(&|| {
+        let mut reader = omnidrive::io::CsvIn::new(csv.as_bytes(), b',').unwrap();
+        let mut record = omnidrive::io::Record::default();
+        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); 6];
+        while let Some(line) = reader.next_record(&mut record).unwrap() {
+            for (c, column) in columns.iter_mut().enumerate() {
+                column.push(omnidrive::io::parse_cell(&record[c], line, "x").unwrap());
+            }
+        }
+        assert_eq!(columns[5].len(), rows as usize);
+    });
     println!(
-        "{rows} rows × {} entries ({} MB): {:.3} s, {:.2e} rows/s, {:.2e} records/s",
+        "{rows} rows × {} doubles: log {} MB in {log_s:.3} s ({:.2e} rows/s), CSV {} MB in \
+         {csv_s:.3} s ({:.2e} rows/s): the log {:.1}× faster",
         names.len(),
         bytes.len() / 1_000_000,
-        spent,
-        rows as f64 / spent,
-        (rows * names.len() as u64) as f64 / spent
+        rows as f64 / log_s,
+        csv.len() / 1_000_000,
+        rows as f64 / csv_s,
+        csv_s / log_s
     );
 }

@@ -87,6 +87,16 @@ pub(super) struct Records<'a> {
     pos: usize,
 }
 
+/// The low `len` (1 to 8) bytes of a word.
+#[inline]
+fn mask(len: usize) -> u64 {
+    if len >= 8 {
+        u64::MAX
+    } else {
+        (1u64 << (8 * len)) - 1
+    }
+}
+
 /// The little-endian unsigned integer of the `len` (1 to 8) bytes at `at` of `bytes`, which
 /// the caller has checked are there.
 #[inline]
@@ -134,9 +144,24 @@ impl<'a> Records<'a> {
                 available,
             });
         }
-        let id = uint(bytes, offset + 1, id_len) as u32;
-        let size = uint(bytes, offset + 1 + id_len, size_len) as usize;
-        let micros = uint(bytes, offset + 1 + id_len + size_len, time_len);
+        let (id, size, micros) = match bytes.get(offset + 1..offset + 17) {
+            // The longest header is 17 bytes: two unaligned loads read every field.
+            Some(fields) => {
+                let word = |at: usize| {
+                    u64::from_le_bytes(fields[at..at + 8].try_into().expect("8 bytes"))
+                };
+                let ids_and_size = word(0);
+                let id = ids_and_size & mask(id_len);
+                let size = (ids_and_size >> (8 * id_len)) & mask(size_len);
+                let micros = word(id_len + size_len) & mask(time_len);
+                (id as u32, size as usize, micros)
+            }
+            None => (
+                uint(bytes, offset + 1, id_len) as u32,
+                uint(bytes, offset + 1 + id_len, size_len) as usize,
+                uint(bytes, offset + 1 + id_len + size_len, time_len),
+            ),
+        };
         let start = offset + head;
         if bytes.len() - start < size {
             return Err(Cut {
