@@ -441,6 +441,53 @@ fn a_restarted_id_may_name_another_entry_and_metadata_is_ignored() {
 }
 
 #[test]
+fn a_long_list_of_entries_stops_at_twenty() {
+    let mut log = Log::new();
+    for k in 0..25 {
+        log.start(k + 1, &format!("/e{k:02}"), "double");
+    }
+    let e = refusal(&log.bytes(), &[Want::new("v", "/nothing")]);
+    let message = e.to_string();
+    assert!(message.ends_with("'/e18', '/e19' … (5 more)"), "{message}");
+    assert!(!message.contains("'/e20'"), "{message}");
+}
+
+#[test]
+fn malformed_control_records_and_huge_times_are_located() {
+    let mut log = Log::new();
+    log.start(1, "/a", "double");
+    let good = log.0.len();
+    log.record(0, 0, &[7, 1, 0, 0, 0]);
+    let e = wpilog_error(wpilog::inventory(&log.bytes()).unwrap_err());
+    assert_eq!(e.offset, good as u64);
+    assert!(
+        e.to_string()
+            .ends_with("bad control record: unknown control record type 7"),
+        "{e}"
+    );
+    // A Start whose name runs past its payload.
+    let mut log = Log::new();
+    log.record(0, 0, &[0, 1, 0, 0, 0, 200, 0, 0, 0, b'x']);
+    let e = wpilog_error(wpilog::inventory(&log.bytes()).unwrap_err());
+    assert!(
+        e.to_string()
+            .ends_with("bad control record: its name runs past its end"),
+        "{e}"
+    );
+    // A timestamp past 2^63 ns.
+    let mut log = Log::new();
+    log.start(1, "/a", "double").double(1, u64::MAX / 1000, 1.0);
+    let e = refusal(&log.bytes(), &[Want::new("v", "/a")]);
+    assert_eq!(
+        e.problem,
+        WpilogProblem::TimeTooLarge {
+            micros: u64::MAX / 1000
+        }
+    );
+    assert_eq!(e.offset, (log.0.len() - 18) as u64);
+}
+
+#[test]
 fn a_payload_of_the_wrong_size_is_located_and_named() {
     let mut log = Log::new();
     log.start(3, "/a", "double")

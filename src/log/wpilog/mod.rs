@@ -2,10 +2,18 @@
 //! writes the same format), with `struct:` entries decoded by the schemas the file carries
 //! (`struct.adoc`, in its `/.schema/struct:NAME` entries).
 //!
+//! Entry types read as numbers: `double`, `float`, `int64`, `boolean`, their arrays
+//! (`double[]` …, one element each), and `struct:NAME` and `struct:NAME[]` for any struct
+//! whose schema the file has: WPILib's Pose2d, Rotation2d, Translation2d, ChassisSpeeds,
+//! MecanumDriveWheelPositions, MecanumDriveWheelSpeeds and the rest, and a team's own, read
+//! from the schema text (members of every integer and float type and `bool`, fixed arrays,
+//! nested structs, enums as their integer, bit-fields; `char` members hold no number).
+//!
 //! Two passes over the bytes, both cheap: the first reads only record headers and control
-//! and schema records (what [`inventory`] lists), the second decodes the wanted entries'
-//! records alone, each through an extractor (payload shape, byte offset, number type) worked
-//! out once per entry and schema. Nothing is allocated per record beyond the output.
+//! and schema records (what [`inventory`] lists, and every schema whatever its place in the
+//! file), the second decodes the wanted entries' records alone, each through an extractor
+//! (payload shape, byte offset, number type) worked out once per entry and schema. Nothing
+//! is allocated per record beyond the output.
 
 mod pack;
 mod records;

@@ -147,9 +147,8 @@ impl<'a> Records<'a> {
         let (id, size, micros) = match bytes.get(offset + 1..offset + 17) {
             // The longest header is 17 bytes: two unaligned loads read every field.
             Some(fields) => {
-                let word = |at: usize| {
-                    u64::from_le_bytes(fields[at..at + 8].try_into().expect("8 bytes"))
-                };
+                let word =
+                    |at: usize| u64::from_le_bytes(fields[at..at + 8].try_into().expect("8 bytes"));
                 let ids_and_size = word(0);
                 let id = ids_and_size & mask(id_len);
                 let size = (ids_and_size >> (8 * id_len)) & mask(size_len);
