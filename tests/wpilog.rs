@@ -726,3 +726,73 @@ fn decode_speed() {
         csv_s / log_s
     );
 }
+
+/// Every signal of the fixture a test of bad bytes asks for: scalars, an element, struct
+/// fields by path and by default.
+fn many_wants() -> Vec<Want> {
+    [
+        ("gyro", "/Gyro/Yaw"),
+        ("pos_fl", "/Drive/FL/Position"),
+        ("v", "/Drive/Positions[3]"),
+        ("x", "/Odometry/Robot"),
+        ("v", "/Drive/WheelPositions.rear_right"),
+        ("v", "/PDH/Voltage"),
+        ("v", "/DS/Enabled"),
+        ("v", "/Drive/FL/Ticks"),
+    ]
+    .iter()
+    .map(|(o, s)| Want::new(*o, *s))
+    .collect()
+}
+
+#[test]
+fn a_log_cut_anywhere_reads_or_is_refused_never_panics() {
+    let mut log = Log::new();
+    log.start(1, "/.schema/struct:P", "structschema")
+        .record(1, 0, b"double x;double y")
+        .start(2, "/p", "struct:P")
+        .start(3, "/a", "double");
+    for k in 0..4u64 {
+        log.record(2, 10 * k, &[0u8; 16])
+            .double(3, 10 * k + 5, k as f64);
+    }
+    let bytes = log.bytes();
+    let wants = [Want::new("x", "/p"), Want::new("v", "/a")];
+    for len in 0..bytes.len() {
+        let cut = &bytes[..len];
+        let _ = wpilog::inventory(cut);
+        if let Ok(read) = wpilog::read(cut, &wants) {
+            // Whatever is read, is read whole and in order.
+            assert!(read.series.iter().all(|s| s.times.is_sorted()));
+            assert_eq!(
+                read.truncated_at.is_some(),
+                wpilog::series(cut, &wants).is_err()
+            );
+        }
+    }
+    assert_eq!(wpilog::read(&bytes, &wants).unwrap().truncated_at, None);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn corrupt_bytes_give_an_answer_or_a_located_error(
+        flips in prop::collection::vec((any::<prop::sample::Index>(), any::<u8>()), 1..8),
+    ) {
+        let mut bytes = fixture();
+        for (at, byte) in &flips {
+            let at = at.index(bytes.len());
+            bytes[at] = *byte;
+        }
+        let len = bytes.len() as u64;
+        match wpilog::inventory(&bytes) {
+            Ok(_) => {}
+            Err(e) => prop_assert!(wpilog_error(e).offset < len),
+        }
+        match wpilog::read(&bytes, &many_wants()) {
+            Ok(read) => prop_assert!(read.truncated_at.is_none_or(|at| at < len)),
+            Err(e) => prop_assert!(wpilog_error(e).offset < len),
+        }
+    }
+}
