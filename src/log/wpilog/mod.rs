@@ -15,6 +15,7 @@
 //! (payload shape, byte offset, number type) worked out once per entry and schema. Nothing
 //! is allocated per record beyond the output.
 
+mod layout;
 mod pack;
 mod records;
 mod resolve;

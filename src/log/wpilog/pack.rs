@@ -2,7 +2,7 @@
 //! no padding, little-endian, adjacent bit-fields of one width packed from the lowest bit),
 //! with bounds that keep a hostile schema from asking for billions of numbers.
 
-use super::schema::{Bits, Layout, Leaf, Prim};
+use super::layout::{Bits, Layout, Leaf, Prim};
 use crate::error::WpilogProblem;
 
 /// The most numbers a struct may hold: nested arrays multiply, and a hostile schema of a

@@ -2,7 +2,8 @@
 //! longest entry name that is a prefix of it), and, for each start of that entry, where its
 //! number sits in a record's payload ([`Extract`]), worked out once per entry and schema.
 
-use super::schema::{Layout, Leaf, Prim, Schemas};
+use super::layout::{Layout, Leaf, Prim};
+use super::schema::Schemas;
 use crate::error::WpilogProblem;
 
 /// How a payload holds its values.
