@@ -25,14 +25,13 @@ that interpolation matters, and one entry's records out of time order:
 - /Gyro/Yaw (double, rad, counter-clockwise), 200 Hz from t0 + 2.5 ms, every 40th pair of
   records written in swapped order;
 - /Gyro/Connected (boolean), a few records;
-- /PDH/Voltage (float, V), 50 Hz, and /PDH/Currents (float[], the four motors' A), 10 Hz;
+- /PDH/Voltage (float, V), 50 Hz;
 - /DS/Enabled (boolean), finished at t0 + 2 s and started again at t0 + 2.5 s;
 - /Odometry/Robot (struct:Pose2d), WPILib's MecanumDriveOdometry of the logged wheel
   distances and gyro, 50 Hz from t0 + 1 ms;
 - /Drive/WheelPositions (struct:MecanumDriveWheelPositions, metres, as WPILib has them: the
   wheel's angle times its radius), /Drive/WheelSpeeds (struct:MecanumDriveWheelSpeeds, m/s)
-  and /Drive/ChassisSpeeds (struct:ChassisSpeeds, the body twist), 50 Hz;
-- /Auto/Plan (struct:Pose2d[]), the planned path as five poses 1 s apart, once at t0.
+  and /Drive/ChassisSpeeds (struct:ChassisSpeeds, the body twist), 50 Hz.
 robotpy-wpiutil 2026.2.2's StructLogEntry refuses every type ("ValueError: Object is closed",
 from its bindings' WPyStructInfo), so the struct entries are written as WPILib's C++
 StructLogEntry writes them: `addStructSchema(T)` (the `/.schema/struct:…` entries, nested
@@ -160,18 +159,17 @@ class Log:
         self.entries.setdefault(name, {"name": name, "type": kind, "times": []})
         return e
 
-    def struct_entry(self, name, cls, array=False):
-        """What WPILib's StructLogEntry (StructArrayLogEntry with `array`) does: the schema,
-        then a raw entry of its type."""
+    def struct_entry(self, name, cls):
+        """What WPILib's StructLogEntry does: the schema, then a raw entry of its type."""
         self.writer.addStructSchema(cls, T0)
-        kind = "struct:" + wstruct.getTypeName(cls) + ("[]" if array else "")
+        kind = "struct:" + wstruct.getTypeName(cls)
         e = wlog.RawLogEntry(self.writer, name, "", kind, T0)
         self.entries.setdefault(name, {"name": name, "type": kind, "times": []})
         return e
 
     def append(self, entry, name, value, t_us, fields):
         if isinstance(entry, wlog.RawLogEntry):
-            value = wstruct.packArray(value) if isinstance(value, list) else wstruct.pack(value)
+            value = wstruct.pack(value)
         entry.append(value, t_us)
         self.entries[name]["times"].append(t_us)
         for field, v in fields.items():
@@ -213,17 +211,6 @@ def main():
     wheel_pos = log.struct_entry("/Drive/WheelPositions", MecanumDriveWheelPositions)
     wheel_speeds = log.struct_entry("/Drive/WheelSpeeds", MecanumDriveWheelSpeeds)
     chassis = log.struct_entry("/Drive/ChassisSpeeds", ChassisSpeeds)
-    plan = log.struct_entry("/Auto/Plan", Pose2d, array=True)
-    currents = log.entry(wlog.FloatArrayLogEntry, "/PDH/Currents", "float[]")
-
-    # The planned path, once: five poses 1 s apart.
-    poses = [Pose2d(*path(float(k))[0]) for k in range(5)]
-    fields = {}
-    for k, p in enumerate(poses):
-        fields[f"[{k}].translation.x"] = p.X()
-        fields[f"[{k}].translation.y"] = p.Y()
-        fields[f"[{k}].rotation.value"] = p.rotation().radians()
-    log.append(plan, "/Auto/Plan", poses, T0, fields)
 
     ms = 1000
     enc_times = [T0 + 10 * ms * k for k in range(401)]
@@ -296,11 +283,6 @@ def main():
         )
         v = 12.6 - 0.4 * math.sin(math.pi * secs / DURATION)
         log.append(volts, "/PDH/Voltage", v, t, {"": f32(v)})
-        if t % (100 * ms) == ms:
-            amps = [abs(w) * 0.5 for w in wheel_rates(secs)]
-            log.append(
-                currents, "/PDH/Currents", amps, t, {f"[{i}]": f32(a) for i, a in enumerate(amps)}
-            )
 
     expected = log.close()
     with open(os.path.join(OUT, "mecanum.expected.json"), "w") as f:
