@@ -441,6 +441,53 @@ fn a_restarted_id_may_name_another_entry_and_metadata_is_ignored() {
 }
 
 #[test]
+fn a_long_list_of_entries_stops_at_twenty() {
+    let mut log = Log::new();
+    for k in 0..25 {
+        log.start(k + 1, &format!("/e{k:02}"), "double");
+    }
+    let e = refusal(&log.bytes(), &[Want::new("v", "/nothing")]);
+    let message = e.to_string();
+    assert!(message.ends_with("'/e18', '/e19' … (5 more)"), "{message}");
+    assert!(!message.contains("'/e20'"), "{message}");
+}
+
+#[test]
+fn malformed_control_records_and_huge_times_are_located() {
+    let mut log = Log::new();
+    log.start(1, "/a", "double");
+    let good = log.0.len();
+    log.record(0, 0, &[7, 1, 0, 0, 0]);
+    let e = wpilog_error(wpilog::inventory(&log.bytes()).unwrap_err());
+    assert_eq!(e.offset, good as u64);
+    assert!(
+        e.to_string()
+            .ends_with("bad control record: unknown control record type 7"),
+        "{e}"
+    );
+    // A Start whose name runs past its payload.
+    let mut log = Log::new();
+    log.record(0, 0, &[0, 1, 0, 0, 0, 200, 0, 0, 0, b'x']);
+    let e = wpilog_error(wpilog::inventory(&log.bytes()).unwrap_err());
+    assert!(
+        e.to_string()
+            .ends_with("bad control record: its name runs past its end"),
+        "{e}"
+    );
+    // A timestamp past 2^63 ns.
+    let mut log = Log::new();
+    log.start(1, "/a", "double").double(1, u64::MAX / 1000, 1.0);
+    let e = refusal(&log.bytes(), &[Want::new("v", "/a")]);
+    assert_eq!(
+        e.problem,
+        WpilogProblem::TimeTooLarge {
+            micros: u64::MAX / 1000
+        }
+    );
+    assert_eq!(e.offset, (log.0.len() - 18) as u64);
+}
+
+#[test]
 fn a_payload_of_the_wrong_size_is_located_and_named() {
     let mut log = Log::new();
     log.start(3, "/a", "double")
@@ -608,8 +655,9 @@ proptest! {
     }
 }
 
-/// How fast a million records decode: `cargo test --release --test wpilog -- --ignored
-/// --nocapture decode_speed`.
+/// How fast a million rows decode, against the same rows read from CSV by the crate's CSV
+/// reader (in memory both): `cargo test --release --test wpilog -- --ignored --nocapture
+/// decode_speed`.
 #[test]
 #[ignore = "a measurement, run by hand"]
 fn decode_speed() {
@@ -625,23 +673,126 @@ fn decode_speed() {
     for (k, name) in names.iter().enumerate() {
         log.start(k as u32 + 1, name, "double");
     }
+    let mut csv = String::from("t,pos_fl,pos_fr,pos_rl,pos_rr,gyro\n");
     for r in 0..rows {
+        let t = 1_000_000 + r * 10_000;
+        csv += &format!("{}", t as f64 * 1e-6);
         for k in 0..names.len() as u32 {
-            log.double(k + 1, 1_000_000 + r * 10_000, r as f64 * 0.001);
+            let v = (r as f64 * 0.001 + f64::from(k)).sin();
+            log.double(k + 1, t, v);
+            csv += &format!(",{v}");
         }
+        csv += "\n";
     }
     let bytes = log.bytes();
     let wants: Vec<Want> = names.iter().map(|n| Want::new("v", *n)).collect();
-    let start = std::time::Instant::now();
-    let got = wpilog::series(&bytes, &wants).unwrap();
-    let spent = start.elapsed().as_secs_f64();
-    assert_eq!(got[4].times.len(), rows as usize);
+    // The best of five: the machine is shared.
+    let best = |f: &dyn Fn()| {
+        (0..5)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                f();
+                start.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let scan_s = best(&|| {
+        wpilog::inventory(&bytes).unwrap();
+    });
+    let log_s = best(&|| {
+        let got = wpilog::series(&bytes, &wants).unwrap();
+        assert_eq!(got[4].times.len(), rows as usize);
+    });
+    println!("the first pass alone (inventory): {scan_s:.3} s");
+    let csv_s = best(&|| {
+        let mut reader = omnidrive::io::CsvIn::new(csv.as_bytes(), b',').unwrap();
+        let mut record = omnidrive::io::Record::default();
+        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); 6];
+        while let Some(line) = reader.next_record(&mut record).unwrap() {
+            for (c, column) in columns.iter_mut().enumerate() {
+                column.push(omnidrive::io::parse_cell(&record[c], line, "x").unwrap());
+            }
+        }
+        assert_eq!(columns[5].len(), rows as usize);
+    });
     println!(
-        "{rows} rows × {} entries ({} MB): {:.3} s, {:.2e} rows/s, {:.2e} records/s",
+        "{rows} rows × {} doubles: log {} MB in {log_s:.3} s ({:.2e} rows/s), CSV {} MB in \
+         {csv_s:.3} s ({:.2e} rows/s): the log {:.1}× faster",
         names.len(),
         bytes.len() / 1_000_000,
-        spent,
-        rows as f64 / spent,
-        (rows * names.len() as u64) as f64 / spent
+        rows as f64 / log_s,
+        csv.len() / 1_000_000,
+        rows as f64 / csv_s,
+        csv_s / log_s
     );
+}
+
+/// Every signal of the fixture a test of bad bytes asks for: scalars, an element, struct
+/// fields by path and by default.
+fn many_wants() -> Vec<Want> {
+    [
+        ("gyro", "/Gyro/Yaw"),
+        ("pos_fl", "/Drive/FL/Position"),
+        ("v", "/Drive/Positions[3]"),
+        ("x", "/Odometry/Robot"),
+        ("v", "/Drive/WheelPositions.rear_right"),
+        ("v", "/PDH/Voltage"),
+        ("v", "/DS/Enabled"),
+        ("v", "/Drive/FL/Ticks"),
+    ]
+    .iter()
+    .map(|(o, s)| Want::new(*o, *s))
+    .collect()
+}
+
+#[test]
+fn a_log_cut_anywhere_reads_or_is_refused_never_panics() {
+    let mut log = Log::new();
+    log.start(1, "/.schema/struct:P", "structschema")
+        .record(1, 0, b"double x;double y")
+        .start(2, "/p", "struct:P")
+        .start(3, "/a", "double");
+    for k in 0..4u64 {
+        log.record(2, 10 * k, &[0u8; 16])
+            .double(3, 10 * k + 5, k as f64);
+    }
+    let bytes = log.bytes();
+    let wants = [Want::new("x", "/p"), Want::new("v", "/a")];
+    for len in 0..bytes.len() {
+        let cut = &bytes[..len];
+        let _ = wpilog::inventory(cut);
+        if let Ok(read) = wpilog::read(cut, &wants) {
+            // Whatever is read, is read whole and in order.
+            assert!(read.series.iter().all(|s| s.times.is_sorted()));
+            assert_eq!(
+                read.truncated_at.is_some(),
+                wpilog::series(cut, &wants).is_err()
+            );
+        }
+    }
+    assert_eq!(wpilog::read(&bytes, &wants).unwrap().truncated_at, None);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn corrupt_bytes_give_an_answer_or_a_located_error(
+        flips in prop::collection::vec((any::<prop::sample::Index>(), any::<u8>()), 1..8),
+    ) {
+        let mut bytes = fixture();
+        for (at, byte) in &flips {
+            let at = at.index(bytes.len());
+            bytes[at] = *byte;
+        }
+        let len = bytes.len() as u64;
+        match wpilog::inventory(&bytes) {
+            Ok(_) => {}
+            Err(e) => prop_assert!(wpilog_error(e).offset < len),
+        }
+        match wpilog::read(&bytes, &many_wants()) {
+            Ok(read) => prop_assert!(read.truncated_at.is_none_or(|at| at < len)),
+            Err(e) => prop_assert!(wpilog_error(e).offset < len),
+        }
+    }
 }
