@@ -51,7 +51,7 @@ fn column(rows: &[Truth], i: usize) -> Vec<f64> {
 
 fn bag_error(e: Error) -> BagError {
     match e {
-        Error::Bag(b) => b,
+        Error::Bag(b) => *b,
         other => panic!("not a bag error: {other}"),
     }
 }

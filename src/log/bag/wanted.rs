@@ -177,7 +177,7 @@ mod tests {
     fn a_stamp_before_the_previous_is_located() {
         let w = wanted(&[1, 3, 2, 4]);
         let e = match w.times(Stamp::Header).unwrap_err() {
-            crate::Error::Bag(e) => e,
+            crate::Error::Bag(e) => *e,
             other => panic!("{other}"),
         };
         assert_eq!((e.topic.as_deref(), e.message), (Some("/pose"), Some(2)));
