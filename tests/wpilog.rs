@@ -39,7 +39,7 @@ fn logged(signal: &str) -> Vec<(i64, f64)> {
 
 fn wpilog_error(e: Error) -> WpilogError {
     match e {
-        Error::Wpilog(e) => e,
+        Error::Wpilog(e) => *e,
         other => panic!("not a data log error: {other}"),
     }
 }
