@@ -73,7 +73,7 @@ pub struct Columns {
 impl Columns {
     /// Parses a column map, `NAME=COLUMN[,NAME=COLUMN…]` (several CLI `--map` may be joined
     /// with commas). NAME must be one of ours and appear once. A file's column may stand for
-    /// one name only ([`Columns::rename`] refuses it twice), but a log's entry may stand for
+    /// one name only (`Columns::rename` refuses it twice), but a log's entry may stand for
     /// several (`x=/Odometry/Robot,y=/Odometry/Robot`: each takes its own field).
     pub fn with_map(mut self, text: &str) -> Result<Columns> {
         for pair in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
