@@ -42,8 +42,8 @@ impl<'de> Deserialize<'de> for Skipped {
 
 /// A Header as the flat reads take it: the stamp, the frame id skipped.
 #[derive(Deserialize)]
-struct StampOnly {
-    stamp: Time,
+pub(crate) struct StampOnly {
+    pub(crate) stamp: Time,
     _frame_id: Skipped,
 }
 
@@ -151,29 +151,43 @@ pub fn decode<T: DeserializeOwned>(data: &[u8]) -> Result<T, BagProblem> {
 /// [`decode`] of a message whose last `rest` bytes (fixed-size fields, already aligned) are
 /// not read, only checked to be there.
 fn decode_prefix<T: DeserializeOwned>(data: &[u8], rest: usize) -> Result<T, BagProblem> {
-    let too_short = || BagProblem::TooShort {
-        length: data.len() as u64,
-    };
-    let (head, body) = data.split_at_checked(4).ok_or_else(too_short)?;
-    let endian = match [head[0], head[1]] {
-        [0, 0] => Endian::Big,
-        [0, 1] => Endian::Little,
-        other => {
-            return Err(BagProblem::BadMessage(format!(
-                "encapsulation {:02x} {:02x} is not plain CDR (00 00 big endian or 00 01 little endian)",
-                other[0], other[1]
-            )));
-        }
-    };
+    let (endian, body) = encapsulated(data)?;
     let decoded = match endian {
         Endian::Big => cdr_encoding::from_bytes::<T, BigEndian>(body),
         Endian::Little => cdr_encoding::from_bytes::<T, LittleEndian>(body),
     };
     match decoded {
-        Ok((_, used)) if body.len() < used + rest => Err(too_short()),
+        Ok((_, used)) if body.len() < used + rest => Err(too_short(data)),
         Ok((value, _)) => Ok(value),
-        Err(cdr_encoding::Error::Eof) => Err(too_short()),
-        Err(e) => Err(BagProblem::BadMessage(e.to_string())),
+        Err(e) => Err(problem(e, data)),
+    }
+}
+
+/// The byte order a CDR message's encapsulation header names, and the message after it.
+pub(crate) fn encapsulated(data: &[u8]) -> Result<(Endian, &[u8]), BagProblem> {
+    let (head, body) = data.split_at_checked(4).ok_or_else(|| too_short(data))?;
+    match [head[0], head[1]] {
+        [0, 0] => Ok((Endian::Big, body)),
+        [0, 1] => Ok((Endian::Little, body)),
+        other => Err(BagProblem::BadMessage(format!(
+            "encapsulation {:02x} {:02x} is not plain CDR (00 00 big endian or 00 01 little endian)",
+            other[0], other[1]
+        ))),
+    }
+}
+
+/// The CDR crate's error on the message `data`, as ours.
+pub(crate) fn problem(e: cdr_encoding::Error, data: &[u8]) -> BagProblem {
+    match e {
+        cdr_encoding::Error::Eof => too_short(data),
+        e => BagProblem::BadMessage(e.to_string()),
+    }
+}
+
+/// `data` ends too soon.
+fn too_short(data: &[u8]) -> BagProblem {
+    BagProblem::TooShort {
+        length: data.len() as u64,
     }
 }
 

@@ -16,6 +16,7 @@
 
 mod cdr;
 mod container;
+mod joints;
 pub mod messages;
 mod pick;
 mod records;

@@ -2,7 +2,8 @@
 //! kept (nothing else), and at the end its times by the stamp asked for, in log-time order.
 
 use super::cdr::{self, Flat};
-use super::messages::{self, JointState, Kind};
+use super::joints::Joints;
+use super::messages::{self, Kind};
 use super::pick::{Part, Pick};
 use crate::error::{BagError, BagProblem, Result};
 use crate::log::Stamp;
@@ -26,6 +27,8 @@ pub(super) struct Wanted {
     pub(super) values: Vec<Vec<f64>>,
     /// Whether the log times came in order (so no sort is needed).
     in_order: bool,
+    /// A JointState's buffers, reused from message to message.
+    joints: Joints,
 }
 
 impl Wanted {
@@ -38,6 +41,7 @@ impl Wanted {
             header: Vec::new(),
             values: Vec::new(),
             in_order: true,
+            joints: Joints::default(),
         }
     }
 
@@ -62,11 +66,11 @@ impl Wanted {
             self.in_order = false;
         }
         let stamp = if self.kind == Kind::JointState {
-            let m: JointState = cdr::decode(data).map_err(at)?;
+            self.joints.read(data).map_err(at)?;
             for (pick, column) in self.picks.iter().zip(&mut self.values) {
-                column.push(joint_value(&m, pick).map_err(at)?);
+                column.push(joint_value(&self.joints, pick).map_err(at)?);
             }
-            Some(m.header.stamp.ns())
+            Some(self.joints.stamp)
         } else {
             cdr::decode_flat(self.kind, data, flat).map_err(at)?;
             for (pick, column) in self.picks.iter().zip(&mut self.values) {
@@ -121,14 +125,14 @@ impl Wanted {
 }
 
 /// A joint's position, velocity or effort in one JointState.
-fn joint_value(m: &JointState, pick: &Pick) -> std::result::Result<f64, BagProblem> {
+fn joint_value(m: &Joints, pick: &Pick) -> std::result::Result<f64, BagProblem> {
     let Pick::Joint { name, part } = pick else {
         unreachable!("a JointState is read by joint");
     };
-    let Some(i) = m.name.iter().position(|n| n == name) else {
+    let Some(i) = m.index(name) else {
         return Err(BagProblem::JointAbsent {
             joint: name.clone(),
-            present: m.name.clone(),
+            present: m.names().map(str::to_string).collect(),
         });
     };
     let values = match part {
@@ -142,7 +146,7 @@ fn joint_value(m: &JointState, pick: &Pick) -> std::result::Result<f64, BagProbl
             part.name(),
             part.name(),
             values.len(),
-            m.name.len()
+            m.len()
         ))
     })
 }
