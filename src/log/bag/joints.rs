@@ -21,6 +21,11 @@ pub struct Joints {
     text: String,
     /// Where each name ends in `text`.
     ends: Vec<usize>,
+    /// The previous message's names and their ends, to tell whether these are the same.
+    previous: (String, Vec<usize>),
+    /// Whether this message names the same joints, in the same order, as the previous one
+    /// read (so indices found by name still hold).
+    pub same_names: bool,
     /// Positions, one per joint, or empty.
     pub position: Vec<f64>,
     /// Velocities.
@@ -80,10 +85,13 @@ impl<'de> Visitor<'de> for Whole<'_> {
         let m = self.0;
         let header: StampOnly = seq.next_element()?.ok_or_else(missing)?;
         m.stamp = header.stamp.ns();
+        std::mem::swap(&mut m.text, &mut m.previous.0);
+        std::mem::swap(&mut m.ends, &mut m.previous.1);
         m.text.clear();
         m.ends.clear();
         seq.next_element_seed(Names(&mut m.text, &mut m.ends))?
             .ok_or_else(missing)?;
+        m.same_names = m.text == m.previous.0 && m.ends == m.previous.1;
         for array in [&mut m.position, &mut m.velocity, &mut m.effort] {
             seq.next_element_seed(Floats(array))?.ok_or_else(missing)?;
         }
@@ -173,6 +181,7 @@ mod tests {
             (any::<i32>(), proptest::collection::vec(("[a-z_0-9]{0,9}", any::<f64>(), any::<f64>()), 0..5), any::<bool>()), 1..6)) {
             let mut joints = Joints::default();
             let mut bytes = Vec::new();
+            let mut previous: Vec<String> = Vec::new();
             for (sec, js, effort) in messages {
                 let m = JointState {
                     header: Header { stamp: Time { sec, nanosec: 7 }, frame_id: "base".into() },
@@ -190,6 +199,10 @@ mod tests {
                 prop_assert_eq!(bits(&joints.velocity), bits(&m.velocity));
                 prop_assert_eq!(bits(&joints.effort), bits(&m.effort));
                 prop_assert_eq!(joints.len(), m.name.len());
+                if joints.same_names {
+                    prop_assert_eq!(&previous, &m.name);
+                }
+                previous = m.name.clone();
                 for (i, n) in m.name.iter().enumerate() {
                     prop_assert!(joints.index(n).is_some_and(|k| m.name[k] == *n && k <= i));
                 }

@@ -29,6 +29,8 @@ pub(super) struct Wanted {
     in_order: bool,
     /// A JointState's buffers, reused from message to message.
     joints: Joints,
+    /// Each pick's joint index in the last JointState (found again when its names change).
+    joint_index: Vec<usize>,
 }
 
 impl Wanted {
@@ -42,6 +44,7 @@ impl Wanted {
             values: Vec::new(),
             in_order: true,
             joints: Joints::default(),
+            joint_index: Vec::new(),
         }
     }
 
@@ -67,8 +70,21 @@ impl Wanted {
         }
         let stamp = if self.kind == Kind::JointState {
             self.joints.read(data).map_err(at)?;
-            for (pick, column) in self.picks.iter().zip(&mut self.values) {
-                column.push(joint_value(&self.joints, pick).map_err(at)?);
+            if !self.joints.same_names || self.joint_index.len() != self.picks.len() {
+                self.joint_index = self
+                    .picks
+                    .iter()
+                    .map(|p| joint_index(&self.joints, p))
+                    .collect::<std::result::Result<_, _>>()
+                    .map_err(at)?;
+            }
+            for ((pick, &i), column) in self
+                .picks
+                .iter()
+                .zip(&self.joint_index)
+                .zip(&mut self.values)
+            {
+                column.push(joint_value(&self.joints, pick, i).map_err(at)?);
             }
             Some(self.joints.stamp)
         } else {
@@ -124,16 +140,21 @@ impl Wanted {
     }
 }
 
-/// A joint's position, velocity or effort in one JointState.
-fn joint_value(m: &Joints, pick: &Pick) -> std::result::Result<f64, BagProblem> {
-    let Pick::Joint { name, part } = pick else {
+/// The index of a pick's joint in a JointState.
+fn joint_index(m: &Joints, pick: &Pick) -> std::result::Result<usize, BagProblem> {
+    let Pick::Joint { name, .. } = pick else {
         unreachable!("a JointState is read by joint");
     };
-    let Some(i) = m.index(name) else {
-        return Err(BagProblem::JointAbsent {
-            joint: name.clone(),
-            present: m.names().map(str::to_string).collect(),
-        });
+    m.index(name).ok_or_else(|| BagProblem::JointAbsent {
+        joint: name.clone(),
+        present: m.names().map(str::to_string).collect(),
+    })
+}
+
+/// A joint's position, velocity or effort in one JointState: the joint at index `i`.
+fn joint_value(m: &Joints, pick: &Pick, i: usize) -> std::result::Result<f64, BagProblem> {
+    let Pick::Joint { name, part } = pick else {
+        unreachable!("a JointState is read by joint");
     };
     let values = match part {
         Part::Position => &m.position,
@@ -210,5 +231,48 @@ mod tests {
         let (times, order) = w.times(Stamp::Header).unwrap();
         assert_eq!(times, [5, 1_000_000_000, 2_000_000_000]);
         assert_eq!(order, Some(vec![2, 0, 1]));
+    }
+
+    /// Joints found by name again when a message names others: the same joint from
+    /// reordered names, and a message without it refused at that message.
+    #[test]
+    fn joints_are_found_again_when_the_names_change() {
+        use crate::log::bag::messages::JointState;
+        use crate::log::bag::pick::Part;
+        let mut w = Wanted::new("/js", Kind::JointState);
+        w.add(Pick::Joint {
+            name: "b".into(),
+            part: Part::Velocity,
+        });
+        let mut flat = Flat::default();
+        let mut bytes = Vec::new();
+        let names = [vec!["a", "b"], vec!["a", "b"], vec!["b", "a"], vec!["a"]];
+        for (k, names) in names.iter().enumerate() {
+            let m = JointState {
+                header: Header {
+                    stamp: Time {
+                        sec: k as i32,
+                        nanosec: 0,
+                    },
+                    frame_id: String::new(),
+                },
+                name: names.iter().map(|n| n.to_string()).collect(),
+                velocity: names
+                    .iter()
+                    .map(|n| if *n == "b" { 10.0 + k as f64 } else { -1.0 })
+                    .collect(),
+                ..JointState::default()
+            };
+            cdr::encode(&m, &mut bytes).unwrap();
+            let got = w.push(k as u64, &bytes, &mut flat);
+            if k < 3 {
+                got.unwrap();
+            } else {
+                let e = got.unwrap_err();
+                assert_eq!(e.message, Some(3));
+                assert!(matches!(e.problem, BagProblem::JointAbsent { .. }));
+            }
+        }
+        assert_eq!(w.values[0], [10.0, 11.0, 12.0]);
     }
 }
