@@ -263,13 +263,42 @@ fn read_bag(source: &Source, wants: &[Want]) -> Result<(Vec<Series>, bool)> {
     Ok((series, timed))
 }
 
-/// A data log's bytes, whole (a file, or standard input).
-fn whole(stream: &Stream) -> Result<Vec<u8>> {
+/// A data log's bytes, whole: a file mapped, standard input read.
+enum Bytes {
+    Mapped(memmap2::Mmap),
+    Read(Vec<u8>),
+}
+
+impl std::ops::Deref for Bytes {
+    type Target = [u8];
+
+    fn deref(&self) -> &[u8] {
+        match self {
+            Bytes::Mapped(map) => map,
+            Bytes::Read(bytes) => bytes,
+        }
+    }
+}
+
+/// The bytes of a data log: a regular file is mapped (a log of 100 MB is not copied), anything
+/// else read whole.
+fn whole(stream: &Stream) -> Result<Bytes> {
+    if let Stream::File(path) = stream
+        && std::fs::metadata(path).is_ok_and(|m| m.is_file() && m.len() > 0)
+    {
+        let file = crate::files::open(path)?;
+        // SAFETY: the map is only read, as a byte slice. A log rewritten by another process
+        // while it is read gives wrong bytes (or a bus error if it is cut shorter), as for any
+        // reader of a mapped file; nothing here writes through it.
+        let map = unsafe { memmap2::Mmap::map(&file) }
+            .with_context(|| format!("{}: cannot map", path.display()))?;
+        return Ok(Bytes::Mapped(map));
+    }
     let mut bytes = Vec::new();
     crate::files::reader(stream)?
         .read_to_end(&mut bytes)
         .with_context(|| stream.name())?;
-    Ok(bytes)
+    Ok(Bytes::Read(bytes))
 }
 
 /// The error for a log read without a map: what it holds, and how to say which is which.
