@@ -165,14 +165,23 @@ fn struct_fields_by_our_columns_name_are_the_obvious_ones() {
             "/Drive/WheelSpeeds",
             "/Drive/WheelSpeeds.front_right",
         ),
-        ("vx", "/Drive/ChassisSpeeds", "/Drive/ChassisSpeeds.vx"),
-        ("vy", "/Drive/ChassisSpeeds", "/Drive/ChassisSpeeds.vy"),
+        // A ChassisSpeeds is robot-relative: the body twist.
+        ("vx_body", "/Drive/ChassisSpeeds", "/Drive/ChassisSpeeds.vx"),
+        ("vy_body", "/Drive/ChassisSpeeds", "/Drive/ChassisSpeeds.vy"),
         (
             "omega",
             "/Drive/ChassisSpeeds",
             "/Drive/ChassisSpeeds.omega",
         ),
     ];
+    // ...and never the world-frame vx, vy.
+    for ours in ["vx", "vy"] {
+        let e = refusal(&bytes, &[Want::new(ours, "/Drive/ChassisSpeeds")]);
+        assert!(
+            e.to_string().contains("robot-relative: map it to vx_body"),
+            "{e}"
+        );
+    }
     for (ours, entry, by_path) in cases {
         let (times, values) = one(&bytes, ours, entry);
         let records = logged(by_path);

@@ -38,8 +38,11 @@ pub enum LogProblem {
     NoOverlap {
         /// The clock.
         clock: String,
-        /// The signal whose span misses the clock's rows.
-        signal: String,
+        /// The signal whose samples start last.
+        late: String,
+        /// The signal whose samples end first (the same as `late` when its span alone misses
+        /// the clock's rows).
+        early: String,
     },
 }
 
@@ -62,9 +65,14 @@ impl fmt::Display for LogProblem {
                 "'{signal}' at {} s: {value} is not a finite number",
                 super::num(*t as f64 / 1e9)
             ),
-            LogProblem::NoOverlap { clock, signal } => write!(
+            LogProblem::NoOverlap { clock, late, early } if late == early => write!(
                 f,
-                "no time of the clock '{clock}' lies within the samples of '{signal}'"
+                "no time of the clock '{clock}' lies within the samples of '{late}'"
+            ),
+            LogProblem::NoOverlap { clock, late, early } => write!(
+                f,
+                "no time of the clock '{clock}' lies within the samples of both '{early}' and \
+                 '{late}' ('{late}' starts after the last row that '{early}' covers)"
             ),
         }
     }

@@ -215,6 +215,14 @@ impl fmt::Display for WpilogProblem {
                 write!(f, "struct '{name}' has no field '{field}'; it has: ")?;
                 list(f, fields)
             }
+            WpilogProblem::FieldNeeded { ours, name, fields } if name == "ChassisSpeeds" => {
+                write!(
+                    f,
+                    "a ChassisSpeeds is robot-relative: map it to vx_body, vy_body and omega, \
+                     not to '{ours}'; it has: "
+                )?;
+                list(f, fields)
+            }
             WpilogProblem::FieldNeeded { ours, name, fields } => {
                 write!(
                     f,

@@ -82,10 +82,11 @@ impl Record {
 
     /// True for a record without fields.
     pub fn is_empty(&self) -> bool {
-        self.ends.is_empty()
+        self.len() == 0
     }
 
-    /// Field `k`, if there is one.
+    /// Field `k`'s text, if there is one (a table's row has numbers, no text: see
+    /// [`Record::number`]).
     pub fn get(&self, k: usize) -> Option<&[u8]> {
         let end = *self.ends.get(k)?;
         let start = if k == 0 {

@@ -17,6 +17,10 @@ pub const MAPPABLE: [&str; 15] = [
 /// The time column, first in every file omnidrive reads or writes.
 pub const TIME: &str = "t";
 
+/// Our names whose values are angles: the pose form's heading names and the gyro (a log's
+/// angles are unwrapped by these, and a heading field is their default).
+pub const ANGLES: [&str; 6] = ["phi", "psi", "theta", "yaw", "heading", "gyro"];
+
 /// Columns written by `--emit state`, after `t`: the pose, its velocity, its acceleration.
 pub const STATE_COLUMNS: [&str; 9] = ["x", "y", "phi", "dx", "dy", "dphi", "ddx", "ddy", "ddphi"];
 

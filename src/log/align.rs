@@ -5,6 +5,7 @@
 use super::Series;
 use crate::error::{Error, LogProblem, Result};
 use crate::io::Table;
+use crate::io::schema::ANGLES;
 
 /// Whose times are the rows.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
@@ -23,9 +24,9 @@ pub struct AlignOptions {
     pub clock: Clock,
     /// Sample-and-hold instead of linear interpolation.
     pub hold: bool,
-    /// The turn of an angle in its unit (2π for radians, 360 for degrees): angles are
-    /// unwrapped by it before they are interpolated. 0 means 2π.
-    pub turn: f64,
+    /// The turn of an angle in its unit: angles are unwrapped by it before they are
+    /// interpolated. `None` is 2π (radians); 360 for degrees.
+    pub turn: Option<f64>,
     /// `t` counts from the clock's first sample (a bag's epoch stamps), kept or not, so that
     /// mapping one more signal never shifts the times; not from the log's zero.
     pub from_clock_start: bool,
@@ -56,16 +57,9 @@ pub struct Aligned {
     pub dropped: Vec<Dropped>,
 }
 
-/// Our names whose values are angles (unwrapped before they are interpolated).
-pub const ANGLES: [&str; 6] = ["phi", "psi", "theta", "yaw", "heading", "gyro"];
-
 /// Puts `series` on the times of the clock: see the module's documentation.
 pub fn align(mut series: Vec<Series>, options: &AlignOptions) -> Result<Aligned> {
-    let turn = if options.turn > 0.0 {
-        options.turn
-    } else {
-        std::f64::consts::TAU
-    };
+    let turn = options.turn.unwrap_or(std::f64::consts::TAU);
     for s in &mut series {
         check(s)?;
         if ANGLES.contains(&s.ours.as_str()) {
@@ -93,8 +87,10 @@ pub fn align(mut series: Vec<Series>, options: &AlignOptions) -> Result<Aligned>
     let times = &clock_series.times;
     // The rows every signal covers: a contiguous range of the clock's rows.
     let (mut from, mut to) = (0, times.len());
+    // The signals that set the range's start and end, for the message when it is empty.
+    let (mut late, mut early) = (clock, clock);
     let mut dropped = Vec::new();
-    for s in &series {
+    for (k, s) in series.iter().enumerate() {
         let (first, last) = (s.times[0], s.times[s.times.len() - 1]);
         let start = times.partition_point(|&t| t < first);
         let end = times.len() - times.partition_point(|&t| t <= last);
@@ -105,16 +101,24 @@ pub fn align(mut series: Vec<Series>, options: &AlignOptions) -> Result<Aligned>
                 end,
             });
         }
-        from = from.max(start);
-        to = to.min(times.len() - end);
+        if start >= from {
+            (from, late) = (start, k);
+        }
+        if times.len() - end <= to {
+            (to, early) = (times.len() - end, k);
+        }
     }
     if from >= to {
-        let signal = dropped
-            .first()
-            .map_or_else(String::new, |d| d.signal.clone());
+        // One signal alone may miss every row; else two miss each other.
+        let alone = series.iter().position(|s| {
+            times.partition_point(|&t| t < s.times[0])
+                >= times.partition_point(|&t| t <= s.times[s.times.len() - 1])
+        });
+        let (late, early) = alone.map_or((late, early), |k| (k, k));
         return Err(Error::Log(LogProblem::NoOverlap {
             clock: clock_series.signal.clone(),
-            signal,
+            late: series[late].signal.clone(),
+            early: series[early].signal.clone(),
         }));
     }
     let rows = &times[from..to];
@@ -290,7 +294,7 @@ mod tests {
         let clock = series("x", &[0, 10, 20], &[0.0; 3]);
         let gyro = series("gyro", &[0, 20], &[179.0, -179.0]);
         let degrees = AlignOptions {
-            turn: 360.0,
+            turn: Some(360.0),
             ..AlignOptions::default()
         };
         let a = align(vec![clock, gyro], &degrees).unwrap();
@@ -326,6 +330,16 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "no time of the clock '/x' lies within the samples of '/y'"
+        );
+        // Each covers half of the clock's rows, and the two halves do not meet.
+        let clock = series("x", &[0, 10, 20, 30], &[0.0; 4]);
+        let a = series("y", &[0, 12], &[0.0; 2]);
+        let b = series("phi", &[18, 30], &[0.0; 2]);
+        let e = align(vec![clock, a, b], &AlignOptions::default()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "no time of the clock '/x' lies within the samples of both '/y' and '/phi' \
+             ('/phi' starts after the last row that '/y' covers)"
         );
     }
 

@@ -10,7 +10,7 @@ mod align;
 pub mod bag;
 pub mod wpilog;
 
-pub use align::{ANGLES, AlignOptions, Aligned, Clock, Dropped, align};
+pub use align::{AlignOptions, Aligned, Clock, Dropped, align};
 
 /// What a log holds, as `omnidrive inspect` lists it.
 #[derive(Debug, Clone, PartialEq)]

@@ -124,6 +124,11 @@ impl RowTimes {
             omnidrive::Error::Row { line, problem } => {
                 BadInput(format!("{}: {problem}", at(line))).into()
             }
+            e @ omnidrive::Error::Derivative { line, .. } => {
+                let shown = e.to_string();
+                let rest = shown.split_once(": ").map_or(shown.as_str(), |(_, r)| r);
+                BadInput(format!("{}: {rest}", at(line))).into()
+            }
             omnidrive::Error::Cell {
                 line,
                 column,
@@ -193,7 +198,7 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
         &AlignOptions {
             clock,
             hold: options.hold,
-            turn,
+            turn: Some(turn),
             from_clock_start: source.format == Format::Bag,
         },
     )
@@ -365,7 +370,17 @@ pub fn inspect(path: &std::path::Path, out: &mut dyn std::io::Write) -> Result<(
     let inventory = match Format::of_path(path) {
         Format::Wpilog => {
             let bytes = whole(&Stream::File(path.to_path_buf()))?;
-            log::wpilog::inventory(&bytes).with_context(|| name.clone())?
+            let inventory = log::wpilog::inventory(&bytes).with_context(|| name.clone())?;
+            if let Some(at) = log::wpilog::read(&bytes, &[])
+                .ok()
+                .and_then(|r| r.truncated_at)
+            {
+                crate::exit::say(format_args!(
+                    "warning: {name}: the log is cut short inside the record at byte {at}: \
+                     listed up to the record before it"
+                ));
+            }
+            inventory
         }
         Format::Bag => {
             let bag = bag::Bag::open(path).with_context(|| name.clone())?;
@@ -501,7 +516,9 @@ pub fn write_wheels(
             .collect()
     };
     let (omega, torque) = (column("omega_"), column("torque_"));
-    let t = written.column("t").unwrap_or(0);
+    let Some(t) = written.column("t") else {
+        anyhow::bail!("convert's output lacks its t column");
+    };
     let mut rows = written.rows.iter().map(|r| bag::JointRow {
         t: stamp(r[t], origin),
         velocity: omega.iter().map(|&k| r[k]).collect(),

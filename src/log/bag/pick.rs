@@ -3,6 +3,7 @@
 
 use super::messages::Kind;
 use crate::error::{BagError, BagProblem, MissingField};
+use crate::io::schema::ANGLES as HEADINGS;
 use crate::log::Want;
 
 /// A part of a JointState joint.
@@ -42,9 +43,6 @@ pub enum Pick {
         part: Part,
     },
 }
-
-/// Our column names that mean a heading, read as a yaw from an orientation.
-const HEADINGS: [&str; 6] = ["phi", "psi", "theta", "yaw", "heading", "gyro"];
 
 /// `TOPIC[.FIELD…]` split at the first dot (ROS topic names have none).
 pub fn split(signal: &str) -> (&str, &str) {

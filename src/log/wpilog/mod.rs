@@ -95,7 +95,8 @@ pub struct Read {
 ///
 /// A struct entry mapped without a field gives the one numeric field our column's name picks,
 /// tried in this order: the field whose name (or path) is ours (a Pose2d's `translation.x`
-/// for `x`, a Translation2d's `y` for `y`, a ChassisSpeeds's `vx`, `vy`, `omega`); for an angle
+/// for `x`, a Translation2d's `y` for `y`); a ChassisSpeeds, robot-relative in WPILib, gives
+/// its `vx`, `vy`, `omega` for our body twist `vx_body`, `vy_body`, `omega` only; for an angle
 /// (`phi`, `heading`, `theta`, `yaw`, `gyro`) the one field under a `rotation` (a Pose2d's
 /// `rotation.value`); for a wheel's column (`pos_<w>`, `omega_<w>`, `v_<w>`) the field named
 /// `<w>`, or its long name for `fl`, `fr`, `rl`, `rr` (`front_left` … `rear_right` of

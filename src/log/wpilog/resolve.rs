@@ -5,6 +5,7 @@
 use super::layout::{Layout, Leaf, Prim};
 use super::schema::Schemas;
 use crate::error::WpilogProblem;
+use crate::io::schema::ANGLES;
 
 /// How a payload holds its values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -144,7 +145,7 @@ pub(super) fn extract(
     let leaf = match path.strip_prefix('.') {
         Some(path) => layout.leaf(path).ok_or_else(|| absent(path))?,
         None if path.is_empty() => {
-            default_leaf(ours, layout).ok_or_else(|| WpilogProblem::FieldNeeded {
+            default_leaf(ours, name, layout).ok_or_else(|| WpilogProblem::FieldNeeded {
                 ours: ours.into(),
                 name: name.into(),
                 fields: layout.paths(),
@@ -194,8 +195,6 @@ fn scalar(
     }
 }
 
-/// Our names of an angle: a field under `rotation` is theirs.
-const ANGLES: [&str; 5] = ["phi", "heading", "theta", "yaw", "gyro"];
 /// The prefixes of our per-wheel columns a struct of wheels answers.
 const WHEEL_PREFIXES: [&str; 3] = ["pos_", "omega_", "v_"];
 /// Short wheel names and the long ones WPILib's wheel structs use.
@@ -208,15 +207,26 @@ const WHEELS: [(&str, &str); 6] = [
     ("br", "rear_right"),
 ];
 
-/// The one leaf of `layout` our column `ours` obviously is, by the rules of
-/// [`series`](super::series).
-fn default_leaf(ours: &str, layout: &Layout) -> Option<Leaf> {
+/// The one leaf of `layout` (of the struct `name`) our column `ours` obviously is, by the
+/// rules of [`series`](super::series).
+fn default_leaf(ours: &str, name: &str, layout: &Layout) -> Option<Leaf> {
     let unique = |keep: &dyn Fn(&str) -> bool| -> Option<Leaf> {
         let mut found = layout.leaves.iter().filter(|(p, _)| keep(p));
         let (_, leaf) = found.next()?;
         found.next().is_none().then_some(*leaf)
     };
     let last = |path: &str| path.rsplit('.').next().unwrap_or(path).to_owned();
+    // WPILib's ChassisSpeeds is robot-relative: its vx, vy are our body twist, never our
+    // world-frame vx, vy.
+    if name == "ChassisSpeeds" {
+        let field = match ours {
+            "vx_body" => "vx",
+            "vy_body" => "vy",
+            "omega" => "omega",
+            _ => return None,
+        };
+        return unique(&|p| p == field);
+    }
     if let Some(leaf) = unique(&|p| p == ours || last(p) == ours) {
         return Some(leaf);
     }

@@ -69,6 +69,15 @@ impl ConvertArgs {
             )));
         }
         let jobs = self.plan()?;
+        // A bag is written from the converted rows' text: rounded text would round its stamps.
+        if self.precision.is_some()
+            && let Some(job) = jobs.iter().find(|j| crate::logs::writes_bag(&j.output))
+        {
+            return Err(Usage::new(format!(
+                "--precision rounds CSV text; {} is a bag, written at full precision",
+                job.output.name()
+            )));
+        }
         // `--split` and `--differentiate` are refused for an input they do not apply to.
         let columns = &self.path.columns;
         let sources = jobs
