@@ -722,3 +722,77 @@ fn damaged_bytes_anywhere_give_errors_never_panics() {
         assert!(errors > 0 && errors < cases, "{name}: {errors} of {cases}");
     }
 }
+
+/// An Imu that marks its orientation unknown (REP 145: orientation_covariance[0] = −1) gives
+/// no heading: asked for one, the reader refuses it, naming the message; its rates stay
+/// readable.
+#[test]
+fn an_imu_without_orientation_gives_no_heading() {
+    use omnidrive::log::bag::messages::{Header, Imu, Quaternion, Time, Vector3};
+    let imu = |k: i32| Imu {
+        header: Header {
+            stamp: Time { sec: k, nanosec: 0 },
+            frame_id: "imu".into(),
+        },
+        orientation: Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+            w: 0.0,
+        },
+        orientation_covariance: [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        angular_velocity: Vector3 {
+            x: 0.0,
+            y: 0.0,
+            z: 0.25 * k as f64,
+        },
+        angular_velocity_covariance: [0.0; 9],
+        linear_acceleration: Vector3 {
+            x: 0.0,
+            y: 0.0,
+            z: 9.81,
+        },
+        linear_acceleration_covariance: [0.0; 9],
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("imu.mcap");
+    let mut writer = mcap::Writer::new(std::io::BufWriter::new(
+        std::fs::File::create(&path).unwrap(),
+    ))
+    .unwrap();
+    let schema = writer
+        .add_schema("sensor_msgs/msg/Imu", "ros2msg", b"")
+        .unwrap();
+    let channel = writer
+        .add_channel(schema, "/imu", "cdr", &BTreeMap::new())
+        .unwrap();
+    for k in 0..3 {
+        let mut data = Vec::new();
+        omnidrive::log::bag::encode(&imu(k), &mut data).unwrap();
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: k as u32,
+            log_time: k as u64 * 1_000_000_000,
+            publish_time: k as u64 * 1_000_000_000,
+        };
+        writer.write_to_known_channel(&header, &data).unwrap();
+    }
+    writer.finish().unwrap();
+    drop(writer);
+    let bag = Bag::open(&path).unwrap();
+    let e = bag
+        .series(&[Want::new("gyro", "/imu")], Stamp::Header)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("message 0") && e.contains("orientation is unknown"),
+        "{e}"
+    );
+    let rates = bag
+        .series(
+            &[Want::new("omega", "/imu.angular_velocity.z")],
+            Stamp::Header,
+        )
+        .unwrap();
+    assert_eq!(rates[0].values, [0.0, 0.25, 0.5]);
+}

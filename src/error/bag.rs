@@ -130,6 +130,9 @@ pub enum BagProblem {
     /// A CDR message that cannot be decoded for another reason (its encapsulation header,
     /// a string that is not UTF-8).
     BadMessage(String),
+    /// A heading was asked of a message whose orientation is unknown: an Imu marking it so
+    /// (orientation_covariance[0] = −1, REP 145) or a quaternion of zero length.
+    NoOrientation,
     /// A topic without any message, where one is needed (a Path).
     NoMessage,
     /// A header stamp that is not after the previous message's in the same topic.
@@ -207,6 +210,10 @@ impl fmt::Display for BagProblem {
                 "the CDR message ends before its last field ({length} bytes)"
             ),
             BagProblem::BadMessage(text) => write!(f, "the CDR message cannot be decoded: {text}"),
+            BagProblem::NoOrientation => f.write_str(
+                "its orientation is unknown (an Imu's orientation_covariance[0] = -1, or a \
+                 quaternion of zero length): it gives no heading",
+            ),
             BagProblem::NoMessage => f.write_str("the topic has no message"),
             BagProblem::StampOrder { previous, stamp } => write!(
                 f,

@@ -62,6 +62,7 @@ struct OdometryRead {
 struct ImuRead {
     header: StampOnly,
     orientation: Quaternion,
+    /// Read for its first element only: −1 marks no orientation.
     _orientation_covariance: [f64; 9],
     angular_velocity: Vector3,
     _angular_velocity_covariance: [f64; 9],
@@ -120,7 +121,13 @@ pub(crate) fn decode_flat(kind: Kind, data: &[u8], out: &mut Flat) -> Result<(),
         Kind::Imu => {
             let m: ImuRead = decode_prefix(data, 9 * 8)?;
             out.stamp = Some(m.header.stamp.ns());
-            out.leaves.extend(q(m.orientation));
+            // REP 145: an IMU without an orientation estimate marks it so; its quaternion is
+            // no heading (often all zeros, whose yaw would read as 0).
+            if m._orientation_covariance[0] == -1.0 {
+                out.leaves.extend([f64::NAN; 4]);
+            } else {
+                out.leaves.extend(q(m.orientation));
+            }
             out.leaves.extend(v(m.angular_velocity));
             out.leaves.extend(v(m.linear_acceleration));
         }

@@ -66,6 +66,8 @@ impl Quaternion {
     /// of tf2's `getRPY`.
     pub fn yaw(&self) -> f64 {
         let Quaternion { x, y, z, w } = *self;
+        // The unit quaternion's form (ROS's are normalized): exact where it matters, a yaw
+        // written and read back is the same double.
         (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z))
     }
 

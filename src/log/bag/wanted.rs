@@ -31,6 +31,12 @@ pub(super) struct Wanted {
     joints: Joints,
     /// Each pick's joint index in the last JointState (found again when its names change).
     joint_index: Vec<usize>,
+    /// Messages decoded, kept or not (a message's index in its topic).
+    seen: u64,
+    /// The first JointState that lacked a wanted joint: such messages are skipped (a
+    /// `/joint_states` merged from several publishers names other joints in each), and it is
+    /// the error when no message has them all.
+    absent: Option<BagError>,
 }
 
 impl Wanted {
@@ -45,6 +51,8 @@ impl Wanted {
             in_order: true,
             joints: Joints::default(),
             joint_index: Vec::new(),
+            seen: 0,
+            absent: None,
         }
     }
 
@@ -62,7 +70,8 @@ impl Wanted {
         data: &[u8],
         flat: &mut Flat,
     ) -> std::result::Result<(), BagError> {
-        let k = self.log.len() as u64;
+        let k = self.seen;
+        self.seen += 1;
         let at = |p: BagProblem| BagError::on(&self.topic, p).at_message(k);
         let log = ns(log);
         if self.log.last().is_some_and(|&l| log < l) {
@@ -71,12 +80,19 @@ impl Wanted {
         let stamp = if self.kind == Kind::JointState {
             self.joints.read(data).map_err(at)?;
             if !self.joints.same_names || self.joint_index.len() != self.picks.len() {
-                self.joint_index = self
+                let found = self
                     .picks
                     .iter()
                     .map(|p| joint_index(&self.joints, p))
-                    .collect::<std::result::Result<_, _>>()
-                    .map_err(at)?;
+                    .collect::<std::result::Result<_, _>>();
+                match found {
+                    Ok(index) => self.joint_index = index,
+                    Err(problem) => {
+                        self.joint_index.clear();
+                        self.absent.get_or_insert_with(|| at(problem));
+                        return Ok(());
+                    }
+                }
             }
             for ((pick, &i), column) in self
                 .picks
@@ -92,13 +108,20 @@ impl Wanted {
             for (pick, column) in self.picks.iter().zip(&mut self.values) {
                 column.push(match *pick {
                     Pick::Leaf(i) => flat.leaves[i],
-                    Pick::Yaw(i) => messages::Quaternion {
-                        x: flat.leaves[i],
-                        y: flat.leaves[i + 1],
-                        z: flat.leaves[i + 2],
-                        w: flat.leaves[i + 3],
+                    Pick::Yaw(i) => {
+                        let q = messages::Quaternion {
+                            x: flat.leaves[i],
+                            y: flat.leaves[i + 1],
+                            z: flat.leaves[i + 2],
+                            w: flat.leaves[i + 3],
+                        };
+                        let norm = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+                        // NaN (no orientation) fails this too.
+                        if !(norm > 1e-12) {
+                            return Err(at(BagProblem::NoOrientation));
+                        }
+                        q.yaw()
                     }
-                    .yaw(),
                     Pick::Joint { .. } => unreachable!("joints are picked from JointStates only"),
                 });
             }
@@ -119,6 +142,11 @@ impl Wanted {
             order.sort_by_key(|&i| self.log[i]);
             order
         });
+        if self.log.is_empty()
+            && let Some(absent) = &self.absent
+        {
+            return Err(absent.clone().into());
+        }
         let use_header = stamp == Stamp::Header && self.kind.has_header();
         let source = if use_header { &self.header } else { &self.log };
         let times: Vec<i64> = match &order {
