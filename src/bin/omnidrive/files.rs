@@ -190,11 +190,31 @@ pub fn refuse_overwrite<'a>(
             .filter(|m| m.is_file())
             .map(|m| (m.dev(), m.ino()))
     };
+    let inputs: Vec<&Path> = inputs.into_iter().collect();
+    // A folder read as an input (a rosbag2 bag) holds its files: none is written over.
+    let folders: Vec<(&Path, std::path::PathBuf)> = inputs
+        .iter()
+        .filter_map(|p| Some((*p, fs::canonicalize(p).ok().filter(|c| c.is_dir())?)))
+        .collect();
     let inputs: Vec<(&Path, (u64, u64))> = inputs
         .into_iter()
         .filter_map(|p| id(p).map(|i| (p, i)))
         .collect();
     for output in outputs {
+        let parent = match output.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        if let Ok(parent) = fs::canonicalize(parent)
+            && let Some((folder, _)) = folders.iter().find(|(_, f)| parent.starts_with(f))
+        {
+            return Err(BadInput(format!(
+                "{}: is inside the input folder {}; refusing to write into an input",
+                output.display(),
+                folder.display()
+            ))
+            .into());
+        }
         let Some(out_id) = id(output) else { continue };
         if let Some((input, _)) = inputs.iter().find(|(_, i)| *i == out_id) {
             return Err(BadInput(format!(

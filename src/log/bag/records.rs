@@ -10,9 +10,10 @@ use mcap::records::op;
 
 use crate::error::{BagError, BagProblem};
 
-/// The largest chunk decompressed: a corrupt size cannot make us allocate more (real
-/// recorders write chunks of a few MiB).
-const MAX_CHUNK: u64 = 1 << 32;
+/// The largest chunk decompressed, 256 MiB: a corrupt size or a decompression bomb cannot
+/// make us allocate more (real recorders write chunks of a few MiB; rosbag2's default is
+/// 768 KiB), and memory stays bounded by one chunk.
+pub(crate) const MAX_CHUNK: u64 = 1 << 28;
 
 /// Walks the records of `pieces` (each a run of whole records: the data section after the
 /// magic, or chunk records one after another), chunks unpacked, up to the data end record,
@@ -82,6 +83,7 @@ impl Unpacker {
             .get(..32)
             .ok_or_else(|| bad("shorter than its header"))?;
         let size = u64::from_le_bytes(fixed[16..24].try_into().expect("8 bytes"));
+        let crc = u32::from_le_bytes(fixed[24..28].try_into().expect("4 bytes"));
         let name_len = u32::from_le_bytes(fixed[28..32].try_into().expect("4 bytes")) as usize;
         let name = body
             .get(32..32 + name_len)
@@ -95,7 +97,19 @@ impl Unpacker {
             .ok()
             .and_then(|n| body.get(after + 8..(after + 8).checked_add(n)?))
             .ok_or_else(|| bad("whose records run past its end"))?;
+        // A CRC of 0 means none was written (MCAP's rule).
+        let check = |bytes: &[u8]| -> Result<(), BagError> {
+            let found = crc32fast::hash(bytes);
+            if crc != 0 && found != crc {
+                return Err(bad(&format!(
+                    "whose records do not match its checksum (CRC-32 {found:#010x}, the chunk \
+                     says {crc:#010x}): the file is damaged"
+                )));
+            }
+            Ok(())
+        };
         if name.is_empty() {
+            check(records)?;
             return Ok(records);
         }
         if size > MAX_CHUNK {
@@ -137,6 +151,7 @@ impl Unpacker {
                 self.buffer.len()
             )));
         }
+        check(&self.buffer)?;
         Ok(&self.buffer)
     }
 }
@@ -167,9 +182,13 @@ mod tests {
     }
 
     fn chunk(codec: &str, records: &[u8], stored: &[u8]) -> Vec<u8> {
+        chunk_with_crc(codec, records, stored, 0)
+    }
+
+    fn chunk_with_crc(codec: &str, records: &[u8], stored: &[u8], crc: u32) -> Vec<u8> {
         let mut body = vec![0; 16];
         body.extend_from_slice(&(records.len() as u64).to_le_bytes());
-        body.extend_from_slice(&0u32.to_le_bytes());
+        body.extend_from_slice(&crc.to_le_bytes());
         body.extend_from_slice(&(codec.len() as u32).to_le_bytes());
         body.extend_from_slice(codec.as_bytes());
         body.extend_from_slice(&(stored.len() as u64).to_le_bytes());
@@ -207,6 +226,31 @@ mod tests {
             .chain(inner_ops.iter().copied().cycle().take(6))
             .collect();
         assert_eq!(opcodes(&file).unwrap(), want);
+    }
+
+    /// A chunk's records must match its CRC-32 (0: none written); a bomb's size is refused
+    /// before anything is decompressed.
+    #[test]
+    fn checksums_are_checked_and_huge_chunks_refused() {
+        let inner = record(op::MESSAGE, &[5; 30]);
+        let mut flipped = inner.clone();
+        flipped[20] ^= 1;
+        let crc = crc32fast::hash(&inner);
+        let zstd = zstd::bulk::compress(&flipped, 3).unwrap();
+        assert!(opcodes(&chunk_with_crc("", &inner, &inner, crc)).is_ok());
+        assert!(opcodes(&chunk_with_crc("", &flipped, &flipped, 0)).is_ok());
+        for damaged in [
+            chunk_with_crc("", &flipped, &flipped, crc),
+            chunk_with_crc("zstd", &flipped, &zstd, crc),
+        ] {
+            let e = opcodes(&damaged).unwrap_err().to_string();
+            assert!(e.contains("do not match its checksum"), "{e}");
+        }
+        let mut bomb = chunk("zstd", &inner, &zstd);
+        // The uncompressed size, after the two times.
+        bomb[9 + 16..9 + 24].copy_from_slice(&(MAX_CHUNK + 1).to_le_bytes());
+        let e = opcodes(&bomb).unwrap_err().to_string();
+        assert!(e.contains("beyond 268435456"), "{e}");
     }
 
     #[test]
