@@ -434,3 +434,31 @@ fn the_readmes_log_section_shows_what_the_commands_print() {
     );
     assert_eq!(commands, 6);
 }
+
+/// A rotation's angle (a Rotation2d's value, a quaternion's yaw) is radians by its type:
+/// `--heading-unit deg`, the unit of plain numbers, leaves it as it is (it read a pose's
+/// heading of π/2 as 0.027 rad).
+#[test]
+fn a_rotations_angle_is_radians_whatever_the_heading_unit() {
+    let pose = "x=/Odometry/Robot,y=/Odometry/Robot,phi=/Odometry/Robot";
+    for (robot, log, how) in [
+        (FRC, WPILOG, ["--map", pose]),
+        (OMNI3, BAG, ["--topic", "/odom"]),
+    ] {
+        let args = [
+            "convert", "-r", robot, log, how[0], how[1], "--emit", "state",
+        ];
+        let (header, plain) = csv_of(&args);
+        let (_, degrees) = csv_of(&[&args[..], &["--heading-unit", "deg"]].concat());
+        let phi = column(&header, "phi");
+        assert_eq!(plain.len(), degrees.len());
+        for (a, b) in plain.iter().zip(&degrees) {
+            assert!(
+                (a[phi] - b[phi]).abs() < 1e-12,
+                "{log}: {} vs {}",
+                a[phi],
+                b[phi]
+            );
+        }
+    }
+}

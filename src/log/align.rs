@@ -216,6 +216,7 @@ mod tests {
             signal: format!("/{ours}"),
             times: times.to_vec(),
             values: values.to_vec(),
+            radians: false,
         }
     }
 

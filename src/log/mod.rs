@@ -74,6 +74,9 @@ pub struct Series {
     /// The value at each time (booleans 0 or 1, integers as the nearest double, radians
     /// for angles; unwrapped later, by [`align`]).
     pub values: Vec<f64>,
+    /// The values are radians by their type (a Rotation2d's value, a quaternion's yaw), not
+    /// in whatever unit a plain number was logged in: `--heading-unit deg` does not apply.
+    pub radians: bool,
 }
 
 /// Which timestamp of a bag's message is its time.

@@ -189,6 +189,15 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
         Format::Bag => read_bag(source, &wants)?,
         _ => unreachable!("only logs are read here"),
     };
+    let mut series = series;
+    if turn == 360.0 {
+        // --heading-unit deg is the unit of plain numbers (a gyro logged in degrees); a
+        // rotation's angle is radians by its type, given in degrees here so that the one unit
+        // reads all of them.
+        for s in series.iter_mut().filter(|s| s.radians) {
+            s.values.iter_mut().for_each(|v| *v = v.to_degrees());
+        }
+    }
     let clock = match (&options.clock, &options.topic) {
         (Some(c), _) => Clock::Of(c.clone()),
         (None, _) => Clock::First,

@@ -151,6 +151,7 @@ impl Bag {
                 signal,
                 times: times.clone(),
                 values,
+                radians: topics[t].is_yaw(p),
             });
         }
         Ok(out)
@@ -256,6 +257,7 @@ impl Bag {
             signal: topic.to_string(),
             times: times.clone(),
             values: path.poses.iter().map(|p| f(&p.pose)).collect(),
+            radians: ours == "phi",
         };
         Ok(Trajectory {
             series: vec![

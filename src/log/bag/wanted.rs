@@ -56,6 +56,11 @@ impl Wanted {
         }
     }
 
+    /// Pick `p` is a quaternion's yaw: radians by its type.
+    pub(super) fn is_yaw(&self, p: usize) -> bool {
+        matches!(self.picks[p], Pick::Yaw(_))
+    }
+
     /// Adds a pick, and its column; returns its index.
     pub(super) fn add(&mut self, pick: Pick) -> usize {
         self.picks.push(pick);

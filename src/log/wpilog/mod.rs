@@ -131,6 +131,7 @@ fn read_to_cut(bytes: &[u8], wants: &[Want]) -> Result<(Read, Option<Cut>)> {
         .collect();
     for (k, plan) in plans.iter().enumerate() {
         for e in plan {
+            out[e.want].radians = e.radians;
             out[e.want].times.reserve(scan.starts[k].count as usize);
             out[e.want].values.reserve(scan.starts[k].count as usize);
         }

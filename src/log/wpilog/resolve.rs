@@ -27,6 +27,8 @@ pub(super) struct Extract {
     pub index: usize,
     /// The number inside the value or struct.
     pub leaf: Leaf,
+    /// The number is a rotation's angle (a Rotation2d's `value`): radians by its type.
+    pub radians: bool,
 }
 
 /// Why a payload does not hold the number.
@@ -153,11 +155,19 @@ pub(super) fn extract(
         }
         None => return Err(absent(path)),
     };
+    // WPILib's angles are Rotation2d's `value`, in radians: the struct itself, or a field of
+    // that type (`rotation.value` of a Pose2d).
+    let radians = name == "Rotation2d"
+        || layout
+            .leaves
+            .iter()
+            .any(|(p, l)| l.at == leaf.at && p.split('.').rev().nth(1) == Some("rotation"));
     Ok(Extract {
         want,
         shape,
         index,
         leaf,
+        radians,
     })
 }
 
@@ -180,12 +190,14 @@ fn scalar(
             shape: Shape::Fixed(prim.size()),
             index: 0,
             leaf,
+            radians: false,
         }),
         (true, _, Some((index, ""))) => Ok(Extract {
             want,
             shape: Shape::Array(prim.size()),
             index,
             leaf,
+            radians: false,
         }),
         (true, "", _) => Err(WpilogProblem::ElementNeeded { kind: kind.into() }),
         _ => Err(WpilogProblem::NoFields {
