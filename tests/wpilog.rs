@@ -418,6 +418,31 @@ fn a_record_before_its_start_is_located() {
     );
 }
 
+/// Two entries of one name live at once (two ids, neither finished) cannot be told apart:
+/// their records interleaved made a heading turn at 626 392 rad/s. Refused; one finished
+/// before the other starts is one entry restarted, read as one.
+#[test]
+fn two_live_entries_of_one_name_are_refused() {
+    let mut log = Log::new();
+    log.start(1, "/v", "double")
+        .start(2, "/v", "float")
+        .double(1, 10, 1.0)
+        .record(2, 20, &2.0f32.to_le_bytes());
+    let e = refusal(&log.bytes(), &[Want::new("x", "/v")]).to_string();
+    assert!(
+        e.contains("starts a second entry '/v' while the first is not finished"),
+        "{e}"
+    );
+    let mut log = Log::new();
+    log.start(1, "/v", "double")
+        .double(1, 10, 1.0)
+        .finish(1)
+        .start(2, "/v", "double")
+        .double(2, 20, 2.0);
+    let got = wpilog::series(&log.bytes(), &[Want::new("x", "/v")]).unwrap();
+    assert_eq!(got[0].values, [1.0, 2.0]);
+}
+
 #[test]
 fn a_restarted_id_may_name_another_entry_and_metadata_is_ignored() {
     let mut log = Log::new();

@@ -237,6 +237,9 @@ struct Started {
     offset: usize,
     /// The struct whose schema it carries (`/.schema/struct:NAME`).
     schema_of: Option<String>,
+    /// Started while another entry of the same name was live: the two entries' records
+    /// cannot be told apart by name.
+    twin: bool,
 }
 
 /// The first pass: every Start, with its records' count and span, and the schemas.
@@ -260,6 +263,8 @@ impl Scan {
         };
         let mut records = Records::new(bytes, first);
         let mut ids = Ids::default();
+        // How many entries of each name are started and not finished.
+        let mut live: HashMap<String, u32> = HashMap::new();
         loop {
             let r = match records.next_record() {
                 Ok(Some(r)) => r,
@@ -273,6 +278,13 @@ impl Scan {
             if r.id == 0 {
                 match control(r.payload).map_err(at)? {
                     Control::Start { id, name, kind } => {
+                        // An id started again without a finish ends its first entry.
+                        if let Some(k) = ids.get(id) {
+                            live.entry(scan.starts[k as usize].name.clone())
+                                .and_modify(|n| *n -= 1);
+                        }
+                        let twin = live.get(name).is_some_and(|&n| n > 0);
+                        *live.entry(name.to_owned()).or_default() += 1;
                         ids.start(id, scan.starts.len() as u32);
                         scan.starts.push(Started {
                             name: name.to_owned(),
@@ -281,9 +293,14 @@ impl Scan {
                             span: None,
                             offset: r.offset,
                             schema_of: name.strip_prefix(SCHEMA_PREFIX).map(str::to_owned),
+                            twin,
                         });
                     }
                     Control::Finish { id } => {
+                        if let Some(k) = ids.get(id) {
+                            live.entry(scan.starts[k as usize].name.clone())
+                                .and_modify(|n| *n -= 1);
+                        }
                         if !ids.finish(id) {
                             return Err(at(WpilogProblem::BadControl {
                                 why: format!("it finishes entry id {id}, which is not started"),
@@ -347,6 +364,18 @@ impl Scan {
             for (k, started) in self.starts.iter().enumerate() {
                 if started.name != entry {
                     continue;
+                }
+                if started.twin {
+                    return Err(WpilogError::at(
+                        started.offset as u64,
+                        WpilogProblem::BadControl {
+                            why: format!(
+                                "it starts a second entry '{entry}' while the first is not \
+                                 finished: their records cannot be told apart by name"
+                            ),
+                        },
+                    )
+                    .in_entry(entry));
                 }
                 let e = extract(w, &want.ours, &started.kind, rest, &mut self.schemas)
                     .map_err(|p| WpilogError::at(started.offset as u64, p).in_entry(entry))?;

@@ -13,14 +13,21 @@ use crate::error::WpilogProblem;
 pub(super) struct Schemas {
     texts: HashMap<String, String>,
     layouts: HashMap<String, Layout>,
+    /// Structs the log defines twice with different texts: which records were written
+    /// under which cannot be told, so they are not decoded.
+    redefined: std::collections::HashSet<String>,
 }
 
 /// How deep structs may nest (a cycle in the schemas stops here).
 const DEPTH: usize = 32;
 
 impl Schemas {
-    /// `text` is the schema of struct `name` (a later one replaces an earlier).
+    /// `text` is the schema of struct `name`; the same text again changes nothing, another
+    /// one marks the struct redefined.
     pub fn add(&mut self, name: &str, text: String) {
+        if self.texts.get(name).is_some_and(|t| *t != text) {
+            self.redefined.insert(name.to_owned());
+        }
         self.texts.insert(name.to_owned(), text);
         self.layouts.remove(name);
     }
@@ -34,6 +41,14 @@ impl Schemas {
 
     /// The layout of struct `name`.
     pub fn layout(&mut self, name: &str) -> Result<&Layout, WpilogProblem> {
+        if self.redefined.contains(name) {
+            return Err(WpilogProblem::BadSchema {
+                name: name.into(),
+                why: "the log defines it twice, differently: which records follow which \
+                      cannot be told"
+                    .into(),
+            });
+        }
         if !self.layouts.contains_key(name) {
             let layout = self.flatten(name, 0)?;
             self.layouts.insert(name.to_owned(), layout);
@@ -91,6 +106,15 @@ mod tests {
             .iter()
             .map(|(p, l)| (p.as_str(), l.at))
             .collect()
+    }
+
+    #[test]
+    fn a_struct_defined_twice_differently_is_not_decoded() {
+        let mut same = schemas(&[("P", "double x;double y"), ("P", "double x;double y")]);
+        assert!(same.layout("P").is_ok());
+        let mut two = schemas(&[("P", "double x;double y"), ("P", "double y;double x")]);
+        let e = two.layout("P").unwrap_err().to_string();
+        assert!(e.contains("defines it twice, differently"), "{e}");
     }
 
     #[test]
