@@ -121,8 +121,8 @@ impl Wanted {
                             w: flat.leaves[i + 3],
                         };
                         let norm = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
-                        // NaN (no orientation) fails this too.
-                        if !(norm > 1e-12) {
+                        // NaN (no orientation) is not a length either.
+                        if norm.is_nan() || norm <= 1e-12 {
                             return Err(at(BagProblem::NoOrientation));
                         }
                         q.yaw()
