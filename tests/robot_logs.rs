@@ -462,3 +462,95 @@ fn a_rotations_angle_is_radians_whatever_the_heading_unit() {
         }
     }
 }
+
+/// A log is told by its first bytes when its name says nothing (a `.log`, a `.dat`), and
+/// `--format` reads one from standard input; an output named as a log that the command
+/// does not write is refused, before anything is written.
+#[test]
+fn logs_are_told_by_their_magic_and_outputs_by_what_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let renamed = dir.path().join("robot.log");
+    std::fs::copy(root().join(WPILOG), &renamed).unwrap();
+    let encoders = ["odometry", "-r", FRC, "--map", ENCODERS];
+    let by_name = run(&[&encoders[..], &[WPILOG]].concat());
+    let by_magic = run(&[&encoders[..], &[renamed.to_str().unwrap()]].concat());
+    assert!(by_magic.status.success(), "{}", text(&by_magic.stderr));
+    assert_eq!(by_name.stdout, by_magic.stdout);
+    let stdin = std::fs::read(root().join(WPILOG)).unwrap();
+    let piped = omnidrive(
+        root(),
+        &[&encoders[..], &["-", "--format", "wpilog"]].concat(),
+        Some(&stdin),
+    );
+    assert!(piped.status.success(), "{}", text(&piped.stderr));
+    assert_eq!(by_name.stdout, piped.stdout);
+    let bag = dir.path().join("bag.dat");
+    std::fs::copy(root().join(BAG), &bag).unwrap();
+    let shown = run(&["inspect", bag.to_str().unwrap()]);
+    assert!(text(&shown.stdout).starts_with("ROS 2 bag: 6 topics"));
+
+    for (args, says) in [
+        (
+            vec![
+                "retime",
+                "-r",
+                FRC,
+                "trajectories/frc_mecanum_example.path",
+                "-o",
+            ],
+            "x.mcap: retime does not write a ROS 2 bag",
+        ),
+        (
+            vec!["convert", "-r", FRC, "trajectories/s_curve.csv", "-o"],
+            "x.wpilog: convert does not write a WPILib data log",
+        ),
+    ] {
+        let name = if says.starts_with("x.mcap") {
+            "x.mcap"
+        } else {
+            "x.wpilog"
+        };
+        let out = dir.path().join(name);
+        let run = run(&[&args[..], &[out.to_str().unwrap()]].concat());
+        assert_eq!(run.status.code(), Some(2));
+        assert!(text(&run.stderr).contains(says), "{}", text(&run.stderr));
+        assert!(!out.exists());
+    }
+}
+
+/// A rosbag2 folder read as an input is never written into (writing its own .mcap or
+/// metadata.yaml destroyed the recording).
+#[test]
+fn an_input_folder_is_never_written_into() {
+    let dir = tempfile::tempdir().unwrap();
+    let bag = dir.path().join("bag");
+    std::fs::create_dir(&bag).unwrap();
+    for f in std::fs::read_dir(root().join("tests/data/bags/omni3")).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, bag.join(f.file_name().unwrap())).unwrap();
+    }
+    let before: Vec<Vec<u8>> = ["metadata.yaml", "omni3.mcap"]
+        .iter()
+        .map(|f| std::fs::read(bag.join(f)).unwrap())
+        .collect();
+    for target in ["omni3.mcap", "metadata.yaml"] {
+        let out = bag.join(target);
+        let args = [
+            "convert",
+            "-r",
+            OMNI3,
+            bag.to_str().unwrap(),
+            "--topic",
+            "/odom",
+            "-o",
+        ];
+        let run = run(&[&args[..], &[out.to_str().unwrap()]].concat());
+        assert_eq!(run.status.code(), Some(2), "{target}");
+        assert!(text(&run.stderr).contains("is inside the input folder"));
+    }
+    let after: Vec<Vec<u8>> = ["metadata.yaml", "omni3.mcap"]
+        .iter()
+        .map(|f| std::fs::read(bag.join(f)).unwrap())
+        .collect();
+    assert_eq!(before, after);
+}

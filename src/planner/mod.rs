@@ -55,12 +55,27 @@ impl Format {
         }
     }
 
-    /// [`Format::of_name`], and a folder holding a `metadata.yaml` is a rosbag2 bag.
+    /// [`Format::of_name`]; a folder holding a `metadata.yaml` is a rosbag2 bag, and a file
+    /// whose name says nothing else is a log when it starts as one (`WPILOG`, MCAP's magic):
+    /// a renamed log is not read as CSV.
     pub fn of_path(path: &Path) -> Format {
         if path.is_dir() && path.join("metadata.yaml").is_file() {
             return Format::Bag;
         }
-        Format::of_name(path)
+        let by_name = Format::of_name(path);
+        if by_name != Format::Csv || !path.is_file() {
+            return by_name;
+        }
+        let mut head = [0u8; 8];
+        let read = std::fs::File::open(path).and_then(|mut f| {
+            use std::io::Read;
+            f.read(&mut head)
+        });
+        match read {
+            Ok(n) if head[..n].starts_with(b"WPILOG") => Format::Wpilog,
+            Ok(8) if head == *b"\x89MCAP0\r\n" => Format::Bag,
+            _ => Format::Csv,
+        }
     }
 
     /// True for a robot's log (a data log or a bag), read into a table of signals.

@@ -295,6 +295,9 @@ pub struct OdometryArgs {
 
     #[command(flatten)]
     pub columns: ColumnArgs,
+
+    #[command(flatten)]
+    pub format: FormatArgs,
 }
 
 /// Arguments of `omnidrive plot`.

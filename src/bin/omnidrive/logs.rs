@@ -469,6 +469,27 @@ impl std::fmt::Display for InventoryTable<'_> {
     }
 }
 
+/// Refuses an output named as a log that `command` does not write: only `convert` and
+/// `odometry` write bags, and nothing writes a data log (they would get CSV text under that
+/// name).
+pub fn refuse_log_output(output: &Stream, command: &str, writes_bags: bool) -> Result<()> {
+    let Stream::File(path) = output else {
+        return Ok(());
+    };
+    let format = Format::of_name(path);
+    let what = match format {
+        Format::Wpilog => "a WPILib data log",
+        Format::Bag if !writes_bags => "a ROS 2 bag",
+        _ => return Ok(()),
+    };
+    Err(Usage::new(format!(
+        "{}: {command} does not write {what} (convert and odometry write bags, nothing writes a \
+         data log)",
+        path.display()
+    ))
+    .into())
+}
+
 /// True when `stream` is a file named `.mcap`: a command writes a bag there.
 pub fn writes_bag(stream: &Stream) -> bool {
     matches!(stream, Stream::File(p) if Format::of_name(p) == Format::Bag)

@@ -132,6 +132,7 @@ fn check(config: &CheckConfig) -> Result<Exit> {
 
 fn odometry(config: &OdometryConfig) -> Result<Exit> {
     refuse_overwrite(&config.input.stream, &config.robot, &config.output)?;
+    logs::refuse_log_output(&config.output, "odometry", true)?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
     let path = omnidrive::PathOptions {
@@ -179,6 +180,7 @@ fn refuse_overwrite(
 }
 
 fn plot(config: &PlotConfig) -> Result<Exit> {
+    logs::refuse_log_output(&config.output, "plot", false)?;
     files::refuse_overwrite(
         config
             .input
@@ -239,6 +241,7 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
 
 fn retime(config: &RetimeConfig) -> Result<Exit> {
     refuse_overwrite(&config.input.stream, &config.robot, &config.output)?;
+    logs::refuse_log_output(&config.output, "retime", false)?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
     let input = planned::open(&config.input, config.options.path, |r| r)?;
@@ -317,6 +320,7 @@ fn retime_job(
 }
 
 fn generate(config: &GenConfig) -> Result<Exit> {
+    logs::refuse_log_output(&config.output, "gen", false)?;
     let rows = config.spec.rows()?;
     with_output(&config.output, |out| {
         let mut w = RowWriter::new(out, None, config.delimiter);
@@ -356,6 +360,9 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
         inputs.chain([config.robot.as_path()]),
         config.jobs.iter().filter_map(|j| j.output.path()),
     )?;
+    for job in &config.jobs {
+        logs::refuse_log_output(&job.output, "convert", true)?;
+    }
     let robot = load_robot(&config.robot)?;
     if let Some(dir) = &config.out_dir {
         std::fs::create_dir_all(dir)

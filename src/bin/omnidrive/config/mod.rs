@@ -357,23 +357,14 @@ impl OdometryArgs {
             delimiter: input.delimiter(self.columns.delimiter()?, b','),
             columns: self.columns.columns()?,
         };
-        let format = match &input {
-            Stream::File(p) => Format::of_path(p),
-            Stream::Std => Format::Csv,
-        };
-        if format.planner().is_some() {
+        let input = self.format.source(input, false)?;
+        if input.format.planner().is_some() {
             return Err(Usage::new(format!(
                 "odometry reads wheel positions or speeds: {} is a planner's file",
                 input.name()
             )));
         }
-        let input = Source {
-            stream: input,
-            format,
-            planner: ReadOptions::default(),
-            log: LogOptions::default(),
-        }
-        .with_log(&self.columns)?;
+        let input = input.with_log(&self.columns)?;
         Ok(OdometryConfig {
             robot: self.robot.clone(),
             input,
