@@ -294,13 +294,57 @@ fn bags_written_read_back_as_their_csv() {
         "--emit",
         "state",
     ]);
-    let (x, y) = (column(&header, "x"), column(&header, "y"));
-    let (bx, by) = (column(&back.0, "x"), column(&back.0, "y"));
+    let (x, y, phi) = (
+        column(&header, "x"),
+        column(&header, "y"),
+        column(&header, "phi"),
+    );
+    let (bx, by, bphi) = (
+        column(&back.0, "x"),
+        column(&back.0, "y"),
+        column(&back.0, "phi"),
+    );
     assert_eq!(back.1.len(), rows.len());
     for (a, b) in rows.iter().zip(&back.1) {
         assert_eq!(a[x].to_bits(), b[bx].to_bits());
         assert_eq!(a[y].to_bits(), b[by].to_bits());
+        assert!(
+            (a[phi] - b[bphi]).abs() < 1e-12,
+            "{} vs {}",
+            a[phi],
+            b[bphi]
+        );
     }
+    // The written twist is the body twist: against the script's true /odom twist (body
+    // frame, at its stamps), within what a 10 ms chord of encoder angles can tell (the chord
+    // ending at a row is the motion 5 ms before it: 1e-2 at these accelerations; a twist
+    // turned the wrong way is off by 0.1 and more).
+    let odom_bag = omnidrive::log::bag::Bag::open(std::path::Path::new(odom)).unwrap();
+    let wants = [
+        "twist.twist.linear.x",
+        "twist.twist.linear.y",
+        "twist.twist.angular.z",
+    ]
+    .map(|f| omnidrive::log::Want::new("omega", format!("/omnidrive/odom.{f}")));
+    let twist = odom_bag
+        .series(&wants, omnidrive::log::Stamp::Header)
+        .unwrap();
+    let truth_odom = truth("/odom");
+    let mut compared = 0;
+    for (k, &t) in twist[0].times.iter().enumerate() {
+        let Some((_, v)) = truth_odom.iter().find(|(s, _)| *s == t) else {
+            continue;
+        };
+        for (c, want) in v[3..6].iter().enumerate() {
+            let got = twist[c].values[k];
+            assert!(
+                (got - want).abs() < 1e-2,
+                "twist {c} at {t}: {got} vs {want}"
+            );
+        }
+        compared += 1;
+    }
+    assert!(compared > 190, "{compared}");
 }
 
 /// inspect lists what a log holds; a log read without a map says what it holds and how to

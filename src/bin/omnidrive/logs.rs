@@ -433,16 +433,25 @@ impl std::fmt::Display for InventoryTable<'_> {
                     Some((a, b)) => (seconds(a), seconds(b)),
                     None => ("-".into(), "-".into()),
                 };
+                // A name is printed as text: a control character in it could fake a row.
+                let shown = |s: &str| {
+                    if s.chars().any(char::is_control) {
+                        s.escape_debug().to_string()
+                    } else {
+                        s.to_string()
+                    }
+                };
                 [
-                    i.name.clone(),
-                    i.kind.clone(),
+                    shown(&i.name),
+                    shown(&i.kind),
                     i.count.to_string(),
                     first,
                     last,
                 ]
             })
             .collect();
-        let head = [what, "type", "count", "first (s)", "last (s)"].map(String::from);
+        // The times a record or message was logged (a bag's header stamps may differ).
+        let head = [what, "type", "count", "first logged (s)", "last logged (s)"].map(String::from);
         let mut width = head.clone().map(|h| h.chars().count());
         for r in &rows {
             for (w, cell) in width.iter_mut().zip(r) {
@@ -562,10 +571,13 @@ pub fn write_wheels(
 
 /// `odometry`'s CSV (t, x, y, phi, dx, dy, dphi: the twist in the world frame) written as a
 /// bag of Odometry messages on `/omnidrive/odom`, the twist turned into the body frame as ROS
-/// wants it, stamped `origin` + t.
+/// wants it, stamped `origin` + t. With `over_intervals` (encoder positions) a row's twist is
+/// the chord of the interval ending at it, turned by the interval's middle heading (the arc's
+/// chord direction, to second order); else it is at the row, turned by the row's heading.
 pub fn write_odometry(
     (csv, delimiter): (&[u8], u8),
     origin: i64,
+    over_intervals: bool,
     out: &mut dyn std::io::Write,
 ) -> Result<()> {
     let written = Written::read(csv, delimiter)?;
@@ -582,8 +594,14 @@ pub fn write_odometry(
     else {
         anyhow::bail!("odometry's output lacks a column of t,x,y,phi,dx,dy,dphi");
     };
-    let mut rows = written.rows.iter().map(|r| {
-        let (sin, cos) = r[phi].sin_cos();
+    let mut rows = written.rows.iter().enumerate().map(|(k, r)| {
+        // The first row takes the first interval's twist, as odometry writes it.
+        let j = k.max(1);
+        let heading = match written.rows.get(j) {
+            Some(end) if over_intervals => 0.5 * (written.rows[j - 1][phi] + end[phi]),
+            _ => r[phi],
+        };
+        let (sin, cos) = heading.sin_cos();
         bag::OdomRow {
             t: stamp(r[t], origin),
             pose: [r[x], r[y], r[phi]],

@@ -153,7 +153,8 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
             .map_err(|e| at.locate(e))
             .with_context(|| source.clone())?;
         if bag_out {
-            logs::write_odometry((&csv, config.options.delimiter), at.origin(), out)?;
+            let csv = (&csv[..], config.options.delimiter);
+            logs::write_odometry(csv, at.origin(), summary.from_positions, out)?;
         }
         if let Some(ratio) = summary.gyro_unit_suspect() {
             let hint = if ratio > 1.0 {

@@ -166,7 +166,8 @@ impl Wanted {
                     stamp: times[k + 1],
                 },
             )
-            .at_message(k as u64 + 1)
+            // The message's index in the file's order, not in the sorted one.
+            .at_message(order.as_ref().map_or(k + 1, |o| o[k + 1]) as u64)
             .into());
         }
         Ok((times, order))

@@ -71,6 +71,9 @@ pub struct OdometrySummary {
     /// With a gyro: how well it explains the wheels' turning in the unit it is read in and in
     /// the other one.
     pub gyro: Option<GyroFit>,
+    /// The wheels were positions: each row's dx, dy, dphi are over the interval ending at it
+    /// (the chord over its length), not at the row (speeds).
+    pub from_positions: bool,
 }
 
 impl OdometrySummary {
@@ -172,7 +175,11 @@ impl Odometry {
             },
         )?;
         let (rows, gyro) = track.finish()?;
-        Ok(OdometrySummary { rows, gyro })
+        Ok(OdometrySummary {
+            rows,
+            gyro,
+            from_positions: used.source == Source::Positions,
+        })
     }
 }
 
