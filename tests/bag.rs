@@ -796,3 +796,23 @@ fn an_imu_without_orientation_gives_no_heading() {
         .unwrap();
     assert_eq!(rates[0].values, [0.0, 0.25, 0.5]);
 }
+
+/// A rosbag2 folder's metadata may name only files inside the folder: `../x.mcap` is not
+/// followed out of it.
+#[test]
+fn a_folders_files_stay_inside_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let bag = dir.path().join("bag");
+    std::fs::create_dir(&bag).unwrap();
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bags/omni3");
+    std::fs::copy(src.join("omni3.mcap"), dir.path().join("omni3.mcap")).unwrap();
+    let meta = std::fs::read_to_string(src.join("metadata.yaml")).unwrap();
+    let escaped = meta.replace("- omni3.mcap", "- ../omni3.mcap");
+    assert_ne!(escaped, meta);
+    std::fs::write(bag.join("metadata.yaml"), escaped).unwrap();
+    let e = Bag::open(&bag).unwrap_err().to_string();
+    assert!(
+        e.contains("'../omni3.mcap', which is not a file inside"),
+        "{e}"
+    );
+}

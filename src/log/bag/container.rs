@@ -342,6 +342,17 @@ pub fn folder_files(dir: &Path) -> Result<Vec<(std::path::PathBuf, String)>, Bag
             "relative_file_paths lists no file".into(),
         )));
     }
+    // A bag's files are its own: a path out of its folder (`../x.mcap`, `/x.mcap`) is not
+    // followed.
+    if let Some(name) = info.relative_file_paths.iter().find(|name| {
+        Path::new(name)
+            .components()
+            .any(|c| !matches!(c, std::path::Component::Normal(_)))
+    }) {
+        return Err(BagError::new(BagProblem::Metadata(format!(
+            "relative_file_paths names '{name}', which is not a file inside the bag's folder"
+        ))));
+    }
     Ok(info
         .relative_file_paths
         .into_iter()
