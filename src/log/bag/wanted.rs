@@ -268,7 +268,8 @@ mod tests {
     }
 
     /// Joints found by name again when a message names others: the same joint from
-    /// reordered names, and a message without it refused at that message.
+    /// reordered names; a message without it is skipped (merged publishers), and refused at
+    /// that message only when no message has it.
     #[test]
     fn joints_are_found_again_when_the_names_change() {
         use crate::log::bag::messages::JointState;
@@ -298,15 +299,20 @@ mod tests {
                 ..JointState::default()
             };
             cdr::encode(&m, &mut bytes).unwrap();
-            let got = w.push(k as u64, &bytes, &mut flat);
-            if k < 3 {
-                got.unwrap();
-            } else {
-                let e = got.unwrap_err();
-                assert_eq!(e.message, Some(3));
-                assert!(matches!(e.problem, BagProblem::JointAbsent { .. }));
-            }
+            w.push(k as u64, &bytes, &mut flat).unwrap();
         }
         assert_eq!(w.values[0], [10.0, 11.0, 12.0]);
+        assert_eq!(w.times(Stamp::Log).unwrap().0, [0, 1, 2]);
+        // A topic none of whose messages has the joint: the first one's error.
+        let mut none = Wanted::new("/js", Kind::JointState);
+        none.add(Pick::Joint {
+            name: "c".into(),
+            part: Part::Velocity,
+        });
+        for k in 0..2 {
+            none.push(k, &bytes, &mut flat).unwrap();
+        }
+        let e = none.times(Stamp::Log).unwrap_err().to_string();
+        assert!(e.contains("message 0") && e.contains("'c'"), "{e}");
     }
 }
