@@ -131,7 +131,7 @@ pub enum BagProblem {
     /// a string that is not UTF-8).
     BadMessage(String),
     /// A heading was asked of a message whose orientation is unknown: an Imu marking it so
-    /// (orientation_covariance[0] = −1, REP 145) or a quaternion of zero length.
+    /// (its first orientation covariance = −1, REP 145) or a quaternion of zero length.
     NoOrientation,
     /// A topic without any message, where one is needed (a Path).
     NoMessage,
