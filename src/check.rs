@@ -10,6 +10,11 @@ use crate::io::Source;
 
 use serde::{Serialize, Serializer};
 
+mod bus;
+
+use bus::{BusPeaks, Target};
+pub use bus::{BusReport, WheelDraw};
+
 use crate::convert::Converter;
 use crate::drive::Split;
 use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
@@ -77,6 +82,10 @@ pub struct LimitReport {
     pub samples: u64,
     /// Per wheel.
     pub wheels: Vec<WheelPeaks>,
+    /// The bus (SPEC 12), when the robot file gives `battery` as a map; not in the JSON
+    /// otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bus: Option<BusReport>,
     /// The trajectory's form, when the report read it from a file (a twist file is slowed
     /// down by scaling its speeds too, not its times alone); not in the JSON.
     #[serde(skip)]
@@ -87,7 +96,7 @@ pub struct LimitReport {
     pub heading: HeadingSpan,
 }
 
-fn finite_or_null<S: Serializer>(v: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
+pub(crate) fn finite_or_null<S: Serializer>(v: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
     if v.is_finite() {
         s.serialize_f64(*v)
     } else {
@@ -116,8 +125,10 @@ fn limit_value(l: &WheelLimits, limit: Limit) -> f64 {
             .as_ref()
             .and_then(|(m, _)| m.total_current_limit())
             .unwrap_or(f64::NAN),
+        Limit::SupplyCurrent => l.supply_limit().unwrap_or(f64::NAN),
         Limit::Traction => l.friction.unwrap_or(f64::NAN),
         Limit::Lift => 0.0,
+        Limit::Brownout => f64::NAN,
     }
 }
 
@@ -160,6 +171,7 @@ struct Peaks {
     splits: Vec<Split>,
     states: Vec<WheelState>,
     heading: HeadingSpan,
+    bus: Option<BusPeaks>,
 }
 
 impl Peaks {
@@ -201,6 +213,7 @@ impl Peaks {
             splits: vec![Split::default(); n],
             states: vec![WheelState::default(); n],
             heading: HeadingSpan::default(),
+            bus: BusPeaks::new(robot),
         }
     }
 
@@ -214,6 +227,9 @@ impl Peaks {
             &mut self.splits,
             &mut self.states,
         );
+        if let Some(b) = &mut self.bus {
+            b.add(s.t, &self.limits, &self.states);
+        }
         for (i, w) in self.wheels.iter_mut().enumerate() {
             let speed = omega[i].abs();
             if speed > w.peak_speed {
@@ -226,7 +242,9 @@ impl Peaks {
             }
             let state = self.states[i];
             for peak in &mut w.limits {
-                let exact = self.limits[i].ratio(peak.limit, &state);
+                let l = &self.limits[i];
+                let on_bus = self.bus.as_ref().and_then(|b| b.ratio(peak.limit, i, l));
+                let exact = on_bus.or_else(|| l.ratio(peak.limit, &state));
                 let ratio = exact.unwrap_or(0.0);
                 if ratio > peak.peak_ratio {
                     (peak.peak_ratio, peak.peak_t) = (ratio, s.t);
@@ -234,8 +252,25 @@ impl Peaks {
                 if ratio > LIMIT && peak.first_exceeded_t.is_none() {
                     peak.first_exceeded_t = Some(s.t);
                 }
-                let need = self.limits[i].slowdown(peak.limit, &state, exact);
+                let (need, flat) = match (&mut self.bus, peak.limit) {
+                    (Some(b), Limit::Voltage | Limit::SupplyCurrent) if b.sags() => {
+                        let target = if peak.limit == Limit::Voltage {
+                            Target::Voltage(i)
+                        } else {
+                            Target::Supply(i)
+                        };
+                        let flat = l.slowdown(peak.limit, &state, l.ratio(peak.limit, &state));
+                        (b.slowdown(&self.limits, &self.states, target), flat)
+                    }
+                    _ => {
+                        let need = l.slowdown(peak.limit, &state, exact);
+                        (need, need)
+                    }
+                };
                 peak.slowdown = peak.slowdown.map(|k| k.max(need)).filter(|k| k.is_finite());
+                if let Some(b) = &mut self.bus {
+                    b.flat = b.flat.map(|k| k.max(flat)).filter(|k| k.is_finite());
+                }
             }
         }
     }
@@ -253,14 +288,21 @@ impl Peaks {
                 .iter()
                 .try_fold(1.0f64, |k, p| p.slowdown.map(|s| k.max(s)));
         }
+        let bus = self.bus.map(BusPeaks::report);
+        let brownout = bus.as_ref().and_then(|b| b.brownout_limit.as_ref());
         let slowdown = wheels
             .iter()
-            .try_fold(1.0f64, |k, w| w.slowdown.map(|s| k.max(s)));
+            .map(|w| w.slowdown)
+            .chain(brownout.map(|p| p.slowdown))
+            .try_fold(1.0f64, |k, s| s.map(|s| k.max(s)));
         LimitReport {
-            within_limits: wheels.iter().all(|w| w.within_limits),
+            within_limits: wheels.iter().all(|w| w.within_limits)
+                && brownout.is_none_or(|p| !p.exceeded)
+                && bus.as_ref().is_none_or(|b| b.infeasible_t.is_none()),
             slowdown,
             samples,
             wheels,
+            bus,
             form: None,
             heading: self.heading,
         }

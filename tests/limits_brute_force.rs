@@ -69,7 +69,7 @@ fn spec_ratio(l: &WheelLimits, limit: Limit, s: &WheelState, x: f64) -> f64 {
     match limit {
         Limit::Speed => now.omega.abs() / l.max_speed.unwrap(),
         Limit::Torque => torque.abs() / l.max_torque.unwrap(),
-        Limit::Voltage | Limit::Current => {
+        Limit::Voltage | Limit::Current | Limit::SupplyCurrent => {
             let (m, battery) = l.motor.as_ref().unwrap();
             let n = f64::from(m.count());
             let tau = if torque * now.omega >= 0.0 {
@@ -78,10 +78,14 @@ fn spec_ratio(l: &WheelLimits, limit: Limit, s: &WheelState, x: f64) -> f64 {
                 torque * m.efficiency() / m.gear_ratio()
             };
             let amps = tau / m.kt() + sense * n * m.datasheet().free_current;
-            if limit == Limit::Current {
-                amps.abs() / (n * m.current_limit().unwrap())
-            } else {
-                (m.gear_ratio() * now.omega / m.kv() + m.resistance() * amps).abs() / battery
+            let volts = m.gear_ratio() * now.omega / m.kv() + m.resistance() * amps;
+            match limit {
+                Limit::Current => amps.abs() / (n * m.current_limit().unwrap()),
+                Limit::Voltage => volts.abs() / battery,
+                // SPEC 12 at a bus that stays at V_b; 0 where the motor has no such limit.
+                _ => m
+                    .supply_current_limit()
+                    .map_or(0.0, |c| (volts * amps).abs() / battery / (n * c)),
             }
         }
         Limit::Traction => {
@@ -95,6 +99,8 @@ fn spec_ratio(l: &WheelLimits, limit: Limit, s: &WheelState, x: f64) -> f64 {
             }
         }
         Limit::Lift => 1.0 - load / l.fair_load,
+        // The bus's, no wheel's: nothing to break here.
+        Limit::Brownout => 0.0,
     }
 }
 

@@ -13,6 +13,7 @@ use smallvec::{SmallVec, smallvec};
 
 use super::quadratic::{Piece, Pieces, first_violation};
 
+use super::battery::{Bus, least_slowdown, plainly_within, supply_ratio};
 use super::dynamics::{Dynamics, Split};
 use crate::model::motor::Motion;
 use crate::model::{Motor, Robot};
@@ -22,21 +23,27 @@ use crate::tolerance::{LIMIT, NEGLIGIBLE_FORCE, ROUNDING_GUARD};
 /// The kinds of limit a wheel can have, in the order reports list them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-// Not #[non_exhaustive]: a new limit (the battery's brownout) should stop every report and
-// test that matches on the limits from compiling until it handles it.
+// Not #[non_exhaustive]: a new limit should stop every report and test that matches on the
+// limits from compiling until it handles it.
 pub enum Limit {
     /// |ω_i| ≤ max_speed.
     Speed,
     /// |T_i| ≤ max_torque.
     Torque,
-    /// |V_i| ≤ V_b: the motor's torque–speed curve.
+    /// |V_i| ≤ V_bus (V_b without sag): the motor's torque–speed curve.
     Voltage,
     /// |I_i| ≤ n·current_limit.
     Current,
+    /// |V_i·I_i|/V_bus ≤ n·supply_current_limit: what the wheel's controllers draw from the
+    /// bus (SPEC 12).
+    SupplyCurrent,
     /// |g_i| ≤ μ·N_i: the wheel does not slip.
     Traction,
     /// N_i ≥ 0: the wheel stays on the floor.
     Lift,
+    /// V_bus ≥ brownout: a limit of the robot's bus, not of one wheel (SPEC 12); no
+    /// [`WheelLimits`] has it.
+    Brownout,
 }
 
 impl Limit {
@@ -46,8 +53,10 @@ impl Limit {
         Limit::Torque,
         Limit::Voltage,
         Limit::Current,
+        Limit::SupplyCurrent,
         Limit::Traction,
         Limit::Lift,
+        Limit::Brownout,
     ];
 
     /// The name reports use.
@@ -57,8 +66,10 @@ impl Limit {
             Limit::Torque => "torque",
             Limit::Voltage => "voltage",
             Limit::Current => "current",
+            Limit::SupplyCurrent => "supply_current",
             Limit::Traction => "traction",
             Limit::Lift => "lift",
+            Limit::Brownout => "brownout",
         }
     }
 }
@@ -186,16 +197,53 @@ impl WheelLimits {
                 .motor
                 .as_ref()
                 .is_some_and(|(m, _)| m.current_limit().is_some()),
+            Limit::SupplyCurrent => self.supply_limit().is_some(),
             Limit::Traction => self.friction.is_some(),
             Limit::Lift => self.lift,
+            Limit::Brownout => false,
         }
     }
 
+    /// n·supply_current_limit of the wheel's motors, A.
+    pub fn supply_limit(&self) -> Option<f64> {
+        self.motor
+            .as_ref()
+            .and_then(|(m, _)| m.total_supply_current_limit())
+    }
+
     /// Current (A) and voltage (V) of the motor in state `s`.
-    fn electrics(&self, s: &WheelState) -> Option<(f64, f64)> {
+    pub fn electrics(&self, s: &WheelState) -> Option<(f64, f64)> {
         let (m, _) = self.motor.as_ref()?;
         let amps = m.current(s.torque(), s.omega, s.motion());
         Some((amps, m.voltage(s.omega, amps)))
+    }
+
+    /// The motor's (V_i, I_i) with state `s` run 1/x times slower: ω·x, T = D·x² + S, the
+    /// free current in its sense at k = 1 (as the exact slowdown takes it); (0, 0) without a
+    /// motor. At x = 1 this is [`WheelLimits::electrics`], swapped.
+    pub fn draw_slowed(&self, s: &WheelState, x: f64) -> (f64, f64) {
+        let Some((m, _)) = self.motor.as_ref() else {
+            return (0.0, 0.0);
+        };
+        let free = m.free_current(s.torque(), s.omega, s.motion());
+        let (omega, torque) = (s.omega * x, s.dynamic_torque * x * x + s.static_torque);
+        let amps = m.motor_torque_current(m.torque(torque, omega)) + free;
+        (m.voltage(omega, amps), amps)
+    }
+
+    /// Bounds over every slower run (x in [0, 1]) of |V_i| and |I_i| (V, A): the current is
+    /// monotone in x (see [`WheelLimits::slowdown`]), so its extremes are at rest and at
+    /// k = 1, and |V_i| ≤ |G·ω/k_v| + R·max|I_i|. (0, 0) without a motor.
+    pub fn draw_bounds(&self, s: &WheelState) -> (f64, f64) {
+        let Some((m, _)) = self.motor.as_ref() else {
+            return (0.0, 0.0);
+        };
+        let amps = self
+            .draw_slowed(s, 0.0)
+            .1
+            .abs()
+            .max(self.draw_slowed(s, 1.0).1.abs());
+        (m.back_emf(s.omega).abs() + m.resistive_voltage(amps), amps)
     }
 
     /// A force of a rounding error's size (below [`NEGLIGIBLE_FORCE`] of M·g/N) is zero: a
@@ -223,6 +271,11 @@ impl WheelLimits {
                 let (m, _) = self.motor.as_ref()?;
                 self.electrics(s)?.0.abs() / m.total_current_limit()?
             }
+            Limit::SupplyCurrent => {
+                let (amps, volts) = self.electrics(s)?;
+                self.supply_ratio(amps, volts)?
+            }
+            Limit::Brownout => return None,
             Limit::Traction => {
                 let grip = self.friction? * self.clean(s.load());
                 if self.clean(s.traction) == 0.0 {
@@ -251,8 +304,37 @@ impl WheelLimits {
             if let Some(limit) = m.total_current_limit() {
                 worst = worst.max(amps.abs() / limit);
             }
+            if let Some(r) = self.supply_ratio(amps, volts) {
+                worst = worst.max(r);
+            }
         }
         worst
+    }
+
+    /// The supply current's ratio at a bus that stays at V_b.
+    fn supply_ratio(&self, amps: f64, volts: f64) -> Option<f64> {
+        let (_, battery) = self.motor.as_ref()?;
+        let bus = Bus {
+            power: volts * amps,
+            voltage: Some(*battery),
+        };
+        Some(supply_ratio(&bus, (volts, amps), self.supply_limit()?))
+    }
+
+    /// The least slowdown of the supply current at a bus that stays at V_b: |V_i·I_i| is no
+    /// quadratic in x, so it is scanned ([`least_slowdown`]) unless plainly within.
+    fn supply_slowdown(&self, s: &WheelState) -> f64 {
+        let (Some((_, battery)), Some(limit)) = (&self.motor, self.supply_limit()) else {
+            return 1.0;
+        };
+        let (volts, amps) = self.draw_bounds(s);
+        if plainly_within(volts * amps, limit * battery) {
+            return 1.0;
+        }
+        least_slowdown(|x| {
+            let (v, i) = self.draw_slowed(s, x);
+            (v * i).abs() / battery / limit <= LIMIT
+        })
     }
 
     /// The least slowdown k ≥ 1 such that the state run k′ times slower keeps `limit` for
@@ -261,6 +343,9 @@ impl WheelLimits {
     pub fn slowdown(&self, limit: Limit, s: &WheelState, ratio: Option<f64>) -> f64 {
         if !self.has(limit) {
             return 1.0;
+        }
+        if limit == Limit::SupplyCurrent {
+            return self.supply_slowdown(s);
         }
         // Speed is linear in x = 1/k, torque, traction and load affine in x²: such a limit
         // holds for every slower run when it holds at rest (x → 0) and as the path is (x = 1).
@@ -349,6 +434,8 @@ impl WheelLimits {
             }
             Limit::Lift => smallvec![whole([-s.dynamic_load, 0.0, -s.static_load])],
             Limit::Current | Limit::Voltage => self.electric_constraints(limit, s),
+            // Neither is a quadratic in x: see `supply_slowdown` and `drive::battery`.
+            Limit::SupplyCurrent | Limit::Brownout => Pieces::new(),
         }
     }
 

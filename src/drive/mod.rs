@@ -3,6 +3,7 @@
 //! equations 2.2–2.17 and SPEC 9), and the limit model of a wheel at one state ([`limits`],
 //! SPEC 10), whose motors' current and voltage are [`Motor`](crate::model::Motor)'s (SPEC 8).
 
+pub mod battery;
 pub(crate) mod dynamics;
 pub(crate) mod kinematics;
 pub mod limits;

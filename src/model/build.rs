@@ -10,10 +10,11 @@ use std::collections::HashSet;
 
 use nalgebra::DMatrix;
 
+use super::battery::Battery;
 use super::chassis::{self, expand};
 use super::motor::Motor;
 use super::robot::{Body, Matrices, Robot, STANDARD_GRAVITY, max_distance, pseudo_inverse};
-use super::spec::{AngleUnit, RobotSpec};
+use super::spec::{AngleUnit, BatterySpec, RobotSpec};
 use super::usable::{check_usable, warnings};
 use super::wheel::{Convention, Wheel};
 use crate::error::{Error, KeyPath, Result, num};
@@ -38,11 +39,12 @@ impl TryFrom<RobotSpec> for Robot {
             }
             Some(mass) => Some(body_from_spec(&spec, mass, &wheels)?),
         };
-        let battery = battery(spec.battery, &wheels)?;
+        let (battery, battery_map) = battery(spec.battery, &wheels)?;
         let mut robot = Robot {
             name: spec.name.clone(),
             model: spec.model,
             battery,
+            battery_map,
             corrected: Matrices::new(&wheels, Convention::Corrected)?,
             as_printed: Matrices::new(&wheels, Convention::AsPrinted)?,
             wheels,
@@ -203,20 +205,67 @@ fn wheel_friction(given: Option<f64>) -> Result<Option<f64>> {
     }
 }
 
-/// `battery`, if given: volts > 0, and only for a robot with motors.
-fn battery(given: Option<f64>, wheels: &[Wheel]) -> Result<Option<f64>> {
-    match given {
-        None => Ok(None),
-        Some(_) if !wheels.iter().any(|w| w.motor.is_some()) => Err(Error::key(
+/// `battery`, if given, and only for a robot with motors: a number of volts > 0, or a map
+/// (SPEC 12) of voltage > 0, resistance ≥ 0 (default 0) and 0 < brownout < voltage.
+fn battery(given: Option<BatterySpec>, wheels: &[Wheel]) -> Result<(Option<f64>, Option<Battery>)> {
+    let Some(given) = given else {
+        return Ok((None, None));
+    };
+    if !wheels.iter().any(|w| w.motor.is_some()) {
+        return Err(Error::key(
             KeyPath::top("battery"),
             "given, but no wheel has a `motor`",
-        )),
-        Some(v) if v.is_finite() && v > 0.0 => Ok(Some(v)),
-        Some(v) => Err(Error::key(
-            KeyPath::top("battery"),
-            format!("must be a number > 0 (volts), got {}", num(v)),
-        )),
+        ));
     }
+    let volts = |key: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(Error::key(
+                KeyPath::top(key),
+                format!("must be a number > 0 (volts), got {}", num(v)),
+            ))
+        }
+    };
+    let map = match given {
+        BatterySpec::Volts(v) => return Ok((Some(volts("battery", v)?), None)),
+        BatterySpec::Map(map) => map,
+    };
+    let Some(voltage) = map.voltage else {
+        return Err(Error::key(
+            KeyPath::top("battery.voltage"),
+            "missing: the open-circuit voltage V_b (volts); the map also takes resistance (Ω) and brownout (V)",
+        ));
+    };
+    let voltage = volts("battery.voltage", voltage)?;
+    let resistance = map.resistance.unwrap_or(0.0);
+    if !(resistance.is_finite() && resistance >= 0.0) {
+        return Err(Error::key(
+            KeyPath::top("battery.resistance"),
+            format!(
+                "must be a number ≥ 0 (Ω: battery, leads and breaker together), got {}",
+                num(resistance)
+            ),
+        ));
+    }
+    if let Some(b) = map.brownout
+        && !(b.is_finite() && b > 0.0 && b < voltage)
+    {
+        return Err(Error::key(
+            KeyPath::top("battery.brownout"),
+            format!(
+                "must be a number > 0 and below battery.voltage ({} V), got {}",
+                num(voltage),
+                num(b)
+            ),
+        ));
+    }
+    let battery = Battery {
+        voltage,
+        resistance,
+        brownout: map.brownout,
+    };
+    Ok((Some(voltage), Some(battery)))
 }
 
 /// The warnings of a built robot: its wheels' angles and conditioning, then `wheel_offset`.
@@ -310,9 +359,9 @@ mod tests {
                 .to_string()
                 .starts_with("rolling_resistance: ")
         );
-        assert_eq!(battery(None, &[]).unwrap(), None);
+        assert_eq!(battery(None, &[]).unwrap(), (None, None));
         assert!(
-            battery(Some(12.0), &[])
+            battery(Some(BatterySpec::Volts(12.0)), &[])
                 .unwrap_err()
                 .to_string()
                 .contains("no wheel has a `motor`")

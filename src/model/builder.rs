@@ -21,7 +21,7 @@
 
 use super::dialect::ModelKind;
 use super::robot::Robot;
-use super::spec::{AngleUnit, MotorSpec, RobotSpec, WheelSpec};
+use super::spec::{AngleUnit, BatterySpec, MotorSpec, RobotSpec, WheelSpec};
 use crate::error::Result;
 
 /// The robot file's keys set one by one; [`RobotBuilder::build`] validates them all.
@@ -96,6 +96,13 @@ impl RobotBuilder {
         self
     }
 
+    /// The battery (key `battery`): V_b in volts (`12.0`), or a [`crate::model::BatteryMapSpec`] with its
+    /// resistance and brownout (SPEC 12).
+    pub fn battery(mut self, battery: impl Into<BatterySpec>) -> Self {
+        self.spec.battery = Some(battery.into());
+        self
+    }
+
     numbers! {
         /// Cart mass M, kg (key `mass`): gives the robot a body, for torques.
         mass: f64;
@@ -111,8 +118,6 @@ impl RobotBuilder {
         center_of_mass: [f64; 2];
         /// Height h of the centre of mass, m.
         com_height: f64;
-        /// V_b, the voltage at the motor controllers, V.
-        battery: f64;
         /// mecanum: distance between the front and rear axles, m.
         wheelbase: f64;
         /// mecanum: distance between the left and right wheels, m.

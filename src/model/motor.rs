@@ -84,6 +84,8 @@ pub struct Motor {
     efficiency: f64,
     /// Current limit per motor, A.
     current_limit: Option<f64>,
+    /// Supply current limit per motor, A: what it may draw from the bus (SPEC 12).
+    supply_current_limit: Option<f64>,
     /// R = V_n/(n·I_stall), Ω.
     resistance: f64,
     /// k_v = ω_f/(V_n − R·n·I_free), rad/s per V.
@@ -100,6 +102,7 @@ impl Motor {
         datasheet: Datasheet,
         count: u32,
         (gear_ratio, efficiency, current_limit): (f64, f64, Option<f64>),
+        supply_current_limit: Option<f64>,
     ) -> Option<Motor> {
         let n = f64::from(count);
         let d = datasheet;
@@ -117,6 +120,7 @@ impl Motor {
                 gear_ratio,
                 efficiency,
                 current_limit,
+                supply_current_limit,
                 resistance,
                 kv,
                 kt,
@@ -151,6 +155,16 @@ impl Motor {
     /// The current limit per motor, A.
     pub fn current_limit(&self) -> Option<f64> {
         self.current_limit
+    }
+
+    /// The supply current limit per motor, A: what its controller may draw from the bus.
+    pub fn supply_current_limit(&self) -> Option<f64> {
+        self.supply_current_limit
+    }
+
+    /// The supply current limit of all n motors together, A.
+    pub fn total_supply_current_limit(&self) -> Option<f64> {
+        self.supply_current_limit.map(|c| c * f64::from(self.count))
     }
 
     /// R = V_n/(n·I_stall), Ω: the n motors' resistance.

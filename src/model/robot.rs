@@ -204,6 +204,8 @@ pub struct Robot {
     pub(super) body: Option<Body>,
     /// V_b, the voltage available to every motor, if the file gives it.
     pub(super) battery: Option<f64>,
+    /// The battery with its resistance and brownout, when the file gives `battery` as a map.
+    pub(super) battery_map: Option<super::Battery>,
     /// J₀ and friends with the corrected equations.
     pub(super) corrected: Matrices,
     /// The same with equation 4.7 as printed.
@@ -254,6 +256,22 @@ impl Robot {
     /// nominal voltage, see [`Robot::battery_for`]).
     pub fn battery(&self) -> Option<f64> {
         self.battery
+    }
+
+    /// The battery with its resistance and brownout (SPEC 12), when the file gives `battery`
+    /// as a map; `None` for a number or none (the bus then stays at V_b).
+    pub fn battery_model(&self) -> Option<&super::Battery> {
+        self.battery_map.as_ref()
+    }
+
+    /// This robot with the battery `battery` (the map form), or none: the bus
+    /// ([`crate::drive::battery`]) then stays at V_b.
+    pub fn with_battery_model(mut self, battery: Option<super::Battery>) -> Robot {
+        if let Some(b) = battery {
+            self.battery = Some(b.voltage);
+        }
+        self.battery_map = battery;
+        self
     }
 
     /// This robot with `volts` as V_b where its file gives no `battery` and a wheel has a

@@ -162,6 +162,11 @@ mod number {
         }
     }
 
+    /// A number written as a string: always an error, saying why (out of range, or a string).
+    pub fn from_str<E: de::Error>(v: &str) -> Result<f64, E> {
+        NumberVisitor.visit_str(v)
+    }
+
     /// An optional number.
     pub fn opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
         Ok(Option::<Number>::deserialize(d)?.map(|n| n.0))
@@ -228,9 +233,10 @@ pub struct RobotSpec {
     pub gravity: Option<f64>,
     /// Every wheel's motor, unless the wheel gives its own (SPEC 8).
     pub motor: Option<MotorSpec>,
-    /// Voltage V_b at the motor controllers, V; default each motor's nominal voltage.
-    #[serde(default, deserialize_with = "number::opt")]
-    pub battery: Option<f64>,
+    /// The battery (SPEC 8, 12): a number (V_b at the motor controllers, V) or a map with
+    /// its resistance and brownout; default each motor's nominal voltage, no sag.
+    #[serde(default)]
+    pub battery: Option<BatterySpec>,
     /// Friction coefficient μ of the treads or rollers on the floor (SPEC 9).
     #[serde(default, deserialize_with = "number::opt")]
     pub wheel_friction: Option<f64>,
@@ -291,6 +297,111 @@ impl RobotSpec {
     }
 }
 
+/// `battery:` as written: a number (V_b alone, no sag) or a map (SPEC 12).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum BatterySpec {
+    /// `battery: 12.0`: the voltage every motor may use.
+    Volts(f64),
+    /// `battery: {voltage, resistance, brownout}`.
+    Map(BatteryMapSpec),
+}
+
+/// The keys of `battery:` as a map.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[non_exhaustive]
+pub struct BatteryMapSpec {
+    /// V_b, the open-circuit voltage, V (required).
+    #[serde(default, deserialize_with = "number::opt")]
+    pub voltage: Option<f64>,
+    /// R_b: battery, leads and breaker, Ω; default 0.
+    #[serde(default, deserialize_with = "number::opt")]
+    pub resistance: Option<f64>,
+    /// The bus voltage below which the controller browns out, V; optional.
+    #[serde(default, deserialize_with = "number::opt")]
+    pub brownout: Option<f64>,
+}
+
+impl BatteryMapSpec {
+    /// A battery of open-circuit voltage `voltage` and resistance `resistance`, no brownout.
+    pub fn new(voltage: f64, resistance: f64) -> Self {
+        BatteryMapSpec {
+            voltage: Some(voltage),
+            resistance: Some(resistance),
+            brownout: None,
+        }
+    }
+
+    /// The bus voltage below which the controller browns out, V.
+    pub fn brownout(mut self, volts: f64) -> Self {
+        self.brownout = Some(volts);
+        self
+    }
+}
+
+impl<'de> Deserialize<'de> for BatterySpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        d.deserialize_any(BatteryVisitor)
+    }
+}
+
+/// A number as [`number`] reads one, or a map of [`BatteryMapSpec`]'s keys (whose unknown
+/// keys serde names beside the known ones).
+struct BatteryVisitor;
+
+impl<'de> serde::de::Visitor<'de> for BatteryVisitor {
+    type Value = BatterySpec;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a number (volts) or a map of voltage, resistance, brownout")
+    }
+
+    fn visit_f64<E>(self, v: f64) -> std::result::Result<BatterySpec, E> {
+        Ok(BatterySpec::Volts(v))
+    }
+
+    fn visit_i64<E>(self, v: i64) -> std::result::Result<BatterySpec, E> {
+        Ok(BatterySpec::Volts(v as f64))
+    }
+
+    fn visit_u64<E>(self, v: u64) -> std::result::Result<BatterySpec, E> {
+        Ok(BatterySpec::Volts(v as f64))
+    }
+
+    fn visit_i128<E>(self, v: i128) -> std::result::Result<BatterySpec, E> {
+        Ok(BatterySpec::Volts(v as f64))
+    }
+
+    fn visit_u128<E>(self, v: u128) -> std::result::Result<BatterySpec, E> {
+        Ok(BatterySpec::Volts(v as f64))
+    }
+
+    fn visit_str<E: serde::de::Error>(self, v: &str) -> std::result::Result<BatterySpec, E> {
+        number::from_str(v).map(BatterySpec::Volts)
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(
+        self,
+        map: A,
+    ) -> std::result::Result<BatterySpec, A::Error> {
+        BatteryMapSpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+            .map(BatterySpec::Map)
+    }
+}
+
+impl From<f64> for BatterySpec {
+    fn from(volts: f64) -> Self {
+        BatterySpec::Volts(volts)
+    }
+}
+
+impl From<BatteryMapSpec> for BatterySpec {
+    fn from(map: BatteryMapSpec) -> Self {
+        BatterySpec::Map(map)
+    }
+}
+
 /// Setters of optional keys for building a spec in code, each named as its key.
 macro_rules! keys {
     ($($(#[$doc:meta])* $key:ident: $ty:ty;)*) => {$(
@@ -322,6 +433,9 @@ pub struct MotorSpec {
     /// Current limit per motor, A.
     #[serde(default, deserialize_with = "number::opt")]
     pub current_limit: Option<f64>,
+    /// Supply current limit per motor, A: what its controller may draw from the bus (SPEC 12).
+    #[serde(default, deserialize_with = "number::opt")]
+    pub supply_current_limit: Option<f64>,
     /// custom: stall torque, N·m.
     #[serde(default, deserialize_with = "number::opt")]
     pub stall_torque: Option<f64>,
@@ -401,6 +515,8 @@ impl MotorSpec {
         efficiency: f64;
         /// Current limit per motor, A (key `current_limit`).
         current_limit: f64;
+        /// Supply current limit per motor, A (key `supply_current_limit`).
+        supply_current_limit: f64;
         /// custom: stall torque, N·m.
         stall_torque: f64;
         /// custom: stall current, A.

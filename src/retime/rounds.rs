@@ -367,7 +367,7 @@ fn binding(
     bounds: &Bounds,
     margin: f64,
 ) -> (Vec<(Limit, f64)>, f64) {
-    let mut count = [0usize; 6];
+    let mut count = [0usize; Limit::ALL.len()];
     let (mut points, mut any) = (0, 0);
     for seg in 0..grid.segments.len() {
         for (k, point) in terms.points(seg).enumerate() {

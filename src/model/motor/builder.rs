@@ -19,6 +19,7 @@ pub struct MotorBuilder {
     gear_ratio: Option<f64>,
     efficiency: f64,
     current_limit: Option<f64>,
+    supply_current_limit: Option<f64>,
 }
 
 /// A built motor as a robot file would write it: its preset (or `custom` with the datasheet),
@@ -31,6 +32,7 @@ impl From<&Motor> for MotorSpec {
         spec.gear_ratio = Some(m.gear_ratio());
         spec.efficiency = Some(m.efficiency());
         spec.current_limit = m.current_limit();
+        spec.supply_current_limit = m.supply_current_limit();
         if m.kind() == "custom" {
             let d = m.datasheet();
             spec.stall_torque = Some(d.stall_torque);
@@ -79,6 +81,7 @@ impl Motor {
             gear_ratio: spec.gear_ratio,
             efficiency: spec.efficiency.unwrap_or(1.0),
             current_limit: spec.current_limit,
+            supply_current_limit: spec.supply_current_limit,
             ..MotorBuilder::new(kind, datasheet)
         }
         .build_at(at)
@@ -200,6 +203,7 @@ impl MotorBuilder {
             gear_ratio: None,
             efficiency: 1.0,
             current_limit: None,
+            supply_current_limit: None,
         }
     }
 
@@ -224,6 +228,13 @@ impl MotorBuilder {
     /// The current limit per motor, A (default none).
     pub fn current_limit(mut self, amps: f64) -> Self {
         self.current_limit = Some(amps);
+        self
+    }
+
+    /// The supply current limit per motor, A: what its controller may draw from the bus
+    /// (default none).
+    pub fn supply_current_limit(mut self, amps: f64) -> Self {
+        self.supply_current_limit = Some(amps);
         self
     }
 
@@ -279,8 +290,26 @@ impl MotorBuilder {
         if let Some(problem) = current_limit_problem(self.current_limit, d.free_current) {
             return bad("current_limit", problem);
         }
-        Motor::derive(self.kind, d, c as u32, (gear_ratio, e, self.current_limit))
-            .ok_or_else(|| Error::key(at("type"), "the datasheet gives no finite motor constants"))
+        if let Some(c) = self.supply_current_limit
+            && !(c.is_finite() && c > 0.0)
+        {
+            return bad(
+                "supply_current_limit",
+                format!(
+                    "must be a finite number > 0 (A per motor, drawn from the bus), got {}",
+                    num(c)
+                ),
+            );
+        }
+        let supply = self.supply_current_limit;
+        Motor::derive(
+            self.kind,
+            d,
+            c as u32,
+            (gear_ratio, e, self.current_limit),
+            supply,
+        )
+        .ok_or_else(|| Error::key(at("type"), "the datasheet gives no finite motor constants"))
     }
 }
 

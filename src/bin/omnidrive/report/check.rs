@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use omnidrive::check::LimitReport;
+use omnidrive::check::{BusReport, LimitReport};
 use omnidrive::drive::limits::Limit;
 use omnidrive::path::Form;
 
@@ -17,6 +17,10 @@ impl fmt::Display for LimitTable<'_> {
         self.peaks(f, width)?;
         writeln!(f)?;
         self.limits(f, width)?;
+        if let Some(bus) = &self.0.bus {
+            writeln!(f)?;
+            BusLines(bus).fmt(f)?;
+        }
         self.verdict(f)
     }
 }
@@ -64,9 +68,10 @@ impl LimitTable<'_> {
                     Limit::Speed => "rad/s",
                     Limit::Torque => "N·m",
                     Limit::Voltage => "V",
-                    Limit::Current => "A",
+                    Limit::Current | Limit::SupplyCurrent => "A",
                     Limit::Traction => "μ",
                     Limit::Lift => "N",
+                    Limit::Brownout => "V",
                 };
                 let ratio = if l.peak_ratio.is_finite() {
                     fixed(l.peak_ratio, 4)
@@ -109,6 +114,14 @@ impl LimitTable<'_> {
                             .filter(move |l| l.slowdown == Some(k))
                             .map(move |l| format!("{} {}", w.name, l.limit.name()))
                     })
+                    .chain(
+                        self.0
+                            .bus
+                            .iter()
+                            .filter_map(|b| b.brownout_limit.as_ref())
+                            .filter(|l| l.slowdown == Some(k))
+                            .map(|_| "the bus's brownout".to_string()),
+                    )
                     .collect();
                 let k = factor_up(k, 6);
                 let set_by = binding.join(", ");
@@ -135,5 +148,77 @@ impl LimitTable<'_> {
                 "slowdown: none helps — a limit is broken even at rest (rolling resistance above a limit, or a wheel that lifts)"
             ),
         }
+    }
+}
+
+/// The bus of a robot whose battery is a map (SPEC 12): its lowest voltage, where and who
+/// draws there, the brownout and the slowdown without the sag.
+struct BusLines<'a>(&'a BusReport);
+
+impl fmt::Display for BusLines<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let b = self.0;
+        writeln!(
+            f,
+            "bus: battery {} V, {} Ω{}",
+            number(b.voltage),
+            number(b.resistance),
+            b.brownout
+                .map_or(String::new(), |v| format!(", brownout {} V", number(v)))
+        )?;
+        if let Some(t) = b.infeasible_t {
+            writeln!(
+                f,
+                "  the battery cannot deliver the power the motors draw from t = {} s (V_b² < 4·R_b·P)",
+                fixed(t, 3)
+            )?;
+        }
+        if let Some(v) = b.lowest_voltage {
+            let drawing: Vec<String> = b
+                .drawing
+                .iter()
+                .map(|d| format!("{} {} W", d.name, fixed(d.power, 1)))
+                .collect();
+            writeln!(
+                f,
+                "  lowest bus voltage {} V at t = {} s: {} W, {} A from the battery ({})",
+                fixed(v, 3),
+                fixed(b.lowest_t, 3),
+                fixed(b.lowest_power, 1),
+                opt(b.lowest_battery_current, 1),
+                drawing.join(", ")
+            )?;
+        }
+        writeln!(
+            f,
+            "  peak battery current {} A at t = {} s",
+            fixed(b.peak_battery_current, 1),
+            fixed(b.peak_battery_current_t, 3)
+        )?;
+        if let Some(l) = &b.brownout_limit {
+            let ratio = if l.peak_ratio.is_finite() {
+                fixed(l.peak_ratio, 4)
+            } else {
+                "inf".into()
+            };
+            writeln!(
+                f,
+                "  brownout {} V: peak ratio {ratio} at t = {} s, margin {} V, slowdown {}  {}",
+                number(l.value),
+                fixed(l.peak_t, 3),
+                opt(b.brownout_margin, 3),
+                l.slowdown.map_or("-".to_string(), |k| factor_up(k, 4)),
+                if l.exceeded { "NO" } else { "yes" }
+            )?;
+        }
+        if b.resistance > 0.0 {
+            writeln!(
+                f,
+                "  slowdown without the sag (R_b = 0): {}",
+                b.slowdown_without_sag
+                    .map_or("none helps".to_string(), |k| factor_up(k, 6))
+            )?;
+        }
+        Ok(())
     }
 }
