@@ -17,6 +17,7 @@ pub use bus::{BusReport, WheelDraw};
 
 use crate::convert::Converter;
 use crate::drive::Split;
+use crate::drive::feedforward::{WheelFeedforward, feedforward_constants};
 use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
 use crate::error::Result;
 use crate::model::Robot;
@@ -82,6 +83,10 @@ pub struct LimitReport {
     pub samples: u64,
     /// Per wheel.
     pub wheels: Vec<WheelPeaks>,
+    /// Each wheel's feedforward constants k_V and k_S (SPEC 13), for the wheels with a motor;
+    /// not in the JSON without motors.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub feedforward: Vec<WheelFeedforward>,
     /// The bus (SPEC 12), when the robot file gives `battery` as a map; not in the JSON
     /// otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -172,6 +177,7 @@ struct Peaks {
     states: Vec<WheelState>,
     heading: HeadingSpan,
     bus: Option<BusPeaks>,
+    feedforward: Vec<WheelFeedforward>,
 }
 
 impl Peaks {
@@ -214,6 +220,7 @@ impl Peaks {
             states: vec![WheelState::default(); n],
             heading: HeadingSpan::default(),
             bus: BusPeaks::new(robot),
+            feedforward: feedforward_constants(robot),
         }
     }
 
@@ -302,6 +309,7 @@ impl Peaks {
             slowdown,
             samples,
             wheels,
+            feedforward: self.feedforward,
             bus,
             form: None,
             heading: self.heading,

@@ -4,16 +4,19 @@
 use crate::io::Source;
 use std::io::Write;
 
+use crate::drive::battery::Bus;
 use crate::drive::{Dynamics, Kinematics, STANDSTILL};
 use crate::error::{Error, Field, Lacks, OptionProblem, Range, Result, Unit};
 use crate::io::csv_out::finite_row;
 use crate::io::pipeline::pipeline;
-use crate::io::schema::{ACCELERATION, POSE, TIME, VELOCITY};
+use crate::io::schema::{ACCELERATION, BUS_COLUMNS, POSE, TIME, VELOCITY};
 use crate::io::{Columns, RowWriter, WheelGroup};
+use crate::model::Battery;
 use crate::model::motor::Motion;
 use crate::model::{Convention, Robot};
 use crate::path::read::{read_batches, read_states};
 use crate::path::{Form, HeadingSpan, Layout, PathOptions, State};
+use smallvec::SmallVec;
 
 /// Columns written by `--emit state`, after `t` (the schema's, [`crate::io::schema`]).
 pub use crate::io::schema::STATE_COLUMNS;
@@ -37,6 +40,11 @@ pub struct Options {
     pub columns: Columns,
     /// Field delimiter of the output.
     pub output_delimiter: u8,
+    /// The feedforward columns of `--emit feedforward` (SPEC 13), after every other group:
+    /// `rim_speed_`, `rim_accel_`, with mass `rim_force_`, and with a motor on every wheel
+    /// `motor_rpm_`, `torque_current_`, `duty_`. (Beside [`Emit`] rather than in it, so that
+    /// `Emit`'s struct literals stay as they are.)
+    pub feedforward: bool,
 }
 
 impl Default for Options {
@@ -50,6 +58,7 @@ impl Default for Options {
             delimiter: b',',
             columns: Columns::default(),
             output_delimiter: b',',
+            feedforward: false,
         }
     }
 }
@@ -82,23 +91,33 @@ impl Emit {
             WheelGroup::Torque => torques,
             WheelGroup::Current | WheelGroup::Voltage => self.electrical,
             WheelGroup::Load | WheelGroup::Traction => self.loads,
+            // Options::feedforward's, after these.
+            _ => false,
         })
     }
 }
 
 impl Offsets {
     /// Where each group starts for `n` wheels, the groups `emit` asks for, with or without
-    /// torques.
-    fn new(n: usize, emit: Emit, torques: bool) -> Offsets {
+    /// torques, with or without the bus columns.
+    fn new(n: usize, emit: Emit, torques: bool, bus: bool) -> Offsets {
         let omega = 1 + if emit.state { STATE_COLUMNS.len() } else { 0 };
         let torque = omega + n;
         let electrical = torque + if torques { n } else { 0 };
-        let loads = electrical + if emit.electrical { 2 * n } else { 0 };
+        let bus_at = electrical + 2 * n;
+        let loads = electrical
+            + if emit.electrical {
+                2 * n + if bus { BUS_COLUMNS.len() } else { 0 }
+            } else {
+                0
+            };
         Offsets {
             omega,
             torque,
             electrical,
+            bus: (emit.electrical && bus).then_some(bus_at),
             loads,
+            feedforward: loads + if emit.loads { 2 * n } else { 0 },
         }
     }
 }
@@ -107,8 +126,16 @@ impl Offsets {
 pub struct Converter {
     kinematics: Kinematics,
     dynamics: Option<Dynamics>,
-    /// Each wheel's motor, when `electrical` is emitted.
+    /// Each wheel's motor, when `electrical` or the feedforward's motor columns are emitted.
     motors: Vec<crate::model::Motor>,
+    /// The battery with its resistance, when the file gives it as a map (SPEC 12).
+    battery: Option<Battery>,
+    /// V_b of each wheel's motor, for the duty of a battery without a map.
+    volts: Vec<f64>,
+    /// The feedforward groups written (SPEC 13).
+    feedforward: Vec<WheelGroup>,
+    /// r_i.
+    radii: Vec<f64>,
     options: Options,
     /// Where each column group starts in a row.
     offsets: Offsets,
@@ -121,7 +148,10 @@ struct Offsets {
     omega: usize,
     torque: usize,
     electrical: usize,
+    /// The bus columns, when written.
+    bus: Option<usize>,
     loads: usize,
+    feedforward: usize,
 }
 
 /// What a finished conversion did.
@@ -146,6 +176,27 @@ impl Converter {
         let dynamics = Dynamics::new(robot, options.convention, options.standstill);
         let emit = options.emit;
         let mut motors = Vec::new();
+        let every_motor = robot.wheels().iter().all(|w| w.motor.is_some());
+        let feedforward: Vec<WheelGroup> = if options.feedforward {
+            WheelGroup::FEEDFORWARD
+                .iter()
+                .copied()
+                .filter(|g| match g {
+                    WheelGroup::RimSpeed | WheelGroup::RimAccel => true,
+                    WheelGroup::RimForce => dynamics.is_some(),
+                    _ => dynamics.is_some() && every_motor,
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        if feedforward.contains(&WheelGroup::Duty) {
+            motors = robot
+                .wheels()
+                .iter()
+                .filter_map(|w| w.motor.clone())
+                .collect();
+        }
         if emit.electrical {
             let missing: Vec<&str> = robot
                 .wheels()
@@ -185,14 +236,28 @@ impl Converter {
         if emit.state {
             columns.extend(STATE_COLUMNS.iter().map(|c| c.to_string()));
         }
+        let battery = robot.battery_model().copied();
         for group in emit.groups(dynamics.is_some()) {
             columns.extend(robot.wheels().iter().map(|w| group.column(&w.name)));
+            if group == WheelGroup::Voltage && battery.is_some() {
+                columns.extend(BUS_COLUMNS.iter().map(|c| c.to_string()));
+            }
         }
+        for group in &feedforward {
+            columns.extend(robot.wheels().iter().map(|w| group.column(&w.name)));
+        }
+        let n = kinematics.len();
         Ok(Converter {
-            offsets: Offsets::new(kinematics.len(), emit, dynamics.is_some()),
+            offsets: Offsets::new(n, emit, dynamics.is_some(), battery.is_some()),
             kinematics,
             dynamics,
             motors,
+            battery,
+            volts: (0..n)
+                .map(|i| robot.battery_for(i).unwrap_or(f64::NAN))
+                .collect(),
+            feedforward,
+            radii: robot.wheels().iter().map(|w| w.radius).collect(),
             options,
             columns,
         })
@@ -357,14 +422,18 @@ impl Converter {
         let (torque, rest) = rest.split_at_mut(at.electrical - at.torque);
         let sin_cos = s.pose[2].sin_cos();
         self.commands_at(sin_cos, s, omega, torque);
+        let mut electrics: SmallVec<[(f64, f64); 8]> = SmallVec::new();
         if let Some(d) = &self.dynamics {
+            for (i, motor) in self.motors.iter().enumerate() {
+                let motion = Motion::rolling_if(d.rolls(i, omega[i]));
+                let amps = motor.current(torque[i], omega[i], motion);
+                electrics.push((amps, motor.voltage(omega[i], amps)));
+            }
             if self.options.emit.electrical {
                 let (currents, volts) = rest.split_at_mut(n);
-                for (i, motor) in self.motors.iter().enumerate() {
-                    let motion = Motion::rolling_if(d.rolls(i, omega[i]));
-                    let amps = motor.current(torque[i], omega[i], motion);
+                for (i, &(amps, v)) in electrics.iter().enumerate() {
                     currents[i] = amps;
-                    volts[i] = motor.voltage(omega[i], amps);
+                    volts[i] = v;
                 }
             }
             if self.options.emit.loads {
@@ -372,7 +441,60 @@ impl Converter {
                 d.loads_at(sin_cos, s, load, traction);
             }
         }
+        let bus = self.battery.as_ref().map(|b| {
+            let bus = Bus::of(b, electrics.iter().map(|&(amps, v)| (v, amps)));
+            // Where the battery cannot deliver the power, its most: V_b/2 and V_b/(2·R_b).
+            let v = bus.voltage.unwrap_or(0.5 * b.voltage());
+            let current = bus
+                .battery_current()
+                .unwrap_or(0.5 * b.voltage() / b.resistance());
+            (v, current)
+        });
+        if let (Some(at_bus), Some((v, current))) = (at.bus, bus) {
+            values[at_bus] = v;
+            values[at_bus + 1] = current;
+        }
+        if !self.feedforward.is_empty() {
+            self.feedforward_row(sin_cos, s, (&electrics, bus), values);
+        }
         finite_row(values, &self.columns, line, crate::error::Suspect::Extremes)
+    }
+
+    /// The feedforward columns (SPEC 13) of state `s`, whose ω and T are in `values` already,
+    /// with each motor's (I_i, V_i) and the bus (V_bus, I_b) when the battery is a map.
+    fn feedforward_row(
+        &self,
+        sin_cos: (f64, f64),
+        s: &State,
+        (electrics, bus): (&[(f64, f64)], Option<(f64, f64)>),
+        values: &mut [f64],
+    ) {
+        let at = self.offsets;
+        let n = self.kinematics.len();
+        let (head, out) = values.split_at_mut(at.feedforward);
+        let omega = &head[at.omega..at.omega + n];
+        let torque = &head[at.torque..at.electrical];
+        let mut accel: SmallVec<[f64; 8]> = smallvec::smallvec![0.0; n];
+        self.kinematics
+            .wheel_accelerations_at(sin_cos, s, &mut accel);
+        for (k, group) in self.feedforward.iter().enumerate() {
+            for i in 0..n {
+                let r = self.radii[i];
+                out[k * n + i] = match group {
+                    WheelGroup::RimSpeed => r * omega[i],
+                    WheelGroup::RimAccel => r * accel[i],
+                    WheelGroup::RimForce => torque[i] / r,
+                    WheelGroup::MotorRpm => {
+                        self.motors[i].gear_ratio() * omega[i] * 30.0 / std::f64::consts::PI
+                    }
+                    WheelGroup::TorqueCurrent => {
+                        let m = &self.motors[i];
+                        m.motor_torque_current(m.torque(torque[i], omega[i]))
+                    }
+                    _ => electrics[i].1 / bus.map_or(self.volts[i], |(v, _)| v),
+                };
+            }
+        }
     }
 
     /// Reads the trajectory and hands every state, in order, to `emit`; returns its form.

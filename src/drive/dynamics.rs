@@ -8,7 +8,7 @@
 //! is zero for a wheel at rest (SPEC 2's standstill rule), and the wheel's own inertia adds
 //! J_w,i·ω̇_i with ω̇ the exact derivative along the path.
 
-use super::kinematics::Kinematics;
+use super::kinematics::{Kinematics, twist_rate};
 use crate::frame::{Pose, WorldAccel, WorldTwist, to_body, to_world};
 use crate::model::{Convention, Robot};
 use crate::path::State;
@@ -188,6 +188,12 @@ impl Dynamics {
         }
     }
 
+    /// η·N_i of the weight alone: the rolling resistance torque (N·m) that wheel `i` must
+    /// overcome to start rolling (SPEC 13's k_S), 0 for a wheel the weight lifts.
+    pub fn static_rolling_torque(&self, i: usize) -> f64 {
+        self.eta * self.static_load[i].max(0.0)
+    }
+
     /// Normal loads N_i (N) and traction g_i (N) of every wheel at state `s`.
     pub fn loads_at(&self, sc: (f64, f64), s: &State, load: &mut [f64], traction: &mut [f64]) {
         let wrench = self.wrench(sc, s);
@@ -310,15 +316,6 @@ impl Dynamics {
     fn traction(&self, i: usize, w: &Wrench) -> f64 {
         dot(&self.force_rows[i], &w.force) * self.traction_scale[i]
     }
-}
-
-/// d/dt of the body-frame twist: Rot(−φ)·a + φ̇·(v, −u), and φ̈.
-#[inline]
-fn twist_rate(sc: (f64, f64), s: &State) -> [f64; 3] {
-    let [u, v] = to_body(sc, [s.vel[0], s.vel[1]]);
-    let [au, av] = to_body(sc, [s.acc[0], s.acc[1]]);
-    let dphi = s.vel[2];
-    [au + dphi * v, av - dphi * u, s.acc[2]]
 }
 
 #[inline]

@@ -5,6 +5,7 @@
 
 pub mod battery;
 pub(crate) mod dynamics;
+pub mod feedforward;
 pub(crate) mod kinematics;
 pub mod limits;
 pub(crate) mod quadratic;

@@ -30,6 +30,10 @@ pub const VELOCITY: Range<usize> = 4..7;
 /// Where the world acceleration sits in a row that has the state.
 pub const ACCELERATION: Range<usize> = 7..10;
 
+/// The bus columns of `--emit electrical` for a robot whose `battery` is a map (SPEC 12), after
+/// the per-wheel currents and voltages: V_bus (V), then the battery current I_b (A).
+pub const BUS_COLUMNS: [&str; 2] = ["bus_voltage", "battery_current"];
+
 /// `pos_<wheel>`: an accumulated wheel angle (rad), which odometry reads in place of
 /// `omega_<wheel>`; convert never writes it.
 pub const POSITION_PREFIX: &str = "pos_";
@@ -50,6 +54,18 @@ pub enum WheelGroup {
     Load,
     /// `traction_`: traction force, N (`--emit loads`).
     Traction,
+    /// `rim_speed_`: r_i·ω_i, m/s (`--emit feedforward`).
+    RimSpeed,
+    /// `rim_accel_`: r_i·ω̇_i, m/s² (`--emit feedforward`).
+    RimAccel,
+    /// `rim_force_`: T_i/r_i, N (`--emit feedforward`, a robot with mass).
+    RimForce,
+    /// `motor_rpm_`: G·ω_i·30/π, rpm (`--emit feedforward`, a motor on every wheel).
+    MotorRpm,
+    /// `torque_current_`: τ_m/k_t, A (`--emit feedforward`, a motor on every wheel).
+    TorqueCurrent,
+    /// `duty_`: V_i/V_bus (`--emit feedforward`, a motor on every wheel).
+    Duty,
 }
 
 impl WheelGroup {
@@ -61,6 +77,22 @@ impl WheelGroup {
         WheelGroup::Voltage,
         WheelGroup::Load,
         WheelGroup::Traction,
+        WheelGroup::RimSpeed,
+        WheelGroup::RimAccel,
+        WheelGroup::RimForce,
+        WheelGroup::MotorRpm,
+        WheelGroup::TorqueCurrent,
+        WheelGroup::Duty,
+    ];
+
+    /// The feedforward groups (SPEC 13), in order.
+    pub const FEEDFORWARD: &'static [WheelGroup] = &[
+        WheelGroup::RimSpeed,
+        WheelGroup::RimAccel,
+        WheelGroup::RimForce,
+        WheelGroup::MotorRpm,
+        WheelGroup::TorqueCurrent,
+        WheelGroup::Duty,
     ];
 
     /// The prefix of the group's column names, `omega_` and so on.
@@ -72,6 +104,12 @@ impl WheelGroup {
             WheelGroup::Voltage => "voltage_",
             WheelGroup::Load => "load_",
             WheelGroup::Traction => "traction_",
+            WheelGroup::RimSpeed => "rim_speed_",
+            WheelGroup::RimAccel => "rim_accel_",
+            WheelGroup::RimForce => "rim_force_",
+            WheelGroup::MotorRpm => "motor_rpm_",
+            WheelGroup::TorqueCurrent => "torque_current_",
+            WheelGroup::Duty => "duty_",
         }
     }
 

@@ -34,8 +34,11 @@ pub enum Emit {
     State,
     /// current_<name> (A) then voltage_<name> (V) after the torques; needs a motor per wheel.
     Electrical,
-    /// load_<name> (normal force, N) then traction_<name> (N) last; needs mass.
+    /// load_<name> (normal force, N) then traction_<name> (N); needs mass.
     Loads,
+    /// rim_speed_, rim_accel_, rim_force_, motor_rpm_, torque_current_, duty_ per wheel, last
+    /// (SPEC 13; the force with mass, the last three with a motor on every wheel).
+    Feedforward,
 }
 
 /// Extra column groups of `omnidrive retime`.

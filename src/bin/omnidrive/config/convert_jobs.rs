@@ -106,6 +106,7 @@ impl ConvertArgs {
                     electrical: self.emit.contains(&Emit::Electrical),
                     loads: self.emit.contains(&Emit::Loads),
                 },
+                feedforward: self.emit.contains(&Emit::Feedforward),
                 precision: self.precision,
                 ..self.path.options()?
             },

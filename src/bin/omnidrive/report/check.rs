@@ -15,6 +15,10 @@ impl fmt::Display for LimitTable<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let width = name_width(self.0.wheels.iter().map(|w| w.name.as_str()));
         self.peaks(f, width)?;
+        if !self.0.feedforward.is_empty() {
+            writeln!(f)?;
+            super::robot::feedforward_table(f, width, &self.0.feedforward)?;
+        }
         writeln!(f)?;
         self.limits(f, width)?;
         if let Some(bus) = &self.0.bus {

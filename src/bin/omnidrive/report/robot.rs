@@ -4,6 +4,7 @@
 use std::fmt;
 
 use omnidrive::Convention;
+use omnidrive::drive::feedforward::{WheelFeedforward, feedforward_constants};
 use omnidrive::model::{Conditioning, Robot};
 
 use super::{name_width, number};
@@ -34,6 +35,8 @@ impl fmt::Display for RobotReport<'_> {
         if self.robot.wheels().iter().any(|w| w.motor.is_some()) {
             writeln!(f)?;
             self.motors(f, width)?;
+            writeln!(f)?;
+            feedforward_table(f, width, &feedforward_constants(self.robot))?;
         }
         writeln!(f)?;
         self.unit_motions(f, width)
@@ -189,6 +192,34 @@ impl RobotReport<'_> {
         }
         Ok(())
     }
+}
+
+/// Each wheel's k_V and k_S (SPEC 13), as WPILib's `SimpleMotorFeedforward` takes them at
+/// the rim.
+pub(super) fn feedforward_table(
+    f: &mut fmt::Formatter<'_>,
+    width: usize,
+    wheels: &[WheelFeedforward],
+) -> fmt::Result {
+    writeln!(
+        f,
+        "feedforward at the rim, WPILib SimpleMotorFeedforward's kS and kV (per sample: convert --emit feedforward):"
+    )?;
+    writeln!(
+        f,
+        "{:<width$}  {:>14}  {:>8}",
+        "wheel", "k_V [V/(m/s)]", "k_S [V]"
+    )?;
+    for w in wheels {
+        writeln!(
+            f,
+            "{:<width$}  {:>14}  {:>8}",
+            w.name,
+            number(w.kv),
+            number(w.ks)
+        )?;
+    }
+    Ok(())
 }
 
 /// An angle in degrees folded into (−180, 180].
