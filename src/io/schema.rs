@@ -156,7 +156,9 @@ mod tests {
     fn a_group_column_names_its_wheel() {
         for g in WheelGroup::ALL {
             assert_eq!(g.wheel_of(&g.column("fl")), Some("fl"));
-            assert!(WHEEL_PREFIXES.contains(&g.prefix()));
+            // The feedforward columns are written for robot code, never read back.
+            let read = !WheelGroup::FEEDFORWARD.contains(g);
+            assert_eq!(WHEEL_PREFIXES.contains(&g.prefix()), read, "{g:?}");
         }
         assert_eq!(WheelGroup::Torque.wheel_of("omega_fl"), None);
     }
