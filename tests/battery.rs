@@ -539,3 +539,35 @@ fn check_prints_each_wheels_kv_and_ks() {
     // The static loads share the weight: Σ N_i = M·g.
     assert!((sum - 54.0 * 9.80665).abs() < 1e-9 * sum, "{sum}");
 }
+
+/// The README's section on the battery shows what its commands print: each `$ omnidrive …` of
+/// its console blocks is run by the shell (in the repository, the binary first on the PATH)
+/// and its standard output is the lines after it.
+#[cfg(unix)]
+#[test]
+fn the_readmes_battery_section_shows_what_the_commands_print() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let start = readme.find("### The battery sags").unwrap();
+    let end = start + readme[start..].find("\n### ").unwrap();
+    let bin = std::path::Path::new(env!("CARGO_BIN_EXE_omnidrive"))
+        .parent()
+        .unwrap();
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap());
+    let mut commands = 0;
+    for block in readme[start..end].split("```console\n").skip(1) {
+        let block = &block[..block.find("```").unwrap()];
+        for run in block.split("$ ").skip(1) {
+            let (command, shown) = run.split_once('\n').unwrap();
+            let out = std::process::Command::new("sh")
+                .arg("-c")
+                .arg(command)
+                .current_dir(root())
+                .env("PATH", &path)
+                .output()
+                .unwrap();
+            assert_eq!(text(&out.stdout), shown, "$ {command}");
+            commands += 1;
+        }
+    }
+    assert_eq!(commands, 3);
+}
