@@ -21,6 +21,8 @@ use smallvec::SmallVec;
 /// Columns written by `--emit state`, after `t` (the schema's, [`crate::io::schema`]).
 pub use crate::io::schema::STATE_COLUMNS;
 
+mod feedforward;
+
 /// Everything that shapes a conversion besides the robot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
@@ -175,28 +177,7 @@ impl Converter {
         let kinematics = Kinematics::new(robot, options.convention);
         let dynamics = Dynamics::new(robot, options.convention, options.standstill);
         let emit = options.emit;
-        let mut motors = Vec::new();
-        let every_motor = robot.wheels().iter().all(|w| w.motor.is_some());
-        let feedforward: Vec<WheelGroup> = if options.feedforward {
-            WheelGroup::FEEDFORWARD
-                .iter()
-                .copied()
-                .filter(|g| match g {
-                    WheelGroup::RimSpeed | WheelGroup::RimAccel => true,
-                    WheelGroup::RimForce => dynamics.is_some(),
-                    _ => dynamics.is_some() && every_motor,
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
-        if feedforward.contains(&WheelGroup::Duty) {
-            motors = robot
-                .wheels()
-                .iter()
-                .filter_map(|w| w.motor.clone())
-                .collect();
-        }
+        let feedforward = feedforward::groups(robot, options.feedforward, dynamics.is_some());
         if emit.electrical {
             let missing: Vec<&str> = robot
                 .wheels()
@@ -217,12 +198,18 @@ impl Converter {
                     },
                 ));
             }
-            motors = robot
+        }
+        // Every wheel has one where the electrical or the motors' feedforward columns are
+        // written (checked above, or by `feedforward::groups`).
+        let motors = if emit.electrical || feedforward.contains(&WheelGroup::Duty) {
+            robot
                 .wheels()
                 .iter()
                 .filter_map(|w| w.motor.clone())
-                .collect();
-        }
+                .collect()
+        } else {
+            Vec::new()
+        };
         if emit.loads && dynamics.is_none() {
             return Err(Error::option(
                 Field::EmitLoads,
@@ -455,46 +442,9 @@ impl Converter {
             values[at_bus + 1] = current;
         }
         if !self.feedforward.is_empty() {
-            self.feedforward_row(sin_cos, s, (&electrics, bus), values);
+            self.feedforward_row(sin_cos, s, &electrics, bus.map(|(v, _)| v), values);
         }
         finite_row(values, &self.columns, line, crate::error::Suspect::Extremes)
-    }
-
-    /// The feedforward columns (SPEC 13) of state `s`, whose ω and T are in `values` already,
-    /// with each motor's (I_i, V_i) and the bus (V_bus, I_b) when the battery is a map.
-    fn feedforward_row(
-        &self,
-        sin_cos: (f64, f64),
-        s: &State,
-        (electrics, bus): (&[(f64, f64)], Option<(f64, f64)>),
-        values: &mut [f64],
-    ) {
-        let at = self.offsets;
-        let n = self.kinematics.len();
-        let (head, out) = values.split_at_mut(at.feedforward);
-        let omega = &head[at.omega..at.omega + n];
-        let torque = &head[at.torque..at.electrical];
-        let mut accel: SmallVec<[f64; 8]> = smallvec::smallvec![0.0; n];
-        self.kinematics
-            .wheel_accelerations_at(sin_cos, s, &mut accel);
-        for (k, group) in self.feedforward.iter().enumerate() {
-            for i in 0..n {
-                let r = self.radii[i];
-                out[k * n + i] = match group {
-                    WheelGroup::RimSpeed => r * omega[i],
-                    WheelGroup::RimAccel => r * accel[i],
-                    WheelGroup::RimForce => torque[i] / r,
-                    WheelGroup::MotorRpm => {
-                        self.motors[i].gear_ratio() * omega[i] * 30.0 / std::f64::consts::PI
-                    }
-                    WheelGroup::TorqueCurrent => {
-                        let m = &self.motors[i];
-                        m.motor_torque_current(m.torque(torque[i], omega[i]))
-                    }
-                    _ => electrics[i].1 / bus.map_or(self.volts[i], |(v, _)| v),
-                };
-            }
-        }
     }
 
     /// Reads the trajectory and hands every state, in order, to `emit`; returns its form.

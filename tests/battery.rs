@@ -65,7 +65,7 @@ fn constant_acceleration(a: f64, seconds: f64) -> String {
     text
 }
 
-fn column<'a>(header: &'a [String], name: &str) -> usize {
+fn column(header: &[String], name: &str) -> usize {
     header
         .iter()
         .position(|h| h == name)
