@@ -571,3 +571,90 @@ fn the_readmes_battery_section_shows_what_the_commands_print() {
     }
     assert_eq!(commands, 3);
 }
+
+/// The supply current of a NEO wheel at `battery` volts run 1/x times slower, from SPEC 8 and
+/// 12 written out: the gearbox by the sign of T·ω, the free current in its sense at k = 1.
+fn spec_supply_ratio(
+    s: &omnidrive::drive::limits::WheelState,
+    x: f64,
+    battery: f64,
+    limit: f64,
+) -> f64 {
+    let (omega, torque) = (s.omega * x, s.dynamic_torque * x * x + s.static_torque);
+    let t1 = s.dynamic_torque + s.static_torque;
+    let sense = if s.rolling {
+        s.omega.signum()
+    } else if t1 == 0.0 {
+        0.0
+    } else {
+        t1.signum()
+    };
+    let tau = if torque * omega >= 0.0 {
+        torque / (Neo::G * Neo::EFFICIENCY)
+    } else {
+        torque * Neo::EFFICIENCY / Neo::G
+    };
+    let amps = tau / Neo::kt() + sense * 1.8;
+    let volts = Neo::G * omega / Neo::kv() + Neo::R * amps;
+    (volts * amps).abs() / battery / limit
+}
+
+proptest! {
+    /// The supply current's slowdown at a stiff bus is the least k that keeps it for every
+    /// slower run, searched by brute force on 800 values of x = 1/k, and its ratio SPEC's.
+    #[test]
+    fn the_supply_slowdown_is_the_least_safe_k(
+        omega in -60.0..60.0f64,
+        rolling in any::<bool>(),
+        dynamic_torque in -12.0..12.0f64,
+        static_torque in 0.0..0.5f64,
+        supply in 5.0..40.0f64,
+    ) {
+        use omnidrive::drive::limits::{Limit, WheelLimits, WheelState};
+        let motor = omnidrive::model::Motor::preset("neo")
+            .unwrap()
+            .gear_ratio(Neo::G)
+            .efficiency(Neo::EFFICIENCY)
+            .supply_current_limit(supply)
+            .build()
+            .unwrap();
+        let l = WheelLimits {
+            max_speed: None,
+            max_torque: None,
+            motor: Some((motor, 12.0)),
+            friction: None,
+            lift: false,
+            fair_load: 100.0,
+        };
+        let s = WheelState {
+            omega: if rolling { omega } else { omega * 1e-4 },
+            rolling,
+            dynamic_torque,
+            static_torque: if rolling { static_torque * omega.signum() } else { 0.0 },
+            ..WheelState::default()
+        };
+        let ratio = l.ratio(Limit::SupplyCurrent, &s).unwrap();
+        let want = spec_supply_ratio(&s, 1.0, 12.0, supply);
+        prop_assert!((ratio - want).abs() <= 1e-12 * want.max(1.0), "{ratio} against {want}");
+        let k = l.slowdown(Limit::SupplyCurrent, &s, Some(ratio));
+        prop_assert!(k >= 1.0);
+        if k.is_infinite() {
+            prop_assert!(spec_supply_ratio(&s, 1e-9, 12.0, supply) > 1.0 - 1e-9);
+            return Ok(());
+        }
+        for j in 1..=800 {
+            let x = f64::from(j) / 800.0 / k * (1.0 - 1e-9);
+            prop_assert!(
+                spec_supply_ratio(&s, x, 12.0, supply) <= 1.0 + 1e-9,
+                "broken at x = {x} below 1/k = {}", 1.0 / k
+            );
+        }
+        if k > 1.0 {
+            let beyond = (1.0 / k) * (1.0 + 1e-6);
+            prop_assert!(
+                spec_supply_ratio(&s, beyond, 12.0, supply) > 1.0,
+                "k = {k} is not the least: x = {beyond} holds"
+            );
+        }
+    }
+}

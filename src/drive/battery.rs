@@ -103,8 +103,8 @@ const SCAN_STEPS: u32 = 64;
 const BISECTED: f64 = 1e-10;
 
 /// The least k ≥ 1 such that `holds(x)` for every x = 1/k′ in (0, 1/k]: infinite when it does
-/// not hold at rest (x = 0). The first x that breaks it is found on a grid of [`SCAN_STEPS`]
-/// and bisected to [`BISECTED`]; k is taken on the safe side (the last x that held).
+/// not hold at rest (x = 0). The first x that breaks it is found on a grid of 64 steps and
+/// bisected to 1e-10 relative; k is taken on the safe side (the last x that held).
 ///
 /// A break narrower than the grid's step can be missed: the bus limits are smooth in x (P is
 /// a polynomial of degree 4 in x on each piece of the gearbox's direction), so a sample that
@@ -143,7 +143,7 @@ pub fn least_slowdown(mut holds: impl FnMut(f64) -> bool) -> f64 {
 
 /// Whether bounds that hold for every x in [0, 1] keep `need ≤ have`: the shortcut of a scan,
 /// with [`ROUNDING_GUARD`] of headroom so that it never answers differently from the scan.
-pub fn plainly_within(need: f64, have: f64) -> bool {
+pub(crate) fn plainly_within(need: f64, have: f64) -> bool {
     need <= (1.0 - ROUNDING_GUARD) * have
 }
 

@@ -264,16 +264,6 @@ impl Robot {
         self.battery_map.as_ref()
     }
 
-    /// This robot with the battery `battery` (the map form), or none: the bus
-    /// ([`crate::drive::battery`]) then stays at V_b.
-    pub fn with_battery_model(mut self, battery: Option<super::Battery>) -> Robot {
-        if let Some(b) = battery {
-            self.battery = Some(b.voltage);
-        }
-        self.battery_map = battery;
-        self
-    }
-
     /// This robot with `volts` as V_b where its file gives no `battery` and a wheel has a
     /// motor (a PathPlanner path's `nominalVoltage`); as it is otherwise, and for `volts`
     /// that is not a number > 0.
