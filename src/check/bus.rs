@@ -178,6 +178,9 @@ impl BusPeaks {
         {
             (r.peak_battery_current, r.peak_battery_current_t) = (i, t);
         }
+        if self.report.brownout_limit.is_none() {
+            return;
+        }
         let ratio = brownout_ratio(&self.battery, &self.bus);
         let need = self.slowdown(limits, states, Target::Brownout);
         if let Some(peak) = &mut self.report.brownout_limit {
