@@ -658,3 +658,64 @@ proptest! {
         }
     }
 }
+
+/// A battery that cannot deliver the power: check names the first such time, gives no lowest
+/// bus voltage, breaks the limits and still finds the slowdown that keeps the bus; convert
+/// writes the battery's maximum-power point there.
+#[test]
+fn a_battery_that_cannot_deliver_is_reported_not_hidden() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("r.yaml"),
+        frc_with("{voltage: 12, resistance: 0.3, brownout: 6.5}"),
+    )
+    .unwrap();
+    let path = std::fs::read_to_string(root().join("trajectories/s_curve.csv")).unwrap();
+    std::fs::write(dir.path().join("p.csv"), retimed(&path, 0.5)).unwrap();
+    let out = omnidrive(
+        dir.path(),
+        &["check", "--robot", "r.yaml", "p.csv", "--json"],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(3));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let bus = &json["bus"];
+    let first = bus["infeasible_t"].as_f64().unwrap();
+    assert!(bus["lowest_voltage"].is_null());
+    assert!(bus["brownout_margin"].is_null());
+    assert_eq!(bus["brownout_limit"]["peak_ratio"], serde_json::Value::Null);
+    assert_eq!(json["within_limits"], false);
+    let k = json["slowdown"].as_f64().unwrap();
+    assert!(k > 1.0);
+    // The drawing there is the sample's, largest first.
+    let drawn: Vec<f64> = bus["drawing"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["power"].as_f64().unwrap())
+        .collect();
+    assert!(drawn.windows(2).all(|w| w[0] >= w[1]));
+    assert!(drawn.iter().sum::<f64>() > 12.0 * 12.0 / (4.0 * 0.3));
+    let out = omnidrive(
+        dir.path(),
+        &[
+            "convert",
+            "--robot",
+            "r.yaml",
+            "p.csv",
+            "--emit",
+            "electrical",
+        ],
+        None,
+    );
+    let (header, rows) = parse_csv(&text(&out.stdout));
+    let row = rows
+        .iter()
+        .find(|r| r[0] == first)
+        .expect("the first infeasible sample");
+    assert_eq!(row[column(&header, "bus_voltage")], 6.0);
+    assert_eq!(row[column(&header, "battery_current")], 20.0);
+    std::fs::write(dir.path().join("p.csv"), retimed(&path, 0.5 * k)).unwrap();
+    let out = omnidrive(dir.path(), &["check", "--robot", "r.yaml", "p.csv"], None);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stdout));
+}
