@@ -207,5 +207,8 @@ mod tests {
         let k = least_slowdown(|x| !(0.2..0.3).contains(&x));
         assert!((k - 5.0).abs() <= 1e-9 * 5.0, "{k}");
         assert_eq!(least_slowdown(|x| x < 1.0 + 1e-12), 1.0);
+        // A break before the first step is bisected too, not taken for one at rest.
+        let k = least_slowdown(|x| x <= 1e-3);
+        assert!((k - 1e3).abs() <= 1e-9 * 1e3, "{k}");
     }
 }
