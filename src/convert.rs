@@ -4,19 +4,24 @@
 use crate::io::Source;
 use std::io::Write;
 
+use crate::drive::battery::Bus;
 use crate::drive::{Dynamics, Kinematics, STANDSTILL};
 use crate::error::{Error, Field, Lacks, OptionProblem, Range, Result, Unit};
 use crate::io::csv_out::finite_row;
 use crate::io::pipeline::pipeline;
-use crate::io::schema::{ACCELERATION, POSE, TIME, VELOCITY};
+use crate::io::schema::{ACCELERATION, BUS_COLUMNS, POSE, TIME, VELOCITY};
 use crate::io::{Columns, RowWriter, WheelGroup};
+use crate::model::Battery;
 use crate::model::motor::Motion;
 use crate::model::{Convention, Robot};
 use crate::path::read::{read_batches, read_states};
 use crate::path::{Form, HeadingSpan, Layout, PathOptions, State};
+use smallvec::SmallVec;
 
 /// Columns written by `--emit state`, after `t` (the schema's, [`crate::io::schema`]).
 pub use crate::io::schema::STATE_COLUMNS;
+
+mod feedforward;
 
 /// Everything that shapes a conversion besides the robot.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,6 +42,11 @@ pub struct Options {
     pub columns: Columns,
     /// Field delimiter of the output.
     pub output_delimiter: u8,
+    /// The feedforward columns of `--emit feedforward` (SPEC 13), after every other group:
+    /// `rim_speed_`, `rim_accel_`, with mass `rim_force_`, and with a motor on every wheel
+    /// `motor_rpm_`, `torque_current_`, `duty_`. (Beside [`Emit`] rather than in it, so that
+    /// `Emit`'s struct literals stay as they are.)
+    pub feedforward: bool,
 }
 
 impl Default for Options {
@@ -50,6 +60,7 @@ impl Default for Options {
             delimiter: b',',
             columns: Columns::default(),
             output_delimiter: b',',
+            feedforward: false,
         }
     }
 }
@@ -82,23 +93,33 @@ impl Emit {
             WheelGroup::Torque => torques,
             WheelGroup::Current | WheelGroup::Voltage => self.electrical,
             WheelGroup::Load | WheelGroup::Traction => self.loads,
+            // Options::feedforward's, after these.
+            _ => false,
         })
     }
 }
 
 impl Offsets {
     /// Where each group starts for `n` wheels, the groups `emit` asks for, with or without
-    /// torques.
-    fn new(n: usize, emit: Emit, torques: bool) -> Offsets {
+    /// torques, with or without the bus columns.
+    fn new(n: usize, emit: Emit, torques: bool, bus: bool) -> Offsets {
         let omega = 1 + if emit.state { STATE_COLUMNS.len() } else { 0 };
         let torque = omega + n;
         let electrical = torque + if torques { n } else { 0 };
-        let loads = electrical + if emit.electrical { 2 * n } else { 0 };
+        let bus_at = electrical + 2 * n;
+        let loads = electrical
+            + if emit.electrical {
+                2 * n + if bus { BUS_COLUMNS.len() } else { 0 }
+            } else {
+                0
+            };
         Offsets {
             omega,
             torque,
             electrical,
+            bus: (emit.electrical && bus).then_some(bus_at),
             loads,
+            feedforward: loads + if emit.loads { 2 * n } else { 0 },
         }
     }
 }
@@ -107,8 +128,16 @@ impl Offsets {
 pub struct Converter {
     kinematics: Kinematics,
     dynamics: Option<Dynamics>,
-    /// Each wheel's motor, when `electrical` is emitted.
+    /// Each wheel's motor, when `electrical` or the feedforward's motor columns are emitted.
     motors: Vec<crate::model::Motor>,
+    /// The battery with its resistance, when the file gives it as a map (SPEC 12).
+    battery: Option<Battery>,
+    /// V_b of each wheel's motor, for the duty of a battery without a map.
+    volts: Vec<f64>,
+    /// The feedforward groups written (SPEC 13).
+    feedforward: Vec<WheelGroup>,
+    /// r_i.
+    radii: Vec<f64>,
     options: Options,
     /// Where each column group starts in a row.
     offsets: Offsets,
@@ -121,7 +150,10 @@ struct Offsets {
     omega: usize,
     torque: usize,
     electrical: usize,
+    /// The bus columns, when written.
+    bus: Option<usize>,
     loads: usize,
+    feedforward: usize,
 }
 
 /// What a finished conversion did.
@@ -145,7 +177,7 @@ impl Converter {
         let kinematics = Kinematics::new(robot, options.convention);
         let dynamics = Dynamics::new(robot, options.convention, options.standstill);
         let emit = options.emit;
-        let mut motors = Vec::new();
+        let feedforward = feedforward::groups(robot, options.feedforward, dynamics.is_some());
         if emit.electrical {
             let missing: Vec<&str> = robot
                 .wheels()
@@ -166,12 +198,18 @@ impl Converter {
                     },
                 ));
             }
-            motors = robot
+        }
+        // Every wheel has one where the electrical or the motors' feedforward columns are
+        // written (checked above, or by `feedforward::groups`).
+        let motors = if emit.electrical || feedforward.contains(&WheelGroup::Duty) {
+            robot
                 .wheels()
                 .iter()
                 .filter_map(|w| w.motor.clone())
-                .collect();
-        }
+                .collect()
+        } else {
+            Vec::new()
+        };
         if emit.loads && dynamics.is_none() {
             return Err(Error::option(
                 Field::EmitLoads,
@@ -185,14 +223,28 @@ impl Converter {
         if emit.state {
             columns.extend(STATE_COLUMNS.iter().map(|c| c.to_string()));
         }
+        let battery = robot.battery_model().copied();
         for group in emit.groups(dynamics.is_some()) {
             columns.extend(robot.wheels().iter().map(|w| group.column(&w.name)));
+            if group == WheelGroup::Voltage && battery.is_some() {
+                columns.extend(BUS_COLUMNS.iter().map(|c| c.to_string()));
+            }
         }
+        for group in &feedforward {
+            columns.extend(robot.wheels().iter().map(|w| group.column(&w.name)));
+        }
+        let n = kinematics.len();
         Ok(Converter {
-            offsets: Offsets::new(kinematics.len(), emit, dynamics.is_some()),
+            offsets: Offsets::new(n, emit, dynamics.is_some(), battery.is_some()),
             kinematics,
             dynamics,
             motors,
+            battery,
+            volts: (0..n)
+                .map(|i| robot.battery_for(i).unwrap_or(f64::NAN))
+                .collect(),
+            feedforward,
+            radii: robot.wheels().iter().map(|w| w.radius).collect(),
             options,
             columns,
         })
@@ -357,20 +409,40 @@ impl Converter {
         let (torque, rest) = rest.split_at_mut(at.electrical - at.torque);
         let sin_cos = s.pose[2].sin_cos();
         self.commands_at(sin_cos, s, omega, torque);
+        let mut electrics: SmallVec<[(f64, f64); 8]> = SmallVec::new();
         if let Some(d) = &self.dynamics {
+            for (i, motor) in self.motors.iter().enumerate() {
+                let motion = Motion::rolling_if(d.rolls(i, omega[i]));
+                let amps = motor.current(torque[i], omega[i], motion);
+                electrics.push((amps, motor.voltage(omega[i], amps)));
+            }
             if self.options.emit.electrical {
                 let (currents, volts) = rest.split_at_mut(n);
-                for (i, motor) in self.motors.iter().enumerate() {
-                    let motion = Motion::rolling_if(d.rolls(i, omega[i]));
-                    let amps = motor.current(torque[i], omega[i], motion);
+                for (i, &(amps, v)) in electrics.iter().enumerate() {
                     currents[i] = amps;
-                    volts[i] = motor.voltage(omega[i], amps);
+                    volts[i] = v;
                 }
             }
             if self.options.emit.loads {
                 let (load, traction) = values[at.loads..].split_at_mut(n);
                 d.loads_at(sin_cos, s, load, traction);
             }
+        }
+        let bus = self.battery.as_ref().map(|b| {
+            let bus = Bus::of(b, electrics.iter().map(|&(amps, v)| (v, amps)));
+            // Where the battery cannot deliver the power, its most: V_b/2 and V_b/(2·R_b).
+            let v = bus.voltage.unwrap_or(0.5 * b.voltage());
+            let current = bus
+                .battery_current()
+                .unwrap_or(0.5 * b.voltage() / b.resistance());
+            (v, current)
+        });
+        if let (Some(at_bus), Some((v, current))) = (at.bus, bus) {
+            values[at_bus] = v;
+            values[at_bus + 1] = current;
+        }
+        if !self.feedforward.is_empty() {
+            self.feedforward_row(sin_cos, s, &electrics, bus.map(|(v, _)| v), values);
         }
         finite_row(values, &self.columns, line, crate::error::Suspect::Extremes)
     }
