@@ -9,7 +9,7 @@ use crate::error::{Error, Field, Lacks, OptionProblem, Range, Result, Unit};
 use crate::io::csv_out::finite_row;
 use crate::io::pipeline::pipeline;
 use crate::io::schema::{ACCELERATION, POSE, TIME, VELOCITY};
-use crate::io::{Columns, RowWriter, WheelGroup};
+use crate::io::{Columns, RowWriter, Table, WheelGroup};
 use crate::model::motor::Motion;
 use crate::model::{Convention, Robot};
 use crate::path::read::{read_batches, read_states};
@@ -131,6 +131,56 @@ pub struct Summary {
     pub rows: u64,
     /// How far and how fast the heading turned (unwrapped or integrated).
     pub heading: HeadingSpan,
+}
+
+/// Refuses states already read that give no row to write.
+fn not_empty(states: &[(State, u64)]) -> Result<()> {
+    if states.is_empty() {
+        return Err(Error::TooShort {
+            samples: 0,
+            needed: 1,
+            reason: "a row to write",
+        });
+    }
+    Ok(())
+}
+
+/// Where a conversion's finished rows go: the CSV writer, or columns of numbers.
+trait RowSink {
+    /// Takes the header, once, before the first row.
+    fn header(&mut self, columns: &[String]) -> Result<()>;
+    /// Takes one finished row of finite numbers.
+    fn row(&mut self, values: &[f64]) -> Result<()>;
+}
+
+impl<W: Write> RowSink for RowWriter<W> {
+    fn header(&mut self, columns: &[String]) -> Result<()> {
+        Ok(RowWriter::header(self, columns)?)
+    }
+
+    fn row(&mut self, values: &[f64]) -> Result<()> {
+        Ok(RowWriter::row(self, values)?)
+    }
+}
+
+/// A row sink that keeps every column's numbers.
+#[derive(Default)]
+struct ColumnSink {
+    columns: Vec<Vec<f64>>,
+}
+
+impl RowSink for ColumnSink {
+    fn header(&mut self, columns: &[String]) -> Result<()> {
+        self.columns = vec![Vec::new(); columns.len()];
+        Ok(())
+    }
+
+    fn row(&mut self, values: &[f64]) -> Result<()> {
+        for (column, &v) in self.columns.iter_mut().zip(values) {
+            column.push(v);
+        }
+        Ok(())
+    }
 }
 
 impl Converter {
@@ -261,13 +311,7 @@ impl Converter {
     /// planner's trajectory ([`crate::planner`]) whose velocities and accelerations are given,
     /// writing the output CSV to `output` as [`Converter::run`] does.
     pub fn run_states<W: Write>(&self, states: &[(State, u64)], output: W) -> Result<Summary> {
-        if states.is_empty() {
-            return Err(Error::TooShort {
-                samples: 0,
-                needed: 1,
-                reason: "a row to write",
-            });
-        }
+        not_empty(states)?;
         self.write_rows(output, |emit| {
             states.iter().try_for_each(|(s, line)| emit(s, *line))
         })
@@ -284,6 +328,43 @@ impl Converter {
             self.options.precision,
             self.options.output_delimiter,
         );
+        let summary = self.rows_into(&mut writer, states)?;
+        writer.finish()?;
+        Ok(summary)
+    }
+
+    /// [`Converter::run`] into columns of numbers instead of CSV text: the table's names are
+    /// the header's and its numbers the very doubles the CSV's shortest text stands for.
+    /// `reading` says whether to read on a thread of its own, as [`Converter::run`] does, or
+    /// on the calling thread alone, as [`Converter::run_on_one_thread`] does.
+    pub fn run_columns<S: Source<Reader: Send>>(
+        &self,
+        input: S,
+        reading: Reading,
+    ) -> Result<(Table, Summary)> {
+        let mut sink = ColumnSink::default();
+        let summary = self.rows_into(&mut sink, |emit| {
+            self.for_each_state(input, reading, emit).map(|_| ())
+        })?;
+        Ok((Table::new(self.columns.clone(), sink.columns), summary))
+    }
+
+    /// [`Converter::run_states`] into columns of numbers, as [`Converter::run_columns`].
+    pub fn run_states_columns(&self, states: &[(State, u64)]) -> Result<(Table, Summary)> {
+        not_empty(states)?;
+        let mut sink = ColumnSink::default();
+        let summary = self.rows_into(&mut sink, |emit| {
+            states.iter().try_for_each(|(s, line)| emit(s, *line))
+        })?;
+        Ok((Table::new(self.columns.clone(), sink.columns), summary))
+    }
+
+    /// Hands the header and a row for every state `states` hands to its callback to `sink`.
+    fn rows_into(
+        &self,
+        sink: &mut dyn RowSink,
+        states: impl FnOnce(&mut dyn FnMut(&State, u64) -> Result<()>) -> Result<()>,
+    ) -> Result<Summary> {
         let mut header_written = false;
         let mut values = vec![0.0; self.columns.len()];
         let mut summary = Summary {
@@ -292,17 +373,16 @@ impl Converter {
         };
         let mut write = |s: &State, line: u64| -> Result<()> {
             if !header_written {
-                writer.header(&self.columns)?;
+                sink.header(&self.columns)?;
                 header_written = true;
             }
             self.row(s, line, &mut values)?;
             summary.rows += 1;
             summary.heading.push(s);
-            Ok(writer.row(&values)?)
+            sink.row(&values)
         };
         // Success means at least one row (a trajectory has ≥ 3 samples), so the header is out.
         states(&mut write)?;
-        writer.finish()?;
         Ok(summary)
     }
 
