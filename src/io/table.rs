@@ -29,6 +29,11 @@ impl Table {
         &self.columns
     }
 
+    /// The names and the columns, moved out.
+    pub fn into_parts(self) -> (Vec<String>, Vec<Vec<f64>>) {
+        (self.names, self.columns)
+    }
+
     /// The number of rows.
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, Vec::len)

@@ -1,0 +1,105 @@
+//! What a function reads: numpy columns (a [`Table`]) or a file in any form the CLI reads by
+//! its name (CSV streamed, a Choreo or PathPlanner file read whole), and CSV text turned
+//! back into columns where a command's output is text.
+
+use std::fs::File;
+use std::io::BufReader;
+use std::path::Path;
+
+use numpy::{PyArray1, PyReadonlyArray1};
+use omnidrive::io::{Columns, CsvIn, Record, Table};
+use omnidrive::path::PathOptions;
+use omnidrive::planner::{self, Format, Planned, ReadOptions};
+use omnidrive::{Error, Result};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// A command's input.
+pub enum Input {
+    /// Columns of numbers (from numpy), read as a CSV file's.
+    Table(Table),
+    /// A CSV file, streamed.
+    Csv(BufReader<File>),
+    /// A planner's file, read whole.
+    Planned(Planned),
+}
+
+/// A file or columns, as Python hands them: a path, or names and float64 arrays.
+#[derive(FromPyObject)]
+pub enum Given<'py> {
+    /// A path.
+    Path(std::path::PathBuf),
+    /// Names and their columns.
+    Columns(Vec<String>, Vec<PyReadonlyArray1<'py, f64>>),
+}
+
+impl Given<'_> {
+    /// The file's name for messages, when the input is a file.
+    pub fn file(&self) -> Option<String> {
+        match self {
+            Given::Path(p) => Some(p.display().to_string()),
+            Given::Columns(..) => None,
+        }
+    }
+
+    /// Opens the input: a copy of the columns (the library's table owns its numbers), or the
+    /// file in the form its name says.
+    pub fn open(&self, path: PathOptions) -> Result<Input> {
+        match self {
+            Given::Columns(names, arrays) => {
+                let columns = arrays.iter().map(|a| a.as_array().to_vec()).collect();
+                Ok(Input::Table(Table::new(names.clone(), columns)))
+            }
+            Given::Path(p) => open_file(p, path),
+        }
+    }
+}
+
+/// Opens a file as the CLI does: by its name's format.
+fn open_file(p: &Path, path: PathOptions) -> Result<Input> {
+    let format = Format::of_path(p);
+    if format.is_log() {
+        return Err(Error::Io(std::io::Error::new(
+            std::io::ErrorKind::Unsupported,
+            "robot logs (.wpilog, bags) are read by the omnidrive CLI only, not yet from Python",
+        )));
+    }
+    let file = File::open(p)?;
+    let Some(kind) = format.planner() else {
+        return Ok(Input::Csv(BufReader::with_capacity(1 << 16, file)));
+    };
+    if file.metadata()?.len() > planner::MAX_BYTES {
+        return Err(planner::too_large(kind, file.metadata()?.len()));
+    }
+    let bytes = planner::read_limited(file, kind)?;
+    planner::read(&bytes, format, ReadOptions::default(), path).map(Input::Planned)
+}
+
+/// A Python dict of column name → numpy array, moving each column's numbers (no copy).
+pub fn to_dict<'py>(py: Python<'py>, table: Table) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    let (names, columns) = table.into_parts();
+    for (name, column) in names.into_iter().zip(columns) {
+        dict.set_item(name, PyArray1::from_vec(py, column))?;
+    }
+    Ok(dict)
+}
+
+/// Every column of a CSV text as numbers, named as the column map renames them, times in
+/// seconds (a cell that is not a finite number is an error at its line and column).
+pub fn read_csv<R: std::io::Read>(input: R, delimiter: u8, columns: &Columns) -> Result<Table> {
+    let mut reader = CsvIn::open(input, delimiter, columns)?;
+    let names = reader.names().to_vec();
+    let labels = reader.labels().to_vec();
+    let time = reader.find("t");
+    let unit = reader.time_unit();
+    let mut data = vec![Vec::new(); names.len()];
+    let mut record = Record::default();
+    while let Some(line) = reader.next_record(&mut record)? {
+        for (k, column) in data.iter_mut().enumerate() {
+            let v = record.number(k, line, &labels[k])?;
+            column.push(if Some(k) == time { unit.seconds(v) } else { v });
+        }
+    }
+    Ok(Table::new(names, data))
+}

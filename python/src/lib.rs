@@ -1,0 +1,316 @@
+//! The `omnidrive` Python package's native part: the library's robot, conversion, check,
+//! retime, odometry and readers on numpy arrays, with the GIL released while Rust computes.
+//! The Python layer (`python/omnidrive/__init__.py`) gives the functions their keywords.
+
+mod errors;
+mod input;
+mod options;
+
+use numpy::PyArray2;
+use omnidrive::convert::Reading;
+use omnidrive::io::Table;
+use omnidrive::planner::Planned;
+use omnidrive::retime::RetimeOptions;
+use omnidrive::tools::odometry::{Integration, Odometry, OdometryOptions};
+use omnidrive::{Convention, Converter, Error};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use errors::{InputError, OmnidriveError, to_py};
+use input::{Given, Input, read_csv, to_dict};
+use options::{ConvertKw, PathKw};
+
+/// A validated robot: its wheels, J₀ and the torque map, built once.
+#[pyclass(frozen, module = "omnidrive._omnidrive")]
+struct Robot {
+    robot: omnidrive::Robot,
+}
+
+#[pymethods]
+impl Robot {
+    /// The robot of a YAML text.
+    #[staticmethod]
+    fn from_yaml_text(text: &str, file: Option<&str>) -> PyResult<Robot> {
+        omnidrive::Robot::from_yaml(text)
+            .map(|robot| Robot { robot })
+            .map_err(|e| to_py(e, file))
+    }
+
+    /// The wheels' table: name, contact point, rolling direction and roller angle (rad),
+    /// radius, inertia and limits.
+    #[getter]
+    fn wheels<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let list = PyList::empty(py);
+        for w in self.robot.wheels() {
+            let d = PyDict::new(py);
+            d.set_item("name", &w.name)?;
+            d.set_item("x", w.position[0])?;
+            d.set_item("y", w.position[1])?;
+            d.set_item("direction", w.direction)?;
+            d.set_item("roller", w.roller)?;
+            d.set_item("radius", w.radius)?;
+            d.set_item("inertia", w.inertia)?;
+            d.set_item("max_speed", w.max_speed)?;
+            d.set_item("max_torque", w.max_torque)?;
+            d.set_item("motor", w.motor.is_some())?;
+            list.append(d)?;
+        }
+        Ok(list)
+    }
+
+    /// J₀ (N×3): ω = J₀ · (u, v, φ̇), the body twist; `as_printed` for the document's form.
+    fn j0<'py>(&self, py: Python<'py>, as_printed: bool) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let convention = if as_printed {
+            Convention::AsPrinted
+        } else {
+            Convention::Corrected
+        };
+        let rows: Vec<Vec<f64>> = self
+            .robot
+            .matrices(convention)
+            .j0
+            .iter()
+            .map(|r| r.to_vec())
+            .collect();
+        Ok(PyArray2::from_vec2(py, &rows)?)
+    }
+
+    /// (rank, condition number, singular values) of J₀.
+    #[getter]
+    fn conditioning(&self) -> (usize, f64, [f64; 3]) {
+        let c = self.robot.conditioning();
+        (c.rank, c.condition_number, c.singular_values)
+    }
+
+    /// Whether the robot has mass (so torques are computed).
+    #[getter]
+    fn has_mass(&self) -> bool {
+        self.robot.body().is_some()
+    }
+}
+
+/// Converts `given`: the columns of `convert`'s output by name.
+#[pyfunction]
+fn convert<'py>(
+    py: Python<'py>,
+    robot: &Robot,
+    given: Given<'py>,
+    path: PathKw,
+    kw: ConvertKw,
+) -> PyResult<Bound<'py, PyDict>> {
+    let file = given.file();
+    let options = kw.options(&path)?;
+    let result = {
+        let input = given.open(options.path);
+        py.detach(move || {
+            let converter = Converter::new(&robot.robot, options)?;
+            match input? {
+                Input::Table(t) => converter.run_columns(t, Reading::ThisThread),
+                Input::Csv(f) => converter.run_columns(f, Reading::OwnThread),
+                Input::Planned(p) => converter.run_states_columns(&p.timed()?.states),
+            }
+        })
+    };
+    let (table, _) = result.map_err(|e| to_py(e, file.as_deref()))?;
+    to_dict(py, table)
+}
+
+/// Checks `given` against the robot's limits: `check --json`'s fields, as JSON text.
+#[pyfunction]
+fn check(
+    py: Python<'_>,
+    robot: &Robot,
+    given: Given<'_>,
+    path: PathKw,
+    kw: ConvertKw,
+) -> PyResult<String> {
+    let file = given.file();
+    let options = kw.options(&path)?;
+    let input = given.open(options.path);
+    let report = py.detach(move || {
+        let converter = Converter::new(&robot.robot, options)?;
+        let r = &robot.robot;
+        match input? {
+            Input::Table(t) => omnidrive::check::check_limits(r, &converter, t),
+            Input::Csv(f) => omnidrive::check::check_limits(r, &converter, f),
+            Input::Planned(p) => omnidrive::check::check_states(r, &converter, &p.timed()?.states),
+        }
+    });
+    let report = report.map_err(|e| to_py(e, file.as_deref()))?;
+    serde_json::to_string(&report).map_err(|e| OmnidriveError::new_err(e.to_string()))
+}
+
+/// Retime's keywords beyond the path's.
+#[derive(FromPyObject, Default)]
+#[pyo3(from_item_all)]
+struct RetimeKw {
+    margin: Option<f64>,
+    rate: Option<f64>,
+    emit_twist: Option<bool>,
+}
+
+/// A retiming's duration, the input's own, and the input run by its uniform slowdown.
+type Durations = (f64, Option<f64>, Option<f64>);
+
+/// Retimes `given`: the retimed rows' columns, and the summary's duration, the input's own
+/// and the uniform slowdown's.
+#[pyfunction]
+fn retime<'py>(
+    py: Python<'py>,
+    robot: &Robot,
+    given: Given<'py>,
+    path: PathKw,
+    kw: RetimeKw,
+) -> PyResult<(Bound<'py, PyDict>, Durations)> {
+    let file = given.file();
+    let default = RetimeOptions::default();
+    let options = RetimeOptions {
+        margin: kw.margin.unwrap_or(default.margin),
+        rate: kw.rate,
+        emit_twist: kw.emit_twist.unwrap_or(false),
+        path: path.path()?,
+        delimiter: path.delimiter()?,
+        columns: path.columns()?,
+        ..default
+    };
+    let input = given.open(options.path);
+    let result = py.detach(move || -> omnidrive::Result<_> {
+        let (r, mut csv) = (&robot.robot, Vec::new());
+        let twist = options.emit_twist;
+        let summary = match input? {
+            Input::Table(t) => omnidrive::retime::retime(r, t, &mut csv, options)?,
+            Input::Csv(f) => omnidrive::retime::retime(r, f, &mut csv, options)?,
+            Input::Planned(p) => {
+                let (states, timed) = match p {
+                    Planned::Timed(t) => (t.states, true),
+                    Planned::Untimed(_) => return Err(untimed_path()),
+                };
+                let retimed = omnidrive::retime::retime_states(r, &states, timed, options)?;
+                omnidrive::retime::write_csv(&mut csv, b',', twist, &retimed.rows)?;
+                retimed.summary
+            }
+        };
+        // Retimed rows are a few thousand: their text is the CLI's, read back exactly.
+        Ok((
+            read_csv(csv.as_slice(), b',', &Default::default())?,
+            summary,
+        ))
+    });
+    let (table, s) = result.map_err(|e| to_py(e, file.as_deref()))?;
+    Ok((
+        to_dict(py, table)?,
+        (s.duration, s.input_duration, s.uniform),
+    ))
+}
+
+/// A PathPlanner path's constraints are the CLI's to read (`omnidrive retime PATH.path`).
+fn untimed_path() -> Error {
+    Error::Io(std::io::Error::new(
+        std::io::ErrorKind::Unsupported,
+        "a PathPlanner .path is retimed by the omnidrive CLI, not yet from Python",
+    ))
+}
+
+/// Odometry's keywords beyond the path's.
+#[derive(FromPyObject, Default)]
+#[pyo3(from_item_all)]
+struct OdometryKw {
+    integrator: Option<String>,
+}
+
+/// The path driven by the wheel speeds or positions (and gyro) of `given`.
+#[pyfunction]
+fn odometry<'py>(
+    py: Python<'py>,
+    robot: &Robot,
+    given: Given<'py>,
+    path: PathKw,
+    kw: OdometryKw,
+) -> PyResult<Bound<'py, PyDict>> {
+    let file = given.file();
+    let integration = match kw.integrator.as_deref() {
+        None | Some("exact") => Integration::ExactArc,
+        Some("trapezoid") => Integration::Trapezoid,
+        Some(other) => {
+            return Err(InputError::new_err(format!(
+                "integrator: expected \"exact\" or \"trapezoid\", got {other:?}"
+            )));
+        }
+    };
+    let options = OdometryOptions {
+        start: path.start()?,
+        integration,
+        gyro_unit: path.heading_unit()?,
+        delimiter: path.delimiter()?,
+        columns: path.columns()?,
+    };
+    let input = given.open(Default::default());
+    let result = py.detach(move || -> omnidrive::Result<Table> {
+        let (odometry, mut csv) = (Odometry::new(&robot.robot), Vec::new());
+        match input? {
+            Input::Table(t) => odometry.run(t, &mut csv, &options)?,
+            Input::Csv(f) => odometry.run(f, &mut csv, &options)?,
+            Input::Planned(_) => return Err(wheels_expected()),
+        };
+        read_csv(csv.as_slice(), options.delimiter, &Default::default())
+    });
+    to_dict(py, result.map_err(|e| to_py(e, file.as_deref()))?)
+}
+
+fn wheels_expected() -> Error {
+    Error::Io(std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        "odometry reads wheel positions or speeds (CSV), not a planner's file",
+    ))
+}
+
+/// Every column of a file as numbers: a CSV file's columns (renamed by the map, times in
+/// seconds); a Choreo trajectory's t, x, y, phi and their derivatives as given.
+#[pyfunction]
+fn read<'py>(
+    py: Python<'py>,
+    given: std::path::PathBuf,
+    path: PathKw,
+) -> PyResult<Bound<'py, PyDict>> {
+    let file = given.display().to_string();
+    let (delimiter, columns, options) = (path.delimiter()?, path.columns()?, path.path()?);
+    let result = py.detach(move || match Given::Path(given).open(options)? {
+        Input::Csv(f) => read_csv(f, delimiter, &columns),
+        Input::Planned(p) => {
+            let states = p.timed()?.states;
+            let mut names = vec!["t".to_string()];
+            names.extend(
+                omnidrive::convert::STATE_COLUMNS
+                    .iter()
+                    .map(|c| c.to_string()),
+            );
+            let mut data = vec![Vec::with_capacity(states.len()); names.len()];
+            for (s, _) in &states {
+                let row = [s.t]
+                    .into_iter()
+                    .chain(s.pose.0)
+                    .chain(s.vel.0)
+                    .chain(s.acc.0);
+                for (column, v) in data.iter_mut().zip(row) {
+                    column.push(v);
+                }
+            }
+            Ok(Table::new(names, data))
+        }
+        Input::Table(_) => unreachable!("a path opens as a file"),
+    });
+    to_dict(py, result.map_err(|e| to_py(e, Some(&file)))?)
+}
+
+#[pymodule]
+fn _omnidrive(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Robot>()?;
+    m.add_function(wrap_pyfunction!(convert, m)?)?;
+    m.add_function(wrap_pyfunction!(check, m)?)?;
+    m.add_function(wrap_pyfunction!(retime, m)?)?;
+    m.add_function(wrap_pyfunction!(odometry, m)?)?;
+    m.add_function(wrap_pyfunction!(read, m)?)?;
+    m.add("OmnidriveError", m.py().get_type::<OmnidriveError>())?;
+    m.add("InputError", m.py().get_type::<InputError>())?;
+    Ok(())
+}
