@@ -154,10 +154,15 @@ class RetimeResult:
 class Robot:
     """A validated robot file: wheels, J0 and the torque map built once."""
 
-    __slots__ = ("_native",)
+    __slots__ = ("_native", "yaml")
 
-    def __init__(self, native: Any) -> None:
+    def __init__(self, native: Any, yaml: str) -> None:
         self._native = native
+        #: The robot file's text (a robot is pickled as its text, for other processes).
+        self.yaml = yaml
+
+    def __reduce__(self):
+        return (Robot.from_yaml, (self.yaml,))
 
     @classmethod
     def from_yaml(cls, path_or_text: Union[PathLike, str]) -> "Robot":
@@ -166,10 +171,11 @@ class Robot:
         p = os.fspath(path_or_text)
         if isinstance(path_or_text, os.PathLike) or ("\n" not in p and os.path.exists(p)):
             with open(p, encoding="utf-8") as f:
-                return cls(_omnidrive.Robot.from_yaml_text(f.read(), p))
+                text = f.read()
+            return cls(_omnidrive.Robot.from_yaml_text(text, p), text)
         if "\n" not in p and ":" not in p:
             raise FileNotFoundError(2, "No such file or directory", p)
-        return cls(_omnidrive.Robot.from_yaml_text(p, None))
+        return cls(_omnidrive.Robot.from_yaml_text(p, None), p)
 
     @property
     def wheels(self) -> List[Dict[str, Any]]:

@@ -77,3 +77,9 @@ def assert_bit_equal(actual: Dict[str, np.ndarray], expected: Dict[str, np.ndarr
 @pytest.fixture(scope="session")
 def root() -> Path:
     return ROOT
+
+
+@pytest.fixture(autouse=True)
+def in_the_repository(monkeypatch):
+    """Paths in the tests are the repository's, as the README's commands write them."""
+    monkeypatch.chdir(ROOT)

@@ -1,0 +1,168 @@
+"""Batch conversion beyond one machine, on Ray Data: one task per file, each file's
+conversion written as Parquet (the CLI's columns plus ``file``), and a summary table.
+
+    >>> import omnidrive.ray
+    >>> summary = omnidrive.ray.convert("logs/", "robots/mecanum.yaml", "out/",
+    ...                                 address="auto")   # an existing cluster
+
+``inputs`` is a folder (its ``.csv``, ``.tsv`` and ``.traj`` files), a list of paths, or an
+object-store prefix (``s3://bucket/paths/``, anything ``pyarrow.fs`` opens); ``out_dir`` may
+be an object-store prefix too. As ``omnidrive convert A.csv B.csv --out-dir DIR`` does, two
+inputs with the same file name are refused before any work starts, and a bad file does not
+stop the others: its summary row has its error, and nothing is written for it.
+"""
+
+from __future__ import annotations
+
+import os
+import posixpath
+import tempfile
+from typing import Any, Dict, List, Optional, Sequence, Union
+
+import omnidrive
+
+__all__ = ["convert"]
+
+SUFFIXES = (".csv", ".tsv", ".traj")
+SUMMARY = "_summary.parquet"
+
+
+def _is_uri(path: str) -> bool:
+    return "://" in path
+
+
+def _list_inputs(inputs: Union[str, "os.PathLike[str]", Sequence[Any]]) -> List[str]:
+    if not isinstance(inputs, (str, os.PathLike)):
+        return [os.fspath(p) for p in inputs]
+    root = os.fspath(inputs)
+    if _is_uri(root):
+        import pyarrow.fs as pafs
+
+        fs, base = pafs.FileSystem.from_uri(root)
+        infos = fs.get_file_info(pafs.FileSelector(base, recursive=False))
+        scheme = root.split("://", 1)[0]
+        return sorted(
+            f"{scheme}://{i.path}" for i in infos if i.is_file and i.path.lower().endswith(SUFFIXES)
+        )
+    if os.path.isdir(root):
+        names = sorted(n for n in os.listdir(root) if n.lower().endswith(SUFFIXES))
+        return [os.path.join(root, n) for n in names]
+    return [root]
+
+
+def _stem(path: str) -> str:
+    name = posixpath.basename(path.rstrip("/")) if _is_uri(path) else os.path.basename(path)
+    return os.path.splitext(name)[0]
+
+
+def _robot_text(robot: Union["omnidrive.Robot", str, "os.PathLike[str]"]) -> str:
+    if isinstance(robot, omnidrive.Robot):
+        return robot.yaml
+    omnidrive.Robot.from_yaml(robot)  # refused here, before any task, if it is bad
+    text = os.fspath(robot)
+    if "\n" not in text and os.path.exists(text):
+        with open(text, encoding="utf-8") as f:
+            return f.read()
+    return text
+
+
+def _convert_one(row: Dict[str, Any], yaml: str, out_dir: str, options: Dict[str, Any]) -> Dict[str, Any]:
+    """One file: convert and check it, write its Parquet, give its summary row."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    path = row["file"]
+    summary: Dict[str, Any] = {"file": path, "rows": 0, "verdict": "error", "slowdown": None, "error": None}
+    try:
+        robot = omnidrive.Robot.from_yaml(yaml)
+        with tempfile.TemporaryDirectory() as tmp:
+            local = path
+            if _is_uri(path):
+                import pyarrow.fs as pafs
+
+                fs, src = pafs.FileSystem.from_uri(path)
+                local = os.path.join(tmp, posixpath.basename(src))
+                with fs.open_input_stream(src) as f, open(local, "wb") as out:
+                    out.write(f.read())
+            columns = robot.convert(local, **options)
+            check_options = {k: v for k, v in options.items() if k != "emit"}
+            report = robot.check(local, **check_options)
+        table = pa.table(columns)
+        table = table.append_column("file", pa.array([path] * table.num_rows, pa.string()))
+        target = _join(out_dir, _stem(path) + ".parquet")
+        fs, where = _filesystem(target)
+        pq.write_table(table, where, filesystem=fs)
+        summary.update(rows=table.num_rows, verdict=report.verdict, slowdown=report.slowdown)
+    except (omnidrive.InputError, OSError) as e:
+        summary["error"] = str(e)
+    return summary
+
+
+def _join(base: str, name: str) -> str:
+    return base.rstrip("/") + "/" + name if _is_uri(base) else os.path.join(base, name)
+
+
+def _filesystem(target: str):
+    if _is_uri(target):
+        import pyarrow.fs as pafs
+
+        return pafs.FileSystem.from_uri(target)
+    return None, target
+
+
+def convert(
+    inputs: Union[str, "os.PathLike[str]", Sequence[Union[str, "os.PathLike[str]"]]],
+    robot: Union["omnidrive.Robot", str, "os.PathLike[str]"],
+    out_dir: Union[str, "os.PathLike[str]"],
+    *,
+    emit: Sequence[str] = ("state",),
+    address: Optional[str] = None,
+    **options: Any,
+):
+    """Converts every input on a Ray cluster, one task per file, into ``out_dir/<name>.parquet``
+    (the columns of ``omnidrive convert``, and ``file``); returns the summary as a pandas
+    DataFrame (file, rows, verdict, slowdown, error), also written to
+    ``out_dir/_summary.parquet``. ``address`` is the cluster's (``"auto"``, ``"ray://…"``,
+    ``"HOST:PORT"``); without one, a Ray already started in this process is used, or a local
+    one is started. ``options`` are ``Robot.convert``'s keywords (``window``, ``heading_unit``, …)."""
+    import pandas as pd
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    import ray
+
+    files = _list_inputs(inputs)
+    if not files:
+        raise omnidrive.InputError(f"{os.fspath(inputs)}: no .csv, .tsv or .traj files")
+    seen: Dict[str, str] = {}
+    for f in files:
+        stem = _stem(f)
+        if stem in seen:
+            raise omnidrive.InputError(
+                f"{seen[stem]} and {f} would both be written to {stem}.parquet: rename one"
+            )
+        seen[stem] = f
+    yaml = _robot_text(robot)
+    out = os.fspath(out_dir)
+    if not _is_uri(out):
+        os.makedirs(out, exist_ok=True)
+        out = os.path.abspath(out)
+    files = [f if _is_uri(f) else os.path.abspath(f) for f in files]
+    options = dict(options, emit=tuple(emit))
+
+    if not ray.is_initialized():
+        ray.init(address=address, ignore_reinit_error=True, log_to_driver=False)
+    ctx = ray.data.DataContext.get_current()
+    ctx.enable_progress_bars = False
+    dataset = ray.data.from_items([{"file": f} for f in files], override_num_blocks=len(files))
+    rows = dataset.map(
+        _convert_one,
+        fn_kwargs={"yaml": yaml, "out_dir": out, "options": options},
+        num_cpus=1,
+    ).take_all()
+    by_file = {r["file"]: r for r in rows}
+    summary = pd.DataFrame(
+        [by_file[f] for f in files], columns=["file", "rows", "verdict", "slowdown", "error"]
+    )
+    fs, where = _filesystem(_join(out, SUMMARY))
+    pq.write_table(pa.Table.from_pandas(summary, preserve_index=False), where, filesystem=fs)
+    return summary
