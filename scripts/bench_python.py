@@ -120,10 +120,11 @@ def main():
 
     with tempfile.TemporaryDirectory() as tmp:
         csv = Path(tmp) / "path.csv"
-        # The same doubles as text: numpy's repr is the shortest round trip.
+        # The same doubles as text: Python's repr is the shortest round trip, as the CLI writes.
         with open(csv, "w") as f:
             f.write("t,x,y,phi\n")
-            np.savetxt(f, np.column_stack([t, x, y, phi]), delimiter=",", fmt="%r")
+            for row in zip(t.tolist(), x.tolist(), y.tolist(), phi.tolist()):
+                f.write(",".join(map(repr, row)) + "\n")
         back = omnidrive.read(csv)
         assert all(np.array_equal(back[k], v) for k, v in zip("t x y phi".split(), (t, x, y, phi)))
         out_csv = Path(tmp) / "out.csv"
