@@ -16,7 +16,6 @@ Each figure is the median of 5 runs; memory is measured in a fresh process per c
 from __future__ import annotations
 
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -89,22 +88,44 @@ def numpy_reference(robot: omnidrive.Robot, yaml: dict, t, x, y, phi):
     return out
 
 
-def peak_rss_child(case: str, n: int) -> float:
-    """Peak RSS (MiB) of a fresh process that builds the path and runs `case`."""
+def per_sample_reference(robot: omnidrive.Robot, yaml: dict, t, x, y, phi):
+    """SPEC 2 transcribed sample by sample, as it reads: J(φ) = J0·diag(Rot(−φ), 1),
+    A = Jᵀ·diag(r), f = A⁺·F with numpy's pinv at every sample."""
+    dx, dy, dphi = (np.gradient(v, t, edge_order=2) for v in (x, y, phi))
+    ddx, ddy, ddphi = (np.gradient(v, t, edge_order=2) for v in (dx, dy, dphi))
+    J0, M = robot.J0, float(yaml["mass"])
+    radii = np.array([w["radius"] for w in robot.wheels])
+    R = max(np.hypot(w["x"], w["y"]) for w in robot.wheels)
+    Jr = float(yaml.get("inertia", 0.5 * M * R * R))
+    omega = np.empty((len(t), len(radii)))
+    force = np.empty_like(omega)
+    for k in range(len(t)):
+        c, s = np.cos(phi[k]), np.sin(phi[k])
+        J = J0 @ np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+        omega[k] = J @ (dx[k], dy[k], dphi[k])
+        force[k] = np.linalg.pinv(J.T * radii) @ (M * ddx[k], M * ddy[k], Jr * ddphi[k])
+    return omega, force
+
+
+def peak_rss_child(n: int):
+    """(RSS before, peak RSS during, output size), MiB, of a fresh process that builds the
+    path and converts it; the peak is reset after the path is built (/proc/self/clear_refs),
+    so it is the conversion's own."""
     code = f"""
-import resource, sys, numpy as np
+import sys
 sys.path.insert(0, {str(ROOT / 'scripts')!r})
 import bench_python as b, omnidrive
+def status(key):
+    for line in open("/proc/self/status"):
+        if line.startswith(key):
+            return int(line.split()[1]) / 1024
 r = omnidrive.Robot.from_yaml({str(ROBOT)!r})
 t, x, y, phi = b.path({n})
-base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-if {case!r} == "convert":
-    out = r.convert(t, x, y, phi, emit=("state",))
-    size = sum(a.nbytes for a in out.values())
-else:
-    size = 0
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-print(base / 1024, peak / 1024, size / 2**20)
+open("/proc/self/clear_refs", "w").write("5")
+base = status("VmRSS:")
+out = r.convert(t, x, y, phi, emit=("state",))
+peak = status("VmHWM:")
+print(base, peak, sum(a.nbytes for a in out.values()) / 2**20)
 """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return tuple(float(v) for v in out.stdout.split())
@@ -152,8 +173,17 @@ def main():
     print(f"numpy reference {ref_time[0]:.3f} s; ratio {ref_time[0] / py[0]:.1f}×; "
           f"worst column-scaled difference {max(worst.values()):.2e} ({max(worst, key=worst.get)})")
 
-    base, peak, size = peak_rss_child("convert", N)
-    idle_base, idle_peak, _ = peak_rss_child("idle", N)
+    # The sample-by-sample transcription, timed on a slice and scaled (it is linear in N).
+    k = min(N, 20_000)
+    loop = median_time(lambda: per_sample_reference(robot, spec, t[:k], x[:k], y[:k], phi[:k]), runs=1)
+    omega, _ = per_sample_reference(robot, spec, t[:k], x[:k], y[:k], phi[:k])
+    part = robot.convert(t[:k], x[:k], y[:k], phi[:k])
+    diff = max(np.abs(part[f"omega_{w['name']}"] - omega[:, i]).max() for i, w in enumerate(robot.wheels))
+    scaled = loop[0] * N / k
+    print(f"per-sample numpy (pinv at every sample) {scaled:.1f} s for {N} (timed on {k}); "
+          f"ratio {scaled / py[0]:.0f}×; wheel speeds differ by ≤ {diff:.2e} rad/s")
+
+    base, peak, size = peak_rss_child(N)
     print(f"memory: output {size:.1f} MiB; peak RSS {peak:.1f} MiB, before convert {base:.1f} MiB; "
           f"added {peak - base:.1f} MiB = {(peak - base) / size:.2f}× the output")
 

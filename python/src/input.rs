@@ -42,15 +42,40 @@ impl Given<'_> {
         }
     }
 
-    /// Opens the input: a copy of the columns (the library's table owns its numbers), or the
-    /// file in the form its name says.
-    pub fn open(&self, path: PathOptions) -> Result<Input> {
+    /// What to open, borrowed from Python's objects so that the copy and the reading run
+    /// without the GIL ([`Pending::open`]).
+    pub fn pending(&self) -> PyResult<Pending<'_>> {
         match self {
             Given::Columns(names, arrays) => {
-                let columns = arrays.iter().map(|a| a.as_array().to_vec()).collect();
-                Ok(Input::Table(Table::new(names.clone(), columns)))
+                let slices = arrays
+                    .iter()
+                    .map(|a| a.as_slice())
+                    .collect::<Result<_, _>>();
+                Ok(Pending::Columns(names, slices?))
             }
-            Given::Path(p) => open_file(p, path),
+            Given::Path(p) => Ok(Pending::Path(p)),
+        }
+    }
+}
+
+/// An input ready to be opened without the GIL: contiguous float64 slices, or a path.
+pub enum Pending<'a> {
+    /// Names and their numbers.
+    Columns(&'a [String], Vec<&'a [f64]>),
+    /// A file.
+    Path(&'a Path),
+}
+
+impl Pending<'_> {
+    /// Opens the input: a copy of the columns (the library's table owns its numbers), or the
+    /// file in the form its name says.
+    pub fn open(self, path: PathOptions) -> Result<Input> {
+        match self {
+            Pending::Columns(names, slices) => {
+                let columns = slices.iter().map(|s| s.to_vec()).collect();
+                Ok(Input::Table(Table::new(names.to_vec(), columns)))
+            }
+            Pending::Path(p) => open_file(p, path),
         }
     }
 }

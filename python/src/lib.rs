@@ -100,11 +100,12 @@ fn convert<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let file = given.file();
     let options = kw.options(&path)?;
+    let options_path = options.path;
     let result = {
-        let input = given.open(options.path);
+        let input = given.pending()?;
         py.detach(move || {
             let converter = Converter::new(&robot.robot, options)?;
-            match input? {
+            match input.open(options_path)? {
                 Input::Table(t) => converter.run_columns(t, Reading::ThisThread),
                 Input::Csv(f) => converter.run_columns(f, Reading::OwnThread),
                 Input::Planned(p) => converter.run_states_columns(&p.timed()?.states),
@@ -126,11 +127,11 @@ fn check(
 ) -> PyResult<String> {
     let file = given.file();
     let options = kw.options(&path)?;
-    let input = given.open(options.path);
+    let (input, at) = (given.pending()?, options.path);
     let report = py.detach(move || {
         let converter = Converter::new(&robot.robot, options)?;
         let r = &robot.robot;
-        match input? {
+        match input.open(at)? {
             Input::Table(t) => omnidrive::check::check_limits(r, &converter, t),
             Input::Csv(f) => omnidrive::check::check_limits(r, &converter, f),
             Input::Planned(p) => omnidrive::check::check_states(r, &converter, &p.timed()?.states),
@@ -173,11 +174,11 @@ fn retime<'py>(
         columns: path.columns()?,
         ..default
     };
-    let input = given.open(options.path);
+    let (input, at) = (given.pending()?, options.path);
     let result = py.detach(move || -> omnidrive::Result<_> {
         let (r, mut csv) = (&robot.robot, Vec::new());
         let twist = options.emit_twist;
-        let summary = match input? {
+        let summary = match input.open(at)? {
             Input::Table(t) => omnidrive::retime::retime(r, t, &mut csv, options)?,
             Input::Csv(f) => omnidrive::retime::retime(r, f, &mut csv, options)?,
             Input::Planned(p) => {
@@ -244,10 +245,10 @@ fn odometry<'py>(
         delimiter: path.delimiter()?,
         columns: path.columns()?,
     };
-    let input = given.open(Default::default());
+    let input = given.pending()?;
     let result = py.detach(move || -> omnidrive::Result<Table> {
         let (odometry, mut csv) = (Odometry::new(&robot.robot), Vec::new());
-        match input? {
+        match input.open(Default::default())? {
             Input::Table(t) => odometry.run(t, &mut csv, &options)?,
             Input::Csv(f) => odometry.run(f, &mut csv, &options)?,
             Input::Planned(_) => return Err(wheels_expected()),
@@ -274,7 +275,7 @@ fn read<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let file = given.display().to_string();
     let (delimiter, columns, options) = (path.delimiter()?, path.columns()?, path.path()?);
-    let result = py.detach(move || match Given::Path(given).open(options)? {
+    let result = py.detach(move || match input::Pending::Path(&given).open(options)? {
         Input::Csv(f) => read_csv(f, delimiter, &columns),
         Input::Planned(p) => {
             let states = p.timed()?.states;
