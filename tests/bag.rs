@@ -51,7 +51,7 @@ fn column(rows: &[Truth], i: usize) -> Vec<f64> {
 
 fn bag_error(e: Error) -> BagError {
     match e {
-        Error::Bag(b) => b,
+        Error::Bag(b) => *b,
         other => panic!("not a bag error: {other}"),
     }
 }
@@ -125,6 +125,10 @@ fn joint_states_by_joint_name() {
         assert_eq!(got[3].values, column(rows, 5));
         assert_eq!(got[0].ours, "pos_1");
         assert_eq!(got[0].signal, "/joint_states.wheel_1_joint");
+        // A joint's name alone is a joint of the bag's one JointState topic.
+        let short = series(&bag, &[("omega_2", "wheel_2_joint")], Stamp::Log);
+        assert_eq!(short[0].values, column(rows, 4));
+        assert_eq!(short[0].signal, "/joint_states.wheel_2_joint");
     }
 }
 
@@ -272,14 +276,19 @@ fn absent_topics_joints_fields_and_unknown_types_are_named() {
             ],
         }
     );
+    let e = fails(&bag, "x", "/plan");
+    assert_eq!(e.problem, BagProblem::PathAsColumn);
+    // A topic without its slash is not taken for a joint.
+    let e = fails(&bag, "x", "odom");
+    assert!(matches!(e.problem, BagProblem::TopicAbsent { .. }), "{e}");
     let e = fails(&bag, "x", "/odom.pose.x");
     assert!(
-        matches!(&e.problem, BagProblem::FieldAbsent { fields, .. } if fields.contains(&"pose.pose.position.x".to_string())),
+        matches!(&e.problem, BagProblem::FieldAbsent(a) if a.fields.contains(&"pose.pose.position.x".to_string())),
         "{e}"
     );
     let e = fails(&bag, "gyro", "/cmd_vel");
     assert!(
-        matches!(&e.problem, BagProblem::FieldAbsent { field, .. } if field.is_empty()),
+        matches!(&e.problem, BagProblem::FieldAbsent(a) if a.field.is_empty() && a.ours == "gyro"),
         "{e}"
     );
     let e = fails(&bag, "x", "/chatter");
@@ -619,4 +628,171 @@ fn writing_refuses_rows_that_do_not_fit() {
     };
     let e = bag_error(write_odometry(&mut out, &mut std::iter::once(early)).unwrap_err());
     assert_eq!(e.topic.as_deref(), Some("/omnidrive/odom"));
+}
+
+#[test]
+fn no_rows_make_an_empty_but_valid_bag() {
+    let (_dir, path) = temp_bag(&written_odometry(&[]));
+    let bag = Bag::open(&path).unwrap();
+    let inv = bag.inventory().unwrap();
+    assert_eq!(inv.items[0].count, 0);
+    assert_eq!(inv.items[0].span, None);
+    let got = series(&bag, &[("x", "/omnidrive/odom")], Stamp::Header);
+    assert!(got[0].times.is_empty() && got[0].values.is_empty());
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+    /// Any finite or not numbers, any increasing times: written, then read through the
+    /// container, bit-equal.
+    #[test]
+    fn any_joint_rows_read_back_bit_equal(
+        steps in proptest::collection::vec((1i64..10_000_000_000, proptest::prelude::any::<[f64; 3]>(), proptest::prelude::any::<bool>()), 1..200),
+    ) {
+        let mut t = 0;
+        let rows: Vec<JointRow> = steps
+            .iter()
+            .map(|(dt, v, effort)| {
+                t += dt;
+                JointRow { t, velocity: v.to_vec(), effort: if *effort { v.iter().map(|x| -x).collect() } else { vec![] } }
+            })
+            .collect();
+        // A JointState's effort array is empty or full in every message of our writer; ask
+        // for efforts only when every row has them.
+        let (_dir, path) = temp_bag(&written_joints(&rows));
+        let bag = Bag::open(&path).unwrap();
+        let got = series(&bag, &[("omega_1", "/omnidrive/wheels.1"), ("omega_3", "/omnidrive/wheels.3")], Stamp::Header);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        proptest::prop_assert_eq!(&got[0].times, &rows.iter().map(|r| r.t).collect::<Vec<_>>());
+        proptest::prop_assert_eq!(bits(&got[0].values), bits(&rows.iter().map(|r| r.velocity[0]).collect::<Vec<_>>()));
+        proptest::prop_assert_eq!(bits(&got[1].values), bits(&rows.iter().map(|r| r.velocity[2]).collect::<Vec<_>>()));
+        if rows.iter().all(|r| !r.effort.is_empty()) {
+            let e = series(&bag, &[("T_2", "/omnidrive/wheels.2.effort")], Stamp::Log);
+            proptest::prop_assert_eq!(bits(&e[0].values), bits(&rows.iter().map(|r| r.effort[1]).collect::<Vec<_>>()));
+        }
+    }
+}
+
+/// Every read of `path`, for the damage test: errors are fine, panics are not.
+fn read_all(path: &Path) -> Result<usize, Error> {
+    let bag = Bag::open(path)?;
+    let inv = bag.inventory()?;
+    let mut n = 0;
+    for item in &inv.items {
+        let ours = if item.kind.contains("JointState") {
+            "pos_1"
+        } else {
+            "x"
+        };
+        let signal = if item.kind.contains("JointState") {
+            format!("{}.wheel_1_joint", item.name)
+        } else {
+            item.name.clone()
+        };
+        match bag.series(&[Want::new(ours, signal)], Stamp::Log) {
+            Ok(s) => n += s[0].values.len(),
+            Err(e) => assert!(!e.to_string().is_empty()),
+        }
+        if let Ok(t) = bag.trajectory(&item.name, Stamp::Header) {
+            n += t.series.len();
+        }
+    }
+    Ok(n)
+}
+
+#[test]
+fn damaged_bytes_anywhere_give_errors_never_panics() {
+    for name in ["odd.mcap", "omni3_lz4.mcap"] {
+        let whole = std::fs::read(data(name)).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bag.mcap");
+        let (mut errors, mut cases) = (0, 0);
+        let step = whole.len() / 50 + 1;
+        for at in (0..whole.len()).step_by(step) {
+            for flip in [0xff_u8, 0x01] {
+                let mut bytes = whole.clone();
+                bytes[at] ^= flip;
+                std::fs::write(&path, &bytes).unwrap();
+                cases += 1;
+                if read_all(&path).is_err() {
+                    errors += 1;
+                }
+            }
+        }
+        assert!(errors > 0 && errors < cases, "{name}: {errors} of {cases}");
+    }
+}
+
+/// An Imu that marks its orientation unknown (REP 145: orientation_covariance[0] = −1) gives
+/// no heading: asked for one, the reader refuses it, naming the message; its rates stay
+/// readable.
+#[test]
+fn an_imu_without_orientation_gives_no_heading() {
+    use omnidrive::log::bag::messages::{Header, Imu, Quaternion, Time, Vector3};
+    let imu = |k: i32| Imu {
+        header: Header {
+            stamp: Time { sec: k, nanosec: 0 },
+            frame_id: "imu".into(),
+        },
+        orientation: Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+            w: 0.0,
+        },
+        orientation_covariance: [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        angular_velocity: Vector3 {
+            x: 0.0,
+            y: 0.0,
+            z: 0.25 * k as f64,
+        },
+        angular_velocity_covariance: [0.0; 9],
+        linear_acceleration: Vector3 {
+            x: 0.0,
+            y: 0.0,
+            z: 9.81,
+        },
+        linear_acceleration_covariance: [0.0; 9],
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("imu.mcap");
+    let mut writer = mcap::Writer::new(std::io::BufWriter::new(
+        std::fs::File::create(&path).unwrap(),
+    ))
+    .unwrap();
+    let schema = writer
+        .add_schema("sensor_msgs/msg/Imu", "ros2msg", b"")
+        .unwrap();
+    let channel = writer
+        .add_channel(schema, "/imu", "cdr", &BTreeMap::new())
+        .unwrap();
+    for k in 0..3 {
+        let mut data = Vec::new();
+        omnidrive::log::bag::encode(&imu(k), &mut data).unwrap();
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: k as u32,
+            log_time: k as u64 * 1_000_000_000,
+            publish_time: k as u64 * 1_000_000_000,
+        };
+        writer.write_to_known_channel(&header, &data).unwrap();
+    }
+    writer.finish().unwrap();
+    drop(writer);
+    let bag = Bag::open(&path).unwrap();
+    let e = bag
+        .series(&[Want::new("gyro", "/imu")], Stamp::Header)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("message 0") && e.contains("orientation is unknown"),
+        "{e}"
+    );
+    let rates = bag
+        .series(
+            &[Want::new("omega", "/imu.angular_velocity.z")],
+            Stamp::Header,
+        )
+        .unwrap();
+    assert_eq!(rates[0].values, [0.0, 0.25, 0.5]);
 }

@@ -3,6 +3,18 @@
 
 use std::fmt;
 
+/// The ROS 2 message types read from bags, by their schema names (here rather than in
+/// `log::bag` so that its errors can list them without the error module using the reader).
+pub const READ_TYPES: [&str; 7] = [
+    "nav_msgs/msg/Path",
+    "nav_msgs/msg/Odometry",
+    "geometry_msgs/msg/PoseStamped",
+    "geometry_msgs/msg/TwistStamped",
+    "geometry_msgs/msg/Twist",
+    "sensor_msgs/msg/JointState",
+    "sensor_msgs/msg/Imu",
+];
+
 /// A bag that cannot be read or used.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BagError {
@@ -86,6 +98,8 @@ pub enum BagProblem {
         /// The types that would do.
         expected: Vec<&'static str>,
     },
+    /// A Path topic asked for as a column: a Path is a whole path, read as a trajectory.
+    PathAsColumn,
     /// No topic of that name.
     TopicAbsent {
         /// The topics the bag has.
@@ -99,17 +113,8 @@ pub enum BagProblem {
         present: Vec<String>,
     },
     /// A field path that the message type does not have, or no field given where the type
-    /// has no default for our column.
-    FieldAbsent {
-        /// Our column name.
-        ours: String,
-        /// The field path asked for (empty: none given).
-        field: String,
-        /// The message type.
-        kind: String,
-        /// The fields it has.
-        fields: Vec<String>,
-    },
+    /// has no default for our column (boxed: the error stays small).
+    FieldAbsent(Box<MissingField>),
     /// A channel has no schema, so its message type is unknown.
     NoSchema,
     /// A channel's schema is not a ROS 2 message definition, or its messages are not CDR.
@@ -125,6 +130,11 @@ pub enum BagProblem {
     /// A CDR message that cannot be decoded for another reason (its encapsulation header,
     /// a string that is not UTF-8).
     BadMessage(String),
+    /// A heading was asked of a message whose orientation is unknown: an Imu marking it so
+    /// (orientation_covariance[0] = −1, REP 145) or a quaternion of zero length.
+    NoOrientation,
+    /// A topic without any message, where one is needed (a Path).
+    NoMessage,
     /// A header stamp that is not after the previous message's in the same topic.
     StampOrder {
         /// The previous message's stamp, ns.
@@ -168,12 +178,17 @@ impl fmt::Display for BagProblem {
             BagProblem::UnknownType { found, bag_types } => write!(
                 f,
                 "message type {found} is not read (the types read are {}); the bag has {}",
-                crate::log::bag::READ_TYPES.join(", "),
+                READ_TYPES.join(", "),
                 bag_types.join(", ")
             ),
-            BagProblem::WrongType { found, expected } => {
-                write!(f, "message type {found} is not one of {}", expected.join(", "))
-            }
+            BagProblem::WrongType { found, expected } => write!(
+                f,
+                "message type {found} cannot be read here; one of {} is needed",
+                expected.join(", ")
+            ),
+            BagProblem::PathAsColumn => f.write_str(
+                "a nav_msgs/msg/Path holds a whole path: it is read as a trajectory (--topic), not as a column",
+            ),
             BagProblem::TopicAbsent { present } => {
                 write!(f, "no such topic; the bag has {}", list(present))
             }
@@ -182,26 +197,7 @@ impl fmt::Display for BagProblem {
                 "no joint '{joint}' in the JointState; its joints are {}",
                 list(present)
             ),
-            BagProblem::FieldAbsent {
-                ours,
-                field,
-                kind,
-                fields,
-            } if field.is_empty() => write!(
-                f,
-                "a {kind} has no field read as '{ours}' by default: name one ({})",
-                fields.join(", ")
-            ),
-            BagProblem::FieldAbsent {
-                field,
-                kind,
-                fields,
-                ..
-            } => write!(
-                f,
-                "a {kind} has no field '{field}'; its fields are {}",
-                fields.join(", ")
-            ),
+            BagProblem::FieldAbsent(a) => a.fmt(f),
             BagProblem::NoSchema => {
                 f.write_str("the channel has no schema, so its message type is unknown")
             }
@@ -214,13 +210,18 @@ impl fmt::Display for BagProblem {
                 "the CDR message ends before its last field ({length} bytes)"
             ),
             BagProblem::BadMessage(text) => write!(f, "the CDR message cannot be decoded: {text}"),
+            BagProblem::NoOrientation => f.write_str(
+                "its orientation is unknown (an Imu's orientation_covariance[0] = -1, or a \
+                 quaternion of zero length): it gives no heading",
+            ),
+            BagProblem::NoMessage => f.write_str("the topic has no message"),
             BagProblem::StampOrder { previous, stamp } => write!(
                 f,
                 "header stamp {stamp} ns is {} the previous message's {previous} ns; read the log time instead with --log-time",
                 if stamp == previous { "the same as" } else { "before" }
             ),
             BagProblem::NoMetadata => f.write_str(
-                "a folder without metadata.yaml is not a rosbag2 bag (give the folder of a bag, or one .mcap file)",
+                "a folder without metadata.yaml is not a rosbag2 bag; a recording cut off before it ended has none: give its .mcap file, or rebuild the metadata with `ros2 bag reindex`",
             ),
             BagProblem::Metadata(text) => write!(f, "metadata.yaml: {text}"),
             BagProblem::Storage { found } if found == "sqlite3" => f.write_str(
@@ -231,6 +232,38 @@ impl fmt::Display for BagProblem {
                 "the bag's storage is '{found}', which is not read (only mcap is)"
             ),
             BagProblem::Io(text) => f.write_str(text),
+        }
+    }
+}
+
+/// A field that a message type does not have: [`BagProblem::FieldAbsent`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MissingField {
+    /// Our column name.
+    pub ours: String,
+    /// The field path asked for (empty: none given).
+    pub field: String,
+    /// The message type.
+    pub kind: String,
+    /// The fields it has.
+    pub fields: Vec<String>,
+}
+
+impl fmt::Display for MissingField {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (kind, fields) = (&self.kind, self.fields.join(", "));
+        if self.field.is_empty() {
+            let ours = &self.ours;
+            write!(
+                f,
+                "a {kind} has no field read as '{ours}' by default: name one ({fields})"
+            )
+        } else {
+            let field = &self.field;
+            write!(
+                f,
+                "a {kind} has no field '{field}'; its fields are {fields}"
+            )
         }
     }
 }

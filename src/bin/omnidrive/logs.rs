@@ -124,6 +124,11 @@ impl RowTimes {
             omnidrive::Error::Row { line, problem } => {
                 BadInput(format!("{}: {problem}", at(line))).into()
             }
+            e @ omnidrive::Error::Derivative { line, .. } => {
+                let shown = e.to_string();
+                let rest = shown.split_once(": ").map_or(shown.as_str(), |(_, r)| r);
+                BadInput(format!("{}: {rest}", at(line))).into()
+            }
             omnidrive::Error::Cell {
                 line,
                 column,
@@ -172,8 +177,14 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
                 return Err(BadInput(unmapped(&name, &inventory, false)).into());
             }
             let bytes = whole(&source.stream)?;
-            let series = log::wpilog::series(&bytes, &wants).with_context(|| name.clone())?;
-            (series, true)
+            let read = log::wpilog::read(&bytes, &wants).with_context(|| name.clone())?;
+            if let (Some(at), false) = (read.truncated_at, options.quiet) {
+                crate::exit::say(format_args!(
+                    "warning: {name}: the log is cut short inside the record at byte {at}: \
+                     read up to the record before it"
+                ));
+            }
+            (read.series, true)
         }
         Format::Bag => read_bag(source, &wants)?,
         _ => unreachable!("only logs are read here"),
@@ -187,7 +198,7 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
         &AlignOptions {
             clock,
             hold: options.hold,
-            turn,
+            turn: Some(turn),
             from_clock_start: source.format == Format::Bag,
         },
     )
@@ -223,6 +234,11 @@ fn read_bag(source: &Source, wants: &[Want]) -> Result<(Vec<Series>, bool)> {
         .into());
     };
     let bag = bag::Bag::open(path).with_context(|| name.clone())?;
+    if !options.quiet {
+        for damage in bag.damage() {
+            crate::exit::say(format_args!("warning: {name}: {damage}"));
+        }
+    }
     let mut series = Vec::new();
     let mut timed = true;
     if let Some(topic) = &options.topic {
@@ -252,13 +268,42 @@ fn read_bag(source: &Source, wants: &[Want]) -> Result<(Vec<Series>, bool)> {
     Ok((series, timed))
 }
 
-/// A data log's bytes, whole (a file, or standard input).
-fn whole(stream: &Stream) -> Result<Vec<u8>> {
+/// A data log's bytes, whole: a file mapped, standard input read.
+enum Bytes {
+    Mapped(memmap2::Mmap),
+    Read(Vec<u8>),
+}
+
+impl std::ops::Deref for Bytes {
+    type Target = [u8];
+
+    fn deref(&self) -> &[u8] {
+        match self {
+            Bytes::Mapped(map) => map,
+            Bytes::Read(bytes) => bytes,
+        }
+    }
+}
+
+/// The bytes of a data log: a regular file is mapped (a log of 100 MB is not copied), anything
+/// else read whole.
+fn whole(stream: &Stream) -> Result<Bytes> {
+    if let Stream::File(path) = stream
+        && std::fs::metadata(path).is_ok_and(|m| m.is_file() && m.len() > 0)
+    {
+        let file = crate::files::open(path)?;
+        // SAFETY: the map is only read, as a byte slice. A log rewritten by another process
+        // while it is read gives wrong bytes (or a bus error if it is cut shorter), as for any
+        // reader of a mapped file; nothing here writes through it.
+        let map = unsafe { memmap2::Mmap::map(&file) }
+            .with_context(|| format!("{}: cannot map", path.display()))?;
+        return Ok(Bytes::Mapped(map));
+    }
     let mut bytes = Vec::new();
     crate::files::reader(stream)?
         .read_to_end(&mut bytes)
         .with_context(|| stream.name())?;
-    Ok(bytes)
+    Ok(Bytes::Read(bytes))
 }
 
 /// The error for a log read without a map: what it holds, and how to say which is which.
@@ -287,21 +332,33 @@ fn unmapped(name: &str, inventory: &Inventory, bag: bool) -> String {
 /// Warns about the rows of the clock dropped at the ends because a signal had no sample
 /// around them.
 fn warn_dropped(name: &str, aligned: &Aligned) {
-    let rows = |n: usize| {
+    let rows = |n: usize| -> String {
         if n == 1 {
             "1 row".into()
         } else {
             format!("{n} rows")
         }
     };
+    let clock = &aligned.clock;
     for d in &aligned.dropped {
+        let signal = &d.signal;
+        let said = match (d.start, d.end) {
+            (n, 0) => format!(
+                "{} of '{clock}' before the first sample of '{signal}'",
+                rows(n)
+            ),
+            (0, n) => format!(
+                "{} of '{clock}' after the last sample of '{signal}'",
+                rows(n)
+            ),
+            (a, b) => format!(
+                "{} of '{clock}' before the first sample of '{signal}' and {} after its last",
+                rows(a),
+                rows(b)
+            ),
+        };
         crate::exit::say(format_args!(
-            "warning: {name}: {} of '{}' before the first sample of '{}' and {} after its \
-             last were dropped (not extrapolated)",
-            rows(d.start),
-            aligned.clock,
-            d.signal,
-            rows(d.end)
+            "warning: {name}: dropped {said} (not extrapolated)"
         ));
     }
 }
@@ -313,11 +370,25 @@ pub fn inspect(path: &std::path::Path, out: &mut dyn std::io::Write) -> Result<(
     let inventory = match Format::of_path(path) {
         Format::Wpilog => {
             let bytes = whole(&Stream::File(path.to_path_buf()))?;
-            log::wpilog::inventory(&bytes).with_context(|| name.clone())?
+            let inventory = log::wpilog::inventory(&bytes).with_context(|| name.clone())?;
+            if let Some(at) = log::wpilog::read(&bytes, &[])
+                .ok()
+                .and_then(|r| r.truncated_at)
+            {
+                crate::exit::say(format_args!(
+                    "warning: {name}: the log is cut short inside the record at byte {at}: \
+                     listed up to the record before it"
+                ));
+            }
+            inventory
         }
-        Format::Bag => bag::Bag::open(path)
-            .and_then(|b| b.inventory())
-            .with_context(|| name.clone())?,
+        Format::Bag => {
+            let bag = bag::Bag::open(path).with_context(|| name.clone())?;
+            for damage in bag.damage() {
+                crate::exit::say(format_args!("warning: {name}: {damage}"));
+            }
+            bag.inventory().with_context(|| name.clone())?
+        }
         _ => {
             return Err(BadInput(format!(
                 "{name}: inspect reads a WPILib data log (.wpilog) or a ROS 2 bag (.mcap, or \
@@ -445,7 +516,9 @@ pub fn write_wheels(
             .collect()
     };
     let (omega, torque) = (column("omega_"), column("torque_"));
-    let t = written.column("t").unwrap_or(0);
+    let Some(t) = written.column("t") else {
+        anyhow::bail!("convert's output lacks its t column");
+    };
     let mut rows = written.rows.iter().map(|r| bag::JointRow {
         t: stamp(r[t], origin),
         velocity: omega.iter().map(|&k| r[k]).collect(),

@@ -2,7 +2,8 @@
 //! JointState joint, or the default field for our column name.
 
 use super::messages::Kind;
-use crate::error::{BagError, BagProblem};
+use crate::error::{BagError, BagProblem, MissingField};
+use crate::io::schema::ANGLES as HEADINGS;
 use crate::log::Want;
 
 /// A part of a JointState joint.
@@ -43,9 +44,6 @@ pub enum Pick {
     },
 }
 
-/// Our column names that mean a heading, read as a yaw from an orientation.
-const HEADINGS: [&str; 6] = ["phi", "psi", "theta", "yaw", "heading", "gyro"];
-
 /// `TOPIC[.FIELD…]` split at the first dot (ROS topic names have none).
 pub fn split(signal: &str) -> (&str, &str) {
     signal.split_once('.').unwrap_or((signal, ""))
@@ -57,24 +55,16 @@ pub fn pick(want: &Want, kind: Kind, topic: &str) -> Result<Pick, BagError> {
     let absent = |fields: Vec<String>| {
         BagError::on(
             topic,
-            BagProblem::FieldAbsent {
+            BagProblem::FieldAbsent(Box::new(MissingField {
                 ours: want.ours.clone(),
                 field: field.to_string(),
                 kind: kind.name().to_string(),
                 fields,
-            },
+            })),
         )
     };
     match kind {
-        Kind::Path => Err(BagError::on(
-            topic,
-            BagProblem::WrongType {
-                found: kind.name().into(),
-                expected: vec![
-                    "a message of one sample (a Path is read whole, as a trajectory: --topic)",
-                ],
-            },
-        )),
+        Kind::Path => Err(BagError::on(topic, BagProblem::PathAsColumn)),
         Kind::JointState => joint(want, field).ok_or_else(|| {
             absent(vec![
                 "JOINT (its position for pos_*, velocity for omega_*)".into(),

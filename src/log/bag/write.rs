@@ -10,7 +10,7 @@ use mcap::records::MessageHeader;
 use mcap::{Compression, McapError, WriteOptions, Writer};
 
 use super::messages::{
-    self, Header, JointState, Odometry, Pose, PoseWithCovariance, Quaternion, Time, Twist,
+    Header, JointState, Odometry, Pose, PoseWithCovariance, Quaternion, Time, Twist,
     TwistWithCovariance, Vector3,
 };
 use crate::error::{BagError, BagProblem, Result};
@@ -211,11 +211,14 @@ struct Out<W: Write + Seek> {
 impl<W: Write + Seek> Out<W> {
     fn new(out: W, schema: &str, definition: &str, topic: &'static str) -> Result<Out<W>> {
         let failed = |e: McapError| BagError::on(topic, written(e));
-        // zstd at its default level, one thread: the same rows give the same bytes.
+        // zstd at its default level without worker threads: multithreaded zstd's bytes may
+        // differ from single-threaded zstd's, and the writer defaults to one worker per core,
+        // so the same rows would give other bytes on another machine.
         let mut writer = WriteOptions::new()
             .profile("ros2")
             .library(concat!("omnidrive ", env!("CARGO_PKG_VERSION")))
             .compression(Some(Compression::Zstd))
+            .compression_threads(0)
             .create(out)
             .map_err(failed)?;
         let schema = writer
@@ -243,7 +246,7 @@ impl<W: Write + Seek> Out<W> {
     /// Writes one message, logged at `t` (already checked to be a stamp, so not negative).
     fn put<T: serde::Serialize>(&mut self, t: i64, m: &T) -> Result<()> {
         let k = self.sequence;
-        messages::encode(m, &mut self.buffer).map_err(|p| self.at(p, k))?;
+        super::cdr::encode(m, &mut self.buffer).map_err(|p| self.at(p, k))?;
         let header = MessageHeader {
             channel_id: self.channel,
             sequence: k,

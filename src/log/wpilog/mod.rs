@@ -2,11 +2,20 @@
 //! writes the same format), with `struct:` entries decoded by the schemas the file carries
 //! (`struct.adoc`, in its `/.schema/struct:NAME` entries).
 //!
+//! Entry types read as numbers: `double`, `float`, `int64`, `boolean`, their arrays
+//! (`double[]` …, one element each), and `struct:NAME` and `struct:NAME[]` for any struct
+//! whose schema the file has: WPILib's Pose2d, Rotation2d, Translation2d, ChassisSpeeds,
+//! MecanumDriveWheelPositions, MecanumDriveWheelSpeeds and the rest, and a team's own, read
+//! from the schema text (members of every integer and float type and `bool`, fixed arrays,
+//! nested structs, enums as their integer, bit-fields; `char` members hold no number).
+//!
 //! Two passes over the bytes, both cheap: the first reads only record headers and control
-//! and schema records (what [`inventory`] lists), the second decodes the wanted entries'
-//! records alone, each through an extractor (payload shape, byte offset, number type) worked
-//! out once per entry and schema. Nothing is allocated per record beyond the output.
+//! and schema records (what [`inventory`] lists, and every schema whatever its place in the
+//! file), the second decodes the wanted entries' records alone, each through an extractor
+//! (payload shape, byte offset, number type) worked out once per entry and schema. Nothing
+//! is allocated per record beyond the output.
 
+mod layout;
 mod pack;
 mod records;
 mod resolve;
@@ -86,7 +95,8 @@ pub struct Read {
 ///
 /// A struct entry mapped without a field gives the one numeric field our column's name picks,
 /// tried in this order: the field whose name (or path) is ours (a Pose2d's `translation.x`
-/// for `x`, a Translation2d's `y` for `y`, a ChassisSpeeds's `vx`, `vy`, `omega`); for an angle
+/// for `x`, a Translation2d's `y` for `y`); a ChassisSpeeds, robot-relative in WPILib, gives
+/// its `vx`, `vy`, `omega` for our body twist `vx_body`, `vy_body`, `omega` only; for an angle
 /// (`phi`, `heading`, `theta`, `yaw`, `gyro`) the one field under a `rotation` (a Pose2d's
 /// `rotation.value`); for a wheel's column (`pos_<w>`, `omega_<w>`, `v_<w>`) the field named
 /// `<w>`, or its long name for `fl`, `fr`, `rl`, `rr` (`front_left` … `rear_right` of
