@@ -49,8 +49,14 @@ def _path_kw(
     map: Optional[Mapping[str, str]] = None,
     time_unit: str = "s",
     delimiter: Optional[str] = None,
+    log: Optional[Mapping[str, Any]] = None,
 ) -> Dict[str, Any]:
+    log = dict(log or {})
     return {
+        "clock": log.get("clock"),
+        "hold": log.get("hold"),
+        "topic": log.get("topic"),
+        "log_time": log.get("log_time"),
         "window": window,
         "order": order,
         "start": None if start is None else tuple(float(v) for v in start),
@@ -222,6 +228,10 @@ class Robot:
         map: Optional[Mapping[str, str]] = None,
         time_unit: str = "s",
         delimiter: Optional[str] = None,
+        clock: Optional[str] = None,
+        hold: bool = False,
+        topic: Optional[str] = None,
+        log_time: bool = False,
     ) -> Columns:
         """``omnidrive convert``: column name -> numpy array (``t``, the state with
         ``emit=("state",)``, ``omega_<wheel>``, ``torque_<wheel>``, ...)."""
@@ -229,7 +239,7 @@ class Robot:
         return _omnidrive.convert(
             self._native,
             _given(args, twist),
-            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter),
+            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time)),
             {"emit": list(emit), "as_printed": as_printed, "standstill": standstill},
         )
 
@@ -251,13 +261,17 @@ class Robot:
         map: Optional[Mapping[str, str]] = None,
         time_unit: str = "s",
         delimiter: Optional[str] = None,
+        clock: Optional[str] = None,
+        hold: bool = False,
+        topic: Optional[str] = None,
+        log_time: bool = False,
     ) -> CheckResult:
         """``omnidrive check --json``: the verdict, the slowdown and every wheel's peaks."""
         twist = dict(vx=vx, vy=vy, omega=omega, vx_body=vx_body, vy_body=vy_body)
         text = _omnidrive.check(
             self._native,
             _given(args, twist),
-            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter),
+            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time)),
             {"emit": [], "as_printed": as_printed, "standstill": standstill},
         )
         report = json.loads(text)
@@ -287,13 +301,17 @@ class Robot:
         map: Optional[Mapping[str, str]] = None,
         time_unit: str = "s",
         delimiter: Optional[str] = None,
+        clock: Optional[str] = None,
+        hold: bool = False,
+        topic: Optional[str] = None,
+        log_time: bool = False,
     ) -> RetimeResult:
         """``omnidrive retime``: the fastest timing of the path the robot can drive."""
         twist = dict(vx=vx, vy=vy, omega=omega, vx_body=vx_body, vy_body=vy_body)
         columns, (duration, input_duration, uniform) = _omnidrive.retime(
             self._native,
             _given(args, twist),
-            _path_kw(None, None, start, heading_unit, unwrap, map, time_unit, delimiter),
+            _path_kw(None, None, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time)),
             {"margin": margin, "rate": rate, "emit_twist": emit_twist},
         )
         return RetimeResult(columns, duration, input_duration, uniform)
@@ -307,6 +325,10 @@ class Robot:
         map: Optional[Mapping[str, str]] = None,
         time_unit: str = "s",
         delimiter: Optional[str] = None,
+        clock: Optional[str] = None,
+        hold: bool = False,
+        topic: Optional[str] = None,
+        log_time: bool = False,
         **wheels: Any,
     ) -> Columns:
         """``omnidrive odometry``: the path from wheel speeds (``omega_<wheel>``) or
@@ -323,7 +345,7 @@ class Robot:
         return _omnidrive.odometry(
             self._native,
             given,
-            _path_kw(None, None, start, heading_unit, True, map, time_unit, delimiter),
+            _path_kw(None, None, start, heading_unit, True, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time)),
             {"integrator": integrator},
         )
 
@@ -334,12 +356,21 @@ def read(
     time_unit: str = "s",
     delimiter: Optional[str] = None,
     heading_unit: str = "rad",
+    clock: Optional[str] = None,
+    hold: bool = False,
+    topic: Optional[str] = None,
+    log_time: bool = False,
     **map: str,
 ) -> Columns:
     """Every column of a file as numpy arrays: a CSV file's (``name=COLUMN`` keywords rename
     columns as ``--map`` does, times in seconds), a Choreo trajectory's ``t, x, y, phi`` and
-    their derivatives as given."""
+    their derivatives as given, a robot log's mapped signals on one clock (``x="/Pose.x"``;
+    ``clock``, ``hold``, ``topic``, ``log_time`` as the CLI's ``--clock``, ``--hold``,
+    ``--topic``, ``--log-time``)."""
     return _omnidrive.read(
         os.fspath(path),
-        _path_kw(None, None, None, heading_unit, True, map or None, time_unit, delimiter),
+        _path_kw(
+            None, None, None, heading_unit, True, map or None, time_unit, delimiter,
+            dict(clock=clock, hold=hold, topic=topic, log_time=log_time),
+        ),
     )

@@ -7,10 +7,10 @@ use std::io::BufReader;
 use std::path::Path;
 
 use numpy::{PyArray1, PyReadonlyArray1};
+use omnidrive::Result;
 use omnidrive::io::{Columns, CsvIn, Record, Table};
 use omnidrive::path::PathOptions;
 use omnidrive::planner::{self, Format, Planned, ReadOptions};
-use omnidrive::{Error, Result};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -69,25 +69,33 @@ pub enum Pending<'a> {
 impl Pending<'_> {
     /// Opens the input: a copy of the columns (the library's table owns its numbers), or the
     /// file in the form its name says.
-    pub fn open(self, path: PathOptions) -> Result<Input> {
+    pub fn open(self, path: PathOptions, log: &LogRead) -> Result<Input> {
         match self {
             Pending::Columns(names, slices) => {
                 let columns = slices.iter().map(|s| s.to_vec()).collect();
                 Ok(Input::Table(Table::new(names.to_vec(), columns)))
             }
-            Pending::Path(p) => open_file(p, path),
+            Pending::Path(p) => open_file(p, path, log),
         }
     }
 }
 
+/// How a log file is read: the map's (our name, signal) pairs and the log keywords.
+#[derive(Default, Clone)]
+pub struct LogRead {
+    pub map: Vec<(String, String)>,
+    pub kw: crate::logs::LogKw,
+}
+
 /// Opens a file as the CLI does: by its name's format.
-fn open_file(p: &Path, path: PathOptions) -> Result<Input> {
+fn open_file(p: &Path, path: PathOptions, log: &LogRead) -> Result<Input> {
     let format = Format::of_path(p);
     if format.is_log() {
-        return Err(Error::Io(std::io::Error::new(
-            std::io::ErrorKind::Unsupported,
-            "robot logs (.wpilog, bags) are read by the omnidrive CLI only, not yet from Python",
-        )));
+        let turn = match path.heading_unit {
+            omnidrive::path::HeadingUnit::Degrees => 360.0,
+            _ => std::f64::consts::TAU,
+        };
+        return crate::logs::read(p, format, &log.map, &log.kw, turn).map(Input::Table);
     }
     let file = File::open(p)?;
     let Some(kind) = format.planner() else {

@@ -4,6 +4,7 @@
 
 mod errors;
 mod input;
+mod logs;
 mod options;
 
 use numpy::PyArray2;
@@ -99,13 +100,14 @@ fn convert<'py>(
     kw: ConvertKw,
 ) -> PyResult<Bound<'py, PyDict>> {
     let file = given.file();
+    let log = path.log();
     let options = kw.options(&path)?;
     let options_path = options.path;
     let result = {
         let input = given.pending()?;
         py.detach(move || {
             let converter = Converter::new(&robot.robot, options)?;
-            match input.open(options_path)? {
+            match input.open(options_path, &log)? {
                 Input::Table(t) => converter.run_columns(t, Reading::ThisThread),
                 Input::Csv(f) => converter.run_columns(f, Reading::OwnThread),
                 Input::Planned(p) => converter.run_states_columns(&p.timed()?.states),
@@ -126,12 +128,13 @@ fn check(
     kw: ConvertKw,
 ) -> PyResult<String> {
     let file = given.file();
+    let log = path.log();
     let options = kw.options(&path)?;
     let (input, at) = (given.pending()?, options.path);
     let report = py.detach(move || {
         let converter = Converter::new(&robot.robot, options)?;
         let r = &robot.robot;
-        match input.open(at)? {
+        match input.open(at, &log)? {
             Input::Table(t) => omnidrive::check::check_limits(r, &converter, t),
             Input::Csv(f) => omnidrive::check::check_limits(r, &converter, f),
             Input::Planned(p) => omnidrive::check::check_states(r, &converter, &p.timed()?.states),
@@ -164,6 +167,7 @@ fn retime<'py>(
     kw: RetimeKw,
 ) -> PyResult<(Bound<'py, PyDict>, Durations)> {
     let file = given.file();
+    let log = path.log();
     let default = RetimeOptions::default();
     let options = RetimeOptions {
         margin: kw.margin.unwrap_or(default.margin),
@@ -178,7 +182,7 @@ fn retime<'py>(
     let result = py.detach(move || -> omnidrive::Result<_> {
         let (r, mut csv) = (&robot.robot, Vec::new());
         let twist = options.emit_twist;
-        let summary = match input.open(at)? {
+        let summary = match input.open(at, &log)? {
             Input::Table(t) => omnidrive::retime::retime(r, t, &mut csv, options)?,
             Input::Csv(f) => omnidrive::retime::retime(r, f, &mut csv, options)?,
             Input::Planned(p) => {
@@ -229,6 +233,7 @@ fn odometry<'py>(
     kw: OdometryKw,
 ) -> PyResult<Bound<'py, PyDict>> {
     let file = given.file();
+    let log = path.log();
     let integration = match kw.integrator.as_deref() {
         None | Some("exact") => Integration::ExactArc,
         Some("trapezoid") => Integration::Trapezoid,
@@ -248,7 +253,11 @@ fn odometry<'py>(
     let input = given.pending()?;
     let result = py.detach(move || -> omnidrive::Result<Table> {
         let (odometry, mut csv) = (Odometry::new(&robot.robot), Vec::new());
-        match input.open(Default::default())? {
+        let path = omnidrive::PathOptions {
+            heading_unit: options.gyro_unit,
+            ..Default::default()
+        };
+        match input.open(path, &log)? {
             Input::Table(t) => odometry.run(t, &mut csv, &options)?,
             Input::Csv(f) => odometry.run(f, &mut csv, &options)?,
             Input::Planned(_) => return Err(wheels_expected()),
@@ -266,7 +275,8 @@ fn wheels_expected() -> Error {
 }
 
 /// Every column of a file as numbers: a CSV file's columns (renamed by the map, times in
-/// seconds); a Choreo trajectory's t, x, y, phi and their derivatives as given.
+/// seconds); a Choreo trajectory's t, x, y, phi and their derivatives as given; a log's
+/// mapped signals on one clock.
 #[pyfunction]
 fn read<'py>(
     py: Python<'py>,
@@ -274,32 +284,35 @@ fn read<'py>(
     path: PathKw,
 ) -> PyResult<Bound<'py, PyDict>> {
     let file = given.display().to_string();
+    let log = path.log();
     let (delimiter, columns, options) = (path.delimiter()?, path.columns()?, path.path()?);
-    let result = py.detach(move || match input::Pending::Path(&given).open(options)? {
-        Input::Csv(f) => read_csv(f, delimiter, &columns),
-        Input::Planned(p) => {
-            let states = p.timed()?.states;
-            let mut names = vec!["t".to_string()];
-            names.extend(
-                omnidrive::convert::STATE_COLUMNS
-                    .iter()
-                    .map(|c| c.to_string()),
-            );
-            let mut data = vec![Vec::with_capacity(states.len()); names.len()];
-            for (s, _) in &states {
-                let row = [s.t]
-                    .into_iter()
-                    .chain(s.pose.0)
-                    .chain(s.vel.0)
-                    .chain(s.acc.0);
-                for (column, v) in data.iter_mut().zip(row) {
-                    column.push(v);
+    let result = py.detach(
+        move || match input::Pending::Path(&given).open(options, &log)? {
+            Input::Csv(f) => read_csv(f, delimiter, &columns),
+            Input::Planned(p) => {
+                let states = p.timed()?.states;
+                let mut names = vec!["t".to_string()];
+                names.extend(
+                    omnidrive::convert::STATE_COLUMNS
+                        .iter()
+                        .map(|c| c.to_string()),
+                );
+                let mut data = vec![Vec::with_capacity(states.len()); names.len()];
+                for (s, _) in &states {
+                    let row = [s.t]
+                        .into_iter()
+                        .chain(s.pose.0)
+                        .chain(s.vel.0)
+                        .chain(s.acc.0);
+                    for (column, v) in data.iter_mut().zip(row) {
+                        column.push(v);
+                    }
                 }
+                Ok(Table::new(names, data))
             }
-            Ok(Table::new(names, data))
-        }
-        Input::Table(_) => unreachable!("a path opens as a file"),
-    });
+            Input::Table(t) => Ok(t),
+        },
+    );
     to_dict(py, result.map_err(|e| to_py(e, Some(&file)))?)
 }
 

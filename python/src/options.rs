@@ -23,6 +23,10 @@ pub struct PathKw {
     pub map: Option<Vec<(String, String)>>,
     pub time_unit: Option<String>,
     pub delimiter: Option<String>,
+    pub clock: Option<String>,
+    pub hold: Option<bool>,
+    pub topic: Option<String>,
+    pub log_time: Option<bool>,
 }
 
 /// What a conversion adds to the path's keywords.
@@ -39,6 +43,19 @@ fn bad(text: String) -> PyErr {
 }
 
 impl PathKw {
+    /// How a log file is read: the map's signals and the log keywords.
+    pub fn log(&self) -> crate::input::LogRead {
+        crate::input::LogRead {
+            map: self.map.clone().unwrap_or_default(),
+            kw: crate::logs::LogKw {
+                clock: self.clock.clone(),
+                hold: self.hold,
+                topic: self.topic.clone(),
+                log_time: self.log_time,
+            },
+        }
+    }
+
     /// The heading unit (`"rad"` or `"deg"`).
     pub fn heading_unit(&self) -> PyResult<HeadingUnit> {
         match self.heading_unit.as_deref() {
