@@ -189,6 +189,15 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
         Format::Bag => read_bag(source, &wants)?,
         _ => unreachable!("only logs are read here"),
     };
+    let mut series = series;
+    if turn == 360.0 {
+        // --heading-unit deg is the unit of plain numbers (a gyro logged in degrees); a
+        // rotation's angle is radians by its type, given in degrees here so that the one unit
+        // reads all of them.
+        for s in series.iter_mut().filter(|s| s.radians) {
+            s.values.iter_mut().for_each(|v| *v = v.to_degrees());
+        }
+    }
     let clock = match (&options.clock, &options.topic) {
         (Some(c), _) => Clock::Of(c.clone()),
         (None, _) => Clock::First,
@@ -458,6 +467,27 @@ impl std::fmt::Display for InventoryTable<'_> {
         }
         Ok(())
     }
+}
+
+/// Refuses an output named as a log that `command` does not write: only `convert` and
+/// `odometry` write bags, and nothing writes a data log (they would get CSV text under that
+/// name).
+pub fn refuse_log_output(output: &Stream, command: &str, writes_bags: bool) -> Result<()> {
+    let Stream::File(path) = output else {
+        return Ok(());
+    };
+    let format = Format::of_name(path);
+    let what = match format {
+        Format::Wpilog => "a WPILib data log",
+        Format::Bag if !writes_bags => "a ROS 2 bag",
+        _ => return Ok(()),
+    };
+    Err(Usage::new(format!(
+        "{}: {command} does not write {what} (convert and odometry write bags, nothing writes a \
+         data log)",
+        path.display()
+    ))
+    .into())
 }
 
 /// True when `stream` is a file named `.mcap`: a command writes a bag there.

@@ -56,6 +56,11 @@ impl Wanted {
         }
     }
 
+    /// Pick `p` is a quaternion's yaw: radians by its type.
+    pub(super) fn is_yaw(&self, p: usize) -> bool {
+        matches!(self.picks[p], Pick::Yaw(_))
+    }
+
     /// Adds a pick, and its column; returns its index.
     pub(super) fn add(&mut self, pick: Pick) -> usize {
         self.picks.push(pick);
@@ -116,8 +121,8 @@ impl Wanted {
                             w: flat.leaves[i + 3],
                         };
                         let norm = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
-                        // NaN (no orientation) fails this too.
-                        if !(norm > 1e-12) {
+                        // NaN (no orientation) is not a length either.
+                        if norm.is_nan() || norm <= 1e-12 {
                             return Err(at(BagProblem::NoOrientation));
                         }
                         q.yaw()
