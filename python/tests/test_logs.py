@@ -57,3 +57,9 @@ def test_a_log_without_a_map_is_refused():
         omnidrive.read(BAG)
     with pytest.raises(omnidrive.InputError):
         omnidrive.read(WPILOG, x="/No/Such/Entry", y="/No/Such/Entry", phi="/No/Such/Entry")
+
+
+def test_a_data_log_in_degrees_reads_its_rotations_in_degrees_too():
+    cli = run_cli("convert", "--robot", "robots/mecanum_frc.yaml", WPILOG, "--map", flag(POSE), "--heading-unit", "deg", "--emit", "state")
+    r = omnidrive.Robot.from_yaml("robots/mecanum_frc.yaml")
+    assert_bit_equal(r.convert(WPILOG, map=POSE, heading_unit="deg"), parse_csv(cli.stdout), "data log in degrees")
