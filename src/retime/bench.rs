@@ -40,7 +40,8 @@ pub fn solver_timing(
     for _ in 0..runs.max(1) {
         let start = Instant::now();
         let p = Problem::new(robot, poses)?;
-        let bounds = Bounds::new(limits.clone(), p.dynamics.as_ref(), margin);
+        let bounds = Bounds::new(limits.clone(), p.dynamics.as_ref(), margin)
+            .with_bus(robot.battery_model(), margin);
         let caps = problem::caps(&p.terms, &bounds);
         let at_aim = PointLines::new(&p.terms, &bounds);
         let solve = Instant::now();

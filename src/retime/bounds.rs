@@ -6,11 +6,12 @@
 //! (the gearbox loses driving and helps braking, the free current flows with the motion), so
 //! its voltage and current limits are an interval of torque for each u, hence of a.
 
+use super::bus::BusBounds;
 use super::lines::{Interval, Lines};
 use crate::drive::limits::{WheelLimits, WheelState};
 use crate::drive::{Dynamics, PathTerms};
-use crate::model::Motor;
 use crate::model::motor::{CurrentLaw, Motion};
+use crate::model::{Battery, Motor};
 use crate::tolerance::{AIM_BELOW, ROUNDING_GUARD};
 
 /// The limits of every wheel, each aimed at (1 − margin) of its value.
@@ -25,6 +26,9 @@ pub struct Bounds<'a> {
     keep: f64,
     /// The least load kept on a wheel: margin · M·g/N.
     min_load: f64,
+    /// The bus's limits (SPEC 12), where the battery sags or a motor limits its supply
+    /// current.
+    bus: Option<BusBounds>,
 }
 
 impl<'a> Bounds<'a> {
@@ -43,7 +47,22 @@ impl<'a> Bounds<'a> {
             dynamics,
             keep,
             min_load: margin * fair,
+            bus: None,
         }
+    }
+
+    /// These bounds with the bus of `battery` (the robot's map, if any; SPEC 12) at `margin`:
+    /// where it sags, every motor's voltage limit is the bus's (V_bus rises above V_b when the
+    /// motors brake), and the brownout and the deliverable power bound P; a supply current
+    /// limit bounds |V_i·I_i|. Without either the bounds are as they were.
+    pub fn with_bus(mut self, battery: Option<&Battery>, margin: f64) -> Self {
+        self.bus = BusBounds::new(battery, &self.limits, margin);
+        if self.bus.as_ref().is_some_and(BusBounds::sags) {
+            for e in self.motors.iter_mut().flatten() {
+                e.battery = f64::INFINITY;
+            }
+        }
+        self
     }
 
     /// The largest u that the speed limits allow at a point (∞ without speed limits).
@@ -122,6 +141,9 @@ impl<'a> Bounds<'a> {
                 narrow(at_most(ga - mu * na, mu * nc - gc))?;
                 narrow(at_most(-ga - mu * na, mu * nc + gc))?;
             }
+        }
+        if let (Some(bus), Some(d)) = (&self.bus, self.dynamics) {
+            return Some(bus.narrow(d, terms, u, (keep, tight), (lo, hi)));
         }
         Some((lo, hi))
     }

@@ -20,6 +20,7 @@
 mod arriving;
 mod bench;
 mod bounds;
+mod bus;
 mod ends;
 mod grid;
 mod lines;

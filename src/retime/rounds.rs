@@ -64,7 +64,8 @@ pub(super) fn time_path(
         dynamics,
         terms,
     } = Problem::new(robot, &pose_list)?;
-    let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin);
+    let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin)
+        .with_bus(robot.battery_model(), options.margin);
     let caps = problem::caps(&terms, &bounds);
     let planner = Planner::new(&grid, &options.planner, &options.zones);
     let ends = ends::speeds(&grid, &options, &caps, planner.as_ref())?;
@@ -76,7 +77,7 @@ pub(super) fn time_path(
         terms: &terms,
         bounds: &bounds,
         at_aim: PointLines::new(&terms, &bounds),
-        check: Checker::new(robot, aim)?,
+        check: Checker::new(robot, aim, options.margin)?,
         aim,
         tighten: caps.iter().map(|c| vec![None; c.len()]).collect(),
         same: caps.iter().map(|c| vec![true; c.len()]).collect(),

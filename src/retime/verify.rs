@@ -3,12 +3,13 @@
 
 use crate::convert::{Converter, Options};
 use crate::drive::Split;
+use crate::drive::battery::{Bus, brownout_ratio, supply_ratio, voltage_ratio};
 use crate::drive::limits::{Limit, WheelLimits, WheelState, wheel_states};
 use std::ops::Range;
 
 use crate::error::Result;
 use crate::io::pipeline::join;
-use crate::model::Robot;
+use crate::model::{Battery, Robot};
 use crate::path::{Form, PathOptions, Sample, State, StateBuilder};
 use crate::tolerance::{LIMIT, STATIC_LIFT_ROOM};
 
@@ -19,6 +20,9 @@ pub struct Checker<'a> {
     limits: Vec<WheelLimits>,
     /// A row whose largest ratio to a limit is above this is reported.
     above: f64,
+    /// The battery where it sags (SPEC 12), with the factor that makes its brownout ratio
+    /// meet the aim (`above`'s 1 − M) exactly at V_bus = brownout·(1 + M): (1 + M)·(1 − M).
+    sag: Option<(Battery, f64)>,
 }
 
 /// The rows above the aim (0-based, with their largest ratio to a limit) and the largest
@@ -26,14 +30,53 @@ pub struct Checker<'a> {
 pub type Verdicts = (Vec<(usize, f64)>, f64);
 
 impl<'a> Checker<'a> {
-    /// The checker reporting rows above `above` of some limit (1: what `check` rejects).
-    pub fn new(robot: &'a Robot, above: f64) -> Result<Self> {
+    /// The checker reporting rows above `above` of some limit (1: what `check` rejects),
+    /// with a brownout aimed at brownout·(1 + `margin`).
+    pub fn new(robot: &'a Robot, above: f64, margin: f64) -> Result<Self> {
+        let limits = WheelLimits::of(robot);
         Ok(Checker {
             robot,
             converter: Converter::new(robot, Options::default())?,
-            limits: WheelLimits::of(robot),
+            sag: robot
+                .battery_model()
+                .filter(|b| b.sags())
+                .map(|b| (*b, (1.0 + margin) * (1.0 - margin))),
+            limits,
             above,
         })
+    }
+
+    /// A wheel's ratio to `limit` in state `st`, its voltage and supply current at the bus
+    /// `bus` where it sags (else at V_b, as [`WheelLimits::ratio`] judges them).
+    fn ratio(
+        &self,
+        l: &WheelLimits,
+        st: &WheelState,
+        limit: Limit,
+        bus: Option<&Bus>,
+    ) -> Option<f64> {
+        match (limit, bus) {
+            (Limit::Voltage | Limit::SupplyCurrent, Some(bus)) if l.has(limit) => {
+                let (amps, volts) = l.electrics(st)?;
+                Some(match limit {
+                    Limit::Voltage => voltage_ratio(bus, volts),
+                    _ => supply_ratio(bus, (volts, amps), l.supply_limit()?),
+                })
+            }
+            _ => l.ratio(limit, st),
+        }
+    }
+
+    /// A wheel's largest ratio to a limit: [`WheelLimits::worst_ratio`], with the bus `bus`
+    /// where it sags.
+    fn worst(&self, l: &WheelLimits, st: &WheelState, bus: Option<&Bus>) -> f64 {
+        if bus.is_none() {
+            return l.worst_ratio(st);
+        }
+        Limit::ALL
+            .iter()
+            .filter_map(|&k| self.ratio(l, st, k, bus))
+            .fold(0.0, f64::max)
     }
 
     /// A wheel's largest ratio to a limit (`worst`, all limits) as the repairs judge it: a
@@ -41,7 +84,7 @@ impl<'a> Checker<'a> {
     /// against that static part instead (what no timing changes is not subject to the
     /// margin; [`super::bounds`] keeps the load at the static one there), [`STATIC_LIFT_ROOM`]
     /// of the fair load above it for `check`'s derivatives.
-    fn judged(&self, l: &WheelLimits, st: &WheelState, worst: f64) -> f64 {
+    fn judged(&self, l: &WheelLimits, st: &WheelState, worst: f64, bus: Option<&Bus>) -> f64 {
         let Some(lift) = l.ratio(Limit::Lift, st).filter(|_| l.lift) else {
             return worst;
         };
@@ -53,7 +96,7 @@ impl<'a> Checker<'a> {
         Limit::ALL
             .iter()
             .filter_map(|&k| {
-                let r = l.ratio(k, st)?;
+                let r = self.ratio(l, st, k, bus)?;
                 Some(if k == Limit::Lift {
                     r * self.above / own
                 } else {
@@ -109,6 +152,17 @@ impl<'a> Checker<'a> {
         Ok((first, p1.max(p2)))
     }
 
+    /// The bus of one row's wheel states where it sags (`None`: the wheels' own ratios judge
+    /// it at V_b, the supply current included).
+    fn bus(&self, states: &[WheelState]) -> Option<Bus> {
+        let (battery, _) = self.sag.as_ref()?;
+        let draws = states.iter().zip(&self.limits).map(|(st, l)| {
+            l.electrics(st)
+                .map_or((0.0, 0.0), |(amps, volts)| (volts, amps))
+        });
+        Some(Bus::of(battery, draws))
+    }
+
     /// [`Checker::broken`] for the rows in `keep`, read with a derivative window of rows
     /// around them.
     fn broken_in(&self, rows: &[[f64; 4]], keep: Range<usize>) -> Result<Verdicts> {
@@ -137,10 +191,16 @@ impl<'a> Checker<'a> {
                     &mut states,
                 );
                 let (mut worst, mut judged) = (0.0f64, 0.0f64);
+                let bus = self.bus(&states);
                 for (st, l) in states.iter().zip(&self.limits) {
-                    let w = l.worst_ratio(st);
+                    let w = self.worst(l, st, bus.as_ref());
                     worst = worst.max(w);
-                    judged = judged.max(self.judged(l, st, w));
+                    judged = judged.max(self.judged(l, st, w, bus.as_ref()));
+                }
+                if let (Some((battery, scale)), Some(bus)) = (&self.sag, &bus) {
+                    let r = brownout_ratio(battery, bus);
+                    worst = worst.max(r);
+                    judged = judged.max(r * scale);
                 }
                 peak = if worst.is_nan() {
                     f64::INFINITY
@@ -176,7 +236,7 @@ mod tests {
     #[test]
     fn two_halves_judge_as_one_pass() {
         let robot = Robot::from_yaml(include_str!("../../robots/omni4.yaml")).unwrap();
-        let check = Checker::new(&robot, LIMIT).unwrap();
+        let check = Checker::new(&robot, LIMIT, 0.0).unwrap();
         let rows: Vec<[f64; 4]> = (0..SPLIT + 501)
             .map(|k| {
                 let t = k as f64 * 0.002;
