@@ -98,41 +98,111 @@ impl BusBounds {
         terms: &[PathTerms],
         u: f64,
         (keep, tight): (f64, f64),
-        (mut lo, mut hi): Interval,
+        (lo, hi): Interval,
     ) -> Interval {
+        if lo > hi {
+            // Crossed already: the wheels' own limits measure how far.
+            return (lo, hi);
+        }
         let draws: SmallVec<[Option<Draw>; 8]> = terms
             .iter()
             .enumerate()
             .map(|(i, p)| draw(d, i, p, u, self.motors.get(i)?.as_ref()?))
             .collect();
+        let active = self.active(&draws, keep, tight, (lo, hi));
+        if active.is_empty() {
+            return (lo, hi);
+        }
+        // The pieces within (lo, hi) between the wheels' switches, each with every wheel's
+        // (I, V) as affine functions and P as a quadratic there.
         let mut breaks: SmallVec<[f64; 8]> = draws
             .iter()
             .flatten()
             .map(|w| w.at)
-            .filter(|a| a.is_finite())
+            .filter(|&a| a > lo && a < hi)
             .collect();
         breaks.sort_by(f64::total_cmp);
         breaks.dedup();
-        let pieces = pieces(&breaks);
-        let mut narrow = |set: Option<Interval>| {
+        let pieces: SmallVec<[Piece; 9]> = pieces(&breaks, (lo, hi))
+            .into_iter()
+            .map(|(l, r)| {
+                let rep = representative(l, r);
+                let mut power = [0.0; 3];
+                let mut wheels: SmallVec<[Option<Affine>; 8]> = SmallVec::new();
+                for w in &draws {
+                    let w = w.map(|w| w.at(rep));
+                    if let Some((i, v)) = w {
+                        let p = product(v, i);
+                        power = std::array::from_fn(|c| power[c] + p[c]);
+                    }
+                    wheels.push(w);
+                }
+                Piece {
+                    l,
+                    r,
+                    power,
+                    wheels,
+                }
+            })
+            .collect();
+        let (mut lo, mut hi) = (lo, hi);
+        for constraint in active {
+            let set = match constraint {
+                Constraint::Power(most) => {
+                    let rb = self.battery.map_or(0.0, |b| b.resistance());
+                    sublevel(&pieces, &|p, out| {
+                        let q = p.power;
+                        out.push((p.l, p.r, [rb * q[0], rb * q[1], rb * (q[2] - most)]));
+                    })
+                }
+                Constraint::Voltage(i) => match &self.battery {
+                    Some(b) => sublevel(&pieces, &|p, out| voltage_on(p, i, keep, b, out)),
+                    None => continue,
+                },
+                Constraint::Supply(i, sign, most) => sublevel(&pieces, &|p, out| {
+                    if let Some((c, v)) = p.wheels[i] {
+                        let q = product(v, c);
+                        out.push((p.l, p.r, [sign * q[0], sign * q[1], sign * q[2] - most]));
+                    }
+                }),
+            };
             let (a, b) = set.unwrap_or((f64::INFINITY, f64::NEG_INFINITY));
             lo = lo.max(a);
             hi = hi.min(b);
+        }
+        (lo, hi)
+    }
+
+    /// The bus limits that may bind within (lo, hi): P and every bus limit's function of a
+    /// are convex, so a limit that both ends keep holds throughout (where both are finite); a
+    /// regenerating motor's power is at most emf²/(4·R).
+    fn active(
+        &self,
+        draws: &[Option<Draw>],
+        keep: f64,
+        tight: f64,
+        (lo, hi): Interval,
+    ) -> SmallVec<[Constraint; 8]> {
+        let mut out = SmallVec::new();
+        let bounded = lo.is_finite() && hi.is_finite();
+        // (V_i, I_i) of every wheel at a, and P there.
+        let at = |a: f64| {
+            let vi: SmallVec<[Option<(f64, f64)>; 8]> = draws
+                .iter()
+                .map(|w| {
+                    w.map(|w| {
+                        let ((i1, i0), (v1, v0)) = w.at(a);
+                        (v1 * a + v0, i1 * a + i0)
+                    })
+                })
+                .collect();
+            let p: f64 = vi.iter().flatten().map(|(v, i)| v * i).sum();
+            (p, vi)
         };
-        // On a piece, every wheel's (I, V) as affine functions and P as a quadratic.
-        let on = |l: f64, r: f64| {
-            let rep = representative(l, r);
-            let mut power = [0.0; 3];
-            let mut wheels: SmallVec<[Option<((f64, f64), (f64, f64))>; 8]> = SmallVec::new();
-            for w in &draws {
-                let w = w.map(|w| w.at(rep));
-                if let Some(((i1, i0), (v1, v0))) = w {
-                    let p = product((v1, v0), (i1, i0));
-                    power = std::array::from_fn(|c| power[c] + p[c]);
-                }
-                wheels.push(w);
-            }
-            (power, wheels)
+        let ((p_lo, at_lo), (p_hi, at_hi)) = if bounded {
+            (at(lo), at(hi))
+        } else {
+            Default::default()
         };
         if let Some(b) = &self.battery {
             let (vb, rb) = (b.voltage(), b.resistance());
@@ -141,79 +211,105 @@ impl BusBounds {
                 .floor
                 .map_or(f64::INFINITY, |f| power_for_bus(b, f / tight))
                 .min(keep * quarter / rb);
-            narrow(sublevel(&pieces, &|l, r, out| {
-                let (p, _) = on(l, r);
-                out.push((l, r, [rb * p[0], rb * p[1], rb * (p[2] - most)]));
-            }));
-            for i in 0..draws.len() {
-                if draws[i].is_none() {
-                    continue;
-                }
-                // max(|V_i|/keep − V_b/2, 0)² + R_b·P − V_b²/4 ≤ 0, piece by piece of V_i's sign
-                // and of |V_i|/keep against V_b/2.
-                narrow(sublevel(&pieces, &|l, r, out| {
-                    let (p, wheels) = on(l, r);
-                    let Some((_, (v1, v0))) = wheels[i] else {
-                        return;
-                    };
-                    let (v1, v0) = (v1 / keep, v0 / keep);
-                    let half = 0.5 * vb;
-                    let mut cuts: SmallVec<[f64; 4]> = SmallVec::new();
-                    if v1 != 0.0 {
-                        for level in [-half, 0.0, half] {
-                            let a = (level - v0) / v1;
-                            if a > l && a < r {
-                                cuts.push(a);
-                            }
-                        }
-                    }
-                    cuts.sort_by(f64::total_cmp);
-                    let ends: SmallVec<[f64; 6]> = std::iter::once(l)
-                        .chain(cuts.iter().copied())
-                        .chain(std::iter::once(r))
-                        .collect();
-                    for w in ends.windows(2) {
-                        let rep = representative(w[0], w[1]);
-                        let v = v1 * rep + v0;
-                        let base = [rb * p[0], rb * p[1], rb * p[2] - quarter];
-                        if v.abs() <= half {
-                            out.push((w[0], w[1], base));
-                            continue;
-                        }
-                        let s = v.signum();
-                        let (w1, w0) = (s * v1, s * v0 - half);
-                        let q = [
-                            w1 * w1 + base[0],
-                            2.0 * w1 * w0 + base[1],
-                            w0 * w0 + base[2],
-                        ];
-                        out.push((w[0], w[1], q));
-                    }
-                }));
+            if !bounded || !(p_lo.max(p_hi) <= most) {
+                out.push(Constraint::Power(most));
             }
-        } else {
-            for i in 0..draws.len() {
-                let Some(Some((_, vb, Some(c)))) = self.motors.get(i) else {
-                    continue;
-                };
-                if draws[i].is_none() {
+            // max(|V_i|/keep − V_b/2, 0)² + R_b·P − V_b²/4 ≤ 0 at a.
+            let keeps = |p: f64, v: f64| {
+                let w = (v.abs() / keep - 0.5 * vb).max(0.0);
+                w * w + rb * p - quarter <= 0.0
+            };
+            for (i, w) in draws.iter().enumerate() {
+                if w.is_none() {
                     continue;
                 }
-                // ±P_i ≤ keep·n·c·V_b.
-                let most = keep * c * vb;
-                for sign in [1.0, -1.0] {
-                    let set = sublevel(&pieces, &|l, r, out| {
-                        let (_, wheels) = on(l, r);
-                        if let Some(((i1, i0), v)) = wheels[i] {
-                            let p = product(v, (i1, i0));
-                            out.push((l, r, [sign * p[0], sign * p[1], sign * p[2] - most]));
-                        }
-                    });
-                    narrow(set);
+                let held = bounded
+                    && at_lo[i].is_some_and(|(v, _)| keeps(p_lo, v))
+                    && at_hi[i].is_some_and(|(v, _)| keeps(p_hi, v));
+                if !held {
+                    out.push(Constraint::Voltage(i));
                 }
+            }
+            return out;
+        }
+        for (i, w) in draws.iter().enumerate() {
+            let (Some(w), Some(Some((_, vb, Some(c))))) = (w, self.motors.get(i)) else {
+                continue;
+            };
+            let most = keep * c * vb;
+            let power = |x: &SmallVec<[Option<(f64, f64)>; 8]>| x[i].map_or(0.0, |(v, c)| v * c);
+            if !bounded || !(power(&at_lo).max(power(&at_hi)) <= most) {
+                out.push(Constraint::Supply(i, 1.0, most));
+            }
+            if w.emf * w.emf / (4.0 * w.resistance) > most {
+                out.push(Constraint::Supply(i, -1.0, most));
             }
         }
-        (lo, hi)
+        out
+    }
+}
+
+/// A bus limit at one point.
+#[derive(Clone, Copy)]
+enum Constraint {
+    /// P ≤ the power (W) the bus delivers above its floor.
+    Power(f64),
+    /// Wheel i's |V_i| ≤ keep·V_bus.
+    Voltage(usize),
+    /// Wheel i's sign·P_i ≤ the power (W) of its supply current limit at V_b.
+    Supply(usize, f64, f64),
+}
+
+/// (I, V) of a wheel as affine functions of a: ((i1, i0), (v1, v0)).
+type Affine = ((f64, f64), (f64, f64));
+
+/// A piece (l, r) of the a axis with P as a quadratic and every wheel's (I, V) there.
+struct Piece {
+    l: f64,
+    r: f64,
+    power: Quadratic,
+    wheels: SmallVec<[Option<Affine>; 8]>,
+}
+
+/// Wheel `i`'s max(|V_i|/keep − V_b/2, 0)² + R_b·P − V_b²/4 on piece `p`, by sub-pieces of
+/// V_i's sign and of |V_i|/keep against V_b/2.
+fn voltage_on(p: &Piece, i: usize, keep: f64, b: &Battery, out: &mut Quads) {
+    let Some((_, (v1, v0))) = p.wheels[i] else {
+        return;
+    };
+    let (vb, rb) = (b.voltage(), b.resistance());
+    let (v1, v0) = (v1 / keep, v0 / keep);
+    let half = 0.5 * vb;
+    let mut cuts: SmallVec<[f64; 3]> = SmallVec::new();
+    if v1 != 0.0 {
+        for level in [-half, 0.0, half] {
+            let a = (level - v0) / v1;
+            if a > p.l && a < p.r {
+                cuts.push(a);
+            }
+        }
+    }
+    cuts.sort_by(f64::total_cmp);
+    let ends: SmallVec<[f64; 5]> = std::iter::once(p.l)
+        .chain(cuts.iter().copied())
+        .chain(std::iter::once(p.r))
+        .collect();
+    let q = p.power;
+    let base = [rb * q[0], rb * q[1], rb * q[2] - half * half];
+    for w in ends.windows(2) {
+        let v = v1 * representative(w[0], w[1]) + v0;
+        if v.abs() <= half {
+            out.push((w[0], w[1], base));
+            continue;
+        }
+        let s = v.signum();
+        let (w1, w0) = (s * v1, s * v0 - half);
+        let q = [
+            w1 * w1 + base[0],
+            2.0 * w1 * w0 + base[1],
+            w0 * w0 + base[2],
+        ];
+        out.push((w[0], w[1], q));
     }
 }
 
@@ -260,15 +356,15 @@ fn draw(
     })
 }
 
-/// The pieces of the real line between sorted `breaks`.
-fn pieces(breaks: &[f64]) -> SmallVec<[(f64, f64); 9]> {
+/// The pieces of (lo, hi) between sorted `breaks` (within it).
+fn pieces(breaks: &[f64], (lo, hi): Interval) -> SmallVec<[(f64, f64); 9]> {
     let mut out = SmallVec::new();
-    let mut from = f64::NEG_INFINITY;
+    let mut from = lo;
     for &b in breaks {
         out.push((from, b));
         from = b;
     }
-    out.push((from, f64::INFINITY));
+    out.push((from, hi));
     out
 }
 
@@ -282,18 +378,21 @@ fn representative(l: f64, r: f64) -> f64 {
     }
 }
 
-/// A function of a given as quadratics on pieces, the pieces' own: `f(l, r, out)` pushes
-/// (l′, r′, q) for sub-pieces of (l, r).
-type OnPieces<'a> = dyn Fn(f64, f64, &mut SmallVec<[(f64, f64, Quadratic); 16]>) + 'a;
+/// Quadratics on sub-pieces (l, r, q).
+type Quads = SmallVec<[(f64, f64, Quadratic); 16]>;
+
+/// A function of a given as quadratics on pieces: `f(piece, out)` pushes (l′, r′, q) for
+/// sub-pieces of the piece.
+type OnPieces<'a> = dyn Fn(&Piece, &mut Quads) + 'a;
 
 /// The set where a piecewise quadratic function is ≤ 0 over `pieces`, as one interval: the
 /// component with most room where the set falls apart (a regenerating motor's supply current,
 /// whose hole leaves a band of hard braking beyond it), `None`-free crossed ends where it is
 /// empty, apart by the width the nearest quadratic lacks.
-fn sublevel(pieces: &[(f64, f64)], f: &OnPieces<'_>) -> Option<Interval> {
-    let mut quads: SmallVec<[(f64, f64, Quadratic); 16]> = SmallVec::new();
-    for &(l, r) in pieces {
-        f(l, r, &mut quads);
+fn sublevel(pieces: &[Piece], f: &OnPieces<'_>) -> Option<Interval> {
+    let mut quads = Quads::new();
+    for p in pieces {
+        f(p, &mut quads);
     }
     if quads.is_empty() {
         return Some((f64::NEG_INFINITY, f64::INFINITY));
@@ -408,15 +507,20 @@ mod tests {
     /// width its quadratic lacks.
     #[test]
     fn the_sublevel_set_of_pieces() {
-        let pieces = pieces(&[0.0]);
+        let (inf, ninf) = (f64::INFINITY, f64::NEG_INFINITY);
+        let pieces: Vec<Piece> = pieces(&[0.0], (ninf, inf))
+            .into_iter()
+            .map(|(l, r)| Piece {
+                l,
+                r,
+                power: [0.0; 3],
+                wheels: SmallVec::new(),
+            })
+            .collect();
         // a² − 4 on both sides of 0, seen as two pieces: [−2, 2].
-        let f = |l: f64, r: f64, out: &mut SmallVec<[(f64, f64, Quadratic); 16]>| {
-            out.push((l, r, [1.0, 0.0, -4.0]))
-        };
+        let f = |p: &Piece, out: &mut Quads| out.push((p.l, p.r, [1.0, 0.0, -4.0]));
         assert_eq!(sublevel(&pieces, &f), Some((-2.0, 2.0)));
-        let g = |l: f64, r: f64, out: &mut SmallVec<[(f64, f64, Quadratic); 16]>| {
-            out.push((l, r, [1.0, -2.0, 5.0]))
-        };
+        let g = |p: &Piece, out: &mut Quads| out.push((p.l, p.r, [1.0, -2.0, 5.0]));
         // (a − 1)² + 4 > 0: crossed ends 1 ± 2.
         assert_eq!(sublevel(&pieces, &g), Some((3.0, -1.0)));
     }
