@@ -146,17 +146,17 @@ impl BusBounds {
             })
             .collect();
         let (mut lo, mut hi) = (lo, hi);
-        for constraint in active {
+        for (constraint, need) in active {
             let set = match constraint {
                 Constraint::Power(most) => {
                     let rb = self.battery.map_or(0.0, |b| b.resistance());
-                    sublevel(&pieces, &|p, out| {
+                    edges(&pieces, need, &|p, out| {
                         let q = p.power;
                         out.push((p.l, p.r, [rb * q[0], rb * q[1], rb * (q[2] - most)]));
                     })
                 }
                 Constraint::Voltage(i) => match &self.battery {
-                    Some(b) => sublevel(&pieces, &|p, out| voltage_on(p, i, keep, b, out)),
+                    Some(b) => edges(&pieces, need, &|p, out| voltage_on(p, i, keep, b, out)),
                     None => continue,
                 },
                 Constraint::Supply(i, sign, most) => sublevel(&pieces, &|p, out| {
@@ -173,37 +173,35 @@ impl BusBounds {
         (lo, hi)
     }
 
-    /// The bus limits that may bind within (lo, hi): P and every bus limit's function of a
-    /// are convex, so a limit that both ends keep holds throughout (where both are finite); a
-    /// regenerating motor's power is at most emf²/(4·R).
+    /// The bus limits that may bind within (lo, hi), each with which of its ends it may move
+    /// (lower, upper): P and every voltage limit's function of a are convex, so one that an
+    /// end keeps leaves that end where it is; a regenerating motor's power is at most
+    /// emf²/(4·R).
     fn active(
         &self,
         draws: &[Option<Draw>],
         keep: f64,
         tight: f64,
         (lo, hi): Interval,
-    ) -> SmallVec<[Constraint; 8]> {
+    ) -> SmallVec<[(Constraint, [bool; 2]); 8]> {
         let mut out = SmallVec::new();
-        let bounded = lo.is_finite() && hi.is_finite();
-        // (V_i, I_i) of every wheel at a, and P there.
+        // (V_i, I_i) of every wheel at a, and P there (`None` at an unbounded end).
         let at = |a: f64| {
-            let vi: SmallVec<[Option<(f64, f64)>; 8]> = draws
-                .iter()
-                .map(|w| {
-                    w.map(|w| {
-                        let ((i1, i0), (v1, v0)) = w.at(a);
-                        (v1 * a + v0, i1 * a + i0)
+            a.is_finite().then(|| {
+                let vi: SmallVec<[Option<(f64, f64)>; 8]> = draws
+                    .iter()
+                    .map(|w| {
+                        w.map(|w| {
+                            let ((i1, i0), (v1, v0)) = w.at(a);
+                            (v1 * a + v0, i1 * a + i0)
+                        })
                     })
-                })
-                .collect();
-            let p: f64 = vi.iter().flatten().map(|(v, i)| v * i).sum();
-            (p, vi)
+                    .collect();
+                let p: f64 = vi.iter().flatten().map(|(v, i)| v * i).sum();
+                (p, vi)
+            })
         };
-        let ((p_lo, at_lo), (p_hi, at_hi)) = if bounded {
-            (at(lo), at(hi))
-        } else {
-            Default::default()
-        };
+        let ends = [at(lo), at(hi)];
         if let Some(b) = &self.battery {
             let (vb, rb) = (b.voltage(), b.resistance());
             let quarter = 0.25 * vb * vb;
@@ -211,8 +209,11 @@ impl BusBounds {
                 .floor
                 .map_or(f64::INFINITY, |f| power_for_bus(b, f / tight))
                 .min(keep * quarter / rb);
-            if !bounded || !(p_lo.max(p_hi) <= most) {
-                out.push(Constraint::Power(most));
+            let need = ends
+                .each_ref()
+                .map(|e| !e.as_ref().is_some_and(|(p, _)| *p <= most));
+            if need.contains(&true) {
+                out.push((Constraint::Power(most), need));
             }
             // max(|V_i|/keep − V_b/2, 0)² + R_b·P − V_b²/4 ≤ 0 at a.
             let keeps = |p: f64, v: f64| {
@@ -223,11 +224,12 @@ impl BusBounds {
                 if w.is_none() {
                     continue;
                 }
-                let held = bounded
-                    && at_lo[i].is_some_and(|(v, _)| keeps(p_lo, v))
-                    && at_hi[i].is_some_and(|(v, _)| keeps(p_hi, v));
-                if !held {
-                    out.push(Constraint::Voltage(i));
+                let need = ends.each_ref().map(|e| {
+                    !e.as_ref()
+                        .is_some_and(|(p, vi)| vi[i].is_some_and(|(v, _)| keeps(*p, v)))
+                });
+                if need.contains(&true) {
+                    out.push((Constraint::Voltage(i), need));
                 }
             }
             return out;
@@ -237,12 +239,15 @@ impl BusBounds {
                 continue;
             };
             let most = keep * c * vb;
-            let power = |x: &SmallVec<[Option<(f64, f64)>; 8]>| x[i].map_or(0.0, |(v, c)| v * c);
-            if !bounded || !(power(&at_lo).max(power(&at_hi)) <= most) {
-                out.push(Constraint::Supply(i, 1.0, most));
+            let within = |e: &Option<(f64, SmallVec<[Option<(f64, f64)>; 8]>)>| {
+                e.as_ref()
+                    .is_some_and(|(_, vi)| vi[i].is_none_or(|(v, c)| v * c <= most))
+            };
+            if !(within(&ends[0]) && within(&ends[1])) {
+                out.push((Constraint::Supply(i, 1.0, most), [true; 2]));
             }
             if w.emf * w.emf / (4.0 * w.resistance) > most {
-                out.push(Constraint::Supply(i, -1.0, most));
+                out.push((Constraint::Supply(i, -1.0, most), [true; 2]));
             }
         }
         out
@@ -442,6 +447,56 @@ fn sublevel(pieces: &[Piece], f: &OnPieces<'_>) -> Option<Interval> {
         least.max(0.0)
     };
     Some((at + width, at - width))
+}
+
+/// The set where a convex piecewise quadratic function is ≤ 0 over `pieces` (an interval), by
+/// its ends alone: from the left for the lower end where `need[0]`, from the right for the
+/// upper where `need[1]` (else the pieces' own end), each scan stopping at the first sub-piece
+/// that holds some of the set; [`sublevel`] where the set is empty, for its measure.
+fn edges(pieces: &[Piece], need: [bool; 2], f: &OnPieces<'_>) -> Option<Interval> {
+    let (first, last) = (pieces.first()?, pieces.last()?);
+    let mut quads = Quads::new();
+    let mut lower = None;
+    if need[0] {
+        'scan: for p in pieces {
+            quads.clear();
+            f(p, &mut quads);
+            for &(l, r, q) in &quads {
+                let set = below_zero(q);
+                let meets = |s: &&Interval| s.0.max(l) <= s.1.min(r);
+                if let Some(a) = set.iter().find(meets).map(|s| s.0.max(l)) {
+                    lower = Some(a);
+                    break 'scan;
+                }
+            }
+        }
+    } else {
+        lower = Some(first.l);
+    }
+    let Some(lower) = lower else {
+        return sublevel(pieces, f);
+    };
+    let mut upper = None;
+    if need[1] {
+        'back: for p in pieces.iter().rev() {
+            quads.clear();
+            f(p, &mut quads);
+            for &(l, r, q) in quads.iter().rev() {
+                let set = below_zero(q);
+                let meets = |s: &&Interval| s.0.max(l) <= s.1.min(r);
+                if let Some(b) = set.iter().rev().find(meets).map(|s| s.1.min(r)) {
+                    upper = Some(b);
+                    break 'back;
+                }
+            }
+        }
+    } else {
+        upper = Some(last.r);
+    }
+    match upper {
+        Some(upper) => Some((lower, upper)),
+        None => sublevel(pieces, f),
+    }
 }
 
 /// The a where c2·a² + c1·a + c0 ≤ 0: at most two intervals (two where it opens downwards).

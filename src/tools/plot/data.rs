@@ -5,7 +5,7 @@
 use std::io::Read;
 
 use crate::error::{Error, Result};
-use crate::io::schema::{POSE_COLUMNS, TIME};
+use crate::io::schema::{BUS_COLUMNS, POSE_COLUMNS, TIME};
 use crate::io::{Columns, CsvIn, Record, WheelGroup};
 
 /// Points drawn per line at most (two per bucket).
@@ -30,6 +30,11 @@ pub const GROUPS: [(WheelGroup, &str, &str); 6] = [
 pub struct PlotLimits {
     /// (group, label, value) for every distinct limit.
     pub lines: Vec<(WheelGroup, String, f64)>,
+    /// The battery's brownout voltage (SPEC 12), drawn on the bus voltage panel.
+    pub brownout: Option<f64>,
+    /// The battery sags (R_b > 0): the bus voltage panel is drawn even where the file's bus
+    /// stays level.
+    pub sags: bool,
 }
 
 impl PlotLimits {
@@ -54,7 +59,12 @@ impl PlotLimits {
                 w.motor.as_ref().and_then(|m| m.total_current_limit()),
             );
         }
-        PlotLimits { lines }
+        let battery = robot.battery_model();
+        PlotLimits {
+            lines,
+            brownout: battery.and_then(|b| b.brownout()),
+            sags: battery.is_some_and(|b| b.sags()),
+        }
     }
 }
 
@@ -68,7 +78,8 @@ pub struct Series {
 pub struct Panel {
     pub title: &'static str,
     pub axis: &'static str,
-    pub group: WheelGroup,
+    /// The wheel columns' group; `None` for the bus voltage (SPEC 12).
+    pub group: Option<WheelGroup>,
     pub series: Vec<Series>,
 }
 
@@ -238,7 +249,9 @@ struct Found {
     /// The path's x and y, and the heading with them.
     xy: Option<(usize, usize)>,
     phi: Option<usize>,
-    /// Every column read per row: t, the wheel columns group by group, x, y, phi.
+    /// `bus_voltage`, if the file has it (`convert --emit electrical` with a battery map).
+    bus: Option<usize>,
+    /// Every column read per row: t, the wheel columns group by group, bus_voltage, x, y, phi.
     wanted: Vec<usize>,
 }
 
@@ -266,8 +279,10 @@ impl Found {
         let [x, y, phi] = POSE_COLUMNS;
         let xy = find(x).zip(find(y));
         let phi = find(phi).filter(|_| xy.is_some());
+        let bus = find(BUS_COLUMNS[0]);
         let wanted: Vec<usize> = std::iter::once(t_col)
             .chain(groups.iter().flatten().map(|c| c.0))
+            .chain(bus)
             .chain(xy.into_iter().flat_map(|(a, b)| [a, b]))
             .chain(phi)
             .collect();
@@ -277,13 +292,14 @@ impl Found {
             groups,
             xy,
             phi,
+            bus,
             wanted,
         })
     }
 
-    /// The lines against time: every wheel column.
+    /// The lines against time: every wheel column, and the bus voltage.
     fn lines(&self) -> usize {
-        self.groups.iter().map(Vec::len).sum()
+        self.groups.iter().map(Vec::len).sum::<usize>() + usize::from(self.bus.is_some())
     }
 }
 
@@ -352,10 +368,21 @@ impl Thinned {
                 panels.push(Panel {
                     title,
                     axis,
-                    group,
+                    group: Some(group),
                     series,
                 });
             }
+        }
+        if let (Some(_), Some(line)) = (found.bus, lines.next()) {
+            panels.push(Panel {
+                title: "Bus voltage",
+                axis: "bus voltage V_bus [V]",
+                group: None,
+                series: vec![Series {
+                    name: "bus".to_string(),
+                    points: line.points(),
+                }],
+            });
         }
         let path = found.xy.map(|_| {
             let rows = self.path.rows();

@@ -86,7 +86,13 @@ pub fn plot(
     title: &str,
     limits: &PlotLimits,
 ) -> Result<String> {
-    let data = read_checked(input, delimiter, columns)?;
+    let mut data = read_checked(input, delimiter, columns)?;
+    // The bus voltage where the battery sags: by the robot's word, or by the file's bus
+    // (a battery map without resistance writes a level bus, which says nothing).
+    data.panels.retain(|p| {
+        let level = |s: &Series| s.points.iter().all(|q| q.1 == s.points[0].1);
+        p.group.is_some() || limits.sags || !p.series.iter().all(level)
+    });
     let panels = data.panels.len() + usize::from(data.path.is_some());
     let (width, panel_height) = (1000u32, 340u32);
     let mut svg = String::new();
@@ -100,9 +106,10 @@ pub fn plot(
             let lines: Vec<&(WheelGroup, String, f64)> = limits
                 .lines
                 .iter()
-                .filter(|(group, _, _)| *group == panel.group)
+                .filter(|(group, _, _)| Some(*group) == panel.group)
                 .collect();
-            time_panel(area, &data, panel, &lines)?;
+            let brownout = limits.brownout.filter(|_| panel.group.is_none());
+            time_panel(area, &data, panel, (&lines, brownout))?;
         }
         if let Some(path) = &data.path {
             path_panel(&areas[panels - 1], path)?;
@@ -116,17 +123,20 @@ fn read_checked(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Da
     data::read(input, delimiter, columns)
 }
 
+/// One panel against time, with its limits at ± their value and, on the bus voltage's, the
+/// brownout as one line.
 fn time_panel(
     area: &Area<'_>,
     data: &Data,
     panel: &Panel,
-    limits: &[&(WheelGroup, String, f64)],
+    (limits, brownout): (&[&(WheelGroup, String, f64)], Option<f64>),
 ) -> Result<()> {
     let values = panel
         .series
         .iter()
         .flat_map(|s| s.points.iter().map(|p| p.1))
-        .chain(limits.iter().flat_map(|(_, _, v)| [*v, -*v]));
+        .chain(limits.iter().flat_map(|(_, _, v)| [*v, -*v]))
+        .chain(brownout);
     let (lo, hi) = range(values);
     let (t0, t1) = data.t;
     let mut chart = ChartBuilder::on(area)
@@ -185,6 +195,19 @@ fn time_panel(
                 format!("{label} ±{value}"),
                 (t0, *value),
                 ("sans-serif", 12).into_font().color(&RGBColor(60, 60, 60)),
+            )))
+            .map_err(plot_error)?;
+    }
+    if let Some(v) = brownout {
+        let red = RGBColor(200, 30, 30).stroke_width(1);
+        chart
+            .draw_series(DashedLineSeries::new([(t0, v), (t1, v)], 6, 4, red))
+            .map_err(plot_error)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("brownout {v} V"),
+                (t0, v),
+                ("sans-serif", 12).into_font().color(&RGBColor(160, 20, 20)),
             )))
             .map_err(plot_error)?;
     }
