@@ -239,7 +239,7 @@ impl BusBounds {
                 continue;
             };
             let most = keep * c * vb;
-            let within = |e: &Option<(f64, SmallVec<[Option<(f64, f64)>; 8]>)>| {
+            let within = |e: &Option<Ends>| {
                 e.as_ref()
                     .is_some_and(|(_, vi)| vi[i].is_none_or(|(v, c)| v * c <= most))
             };
@@ -253,6 +253,9 @@ impl BusBounds {
         out
     }
 }
+
+/// P and every wheel's (V_i, I_i) at one end of an interval.
+type Ends = (f64, SmallVec<[Option<(f64, f64)>; 8]>);
 
 /// A bus limit at one point.
 #[derive(Clone, Copy)]
