@@ -183,35 +183,48 @@ fn time_panel(
                 });
         }
     }
+    let grey = (RGBColor(90, 90, 90), RGBColor(60, 60, 60));
     for (_, label, value) in limits {
-        let grey = RGBColor(90, 90, 90).stroke_width(1);
-        for v in [*value, -*value] {
-            chart
-                .draw_series(DashedLineSeries::new([(t0, v), (t1, v)], 6, 4, grey))
-                .map_err(plot_error)?;
-        }
-        chart
-            .draw_series(std::iter::once(Text::new(
-                format!("{label} ±{value}"),
-                (t0, *value),
-                ("sans-serif", 12).into_font().color(&RGBColor(60, 60, 60)),
-            )))
-            .map_err(plot_error)?;
+        let text = format!("{label} ±{value}");
+        level(&mut chart, data.t, (&[*value, -*value], text), grey)?;
     }
     if let Some(v) = brownout {
-        let red = RGBColor(200, 30, 30).stroke_width(1);
-        chart
-            .draw_series(DashedLineSeries::new([(t0, v), (t1, v)], 6, 4, red))
-            .map_err(plot_error)?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                format!("brownout {v} V"),
-                (t0, v),
-                ("sans-serif", 12).into_font().color(&RGBColor(160, 20, 20)),
-            )))
-            .map_err(plot_error)?;
+        let red = (RGBColor(200, 30, 30), RGBColor(160, 20, 20));
+        level(&mut chart, data.t, (&[v], format!("brownout {v} V")), red)?;
     }
     legend(&mut chart)
+}
+
+/// Dashed horizontal lines at `values` across the times `(t0, t1)`, labelled `label` at the
+/// first one's start; `(line, text)` colours.
+fn level<'a, X, Y>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<X, Y>>,
+    (t0, t1): (f64, f64),
+    (values, label): (&[f64], String),
+    (line, text): (RGBColor, RGBColor),
+) -> Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for &v in values {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(t0, v), (t1, v)],
+                6,
+                4,
+                line.stroke_width(1),
+            ))
+            .map_err(plot_error)?;
+    }
+    chart
+        .draw_series(std::iter::once(Text::new(
+            label,
+            (t0, values[0]),
+            ("sans-serif", 12).into_font().color(&text),
+        )))
+        .map_err(plot_error)?;
+    Ok(())
 }
 
 fn path_panel(area: &Area<'_>, path: &PathData) -> Result<()> {
