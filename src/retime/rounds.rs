@@ -100,7 +100,14 @@ pub(super) fn time_path(
             };
             return Ok(Timing {
                 duration: timed.duration(),
-                binding: binding(&grid, &timed, &terms, &limits, &bounds, options.margin),
+                binding: binding(
+                    &grid,
+                    &timed,
+                    &terms,
+                    &rounds.check,
+                    &bounds,
+                    options.margin,
+                ),
                 repairs: rounds.repairs,
                 peak,
                 dropped: grid.dropped + untimed,
@@ -364,7 +371,7 @@ fn binding(
     grid: &Grid,
     timed: &Timed,
     terms: &Terms,
-    limits: &[WheelLimits],
+    check: &Checker<'_>,
     bounds: &Bounds,
     margin: f64,
 ) -> (Vec<(Limit, f64)>, f64) {
@@ -381,13 +388,9 @@ fn binding(
                 .map(|a| bounds.wheel_states(point, u, a))
                 .collect::<Vec<_>>();
             let mut bound = false;
-            for (j, &kind) in Limit::ALL.iter().enumerate() {
-                let active = states.iter().any(|states| {
-                    states.iter().zip(limits).any(|(st, l)| {
-                        l.ratio(kind, st)
-                            .is_some_and(|r| r >= (1.0 - margin) * BINDS)
-                    })
-                });
+            let ratios: Vec<_> = states.iter().map(|s| check.ratios(s)).collect();
+            for (j, _) in Limit::ALL.iter().enumerate() {
+                let active = ratios.iter().any(|r| r[j] >= (1.0 - margin) * BINDS);
                 count[j] += usize::from(active);
                 bound |= active;
             }

@@ -152,6 +152,29 @@ impl<'a> Checker<'a> {
         Ok((first, p1.max(p2)))
     }
 
+    /// Per limit kind (in [`Limit::ALL`]'s order), the largest ratio of any wheel in the wheel
+    /// states `states`, the bus's where it sags, the brownout's scaled to meet the aim at
+    /// brownout·(1 + M); 0 for a kind no wheel has.
+    pub fn ratios(&self, states: &[WheelState]) -> [f64; Limit::ALL.len()] {
+        let bus = self.bus(states);
+        std::array::from_fn(|j| {
+            let kind = Limit::ALL[j];
+            if kind == Limit::Brownout {
+                return match (&self.sag, &bus) {
+                    (Some((b, scale)), Some(bus)) if b.brownout().is_some() => {
+                        brownout_ratio(b, bus) * scale
+                    }
+                    _ => 0.0,
+                };
+            }
+            states
+                .iter()
+                .zip(&self.limits)
+                .filter_map(|(st, l)| self.ratio(l, st, kind, bus.as_ref()))
+                .fold(0.0, f64::max)
+        })
+    }
+
     /// The bus of one row's wheel states where it sags (`None`: the wheels' own ratios judge
     /// it at V_b, the supply current included).
     fn bus(&self, states: &[WheelState]) -> Option<Bus> {
