@@ -319,6 +319,45 @@ fn the_brownout_binds_and_is_kept_at_its_margin() {
     }
 }
 
+/// A supply current limit (10 A per NEO): with a bus that stays at V_b it is an interval of
+/// the passes and binds; with the sag the rounds' check at V_bus and their repairs keep it.
+/// check passes both.
+#[test]
+fn a_supply_current_limit_is_kept_with_and_without_the_sag() {
+    for (battery, binds) in [
+        ("battery: {voltage: 12.6, brownout: 6.8}", true),
+        (
+            "battery: {voltage: 12.6, resistance: 0.018, brownout: 6.8}",
+            false,
+        ),
+    ] {
+        let yaml = sag_yaml()
+            .replace(
+                "battery: {voltage: 12.6, resistance: 0.018, brownout: 6.8}",
+                battery,
+            )
+            .replace(
+                "current_limit: 40}",
+                "current_limit: 40, supply_current_limit: 10}",
+            );
+        let robot = Robot::from_yaml(&yaml).unwrap();
+        assert!(WheelLimits::of(&robot)[0].has(Limit::SupplyCurrent));
+        let (summary, text) = retimed(&robot, line, 0.005);
+        assert!(checked(&robot, &text).0, "{battery}");
+        let share = summary
+            .binding
+            .iter()
+            .find(|(k, _)| *k == Limit::SupplyCurrent)
+            .map_or(0.0, |b| b.1);
+        if binds {
+            assert!(
+                share > 0.05,
+                "{battery}: the supply current binds on {share}"
+            );
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2))]
 
