@@ -25,6 +25,7 @@ mod ends;
 mod grid;
 mod lines;
 mod passes;
+mod pieces;
 mod planner;
 mod problem;
 mod rounds;
