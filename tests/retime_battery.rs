@@ -258,8 +258,9 @@ fn checked(robot: &Robot, text: &str) -> (bool, Option<f64>) {
 const WEAK: &str = "battery: {voltage: 12.6, resistance: 0.06, brownout: 9.0}";
 
 /// retime at `--margin 0` against the reference on `curve` for `battery`, on `grid` + 1
-/// points of the reference: the relative gap, after check has passed retime's result.
-fn gap_to_reference(battery: &str, name: &str, curve: Curve, grid: usize) -> f64 {
+/// points of the reference: the relative gap and the lowest V_bus − brownout of retime's
+/// result, after check has passed it.
+fn gap_to_reference(battery: &str, name: &str, curve: Curve, grid: usize) -> (f64, f64) {
     let robot = with_battery(battery);
     let (summary, text) = retimed(&robot, curve, 0.0);
     let want = reference(&mut Judge::new(with_battery(battery)), curve, grid);
@@ -270,7 +271,7 @@ fn gap_to_reference(battery: &str, name: &str, curve: Curve, grid: usize) -> f64
         100.0 * (summary.duration / want - 1.0)
     );
     assert!(passes, "{battery} {name}: check fails the result");
-    summary.duration / want - 1.0
+    (summary.duration / want - 1.0, margin.unwrap())
 }
 
 /// At full throttle on a line with the weak battery, whose brownout binds: retime within 1 %
@@ -278,8 +279,12 @@ fn gap_to_reference(battery: &str, name: &str, curve: Curve, grid: usize) -> f64
 /// below, a minute in a debug build).
 #[test]
 fn retime_with_a_binding_brownout_is_within_one_percent_of_a_brute_force_reference() {
-    let gap = gap_to_reference(WEAK, "line", line, 400);
+    let (gap, low) = gap_to_reference(WEAK, "line", line, 400);
     assert!(gap.abs() <= 0.01, "{gap:+e}");
+    assert!(
+        (0.0..0.01).contains(&low),
+        "V_bus − brownout {low} V: binding, and kept"
+    );
 }
 
 /// retime at `--margin 0` within 1 % of the reference on a line at full throttle, an S-curve
@@ -294,18 +299,18 @@ fn retime_with_the_sag_is_within_one_percent_of_a_brute_force_reference() {
         WEAK,
     ] {
         for (name, curve) in paths {
-            let gap = gap_to_reference(battery, name, curve, 1500);
+            let (gap, _) = gap_to_reference(battery, name, curve, 1500);
             assert!(gap.abs() <= 0.01, "{battery} {name}: {gap:+e}");
         }
     }
 }
 
 /// With the weak battery the brownout binds: the retimed path comes down to brownout·(1 + M)
-/// and not below, at the default margin and at 0.
+/// and not below (at a margin of 5 %, 0.45 V above the brownout; at 0, in the test above).
 #[test]
 fn the_brownout_binds_and_is_kept_at_its_margin() {
     let robot = with_battery(WEAK);
-    for margin in [0.0, 0.05] {
+    for margin in [0.05] {
         let (_, text) = retimed(&robot, line, margin);
         let (passes, low) = checked(&robot, &text);
         let low = low.unwrap();
