@@ -310,18 +310,14 @@ fn retime_with_the_sag_is_within_one_percent_of_a_brute_force_reference() {
 #[test]
 fn the_brownout_binds_and_is_kept_at_its_margin() {
     let robot = with_battery(WEAK);
-    for margin in [0.05] {
-        let (_, text) = retimed(&robot, line, margin);
-        let (passes, low) = checked(&robot, &text);
-        let low = low.unwrap();
-        assert!(passes, "{margin}");
-        let floor = 9.0 * margin;
-        assert!(low >= floor - 1e-3, "{margin}: V_bus − brownout {low}");
-        assert!(
-            low <= floor + 0.05,
-            "{margin}: the brownout binds, {low} V above it"
-        );
-    }
+    let margin = 0.05;
+    let (_, text) = retimed(&robot, line, margin);
+    let (passes, low) = checked(&robot, &text);
+    let low = low.unwrap();
+    assert!(passes);
+    let floor = 9.0 * margin;
+    assert!(low >= floor - 1e-3, "V_bus − brownout {low}");
+    assert!(low <= floor + 0.05, "the brownout binds, {low} V above it");
 }
 
 /// A supply current limit (10 A per NEO): with a bus that stays at V_b it is an interval of
