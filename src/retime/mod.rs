@@ -20,10 +20,12 @@
 mod arriving;
 mod bench;
 mod bounds;
+mod bus;
 mod ends;
 mod grid;
 mod lines;
 mod passes;
+mod pieces;
 mod planner;
 mod problem;
 mod rounds;

@@ -64,7 +64,8 @@ pub(super) fn time_path(
         dynamics,
         terms,
     } = Problem::new(robot, &pose_list)?;
-    let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin);
+    let bounds = Bounds::new(limits.clone(), dynamics.as_ref(), options.margin)
+        .with_bus(robot.battery_model(), options.margin);
     let caps = problem::caps(&terms, &bounds);
     let planner = Planner::new(&grid, &options.planner, &options.zones);
     let ends = ends::speeds(&grid, &options, &caps, planner.as_ref())?;
@@ -76,7 +77,7 @@ pub(super) fn time_path(
         terms: &terms,
         bounds: &bounds,
         at_aim: PointLines::new(&terms, &bounds),
-        check: Checker::new(robot, aim)?,
+        check: Checker::new(robot, aim, options.margin)?,
         aim,
         tighten: caps.iter().map(|c| vec![None; c.len()]).collect(),
         same: caps.iter().map(|c| vec![true; c.len()]).collect(),
@@ -99,7 +100,14 @@ pub(super) fn time_path(
             };
             return Ok(Timing {
                 duration: timed.duration(),
-                binding: binding(&grid, &timed, &terms, &limits, &bounds, options.margin),
+                binding: binding(
+                    &grid,
+                    &timed,
+                    &terms,
+                    &rounds.check,
+                    &bounds,
+                    options.margin,
+                ),
                 repairs: rounds.repairs,
                 peak,
                 dropped: grid.dropped + untimed,
@@ -363,7 +371,7 @@ fn binding(
     grid: &Grid,
     timed: &Timed,
     terms: &Terms,
-    limits: &[WheelLimits],
+    check: &Checker<'_>,
     bounds: &Bounds,
     margin: f64,
 ) -> (Vec<(Limit, f64)>, f64) {
@@ -380,13 +388,9 @@ fn binding(
                 .map(|a| bounds.wheel_states(point, u, a))
                 .collect::<Vec<_>>();
             let mut bound = false;
-            for (j, &kind) in Limit::ALL.iter().enumerate() {
-                let active = states.iter().any(|states| {
-                    states.iter().zip(limits).any(|(st, l)| {
-                        l.ratio(kind, st)
-                            .is_some_and(|r| r >= (1.0 - margin) * BINDS)
-                    })
-                });
+            let ratios: Vec<_> = states.iter().map(|s| check.ratios(s)).collect();
+            for (j, _) in Limit::ALL.iter().enumerate() {
+                let active = ratios.iter().any(|r| r[j] >= (1.0 - margin) * BINDS);
                 count[j] += usize::from(active);
                 bound |= active;
             }
