@@ -54,6 +54,9 @@ pub enum Field {
     Turns,
     /// The `columns` that [`crate::tools::diff::compare`] compares (shown as `diff::columns`).
     DiffColumns,
+    /// [`crate::tools::diff::DiffOptions::column_tolerances`]: columns with their own
+    /// tolerance.
+    DiffTolerances,
 }
 
 impl Field {
@@ -82,6 +85,7 @@ impl Field {
         Field::Radius,
         Field::Turns,
         Field::DiffColumns,
+        Field::DiffTolerances,
     ];
 
     /// The struct (or function) the field belongs to: `RetimeOptions`.
@@ -101,7 +105,7 @@ impl Field {
             | Field::MaxAngularAcceleration => "PlannerLimits",
             Field::Duration | Field::GenRate => "PathSpec",
             Field::Length | Field::Radius | Field::Turns => "Shape",
-            Field::DiffColumns => "diff",
+            Field::DiffColumns | Field::DiffTolerances => "diff",
         }
     }
 
@@ -130,6 +134,7 @@ impl Field {
             Field::Radius => "radius",
             Field::Turns => "turns",
             Field::DiffColumns => "columns",
+            Field::DiffTolerances => "column_tolerances",
         }
     }
 }

@@ -32,10 +32,14 @@ pub enum Command {
     /// with a trajectory, check the motor limits and compute the slowdown that meets them.
     #[command(after_long_help = CHECK_EXAMPLES)]
     Check(CheckArgs),
-    /// Compare two CSV files cell by cell as numbers (golden-file tests).
+    /// Compare two CSV files cell by cell as numbers (golden-file tests), or two folders.
     ///
     /// Exit status 0 when the files agree within tolerance, 1 when they differ (the first
-    /// differing cells and the worst error per column are printed), 2 for bad input.
+    /// differing cells and the worst error per column are printed), 2 for bad input. Two
+    /// folders: files paired by relative path at any depth, `.csv` and `.tsv` files compared
+    /// as tables and any other file byte for byte; a file on one side only differs; one line
+    /// per file and a total. The time column `t` is compared even when --columns leaves it out
+    /// (--no-time skips it).
     #[command(after_long_help = DIFF_EXAMPLES)]
     Diff(DiffArgs),
     /// Integrate wheel speeds or encoder positions (and a gyro) back into a path.
@@ -221,9 +225,9 @@ pub struct PathArgs {
 /// Arguments of `omnidrive diff`.
 #[derive(Debug, Args)]
 pub struct DiffArgs {
-    /// The expected file (the golden file); `-` reads standard input.
+    /// The expected file (the golden file) or folder; `-` reads standard input.
     pub expected: PathBuf,
-    /// The file to check; `-` reads standard input (one of the two at most).
+    /// The file or folder to check; `-` reads standard input (one of the two at most).
     pub actual: PathBuf,
     /// Print nothing; only the exit status tells (0 equal, 1 different, 2 bad input).
     #[arg(long, short = 'q')]
@@ -234,9 +238,23 @@ pub struct DiffArgs {
     /// Absolute tolerance.
     #[arg(long, default_value_t = Sci(Tolerance::DEFAULT.atol), value_name = "A")]
     pub atol: Sci,
-    /// Compare only these columns (comma-separated names).
+    /// Compare only these columns (comma-separated names), and `t`.
     #[arg(long, value_delimiter = ',', value_name = "C1,C2,…")]
     pub columns: Option<Vec<String>>,
+    /// A column's own tolerances (repeatable); ATOL defaults to --atol.
+    #[arg(long = "tol", value_name = "COLUMN=RTOL[:ATOL]")]
+    pub tol: Vec<String>,
+    /// Do not compare the time column `t`.
+    #[arg(long)]
+    pub no_time: bool,
+    /// Write each actual file that differs over its expected file, and copy in the ones the
+    /// expected folder lacks; each written file is named on standard error.
+    ///
+    /// Each file is written to a temporary file beside it, then renamed into place. Files of
+    /// the expected folder that the actual one lacks are left alone (and still differ); the
+    /// exit status is 0 once every other difference is written.
+    #[arg(long)]
+    pub bless: bool,
     /// Field delimiter (a character, or `tab`); default `,`, or tab for `.tsv` files.
     #[arg(long, value_name = "CHAR")]
     pub delimiter: Option<String>,

@@ -32,6 +32,7 @@ pub fn flag(field: Field) -> String {
         Field::Radius => "--radius",
         Field::Turns => "--turns",
         Field::DiffColumns => "--columns",
+        Field::DiffTolerances => "--tol",
         // A field the library adds later: its own name is still clear.
         other => return other.to_string(),
     };

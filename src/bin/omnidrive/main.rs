@@ -9,6 +9,7 @@ mod config;
 mod exit;
 mod files;
 mod flags;
+mod golden;
 mod logs;
 mod planned;
 mod progress;
@@ -23,20 +24,19 @@ use rayon::prelude::*;
 
 use cli::{Cli, Command};
 use config::{
-    CheckConfig, ConvertConfig, DiffConfig, GenConfig, Job, OdometryConfig, PlotConfig,
-    RetimeConfig,
+    CheckConfig, ConvertConfig, GenConfig, Job, OdometryConfig, PlotConfig, RetimeConfig,
 };
 use exit::{BadInput, Exit};
-use files::{load_robot, reader, with_output};
+use files::{load_robot, with_output};
 use omnidrive::Converter;
 use omnidrive::check;
 use omnidrive::convert::Reading;
 use omnidrive::io::{RowWriter, Rows};
 use omnidrive::path::HeadingUnit;
-use omnidrive::tools::{diff, odometry::Odometry};
+use omnidrive::tools::odometry::Odometry;
 use planned::{Input, RetimeJob};
 use progress::Progress;
-use report::{DiffText, LimitTable, PlannerContext, PlannerLines, RobotReport};
+use report::{LimitTable, PlannerContext, PlannerLines, RobotReport};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -47,7 +47,7 @@ fn main() -> ExitCode {
         Command::Gen(args) => run(args.config(), generate),
         Command::Retime(args) => run(args.config(), retime),
         Command::Plot(args) => run(args.config(), plot),
-        Command::Diff(args) => run(args.config(), diff),
+        Command::Diff(args) => run(args.config(), golden::diff),
         Command::Inspect { log } => inspect(&log),
         Command::Completions { shell } => files::completions(shell, &mut Cli::command()),
     };
@@ -328,26 +328,6 @@ fn generate(config: &GenConfig) -> Result<Exit> {
         Ok(())
     })?;
     Ok(Exit::Ok)
-}
-
-fn diff(config: &DiffConfig) -> Result<Exit> {
-    let report = diff::compare(
-        reader(&config.expected)?,
-        reader(&config.actual)?,
-        config.tolerance,
-        config.columns.as_deref(),
-        config.delimiter,
-    )
-    .with_context(|| format!("{} vs {}", config.expected.name(), config.actual.name()))?;
-    let verdict = if report.equal() {
-        Exit::Ok
-    } else {
-        Exit::DIFFERENT
-    };
-    if config.quiet {
-        return Ok(verdict);
-    }
-    exit::print_verdict(verdict, |out| write!(out, "{}", DiffText(&report)))
 }
 
 fn convert(config: &ConvertConfig) -> Result<Exit> {

@@ -57,7 +57,9 @@ Examples:
 pub const DIFF_EXAMPLES: &str = "\
 Examples:
   omnidrive diff tests/golden/wheels.csv wheels.csv
-  omnidrive diff expected.csv actual.csv --rtol 1e-6 --columns omega_fl,omega_fr";
+  omnidrive diff expected.csv actual.csv --rtol 1e-6 --columns omega_fl,omega_fr
+  omnidrive diff tests/golden out --tol phi=1e-6:1e-9
+  omnidrive diff tests/golden out --bless";
 
 pub const INSPECT_EXAMPLES: &str = "\
 Examples:

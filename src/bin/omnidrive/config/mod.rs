@@ -5,7 +5,6 @@ use std::path::PathBuf;
 
 use omnidrive::frame::Pose;
 use omnidrive::io::Columns;
-use omnidrive::tools::diff::Tolerance;
 use omnidrive::tools::generate::{Heading, PathSpec, Shape};
 use omnidrive::tools::odometry::{Integration, OdometryOptions};
 use omnidrive::{Convention, Options, PathOptions, Stencil};
@@ -13,15 +12,17 @@ use omnidrive::{Convention, Options, PathOptions, Stencil};
 use omnidrive::planner::{Format, ReadOptions};
 
 use crate::cli::{
-    CheckArgs, ColumnArgs, DiffArgs, FormatArgs, FormatName, GenArgs, HeadingRule, HeadingUnit,
-    Integrator, OdometryArgs, PathArgs, PlotArgs, RetimeArgs, ShapeName, TimeUnit,
+    CheckArgs, ColumnArgs, FormatArgs, FormatName, GenArgs, HeadingRule, HeadingUnit, Integrator,
+    OdometryArgs, PathArgs, PlotArgs, RetimeArgs, ShapeName, TimeUnit,
 };
 use crate::exit::Usage;
 use crate::logs::LogOptions;
 
 mod convert_jobs;
+mod diff;
 
 pub use convert_jobs::{ConvertConfig, Job};
+pub use diff::DiffConfig;
 
 type Result<T> = std::result::Result<T, Usage>;
 
@@ -187,17 +188,6 @@ pub struct PlotConfig {
 pub struct GenConfig {
     pub spec: PathSpec,
     pub output: Stream,
-    pub delimiter: u8,
-}
-
-/// A checked `diff` invocation.
-#[derive(Debug)]
-pub struct DiffConfig {
-    pub expected: Stream,
-    pub actual: Stream,
-    pub quiet: bool,
-    pub tolerance: Tolerance,
-    pub columns: Option<Vec<String>>,
     pub delimiter: u8,
 }
 
@@ -488,36 +478,6 @@ impl GenArgs {
             spec,
             delimiter: output.delimiter(None, b','),
             output,
-        })
-    }
-}
-
-impl DiffArgs {
-    /// Checks the arguments; the delimiter follows the expected file's name unless given.
-    pub fn config(&self) -> Result<DiffConfig> {
-        let explicit = self.delimiter.as_deref().map(parse_delimiter).transpose()?;
-        let expected = Stream::from_arg(Some(&self.expected));
-        let actual = Stream::from_arg(Some(&self.actual));
-        if expected == Stream::Std && actual == Stream::Std {
-            return Err(Usage::new(
-                "diff: only one of the two files can be standard input (`-`)",
-            ));
-        }
-        let named = if expected == Stream::Std {
-            &actual
-        } else {
-            &expected
-        };
-        Ok(DiffConfig {
-            delimiter: named.delimiter(explicit, b','),
-            expected,
-            actual,
-            quiet: self.quiet,
-            tolerance: Tolerance {
-                rtol: self.rtol.0,
-                atol: self.atol.0,
-            },
-            columns: self.columns.clone(),
         })
     }
 }
