@@ -68,6 +68,8 @@ pub struct Columns {
     map: Vec<(String, String)>,
     /// Unit of the time column.
     pub time_unit: TimeUnit,
+    /// Where a text's times count from (a table's rows count from their own origin).
+    pub time_origin: super::TimeOrigin,
 }
 
 impl Columns {

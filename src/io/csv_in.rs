@@ -14,7 +14,9 @@ pub use super::line_ends::MAX_LINE;
 use super::line_ends::{LineEnds, LineTooLong};
 pub use super::records::Record;
 use super::records::{RecordError, Records};
+use super::schema::TIME;
 use super::suggest::missing_error;
+use super::time_origin::{FromFirst, TimeOrigin};
 use crate::error::{Error, MapProblem, Result, RowProblem};
 
 /// A CSV file with a header row, read record by record into a reused [`Record`]; or a
@@ -35,6 +37,8 @@ pub struct CsvIn<R: Read> {
     columns: Columns,
     /// Line feeds counted before the last record's start.
     line_feeds: u64,
+    /// The time column and its count from the first time, with [`TimeOrigin::First`].
+    from_first: Option<(usize, FromFirst)>,
 }
 
 /// Where the records come from.
@@ -126,6 +130,7 @@ impl<R: Read> CsvIn<R> {
             mapped,
             columns: columns.clone(),
             line_feeds: 0,
+            from_first: None,
         })
     }
 
@@ -174,6 +179,7 @@ impl<R: Read> CsvIn<R> {
             mapped: Vec::new(),
             columns: Columns::default(),
             line_feeds,
+            from_first: None,
         };
         // Rows start counting after the header's own line.
         let start = csv.reader.text().offset();
@@ -186,7 +192,8 @@ impl<R: Read> CsvIn<R> {
     }
 
     /// [`CsvIn::new`], then the header read through `columns`: mapped columns take our
-    /// names, and times are read in `columns.time_unit`.
+    /// names, and times are read in `columns.time_unit`, from `columns.time_origin` (the
+    /// time column's cells rewritten as the exact difference to the first).
     pub fn open(input: R, delimiter: u8, columns: &Columns) -> Result<Self> {
         let mut csv = CsvIn::new(input, delimiter)?;
         csv.names = columns.rename(&csv.labels)?;
@@ -199,6 +206,9 @@ impl<R: Read> CsvIn<R> {
             })
             .collect();
         csv.columns = columns.clone();
+        if columns.time_origin == TimeOrigin::First {
+            csv.from_first = csv.find(TIME).map(|t| (t, FromFirst::default()));
+        }
         Ok(csv)
     }
 
@@ -277,6 +287,9 @@ impl<R: Read> CsvIn<R> {
                 self.line_feeds = reader
                     .source_mut()
                     .line_feeds_before(start, self.line_feeds);
+                if let Some((t, from_first)) = &mut self.from_first {
+                    from_first.shift(record, *t);
+                }
                 Ok(Some(self.line_feeds + 1))
             }
             Ok(None) => Ok(None),

@@ -11,6 +11,7 @@ mod records;
 pub mod schema;
 pub(crate) mod suggest;
 mod table;
+mod time_origin;
 
 pub use column_map::{Columns, TimeUnit};
 pub use csv_in::{CsvIn, Record, Rows, Source, parse_cell, parse_number};
@@ -18,3 +19,4 @@ pub use csv_out::RowWriter;
 pub use schema::WheelGroup;
 pub use suggest::suggest;
 pub use table::Table;
+pub use time_origin::{EPOCH_SECONDS, TimeOrigin, epoch_start};

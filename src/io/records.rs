@@ -71,6 +71,23 @@ impl Record {
         }
     }
 
+    /// Replaces field `k`'s text by `text` (a text record's; a table's row is left alone).
+    pub(super) fn replace(&mut self, k: usize, text: &[u8]) {
+        if self.numbers.is_some() || k >= self.ends.len() {
+            return;
+        }
+        let start = if k == 0 {
+            0
+        } else {
+            self.ends[k - 1] + self.gap
+        };
+        let end = self.ends[k];
+        self.bytes.splice(start..end, text.iter().copied());
+        for e in &mut self.ends[k..] {
+            *e = *e + text.len() - (end - start);
+        }
+    }
+
     /// Makes this record a table's row of `len` numbers, to be filled in.
     pub(super) fn numbers_mut(&mut self, len: usize) -> &mut [f64] {
         self.bytes.clear();

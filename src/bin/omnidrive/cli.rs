@@ -101,6 +101,14 @@ pub struct ColumnArgs {
     #[arg(long, value_enum, default_value = "s", value_name = "UNIT")]
     pub time_unit: TimeUnit,
 
+    /// Where a CSV file's times count from: as written, or from the first row's time.
+    ///
+    /// `first` subtracts the first time exactly, on the cell's decimal text before the unit
+    /// divides it, so epoch stamps (ROS nanoseconds, 1.7e18) keep every digit of their steps.
+    /// A robot log's rows already count from their own first time.
+    #[arg(long, value_enum, default_value = "file", value_name = "ORIGIN")]
+    pub time_origin: TimeOrigin,
+
     /// Field delimiter of input and output (a character, or `tab`); default `,`, or tab for
     /// files ending in `.tsv`.
     #[arg(long, value_name = "CHAR")]

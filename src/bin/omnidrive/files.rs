@@ -321,6 +321,28 @@ pub fn completions(shell: clap_complete::Shell, cmd: &mut clap::Command) -> Resu
     Ok(Exit::Ok)
 }
 
+/// Warns when the first time of a CSV file looks like an epoch and is read as written: its
+/// steps lose digits as doubles. Standard input (which cannot be read twice) and anything but
+/// a regular file are not looked at; a file that cannot be read is left to the reading proper.
+pub fn warn_epoch(source: &crate::config::Source, delimiter: u8, columns: &omnidrive::io::Columns) {
+    if source.format != omnidrive::planner::Format::Csv {
+        return;
+    }
+    let Some(path) = source.stream.path().filter(|p| p.is_file()) else {
+        return;
+    };
+    let Ok(file) = File::open(path) else { return };
+    if let Ok(Some(t)) = omnidrive::io::epoch_start(file, delimiter, columns) {
+        crate::exit::say(format_args!(
+            "warning: {}: the first time is {} s, which looks like an epoch (a clock since \
+             1970), not a time since the start: pass --time-origin first to count from the \
+             first row, exactly",
+            path.display(),
+            crate::report::number(t)
+        ));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

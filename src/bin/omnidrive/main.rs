@@ -87,6 +87,7 @@ fn check(config: &CheckConfig) -> Result<Exit> {
     let converter =
         Converter::new(&robot, config.options.clone()).map_err(exit::Usage::from_library)?;
     let name = input.name();
+    files::warn_epoch(input, config.options.delimiter, &config.options.columns);
     let (report, context) = match planned::open(input, config.options.path, |r| r)? {
         Input::Rows(reader, at) => {
             at.require_timing(&name)?;
@@ -138,6 +139,11 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
         heading_unit: config.options.gyro_unit,
         ..omnidrive::PathOptions::default()
     };
+    files::warn_epoch(
+        &config.input,
+        config.options.delimiter,
+        &config.options.columns,
+    );
     let Input::Rows(input, at) = planned::open(&config.input, path, |r| r)? else {
         return Err(exit::Usage::new("odometry reads wheel positions or speeds").into());
     };
@@ -193,6 +199,7 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
         None => omnidrive::tools::plot::PlotLimits::default(),
     };
     let source = config.input.name();
+    files::warn_epoch(&config.input, config.delimiter, &config.columns);
     let (input, delimiter, columns): (Box<dyn io::Read + Send>, u8, omnidrive::io::Columns) =
         match planned::open(&config.input, omnidrive::PathOptions::default(), |r| r)? {
             Input::Rows(Rows::Text(reader), _) => {
@@ -241,6 +248,13 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
     refuse_overwrite(&config.input.stream, &config.robot, &config.output)?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
+    if !config.quiet {
+        files::warn_epoch(
+            &config.input,
+            config.options.delimiter,
+            &config.options.columns,
+        );
+    }
     let input = planned::open(&config.input, config.options.path, |r| r)?;
     let traj_out = planned::writes_traj(&config.output);
     let summary = match input {
@@ -426,6 +440,13 @@ fn convert_one(
 ) -> Result<()> {
     let source = job.input.name();
     let options = converter.options();
+    if degrees == Degrees::Warn {
+        files::warn_epoch(
+            &job.source(planner, log),
+            options.delimiter,
+            &options.columns,
+        );
+    }
     let input = planned::open(&job.source(planner, log), options.path, |r| {
         progress.wrap(r)
     })?;

@@ -18,6 +18,15 @@ pub enum TimeUnit {
     Ns,
 }
 
+/// Where a file's times count from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TimeOrigin {
+    /// As the file writes them.
+    File,
+    /// From the first row's time (which becomes 0).
+    First,
+}
+
 /// How odometry integrates each interval.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Integrator {

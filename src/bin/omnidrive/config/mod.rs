@@ -13,7 +13,7 @@ use omnidrive::planner::{Format, ReadOptions};
 
 use crate::cli::{
     CheckArgs, ColumnArgs, FormatArgs, FormatName, GenArgs, HeadingRule, HeadingUnit, Integrator,
-    OdometryArgs, PathArgs, PlotArgs, RetimeArgs, ShapeName, TimeUnit,
+    OdometryArgs, PathArgs, PlotArgs, RetimeArgs, ShapeName, TimeOrigin, TimeUnit,
 };
 use crate::exit::Usage;
 use crate::logs::LogOptions;
@@ -253,6 +253,10 @@ impl ColumnArgs {
             TimeUnit::Us => omnidrive::io::TimeUnit::Us,
             TimeUnit::Ns => omnidrive::io::TimeUnit::Ns,
         };
+        columns.time_origin = match self.time_origin {
+            TimeOrigin::File => omnidrive::io::TimeOrigin::File,
+            TimeOrigin::First => omnidrive::io::TimeOrigin::First,
+        };
         for text in &self.map {
             columns = columns.with_map(text).map_err(Usage::from_library)?;
         }
@@ -292,6 +296,7 @@ impl CheckArgs {
         if trajectory.is_none()
             && (!columns.map.is_empty()
                 || columns.time_unit != TimeUnit::S
+                || columns.time_origin != TimeOrigin::File
                 || columns.delimiter.is_some()
                 || columns.clock.is_some()
                 || columns.hold
