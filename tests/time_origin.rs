@@ -38,7 +38,11 @@ fn epoch_nanoseconds_from_the_first_keep_every_step_exactly() {
     let first = [&args[..], &["--time-origin", "first"]].concat();
     let out = omnidrive(dir.path(), &first, None);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    assert!(!text(&out.stderr).contains("epoch"), "{}", text(&out.stderr));
+    assert!(
+        !text(&out.stderr).contains("epoch"),
+        "{}",
+        text(&out.stderr)
+    );
     let rows = text(&out.stdout);
     let times: Vec<f64> = rows
         .lines()

@@ -48,7 +48,8 @@ pub enum Command {
     /// arc (SE(2) exponential, as ros2_controllers and WPILib do), or by the trapezoid rule
     /// with --integrator trapezoid. Writes t,x,y,phi,dx,dy,dphi,slip; slip is the norm (rad/s)
     /// of the part of the wheel speeds that no rigid motion explains (always 0 for three
-    /// wheels).
+    /// wheels); --emit slip adds each wheel's part, and a warning names a wheel that slips
+    /// far more than the others or whose flipped sign would explain the log.
     #[command(after_long_help = ODOMETRY_EXAMPLES)]
     Odometry(OdometryArgs),
     /// Plot a converted file as SVG: wheel speeds and torques against time, and the path
@@ -318,6 +319,10 @@ pub struct OdometryArgs {
     /// How each interval is integrated.
     #[arg(long, value_enum, default_value = "exact", value_name = "RULE")]
     pub integrator: Integrator,
+
+    /// Extra column groups: slip (slip_<wheel> after slip: each wheel's residual, rad/s).
+    #[arg(long, value_enum, value_delimiter = ',', value_name = "GROUPS")]
+    pub emit: Vec<OdometryEmit>,
 
     #[command(flatten)]
     pub columns: ColumnArgs,

@@ -170,9 +170,37 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
                 "warning: {source}: the gyro turns {ratio:.3} times as far as the wheels: {hint}"
             ));
         }
+        if let Some(suspect) = summary.slip.suspect() {
+            exit::say(format_args!("warning: {source}: {}", report_slip(&suspect)));
+        }
         Ok(())
     })?;
     Ok(Exit::Ok)
+}
+
+/// The wheel a log's slip blames, in words: its residual against the others', and whether
+/// flipping its sign explains the log.
+fn report_slip(s: &omnidrive::tools::odometry::SlipSuspect) -> String {
+    let number = report::number;
+    let mut text = format!("the wheels slip {} rad/s (RMS)", number(s.slip));
+    if s.dominant {
+        text.push_str(&format!(
+            ", most of it wheel '{}''s ({} rad/s against {} for the next wheel): is it \
+             slipping, or its radius or position wrong?",
+            s.wheel,
+            number(s.rms.0),
+            number(s.rms.1)
+        ));
+    }
+    if let Some(flipped) = s.flipped {
+        text.push_str(&format!(
+            "; with wheel '{}''s sign flipped it would be {} rad/s: flipping it explains the \
+             log (an encoder or motor wired backwards?)",
+            s.wheel,
+            number(flipped)
+        ));
+    }
+    text
 }
 
 /// Refuses an output that is the input or the robot file (compared as files).

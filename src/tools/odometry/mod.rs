@@ -49,6 +49,8 @@ pub struct OdometryOptions {
     pub delimiter: u8,
     /// Column map and time unit of the input.
     pub columns: Columns,
+    /// Write `slip_<wheel>` after `slip`: each wheel's residual ω_i − (J₀·u)_i, rad/s.
+    pub emit_slip: bool,
 }
 
 impl Default for OdometryOptions {
@@ -59,18 +61,21 @@ impl Default for OdometryOptions {
             gyro_unit: HeadingUnit::Radians,
             delimiter: b',',
             columns: Columns::default(),
+            emit_slip: false,
         }
     }
 }
 
 /// What a run of odometry found.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct OdometrySummary {
     /// Rows written.
     pub rows: u64,
     /// With a gyro: how well it explains the wheels' turning in the unit it is read in and in
     /// the other one.
     pub gyro: Option<GyroFit>,
+    /// The slip per wheel, and with each wheel's sign flipped ([`SlipFit::suspect`]).
+    pub slip: SlipFit,
 }
 
 impl OdometrySummary {
@@ -89,6 +94,8 @@ pub struct Odometry {
     /// Rows of J₀⁺ (3×N).
     pinv: [Vec<f64>; 3],
     wheels: Vec<String>,
+    /// The diagonal of I − J₀·J₀⁺, the projector onto what no rigid motion explains.
+    diagonal: Vec<f64>,
 }
 
 /// What the wheel columns hold.
@@ -111,19 +118,32 @@ struct Rows {
 
 mod gyro;
 mod inputs;
+mod slip;
 mod track;
 
 pub use gyro::GyroFit;
 use inputs::GYRO;
+pub use slip::{SlipFit, SlipSuspect};
 use track::Track;
 
 impl Odometry {
     /// Prepares `robot` (corrected convention).
     pub fn new(robot: &Robot) -> Self {
+        let kinematics = Kinematics::new(robot, Convention::Corrected);
+        let pinv = robot.matrices(Convention::Corrected).j0_pinv.clone();
+        let n = pinv[0].len();
+        let mut column = vec![0.0; n];
+        let diagonal = (0..n)
+            .map(|i| {
+                kinematics.apply(BodyTwist([pinv[0][i], pinv[1][i], pinv[2][i]]), &mut column);
+                1.0 - column[i]
+            })
+            .collect();
         Odometry {
-            kinematics: Kinematics::new(robot, Convention::Corrected),
-            pinv: robot.matrices(Convention::Corrected).j0_pinv.clone(),
+            kinematics,
+            pinv,
             wheels: robot.wheels().iter().map(|w| w.name.clone()).collect(),
+            diagonal,
         }
     }
 
@@ -155,7 +175,13 @@ impl Odometry {
         let mut reader = input.open_rows(options.delimiter, &options.columns)?;
         let used = self.used(&reader)?;
         let mut writer = RowWriter::new(output, None, options.delimiter);
-        writer.header(&COLUMNS.map(String::from))?;
+        let per_wheel = self.wheels.iter().filter(|_| options.emit_slip);
+        let header: Vec<String> = COLUMNS
+            .iter()
+            .map(|c| c.to_string())
+            .chain(per_wheel.map(|w| format!("slip_{w}")))
+            .collect();
+        writer.header(&header)?;
         let n = used.wheels.len();
         let shape = (used.source, n, used.gyro.is_some());
         let mut track = Track::new(self, options, shape, writer);
@@ -171,8 +197,8 @@ impl Odometry {
                 Ok(())
             },
         )?;
-        let (rows, gyro) = track.finish()?;
-        Ok(OdometrySummary { rows, gyro })
+        let (rows, gyro, slip) = track.finish()?;
+        Ok(OdometrySummary { rows, gyro, slip })
     }
 }
 

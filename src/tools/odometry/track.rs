@@ -3,7 +3,7 @@
 
 use std::io::Write;
 
-use super::{COLUMNS, GyroFit, Integration, Odometry, OdometryOptions, Source};
+use super::{COLUMNS, GyroFit, Integration, Odometry, OdometryOptions, SlipFit, Source};
 use crate::error::{Error, Result};
 use crate::frame::{BodyTwist, arc, to_world};
 use crate::io::RowWriter;
@@ -51,6 +51,12 @@ pub(super) struct Track<'a, W: Write> {
     first: Option<(Out, u64)>,
     rows: u64,
     fit: Option<GyroFit>,
+    slip: SlipFit,
+    /// The residual of each wheel at the row (rad/s), and at the waiting first row.
+    residual: Vec<f64>,
+    first_residual: Vec<f64>,
+    /// The row written (reused).
+    out: Vec<f64>,
 }
 
 impl<'a, W: Write> Track<'a, W> {
@@ -74,13 +80,45 @@ impl<'a, W: Write> Track<'a, W> {
             first: None,
             rows: 0,
             fit: gyro.then(|| GyroFit::new(options.gyro_unit)),
+            slip: SlipFit::new(odometry.wheels.clone(), odometry.diagonal.clone()),
+            residual: vec![0.0; n],
+            first_residual: vec![0.0; n],
+            out: Vec::with_capacity(COLUMNS.len() + n),
         }
     }
 
-    fn write(&mut self, values: Out, line: u64) -> Result<()> {
+    /// Writes a row, with the residuals of the row (or, `first`, of the waiting first row)
+    /// when they are emitted.
+    fn write(&mut self, values: Out, line: u64, first: bool) -> Result<()> {
         finite_row(&values, &COLUMNS, line, crate::error::Suspect::Nothing)?;
         self.rows += 1;
-        Ok(self.writer.row(&values)?)
+        if !self.options.emit_slip {
+            return Ok(self.writer.row(&values)?);
+        }
+        self.out.clear();
+        self.out.extend_from_slice(&values);
+        let residual = if first {
+            &self.first_residual
+        } else {
+            &self.residual
+        };
+        self.out.extend_from_slice(residual);
+        Ok(self.writer.row(&self.out)?)
+    }
+
+    /// The residuals of wheel speeds `omega` (rad/s, or angle changes over `dt` s), whose
+    /// fitted J₀·u is in the scratch, kept for the row and added to the slip fit.
+    fn residuals(&mut self, omega: &mut [f64], dt: f64) {
+        for ((r, w), fitted) in self
+            .residual
+            .iter_mut()
+            .zip(omega.iter_mut())
+            .zip(&self.scratch)
+        {
+            *r = (*w - fitted) / dt;
+            *w /= dt;
+        }
+        self.slip.add(omega, &self.residual);
     }
 
     /// One row of the file: its line, t (s), the wheel values and the gyro as read.
@@ -107,6 +145,11 @@ impl<'a, W: Write> Track<'a, W> {
         let (twist, world, slip) = match self.source {
             Source::Speeds => {
                 let (u, slip) = self.odometry.body_twist(values, &mut self.scratch);
+                self.delta.copy_from_slice(values);
+                let mut omega = std::mem::take(&mut self.delta);
+                self.residuals(&mut omega, 1.0);
+                self.delta = omega;
+                self.first_residual.copy_from_slice(&self.residual);
                 (u, to_world(start_sc, [u[0], u[1]]), slip)
             }
             Source::Positions => (BodyTwist::default(), [0.0; 2], 0.0),
@@ -117,7 +160,7 @@ impl<'a, W: Write> Track<'a, W> {
         if self.delayed {
             self.first = Some((out, line));
         } else {
-            self.write(out, line)?;
+            self.write(out, line, false)?;
         }
         self.previous = Some(Previous {
             t,
@@ -164,11 +207,13 @@ impl<'a, W: Write> Track<'a, W> {
             } else {
                 values[6] = rate;
             }
-            self.write(values, line0)?;
+            // Positions: the first row takes the first interval's slip, residuals too.
+            self.write(values, line0, self.source == Source::Speeds)?;
         }
         self.write(
             [t, pose[0], pose[1], pose[2], world[0], world[1], rate, slip],
             line,
+            false,
         )?;
         prev.t = t;
         prev.line = line;
@@ -187,6 +232,10 @@ impl<'a, W: Write> Track<'a, W> {
         match self.source {
             Source::Speeds => {
                 let (u, slip) = self.odometry.body_twist(values, &mut self.scratch);
+                self.delta.copy_from_slice(values);
+                let mut omega = std::mem::take(&mut self.delta);
+                self.residuals(&mut omega, 1.0);
+                self.delta = omega;
                 let d = [0, 1, 2].map(|k| 0.5 * (prev.twist[k] + u[k]) * dt);
                 Motion {
                     displacement: d,
@@ -199,6 +248,9 @@ impl<'a, W: Write> Track<'a, W> {
                     *d = v - a;
                 }
                 let (d, slip) = self.odometry.body_twist(&self.delta, &mut self.scratch);
+                let mut omega = std::mem::take(&mut self.delta);
+                self.residuals(&mut omega, dt);
+                self.delta = omega;
                 Motion {
                     displacement: d.0,
                     twist: BodyTwist(d.0.map(|v| v / dt)),
@@ -252,7 +304,7 @@ impl<'a, W: Write> Track<'a, W> {
 
     /// After the last row: the rows written and the gyro fit, or an error for a file too
     /// short to integrate.
-    pub(super) fn finish(self) -> Result<(u64, Option<GyroFit>)> {
+    pub(super) fn finish(self) -> Result<(u64, Option<GyroFit>, SlipFit)> {
         if self.previous.is_none() {
             return Err(Error::TooShort {
                 samples: 0,
@@ -272,6 +324,6 @@ impl<'a, W: Write> Track<'a, W> {
             });
         }
         self.writer.finish()?;
-        Ok((self.rows, self.fit))
+        Ok((self.rows, self.fit, self.slip))
     }
 }

@@ -54,6 +54,13 @@ pub enum RetimeEmit {
     Twist,
 }
 
+/// Extra column groups of `omnidrive odometry`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OdometryEmit {
+    /// slip_<name> after slip: the wheel's residual ω_i − (J₀·u)_i, rad/s.
+    Slip,
+}
+
 /// Shapes of `omnidrive gen`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ShapeName {

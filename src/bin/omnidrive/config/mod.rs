@@ -351,6 +351,7 @@ impl OdometryArgs {
             gyro_unit: heading_unit(self.heading_unit),
             delimiter: input.delimiter(self.columns.delimiter()?, b','),
             columns: self.columns.columns()?,
+            emit_slip: self.emit.contains(&crate::cli::OdometryEmit::Slip),
         };
         let format = match &input {
             Stream::File(p) => Format::of_path(p),
