@@ -28,7 +28,7 @@ pub use columns::{HeaderHint, MapProblem, MapSuggestion};
 pub use field::Field;
 pub use located::{CellProblem, RowProblem, Suspect, UnusableReason};
 pub use log::LogProblem;
-pub use option::{Lacks, OptionProblem, Overflow, Range, Unit, Why};
+pub use option::{Lacks, OptionProblem, Overflow, Range, Unit, WaypointProblem, Why};
 pub use planner::{ChoreoProblem, JsonAt, PathPlannerProblem, PlannerFile, PlannerProblem};
 pub use retime::{InputSample, PathEnd, RetimeProblem};
 pub use wpilog::{WpilogError, WpilogProblem};

@@ -52,6 +52,10 @@ pub enum Field {
     Radius,
     /// `turns` of [`crate::tools::generate::Shape::Spin`].
     Turns,
+    /// The points of [`crate::tools::generate::Waypoints::new`].
+    Points,
+    /// `angle` of [`crate::tools::generate::Shape::Line`].
+    Angle,
     /// The `columns` that [`crate::tools::diff::compare`] compares (shown as `diff::columns`).
     DiffColumns,
     /// [`crate::tools::diff::DiffOptions::column_tolerances`]: columns with their own
@@ -84,6 +88,8 @@ impl Field {
         Field::Length,
         Field::Radius,
         Field::Turns,
+        Field::Points,
+        Field::Angle,
         Field::DiffColumns,
         Field::DiffTolerances,
     ];
@@ -104,7 +110,8 @@ impl Field {
             | Field::MaxAngularVelocity
             | Field::MaxAngularAcceleration => "PlannerLimits",
             Field::Duration | Field::GenRate => "PathSpec",
-            Field::Length | Field::Radius | Field::Turns => "Shape",
+            Field::Length | Field::Radius | Field::Turns | Field::Angle => "Shape",
+            Field::Points => "Waypoints",
             Field::DiffColumns | Field::DiffTolerances => "diff",
         }
     }
@@ -133,6 +140,8 @@ impl Field {
             Field::Length => "length",
             Field::Radius => "radius",
             Field::Turns => "turns",
+            Field::Points => "points",
+            Field::Angle => "angle",
             Field::DiffColumns => "columns",
             Field::DiffTolerances => "column_tolerances",
         }

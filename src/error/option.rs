@@ -74,6 +74,37 @@ pub enum Lacks {
     Motors(Vec<String>),
 }
 
+/// What is wrong with a waypoint of `gen waypoints`.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq)]
+pub enum WaypointProblem {
+    /// Fewer than two points.
+    TooFew {
+        /// Points given.
+        given: usize,
+    },
+    /// A coordinate or heading that is not a finite number.
+    NotFinite,
+    /// The same pose as the point before: no chord to time it by.
+    Repeated,
+}
+
+impl fmt::Display for WaypointProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            WaypointProblem::TooFew { given } => write!(
+                f,
+                "has {given} point{}; a path needs at least 2",
+                if *given == 1 { "" } else { "s" }
+            ),
+            WaypointProblem::NotFinite => write!(f, "X, Y and PHI must be finite numbers"),
+            WaypointProblem::Repeated => {
+                write!(f, "is the pose before it again (a path needs to move)")
+            }
+        }
+    }
+}
+
 /// What is wrong with an option's value.
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
@@ -123,6 +154,13 @@ pub enum OptionProblem {
         /// What the robot lacks.
         lacks: Lacks,
     },
+    /// A waypoint that cannot be used (`point` counts from 1), or too few of them.
+    Waypoint {
+        /// The point, from 1 (0: the list as a whole).
+        point: usize,
+        /// What is wrong with it.
+        problem: WaypointProblem,
+    },
     /// A rate that does not divide the duration (`other`) into whole steps.
     NotWholeSteps {
         /// The rate, Hz.
@@ -133,8 +171,8 @@ pub enum OptionProblem {
         duration: f64,
         /// duration · rate.
         steps: f64,
-        /// A rate that does.
-        suggestion: f64,
+        /// Rates that do: whole numbers of Hz near `rate` where there are, below and above.
+        suggestions: Vec<f64>,
     },
     /// A rate that, times the duration (`other`), gives too few or too many samples.
     SampleCount {
@@ -259,13 +297,19 @@ impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
                 other,
                 duration,
                 steps,
-                suggestion,
-            } => write!(
-                f,
-                "({rate} Hz) does not divide {} ({duration} s) into whole steps ({steps} of them); \
-                 choose a rate that does, such as {suggestion} Hz",
-                name(*other)
-            ),
+                suggestions,
+            } => {
+                let list: Vec<String> = suggestions.iter().map(|r| r.to_string()).collect();
+                write!(
+                    f,
+                    "({rate} Hz) does not divide {} ({duration} s) into whole steps ({steps} of \
+                     them); choose a rate that does, such as {} Hz",
+                    name(*other),
+                    list.join(" or ")
+                )
+            }
+            OptionProblem::Waypoint { point: 0, problem } => write!(f, "{problem}"),
+            OptionProblem::Waypoint { point, problem } => write!(f, "point {point}: {problem}"),
             OptionProblem::SampleCount { other, min, max } => write!(
                 f,
                 "times {} must give between {min} and {} samples",
@@ -505,10 +549,26 @@ mod tests {
                     other: Field::Duration,
                     duration: 1.05,
                     steps: 10.5,
-                    suggestion: 10.0 / 1.05,
+                    suggestions: vec![20.0],
                 },
                 "PathSpec::rate (10 Hz) does not divide PathSpec::duration (1.05 s) into whole \
-                 steps (10.5 of them); choose a rate that does, such as 9.523809523809524 Hz",
+                 steps (10.5 of them); choose a rate that does, such as 20 Hz",
+            ),
+            (
+                Field::Points,
+                OptionProblem::Waypoint {
+                    point: 2,
+                    problem: WaypointProblem::Repeated,
+                },
+                "Waypoints::points point 2: is the pose before it again (a path needs to move)",
+            ),
+            (
+                Field::Points,
+                OptionProblem::Waypoint {
+                    point: 0,
+                    problem: WaypointProblem::TooFew { given: 1 },
+                },
+                "Waypoints::points has 1 point; a path needs at least 2",
             ),
             (
                 Field::GenRate,
@@ -630,6 +690,7 @@ mod tests {
                 | OptionProblem::Unknown { .. }
                 | OptionProblem::Needs { .. }
                 | OptionProblem::NotWholeSteps { .. }
+                | OptionProblem::Waypoint { .. }
                 | OptionProblem::SampleCount { .. }
                 | OptionProblem::TooManyRows { .. }
                 | OptionProblem::TooFewRows { .. }

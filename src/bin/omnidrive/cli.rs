@@ -473,6 +473,16 @@ pub struct GenArgs {
         allow_hyphen_values = true
     )]
     pub turns: f64,
+    /// Direction of a line, degrees counter-clockwise from +x.
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub angle: Option<f64>,
+    /// The waypoints' poses, PHI in radians: "X,Y,PHI;X,Y,PHI;…" (at least two).
+    ///
+    /// The path passes through each point with its heading: x, y and the heading are natural
+    /// cubic splines over the chord length between the poses (C2), timed from rest to rest by
+    /// the quintic of every shape; the heading turns the short way between consecutive points.
+    #[arg(long, value_name = "X,Y,PHI;…", allow_hyphen_values = true)]
+    pub points: Option<String>,
     /// Heading: fixed at 0, or along the tangent.
     #[arg(long, value_enum, default_value = "fixed")]
     pub heading: HeadingRule,

@@ -31,6 +31,8 @@ pub fn flag(field: Field) -> String {
         Field::Length => "--length",
         Field::Radius => "--radius",
         Field::Turns => "--turns",
+        Field::Points => "--points",
+        Field::Angle => "--angle",
         Field::DiffColumns => "--columns",
         Field::DiffTolerances => "--tol",
         // A field the library adds later: its own name is still clear.

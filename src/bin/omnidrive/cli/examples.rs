@@ -52,7 +52,9 @@ Examples:
 pub const GEN_EXAMPLES: &str = "\
 Examples:
   omnidrive gen lemniscate --radius 1.5 --duration 20 --rate 100 --heading tangent -o eight.csv
-  omnidrive gen spin --turns 2 --duration 6 | omnidrive convert --robot robots/mecanum.yaml";
+  omnidrive gen spin --turns 2 --duration 6 | omnidrive convert --robot robots/mecanum.yaml
+  omnidrive gen line --length 2 --angle 30 --duration 4
+  omnidrive gen waypoints --points \"0,0,0;1,0.5,1.57;2,0,3.14\" --duration 6 -o path.csv";
 
 pub const DIFF_EXAMPLES: &str = "\
 Examples:

@@ -68,6 +68,8 @@ pub enum ShapeName {
     Circle,
     Lemniscate,
     Spin,
+    /// Through --points.
+    Waypoints,
 }
 
 /// Heading rules of `omnidrive gen`.

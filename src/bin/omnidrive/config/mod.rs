@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use omnidrive::frame::Pose;
 use omnidrive::io::Columns;
-use omnidrive::tools::generate::{Heading, PathSpec, Shape};
+use omnidrive::tools::generate::{Heading, PathSpec, Shape, Waypoints};
 use omnidrive::tools::odometry::{Integration, OdometryOptions};
 use omnidrive::{Convention, Options, PathOptions, Stencil};
 
@@ -457,9 +457,26 @@ impl PlotArgs {
 impl GenArgs {
     /// Checks the arguments.
     pub fn config(&self) -> Result<GenConfig> {
+        let waypoints = self.shape == ShapeName::Waypoints;
+        if self.points.is_some() != waypoints {
+            return Err(Usage::new(if waypoints {
+                "gen waypoints needs --points \"X,Y,PHI;X,Y,PHI;…\""
+            } else {
+                "--points is for `gen waypoints`"
+            }));
+        }
+        if self.angle.is_some() && self.shape != ShapeName::Line {
+            return Err(Usage::new("--angle is the direction of `gen line`"));
+        }
+        if waypoints && self.heading == HeadingRule::Tangent {
+            return Err(Usage::new(
+                "--heading tangent does not apply to waypoints: each point gives its heading",
+            ));
+        }
         let shape = match self.shape {
             ShapeName::Line => Shape::Line {
                 length: self.length,
+                angle: self.angle.unwrap_or(0.0).to_radians(),
             },
             ShapeName::Circle => Shape::Circle {
                 radius: self.radius,
@@ -468,6 +485,10 @@ impl GenArgs {
                 radius: self.radius,
             },
             ShapeName::Spin => Shape::Spin { turns: self.turns },
+            ShapeName::Waypoints => {
+                let points = parse_points(self.points.as_deref().unwrap_or_default())?;
+                Shape::Waypoints(Waypoints::new(&points).map_err(Usage::from_library)?)
+            }
         };
         let spec = PathSpec {
             shape,
@@ -486,4 +507,25 @@ impl GenArgs {
             output,
         })
     }
+}
+
+/// Parses `--points "X,Y,PHI;X,Y,PHI;…"` (a trailing `;` allowed).
+fn parse_points(text: &str) -> Result<Vec<[f64; 3]>> {
+    let mut points = Vec::new();
+    for (k, point) in text.split(';').map(str::trim).enumerate() {
+        if point.is_empty() && k > 0 {
+            continue;
+        }
+        let nums: Vec<Option<f64>> = point.split(',').map(|v| v.trim().parse().ok()).collect();
+        match nums[..] {
+            [Some(x), Some(y), Some(phi)] => points.push([x, y, phi]),
+            _ => {
+                return Err(Usage::new(format!(
+                    "--points: point {}: expected three numbers X,Y,PHI, got \"{point}\"",
+                    k + 1
+                )));
+            }
+        }
+    }
+    Ok(points)
 }

@@ -1,26 +1,33 @@
 //! Sample paths for trying the tool and for tests (`omnidrive gen`): a line, a circle, a
-//! figure eight and a spin in place, in pose form, starting and ending at rest.
+//! figure eight, a spin in place and a path through waypoints, in pose form, starting and
+//! ending at rest.
 //!
 //! Every shape is traversed with the quintic time scaling s(τ) = 10τ³ − 15τ⁴ + 6τ⁵, τ = t/T,
 //! whose first and second derivatives vanish at both ends, so the cart starts and stops at
 //! rest with zero acceleration.
 
+mod waypoints;
+
 use std::f64::consts::TAU;
+
+pub use waypoints::Waypoints;
 
 use crate::error::{Error, Field, OptionProblem, Overflow, Range, Result, Unit};
 use crate::path::integrate::Unwrapper;
 
 /// The shapes `gen` knows.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
-    /// Straight along +x, `length` metres.
-    Line { length: f64 },
+    /// Straight, `length` metres at `angle` (radians) from +x.
+    Line { length: f64, angle: f64 },
     /// Once round a circle of `radius` counter-clockwise, starting at the origin along +x.
     Circle { radius: f64 },
     /// A lemniscate of Gerono, x = a·sin 2πs, y = (a/2)·sin 4πs, through the origin.
     Lemniscate { radius: f64 },
     /// `turns` counter-clockwise turns in place.
     Spin { turns: f64 },
+    /// Through every waypoint in order (a C2 spline; the heading its own, see [`Waypoints`]).
+    Waypoints(Waypoints),
 }
 
 /// Which way the cart faces.
@@ -34,7 +41,7 @@ pub enum Heading {
 }
 
 /// A path to generate.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PathSpec {
     /// Shape and size.
     pub shape: Shape,
@@ -44,6 +51,29 @@ pub struct PathSpec {
     pub duration: f64,
     /// Samples per second; duration·rate + 1 samples, both ends included.
     pub rate: f64,
+}
+
+/// Rates that divide `duration` into whole steps, for a `rate` that does not: the nearest
+/// whole number of Hz below and the nearest above that do (searched a thousand each way),
+/// else the exact rate of the nearest whole number of steps.
+fn round_rates(rate: f64, duration: f64) -> Vec<f64> {
+    let whole = |r: f64| {
+        let steps = r * duration;
+        r > 0.0 && steps >= 2.0 && (steps - steps.round()).abs() <= 1e-9 * steps
+    };
+    let below = (0..1000)
+        .map(|k| rate.ceil() - 1.0 - k as f64)
+        .take_while(|&r| r >= 1.0)
+        .find(|&r| whole(r));
+    let above = (0..1000)
+        .map(|k| rate.floor() + 1.0 + k as f64)
+        .find(|&r| whole(r));
+    let found: Vec<f64> = below.into_iter().chain(above).collect();
+    if found.is_empty() {
+        vec![(rate * duration).round().max(2.0) / duration]
+    } else {
+        found
+    }
 }
 
 /// Quintic time scaling: position along the path, 0 → 1.
@@ -65,24 +95,32 @@ impl PathSpec {
             return bad(Field::GenRate, problem);
         }
         let size = match self.shape {
-            Shape::Line { length } => length,
+            Shape::Line { length, .. } => length,
             Shape::Circle { radius } | Shape::Lemniscate { radius } => radius,
             Shape::Spin { turns } => turns,
+            // Checked when they were made.
+            Shape::Waypoints(_) => 0.0,
         };
+        if let Shape::Line { angle, .. } = self.shape
+            && !angle.is_finite()
+        {
+            return bad(Field::Angle, range(angle, Range::Finite, Unit::None));
+        }
         if !size.is_finite() {
             let field = match self.shape {
                 Shape::Line { .. } => Field::Length,
                 Shape::Circle { .. } | Shape::Lemniscate { .. } => Field::Radius,
-                Shape::Spin { .. } => Field::Turns,
+                Shape::Spin { .. } | Shape::Waypoints(_) => Field::Turns,
             };
             return bad(field, range(size, Range::Finite, Unit::None));
         }
         // The largest coordinate or heading the shape reaches must be a number too.
         let extent = match self.shape {
-            Shape::Line { length } => length,
+            Shape::Line { length, .. } => length,
             Shape::Circle { radius } => 2.0 * radius,
             Shape::Lemniscate { radius } => radius,
             Shape::Spin { turns } => TAU * turns,
+            Shape::Waypoints(_) => 0.0,
         };
         if !extent.is_finite() {
             return match self.shape {
@@ -110,7 +148,7 @@ impl PathSpec {
                     other: Field::Duration,
                     duration: self.duration,
                     steps,
-                    suggestion: intervals.max(1.0) / self.duration,
+                    suggestions: round_rates(self.rate, self.duration),
                 },
             );
         }
@@ -143,8 +181,13 @@ impl PathSpec {
         let t = tau * self.duration;
         let s = quintic(tau);
         // Point and tangent direction (derivative with respect to s) of the shape.
-        let (x, y, dx, dy) = match self.shape {
-            Shape::Line { length } => (length * s, 0.0, length, 0.0),
+        let (x, y, dx, dy) = match &self.shape {
+            // Along +x exactly as before angles: y is +0, never −0, on a backward line.
+            Shape::Line { length, angle } if *angle == 0.0 => (length * s, 0.0, *length, 0.0),
+            Shape::Line { length, angle } => {
+                let (sn, cs) = angle.sin_cos();
+                (length * s * cs, length * s * sn, length * cs, length * sn)
+            }
             Shape::Circle { radius } => {
                 let (sn, cs) = (TAU * s).sin_cos();
                 (radius * sn, radius * (1.0 - cs), cs, sn)
@@ -155,8 +198,9 @@ impl PathSpec {
                 (radius * s2, 0.5 * radius * s4, c2, c4)
             }
             Shape::Spin { turns } => return (t, [0.0, 0.0, TAU * turns * s]),
+            Shape::Waypoints(w) => return (t, w.at(s)),
         };
-        let phi = match (self.heading, self.shape) {
+        let phi = match (self.heading, &self.shape) {
             (Heading::Fixed, _) => 0.0,
             // The circle's tangent turns uniformly: 2π·s, continuous.
             (Heading::Tangent, Shape::Circle { radius }) => TAU * s * radius.signum(),
@@ -169,6 +213,45 @@ impl PathSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn suggested_rates_are_whole_numbers_of_hz_either_side() {
+        assert_eq!(round_rates(7.0, 1.5), [6.0, 8.0]);
+        assert_eq!(round_rates(7.5, 3.0), [7.0, 8.0]);
+        assert_eq!(round_rates(10.0, 1.05), [20.0]);
+        assert_eq!(round_rates(0.5, 1.5), [2.0]);
+        let spec = PathSpec {
+            shape: Shape::Line {
+                length: 1.0,
+                angle: 0.0,
+            },
+            heading: Heading::Fixed,
+            duration: 1.5,
+            rate: 7.0,
+        };
+        let e = spec.samples().unwrap_err().to_string();
+        assert!(e.ends_with("such as 6 or 8 Hz"), "{e}");
+    }
+
+    #[test]
+    fn a_line_at_an_angle_runs_along_it() {
+        let spec = PathSpec {
+            shape: Shape::Line {
+                length: 2.0,
+                angle: std::f64::consts::FRAC_PI_6,
+            },
+            heading: Heading::Tangent,
+            duration: 1.0,
+            rate: 10.0,
+        };
+        let rows: Vec<_> = spec.rows().unwrap().collect();
+        let [x, y, phi] = rows.last().unwrap().1;
+        assert!(
+            (x - 3f64.sqrt()).abs() < 1e-12 && (y - 1.0).abs() < 1e-12,
+            "{x} {y}"
+        );
+        assert!((phi - std::f64::consts::FRAC_PI_6).abs() < 1e-12);
+    }
 
     #[test]
     fn quintic_rests_at_both_ends() {
