@@ -279,7 +279,7 @@ fn the_readme_names_no_document_the_repository_lacks_and_installs_before_use() {
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
     assert!(!readme.contains("omnidirectional-wheel-models"));
     let install = readme
-        .find("cargo install --path .")
+        .find("cargo install --locked --path .")
         .expect("an install step");
     let first_use = readme.find("omnidrive gen").expect("a first use");
     assert!(install < first_use, "install before the first use");
