@@ -254,6 +254,27 @@ impl fmt::Display for OptionProblem {
     }
 }
 
+/// [`OptionProblem::NotWholeSteps`], the duration's field named `other`.
+fn not_whole_steps(f: &mut fmt::Formatter<'_>, p: &OptionProblem, other: String) -> fmt::Result {
+    let OptionProblem::NotWholeSteps {
+        rate,
+        duration,
+        steps,
+        suggestions,
+        ..
+    } = p
+    else {
+        return Ok(());
+    };
+    let list: Vec<String> = suggestions.iter().map(|r| r.to_string()).collect();
+    write!(
+        f,
+        "({rate} Hz) does not divide {other} ({duration} s) into whole steps ({steps} of \
+         them); choose a rate that does, such as {} Hz",
+        list.join(" or ")
+    )
+}
+
 /// A problem rendered with a naming of fields.
 struct Named<'a, F>(&'a OptionProblem, &'a F);
 
@@ -292,22 +313,7 @@ impl<F: Fn(Field) -> String> fmt::Display for Named<'_, F> {
             OptionProblem::Needs { motors: false, .. } => {
                 write!(f, "needs `mass` in the robot file")
             }
-            OptionProblem::NotWholeSteps {
-                rate,
-                other,
-                duration,
-                steps,
-                suggestions,
-            } => {
-                let list: Vec<String> = suggestions.iter().map(|r| r.to_string()).collect();
-                write!(
-                    f,
-                    "({rate} Hz) does not divide {} ({duration} s) into whole steps ({steps} of \
-                     them); choose a rate that does, such as {} Hz",
-                    name(*other),
-                    list.join(" or ")
-                )
-            }
+            OptionProblem::NotWholeSteps { other, .. } => not_whole_steps(f, self.0, name(*other)),
             OptionProblem::Waypoint { point: 0, problem } => write!(f, "{problem}"),
             OptionProblem::Waypoint { point, problem } => write!(f, "point {point}: {problem}"),
             OptionProblem::SampleCount { other, min, max } => write!(

@@ -81,33 +81,25 @@ pub fn quintic(tau: f64) -> f64 {
     tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
 }
 
-impl PathSpec {
-    /// Checks the numbers and returns the number of samples.
-    pub fn samples(&self) -> Result<u64> {
+impl Shape {
+    /// Refuses a size that is not a number, or whose coordinates or heading overflow.
+    fn check(&self) -> Result<()> {
         let bad = |field, problem| Err(Error::option(field, problem));
         let range = OptionProblem::out_of_range;
-        if !(self.duration.is_finite() && self.duration > 0.0) {
-            let problem = range(self.duration, Range::Positive, Unit::Seconds);
-            return bad(Field::Duration, problem);
-        }
-        if !(self.rate.is_finite() && self.rate > 0.0) {
-            let problem = range(self.rate, Range::Positive, Unit::SamplesPerSecond);
-            return bad(Field::GenRate, problem);
-        }
-        let size = match self.shape {
+        let size = match *self {
             Shape::Line { length, .. } => length,
             Shape::Circle { radius } | Shape::Lemniscate { radius } => radius,
             Shape::Spin { turns } => turns,
             // Checked when they were made.
             Shape::Waypoints(_) => 0.0,
         };
-        if let Shape::Line { angle, .. } = self.shape
+        if let Shape::Line { angle, .. } = *self
             && !angle.is_finite()
         {
             return bad(Field::Angle, range(angle, Range::Finite, Unit::None));
         }
         if !size.is_finite() {
-            let field = match self.shape {
+            let field = match *self {
                 Shape::Line { .. } => Field::Length,
                 Shape::Circle { .. } | Shape::Lemniscate { .. } => Field::Radius,
                 Shape::Spin { .. } | Shape::Waypoints(_) => Field::Turns,
@@ -115,7 +107,7 @@ impl PathSpec {
             return bad(field, range(size, Range::Finite, Unit::None));
         }
         // The largest coordinate or heading the shape reaches must be a number too.
-        let extent = match self.shape {
+        let extent = match *self {
             Shape::Line { length, .. } => length,
             Shape::Circle { radius } => 2.0 * radius,
             Shape::Lemniscate { radius } => radius,
@@ -123,7 +115,7 @@ impl PathSpec {
             Shape::Waypoints(_) => 0.0,
         };
         if !extent.is_finite() {
-            return match self.shape {
+            return match self {
                 Shape::Circle { .. } | Shape::Lemniscate { .. } => bad(
                     Field::Radius,
                     OptionProblem::Overflows {
@@ -138,6 +130,24 @@ impl PathSpec {
                 ),
             };
         }
+        Ok(())
+    }
+}
+
+impl PathSpec {
+    /// Checks the numbers and returns the number of samples.
+    pub fn samples(&self) -> Result<u64> {
+        let bad = |field, problem| Err(Error::option(field, problem));
+        let range = OptionProblem::out_of_range;
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            let problem = range(self.duration, Range::Positive, Unit::Seconds);
+            return bad(Field::Duration, problem);
+        }
+        if !(self.rate.is_finite() && self.rate > 0.0) {
+            let problem = range(self.rate, Range::Positive, Unit::SamplesPerSecond);
+            return bad(Field::GenRate, problem);
+        }
+        self.shape.check()?;
         let steps = self.duration * self.rate;
         let intervals = steps.round();
         if (steps - intervals).abs() > 1e-9 * intervals.max(1.0) {
