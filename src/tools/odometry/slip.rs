@@ -43,12 +43,12 @@ pub struct SlipSuspect {
     pub wheel: String,
     /// The RMS of its residual and the next largest wheel's, rad/s.
     pub rms: (f64, f64),
-    /// Whether its residual dominates the others' ([`DOMINANCE`]).
+    /// Whether its residual dominates the others' (RMS over 3 times the next largest).
     pub dominant: bool,
     /// The RMS slip (rad/s) as read.
     pub slip: f64,
     /// The RMS slip (rad/s) with this wheel's sign flipped, when that explains the log
-    /// ([`EXPLAINS`]).
+    /// (under a tenth of the slip as read, and under a third of any other wheel's flip).
     pub flipped: Option<f64>,
 }
 
@@ -83,7 +83,7 @@ impl SlipFit {
     }
 
     /// The wheel the log blames: one whose residual dominates, or whose sign flipped
-    /// explains the slip; `None` for slip under [`FLOOR`] of the wheels' speeds.
+    /// explains the slip; `None` for slip under 1% of the wheels' RMS speed.
     pub fn suspect(&self) -> Option<SlipSuspect> {
         let n = self.names.len();
         if self.rows == 0 || n < 2 {
