@@ -60,6 +60,27 @@ impl TimeUnit {
     }
 }
 
+/// Where a file's times count from.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TimeOrigin {
+    /// As the file writes them (the default).
+    #[default]
+    File,
+    /// From the first row's time, which becomes 0.
+    First,
+}
+
+impl TimeOrigin {
+    /// The origin as the command line names it: `file` or `first`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TimeOrigin::File => "file",
+            TimeOrigin::First => "first",
+        }
+    }
+}
+
 /// How a file's header is read: which file column stands for which of our names, and the
 /// unit of `t`.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -69,7 +90,7 @@ pub struct Columns {
     /// Unit of the time column.
     pub time_unit: TimeUnit,
     /// Where a text's times count from (a table's rows count from their own origin).
-    pub time_origin: super::TimeOrigin,
+    pub time_origin: TimeOrigin,
 }
 
 impl Columns {

@@ -9,14 +9,14 @@ use std::io::Read;
 
 use super::Table;
 pub use super::cell::{parse_cell, parse_number};
-use super::column_map::{Columns, TimeUnit};
+use super::column_map::{Columns, TimeOrigin, TimeUnit};
 pub use super::line_ends::MAX_LINE;
 use super::line_ends::{LineEnds, LineTooLong};
 pub use super::records::Record;
 use super::records::{RecordError, Records};
 use super::schema::TIME;
 use super::suggest::missing_error;
-use super::time_origin::{FromFirst, TimeOrigin};
+use super::time_origin::FromFirst;
 use crate::error::{Error, MapProblem, Result, RowProblem};
 
 /// A CSV file with a header row, read record by record into a reused [`Record`]; or a
