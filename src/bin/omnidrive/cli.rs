@@ -32,10 +32,14 @@ pub enum Command {
     /// with a trajectory, check the motor limits and compute the slowdown that meets them.
     #[command(after_long_help = CHECK_EXAMPLES)]
     Check(CheckArgs),
-    /// Compare two CSV files cell by cell as numbers (golden-file tests).
+    /// Compare two CSV files cell by cell as numbers (golden-file tests), or two folders.
     ///
     /// Exit status 0 when the files agree within tolerance, 1 when they differ (the first
-    /// differing cells and the worst error per column are printed), 2 for bad input.
+    /// differing cells and the worst error per column are printed), 2 for bad input. Two
+    /// folders: files paired by relative path at any depth, `.csv` and `.tsv` files compared
+    /// as tables and any other file byte for byte; a file on one side only differs; one line
+    /// per file and a total. The time column `t` is compared even when --columns leaves it out
+    /// (--no-time skips it).
     #[command(after_long_help = DIFF_EXAMPLES)]
     Diff(DiffArgs),
     /// Integrate wheel speeds or encoder positions (and a gyro) back into a path.
@@ -44,7 +48,8 @@ pub enum Command {
     /// arc (SE(2) exponential, as ros2_controllers and WPILib do), or by the trapezoid rule
     /// with --integrator trapezoid. Writes t,x,y,phi,dx,dy,dphi,slip; slip is the norm (rad/s)
     /// of the part of the wheel speeds that no rigid motion explains (always 0 for three
-    /// wheels).
+    /// wheels); --emit slip adds each wheel's part, and a warning names a wheel that slips
+    /// far more than the others or whose flipped sign would explain the log.
     #[command(after_long_help = ODOMETRY_EXAMPLES)]
     Odometry(OdometryArgs),
     /// Plot a converted file as SVG: wheel speeds and torques against time, and the path
@@ -96,6 +101,14 @@ pub struct ColumnArgs {
     /// Unit of the time column; outputs count seconds.
     #[arg(long, value_enum, default_value = "s", value_name = "UNIT")]
     pub time_unit: TimeUnit,
+
+    /// Where a CSV file's times count from: as written, or from the first row's time.
+    ///
+    /// `first` subtracts the first time exactly, on the cell's decimal text before the unit
+    /// divides it, so epoch stamps (ROS nanoseconds, 1.7e18) keep every digit of their steps.
+    /// A robot log's rows already count from their own first time.
+    #[arg(long, value_enum, default_value = "file", value_name = "ORIGIN")]
+    pub time_origin: TimeOrigin,
 
     /// Field delimiter of input and output (a character, or `tab`); default `,`, or tab for
     /// files ending in `.tsv`.
@@ -221,9 +234,9 @@ pub struct PathArgs {
 /// Arguments of `omnidrive diff`.
 #[derive(Debug, Args)]
 pub struct DiffArgs {
-    /// The expected file (the golden file); `-` reads standard input.
+    /// The expected file (the golden file) or folder; `-` reads standard input.
     pub expected: PathBuf,
-    /// The file to check; `-` reads standard input (one of the two at most).
+    /// The file or folder to check; `-` reads standard input (one of the two at most).
     pub actual: PathBuf,
     /// Print nothing; only the exit status tells (0 equal, 1 different, 2 bad input).
     #[arg(long, short = 'q')]
@@ -234,9 +247,23 @@ pub struct DiffArgs {
     /// Absolute tolerance.
     #[arg(long, default_value_t = Sci(Tolerance::DEFAULT.atol), value_name = "A")]
     pub atol: Sci,
-    /// Compare only these columns (comma-separated names).
+    /// Compare only these columns (comma-separated names), and `t`.
     #[arg(long, value_delimiter = ',', value_name = "C1,C2,…")]
     pub columns: Option<Vec<String>>,
+    /// A column's own tolerances (repeatable); ATOL defaults to --atol.
+    #[arg(long = "tol", value_name = "COLUMN=RTOL[:ATOL]")]
+    pub tol: Vec<String>,
+    /// Do not compare the time column `t`.
+    #[arg(long)]
+    pub no_time: bool,
+    /// Write each actual file that differs over its expected file, and copy in the ones the
+    /// expected folder lacks; each written file is named on standard error.
+    ///
+    /// Each file is written to a temporary file beside it, then renamed into place. Files of
+    /// the expected folder that the actual one lacks are left alone (and still differ); the
+    /// exit status is 0 once every other difference is written.
+    #[arg(long)]
+    pub bless: bool,
     /// Field delimiter (a character, or `tab`); default `,`, or tab for `.tsv` files.
     #[arg(long, value_name = "CHAR")]
     pub delimiter: Option<String>,
@@ -292,6 +319,10 @@ pub struct OdometryArgs {
     /// How each interval is integrated.
     #[arg(long, value_enum, default_value = "exact", value_name = "RULE")]
     pub integrator: Integrator,
+
+    /// Extra column groups: slip (slip_<wheel> after slip: each wheel's residual, rad/s).
+    #[arg(long, value_enum, value_delimiter = ',', value_name = "GROUPS")]
+    pub emit: Vec<OdometryEmit>,
 
     #[command(flatten)]
     pub columns: ColumnArgs,
@@ -445,6 +476,16 @@ pub struct GenArgs {
         allow_hyphen_values = true
     )]
     pub turns: f64,
+    /// Direction of a line, degrees counter-clockwise from +x.
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub angle: Option<f64>,
+    /// The waypoints' poses, PHI in radians: "X,Y,PHI;X,Y,PHI;…" (at least two).
+    ///
+    /// The path passes through each point with its heading: x, y and the heading are natural
+    /// cubic splines over the chord length between the poses (C2), timed from rest to rest by
+    /// the quintic of every shape; the heading turns the short way between consecutive points.
+    #[arg(long, value_name = "X,Y,PHI;…", allow_hyphen_values = true)]
+    pub points: Option<String>,
     /// Heading: fixed at 0, or along the tangent.
     #[arg(long, value_enum, default_value = "fixed")]
     pub heading: HeadingRule,

@@ -9,6 +9,7 @@ mod config;
 mod exit;
 mod files;
 mod flags;
+mod golden;
 mod logs;
 mod planned;
 mod progress;
@@ -23,20 +24,19 @@ use rayon::prelude::*;
 
 use cli::{Cli, Command};
 use config::{
-    CheckConfig, ConvertConfig, DiffConfig, GenConfig, Job, OdometryConfig, PlotConfig,
-    RetimeConfig,
+    CheckConfig, ConvertConfig, GenConfig, Job, OdometryConfig, PlotConfig, RetimeConfig,
 };
 use exit::{BadInput, Exit};
-use files::{load_robot, reader, with_output};
+use files::{load_robot, with_output};
 use omnidrive::Converter;
 use omnidrive::check;
 use omnidrive::convert::Reading;
 use omnidrive::io::{RowWriter, Rows};
 use omnidrive::path::HeadingUnit;
-use omnidrive::tools::{diff, odometry::Odometry};
+use omnidrive::tools::odometry::Odometry;
 use planned::{Input, RetimeJob};
 use progress::Progress;
-use report::{DiffText, LimitTable, PlannerContext, PlannerLines, RobotReport};
+use report::{LimitTable, PlannerContext, PlannerLines, RobotReport};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -47,7 +47,7 @@ fn main() -> ExitCode {
         Command::Gen(args) => run(args.config(), generate),
         Command::Retime(args) => run(args.config(), retime),
         Command::Plot(args) => run(args.config(), plot),
-        Command::Diff(args) => run(args.config(), diff),
+        Command::Diff(args) => run(args.config(), golden::diff),
         Command::Inspect { log } => inspect(&log),
         Command::Completions { shell } => files::completions(shell, &mut Cli::command()),
     };
@@ -87,6 +87,7 @@ fn check(config: &CheckConfig) -> Result<Exit> {
     let converter =
         Converter::new(&robot, config.options.clone()).map_err(exit::Usage::from_library)?;
     let name = input.name();
+    files::warn_epoch(input, config.options.delimiter, &config.options.columns);
     let (report, context) = match planned::open(input, config.options.path, |r| r)? {
         Input::Rows(reader, at) => {
             at.require_timing(&name)?;
@@ -139,6 +140,11 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
         heading_unit: config.options.gyro_unit,
         ..omnidrive::PathOptions::default()
     };
+    files::warn_epoch(
+        &config.input,
+        config.options.delimiter,
+        &config.options.columns,
+    );
     let Input::Rows(input, at) = planned::open(&config.input, path, |r| r)? else {
         return Err(exit::Usage::new("odometry reads wheel positions or speeds").into());
     };
@@ -166,9 +172,37 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
                 "warning: {source}: the gyro turns {ratio:.3} times as far as the wheels: {hint}"
             ));
         }
+        if let Some(suspect) = summary.slip.suspect() {
+            exit::say(format_args!("warning: {source}: {}", report_slip(&suspect)));
+        }
         Ok(())
     })?;
     Ok(Exit::Ok)
+}
+
+/// The wheel a log's slip blames, in words: its residual against the others', and whether
+/// flipping its sign explains the log.
+fn report_slip(s: &omnidrive::tools::odometry::SlipSuspect) -> String {
+    let number = report::number;
+    let mut text = format!("the wheels slip {} rad/s (RMS)", number(s.slip));
+    if s.dominant {
+        text.push_str(&format!(
+            ", most of it wheel '{}''s ({} rad/s against {} for the next wheel): is it \
+             slipping, or its radius or position wrong?",
+            s.wheel,
+            number(s.rms.0),
+            number(s.rms.1)
+        ));
+    }
+    if let Some(flipped) = s.flipped {
+        text.push_str(&format!(
+            "; with wheel '{}''s sign flipped it would be {} rad/s: flipping it explains the \
+             log (an encoder or motor wired backwards?)",
+            s.wheel,
+            number(flipped)
+        ));
+    }
+    text
 }
 
 /// Refuses an output that is the input or the robot file (compared as files).
@@ -196,6 +230,7 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
         None => omnidrive::tools::plot::PlotLimits::default(),
     };
     let source = config.input.name();
+    files::warn_epoch(&config.input, config.delimiter, &config.columns);
     let (input, delimiter, columns): (Box<dyn io::Read + Send>, u8, omnidrive::io::Columns) =
         match planned::open(&config.input, omnidrive::PathOptions::default(), |r| r)? {
             Input::Rows(Rows::Text(reader), _) => {
@@ -245,6 +280,13 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
     logs::refuse_log_output(&config.output, "retime", false)?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
+    if !config.quiet {
+        files::warn_epoch(
+            &config.input,
+            config.options.delimiter,
+            &config.options.columns,
+        );
+    }
     let input = planned::open(&config.input, config.options.path, |r| r)?;
     let traj_out = planned::writes_traj(&config.output);
     let summary = match input {
@@ -333,26 +375,6 @@ fn generate(config: &GenConfig) -> Result<Exit> {
         Ok(())
     })?;
     Ok(Exit::Ok)
-}
-
-fn diff(config: &DiffConfig) -> Result<Exit> {
-    let report = diff::compare(
-        reader(&config.expected)?,
-        reader(&config.actual)?,
-        config.tolerance,
-        config.columns.as_deref(),
-        config.delimiter,
-    )
-    .with_context(|| format!("{} vs {}", config.expected.name(), config.actual.name()))?;
-    let verdict = if report.equal() {
-        Exit::Ok
-    } else {
-        Exit::DIFFERENT
-    };
-    if config.quiet {
-        return Ok(verdict);
-    }
-    exit::print_verdict(verdict, |out| write!(out, "{}", DiffText(&report)))
 }
 
 fn convert(config: &ConvertConfig) -> Result<Exit> {
@@ -454,6 +476,13 @@ fn convert_one(
 ) -> Result<()> {
     let source = job.input.name();
     let options = converter.options();
+    if degrees == Degrees::Warn {
+        files::warn_epoch(
+            &job.source(planner, log),
+            options.delimiter,
+            &options.columns,
+        );
+    }
     let input = planned::open(&job.source(planner, log), options.path, |r| {
         progress.wrap(r)
     })?;

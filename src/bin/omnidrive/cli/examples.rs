@@ -52,12 +52,16 @@ Examples:
 pub const GEN_EXAMPLES: &str = "\
 Examples:
   omnidrive gen lemniscate --radius 1.5 --duration 20 --rate 100 --heading tangent -o eight.csv
-  omnidrive gen spin --turns 2 --duration 6 | omnidrive convert --robot robots/mecanum.yaml";
+  omnidrive gen spin --turns 2 --duration 6 | omnidrive convert --robot robots/mecanum.yaml
+  omnidrive gen line --length 2 --angle 30 --duration 4
+  omnidrive gen waypoints --points \"0,0,0;1,0.5,1.57;2,0,3.14\" --duration 6 -o path.csv";
 
 pub const DIFF_EXAMPLES: &str = "\
 Examples:
   omnidrive diff tests/golden/wheels.csv wheels.csv
-  omnidrive diff expected.csv actual.csv --rtol 1e-6 --columns omega_fl,omega_fr";
+  omnidrive diff expected.csv actual.csv --rtol 1e-6 --columns omega_fl,omega_fr
+  omnidrive diff tests/golden out --tol phi=1e-6:1e-9
+  omnidrive diff tests/golden out --bless";
 
 pub const INSPECT_EXAMPLES: &str = "\
 Examples:

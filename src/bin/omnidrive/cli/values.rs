@@ -18,6 +18,15 @@ pub enum TimeUnit {
     Ns,
 }
 
+/// Where a file's times count from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TimeOrigin {
+    /// As the file writes them.
+    File,
+    /// From the first row's time (which becomes 0).
+    First,
+}
+
 /// How odometry integrates each interval.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Integrator {
@@ -48,6 +57,13 @@ pub enum RetimeEmit {
     Twist,
 }
 
+/// Extra column groups of `omnidrive odometry`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OdometryEmit {
+    /// slip_<name> after slip: the wheel's residual ω_i − (J₀·u)_i, rad/s.
+    Slip,
+}
+
 /// Shapes of `omnidrive gen`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ShapeName {
@@ -55,6 +71,8 @@ pub enum ShapeName {
     Circle,
     Lemniscate,
     Spin,
+    /// Through --points.
+    Waypoints,
 }
 
 /// Heading rules of `omnidrive gen`.

@@ -5,23 +5,24 @@ use std::path::PathBuf;
 
 use omnidrive::frame::Pose;
 use omnidrive::io::Columns;
-use omnidrive::tools::diff::Tolerance;
-use omnidrive::tools::generate::{Heading, PathSpec, Shape};
+use omnidrive::tools::generate::{Heading, PathSpec, Shape, Waypoints};
 use omnidrive::tools::odometry::{Integration, OdometryOptions};
 use omnidrive::{Convention, Options, PathOptions, Stencil};
 
 use omnidrive::planner::{Format, ReadOptions};
 
 use crate::cli::{
-    CheckArgs, ColumnArgs, DiffArgs, FormatArgs, FormatName, GenArgs, HeadingRule, HeadingUnit,
-    Integrator, OdometryArgs, PathArgs, PlotArgs, RetimeArgs, ShapeName, TimeUnit,
+    CheckArgs, ColumnArgs, FormatArgs, FormatName, GenArgs, HeadingRule, HeadingUnit, Integrator,
+    OdometryArgs, PathArgs, PlotArgs, RetimeArgs, ShapeName, TimeOrigin, TimeUnit,
 };
 use crate::exit::Usage;
 use crate::logs::LogOptions;
 
 mod convert_jobs;
+mod diff;
 
 pub use convert_jobs::{ConvertConfig, Job};
+pub use diff::DiffConfig;
 
 type Result<T> = std::result::Result<T, Usage>;
 
@@ -190,17 +191,6 @@ pub struct GenConfig {
     pub delimiter: u8,
 }
 
-/// A checked `diff` invocation.
-#[derive(Debug)]
-pub struct DiffConfig {
-    pub expected: Stream,
-    pub actual: Stream,
-    pub quiet: bool,
-    pub tolerance: Tolerance,
-    pub columns: Option<Vec<String>>,
-    pub delimiter: u8,
-}
-
 /// The library's heading unit for the command line's.
 fn heading_unit(unit: HeadingUnit) -> omnidrive::path::HeadingUnit {
     match unit {
@@ -263,6 +253,10 @@ impl ColumnArgs {
             TimeUnit::Us => omnidrive::io::TimeUnit::Us,
             TimeUnit::Ns => omnidrive::io::TimeUnit::Ns,
         };
+        columns.time_origin = match self.time_origin {
+            TimeOrigin::File => omnidrive::io::TimeOrigin::File,
+            TimeOrigin::First => omnidrive::io::TimeOrigin::First,
+        };
         for text in &self.map {
             columns = columns.with_map(text).map_err(Usage::from_library)?;
         }
@@ -302,6 +296,7 @@ impl CheckArgs {
         if trajectory.is_none()
             && (!columns.map.is_empty()
                 || columns.time_unit != TimeUnit::S
+                || columns.time_origin != TimeOrigin::File
                 || columns.delimiter.is_some()
                 || columns.clock.is_some()
                 || columns.hold
@@ -356,6 +351,7 @@ impl OdometryArgs {
             gyro_unit: heading_unit(self.heading_unit),
             delimiter: input.delimiter(self.columns.delimiter()?, b','),
             columns: self.columns.columns()?,
+            emit_slip: self.emit.contains(&crate::cli::OdometryEmit::Slip),
         };
         let input = self.format.source(input, false)?;
         if input.format.planner().is_some() {
@@ -452,9 +448,26 @@ impl PlotArgs {
 impl GenArgs {
     /// Checks the arguments.
     pub fn config(&self) -> Result<GenConfig> {
+        let waypoints = self.shape == ShapeName::Waypoints;
+        if self.points.is_some() != waypoints {
+            return Err(Usage::new(if waypoints {
+                "gen waypoints needs --points \"X,Y,PHI;X,Y,PHI;…\""
+            } else {
+                "--points is for `gen waypoints`"
+            }));
+        }
+        if self.angle.is_some() && self.shape != ShapeName::Line {
+            return Err(Usage::new("--angle is the direction of `gen line`"));
+        }
+        if waypoints && self.heading == HeadingRule::Tangent {
+            return Err(Usage::new(
+                "--heading tangent does not apply to waypoints: each point gives its heading",
+            ));
+        }
         let shape = match self.shape {
             ShapeName::Line => Shape::Line {
                 length: self.length,
+                angle: self.angle.unwrap_or(0.0).to_radians(),
             },
             ShapeName::Circle => Shape::Circle {
                 radius: self.radius,
@@ -463,6 +476,10 @@ impl GenArgs {
                 radius: self.radius,
             },
             ShapeName::Spin => Shape::Spin { turns: self.turns },
+            ShapeName::Waypoints => {
+                let points = parse_points(self.points.as_deref().unwrap_or_default())?;
+                Shape::Waypoints(Waypoints::new(&points).map_err(Usage::from_library)?)
+            }
         };
         let spec = PathSpec {
             shape,
@@ -483,32 +500,23 @@ impl GenArgs {
     }
 }
 
-impl DiffArgs {
-    /// Checks the arguments; the delimiter follows the expected file's name unless given.
-    pub fn config(&self) -> Result<DiffConfig> {
-        let explicit = self.delimiter.as_deref().map(parse_delimiter).transpose()?;
-        let expected = Stream::from_arg(Some(&self.expected));
-        let actual = Stream::from_arg(Some(&self.actual));
-        if expected == Stream::Std && actual == Stream::Std {
-            return Err(Usage::new(
-                "diff: only one of the two files can be standard input (`-`)",
-            ));
+/// Parses `--points "X,Y,PHI;X,Y,PHI;…"` (a trailing `;` allowed).
+fn parse_points(text: &str) -> Result<Vec<[f64; 3]>> {
+    let mut points = Vec::new();
+    for (k, point) in text.split(';').map(str::trim).enumerate() {
+        if point.is_empty() && k > 0 {
+            continue;
         }
-        let named = if expected == Stream::Std {
-            &actual
-        } else {
-            &expected
-        };
-        Ok(DiffConfig {
-            delimiter: named.delimiter(explicit, b','),
-            expected,
-            actual,
-            quiet: self.quiet,
-            tolerance: Tolerance {
-                rtol: self.rtol.0,
-                atol: self.atol.0,
-            },
-            columns: self.columns.clone(),
-        })
+        let nums: Vec<Option<f64>> = point.split(',').map(|v| v.trim().parse().ok()).collect();
+        match nums[..] {
+            [Some(x), Some(y), Some(phi)] => points.push([x, y, phi]),
+            _ => {
+                return Err(Usage::new(format!(
+                    "--points: point {}: expected three numbers X,Y,PHI, got \"{point}\"",
+                    k + 1
+                )));
+            }
+        }
     }
+    Ok(points)
 }
