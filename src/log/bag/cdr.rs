@@ -192,7 +192,7 @@ pub(crate) fn problem(e: cdr_encoding::Error, data: &[u8]) -> BagProblem {
 }
 
 /// `data` ends too soon.
-fn too_short(data: &[u8]) -> BagProblem {
+pub(crate) fn too_short(data: &[u8]) -> BagProblem {
     BagProblem::TooShort {
         length: data.len() as u64,
     }

@@ -1,15 +1,13 @@
 //! A sensor_msgs/msg/JointState read into buffers reused from message to message: the joint
 //! names appended to one string, the arrays refilled in place. A bag's JointStates are most of
-//! its messages at 100 Hz or more, and allocating each name and array per message cost a
-//! third of the reading (the field order is that of [`super::messages::JointState`]).
+//! its messages at 100 Hz or more, so this is the hot path of reading a bag, read by hand
+//! rather than through serde (the field order is that of [`super::messages::JointState`]):
+//! allocating each name and array per message cost a third of the reading, and serde's
+//! per-element calls and UTF-8 checks of the same names in every message half of the rest.
+//! Every result and error is the one `cdr::decode::<JointState>` gives (a test checks it on
+//! damaged messages).
 
-use std::fmt;
-
-use byteorder::{BigEndian, LittleEndian};
-use cdr_encoding::CdrDeserializer;
-use serde::de::{DeserializeSeed, Deserializer, Error as _, SeqAccess, Visitor};
-
-use super::cdr::{self, Endian, StampOnly};
+use super::cdr::{self, Endian};
 use crate::error::BagProblem;
 
 /// One JointState's numbers, its names kept in one string.
@@ -23,6 +21,9 @@ pub struct Joints {
     ends: Vec<usize>,
     /// The previous message's names and their ends, to tell whether these are the same.
     previous: (String, Vec<usize>),
+    /// The raw bytes of the frame id and names `text` was read from (empty when none were):
+    /// a message with the same bytes has the same, already checked, names.
+    raw_names: Vec<u8>,
     /// Whether this message names the same joints, in the same order, as the previous one
     /// read (so indices found by name still hold).
     pub same_names: bool,
@@ -53,115 +54,140 @@ impl Joints {
 
     /// Decodes one JointState's CDR bytes into `self`.
     pub fn read(&mut self, data: &[u8]) -> Result<(), BagProblem> {
-        let (endian, body) = cdr::encapsulated(data)?;
-        let decoded = match endian {
-            Endian::Big => Whole(self).deserialize(&mut CdrDeserializer::<BigEndian>::new(body)),
-            Endian::Little => {
-                Whole(self).deserialize(&mut CdrDeserializer::<LittleEndian>::new(body))
+        let (endian, bytes) = cdr::encapsulated(data)?;
+        let mut body = Body {
+            bytes,
+            at: 0,
+            big: endian == Endian::Big,
+            length: data.len(),
+        };
+        let sec = body.u32()? as i32;
+        let nanosec = body.u32()?;
+        self.stamp = i64::from(sec) * 1_000_000_000 + i64::from(nanosec);
+        // The frame id and the names, from the same offset in every message (the stamp's 8
+        // bytes): equal bytes are equal names, and their padding is the same.
+        let from = body.at;
+        let unchanged = {
+            let mut scan = body.clone();
+            skip_names(&mut scan).is_ok() && bytes[from..scan.at] == self.raw_names[..] && {
+                body = scan;
+                true
             }
         };
-        decoded.map_err(|e| cdr::problem(e, data))
+        if unchanged {
+            self.same_names = true;
+        } else {
+            self.raw_names.clear();
+            std::mem::swap(&mut self.text, &mut self.previous.0);
+            std::mem::swap(&mut self.ends, &mut self.previous.1);
+            self.text.clear();
+            self.ends.clear();
+            self.read_names(&mut body)?;
+            self.same_names = self.text == self.previous.0 && self.ends == self.previous.1;
+            self.raw_names.extend_from_slice(&bytes[from..body.at]);
+        }
+        for array in [&mut self.position, &mut self.velocity, &mut self.effort] {
+            body.floats(array)?;
+        }
+        Ok(())
     }
-}
 
-/// The whole message, into its buffers.
-struct Whole<'a>(&'a mut Joints);
-
-impl<'de> DeserializeSeed<'de> for Whole<'_> {
-    type Value = ();
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        const FIELDS: [&str; 5] = ["header", "name", "position", "velocity", "effort"];
-        d.deserialize_struct("JointState", &FIELDS, self)
-    }
-}
-
-impl<'de> Visitor<'de> for Whole<'_> {
-    type Value = ();
-    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("a sensor_msgs/msg/JointState")
-    }
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
-        let missing = || A::Error::custom("a JointState field is missing");
-        let m = self.0;
-        let header: StampOnly = seq.next_element()?.ok_or_else(missing)?;
-        m.stamp = header.stamp.ns();
-        std::mem::swap(&mut m.text, &mut m.previous.0);
-        std::mem::swap(&mut m.ends, &mut m.previous.1);
-        m.text.clear();
-        m.ends.clear();
-        seq.next_element_seed(Names(&mut m.text, &mut m.ends))?
-            .ok_or_else(missing)?;
-        m.same_names = m.text == m.previous.0 && m.ends == m.previous.1;
-        for array in [&mut m.position, &mut m.velocity, &mut m.effort] {
-            seq.next_element_seed(Floats(array))?.ok_or_else(missing)?;
+    /// The frame id (checked, dropped) and the names (checked, appended to `text`).
+    fn read_names(&mut self, body: &mut Body) -> Result<(), BagProblem> {
+        utf8(body.string()?)?;
+        let count = body.u32()?;
+        for _ in 0..count {
+            self.text.push_str(utf8(body.string()?)?);
+            self.ends.push(self.text.len());
         }
         Ok(())
     }
 }
 
-/// A string[]: each appended to the text, its end noted.
-struct Names<'a>(&'a mut String, &'a mut Vec<usize>);
-
-impl<'de> DeserializeSeed<'de> for Names<'_> {
-    type Value = ();
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        d.deserialize_seq(self)
+/// Moves past the frame id and the names, unchecked.
+fn skip_names(body: &mut Body) -> Result<(), BagProblem> {
+    body.string()?;
+    for _ in 0..body.u32()? {
+        body.string()?;
     }
+    Ok(())
 }
 
-impl<'de> Visitor<'de> for Names<'_> {
-    type Value = ();
-    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("joint names")
+/// A string's bytes as text, or the error the CDR crate gives.
+fn utf8(bytes: &[u8]) -> Result<&str, BagProblem> {
+    std::str::from_utf8(bytes)
+        .map_err(|e| BagProblem::BadMessage(cdr_encoding::Error::BadUTF8(e).to_string()))
+}
+
+/// A CDR body read in place, XCDR1 alignment (each primitive on a multiple of its size)
+/// counted from the body's start.
+#[derive(Debug, Clone)]
+struct Body<'a> {
+    bytes: &'a [u8],
+    /// The next byte to read.
+    at: usize,
+    /// Big endian (CDR_BE), else little.
+    big: bool,
+    /// The whole message's length, for the error when it ends too soon.
+    length: usize,
+}
+
+impl<'a> Body<'a> {
+    /// The next `n` bytes.
+    fn take(&mut self, n: usize) -> Result<&'a [u8], BagProblem> {
+        let bytes = self
+            .at
+            .checked_add(n)
+            .and_then(|end| self.bytes.get(self.at..end))
+            .ok_or(BagProblem::TooShort {
+                length: self.length as u64,
+            })?;
+        self.at += n;
+        Ok(bytes)
     }
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
-        while seq.next_element_seed(Name(&mut *self.0))?.is_some() {
-            self.1.push(self.0.len());
+
+    /// Skips the padding up to a multiple of `size`.
+    fn align(&mut self, size: usize) -> Result<(), BagProblem> {
+        let pad = (size - self.at % size) % size;
+        self.take(pad).map(drop)
+    }
+
+    /// A uint32 (or the bits of an int32).
+    fn u32(&mut self) -> Result<u32, BagProblem> {
+        self.align(4)?;
+        let b: [u8; 4] = self.take(4)?.try_into().expect("4 bytes");
+        Ok(if self.big {
+            u32::from_be_bytes(b)
+        } else {
+            u32::from_le_bytes(b)
+        })
+    }
+
+    /// A string's bytes, without its terminating NUL (the length counts it; a length of 0,
+    /// which some writers send for "", has none).
+    fn string(&mut self) -> Result<&'a [u8], BagProblem> {
+        let n = self.u32()? as usize;
+        let bytes = self.take(n)?;
+        Ok(bytes.split_last().map_or(bytes, |(_, text)| text))
+    }
+
+    /// A float64[] into `out`, refilled.
+    fn floats(&mut self, out: &mut Vec<f64>) -> Result<(), BagProblem> {
+        out.clear();
+        let n = self.u32()? as usize;
+        if n == 0 {
+            // No element, so no alignment to 8 either.
+            return Ok(());
         }
-        Ok(())
-    }
-}
-
-/// One string, appended.
-struct Name<'a>(&'a mut String);
-
-impl<'de> DeserializeSeed<'de> for Name<'_> {
-    type Value = ();
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        d.deserialize_str(self)
-    }
-}
-
-impl Visitor<'_> for Name<'_> {
-    type Value = ();
-    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("a joint name")
-    }
-    fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<(), E> {
-        self.0.push_str(v);
-        Ok(())
-    }
-}
-
-/// A float64[], refilled.
-struct Floats<'a>(&'a mut Vec<f64>);
-
-impl<'de> DeserializeSeed<'de> for Floats<'_> {
-    type Value = ();
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        d.deserialize_seq(self)
-    }
-}
-
-impl<'de> Visitor<'de> for Floats<'_> {
-    type Value = ();
-    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("float64 values")
-    }
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
-        self.0.clear();
-        while let Some(v) = seq.next_element::<f64>()? {
-            self.0.push(v);
+        self.align(8)?;
+        let bytes = self.take(n.checked_mul(8).unwrap_or(usize::MAX))?;
+        let words = bytes
+            .chunks_exact(8)
+            .map(|w| <[u8; 8]>::try_from(w).expect("8 bytes"));
+        if self.big {
+            out.extend(words.map(f64::from_be_bytes));
+        } else {
+            out.extend(words.map(f64::from_le_bytes));
         }
         Ok(())
     }
@@ -210,6 +236,107 @@ mod tests {
                 prop_assert!(joints.read(&bytes[..bytes.len() - 1]).is_err());
             }
         }
+    }
+
+    /// A message's stamp, names and the bits of its arrays (NaN compares equal to itself).
+    type Read = Result<(i64, Vec<String>, [Vec<u64>; 3]), BagProblem>;
+
+    /// The same message read by hand and by serde (the plain struct).
+    fn both(joints: &mut Joints, bytes: &[u8]) -> (Read, Read) {
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let by_hand = joints.read(bytes).map(|()| {
+            let names = joints.names().map(str::to_string).collect();
+            let arrays = [&joints.position, &joints.velocity, &joints.effort].map(|a| bits(a));
+            (joints.stamp, names, arrays)
+        });
+        let by_serde = cdr::decode::<JointState>(bytes).map(|m| {
+            let arrays = [&m.position, &m.velocity, &m.effort].map(|a| bits(a));
+            (m.header.stamp.ns(), m.name, arrays)
+        });
+        (by_hand, by_serde)
+    }
+
+    proptest! {
+        /// Damaged messages (bytes changed, cut, in either byte order) read by hand give what
+        /// serde gives: the same numbers and names, or the same error; a message after a
+        /// damaged one is read whole, and its names told the same as the last whole one's
+        /// only when they are.
+        #[test]
+        fn damaged_messages_read_as_serde_reads_them(
+            names in proptest::collection::vec("[a-c]{0,3}", 0..4),
+            frame in "[a-z]{0,6}",
+            big in any::<bool>(),
+            damage in proptest::collection::vec((any::<proptest::sample::Index>(), any::<u8>()), 0..3),
+            cut in any::<proptest::sample::Index>(),
+        ) {
+            let m = JointState {
+                header: Header { stamp: Time { sec: -3, nanosec: 9 }, frame_id: frame },
+                position: names.iter().map(|_| 1.5).collect(),
+                velocity: vec![],
+                effort: names.iter().map(|_| -2.0).collect(),
+                name: names,
+            };
+            let mut bytes = Vec::new();
+            cdr::encode(&m, &mut bytes).unwrap();
+            if big {
+                bytes = to_big_endian(&m);
+            }
+            let mut joints = Joints::default();
+            let (hand, serde) = both(&mut joints, &bytes);
+            prop_assert_eq!(&hand, &serde);
+            let mut damaged = bytes.clone();
+            for (at, byte) in &damage {
+                // Not the encapsulation header: another byte order is another message.
+                if damaged.len() > 4 {
+                    let k = 4 + at.index(damaged.len() - 4);
+                    damaged[k] = *byte;
+                }
+            }
+            damaged.truncate(cut.index(damaged.len() + 1));
+            let (hand, serde) = both(&mut joints, &damaged);
+            prop_assert_eq!(&hand, &serde);
+            let names_before = joints.names().map(str::to_string).collect::<Vec<_>>();
+            let (hand, serde) = both(&mut joints, &bytes);
+            prop_assert_eq!(&hand, &serde);
+            prop_assert!(hand.is_ok());
+            if joints.same_names {
+                prop_assert_eq!(names_before, m.name.clone());
+            }
+        }
+    }
+
+    /// `m` as big-endian CDR, written field by field (the CDR crate writes one byte order).
+    fn to_big_endian(m: &JointState) -> Vec<u8> {
+        let mut out = vec![0, 0, 0, 0];
+        let align = |out: &mut Vec<u8>, size: usize| {
+            while (out.len() - 4) % size != 0 {
+                out.push(0);
+            }
+        };
+        let u32 = |out: &mut Vec<u8>, v: u32| {
+            align(out, 4);
+            out.extend_from_slice(&v.to_be_bytes());
+        };
+        let string = |out: &mut Vec<u8>, s: &str| {
+            u32(out, s.len() as u32 + 1);
+            out.extend_from_slice(s.as_bytes());
+            out.push(0);
+        };
+        u32(&mut out, m.header.stamp.sec as u32);
+        u32(&mut out, m.header.stamp.nanosec);
+        string(&mut out, &m.header.frame_id);
+        u32(&mut out, m.name.len() as u32);
+        for n in &m.name {
+            string(&mut out, n);
+        }
+        for array in [&m.position, &m.velocity, &m.effort] {
+            u32(&mut out, array.len() as u32);
+            for v in array {
+                align(&mut out, 8);
+                out.extend_from_slice(&v.to_be_bytes());
+            }
+        }
+        out
     }
 
     #[test]
