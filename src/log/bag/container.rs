@@ -12,7 +12,7 @@ use mcap::records::{Record, op};
 use memmap2::Mmap;
 use serde::Deserialize;
 
-use super::records::{message, walk};
+use super::records::{self, Unpacker, message, walk};
 use crate::error::{BagError, BagProblem};
 
 /// What an MCAP file starts (and ends) with.
@@ -162,7 +162,7 @@ impl Source {
         }
         let mut schemas: BTreeMap<u16, (String, String)> = BTreeMap::new();
         let mut channels = BTreeMap::new();
-        walk(std::iter::once(self.data()), |opcode, body| {
+        walk(&mut Unpacker::default(), self.data(), |opcode, body| {
             match opcode {
                 op::SCHEMA | op::CHANNEL => match parse_record(opcode, body).map_err(container)? {
                     Record::Schema { header, .. } => {
@@ -196,47 +196,51 @@ impl Source {
         Ok(())
     }
 
-    /// The messages of the channels `wanted` picks (by id; None skips the channel, undecoded),
-    /// each with its log time, in file order. With a summary, only the chunks that hold a
-    /// wanted channel are read.
+    /// The runs of whole records that hold the messages of the channels `wanted` picks (by
+    /// id), in file order, each to be read apart by [`records::walk`]: with a summary, only
+    /// the chunks that hold a wanted channel; else the whole data section, in runs of about
+    /// [`RUN`] bytes.
+    pub fn pieces<S>(&self, wanted: &BTreeMap<u16, S>) -> Vec<&[u8]> {
+        let Some(summary) = &self.summary else {
+            return records::runs(self.data(), RUN);
+        };
+        let whole = self.whole();
+        summary
+            .chunk_indexes
+            .iter()
+            .filter(|i| {
+                i.message_index_offsets
+                    .keys()
+                    .any(|id| wanted.contains_key(id))
+            })
+            .map(|i| {
+                let start = usize::try_from(i.chunk_start_offset).unwrap_or(usize::MAX);
+                let end =
+                    start.saturating_add(usize::try_from(i.chunk_length).unwrap_or(usize::MAX));
+                // In range: from_summary checked every chunk index.
+                whole.get(start..end).unwrap_or(&[])
+            })
+            .collect()
+    }
+
+    /// The messages of the channels `wanted` picks (by id, with a slot each; the others are
+    /// skipped, undecoded), each with its log time, in file order, on this thread.
     pub fn messages<S: Copy>(
         &self,
         wanted: &BTreeMap<u16, S>,
         mut each: impl FnMut(S, u64, &[u8]) -> Result<(), BagError>,
     ) -> Result<(), BagError> {
-        let on_record = |opcode: u8, body: &[u8]| {
-            if opcode == op::MESSAGE {
-                let (id, t, data) = message(body)?;
-                if let Some(&slot) = wanted.get(&id) {
-                    each(slot, t, data)?;
-                }
-            }
-            Ok(())
-        };
-        match &self.summary {
-            Some(summary) => {
-                let whole = self.whole();
-                let chunks = summary
-                    .chunk_indexes
-                    .iter()
-                    .filter(|i| {
-                        i.message_index_offsets
-                            .keys()
-                            .any(|id| wanted.contains_key(id))
-                    })
-                    .map(|i| {
-                        let start = usize::try_from(i.chunk_start_offset).unwrap_or(usize::MAX);
-                        let end = start
-                            .saturating_add(usize::try_from(i.chunk_length).unwrap_or(usize::MAX));
-                        // In range: from_summary checked every chunk index.
-                        whole.get(start..end).unwrap_or(&[])
-                    });
-                walk(chunks, on_record)
-            }
-            None => walk(std::iter::once(self.data()), on_record),
+        let mut unpacker = Unpacker::default();
+        for piece in self.pieces(wanted) {
+            records::messages(&mut unpacker, piece, wanted, &mut each)?;
         }
+        Ok(())
     }
 }
+
+/// The size of the runs a file without a summary is read in: small beside a file, large
+/// beside a record.
+const RUN: usize = 1 << 16;
 
 /// The channels of a file with a summary whose statistics and message indexes give every
 /// channel's count and span without reading a chunk; None when the summary lacks them.

@@ -180,7 +180,7 @@ impl<'a> Body<'a> {
             return Ok(());
         }
         self.align(8)?;
-        let bytes = self.take(n.checked_mul(8).unwrap_or(usize::MAX))?;
+        let bytes = self.take(n.saturating_mul(8))?;
         let words = bytes
             .chunks_exact(8)
             .map(|w| <[u8; 8]>::try_from(w).expect("8 bytes"));
@@ -309,7 +309,7 @@ mod tests {
     fn to_big_endian(m: &JointState) -> Vec<u8> {
         let mut out = vec![0, 0, 0, 0];
         let align = |out: &mut Vec<u8>, size: usize| {
-            while (out.len() - 4) % size != 0 {
+            while !(out.len() - 4).is_multiple_of(size) {
                 out.push(0);
             }
         };

@@ -7,7 +7,8 @@
 //! - [`messages`]: the message types as serde structs; `cdr`: their bytes ([`decode`],
 //!   [`encode`]).
 //! - `pick`: which number of which message a [`Want`] names.
-//! - `wanted`: a wanted topic's numbers as they are read.
+//! - `wanted`: a wanted topic's numbers as they are read; `read`: the wanted topics read
+//!   from every file, on two threads.
 //! - `write`: bags of our results.
 //!
 //! Message types read: nav_msgs/msg/Path, nav_msgs/msg/Odometry,
@@ -19,6 +20,7 @@ mod container;
 mod joints;
 pub mod messages;
 mod pick;
+mod read;
 mod records;
 mod wanted;
 mod write;
@@ -26,7 +28,6 @@ mod write;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use cdr::Flat;
 pub use cdr::{decode, encode};
 use container::Source;
 use messages::{Kind, PathMsg};
@@ -132,7 +133,7 @@ impl Bag {
             };
             slots.push((t, topics[t].add(pick)));
         }
-        self.read(&mut topics)?;
+        read::read(&self.sources, &mut topics)?;
         // Each topic's times once; each column is one want's, so it is moved out, not copied.
         let timed = topics
             .iter()
@@ -308,23 +309,6 @@ impl Bag {
             }
         }
         types
-    }
-
-    /// Reads the numbers of `topics` from every file.
-    fn read(&self, topics: &mut [Wanted]) -> Result<()> {
-        let mut flat = Flat::default();
-        for source in &self.sources {
-            let mut wanted = BTreeMap::new();
-            for (t, w) in topics.iter().enumerate() {
-                for (id, _) in source.channels.iter().filter(|(_, c)| c.topic == w.topic) {
-                    wanted.insert(*id, t);
-                }
-            }
-            source
-                .messages(&wanted, |t, log, data| topics[t].push(log, data, &mut flat))
-                .map_err(|e| source.locate(e))?;
-        }
-        Ok(())
     }
 }
 

@@ -4,6 +4,7 @@
 //! reading its numbers from CSV; the mcap crate still parses the schema and channel records
 //! and the summary.
 
+use std::collections::BTreeMap;
 use std::io::Read;
 
 use mcap::records::op;
@@ -15,31 +16,81 @@ use crate::error::{BagError, BagProblem};
 /// 768 KiB), and memory stays bounded by one chunk.
 pub(crate) const MAX_CHUNK: u64 = 1 << 28;
 
-/// Walks the records of `pieces` (each a run of whole records: the data section after the
-/// magic, or chunk records one after another), chunks unpacked, up to the data end record,
-/// calling `each` with each record's opcode and body.
-pub fn walk<'a>(
-    pieces: impl Iterator<Item = &'a [u8]>,
+/// Walks the records of `piece` (a run of whole records: the data section after the magic,
+/// or chunk records one after another), chunks unpacked by `unpacker`, up to the data end
+/// record, calling `each` with each record's opcode and body.
+pub fn walk(
+    unpacker: &mut Unpacker,
+    piece: &[u8],
     mut each: impl FnMut(u8, &[u8]) -> Result<(), BagError>,
 ) -> Result<(), BagError> {
-    let mut unpacker = Unpacker::default();
-    for piece in pieces {
-        let mut at = 0;
-        while let Some((opcode, body)) = next(piece, &mut at, "file")? {
-            match opcode {
-                op::DATA_END => return Ok(()),
-                op::CHUNK => {
-                    let records = unpacker.unpack(body)?;
-                    let mut inner = 0;
-                    while let Some((opcode, body)) = next(records, &mut inner, "chunk")? {
-                        each(opcode, body)?;
-                    }
+    let mut at = 0;
+    while let Some((opcode, body)) = next(piece, &mut at, "file")? {
+        match opcode {
+            op::DATA_END => return Ok(()),
+            op::CHUNK => {
+                let records = unpacker.unpack(body)?;
+                let mut inner = 0;
+                while let Some((opcode, body)) = next(records, &mut inner, "chunk")? {
+                    each(opcode, body)?;
                 }
-                _ => each(opcode, body)?,
             }
+            _ => each(opcode, body)?,
         }
     }
     Ok(())
+}
+
+/// The messages of `piece` (as [`walk`] reads it) on the channels `wanted` picks, each with
+/// its slot, log time and data, in file order.
+pub fn messages<S: Copy>(
+    unpacker: &mut Unpacker,
+    piece: &[u8],
+    wanted: &BTreeMap<u16, S>,
+    mut each: impl FnMut(S, u64, &[u8]) -> Result<(), BagError>,
+) -> Result<(), BagError> {
+    walk(unpacker, piece, |opcode, body| {
+        if opcode == op::MESSAGE {
+            let (id, t, data) = message(body)?;
+            if let Some(&slot) = wanted.get(&id) {
+                each(slot, t, data)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// `data` (a data section after the magic) cut at record boundaries into runs of whole
+/// records of at least `size` bytes each (the last may be shorter), up to its data end record,
+/// so that runs can be read apart, each by [`walk`]. A record that runs past the end stays
+/// in the last run, for its walk to report.
+pub fn runs(data: &[u8], size: usize) -> Vec<&[u8]> {
+    let mut runs = Vec::new();
+    let (mut start, mut at) = (0, 0);
+    loop {
+        let before = at;
+        match next(data, &mut at, "file") {
+            Ok(Some((op::DATA_END, _))) => {
+                at = before;
+                break;
+            }
+            Ok(Some(_)) => {
+                if at - start >= size {
+                    runs.push(&data[start..at]);
+                    start = at;
+                }
+            }
+            Ok(None) => break,
+            Err(_) => {
+                at = data.len();
+                break;
+            }
+        }
+    }
+    if at > start {
+        runs.push(&data[start..at]);
+    }
+    runs
 }
 
 /// The record at `*at` in `bytes`, moving `*at` past it; None at the end.
@@ -66,9 +117,10 @@ fn next<'b>(
     Ok(Some((head[0], body)))
 }
 
-/// Decompresses chunks into one buffer, reused.
+/// Decompresses chunks into one buffer, reused: one per thread reading, so memory is one
+/// chunk per thread.
 #[derive(Default)]
-struct Unpacker {
+pub struct Unpacker {
     buffer: Vec<u8>,
     zstd: Option<zstd::bulk::Decompressor<'static>>,
 }
@@ -198,7 +250,7 @@ mod tests {
 
     fn opcodes(bytes: &[u8]) -> Result<Vec<(u8, usize)>, BagError> {
         let mut seen = Vec::new();
-        walk(std::iter::once(bytes), |op, body| {
+        walk(&mut Unpacker::default(), bytes, |op, body| {
             seen.push((op, body.len()));
             Ok(())
         })?;

@@ -56,6 +56,46 @@ impl Wanted {
         }
     }
 
+    /// The same topic and picks, nothing read yet: for another thread to read a later run of
+    /// the file into, then [`Wanted::append`]ed.
+    pub(super) fn fresh(&self) -> Wanted {
+        let mut w = Wanted::new(&self.topic, self.kind);
+        for pick in &self.picks {
+            w.add(pick.clone());
+        }
+        w
+    }
+
+    /// Appends what `later` read from the messages after ours (its message indices follow
+    /// ours).
+    pub(super) fn append(&mut self, later: Wanted) {
+        let reordered = matches!(
+            (self.log.last(), later.log.first()),
+            (Some(&last), Some(&first)) if first < last
+        );
+        self.in_order &= later.in_order && !reordered;
+        if self.absent.is_none() {
+            self.absent = later.absent.map(|e| self.later(e));
+        }
+        self.log.extend_from_slice(&later.log);
+        self.header.extend_from_slice(&later.header);
+        for (column, more) in self.values.iter_mut().zip(&later.values) {
+            column.extend_from_slice(more);
+        }
+        self.seen += later.seen;
+    }
+
+    /// An error that a [`Wanted::fresh`] copy of this topic found, at the message it names
+    /// counted from the start of the topic (ours come first).
+    pub(super) fn later(&self, mut e: BagError) -> BagError {
+        if e.topic.as_deref() == Some(self.topic.as_str())
+            && let Some(k) = &mut e.message
+        {
+            *k += self.seen;
+        }
+        e
+    }
+
     /// Pick `p` is a quaternion's yaw: radians by its type.
     pub(super) fn is_yaw(&self, p: usize) -> bool {
         matches!(self.picks[p], Pick::Yaw(_))
