@@ -390,7 +390,7 @@ fn bad_logs_and_flags_are_refused_and_nothing_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out.csv");
     let out = out.to_str().unwrap();
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 7] = [
         (
             &[
                 "convert",
@@ -452,6 +452,21 @@ fn bad_logs_and_flags_are_refused_and_nothing_is_written() {
         (
             &["convert", "-r", OMNI3, BAG, "--map", "t=/odom", "-o", out],
             "a log's times are its own",
+        ),
+        (
+            &[
+                "convert",
+                "-r",
+                OMNI3,
+                BAG,
+                "--topic",
+                "/odom",
+                "--time-origin",
+                "first",
+                "-o",
+                out,
+            ],
+            "--time-origin applies to CSV",
         ),
     ];
     for (args, says) in cases {

@@ -69,6 +69,10 @@ impl ColumnArgs {
         let csv_flag = [
             (self.time_unit != crate::cli::TimeUnit::S, "--time-unit"),
             (self.delimiter.is_some(), "--delimiter"),
+            (
+                self.time_origin != crate::cli::TimeOrigin::File,
+                "--time-origin",
+            ),
         ];
         if let Some((_, flag)) = csv_flag.iter().find(|(given, _)| *given) {
             return Err(Usage::new(format!(
