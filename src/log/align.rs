@@ -85,42 +85,7 @@ pub fn align(mut series: Vec<Series>, options: &AlignOptions) -> Result<Aligned>
         }));
     };
     let times = &clock_series.times;
-    // The rows every signal covers: a contiguous range of the clock's rows.
-    let (mut from, mut to) = (0, times.len());
-    // The signals that set the range's start and end, for the message when it is empty.
-    let (mut late, mut early) = (clock, clock);
-    let mut dropped = Vec::new();
-    for (k, s) in series.iter().enumerate() {
-        let (first, last) = (s.times[0], s.times[s.times.len() - 1]);
-        let start = times.partition_point(|&t| t < first);
-        let end = times.len() - times.partition_point(|&t| t <= last);
-        if start > 0 || end > 0 {
-            dropped.push(Dropped {
-                signal: s.signal.clone(),
-                start,
-                end,
-            });
-        }
-        if start >= from {
-            (from, late) = (start, k);
-        }
-        if times.len() - end <= to {
-            (to, early) = (times.len() - end, k);
-        }
-    }
-    if from >= to {
-        // One signal alone may miss every row; else two miss each other.
-        let alone = series.iter().position(|s| {
-            times.partition_point(|&t| t < s.times[0])
-                >= times.partition_point(|&t| t <= s.times[s.times.len() - 1])
-        });
-        let (late, early) = alone.map_or((late, early), |k| (k, k));
-        return Err(Error::Log(LogProblem::NoOverlap {
-            clock: clock_series.signal.clone(),
-            late: series[late].signal.clone(),
-            early: series[early].signal.clone(),
-        }));
-    }
+    let (from, to, dropped) = covered(&series, clock)?;
     let rows = &times[from..to];
     let origin = if options.from_clock_start {
         times[0]
@@ -143,6 +108,48 @@ pub fn align(mut series: Vec<Series>, options: &AlignOptions) -> Result<Aligned>
         origin,
         dropped,
     })
+}
+
+/// The rows of the clock (`series[clock]`) that every signal covers, a contiguous range
+/// `from..to`, and the rows each signal dropped at the ends; refused when none is left.
+fn covered(series: &[Series], clock: usize) -> Result<(usize, usize, Vec<Dropped>)> {
+    let times = &series[clock].times;
+    let (mut from, mut to) = (0, times.len());
+    // The signals that set the range's start and end, for the message when it is empty.
+    let (mut late, mut early) = (clock, clock);
+    let mut dropped = Vec::new();
+    for (k, s) in series.iter().enumerate() {
+        let (first, last) = (s.times[0], s.times[s.times.len() - 1]);
+        let start = times.partition_point(|&t| t < first);
+        let end = times.len() - times.partition_point(|&t| t <= last);
+        if start > 0 || end > 0 {
+            dropped.push(Dropped {
+                signal: s.signal.clone(),
+                start,
+                end,
+            });
+        }
+        if start >= from {
+            (from, late) = (start, k);
+        }
+        if times.len() - end <= to {
+            (to, early) = (times.len() - end, k);
+        }
+    }
+    if from < to {
+        return Ok((from, to, dropped));
+    }
+    // One signal alone may miss every row; else two miss each other.
+    let alone = series.iter().position(|s| {
+        times.partition_point(|&t| t < s.times[0])
+            >= times.partition_point(|&t| t <= s.times[s.times.len() - 1])
+    });
+    let (late, early) = alone.map_or((late, early), |k| (k, k));
+    Err(Error::Log(LogProblem::NoOverlap {
+        clock: series[clock].signal.clone(),
+        late: series[late].signal.clone(),
+        early: series[early].signal.clone(),
+    }))
 }
 
 /// Refuses a series without samples, with a repeated time or a value that is not finite.

@@ -189,7 +189,11 @@ fn bless(actual: &Path, expected: &Path) -> Result<()> {
             .with_context(|| format!("{} to {}", actual.display(), expected.display()))?;
         Ok(())
     })?;
-    eprintln!("blessed {} (from {})", expected.display(), actual.display());
+    crate::exit::say(format_args!(
+        "blessed {} (from {})",
+        expected.display(),
+        actual.display()
+    ));
     Ok(())
 }
 
