@@ -249,6 +249,7 @@ fn odometry<'py>(
         gyro_unit: path.heading_unit()?,
         delimiter: path.delimiter()?,
         columns: path.columns()?,
+        ..OdometryOptions::default()
     };
     let input = given.pending()?;
     let result = py.detach(move || -> omnidrive::Result<Table> {
