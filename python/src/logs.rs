@@ -72,15 +72,7 @@ pub fn read(
         series.extend(bag.series(&wants, stamp)?);
         series
     };
-    let mut series = series;
-    if turn == 360.0 {
-        // As the CLI: heading_unit="deg" is the unit of plain numbers (a gyro logged in
-        // degrees); a rotation's angle is radians by its type, given in degrees here so that
-        // the one unit reads all of them.
-        for s in series.iter_mut().filter(|s| s.radians) {
-            s.values.iter_mut().for_each(|v| *v = v.to_degrees());
-        }
-    }
+    // A rotation's angle (radians by its type) is given in the heading unit by align.
     let clock = kw.clock.clone().map_or(Clock::First, Clock::Of);
     let options = AlignOptions {
         clock,

@@ -25,7 +25,8 @@ pub struct AlignOptions {
     /// Sample-and-hold instead of linear interpolation.
     pub hold: bool,
     /// The turn of an angle in its unit: angles are unwrapped by it before they are
-    /// interpolated. `None` is 2π (radians); 360 for degrees.
+    /// interpolated, and a series of [`Series::radians`] is given in that unit. `None` is 2π
+    /// (radians); 360 for degrees.
     pub turn: Option<f64>,
     /// `t` counts from the clock's first sample (a bag's epoch stamps), kept or not, so that
     /// mapping one more signal never shifts the times; not from the log's zero.
@@ -60,8 +61,14 @@ pub struct Aligned {
 /// Puts `series` on the times of the clock: see the module's documentation.
 pub fn align(mut series: Vec<Series>, options: &AlignOptions) -> Result<Aligned> {
     let turn = options.turn.unwrap_or(std::f64::consts::TAU);
+    // The unit of plain numbers (a gyro logged in degrees) is the turn's; a rotation's angle
+    // is radians by its type, and is given in that unit here so that one unit reads all.
+    let per_radian = turn / std::f64::consts::TAU;
     for s in &mut series {
         check(s)?;
+        if s.radians && per_radian != 1.0 {
+            s.values.iter_mut().for_each(|v| *v *= per_radian);
+        }
         if ANGLES.contains(&s.ours.as_str()) {
             unwrap(&mut s.values, turn);
         }
@@ -307,6 +314,12 @@ mod tests {
         };
         let a = align(vec![clock, gyro], &degrees).unwrap();
         assert_eq!(column(&a, "gyro"), [179.0, 180.0, 181.0]);
+        // A rotation's angle is radians by its type: given in degrees for a turn of 360.
+        let clock = series("x", &[0, 10], &[0.0; 2]);
+        let mut rotation = series("phi", &[0, 10], &[std::f64::consts::FRAC_PI_2, 1.0]);
+        rotation.radians = true;
+        let a = align(vec![clock, rotation], &degrees).unwrap();
+        assert_eq!(column(&a, "phi"), [90.0, 1f64.to_degrees()]);
         // Not an angle: kept as it is.
         let clock = series("x", &[0, 10, 20], &[0.0; 3]);
         let y = series("y", &[0, 20], &[3.1, -3.1]);

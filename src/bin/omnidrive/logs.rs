@@ -173,7 +173,7 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
         ))
         .into());
     }
-    let (mut series, timed) = match source.format {
+    let (series, timed) = match source.format {
         Format::Wpilog => {
             if wants.is_empty() {
                 let bytes = whole(&source.stream)?;
@@ -193,14 +193,6 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
         Format::Bag => read_bag(source, &wants)?,
         _ => unreachable!("only logs are read here"),
     };
-    if turn == 360.0 {
-        // --heading-unit deg is the unit of plain numbers (a gyro logged in degrees); a
-        // rotation's angle is radians by its type, given in degrees here so that the one unit
-        // reads all of them.
-        for s in series.iter_mut().filter(|s| s.radians) {
-            s.values.iter_mut().for_each(|v| *v = v.to_degrees());
-        }
-    }
     // Without --clock the first series is the clock: --topic's trajectory comes first.
     let clock = options.clock.clone().map_or(Clock::First, Clock::Of);
     let aligned = log::align(
