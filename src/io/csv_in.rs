@@ -270,15 +270,12 @@ impl<R: Read> CsvIn<R> {
         let reader = match &mut self.reader {
             Backend::Text(reader) => reader,
             Backend::Table { table, next } => {
-                if *next >= table.rows() {
+                let row = *next;
+                let width = table.names().len();
+                if !table.read_row(row, record.numbers_mut(width))? {
                     return Ok(None);
                 }
-                let row = *next;
                 *next += 1;
-                let columns = table.columns();
-                for (slot, column) in record.numbers_mut(columns.len()).iter_mut().zip(columns) {
-                    *slot = column[row];
-                }
                 return Ok(Some(row as u64 + 2));
             }
         };

@@ -1,11 +1,32 @@
 //! Rows that are numbers already (a log's signals on one clock): read by every command as it
-//! reads a CSV file, through [`super::CsvIn`], without going through text.
+//! reads a CSV file, through [`super::CsvIn`], without going through text. A table holds its
+//! columns whole, or receives its rows in batches from a producer on another thread (a log
+//! decoded while the command already converts its first rows: [`Table::streamed`]).
 
-/// Named columns of numbers, all of one length.
-#[derive(Debug, Clone, PartialEq, Default)]
+use std::sync::mpsc;
+
+use crate::error::Result;
+
+/// Batches of rows from a producer, each row-major (a row's numbers one after another, as
+/// many as the table has names); an error ends them.
+pub(crate) type Batches = mpsc::Receiver<Result<Vec<f64>>>;
+
+/// Named columns of numbers, all of one length; or named rows still arriving.
+#[derive(Debug, Default)]
 pub struct Table {
     names: Vec<String>,
     columns: Vec<Vec<f64>>,
+    /// The rows' batches, for a streamed table (its `columns` stay empty).
+    stream: Option<Stream>,
+}
+
+/// Where a streamed table's reading is.
+#[derive(Debug)]
+struct Stream {
+    batches: Batches,
+    /// The batch being read, and the next row's first number in it.
+    batch: Vec<f64>,
+    at: usize,
 }
 
 impl Table {
@@ -16,7 +37,24 @@ impl Table {
             columns.windows(2).all(|w| w[0].len() == w[1].len()),
             "columns of one length"
         );
-        Table { names, columns }
+        Table {
+            names,
+            columns,
+            stream: None,
+        }
+    }
+
+    /// A table whose rows arrive in `batches` (read once, in order, by [`super::CsvIn`]).
+    pub(crate) fn streamed(names: Vec<String>, batches: Batches) -> Table {
+        Table {
+            names,
+            columns: Vec::new(),
+            stream: Some(Stream {
+                batches,
+                batch: Vec::new(),
+                at: 0,
+            }),
+        }
     }
 
     /// The column names.
@@ -24,7 +62,7 @@ impl Table {
         &self.names
     }
 
-    /// The columns.
+    /// The columns (none for a streamed table: its rows are read once, as they arrive).
     pub fn columns(&self) -> &[Vec<f64>] {
         &self.columns
     }
@@ -34,9 +72,38 @@ impl Table {
         (self.names, self.columns)
     }
 
-    /// The number of rows.
+    /// The number of rows (of a streamed table: those not yet read are not counted).
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, Vec::len)
+    }
+
+    /// Row `row` (the rows are read in order, each once) into `out`, one number per name;
+    /// false after the last row. A streamed table waits for its producer, and gives the error
+    /// that ended its batches.
+    pub(crate) fn read_row(&mut self, row: usize, out: &mut [f64]) -> Result<bool> {
+        let Some(stream) = &mut self.stream else {
+            if row >= self.rows() {
+                return Ok(false);
+            }
+            for (slot, column) in out.iter_mut().zip(&self.columns) {
+                *slot = column[row];
+            }
+            return Ok(true);
+        };
+        let width = out.len();
+        while stream.at + width > stream.batch.len() {
+            match stream.batches.recv() {
+                Ok(batch) => {
+                    stream.batch = batch?;
+                    stream.at = 0;
+                }
+                // The producer is done.
+                Err(mpsc::RecvError) => return Ok(false),
+            }
+        }
+        out.copy_from_slice(&stream.batch[stream.at..stream.at + width]);
+        stream.at += width;
+        Ok(true)
     }
 }
 

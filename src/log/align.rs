@@ -45,7 +45,7 @@ pub struct Dropped {
 }
 
 /// Signals on one clock.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug)]
 pub struct Aligned {
     /// `t` (seconds) and one column per series, named by our names.
     pub table: Table,
@@ -60,37 +60,9 @@ pub struct Aligned {
 
 /// Puts `series` on the times of the clock: see the module's documentation.
 pub fn align(mut series: Vec<Series>, options: &AlignOptions) -> Result<Aligned> {
-    let turn = options.turn.unwrap_or(std::f64::consts::TAU);
-    // The unit of plain numbers (a gyro logged in degrees) is the turn's; a rotation's angle
-    // is radians by its type, and is given in that unit here so that one unit reads all.
-    let per_radian = turn / std::f64::consts::TAU;
-    for s in &mut series {
-        check(s)?;
-        if s.radians && per_radian != 1.0 {
-            s.values.iter_mut().for_each(|v| *v *= per_radian);
-        }
-        if ANGLES.contains(&s.ours.as_str()) {
-            unwrap(&mut s.values, turn);
-        }
-    }
-    let clock = match &options.clock {
-        Clock::First => 0,
-        Clock::Of(name) => series
-            .iter()
-            .position(|s| &s.signal == name || &s.ours == name)
-            .ok_or_else(|| {
-                Error::Log(LogProblem::NoClock {
-                    clock: name.clone(),
-                    mapped: series.iter().map(|s| s.signal.clone()).collect(),
-                })
-            })?,
-    };
-    let Some(clock_series) = series.get(clock) else {
-        return Err(Error::Log(LogProblem::NoClock {
-            clock: "(none)".into(),
-            mapped: Vec::new(),
-        }));
-    };
+    prepare(&mut series, options)?;
+    let clock = clock_of(&series, &options.clock)?;
+    let clock_series = &series[clock];
     let times = &clock_series.times;
     let (from, to, dropped) = covered(&series, clock)?;
     let rows = &times[from..to];
@@ -117,9 +89,51 @@ pub fn align(mut series: Vec<Series>, options: &AlignOptions) -> Result<Aligned>
     })
 }
 
+/// Checks every series ([`check`]), and gives its values in the turn's unit, angles
+/// unwrapped: what the values are before they are put on the clock.
+pub(super) fn prepare(series: &mut [Series], options: &AlignOptions) -> Result<()> {
+    let turn = options.turn.unwrap_or(std::f64::consts::TAU);
+    // The unit of plain numbers (a gyro logged in degrees) is the turn's; a rotation's angle
+    // is radians by its type, and is given in that unit here so that one unit reads all.
+    let per_radian = turn / std::f64::consts::TAU;
+    for s in series {
+        check(s)?;
+        if s.radians && per_radian != 1.0 {
+            s.values.iter_mut().for_each(|v| *v *= per_radian);
+        }
+        if ANGLES.contains(&s.ours.as_str()) {
+            unwrap(&mut s.values, turn);
+        }
+    }
+    Ok(())
+}
+
+/// The index of the clock's series.
+pub(super) fn clock_of(series: &[Series], clock: &Clock) -> Result<usize> {
+    let k = match clock {
+        Clock::First => 0,
+        Clock::Of(name) => series
+            .iter()
+            .position(|s| &s.signal == name || &s.ours == name)
+            .ok_or_else(|| {
+                Error::Log(LogProblem::NoClock {
+                    clock: name.clone(),
+                    mapped: series.iter().map(|s| s.signal.clone()).collect(),
+                })
+            })?,
+    };
+    if k >= series.len() {
+        return Err(Error::Log(LogProblem::NoClock {
+            clock: "(none)".into(),
+            mapped: Vec::new(),
+        }));
+    }
+    Ok(k)
+}
+
 /// The rows of the clock (`series[clock]`) that every signal covers, a contiguous range
 /// `from..to`, and the rows each signal dropped at the ends; refused when none is left.
-fn covered(series: &[Series], clock: usize) -> Result<(usize, usize, Vec<Dropped>)> {
+pub(super) fn covered(series: &[Series], clock: usize) -> Result<(usize, usize, Vec<Dropped>)> {
     let times = &series[clock].times;
     let (mut from, mut to) = (0, times.len());
     // The signals that set the range's start and end, for the message when it is empty.
@@ -200,7 +214,7 @@ fn unwrap(values: &mut [f64], turn: f64) {
 
 /// The values of `s` at `rows` (every row within its span): linear between the samples
 /// around a row (a sample's own value at its time), or the last sample's at or before it.
-fn resample(s: &Series, rows: &[i64], hold: bool) -> Vec<f64> {
+pub(super) fn resample(s: &Series, rows: &[i64], hold: bool) -> Vec<f64> {
     let mut out = Vec::with_capacity(rows.len());
     // Index of the last sample at or before the row (the rows increase).
     let mut k = 0;

@@ -8,9 +8,11 @@
 
 mod align;
 pub mod bag;
+pub mod stream;
 pub mod wpilog;
 
 pub use align::{AlignOptions, Aligned, Clock, Dropped, align};
+pub use stream::{RowClock, Streamed, Tell, Told};
 
 /// What a log holds, as `omnidrive inspect` lists it.
 #[derive(Debug, Clone, PartialEq)]

@@ -7,7 +7,10 @@ use std::io::Read;
 
 use anyhow::{Context, Result};
 use omnidrive::io::{Columns, Table};
-use omnidrive::log::{self, AlignOptions, Aligned, Clock, Inventory, Series, Stamp, Want, bag};
+use omnidrive::log::{
+    self, AlignOptions, Clock, Dropped, Inventory, RowClock, Series, Stamp, Streamed, Tell, Told,
+    Want, bag,
+};
 use omnidrive::planner::Format;
 
 use crate::cli::ColumnArgs;
@@ -108,7 +111,7 @@ pub struct RowTimes {
     clock: String,
     /// The table's column names.
     names: Vec<String>,
-    t: Vec<f64>,
+    t: RowClock,
     /// What `t` counts from, ns (a bag's clock's first sample; 0 for a data log).
     pub origin: i64,
 }
@@ -119,11 +122,15 @@ impl RowTimes {
     pub fn locate(&self, e: omnidrive::Error) -> anyhow::Error {
         let at = |line: u64| {
             let row = line.saturating_sub(2) as usize;
-            match self.t.get(row) {
+            match self.t.time(row) {
                 Some(t) => format!("t = {t} s (row {} on the clock '{}')", row + 1, self.clock),
                 None => format!("row {}", row + 1),
             }
         };
+        // The log's own error comes first, as when it was read whole before any row.
+        if let Some(log) = self.t.settle() {
+            return log.into();
+        }
         match e {
             omnidrive::Error::Row { line, problem } => {
                 BadInput(format!("{}: {problem}", at(line))).into()
@@ -173,54 +180,63 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
         ))
         .into());
     }
-    let (series, timed) = match source.format {
+    // Without --clock the first series is the clock: --topic's trajectory comes first.
+    let align = AlignOptions {
+        clock: options.clock.clone().map_or(Clock::First, Clock::Of),
+        hold: options.hold,
+        turn: Some(turn),
+        from_clock_start: source.format == Format::Bag,
+    };
+    let tell = warnings(&name, options.quiet);
+    let (streamed, timed) = match source.format {
         Format::Wpilog => {
+            let bytes = whole(&source.stream)?;
             if wants.is_empty() {
-                let bytes = whole(&source.stream)?;
                 let inventory = log::wpilog::inventory(&bytes).with_context(|| name.clone())?;
                 return Err(BadInput(unmapped(&name, &inventory, false)).into());
             }
-            let bytes = whole(&source.stream)?;
-            let read = log::wpilog::read(&bytes, &wants).with_context(|| name.clone())?;
-            if let (Some(at), false) = (read.truncated_at, options.quiet) {
-                crate::exit::say(format_args!(
-                    "warning: {name}: the log is cut short inside the record at byte {at}: \
-                     read up to the record before it"
-                ));
-            }
-            (read.series, true)
+            let streamed =
+                log::wpilog::stream(bytes, &wants, &align, tell).with_context(|| name.clone())?;
+            (streamed, true)
         }
-        Format::Bag => read_bag(source, &wants)?,
+        Format::Bag => {
+            let (series, timed) = read_bag(source, &wants)?;
+            let mut tell = tell;
+            let streamed = log::stream::stream(series, &align, &mut tell)
+                .with_context(|| name.clone())?;
+            (streamed, timed)
+        }
         _ => unreachable!("only logs are read here"),
     };
-    // Without --clock the first series is the clock: --topic's trajectory comes first.
-    let clock = options.clock.clone().map_or(Clock::First, Clock::Of);
-    let aligned = log::align(
-        series,
-        &AlignOptions {
-            clock,
-            hold: options.hold,
-            turn: Some(turn),
-            from_clock_start: source.format == Format::Bag,
-        },
-    )
-    .with_context(|| name.clone())?;
-    if !options.quiet {
-        warn_dropped(&name, &aligned);
-    }
-    let origin = aligned.origin;
-    let Aligned { table, clock, .. } = aligned;
-    let t = table.columns()[0].clone();
+    let Streamed {
+        table,
+        clock,
+        origin,
+        rows,
+    } = streamed;
     let names = table.names().to_vec();
     Ok(LogRows {
         table,
         at: RowTimes {
             clock,
             names,
-            t,
+            t: rows,
             origin,
         },
         timed,
+    })
+}
+
+/// What a log's reading tells on the way (unless `quiet`): a cut, rows dropped at the ends.
+fn warnings(name: &str, quiet: bool) -> Tell {
+    let name = name.to_string();
+    Box::new(move |told| match told {
+        _ if quiet => {}
+        Told::Cut { at } => crate::exit::say(format_args!(
+            "warning: {name}: the log is cut short inside the record at byte {at}: read up to \
+             the record before it"
+        )),
+        Told::Dropped { clock, dropped } => warn_dropped(&name, clock, dropped),
     })
 }
 
@@ -333,7 +349,7 @@ fn unmapped(name: &str, inventory: &Inventory, bag: bool) -> String {
 
 /// Warns about the rows of the clock dropped at the ends because a signal had no sample
 /// around them.
-fn warn_dropped(name: &str, aligned: &Aligned) {
+fn warn_dropped(name: &str, clock: &str, dropped: &[Dropped]) {
     let rows = |n: usize| -> String {
         if n == 1 {
             "1 row".into()
@@ -341,8 +357,7 @@ fn warn_dropped(name: &str, aligned: &Aligned) {
             format!("{n} rows")
         }
     };
-    let clock = &aligned.clock;
-    for d in &aligned.dropped {
+    for d in dropped {
         let signal = &d.signal;
         let said = match (d.start, d.end) {
             (n, 0) => format!(

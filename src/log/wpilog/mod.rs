@@ -20,12 +20,14 @@ mod pack;
 mod records;
 mod resolve;
 mod schema;
+mod streamed;
 
 use std::collections::{HashMap, HashSet};
 
 use records::{Control, Cut, Ids, Records, control, records_start};
 use resolve::{Extract, Misfit, entry_of, extract};
 use schema::Schemas;
+pub use streamed::stream;
 
 use super::{Inventory, Item, Series, Want};
 use crate::error::{Result, WpilogError, WpilogProblem};
@@ -136,7 +138,12 @@ fn read_to_cut(bytes: &[u8], wants: &[Want]) -> Result<(Read, Option<Cut>)> {
             out[e.want].values.reserve(scan.starts[k].count as usize);
         }
     }
-    decode(bytes, &scan, &plans, &mut out)?;
+    decode(bytes, &scan, &plans, &mut |want, t, value| {
+        let s = &mut out[want];
+        s.times.push(t);
+        s.values.push(value);
+        true
+    })?;
     for s in &mut out {
         sort_by_time(s);
     }
@@ -147,8 +154,14 @@ fn read_to_cut(bytes: &[u8], wants: &[Want]) -> Result<(Read, Option<Cut>)> {
     Ok((read, scan.cut))
 }
 
-/// The second pass: every wanted record's numbers onto the end of their series.
-fn decode(bytes: &[u8], scan: &Scan, plans: &[Vec<Extract>], out: &mut [Series]) -> Result<()> {
+/// The second pass: every wanted record's numbers, in file order, to `sink` (the want, the
+/// time in ns, the value), until it says stop (false).
+fn decode(
+    bytes: &[u8],
+    scan: &Scan,
+    plans: &[Vec<Extract>],
+    sink: &mut impl FnMut(usize, i64, f64) -> bool,
+) -> Result<()> {
     let mut records = Records::new(bytes, scan.first);
     let mut ids = Ids::default();
     let mut starts = 0u32;
@@ -192,9 +205,9 @@ fn decode(bytes: &[u8], scan: &Scan, plans: &[Vec<Extract>], out: &mut [Series])
                 };
                 WpilogError::at(r.offset as u64, problem).in_entry(&started.name)
             })?;
-            let s = &mut out[e.want];
-            s.times.push(t);
-            s.values.push(value);
+            if !sink(e.want, t, value) {
+                return Ok(());
+            }
         }
     }
     Ok(())
@@ -240,6 +253,8 @@ struct Started {
     /// Started while another entry of the same name was live: the two entries' records
     /// cannot be told apart by name.
     twin: bool,
+    /// Its records are in time order in the file.
+    ordered: bool,
 }
 
 /// The first pass: every Start, with its records' count and span, and the schemas.
@@ -294,6 +309,7 @@ impl Scan {
                             offset: r.offset,
                             schema_of: name.strip_prefix(SCHEMA_PREFIX).map(str::to_owned),
                             twin,
+                            ordered: true,
                         });
                     }
                     Control::Finish { id } => {
@@ -316,6 +332,9 @@ impl Scan {
                 .ok_or_else(|| at(WpilogProblem::NotStarted { id: r.id }))?;
             let started = &mut scan.starts[k as usize];
             started.count += 1;
+            if started.span.is_some_and(|(_, latest)| r.micros < latest) {
+                started.ordered = false;
+            }
             started.span = Some(match started.span {
                 Some((a, b)) => (a.min(r.micros), b.max(r.micros)),
                 None => (r.micros, r.micros),
@@ -332,6 +351,30 @@ impl Scan {
             }
         }
         Ok(scan)
+    }
+
+    /// True when the records of every want (`wants` of them) are in time order in the file:
+    /// those of each of its entry's starts, and the starts one after another.
+    fn in_order(&self, plans: &[Vec<Extract>], wants: usize) -> bool {
+        let mut last: Vec<Option<u64>> = vec![None; wants];
+        for (started, plan) in self.starts.iter().zip(plans) {
+            if plan.is_empty() {
+                continue;
+            }
+            if !started.ordered {
+                return false;
+            }
+            let Some((first, end)) = started.span else {
+                continue;
+            };
+            for e in plan {
+                if last[e.want].is_some_and(|l| first < l) {
+                    return false;
+                }
+                last[e.want] = Some(end);
+            }
+        }
+        true
     }
 
     /// For every start, what to read of its records for `wants` (nothing for most).

@@ -1,0 +1,485 @@
+//! A log's rows made while the command already converts the first ones: the rows of
+//! [`align`](super::align), the same numbers, handed over in batches from a thread of their
+//! own as the streamed rows of a [`Table`].
+//!
+//! A data log whose wanted records are in time order is decoded and aligned at once: a row
+//! of the clock is made as soon as every signal has a sample at or after its time (or the
+//! log has ended), so the decoding runs beside the command instead of before it. Any other
+//! log (records out of order, a bag) is read whole first, as before, and only the alignment
+//! runs beside the command.
+//!
+//! What is told about the log stays what reading it whole tells, in the same order: when
+//! anything stops the rows early (a problem in the log, or the command's own error), the
+//! log is read whole once more, and its error, if it has one, is the error
+//! ([`RowClock::settle`]); its warnings (a cut, dropped rows) are told only when reading it
+//! whole would have told them, before the command's error.
+
+use std::sync::{Arc, Mutex, PoisonError, mpsc};
+
+use super::Series;
+use super::align::{self, AlignOptions, Dropped};
+use crate::error::{Error, LogProblem, Result};
+use crate::io::Table;
+use crate::io::pipeline::AHEAD;
+use crate::io::schema::ANGLES;
+
+/// Rows per batch handed to the command.
+const ROWS: usize = 1024;
+
+/// A log's warnings, told once each is certain.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Told<'a> {
+    /// The log is cut short inside the record at this byte; the records before are read.
+    Cut {
+        /// The record's offset.
+        at: u64,
+    },
+    /// Rows of the clock were dropped at the ends (possibly none).
+    Dropped {
+        /// The signal whose times are the rows.
+        clock: &'a str,
+        /// The rows dropped, per signal that dropped any.
+        dropped: &'a [Dropped],
+    },
+}
+
+/// What a streamed log tells, on whichever thread knows it.
+pub type Tell = Box<dyn FnMut(Told<'_>) + Send>;
+
+/// A log's rows, streamed.
+#[derive(Debug)]
+pub struct Streamed {
+    /// `t` (seconds) and one column per signal: a streamed table, read once.
+    pub table: Table,
+    /// The signal whose times are the rows.
+    pub clock: String,
+    /// What `t` counts from, ns (as [`super::Aligned::origin`]).
+    pub origin: i64,
+    /// Each row's time, and the log's own verdict.
+    pub rows: RowClock,
+}
+
+/// The times of the rows made so far, and the log's verdict once the rows stop.
+#[derive(Clone, Default)]
+pub struct RowClock(Arc<Shared>);
+
+#[derive(Default)]
+struct Shared {
+    /// `t` of every row handed over.
+    times: Mutex<Vec<f64>>,
+    /// The log's own error, found when the rows stopped early.
+    error: Mutex<Option<Error>>,
+    /// The thread making the rows.
+    producer: Mutex<Option<std::thread::JoinHandle<()>>>,
+}
+
+impl std::fmt::Debug for RowClock {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let rows = lock(&self.0.times).len();
+        write!(f, "RowClock({rows} rows)")
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+impl RowClock {
+    /// The time `t` (seconds) of row `row` (0-based), if it was handed over.
+    pub fn time(&self, row: usize) -> Option<f64> {
+        lock(&self.0.times).get(row).copied()
+    }
+
+    /// Waits for the rows' thread to end (a command that stopped reading lets it end), and
+    /// gives the log's own error if it has one: what reading the log whole reports before
+    /// any row is converted, and so what a command's error gives way to. Once: later calls
+    /// give `None`.
+    pub fn settle(&self) -> Option<Error> {
+        let producer = lock(&self.0.producer).take();
+        if let Some(handle) = producer
+            && let Err(panic) = handle.join()
+        {
+            std::panic::resume_unwind(panic);
+        }
+        lock(&self.0.error).take()
+    }
+}
+
+/// Where batches go: to a thread reading them a few ahead, or (no thread) all kept.
+enum Tx {
+    Ahead(mpsc::SyncSender<Result<Vec<f64>>>),
+    All(mpsc::Sender<Result<Vec<f64>>>),
+}
+
+impl Tx {
+    fn send(&self, batch: Result<Vec<f64>>) -> bool {
+        match self {
+            Tx::Ahead(tx) => tx.send(batch).is_ok(),
+            Tx::All(tx) => tx.send(batch).is_ok(),
+        }
+    }
+}
+
+/// The batches on their way to the command.
+pub(super) struct Out {
+    tx: Tx,
+    clock: RowClock,
+    batch: Vec<f64>,
+    width: usize,
+    /// The command stopped reading.
+    hung_up: bool,
+}
+
+impl Out {
+    fn new(tx: Tx, clock: RowClock, width: usize) -> Out {
+        Out {
+            tx,
+            clock,
+            batch: Vec::with_capacity(ROWS * width),
+            width,
+            hung_up: false,
+        }
+    }
+
+    /// Hands the batch over when it is full, or now with `now`; false once the command has
+    /// stopped reading.
+    fn flush(&mut self, now: bool) -> bool {
+        if self.hung_up {
+            return false;
+        }
+        if self.batch.is_empty() || (!now && self.batch.len() < ROWS * self.width) {
+            return true;
+        }
+        let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(ROWS * self.width));
+        lock(&self.clock.0.times).extend(batch.iter().step_by(self.width).copied());
+        if !self.tx.send(Ok(batch)) {
+            self.hung_up = true;
+        }
+        !self.hung_up
+    }
+
+    /// Ends the rows with `e` (unless the command has stopped reading).
+    fn fail(&mut self, e: Error) {
+        if !self.hung_up {
+            self.tx.send(Err(e));
+        }
+    }
+
+    /// The command stopped reading.
+    pub(super) fn hung_up(&self) -> bool {
+        self.hung_up
+    }
+}
+
+/// Starts `produce` on a thread of its own, handing its rows (`names.len()` numbers each) to
+/// the streamed table, a few batches ahead of the command. When no thread can be spawned,
+/// `produce` runs here, and every row is made before the first is read.
+pub(super) fn spawn<P>(names: Vec<String>, clock: String, origin: i64, produce: P) -> Streamed
+where
+    P: FnOnce(&mut Out, &RowClock) + Send + 'static,
+{
+    let rows = RowClock::default();
+    let width = names.len();
+    let produce = Arc::new(Mutex::new(Some(produce)));
+    let (tx, rx) = mpsc::sync_channel(AHEAD);
+    let (there, shared) = (Arc::clone(&produce), rows.clone());
+    let spawned = std::thread::Builder::new().spawn(move || {
+        if let Some(produce) = lock(&there).take() {
+            produce(&mut Out::new(Tx::Ahead(tx), shared.clone(), width), &shared);
+        }
+    });
+    let rx = match spawned {
+        Ok(handle) => {
+            *lock(&rows.0.producer) = Some(handle);
+            rx
+        }
+        Err(_) => {
+            let (tx, rx) = mpsc::channel();
+            if let Some(produce) = lock(&produce).take() {
+                produce(&mut Out::new(Tx::All(tx), rows.clone(), width), &rows);
+            }
+            rx
+        }
+    };
+    Streamed {
+        table: Table::streamed(names, rx),
+        clock,
+        origin,
+        rows,
+    }
+}
+
+/// `series` read whole, aligned on a thread of their own: the errors of [`align`](super::align)
+/// come here, before any row, and the dropped rows are told now.
+pub fn stream(mut series: Vec<Series>, options: &AlignOptions, tell: &mut Tell) -> Result<Streamed> {
+    align::prepare(&mut series, options)?;
+    let clock = align::clock_of(&series, &options.clock)?;
+    let (_, _, dropped) = align::covered(&series, clock)?;
+    tell(Told::Dropped {
+        clock: &series[clock].signal,
+        dropped: &dropped,
+    });
+    let mut aligner = Aligner::new(series, options, true)?;
+    let (names, clock, origin) = aligner.heads();
+    Ok(spawn(names, clock, origin, move |out, _| {
+        if aligner.rows(out) {
+            out.flush(true);
+        }
+    }))
+}
+
+/// The clock's rows made as samples arrive, as [`align`](super::align) makes them from
+/// whole series.
+pub(super) struct Aligner {
+    signals: Vec<Signal>,
+    clock: usize,
+    hold: bool,
+    turn: f64,
+    per_radian: f64,
+    origin: i64,
+    /// The clock's next row: the index of its sample.
+    row: usize,
+    /// Every sample has arrived.
+    done: bool,
+    /// Rows kept so far.
+    kept: usize,
+}
+
+/// One signal's samples not yet passed by the rows.
+struct Signal {
+    ours: String,
+    signal: String,
+    radians: bool,
+    angle: bool,
+    /// The index of `times[0]` among all the signal's samples.
+    base: usize,
+    times: Vec<i64>,
+    values: Vec<f64>,
+    first: Option<i64>,
+    last: Option<i64>,
+    /// Unwrapping: the last raw value and the offset added to it.
+    previous: f64,
+    offset: f64,
+    /// The index of the last sample at or before the last row kept.
+    k: usize,
+    /// Rows dropped before its first sample and after its last.
+    start: usize,
+    end: usize,
+}
+
+impl Signal {
+    /// The value at `t`, a row's time within the signal's span whose samples around it
+    /// have arrived.
+    #[inline]
+    fn at(&mut self, t: i64, hold: bool) -> f64 {
+        let len = self.base + self.times.len();
+        while self.k + 1 < len && self.times[self.k + 1 - self.base] <= t {
+            self.k += 1;
+        }
+        let at = self.k - self.base;
+        let (t0, v0) = (self.times[at], self.values[at]);
+        if hold || t == t0 || self.k + 1 == len {
+            return v0;
+        }
+        let (t1, v1) = (self.times[at + 1], self.values[at + 1]);
+        let f = (t - t0) as f64 / (t1 - t0) as f64;
+        v0 + (v1 - v0) * f
+    }
+
+    /// Forgets the samples before `from` once they are many.
+    fn trim(&mut self, from: usize) {
+        let n = from - self.base;
+        if n >= 4 * ROWS && 2 * n >= self.times.len() {
+            self.times.drain(..n);
+            self.values.drain(..n);
+            self.base = from;
+        }
+    }
+}
+
+impl Aligner {
+    /// An aligner of `series`: their samples already there, checked and prepared
+    /// ([`align::prepare`]) when `whole`; else none yet, to be [`Aligner::push`]ed (then
+    /// `t` counts from 0: [`AlignOptions::from_clock_start`] needs the clock's first sample).
+    pub(super) fn new(series: Vec<Series>, options: &AlignOptions, whole: bool) -> Result<Self> {
+        let clock = align::clock_of(&series, &options.clock)?;
+        let turn = options.turn.unwrap_or(std::f64::consts::TAU);
+        let signals = series
+            .into_iter()
+            .map(|s| Signal {
+                angle: ANGLES.contains(&s.ours.as_str()),
+                ours: s.ours,
+                signal: s.signal,
+                radians: s.radians,
+                base: 0,
+                first: s.times.first().copied(),
+                last: s.times.last().copied(),
+                times: s.times,
+                values: s.values,
+                previous: 0.0,
+                offset: 0.0,
+                k: 0,
+                start: 0,
+                end: 0,
+            })
+            .collect::<Vec<_>>();
+        let origin = match (options.from_clock_start, signals[clock].first) {
+            (true, Some(t)) => t,
+            _ => 0,
+        };
+        Ok(Aligner {
+            signals,
+            clock,
+            hold: options.hold,
+            turn,
+            per_radian: turn / std::f64::consts::TAU,
+            origin,
+            row: 0,
+            done: whole,
+            kept: 0,
+        })
+    }
+
+    /// The table's names, the clock's signal and the origin of `t`.
+    pub(super) fn heads(&self) -> (Vec<String>, String, i64) {
+        let names = std::iter::once(crate::io::schema::TIME.to_string())
+            .chain(self.signals.iter().map(|s| s.ours.clone()))
+            .collect();
+        (names, self.signals[self.clock].signal.clone(), self.origin)
+    }
+
+    /// The next sample of signal `s` (in time order): checked as [`align`](super::align)
+    /// checks a series, and prepared as it prepares one.
+    #[inline]
+    pub(super) fn push(&mut self, s: usize, t: i64, value: f64) -> Result<()> {
+        let sig = &mut self.signals[s];
+        if sig.last.is_some_and(|last| t <= last) {
+            return Err(Error::Log(LogProblem::RepeatedTime {
+                signal: sig.signal.clone(),
+                t,
+            }));
+        }
+        if !value.is_finite() {
+            return Err(Error::Log(LogProblem::NotFinite {
+                signal: sig.signal.clone(),
+                t,
+                value,
+            }));
+        }
+        let mut v = value;
+        if sig.radians && self.per_radian != 1.0 {
+            v *= self.per_radian;
+        }
+        if sig.angle {
+            if sig.first.is_some() {
+                let step = v - sig.previous;
+                sig.offset -= self.turn * (step / self.turn).round();
+                sig.previous = v;
+                v += sig.offset;
+            } else {
+                sig.previous = v;
+            }
+        }
+        if sig.first.is_none() {
+            sig.first = Some(t);
+        }
+        sig.last = Some(t);
+        sig.times.push(t);
+        sig.values.push(v);
+        Ok(())
+    }
+
+    /// Makes every row that is ready into `out`; false once the command stopped reading.
+    pub(super) fn rows(&mut self, out: &mut Out) -> bool {
+        let hold = self.hold;
+        loop {
+            let c = &self.signals[self.clock];
+            if self.row >= c.base + c.times.len() {
+                break;
+            }
+            let t = c.times[self.row - c.base];
+            if !self.done && !self.signals.iter().all(|s| s.last.is_some_and(|l| l >= t)) {
+                break;
+            }
+            self.row += 1;
+            let mut kept = true;
+            for s in &mut self.signals {
+                // Every signal has samples here: see `finish`.
+                let (first, last) = (s.first.unwrap_or(i64::MIN), s.last.unwrap_or(i64::MAX));
+                if t < first {
+                    s.start += 1;
+                    kept = false;
+                } else if t > last {
+                    s.end += 1;
+                    kept = false;
+                }
+            }
+            if !kept {
+                continue;
+            }
+            self.kept += 1;
+            out.batch.push((t - self.origin) as f64 / 1e9);
+            for s in &mut self.signals {
+                out.batch.push(s.at(t, hold));
+            }
+            if !out.flush(false) {
+                return false;
+            }
+        }
+        let (clock, row) = (self.clock, self.row);
+        for (k, s) in self.signals.iter_mut().enumerate() {
+            let from = if k == clock { s.k.min(row) } else { s.k };
+            s.trim(from);
+        }
+        true
+    }
+
+    /// Every sample has arrived: the last rows, and those dropped at the ends (or the
+    /// problem that leaves no row). Rows not handed over when the command stopped reading.
+    pub(super) fn finish(&mut self, out: &mut Out) -> Result<Vec<Dropped>> {
+        if let Some(s) = self.signals.iter().find(|s| s.first.is_none()) {
+            return Err(Error::Log(LogProblem::NoSamples {
+                signal: s.signal.clone(),
+            }));
+        }
+        self.done = true;
+        if self.rows(out) {
+            out.flush(true);
+        }
+        if self.kept == 0 {
+            let clock = self.signals[self.clock].signal.clone();
+            return Err(Error::Log(LogProblem::NoOverlap {
+                late: clock.clone(),
+                early: clock.clone(),
+                clock,
+            }));
+        }
+        Ok(self
+            .signals
+            .iter()
+            .filter(|s| s.start > 0 || s.end > 0)
+            .map(|s| Dropped {
+                signal: s.signal.clone(),
+                start: s.start,
+                end: s.end,
+            })
+            .collect())
+    }
+}
+
+/// The rows stopped early: `whole` reads the log whole (telling what it tells), and its
+/// error, if it has one, is the log's verdict ([`RowClock::settle`]); `own` is the problem
+/// that stopped the rows, if one did, handed to the command as its error.
+pub(super) fn settle_whole(
+    out: &mut Out,
+    rows: &RowClock,
+    own: Option<Error>,
+    whole: impl FnOnce() -> Result<()>,
+) {
+    if let Err(e) = whole() {
+        *lock(&rows.0.error) = Some(e);
+    }
+    if let Some(own) = own {
+        out.fail(own);
+    }
+}

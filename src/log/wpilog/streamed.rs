@@ -1,0 +1,97 @@
+//! A data log's rows made as it is decoded ([`stream`]): see [`crate::log::stream`].
+
+use super::{Scan, decode, read_to_cut};
+use crate::error::{Error, Result};
+use crate::log::stream::{self, Aligner, Streamed, Tell, Told};
+use crate::log::{AlignOptions, Series, Want, align};
+
+/// The rows that [`super::read`] then [`align`] give of the log in `bytes`, made on a thread
+/// of their own while the command reads the first ones; `tell` hears the log's warnings (a
+/// cut, dropped rows) once they are certain, before the rows end. Errors of the log's
+/// header and entries come here; one in its records ends the rows, and is the log's verdict
+/// ([`stream::RowClock::settle`]).
+///
+/// The records are decoded as they lie when those of every wanted entry are in time order
+/// (what a logger writes); else the log is read whole first, and only the alignment runs
+/// beside the command.
+pub fn stream<B>(bytes: B, wants: &[Want], options: &AlignOptions, mut tell: Tell) -> Result<Streamed>
+where
+    B: std::ops::Deref<Target = [u8]> + Send + 'static,
+{
+    let mut scan = Scan::of(&bytes)?;
+    let plans = scan.plans(wants)?;
+    let heads: Vec<Series> = wants
+        .iter()
+        .enumerate()
+        .map(|(w, want)| Series {
+            ours: want.ours.clone(),
+            signal: want.signal.clone(),
+            radians: plans.iter().flatten().any(|e| e.want == w && e.radians),
+            ..Series::default()
+        })
+        .collect();
+    let aligner = match Aligner::new(heads, options, false) {
+        Ok(aligner) if !options.from_clock_start && scan.in_order(&plans, wants.len()) => aligner,
+        // Read whole: its errors in the order reading whole finds them.
+        _ => {
+            let (read, _) = read_to_cut(&bytes, wants)?;
+            if let Some(at) = read.truncated_at {
+                tell(Told::Cut { at });
+            }
+            return stream::stream(read.series, options, &mut tell);
+        }
+    };
+    let (names, clock, origin) = aligner.heads();
+    let (wants, options, clock_name) = (wants.to_vec(), options.clone(), clock.clone());
+    let mut aligner = aligner;
+    Ok(stream::spawn(names, clock, origin, move |out, rows| {
+        let bytes = &*bytes;
+        let mut own: Option<Error> = None;
+        let mut pushed = 0usize;
+        let decoded = decode(bytes, &scan, &plans, &mut |want, t, value| {
+            if let Err(e) = aligner.push(want, t, value) {
+                own = Some(e);
+                return false;
+            }
+            pushed += 1;
+            // Rows are looked for every so many samples, not at each.
+            !pushed.is_multiple_of(1024) || aligner.rows(out)
+        });
+        let end = match decoded {
+            Err(e) => Err(Some(e)),
+            Ok(()) => match own.take() {
+                Some(e) => Err(Some(e)),
+                None if out.hung_up() => Err(None),
+                None => aligner.finish(out).map_err(Some),
+            },
+        };
+        match end {
+            Ok(dropped) if !out.hung_up() => {
+                if let Some(cut) = scan.cut {
+                    tell(Told::Cut {
+                        at: cut.offset as u64,
+                    });
+                }
+                tell(Told::Dropped {
+                    clock: &clock_name,
+                    dropped: &dropped,
+                });
+            }
+            end => {
+                let own = end.err().flatten();
+                stream::settle_whole(out, rows, own, || {
+                    let (read, _) = read_to_cut(bytes, &wants)?;
+                    if let Some(at) = read.truncated_at {
+                        tell(Told::Cut { at });
+                    }
+                    let aligned = align(read.series, &options)?;
+                    tell(Told::Dropped {
+                        clock: &aligned.clock,
+                        dropped: &aligned.dropped,
+                    });
+                    Ok(())
+                });
+            }
+        }
+    }))
+}
