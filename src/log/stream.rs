@@ -211,7 +211,11 @@ where
 
 /// `series` read whole, aligned on a thread of their own: the errors of [`align`](super::align)
 /// come here, before any row, and the dropped rows are told now.
-pub fn stream(mut series: Vec<Series>, options: &AlignOptions, tell: &mut Tell) -> Result<Streamed> {
+pub fn stream(
+    mut series: Vec<Series>,
+    options: &AlignOptions,
+    tell: &mut Tell,
+) -> Result<Streamed> {
     align::prepare(&mut series, options)?;
     let clock = align::clock_of(&series, &options.clock)?;
     let (_, _, dropped) = align::covered(&series, clock)?;

@@ -202,8 +202,8 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
         Format::Bag => {
             let (series, timed) = read_bag(source, &wants)?;
             let mut tell = tell;
-            let streamed = log::stream::stream(series, &align, &mut tell)
-                .with_context(|| name.clone())?;
+            let streamed =
+                log::stream::stream(series, &align, &mut tell).with_context(|| name.clone())?;
             (streamed, timed)
         }
         _ => unreachable!("only logs are read here"),

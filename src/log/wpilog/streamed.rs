@@ -5,6 +5,9 @@ use crate::error::{Error, Result};
 use crate::log::stream::{self, Aligner, Streamed, Tell, Told};
 use crate::log::{AlignOptions, Series, Want, align};
 
+/// Samples decoded between two looks for rows that are ready.
+const LOOK: usize = 64;
+
 /// The rows that [`super::read`] then [`align`] give of the log in `bytes`, made on a thread
 /// of their own while the command reads the first ones; `tell` hears the log's warnings (a
 /// cut, dropped rows) once they are certain, before the rows end. Errors of the log's
@@ -14,7 +17,12 @@ use crate::log::{AlignOptions, Series, Want, align};
 /// The records are decoded as they lie when those of every wanted entry are in time order
 /// (what a logger writes); else the log is read whole first, and only the alignment runs
 /// beside the command.
-pub fn stream<B>(bytes: B, wants: &[Want], options: &AlignOptions, mut tell: Tell) -> Result<Streamed>
+pub fn stream<B>(
+    bytes: B,
+    wants: &[Want],
+    options: &AlignOptions,
+    mut tell: Tell,
+) -> Result<Streamed>
 where
     B: std::ops::Deref<Target = [u8]> + Send + 'static,
 {
@@ -55,7 +63,7 @@ where
             }
             pushed += 1;
             // Rows are looked for every so many samples, not at each.
-            !pushed.is_multiple_of(1024) || aligner.rows(out)
+            !pushed.is_multiple_of(LOOK) || aligner.rows(out)
         });
         let end = match decoded {
             Err(e) => Err(Some(e)),

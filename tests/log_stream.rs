@@ -1,0 +1,341 @@
+//! A log's rows streamed while it is decoded (`log::wpilog::stream`, `log::stream::stream`)
+//! are the rows of reading it whole then aligning it (`wpilog::read`, `log::align`): the same
+//! numbers bit for bit, the same warnings, and the same error, whatever the order of the
+//! records, a cut, a repeated time or a NaN in the middle, and when the command stops
+//! reading early.
+
+use std::sync::{Arc, Mutex};
+
+use omnidrive::io::{Columns, CsvIn, Record, Table};
+use omnidrive::log::{self, AlignOptions, Aligned, Clock, Streamed, Tell, Told, Want, wpilog};
+use proptest::prelude::*;
+
+/// A data log written here: the header, then records with the shortest lengths that fit.
+struct Log(Vec<u8>);
+
+impl Log {
+    fn new() -> Log {
+        let mut bytes = b"WPILOG".to_vec();
+        bytes.extend(0x0100u16.to_le_bytes());
+        bytes.extend(0u32.to_le_bytes());
+        Log(bytes)
+    }
+
+    fn record(&mut self, id: u32, micros: u64, payload: &[u8]) {
+        let len = |v: u64| (1..8).find(|&n| v < 1u64 << (8 * n)).unwrap_or(8);
+        let (li, ls, lt) = (
+            len(u64::from(id)).min(4),
+            len(payload.len() as u64).min(4),
+            len(micros),
+        );
+        self.0
+            .push(((li - 1) | ((ls - 1) << 2) | ((lt - 1) << 4)) as u8);
+        self.0.extend(&id.to_le_bytes()[..li]);
+        self.0.extend(&(payload.len() as u32).to_le_bytes()[..ls]);
+        self.0.extend(&micros.to_le_bytes()[..lt]);
+        self.0.extend(payload);
+    }
+
+    fn start(&mut self, id: u32, name: &str, kind: &str) {
+        let mut p = vec![0u8];
+        p.extend(id.to_le_bytes());
+        for text in [name, kind, ""] {
+            p.extend((text.len() as u32).to_le_bytes());
+            p.extend(text.as_bytes());
+        }
+        self.record(0, 0, &p);
+    }
+}
+
+/// Our names of the entries `/e0`, `/e1`, … (`gyro` is an angle: unwrapped).
+const OURS: [&str; 4] = ["x", "gyro", "y", "omega"];
+
+/// What was told, as text.
+fn listener() -> (Tell, Arc<Mutex<Vec<String>>>) {
+    let heard = Arc::new(Mutex::new(Vec::new()));
+    let ears = Arc::clone(&heard);
+    let tell: Tell = Box::new(move |told: Told<'_>| {
+        ears.lock().unwrap().push(match told {
+            Told::Cut { at } => format!("cut at {at}"),
+            Told::Dropped { clock, dropped } => format!("{clock}: dropped {dropped:?}"),
+        })
+    });
+    (tell, heard)
+}
+
+/// The told warnings of reading whole: the cut (read's), then the dropped rows.
+fn told_whole(read: &wpilog::Read, aligned: &Aligned) -> Vec<String> {
+    let mut told: Vec<String> = read
+        .truncated_at
+        .iter()
+        .map(|at| format!("cut at {at}"))
+        .collect();
+    told.push(format!("{}: dropped {:?}", aligned.clock, aligned.dropped));
+    told
+}
+
+/// Up to `stop` rows of a streamed table, as a command reads them; then the error that
+/// ended them, if one did before `stop`.
+fn rows_of(table: Table, stop: usize) -> (Vec<Vec<u64>>, Option<String>) {
+    let width = table.names().len();
+    let mut csv = CsvIn::<std::io::Empty>::table(table, &Columns::default()).unwrap();
+    let mut record = Record::default();
+    let mut rows = Vec::new();
+    while rows.len() < stop {
+        match csv.next_record(&mut record) {
+            Ok(Some(line)) => rows.push(
+                (0..width)
+                    .map(|k| record.number(k, line, "?").unwrap().to_bits())
+                    .collect(),
+            ),
+            Ok(None) => return (rows, None),
+            Err(e) => return (rows, Some(e.to_string())),
+        }
+    }
+    (rows, None)
+}
+
+/// The rows of an aligned table, as bits.
+fn rows_whole(aligned: &Aligned) -> Vec<Vec<u64>> {
+    let columns = aligned.table.columns();
+    (0..aligned.table.rows())
+        .map(|r| columns.iter().map(|c| c[r].to_bits()).collect())
+        .collect()
+}
+
+/// A log of `signals` (each a list of (µs, value)), its records in the order of `order`
+/// (indices into all the records, signal by signal), then `cut` bytes cut off its end.
+fn build(signals: &[Vec<(u64, f64)>], order: &[usize], cut: usize) -> Vec<u8> {
+    let mut log = Log::new();
+    for k in 0..signals.len() {
+        log.start(k as u32 + 1, &format!("/e{k}"), "double");
+    }
+    let all: Vec<(u32, u64, f64)> = signals
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| s.iter().map(move |&(t, v)| (k as u32 + 1, t, v)))
+        .collect();
+    for &i in order {
+        let (id, t, v) = all[i];
+        log.record(id, t, &v.to_le_bytes());
+    }
+    let mut bytes = log.0;
+    bytes.truncate(bytes.len() - cut.min(8));
+    bytes
+}
+
+/// Checks that streaming `bytes` gives what reading it whole gives; `stop` rows are read
+/// before the command stops.
+fn same_as_whole(bytes: Vec<u8>, wants: &[Want], options: &AlignOptions, stop: usize) {
+    let whole = wpilog::read(&bytes, wants).and_then(|read| {
+        let aligned = log::align(read.series.clone(), options)?;
+        Ok((read, aligned))
+    });
+    let (tell, heard) = listener();
+    let streamed = wpilog::stream(bytes, wants, options, tell);
+    match whole {
+        Ok((read, aligned)) => {
+            let Streamed {
+                table,
+                clock,
+                origin,
+                rows: clock_rows,
+            } = streamed.unwrap();
+            assert_eq!((clock.as_str(), origin), (aligned.clock.as_str(), 0));
+            let (rows, error) = rows_of(table, stop);
+            assert_eq!(error, None);
+            let want = rows_whole(&aligned);
+            assert_eq!(rows[..], want[..rows.len().min(want.len())]);
+            if stop > want.len() {
+                assert_eq!(rows.len(), want.len());
+            }
+            assert!(clock_rows.settle().is_none());
+            assert_eq!(*heard.lock().unwrap(), told_whole(&read, &aligned));
+            if let Some(first) = rows.first() {
+                assert_eq!(clock_rows.time(0), Some(f64::from_bits(first[0])));
+            }
+        }
+        Err(e) => {
+            let said = e.to_string();
+            match streamed {
+                Err(early) => assert_eq!(early.to_string(), said),
+                Ok(s) => {
+                    let (_, error) = rows_of(s.table, stop);
+                    let verdict = s.rows.settle().expect("the log's error");
+                    assert_eq!(verdict.to_string(), said);
+                    // The rows end with an error, unless the command stopped first.
+                    if error.is_none() {
+                        assert!(stop < usize::MAX);
+                    }
+                }
+            }
+            // Nothing told that reading whole would not have told: at most the cut.
+            assert!(heard.lock().unwrap().iter().all(|t| t.starts_with("cut")));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn streamed_rows_are_those_of_the_whole_log(
+        signals in proptest::collection::vec(
+            (0u64..300, proptest::collection::vec((1u64..40, -4.0f64..4.0), 0..80)), 1..4),
+        swaps in proptest::collection::vec(any::<prop::sample::Index>(), 0..3),
+        repeat in proptest::option::weighted(0.1, any::<prop::sample::Index>()),
+        nan in proptest::option::weighted(0.1, any::<prop::sample::Index>()),
+        cut in prop_oneof![4 => Just(0usize), 1 => 1usize..8],
+        clock in 0usize..5,
+        hold in any::<bool>(),
+        degrees in any::<bool>(),
+        stop in prop_oneof![3 => Just(usize::MAX), 1 => 0usize..30],
+    ) {
+        let mut signals: Vec<Vec<(u64, f64)>> = signals
+            .iter()
+            .map(|(at, steps)| {
+                steps.iter().scan(*at, |t, &(dt, v)| { *t += dt; Some((*t, v)) }).collect()
+            })
+            .collect();
+        let total: usize = signals.iter().map(Vec::len).sum();
+        let mut at_of: Vec<(usize, usize)> = Vec::new();
+        for (k, s) in signals.iter().enumerate() {
+            at_of.extend((0..s.len()).map(|i| (k, i)));
+        }
+        if total > 0 {
+            if let Some(r) = repeat {
+                let (k, i) = at_of[r.index(total)];
+                if i > 0 {
+                    signals[k][i].0 = signals[k][i - 1].0;
+                }
+            }
+            if let Some(n) = nan {
+                let (k, i) = at_of[n.index(total)];
+                signals[k][i].1 = f64::NAN;
+            }
+        }
+        // Every record in time order (as a logger writes), then a few swapped.
+        let mut order: Vec<usize> = (0..total).collect();
+        order.sort_by_key(|&i| {
+            let (k, j) = at_of[i];
+            signals[k][j].0
+        });
+        for s in &swaps {
+            if total > 1 {
+                let i = s.index(total - 1);
+                order.swap(i, i + 1);
+            }
+        }
+        let bytes = build(&signals, &order, cut);
+        let wants: Vec<Want> = (0..signals.len())
+            .map(|k| Want::new(OURS[k], format!("/e{k}")))
+            .collect();
+        let options = AlignOptions {
+            clock: match clock {
+                0 => Clock::First,
+                4 => Clock::Of("/none".into()),
+                k => Clock::Of(format!("/e{}", k.min(signals.len()) - 1)),
+            },
+            hold,
+            turn: degrees.then_some(360.0),
+            from_clock_start: false,
+        };
+        same_as_whole(bytes, &wants, &options, stop);
+    }
+}
+
+/// A long log, every record in order: many batches, and memory trimmed on the way.
+#[test]
+fn a_long_log_in_order_streams_every_row() {
+    let n = 50_000u64;
+    let clock: Vec<(u64, f64)> = (0..n).map(|k| (1000 + 20 * k, k as f64 * 0.001)).collect();
+    let gyro: Vec<(u64, f64)> = (0..n / 2)
+        .map(|k| (990 + 40 * k, (k as f64 * 0.37).sin() * 3.1))
+        .collect();
+    let signals = [clock, gyro];
+    let mut order: Vec<usize> = (0..signals[0].len() + signals[1].len()).collect();
+    let time = |i: usize| {
+        if i < signals[0].len() {
+            signals[0][i].0
+        } else {
+            signals[1][i - signals[0].len()].0
+        }
+    };
+    order.sort_by_key(|&i| time(i));
+    let wants = [Want::new("x", "/e0"), Want::new("gyro", "/e1")];
+    for hold in [false, true] {
+        let options = AlignOptions {
+            hold,
+            ..AlignOptions::default()
+        };
+        same_as_whole(build(&signals, &order, 0), &wants, &options, usize::MAX);
+        // A command that stops after a few rows: the log is fine, its warnings still told.
+        same_as_whole(build(&signals, &order, 0), &wants, &options, 3000);
+    }
+}
+
+/// A log whose last record holds a NaN: the rows before it are made, then the error is the
+/// one reading whole gives, also to a command that failed on its own at an earlier row.
+#[test]
+fn an_error_late_in_the_log_is_its_verdict_even_after_the_command_stopped() {
+    let n = 20_000u64;
+    let mut clock: Vec<(u64, f64)> = (0..n).map(|k| (10 * k, k as f64)).collect();
+    clock[n as usize - 1].1 = f64::NAN;
+    let order: Vec<usize> = (0..n as usize).collect();
+    let wants = [Want::new("x", "/e0")];
+    let bytes = build(&[clock], &order, 0);
+    let whole = wpilog::read(&bytes, &wants)
+        .and_then(|r| log::align(r.series, &AlignOptions::default()))
+        .unwrap_err()
+        .to_string();
+    assert_eq!(whole, "'/e0' at 0.19999 s: NaN is not a finite number");
+    for stop in [10, usize::MAX] {
+        let (tell, heard) = listener();
+        let s = wpilog::stream(bytes.clone(), &wants, &AlignOptions::default(), tell).unwrap();
+        let (rows, error) = rows_of(s.table, stop);
+        if stop == usize::MAX {
+            assert!(error.is_some());
+            assert!(rows.len() > 1000, "{}", rows.len());
+        }
+        assert_eq!(s.rows.settle().unwrap().to_string(), whole);
+        assert!(heard.lock().unwrap().is_empty());
+    }
+}
+
+/// Series read whole (a bag's) stream the rows of `align`, and its errors come before any.
+#[test]
+fn whole_series_stream_the_rows_of_align() {
+    let series = |ours: &str, times: &[i64], values: &[f64]| log::Series {
+        ours: ours.into(),
+        signal: format!("/{ours}"),
+        times: times.to_vec(),
+        values: values.to_vec(),
+        radians: ours == "phi",
+    };
+    let make = || {
+        vec![
+            series("x", &[0, 10, 20, 30, 40], &[0.0, 1.0, 2.0, 3.0, 4.0]),
+            series("phi", &[5, 25, 35], &[3.0, -3.0, 3.1]),
+        ]
+    };
+    let options = AlignOptions {
+        turn: Some(360.0),
+        from_clock_start: true,
+        ..AlignOptions::default()
+    };
+    let aligned = log::align(make(), &options).unwrap();
+    let (mut tell, heard) = listener();
+    let s = log::stream::stream(make(), &options, &mut tell).unwrap();
+    assert_eq!(s.origin, aligned.origin);
+    assert_eq!(rows_of(s.table, usize::MAX), (rows_whole(&aligned), None));
+    assert_eq!(
+        *heard.lock().unwrap(),
+        [format!("/x: dropped {:?}", aligned.dropped)]
+    );
+    let mut bad = make();
+    bad[1].values[1] = f64::INFINITY;
+    let whole = log::align(bad.clone(), &options).unwrap_err().to_string();
+    assert!(whole.ends_with("inf is not a finite number"), "{whole}");
+    let e = log::stream::stream(bad, &options, &mut tell).unwrap_err();
+    assert_eq!(e.to_string(), whole);
+}
