@@ -332,13 +332,9 @@ impl Scan {
                 .ok_or_else(|| at(WpilogProblem::NotStarted { id: r.id }))?;
             let started = &mut scan.starts[k as usize];
             started.count += 1;
-            if started.span.is_some_and(|(_, latest)| r.micros < latest) {
-                started.ordered = false;
-            }
-            started.span = Some(match started.span {
-                Some((a, b)) => (a.min(r.micros), b.max(r.micros)),
-                None => (r.micros, r.micros),
-            });
+            started.ordered &= started.span.is_none_or(|(_, latest)| r.micros >= latest);
+            let (a, b) = started.span.unwrap_or((r.micros, r.micros));
+            started.span = Some((a.min(r.micros), b.max(r.micros)));
             if let Some(name) = &started.schema_of {
                 let text = std::str::from_utf8(r.payload).map_err(|_| {
                     at(WpilogProblem::BadSchema {
@@ -351,30 +347,6 @@ impl Scan {
             }
         }
         Ok(scan)
-    }
-
-    /// True when the records of every want (`wants` of them) are in time order in the file:
-    /// those of each of its entry's starts, and the starts one after another.
-    fn in_order(&self, plans: &[Vec<Extract>], wants: usize) -> bool {
-        let mut last: Vec<Option<u64>> = vec![None; wants];
-        for (started, plan) in self.starts.iter().zip(plans) {
-            if plan.is_empty() {
-                continue;
-            }
-            if !started.ordered {
-                return false;
-            }
-            let Some((first, end)) = started.span else {
-                continue;
-            };
-            for e in plan {
-                if last[e.want].is_some_and(|l| first < l) {
-                    return false;
-                }
-                last[e.want] = Some(end);
-            }
-        }
-        true
     }
 
     /// For every start, what to read of its records for `wants` (nothing for most).

@@ -1,8 +1,9 @@
 //! A data log's rows made as it is decoded ([`stream`]): see [`crate::log::stream`].
 
+use super::resolve::Extract;
 use super::{Scan, decode, read_to_cut};
 use crate::error::{Error, Result};
-use crate::log::stream::{self, Aligner, Streamed, Tell, Told};
+use crate::log::stream::{self, Aligner, Out, RowClock, Streamed, Tell, Told};
 use crate::log::{AlignOptions, Series, Want, align};
 
 /// Samples decoded between two looks for rows that are ready.
@@ -50,13 +51,38 @@ where
         }
     };
     let (names, clock, origin) = aligner.heads();
-    let (wants, options, clock_name) = (wants.to_vec(), options.clone(), clock.clone());
-    let mut aligner = aligner;
+    let job = Job {
+        scan,
+        plans,
+        aligner,
+        wants: wants.to_vec(),
+        options: options.clone(),
+        clock: clock.clone(),
+        tell,
+    };
     Ok(stream::spawn(names, clock, origin, move |out, rows| {
-        let bytes = &*bytes;
+        job.run(&bytes, out, rows)
+    }))
+}
+
+/// A data log decoded into rows on the rows' thread.
+struct Job {
+    scan: Scan,
+    plans: Vec<Vec<Extract>>,
+    aligner: Aligner,
+    wants: Vec<Want>,
+    options: AlignOptions,
+    /// The clock's signal.
+    clock: String,
+    tell: Tell,
+}
+
+impl Job {
+    fn run(mut self, bytes: &[u8], out: &mut Out, rows: &RowClock) {
+        let (aligner, tell) = (&mut self.aligner, &mut self.tell);
         let mut own: Option<Error> = None;
         let mut pushed = 0usize;
-        let decoded = decode(bytes, &scan, &plans, &mut |want, t, value| {
+        let decoded = decode(bytes, &self.scan, &self.plans, &mut |want, t, value| {
             if let Err(e) = aligner.push(want, t, value) {
                 own = Some(e);
                 return false;
@@ -75,24 +101,25 @@ where
         };
         match end {
             Ok(dropped) if !out.hung_up() => {
-                if let Some(cut) = scan.cut {
+                if let Some(cut) = self.scan.cut {
                     tell(Told::Cut {
                         at: cut.offset as u64,
                     });
                 }
                 tell(Told::Dropped {
-                    clock: &clock_name,
+                    clock: &self.clock,
                     dropped: &dropped,
                 });
             }
             end => {
                 let own = end.err().flatten();
+                let (wants, options) = (&self.wants, &self.options);
                 stream::settle_whole(out, rows, own, || {
-                    let (read, _) = read_to_cut(bytes, &wants)?;
+                    let (read, _) = read_to_cut(bytes, wants)?;
                     if let Some(at) = read.truncated_at {
                         tell(Told::Cut { at });
                     }
-                    let aligned = align(read.series, &options)?;
+                    let aligned = align(read.series, options)?;
                     tell(Told::Dropped {
                         clock: &aligned.clock,
                         dropped: &aligned.dropped,
@@ -101,5 +128,31 @@ where
                 });
             }
         }
-    }))
+    }
+}
+
+impl Scan {
+    /// True when the records of every want (`wants` of them) are in time order in the file:
+    /// those of each of its entry's starts, and the starts one after another.
+    fn in_order(&self, plans: &[Vec<Extract>], wants: usize) -> bool {
+        let mut last: Vec<Option<u64>> = vec![None; wants];
+        for (started, plan) in self.starts.iter().zip(plans) {
+            if plan.is_empty() {
+                continue;
+            }
+            if !started.ordered {
+                return false;
+            }
+            let Some((first, end)) = started.span else {
+                continue;
+            };
+            for e in plan {
+                if last[e.want].is_some_and(|l| first < l) {
+                    return false;
+                }
+                last[e.want] = Some(end);
+            }
+        }
+        true
+    }
 }
