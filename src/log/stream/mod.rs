@@ -1,5 +1,5 @@
 //! A log's rows made while the command already converts the first ones: the rows of
-//! [`align`](super::align), the same numbers, handed over in batches from a thread of their
+//! [`align`](crate::log::align()), the same numbers, handed over in batches from a thread of their
 //! own as the streamed rows of a [`Table`].
 //!
 //! A data log whose wanted records are in time order is decoded and aligned at once: a row
@@ -212,7 +212,7 @@ where
     }
 }
 
-/// `series` read whole, aligned on a thread of their own: the errors of [`align`](super::align)
+/// `series` read whole, aligned on a thread of their own: the errors of [`align`](crate::log::align())
 /// come here, before any row, and the dropped rows are told now.
 pub fn stream(
     mut series: Vec<Series>,
