@@ -12,7 +12,8 @@
 #    on the first one's clock) against the same six CSV columns;
 # 3. odometry of wheel speeds: a ROS 2 bag of sensor_msgs/JointState (omnidrive's own writer)
 #    against the same CSV.
-# Peak resident memory is printed beside each. Needs GNU time (/usr/bin/time). Scratch files
+# Peak resident memory (the most of the runs) and the median CPU time (user + sys) are printed
+# beside each. Needs GNU time (/usr/bin/time). Scratch files
 # go to $BENCH_DIR (default a temporary folder), removed at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,7 +27,7 @@ od=target/release/omnidrive
 target/release/examples/gen_log "$n" "$dir"
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
-measure() { /usr/bin/time -f "%e %M" -o "$dir/time" "$@" >/dev/null; cat "$dir/time"; }
+measure() { /usr/bin/time -f "%e %M %U %S" -o "$dir/time" "$@" >/dev/null; cat "$dir/time"; }
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -56,11 +57,12 @@ bench() {
     measure $csv_cmd >> "$dir/csv.t"
     measure $log_cmd >> "$dir/log.t"
   done
-  local c l cm lm
+  local c l cm lm cc lc
   c=$(cut -d' ' -f1 "$dir/csv.t" | median); l=$(cut -d' ' -f1 "$dir/log.t" | median)
   cm=$(cut -d' ' -f2 "$dir/csv.t" | sort -g | tail -1); lm=$(cut -d' ' -f2 "$dir/log.t" | sort -g | tail -1)
-  printf "%-34s CSV %6.3f s %7.1f MiB   log %6.3f s %7.1f MiB   log/CSV %.2f\n" \
-    "$label" "$c" "$(echo "$cm/1024" | bc -l)" "$l" "$(echo "$lm/1024" | bc -l)" "$(echo "$l/$c" | bc -l)"
+  cc=$(awk '{print $3 + $4}' "$dir/csv.t" | median); lc=$(awk '{print $3 + $4}' "$dir/log.t" | median)
+  printf "%-34s CSV %6.3f s %7.1f MiB   log %6.3f s %7.1f MiB   log/CSV %.2f   CPU (user+sys) CSV %.2f s log %.2f s\n" \
+    "$label" "$c" "$(echo "$cm/1024" | bc -l)" "$l" "$(echo "$lm/1024" | bc -l)" "$(echo "$l/$c" | bc -l)" "$cc" "$lc"
 }
 bench "convert, Pose2d struct (.wpilog)" \
   "$od convert -r $robot $dir/pose.csv -o $dir/out.csv" \
