@@ -135,15 +135,17 @@ struct Body<'a> {
 impl<'a> Body<'a> {
     /// The next `n` bytes.
     fn take(&mut self, n: usize) -> Result<&'a [u8], BagProblem> {
-        let bytes = self
+        let Some(bytes) = self
             .at
             .checked_add(n)
             .and_then(|end| self.bytes.get(self.at..end))
-            // Built only when it is the error: dropping one at every field cost 6 % of a
-            // bag's reading.
-            .ok_or_else(|| BagProblem::TooShort {
+        else {
+            // Built only when it is the error: building and dropping one at every field
+            // (`ok_or`) cost 6 % of a bag's reading.
+            return Err(BagProblem::TooShort {
                 length: self.length as u64,
-            })?;
+            });
+        };
         self.at += n;
         Ok(bytes)
     }
