@@ -339,3 +339,88 @@ fn whole_series_stream_the_rows_of_align() {
     let e = log::stream::stream(bad, &options, &mut tell).unwrap_err();
     assert_eq!(e.to_string(), whole);
 }
+
+mod common;
+
+/// A data log of four encoders and a gyro, every record in time order, 100 Hz; the gyro's
+/// sample `nan_at` (if any) a NaN, and the gyro starting `late` samples after the encoders.
+fn encoder_log(n: u64, nan_at: Option<usize>, late: u64) -> Vec<u8> {
+    let names = [
+        "/Drive/FL/Position",
+        "/Drive/FR/Position",
+        "/Drive/RL/Position",
+        "/Drive/RR/Position",
+        "/Gyro/Yaw",
+    ];
+    let mut log = Log::new();
+    for (k, name) in names.iter().enumerate() {
+        log.start(k as u32 + 1, name, "double");
+    }
+    for i in 0..n {
+        let t = 10_000 * (i + 1);
+        for k in 0..4u32 {
+            log.record(
+                k + 1,
+                t,
+                &(i as f64 * 0.01 * f64::from(k + 1)).to_le_bytes(),
+            );
+        }
+        if i >= late {
+            let gyro = if nan_at == Some(i as usize) {
+                f64::NAN
+            } else {
+                i as f64 * 1e-3
+            };
+            log.record(5, t, &gyro.to_le_bytes());
+        }
+    }
+    log.0
+}
+
+/// Through the command line: a NaN late in a long log fails the run with the log's located
+/// error, after rows were already converted, and leaves no output; rows dropped at the start
+/// are warned about once the log has been read.
+#[test]
+fn a_late_error_in_a_streamed_log_leaves_nothing_written() {
+    let dir = std::env::temp_dir().join(format!("omnidrive-log-stream-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let map = "pos_fl=/Drive/FL/Position,pos_fr=/Drive/FR/Position,pos_rl=/Drive/RL/Position,\
+               pos_rr=/Drive/RR/Position,gyro=/Gyro/Yaw";
+    let log = dir.join("late.wpilog");
+    let out = dir.join("out.csv");
+    std::fs::write(&log, encoder_log(20_000, Some(19_000), 0)).unwrap();
+    let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
+    let args = [
+        "odometry",
+        "-r",
+        "robots/mecanum.yaml",
+        log_s,
+        "--map",
+        map,
+        "-o",
+        out_s,
+    ];
+    let run = common::omnidrive(common::root(), &args, None);
+    let said = common::text(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{said}");
+    assert!(
+        said.contains("'/Gyro/Yaw' at 190.01 s: NaN is not a finite number"),
+        "{said}"
+    );
+    assert!(!said.contains("warning"), "{said}");
+    assert!(!out.exists());
+
+    std::fs::write(&log, encoder_log(20_000, None, 3)).unwrap();
+    let run = common::omnidrive(common::root(), &args, None);
+    let said = common::text(&run.stderr);
+    assert!(run.status.success(), "{said}");
+    assert!(
+        said.contains(
+            "dropped 3 rows of '/Drive/FL/Position' before the first sample of '/Gyro/Yaw'"
+        ),
+        "{said}"
+    );
+    let rows = std::fs::read_to_string(&out).unwrap().lines().count();
+    assert_eq!(rows, 1 + 20_000 - 3);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
