@@ -19,6 +19,13 @@ pub use values::*;
 #[derive(Debug, Parser)]
 #[command(name = "omnidrive", version, propagate_version = true)]
 pub struct Cli {
+    /// Make every warning an error: exit status 2 and nothing written. For CI, where a
+    /// warning on standard error goes unread: a heading in degrees read as radians, a gyro in
+    /// the other unit, epoch timestamps, rows of a log dropped at its ends, a cut log, wheels
+    /// that slip or an encoder wired backwards, a robot's doubtful geometry. --quiet does not
+    /// hide them from --strict.
+    #[arg(long, global = true)]
+    pub strict: bool,
     #[command(subcommand)]
     pub command: Command,
 }

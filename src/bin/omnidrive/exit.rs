@@ -40,6 +40,43 @@ impl Usage {
     }
 }
 
+/// A warning that `--strict` made an error: the command stops before anything is written.
+#[derive(Debug, thiserror::Error)]
+#[error("{0} (an error with --strict)")]
+pub struct Strict(String);
+
+/// Whether `--strict` was given: set once, before the command runs.
+static STRICT: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Makes every later [`warn`] an error (`--strict`).
+pub fn set_strict(strict: bool) {
+    STRICT.store(strict, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Whether warnings are errors (`--strict`): a command that would skip a check to stay quiet
+/// runs it anyway.
+pub fn strict() -> bool {
+    STRICT.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// A warning: `omnidrive: warning: <message>` on standard error; with `--strict`, an error
+/// (exit 2) instead, which the caller returns before its output is kept.
+pub fn warn(message: std::fmt::Arguments<'_>) -> Result<(), Strict> {
+    if strict() {
+        return Err(Strict(format!("warning: {message}")));
+    }
+    say(format_args!("warning: {message}"));
+    Ok(())
+}
+
+/// [`warn`], except that a `quiet` command says nothing (`--strict` still makes it an error).
+pub fn warn_unless(quiet: bool, message: std::fmt::Arguments<'_>) -> Result<(), Strict> {
+    if quiet && !strict() {
+        return Ok(());
+    }
+    warn(message)
+}
+
 /// An input the user named cannot be used: a missing file, an unwritable output folder.
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
@@ -64,7 +101,11 @@ pub fn outcome(err: &anyhow::Error) -> Outcome {
         return Outcome::ClosedPipe;
     }
     for cause in err.chain() {
-        if cause.is::<Usage>() || cause.is::<BadInput>() || cause.is::<clap::Error>() {
+        if cause.is::<Usage>()
+            || cause.is::<BadInput>()
+            || cause.is::<Strict>()
+            || cause.is::<clap::Error>()
+        {
             return Outcome::Report(Exit::BadInput);
         }
         if let Some(e) = cause.downcast_ref::<omnidrive::Error>() {

@@ -344,23 +344,30 @@ pub fn completions(shell: clap_complete::Shell, cmd: &mut clap::Command) -> Resu
 /// Warns when the first time of a CSV file looks like an epoch and is read as written: its
 /// steps lose digits as doubles. Standard input (which cannot be read twice) and anything but
 /// a regular file are not looked at; a file that cannot be read is left to the reading proper.
-pub fn warn_epoch(source: &crate::config::Source, delimiter: u8, columns: &omnidrive::io::Columns) {
+pub fn warn_epoch(
+    source: &crate::config::Source,
+    delimiter: u8,
+    columns: &omnidrive::io::Columns,
+) -> Result<(), crate::exit::Strict> {
     if source.format != omnidrive::planner::Format::Csv {
-        return;
+        return Ok(());
     }
     let Some(path) = source.stream.path().filter(|p| p.is_file()) else {
-        return;
+        return Ok(());
     };
-    let Ok(file) = File::open(path) else { return };
+    let Ok(file) = File::open(path) else {
+        return Ok(());
+    };
     if let Ok(Some(t)) = omnidrive::io::epoch_start(file, delimiter, columns) {
-        crate::exit::say(format_args!(
-            "warning: {}: the first time is {} s, which looks like an epoch (a clock since \
-             1970), not a time since the start: pass --time-origin first to count from the \
-             first row, exactly",
+        crate::exit::warn(format_args!(
+            "{}: the first time is {} s, which looks like an epoch (a clock since 1970), not \
+             a time since the start: pass --time-origin first to count from the first row, \
+             exactly",
             path.display(),
             crate::report::number(t)
-        ));
+        ))?;
     }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -182,11 +182,14 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
             }
             let bytes = whole(&source.stream)?;
             let read = log::wpilog::read(&bytes, &wants).with_context(|| name.clone())?;
-            if let (Some(at), false) = (read.truncated_at, options.quiet) {
-                crate::exit::say(format_args!(
-                    "warning: {name}: the log is cut short inside the record at byte {at}: \
-                     read up to the record before it"
-                ));
+            if let Some(at) = read.truncated_at {
+                crate::exit::warn_unless(
+                    options.quiet,
+                    format_args!(
+                        "{name}: the log is cut short inside the record at byte {at}: read up \
+                         to the record before it"
+                    ),
+                )?;
             }
             (read.series, true)
         }
@@ -205,9 +208,7 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
         },
     )
     .with_context(|| name.clone())?;
-    if !options.quiet {
-        warn_dropped(&name, &aligned);
-    }
+    warn_dropped(&name, &aligned, options.quiet)?;
     let origin = aligned.origin;
     let Aligned { table, clock, .. } = aligned;
     let t = table.columns()[0].clone();
@@ -236,10 +237,8 @@ fn read_bag(source: &Source, wants: &[Want]) -> Result<(Vec<Series>, bool)> {
         .into());
     };
     let bag = bag::Bag::open(path).with_context(|| name.clone())?;
-    if !options.quiet {
-        for damage in bag.damage() {
-            crate::exit::say(format_args!("warning: {name}: {damage}"));
-        }
+    for damage in bag.damage() {
+        crate::exit::warn_unless(options.quiet, format_args!("{name}: {damage}"))?;
     }
     let mut series = Vec::new();
     let mut timed = true;
@@ -333,7 +332,7 @@ fn unmapped(name: &str, inventory: &Inventory, bag: bool) -> String {
 
 /// Warns about the rows of the clock dropped at the ends because a signal had no sample
 /// around them.
-fn warn_dropped(name: &str, aligned: &Aligned) {
+fn warn_dropped(name: &str, aligned: &Aligned, quiet: bool) -> Result<(), crate::exit::Strict> {
     let rows = |n: usize| -> String {
         if n == 1 {
             "1 row".into()
@@ -359,10 +358,12 @@ fn warn_dropped(name: &str, aligned: &Aligned) {
                 rows(b)
             ),
         };
-        crate::exit::say(format_args!(
-            "warning: {name}: dropped {said} (not extrapolated)"
-        ));
+        crate::exit::warn_unless(
+            quiet,
+            format_args!("{name}: dropped {said} (not extrapolated)"),
+        )?;
     }
+    Ok(())
 }
 
 /// `omnidrive inspect`: a log's entries or a bag's topics, with their types, counts and
@@ -377,17 +378,17 @@ pub fn inspect(path: &std::path::Path, out: &mut dyn std::io::Write) -> Result<(
                 .ok()
                 .and_then(|r| r.truncated_at)
             {
-                crate::exit::say(format_args!(
-                    "warning: {name}: the log is cut short inside the record at byte {at}: \
-                     listed up to the record before it"
-                ));
+                crate::exit::warn(format_args!(
+                    "{name}: the log is cut short inside the record at byte {at}: listed up to \
+                     the record before it"
+                ))?;
             }
             inventory
         }
         Format::Bag => {
             let bag = bag::Bag::open(path).with_context(|| name.clone())?;
             for damage in bag.damage() {
-                crate::exit::say(format_args!("warning: {name}: {damage}"));
+                crate::exit::warn(format_args!("{name}: {damage}"))?;
             }
             bag.inventory().with_context(|| name.clone())?
         }

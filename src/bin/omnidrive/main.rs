@@ -40,6 +40,7 @@ use report::{LimitTable, PlannerContext, PlannerLines, RobotReport};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    exit::set_strict(cli.strict);
     let result = match cli.command {
         Command::Convert(args) => run(args.config(), convert),
         Command::Check(args) => run(args.config(), check),
@@ -73,10 +74,7 @@ fn run<C>(config: Result<C, exit::Usage>, command: fn(&C) -> Result<Exit>) -> Re
 fn check(config: &CheckConfig) -> Result<Exit> {
     let robot = load_robot(&config.robot)?;
     for warning in robot.warnings() {
-        exit::say(format_args!(
-            "warning: {}: {warning}",
-            config.robot.display()
-        ));
+        exit::warn(format_args!("{}: {warning}", config.robot.display()))?;
     }
     let Some(input) = &config.trajectory else {
         let mut out = io::stdout().lock();
@@ -87,7 +85,7 @@ fn check(config: &CheckConfig) -> Result<Exit> {
     let converter =
         Converter::new(&robot, config.options.clone()).map_err(exit::Usage::from_library)?;
     let name = input.name();
-    files::warn_epoch(input, config.options.delimiter, &config.options.columns);
+    files::warn_epoch(input, config.options.delimiter, &config.options.columns)?;
     let (report, context) = match planned::open(input, config.options.path, |r| r)? {
         Input::Rows(reader, at) => {
             at.require_timing(&name)?;
@@ -106,7 +104,7 @@ fn check(config: &CheckConfig) -> Result<Exit> {
         }
     };
     if config.options.path.heading_unit == HeadingUnit::Radians {
-        warn_degrees_read_as_radians(&name, &report.heading);
+        warn_degrees_read_as_radians(&name, &report.heading)?;
     }
     let verdict = if report.within_limits {
         Exit::Ok
@@ -144,7 +142,7 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
         &config.input,
         config.options.delimiter,
         &config.options.columns,
-    );
+    )?;
     let Input::Rows(input, at) = planned::open(&config.input, path, |r| r)? else {
         return Err(exit::Usage::new("odometry reads wheel positions or speeds").into());
     };
@@ -168,12 +166,12 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
             } else {
                 "is it in radians? Then leave out --heading-unit deg"
             };
-            exit::say(format_args!(
-                "warning: {source}: the gyro turns {ratio:.3} times as far as the wheels: {hint}"
-            ));
+            exit::warn(format_args!(
+                "{source}: the gyro turns {ratio:.3} times as far as the wheels: {hint}"
+            ))?;
         }
         if let Some(suspect) = summary.slip.suspect() {
-            exit::say(format_args!("warning: {source}: {}", report_slip(&suspect)));
+            exit::warn(format_args!("{source}: {}", report_slip(&suspect)))?;
         }
         Ok(())
     })?;
@@ -230,7 +228,7 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
         None => omnidrive::tools::plot::PlotLimits::default(),
     };
     let source = config.input.name();
-    files::warn_epoch(&config.input, config.delimiter, &config.columns);
+    files::warn_epoch(&config.input, config.delimiter, &config.columns)?;
     let (input, delimiter, columns): (Box<dyn io::Read + Send>, u8, omnidrive::io::Columns) =
         match planned::open(&config.input, omnidrive::PathOptions::default(), |r| r)? {
             Input::Rows(Rows::Text(reader), _) => {
@@ -280,12 +278,12 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
     logs::refuse_log_output(&config.output, "retime", false)?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
-    if !config.quiet {
+    if !config.quiet || exit::strict() {
         files::warn_epoch(
             &config.input,
             config.options.delimiter,
             &config.options.columns,
-        );
+        )?;
     }
     let input = planned::open(&config.input, config.options.path, |r| r)?;
     let traj_out = planned::writes_traj(&config.output);
@@ -294,11 +292,12 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
         Input::Rows(reader, at) if !traj_out && at.timed => {
             let mut summary = None;
             with_output(&config.output, |out| {
-                summary = Some(
+                let retimed =
                     omnidrive::retime::retime(&robot, reader, out, config.options.clone())
                         .map_err(|e| at.locate(e))
-                        .with_context(|| source.clone())?,
-                );
+                        .with_context(|| source.clone())?;
+                retime_warnings(config, &retimed)?;
+                summary = Some(retimed);
                 Ok(())
             })?;
             summary
@@ -306,12 +305,32 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
         input => Some(retime_job(config, robot, input, traj_out)?),
     };
     if let Some(s) = summary.filter(|_| !config.quiet) {
-        if config.options.path.heading_unit == HeadingUnit::Radians {
-            warn_degrees_read_as_radians(&source, &s.heading);
-        }
         exit::say(format_args!("{}", report::RetimeLine(&s)));
     }
     Ok(Exit::Ok)
+}
+
+/// What a retimed path warns about, before its output is kept: a heading that looks like
+/// degrees; with --strict also poses dropped as repeats (the summary counts them), since the
+/// output then has fewer rows than the input.
+fn retime_warnings(
+    config: &RetimeConfig,
+    summary: &omnidrive::retime::RetimeSummary,
+) -> Result<(), exit::Strict> {
+    let source = config.input.name();
+    if config.options.path.heading_unit == HeadingUnit::Radians {
+        if !config.quiet || exit::strict() {
+            warn_degrees_read_as_radians(&source, &summary.heading)?;
+        }
+    }
+    if exit::strict() && summary.dropped > 0 && config.options.rate.is_none() {
+        exit::warn(format_args!(
+            "{source}: {} poses dropped (repeats, or too close to the one before for their \
+             times to differ): the output has fewer rows than the input",
+            summary.dropped
+        ))?;
+    }
+    Ok(())
 }
 
 /// Retimes an input read whole (a planner's file, or CSV for a `.traj` output) and writes
@@ -341,6 +360,7 @@ fn retime_job(
                 }
             })
             .with_context(|| source.clone())?;
+    retime_warnings(config, &retimed.summary)?;
     let mut note = None;
     with_output(&config.output, |out| {
         if traj_out {
@@ -399,18 +419,13 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
         Reading::ThisThread
     };
     let progress = Progress::new(config);
-    let degrees = if !config.quiet && config.options.path.heading_unit == HeadingUnit::Radians {
-        Degrees::Warn
-    } else {
-        Degrees::Quiet
-    };
-    if !config.quiet {
-        for warning in robot.warnings() {
-            exit::say(format_args!(
-                "warning: {}: {warning}",
-                config.robot.display()
-            ));
-        }
+    // Warnings are looked for when they are said, or when --strict makes them errors.
+    let warns = !config.quiet || exit::strict();
+    for warning in robot.warnings() {
+        exit::warn_unless(
+            config.quiet,
+            format_args!("{}: {warning}", config.robot.display()),
+        )?;
     }
     if config.jobs.len() == 1 {
         let converter = Converter::new(&robot, config.job_options(&config.jobs[0]))
@@ -421,7 +436,7 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
             (config.planner, &config.log),
             reading,
             &progress,
-            degrees,
+            warns,
         )?;
         progress.finish();
         return Ok(Exit::Ok);
@@ -431,7 +446,7 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
             .map_err(|e| exit::Usage::from_library(e).into())
             .and_then(|converter| {
                 let how = (config.planner, &config.log);
-                convert_one(&converter, job, how, reading, &progress, degrees)
+                convert_one(&converter, job, how, reading, &progress, warns)
             });
         progress.file_done();
         done
@@ -458,30 +473,24 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
     Ok(status)
 }
 
-/// Whether a conversion reports a heading that looks like degrees read as radians.
-#[derive(Clone, Copy, PartialEq)]
-enum Degrees {
-    Warn,
-    Quiet,
-}
-
-/// Converts one file, reading as `reading` and `planner` say and warning as `degrees` says.
+/// Converts one file, reading as `reading` and `planner` say, and looking for what to warn
+/// about when `warns`.
 fn convert_one(
     converter: &Converter,
     job: &Job,
     (planner, log): (omnidrive::planner::ReadOptions, &logs::LogOptions),
     reading: Reading,
     progress: &Progress,
-    degrees: Degrees,
+    warns: bool,
 ) -> Result<()> {
     let source = job.input.name();
     let options = converter.options();
-    if degrees == Degrees::Warn {
+    if warns {
         files::warn_epoch(
             &job.source(planner, log),
             options.delimiter,
             &options.columns,
-        );
+        )?;
     }
     let input = planned::open(&job.source(planner, log), options.path, |r| {
         progress.wrap(r)
@@ -521,8 +530,8 @@ fn convert_one(
             logs::write_wheels((&csv, options.output_delimiter), origin, out)?;
         }
         progress.rows(summary.rows);
-        if degrees == Degrees::Warn {
-            warn_degrees_read_as_radians(&source, &summary.heading);
+        if warns && options.path.heading_unit == HeadingUnit::Radians {
+            warn_degrees_read_as_radians(&source, &summary.heading)?;
         }
         Ok(())
     })
@@ -530,14 +539,18 @@ fn convert_one(
 
 /// Warns, as every command that reads a trajectory does, when a heading read in radians
 /// looks like degrees.
-fn warn_degrees_read_as_radians(source: &str, heading: &omnidrive::path::HeadingSpan) {
+fn warn_degrees_read_as_radians(
+    source: &str,
+    heading: &omnidrive::path::HeadingSpan,
+) -> Result<(), exit::Strict> {
     if heading.looks_like_degrees() {
         let (lo, hi) = heading.range();
-        exit::say(format_args!(
-            "warning: {source}: the heading spans {:.0} rad and turns up to {:.0} rad/s: \
-             is it in degrees? Then pass --heading-unit deg",
+        exit::warn(format_args!(
+            "{source}: the heading spans {:.0} rad and turns up to {:.0} rad/s: is it in \
+             degrees? Then pass --heading-unit deg",
             hi - lo,
             heading.peak_rate()
-        ));
+        ))?;
     }
+    Ok(())
 }
