@@ -255,7 +255,8 @@ pub fn limit_of<'a>(
         .unwrap()
 }
 
-/// Runs every `$ omnidrive …` line of the console blocks of the README's section `title` in a
+/// Runs every `$ omnidrive …` line of the console blocks of the README's section `title` (up to
+/// the next heading) in a
 /// folder holding links to the repository's `folders`, and asserts that each prints what the
 /// block shows (standard output, then standard error; `| tail -N` keeps the last N lines);
 /// returns how many commands ran. A block's commands run in order in the same folder, so
@@ -264,11 +265,10 @@ pub fn limit_of<'a>(
 pub fn run_readme_section(title: &str, folders: &[&str]) -> usize {
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
     let start = readme.find(title).expect(title);
-    let end = start
-        + 1
-        + readme[start + 1..]
-            .find("\n### ")
-            .unwrap_or(readme.len() - start - 1);
+    // The section ends at the next heading of level 2 or 3.
+    let rest = &readme[start + 1..];
+    let next = ["\n## ", "\n### "].map(|h| rest.find(h).unwrap_or(rest.len()));
+    let end = start + 1 + next[0].min(next[1]);
     let section = &readme[start..end];
     let dir = tempfile::tempdir().unwrap();
     for folder in folders {

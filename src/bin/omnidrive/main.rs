@@ -318,10 +318,9 @@ fn retime_warnings(
     summary: &omnidrive::retime::RetimeSummary,
 ) -> Result<(), exit::Strict> {
     let source = config.input.name();
-    if config.options.path.heading_unit == HeadingUnit::Radians {
-        if !config.quiet || exit::strict() {
-            warn_degrees_read_as_radians(&source, &summary.heading)?;
-        }
+    if config.options.path.heading_unit == HeadingUnit::Radians && (!config.quiet || exit::strict())
+    {
+        warn_degrees_read_as_radians(&source, &summary.heading)?;
     }
     if exit::strict() && summary.dropped > 0 && config.options.rate.is_none() {
         exit::warn(format_args!(
