@@ -173,6 +173,17 @@ def main():
     print(f"numpy reference {ref_time[0]:.3f} s; ratio {ref_time[0] / py[0]:.1f}×; "
           f"worst column-scaled difference {max(worst.values()):.2e} ({max(worst, key=worst.get)})")
 
+    # The least time any implementation takes: writing the output's columns once, into fresh
+    # memory, from values already computed (one multiply a column). 50x the vectorised numpy
+    # would have to be faster than that.
+    size = len(ours)
+    def floor():
+        src = t * 1.0
+        return [np.multiply(src, 1.0) for _ in range(size)]
+    write_once = median_time(floor)
+    print(f"writing the {size} output columns once: {write_once[0]:.3f} s (min {write_once[1]:.3f}); "
+          f"50× the vectorised numpy would be {ref_time[0] / 50:.3f} s")
+
     # The sample-by-sample transcription, timed on a slice and scaled (it is linear in N).
     k = min(N, 20_000)
     loop = median_time(lambda: per_sample_reference(robot, spec, t[:k], x[:k], y[:k], phi[:k]), runs=1)
