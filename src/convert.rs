@@ -228,27 +228,7 @@ impl Converter {
         let dynamics = Dynamics::new(robot, options.convention, options.standstill);
         let emit = options.emit;
         let feedforward = feedforward::groups(robot, options.feedforward, dynamics.is_some());
-        if emit.electrical {
-            let missing: Vec<&str> = robot
-                .wheels()
-                .iter()
-                .filter(|w| w.motor.is_none())
-                .map(|w| w.name.as_str())
-                .collect();
-            if !missing.is_empty() || dynamics.is_none() {
-                return Err(Error::option(
-                    Field::EmitElectrical,
-                    OptionProblem::Needs {
-                        motors: true,
-                        lacks: if missing.is_empty() {
-                            Lacks::Mass
-                        } else {
-                            Lacks::Motors(missing.iter().map(|m| m.to_string()).collect())
-                        },
-                    },
-                ));
-            }
-        }
+        check_emit(robot, emit, dynamics.is_some())?;
         // Every wheel has one where the electrical or the motors' feedforward columns are
         // written (checked above, or by `feedforward::groups`).
         let motors = if emit.electrical || feedforward.contains(&WheelGroup::Duty) {
@@ -260,15 +240,6 @@ impl Converter {
         } else {
             Vec::new()
         };
-        if emit.loads && dynamics.is_none() {
-            return Err(Error::option(
-                Field::EmitLoads,
-                OptionProblem::Needs {
-                    motors: false,
-                    lacks: Lacks::Mass,
-                },
-            ));
-        }
         let mut columns = vec![TIME.to_string()];
         if emit.state {
             columns.extend(STATE_COLUMNS.iter().map(|c| c.to_string()));
@@ -566,6 +537,42 @@ impl Converter {
     pub fn dynamics(&self) -> Option<&Dynamics> {
         self.dynamics.as_ref()
     }
+}
+
+/// Refuses the columns `emit` asks that the robot cannot give: `electrical` needs a motor on
+/// every wheel and a mass, `loads` a mass (`has_dynamics`).
+fn check_emit(robot: &Robot, emit: Emit, has_dynamics: bool) -> Result<()> {
+    if emit.electrical {
+        let missing: Vec<&str> = robot
+            .wheels()
+            .iter()
+            .filter(|w| w.motor.is_none())
+            .map(|w| w.name.as_str())
+            .collect();
+        if !missing.is_empty() || !has_dynamics {
+            return Err(Error::option(
+                Field::EmitElectrical,
+                OptionProblem::Needs {
+                    motors: true,
+                    lacks: if missing.is_empty() {
+                        Lacks::Mass
+                    } else {
+                        Lacks::Motors(missing.iter().map(|m| m.to_string()).collect())
+                    },
+                },
+            ));
+        }
+    }
+    if emit.loads && !has_dynamics {
+        return Err(Error::option(
+            Field::EmitLoads,
+            OptionProblem::Needs {
+                motors: false,
+                lacks: Lacks::Mass,
+            },
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

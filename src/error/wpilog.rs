@@ -196,6 +196,29 @@ impl fmt::Display for WpilogProblem {
                 f,
                 "element [{index}] wanted, the record's array has {len} elements"
             ),
+            WpilogProblem::UnknownStruct { .. }
+            | WpilogProblem::BadSchema { .. }
+            | WpilogProblem::EntryAbsent { .. }
+            | WpilogProblem::FieldAbsent { .. }
+            | WpilogProblem::FieldNeeded { .. }
+            | WpilogProblem::NoFields { .. }
+            | WpilogProblem::ElementNeeded { .. } => self.fmt_mapping(f),
+            WpilogProblem::TimeTooLarge { micros } => {
+                write!(f, "timestamp {micros} µs is too large for a time in ns")
+            }
+            WpilogProblem::WrongType { kind, asked } => {
+                write!(f, "type '{kind}' holds no number ({asked})")
+            }
+            WpilogProblem::Unsupported(text) => f.write_str(text),
+        }
+    }
+}
+
+impl WpilogProblem {
+    /// The problems of a `--map` against the log's entries, types and schemas, with what the
+    /// file does have.
+    fn fmt_mapping(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
             WpilogProblem::UnknownStruct { name, known } => {
                 write!(f, "no schema for struct '{name}' in the file; it has: ")?;
                 list(f, known)
@@ -237,13 +260,8 @@ impl fmt::Display for WpilogProblem {
                 f,
                 "an entry of type '{kind}' needs an element: map it as NAME[i]"
             ),
-            WpilogProblem::TimeTooLarge { micros } => {
-                write!(f, "timestamp {micros} µs is too large for a time in ns")
-            }
-            WpilogProblem::WrongType { kind, asked } => {
-                write!(f, "type '{kind}' holds no number ({asked})")
-            }
-            WpilogProblem::Unsupported(text) => f.write_str(text),
+            // Only the variants above are sent here.
+            other => write!(f, "{other:?}"),
         }
     }
 }
