@@ -19,7 +19,9 @@ pub struct Datasheet {
     pub free_speed_rpm: f64,
 }
 
-/// The presets by name (WPILib 2026 `DCMotor`; SPEC 8's table).
+/// The presets by name (WPILib 2026 `DCMotor`; SPEC 8's table, whose values these are: the
+/// NEO Vortex's free current is 3.6 A there, 3.615 A in WPILib's source, a 7e-5 difference in
+/// its k_v).
 #[rustfmt::skip]
 pub const PRESETS: &[(&str, Datasheet)] = &[
     ("cim",            Datasheet { nominal_voltage: 12.0, stall_torque: 2.42, stall_current: 133.0, free_current: 2.7,   free_speed_rpm: 5310.0 }),
@@ -28,7 +30,7 @@ pub const PRESETS: &[(&str, Datasheet)] = &[
     ("775pro",         Datasheet { nominal_voltage: 12.0, stall_torque: 0.71, stall_current: 134.0, free_current: 0.7,   free_speed_rpm: 18730.0 }),
     ("neo",            Datasheet { nominal_voltage: 12.0, stall_torque: 2.6,  stall_current: 105.0, free_current: 1.8,   free_speed_rpm: 5676.0 }),
     ("neo550",         Datasheet { nominal_voltage: 12.0, stall_torque: 0.97, stall_current: 100.0, free_current: 1.4,   free_speed_rpm: 11000.0 }),
-    ("neo_vortex",     Datasheet { nominal_voltage: 12.0, stall_torque: 3.60, stall_current: 211.0, free_current: 3.615, free_speed_rpm: 6784.0 }),
+    ("neo_vortex",     Datasheet { nominal_voltage: 12.0, stall_torque: 3.60, stall_current: 211.0, free_current: 3.6,   free_speed_rpm: 6784.0 }),
     ("falcon500",      Datasheet { nominal_voltage: 12.0, stall_torque: 4.69, stall_current: 257.0, free_current: 1.5,   free_speed_rpm: 6380.0 }),
     ("falcon500_foc",  Datasheet { nominal_voltage: 12.0, stall_torque: 5.84, stall_current: 304.0, free_current: 1.5,   free_speed_rpm: 6080.0 }),
     ("kraken_x60",     Datasheet { nominal_voltage: 12.0, stall_torque: 7.09, stall_current: 366.0, free_current: 2.0,   free_speed_rpm: 6000.0 }),
