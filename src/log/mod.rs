@@ -8,6 +8,7 @@
 
 mod align;
 pub mod bag;
+mod words;
 pub mod wpilog;
 
 pub use align::{AlignOptions, Aligned, Clock, Dropped, align};

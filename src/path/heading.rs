@@ -45,6 +45,19 @@ impl HeadingSpan {
     pub fn looks_like_degrees(&self) -> bool {
         self.hi - self.lo > std::f64::consts::TAU && self.peak_rate > 20.0
     }
+
+    /// What a heading that [looks like degrees](Self::looks_like_degrees) shows, as a
+    /// question (each front end adds how to say degrees): "the heading spans 90 rad and turns
+    /// up to 34 rad/s: is it in degrees?".
+    pub fn degrees_question(&self) -> Option<String> {
+        self.looks_like_degrees().then(|| {
+            format!(
+                "the heading spans {:.0} rad and turns up to {:.0} rad/s: is it in degrees?",
+                self.hi - self.lo,
+                self.peak_rate
+            )
+        })
+    }
 }
 
 #[cfg(test)]
@@ -69,11 +82,16 @@ mod tests {
         span.push(&state(90.0, 45.0));
         assert!(span.looks_like_degrees());
         assert_eq!((span.range(), span.peak_rate()), ((0.0, 90.0), 45.0));
+        assert_eq!(
+            span.degrees_question().as_deref(),
+            Some("the heading spans 90 rad and turns up to 45 rad/s: is it in degrees?")
+        );
         // Two turns at 3 rad/s, or 90 rad/s over half a turn: radians.
         let mut slow = HeadingSpan::default();
         slow.push(&state(0.0, 3.0));
         slow.push(&state(12.6, 3.0));
         assert!(!slow.looks_like_degrees());
+        assert_eq!(slow.degrees_question(), None);
         let mut short = HeadingSpan::default();
         short.push(&state(0.0, 90.0));
         short.push(&state(3.0, 90.0));

@@ -333,35 +333,8 @@ fn unmapped(name: &str, inventory: &Inventory, bag: bool) -> String {
 /// Warns about the rows of the clock dropped at the ends because a signal had no sample
 /// around them.
 fn warn_dropped(name: &str, aligned: &Aligned, quiet: bool) -> Result<(), crate::exit::Strict> {
-    let rows = |n: usize| -> String {
-        if n == 1 {
-            "1 row".into()
-        } else {
-            format!("{n} rows")
-        }
-    };
-    let clock = &aligned.clock;
-    for d in &aligned.dropped {
-        let signal = &d.signal;
-        let said = match (d.start, d.end) {
-            (n, 0) => format!(
-                "{} of '{clock}' before the first sample of '{signal}'",
-                rows(n)
-            ),
-            (0, n) => format!(
-                "{} of '{clock}' after the last sample of '{signal}'",
-                rows(n)
-            ),
-            (a, b) => format!(
-                "{} of '{clock}' before the first sample of '{signal}' and {} after its last",
-                rows(a),
-                rows(b)
-            ),
-        };
-        crate::exit::warn_unless(
-            quiet,
-            format_args!("{name}: dropped {said} (not extrapolated)"),
-        )?;
+    for said in aligned.dropped_words() {
+        crate::exit::warn_unless(quiet, format_args!("{name}: {said}"))?;
     }
     Ok(())
 }

@@ -171,36 +171,11 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
             ))?;
         }
         if let Some(suspect) = summary.slip.suspect() {
-            exit::warn(format_args!("{source}: {}", report_slip(&suspect)))?;
+            exit::warn(format_args!("{source}: {suspect}"))?;
         }
         Ok(())
     })?;
     Ok(Exit::Ok)
-}
-
-/// The wheel a log's slip blames, in words: its residual against the others', and whether
-/// flipping its sign explains the log.
-fn report_slip(s: &omnidrive::tools::odometry::SlipSuspect) -> String {
-    let number = report::number;
-    let mut text = format!("the wheels slip {} rad/s (RMS)", number(s.slip));
-    if s.dominant {
-        text.push_str(&format!(
-            ", most of it wheel '{}''s ({} rad/s against {} for the next wheel): is it \
-             slipping, or its radius or position wrong?",
-            s.wheel,
-            number(s.rms.0),
-            number(s.rms.1)
-        ));
-    }
-    if let Some(flipped) = s.flipped {
-        text.push_str(&format!(
-            "; with wheel '{}''s sign flipped it would be {} rad/s: flipping it explains the \
-             log (an encoder or motor wired backwards?)",
-            s.wheel,
-            number(flipped)
-        ));
-    }
-    text
 }
 
 /// Refuses an output that is the input or the robot file (compared as files).
@@ -542,14 +517,10 @@ fn warn_degrees_read_as_radians(
     source: &str,
     heading: &omnidrive::path::HeadingSpan,
 ) -> Result<(), exit::Strict> {
-    if heading.looks_like_degrees() {
-        let (lo, hi) = heading.range();
-        exit::warn(format_args!(
-            "{source}: the heading spans {:.0} rad and turns up to {:.0} rad/s: is it in \
-             degrees? Then pass --heading-unit deg",
-            hi - lo,
-            heading.peak_rate()
-        ))?;
+    match heading.degrees_question() {
+        Some(question) => exit::warn(format_args!(
+            "{source}: {question} Then pass --heading-unit deg"
+        )),
+        None => Ok(()),
     }
-    Ok(())
 }

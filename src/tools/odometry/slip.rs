@@ -52,6 +52,35 @@ pub struct SlipSuspect {
     pub flipped: Option<f64>,
 }
 
+/// The blame in words: the wheel's residual against the others', and whether flipping its
+/// sign explains the log (what `odometry` warns).
+impl std::fmt::Display for SlipSuspect {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::io::number;
+        write!(f, "the wheels slip {} rad/s (RMS)", number(self.slip))?;
+        if self.dominant {
+            write!(
+                f,
+                ", most of it wheel '{}''s ({} rad/s against {} for the next wheel): is it \
+                 slipping, or its radius or position wrong?",
+                self.wheel,
+                number(self.rms.0),
+                number(self.rms.1)
+            )?;
+        }
+        if let Some(flipped) = self.flipped {
+            write!(
+                f,
+                "; with wheel '{}''s sign flipped it would be {} rad/s: flipping it explains \
+                 the log (an encoder or motor wired backwards?)",
+                self.wheel,
+                number(flipped)
+            )?;
+        }
+        Ok(())
+    }
+}
+
 impl SlipFit {
     /// No row yet, for wheels `names` whose P_ii are `diagonal`.
     pub(super) fn new(names: Vec<String>, diagonal: Vec<f64>) -> Self {

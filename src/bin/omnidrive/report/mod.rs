@@ -17,33 +17,7 @@ fn name_width<'a>(names: impl Iterator<Item = &'a str>) -> usize {
     names.map(str::len).max().unwrap_or(0).max("wheel".len())
 }
 
-/// A number as a person writes it: at most 6 significant digits, no trailing zeros, plain
-/// between 1e-4 and 1e6 and in exponent form outside (`0.409344`, `7.805`, `2.5e-7`).
-pub fn number(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return if v == 0.0 { "0".into() } else { v.to_string() };
-    }
-    let a = v.abs();
-    if (1e-4..1e6).contains(&a) {
-        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
-        let text = format!("{v:.decimals$}");
-        let text = if text.contains('.') {
-            text.trim_end_matches('0').trim_end_matches('.')
-        } else {
-            &text
-        };
-        if text == "-0" {
-            "0".into()
-        } else {
-            text.to_string()
-        }
-    } else {
-        let text = format!("{v:.5e}");
-        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
-        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
-        format!("{mantissa}e{exponent}")
-    }
-}
+pub use omnidrive::io::number;
 
 /// A table's or a summary's number: `decimals` fixed decimals where they show at least one
 /// significant digit and the number is below 1e6 (`7.160`, `0.0827`), else 4 significant digits
