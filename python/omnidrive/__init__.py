@@ -10,12 +10,20 @@ Every function takes either numpy columns (``t, x, y, phi`` positionally, a mapp
 column name -> array such as ``omnidrive.read``'s result or a ``pandas.DataFrame``, or the
 twist forms' keywords ``vx, vy, omega`` / ``vx_body, vy_body, omega``) or a path to a file
 in any form the CLI reads (CSV, Choreo ``.traj``). Rust runs with the GIL released.
+
+What the CLI warns about (a heading in degrees read as radians, a gyro in the other unit, an
+inverted encoder, epoch times, a log's dropped rows or cut end, a doubtful robot file) is an
+``OmnidriveWarning`` here, in the CLI's words; the CLI's ``--strict`` is a warnings filter:
+
+    >>> import warnings
+    >>> warnings.simplefilter("error", omnidrive.OmnidriveWarning)
 """
 
 from __future__ import annotations
 
 import json
 import os
+import warnings
 from dataclasses import dataclass
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
@@ -25,6 +33,7 @@ from . import _omnidrive
 from ._omnidrive import InputError, OmnidriveError
 
 __all__ = [
+    "OmnidriveWarning",
     "Robot",
     "CheckResult",
     "WheelPeaks",
@@ -40,6 +49,18 @@ PathLike = Union[str, "os.PathLike[str]"]
 _TWIST_NAMES = ("vx", "vy", "omega", "vx_body", "vy_body")
 
 
+class OmnidriveWarning(UserWarning):
+    """An input that is valid but most likely not what its author meant (the CLI's
+    ``omnidrive: warning: ...``). ``warnings.simplefilter("error", OmnidriveWarning)`` makes
+    each one an exception, as the CLI's ``--strict`` does."""
+
+
+def _warn(said: Sequence[str]) -> None:
+    # stacklevel 3: the line of the user's code that called the public function.
+    for message in said:
+        warnings.warn(message, OmnidriveWarning, stacklevel=3)
+
+
 def _path_kw(
     window: Optional[int] = None,
     order: Optional[int] = None,
@@ -50,6 +71,7 @@ def _path_kw(
     time_unit: str = "s",
     delimiter: Optional[str] = None,
     log: Optional[Mapping[str, Any]] = None,
+    time_origin: str = "file",
 ) -> Dict[str, Any]:
     log = dict(log or {})
     return {
@@ -64,6 +86,7 @@ def _path_kw(
         "unwrap": unwrap,
         "map": None if map is None else list(map.items()),
         "time_unit": time_unit,
+        "time_origin": time_origin,
         "delimiter": delimiter,
     }
 
@@ -168,7 +191,12 @@ class Robot:
         self.yaml = yaml
 
     def __reduce__(self):
-        return (Robot.from_yaml, (self.yaml,))
+        # Unpickled quietly: its warnings were said where it was read.
+        return (Robot._from_text, (self.yaml,))
+
+    @classmethod
+    def _from_text(cls, text: str) -> "Robot":
+        return cls(_omnidrive.Robot.from_yaml_text(text, None), text)
 
     @classmethod
     def from_yaml(cls, path_or_text: Union[PathLike, str]) -> "Robot":
@@ -178,10 +206,20 @@ class Robot:
         if isinstance(path_or_text, os.PathLike) or ("\n" not in p and os.path.exists(p)):
             with open(p, encoding="utf-8") as f:
                 text = f.read()
-            return cls(_omnidrive.Robot.from_yaml_text(text, p), text)
+            robot = cls(_omnidrive.Robot.from_yaml_text(text, p), text)
+            _warn([f"{p}: {w}" for w in robot._native.warnings])
+            return robot
         if "\n" not in p and ":" not in p:
             raise FileNotFoundError(2, "No such file or directory", p)
-        return cls(_omnidrive.Robot.from_yaml_text(p, None), p)
+        robot = cls(_omnidrive.Robot.from_yaml_text(p, None), p)
+        _warn(robot._native.warnings)
+        return robot
+
+    @property
+    def warnings(self) -> List[str]:
+        """What looks like a mistake in the robot file but is not an error (warned when it
+        was read)."""
+        return list(self._native.warnings)
 
     @property
     def wheels(self) -> List[Dict[str, Any]]:
@@ -227,6 +265,7 @@ class Robot:
         standstill: Optional[float] = None,
         map: Optional[Mapping[str, str]] = None,
         time_unit: str = "s",
+        time_origin: str = "file",
         delimiter: Optional[str] = None,
         clock: Optional[str] = None,
         hold: bool = False,
@@ -236,12 +275,14 @@ class Robot:
         """``omnidrive convert``: column name -> numpy array (``t``, the state with
         ``emit=("state",)``, ``omega_<wheel>``, ``torque_<wheel>``, ...)."""
         twist = dict(vx=vx, vy=vy, omega=omega, vx_body=vx_body, vy_body=vy_body)
-        return _omnidrive.convert(
+        columns, said = _omnidrive.convert(
             self._native,
             _given(args, twist),
-            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time)),
+            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time), time_origin),
             {"emit": list(emit), "as_printed": as_printed, "standstill": standstill},
         )
+        _warn(said)
+        return columns
 
     def check(
         self,
@@ -260,6 +301,7 @@ class Robot:
         standstill: Optional[float] = None,
         map: Optional[Mapping[str, str]] = None,
         time_unit: str = "s",
+        time_origin: str = "file",
         delimiter: Optional[str] = None,
         clock: Optional[str] = None,
         hold: bool = False,
@@ -268,12 +310,13 @@ class Robot:
     ) -> CheckResult:
         """``omnidrive check --json``: the verdict, the slowdown and every wheel's peaks."""
         twist = dict(vx=vx, vy=vy, omega=omega, vx_body=vx_body, vy_body=vy_body)
-        text = _omnidrive.check(
+        text, said = _omnidrive.check(
             self._native,
             _given(args, twist),
-            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time)),
+            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time), time_origin),
             {"emit": [], "as_printed": as_printed, "standstill": standstill},
         )
+        _warn(said)
         report = json.loads(text)
         wheels = [WheelPeaks(w.get("name", str(i)), w) for i, w in enumerate(report["wheels"])]
         return CheckResult(
@@ -300,6 +343,7 @@ class Robot:
         unwrap: bool = True,
         map: Optional[Mapping[str, str]] = None,
         time_unit: str = "s",
+        time_origin: str = "file",
         delimiter: Optional[str] = None,
         clock: Optional[str] = None,
         hold: bool = False,
@@ -308,12 +352,13 @@ class Robot:
     ) -> RetimeResult:
         """``omnidrive retime``: the fastest timing of the path the robot can drive."""
         twist = dict(vx=vx, vy=vy, omega=omega, vx_body=vx_body, vy_body=vy_body)
-        columns, (duration, input_duration, uniform) = _omnidrive.retime(
+        columns, (duration, input_duration, uniform), said = _omnidrive.retime(
             self._native,
             _given(args, twist),
-            _path_kw(None, None, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time)),
+            _path_kw(None, None, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time), time_origin),
             {"margin": margin, "rate": rate, "emit_twist": emit_twist},
         )
+        _warn(said)
         return RetimeResult(columns, duration, input_duration, uniform)
 
     def odometry(
@@ -324,6 +369,7 @@ class Robot:
         integrator: str = "exact",
         map: Optional[Mapping[str, str]] = None,
         time_unit: str = "s",
+        time_origin: str = "file",
         delimiter: Optional[str] = None,
         clock: Optional[str] = None,
         hold: bool = False,
@@ -342,18 +388,21 @@ class Robot:
             given = _given((wheels,), {})
         else:
             raise TypeError("odometry() takes a file, a mapping of columns, or columns by name")
-        return _omnidrive.odometry(
+        columns, said = _omnidrive.odometry(
             self._native,
             given,
-            _path_kw(None, None, start, heading_unit, True, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time)),
+            _path_kw(None, None, start, heading_unit, True, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time), time_origin),
             {"integrator": integrator},
         )
+        _warn(said)
+        return columns
 
 
 def read(
     path: PathLike,
     *,
     time_unit: str = "s",
+    time_origin: str = "file",
     delimiter: Optional[str] = None,
     heading_unit: str = "rad",
     clock: Optional[str] = None,
@@ -367,10 +416,12 @@ def read(
     their derivatives as given, a robot log's mapped signals on one clock (``x="/Pose.x"``;
     ``clock``, ``hold``, ``topic``, ``log_time`` as the CLI's ``--clock``, ``--hold``,
     ``--topic``, ``--log-time``)."""
-    return _omnidrive.read(
+    columns, said = _omnidrive.read(
         os.fspath(path),
         _path_kw(
             None, None, None, heading_unit, True, map or None, time_unit, delimiter,
-            dict(clock=clock, hold=hold, topic=topic, log_time=log_time),
+            dict(clock=clock, hold=hold, topic=topic, log_time=log_time), time_origin,
         ),
     )
+    _warn(said)
+    return columns

@@ -17,6 +17,7 @@ from __future__ import annotations
 import os
 import posixpath
 import tempfile
+import warnings
 from typing import Any, Dict, List, Optional, Sequence, Union
 
 import omnidrive
@@ -55,10 +56,15 @@ def _stem(path: str) -> str:
     return os.path.splitext(name)[0]
 
 
-def _robot_text(robot: Union["omnidrive.Robot", str, "os.PathLike[str]"]) -> str:
+def _robot_text(robot: Union["omnidrive.Robot", str, "os.PathLike[str]"], strict: bool) -> str:
     if isinstance(robot, omnidrive.Robot):
+        if strict and robot.warnings:
+            raise omnidrive.OmnidriveWarning(f"{robot.warnings[0]} (an error with strict)")
         return robot.yaml
-    omnidrive.Robot.from_yaml(robot)  # refused here, before any task, if it is bad
+    with warnings.catch_warnings():
+        if strict:
+            warnings.simplefilter("error", omnidrive.OmnidriveWarning)
+        omnidrive.Robot.from_yaml(robot)  # refused here, before any task, if it is bad
     text = os.fspath(robot)
     if "\n" not in text and os.path.exists(text):
         with open(text, encoding="utf-8") as f:
@@ -66,15 +72,21 @@ def _robot_text(robot: Union["omnidrive.Robot", str, "os.PathLike[str]"]) -> str
     return text
 
 
-def _convert_one(row: Dict[str, Any], yaml: str, out_dir: str, options: Dict[str, Any]) -> Dict[str, Any]:
+def _convert_one(
+    row: Dict[str, Any], yaml: str, out_dir: str, options: Dict[str, Any], strict: bool = False
+) -> Dict[str, Any]:
     """One file: convert and check it, write its Parquet, give its summary row."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     path = row["file"]
-    summary: Dict[str, Any] = {"file": path, "rows": 0, "verdict": "error", "slowdown": None, "error": None}
+    summary: Dict[str, Any] = {
+        "file": path, "rows": 0, "verdict": "error", "slowdown": None, "warnings": "", "error": None,
+    }
+    said = []
     try:
-        robot = omnidrive.Robot.from_yaml(yaml)
+        # The robot's own warnings were said once, before any task (_robot_text).
+        robot = omnidrive.Robot._from_text(yaml)
         with tempfile.TemporaryDirectory() as tmp:
             local = path
             if _is_uri(path):
@@ -84,17 +96,25 @@ def _convert_one(row: Dict[str, Any], yaml: str, out_dir: str, options: Dict[str
                 local = os.path.join(tmp, posixpath.basename(src))
                 with fs.open_input_stream(src) as f, open(local, "wb") as out:
                     out.write(f.read())
-            columns = robot.convert(local, **options)
-            check_options = {k: v for k, v in options.items() if k != "emit"}
-            report = robot.check(local, **check_options)
+            with warnings.catch_warnings(record=True) as said:
+                warnings.simplefilter("error" if strict else "always", omnidrive.OmnidriveWarning)
+                columns = robot.convert(local, **options)
+                check_options = {k: v for k, v in options.items() if k != "emit"}
+                # check sees the same input: its warnings are convert's again.
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", omnidrive.OmnidriveWarning)
+                    report = robot.check(local, **check_options)
         table = pa.table(columns)
         table = table.append_column("file", pa.array([path] * table.num_rows, pa.string()))
         target = _join(out_dir, _stem(path) + ".parquet")
         fs, where = _filesystem(target)
         pq.write_table(table, where, filesystem=fs)
         summary.update(rows=table.num_rows, verdict=report.verdict, slowdown=report.slowdown)
-    except (omnidrive.InputError, OSError) as e:
-        summary["error"] = str(e)
+    except (omnidrive.InputError, omnidrive.OmnidriveWarning, OSError) as e:
+        summary["error"] = str(e) + (" (an error with strict)" if isinstance(e, Warning) else "")
+    summary["warnings"] = "\n".join(
+        str(w.message) for w in said if issubclass(w.category, omnidrive.OmnidriveWarning)
+    )
     return summary
 
 
@@ -117,14 +137,17 @@ def convert(
     *,
     emit: Sequence[str] = ("state",),
     address: Optional[str] = None,
+    strict: bool = False,
     **options: Any,
 ):
     """Converts every input on a Ray cluster, one task per file, into ``out_dir/<name>.parquet``
     (the columns of ``omnidrive convert``, and ``file``); returns the summary as a pandas
-    DataFrame (file, rows, verdict, slowdown, error), also written to
+    DataFrame (file, rows, verdict, slowdown, warnings: the file's OmnidriveWarnings one a
+    line, error), also written to
     ``out_dir/_summary.parquet``. ``address`` is the cluster's (``"auto"``, ``"ray://…"``,
     ``"HOST:PORT"``); without one, a Ray already started in this process is used, or a local
-    one is started. ``options`` are ``Robot.convert``'s keywords (``window``, ``heading_unit``, …)."""
+    one is started. ``strict`` makes a file's warnings its error, as the CLI's ``--strict``
+does (nothing is written for it). ``options`` are ``Robot.convert``'s keywords (``window``, ``heading_unit``, …)."""
     import pandas as pd
     import pyarrow as pa
     import pyarrow.parquet as pq
@@ -141,7 +164,7 @@ def convert(
                 f"{seen[stem]} and {f} would both be written to {stem}.parquet: rename one"
             )
         seen[stem] = f
-    yaml = _robot_text(robot)
+    yaml = _robot_text(robot, strict)
     out = os.fspath(out_dir)
     if not _is_uri(out):
         os.makedirs(out, exist_ok=True)
@@ -156,12 +179,13 @@ def convert(
     dataset = ray.data.from_items([{"file": f} for f in files], override_num_blocks=len(files))
     rows = dataset.map(
         _convert_one,
-        fn_kwargs={"yaml": yaml, "out_dir": out, "options": options},
+        fn_kwargs={"yaml": yaml, "out_dir": out, "options": options, "strict": strict},
         num_cpus=1,
     ).take_all()
     by_file = {r["file"]: r for r in rows}
     summary = pd.DataFrame(
-        [by_file[f] for f in files], columns=["file", "rows", "verdict", "slowdown", "error"]
+        [by_file[f] for f in files],
+        columns=["file", "rows", "verdict", "slowdown", "warnings", "error"],
     )
     fs, where = _filesystem(_join(out, SUMMARY))
     pq.write_table(pa.Table.from_pandas(summary, preserve_index=False), where, filesystem=fs)

@@ -68,37 +68,54 @@ pub enum Pending<'a> {
 
 impl Pending<'_> {
     /// Opens the input: a copy of the columns (the library's table owns its numbers), or the
-    /// file in the form its name says.
-    pub fn open(self, path: PathOptions, log: &LogRead) -> Result<Input> {
+    /// file in the form its name says; with what the file's reading warns about, in `said`.
+    pub fn open(self, path: PathOptions, log: &LogRead, said: &mut Said) -> Result<Input> {
         match self {
             Pending::Columns(names, slices) => {
                 let columns = slices.iter().map(|s| s.to_vec()).collect();
                 Ok(Input::Table(Table::new(names.to_vec(), columns)))
             }
-            Pending::Path(p) => open_file(p, path, log),
+            Pending::Path(p) => open_file(p, path, log, said),
         }
     }
 }
 
-/// How a log file is read: the map's (our name, signal) pairs and the log keywords.
+/// How a file is read: a log's map of (our name, signal) pairs and its keywords, and a CSV
+/// file's delimiter and columns (for the epoch warning before it is read).
 #[derive(Default, Clone)]
 pub struct LogRead {
     pub map: Vec<(String, String)>,
     pub kw: crate::logs::LogKw,
+    pub delimiter: u8,
+    pub columns: Columns,
 }
 
+/// The warnings of a call, in the CLI's words: the Python layer hands them to `warnings.warn`
+/// once Rust is done (OmnidriveWarning; made errors by a warnings filter, as `--strict`).
+pub type Said = Vec<String>;
+
 /// Opens a file as the CLI does: by its name's format.
-fn open_file(p: &Path, path: PathOptions, log: &LogRead) -> Result<Input> {
+fn open_file(p: &Path, path: PathOptions, log: &LogRead, said: &mut Said) -> Result<Input> {
     let format = Format::of_path(p);
     if format.is_log() {
         let turn = match path.heading_unit {
             omnidrive::path::HeadingUnit::Degrees => 360.0,
             _ => std::f64::consts::TAU,
         };
-        return crate::logs::read(p, format, &log.map, &log.kw, turn).map(Input::Table);
+        return crate::logs::read(p, format, &log.map, &log.kw, turn, said).map(Input::Table);
     }
     let file = File::open(p)?;
     let Some(kind) = format.planner() else {
+        if let Ok(Some(t)) = omnidrive::io::epoch_start(File::open(p)?, log.delimiter, &log.columns)
+        {
+            said.push(format!(
+                "{}: the first time is {} s, which looks like an epoch (a clock since 1970), \
+                 not a time since the start: pass time_origin=\"first\" to count from the \
+                 first row, exactly",
+                p.display(),
+                omnidrive::io::number(t)
+            ));
+        }
         return Ok(Input::Csv(BufReader::with_capacity(1 << 16, file)));
     };
     if file.metadata()?.len() > planner::MAX_BYTES {

@@ -18,7 +18,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use errors::{InputError, OmnidriveError, to_py};
-use input::{Given, Input, read_csv, to_dict};
+use input::{Given, Input, Said, read_csv, to_dict};
 use options::{ConvertKw, PathKw};
 
 /// A validated robot: its wheels, J₀ and the torque map, built once.
@@ -83,6 +83,13 @@ impl Robot {
         (c.rank, c.condition_number, c.singular_values)
     }
 
+    /// What looks like a mistake in the robot file but is not an error, in the CLI's words
+    /// (`check` warns them).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.robot.warnings().to_vec()
+    }
+
     /// Whether the robot has mass (so torques are computed).
     #[getter]
     fn has_mass(&self) -> bool {
@@ -90,7 +97,7 @@ impl Robot {
     }
 }
 
-/// Converts `given`: the columns of `convert`'s output by name.
+/// Converts `given`: the columns of `convert`'s output by name, and the warnings.
 #[pyfunction]
 fn convert<'py>(
     py: Python<'py>,
@@ -98,27 +105,52 @@ fn convert<'py>(
     given: Given<'py>,
     path: PathKw,
     kw: ConvertKw,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<(Bound<'py, PyDict>, Said)> {
     let file = given.file();
-    let log = path.log();
+    let log = path.log()?;
     let options = kw.options(&path)?;
     let options_path = options.path;
     let result = {
         let input = given.pending()?;
-        py.detach(move || {
+        py.detach(|| {
+            let mut said = Said::new();
             let converter = Converter::new(&robot.robot, options)?;
-            match input.open(options_path, &log)? {
+            let (table, summary) = match input.open(options_path, &log, &mut said)? {
                 Input::Table(t) => converter.run_columns(t, Reading::ThisThread),
                 Input::Csv(f) => converter.run_columns(f, Reading::OwnThread),
                 Input::Planned(p) => converter.run_states_columns(&p.timed()?.states),
-            }
+            }?;
+            said.extend(degrees(file.as_deref(), options_path, &summary.heading));
+            Ok((table, said))
         })
     };
-    let (table, _) = result.map_err(|e| to_py(e, file.as_deref()))?;
-    to_dict(py, table)
+    let (table, said) = result.map_err(|e| to_py(e, file.as_deref()))?;
+    Ok((to_dict(py, table)?, said))
 }
 
-/// Checks `given` against the robot's limits: `check --json`'s fields, as JSON text.
+/// The warning of a heading read in radians that looks like degrees.
+fn degrees(
+    file: Option<&str>,
+    path: omnidrive::PathOptions,
+    heading: &omnidrive::path::HeadingSpan,
+) -> Option<String> {
+    if path.heading_unit != omnidrive::path::HeadingUnit::Radians {
+        return None;
+    }
+    let question = heading.degrees_question()?;
+    Some(format!(
+        "{}{question} Then pass heading_unit=\"deg\"",
+        about(file)
+    ))
+}
+
+/// What a warning is about: `FILE: `, or nothing for columns.
+fn about(file: Option<&str>) -> String {
+    file.map_or(String::new(), |f| format!("{f}: "))
+}
+
+/// Checks `given` against the robot's limits: `check --json`'s fields, as JSON text, and
+/// the warnings.
 #[pyfunction]
 fn check(
     py: Python<'_>,
@@ -126,22 +158,27 @@ fn check(
     given: Given<'_>,
     path: PathKw,
     kw: ConvertKw,
-) -> PyResult<String> {
+) -> PyResult<(String, Said)> {
     let file = given.file();
-    let log = path.log();
+    let log = path.log()?;
     let options = kw.options(&path)?;
     let (input, at) = (given.pending()?, options.path);
-    let report = py.detach(move || {
+    let report = py.detach(|| {
+        let mut said = Said::new();
         let converter = Converter::new(&robot.robot, options)?;
         let r = &robot.robot;
-        match input.open(at, &log)? {
+        let report = match input.open(at, &log, &mut said)? {
             Input::Table(t) => omnidrive::check::check_limits(r, &converter, t),
             Input::Csv(f) => omnidrive::check::check_limits(r, &converter, f),
             Input::Planned(p) => omnidrive::check::check_states(r, &converter, &p.timed()?.states),
-        }
+        }?;
+        said.extend(degrees(file.as_deref(), at, &report.heading));
+        Ok((report, said))
     });
-    let report = report.map_err(|e| to_py(e, file.as_deref()))?;
-    serde_json::to_string(&report).map_err(|e| OmnidriveError::new_err(e.to_string()))
+    let (report, said) = report.map_err(|e| to_py(e, file.as_deref()))?;
+    let json =
+        serde_json::to_string(&report).map_err(|e| OmnidriveError::new_err(e.to_string()))?;
+    Ok((json, said))
 }
 
 /// Retime's keywords beyond the path's.
@@ -156,8 +193,8 @@ struct RetimeKw {
 /// A retiming's duration, the input's own, and the input run by its uniform slowdown.
 type Durations = (f64, Option<f64>, Option<f64>);
 
-/// Retimes `given`: the retimed rows' columns, and the summary's duration, the input's own
-/// and the uniform slowdown's.
+/// Retimes `given`: the retimed rows' columns, the summary's duration, the input's own and
+/// the uniform slowdown's, and the warnings.
 #[pyfunction]
 fn retime<'py>(
     py: Python<'py>,
@@ -165,9 +202,9 @@ fn retime<'py>(
     given: Given<'py>,
     path: PathKw,
     kw: RetimeKw,
-) -> PyResult<(Bound<'py, PyDict>, Durations)> {
+) -> PyResult<(Bound<'py, PyDict>, Durations, Said)> {
     let file = given.file();
-    let log = path.log();
+    let log = path.log()?;
     let default = RetimeOptions::default();
     let options = RetimeOptions {
         margin: kw.margin.unwrap_or(default.margin),
@@ -179,10 +216,10 @@ fn retime<'py>(
         ..default
     };
     let (input, at) = (given.pending()?, options.path);
-    let result = py.detach(move || -> omnidrive::Result<_> {
-        let (r, mut csv) = (&robot.robot, Vec::new());
+    let result = py.detach(|| -> omnidrive::Result<_> {
+        let (r, mut csv, mut said) = (&robot.robot, Vec::new(), Said::new());
         let twist = options.emit_twist;
-        let summary = match input.open(at, &log)? {
+        let summary = match input.open(at, &log, &mut said)? {
             Input::Table(t) => omnidrive::retime::retime(r, t, &mut csv, options)?,
             Input::Csv(f) => omnidrive::retime::retime(r, f, &mut csv, options)?,
             Input::Planned(p) => {
@@ -195,16 +232,19 @@ fn retime<'py>(
                 retimed.summary
             }
         };
+        said.extend(degrees(file.as_deref(), at, &summary.heading));
         // Retimed rows are a few thousand: their text is the CLI's, read back exactly.
         Ok((
             read_csv(csv.as_slice(), b',', &Default::default())?,
             summary,
+            said,
         ))
     });
-    let (table, s) = result.map_err(|e| to_py(e, file.as_deref()))?;
+    let (table, s, said) = result.map_err(|e| to_py(e, file.as_deref()))?;
     Ok((
         to_dict(py, table)?,
         (s.duration, s.input_duration, s.uniform),
+        said,
     ))
 }
 
@@ -223,7 +263,7 @@ struct OdometryKw {
     integrator: Option<String>,
 }
 
-/// The path driven by the wheel speeds or positions (and gyro) of `given`.
+/// The path driven by the wheel speeds or positions (and gyro) of `given`, and the warnings.
 #[pyfunction]
 fn odometry<'py>(
     py: Python<'py>,
@@ -231,9 +271,9 @@ fn odometry<'py>(
     given: Given<'py>,
     path: PathKw,
     kw: OdometryKw,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<(Bound<'py, PyDict>, Said)> {
     let file = given.file();
-    let log = path.log();
+    let log = path.log()?;
     let integration = match kw.integrator.as_deref() {
         None | Some("exact") => Integration::ExactArc,
         Some("trapezoid") => Integration::Trapezoid,
@@ -252,20 +292,36 @@ fn odometry<'py>(
         ..OdometryOptions::default()
     };
     let input = given.pending()?;
-    let result = py.detach(move || -> omnidrive::Result<Table> {
-        let (odometry, mut csv) = (Odometry::new(&robot.robot), Vec::new());
+    let result = py.detach(|| -> omnidrive::Result<(Table, Said)> {
+        let (odometry, mut csv, mut said) = (Odometry::new(&robot.robot), Vec::new(), Said::new());
         let path = omnidrive::PathOptions {
             heading_unit: options.gyro_unit,
             ..Default::default()
         };
-        match input.open(path, &log)? {
+        let summary = match input.open(path, &log, &mut said)? {
             Input::Table(t) => odometry.run(t, &mut csv, &options)?,
             Input::Csv(f) => odometry.run(f, &mut csv, &options)?,
             Input::Planned(_) => return Err(wheels_expected()),
         };
-        read_csv(csv.as_slice(), options.delimiter, &Default::default())
+        let about = about(file.as_deref());
+        if let Some(ratio) = summary.gyro_unit_suspect() {
+            let hint = if ratio > 1.0 {
+                "is it in degrees? Then pass heading_unit=\"deg\""
+            } else {
+                "is it in radians? Then leave out heading_unit=\"deg\""
+            };
+            said.push(format!(
+                "{about}the gyro turns {ratio:.3} times as far as the wheels: {hint}"
+            ));
+        }
+        if let Some(suspect) = summary.slip.suspect() {
+            said.push(format!("{about}{suspect}"));
+        }
+        let table = read_csv(csv.as_slice(), options.delimiter, &Default::default())?;
+        Ok((table, said))
     });
-    to_dict(py, result.map_err(|e| to_py(e, file.as_deref()))?)
+    let (table, said) = result.map_err(|e| to_py(e, file.as_deref()))?;
+    Ok((to_dict(py, table)?, said))
 }
 
 fn wheels_expected() -> Error {
@@ -283,38 +339,41 @@ fn read<'py>(
     py: Python<'py>,
     given: std::path::PathBuf,
     path: PathKw,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<(Bound<'py, PyDict>, Said)> {
     let file = given.display().to_string();
-    let log = path.log();
+    let log = path.log()?;
     let (delimiter, columns, options) = (path.delimiter()?, path.columns()?, path.path()?);
-    let result = py.detach(
-        move || match input::Pending::Path(&given).open(options, &log)? {
-            Input::Csv(f) => read_csv(f, delimiter, &columns),
-            Input::Planned(p) => {
-                let states = p.timed()?.states;
-                let mut names = vec!["t".to_string()];
-                names.extend(
-                    omnidrive::convert::STATE_COLUMNS
-                        .iter()
-                        .map(|c| c.to_string()),
-                );
-                let mut data = vec![Vec::with_capacity(states.len()); names.len()];
-                for (s, _) in &states {
-                    let row = [s.t]
-                        .into_iter()
-                        .chain(s.pose.0)
-                        .chain(s.vel.0)
-                        .chain(s.acc.0);
-                    for (column, v) in data.iter_mut().zip(row) {
-                        column.push(v);
+    let mut said = Said::new();
+    let result =
+        py.detach(
+            || match input::Pending::Path(&given).open(options, &log, &mut said)? {
+                Input::Csv(f) => read_csv(f, delimiter, &columns),
+                Input::Planned(p) => {
+                    let states = p.timed()?.states;
+                    let mut names = vec!["t".to_string()];
+                    names.extend(
+                        omnidrive::convert::STATE_COLUMNS
+                            .iter()
+                            .map(|c| c.to_string()),
+                    );
+                    let mut data = vec![Vec::with_capacity(states.len()); names.len()];
+                    for (s, _) in &states {
+                        let row = [s.t]
+                            .into_iter()
+                            .chain(s.pose.0)
+                            .chain(s.vel.0)
+                            .chain(s.acc.0);
+                        for (column, v) in data.iter_mut().zip(row) {
+                            column.push(v);
+                        }
                     }
+                    Ok(Table::new(names, data))
                 }
-                Ok(Table::new(names, data))
-            }
-            Input::Table(t) => Ok(t),
-        },
-    );
-    to_dict(py, result.map_err(|e| to_py(e, Some(&file)))?)
+                Input::Table(t) => Ok(t),
+            },
+        );
+    let table = result.map_err(|e| to_py(e, Some(&file)))?;
+    Ok((to_dict(py, table)?, said))
 }
 
 #[pymodule]

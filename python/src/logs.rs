@@ -30,6 +30,7 @@ pub fn read(
     map: &[(String, String)],
     kw: &LogKw,
     turn: f64,
+    said: &mut crate::input::Said,
 ) -> Result<Table> {
     let wants: Vec<Want> = map.iter().map(|(o, s)| Want::new(o, s)).collect();
     if let Some((ours, _)) = map.iter().find(|(o, _)| o == "t") {
@@ -50,9 +51,20 @@ pub fn read(
                     .into(),
             ));
         }
-        log::wpilog::read(&std::fs::read(path)?, &wants)?.series
+        let read = log::wpilog::read(&std::fs::read(path)?, &wants)?;
+        if let Some(at) = read.truncated_at {
+            said.push(format!(
+                "{}: the log is cut short inside the record at byte {at}: read up to the \
+                 record before it",
+                path.display()
+            ));
+        }
+        read.series
     } else {
         let bag = bag::Bag::open(path)?;
+        for damage in bag.damage() {
+            said.push(format!("{}: {damage}", path.display()));
+        }
         let mut series = Vec::new();
         if let Some(topic) = &kw.topic {
             let trajectory = bag.trajectory(topic, stamp)?;
@@ -80,5 +92,9 @@ pub fn read(
         turn: Some(turn),
         from_clock_start: format == Format::Bag,
     };
-    Ok(log::align(series, &options)?.table)
+    let aligned = log::align(series, &options)?;
+    for words in aligned.dropped_words() {
+        said.push(format!("{}: {words}", path.display()));
+    }
+    Ok(aligned.table)
 }

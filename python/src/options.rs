@@ -4,7 +4,7 @@
 
 use omnidrive::convert::Emit;
 use omnidrive::frame::Pose;
-use omnidrive::io::{Columns, TimeUnit};
+use omnidrive::io::{Columns, TimeOrigin, TimeUnit};
 use omnidrive::path::HeadingUnit;
 use omnidrive::{Convention, Options, PathOptions, Stencil};
 use pyo3::prelude::*;
@@ -22,6 +22,7 @@ pub struct PathKw {
     pub unwrap: Option<bool>,
     pub map: Option<Vec<(String, String)>>,
     pub time_unit: Option<String>,
+    pub time_origin: Option<String>,
     pub delimiter: Option<String>,
     pub clock: Option<String>,
     pub hold: Option<bool>,
@@ -43,9 +44,9 @@ fn bad(text: String) -> PyErr {
 }
 
 impl PathKw {
-    /// How a log file is read: the map's signals and the log keywords.
-    pub fn log(&self) -> crate::input::LogRead {
-        crate::input::LogRead {
+    /// How a file is read: a log's signals and keywords, a CSV file's delimiter and columns.
+    pub fn log(&self) -> PyResult<crate::input::LogRead> {
+        Ok(crate::input::LogRead {
             map: self.map.clone().unwrap_or_default(),
             kw: crate::logs::LogKw {
                 clock: self.clock.clone(),
@@ -53,7 +54,9 @@ impl PathKw {
                 topic: self.topic.clone(),
                 log_time: self.log_time,
             },
-        }
+            delimiter: self.delimiter()?,
+            columns: self.columns()?,
+        })
     }
 
     /// The heading unit (`"rad"` or `"deg"`).
@@ -100,12 +103,21 @@ impl PathKw {
         })
     }
 
-    /// The column map and the time unit of the input.
+    /// The column map, the time unit and the time origin of the input.
     pub fn columns(&self) -> PyResult<Columns> {
         let mut columns = Columns::default();
         if let Some(unit) = &self.time_unit {
             columns.time_unit = TimeUnit::parse(unit).map_err(|e| to_py(e, None))?;
         }
+        columns.time_origin = match self.time_origin.as_deref() {
+            None | Some("file") => TimeOrigin::File,
+            Some("first") => TimeOrigin::First,
+            Some(other) => {
+                return Err(bad(format!(
+                    "time_origin: expected \"file\" or \"first\", got {other:?}"
+                )));
+            }
+        };
         for (ours, theirs) in self.map.iter().flatten() {
             columns = columns
                 .with_map(&format!("{ours}={theirs}"))

@@ -51,7 +51,7 @@ def test_a_cluster_converts_every_file_as_the_cli_does(cluster, robot, tmp_path)
     alive = [n for n in ray.nodes() if n["Alive"]]
     assert len(alive) == 2
 
-    assert list(summary.columns) == ["file", "rows", "verdict", "slowdown", "error"]
+    assert list(summary.columns) == ["file", "rows", "verdict", "slowdown", "warnings", "error"]
     assert list(summary["file"]) == [str(p) for p in inputs]
     for row in summary.itertuples():
         path = row.file
@@ -62,6 +62,13 @@ def test_a_cluster_converts_every_file_as_the_cli_does(cluster, robot, tmp_path)
         assert pd.isna(row.error), row.error
         cli = run_cli("convert", "--robot", str(robot_path), path, "--emit", ",".join(emit))
         expected = parse_csv(cli.stdout)
+        # The file's warnings are the CLI's, up to how each says to fix them.
+        said = [w.split(" Then pass")[0] for w in row.warnings.splitlines()]
+        told = [
+            line[len("omnidrive: warning: "):].split(" Then pass")[0]
+            for line in cli.stderr.splitlines()
+        ]
+        assert said == told, path
         table = pq.read_table(out / f"{Path(path).stem}.parquet")
         assert table.column("file").to_pylist() == [path] * table.num_rows
         columns = {n: table.column(n).to_numpy() for n in table.column_names if n != "file"}
@@ -69,6 +76,8 @@ def test_a_cluster_converts_every_file_as_the_cli_does(cluster, robot, tmp_path)
         assert row.rows == table.num_rows
         check = run_cli("check", "--robot", str(robot_path), path, "--json", ok=False)
         assert row.verdict == ("ok" if check.returncode == 0 else "limit exceeded")
+    # jittered_deg.csv, in degrees and read as radians, warns: the comparison above is not empty.
+    assert (summary["warnings"] != "").sum() == 1
     written = pq.read_table(out / "_summary.parquet").to_pandas()
     assert list(written["file"]) == list(summary["file"])
 
@@ -88,3 +97,18 @@ def test_a_folder_is_its_files_and_names_are_kept_apart(cluster, tmp_path):
     shutil.copy(CSV_PATHS[0], twin / CSV_PATHS[0].name)
     with pytest.raises(ValueError, match="would both be written"):
         omnidrive.ray.convert([CSV_PATHS[0], twin / CSV_PATHS[0].name], ROOT / "robots/kiwi.yaml", tmp_path / "o")
+
+
+def test_strict_makes_a_files_warning_its_error_and_spares_the_others(cluster, tmp_path):
+    import omnidrive.ray
+
+    deg, plain = ROOT / "trajectories/jittered_deg.csv", ROOT / "trajectories/s_curve.csv"
+    out = tmp_path / "o"
+    summary = omnidrive.ray.convert(
+        [deg, plain], ROOT / "robots/kiwi.yaml", out, strict=True, address=cluster.address
+    )
+    bad, good = summary.itertuples()
+    assert bad.verdict == "error"
+    assert "is it in degrees?" in bad.error and bad.error.endswith("(an error with strict)")
+    assert not (out / "jittered_deg.parquet").exists()
+    assert good.verdict == "ok" and pd.isna(good.error) and (out / "s_curve.parquet").exists()
