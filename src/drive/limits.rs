@@ -204,6 +204,21 @@ impl WheelLimits {
         }
     }
 
+    /// The fastest the wheel may turn at constant speed and no load, rad/s: `max_speed`, or
+    /// its motors' free speed at V_b (where the voltage limit meets zero torque), whichever is
+    /// lower; `None` without either. A free speed below zero (a bus too weak to turn the motors)
+    /// counts as 0.
+    pub fn speed_limit(&self) -> Option<f64> {
+        let free = self
+            .motor
+            .as_ref()
+            .map(|(m, battery)| m.free_speed(*battery).max(0.0));
+        match (self.max_speed, free) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
     /// n·supply_current_limit of the wheel's motors, A.
     pub fn supply_limit(&self) -> Option<f64> {
         self.motor
