@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use omnidrive::check::{BusReport, LimitReport};
+use omnidrive::check::{BusReport, LimitReport, WheelPeaks};
 use omnidrive::drive::limits::Limit;
 use omnidrive::path::Form;
 
@@ -34,6 +34,30 @@ fn opt(v: Option<f64>, p: usize) -> String {
     v.map_or("-".to_string(), |v| fixed(v, p))
 }
 
+/// The peaks row's verdict: on the limits the row shows (max_speed, max_torque) and on no
+/// other, `-` where it shows neither (the other limits have rows of their own below, and a
+/// `NO` beside two `-` would read as a speed or torque exceeded).
+fn shown_verdict(w: &WheelPeaks) -> &'static str {
+    let mut shown = w
+        .limits
+        .iter()
+        .filter(|l| matches!(l.limit, Limit::Speed | Limit::Torque))
+        .peekable();
+    if shown.peek().is_none() {
+        "-"
+    } else if shown.any(|l| l.exceeded) {
+        "NO"
+    } else {
+        "yes"
+    }
+}
+
+/// A limit's own slowdown with 4 decimals, rounded up; `none helps` where no slowdown keeps it
+/// (its `-` read as a missing number beside the `NO` that judges it).
+fn slowdown(k: Option<f64>) -> String {
+    k.map_or("none helps".to_string(), |k| factor_up(k, 4))
+}
+
 impl LimitTable<'_> {
     /// Each wheel's peak speed and torque against its own limits.
     fn peaks(&self, f: &mut fmt::Formatter<'_>, width: usize) -> fmt::Result {
@@ -53,7 +77,7 @@ impl LimitTable<'_> {
                 opt(w.peak_torque, 4),
                 opt(w.peak_torque_t, 3),
                 opt(w.max_torque, 3),
-                if w.within_limits { "yes" } else { "NO" }
+                shown_verdict(w)
             )?;
         }
         Ok(())
@@ -90,7 +114,7 @@ impl LimitTable<'_> {
                     format!("{} {unit}", number(l.value)),
                     ratio,
                     fixed(l.peak_t, 3),
-                    l.slowdown.map_or("-".to_string(), |k| factor_up(k, 4)),
+                    slowdown(l.slowdown),
                     if l.exceeded { "NO" } else { "yes" }
                 )?;
             }
@@ -211,7 +235,7 @@ impl fmt::Display for BusLines<'_> {
                 number(l.value),
                 fixed(l.peak_t, 3),
                 opt(b.brownout_margin, 3),
-                l.slowdown.map_or("-".to_string(), |k| factor_up(k, 4)),
+                slowdown(l.slowdown),
                 if l.exceeded { "NO" } else { "yes" }
             )?;
         }

@@ -5,9 +5,10 @@ use std::fmt;
 
 use omnidrive::Convention;
 use omnidrive::drive::feedforward::{WheelFeedforward, feedforward_constants};
+use omnidrive::drive::top_speed::{TopSpeed, TopSpeeds};
 use omnidrive::model::{Conditioning, Robot};
 
-use super::{name_width, number};
+use super::{fixed, name_width, number};
 
 /// A printable summary of a validated robot.
 pub struct RobotReport<'a> {
@@ -38,6 +39,8 @@ impl fmt::Display for RobotReport<'_> {
             writeln!(f)?;
             feedforward_table(f, width, &feedforward_constants(self.robot))?;
         }
+        writeln!(f)?;
+        self.top_speeds(f)?;
         writeln!(f)?;
         self.unit_motions(f, width)
     }
@@ -169,6 +172,50 @@ impl RobotReport<'_> {
             "(constants from WPILib; the model counts the free current as friction, k_t = τ_stall/(I_stall − I_free), as FRC gearing calculators do; \
              WPILib's DCMotor, K_t = τ_stall/I_stall, draws n·I_free·(s − τ_m/(n·τ_stall)) less: a NEO at 10.71:1 and 40 A pushes 135.3 N, not 139.2 N, at a 6-inch wheel)"
         )
+    }
+
+    /// How fast the chassis can go straight, sideways, diagonally and spinning before a wheel
+    /// reaches its speed limit, and which wheels reach it.
+    fn top_speeds(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let t = TopSpeeds::of(self.robot);
+        let motions = [
+            ("+x fwd", &t.forward, "m/s"),
+            ("+y left", &t.left, "m/s"),
+            ("+x+y diagonal", &t.diagonal, "m/s"),
+            ("+phi spin ccw", &t.spin, "rad/s"),
+        ];
+        if motions.iter().all(|(_, s, _)| s.is_none()) {
+            return writeln!(
+                f,
+                "top speeds: none (no wheel gives max_speed or a motor, so nothing bounds the wheel speeds)"
+            );
+        }
+        writeln!(
+            f,
+            "top speeds, where a wheel reaches its speed limit (max_speed, or the motor's free speed at V_b; unloaded; the diagonal's along it, 45° left of +x):"
+        )?;
+        writeln!(f, "{:<14}  {:>14}  set by", "motion", "top speed")?;
+        let names = |s: &TopSpeed| {
+            let w = self.robot.wheels();
+            let names: Vec<&str> = s.binding.iter().map(|&i| w[i].name.as_str()).collect();
+            names.join(", ")
+        };
+        for (motion, speed, unit) in motions {
+            match speed {
+                Some(s) => writeln!(
+                    f,
+                    "{motion:<14}  {:>14}  {}",
+                    format!("{} {unit}", fixed(s.speed, 4)),
+                    names(s)
+                )?,
+                None => writeln!(
+                    f,
+                    "{motion:<14}  {:>14}  (no wheel with a speed limit turns)",
+                    "no limit"
+                )?,
+            }
+        }
+        Ok(())
     }
 
     /// The wheel speeds for unit motions, to check the signs against the real robot.
