@@ -59,7 +59,8 @@ impl Robot {
         Ok(list)
     }
 
-    /// J₀ (N×3): ω = J₀ · (u, v, φ̇), the body twist; `as_printed` for the document's form.
+    /// J₀ (N×3): ω = J₀ · (u, v, φ̇), the body twist; `as_printed` with the roller wheels'
+    /// rotation term signed as usually printed (README: Errata).
     fn j0<'py>(&self, py: Python<'py>, as_printed: bool) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let convention = if as_printed {
             Convention::AsPrinted

@@ -30,6 +30,22 @@ pub enum Command {
     Convert(ConvertArgs),
     /// Validate a robot file; show its wheels, J0's rank and condition, and sign checks;
     /// with a trajectory, check the motor limits and compute the slowdown that meets them.
+    ///
+    /// Without a trajectory: the wheels as written and as placed, J0, the mass properties,
+    /// each wheel's motor, the chassis's top speeds and the wheel speeds of unit motions (to
+    /// compare their signs with the real robot). A top speed is how fast the robot goes
+    /// straight ahead (+x), sideways to the left (+y), along the diagonal between them (m/s) or
+    /// spinning in place (rad/s) when the first wheel reaches its speed limit: its max_speed,
+    /// or its motor's free speed at the battery voltage, whichever is lower; unloaded, so a
+    /// motor-limited robot tops out a little lower.
+    ///
+    /// With a trajectory: per wheel its peak speed and torque against max_speed and
+    /// max_torque (ok judges those two alone, `-` without either), then per limit the peak
+    /// ratio to the limit (above 1: exceeded), when it peaks, and the slowdown that limit alone
+    /// needs. The lift ratio is 1 − N_i/(M·g/N), N_i the wheel's normal load and M·g/N its
+    /// share of the weight: 0 where the wheel carries its share, negative where it carries
+    /// more, 1 where it carries nothing and lifts off the floor (above 1 it would have to be
+    /// pulled down: the limit is broken).
     #[command(after_long_help = CHECK_EXAMPLES)]
     Check(CheckArgs),
     /// Compare two CSV files cell by cell as numbers (golden-file tests), or two folders.
@@ -69,6 +85,14 @@ pub enum Command {
     /// The result passes `omnidrive check` with the same robot. A summary (new and input
     /// duration, the uniform slowdown's duration, the limits that bind) goes to standard
     /// error. Exit status 2 when the robot gives no limits or no timing can keep them.
+    ///
+    /// A limit binds at a point of the path where some wheel is at 99 % or more of what
+    /// retime aims at, (1 − M)·the limit, with the acceleration leaving or arriving at the
+    /// point: the limit that holds the timing back there. The summary gives the share of the
+    /// path's points (on the internal grid, not the rows written) where any limit binds, then
+    /// each limit's own share; two can bind at one point, so the shares may add up to more.
+    /// The planner's limits (--max-velocity, …, a PathPlanner path's constraints) bind within
+    /// 1 % of their value.
     #[command(after_long_help = RETIME_EXAMPLES)]
     Retime(RetimeArgs),
     /// List a robot log's entries (a WPILib .wpilog) or topics (a ROS 2 bag: .mcap or a
@@ -219,7 +243,14 @@ pub struct PathArgs {
     #[arg(long)]
     pub differentiate: bool,
 
-    /// Use equations 4.7 and 2.16 exactly as printed in the document (see the README's errata).
+    /// Use two terms as usually printed, not corrected: a roller wheel's rotation sign, and
+    /// rolling resistance always braking forwards.
+    ///
+    /// A roller (mecanum) wheel's rotation term takes the opposite sign, R_i·sin(α_i − δ_i)·φ̇,
+    /// which turns the left wheels of a mecanum cart forwards when it spins counter-clockwise
+    /// (`model: roller` only); and rolling resistance brakes every wheel as if it turned
+    /// forwards (s_i = +1), whichever way it turns. For comparing with numbers computed from
+    /// the printed equations; the README's Errata derive both corrections.
     #[arg(long)]
     pub as_printed: bool,
 

@@ -192,7 +192,7 @@ impl RobotReport<'_> {
         }
         writeln!(
             f,
-            "top speeds, where a wheel reaches its speed limit (max_speed, or the motor's free speed at V_b; unloaded; the diagonal's along it, 45° left of +x):"
+            "top speeds, where the first wheel reaches its speed limit (max_speed, or the motor's free speed at V_b), unloaded:"
         )?;
         writeln!(f, "{:<14}  {:>14}  set by", "motion", "top speed")?;
         let names = |s: &TopSpeed| {
