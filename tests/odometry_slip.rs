@@ -4,66 +4,11 @@
 mod common;
 
 use std::fs;
-use std::path::Path;
 
-use common::{omnidrive, parse_csv, root, text};
+use common::{flipped, omnidrive, parse_csv, root, text, wheel_log};
 
 fn mecanum() -> String {
     root().join("robots/mecanum.yaml").display().to_string()
-}
-
-/// `wheels.csv` in `dir`: the wheel speeds of the figure eight, converted for the mecanum.
-fn wheel_log(dir: &Path) -> String {
-    let eight = [
-        "gen",
-        "lemniscate",
-        "--radius",
-        "1",
-        "--duration",
-        "6",
-        "--heading",
-        "tangent",
-        "-o",
-        "eight.csv",
-    ];
-    assert!(omnidrive(dir, &eight, None).status.success());
-    let robot = mecanum();
-    let convert = [
-        "convert",
-        "--robot",
-        &robot,
-        "eight.csv",
-        "-o",
-        "wheels.csv",
-    ];
-    let out = omnidrive(dir, &convert, None);
-    assert!(out.status.success(), "{}", text(&out.stderr));
-    fs::read_to_string(dir.join("wheels.csv")).unwrap()
-}
-
-/// `csv` with every value of column `name` negated.
-fn flipped(csv: &str, name: &str) -> String {
-    let mut lines = csv.lines();
-    let header = lines.next().unwrap();
-    let k = header.split(',').position(|c| c == name).unwrap();
-    let mut out = format!("{header}\n");
-    for line in lines {
-        let cells: Vec<String> = line
-            .split(',')
-            .enumerate()
-            .map(|(j, c)| {
-                let v: f64 = c.parse().unwrap();
-                if j == k {
-                    format!("{:?}", -v)
-                } else {
-                    c.to_string()
-                }
-            })
-            .collect();
-        out.push_str(&cells.join(","));
-        out.push('\n');
-    }
-    out
 }
 
 #[test]

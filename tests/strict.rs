@@ -228,52 +228,8 @@ fn a_gyro_in_the_other_unit_and_an_inverted_wheel_stop_odometry() {
     );
     // A mecanum log whose front-left encoder counts backwards.
     let robot = shipped("robots/mecanum.yaml");
-    let made = omnidrive(
-        d,
-        &[
-            "gen",
-            "lemniscate",
-            "--radius",
-            "1",
-            "--duration",
-            "6",
-            "--heading",
-            "tangent",
-            "-o",
-            "eight.csv",
-        ],
-        None,
-    );
-    assert!(made.status.success(), "{}", text(&made.stderr));
-    let conv = omnidrive(
-        d,
-        &[
-            "convert",
-            "--robot",
-            &robot,
-            "eight.csv",
-            "-o",
-            "wheels.csv",
-        ],
-        None,
-    );
-    assert!(conv.status.success(), "{}", text(&conv.stderr));
-    let wheels = fs::read_to_string(d.join("wheels.csv")).unwrap();
-    let mut lines = wheels.lines();
-    let header = lines.next().unwrap();
-    let k = header.split(',').position(|c| c == "omega_fl").unwrap();
-    let mut flipped = format!("{header}\n");
-    for line in lines {
-        let cells: Vec<String> = line
-            .split(',')
-            .enumerate()
-            .map(|(j, c)| match j == k {
-                true => format!("{:?}", -c.parse::<f64>().unwrap()),
-                false => c.to_string(),
-            })
-            .collect();
-        flipped += &(cells.join(",") + "\n");
-    }
+    let wheels = common::wheel_log(d);
+    let flipped = common::flipped(&wheels, "omega_fl");
     fs::write(d.join("flipped.csv"), flipped).unwrap();
     check_case(
         d,

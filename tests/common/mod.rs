@@ -302,3 +302,60 @@ pub fn run_readme_section(title: &str, folders: &[&str]) -> usize {
     }
     commands
 }
+
+/// `wheels.csv` in `dir`: the wheel speeds of a figure eight (`eight.csv`, heading along
+/// the path), converted for `robots/mecanum.yaml`; returns its text.
+#[allow(dead_code)] // for the tests of odometry's warnings
+pub fn wheel_log(dir: &std::path::Path) -> String {
+    let eight = [
+        "gen",
+        "lemniscate",
+        "--radius",
+        "1",
+        "--duration",
+        "6",
+        "--heading",
+        "tangent",
+        "-o",
+        "eight.csv",
+    ];
+    assert!(omnidrive(dir, &eight, None).status.success());
+    let robot = root().join("robots/mecanum.yaml").display().to_string();
+    let convert = [
+        "convert",
+        "--robot",
+        &robot,
+        "eight.csv",
+        "-o",
+        "wheels.csv",
+    ];
+    let out = omnidrive(dir, &convert, None);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    std::fs::read_to_string(dir.join("wheels.csv")).unwrap()
+}
+
+/// `csv` with every value of column `name` negated.
+#[allow(dead_code)] // for the tests of odometry's warnings
+pub fn flipped(csv: &str, name: &str) -> String {
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    let k = header.split(',').position(|c| c == name).unwrap();
+    let mut out = format!("{header}\n");
+    for line in lines {
+        let cells: Vec<String> = line
+            .split(',')
+            .enumerate()
+            .map(|(j, c)| {
+                let v: f64 = c.parse().unwrap();
+                if j == k {
+                    format!("{:?}", -v)
+                } else {
+                    c.to_string()
+                }
+            })
+            .collect();
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    out
+}
