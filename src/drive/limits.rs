@@ -257,6 +257,12 @@ impl WheelLimits {
         }
     }
 
+    /// μ·N_i, the largest |g_i| that does not slip on a normal load `load` (N); `None` without
+    /// `wheel_friction`. A rounding error's load counts as none (see `clean`).
+    pub fn grip(&self, load: f64) -> Option<f64> {
+        Some(self.friction? * self.clean(load))
+    }
+
     /// The ratio of the state to `limit` at k = 1 (> 1: exceeded); `None` without the limit.
     /// Traction on a lifted wheel is infinite; lift is 1 − N_i/(M·g/N), above 1 once N_i < 0.
     pub fn ratio(&self, limit: Limit, s: &WheelState) -> Option<f64> {
@@ -277,7 +283,7 @@ impl WheelLimits {
             }
             Limit::Brownout => return None,
             Limit::Traction => {
-                let grip = self.friction? * self.clean(s.load());
+                let grip = self.grip(s.load())?;
                 if self.clean(s.traction) == 0.0 {
                     0.0
                 } else if grip > 0.0 {

@@ -215,6 +215,7 @@ fn refuse_overwrite(
 }
 
 fn plot(config: &PlotConfig) -> Result<Exit> {
+    use omnidrive::tools::plot::PlotLimits;
     logs::refuse_log_output(&config.output, "plot", false)?;
     files::refuse_overwrite(
         config
@@ -225,10 +226,9 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
             .chain(config.robot.as_deref()),
         config.output.path(),
     )?;
-    let limits = match &config.robot {
-        Some(path) => omnidrive::tools::plot::PlotLimits::of(&load_robot(path)?),
-        None => omnidrive::tools::plot::PlotLimits::default(),
-    };
+    let robot = config.robot.as_deref().map(load_robot).transpose()?;
+    let limits = robot.as_ref().map_or_else(Default::default, PlotLimits::of);
+    let title = config.title(robot.as_ref());
     let source = config.input.name();
     files::warn_epoch(&config.input, config.delimiter, &config.columns);
     let (input, delimiter, columns): (Box<dyn io::Read + Send>, u8, omnidrive::io::Columns) =
@@ -268,7 +268,7 @@ fn plot(config: &PlotConfig) -> Result<Exit> {
             }
         };
     with_output(&config.output, |out| {
-        let svg = omnidrive::tools::plot::plot(input, delimiter, &columns, &config.title, &limits)
+        let svg = omnidrive::tools::plot::plot(input, delimiter, &columns, &title, &limits)
             .with_context(|| source.clone())?;
         Ok(out.write_all(svg.as_bytes())?)
     })?;

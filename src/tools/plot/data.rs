@@ -4,6 +4,7 @@
 
 use std::io::Read;
 
+use crate::drive::limits::{Limit, WheelLimits};
 use crate::error::{Error, Result};
 use crate::io::schema::{BUS_COLUMNS, POSE_COLUMNS, TIME};
 use crate::io::{Columns, CsvIn, Record, WheelGroup};
@@ -35,11 +36,15 @@ pub struct PlotLimits {
     /// The battery sags (R_b > 0): the bus voltage panel is drawn even where the file's bus
     /// stays level.
     pub sags: bool,
+    /// The limits of each wheel (by name) that has `wheel_friction`: its ±μ·N_i, from the
+    /// file's normal loads, is drawn on the traction panel.
+    pub grip: Vec<(String, WheelLimits)>,
 }
 
 impl PlotLimits {
-    /// The limits `robot` gives: max_speed, max_torque, the battery voltage and the current
-    /// limit (of all the motors of a wheel), each distinct value once.
+    /// The limits `robot` gives: max_speed, the motor's free speed at the battery voltage,
+    /// max_torque, the battery voltage and the current limit (of all the motors of a wheel),
+    /// each distinct value once; and the traction limit μ·N_i of each wheel, as `check` takes it.
     pub fn of(robot: &crate::model::Robot) -> PlotLimits {
         let mut lines: Vec<(WheelGroup, String, f64)> = Vec::new();
         let mut add = |group: WheelGroup, label: &str, v: Option<f64>| {
@@ -51,6 +56,12 @@ impl PlotLimits {
         };
         for (i, w) in robot.wheels().iter().enumerate() {
             add(WheelGroup::Omega, "max_speed", w.max_speed);
+            let free = w.motor.as_ref().zip(robot.battery_for(i));
+            add(
+                WheelGroup::Omega,
+                "free speed",
+                free.map(|(m, v)| m.free_speed(v)),
+            );
             add(WheelGroup::Torque, "max_torque", w.max_torque);
             add(WheelGroup::Voltage, "battery", robot.battery_for(i));
             add(
@@ -60,10 +71,18 @@ impl PlotLimits {
             );
         }
         let battery = robot.battery_model();
+        let grip = robot
+            .wheels()
+            .iter()
+            .zip(WheelLimits::of(robot))
+            .filter(|(_, l)| l.has(Limit::Traction))
+            .map(|(w, l)| (w.name.clone(), l))
+            .collect();
         PlotLimits {
             lines,
             brownout: battery.and_then(|b| b.brownout()),
             sags: battery.is_some_and(|b| b.sags()),
+            grip,
         }
     }
 }
@@ -95,6 +114,25 @@ pub struct Data {
     pub t: (f64, f64),
     pub panels: Vec<Panel>,
     pub path: Option<PathData>,
+}
+
+impl Data {
+    /// μ·N_i of `wheel` against time, from its normal loads and its `limits` as `check` takes
+    /// them; `None` without the wheel's `load_` column or without `wheel_friction`.
+    pub fn grip(&self, wheel: &str, limits: &WheelLimits) -> Option<Vec<(f64, f64)>> {
+        let loads = self
+            .panels
+            .iter()
+            .find(|p| p.group == Some(WheelGroup::Load))?
+            .series
+            .iter()
+            .find(|s| s.name == wheel)?;
+        loads
+            .points
+            .iter()
+            .map(|&(t, load)| Some((t, limits.grip(load)?)))
+            .collect()
+    }
 }
 
 /// One cell as a finite number within ±[`MAX_PLOTTED`].

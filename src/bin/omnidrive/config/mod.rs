@@ -178,9 +178,33 @@ pub struct PlotConfig {
     pub robot: Option<PathBuf>,
     pub input: Source,
     pub output: Stream,
-    pub title: String,
+    /// `--title`, or the input's file name; `None` for standard input (see
+    /// [`PlotConfig::title`]).
+    pub title: Option<String>,
     pub delimiter: u8,
     pub columns: Columns,
+}
+
+impl PlotConfig {
+    /// The title: the one given, or the input's file name; for standard input, that and the
+    /// robot's name and file when `--robot` gives them (`robot` is that file read).
+    pub fn title(&self, robot: Option<&omnidrive::Robot>) -> String {
+        const INPUT: &str = "standard input";
+        if let Some(title) = &self.title {
+            return title.clone();
+        }
+        let (Some(path), Some(robot)) = (&self.robot, robot) else {
+            return INPUT.into();
+        };
+        let file = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into(),
+        );
+        match robot.name() {
+            Some(name) => format!("{INPUT}, robot {name} ({file})"),
+            None => format!("{INPUT}, robot {file}"),
+        }
+    }
 }
 
 /// A checked `gen` invocation.
@@ -428,11 +452,12 @@ impl PlotArgs {
     /// Checks the arguments; the title defaults to the input's file name.
     pub fn config(&self) -> Result<PlotConfig> {
         let input = Stream::from_arg(self.input.as_ref());
-        let title = self.title.clone().unwrap_or_else(|| match &input {
-            Stream::File(p) => p
-                .file_name()
-                .map_or(input.name(), |n| n.to_string_lossy().into_owned()),
-            Stream::Std => "omnidrive".into(),
+        let title = self.title.clone().or_else(|| match &input {
+            Stream::File(p) => Some(
+                p.file_name()
+                    .map_or(input.name(), |n| n.to_string_lossy().into_owned()),
+            ),
+            Stream::Std => None,
         });
         Ok(PlotConfig {
             robot: self.robot.clone(),
