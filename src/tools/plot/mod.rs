@@ -227,6 +227,7 @@ fn time_panel(area: &Area<'_>, data: &Data, panel: &Panel, limits: &PanelLimits)
         .configure_mesh()
         .x_desc("time t [s]")
         .y_desc(panel.axis)
+        .y_label_formatter(&tick)
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(plot_error)?;
@@ -417,6 +418,21 @@ fn legend_position(
         .map_or(SeriesLabelPosition::UpperRight, |c| c.0))
 }
 
+/// A tick's label as the drawing library writes it (at most 5 decimals, at least 1), but
+/// "0.0" where a tick a rounding error below 0 would read "-0.0".
+fn tick(v: &f64) -> String {
+    let text = plotters::data::float::FloatPrettyPrinter {
+        allow_scientific: false,
+        min_decimal: 1,
+        max_decimal: 5,
+    }
+    .print(*v);
+    match text.strip_prefix('-') {
+        Some(zero) if zero.chars().all(|c| c == '0' || c == '.') => zero.to_string(),
+        _ => text,
+    }
+}
+
 /// A limit's value as its label shows it: six significant digits at most, without trailing
 /// zeros (a free speed computed as 29.999999999999996 reads 30).
 fn short(v: f64) -> String {
@@ -465,6 +481,8 @@ fn path_panel(area: &Area<'_>, path: &PathData) -> Result<()> {
         .configure_mesh()
         .x_desc("x [m]")
         .y_desc("y [m]")
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(plot_error)?;
