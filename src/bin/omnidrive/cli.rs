@@ -341,7 +341,8 @@ pub struct PlotArgs {
     /// The SVG file to write; `-` or none writes standard output.
     #[arg(long, short = 'o', value_name = "PLOT.svg")]
     pub output: Option<PathBuf>,
-    /// Title above the panels (default: the input's file name).
+    /// Title above the panels (default: the input's file name; for standard input, "standard
+    /// input" and the robot's name and file).
     #[arg(long)]
     pub title: Option<String>,
     /// The robot the file was converted for: its limits are drawn. A Choreo trajectory is

@@ -4,9 +4,11 @@
 //! One panel per column group present (wheel speeds, torques, and with `--emit electrical` /
 //! `--emit loads` currents, voltages, loads and traction), one line per wheel in its own
 //! colour and dash pattern (identical curves stay visible), the robot's limits as dashed
-//! horizontal lines when given, and for `--emit state` files the path on equal axes with
-//! heading ticks, a filled start and a ringed end marker (both visible on a closed path).
-//! Long files keep every bucket's smallest and largest value ([`data`]), so no spike is lost.
+//! lines when given (the horizontal ones labelled with their value, the traction envelope
+//! ±μ·N_i of each wheel in the legend), and for `--emit state` files the path on equal axes
+//! with heading ticks, a filled start and a ringed end marker (both visible on a closed path).
+//! Labels and legends go where the curves are not (`layout`). Long files keep every bucket's
+//! smallest and largest value ([`data`]), so no spike is lost.
 
 pub mod data;
 mod layout;
@@ -131,7 +133,7 @@ fn read_checked(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Da
 }
 
 /// The label of the traction envelope in the legend.
-pub const GRIP_LABEL: &str = "±μ·N";
+const GRIP_LABEL: &str = "±μ·N";
 
 /// The limits drawn on one panel.
 struct PanelLimits<'a> {
@@ -281,7 +283,7 @@ fn curve(chart: &mut TimeChart<'_>, i: usize, series: &Series) -> Result<()> {
     let Series { name, points } = series;
     let colour = COLOURS[i % COLOURS.len()];
     let style = colour.stroke_width(2);
-    if i % (DASHES.len() + 1) == 0 {
+    if i.is_multiple_of(DASHES.len() + 1) {
         chart
             .draw_series(LineSeries::new(points.iter().copied(), style))
             .map_err(plot_error)?
