@@ -4,21 +4,26 @@
 //! One panel per column group present (wheel speeds, torques, and with `--emit electrical` /
 //! `--emit loads` currents, voltages, loads and traction), one line per wheel in its own
 //! colour and dash pattern (identical curves stay visible), the robot's limits as dashed
-//! horizontal lines when given, and for `--emit state` files the path on equal axes with
-//! heading ticks, a filled start and a ringed end marker (both visible on a closed path).
-//! Long files keep every bucket's smallest and largest value ([`data`]), so no spike is lost.
+//! lines when given (the horizontal ones labelled with their value, the traction envelope
+//! ±μ·N_i of each wheel in the legend), and for `--emit state` files the path on equal axes
+//! with heading ticks, a filled start and a ringed end marker (both visible on a closed path).
+//! Labels and legends go where the curves are not (`layout`). Long files keep every bucket's
+//! smallest and largest value ([`data`]), so no spike is lost.
 
 pub mod data;
+mod layout;
+mod panel;
 
 use std::io::Read;
 
 use plotters::prelude::*;
 
-use data::{Data, Panel, PathData, Series};
+use data::{Data, PathData, Series};
 pub use data::{MAX_PLOTTED, MAX_POINTS, PlotLimits};
+use panel::{PanelLimits, time_panel};
 
 use crate::error::{Error, Result};
-use crate::io::{Columns, WheelGroup};
+use crate::io::Columns;
 
 /// Line colours (the "tab10" palette), one per wheel.
 const COLOURS: [RGBColor; 10] = [
@@ -46,11 +51,16 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
         (a.min(v), b.max(v))
     });
-    // Padding relative to the values too, so that a constant far from 0 keeps a span that
-    // its own rounding does not swallow.
-    let pad = ((hi - lo) * 0.05)
-        .max(1e-9 * lo.abs().max(hi.abs()))
-        .max(1e-9);
+    // The drawing library labels ticks with at most 5 decimals and 6 significant digits: over
+    // a span below a thousandth of the values (or of 1) every tick would read the same
+    // number. Such a line is as good as constant, and is drawn in ±5 % of its size (at least
+    // ±0.01), where the ticks are round numbers.
+    let size = lo.abs().max(hi.abs());
+    let pad = if hi - lo < 1e-3 * size.max(1.0) {
+        (0.05 * size).max(0.01)
+    } else {
+        (hi - lo) * 0.05
+    };
     (lo - pad, hi + pad)
 }
 
@@ -63,15 +73,18 @@ fn plot_error<E: std::fmt::Debug>(e: E) -> Error {
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 
-/// The legend box, upper right, on every panel alike.
-fn legend<'a, X, Y>(chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<X, Y>>) -> Result<()>
+/// The legend box at `position`, alike on every panel.
+fn legend<'a, X, Y>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<X, Y>>,
+    position: SeriesLabelPosition,
+) -> Result<()>
 where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(160, 160, 160))
         .draw()
@@ -103,13 +116,7 @@ pub fn plot(
         let root = root.titled(title, ("sans-serif", 22)).map_err(plot_error)?;
         let areas = root.split_evenly((panels, 1));
         for (area, panel) in areas.iter().zip(&data.panels) {
-            let lines: Vec<&(WheelGroup, String, f64)> = limits
-                .lines
-                .iter()
-                .filter(|(group, _, _)| Some(*group) == panel.group)
-                .collect();
-            let brownout = limits.brownout.filter(|_| panel.group.is_none());
-            time_panel(area, &data, panel, (&lines, brownout))?;
+            time_panel(area, &data, panel, &PanelLimits::of(limits, &data, panel))?;
         }
         if let Some(path) = &data.path {
             path_panel(&areas[panels - 1], path)?;
@@ -123,108 +130,43 @@ fn read_checked(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Da
     data::read(input, delimiter, columns)
 }
 
-/// One panel against time, with its limits at ± their value and, on the bus voltage's, the
-/// brownout as one line.
-fn time_panel(
-    area: &Area<'_>,
-    data: &Data,
-    panel: &Panel,
-    (limits, brownout): (&[&(WheelGroup, String, f64)], Option<f64>),
-) -> Result<()> {
-    let values = panel
-        .series
-        .iter()
-        .flat_map(|s| s.points.iter().map(|p| p.1))
-        .chain(limits.iter().flat_map(|(_, _, v)| [*v, -*v]))
-        .chain(brownout);
-    let (lo, hi) = range(values);
-    let (t0, t1) = data.t;
-    let mut chart = ChartBuilder::on(area)
-        .caption(panel.title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(t0..t1, lo..hi)
-        .map_err(plot_error)?;
-    chart
-        .configure_mesh()
-        .x_desc("time t [s]")
-        .y_desc(panel.axis)
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(plot_error)?;
-    for (i, Series { name, points }) in panel.series.iter().enumerate() {
-        let colour = COLOURS[i % COLOURS.len()];
-        let style = colour.stroke_width(2);
-        if i % (DASHES.len() + 1) == 0 {
-            chart
-                .draw_series(LineSeries::new(points.iter().copied(), style))
-                .map_err(plot_error)?
-                .label(name.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-        } else {
-            let dash = DASHES[i % (DASHES.len() + 1) - 1];
-            chart
-                .draw_series(DashedLineSeries::new(
-                    points.iter().copied(),
-                    dash.0,
-                    dash.1,
-                    style,
-                ))
-                .map_err(plot_error)?
-                .label(name.as_str())
-                .legend(move |(x, y)| {
-                    // Three dashes of the line's own pattern (shortened to fit 20 px).
-                    let (on, off) = ((dash.0 as i32).min(6), (dash.1 as i32).min(3));
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (on, 0)], style)
-                        + PathElement::new(vec![(on + off, 0), (2 * on + off, 0)], style)
-                        + PathElement::new(vec![(2 * (on + off), 0), (3 * on + 2 * off, 0)], style)
-                });
-        }
+/// A tick's label as the drawing library writes it (at most 5 decimals, at least 1), but
+/// "0.0" where a tick a rounding error below 0 would read "-0.0".
+fn tick(v: &f64) -> String {
+    let text = plotters::data::float::FloatPrettyPrinter {
+        allow_scientific: false,
+        min_decimal: 1,
+        max_decimal: 5,
     }
-    let grey = (RGBColor(90, 90, 90), RGBColor(60, 60, 60));
-    for (_, label, value) in limits {
-        let text = format!("{label} ±{value}");
-        level(&mut chart, data.t, (&[*value, -*value], text), grey)?;
+    .print(*v);
+    match text.strip_prefix('-') {
+        Some(zero) if zero.chars().all(|c| c == '0' || c == '.') => zero.to_string(),
+        _ => text,
     }
-    if let Some(v) = brownout {
-        let red = (RGBColor(200, 30, 30), RGBColor(160, 20, 20));
-        level(&mut chart, data.t, (&[v], format!("brownout {v} V")), red)?;
-    }
-    legend(&mut chart)
 }
 
-/// Dashed horizontal lines at `values` across the times `(t0, t1)`, labelled `label` at the
-/// first one's start; `(line, text)` colours.
-fn level<'a, X, Y>(
-    chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<X, Y>>,
-    (t0, t1): (f64, f64),
-    (values, label): (&[f64], String),
-    (line, text): (RGBColor, RGBColor),
-) -> Result<()>
-where
-    X: Ranged<ValueType = f64>,
-    Y: Ranged<ValueType = f64>,
-{
-    for &v in values {
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(t0, v), (t1, v)],
-                6,
-                4,
-                line.stroke_width(1),
-            ))
-            .map_err(plot_error)?;
+/// A limit's value as its label shows it: six significant digits at most, without trailing
+/// zeros (a free speed computed as 29.999999999999996 reads 30).
+fn short(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() {
+        return if v == 0.0 { "0".into() } else { v.to_string() };
     }
-    chart
-        .draw_series(std::iter::once(Text::new(
-            label,
-            (t0, values[0]),
-            ("sans-serif", 12).into_font().color(&text),
-        )))
-        .map_err(plot_error)?;
-    Ok(())
+    let trim = |t: &str| -> String {
+        if t.contains('.') {
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            t.to_string()
+        }
+    };
+    if (1e-4..1e6).contains(&a) {
+        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+        trim(&format!("{v:.decimals$}"))
+    } else {
+        let text = format!("{v:.5e}");
+        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+        format!("{}e{exponent}", trim(mantissa))
+    }
 }
 
 fn path_panel(area: &Area<'_>, path: &PathData) -> Result<()> {
@@ -251,6 +193,8 @@ fn path_panel(area: &Area<'_>, path: &PathData) -> Result<()> {
         .configure_mesh()
         .x_desc("x [m]")
         .y_desc("y [m]")
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(plot_error)?;
@@ -281,5 +225,5 @@ fn path_panel(area: &Area<'_>, path: &PathData) -> Result<()> {
         .map_err(plot_error)?
         .label("start (filled), end (ring)")
         .legend(move |(x, y)| Circle::new((x + 10, y), 5, green.filled()));
-    legend(&mut chart)
+    legend(&mut chart, SeriesLabelPosition::UpperRight)
 }
