@@ -324,8 +324,8 @@ fn whole_series_stream_the_rows_of_align() {
         ..AlignOptions::default()
     };
     let aligned = log::align(make(), &options).unwrap();
-    let (mut tell, heard) = listener();
-    let s = log::stream::stream(make(), &options, &mut tell).unwrap();
+    let (tell, heard) = listener();
+    let s = log::stream::stream(make(), &options, tell).unwrap();
     assert_eq!(s.origin, aligned.origin);
     assert_eq!(rows_of(s.table, usize::MAX), (rows_whole(&aligned), None));
     assert_eq!(
@@ -336,7 +336,8 @@ fn whole_series_stream_the_rows_of_align() {
     bad[1].values[1] = f64::INFINITY;
     let whole = log::align(bad.clone(), &options).unwrap_err().to_string();
     assert!(whole.ends_with("inf is not a finite number"), "{whole}");
-    let e = log::stream::stream(bad, &options, &mut tell).unwrap_err();
+    let (tell, _) = listener();
+    let e = log::stream::stream(bad, &options, tell).unwrap_err();
     assert_eq!(e.to_string(), whole);
 }
 

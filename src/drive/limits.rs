@@ -204,6 +204,21 @@ impl WheelLimits {
         }
     }
 
+    /// The fastest the wheel may turn at constant speed and no load, rad/s: `max_speed`, or
+    /// its motors' free speed at V_b (where the voltage limit meets zero torque), whichever is
+    /// lower; `None` without either. A free speed below zero (a bus too weak to turn the motors)
+    /// counts as 0.
+    pub fn speed_limit(&self) -> Option<f64> {
+        let free = self
+            .motor
+            .as_ref()
+            .map(|(m, battery)| m.free_speed(*battery).max(0.0));
+        match (self.max_speed, free) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
     /// n·supply_current_limit of the wheel's motors, A.
     pub fn supply_limit(&self) -> Option<f64> {
         self.motor
@@ -257,6 +272,12 @@ impl WheelLimits {
         }
     }
 
+    /// μ·N_i, the largest |g_i| that does not slip on a normal load `load` (N); `None` without
+    /// `wheel_friction`. A rounding error's load counts as none (see `clean`).
+    pub fn grip(&self, load: f64) -> Option<f64> {
+        Some(self.friction? * self.clean(load))
+    }
+
     /// The ratio of the state to `limit` at k = 1 (> 1: exceeded); `None` without the limit.
     /// Traction on a lifted wheel is infinite; lift is 1 − N_i/(M·g/N), above 1 once N_i < 0.
     pub fn ratio(&self, limit: Limit, s: &WheelState) -> Option<f64> {
@@ -277,7 +298,7 @@ impl WheelLimits {
             }
             Limit::Brownout => return None,
             Limit::Traction => {
-                let grip = self.friction? * self.clean(s.load());
+                let grip = self.grip(s.load())?;
                 if self.clean(s.traction) == 0.0 {
                     0.0
                 } else if grip > 0.0 {

@@ -9,10 +9,12 @@
 mod align;
 pub mod bag;
 pub mod stream;
+mod words;
 pub mod wpilog;
 
 pub use align::{AlignOptions, Aligned, Clock, Dropped, align};
 pub use stream::{RowClock, Streamed, Tell, Told};
+pub use words::dropped_words;
 
 /// What a log holds, as `omnidrive inspect` lists it.
 #[derive(Debug, Clone, PartialEq)]

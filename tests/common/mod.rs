@@ -255,7 +255,8 @@ pub fn limit_of<'a>(
         .unwrap()
 }
 
-/// Runs every `$ omnidrive …` line of the console blocks of the README's section `title` in a
+/// Runs every `$ omnidrive …` line of the console blocks of the README's section `title` (up to
+/// the next heading) in a
 /// folder holding links to the repository's `folders`, and asserts that each prints what the
 /// block shows (standard output, then standard error; `| tail -N` keeps the last N lines);
 /// returns how many commands ran. A block's commands run in order in the same folder, so
@@ -264,11 +265,10 @@ pub fn limit_of<'a>(
 pub fn run_readme_section(title: &str, folders: &[&str]) -> usize {
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
     let start = readme.find(title).expect(title);
-    let end = start
-        + 1
-        + readme[start + 1..]
-            .find("\n### ")
-            .unwrap_or(readme.len() - start - 1);
+    // The section ends at the next heading of level 2 or 3.
+    let rest = &readme[start + 1..];
+    let next = ["\n## ", "\n### "].map(|h| rest.find(h).unwrap_or(rest.len()));
+    let end = start + 1 + next[0].min(next[1]);
     let section = &readme[start..end];
     let dir = tempfile::tempdir().unwrap();
     for folder in folders {
@@ -301,4 +301,61 @@ pub fn run_readme_section(title: &str, folders: &[&str]) -> usize {
         }
     }
     commands
+}
+
+/// `wheels.csv` in `dir`: the wheel speeds of a figure eight (`eight.csv`, heading along
+/// the path), converted for `robots/mecanum.yaml`; returns its text.
+#[allow(dead_code)] // for the tests of odometry's warnings
+pub fn wheel_log(dir: &std::path::Path) -> String {
+    let eight = [
+        "gen",
+        "lemniscate",
+        "--radius",
+        "1",
+        "--duration",
+        "6",
+        "--heading",
+        "tangent",
+        "-o",
+        "eight.csv",
+    ];
+    assert!(omnidrive(dir, &eight, None).status.success());
+    let robot = root().join("robots/mecanum.yaml").display().to_string();
+    let convert = [
+        "convert",
+        "--robot",
+        &robot,
+        "eight.csv",
+        "-o",
+        "wheels.csv",
+    ];
+    let out = omnidrive(dir, &convert, None);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    std::fs::read_to_string(dir.join("wheels.csv")).unwrap()
+}
+
+/// `csv` with every value of column `name` negated.
+#[allow(dead_code)] // for the tests of odometry's warnings
+pub fn flipped(csv: &str, name: &str) -> String {
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    let k = header.split(',').position(|c| c == name).unwrap();
+    let mut out = format!("{header}\n");
+    for line in lines {
+        let cells: Vec<String> = line
+            .split(',')
+            .enumerate()
+            .map(|(j, c)| {
+                let v: f64 = c.parse().unwrap();
+                if j == k {
+                    format!("{:?}", -v)
+                } else {
+                    c.to_string()
+                }
+            })
+            .collect();
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    out
 }

@@ -4,6 +4,7 @@
 //! `inspect`, what a user runs first.
 
 use std::io::Read;
+use std::sync::{Arc, Mutex};
 
 use anyhow::{Context, Result};
 use omnidrive::io::{Columns, Table};
@@ -187,7 +188,7 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
         turn: Some(turn),
         from_clock_start: source.format == Format::Bag,
     };
-    let tell = warnings(&name, options.quiet);
+    let (tell, failed) = warnings(&name, options.quiet);
     let (streamed, timed) = match source.format {
         Format::Wpilog => {
             let bytes = whole(&source.stream)?;
@@ -195,19 +196,33 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
                 let inventory = log::wpilog::inventory(&bytes).with_context(|| name.clone())?;
                 return Err(BadInput(unmapped(&name, &inventory, false)).into());
             }
-            let streamed =
-                log::wpilog::stream(bytes, &wants, &align, tell).with_context(|| name.clone())?;
-            (streamed, true)
+            let streamed = if crate::exit::strict() {
+                // Warnings are errors: read whole, so that each is told (and fails the run)
+                // before any row, as it is without streaming.
+                let read = log::wpilog::read(&bytes, &wants).with_context(|| name.clone())?;
+                if let Some(at) = read.truncated_at {
+                    crate::exit::warn_unless(
+                        options.quiet,
+                        format_args!("{}", cut_words(&name, at)),
+                    )?;
+                }
+                log::stream::stream(read.series, &align, tell)
+            } else {
+                log::wpilog::stream(bytes, &wants, &align, tell)
+            };
+            (streamed.with_context(|| name.clone())?, true)
         }
         Format::Bag => {
             let (series, timed) = read_bag(source, &wants)?;
-            let mut tell = tell;
-            let streamed =
-                log::stream::stream(series, &align, &mut tell).with_context(|| name.clone())?;
-            (streamed, timed)
+            let streamed = log::stream::stream(series, &align, tell);
+            (streamed.with_context(|| name.clone())?, timed)
         }
         _ => unreachable!("only logs are read here"),
     };
+    // A warning told before any row that --strict makes an error.
+    if let Some(strict) = lock(&failed).take() {
+        return Err(strict.into());
+    }
     let Streamed {
         table,
         clock,
@@ -227,17 +242,40 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
     })
 }
 
-/// What a log's reading tells on the way (unless `quiet`): a cut, rows dropped at the ends.
-fn warnings(name: &str, quiet: bool) -> Tell {
+/// A warning that `--strict` made an error, kept by the one who heard it.
+type Failed = Arc<Mutex<Option<crate::exit::Strict>>>;
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// What a log's reading tells on the way: a cut, rows dropped at the ends (unless `quiet`);
+/// a warning that `--strict` makes an error is kept in the slot returned (with `--strict` a
+/// log is read whole, so that it is told before any row).
+fn warnings(name: &str, quiet: bool) -> (Tell, Failed) {
+    let failed = Failed::default();
+    let slot = Arc::clone(&failed);
     let name = name.to_string();
-    Box::new(move |told| match told {
-        _ if quiet => {}
-        Told::Cut { at } => crate::exit::say(format_args!(
-            "warning: {name}: the log is cut short inside the record at byte {at}: read up to \
-             the record before it"
-        )),
-        Told::Dropped { clock, dropped } => warn_dropped(&name, clock, dropped),
-    })
+    let tell: Tell = Box::new(move |told| {
+        let said = match told {
+            Told::Cut { at } => {
+                crate::exit::warn_unless(quiet, format_args!("{}", cut_words(&name, at)))
+            }
+            Told::Dropped { clock, dropped } => warn_dropped(&name, clock, dropped, quiet),
+        };
+        if let Err(strict) = said {
+            lock(&slot).get_or_insert(strict);
+        }
+    });
+    (tell, failed)
+}
+
+/// The warning for a data log cut short inside the record at byte `at`.
+fn cut_words(name: &str, at: u64) -> String {
+    format!(
+        "{name}: the log is cut short inside the record at byte {at}: read up to the record \
+         before it"
+    )
 }
 
 /// The series of a bag: `--topic`'s trajectory first (its times are the clock unless
@@ -252,10 +290,8 @@ fn read_bag(source: &Source, wants: &[Want]) -> Result<(Vec<Series>, bool)> {
         .into());
     };
     let bag = bag::Bag::open(path).with_context(|| name.clone())?;
-    if !options.quiet {
-        for damage in bag.damage() {
-            crate::exit::say(format_args!("warning: {name}: {damage}"));
-        }
+    for damage in bag.damage() {
+        crate::exit::warn_unless(options.quiet, format_args!("{name}: {damage}"))?;
     }
     let mut series = Vec::new();
     let mut timed = true;
@@ -349,35 +385,16 @@ fn unmapped(name: &str, inventory: &Inventory, bag: bool) -> String {
 
 /// Warns about the rows of the clock dropped at the ends because a signal had no sample
 /// around them.
-fn warn_dropped(name: &str, clock: &str, dropped: &[Dropped]) {
-    let rows = |n: usize| -> String {
-        if n == 1 {
-            "1 row".into()
-        } else {
-            format!("{n} rows")
-        }
-    };
-    for d in dropped {
-        let signal = &d.signal;
-        let said = match (d.start, d.end) {
-            (n, 0) => format!(
-                "{} of '{clock}' before the first sample of '{signal}'",
-                rows(n)
-            ),
-            (0, n) => format!(
-                "{} of '{clock}' after the last sample of '{signal}'",
-                rows(n)
-            ),
-            (a, b) => format!(
-                "{} of '{clock}' before the first sample of '{signal}' and {} after its last",
-                rows(a),
-                rows(b)
-            ),
-        };
-        crate::exit::say(format_args!(
-            "warning: {name}: dropped {said} (not extrapolated)"
-        ));
+fn warn_dropped(
+    name: &str,
+    clock: &str,
+    dropped: &[Dropped],
+    quiet: bool,
+) -> Result<(), crate::exit::Strict> {
+    for said in log::dropped_words(clock, dropped) {
+        crate::exit::warn_unless(quiet, format_args!("{name}: {said}"))?;
     }
+    Ok(())
 }
 
 /// `omnidrive inspect`: a log's entries or a bag's topics, with their types, counts and
@@ -392,17 +409,17 @@ pub fn inspect(path: &std::path::Path, out: &mut dyn std::io::Write) -> Result<(
                 .ok()
                 .and_then(|r| r.truncated_at)
             {
-                crate::exit::say(format_args!(
-                    "warning: {name}: the log is cut short inside the record at byte {at}: \
-                     listed up to the record before it"
-                ));
+                crate::exit::warn(format_args!(
+                    "{name}: the log is cut short inside the record at byte {at}: listed up to \
+                     the record before it"
+                ))?;
             }
             inventory
         }
         Format::Bag => {
             let bag = bag::Bag::open(path).with_context(|| name.clone())?;
             for damage in bag.damage() {
-                crate::exit::say(format_args!("warning: {name}: {damage}"));
+                crate::exit::warn(format_args!("{name}: {damage}"))?;
             }
             bag.inventory().with_context(|| name.clone())?
         }

@@ -47,7 +47,7 @@ where
             if let Some(at) = read.truncated_at {
                 tell(Told::Cut { at });
             }
-            return stream::stream(read.series, options, &mut tell);
+            return stream::stream(read.series, options, tell);
         }
     };
     let (names, clock, origin) = aligner.heads();
