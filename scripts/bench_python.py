@@ -198,15 +198,20 @@ def main():
     print(f"memory: output {size:.1f} MiB; peak RSS {peak:.1f} MiB, before convert {base:.1f} MiB; "
           f"added {peak - base:.1f} MiB = {(peak - base) / size:.2f}× the output")
 
-    one = median_time(lambda: robot.convert(t, x, y, phi))
-    def two():
-        threads = [threading.Thread(target=robot.convert, args=(t, x, y, phi)) for _ in range(2)]
-        for th in threads:
+    # Like with like: a conversion on a thread of its own, then two threads at once (on the
+    # main thread, glibc's main arena reuses the freed columns; another thread's arena maps
+    # and faults in fresh pages each time, which is most of the difference between them).
+    def threads(k):
+        pool = [threading.Thread(target=robot.convert, args=(t, x, y, phi)) for _ in range(k)]
+        for th in pool:
             th.start()
-        for th in threads:
+        for th in pool:
             th.join()
-    both = median_time(two)
-    print(f"threads: one conversion {one[0]:.3f} s, two at once {both[0]:.3f} s "
+    main_thread = median_time(lambda: robot.convert(t, x, y, phi))
+    one = median_time(lambda: threads(1))
+    both = median_time(lambda: threads(2))
+    print(f"threads: one conversion on its own thread {one[0]:.3f} s (on the main thread "
+          f"{main_thread[0]:.3f} s), two at once {both[0]:.3f} s "
           f"({both[0] / one[0]:.2f}× one; {os.cpu_count()} cores)")
 
 

@@ -199,11 +199,16 @@ impl<W: Write> RowSink for RowWriter<W> {
 #[derive(Default)]
 struct ColumnSink {
     columns: Vec<Vec<f64>>,
+    /// The rows expected (0: not known), reserved in every column at the header.
+    rows: usize,
 }
 
 impl RowSink for ColumnSink {
     fn header(&mut self, columns: &[String]) -> Result<()> {
-        self.columns = vec![Vec::new(); columns.len()];
+        self.columns = columns
+            .iter()
+            .map(|_| Vec::with_capacity(self.rows))
+            .collect();
         Ok(())
     }
 
@@ -365,7 +370,10 @@ impl Converter {
         input: S,
         reading: Reading,
     ) -> Result<(Table, Summary)> {
-        let mut sink = ColumnSink::default();
+        let mut sink = ColumnSink {
+            rows: input.rows_hint(),
+            ..ColumnSink::default()
+        };
         let summary = self.rows_into(&mut sink, |emit| {
             self.for_each_state(input, reading, emit).map(|_| ())
         })?;
@@ -375,7 +383,10 @@ impl Converter {
     /// [`Converter::run_states`] into columns of numbers, as [`Converter::run_columns`].
     pub fn run_states_columns(&self, states: &[(State, u64)]) -> Result<(Table, Summary)> {
         not_empty(states)?;
-        let mut sink = ColumnSink::default();
+        let mut sink = ColumnSink {
+            rows: states.len(),
+            ..ColumnSink::default()
+        };
         let summary = self.rows_into(&mut sink, |emit| {
             states.iter().try_for_each(|(s, line)| emit(s, *line))
         })?;

@@ -69,6 +69,13 @@ pub trait Source {
 
     /// Opens the rows: [`CsvIn::open`] for a text, [`CsvIn::table`] for a table.
     fn open_rows(self, delimiter: u8, columns: &Columns) -> Result<CsvIn<Self::Reader>>;
+
+    /// How many rows there are, when known before reading them (a table's); 0 otherwise. A
+    /// conversion into columns reserves that much once, instead of growing each column
+    /// (which, in two conversions at once in one process, serialised their page faults).
+    fn rows_hint(&self) -> usize {
+        0
+    }
 }
 
 impl<R: Read> Source for R {
@@ -84,6 +91,10 @@ impl Source for Table {
 
     fn open_rows(self, _: u8, columns: &Columns) -> Result<CsvIn<std::io::Empty>> {
         CsvIn::table(self, columns)
+    }
+
+    fn rows_hint(&self) -> usize {
+        self.rows()
     }
 }
 
