@@ -33,11 +33,17 @@ def test_odometry_of_a_data_log_and_of_a_bag():
     mapping = dict(WHEELS, gyro="/Gyro/Yaw")
     cli = run_cli("odometry", "--robot", "robots/mecanum_frc.yaml", WPILOG, "--map", flag(mapping))
     r = omnidrive.Robot.from_yaml("robots/mecanum_frc.yaml")
-    assert_bit_equal(r.odometry(WPILOG, map=mapping), parse_csv(cli.stdout), "data log odometry")
+    # The gyro's first and last samples lie inside the encoders' span: the CLI's warning.
+    with pytest.warns(omnidrive.OmnidriveWarning, match="dropped 1 row of '/Drive/FL/Position'"):
+        odometry = r.odometry(WPILOG, map=mapping)
+    assert_bit_equal(odometry, parse_csv(cli.stdout), "data log odometry")
+    assert "dropped 1 row of '/Drive/FL/Position'" in cli.stderr
     mapping = dict(BAG_WHEELS, gyro="/imu/data")
     cli = run_cli("odometry", "--robot", "robots/ros_omni3.yaml", BAG, "--map", flag(mapping))
     r = omnidrive.Robot.from_yaml("robots/ros_omni3.yaml")
-    assert_bit_equal(r.odometry(BAG, map=mapping), parse_csv(cli.stdout), "bag odometry")
+    with pytest.warns(omnidrive.OmnidriveWarning, match="dropped 1 row of '/joint_states.wheel_1_joint'"):
+        odometry = r.odometry(BAG, map=mapping)
+    assert_bit_equal(odometry, parse_csv(cli.stdout), "bag odometry")
 
 
 def test_a_bag_topic_converts_and_checks_as_the_cli_does():
