@@ -89,15 +89,8 @@ impl WheelGroup {
         WheelGroup::Duty,
     ];
 
-    /// The feedforward groups (SPEC 13), in order.
-    pub const FEEDFORWARD: &'static [WheelGroup] = &[
-        WheelGroup::RimSpeed,
-        WheelGroup::RimAccel,
-        WheelGroup::RimForce,
-        WheelGroup::MotorRpm,
-        WheelGroup::TorqueCurrent,
-        WheelGroup::Duty,
-    ];
+    /// The feedforward groups (SPEC 13), in order: the last six of [`WheelGroup::ALL`].
+    pub const FEEDFORWARD: &'static [WheelGroup] = Self::ALL.split_at(6).1;
 
     /// The prefix of the group's column names, `omega_` and so on.
     pub const fn prefix(self) -> &'static str {
@@ -141,6 +134,22 @@ pub(crate) const WHEEL_PREFIXES: [&str; 7] = [
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_feedforward_groups_are_the_rim_and_motor_ones_of_spec_13() {
+        assert_eq!(
+            WheelGroup::FEEDFORWARD,
+            [
+                WheelGroup::RimSpeed,
+                WheelGroup::RimAccel,
+                WheelGroup::RimForce,
+                WheelGroup::MotorRpm,
+                WheelGroup::TorqueCurrent,
+                WheelGroup::Duty,
+            ]
+        );
+    }
+
     use super::*;
 
     #[test]
