@@ -134,6 +134,7 @@ pub(crate) const WHEEL_PREFIXES: [&str; 7] = [
 
 #[cfg(test)]
 mod tests {
+    use super::*;
 
     #[test]
     fn the_feedforward_groups_are_the_rim_and_motor_ones_of_spec_13() {
@@ -149,8 +150,6 @@ mod tests {
             ]
         );
     }
-
-    use super::*;
 
     #[test]
     fn the_state_ranges_cover_the_state_columns_in_order() {
