@@ -370,3 +370,64 @@ fn the_readme_shows_what_strict_prints() {
         common::run_readme_section("## Warnings, and `--strict`", &["robots", "trajectories"]);
     assert_eq!(commands, 1);
 }
+
+/// Standard output too gets nothing: with --strict the rows are held until the command ends
+/// without a warning (the warning about a heading is known only after the last row). Found by
+/// the review: the whole CSV was printed, then the error.
+#[test]
+fn strict_convert_to_standard_output_prints_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = shipped("robots/mecanum.yaml");
+    let path = shipped("trajectories/jittered_deg.csv");
+    let out = omnidrive(
+        dir.path(),
+        &["convert", "--strict", "--robot", &robot, &path],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(
+        out.stdout.is_empty(),
+        "--strict printed {} bytes on stdout before its error",
+        out.stdout.len()
+    );
+}
+
+/// The same for odometry's warnings (a flipped wheel), known after the rows.
+#[test]
+fn strict_odometry_to_standard_output_prints_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let robot = shipped("robots/mecanum.yaml");
+    let wheels = common::wheel_log(d);
+    fs::write(d.join("flipped.csv"), common::flipped(&wheels, "omega_fl")).unwrap();
+    let out = omnidrive(
+        d,
+        &["odometry", "--strict", "--robot", &robot, "flipped.csv"],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(
+        out.stdout.is_empty(),
+        "--strict printed {} bytes on stdout before its error",
+        out.stdout.len()
+    );
+}
+
+/// And retime streaming CSV to CSV on standard output.
+#[test]
+fn strict_retime_to_standard_output_prints_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = shipped("robots/mecanum_frc.yaml");
+    let path = shipped("trajectories/jittered_deg.csv");
+    let out = omnidrive(
+        dir.path(),
+        &["retime", "--strict", "--robot", &robot, &path],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(
+        out.stdout.is_empty(),
+        "--strict printed {} bytes on stdout before its error",
+        out.stdout.len()
+    );
+}

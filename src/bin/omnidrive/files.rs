@@ -35,7 +35,7 @@ pub fn with_output(
                 inner: BufWriter::with_capacity(1 << 16, io::stdout().lock()),
                 name: "standard output".into(),
             };
-            write(&mut out)?;
+            held(&mut out, write)?;
             out.flush()?;
         }
         Stream::File(path) => match target(path)? {
@@ -53,14 +53,30 @@ pub fn with_output(
                     .append(true)
                     .open(path)
                     .map_err(|e| BadInput(format!("{}: cannot open: {e}", path.display())))?;
-                write(&mut Named {
-                    inner: &mut file,
-                    name: path.display().to_string(),
-                })?;
+                held(
+                    &mut Named {
+                        inner: &mut file,
+                        name: path.display().to_string(),
+                    },
+                    write,
+                )?;
                 file.flush()?;
             }
         },
     }
+    Ok(())
+}
+
+/// Runs `write` on `out`, a stream written straight through; with `--strict` on a buffer
+/// first, copied to `out` only once `write` has finished: a warning that `--strict` makes an
+/// error then leaves nothing written there either (without it, the rows stream as made).
+fn held(out: &mut dyn Write, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    if !crate::exit::strict() {
+        return write(out);
+    }
+    let mut buffer = Vec::new();
+    write(&mut buffer)?;
+    out.write_all(&buffer)?;
     Ok(())
 }
 
