@@ -6,6 +6,7 @@
 mod common;
 
 use common::*;
+use std::fs;
 
 /// One `<text>` of the SVG: its top-left corner, its font size (px) and its text.
 #[derive(Debug, Clone)]
@@ -402,4 +403,28 @@ fn limit_labels_lie_where_no_curve_passes() {
             "current limit ±",
         ],
     );
+}
+
+/// Values up to 1e300 in magnitude are plotted with ticks in exponent form (the review found
+/// 300-digit labels, "200000000000000010500952…032.0", across the figure).
+#[test]
+fn a_plot_of_huge_values_has_readable_tick_labels() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("t,omega_fl,omega_fr\n");
+    for i in 0..5 {
+        let v = if i % 2 == 1 { 1e300 } else { 0.0 };
+        csv += &format!("{},{v:e},{v:e}\n", i as f64 * 0.1);
+    }
+    fs::write(dir.path().join("huge.csv"), csv).unwrap();
+    let out = omnidrive(dir.path(), &["plot", "huge.csv", "-o", "huge.svg"], None);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let svg = fs::read_to_string(dir.path().join("huge.svg")).unwrap();
+    let longest = svg
+        .split("<text")
+        .skip(1)
+        .filter_map(|t| t.split_once('>').and_then(|(_, r)| r.split_once("</text>")))
+        .map(|(label, _)| label.trim().len())
+        .max()
+        .unwrap();
+    assert!(longest < 40, "a label of {longest} characters");
 }

@@ -131,8 +131,12 @@ fn read_checked(input: impl Read, delimiter: u8, columns: &Columns) -> Result<Da
 }
 
 /// A tick's label as the drawing library writes it (at most 5 decimals, at least 1), but
-/// "0.0" where a tick a rounding error below 0 would read "-0.0".
+/// "0.0" where a tick a rounding error below 0 would read "-0.0", and in exponent form
+/// beyond a million or below 1e-4 (`2e300`, not 300 digits).
 fn tick(v: &f64) -> String {
+    if *v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        return crate::io::number(*v);
+    }
     let text = plotters::data::float::FloatPrettyPrinter {
         allow_scientific: false,
         min_decimal: 1,
