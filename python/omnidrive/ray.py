@@ -84,11 +84,11 @@ def _convert_one(
         "file": path, "rows": 0, "verdict": "error", "slowdown": None, "warnings": "", "error": None,
     }
     said = []
+    local = path
     try:
         # The robot's own warnings were said once, before any task (_robot_text).
         robot = omnidrive.Robot._from_text(yaml)
         with tempfile.TemporaryDirectory() as tmp:
-            local = path
             if _is_uri(path):
                 import pyarrow.fs as pafs
 
@@ -111,9 +111,13 @@ def _convert_one(
         pq.write_table(table, where, filesystem=fs)
         summary.update(rows=table.num_rows, verdict=report.verdict, slowdown=report.slowdown)
     except (omnidrive.InputError, omnidrive.OmnidriveWarning, OSError) as e:
-        summary["error"] = str(e) + (" (an error with strict)" if isinstance(e, Warning) else "")
+        error = str(e) + (" (an error with strict)" if isinstance(e, Warning) else "")
+        summary["error"] = error.replace(local, path)
+    # An object-store input was read from a temporary copy: the messages name the input.
     summary["warnings"] = "\n".join(
-        str(w.message) for w in said if issubclass(w.category, omnidrive.OmnidriveWarning)
+        str(w.message).replace(local, path)
+        for w in said
+        if issubclass(w.category, omnidrive.OmnidriveWarning)
     )
     return summary
 

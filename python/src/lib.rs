@@ -111,10 +111,10 @@ fn convert<'py>(
     let log = path.log()?;
     let options = kw.options(&path)?;
     let options_path = options.path;
+    let mut said = Said::new();
     let result = {
         let input = given.pending()?;
         py.detach(|| {
-            let mut said = Said::new();
             let converter = Converter::new(&robot.robot, options)?;
             let (table, summary) = match input.open(options_path, &log, &mut said)? {
                 Input::Table(t) => converter.run_columns(t, Reading::ThisThread),
@@ -122,10 +122,10 @@ fn convert<'py>(
                 Input::Planned(p) => converter.run_states_columns(&p.timed()?.states),
             }?;
             said.extend(degrees(file.as_deref(), options_path, &summary.heading));
-            Ok((table, said))
+            Ok(table)
         })
     };
-    let (table, said) = result.map_err(|e| to_py(e, file.as_deref()))?;
+    let table = result.map_err(|e| failed(py, &said, to_py(e, file.as_deref())))?;
     Ok((to_dict(py, table)?, said))
 }
 
@@ -143,6 +143,25 @@ fn degrees(
         "{}{question} Then pass heading_unit=\"deg\"",
         about(file)
     ))
+}
+
+/// `err`, once the warnings said before it are warned (the CLI says them before its error);
+/// a warnings filter that makes one of them an error raises that one instead, as `--strict`
+/// stops at the first warning.
+fn failed(py: Python<'_>, said: &[String], err: PyErr) -> PyErr {
+    let warn = || -> PyResult<()> {
+        let category = py.import("omnidrive")?.getattr("OmnidriveWarning")?;
+        for message in said {
+            let text = std::ffi::CString::new(message.replace('\0', " "))?;
+            // 2: the caller of the package's function, as its own warnings give.
+            PyErr::warn(py, &category, &text, 2)?;
+        }
+        Ok(())
+    };
+    match warn() {
+        Ok(()) => err,
+        Err(warning) => warning,
+    }
 }
 
 /// What a warning is about: `FILE: `, or nothing for columns.
@@ -164,8 +183,8 @@ fn check(
     let log = path.log()?;
     let options = kw.options(&path)?;
     let (input, at) = (given.pending()?, options.path);
+    let mut said = Said::new();
     let report = py.detach(|| {
-        let mut said = Said::new();
         let converter = Converter::new(&robot.robot, options)?;
         let r = &robot.robot;
         let report = match input.open(at, &log, &mut said)? {
@@ -174,9 +193,9 @@ fn check(
             Input::Planned(p) => omnidrive::check::check_states(r, &converter, &p.timed()?.states),
         }?;
         said.extend(degrees(file.as_deref(), at, &report.heading));
-        Ok((report, said))
+        Ok(report)
     });
-    let (report, said) = report.map_err(|e| to_py(e, file.as_deref()))?;
+    let report = report.map_err(|e| failed(py, &said, to_py(e, file.as_deref())))?;
     let json =
         serde_json::to_string(&report).map_err(|e| OmnidriveError::new_err(e.to_string()))?;
     Ok((json, said))
@@ -217,8 +236,9 @@ fn retime<'py>(
         ..default
     };
     let (input, at) = (given.pending()?, options.path);
+    let (rate, mut said) = (options.rate, Said::new());
     let result = py.detach(|| -> omnidrive::Result<_> {
-        let (r, mut csv, mut said) = (&robot.robot, Vec::new(), Said::new());
+        let (r, mut csv) = (&robot.robot, Vec::new());
         let twist = options.emit_twist;
         let summary = match input.open(at, &log, &mut said)? {
             Input::Table(t) => omnidrive::retime::retime(r, t, &mut csv, options)?,
@@ -234,14 +254,22 @@ fn retime<'py>(
             }
         };
         said.extend(degrees(file.as_deref(), at, &summary.heading));
+        // What the CLI's summary counts, and its --strict refuses: Python has no summary.
+        if summary.dropped > 0 && rate.is_none() {
+            said.push(format!(
+                "{}{} poses dropped (repeats, or too close to the one before for their times \
+                 to differ): the output has fewer rows than the input",
+                about(file.as_deref()),
+                summary.dropped
+            ));
+        }
         // Retimed rows are a few thousand: their text is the CLI's, read back exactly.
         Ok((
             read_csv(csv.as_slice(), b',', &Default::default())?,
             summary,
-            said,
         ))
     });
-    let (table, s, said) = result.map_err(|e| to_py(e, file.as_deref()))?;
+    let (table, s) = result.map_err(|e| failed(py, &said, to_py(e, file.as_deref())))?;
     Ok((
         to_dict(py, table)?,
         (s.duration, s.input_duration, s.uniform),
@@ -293,8 +321,9 @@ fn odometry<'py>(
         ..OdometryOptions::default()
     };
     let input = given.pending()?;
-    let result = py.detach(|| -> omnidrive::Result<(Table, Said)> {
-        let (odometry, mut csv, mut said) = (Odometry::new(&robot.robot), Vec::new(), Said::new());
+    let mut said = Said::new();
+    let result = py.detach(|| -> omnidrive::Result<Table> {
+        let (odometry, mut csv) = (Odometry::new(&robot.robot), Vec::new());
         let path = omnidrive::PathOptions {
             heading_unit: options.gyro_unit,
             ..Default::default()
@@ -318,10 +347,9 @@ fn odometry<'py>(
         if let Some(suspect) = summary.slip.suspect() {
             said.push(format!("{about}{suspect}"));
         }
-        let table = read_csv(csv.as_slice(), options.delimiter, &Default::default())?;
-        Ok((table, said))
+        read_csv(csv.as_slice(), options.delimiter, &Default::default())
     });
-    let (table, said) = result.map_err(|e| to_py(e, file.as_deref()))?;
+    let table = result.map_err(|e| failed(py, &said, to_py(e, file.as_deref())))?;
     Ok((to_dict(py, table)?, said))
 }
 
@@ -373,7 +401,7 @@ fn read<'py>(
                 Input::Table(t) => Ok(t),
             },
         );
-    let table = result.map_err(|e| to_py(e, Some(&file)))?;
+    let table = result.map_err(|e| failed(py, &said, to_py(e, Some(&file))))?;
     Ok((to_dict(py, table)?, said))
 }
 

@@ -131,3 +131,39 @@ def test_a_logs_dropped_rows_and_cut_end_warn_as_the_cli_does(tmp_path):
     with pytest.warns(omnidrive.OmnidriveWarning) as record:
         omnidrive.read(cut, **map_)
     assert any("the log is cut short inside the record at byte" in w for w in said(record))
+
+
+def test_strict_filter_stops_retime_dropping_repeated_poses_as_cli_strict_does(tmp_path):
+    # `omnidrive retime --strict` fails on this file (1 pose dropped): so does the filter.
+    path = tmp_path / "rep.csv"
+    path.write_text("t,x,y,phi\n0,0,0,0\n0.1,0.01,0,0\n0.2,0.01,0,0\n0.3,0.03,0,0\n0.4,0.05,0,0\n")
+    robot = omnidrive.Robot.from_yaml(ROOT / "robots/mecanum_frc.yaml")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", omnidrive.OmnidriveWarning)
+        with pytest.raises(omnidrive.OmnidriveWarning, match="poses dropped"):
+            robot.retime(str(path))
+
+
+def test_ray_summary_warnings_name_the_uri_not_the_temporary_copy(tmp_path):
+    # An object-store input is copied to a temporary folder and converted there: its
+    # warnings column names the input, not that copy (the review found the copy's name).
+    import omnidrive.ray as ray
+
+    path = ROOT / "trajectories/jittered_deg.csv"
+    uri = "file://" + str(path)
+    yaml = (ROOT / "robots/mecanum.yaml").read_text()
+    summary = ray._convert_one({"file": uri}, yaml, str(tmp_path), {}, False)
+    assert "is it in degrees" in summary["warnings"]
+    assert summary["warnings"].startswith(uri), summary["warnings"]
+
+
+def test_warnings_said_before_an_error_are_warned_before_it_is_raised(tmp_path):
+    # A cut log read with a clock that is not among its signals: the CLI says the cut, then
+    # fails; so does Python.
+    log = ROOT / "tests/data/logs/mecanum.wpilog"
+    cut = tmp_path / "cut.wpilog"
+    cut.write_bytes(log.read_bytes()[:-3])
+    with pytest.warns(omnidrive.OmnidriveWarning, match="the log is cut short") as record:
+        with pytest.raises(omnidrive.InputError):
+            omnidrive.read(cut, gyro="/Gyro/Yaw", clock="/Drive/FL/Position")
+    assert record[0].filename == __file__
