@@ -431,3 +431,37 @@ fn strict_retime_to_standard_output_prints_nothing() {
         out.stdout.len()
     );
 }
+
+#[test]
+fn a_batch_under_strict_converts_the_files_that_warn_of_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = shipped("robots/mecanum.yaml");
+    let (deg, plain) = (
+        shipped("trajectories/jittered_deg.csv"),
+        shipped("trajectories/s_curve.csv"),
+    );
+    let batch = |files: &[&str]| {
+        let args = [
+            &["convert", "--strict", "--robot", &robot][..],
+            files,
+            &["--out-dir", "out"],
+        ];
+        omnidrive(dir.path(), &args.concat(), None)
+    };
+    let out = batch(&[&deg, &plain]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("is it in degrees?") && err.contains("1 of 2 files failed"),
+        "{err}"
+    );
+    assert!(dir.path().join("out/s_curve.csv").is_file());
+    assert!(!dir.path().join("out/jittered_deg.csv").exists());
+    // Every file failing is said so, not "the others were converted".
+    let copy = dir.path().join("other_deg.csv");
+    fs::copy(&deg, &copy).unwrap();
+    let out = batch(&[&deg, copy.to_str().unwrap()]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.ends_with("omnidrive: all 2 files failed\n"), "{err}");
+}

@@ -438,7 +438,9 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
         failed += 1;
         status = status.max(exit::report(err));
     }
-    if failed > 0 {
+    if failed == config.jobs.len() {
+        exit::say(format_args!("all {failed} files failed"));
+    } else if failed > 0 {
         exit::say(format_args!(
             "{failed} of {} files failed; the others were converted",
             config.jobs.len()
