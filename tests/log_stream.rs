@@ -10,42 +10,9 @@ use omnidrive::io::{Columns, CsvIn, Record, Table};
 use omnidrive::log::{self, AlignOptions, Aligned, Clock, Streamed, Tell, Told, Want, wpilog};
 use proptest::prelude::*;
 
-/// A data log written here: the header, then records with the shortest lengths that fit.
-struct Log(Vec<u8>);
-
-impl Log {
-    fn new() -> Log {
-        let mut bytes = b"WPILOG".to_vec();
-        bytes.extend(0x0100u16.to_le_bytes());
-        bytes.extend(0u32.to_le_bytes());
-        Log(bytes)
-    }
-
-    fn record(&mut self, id: u32, micros: u64, payload: &[u8]) {
-        let len = |v: u64| (1..8).find(|&n| v < 1u64 << (8 * n)).unwrap_or(8);
-        let (li, ls, lt) = (
-            len(u64::from(id)).min(4),
-            len(payload.len() as u64).min(4),
-            len(micros),
-        );
-        self.0
-            .push(((li - 1) | ((ls - 1) << 2) | ((lt - 1) << 4)) as u8);
-        self.0.extend(&id.to_le_bytes()[..li]);
-        self.0.extend(&(payload.len() as u32).to_le_bytes()[..ls]);
-        self.0.extend(&micros.to_le_bytes()[..lt]);
-        self.0.extend(payload);
-    }
-
-    fn start(&mut self, id: u32, name: &str, kind: &str) {
-        let mut p = vec![0u8];
-        p.extend(id.to_le_bytes());
-        for text in [name, kind, ""] {
-            p.extend((text.len() as u32).to_le_bytes());
-            p.extend(text.as_bytes());
-        }
-        self.record(0, 0, &p);
-    }
-}
+#[path = "common/datalog.rs"]
+mod datalog;
+use datalog::Log;
 
 /// Our names of the entries `/e0`, `/e1`, … (`gyro` is an angle: unwrapped).
 const OURS: [&str; 4] = ["x", "gyro", "y", "omega"];
