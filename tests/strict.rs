@@ -372,64 +372,33 @@ fn the_readme_shows_what_strict_prints() {
 }
 
 /// Standard output too gets nothing: with --strict the rows are held until the command ends
-/// without a warning (the warning about a heading is known only after the last row). Found by
-/// the review: the whole CSV was printed, then the error.
+/// without a warning (a heading's, or odometry's flipped wheel, is known only after the last
+/// row). Found by the review: the whole CSV was printed, then the error.
 #[test]
-fn strict_convert_to_standard_output_prints_nothing() {
-    let dir = tempfile::tempdir().unwrap();
-    let robot = shipped("robots/mecanum.yaml");
-    let path = shipped("trajectories/jittered_deg.csv");
-    let out = omnidrive(
-        dir.path(),
-        &["convert", "--strict", "--robot", &robot, &path],
-        None,
-    );
-    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
-    assert!(
-        out.stdout.is_empty(),
-        "--strict printed {} bytes on stdout before its error",
-        out.stdout.len()
-    );
-}
-
-/// The same for odometry's warnings (a flipped wheel), known after the rows.
-#[test]
-fn strict_odometry_to_standard_output_prints_nothing() {
+fn strict_to_standard_output_prints_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let robot = shipped("robots/mecanum.yaml");
+    let (mecanum, frc) = (
+        shipped("robots/mecanum.yaml"),
+        shipped("robots/mecanum_frc.yaml"),
+    );
+    let path = shipped("trajectories/jittered_deg.csv");
     let wheels = common::wheel_log(d);
     fs::write(d.join("flipped.csv"), common::flipped(&wheels, "omega_fl")).unwrap();
-    let out = omnidrive(
-        d,
-        &["odometry", "--strict", "--robot", &robot, "flipped.csv"],
-        None,
-    );
-    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
-    assert!(
-        out.stdout.is_empty(),
-        "--strict printed {} bytes on stdout before its error",
-        out.stdout.len()
-    );
-}
-
-/// And retime streaming CSV to CSV on standard output.
-#[test]
-fn strict_retime_to_standard_output_prints_nothing() {
-    let dir = tempfile::tempdir().unwrap();
-    let robot = shipped("robots/mecanum_frc.yaml");
-    let path = shipped("trajectories/jittered_deg.csv");
-    let out = omnidrive(
-        dir.path(),
-        &["retime", "--strict", "--robot", &robot, &path],
-        None,
-    );
-    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
-    assert!(
-        out.stdout.is_empty(),
-        "--strict printed {} bytes on stdout before its error",
-        out.stdout.len()
-    );
+    for args in [
+        ["convert", "--strict", "--robot", &mecanum, &path],
+        ["odometry", "--strict", "--robot", &mecanum, "flipped.csv"],
+        ["retime", "--strict", "--robot", &frc, &path],
+    ] {
+        let out = omnidrive(d, &args, None);
+        assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+        assert!(
+            out.stdout.is_empty(),
+            "{}: --strict printed {} bytes on stdout before its error",
+            args[0],
+            out.stdout.len()
+        );
+    }
 }
 
 #[test]
