@@ -109,11 +109,9 @@ fn open_file(p: &Path, path: PathOptions, log: &LogRead, said: &mut Said) -> Res
         if let Ok(Some(t)) = omnidrive::io::epoch_start(File::open(p)?, log.delimiter, &log.columns)
         {
             said.push(format!(
-                "{}: the first time is {} s, which looks like an epoch (a clock since 1970), \
-                 not a time since the start: pass time_origin=\"first\" to count from the \
-                 first row, exactly",
+                "{}: {}: pass time_origin=\"first\" to count from the first row, exactly",
                 p.display(),
-                omnidrive::io::number(t)
+                omnidrive::io::epoch_words(t)
             ));
         }
         return Ok(Input::Csv(BufReader::with_capacity(1 << 16, file)));

@@ -334,14 +334,10 @@ fn odometry<'py>(
             Input::Planned(_) => return Err(wheels_expected()),
         };
         let about = about(file.as_deref());
-        if let Some(ratio) = summary.gyro_unit_suspect() {
-            let hint = if ratio > 1.0 {
-                "is it in degrees? Then pass heading_unit=\"deg\""
-            } else {
-                "is it in radians? Then leave out heading_unit=\"deg\""
-            };
+        if let Some((question, degrees)) = summary.gyro_unit_question() {
+            let hint = if degrees { "pass" } else { "leave out" };
             said.push(format!(
-                "{about}the gyro turns {ratio:.3} times as far as the wheels: {hint}"
+                "{about}{question} Then {hint} heading_unit=\"deg\""
             ));
         }
         if let Some(suspect) = summary.slip.suspect() {

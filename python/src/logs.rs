@@ -53,11 +53,7 @@ pub fn read(
         }
         let read = log::wpilog::read(&std::fs::read(path)?, &wants)?;
         if let Some(at) = read.truncated_at {
-            said.push(format!(
-                "{}: the log is cut short inside the record at byte {at}: read up to the \
-                 record before it",
-                path.display()
-            ));
+            said.push(format!("{}: {}", path.display(), log::cut_words(at)));
         }
         read.series
     } else {

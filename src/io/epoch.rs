@@ -9,6 +9,16 @@ use super::schema::TIME;
 /// after the time unit is applied. No run is that long; every epoch clock since 1973 is past it.
 pub const EPOCH_SECONDS: f64 = 1e8;
 
+/// What a first time `t` (s) that [`epoch_start`] found shows, in the words every front end
+/// warns with (each adds how to count from the first row instead).
+pub fn epoch_words(t: f64) -> String {
+    format!(
+        "the first time is {} s, which looks like an epoch (a clock since 1970), not a time \
+         since the start",
+        super::number(t)
+    )
+}
+
 /// The first time of a CSV text, in seconds, when it looks like an epoch
 /// ([`EPOCH_SECONDS`]) and `columns` counts times as the file writes them: what to warn
 /// about before reading a file whose times would lose their precision. `None` otherwise, or

@@ -18,7 +18,7 @@ mod time_origin;
 pub use column_map::{Columns, TimeOrigin, TimeUnit};
 pub use csv_in::{CsvIn, Record, Rows, Source, parse_cell, parse_number};
 pub use csv_out::RowWriter;
-pub use epoch::{EPOCH_SECONDS, epoch_start};
+pub use epoch::{EPOCH_SECONDS, epoch_start, epoch_words};
 pub use schema::WheelGroup;
 pub use shown::number;
 pub use suggest::suggest;

@@ -14,7 +14,7 @@ pub mod wpilog;
 
 pub use align::{AlignOptions, Aligned, Clock, Dropped, align};
 pub use stream::{RowClock, Streamed, Tell, Told};
-pub use words::dropped_words;
+pub use words::{cut_words, dropped_words};
 
 /// What a log holds, as `omnidrive inspect` lists it.
 #[derive(Debug, Clone, PartialEq)]

@@ -2,6 +2,11 @@
 
 use super::{Aligned, Dropped};
 
+/// A data log cut short inside the record at byte `at`, as reading it warns.
+pub fn cut_words(at: u64) -> String {
+    format!("the log is cut short inside the record at byte {at}: read up to the record before it")
+}
+
 impl Aligned {
     /// The rows of the clock dropped at the ends, one sentence per signal that dropped any:
     /// "dropped 1 row of 'CLOCK' before the first sample of 'SIGNAL' and 2 rows after its last

@@ -376,11 +376,9 @@ pub fn warn_epoch(
     };
     if let Ok(Some(t)) = omnidrive::io::epoch_start(file, delimiter, columns) {
         crate::exit::warn(format_args!(
-            "{}: the first time is {} s, which looks like an epoch (a clock since 1970), not \
-             a time since the start: pass --time-origin first to count from the first row, \
-             exactly",
+            "{}: {}: pass --time-origin first to count from the first row, exactly",
             path.display(),
-            crate::report::number(t)
+            omnidrive::io::epoch_words(t)
         ))?;
     }
     Ok(())

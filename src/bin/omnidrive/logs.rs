@@ -272,10 +272,7 @@ fn warnings(name: &str, quiet: bool) -> (Tell, Failed) {
 
 /// The warning for a data log cut short inside the record at byte `at`.
 fn cut_words(name: &str, at: u64) -> String {
-    format!(
-        "{name}: the log is cut short inside the record at byte {at}: read up to the record \
-         before it"
-    )
+    format!("{name}: {}", log::cut_words(at))
 }
 
 /// The series of a bag: `--topic`'s trajectory first (its times are the clock unless

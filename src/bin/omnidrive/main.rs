@@ -160,14 +160,10 @@ fn odometry(config: &OdometryConfig) -> Result<Exit> {
             let csv = (&csv[..], config.options.delimiter);
             logs::write_odometry(csv, at.origin(), summary.from_positions, out)?;
         }
-        if let Some(ratio) = summary.gyro_unit_suspect() {
-            let hint = if ratio > 1.0 {
-                "is it in degrees? Then pass --heading-unit deg"
-            } else {
-                "is it in radians? Then leave out --heading-unit deg"
-            };
+        if let Some((question, degrees)) = summary.gyro_unit_question() {
+            let hint = if degrees { "pass" } else { "leave out" };
             exit::warn(format_args!(
-                "{source}: the gyro turns {ratio:.3} times as far as the wheels: {hint}"
+                "{source}: {question} Then {hint} --heading-unit deg"
             ))?;
         }
         if let Some(suspect) = summary.slip.suspect() {

@@ -89,6 +89,19 @@ impl OdometrySummary {
     pub fn gyro_unit_suspect(&self) -> Option<f64> {
         self.gyro?.suspect()
     }
+
+    /// What a [suspect gyro unit](Self::gyro_unit_suspect) shows, as a question, and whether
+    /// the gyro looks like degrees (else like radians read as degrees): each front end adds
+    /// how to say the unit.
+    pub fn gyro_unit_question(&self) -> Option<(String, bool)> {
+        let ratio = self.gyro_unit_suspect()?;
+        let degrees = ratio > 1.0;
+        let unit = if degrees { "degrees" } else { "radians" };
+        Some((
+            format!("the gyro turns {ratio:.3} times as far as the wheels: is it in {unit}?"),
+            degrees,
+        ))
+    }
 }
 
 /// J₀ and its pseudo-inverse for one robot.
