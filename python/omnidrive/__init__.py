@@ -70,15 +70,18 @@ def _path_kw(
     map: Optional[Mapping[str, str]] = None,
     time_unit: str = "s",
     delimiter: Optional[str] = None,
-    log: Optional[Mapping[str, Any]] = None,
+    *,
     time_origin: str = "file",
+    clock: Optional[str] = None,
+    hold: bool = False,
+    topic: Optional[str] = None,
+    log_time: bool = False,
 ) -> Dict[str, Any]:
-    log = dict(log or {})
     return {
-        "clock": log.get("clock"),
-        "hold": log.get("hold"),
-        "topic": log.get("topic"),
-        "log_time": log.get("log_time"),
+        "clock": clock,
+        "hold": hold,
+        "topic": topic,
+        "log_time": log_time,
         "window": window,
         "order": order,
         "start": None if start is None else tuple(float(v) for v in start),
@@ -278,7 +281,7 @@ class Robot:
         columns, said = _omnidrive.convert(
             self._native,
             _given(args, twist),
-            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time), time_origin),
+            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, time_origin=time_origin, clock=clock, hold=hold, topic=topic, log_time=log_time),
             {"emit": list(emit), "as_printed": as_printed, "standstill": standstill},
         )
         _warn(said)
@@ -313,7 +316,7 @@ class Robot:
         text, said = _omnidrive.check(
             self._native,
             _given(args, twist),
-            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time), time_origin),
+            _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, time_origin=time_origin, clock=clock, hold=hold, topic=topic, log_time=log_time),
             {"emit": [], "as_printed": as_printed, "standstill": standstill},
         )
         _warn(said)
@@ -355,7 +358,7 @@ class Robot:
         columns, (duration, input_duration, uniform), said = _omnidrive.retime(
             self._native,
             _given(args, twist),
-            _path_kw(None, None, start, heading_unit, unwrap, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time), time_origin),
+            _path_kw(None, None, start, heading_unit, unwrap, map, time_unit, delimiter, time_origin=time_origin, clock=clock, hold=hold, topic=topic, log_time=log_time),
             {"margin": margin, "rate": rate, "emit_twist": emit_twist},
         )
         _warn(said)
@@ -391,7 +394,7 @@ class Robot:
         columns, said = _omnidrive.odometry(
             self._native,
             given,
-            _path_kw(None, None, start, heading_unit, True, map, time_unit, delimiter, dict(clock=clock, hold=hold, topic=topic, log_time=log_time), time_origin),
+            _path_kw(None, None, start, heading_unit, True, map, time_unit, delimiter, time_origin=time_origin, clock=clock, hold=hold, topic=topic, log_time=log_time),
             {"integrator": integrator},
         )
         _warn(said)
@@ -420,7 +423,7 @@ def read(
         os.fspath(path),
         _path_kw(
             None, None, None, heading_unit, True, map or None, time_unit, delimiter,
-            dict(clock=clock, hold=hold, topic=topic, log_time=log_time), time_origin,
+            time_origin=time_origin, clock=clock, hold=hold, topic=topic, log_time=log_time,
         ),
     )
     _warn(said)
