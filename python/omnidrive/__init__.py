@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import json
 import os
-import warnings
 from dataclasses import dataclass
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
@@ -53,12 +52,6 @@ class OmnidriveWarning(UserWarning):
     """An input that is valid but most likely not what its author meant (the CLI's
     ``omnidrive: warning: ...``). ``warnings.simplefilter("error", OmnidriveWarning)`` makes
     each one an exception, as the CLI's ``--strict`` does."""
-
-
-def _warn(said: Sequence[str]) -> None:
-    # stacklevel 3: the line of the user's code that called the public function.
-    for message in said:
-        warnings.warn(message, OmnidriveWarning, stacklevel=3)
 
 
 def _path_kw(
@@ -199,7 +192,7 @@ class Robot:
 
     @classmethod
     def _from_text(cls, text: str) -> "Robot":
-        return cls(_omnidrive.Robot.from_yaml_text(text, None), text)
+        return cls(_omnidrive.Robot.from_yaml_text(text, None, True), text)
 
     @classmethod
     def from_yaml(cls, path_or_text: Union[PathLike, str]) -> "Robot":
@@ -209,14 +202,10 @@ class Robot:
         if isinstance(path_or_text, os.PathLike) or ("\n" not in p and os.path.exists(p)):
             with open(p, encoding="utf-8") as f:
                 text = f.read()
-            robot = cls(_omnidrive.Robot.from_yaml_text(text, p), text)
-            _warn([f"{p}: {w}" for w in robot._native.warnings])
-            return robot
+            return cls(_omnidrive.Robot.from_yaml_text(text, p), text)
         if "\n" not in p and ":" not in p:
             raise FileNotFoundError(2, "No such file or directory", p)
-        robot = cls(_omnidrive.Robot.from_yaml_text(p, None), p)
-        _warn(robot._native.warnings)
-        return robot
+        return cls(_omnidrive.Robot.from_yaml_text(p, None), p)
 
     @property
     def warnings(self) -> List[str]:
@@ -278,14 +267,12 @@ class Robot:
         """``omnidrive convert``: column name -> numpy array (``t``, the state with
         ``emit=("state",)``, ``omega_<wheel>``, ``torque_<wheel>``, ...)."""
         twist = dict(vx=vx, vy=vy, omega=omega, vx_body=vx_body, vy_body=vy_body)
-        columns, said = _omnidrive.convert(
+        return _omnidrive.convert(
             self._native,
             _given(args, twist),
             _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, time_origin=time_origin, clock=clock, hold=hold, topic=topic, log_time=log_time),
             {"emit": list(emit), "as_printed": as_printed, "standstill": standstill},
         )
-        _warn(said)
-        return columns
 
     def check(
         self,
@@ -313,13 +300,12 @@ class Robot:
     ) -> CheckResult:
         """``omnidrive check --json``: the verdict, the slowdown and every wheel's peaks."""
         twist = dict(vx=vx, vy=vy, omega=omega, vx_body=vx_body, vy_body=vy_body)
-        text, said = _omnidrive.check(
+        text = _omnidrive.check(
             self._native,
             _given(args, twist),
             _path_kw(window, order, start, heading_unit, unwrap, map, time_unit, delimiter, time_origin=time_origin, clock=clock, hold=hold, topic=topic, log_time=log_time),
             {"emit": [], "as_printed": as_printed, "standstill": standstill},
         )
-        _warn(said)
         report = json.loads(text)
         wheels = [WheelPeaks(w.get("name", str(i)), w) for i, w in enumerate(report["wheels"])]
         return CheckResult(
@@ -355,13 +341,12 @@ class Robot:
     ) -> RetimeResult:
         """``omnidrive retime``: the fastest timing of the path the robot can drive."""
         twist = dict(vx=vx, vy=vy, omega=omega, vx_body=vx_body, vy_body=vy_body)
-        columns, (duration, input_duration, uniform), said = _omnidrive.retime(
+        columns, (duration, input_duration, uniform) = _omnidrive.retime(
             self._native,
             _given(args, twist),
             _path_kw(None, None, start, heading_unit, unwrap, map, time_unit, delimiter, time_origin=time_origin, clock=clock, hold=hold, topic=topic, log_time=log_time),
             {"margin": margin, "rate": rate, "emit_twist": emit_twist},
         )
-        _warn(said)
         return RetimeResult(columns, duration, input_duration, uniform)
 
     def odometry(
@@ -391,14 +376,12 @@ class Robot:
             given = _given((wheels,), {})
         else:
             raise TypeError("odometry() takes a file, a mapping of columns, or columns by name")
-        columns, said = _omnidrive.odometry(
+        return _omnidrive.odometry(
             self._native,
             given,
             _path_kw(None, None, start, heading_unit, True, map, time_unit, delimiter, time_origin=time_origin, clock=clock, hold=hold, topic=topic, log_time=log_time),
             {"integrator": integrator},
         )
-        _warn(said)
-        return columns
 
 
 def read(
@@ -419,12 +402,10 @@ def read(
     their derivatives as given, a robot log's mapped signals on one clock (``x="/Pose.x"``;
     ``clock``, ``hold``, ``topic``, ``log_time`` as the CLI's ``--clock``, ``--hold``,
     ``--topic``, ``--log-time``)."""
-    columns, said = _omnidrive.read(
+    return _omnidrive.read(
         os.fspath(path),
         _path_kw(
             None, None, None, heading_unit, True, map or None, time_unit, delimiter,
             time_origin=time_origin, clock=clock, hold=hold, topic=topic, log_time=log_time,
         ),
     )
-    _warn(said)
-    return columns

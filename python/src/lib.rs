@@ -29,12 +29,26 @@ struct Robot {
 
 #[pymethods]
 impl Robot {
-    /// The robot of a YAML text.
+    /// The robot of a YAML text; its warnings warned unless `quiet` (a robot unpickled: they
+    /// were warned where it was read).
     #[staticmethod]
-    fn from_yaml_text(text: &str, file: Option<&str>) -> PyResult<Robot> {
-        omnidrive::Robot::from_yaml(text)
-            .map(|robot| Robot { robot })
-            .map_err(|e| to_py(e, file))
+    #[pyo3(signature = (text, file, quiet = false))]
+    fn from_yaml_text(
+        py: Python<'_>,
+        text: &str,
+        file: Option<&str>,
+        quiet: bool,
+    ) -> PyResult<Robot> {
+        let robot = omnidrive::Robot::from_yaml(text).map_err(|e| to_py(e, file))?;
+        if !quiet {
+            let said: Vec<String> = robot
+                .warnings()
+                .iter()
+                .map(|w| format!("{}{w}", about(file)))
+                .collect();
+            warn(py, &said)?;
+        }
+        Ok(Robot { robot })
     }
 
     /// The wheels' table: name, contact point, rolling direction and roller angle (rad),
@@ -106,7 +120,7 @@ fn convert<'py>(
     given: Given<'py>,
     path: PathKw,
     kw: ConvertKw,
-) -> PyResult<(Bound<'py, PyDict>, Said)> {
+) -> PyResult<Bound<'py, PyDict>> {
     let file = given.file();
     let log = path.log()?;
     let options = kw.options(&path)?;
@@ -126,7 +140,8 @@ fn convert<'py>(
         })
     };
     let table = result.map_err(|e| failed(py, &said, to_py(e, file.as_deref())))?;
-    Ok((to_dict(py, table)?, said))
+    warn(py, &said)?;
+    to_dict(py, table)
 }
 
 /// The warning of a heading read in radians that looks like degrees.
@@ -145,20 +160,23 @@ fn degrees(
     ))
 }
 
+/// Warns each of `said` as an `OmnidriveWarning` at the caller of the package's function (the
+/// CLI's warnings); a warnings filter that makes one an error raises it, as `--strict` stops
+/// at the first warning.
+fn warn(py: Python<'_>, said: &[String]) -> PyResult<()> {
+    let category = py.import("omnidrive")?.getattr("OmnidriveWarning")?;
+    for message in said {
+        let text = std::ffi::CString::new(message.replace('\0', " "))?;
+        // 2: the caller of the package's function (1 is the package's own line).
+        PyErr::warn(py, &category, &text, 2)?;
+    }
+    Ok(())
+}
+
 /// `err`, once the warnings said before it are warned (the CLI says them before its error);
-/// a warnings filter that makes one of them an error raises that one instead, as `--strict`
-/// stops at the first warning.
+/// a warning made an error by a filter is raised instead.
 fn failed(py: Python<'_>, said: &[String], err: PyErr) -> PyErr {
-    let warn = || -> PyResult<()> {
-        let category = py.import("omnidrive")?.getattr("OmnidriveWarning")?;
-        for message in said {
-            let text = std::ffi::CString::new(message.replace('\0', " "))?;
-            // 2: the caller of the package's function, as its own warnings give.
-            PyErr::warn(py, &category, &text, 2)?;
-        }
-        Ok(())
-    };
-    match warn() {
+    match warn(py, said) {
         Ok(()) => err,
         Err(warning) => warning,
     }
@@ -178,7 +196,7 @@ fn check(
     given: Given<'_>,
     path: PathKw,
     kw: ConvertKw,
-) -> PyResult<(String, Said)> {
+) -> PyResult<String> {
     let file = given.file();
     let log = path.log()?;
     let options = kw.options(&path)?;
@@ -198,7 +216,8 @@ fn check(
     let report = report.map_err(|e| failed(py, &said, to_py(e, file.as_deref())))?;
     let json =
         serde_json::to_string(&report).map_err(|e| OmnidriveError::new_err(e.to_string()))?;
-    Ok((json, said))
+    warn(py, &said)?;
+    Ok(json)
 }
 
 /// Retime's keywords beyond the path's.
@@ -222,7 +241,7 @@ fn retime<'py>(
     given: Given<'py>,
     path: PathKw,
     kw: RetimeKw,
-) -> PyResult<(Bound<'py, PyDict>, Durations, Said)> {
+) -> PyResult<(Bound<'py, PyDict>, Durations)> {
     let file = given.file();
     let log = path.log()?;
     let default = RetimeOptions::default();
@@ -270,10 +289,10 @@ fn retime<'py>(
         ))
     });
     let (table, s) = result.map_err(|e| failed(py, &said, to_py(e, file.as_deref())))?;
+    warn(py, &said)?;
     Ok((
         to_dict(py, table)?,
         (s.duration, s.input_duration, s.uniform),
-        said,
     ))
 }
 
@@ -300,7 +319,7 @@ fn odometry<'py>(
     given: Given<'py>,
     path: PathKw,
     kw: OdometryKw,
-) -> PyResult<(Bound<'py, PyDict>, Said)> {
+) -> PyResult<Bound<'py, PyDict>> {
     let file = given.file();
     let log = path.log()?;
     let integration = match kw.integrator.as_deref() {
@@ -346,7 +365,8 @@ fn odometry<'py>(
         read_csv(csv.as_slice(), options.delimiter, &Default::default())
     });
     let table = result.map_err(|e| failed(py, &said, to_py(e, file.as_deref())))?;
-    Ok((to_dict(py, table)?, said))
+    warn(py, &said)?;
+    to_dict(py, table)
 }
 
 fn wheels_expected() -> Error {
@@ -364,7 +384,7 @@ fn read<'py>(
     py: Python<'py>,
     given: std::path::PathBuf,
     path: PathKw,
-) -> PyResult<(Bound<'py, PyDict>, Said)> {
+) -> PyResult<Bound<'py, PyDict>> {
     let file = given.display().to_string();
     let log = path.log()?;
     let (delimiter, columns, options) = (path.delimiter()?, path.columns()?, path.path()?);
@@ -398,7 +418,8 @@ fn read<'py>(
             },
         );
     let table = result.map_err(|e| failed(py, &said, to_py(e, Some(&file))))?;
-    Ok((to_dict(py, table)?, said))
+    warn(py, &said)?;
+    to_dict(py, table)
 }
 
 #[pymodule]
