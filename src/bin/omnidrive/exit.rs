@@ -69,9 +69,15 @@ pub fn warn(message: std::fmt::Arguments<'_>) -> Result<(), Strict> {
     Ok(())
 }
 
+/// Whether a command's warnings matter: said (not `quiet`), or errors (`--strict`). A check
+/// that only feeds a warning is skipped otherwise.
+pub fn heard(quiet: bool) -> bool {
+    !quiet || strict()
+}
+
 /// [`warn`], except that a `quiet` command says nothing (`--strict` still makes it an error).
 pub fn warn_unless(quiet: bool, message: std::fmt::Arguments<'_>) -> Result<(), Strict> {
-    if quiet && !strict() {
+    if !heard(quiet) {
         return Ok(());
     }
     warn(message)

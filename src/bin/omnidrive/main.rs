@@ -249,7 +249,7 @@ fn retime(config: &RetimeConfig) -> Result<Exit> {
     logs::refuse_log_output(&config.output, "retime", false)?;
     let robot = load_robot(&config.robot)?;
     let source = config.input.name();
-    if !config.quiet || exit::strict() {
+    if exit::heard(config.quiet) {
         files::warn_epoch(
             &config.input,
             config.options.delimiter,
@@ -289,8 +289,7 @@ fn retime_warnings(
     summary: &omnidrive::retime::RetimeSummary,
 ) -> Result<(), exit::Strict> {
     let source = config.input.name();
-    if config.options.path.heading_unit == HeadingUnit::Radians && (!config.quiet || exit::strict())
-    {
+    if config.options.path.heading_unit == HeadingUnit::Radians && exit::heard(config.quiet) {
         warn_degrees_read_as_radians(&source, &summary.heading)?;
     }
     if exit::strict() && summary.dropped > 0 && config.options.rate.is_none() {
@@ -390,7 +389,7 @@ fn convert(config: &ConvertConfig) -> Result<Exit> {
     };
     let progress = Progress::new(config);
     // Warnings are looked for when they are said, or when --strict makes them errors.
-    let warns = !config.quiet || exit::strict();
+    let warns = exit::heard(config.quiet);
     for warning in robot.warnings() {
         exit::warn_unless(
             config.quiet,
