@@ -148,6 +148,17 @@ mod tests {
     /// omni4 gives both max_speed (30 rad/s) and Falcon 500s at 8.45:1 (free 79.06 rad/s at
     /// 12 V): the lower one, max_speed, is the wheel's limit.
     #[test]
+    fn a_direction_no_wheel_turns_along_has_no_top_speed() {
+        // Both wheels roll along x: sideways they do not turn at all (a rate of exactly 0,
+        // which is not a turning wheel, whatever the threshold's scale).
+        let j0 = [[10.0, 0.0, 0.0], [20.0, 0.0, 0.0]];
+        let limits = [Some(1.0), Some(1.0)];
+        assert_eq!(top_speed(&j0, &limits, [0.0, 1.0, 0.0]), None);
+        let speed = top_speed(&j0, &limits, [1.0, 0.0, 0.0]).unwrap();
+        assert_eq!((speed.speed, speed.binding), (0.05, vec![1]));
+    }
+
+    #[test]
     fn the_lower_of_max_speed_and_the_free_speed_is_the_limit() {
         let robot = Robot::from_yaml(include_str!("../../robots/omni4.yaml")).unwrap();
         for l in WheelLimits::of(&robot) {
