@@ -156,6 +156,10 @@ mod tests {
         assert_eq!(top_speed(&j0, &limits, [0.0, 1.0, 0.0]), None);
         let speed = top_speed(&j0, &limits, [1.0, 0.0, 0.0]).unwrap();
         assert_eq!((speed.speed, speed.binding), (0.05, vec![1]));
+        // A rate of 2e-11 rad/s per unit from entries of 1000 is rounding, not turning: it is
+        // judged against the row's own size (2000), not an absolute number.
+        let rounded = [[1000.0, -1000.0 + 2e-11, 0.0]];
+        assert_eq!(top_speed(&rounded, &[Some(1.0)], [1.0, 1.0, 0.0]), None);
     }
 
     #[test]
