@@ -105,12 +105,12 @@ fn same_as_whole(bytes: Vec<u8>, wants: &[Want], options: &AlignOptions, stop: u
             let Streamed {
                 table,
                 clock,
-                origin,
                 rows: clock_rows,
             } = streamed.unwrap();
-            assert_eq!((clock.as_str(), origin), (aligned.clock.as_str(), 0));
+            assert_eq!(clock.as_str(), aligned.clock.as_str());
             let (rows, error) = rows_of(table, stop);
             assert_eq!(error, None);
+            assert_eq!(clock_rows.origin(), 0);
             let want = rows_whole(&aligned);
             assert_eq!(rows[..], want[..rows.len().min(want.len())]);
             if stop > want.len() {
@@ -281,7 +281,7 @@ fn whole_series_stream_the_rows_of_align() {
     };
     let make = || {
         vec![
-            series("x", &[0, 10, 20, 30, 40], &[0.0, 1.0, 2.0, 3.0, 4.0]),
+            series("x", &[3, 10, 20, 30, 40], &[0.0, 1.0, 2.0, 3.0, 4.0]),
             series("phi", &[5, 25, 35], &[3.0, -3.0, 3.1]),
         ]
     };
@@ -293,8 +293,9 @@ fn whole_series_stream_the_rows_of_align() {
     let aligned = log::align(make(), &options).unwrap();
     let (tell, heard) = listener();
     let s = log::stream::stream(make(), &options, tell).unwrap();
-    assert_eq!(s.origin, aligned.origin);
     assert_eq!(rows_of(s.table, usize::MAX), (rows_whole(&aligned), None));
+    // Known once the first row is handed over: the clock's first sample, a row dropped.
+    assert_eq!((s.rows.origin(), aligned.origin), (3, 3));
     assert_eq!(
         *heard.lock().unwrap(),
         [format!("/x: dropped {:?}", aligned.dropped)]
@@ -391,4 +392,246 @@ fn a_late_error_in_a_streamed_log_leaves_nothing_written() {
     let rows = std::fs::read_to_string(&out).unwrap().lines().count();
     assert_eq!(rows, 1 + 20_000 - 3);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// One message of a bag's topic: (log time, header stamp, number); `absent`: a JointState
+/// naming only joint `a`.
+#[derive(Debug, Clone, Copy)]
+struct Message {
+    log: u64,
+    stamp: u64,
+    value: f64,
+    absent: bool,
+}
+
+/// The bag's topics: a PoseStamped, a JointState of joints `a` and `b`, a Twist (no header).
+const TOPICS: [(&str, &str); 3] = [
+    ("/pose", "geometry_msgs/msg/PoseStamped"),
+    ("/js", "sensor_msgs/msg/JointState"),
+    ("/cmd", "geometry_msgs/msg/Twist"),
+];
+
+/// What may be mapped of the bag: (ours, signal).
+const BAG_WANTS: [(&str, &str); 5] = [
+    ("x", "/pose"),
+    ("phi", "/pose"),
+    ("pos_a", "/js.a"),
+    ("omega_b", "/js.b"),
+    ("vx_body", "/cmd"),
+];
+
+/// The CDR bytes of message `m` of topic `topic` (an index into [`TOPICS`]).
+fn cdr_of(topic: usize, m: &Message) -> Vec<u8> {
+    use omnidrive::log::bag::messages::{Header, JointState, PoseStamped, Time, Twist};
+    let header = Header {
+        stamp: Time {
+            sec: (m.stamp / 1_000_000_000) as i32,
+            nanosec: (m.stamp % 1_000_000_000) as u32,
+        },
+        frame_id: "base".into(),
+    };
+    let mut bytes = Vec::new();
+    match topic {
+        0 => {
+            let mut p = PoseStamped {
+                header,
+                ..PoseStamped::default()
+            };
+            p.pose.position.x = m.value;
+            // A yaw of `value` radians.
+            p.pose.orientation.z = (m.value / 2.0).sin();
+            p.pose.orientation.w = (m.value / 2.0).cos();
+            omnidrive::log::bag::encode(&p, &mut bytes)
+        }
+        1 => {
+            let names: &[&str] = if m.absent { &["a"] } else { &["a", "b"] };
+            let j = JointState {
+                header,
+                name: names.iter().map(|n| n.to_string()).collect(),
+                position: names.iter().map(|_| m.value).collect(),
+                velocity: names.iter().map(|_| -m.value).collect(),
+                ..JointState::default()
+            };
+            omnidrive::log::bag::encode(&j, &mut bytes)
+        }
+        _ => {
+            let mut t = Twist::default();
+            t.linear.x = m.value;
+            omnidrive::log::bag::encode(&t, &mut bytes)
+        }
+    }
+    .unwrap();
+    bytes
+}
+
+/// A bag of `topics` (messages per topic of [`TOPICS`]), written by the mcap crate in the
+/// order of `order` (indices into all the messages, topic by topic) in chunks of about
+/// `chunk` bytes; `indexed`: with chunk and message indexes (else a reader reads it through).
+fn bag_of(topics: &[Vec<Message>], order: &[usize], chunk: u64, indexed: bool) -> Vec<u8> {
+    let mut out = std::io::Cursor::new(Vec::new());
+    let options = mcap::WriteOptions::new()
+        .compression(None)
+        .chunk_size(Some(chunk))
+        .emit_chunk_indexes(indexed)
+        .emit_message_indexes(indexed);
+    let mut writer = mcap::Writer::with_options(&mut out, options).unwrap();
+    let mut channels = Vec::new();
+    for (topic, kind) in TOPICS {
+        let schema = writer.add_schema(kind, "ros2msg", b"").unwrap();
+        channels.push(
+            writer
+                .add_channel(schema, topic, "cdr", &std::collections::BTreeMap::new())
+                .unwrap(),
+        );
+    }
+    let all: Vec<(usize, Message)> = topics
+        .iter()
+        .enumerate()
+        .flat_map(|(k, ms)| ms.iter().map(move |m| (k, *m)))
+        .collect();
+    for (sequence, &i) in order.iter().enumerate() {
+        let (k, m) = all[i];
+        let header = mcap::records::MessageHeader {
+            channel_id: channels[k],
+            sequence: sequence as u32,
+            log_time: m.log,
+            publish_time: m.log,
+        };
+        writer
+            .write_to_known_channel(&header, &cdr_of(k, &m))
+            .unwrap();
+    }
+    writer.finish().unwrap();
+    drop(writer);
+    out.into_inner()
+}
+
+/// Checks that streaming the bag at `path` gives what reading it whole gives; `stop` rows
+/// are read before the command stops.
+fn bag_same_as_whole(
+    path: &std::path::Path,
+    wants: &[Want],
+    stamp: log::Stamp,
+    options: &AlignOptions,
+    stop: usize,
+) {
+    let whole = log::bag::Bag::open(path)
+        .and_then(|bag| bag.series(wants, stamp))
+        .and_then(|series| log::align(series, options));
+    let (tell, heard) = listener();
+    let streamed =
+        log::bag::Bag::open(path).and_then(|bag| bag.stream(wants, stamp, options, tell));
+    match whole {
+        Ok(aligned) => {
+            let s = streamed.unwrap();
+            assert_eq!(s.clock, aligned.clock);
+            let (rows, error) = rows_of(s.table, stop);
+            assert_eq!(error, None);
+            let want = rows_whole(&aligned);
+            assert_eq!(rows[..], want[..rows.len().min(want.len())]);
+            if stop > want.len() {
+                assert_eq!(rows.len(), want.len());
+            }
+            assert!(s.rows.settle().is_none());
+            if !rows.is_empty() {
+                assert_eq!(s.rows.origin(), aligned.origin);
+            }
+            let told = [format!("{}: dropped {:?}", aligned.clock, aligned.dropped)];
+            assert_eq!(*heard.lock().unwrap(), told);
+        }
+        Err(e) => {
+            let said = e.to_string();
+            match streamed {
+                Err(early) => assert_eq!(early.to_string(), said),
+                Ok(s) => {
+                    let (_, error) = rows_of(s.table, stop);
+                    let verdict = s.rows.settle().expect("the bag's error");
+                    assert_eq!(verdict.to_string(), said);
+                    if error.is_none() {
+                        assert!(stop < usize::MAX);
+                    }
+                }
+            }
+            assert!(heard.lock().unwrap().is_empty());
+        }
+    }
+}
+
+/// A step of a bag's times, ms: now and then 0 (a repeated time).
+fn step() -> impl Strategy<Value = u64> {
+    prop_oneof![60 => 1u64..4, 1 => Just(0u64)]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// A bag streamed (`Bag::stream`) gives the rows, warnings and error of reading it whole
+    /// (`Bag::series`, then `align`): header stamps or log times, repeated or out of order,
+    /// chunks in or out of log-time order, indexed or not, a NaN, JointStates without a
+    /// wanted joint, and a command that stops reading early.
+    #[test]
+    fn streamed_bag_rows_are_those_of_the_whole_bag(
+        topics in proptest::collection::vec(
+            proptest::collection::vec(
+                (step(), step(), -3.0f64..3.0, proptest::bool::weighted(0.05)), 0..60),
+            3),
+        swaps in proptest::collection::vec(any::<prop::sample::Index>(), 0..3),
+        nan in proptest::option::weighted(0.1, any::<prop::sample::Index>()),
+        mapped in proptest::sample::subsequence((0..BAG_WANTS.len()).collect::<Vec<_>>(), 1..=3),
+        clock in 0usize..3,
+        header in any::<bool>(),
+        hold in any::<bool>(),
+        chunk in 100u64..3000,
+        indexed in proptest::bool::weighted(0.8),
+        stop in prop_oneof![3 => Just(usize::MAX), 1 => 0usize..30],
+    ) {
+        // Times rise by 1–3 ms a message (rarely 0: a repeated time), from 1 s on.
+        let mut topics: Vec<Vec<Message>> = topics
+            .iter()
+            .map(|steps| {
+                steps
+                    .iter()
+                    .scan((1_000_000_000u64, 1_000_000_000u64), |(log, stamp), &(dl, ds, value, absent)| {
+                        *log += dl * 1_000_000;
+                        *stamp += ds * 1_000_000;
+                        Some(Message { log: *log, stamp: *stamp, value, absent })
+                    })
+                    .collect()
+            })
+            .collect();
+        let at_of: Vec<(usize, usize)> = topics
+            .iter()
+            .enumerate()
+            .flat_map(|(k, ms)| (0..ms.len()).map(move |i| (k, i)))
+            .collect();
+        let total = at_of.len();
+        if let (Some(n), true) = (nan, total > 0) {
+            let (k, i) = at_of[n.index(total)];
+            topics[k][i].value = f64::NAN;
+        }
+        // Every message in log-time order (as a recorder writes), then a few swapped.
+        let mut order: Vec<usize> = (0..total).collect();
+        order.sort_by_key(|&i| topics[at_of[i].0][at_of[i].1].log);
+        for s in &swaps {
+            if total > 1 {
+                let i = s.index(total - 1);
+                order.swap(i, i + 1);
+            }
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("b.mcap");
+        std::fs::write(&path, bag_of(&topics, &order, chunk, indexed)).unwrap();
+        let wants: Vec<Want> = mapped.iter().map(|&w| Want::new(BAG_WANTS[w].0, BAG_WANTS[w].1)).collect();
+        let options = AlignOptions {
+            clock: match clock {
+                0 => Clock::First,
+                k => Clock::Of(wants[k.min(wants.len()) - 1].signal.clone()),
+            },
+            hold,
+            turn: None,
+            from_clock_start: true,
+        };
+        let stamp = if header { log::Stamp::Header } else { log::Stamp::Log };
+        bag_same_as_whole(&path, &wants, stamp, &options, stop);
+    }
 }

@@ -113,11 +113,14 @@ pub struct RowTimes {
     /// The table's column names.
     names: Vec<String>,
     t: RowClock,
-    /// What `t` counts from, ns (a bag's clock's first sample; 0 for a data log).
-    pub origin: i64,
 }
 
 impl RowTimes {
+    /// What `t` counts from, ns (a bag's clock's first sample; 0 for a data log).
+    pub fn origin(&self) -> i64 {
+        self.t.origin()
+    }
+
     /// A command's error at a row of a log's table, told at the row's time and clock sample
     /// (the table's "line" is the row's index plus two, as if it had a header).
     pub fn locate(&self, e: omnidrive::Error) -> anyhow::Error {
@@ -213,8 +216,19 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
             (streamed.with_context(|| name.clone())?, true)
         }
         Format::Bag => {
-            let (series, timed) = read_bag(source, &wants)?;
-            let streamed = log::stream::stream(series, &align, tell);
+            let bag = open_bag(source)?;
+            let (whole, timed) = bag_wants(&bag, source, wants)?;
+            let streamed = match whole {
+                // Warnings are errors: read whole, so that each is told (and fails the run)
+                // before any row, as it is without streaming.
+                Wanted::All(wants) if !crate::exit::strict() => {
+                    bag.stream(&wants, options.stamp, &align, tell)
+                }
+                wanted => {
+                    let series = bag_series(&bag, source, wanted)?;
+                    log::stream::stream(series, &align, tell)
+                }
+            };
             (streamed.with_context(|| name.clone())?, timed)
         }
         _ => unreachable!("only logs are read here"),
@@ -223,12 +237,7 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
     if let Some(strict) = lock(&failed).take() {
         return Err(strict.into());
     }
-    let Streamed {
-        table,
-        clock,
-        origin,
-        rows,
-    } = streamed;
+    let Streamed { table, clock, rows } = streamed;
     let names = table.names().to_vec();
     Ok(LogRows {
         table,
@@ -236,7 +245,6 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
             clock,
             names,
             t: rows,
-            origin,
         },
         timed,
     })
@@ -277,9 +285,8 @@ fn cut_words(name: &str, at: u64) -> String {
 
 /// The series of a bag: `--topic`'s trajectory first (its times are the clock unless
 /// `--clock` says otherwise), then the mapped signals.
-fn read_bag(source: &Source, wants: &[Want]) -> Result<(Vec<Series>, bool)> {
+fn open_bag(source: &Source) -> Result<bag::Bag> {
     let name = source.name();
-    let options = &source.log;
     let Stream::File(path) = &source.stream else {
         return Err(Usage::new(
             "a ROS 2 bag is read from its file or folder, not from standard input",
@@ -288,35 +295,67 @@ fn read_bag(source: &Source, wants: &[Want]) -> Result<(Vec<Series>, bool)> {
     };
     let bag = bag::Bag::open(path).with_context(|| name.clone())?;
     for damage in bag.damage() {
-        crate::exit::warn_unless(options.quiet, format_args!("{name}: {damage}"))?;
+        crate::exit::warn_unless(source.log.quiet, format_args!("{name}: {damage}"))?;
     }
-    let mut series = Vec::new();
-    let mut timed = true;
-    if let Some(topic) = &options.topic {
-        let trajectory = bag
-            .trajectory(topic, options.stamp)
-            .with_context(|| name.clone())?;
-        timed = trajectory.timed;
-        series = trajectory.series;
-        if !timed {
-            // A Path without stamps: its poses one second apart, geometry only.
-            for s in &mut series {
-                for (k, t) in s.times.iter_mut().enumerate() {
-                    *t = k as i64 * 1_000_000_000;
+    Ok(bag)
+}
+
+/// What is read of a bag: the series of these wants (`--topic`'s trajectory first), or a
+/// planned Path's poses (its last message, read) and then these.
+enum Wanted {
+    All(Vec<Want>),
+    Path(bag::Trajectory, Vec<Want>),
+}
+
+/// What `source`'s options read of `bag`, and whether its rows are timed (false for a
+/// planned Path without stamps).
+fn bag_wants(bag: &bag::Bag, source: &Source, wants: Vec<Want>) -> Result<(Wanted, bool)> {
+    let name = source.name();
+    let Some(topic) = &source.log.topic else {
+        if wants.is_empty() {
+            let inventory = bag.inventory().with_context(|| name.clone())?;
+            return Err(BadInput(unmapped(&name, &inventory, true)).into());
+        }
+        return Ok((Wanted::All(wants), true));
+    };
+    match bag.trajectory_wants(topic).with_context(|| name.clone())? {
+        Some(mut all) => {
+            all.extend(wants);
+            Ok((Wanted::All(all), true))
+        }
+        None => {
+            let path = bag
+                .trajectory(topic, source.log.stamp)
+                .with_context(|| name.clone())?;
+            let timed = path.timed;
+            Ok((Wanted::Path(path, wants), timed))
+        }
+    }
+}
+
+/// The series of what is wanted of `bag`, read whole.
+fn bag_series(bag: &bag::Bag, source: &Source, wanted: Wanted) -> Result<Vec<Series>> {
+    let name = source.name();
+    let stamp = source.log.stamp;
+    let (mut series, wants) = match wanted {
+        Wanted::All(wants) => (Vec::new(), wants),
+        Wanted::Path(path, wants) => {
+            let mut series = path.series;
+            if !path.timed {
+                // A Path without stamps: its poses one second apart, geometry only.
+                for s in &mut series {
+                    for (k, t) in s.times.iter_mut().enumerate() {
+                        *t = k as i64 * 1_000_000_000;
+                    }
                 }
             }
+            (series, wants)
         }
-    } else if wants.is_empty() {
-        let inventory = bag.inventory().with_context(|| name.clone())?;
-        return Err(BadInput(unmapped(&name, &inventory, true)).into());
-    }
+    };
     if !wants.is_empty() {
-        let mapped = bag
-            .series(wants, options.stamp)
-            .with_context(|| name.clone())?;
-        series.extend(mapped);
+        series.extend(bag.series(&wants, stamp).with_context(|| name.clone())?);
     }
-    Ok((series, timed))
+    Ok(series)
 }
 
 /// A data log's bytes, whole: a file mapped, standard input read.

@@ -46,7 +46,7 @@ impl At {
 
     /// What the rows' `t` counts from, ns: a bag's clock's first sample, else 0.
     pub fn origin(&self) -> i64 {
-        self.log.as_ref().map_or(0, |l| l.origin)
+        self.log.as_ref().map_or(0, RowTimes::origin)
     }
 
     /// The command's error `e`, told where it is.

@@ -50,6 +50,9 @@ pub struct Channel {
     pub count: u64,
     /// First and last log time, ns.
     pub span: Option<(u64, u64)>,
+    /// Its messages, in the order they are read (the file's, chunk by chunk), are in
+    /// log-time order: then they can be aligned as they are read, with no sort.
+    pub in_order: bool,
 }
 
 impl std::fmt::Debug for Source {
@@ -162,6 +165,7 @@ impl Source {
         }
         let mut schemas: BTreeMap<u16, (String, String)> = BTreeMap::new();
         let mut channels = BTreeMap::new();
+        let mut last: BTreeMap<u16, u64> = BTreeMap::new();
         walk(&mut Unpacker::default(), self.data(), |opcode, body| {
             match opcode {
                 op::SCHEMA | op::CHANNEL => match parse_record(opcode, body).map_err(container)? {
@@ -177,6 +181,7 @@ impl Source {
                             order,
                             count: 0,
                             span: None,
+                            in_order: true,
                         });
                     }
                     _ => {}
@@ -186,6 +191,7 @@ impl Source {
                     if let Some(c) = channels.get_mut(&id) {
                         c.count += 1;
                         c.span = Some(c.span.map_or((t, t), |(a, b)| (a.min(t), b.max(t))));
+                        c.in_order &= last.insert(id, t).is_none_or(|l| l <= t);
                     }
                 }
                 _ => {}
@@ -248,19 +254,28 @@ fn from_summary(summary: &Summary, whole: &[u8]) -> Option<BTreeMap<u16, Channel
     let stats = summary.stats.as_ref()?;
     let mut spans: BTreeMap<u16, (u64, u64)> = BTreeMap::new();
     let mut indexed: BTreeMap<u16, u64> = BTreeMap::new();
+    // Per channel: the log time of its last message in the order they are read (chunk by
+    // chunk as the summary lists them, by offset within a chunk), and whether the times rose.
+    let mut last: BTreeMap<u16, (u64, bool)> = BTreeMap::new();
     for index in &summary.chunk_indexes {
         let end = index.chunk_start_offset.checked_add(index.chunk_length)?;
         if end > whole.len() as u64 {
             return None;
         }
-        for (channel, entries) in summary.read_message_indexes(whole, index).ok()? {
+        for (channel, mut entries) in summary.read_message_indexes(whole, index).ok()? {
             *indexed.entry(channel.id).or_default() += entries.len() as u64;
+            if !entries.is_sorted_by_key(|e| e.offset) {
+                entries.sort_by_key(|e| e.offset);
+            }
+            let (previous, in_order) = last.entry(channel.id).or_insert((0, true));
             for e in entries {
                 let t = e.log_time;
                 spans
                     .entry(channel.id)
                     .and_modify(|s| *s = (s.0.min(t), s.1.max(t)))
                     .or_insert((t, t));
+                *in_order &= *previous <= t;
+                *previous = t;
             }
         }
     }
@@ -290,6 +305,7 @@ fn from_summary(summary: &Summary, whole: &[u8]) -> Option<BTreeMap<u16, Channel
                 order,
                 count,
                 span,
+                in_order: last.get(id).is_none_or(|&(_, in_order)| in_order),
             },
         );
     }

@@ -22,6 +22,7 @@ pub mod messages;
 mod pick;
 mod read;
 mod records;
+mod streamed;
 mod wanted;
 mod write;
 
@@ -114,25 +115,11 @@ impl Bag {
     /// are taken in log-time order (sorted when the file's chunks are not), and with header
     /// stamps a stamp out of order or repeated in a topic is an error at that message.
     pub fn series(&self, wants: &[Want], stamp: Stamp) -> Result<Vec<Series>> {
-        let mut topics: Vec<Wanted> = Vec::new();
-        let mut slots = Vec::with_capacity(wants.len());
-        let mut signals = Vec::with_capacity(wants.len());
-        for want in wants {
-            let full = self.joint_shorthand(want);
-            let want = full.as_ref().unwrap_or(want);
-            signals.push(want.signal.clone());
-            let (topic, _) = pick::split(&want.signal);
-            let kind = self.kind(topic)?;
-            let pick = pick::pick(want, kind, topic)?;
-            let t = match topics.iter().position(|w| w.topic == topic) {
-                Some(t) => t,
-                None => {
-                    topics.push(Wanted::new(topic, kind));
-                    topics.len() - 1
-                }
-            };
-            slots.push((t, topics[t].add(pick)));
-        }
+        let Plan {
+            mut topics,
+            slots,
+            signals,
+        } = self.plan(wants)?;
         read::read(&self.sources, &mut topics)?;
         // Each topic's times once; each column is one want's, so it is moved out, not copied.
         let timed = topics
@@ -158,6 +145,35 @@ impl Bag {
         Ok(out)
     }
 
+    /// Which topic and which of its numbers each of `wants` reads: the topics' types and
+    /// the picks checked, nothing read yet.
+    fn plan(&self, wants: &[Want]) -> Result<Plan> {
+        let mut topics: Vec<Wanted> = Vec::new();
+        let mut slots = Vec::with_capacity(wants.len());
+        let mut signals = Vec::with_capacity(wants.len());
+        for want in wants {
+            let full = self.joint_shorthand(want);
+            let want = full.as_ref().unwrap_or(want);
+            signals.push(want.signal.clone());
+            let (topic, _) = pick::split(&want.signal);
+            let kind = self.kind(topic)?;
+            let pick = pick::pick(want, kind, topic)?;
+            let t = match topics.iter().position(|w| w.topic == topic) {
+                Some(t) => t,
+                None => {
+                    topics.push(Wanted::new(topic, kind));
+                    topics.len() - 1
+                }
+            };
+            slots.push((t, topics[t].add(pick)));
+        }
+        Ok(Plan {
+            topics,
+            slots,
+            signals,
+        })
+    }
+
     /// A whole trajectory from one topic (`--topic`): for a Path, Odometry or PoseStamped
     /// the series `x`, `y`, `phi`; for a TwistStamped or Twist `vx_body`, `vy_body`, `omega`.
     /// All on the same times.
@@ -168,9 +184,21 @@ impl Bag {
     /// all); a Path whose stamps are all zero has times 0, 1, 2, … ns and
     /// [`Trajectory::timed`] false (geometry only, for `retime`).
     pub fn trajectory(&self, topic: &str, stamp: Stamp) -> Result<Trajectory> {
+        match self.trajectory_wants(topic)? {
+            None => self.path(topic),
+            Some(wants) => Ok(Trajectory {
+                series: self.series(&wants, stamp)?,
+                timed: true,
+            }),
+        }
+    }
+
+    /// The series of a whole trajectory from `topic` (as [`Bag::trajectory`] reads it), as
+    /// wants to read with others; None for a Path, whose poses are all in one message.
+    pub fn trajectory_wants(&self, topic: &str) -> Result<Option<Vec<Want>>> {
         let kind = self.kind(topic)?;
         let names = match kind {
-            Kind::Path => return self.path(topic),
+            Kind::Path => return Ok(None),
             Kind::Odometry | Kind::PoseStamped => ["x", "y", "phi"],
             Kind::TwistStamped | Kind::Twist => ["vx_body", "vy_body", "omega"],
             Kind::JointState | Kind::Imu => {
@@ -184,11 +212,7 @@ impl Bag {
                 .into());
             }
         };
-        let wants: Vec<Want> = names.iter().map(|n| Want::new(*n, topic)).collect();
-        Ok(Trajectory {
-            series: self.series(&wants, stamp)?,
-            timed: true,
-        })
+        Ok(Some(names.iter().map(|n| Want::new(*n, topic)).collect()))
     }
 
     /// A joint's name alone (`--map pos_fl=front_left_wheel_joint`) as that joint of the
@@ -356,6 +380,16 @@ fn channel_kind(
             bag_types: bag_types(),
         })
     })
+}
+
+/// Which topic and which of its numbers each want reads ([`Bag::plan`]).
+struct Plan {
+    /// The wanted topics, each once, with their picks.
+    topics: Vec<Wanted>,
+    /// Per want: its topic (an index into `topics`) and its pick there.
+    slots: Vec<(usize, usize)>,
+    /// Per want: its signal, a joint's shorthand written out.
+    signals: Vec<String>,
 }
 
 /// A whole trajectory read from one topic.

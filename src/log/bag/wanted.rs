@@ -179,6 +179,33 @@ impl Wanted {
         Ok(())
     }
 
+    /// Whether the times by `stamp` are the header stamps (else the log times).
+    pub(super) fn uses_header(&self, stamp: Stamp) -> bool {
+        stamp == Stamp::Header && self.kind.has_header()
+    }
+
+    /// The message last [`Wanted::push`]ed, when it was kept (a JointState without the
+    /// wanted joints is not): its time (the header stamp with `header`, else the log time),
+    /// with its picked numbers in `numbers`. What was kept is then forgotten (rows made as the
+    /// messages are read need each once); the messages' count goes on.
+    pub(super) fn take(&mut self, header: bool, numbers: &mut [f64]) -> Option<i64> {
+        let t = if header {
+            self.header.last()
+        } else {
+            self.log.last()
+        };
+        let t = *t?;
+        for (n, column) in numbers.iter_mut().zip(&mut self.values) {
+            *n = column
+                .pop()
+                .expect("a number per pick of each message kept");
+            column.clear();
+        }
+        self.log.clear();
+        self.header.clear();
+        Some(t)
+    }
+
     /// The messages' times by `stamp`, in log-time order, and that order when it is not the
     /// file's (for the columns); header stamps checked to increase.
     pub(super) fn times(&self, stamp: Stamp) -> Result<(Vec<i64>, Option<Vec<usize>>)> {
@@ -192,7 +219,7 @@ impl Wanted {
         {
             return Err(absent.clone().into());
         }
-        let use_header = stamp == Stamp::Header && self.kind.has_header();
+        let use_header = self.uses_header(stamp);
         let source = if use_header { &self.header } else { &self.log };
         let times: Vec<i64> = match &order {
             Some(order) => order.iter().map(|&i| source[i]).collect(),

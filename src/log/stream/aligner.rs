@@ -15,6 +15,8 @@ pub(in crate::log) struct Aligner {
     turn: f64,
     per_radian: f64,
     origin: i64,
+    /// `origin` is the clock's first sample, still to arrive.
+    origin_to_come: bool,
     /// The clock's next row: the index of its sample.
     row: usize,
     /// Every sample has arrived.
@@ -77,8 +79,9 @@ impl Signal {
 
 impl Aligner {
     /// An aligner of `series`: their samples already there, checked and prepared
-    /// ([`align::prepare`]) when `whole`; else none yet, to be [`Aligner::push`]ed (then
-    /// `t` counts from 0: [`AlignOptions::from_clock_start`] needs the clock's first sample).
+    /// ([`align::prepare`]) when `whole`; else none yet, to be [`Aligner::push`]ed (then,
+    /// with [`AlignOptions::from_clock_start`], `t` counts from the clock's first sample
+    /// pushed).
     pub(in crate::log) fn new(
         series: Vec<Series>,
         options: &AlignOptions,
@@ -116,18 +119,19 @@ impl Aligner {
             turn,
             per_radian: turn / std::f64::consts::TAU,
             origin,
+            origin_to_come: options.from_clock_start && !whole,
             row: 0,
             done: whole,
             kept: 0,
         })
     }
 
-    /// The table's names, the clock's signal and the origin of `t`.
-    pub(in crate::log) fn heads(&self) -> (Vec<String>, String, i64) {
+    /// The table's names and the clock's signal.
+    pub(in crate::log) fn heads(&self) -> (Vec<String>, String) {
         let names = std::iter::once(crate::io::schema::TIME.to_string())
             .chain(self.signals.iter().map(|s| s.ours.clone()))
             .collect();
-        (names, self.signals[self.clock].signal.clone(), self.origin)
+        (names, self.signals[self.clock].signal.clone())
     }
 
     /// The next sample of signal `s` (in time order): checked as [`align`](crate::log::align())
@@ -164,6 +168,10 @@ impl Aligner {
         }
         if sig.first.is_none() {
             sig.first = Some(t);
+            if s == self.clock && self.origin_to_come {
+                self.origin = t;
+                self.origin_to_come = false;
+            }
         }
         sig.last = Some(t);
         sig.times.push(t);
@@ -198,6 +206,9 @@ impl Aligner {
             }
             if !kept {
                 continue;
+            }
+            if self.kept == 0 {
+                out.clock.set_origin(self.origin);
             }
             self.kept += 1;
             out.batch.push((t - self.origin) as f64 / 1e9);

@@ -14,6 +14,7 @@
 //! ([`RowClock::settle`]); its warnings (a cut, dropped rows) are told only when reading it
 //! whole would have told them, before the command's error.
 
+use std::sync::atomic::{AtomicI64, Ordering};
 use std::sync::{Arc, Mutex, PoisonError, mpsc};
 
 use super::Series;
@@ -56,13 +57,12 @@ pub struct Streamed {
     pub table: Table,
     /// The signal whose times are the rows.
     pub clock: String,
-    /// What `t` counts from, ns (as [`super::Aligned::origin`]).
-    pub origin: i64,
-    /// Each row's time, and the log's own verdict.
+    /// Each row's time, what they count from, and the log's own verdict.
     pub rows: RowClock,
 }
 
-/// The times of the rows made so far, and the log's verdict once the rows stop.
+/// The times of the rows made so far, what they count from, and the log's verdict once the
+/// rows stop.
 #[derive(Clone, Default)]
 pub struct RowClock(Arc<Shared>);
 
@@ -70,6 +70,8 @@ pub struct RowClock(Arc<Shared>);
 struct Shared {
     /// `t` of every row handed over.
     times: Mutex<Vec<f64>>,
+    /// What `t` counts from, ns.
+    origin: AtomicI64,
     /// The log's own error, found when the rows stopped early.
     error: Mutex<Option<Error>>,
     /// The thread making the rows.
@@ -91,6 +93,17 @@ impl RowClock {
     /// The time `t` (seconds) of row `row` (0-based), if it was handed over.
     pub fn time(&self, row: usize) -> Option<f64> {
         lock(&self.0.times).get(row).copied()
+    }
+
+    /// What `t` counts from, ns (as [`super::Aligned::origin`]): known once the first row
+    /// is handed over (a bag's clock's first sample may come only then), 0 before.
+    pub fn origin(&self) -> i64 {
+        self.0.origin.load(Ordering::Relaxed)
+    }
+
+    /// Set by the rows' thread before it hands over the first row.
+    pub(super) fn set_origin(&self, origin: i64) {
+        self.0.origin.store(origin, Ordering::Relaxed);
     }
 
     /// Waits for the rows' thread to end (a command that stopped reading lets it end), and
@@ -177,7 +190,7 @@ impl Out {
 /// Starts `produce` on a thread of its own, handing its rows (`names.len()` numbers each) to
 /// the streamed table, a few batches ahead of the command. When no thread can be spawned,
 /// `produce` runs here, and every row is made before the first is read.
-pub(super) fn spawn<P>(names: Vec<String>, clock: String, origin: i64, produce: P) -> Streamed
+pub(super) fn spawn<P>(names: Vec<String>, clock: String, produce: P) -> Streamed
 where
     P: FnOnce(&mut Out, &RowClock) + Send + 'static,
 {
@@ -207,7 +220,6 @@ where
     Streamed {
         table: Table::streamed(names, rx),
         clock,
-        origin,
         rows,
     }
 }
@@ -223,8 +235,8 @@ pub fn stream(mut series: Vec<Series>, options: &AlignOptions, mut tell: Tell) -
         dropped: &dropped,
     });
     let mut aligner = Aligner::new(series, options, true)?;
-    let (names, clock, origin) = aligner.heads();
-    Ok(spawn(names, clock, origin, move |out, _| {
+    let (names, clock) = aligner.heads();
+    Ok(spawn(names, clock, move |out, _| {
         if aligner.rows(out) {
             out.flush(true);
         }

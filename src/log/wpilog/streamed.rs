@@ -40,7 +40,7 @@ where
         })
         .collect();
     let aligner = match Aligner::new(heads, options, false) {
-        Ok(aligner) if !options.from_clock_start && scan.in_order(&plans, wants.len()) => aligner,
+        Ok(aligner) if scan.in_order(&plans, wants.len()) => aligner,
         // Read whole: its errors in the order reading whole finds them.
         _ => {
             let (read, _) = read_to_cut(&bytes, wants)?;
@@ -50,7 +50,7 @@ where
             return stream::stream(read.series, options, tell);
         }
     };
-    let (names, clock, origin) = aligner.heads();
+    let (names, clock) = aligner.heads();
     let job = Job {
         scan,
         plans,
@@ -60,7 +60,7 @@ where
         clock: clock.clone(),
         tell,
     };
-    Ok(stream::spawn(names, clock, origin, move |out, rows| {
+    Ok(stream::spawn(names, clock, move |out, rows| {
         job.run(&bytes, out, rows)
     }))
 }
