@@ -12,7 +12,7 @@ mod records;
 pub mod schema;
 mod shown;
 pub(crate) mod suggest;
-mod table;
+pub(crate) mod table;
 mod time_origin;
 
 pub use column_map::{Columns, TimeOrigin, TimeUnit};

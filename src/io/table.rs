@@ -1,15 +1,16 @@
 //! Rows that are numbers already (a log's signals on one clock): read by every command as it
 //! reads a CSV file, through [`super::CsvIn`], without going through text. A table holds its
-//! columns whole, or receives its rows in batches from a producer on another thread (a log
-//! decoded while the command already converts its first rows: [`Table::streamed`]).
-
-use std::sync::mpsc;
+//! columns whole, or asks a producer for its rows in batches as they are read (a log decoded
+//! while the command already converts its first rows: [`Table::streamed`]).
 
 use crate::error::Result;
 
 /// Batches of rows from a producer, each row-major (a row's numbers one after another, as
 /// many as the table has names); an error ends them.
-pub(crate) type Batches = mpsc::Receiver<Result<Vec<f64>>>;
+pub(crate) trait Batches: Send {
+    /// The next batch, made now; None after the last.
+    fn next(&mut self) -> Option<Result<Vec<f64>>>;
+}
 
 /// Named columns of numbers, all of one length; or named rows still arriving.
 #[derive(Debug, Default)]
@@ -20,10 +21,18 @@ pub struct Table {
     stream: Option<Stream>,
 }
 
+impl std::fmt::Debug for Stream {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Stream")
+            .field("batch", &self.batch.len())
+            .field("at", &self.at)
+            .finish_non_exhaustive()
+    }
+}
+
 /// Where a streamed table's reading is.
-#[derive(Debug)]
 struct Stream {
-    batches: Batches,
+    batches: Box<dyn Batches>,
     /// The batch being read, and the next row's first number in it.
     batch: Vec<f64>,
     at: usize,
@@ -44,8 +53,8 @@ impl Table {
         }
     }
 
-    /// A table whose rows arrive in `batches` (read once, in order, by [`super::CsvIn`]).
-    pub(crate) fn streamed(names: Vec<String>, batches: Batches) -> Table {
+    /// A table whose rows come from `batches` (read once, in order, by [`super::CsvIn`]).
+    pub(crate) fn streamed(names: Vec<String>, batches: Box<dyn Batches>) -> Table {
         Table {
             names,
             columns: Vec::new(),
@@ -92,13 +101,13 @@ impl Table {
         };
         let width = out.len();
         while stream.at + width > stream.batch.len() {
-            match stream.batches.recv() {
-                Ok(batch) => {
+            match stream.batches.next() {
+                Some(batch) => {
                     stream.batch = batch?;
                     stream.at = 0;
                 }
                 // The producer is done.
-                Err(mpsc::RecvError) => return Ok(false),
+                None => return Ok(false),
             }
         }
         out.copy_from_slice(&stream.batch[stream.at..stream.at + width]);

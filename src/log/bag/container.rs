@@ -229,6 +229,25 @@ impl Source {
             .collect()
     }
 
+    /// [`Source::pieces`] as byte ranges of the file (empty pieces left out), to be read one
+    /// at a time by [`Source::piece`].
+    pub fn piece_ranges<S>(&self, wanted: &BTreeMap<u16, S>) -> Vec<std::ops::Range<usize>> {
+        let base = self.whole().as_ptr() as usize;
+        self.pieces(wanted)
+            .into_iter()
+            .filter(|p| !p.is_empty())
+            .map(|p| {
+                let start = p.as_ptr() as usize - base;
+                start..start + p.len()
+            })
+            .collect()
+    }
+
+    /// The bytes of a range of [`Source::piece_ranges`].
+    pub fn piece(&self, range: std::ops::Range<usize>) -> &[u8] {
+        &self.whole()[range]
+    }
+
     /// The messages of the channels `wanted` picks (by id, with a slot each; the others are
     /// skipped, undecoded), each with its log time, in file order, on this thread.
     pub fn messages<S: Copy>(

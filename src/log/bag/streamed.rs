@@ -6,11 +6,8 @@ use super::cdr::Flat;
 use super::records::{self, Unpacker};
 use super::{Bag, Plan};
 use crate::error::{BagError, BagProblem, Error, Result};
-use crate::log::stream::{self, Aligner, Out, RowClock, Streamed, Tell, Told};
+use crate::log::stream::{self, Aligner, Feed, Streamed, Tell, Told};
 use crate::log::{AlignOptions, Series, Stamp, Want, align};
-
-/// Messages read between two looks for rows that are ready.
-const LOOK: usize = 64;
 
 impl Bag {
     /// The rows that [`Bag::series`] then [`align`] give, made on a thread of their own while
@@ -46,20 +43,29 @@ impl Bag {
             })
             .collect();
         let aligner = Aligner::new(heads, options, false)?;
-        let (names, clock) = aligner.heads();
-        let job = Job {
+        let header: Vec<bool> = plan.topics.iter().map(|w| w.uses_header(stamp)).collect();
+        // Per topic: the wants it feeds.
+        let mut feeds: Vec<Vec<usize>> = vec![Vec::new(); plan.topics.len()];
+        for (want, &(t, _)) in plan.slots.iter().enumerate() {
+            feeds[t].push(want);
+        }
+        let numbers = feeds.iter().map(|f| vec![0.0; f.len()]).collect();
+        let feed = Chunks {
             bag: self,
             plan,
-            aligner,
+            header,
+            feeds,
+            numbers,
+            source: 0,
+            wanted: BTreeMap::new(),
+            pieces: Vec::new(),
+            unpacker: Unpacker::default(),
+            flat: Flat::default(),
             wants: wants.to_vec(),
             stamp,
             options: options.clone(),
-            clock: clock.clone(),
-            tell,
         };
-        Ok(stream::spawn(names, clock, move |out, rows| {
-            job.run(out, rows);
-        }))
+        Ok(stream::pulled(feed, aligner, tell, false))
     }
 
     /// True when the messages of every topic of `plan`, as [`Bag::stream`] reads them (file
@@ -88,105 +94,96 @@ impl Bag {
     }
 }
 
-/// A bag decoded into rows on the rows' thread.
-struct Job {
+/// A bag's wanted messages, read a chunk at a time.
+struct Chunks {
     bag: Bag,
     plan: Plan,
-    aligner: Aligner,
+    /// Per topic: timed by its header stamps (else by the log time).
+    header: Vec<bool>,
+    /// Per topic: the wants it feeds (each with the pick of the same rank in its topic).
+    feeds: Vec<Vec<usize>>,
+    /// Per topic: a message's picked numbers.
+    numbers: Vec<Vec<f64>>,
+    /// The next file to open (an index into the bag's), and the topic of each channel of
+    /// the file being read.
+    source: usize,
+    wanted: BTreeMap<u16, usize>,
+    /// The pieces of that file still to read, the next last.
+    pieces: Vec<std::ops::Range<usize>>,
+    unpacker: Unpacker,
+    flat: Flat,
     wants: Vec<Want>,
     stamp: Stamp,
     options: AlignOptions,
-    /// The clock's signal.
-    clock: String,
-    tell: Tell,
 }
 
-/// Why the messages stopped before the end.
-enum Stop {
-    /// A problem of the bag (in a message, or in the numbers the rows refuse).
-    Bag(Error),
-    /// The command stopped reading.
-    HungUp,
-}
-
-impl Job {
-    fn run(mut self, out: &mut Out, rows: &RowClock) {
-        let end = match self.messages(out) {
-            Ok(()) if out.hung_up() => Err(None),
-            Ok(()) => self.aligner.finish(out).map_err(Some),
-            Err(Stop::Bag(e)) => Err(Some(e)),
-            Err(Stop::HungUp) => Err(None),
-        };
-        let tell = &mut self.tell;
-        match end {
-            Ok(dropped) if !out.hung_up() => tell(Told::Dropped {
-                clock: &self.clock,
-                dropped: &dropped,
-            }),
-            end => {
-                let own = end.err().flatten();
-                let (bag, wants, stamp, options) =
-                    (&self.bag, &self.wants, self.stamp, &self.options);
-                stream::settle_whole(out, rows, own, || {
-                    let aligned = align(bag.series(wants, stamp)?, options)?;
-                    tell(Told::Dropped {
-                        clock: &aligned.clock,
-                        dropped: &aligned.dropped,
-                    });
-                    Ok(())
-                });
+impl Chunks {
+    /// The next piece to read, the files opened one after another; None at the end.
+    fn next_piece(&mut self) -> Option<std::ops::Range<usize>> {
+        loop {
+            if let Some(piece) = self.pieces.pop() {
+                return Some(piece);
             }
-        }
-    }
-
-    /// Reads every wanted message in the file's order, pushing its numbers to the aligner
-    /// and handing over the rows that are ready.
-    fn messages(&mut self, out: &mut Out) -> std::result::Result<(), Stop> {
-        let (topics, aligner) = (&mut self.plan.topics, &mut self.aligner);
-        let header: Vec<bool> = topics.iter().map(|w| w.uses_header(self.stamp)).collect();
-        // Per topic: the wants it feeds, each with its pick.
-        let mut feeds: Vec<Vec<(usize, usize)>> = vec![Vec::new(); topics.len()];
-        for (want, &(t, p)) in self.plan.slots.iter().enumerate() {
-            feeds[t].push((want, p));
-        }
-        let mut numbers: Vec<Vec<f64>> = feeds.iter().map(|f| vec![0.0; f.len()]).collect();
-        let (mut unpacker, mut flat) = (Unpacker::default(), Flat::default());
-        let mut stop: Option<Stop> = None;
-        let mut read = 0usize;
-        for source in &self.bag.sources {
-            let wanted: BTreeMap<u16, usize> = source
+            let source = self.bag.sources.get(self.source)?;
+            let topics = &self.plan.topics;
+            self.wanted = source
                 .channels
                 .iter()
                 .filter_map(|(id, c)| Some((*id, topics.iter().position(|w| w.topic == c.topic)?)))
                 .collect();
-            for piece in source.pieces(&wanted) {
-                let mut each = |t: usize, log: u64, data: &[u8]| {
-                    let w = &mut topics[t];
-                    w.push(log, data, &mut flat)?;
-                    if let Some(time) = w.take(header[t], &mut numbers[t]) {
-                        for (&(want, _), &n) in feeds[t].iter().zip(&numbers[t]) {
-                            if let Err(e) = aligner.push(want, time, n) {
-                                stop = Some(Stop::Bag(e));
-                                return Err(stopped());
-                            }
-                        }
-                    }
-                    read += 1;
-                    // Rows are looked for every so many messages, not at each.
-                    if read.is_multiple_of(LOOK) && !aligner.rows(out) {
-                        stop = Some(Stop::HungUp);
+            self.pieces = source.piece_ranges(&self.wanted);
+            self.pieces.reverse();
+            self.source += 1;
+        }
+    }
+}
+
+impl Feed for Chunks {
+    /// One piece (a chunk, or a run of records) of the wanted messages.
+    fn feed(&mut self, aligner: &mut Aligner) -> Result<bool> {
+        let Some(piece) = self.next_piece() else {
+            return Ok(false);
+        };
+        let source = &self.bag.sources[self.source - 1];
+        let (topics, flat) = (&mut self.plan.topics, &mut self.flat);
+        let (header, feeds, numbers) = (&self.header, &self.feeds, &mut self.numbers);
+        let mut own: Option<Error> = None;
+        let mut each = |t: usize, log: u64, data: &[u8]| {
+            let w = &mut topics[t];
+            w.push(log, data, flat)?;
+            if let Some(time) = w.take(header[t], &mut numbers[t]) {
+                for (&want, &n) in feeds[t].iter().zip(&numbers[t]) {
+                    if let Err(e) = aligner.push(want, time, n) {
+                        own = Some(e);
                         return Err(stopped());
                     }
-                    Ok(())
-                };
-                if let Err(e) = records::messages(&mut unpacker, piece, &wanted, &mut each) {
-                    return Err(stop
-                        .take()
-                        .unwrap_or_else(|| Stop::Bag(source.locate(e).into())));
                 }
             }
+            Ok(())
+        };
+        let read = records::messages(
+            &mut self.unpacker,
+            source.piece(piece),
+            &self.wanted,
+            &mut each,
+        );
+        match (own, read) {
+            (Some(e), _) => Err(e),
+            (None, Err(e)) => Err(source.locate(e).into()),
+            (None, Ok(())) => Ok(true),
         }
-        Ok(())
+    }
+
+    fn whole(&mut self, tell: &mut Tell) -> Option<Error> {
+        let mut read = || {
+            let aligned = align(self.bag.series(&self.wants, self.stamp)?, &self.options)?;
+            tell(Told::Dropped {
+                clock: &aligned.clock,
+                dropped: &aligned.dropped,
+            });
+            Ok(())
+        };
+        read().err()
     }
 }
 

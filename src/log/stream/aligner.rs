@@ -179,7 +179,8 @@ impl Aligner {
         Ok(())
     }
 
-    /// Makes every row that is ready into `out`; false once the command stopped reading.
+    /// Makes the rows that are ready into `out`; false when it pauses with a batch to hand
+    /// over (call again once it has been read).
     pub(in crate::log) fn rows(&mut self, out: &mut Out) -> bool {
         let hold = self.hold;
         loop {
@@ -208,7 +209,7 @@ impl Aligner {
                 continue;
             }
             if self.kept == 0 {
-                out.clock.set_origin(self.origin);
+                out.set_origin(self.origin);
             }
             self.kept += 1;
             out.batch.push((t - self.origin) as f64 / 1e9);
@@ -227,18 +228,23 @@ impl Aligner {
         true
     }
 
-    /// Every sample has arrived: the last rows, and those dropped at the ends (or the
-    /// problem that leaves no row). Rows not handed over when the command stopped reading.
-    pub(in crate::log) fn finish(&mut self, out: &mut Out) -> Result<Vec<Dropped>> {
+    /// Every sample has arrived (or the problem that leaves a signal without one): the rows
+    /// left are made by [`Aligner::rows`] without waiting for more.
+    pub(in crate::log) fn end(&mut self) -> Result<()> {
         if let Some(s) = self.signals.iter().find(|s| s.first.is_none()) {
             return Err(Error::Log(LogProblem::NoSamples {
                 signal: s.signal.clone(),
             }));
         }
         self.done = true;
-        if self.rows(out) {
-            out.flush(true);
-        }
+        Ok(())
+    }
+
+    /// The last rows have been made ([`Aligner::rows`] after [`Aligner::end`]): the last
+    /// batch handed over, and the rows dropped at the ends (or the problem that leaves no
+    /// row).
+    pub(in crate::log) fn last(&mut self, out: &mut Out) -> Result<Vec<Dropped>> {
+        out.flush(true);
         if self.kept == 0 {
             let clock = self.signals[self.clock].signal.clone();
             return Err(Error::Log(LogProblem::NoOverlap {

@@ -1,12 +1,13 @@
 //! A log's rows made while the command already converts the first ones: the rows of
-//! [`align`](crate::log::align()), the same numbers, handed over in batches from a thread of their
-//! own as the streamed rows of a [`Table`].
+//! [`align`](crate::log::align()), the same numbers, made a batch at a time as the command
+//! reads the streamed rows of a [`Table`], on the thread that reads them (a command reads
+//! its input on a thread of its own: the log is decoded there, as a CSV file is parsed).
 //!
-//! A data log whose wanted records are in time order is decoded and aligned at once: a row
-//! of the clock is made as soon as every signal has a sample at or after its time (or the
-//! log has ended), so the decoding runs beside the command instead of before it. Any other
-//! log (records out of order, a bag) is read whole first, as before, and only the alignment
-//! runs beside the command.
+//! A data log whose wanted records are in time order, and a bag whose wanted topics'
+//! messages are, are decoded and aligned at once: a row of the clock is made as soon as every
+//! signal has a sample at or after its time (or the log has ended), so the decoding runs
+//! beside the command instead of before it. Any other log is read whole first, as before,
+//! and only the alignment runs beside the command.
 //!
 //! What is told about the log stays what reading it whole tells, in the same order: when
 //! anything stops the rows early (a problem in the log, or the command's own error), the
@@ -14,14 +15,15 @@
 //! ([`RowClock::settle`]); its warnings (a cut, dropped rows) are told only when reading it
 //! whole would have told them, before the command's error.
 
+use std::collections::VecDeque;
 use std::sync::atomic::{AtomicI64, Ordering};
-use std::sync::{Arc, Mutex, PoisonError, mpsc};
+use std::sync::{Arc, Mutex, PoisonError};
 
 use super::Series;
 use super::align::{self, AlignOptions, Dropped};
 use crate::error::{Error, Result};
 use crate::io::Table;
-use crate::io::pipeline::AHEAD;
+use crate::io::table::Batches;
 
 mod aligner;
 
@@ -63,169 +65,255 @@ pub struct Streamed {
 
 /// The times of the rows made so far, what they count from, and the log's verdict once the
 /// rows stop.
-#[derive(Clone, Default)]
-pub struct RowClock(Arc<Shared>);
+#[derive(Clone)]
+pub struct RowClock {
+    made: Arc<Made>,
+    rows: Arc<Mutex<dyn Rows>>,
+}
 
+/// What is known of the rows made so far, shared by the rows' maker and the [`RowClock`].
 #[derive(Default)]
-struct Shared {
+struct Made {
     /// `t` of every row handed over.
     times: Mutex<Vec<f64>>,
     /// What `t` counts from, ns.
     origin: AtomicI64,
-    /// The log's own error, found when the rows stopped early.
-    error: Mutex<Option<Error>>,
-    /// The thread making the rows.
-    producer: Mutex<Option<std::thread::JoinHandle<()>>>,
 }
 
 impl std::fmt::Debug for RowClock {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let rows = lock(&self.0.times).len();
+        let rows = lock(&self.made.times).len();
         write!(f, "RowClock({rows} rows)")
     }
 }
 
-fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+fn lock<T: ?Sized>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
 impl RowClock {
     /// The time `t` (seconds) of row `row` (0-based), if it was handed over.
     pub fn time(&self, row: usize) -> Option<f64> {
-        lock(&self.0.times).get(row).copied()
+        lock(&self.made.times).get(row).copied()
     }
 
     /// What `t` counts from, ns (as [`super::Aligned::origin`]): known once the first row
     /// is handed over (a bag's clock's first sample may come only then), 0 before.
     pub fn origin(&self) -> i64 {
-        self.0.origin.load(Ordering::Relaxed)
+        self.made.origin.load(Ordering::Relaxed)
     }
 
-    /// Set by the rows' thread before it hands over the first row.
-    pub(super) fn set_origin(&self, origin: i64) {
-        self.0.origin.store(origin, Ordering::Relaxed);
-    }
-
-    /// Waits for the rows' thread to end (a command that stopped reading lets it end), and
-    /// gives the log's own error if it has one: what reading the log whole reports before
-    /// any row is converted, and so what a command's error gives way to. Once: later calls
+    /// The log's own error if it has one: what reading the log whole reports before any row
+    /// is converted, and so what a command's error gives way to. When the command stopped
+    /// reading before the rows ended, the log is read whole now to know it. Once: later calls
     /// give `None`.
     pub fn settle(&self) -> Option<Error> {
-        let producer = lock(&self.0.producer).take();
-        if let Some(handle) = producer
-            && let Err(panic) = handle.join()
-        {
-            std::panic::resume_unwind(panic);
-        }
-        lock(&self.0.error).take()
+        lock(&self.rows).settle()
     }
 }
 
-/// Where batches go: to a thread reading them a few ahead, or (no thread) all kept.
-enum Tx {
-    Ahead(mpsc::SyncSender<Result<Vec<f64>>>),
-    All(mpsc::Sender<Result<Vec<f64>>>),
+/// The rows of a streamed log, made when they are asked for.
+trait Rows: Send {
+    /// The next batch (row-major), or the error that ends the rows; None after the last.
+    fn next(&mut self) -> Option<Result<Vec<f64>>>;
+    /// See [`RowClock::settle`].
+    fn settle(&mut self) -> Option<Error>;
 }
 
-impl Tx {
-    fn send(&self, batch: Result<Vec<f64>>) -> bool {
-        match self {
-            Tx::Ahead(tx) => tx.send(batch).is_ok(),
-            Tx::All(tx) => tx.send(batch).is_ok(),
-        }
+/// A streamed table's batches: asked of the rows' maker by the thread reading the table.
+struct Pulled(Arc<Mutex<dyn Rows>>);
+
+impl Batches for Pulled {
+    fn next(&mut self) -> Option<Result<Vec<f64>>> {
+        lock(&self.0).next()
     }
 }
 
-/// The batches on their way to the command.
+/// The batches made, on their way to the command.
 pub(super) struct Out {
-    tx: Tx,
-    clock: RowClock,
+    made: Arc<Made>,
+    /// Batches made and not yet read, then the error that ends them.
+    ready: VecDeque<Result<Vec<f64>>>,
     batch: Vec<f64>,
     width: usize,
-    /// The command stopped reading.
-    hung_up: bool,
 }
 
 impl Out {
-    fn new(tx: Tx, clock: RowClock, width: usize) -> Out {
+    fn new(made: Arc<Made>, width: usize) -> Out {
         Out {
-            tx,
-            clock,
+            made,
+            ready: VecDeque::new(),
             batch: Vec::with_capacity(ROWS * width),
             width,
-            hung_up: false,
         }
     }
 
-    /// Hands the batch over when it is full, or now with `now`; false once the command has
-    /// stopped reading.
+    /// Hands the batch over when it is full, or now with `now`; false while a batch waits to
+    /// be read: then the rows pause, to go on once it has been.
     fn flush(&mut self, now: bool) -> bool {
-        if self.hung_up {
-            return false;
+        if !self.batch.is_empty() && (now || self.batch.len() >= ROWS * self.width) {
+            let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(ROWS * self.width));
+            lock(&self.made.times).extend(batch.iter().step_by(self.width).copied());
+            self.ready.push_back(Ok(batch));
         }
-        if self.batch.is_empty() || (!now && self.batch.len() < ROWS * self.width) {
-            return true;
-        }
-        let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(ROWS * self.width));
-        lock(&self.clock.0.times).extend(batch.iter().step_by(self.width).copied());
-        if !self.tx.send(Ok(batch)) {
-            self.hung_up = true;
-        }
-        !self.hung_up
+        self.ready.is_empty()
     }
 
-    /// Ends the rows with `e` (unless the command has stopped reading).
-    fn fail(&mut self, e: Error) {
-        if !self.hung_up {
-            self.tx.send(Err(e));
-        }
-    }
-
-    /// The command stopped reading.
-    pub(super) fn hung_up(&self) -> bool {
-        self.hung_up
+    /// What `t` counts from, told before the first row is handed over.
+    fn set_origin(&self, origin: i64) {
+        self.made.origin.store(origin, Ordering::Relaxed);
     }
 }
 
-/// Starts `produce` on a thread of its own, handing its rows (`names.len()` numbers each) to
-/// the streamed table, a few batches ahead of the command. When no thread can be spawned,
-/// `produce` runs here, and every row is made before the first is read.
-pub(super) fn spawn<P>(names: Vec<String>, clock: String, produce: P) -> Streamed
-where
-    P: FnOnce(&mut Out, &RowClock) + Send + 'static,
-{
-    let rows = RowClock::default();
-    let width = names.len();
-    let produce = Arc::new(Mutex::new(Some(produce)));
-    let (tx, rx) = mpsc::sync_channel(AHEAD);
-    let (there, shared) = (Arc::clone(&produce), rows.clone());
-    let spawned = std::thread::Builder::new().spawn(move || {
-        if let Some(produce) = lock(&there).take() {
-            produce(&mut Out::new(Tx::Ahead(tx), shared.clone(), width), &shared);
-        }
-    });
-    let rx = match spawned {
-        Ok(handle) => {
-            *lock(&rows.0.producer) = Some(handle);
-            rx
-        }
-        Err(_) => {
-            let (tx, rx) = mpsc::channel();
-            if let Some(produce) = lock(&produce).take() {
-                produce(&mut Out::new(Tx::All(tx), rows.clone(), width), &rows);
+/// The samples of a log, handed to the rows a part at a time.
+pub(super) trait Feed: Send + 'static {
+    /// Pushes the next part of the samples to `aligner` (a chunk, some thousands of records);
+    /// false once every sample has been pushed. An error is the one that stops the rows.
+    fn feed(&mut self, aligner: &mut Aligner) -> Result<bool>;
+    /// Every sample has been pushed and the rows are made: what the log tells at its end,
+    /// before its dropped rows (a cut).
+    fn ended(&mut self, _tell: &mut Tell) {}
+    /// The rows stopped early: the log read whole, telling what that tells; its error, if it
+    /// has one.
+    fn whole(&mut self, tell: &mut Tell) -> Option<Error>;
+}
+
+/// How far the rows are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    /// Samples are still to be pushed.
+    Feeding,
+    /// Every sample has been pushed; the last rows are still to be made.
+    Ending,
+    /// The rows have ended, or stopped.
+    Ended,
+}
+
+/// A log's rows made from its feed, a batch at a time.
+struct Maker<F> {
+    feed: F,
+    aligner: Aligner,
+    out: Out,
+    tell: Tell,
+    /// The clock's signal.
+    clock: String,
+    /// The dropped rows were told before the first row (a log read whole).
+    dropped_told: bool,
+    phase: Phase,
+    /// The log's own error, found when the rows stopped early.
+    verdict: Option<Error>,
+}
+
+impl<F: Feed> Maker<F> {
+    /// The rows stop with the error `own`: the log's verdict is that of reading it whole.
+    fn fail(&mut self, own: Error) {
+        self.verdict = self.feed.whole(&mut self.tell);
+        self.out.ready.push_back(Err(own));
+        self.phase = Phase::Ended;
+    }
+
+    /// Every sample has been pushed: the last rows, then what the log tells at its end, or
+    /// the problem that leaves no row.
+    fn last(&mut self) {
+        match self.aligner.last(&mut self.out) {
+            Ok(dropped) => {
+                self.feed.ended(&mut self.tell);
+                if !self.dropped_told {
+                    (self.tell)(Told::Dropped {
+                        clock: &self.clock,
+                        dropped: &dropped,
+                    });
+                }
+                self.phase = Phase::Ended;
             }
-            rx
+            Err(e) => self.fail(e),
         }
-    };
-    Streamed {
-        table: Table::streamed(names, rx),
-        clock,
-        rows,
     }
 }
 
-/// `series` read whole, aligned on a thread of their own: the errors of [`align`](crate::log::align())
-/// come here, before any row, and the dropped rows are told now.
+impl<F: Feed> Rows for Maker<F> {
+    fn next(&mut self) -> Option<Result<Vec<f64>>> {
+        loop {
+            if let Some(batch) = self.out.ready.pop_front() {
+                return Some(batch);
+            }
+            if self.phase == Phase::Ended {
+                return None;
+            }
+            // The rows the samples pushed so far make, a batch at a time.
+            if !self.aligner.rows(&mut self.out) {
+                continue;
+            }
+            if self.phase == Phase::Ending {
+                self.last();
+                continue;
+            }
+            match self.feed.feed(&mut self.aligner) {
+                Ok(true) => {}
+                Ok(false) => match self.aligner.end() {
+                    Ok(()) => self.phase = Phase::Ending,
+                    Err(e) => self.fail(e),
+                },
+                Err(e) => self.fail(e),
+            }
+        }
+    }
+
+    fn settle(&mut self) -> Option<Error> {
+        if self.phase != Phase::Ended {
+            // The command stopped reading: what reading whole would have said first.
+            self.phase = Phase::Ended;
+            self.out.ready.clear();
+            return self.feed.whole(&mut self.tell);
+        }
+        self.verdict.take()
+    }
+}
+
+/// The streamed rows that `aligner` makes of the samples `feed` pushes, made when the
+/// command reads them; `dropped_told`: the dropped rows were told already.
+pub(super) fn pulled<F: Feed>(
+    feed: F,
+    aligner: Aligner,
+    tell: Tell,
+    dropped_told: bool,
+) -> Streamed {
+    let (names, clock) = aligner.heads();
+    let made = Arc::new(Made::default());
+    let rows: Arc<Mutex<dyn Rows>> = Arc::new(Mutex::new(Maker {
+        feed,
+        aligner,
+        out: Out::new(Arc::clone(&made), names.len()),
+        tell,
+        clock: clock.clone(),
+        dropped_told,
+        phase: Phase::Feeding,
+        verdict: None,
+    }));
+    Streamed {
+        table: Table::streamed(names, Box::new(Pulled(Arc::clone(&rows)))),
+        clock,
+        rows: RowClock { made, rows },
+    }
+}
+
+/// The feed of series read whole: every sample is in the aligner already.
+struct Whole;
+
+impl Feed for Whole {
+    fn feed(&mut self, _: &mut Aligner) -> Result<bool> {
+        Ok(false)
+    }
+
+    fn whole(&mut self, _: &mut Tell) -> Option<Error> {
+        // Read, checked and told before the first row.
+        None
+    }
+}
+
+/// `series` read whole, aligned as the command reads the rows: the errors of
+/// [`align`](crate::log::align()) come here, before any row, and the dropped rows are told
+/// now.
 pub fn stream(mut series: Vec<Series>, options: &AlignOptions, mut tell: Tell) -> Result<Streamed> {
     align::prepare(&mut series, options)?;
     let clock = align::clock_of(&series, &options.clock)?;
@@ -234,28 +322,6 @@ pub fn stream(mut series: Vec<Series>, options: &AlignOptions, mut tell: Tell) -
         clock: &series[clock].signal,
         dropped: &dropped,
     });
-    let mut aligner = Aligner::new(series, options, true)?;
-    let (names, clock) = aligner.heads();
-    Ok(spawn(names, clock, move |out, _| {
-        if aligner.rows(out) {
-            out.flush(true);
-        }
-    }))
-}
-
-/// The rows stopped early: `whole` reads the log whole (telling what it tells), and its
-/// error, if it has one, is the log's verdict ([`RowClock::settle`]); `own` is the problem
-/// that stopped the rows, if one did, handed to the command as its error.
-pub(super) fn settle_whole(
-    out: &mut Out,
-    rows: &RowClock,
-    own: Option<Error>,
-    whole: impl FnOnce() -> Result<()>,
-) {
-    if let Err(e) = whole() {
-        *lock(&rows.0.error) = Some(e);
-    }
-    if let Some(own) = own {
-        out.fail(own);
-    }
+    let aligner = Aligner::new(series, options, true)?;
+    Ok(pulled(Whole, aligner, tell, true))
 }

@@ -162,55 +162,99 @@ fn decode(
     plans: &[Vec<Extract>],
     sink: &mut impl FnMut(usize, i64, f64) -> bool,
 ) -> Result<()> {
-    let mut records = Records::new(bytes, scan.first);
-    let mut ids = Ids::default();
-    let mut starts = 0u32;
-    while let Ok(Some(r)) = records.next_record() {
-        if r.id == 0 {
-            // Checked by the first pass.
-            match control(r.payload) {
-                Ok(Control::Start { id, .. }) => {
-                    ids.start(id, starts);
-                    starts += 1;
-                }
-                Ok(Control::Finish { id }) => {
-                    ids.finish(id);
-                }
-                _ => {}
-            }
-            continue;
-        }
-        let Some(k) = ids.get(r.id) else { continue };
-        let plan = &plans[k as usize];
-        if plan.is_empty() {
-            continue;
-        }
-        let started = &scan.starts[k as usize];
-        let t = ns(r.micros, started).map_err(|e| WpilogError {
-            offset: r.offset as u64,
-            ..e
-        })?;
-        for e in plan {
-            let value = e.read(r.payload).map_err(|misfit| {
-                let problem = match misfit {
-                    Misfit::Size { expected } => WpilogProblem::PayloadSize {
-                        kind: started.kind.clone(),
-                        size: r.payload.len(),
-                        expected,
-                    },
-                    Misfit::NoElement { len } => WpilogProblem::NoElement {
-                        index: e.index,
-                        len,
-                    },
-                };
-                WpilogError::at(r.offset as u64, problem).in_entry(&started.name)
-            })?;
-            if !sink(e.want, t, value) {
-                return Ok(());
-            }
+    Decoding::new(scan).run(bytes, scan, plans, sink, usize::MAX)?;
+    Ok(())
+}
+
+/// Where a decoding of the records is, to go on from there ([`Decoding::run`]).
+#[derive(Debug)]
+struct Decoding {
+    /// The next record's offset.
+    pos: usize,
+    ids: Ids,
+    /// Entries started so far.
+    starts: u32,
+}
+
+impl Decoding {
+    /// From the first record.
+    fn new(scan: &Scan) -> Decoding {
+        Decoding {
+            pos: scan.first,
+            ids: Ids::default(),
+            starts: 0,
         }
     }
-    Ok(())
+
+    /// [`decode`] on from where the last run stopped, until the records end or `sink` has
+    /// heard at least `samples` numbers (the record's last is then the last heard): true
+    /// when records are left. `sink` returns false to stop at once (the rest of its record
+    /// unheard).
+    fn run(
+        &mut self,
+        bytes: &[u8],
+        scan: &Scan,
+        plans: &[Vec<Extract>],
+        sink: &mut impl FnMut(usize, i64, f64) -> bool,
+        samples: usize,
+    ) -> Result<bool> {
+        let mut records = Records::new(bytes, self.pos);
+        let mut heard = 0usize;
+        while heard < samples {
+            let Ok(Some(r)) = records.next_record() else {
+                self.pos = records.pos();
+                return Ok(false);
+            };
+            self.pos = records.pos();
+            if r.id == 0 {
+                // Checked by the first pass.
+                match control(r.payload) {
+                    Ok(Control::Start { id, .. }) => {
+                        self.ids.start(id, self.starts);
+                        self.starts += 1;
+                    }
+                    Ok(Control::Finish { id }) => {
+                        self.ids.finish(id);
+                    }
+                    _ => {}
+                }
+                continue;
+            }
+            let Some(k) = self.ids.get(r.id) else {
+                continue;
+            };
+            let plan = &plans[k as usize];
+            if plan.is_empty() {
+                continue;
+            }
+            let started = &scan.starts[k as usize];
+            let t = ns(r.micros, started).map_err(|e| WpilogError {
+                offset: r.offset as u64,
+                ..e
+            })?;
+            for e in plan {
+                let value = e.read(r.payload).map_err(|misfit| {
+                    let problem = match misfit {
+                        Misfit::Size { expected } => WpilogProblem::PayloadSize {
+                            kind: started.kind.clone(),
+                            size: r.payload.len(),
+                            expected,
+                        },
+                        Misfit::NoElement { len } => WpilogProblem::NoElement {
+                            index: e.index,
+                            len,
+                        },
+                    };
+                    WpilogError::at(r.offset as u64, problem).in_entry(&started.name)
+                })?;
+                if !sink(e.want, t, value) {
+                    return Ok(true);
+                }
+                heard += 1;
+            }
+        }
+        Ok(true)
+    }
 }
 
 /// `micros` as ns.

@@ -123,6 +123,11 @@ impl<'a> Records<'a> {
         Records { bytes, pos }
     }
 
+    /// The next record's offset.
+    pub fn pos(&self) -> usize {
+        self.pos
+    }
+
     /// The next record; `Ok(None)` at the end of the file, `Err` when the file ends inside
     /// a record (every record before it is whole).
     #[inline]

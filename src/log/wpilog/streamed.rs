@@ -1,19 +1,18 @@
 //! A data log's rows made as it is decoded ([`stream`]): see [`crate::log::stream`].
 
 use super::resolve::Extract;
-use super::{Scan, decode, read_to_cut};
+use super::{Decoding, Scan, read_to_cut};
 use crate::error::{Error, Result};
-use crate::log::stream::{self, Aligner, Out, RowClock, Streamed, Tell, Told};
+use crate::log::stream::{self, Aligner, Feed, Streamed, Tell, Told};
 use crate::log::{AlignOptions, Series, Want, align};
 
-/// Samples decoded between two looks for rows that are ready.
-const LOOK: usize = 64;
+/// Samples decoded at a time, between two looks for rows that are ready.
+const PART: usize = 4096;
 
-/// The rows that [`super::read`] then [`align`] give of the log in `bytes`, made on a thread
-/// of their own while the command reads the first ones; `tell` hears the log's warnings (a
-/// cut, dropped rows) once they are certain, before the rows end. Errors of the log's
-/// header and entries come here; one in its records ends the rows, and is the log's verdict
-/// ([`stream::RowClock::settle`]).
+/// The rows that [`super::read`] then [`align`] give of the log in `bytes`, made as the
+/// command reads them; `tell` hears the log's warnings (a cut, dropped rows) once they are
+/// certain, before the rows end. Errors of the log's header and entries come here; one in
+/// its records ends the rows, and is the log's verdict ([`stream::RowClock::settle`]).
 ///
 /// The records are decoded as they lie when those of every wanted entry are in time order
 /// (what a logger writes); else the log is read whole first, and only the alignment runs
@@ -50,84 +49,74 @@ where
             return stream::stream(read.series, options, tell);
         }
     };
-    let (names, clock) = aligner.heads();
-    let job = Job {
+    let feed = Records {
+        decoding: Decoding::new(&scan),
+        bytes,
         scan,
         plans,
-        aligner,
         wants: wants.to_vec(),
         options: options.clone(),
-        clock: clock.clone(),
-        tell,
     };
-    Ok(stream::spawn(names, clock, move |out, rows| {
-        job.run(&bytes, out, rows)
-    }))
+    Ok(stream::pulled(feed, aligner, tell, false))
 }
 
-/// A data log decoded into rows on the rows' thread.
-struct Job {
+/// A data log's records, decoded a part at a time.
+struct Records<B> {
+    bytes: B,
     scan: Scan,
     plans: Vec<Vec<Extract>>,
-    aligner: Aligner,
+    decoding: Decoding,
     wants: Vec<Want>,
     options: AlignOptions,
-    /// The clock's signal.
-    clock: String,
-    tell: Tell,
 }
 
-impl Job {
-    fn run(mut self, bytes: &[u8], out: &mut Out, rows: &RowClock) {
-        let (aligner, tell) = (&mut self.aligner, &mut self.tell);
+impl<B> Feed for Records<B>
+where
+    B: std::ops::Deref<Target = [u8]> + Send + 'static,
+{
+    fn feed(&mut self, aligner: &mut Aligner) -> Result<bool> {
         let mut own: Option<Error> = None;
-        let mut pushed = 0usize;
-        let decoded = decode(bytes, &self.scan, &self.plans, &mut |want, t, value| {
-            if let Err(e) = aligner.push(want, t, value) {
-                own = Some(e);
-                return false;
-            }
-            pushed += 1;
-            // Rows are looked for every so many samples, not at each.
-            !pushed.is_multiple_of(LOOK) || aligner.rows(out)
-        });
-        let end = match decoded {
-            Err(e) => Err(Some(e)),
-            Ok(()) => match own.take() {
-                Some(e) => Err(Some(e)),
-                None if out.hung_up() => Err(None),
-                None => aligner.finish(out).map_err(Some),
-            },
-        };
-        match end {
-            Ok(dropped) if !out.hung_up() => {
-                if let Some(cut) = self.scan.cut {
-                    tell(Told::Cut {
-                        at: cut.offset as u64,
-                    });
+        let more = self.decoding.run(
+            &self.bytes,
+            &self.scan,
+            &self.plans,
+            &mut |want, t, value| match aligner.push(want, t, value) {
+                Ok(()) => true,
+                Err(e) => {
+                    own = Some(e);
+                    false
                 }
-                tell(Told::Dropped {
-                    clock: &self.clock,
-                    dropped: &dropped,
-                });
-            }
-            end => {
-                let own = end.err().flatten();
-                let (wants, options) = (&self.wants, &self.options);
-                stream::settle_whole(out, rows, own, || {
-                    let (read, _) = read_to_cut(bytes, wants)?;
-                    if let Some(at) = read.truncated_at {
-                        tell(Told::Cut { at });
-                    }
-                    let aligned = align(read.series, options)?;
-                    tell(Told::Dropped {
-                        clock: &aligned.clock,
-                        dropped: &aligned.dropped,
-                    });
-                    Ok(())
-                });
-            }
+            },
+            PART,
+        )?;
+        match own {
+            Some(e) => Err(e),
+            None => Ok(more),
         }
+    }
+
+    fn ended(&mut self, tell: &mut Tell) {
+        if let Some(cut) = self.scan.cut {
+            tell(Told::Cut {
+                at: cut.offset as u64,
+            });
+        }
+    }
+
+    fn whole(&mut self, tell: &mut Tell) -> Option<Error> {
+        let mut read = || {
+            let (read, _) = read_to_cut(&self.bytes, &self.wants)?;
+            if let Some(at) = read.truncated_at {
+                tell(Told::Cut { at });
+            }
+            let aligned = align(read.series, &self.options)?;
+            tell(Told::Dropped {
+                clock: &aligned.clock,
+                dropped: &aligned.dropped,
+            });
+            Ok(())
+        };
+        read().err()
     }
 }
 
