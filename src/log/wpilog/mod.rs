@@ -19,12 +19,13 @@ mod layout;
 mod pack;
 mod records;
 mod resolve;
+mod scan;
 mod schema;
 mod streamed;
 
 use std::collections::{HashMap, HashSet};
 
-use records::{Control, Cut, Ids, Records, control, records_start};
+use records::{Control, Cut, Ids, Records, control};
 use resolve::{Extract, Misfit, entry_of, extract};
 use schema::Schemas;
 pub use streamed::stream;
@@ -302,6 +303,7 @@ struct Started {
 }
 
 /// The first pass: every Start, with its records' count and span, and the schemas.
+#[derive(Debug)]
 struct Scan {
     /// The first record's offset.
     first: usize,
@@ -312,87 +314,6 @@ struct Scan {
 }
 
 impl Scan {
-    fn of(bytes: &[u8]) -> Result<Scan, WpilogError> {
-        let first = records_start(bytes)?;
-        let mut scan = Scan {
-            first,
-            starts: Vec::new(),
-            schemas: Schemas::default(),
-            cut: None,
-        };
-        let mut records = Records::new(bytes, first);
-        let mut ids = Ids::default();
-        // How many entries of each name are started and not finished.
-        let mut live: HashMap<String, u32> = HashMap::new();
-        loop {
-            let r = match records.next_record() {
-                Ok(Some(r)) => r,
-                Ok(None) => break,
-                Err(cut) => {
-                    scan.cut = Some(cut);
-                    break;
-                }
-            };
-            let at = |problem| WpilogError::at(r.offset as u64, problem);
-            if r.id == 0 {
-                match control(r.payload).map_err(at)? {
-                    Control::Start { id, name, kind } => {
-                        // An id started again without a finish ends its first entry.
-                        if let Some(k) = ids.get(id) {
-                            live.entry(scan.starts[k as usize].name.clone())
-                                .and_modify(|n| *n -= 1);
-                        }
-                        let twin = live.get(name).is_some_and(|&n| n > 0);
-                        *live.entry(name.to_owned()).or_default() += 1;
-                        ids.start(id, scan.starts.len() as u32);
-                        scan.starts.push(Started {
-                            name: name.to_owned(),
-                            kind: kind.to_owned(),
-                            count: 0,
-                            span: None,
-                            offset: r.offset,
-                            schema_of: name.strip_prefix(SCHEMA_PREFIX).map(str::to_owned),
-                            twin,
-                            ordered: true,
-                        });
-                    }
-                    Control::Finish { id } => {
-                        if let Some(k) = ids.get(id) {
-                            live.entry(scan.starts[k as usize].name.clone())
-                                .and_modify(|n| *n -= 1);
-                        }
-                        if !ids.finish(id) {
-                            return Err(at(WpilogProblem::BadControl {
-                                why: format!("it finishes entry id {id}, which is not started"),
-                            }));
-                        }
-                    }
-                    Control::Metadata => {}
-                }
-                continue;
-            }
-            let k = ids
-                .get(r.id)
-                .ok_or_else(|| at(WpilogProblem::NotStarted { id: r.id }))?;
-            let started = &mut scan.starts[k as usize];
-            started.count += 1;
-            started.ordered &= started.span.is_none_or(|(_, latest)| r.micros >= latest);
-            let (a, b) = started.span.unwrap_or((r.micros, r.micros));
-            started.span = Some((a.min(r.micros), b.max(r.micros)));
-            if let Some(name) = &started.schema_of {
-                let text = std::str::from_utf8(r.payload).map_err(|_| {
-                    at(WpilogProblem::BadSchema {
-                        name: name.clone(),
-                        why: "its text is not UTF-8".into(),
-                    })
-                    .in_entry(&started.name)
-                })?;
-                scan.schemas.add(name, text.to_owned());
-            }
-        }
-        Ok(scan)
-    }
-
     /// For every start, what to read of its records for `wants` (nothing for most).
     fn plans(&mut self, wants: &[Want]) -> Result<Vec<Vec<Extract>>, WpilogError> {
         let mut plans: Vec<Vec<Extract>> = vec![Vec::new(); self.starts.len()];

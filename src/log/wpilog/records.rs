@@ -130,7 +130,7 @@ impl<'a> Records<'a> {
 
     /// The next record; `Ok(None)` at the end of the file, `Err` when the file ends inside
     /// a record (every record before it is whole).
-    #[inline]
+    #[inline(always)]
     pub fn next_record(&mut self) -> Result<Option<Record<'a>>, Cut> {
         let bytes = self.bytes;
         let offset = self.pos;

@@ -1,0 +1,578 @@
+//! The first pass over a data log ([`Scan::of`]): every record's header, the control and
+//! schema records read. A large log is walked on two threads: this one from the first
+//! record, a second one from the middle on (its results kept only when this thread's walk
+//! lands on the very record the second one started from, so that they are the records this
+//! thread would have read; else this thread walks on alone).
+//!
+//! A record's meaning depends on the Start records before it (which entry its id names), which
+//! the second thread does not know: it sums each id's records between two control records
+//! (count, earliest, latest, order), and keeps where each control record is. This thread then
+//! replays the second one's walk in file order: a control record read again where it lies, a
+//! run of records merged by id, or read again record by record when it holds the records of
+//! a schema entry (whose text is wanted) or of an id not started (an error, at its record).
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+
+use super::records::{Control, Cut, Ids, Record, Records, control, records_start};
+use super::schema::Schemas;
+use super::{SCHEMA_PREFIX, Scan, Started};
+use crate::error::{WpilogError, WpilogProblem};
+
+/// Logs shorter than this are walked on one thread.
+const SPLIT: usize = 1 << 22;
+
+/// Records the second thread walks from a candidate first record before it trusts it.
+const TRUST: usize = 32;
+
+/// How far past the middle the second thread looks for its first record.
+const SEARCH: usize = 1 << 20;
+
+impl Scan {
+    /// The first pass over the log in `bytes`.
+    pub(super) fn of(bytes: &[u8]) -> Result<Scan, WpilogError> {
+        let first = records_start(bytes)?;
+        let two = std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2);
+        let middle =
+            (two && bytes.len() - first >= SPLIT).then(|| first + (bytes.len() - first) / 2);
+        Scan::split_at(bytes, first, middle)
+    }
+
+    /// [`Scan::of`], the walk from `middle` on given to a second thread when there is one.
+    fn split_at(bytes: &[u8], first: usize, middle: Option<usize>) -> Result<Scan, WpilogError> {
+        let mut scanner = Scanner::new(first);
+        let Some(middle) = middle else {
+            scanner.walk(bytes, first, usize::MAX)?;
+            return Ok(scanner.scan);
+        };
+        let stop = AtomicBool::new(false);
+        std::thread::scope(|scope| {
+            let (tx, rx) = mpsc::channel();
+            let stop = &stop;
+            let second = std::thread::Builder::new().spawn_scoped(scope, move || {
+                let from = sync(bytes, middle);
+                let _ = tx.send(from);
+                from.map(|from| Tail::walk(bytes, from, stop))
+            });
+            let merged = scanner.lead(bytes, (first, middle), &rx, stop);
+            if !merged? {
+                return Ok(scanner.scan);
+            }
+            let tail = match second.map(std::thread::ScopedJoinHandle::join) {
+                Ok(Ok(tail)) => tail.expect("a first record was found"),
+                Ok(Err(panic)) => std::panic::resume_unwind(panic),
+                Err(_) => unreachable!("the first record came from the second thread"),
+            };
+            scanner.replay(bytes, tail)?;
+            Ok(scanner.scan)
+        })
+    }
+}
+
+/// The first pass's state: the scan so far, which entry each id names, the live names.
+struct Scanner {
+    scan: Scan,
+    ids: Ids,
+    /// How many entries of each name are started and not finished.
+    live: HashMap<String, u32>,
+}
+
+impl Scanner {
+    fn new(first: usize) -> Scanner {
+        Scanner {
+            scan: Scan {
+                first,
+                starts: Vec::new(),
+                schemas: Schemas::default(),
+                cut: None,
+            },
+            ids: Ids::default(),
+            live: HashMap::new(),
+        }
+    }
+
+    /// This thread's walk beside the second one's, which starts at the record it sends on
+    /// `from` (None: it found none) and stops at `stop`: to the middle of `span`, then to that
+    /// record. True when this walk reaches it (the second walk's records are then this
+    /// walk's); else this thread walks on alone to the end (or the error).
+    fn lead(
+        &mut self,
+        bytes: &[u8],
+        (first, middle): (usize, usize),
+        from: &mpsc::Receiver<Option<usize>>,
+        stop: &AtomicBool,
+    ) -> Result<bool, WpilogError> {
+        let merged = (|| {
+            let Some(mut at) = self.walk(bytes, first, middle)? else {
+                return Ok(false);
+            };
+            let from = from.recv().ok().flatten();
+            if let Some(from) = from
+                && at < from
+            {
+                match self.walk(bytes, at, from)? {
+                    Some(to) => at = to,
+                    None => return Ok(false),
+                }
+            }
+            if from == Some(at) {
+                return Ok(true);
+            }
+            // Its walk is not this one's: walk on alone.
+            stop.store(true, Ordering::Relaxed);
+            self.walk(bytes, at, usize::MAX)?;
+            Ok(false)
+        })();
+        if !matches!(merged, Ok(true)) {
+            stop.store(true, Ordering::Relaxed);
+        }
+        merged
+    }
+
+    /// Walks the records from `from`, stopping before the first that starts at or after
+    /// `until`: the offset it stopped at, None when the records ended (or were cut).
+    fn walk(
+        &mut self,
+        bytes: &[u8],
+        from: usize,
+        until: usize,
+    ) -> Result<Option<usize>, WpilogError> {
+        let mut records = Records::new(bytes, from);
+        while records.pos() < until {
+            match records.next_record() {
+                Ok(Some(r)) => self.record(r)?,
+                Ok(None) => return Ok(None),
+                Err(cut) => {
+                    self.scan.cut = Some(cut);
+                    return Ok(None);
+                }
+            }
+        }
+        Ok(Some(records.pos()))
+    }
+
+    /// One record.
+    #[inline]
+    fn record(&mut self, r: Record<'_>) -> Result<(), WpilogError> {
+        let at = |problem| WpilogError::at(r.offset as u64, problem);
+        if r.id == 0 {
+            return self.control(r);
+        }
+        let Some(k) = self.ids.get(r.id) else {
+            return Err(at(WpilogProblem::NotStarted { id: r.id }));
+        };
+        let started = &mut self.scan.starts[k as usize];
+        started.count += 1;
+        match &mut started.span {
+            Some((earliest, latest)) => {
+                started.ordered &= r.micros >= *latest;
+                *earliest = (*earliest).min(r.micros);
+                *latest = (*latest).max(r.micros);
+            }
+            None => started.span = Some((r.micros, r.micros)),
+        }
+        if let Some(name) = &started.schema_of {
+            let text = std::str::from_utf8(r.payload).map_err(|_| {
+                at(WpilogProblem::BadSchema {
+                    name: name.clone(),
+                    why: "its text is not UTF-8".into(),
+                })
+                .in_entry(&started.name)
+            })?;
+            self.scan.schemas.add(name, text.to_owned());
+        }
+        Ok(())
+    }
+
+    /// A control record.
+    fn control(&mut self, r: Record<'_>) -> Result<(), WpilogError> {
+        let at = |problem| WpilogError::at(r.offset as u64, problem);
+        match control(r.payload).map_err(at)? {
+            Control::Start { id, name, kind } => {
+                // An id started again without a finish ends its first entry.
+                if let Some(k) = self.ids.get(id) {
+                    self.live
+                        .entry(self.scan.starts[k as usize].name.clone())
+                        .and_modify(|n| *n -= 1);
+                }
+                let twin = self.live.get(name).is_some_and(|&n| n > 0);
+                *self.live.entry(name.to_owned()).or_default() += 1;
+                self.ids.start(id, self.scan.starts.len() as u32);
+                self.scan.starts.push(Started {
+                    name: name.to_owned(),
+                    kind: kind.to_owned(),
+                    count: 0,
+                    span: None,
+                    offset: r.offset,
+                    schema_of: name.strip_prefix(SCHEMA_PREFIX).map(str::to_owned),
+                    twin,
+                    ordered: true,
+                });
+            }
+            Control::Finish { id } => {
+                if let Some(k) = self.ids.get(id) {
+                    self.live
+                        .entry(self.scan.starts[k as usize].name.clone())
+                        .and_modify(|n| *n -= 1);
+                }
+                if !self.ids.finish(id) {
+                    return Err(at(WpilogProblem::BadControl {
+                        why: format!("it finishes entry id {id}, which is not started"),
+                    }));
+                }
+            }
+            Control::Metadata => {}
+        }
+        Ok(())
+    }
+
+    /// The second thread's walk, from where this thread's stopped, replayed in file order.
+    fn replay(&mut self, bytes: &[u8], tail: Tail) -> Result<(), WpilogError> {
+        for part in tail.parts {
+            match part {
+                Part::Control(offset) => {
+                    if let Ok(Some(r)) = Records::new(bytes, offset).next_record() {
+                        self.control(r)?;
+                    }
+                }
+                Part::Run(run) => {
+                    let plain = run.ids.iter().all(|(id, _)| {
+                        self.ids
+                            .get(*id)
+                            .is_some_and(|k| self.scan.starts[k as usize].schema_of.is_none())
+                    });
+                    if !plain {
+                        self.walk(bytes, run.start, run.end)?;
+                        continue;
+                    }
+                    for (id, sum) in run.ids {
+                        let k = self.ids.get(id).expect("checked above");
+                        self.scan.starts[k as usize].merge(&sum);
+                    }
+                }
+            }
+        }
+        self.scan.cut = tail.cut;
+        Ok(())
+    }
+}
+
+impl Started {
+    /// The records of `sum`, which come after those counted so far.
+    fn merge(&mut self, sum: &Sum) {
+        self.count += sum.count;
+        match &mut self.span {
+            Some((earliest, latest)) => {
+                // The run's records are in order from its first on, and that is not before
+                // the latest so far: so is every one of them.
+                self.ordered &= sum.ordered && sum.first >= *latest;
+                *earliest = (*earliest).min(sum.earliest);
+                *latest = (*latest).max(sum.latest);
+            }
+            None => {
+                self.ordered &= sum.ordered;
+                self.span = Some((sum.earliest, sum.latest));
+            }
+        }
+    }
+}
+
+/// The first record at or after `middle` that the second thread trusts: the first offset
+/// from which [`TRUST`] records follow one another without reaching the end (a guess, which
+/// only speeds the walk up when right: see [`Scan::split_at`]); None when there is none
+/// within [`SEARCH`] bytes.
+fn sync(bytes: &[u8], middle: usize) -> Option<usize> {
+    let end = bytes.len().min(middle.saturating_add(SEARCH));
+    (middle..end).find_map(|from| {
+        let mut records = Records::new(bytes, from);
+        for _ in 0..TRUST {
+            match records.next_record() {
+                // The header's top bit is spare, 0 in every writer.
+                Ok(Some(r)) if bytes[r.offset] < 0x80 => {}
+                _ => return None,
+            }
+        }
+        Some(records.pos())
+    })
+}
+
+/// The second thread's walk: its records summed by id between control records.
+#[derive(Debug, Default)]
+struct Tail {
+    parts: Vec<Part>,
+    cut: Option<Cut>,
+}
+
+/// A part of the second thread's walk.
+#[derive(Debug)]
+enum Part {
+    /// A control record, at this offset.
+    Control(usize),
+    /// Records between two control records.
+    Run(Run),
+}
+
+/// Records between two control records, summed by id.
+#[derive(Debug)]
+struct Run {
+    /// The offsets of its first record and of the record after its last.
+    start: usize,
+    end: usize,
+    /// Each id's records, in the order the ids first appear.
+    ids: Vec<(u32, Sum)>,
+}
+
+/// One id's records in a run.
+#[derive(Debug, Clone, Copy)]
+struct Sum {
+    count: u64,
+    /// The first one's timestamp, µs.
+    first: u64,
+    earliest: u64,
+    latest: u64,
+    /// Each is at or after every one before it.
+    ordered: bool,
+}
+
+/// Ids summed in a plain vector rather than a map.
+const DENSE: u32 = 1 << 12;
+
+impl Tail {
+    /// Walks the records from `from` to the end (or until `stop`).
+    fn walk(bytes: &[u8], from: usize, stop: &AtomicBool) -> Tail {
+        let mut tail = Tail::default();
+        let mut run = Sums::new(from);
+        let mut records = Records::new(bytes, from);
+        for k in 0usize.. {
+            if k % 4096 == 0 && stop.load(Ordering::Relaxed) {
+                break;
+            }
+            let at = records.pos();
+            let r = match records.next_record() {
+                Ok(Some(r)) => r,
+                Ok(None) => break,
+                Err(cut) => {
+                    tail.cut = Some(cut);
+                    break;
+                }
+            };
+            if r.id == 0 {
+                tail.parts.extend(run.end(at));
+                tail.parts.push(Part::Control(r.offset));
+                run = Sums::new(records.pos());
+            } else {
+                run.add(r.id, r.micros);
+            }
+        }
+        tail.parts.extend(run.end(records.pos()));
+        tail
+    }
+}
+
+/// The sums of a run being walked.
+struct Sums {
+    start: usize,
+    /// Ids below [`DENSE`], by id (a count of 0: none yet).
+    dense: Vec<Sum>,
+    /// Any larger id.
+    sparse: HashMap<u32, Sum>,
+    /// The ids in the order they first appear.
+    order: Vec<u32>,
+}
+
+impl Sums {
+    fn new(start: usize) -> Sums {
+        Sums {
+            start,
+            dense: Vec::new(),
+            sparse: HashMap::new(),
+            order: Vec::new(),
+        }
+    }
+
+    #[inline]
+    fn add(&mut self, id: u32, micros: u64) {
+        let sum = if id < DENSE {
+            let i = id as usize;
+            if self.dense.len() <= i {
+                self.dense.resize(i + 1, Sum::none());
+            }
+            &mut self.dense[i]
+        } else {
+            self.sparse.entry(id).or_insert(Sum::none())
+        };
+        if sum.count == 0 {
+            self.order.push(id);
+            *sum = Sum {
+                count: 1,
+                first: micros,
+                earliest: micros,
+                latest: micros,
+                ordered: true,
+            };
+            return;
+        }
+        sum.count += 1;
+        sum.ordered &= micros >= sum.latest;
+        sum.earliest = sum.earliest.min(micros);
+        sum.latest = sum.latest.max(micros);
+    }
+
+    /// The run, ending before the record at `end`; None when it has no record.
+    fn end(self, end: usize) -> Option<Part> {
+        if self.order.is_empty() {
+            return None;
+        }
+        let ids = self
+            .order
+            .iter()
+            .map(|&id| {
+                let sum = if id < DENSE {
+                    self.dense[id as usize]
+                } else {
+                    self.sparse[&id]
+                };
+                (id, sum)
+            })
+            .collect();
+        Some(Part::Run(Run {
+            start: self.start,
+            end,
+            ids,
+        }))
+    }
+}
+
+impl Sum {
+    fn none() -> Sum {
+        Sum {
+            count: 0,
+            first: 0,
+            earliest: 0,
+            latest: 0,
+            ordered: true,
+        }
+    }
+}
+
+/// The tests' data log writer (the integration tests' own).
+#[cfg(test)]
+#[path = "../../../tests/common/datalog.rs"]
+mod datalog;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    use datalog::Log;
+
+    /// The scan, or its error, as text.
+    fn said(scan: Result<Scan, WpilogError>) -> String {
+        match scan {
+            Ok(scan) => format!("{scan:?}"),
+            Err(e) => format!("error: {e}"),
+        }
+    }
+
+    /// What one thread's walk and the split walk find.
+    fn both(bytes: &[u8], middle: usize) -> (String, String) {
+        let first = records_start(bytes).expect("a header");
+        let middle = first + middle % (bytes.len() - first).max(1);
+        (
+            said(Scan::split_at(bytes, first, None)),
+            said(Scan::split_at(bytes, first, Some(middle))),
+        )
+    }
+
+    /// A log of many records: entries started and finished on the way (ids 4 to 6, two
+    /// names), a schema entry whose records come anywhere, an entry of a large id; times in
+    /// order or not; and now and then a record of an id not started.
+    fn log_of(events: &[(u8, u32, u64)]) -> Vec<u8> {
+        let mut log = Log::new();
+        log.start(1, "/a", "double").start(2, "/b", "int64");
+        log.start(3, "/.schema/struct:P", "structschema");
+        log.start(70_000, "/big", "double");
+        let mut live = [false; 3];
+        for &(kind, id, micros) in events {
+            let k = (id % 3) as usize;
+            match kind {
+                0 => {
+                    log.double(1 + id % 2, micros, micros as f64);
+                }
+                1 => {
+                    log.record(3, micros, b"double x");
+                }
+                2 => {
+                    log.start(4 + k as u32, &format!("/e{}", id % 2), "double");
+                    live[k] = true;
+                }
+                3 if live[k] => {
+                    log.finish(4 + k as u32);
+                    live[k] = false;
+                }
+                4 if live[k] => {
+                    log.double(4 + k as u32, micros, 1.0);
+                }
+                5 => {
+                    log.double(70_000, micros, 1.0);
+                }
+                6 => {
+                    log.double(9, micros, 1.0);
+                }
+                _ => {
+                    log.double(2, micros, 2.0);
+                }
+            }
+        }
+        log.bytes()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(400))]
+
+        /// The split walk finds what one thread's walk finds, wherever the middle falls
+        /// (inside a record, a header or a payload), with entries started, finished and
+        /// started again, ids not started, schema records, large ids, and a cut.
+        #[test]
+        fn the_split_walk_is_the_walk(
+            events in proptest::collection::vec(
+                (prop_oneof![300 => Just(0u8), 3 => Just(1), 10 => Just(2), 5 => Just(3),
+                    30 => Just(4), 10 => Just(5), 1 => Just(6)],
+                 0u32..6,
+                 0u64..100_000),
+                0..400),
+            middle in any::<usize>(),
+            cut in prop_oneof![4 => Just(0usize), 1 => 1usize..20],
+        ) {
+            let mut bytes = log_of(&events);
+            bytes.truncate(bytes.len() - cut.min(bytes.len() - 20));
+            let (one, split) = both(&bytes, middle);
+            prop_assert_eq!(one, split);
+        }
+    }
+
+    /// In a log of many records in order, the second thread's walk is kept (and the scan is
+    /// the one-thread scan), from the middle and from an offset inside a payload.
+    #[test]
+    fn a_long_log_is_walked_in_two() {
+        let events: Vec<(u8, u32, u64)> = (0..20_000u64).map(|k| (0, k as u32, 10 * k)).collect();
+        let bytes = log_of(&events);
+        let first = records_start(&bytes).unwrap();
+        let mut records = Records::new(&bytes, first);
+        let mut offsets = vec![];
+        while let Ok(Some(r)) = records.next_record() {
+            offsets.push(r.offset);
+        }
+        for middle in [bytes.len() / 2, bytes.len() / 2 + 3, bytes.len() - 1000] {
+            let from = sync(&bytes, middle).expect("a first record");
+            // A record of the walk from the first: the second thread's walk is kept.
+            assert!(offsets.binary_search(&from).is_ok());
+            let tail = Tail::walk(&bytes, from, &AtomicBool::new(false));
+            assert!(matches!(&tail.parts[..], [Part::Run(run)] if run.start == from));
+            let (one, split) = both(&bytes, middle - first);
+            assert_eq!(one, split);
+        }
+    }
+}
