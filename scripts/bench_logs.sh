@@ -13,7 +13,9 @@
 # 3. odometry of wheel speeds: a ROS 2 bag of sensor_msgs/JointState (omnidrive's own writer)
 #    against the same CSV.
 # Peak resident memory (the most of the runs) and the median CPU time (user + sys) are printed
-# beside each. Needs GNU time (/usr/bin/time). Scratch files
+# beside each. The timed runs write their output to /dev/null (standard output): what is
+# timed is the reading and the conversion, not the disk's writeback, which made the times of
+# runs writing 100 MB each vary by a fifth. Needs GNU time (/usr/bin/time). Scratch files
 # go to $BENCH_DIR (default a temporary folder), removed at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -65,12 +67,12 @@ bench() {
     "$label" "$c" "$(echo "$cm/1024" | bc -l)" "$l" "$(echo "$lm/1024" | bc -l)" "$(echo "$l/$c" | bc -l)" "$cc" "$lc"
 }
 bench "convert, Pose2d struct (.wpilog)" \
-  "$od convert -r $robot $dir/pose.csv -o $dir/out.csv" \
-  "$od convert -r $robot $dir/pose.wpilog --map $pose_map -o $dir/out.csv"
+  "$od convert -r $robot $dir/pose.csv" \
+  "$od convert -r $robot $dir/pose.wpilog --map $pose_map"
 bench "odometry, 5 doubles (.wpilog)" \
-  "$od odometry -r $robot $dir/wheels.csv -o $dir/out.csv" \
-  "$od odometry -r $robot $dir/wheels.wpilog --map $wheel_map -o $dir/out.csv"
+  "$od odometry -r $robot $dir/wheels.csv" \
+  "$od odometry -r $robot $dir/wheels.wpilog --map $wheel_map"
 bench "odometry, JointState (.mcap)" \
-  "$od odometry -r $robot $dir/speeds.csv -o $dir/out.csv" \
-  "$od odometry -r $robot $dir/wheels.mcap --map $bag_map --log-time -o $dir/out.csv"
+  "$od odometry -r $robot $dir/speeds.csv" \
+  "$od odometry -r $robot $dir/wheels.mcap --map $bag_map --log-time"
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
