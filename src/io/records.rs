@@ -52,6 +52,7 @@ impl Record {
 
     /// Field `k` as a finite number: a table's number as it is, a cell's text parsed
     /// ([`parse_cell`](super::parse_cell)); `line` and `column` locate it for the message.
+    #[inline]
     pub fn number(&self, k: usize, line: u64, column: &str) -> crate::error::Result<f64> {
         match &self.numbers {
             Some(numbers) => {
@@ -59,12 +60,7 @@ impl Record {
                 if v.is_finite() {
                     Ok(v)
                 } else {
-                    Err(crate::error::Error::Cell {
-                        line,
-                        column: column.to_string(),
-                        value: v.to_string(),
-                        problem: crate::error::CellProblem::NotFinite,
-                    })
+                    Err(not_finite(v, line, column))
                 }
             }
             None => super::cell::parse_cell(&self[k], line, column),
@@ -89,6 +85,7 @@ impl Record {
     }
 
     /// Makes this record a table's row of `len` numbers, to be filled in.
+    #[inline]
     pub(super) fn numbers_mut(&mut self, len: usize) -> &mut [f64] {
         self.bytes.clear();
         self.ends.clear();
@@ -351,6 +348,18 @@ impl<R: Read> Records<R> {
         self.eof = n == 0;
         self.filled += n;
         Ok(())
+    }
+}
+
+/// A table's number that is not finite, as the error of its cell (kept out of the way of
+/// [`Record::number`], which is inlined into every reader's loop).
+#[cold]
+fn not_finite(v: f64, line: u64, column: &str) -> crate::error::Error {
+    crate::error::Error::Cell {
+        line,
+        column: column.to_string(),
+        value: v.to_string(),
+        problem: crate::error::CellProblem::NotFinite,
     }
 }
 

@@ -89,6 +89,7 @@ impl Table {
     /// Row `row` (the rows are read in order, each once) into `out`, one number per name;
     /// false after the last row. A streamed table waits for its producer, and gives the error
     /// that ended its batches.
+    #[inline]
     pub(crate) fn read_row(&mut self, row: usize, out: &mut [f64]) -> Result<bool> {
         let Some(stream) = &mut self.stream else {
             if row >= self.rows() {
