@@ -278,24 +278,39 @@ fn from_summary(summary: &Summary, whole: &[u8]) -> Option<BTreeMap<u16, Channel
     let mut last: BTreeMap<u16, (u64, bool)> = BTreeMap::new();
     for index in &summary.chunk_indexes {
         let end = index.chunk_start_offset.checked_add(index.chunk_length)?;
-        if end > whole.len() as u64 {
+        if end > whole.len() as u64 || index.message_index_offsets.is_empty() {
             return None;
         }
-        for (channel, mut entries) in summary.read_message_indexes(whole, index).ok()? {
-            *indexed.entry(channel.id).or_default() += entries.len() as u64;
-            if !entries.is_sorted_by_key(|e| e.offset) {
-                entries.sort_by_key(|e| e.offset);
+        for (&id, &offset) in &index.message_index_offsets {
+            if !summary.channels.contains_key(&id) {
+                return None;
             }
-            let (previous, in_order) = last.entry(channel.id).or_insert((0, true));
-            for e in entries {
-                let t = e.log_time;
-                spans
-                    .entry(channel.id)
-                    .and_modify(|s| *s = (s.0.min(t), s.1.max(t)))
-                    .or_insert((t, t));
-                *in_order &= *previous <= t;
-                *previous = t;
+            let entries = message_index(whole, id, offset)?;
+            *indexed.entry(id).or_default() += entries.len() as u64;
+            let Some(&(first, _)) = entries.first() else {
+                continue;
+            };
+            let (mut earliest, mut latest) = (first, first);
+            let (previous, in_order) = last.entry(id).or_insert((0, true));
+            let mut times = |entries: &mut dyn Iterator<Item = u64>| {
+                for t in entries {
+                    earliest = earliest.min(t);
+                    latest = latest.max(t);
+                    *in_order &= *previous <= t;
+                    *previous = t;
+                }
+            };
+            if entries.is_sorted_by_key(|&(_, offset)| offset) {
+                times(&mut entries.iter().map(|&(t, _)| t));
+            } else {
+                let mut sorted = entries.clone();
+                sorted.sort_by_key(|&(_, offset)| offset);
+                times(&mut sorted.iter().map(|&(t, _)| t));
             }
+            spans
+                .entry(id)
+                .and_modify(|s| *s = (s.0.min(earliest), s.1.max(latest)))
+                .or_insert((earliest, latest));
         }
     }
     let mut channels = BTreeMap::new();
@@ -329,6 +344,33 @@ fn from_summary(summary: &Summary, whole: &[u8]) -> Option<BTreeMap<u16, Channel
         );
     }
     Some(channels)
+}
+
+/// The entries (log time, offset in the chunk) of the message index record at `offset` of
+/// `whole`, for channel `id`; None when it is no such record (the file is then read through,
+/// as when its summary lacks indexes). The record is read in place: it is 16 bytes a message,
+/// and the mcap crate's reader of it was most of opening an indexed bag.
+fn message_index(whole: &[u8], id: u16, offset: u64) -> Option<Vec<(u64, u64)>> {
+    let at = usize::try_from(offset).ok()?;
+    let head = whole.get(at..at.checked_add(9)?)?;
+    if head[0] != op::MESSAGE_INDEX {
+        return None;
+    }
+    let len = usize::try_from(u64::from_le_bytes(head[1..9].try_into().ok()?)).ok()?;
+    let body = whole.get(at + 9..(at + 9).checked_add(len)?)?;
+    let channel = u16::from_le_bytes(body.get(0..2)?.try_into().ok()?);
+    let size = u32::from_le_bytes(body.get(2..6)?.try_into().ok()?) as usize;
+    let records = body.get(6..6usize.checked_add(size)?)?;
+    if channel != id || !size.is_multiple_of(16) {
+        return None;
+    }
+    let word = |b: &[u8]| u64::from_le_bytes(b.try_into().expect("8 bytes"));
+    Some(
+        records
+            .chunks_exact(16)
+            .map(|e| (word(&e[..8]), word(&e[8..])))
+            .collect(),
+    )
 }
 
 /// The MCAP reader's error as ours.
