@@ -635,3 +635,42 @@ proptest! {
         bag_same_as_whole(&path, &wants, stamp, &options, stop);
     }
 }
+
+/// A data log cut short is told before its first row, as reading it whole tells it: a
+/// command whose output is closed early (`| head -1`) still warns of the cut.
+#[test]
+fn a_cut_is_told_before_the_first_row() {
+    let mut log = Log::new();
+    log.start(1, "/x", "double")
+        .start(2, "/y", "double")
+        .start(3, "/phi", "double");
+    for k in 0..50_000u64 {
+        for id in 1..=3 {
+            log.double(id, 1000 + 10_000 * k, k as f64 * 1e-3);
+        }
+    }
+    let mut bytes = log.bytes();
+    bytes.truncate(bytes.len() - 3);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("cut.wpilog"), &bytes).unwrap();
+    let robot = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/mecanum.yaml");
+    let out = std::process::Command::new("bash")
+        .args([
+            "-c",
+            "set -o pipefail; \"$B\" convert -r \"$R\" cut.wpilog --map x=/x,y=/y,phi=/phi \
+             | head -1",
+        ])
+        .env("B", env!("CARGO_BIN_EXE_omnidrive"))
+        .env("R", robot)
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    // The output (50 000 rows) is far more than a pipe holds: the command was stopped early.
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 1);
+    assert!(
+        err.contains("the log is cut short inside the record at byte"),
+        "{err}"
+    );
+}

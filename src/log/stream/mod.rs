@@ -170,11 +170,8 @@ pub(super) trait Feed: Send + 'static {
     /// Pushes the next part of the samples to `aligner` (a chunk, some thousands of records);
     /// false once every sample has been pushed. An error is the one that stops the rows.
     fn feed(&mut self, aligner: &mut Aligner) -> Result<bool>;
-    /// Every sample has been pushed and the rows are made: what the log tells at its end,
-    /// before its dropped rows (a cut).
-    fn ended(&mut self, _tell: &mut Tell) {}
-    /// The rows stopped early: the log read whole, telling what that tells; its error, if it
-    /// has one.
+    /// The rows stopped early: the log read whole, telling what that tells (but what was told
+    /// before the first row); its error, if it has one.
     fn whole(&mut self, tell: &mut Tell) -> Option<Error>;
 }
 
@@ -217,7 +214,6 @@ impl<F: Feed> Maker<F> {
     fn last(&mut self) {
         match self.aligner.last(&mut self.out) {
             Ok(dropped) => {
-                self.feed.ended(&mut self.tell);
                 if !self.dropped_told {
                     (self.tell)(Told::Dropped {
                         clock: &self.clock,

@@ -10,8 +10,9 @@ use crate::log::{AlignOptions, Series, Want, align};
 const PART: usize = 4096;
 
 /// The rows that [`super::read`] then [`align`] give of the log in `bytes`, made as the
-/// command reads them; `tell` hears the log's warnings (a cut, dropped rows) once they are
-/// certain, before the rows end. Errors of the log's header and entries come here; one in
+/// command reads them; `tell` hears the log's warnings as reading whole tells them: a cut
+/// before the first row (the first pass finds it), the dropped rows once they are certain,
+/// before the rows end. Errors of the log's header and entries come here; one in
 /// its records ends the rows, and is the log's verdict ([`stream::RowClock::settle`]).
 ///
 /// The records are decoded as they lie when those of every wanted entry are in time order
@@ -49,6 +50,13 @@ where
             return stream::stream(read.series, options, tell);
         }
     };
+    // Known from the first pass: told before any row, as reading whole tells it (also when
+    // the command stops reading early).
+    if let Some(cut) = scan.cut {
+        tell(Told::Cut {
+            at: cut.offset as u64,
+        });
+    }
     let feed = Records {
         decoding: Decoding::new(&scan),
         bytes,
@@ -95,20 +103,10 @@ where
         }
     }
 
-    fn ended(&mut self, tell: &mut Tell) {
-        if let Some(cut) = self.scan.cut {
-            tell(Told::Cut {
-                at: cut.offset as u64,
-            });
-        }
-    }
-
     fn whole(&mut self, tell: &mut Tell) -> Option<Error> {
         let mut read = || {
+            // The cut was told before the first row.
             let (read, _) = read_to_cut(&self.bytes, &self.wants)?;
-            if let Some(at) = read.truncated_at {
-                tell(Told::Cut { at });
-            }
             let aligned = align(read.series, &self.options)?;
             tell(Told::Dropped {
                 clock: &aligned.clock,
