@@ -10,16 +10,16 @@ use crate::log::stream::{self, Aligner, Feed, Streamed, Tell, Told};
 use crate::log::{AlignOptions, Series, Stamp, Want, align};
 
 impl Bag {
-    /// The rows that [`Bag::series`] then [`align`] give, made on a thread of their own while
-    /// the command reads the first ones; `tell` hears the rows dropped at the ends once they
-    /// are certain, before the rows end. Errors of the wanted topics' types and fields come
-    /// here; one in the messages ends the rows, and is the bag's verdict
-    /// ([`stream::RowClock::settle`]).
+    /// The rows that [`Bag::series`] then [`align`] give, made a chunk at a time as the
+    /// command reads them; `tell` hears the rows dropped at the ends once they are certain,
+    /// before the rows end. Errors of the wanted topics' types and fields come here; one in the
+    /// messages ends the rows, and is the bag's verdict ([`stream::RowClock::settle`]).
     ///
     /// The chunks are decoded as they lie when every wanted topic's messages are in log-time
-    /// order in the file (what a recorder writes; the order is known from the chunk indexes,
-    /// before any chunk is read); else the bag is read whole first, and only the alignment
-    /// runs beside the command.
+    /// order in the file (what a recorder writes; known before any chunk is decompressed, from
+    /// the message indexes, or from the walk that reads a bag without them), with header
+    /// stamps or log times; else the bag is read whole first, and only the alignment runs
+    /// as the command reads.
     pub fn stream(
         self,
         wants: &[Want],
