@@ -89,7 +89,11 @@ fn pose_log(n: u64, nan_at: Option<u64>, late: u64) -> Vec<u8> {
         if i >= late {
             log.double(2, t, 0.1 * s);
         }
-        let phi = if nan_at == Some(i) { f64::NAN } else { 0.05 * s };
+        let phi = if nan_at == Some(i) {
+            f64::NAN
+        } else {
+            0.05 * s
+        };
         log.double(3, t, phi);
     }
     log.bytes()
@@ -129,7 +133,15 @@ fn a_closed_pipe_hides_the_logs_own_error() {
     let path = dir.path().join("late.wpilog");
     std::fs::write(&path, pose_log(20_000, Some(19_000), 0)).unwrap();
     let log = path.to_str().unwrap();
-    let args = ["convert", "-q", "-r", "robots/kiwi.yaml", log, "--map", POSE_MAP];
+    let args = [
+        "convert",
+        "-q",
+        "-r",
+        "robots/kiwi.yaml",
+        log,
+        "--map",
+        POSE_MAP,
+    ];
     let head_1 = |extra: &[&str]| {
         let mut child = common::command(common::root(), &[&args[..], extra].concat())
             .stdin(Stdio::null())
@@ -146,7 +158,12 @@ fn a_closed_pipe_hides_the_logs_own_error() {
         }
         drop(stdout);
         let mut err = String::new();
-        child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+        child
+            .stderr
+            .take()
+            .unwrap()
+            .read_to_string(&mut err)
+            .unwrap();
         (child.wait().unwrap().code(), err)
     };
     let (code, whole) = head_1(&["--strict"]);
@@ -166,14 +183,221 @@ fn an_output_failure_loses_the_dropped_rows_warning() {
     let path = dir.path().join("late_y.wpilog");
     std::fs::write(&path, pose_log(20_000, None, 3)).unwrap();
     let log = path.to_str().unwrap();
+    let out = dir.path().join("out.csv");
     let args = [
-        "convert", "-q", "-r", "robots/kiwi.yaml", log, "--map", POSE_MAP, "-o", "/dev/full",
+        "convert",
+        "-r",
+        "robots/kiwi.yaml",
+        log,
+        "--map",
+        POSE_MAP,
+        "-o",
     ];
-    let (code, said) = run(&args);
+    // Written to a file, the run warns (and succeeds).
+    let (code, warned) = run(&[&args[..], &[out.to_str().unwrap()]].concat());
+    assert_eq!(code, Some(0), "{warned}");
+    let warning = "dropped 3 rows of '/x' before the first sample of '/y'";
+    assert!(warned.contains(warning), "{warned}");
+    let (code, said) = run(&[&args[..], &["/dev/full"]].concat());
     assert_eq!(code, Some(1), "{said}");
     assert!(said.contains("No space left"), "{said}");
-    assert!(
-        said.contains("dropped 3 rows of '/x' before the first sample of '/y'"),
-        "{said}"
+    assert!(said.contains(warning), "{said}");
+}
+
+/// One message of a bag: the channel (an index into the bag's topics), log time, header
+/// stamp (ns), and x (a PoseStamped's position x and yaw; a Twist's linear x).
+#[derive(Debug, Clone, Copy)]
+struct Msg {
+    topic: usize,
+    log: u64,
+    stamp: u64,
+    x: f64,
+}
+
+/// The CDR bytes of `m`, of type `kind`.
+fn cdr(kind: &str, m: &Msg) -> Vec<u8> {
+    use omnidrive::log::bag::messages::{Header, PoseStamped, Time, Twist};
+    let header = Header {
+        stamp: Time {
+            sec: (m.stamp / 1_000_000_000) as i32,
+            nanosec: (m.stamp % 1_000_000_000) as u32,
+        },
+        frame_id: "base".into(),
+    };
+    let mut bytes = Vec::new();
+    if kind.ends_with("PoseStamped") {
+        let mut p = PoseStamped {
+            header,
+            ..PoseStamped::default()
+        };
+        p.pose.position.x = m.x;
+        p.pose.orientation.z = (m.x / 2.0).sin();
+        p.pose.orientation.w = (m.x / 2.0).cos();
+        omnidrive::log::bag::encode(&p, &mut bytes).unwrap();
+    } else {
+        let mut t = Twist::default();
+        t.linear.x = m.x;
+        omnidrive::log::bag::encode(&t, &mut bytes).unwrap();
+    }
+    bytes
+}
+
+/// An MCAP file (mcap crate) of `topics` ((name, type), one channel each, or two when a name
+/// comes twice), the messages in the order given, in chunks of about `chunk` bytes.
+fn bag(topics: &[(&str, &str)], messages: &[Msg], chunk: u64, indexed: bool) -> Vec<u8> {
+    let mut out = std::io::Cursor::new(Vec::new());
+    let options = mcap::WriteOptions::new()
+        .compression(None)
+        .chunk_size(Some(chunk))
+        .emit_chunk_indexes(indexed)
+        .emit_message_indexes(indexed);
+    let mut writer = mcap::Writer::with_options(&mut out, options).unwrap();
+    let mut channels = Vec::new();
+    for (topic, kind) in topics {
+        let schema = writer.add_schema(kind, "ros2msg", b"").unwrap();
+        channels.push(
+            writer
+                .add_channel(schema, topic, "cdr", &std::collections::BTreeMap::new())
+                .unwrap(),
+        );
+    }
+    for (sequence, m) in messages.iter().enumerate() {
+        let header = mcap::records::MessageHeader {
+            channel_id: channels[m.topic],
+            sequence: sequence as u32,
+            log_time: m.log,
+            publish_time: m.log,
+        };
+        writer
+            .write_to_known_channel(&header, &cdr(topics[m.topic].1, m))
+            .unwrap();
+    }
+    writer.finish().unwrap();
+    drop(writer);
+    out.into_inner()
+}
+
+/// `n` messages of topic 0, 10 ms apart from 1 s, stamped as logged, x = k / 100.
+fn pose_messages(n: u64) -> Vec<Msg> {
+    (0..n)
+        .map(|k| Msg {
+            topic: 0,
+            log: 1_000_000_000 + 10_000_000 * k,
+            stamp: 1_000_000_000 + 10_000_000 * k,
+            x: k as f64 / 100.0,
+        })
+        .collect()
+}
+
+/// What reading the bag at `path` whole gives (`Bag::series` then `align`), and what
+/// streaming it gives (`Bag::stream`, every row read): the rows as bits, or the error.
+fn bag_both(
+    path: &std::path::Path,
+    wants: &[Want],
+    stamp: log::Stamp,
+    options: &AlignOptions,
+) -> (Result<Vec<u64>, String>, Result<Vec<u64>, String>) {
+    let whole = log::bag::Bag::open(path)
+        .and_then(|bag| bag.series(wants, stamp))
+        .and_then(|series| log::align(series, options))
+        .map(|a| {
+            let columns = a.table.columns();
+            (0..a.table.rows())
+                .flat_map(|r| columns.iter().map(move |c| c[r].to_bits()))
+                .collect()
+        })
+        .map_err(|e| e.to_string());
+    let (tell, _) = listener();
+    let streamed = log::bag::Bag::open(path)
+        .and_then(|bag| bag.stream(wants, stamp, options, tell))
+        .map_err(|e| e.to_string())
+        .and_then(|s| {
+            let rows = all_rows(s.table);
+            match s.rows.settle() {
+                Some(verdict) => Err(verdict.to_string()),
+                None => rows,
+            }
+        });
+    (whole, streamed)
+}
+
+/// Every row of a streamed table, as bits, or the error that ends them.
+fn all_rows(table: omnidrive::io::Table) -> Result<Vec<u64>, String> {
+    use omnidrive::io::{Columns, CsvIn, Record};
+    let width = table.names().len();
+    let mut csv = CsvIn::<std::io::Empty>::table(table, &Columns::default()).unwrap();
+    let mut record = Record::default();
+    let mut rows = Vec::new();
+    loop {
+        match csv.next_record(&mut record) {
+            Ok(Some(line)) => {
+                for k in 0..width {
+                    rows.push(record.number(k, line, "?").unwrap().to_bits());
+                }
+            }
+            Ok(None) => return Ok(rows),
+            Err(e) => return Err(e.to_string()),
+        }
+    }
+}
+
+/// FAILS: a bag whose messages are in log-time order, one of them a NaN, read with a
+/// `--clock` that names no mapped signal. Reading whole, `align` checks the series
+/// (`prepare`: the NaN) before it looks for the clock: "NaN is not a finite number".
+/// `Bag::stream` builds its `Aligner` first (src/log/bag/streamed.rs:46, `Aligner::new(..)?`),
+/// whose `clock_of` refuses the clock before a message is read: "no clock" instead. (The
+/// data log's `stream` falls back to reading whole when `Aligner::new` fails; the bag's does
+/// not.)
+#[test]
+fn a_bags_clock_not_mapped_hides_its_own_error() {
+    let dir = scratch();
+    let path = dir.path().join("nan.mcap");
+    let mut messages = pose_messages(50);
+    messages[30].x = f64::NAN;
+    let topics = [("/pose", "geometry_msgs/msg/PoseStamped")];
+    std::fs::write(&path, bag(&topics, &messages, 1000, true)).unwrap();
+    let options = AlignOptions {
+        clock: Clock::Of("/nowhere".into()),
+        from_clock_start: true,
+        ..AlignOptions::default()
+    };
+    let (whole, streamed) = bag_both(
+        &path,
+        &[Want::new("x", "/pose")],
+        log::Stamp::Header,
+        &options,
     );
+    let said = whole.clone().unwrap_err();
+    assert!(said.contains("NaN is not a finite number"), "{said}");
+    assert_eq!(streamed, whole);
+}
+
+/// FAILS: the same through the command line: `convert BAG --map x=/pose,y=…,phi=/pose
+/// --clock /nowhere` says the clock is not mapped, where `--strict` (which reads a bag whole)
+/// says the bag's error (the NaN's yaw: message 30's orientation is unknown).
+#[test]
+fn a_bags_clock_not_mapped_hides_its_own_error_on_the_command_line() {
+    let dir = scratch();
+    let path = dir.path().join("nan.mcap");
+    let mut messages = pose_messages(50);
+    messages[30].x = f64::NAN;
+    let topics = [("/pose", "geometry_msgs/msg/PoseStamped")];
+    std::fs::write(&path, bag(&topics, &messages, 1000, true)).unwrap();
+    let bag = path.to_str().unwrap();
+    let args = [
+        "convert",
+        "-q",
+        "-r",
+        "robots/kiwi.yaml",
+        bag,
+        "--map",
+        "x=/pose,y=/pose.pose.position.y,phi=/pose",
+        "--clock",
+        "/nowhere",
+    ];
+    let (code, whole) = run(&[&args[..], &["--strict"]].concat());
+    assert_eq!(code, Some(2), "{whole}");
+    // The NaN yaw is the message's own error: "message 30: its orientation is unknown".
+    assert!(whole.contains("message 30"), "{whole}");
+    assert_eq!(run(&args), (Some(2), whole));
 }
