@@ -401,3 +401,113 @@ fn a_bags_clock_not_mapped_hides_its_own_error_on_the_command_line() {
     assert!(whole.contains("message 30"), "{whole}");
     assert_eq!(run(&args), (Some(2), whole));
 }
+
+/// `bytes` (an MCAP file of uncompressed chunks) with the log time of the `k`th message of
+/// its first chunk set to `log` in the message itself, not in the chunk's message index, and
+/// the chunk's CRC set to 0 (none: MCAP's rule): an index that disagrees with its messages.
+fn relog(mut bytes: Vec<u8>, k: usize, log: u64) -> Vec<u8> {
+    let u64_at = |b: &[u8], at: usize| u64::from_le_bytes(b[at..at + 8].try_into().unwrap());
+    let mut at = 8;
+    loop {
+        let (op, len) = (bytes[at], u64_at(&bytes, at + 1) as usize);
+        if op == 0x06 {
+            let body = at + 9;
+            bytes[body + 24..body + 28].fill(0);
+            let name = u32::from_le_bytes(bytes[body + 28..body + 32].try_into().unwrap());
+            let records = body + 32 + name as usize + 8;
+            let (mut inner, mut seen) = (records, 0);
+            loop {
+                let (op, len) = (bytes[inner], u64_at(&bytes, inner + 1) as usize);
+                if op == 0x05 {
+                    if seen == k {
+                        // channel u16, sequence u32, then log_time.
+                        let t = inner + 9 + 6;
+                        bytes[t..t + 8].copy_from_slice(&log.to_le_bytes());
+                        return bytes;
+                    }
+                    seen += 1;
+                }
+                inner += 9 + len;
+            }
+        }
+        at += 9 + len;
+    }
+}
+
+/// FAILS: a bag whose chunk's message index gives its messages' log times in order, while
+/// the messages themselves say message 1 was logged at 35 ms (after messages 2 and 3).
+/// Reading whole trusts the messages: it sorts them (`Wanted::times`) and aligns; with
+/// `--log-time` that succeeds. `Bag::stream` decides from the index (container.rs:286,
+/// `from_summary`'s `in_order`) that no sort is needed, pushes 35 ms then 20 ms, and ends the
+/// rows with "repeated time"; reading whole has no error, so that error is the command's.
+#[test]
+fn a_message_index_that_disagrees_with_its_messages_streams_an_error() {
+    let dir = scratch();
+    let path = dir.path().join("lying.mcap");
+    let messages = pose_messages(50);
+    let topics = [("/pose", "geometry_msgs/msg/PoseStamped")];
+    let bytes = relog(bag(&topics, &messages, 100_000, true), 1, 1_035_000_000);
+    std::fs::write(&path, bytes).unwrap();
+    let options = AlignOptions {
+        from_clock_start: true,
+        ..AlignOptions::default()
+    };
+    let wants = [Want::new("x", "/pose")];
+    let (whole, streamed) = bag_both(&path, &wants, log::Stamp::Log, &options);
+    assert!(whole.is_ok(), "{:?}", whole.err());
+    assert!(streamed == whole, "streamed: {:?}", streamed.err());
+}
+
+/// A data log of `bytes` bytes or more: entries `/a` (id 1) and `/w` (id `w`) started, then
+/// `/a`'s records in order up to the middle, then pairs of a metadata control record (the
+/// shortest: its type alone) and an empty record of `/w`, to the end.
+fn controls_log(bytes: usize, w: u32) -> Vec<u8> {
+    let mut log = Log::new();
+    log.start(1, "/a", "double").start(w, "/w", "raw");
+    let mut t = 1;
+    while log.0.len() < bytes / 2 {
+        log.double(1, t, t as f64);
+        t += 1;
+    }
+    while log.0.len() < bytes {
+        log.record(0, t, &[2]).record(w, t, &[]);
+        t += 1;
+    }
+    log.bytes()
+}
+
+/// The fastest of three `inventory`s of `bytes`, s.
+fn inventory_time(bytes: &[u8]) -> f64 {
+    (0..3)
+        .map(|_| {
+            let start = std::time::Instant::now();
+            log::wpilog::inventory(bytes).unwrap();
+            start.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// FAILS (on a machine of two cores or more): an 8 MiB data log whose second half is a
+/// control record between every two data records, of an entry whose id is 4095. The second
+/// thread of the first pass starts a fresh `Sums` at each control record, and `Sums::add`
+/// grows its dense vector to the id (scan.rs:421, `resize(i + 1, ..)`: 4096 sums of 40 bytes,
+/// zeroed) for each run of one record: 300 000 runs of 160 KiB each. Measured with the
+/// binary: `inspect` 40 ms on one core (`taskset -c 0`), 3.6 s on two. The same log with id 2
+/// is as fast as the one-thread walk; the first pass must not be 10x slower for the id's
+/// value.
+#[test]
+fn many_control_records_make_the_split_walk_slow() {
+    if std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
+        return;
+    }
+    let small = controls_log(8 << 20, 2);
+    let large = controls_log(8 << 20, 4095);
+    // About as many records (a 2-byte id makes a record one byte longer).
+    let count = |bytes: &[u8]| log::wpilog::inventory(bytes).unwrap().items[1].count;
+    assert!(count(&large) > 290_000 && count(&small) > count(&large));
+    let (fast, slow) = (inventory_time(&small), inventory_time(&large));
+    assert!(
+        slow < 10.0 * fast + 0.2,
+        "id 2: {fast:.3} s, id 4095: {slow:.3} s"
+    );
+}
