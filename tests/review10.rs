@@ -511,3 +511,127 @@ fn many_control_records_make_the_split_walk_slow() {
         "id 2: {fast:.3} s, id 4095: {slow:.3} s"
     );
 }
+
+/// A rosbag2 folder in `dir` of one file per list of messages (topics `/pose` and `/cmd`).
+fn folder(dir: &std::path::Path, files: &[Vec<Msg>], indexed: bool) -> std::path::PathBuf {
+    let topics = [
+        ("/pose", "geometry_msgs/msg/PoseStamped"),
+        ("/cmd", "geometry_msgs/msg/Twist"),
+    ];
+    let bag_dir = dir.join("folder");
+    std::fs::create_dir_all(&bag_dir).unwrap();
+    let mut names = String::new();
+    for (k, messages) in files.iter().enumerate() {
+        let name = format!("folder_{k}.mcap");
+        std::fs::write(bag_dir.join(&name), bag(&topics, messages, 700, indexed)).unwrap();
+        names += &format!("    - {name}\n");
+    }
+    let meta = format!(
+        "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: mcap\n  \
+         relative_file_paths:\n{names}"
+    );
+    std::fs::write(bag_dir.join("metadata.yaml"), meta).unwrap();
+    bag_dir
+}
+
+/// `n` messages of both topics of [`folder`], 10 ms apart from `from` ms, `/cmd`'s 5 ms
+/// after `/pose`'s.
+fn two_topics(from: u64, n: u64) -> Vec<Msg> {
+    (0..n)
+        .flat_map(|k| {
+            let t = (from + 10 * k) * 1_000_000;
+            [
+                Msg {
+                    topic: 0,
+                    log: t,
+                    stamp: t,
+                    x: k as f64 / 7.0,
+                },
+                Msg {
+                    topic: 1,
+                    log: t + 5_000_000,
+                    stamp: t + 5_000_000,
+                    x: (k as f64).sin(),
+                },
+            ]
+        })
+        .collect()
+}
+
+/// Passes: a rosbag2 folder of three files, in log-time order across them, a file whose
+/// first message is at its previous file's last time (a repeated time, an error), a file
+/// without `/cmd`, the files' order not their times' (read whole, sorted), indexed or not,
+/// header stamps or log times: streaming gives what reading whole gives.
+#[test]
+fn a_folder_of_files_streams_as_it_reads_whole() {
+    let wants = [Want::new("x", "/pose"), Want::new("vx_body", "/cmd")];
+    let only_pose = |ms: Vec<Msg>| ms.into_iter().filter(|m| m.topic == 0).collect();
+    let cases: Vec<Vec<Vec<Msg>>> = vec![
+        vec![
+            two_topics(1000, 40),
+            two_topics(1400, 40),
+            two_topics(1800, 40),
+        ],
+        // The second file's first /pose at the first file's last /pose's time.
+        vec![two_topics(1000, 40), two_topics(1390, 40)],
+        vec![
+            two_topics(1000, 40),
+            only_pose(two_topics(1400, 40)),
+            two_topics(1800, 5),
+        ],
+        // Files listed out of time order.
+        vec![two_topics(1400, 40), two_topics(1000, 40)],
+    ];
+    for (k, files) in cases.iter().enumerate() {
+        for indexed in [true, false] {
+            for stamp in [log::Stamp::Header, log::Stamp::Log] {
+                let dir = scratch();
+                let path = folder(dir.path(), files, indexed);
+                for clock in [Clock::First, Clock::Of("/cmd".into())] {
+                    let options = AlignOptions {
+                        clock,
+                        from_clock_start: true,
+                        ..AlignOptions::default()
+                    };
+                    let (whole, streamed) = bag_both(&path, &wants, stamp, &options);
+                    assert!(
+                        streamed == whole,
+                        "case {k}, {indexed}, {stamp:?}: {:?} / {:?}",
+                        whole.as_ref().map(Vec::len),
+                        streamed.as_ref().map(Vec::len)
+                    );
+                    if k == 1 {
+                        assert!(whole.is_err());
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Passes: a bag cut short inside a chunk (no summary: read through up to its last whole
+/// record), at many places: streaming gives what reading whole gives.
+#[test]
+fn a_truncated_bag_streams_as_it_reads_whole() {
+    let topics = [
+        ("/pose", "geometry_msgs/msg/PoseStamped"),
+        ("/cmd", "geometry_msgs/msg/Twist"),
+    ];
+    let full = bag(&topics, &two_topics(1000, 200), 2000, true);
+    let wants = [Want::new("x", "/pose"), Want::new("vx_body", "/cmd")];
+    let dir = scratch();
+    let path = dir.path().join("cut.mcap");
+    let mut read = 0;
+    for keep in (100..full.len()).step_by(977) {
+        std::fs::write(&path, &full[..keep]).unwrap();
+        let options = AlignOptions {
+            from_clock_start: true,
+            ..AlignOptions::default()
+        };
+        let (whole, streamed) = bag_both(&path, &wants, log::Stamp::Header, &options);
+        assert!(streamed == whole, "cut at {keep}: {whole:?} / {streamed:?}");
+        read += usize::from(whole.is_ok_and(|rows| !rows.is_empty()));
+    }
+    // Most cuts leave rows to read.
+    assert!(read > 20, "{read}");
+}
