@@ -635,3 +635,175 @@ fn a_truncated_bag_streams_as_it_reads_whole() {
     // Most cuts leave rows to read.
     assert!(read > 20, "{read}");
 }
+
+/// `omnidrive ARGS` on one core (`taskset -c 0`: the first pass walks a data log on one
+/// thread) and on all: status, standard output and standard error of each.
+fn one_and_two_threads(args: &[&str]) -> [(Option<i32>, String, String); 2] {
+    let exe = env!("CARGO_BIN_EXE_omnidrive");
+    let said = |mut cmd: Command| {
+        let out = cmd.current_dir(common::root()).output().unwrap();
+        (
+            out.status.code(),
+            common::text(&out.stdout),
+            common::text(&out.stderr),
+        )
+    };
+    let mut one = Command::new("taskset");
+    one.args(["-c", "0", exe]).args(args);
+    let mut two = Command::new(exe);
+    two.args(args);
+    [said(one), said(two)]
+}
+
+/// Whether `taskset` runs here and the machine has two cores (else the split walk is not
+/// reached from the binary, or cannot be compared with the one-thread walk).
+fn can_compare_walks() -> bool {
+    std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2)
+        && Command::new("taskset")
+            .args(["-c", "0", "true"])
+            .status()
+            .is_ok_and(|s| s.success())
+}
+
+/// A data log of `/x`, `/y`, `/phi` in order (100 Hz) filling `size` bytes, with `middle`
+/// written when half of it is: the records the first pass walks on two threads.
+fn split_log(size: usize, middle: impl FnOnce(&mut Log, u64)) -> Vec<u8> {
+    let mut log = Log::new();
+    log.start(1, "/x", "double")
+        .start(2, "/y", "double")
+        .start(3, "/phi", "double");
+    let mut middle = Some(middle);
+    let mut i = 0u64;
+    while log.0.len() < size {
+        let t = 10_000 * (i + 1);
+        let s = i as f64 * 1e-4;
+        log.double(1, t, s)
+            .double(2, t, 0.5 * s)
+            .double(3, t, 0.1 * s);
+        if log.0.len() >= size / 2
+            && let Some(f) = middle.take()
+        {
+            f(&mut log, t);
+        }
+        i += 1;
+    }
+    log.bytes()
+}
+
+/// Passes: the first pass on two threads gives what it gives on one, through `inspect` and
+/// `convert` (rows, warnings, errors), for logs of 4 MiB and more built to trouble it: a
+/// schema and a struct entry started after the middle, an entry finished and started again,
+/// a finish of an id not started, a record of an id not started, a schema that is not UTF-8,
+/// a second entry of a live name, a payload straddling the middle that holds a chain of fake
+/// records (the second thread's guess is then wrong), records out of order after the middle,
+/// a cut, logs of exactly the split size and one byte less, and garbage after the middle.
+#[test]
+fn the_split_walk_is_the_one_thread_walk_on_hostile_logs() {
+    if !can_compare_walks() {
+        return;
+    }
+    const SPLIT: usize = 1 << 22;
+    let point = b"double x;double y";
+    let mut logs: Vec<(&str, Vec<u8>)> = vec![
+        (
+            "schema after the middle",
+            split_log(SPLIT + 1000, |log, t| {
+                log.start(9, "/.schema/struct:P", "structschema")
+                    .record(9, t, point)
+                    .start(10, "/p", "struct:P");
+                log.record(10, t, &[0u8; 16]);
+            }),
+        ),
+        (
+            "finished and started again",
+            split_log(SPLIT + 5000, |log, t| {
+                log.finish(2).start(2, "/y", "double").double(2, t, 1.0);
+            }),
+        ),
+        (
+            "finish not started",
+            split_log(SPLIT + 5000, |log, _| {
+                log.finish(77);
+            }),
+        ),
+        (
+            "record not started",
+            split_log(SPLIT + 5000, |log, t| {
+                log.double(78, t, 0.0);
+            }),
+        ),
+        (
+            "schema not UTF-8",
+            split_log(SPLIT + 5000, |log, t| {
+                log.start(9, "/.schema/struct:Q", "structschema")
+                    .record(9, t, &[0xff, 0xfe]);
+            }),
+        ),
+        (
+            "a twin",
+            split_log(SPLIT + 5000, |log, t| {
+                log.start(20, "/x", "double").double(20, t, 0.0);
+            }),
+        ),
+        (
+            "out of order",
+            split_log(SPLIT + 5000, |log, _| {
+                log.double(1, 5, 0.0);
+            }),
+        ),
+        ("exactly the split", split_log(SPLIT, |_, _| {})),
+    ];
+    // A raw entry whose one record, across the middle, holds 4 KiB of fake records (empty
+    // records of id 1, which chain from any of their starts).
+    let mut fake = Log::new();
+    fake.start(40, "/raw", "raw");
+    let mut chain = Log(Vec::new());
+    while chain.0.len() < 4096 {
+        chain.record(1, 7, &[]);
+    }
+    let mut straddle = Log::new();
+    straddle
+        .start(1, "/x", "double")
+        .start(2, "/y", "double")
+        .start(3, "/phi", "double")
+        .start(40, "/raw", "raw");
+    let mut i = 0u64;
+    while straddle.0.len() < SPLIT + 200_000 {
+        let t = 10_000 * (i + 1);
+        straddle
+            .double(1, t, 0.0)
+            .double(2, t, 0.0)
+            .double(3, t, 0.0);
+        if (SPLIT / 2 + 100_000 - 3000..SPLIT / 2 + 100_000).contains(&straddle.0.len()) {
+            straddle.record(40, t, &chain.0);
+        }
+        i += 1;
+    }
+    logs.push(("fake records across the middle", straddle.bytes()));
+    // Exactly the split from the first record (13 header bytes), and one byte less: the log
+    // is cut inside its last record.
+    let mut exact = split_log(SPLIT + 13 + 100, |_, _| {});
+    exact.truncate(SPLIT + 13);
+    logs.push(("cut at the split", exact.clone()));
+    exact.truncate(SPLIT + 12);
+    logs.push(("cut one byte before the split", exact));
+    let mut garbage = split_log(SPLIT + 1000, |_, _| {});
+    let n = garbage.len();
+    for (k, b) in garbage[n / 2..].iter_mut().enumerate() {
+        *b = (k as u32).wrapping_mul(2_654_435_761).to_le_bytes()[3];
+    }
+    logs.push(("garbage after the middle", garbage));
+
+    let dir = scratch();
+    for (what, bytes) in &logs {
+        let path = dir.path().join("hostile.wpilog");
+        std::fs::write(&path, bytes).unwrap();
+        let log = path.to_str().unwrap();
+        let inspect = one_and_two_threads(&["inspect", log]);
+        assert_eq!(inspect[0], inspect[1], "{what}: inspect");
+        let map = "x=/x,y=/y,phi=/phi";
+        let convert =
+            one_and_two_threads(&["convert", "-r", "robots/kiwi.yaml", log, "--map", map]);
+        assert_eq!(convert[0], convert[1], "{what}: convert");
+    }
+}
