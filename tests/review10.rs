@@ -807,3 +807,102 @@ fn the_split_walk_is_the_one_thread_walk_on_hostile_logs() {
         assert_eq!(convert[0], convert[1], "{what}: convert");
     }
 }
+
+/// What reading the data log `bytes` whole gives (`wpilog::read` then `align`), and what
+/// streaming it gives (every row read), with what each told: the rows as bits, or the error.
+type Outcome = (Result<Vec<u64>, String>, Vec<String>);
+
+fn wpilog_both(bytes: Vec<u8>, wants: &[Want], options: &AlignOptions) -> (Outcome, Outcome) {
+    let mut told = Vec::new();
+    let whole = log::wpilog::read(&bytes, wants)
+        .and_then(|read| {
+            if let Some(at) = read.truncated_at {
+                told.push(format!("cut at {at}"));
+            }
+            let a = log::align(read.series, options)?;
+            told.push(format!("{}: dropped {:?}", a.clock, a.dropped));
+            let columns = a.table.columns();
+            Ok((0..a.table.rows())
+                .flat_map(|r| columns.iter().map(move |c| c[r].to_bits()))
+                .collect())
+        })
+        .map_err(|e| e.to_string());
+    let (tell, heard) = listener();
+    let streamed = log::wpilog::stream(bytes, wants, options, tell)
+        .map_err(|e| e.to_string())
+        .and_then(|s| {
+            let rows = all_rows(s.table);
+            match s.rows.settle() {
+                Some(verdict) => Err(verdict.to_string()),
+                None => rows,
+            }
+        });
+    let heard = heard.lock().unwrap().clone();
+    ((whole, told), (streamed, heard))
+}
+
+/// A small deterministic generator (xorshift).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+}
+
+/// Passes: long logs (beyond the aligner's trimming, 4096 samples) of three signals at
+/// different rates, with gaps, one starting late and one ending early (the rows then wait for
+/// the end), an angle wrapping many times, in every clock and with `--hold` and degrees:
+/// streaming gives the rows and warnings of reading whole, bit for bit.
+#[test]
+fn long_logs_of_uneven_signals_stream_as_they_read_whole() {
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    for case in 0..6u64 {
+        let mut log = Log::new();
+        log.start(1, "/a", "double")
+            .start(2, "/gyro", "double")
+            .start(3, "/c", "float");
+        let n = 30_000 + 5_000 * case;
+        let mut t = 1_000u64;
+        let (late, early) = (rng.next() % 8000, n - rng.next() % 8000);
+        for i in 0..n {
+            t += 1 + rng.next() % 50;
+            if rng.next() % 500 == 0 {
+                t += 100_000;
+            }
+            log.double(1, t, (i as f64 * 0.01).sin());
+            if i >= late && rng.next() % 3 != 0 {
+                // Many turns: an angle that keeps wrapping.
+                let a = (i as f64 * 0.37) % 6.0 - 3.0;
+                log.double(2, t + 1, a);
+            }
+            if i < early && rng.next() % 5 == 0 {
+                log.record(3, t + 2, &((i as f32) * 0.5).to_le_bytes());
+            }
+        }
+        let wants = [
+            Want::new("x", "/a"),
+            Want::new("gyro", "/gyro"),
+            Want::new("y", "/c"),
+        ];
+        let clocks = [
+            Clock::First,
+            Clock::Of("/gyro".into()),
+            Clock::Of("y".into()),
+        ];
+        for clock in clocks {
+            let options = AlignOptions {
+                clock,
+                hold: case % 2 == 1,
+                turn: (case % 3 == 2).then_some(360.0),
+                from_clock_start: false,
+            };
+            let (whole, streamed) = wpilog_both(log.bytes(), &wants, &options);
+            assert!(whole.0.is_ok(), "{:?}", whole.0.err());
+            assert!(streamed == whole, "case {case}: {:?}", streamed.0.err());
+        }
+    }
+}
