@@ -214,6 +214,9 @@ struct Msg {
     x: f64,
 }
 
+/// The x of a message whose bytes decode as no message.
+const BAD: f64 = -1.25e300;
+
 /// The CDR bytes of `m`, of type `kind`.
 fn cdr(kind: &str, m: &Msg) -> Vec<u8> {
     use omnidrive::log::bag::messages::{Header, PoseStamped, Time, Twist};
@@ -225,6 +228,10 @@ fn cdr(kind: &str, m: &Msg) -> Vec<u8> {
         frame_id: "base".into(),
     };
     let mut bytes = Vec::new();
+    if m.x == BAD {
+        // Too short for any message: a decoding error at this message.
+        return vec![0, 1, 0, 0, 7];
+    }
     if kind.ends_with("PoseStamped") {
         let mut p = PoseStamped {
             header,
@@ -492,9 +499,11 @@ fn inventory_time(bytes: &[u8]) -> f64 {
 /// thread of the first pass starts a fresh `Sums` at each control record, and `Sums::add`
 /// grows its dense vector to the id (scan.rs:421, `resize(i + 1, ..)`: 4096 sums of 40 bytes,
 /// zeroed) for each run of one record: 300 000 runs of 160 KiB each. Measured with the
-/// binary: `inspect` 40 ms on one core (`taskset -c 0`), 3.6 s on two. The same log with id 2
-/// is as fast as the one-thread walk; the first pass must not be 10x slower for the id's
-/// value.
+/// binary: `inspect` 40 ms on one core (`taskset -c 0`), 3.6 s on two; for 64 MiB, 0.6 s
+/// and 70 MB on one core, 81 s and 408 MB on two (the tail also keeps a `Part` per control
+/// record and a `Run` with its own vector per run: memory in the control records' count).
+/// The same log with id 2 is as fast as the one-thread walk; the first pass must not be 10x
+/// slower for the id's value.
 #[test]
 fn many_control_records_make_the_split_walk_slow() {
     if std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
