@@ -915,3 +915,45 @@ fn long_logs_of_uneven_signals_stream_as_they_read_whole() {
         }
     }
 }
+
+/// FAILS (a change of behaviour from 545ea2a rather than a streaming mismatch): `convert BAG
+/// --topic /pose --map vx_body=/cmd`, where `/pose`'s message 20 is stamped before message
+/// 19 and `/cmd`'s message 5 (earlier in the file) does not decode. At 545ea2a the bin read
+/// the trajectory first (`Bag::trajectory`), so the error was `/pose`'s stamp order, with its
+/// hint to pass --log-time; now `bag_wants` (src/bin/omnidrive/logs.rs:331) reads the
+/// trajectory's and the mapped topics together, and `read::read` stops at `/cmd`'s message
+/// first. (Streamed and `--strict` agree with each other.)
+#[test]
+fn topic_and_map_read_together_change_which_error_is_told() {
+    let topics = [
+        ("/pose", "geometry_msgs/msg/PoseStamped"),
+        ("/cmd", "geometry_msgs/msg/Twist"),
+    ];
+    let mut messages = two_topics(1000, 40);
+    // /pose's message 20: stamped before message 19.
+    messages[40].stamp = messages[36].stamp;
+    // /cmd's message 5: no message.
+    messages[11].x = BAD;
+    let dir = scratch();
+    let path = dir.path().join("topic.mcap");
+    std::fs::write(&path, bag(&topics, &messages, 700, true)).unwrap();
+    let bag = path.to_str().unwrap();
+    let args = [
+        "convert",
+        "-q",
+        "-r",
+        "robots/kiwi.yaml",
+        bag,
+        "--topic",
+        "/pose",
+        "--map",
+        "vx_body=/cmd",
+    ];
+    let (code, said) = run(&args);
+    assert_eq!(code, Some(2), "{said}");
+    // What 545ea2a's binary says.
+    assert!(
+        said.contains("topic '/pose', message 20: header stamp 1180000000 ns is before the previous message's 1190000000 ns"),
+        "{said}"
+    );
+}
