@@ -957,3 +957,29 @@ fn topic_and_map_read_together_change_which_error_is_told() {
         "{said}"
     );
 }
+
+/// FAILS: the shipped fixture `tests/data/bags/odd.mcap` (its `/odom` has a repeated header
+/// stamp at message 3), `convert --topic /odom --clock /imu/data`: 545ea2a's binary and
+/// `--strict` (reading whole) say the repeated stamp, with the hint to pass --log-time; the
+/// streamed bag says "--clock /imu/data: not a mapped signal" (streamed.rs:46, as in
+/// [`a_bags_clock_not_mapped_hides_its_own_error`]).
+#[test]
+fn the_odd_fixtures_stamp_error_gives_way_to_the_clock() {
+    let args = [
+        "convert",
+        "-r",
+        "robots/ros_omni3.yaml",
+        "tests/data/bags/odd.mcap",
+        "--topic",
+        "/odom",
+        "--clock",
+        "/imu/data",
+    ];
+    let (code, whole) = run(&[&args[..], &["--strict"]].concat());
+    assert_eq!(code, Some(2), "{whole}");
+    assert!(
+        whole.contains("topic '/odom', message 3: header stamp 1700000000020000000 ns is the same"),
+        "{whole}"
+    );
+    assert_eq!(run(&args), (Some(2), whole));
+}
