@@ -5,7 +5,7 @@
 //! Tests marked `FAILS:` show a bug (they fail on dbb64e0); the others confirm an attack
 //! that found nothing and stay as guards.
 
-use std::io::{Read, Write};
+use std::io::Read;
 use std::process::{Command, Stdio};
 
 use omnidrive::log::{self, AlignOptions, Clock, Tell, Told, Want};
@@ -27,41 +27,6 @@ fn listener() -> (Tell, std::sync::Arc<std::sync::Mutex<Vec<String>>>) {
         })
     });
     (tell, heard)
-}
-
-/// The map of [`encoder_log`]'s entries for a mecanum robot.
-const MAP: &str = "pos_fl=/Drive/FL/Position,pos_fr=/Drive/FR/Position,\
-                   pos_rl=/Drive/RL/Position,pos_rr=/Drive/RR/Position,gyro=/Gyro/Yaw";
-
-/// A data log of four encoders and a gyro, every record in time order, 100 Hz; the gyro's
-/// sample `nan_at` (if any) a NaN, and the gyro starting `late` samples after the encoders.
-fn encoder_log(n: u64, nan_at: Option<u64>, late: u64) -> Vec<u8> {
-    let names = [
-        "/Drive/FL/Position",
-        "/Drive/FR/Position",
-        "/Drive/RL/Position",
-        "/Drive/RR/Position",
-        "/Gyro/Yaw",
-    ];
-    let mut log = Log::new();
-    for (k, name) in names.iter().enumerate() {
-        log.start(k as u32 + 1, name, "double");
-    }
-    for i in 0..n {
-        let t = 10_000 * (i + 1);
-        for k in 0..4u32 {
-            log.double(k + 1, t, i as f64 * 0.01 * f64::from(k + 1));
-        }
-        if i >= late {
-            let gyro = if nan_at == Some(i) {
-                f64::NAN
-            } else {
-                i as f64 * 1e-3
-            };
-            log.double(5, t, gyro);
-        }
-    }
-    log.bytes()
 }
 
 /// A scratch folder, removed at the end.
@@ -879,16 +844,16 @@ fn long_logs_of_uneven_signals_stream_as_they_read_whole() {
         let (late, early) = (rng.next() % 8000, n - rng.next() % 8000);
         for i in 0..n {
             t += 1 + rng.next() % 50;
-            if rng.next() % 500 == 0 {
+            if rng.next().is_multiple_of(500) {
                 t += 100_000;
             }
             log.double(1, t, (i as f64 * 0.01).sin());
-            if i >= late && rng.next() % 3 != 0 {
+            if i >= late && !rng.next().is_multiple_of(3) {
                 // Many turns: an angle that keeps wrapping.
                 let a = (i as f64 * 0.37) % 6.0 - 3.0;
                 log.double(2, t + 1, a);
             }
-            if i < early && rng.next() % 5 == 0 {
+            if i < early && rng.next().is_multiple_of(5) {
                 log.record(3, t + 2, &((i as f32) * 0.5).to_le_bytes());
             }
         }
