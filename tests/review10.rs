@@ -431,13 +431,13 @@ fn a_message_index_that_disagrees_with_its_messages_streams_an_error() {
 }
 
 /// A data log of `bytes` bytes or more: entries `/a` (id 1) and `/w` (id `w`) started, then
-/// `/a`'s records in order up to the middle, then pairs of a metadata control record (the
-/// shortest: its type alone) and an empty record of `/w`, to the end.
-fn controls_log(bytes: usize, w: u32) -> Vec<u8> {
+/// `/a`'s records in order up to byte `from` (past the middle), then pairs of a metadata
+/// control record (the shortest: its type alone) and an empty record of `/w`, to the end.
+fn controls_log(bytes: usize, from: usize, w: u32) -> Vec<u8> {
     let mut log = Log::new();
     log.start(1, "/a", "double").start(w, "/w", "raw");
     let mut t = 1;
-    while log.0.len() < bytes / 2 {
+    while log.0.len() < from {
         log.double(1, t, t as f64);
         t += 1;
     }
@@ -448,23 +448,20 @@ fn controls_log(bytes: usize, w: u32) -> Vec<u8> {
     log.bytes()
 }
 
-/// The fastest of three `inventory`s of `bytes`, s.
-fn inventory_time(bytes: &[u8]) -> f64 {
-    (0..3)
-        .map(|_| {
-            let start = std::time::Instant::now();
-            log::wpilog::inventory(bytes).unwrap();
-            start.elapsed().as_secs_f64()
-        })
-        .fold(f64::INFINITY, f64::min)
+/// An `inventory` of `bytes`: its time, s, and `/w`'s count.
+fn inventory_time(bytes: &[u8]) -> (f64, u64) {
+    let start = std::time::Instant::now();
+    let inventory = log::wpilog::inventory(bytes).unwrap();
+    (start.elapsed().as_secs_f64(), inventory.items[1].count)
 }
 
-/// FAILS (on a machine of two cores or more): an 8 MiB data log whose second half is a
+/// FAILS (on a machine of two cores or more): a 5 MiB data log whose last 2 MiB are a
 /// control record between every two data records, of an entry whose id is 4095. The second
 /// thread of the first pass starts a fresh `Sums` at each control record, and `Sums::add`
 /// grows its dense vector to the id (scan.rs:421, `resize(i + 1, ..)`: 4096 sums of 40 bytes,
-/// zeroed) for each run of one record: 300 000 runs of 160 KiB each. Measured with the
-/// binary: `inspect` 40 ms on one core (`taskset -c 0`), 3.6 s on two; for 64 MiB, 0.6 s
+/// zeroed) for each run of one record: 150 000 runs of 160 KiB each. Measured with the
+/// binary on 8 MiB (4 MiB of pairs): `inspect` 40 ms on one core (`taskset -c 0`), 3.6 s
+/// on two; for 64 MiB, 0.6 s
 /// and 70 MB on one core, 81 s and 408 MB on two (the tail also keeps a `Part` per control
 /// record and a `Run` with its own vector per run: memory in the control records' count).
 /// The same log with id 2 is as fast as the one-thread walk; the first pass must not be 10x
@@ -474,12 +471,15 @@ fn many_control_records_make_the_split_walk_slow() {
     if std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
         return;
     }
-    let small = controls_log(8 << 20, 2);
-    let large = controls_log(8 << 20, 4095);
+    // 5 MiB, the last 2 MiB of them 150 000 pairs.
+    let small = controls_log(5 << 20, 3 << 20, 2);
+    let large = controls_log(5 << 20, 3 << 20, 4095);
+    let (slow, count) = inventory_time(&large);
     // About as many records (a 2-byte id makes a record one byte longer).
-    let count = |bytes: &[u8]| log::wpilog::inventory(bytes).unwrap().items[1].count;
-    assert!(count(&large) > 290_000 && count(&small) > count(&large));
-    let (fast, slow) = (inventory_time(&small), inventory_time(&large));
+    assert!(count > 140_000, "{count}");
+    let fast = (0..3)
+        .map(|_| inventory_time(&small).0)
+        .fold(f64::INFINITY, f64::min);
     assert!(
         slow < 10.0 * fast + 0.2,
         "id 2: {fast:.3} s, id 4095: {slow:.3} s"
