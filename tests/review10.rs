@@ -69,7 +69,7 @@ const POSE_MAP: &str = "x=/x,y=/y,phi=/phi";
 /// FAILS: `convert LOG -o /dev/full` of a log with a NaN late in it. Reading the log whole
 /// (what `--strict` does, and what the streamed rows must equal) refuses it before any row is
 /// written: "NaN is not a finite number", exit 2. Streamed, the output fails first, and
-/// `convert_one`'s `located` (src/bin/omnidrive/main.rs:468) does not call `at.locate` on an
+/// `convert_one`'s `located` (src/bin/omnidrive/main.rs:473) does not call `at.locate` on an
 /// output failure, so `RowClock::settle` never runs: the log's error is lost and the run
 /// says "No space left on device" (exit 1).
 #[test]
@@ -91,7 +91,7 @@ fn an_output_failure_hides_the_logs_own_error() {
 /// FAILS: `convert LOG | head -1` of a log with a NaN late in it: reading whole says the
 /// log's error (exit 2, nothing on standard output); streamed, rows are written, the pipe
 /// closes and the run exits 0 without a word (the closed pipe is an output failure:
-/// main.rs:468 skips `at.locate`, so the log's verdict is never asked).
+/// main.rs:473 skips `at.locate`, so the log's verdict is never asked).
 #[test]
 fn a_closed_pipe_hides_the_logs_own_error() {
     let dir = scratch();
@@ -141,7 +141,7 @@ fn a_closed_pipe_hides_the_logs_own_error() {
 /// at the start, a warning). Read whole, the warning is told before any row, then the write
 /// fails. Streamed, the dropped rows are told only when the rows end (`Maker::last`) or when
 /// the log's verdict is asked (`RowClock::settle`); an output failure does neither
-/// (main.rs:468), so the warning is never told.
+/// (main.rs:473), so the warning is never told.
 #[test]
 fn an_output_failure_loses_the_dropped_rows_warning() {
     let dir = scratch();
@@ -316,7 +316,7 @@ fn all_rows(table: omnidrive::io::Table) -> Result<Vec<u64>, String> {
 /// FAILS: a bag whose messages are in log-time order, one of them a NaN, read with a
 /// `--clock` that names no mapped signal. Reading whole, `align` checks the series
 /// (`prepare`: the NaN) before it looks for the clock: "NaN is not a finite number".
-/// `Bag::stream` builds its `Aligner` first (src/log/bag/streamed.rs:46, `Aligner::new(..)?`),
+/// `Bag::stream` builds its `Aligner` first (src/log/bag/streamed.rs:45, `Aligner::new(..)?`),
 /// whose `clock_of` refuses the clock before a message is read: "no clock" instead. (The
 /// data log's `stream` falls back to reading whole when `Aligner::new` fails; the bag's does
 /// not.)
@@ -409,7 +409,7 @@ fn relog(mut bytes: Vec<u8>, k: usize, log: u64) -> Vec<u8> {
 /// FAILS: a bag whose chunk's message index gives its messages' log times in order, while
 /// the messages themselves say message 1 was logged at 35 ms (after messages 2 and 3).
 /// Reading whole trusts the messages: it sorts them (`Wanted::times`) and aligns; with
-/// `--log-time` that succeeds. `Bag::stream` decides from the index (container.rs:286,
+/// `--log-time` that succeeds. `Bag::stream` decides from the index (container.rs:296,
 /// `from_summary`'s `in_order`) that no sort is needed, pushes 35 ms then 20 ms, and ends the
 /// rows with "repeated time"; reading whole has no error, so that error is the command's.
 #[test]
@@ -458,7 +458,7 @@ fn inventory_time(bytes: &[u8]) -> (f64, u64) {
 /// FAILS (on a machine of two cores or more): a 5 MiB data log whose last 2 MiB are a
 /// control record between every two data records, of an entry whose id is 4095. The second
 /// thread of the first pass starts a fresh `Sums` at each control record, and `Sums::add`
-/// grows its dense vector to the id (scan.rs:421, `resize(i + 1, ..)`: 4096 sums of 40 bytes,
+/// grows its dense vector to the id (scan.rs:399, `resize(i + 1, ..)`: 4096 sums of 40 bytes,
 /// zeroed) for each run of one record: 150 000 runs of 160 KiB each. Measured with the
 /// binary on 8 MiB (4 MiB of pairs): `inspect` 40 ms on one core (`taskset -c 0`), 3.6 s
 /// on two; for 64 MiB, 0.6 s
@@ -885,7 +885,7 @@ fn long_logs_of_uneven_signals_stream_as_they_read_whole() {
 /// --topic /pose --map vx_body=/cmd`, where `/pose`'s message 20 is stamped before message
 /// 19 and `/cmd`'s message 5 (earlier in the file) does not decode. At 545ea2a the bin read
 /// the trajectory first (`Bag::trajectory`), so the error was `/pose`'s stamp order, with its
-/// hint to pass --log-time; now `bag_wants` (src/bin/omnidrive/logs.rs:331) reads the
+/// hint to pass --log-time; now `bag_wants` (src/bin/omnidrive/logs.rs:323) reads the
 /// trajectory's and the mapped topics together, and `read::read` stops at `/cmd`'s message
 /// first. (Streamed and `--strict` agree with each other.)
 #[test]
@@ -926,7 +926,7 @@ fn topic_and_map_read_together_change_which_error_is_told() {
 /// FAILS: the shipped fixture `tests/data/bags/odd.mcap` (its `/odom` has a repeated header
 /// stamp at message 3), `convert --topic /odom --clock /imu/data`: 545ea2a's binary and
 /// `--strict` (reading whole) say the repeated stamp, with the hint to pass --log-time; the
-/// streamed bag says "--clock /imu/data: not a mapped signal" (streamed.rs:46, as in
+/// streamed bag says "--clock /imu/data: not a mapped signal" (streamed.rs:45, as in
 /// [`a_bags_clock_not_mapped_hides_its_own_error`]).
 #[test]
 fn the_odd_fixtures_stamp_error_gives_way_to_the_clock() {
