@@ -948,3 +948,46 @@ fn the_odd_fixtures_stamp_error_gives_way_to_the_clock() {
     );
     assert_eq!(run(&args), (Some(2), whole));
 }
+
+/// Passes: bags (indexed or not) with a few bytes changed at random and now and then cut
+/// short: streaming gives what reading whole gives, errors included, and nothing panics
+/// (3000 such bags tried while reviewing; 200 here).
+#[test]
+fn mutated_bags_stream_as_they_read_whole() {
+    let topics = [
+        ("/pose", "geometry_msgs/msg/PoseStamped"),
+        ("/cmd", "geometry_msgs/msg/Twist"),
+    ];
+    let wants = [Want::new("x", "/pose"), Want::new("vx_body", "/cmd")];
+    let mut rng = Rng(12345);
+    let dir = scratch();
+    let path = dir.path().join("mutated.mcap");
+    let mut read = 0;
+    for it in 0..200 {
+        let indexed = it % 3 != 0;
+        let mut bytes = bag(&topics, &two_topics(1000, 300), 3000, indexed);
+        for _ in 0..1 + rng.next() % 4 {
+            let p = (rng.next() as usize) % bytes.len();
+            bytes[p] = rng.next() as u8;
+        }
+        if rng.next().is_multiple_of(4) {
+            let keep = (rng.next() as usize) % bytes.len();
+            bytes.truncate(keep.max(8));
+        }
+        std::fs::write(&path, &bytes).unwrap();
+        for stamp in [log::Stamp::Header, log::Stamp::Log] {
+            let options = AlignOptions {
+                from_clock_start: true,
+                ..AlignOptions::default()
+            };
+            let (whole, streamed) = bag_both(&path, &wants, stamp, &options);
+            assert!(
+                streamed == whole,
+                "bag {it}, {stamp:?}: {whole:?} / {streamed:?}"
+            );
+            read += usize::from(whole.is_ok());
+        }
+    }
+    // Some still read (a byte outside the chunks, or a bag not indexed: no CRC), most not.
+    assert!(read > 10 && read < 390, "{read}");
+}
