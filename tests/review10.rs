@@ -988,6 +988,6 @@ fn mutated_bags_stream_as_they_read_whole() {
             read += usize::from(whole.is_ok());
         }
     }
-    // Some still read (a byte outside the chunks, or a bag not indexed: no CRC), most not.
+    // Some still read; most are refused (a chunk whose CRC no longer matches, mostly).
     assert!(read > 10 && read < 390, "{read}");
 }
