@@ -121,6 +121,12 @@ impl RowTimes {
         self.t.origin()
     }
 
+    /// The log's own error, if it has one (read whole to know it when the command stopped
+    /// reading early): see [`RowClock::settle`].
+    pub fn verdict(&self) -> Option<omnidrive::Error> {
+        self.t.settle()
+    }
+
     /// A command's error at a row of a log's table, told at the row's time and clock sample
     /// (the table's "line" is the row's index plus two, as if it had a header).
     pub fn locate(&self, e: omnidrive::Error) -> anyhow::Error {

@@ -469,9 +469,11 @@ fn convert_one(
     let bag_out = logs::writes_bag(&job.output);
     with_output(&job.output, |out| {
         // A failure to write is the output's, not the input's: no input name on it.
-        let located = |e: omnidrive::Error, at: &dyn Fn(omnidrive::Error) -> anyhow::Error| {
+        let located = |e: omnidrive::Error,
+                       at: &dyn Fn(omnidrive::Error) -> anyhow::Error,
+                       output: &dyn Fn(omnidrive::Error) -> anyhow::Error| {
             if files::is_output_failure(&e) {
-                anyhow::Error::from(e)
+                output(e)
             } else {
                 at(e).context(source.clone())
             }
@@ -486,14 +488,16 @@ fn convert_one(
                     Reading::OwnThread => converter.run(input, to),
                     Reading::ThisThread => converter.run_on_one_thread(input, to),
                 }
-                .map_err(|e| located(e, &|e| at.locate(e)))?;
+                .map_err(|e| {
+                    located(e, &|e| at.locate(e), &|e| at.output_failure(e, &source))
+                })?;
                 (summary, at.origin())
             }
             Input::Planned(p) => {
                 let timed = p.timed().with_context(|| source.clone())?;
                 let summary = converter
                     .run_states(&timed.states, to)
-                    .map_err(|e| located(e, &planned::at_sample))?;
+                    .map_err(|e| located(e, &planned::at_sample, &|e| e.into()))?;
                 (summary, 0)
             }
         };

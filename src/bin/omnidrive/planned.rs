@@ -56,6 +56,16 @@ impl At {
             None => e.into(),
         }
     }
+
+    /// A failure to write the output, `e`, unless the log has an error of its own: that one
+    /// (named after `source`) comes first, as reading the log whole tells it before any row is written (and what
+    /// the log still had to tell, rows dropped at the ends, is told now).
+    pub fn output_failure(&self, e: omnidrive::Error, source: &str) -> anyhow::Error {
+        match self.log.as_ref().and_then(RowTimes::verdict) {
+            Some(log) => anyhow::Error::from(log).context(source.to_string()),
+            None => e.into(),
+        }
+    }
 }
 
 /// Opens `source` in its format (a planner's file is read whole, and one over
