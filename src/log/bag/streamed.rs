@@ -42,7 +42,11 @@ impl Bag {
                 ..Series::default()
             })
             .collect();
-        let aligner = Aligner::new(heads, options, false)?;
+        let Ok(aligner) = Aligner::new(heads, options, false) else {
+            // Read whole: its errors (the messages' before the clock's) in the order reading
+            // whole finds them.
+            return stream::stream(self.series(wants, stamp)?, options, tell);
+        };
         let header: Vec<bool> = plan.topics.iter().map(|w| w.uses_header(stamp)).collect();
         // Per topic: the wants it feeds.
         let mut feeds: Vec<Vec<usize>> = vec![Vec::new(); plan.topics.len()];
