@@ -448,42 +448,25 @@ fn controls_log(bytes: usize, from: usize, w: u32) -> Vec<u8> {
     log.bytes()
 }
 
-/// An `inventory` of `bytes`: its time, s, and `/w`'s count.
-fn inventory_time(bytes: &[u8]) -> (f64, u64) {
-    let start = std::time::Instant::now();
-    let inventory = log::wpilog::inventory(bytes).unwrap();
-    (start.elapsed().as_secs_f64(), inventory.items[1].count)
-}
-
-/// FAILS (on a machine of two cores or more): a 5 MiB data log whose last 2 MiB are a
-/// control record between every two data records, of an entry whose id is 4095. The second
-/// thread of the first pass starts a fresh `Sums` at each control record, and `Sums::add`
-/// grows its dense vector to the id (scan.rs:399, `resize(i + 1, ..)`: 4096 sums of 40 bytes,
-/// zeroed) for each run of one record: 150 000 runs of 160 KiB each. Measured with the
-/// binary on 8 MiB (4 MiB of pairs): `inspect` 40 ms on one core (`taskset -c 0`), 3.6 s
-/// on two; for 64 MiB, 0.6 s
-/// and 70 MB on one core, 81 s and 408 MB on two (the tail also keeps a `Part` per control
-/// record and a `Run` with its own vector per run: memory in the control records' count).
-/// The same log with id 2 is as fast as the one-thread walk; the first pass must not be 10x
-/// slower for the id's value.
+// `many_control_records_make_the_split_walk_slow` was a timed test (0.84 s against 0.010 s
+// for the same log with a small id, before the fix): the unit test
+// `many_control_records_are_walked_on_one_thread` in src/log/wpilog/scan.rs checks the fix
+// (the second thread reuses one vector of sums, and gives up past a bound of parts); this one
+// checks that such a log is still counted right.
 #[test]
-fn many_control_records_make_the_split_walk_slow() {
-    if std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
-        return;
+fn many_control_records_after_the_middle_are_counted() {
+    for w in [2, 4095] {
+        let bytes = controls_log(5 << 20, 3 << 20, w);
+        let inventory = log::wpilog::inventory(&bytes).unwrap();
+        // A pair is 13 bytes (headers of 1 + 1 + 1 + 3 bytes, a 1-byte payload), 14 with a
+        // 2-byte id.
+        let pairs = inventory.items[1].count;
+        let per_pair = if w < 256 { 13 } else { 14 };
+        assert!(
+            (pairs as usize).abs_diff((2 << 20) / per_pair) < 100,
+            "{w}: {pairs} pairs"
+        );
     }
-    // 5 MiB, the last 2 MiB of them 150 000 pairs.
-    let small = controls_log(5 << 20, 3 << 20, 2);
-    let large = controls_log(5 << 20, 3 << 20, 4095);
-    let (slow, count) = inventory_time(&large);
-    // About as many records (a 2-byte id makes a record one byte longer).
-    assert!(count > 140_000, "{count}");
-    let fast = (0..3)
-        .map(|_| inventory_time(&small).0)
-        .fold(f64::INFINITY, f64::min);
-    assert!(
-        slow < 10.0 * fast + 0.2,
-        "id 2: {fast:.3} s, id 4095: {slow:.3} s"
-    );
 }
 
 /// A rosbag2 folder in `dir` of one file per list of messages (topics `/pose` and `/cmd`).

@@ -488,9 +488,7 @@ fn convert_one(
                     Reading::OwnThread => converter.run(input, to),
                     Reading::ThisThread => converter.run_on_one_thread(input, to),
                 }
-                .map_err(|e| {
-                    located(e, &|e| at.locate(e), &|e| at.output_failure(e, &source))
-                })?;
+                .map_err(|e| located(e, &|e| at.locate(e), &|e| at.output_failure(e, &source)))?;
                 (summary, at.origin())
             }
             Input::Planned(p) => {

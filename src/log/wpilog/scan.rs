@@ -53,18 +53,24 @@ impl Scan {
             let second = std::thread::Builder::new().spawn_scoped(scope, move || {
                 let from = sync(bytes, middle);
                 let _ = tx.send(from);
-                from.map(|from| Tail::walk(bytes, from, stop))
+                from.map(|from| (Tail::walk(bytes, from, stop), from))
             });
             let merged = scanner.lead(bytes, (first, middle), &rx, stop);
             if !merged? {
                 return Ok(scanner.scan);
             }
-            let tail = match second.map(std::thread::ScopedJoinHandle::join) {
-                Ok(Ok(tail)) => tail.expect("a first record was found"),
+            let (tail, from) = match second.map(std::thread::ScopedJoinHandle::join) {
+                Ok(Ok(Some((tail, from)))) => (tail, from),
                 Ok(Err(panic)) => std::panic::resume_unwind(panic),
-                Err(_) => unreachable!("the first record came from the second thread"),
+                _ => unreachable!("the first record came from the second thread"),
             };
-            scanner.replay(bytes, tail)?;
+            match tail {
+                Some(tail) => scanner.replay(bytes, tail)?,
+                // It gave up: walk on alone from its first record.
+                None => {
+                    scanner.walk(bytes, from, usize::MAX)?;
+                }
+            }
             Ok(scanner.scan)
         })
     }
@@ -338,9 +344,15 @@ struct Sum {
 /// Ids summed in a plain vector rather than a map.
 const DENSE: u32 = 1 << 12;
 
+/// Parts (control records, and the runs between them) the second thread keeps at most: past
+/// them it gives up, and this thread walks on alone. Their memory grows with the control
+/// records' count, and a run of a few records saves the replay nothing.
+const PARTS: usize = 1 << 14;
+
 impl Tail {
-    /// Walks the records from `from` to the end (or until `stop`).
-    fn walk(bytes: &[u8], from: usize, stop: &AtomicBool) -> Tail {
+    /// Walks the records from `from` to the end (or until `stop`); None when it gave up (more
+    /// than [`PARTS`] parts).
+    fn walk(bytes: &[u8], from: usize, stop: &AtomicBool) -> Option<Tail> {
         let mut tail = Tail::default();
         let mut run = Sums::new(from);
         let mut records = Records::new(bytes, from);
@@ -358,15 +370,17 @@ impl Tail {
                 }
             };
             if r.id == 0 {
-                tail.parts.extend(run.end(at));
+                tail.parts.extend(run.take(at, records.pos()));
                 tail.parts.push(Part::Control(r.offset));
-                run = Sums::new(records.pos());
+                if tail.parts.len() > PARTS {
+                    return None;
+                }
             } else {
                 run.add(r.id, r.micros);
             }
         }
-        tail.parts.extend(run.end(records.pos()));
-        tail
+        tail.parts.extend(run.take(records.pos(), records.pos()));
+        Some(tail)
     }
 }
 
@@ -419,28 +433,27 @@ impl Sums {
         sum.latest = sum.latest.max(micros);
     }
 
-    /// The run, ending before the record at `end`; None when it has no record.
-    fn end(self, end: usize) -> Option<Part> {
+    /// The run, ending before the record at `end`; None when it has no record. The sums are
+    /// then those of a new run from `next` (the vector kept: its slots of this run's ids
+    /// emptied, not the whole).
+    fn take(&mut self, end: usize, next: usize) -> Option<Part> {
+        let start = std::mem::replace(&mut self.start, next);
         if self.order.is_empty() {
             return None;
         }
         let ids = self
             .order
-            .iter()
-            .map(|&id| {
+            .drain(..)
+            .map(|id| {
                 let sum = if id < DENSE {
-                    self.dense[id as usize]
+                    std::mem::replace(&mut self.dense[id as usize], Sum::none())
                 } else {
-                    self.sparse[&id]
+                    self.sparse.remove(&id).expect("an id of the run")
                 };
                 (id, sum)
             })
             .collect();
-        Some(Part::Run(Run {
-            start: self.start,
-            end,
-            ids,
-        }))
+        Some(Part::Run(Run { start, end, ids }))
     }
 }
 
@@ -569,10 +582,47 @@ mod tests {
             let from = sync(&bytes, middle).expect("a first record");
             // A record of the walk from the first: the second thread's walk is kept.
             assert!(offsets.binary_search(&from).is_ok());
-            let tail = Tail::walk(&bytes, from, &AtomicBool::new(false));
+            let tail = Tail::walk(&bytes, from, &AtomicBool::new(false)).expect("kept");
             assert!(matches!(&tail.parts[..], [Part::Run(run)] if run.start == from));
             let (one, split) = both(&bytes, middle - first);
             assert_eq!(one, split);
+        }
+    }
+
+    /// A log of more control records after its middle than the second thread keeps: it
+    /// gives up (its memory would grow with their count, each run holding a record or two),
+    /// and the scan is still the one-thread scan. Runs of a large id reuse one vector.
+    #[test]
+    fn many_control_records_are_walked_on_one_thread() {
+        // 4000 records of an entry, then `pairs` control records each before a record of id
+        // 4095.
+        let log_of_pairs = |pairs: u64| {
+            let mut log = Log::new();
+            log.start(1, "/a", "double").start(4095, "/w", "double");
+            for k in 0..4000u64 {
+                log.double(1, k, 1.0);
+            }
+            for k in 0..pairs {
+                log.metadata(1).double(4095, 4000 + k, 2.0);
+            }
+            log.bytes()
+        };
+        let tail = |bytes: &[u8]| {
+            let from = sync(bytes, bytes.len() / 2).expect("a first record");
+            Tail::walk(bytes, from, &AtomicBool::new(false))
+        };
+        let many = log_of_pairs(4 * PARTS as u64);
+        assert!(tail(&many).is_none());
+        // Fewer: kept, one part per control record and per run between them.
+        let few = log_of_pairs(3000);
+        assert!(tail(&few).is_some_and(|t| t.parts.len() > 1000));
+        for bytes in [&many, &few] {
+            let first = records_start(bytes).unwrap();
+            let one = said(Scan::split_at(bytes, first, None));
+            assert_eq!(
+                one,
+                said(Scan::split_at(bytes, first, Some(bytes.len() / 2)))
+            );
         }
     }
 }
