@@ -2,8 +2,8 @@
 //! a streamed log's rows, warnings and errors are those of reading it whole and aligning
 //! it, and on the two-thread first pass over a data log.
 //!
-//! Tests marked `FAILS:` show a bug (they fail on dbb64e0); the others confirm an attack
-//! that found nothing and stay as guards.
+//! Tests marked `FAILED on dbb64e0:` showed a bug, fixed since (each fix's commit names the
+//! review); the others confirm an attack that found nothing and stay as guards.
 
 use std::io::Read;
 use std::process::{Command, Stdio};
@@ -66,7 +66,7 @@ fn pose_log(n: u64, nan_at: Option<u64>, late: u64) -> Vec<u8> {
 
 const POSE_MAP: &str = "x=/x,y=/y,phi=/phi";
 
-/// FAILS: `convert LOG -o /dev/full` of a log with a NaN late in it. Reading the log whole
+/// FAILED on dbb64e0: `convert LOG -o /dev/full` of a log with a NaN late in it. Reading the log whole
 /// (what `--strict` does, and what the streamed rows must equal) refuses it before any row is
 /// written: "NaN is not a finite number", exit 2. Streamed, the output fails first, and
 /// `convert_one`'s `located` (src/bin/omnidrive/main.rs:473) does not call `at.locate` on an
@@ -88,7 +88,7 @@ fn an_output_failure_hides_the_logs_own_error() {
     assert_eq!((code, streamed.as_str()), (Some(2), whole.as_str()));
 }
 
-/// FAILS: `convert LOG | head -1` of a log with a NaN late in it: reading whole says the
+/// FAILED on dbb64e0: `convert LOG | head -1` of a log with a NaN late in it: reading whole says the
 /// log's error (exit 2, nothing on standard output); streamed, rows are written, the pipe
 /// closes and the run exits 0 without a word (the closed pipe is an output failure:
 /// main.rs:473 skips `at.locate`, so the log's verdict is never asked).
@@ -137,7 +137,7 @@ fn a_closed_pipe_hides_the_logs_own_error() {
     assert_eq!(head_1(&[]), (Some(2), whole));
 }
 
-/// FAILS: `convert LOG -o /dev/full` of a log whose `/y` starts 3 samples late (3 rows dropped
+/// FAILED on dbb64e0: `convert LOG -o /dev/full` of a log whose `/y` starts 3 samples late (3 rows dropped
 /// at the start, a warning). Read whole, the warning is told before any row, then the write
 /// fails. Streamed, the dropped rows are told only when the rows end (`Maker::last`) or when
 /// the log's verdict is asked (`RowClock::settle`); an output failure does neither
@@ -313,7 +313,7 @@ fn all_rows(table: omnidrive::io::Table) -> Result<Vec<u64>, String> {
     }
 }
 
-/// FAILS: a bag whose messages are in log-time order, one of them a NaN, read with a
+/// FAILED on dbb64e0: a bag whose messages are in log-time order, one of them a NaN, read with a
 /// `--clock` that names no mapped signal. Reading whole, `align` checks the series
 /// (`prepare`: the NaN) before it looks for the clock: "NaN is not a finite number".
 /// `Bag::stream` builds its `Aligner` first (src/log/bag/streamed.rs:45, `Aligner::new(..)?`),
@@ -344,7 +344,7 @@ fn a_bags_clock_not_mapped_hides_its_own_error() {
     assert_eq!(streamed, whole);
 }
 
-/// FAILS: the same through the command line: `convert BAG --map x=/pose,y=…,phi=/pose
+/// FAILED on dbb64e0: the same through the command line: `convert BAG --map x=/pose,y=…,phi=/pose
 /// --clock /nowhere` says the clock is not mapped, where `--strict` (which reads a bag whole)
 /// says the bag's error (the NaN's yaw: message 30's orientation is unknown).
 #[test]
@@ -406,14 +406,15 @@ fn relog(mut bytes: Vec<u8>, k: usize, log: u64) -> Vec<u8> {
     }
 }
 
-/// FAILS: a bag whose chunk's message index gives its messages' log times in order, while
-/// the messages themselves say message 1 was logged at 35 ms (after messages 2 and 3).
-/// Reading whole trusts the messages: it sorts them (`Wanted::times`) and aligns; with
-/// `--log-time` that succeeds. `Bag::stream` decides from the index (container.rs:296,
-/// `from_summary`'s `in_order`) that no sort is needed, pushes 35 ms then 20 ms, and ends the
-/// rows with "repeated time"; reading whole has no error, so that error is the command's.
+/// A bag whose chunk's message index gives its messages' log times in order, while the
+/// messages themselves say message 1 was logged at 35 ms (after messages 2 and 3).
+/// The review found reading whole sorted them and succeeded while `Bag::stream`, trusting the
+/// index's order, pushed 35 ms then 20 ms and ended the rows with "repeated time". Fixed by
+/// refusing the bag both ways, at the message the index misplaces: the order can only be
+/// known before the chunks are read from the index, and an index that does not match its
+/// messages is a damaged bag.
 #[test]
-fn a_message_index_that_disagrees_with_its_messages_streams_an_error() {
+fn a_message_index_that_disagrees_with_its_messages_is_refused_both_ways() {
     let dir = scratch();
     let path = dir.path().join("lying.mcap");
     let messages = pose_messages(50);
@@ -426,8 +427,12 @@ fn a_message_index_that_disagrees_with_its_messages_streams_an_error() {
     };
     let wants = [Want::new("x", "/pose")];
     let (whole, streamed) = bag_both(&path, &wants, log::Stamp::Log, &options);
-    assert!(whole.is_ok(), "{:?}", whole.err());
-    assert!(streamed == whole, "streamed: {:?}", streamed.err());
+    let said = whole.as_ref().expect_err("refused").clone();
+    assert!(
+        said.contains("message 2") && said.contains("the index does not match the messages"),
+        "{said}"
+    );
+    assert_eq!(streamed, whole);
 }
 
 /// A data log of `bytes` bytes or more: entries `/a` (id 1) and `/w` (id `w`) started, then
@@ -864,15 +869,14 @@ fn long_logs_of_uneven_signals_stream_as_they_read_whole() {
     }
 }
 
-/// FAILS (a change of behaviour from 545ea2a rather than a streaming mismatch): `convert BAG
-/// --topic /pose --map vx_body=/cmd`, where `/pose`'s message 20 is stamped before message
-/// 19 and `/cmd`'s message 5 (earlier in the file) does not decode. At 545ea2a the bin read
-/// the trajectory first (`Bag::trajectory`), so the error was `/pose`'s stamp order, with its
-/// hint to pass --log-time; now `bag_wants` (src/bin/omnidrive/logs.rs:323) reads the
-/// trajectory's and the mapped topics together, and `read::read` stops at `/cmd`'s message
-/// first. (Streamed and `--strict` agree with each other.)
+/// `convert BAG --topic /pose --map vx_body=/cmd`, where `/pose`'s message 20 is stamped
+/// before message 19 and `/cmd`'s message 5 (earlier in the file) does not decode. The
+/// review found a change from 545ea2a, which read the trajectory first and so told `/pose`'s
+/// stamp order; now the trajectory's topic and the mapped ones are read in one pass, and the
+/// first problem in the file is told: `/cmd`'s message. Kept (one pass, one rule: the first
+/// problem in the file), streamed and `--strict` alike.
 #[test]
-fn topic_and_map_read_together_change_which_error_is_told() {
+fn topic_and_map_read_together_tell_the_first_problem_in_the_file() {
     let topics = [
         ("/pose", "geometry_msgs/msg/PoseStamped"),
         ("/cmd", "geometry_msgs/msg/Twist"),
@@ -899,14 +903,15 @@ fn topic_and_map_read_together_change_which_error_is_told() {
     ];
     let (code, said) = run(&args);
     assert_eq!(code, Some(2), "{said}");
-    // What 545ea2a's binary says.
     assert!(
-        said.contains("topic '/pose', message 20: header stamp 1180000000 ns is before the previous message's 1190000000 ns"),
+        said.contains("topic '/cmd', message 5: the CDR message ends before its last field"),
         "{said}"
     );
+    let strict: Vec<&str> = std::iter::once("--strict").chain(args).collect();
+    assert_eq!(run(&strict), (code, said));
 }
 
-/// FAILS: the shipped fixture `tests/data/bags/odd.mcap` (its `/odom` has a repeated header
+/// FAILED on dbb64e0: the shipped fixture `tests/data/bags/odd.mcap` (its `/odom` has a repeated header
 /// stamp at message 3), `convert --topic /odom --clock /imu/data`: 545ea2a's binary and
 /// `--strict` (reading whole) say the repeated stamp, with the hint to pass --log-time; the
 /// streamed bag says "--clock /imu/data: not a mapped signal" (streamed.rs:45, as in

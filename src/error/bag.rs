@@ -142,6 +142,15 @@ pub enum BagProblem {
         /// This message's stamp, ns.
         stamp: i64,
     },
+    /// A message logged before the one before it in its topic, where the bag's message
+    /// indexes (and chunk spans) say the topic's messages are in log-time order: the indexes
+    /// do not describe the messages (a damaged or badly rewritten bag).
+    IndexOrder {
+        /// The previous message's log time, ns.
+        previous: i64,
+        /// This message's log time, ns.
+        logged: i64,
+    },
     /// A message in a rosbag2 folder's metadata or the MCAP container that cannot be read
     /// (a bad CRC, a record that contradicts the summary): the reader's words.
     Container(String),
@@ -219,6 +228,12 @@ impl fmt::Display for BagProblem {
                 f,
                 "header stamp {stamp} ns is {} the previous message's {previous} ns; read the log time instead with --log-time",
                 if stamp == previous { "the same as" } else { "before" }
+            ),
+            BagProblem::IndexOrder { previous, logged } => write!(
+                f,
+                "it was logged at {logged} ns, before the previous message ({previous} ns), but \
+                 the bag's message index has the topic's messages in log-time order: the index \
+                 does not match the messages (a damaged bag; `mcap recover` rewrites it)"
             ),
             BagProblem::NoMetadata => f.write_str(
                 "a folder without metadata.yaml is not a rosbag2 bag; a recording cut off before it ended has none: give its .mcap file, or rebuild the metadata with `ros2 bag reindex`",

@@ -167,11 +167,41 @@ impl Bag {
             };
             slots.push((t, topics[t].add(pick)));
         }
+        for w in &mut topics {
+            if self.in_log_order(&w.topic) {
+                w.claim_order();
+            }
+        }
         Ok(Plan {
             topics,
             slots,
             signals,
         })
+    }
+
+    /// True when the bag says (by its message indexes, or by the walk that read a bag
+    /// without them) that the messages of `topic`, as they are read (file by file, chunk by
+    /// chunk), are in log-time order: one channel per file, its messages in order, and each
+    /// file's after the previous one's. Then they can be aligned as they are read; and one
+    /// that is not is an error, the indexes not matching the messages.
+    fn in_log_order(&self, topic: &str) -> bool {
+        let mut last: Option<u64> = None;
+        for source in &self.sources {
+            let mut channels = source.channels.values().filter(|c| c.topic == topic);
+            let Some(c) = channels.next() else {
+                continue;
+            };
+            if channels.next().is_some() || !c.in_order {
+                return false;
+            }
+            if let Some((first, end)) = c.span {
+                if last.is_some_and(|l| first < l) {
+                    return false;
+                }
+                last = Some(end);
+            }
+        }
+        true
     }
 
     /// A whole trajectory from one topic (`--topic`): for a Path, Odometry or PoseStamped

@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 
 use super::cdr::Flat;
 use super::records::{self, Unpacker};
+use super::wanted::Wanted;
 use super::{Bag, Plan};
 use crate::error::{BagError, BagProblem, Error, Result};
 use crate::log::stream::{self, Aligner, Feed, Streamed, Tell, Told};
@@ -28,7 +29,7 @@ impl Bag {
         tell: Tell,
     ) -> Result<Streamed> {
         let plan = self.plan(wants)?;
-        if !self.in_log_order(&plan) {
+        if !plan.topics.iter().all(Wanted::claimed) {
             return stream::stream(self.series(wants, stamp)?, options, tell);
         }
         let heads: Vec<Series> = wants
@@ -70,31 +71,6 @@ impl Bag {
             options: options.clone(),
         };
         Ok(stream::pulled(feed, aligner, tell, false))
-    }
-
-    /// True when the messages of every topic of `plan`, as [`Bag::stream`] reads them (file
-    /// by file, chunk by chunk), are in log-time order: one channel per file, its messages in
-    /// order, and each file's after the previous one's.
-    fn in_log_order(&self, plan: &Plan) -> bool {
-        plan.topics.iter().all(|w| {
-            let mut last: Option<u64> = None;
-            for source in &self.sources {
-                let mut channels = source.channels.values().filter(|c| c.topic == w.topic);
-                let Some(c) = channels.next() else {
-                    continue;
-                };
-                if channels.next().is_some() || !c.in_order {
-                    return false;
-                }
-                if let Some((first, end)) = c.span {
-                    if last.is_some_and(|l| first < l) {
-                        return false;
-                    }
-                    last = Some(end);
-                }
-            }
-            true
-        })
     }
 }
 
@@ -155,6 +131,9 @@ impl Feed for Chunks {
         let mut each = |t: usize, log: u64, data: &[u8]| {
             let w = &mut topics[t];
             w.push(log, data, flat)?;
+            if let Some(lie) = w.index_lie() {
+                return Err(lie);
+            }
             if let Some(time) = w.take(header[t], &mut numbers[t]) {
                 for (&want, &n) in feeds[t].iter().zip(&numbers[t]) {
                     if let Err(e) = aligner.push(want, time, n) {

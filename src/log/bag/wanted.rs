@@ -27,6 +27,16 @@ pub(super) struct Wanted {
     pub(super) values: Vec<Vec<f64>>,
     /// Whether the log times came in order (so no sort is needed).
     in_order: bool,
+    /// The bag's indexes say this topic's messages come in log-time order
+    /// ([`Wanted::claim_order`]): one that does not is then an error.
+    claimed: bool,
+    /// The first kept message logged before the one kept before it: its index in the topic,
+    /// its log time and the previous one's.
+    disorder: Option<(u64, i64, i64)>,
+    /// The first kept message's index and log time, and the last kept one's log time (kept
+    /// when the times themselves are handed over: [`Wanted::take`]).
+    first_kept: Option<(u64, i64)>,
+    last_log: Option<i64>,
     /// A JointState's buffers, reused from message to message.
     joints: Joints,
     /// Each pick's joint index in the last JointState (found again when its names change).
@@ -49,6 +59,10 @@ impl Wanted {
             header: Vec::new(),
             values: Vec::new(),
             in_order: true,
+            claimed: false,
+            disorder: None,
+            first_kept: None,
+            last_log: None,
             joints: Joints::default(),
             joint_index: Vec::new(),
             seen: 0,
@@ -60,6 +74,7 @@ impl Wanted {
     /// the file into, then [`Wanted::append`]ed.
     pub(super) fn fresh(&self) -> Wanted {
         let mut w = Wanted::new(&self.topic, self.kind);
+        w.claimed = self.claimed;
         for pick in &self.picks {
             w.add(pick.clone());
         }
@@ -69,11 +84,19 @@ impl Wanted {
     /// Appends what `later` read from the messages after ours (its message indices follow
     /// ours).
     pub(super) fn append(&mut self, later: Wanted) {
-        let reordered = matches!(
-            (self.log.last(), later.log.first()),
-            (Some(&last), Some(&first)) if first < last
-        );
-        self.in_order &= later.in_order && !reordered;
+        let reordered = match (self.last_log, later.first_kept) {
+            (Some(last), Some((k, first))) if first < last => Some((self.seen + k, first, last)),
+            _ => None,
+        };
+        self.in_order &= later.in_order && reordered.is_none();
+        let later_disorder = later
+            .disorder
+            .map(|(k, logged, previous)| (self.seen + k, logged, previous));
+        self.disorder = self.disorder.or(reordered).or(later_disorder);
+        if self.first_kept.is_none() {
+            self.first_kept = later.first_kept.map(|(k, t)| (self.seen + k, t));
+        }
+        self.last_log = later.last_log.or(self.last_log);
         if self.absent.is_none() {
             self.absent = later.absent.map(|e| self.later(e));
         }
@@ -119,9 +142,6 @@ impl Wanted {
         self.seen += 1;
         let at = |p: BagProblem| BagError::on(&self.topic, p).at_message(k);
         let log = ns(log);
-        if self.log.last().is_some_and(|&l| log < l) {
-            self.in_order = false;
-        }
         let stamp = if self.kind == Kind::JointState {
             self.joints.read(data).map_err(at)?;
             if !self.joints.same_names || self.joint_index.len() != self.picks.len() {
@@ -172,11 +192,35 @@ impl Wanted {
             }
             flat.stamp
         };
+        if let Some(previous) = self.last_log
+            && log < previous
+        {
+            self.in_order = false;
+            self.disorder.get_or_insert((k, log, previous));
+        }
+        self.first_kept.get_or_insert((k, log));
+        self.last_log = Some(log);
         self.log.push(log);
         if let Some(s) = stamp {
             self.header.push(s);
         }
         Ok(())
+    }
+
+    /// The bag's indexes say this topic's messages come in log-time order.
+    pub(super) fn claim_order(&mut self) {
+        self.claimed = true;
+    }
+
+    /// Whether the bag's indexes say so ([`Wanted::claim_order`]).
+    pub(super) fn claimed(&self) -> bool {
+        self.claimed
+    }
+
+    /// The error of a message logged out of the order the bag's indexes claim, if one was.
+    pub(super) fn index_lie(&self) -> Option<BagError> {
+        let (k, logged, previous) = self.disorder.filter(|_| self.claimed)?;
+        Some(BagError::on(&self.topic, BagProblem::IndexOrder { previous, logged }).at_message(k))
     }
 
     /// Whether the times by `stamp` are the header stamps (else the log times).
@@ -218,6 +262,9 @@ impl Wanted {
             && let Some(absent) = &self.absent
         {
             return Err(absent.clone().into());
+        }
+        if let Some(lie) = self.index_lie() {
+            return Err(lie.into());
         }
         let use_header = self.uses_header(stamp);
         let source = if use_header { &self.header } else { &self.log };
