@@ -209,8 +209,9 @@ impl<F: Feed> Maker<F> {
         self.phase = Phase::Ended;
     }
 
-    /// Every sample has been pushed: the last rows, then what the log tells at its end, or
-    /// the problem that leaves no row.
+    /// Every sample has been pushed and the rows made: the last batch, then the rows dropped
+    /// at the ends told (unless they were, before the first row), or the problem that leaves
+    /// no row.
     fn last(&mut self) {
         match self.aligner.last(&mut self.out) {
             Ok(dropped) => {
