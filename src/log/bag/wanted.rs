@@ -346,6 +346,45 @@ mod tests {
         w
     }
 
+    /// PoseStampeds logged at `logs` (s), pushed into `w`.
+    fn logged(w: &mut Wanted, logs: &[u64]) {
+        let (mut flat, mut bytes) = (Flat::default(), Vec::new());
+        let m = PoseStamped::default();
+        cdr::encode(&m, &mut bytes).unwrap();
+        for &t in logs {
+            w.push(t * 1_000_000_000, &bytes, &mut flat).unwrap();
+        }
+    }
+
+    /// A message logged before the one before it, where the bag's indexes claim the topic
+    /// is in log-time order, is the error at its index; read by one thread or by two (the
+    /// second half appended, the misplaced message in it or at its start), the same error.
+    #[test]
+    fn a_message_out_of_the_claimed_order_is_located_by_one_thread_or_two() {
+        let logs = [1, 2, 3, 5, 4, 6, 7];
+        let said = |w: &Wanted| w.index_lie().map(|e| e.to_string());
+        let mut one = Wanted::new("/pose", Kind::PoseStamped);
+        one.add(Pick::Leaf(0));
+        logged(&mut one, &logs);
+        assert_eq!(said(&one), None, "not claimed: sorted, no error");
+        one.claim_order();
+        let e = said(&one).expect("claimed");
+        assert!(
+            e.contains("message 4") && e.contains("4000000000 ns"),
+            "{e}"
+        );
+        for cut in 0..=logs.len() {
+            let mut first = Wanted::new("/pose", Kind::PoseStamped);
+            first.add(Pick::Leaf(0));
+            first.claim_order();
+            let mut second = first.fresh();
+            logged(&mut first, &logs[..cut]);
+            logged(&mut second, &logs[cut..]);
+            first.append(second);
+            assert_eq!(said(&first), Some(e.clone()), "cut at {cut}");
+        }
+    }
+
     #[test]
     fn a_stamp_before_the_previous_is_located() {
         let w = wanted(&[1, 3, 2, 4]);
