@@ -36,15 +36,20 @@ impl Scan {
         let two = std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2);
         let middle =
             (two && bytes.len() - first >= SPLIT).then(|| first + (bytes.len() - first) / 2);
-        Scan::split_at(bytes, first, middle)
+        Scan::split_at(bytes, first, middle).map(|(scan, _)| scan)
     }
 
-    /// [`Scan::of`], the walk from `middle` on given to a second thread when there is one.
-    fn split_at(bytes: &[u8], first: usize, middle: Option<usize>) -> Result<Scan, WpilogError> {
+    /// [`Scan::of`], the walk from `middle` on given to a second thread when there is one;
+    /// and whether that thread's walk was kept.
+    fn split_at(
+        bytes: &[u8],
+        first: usize,
+        middle: Option<usize>,
+    ) -> Result<(Scan, bool), WpilogError> {
         let mut scanner = Scanner::new(first);
         let Some(middle) = middle else {
             scanner.walk(bytes, first, usize::MAX)?;
-            return Ok(scanner.scan);
+            return Ok((scanner.scan, false));
         };
         let stop = AtomicBool::new(false);
         std::thread::scope(|scope| {
@@ -57,13 +62,14 @@ impl Scan {
             });
             let merged = scanner.lead(bytes, (first, middle), &rx, stop);
             if !merged? {
-                return Ok(scanner.scan);
+                return Ok((scanner.scan, false));
             }
             let (tail, from) = match second.map(std::thread::ScopedJoinHandle::join) {
                 Ok(Ok(Some((tail, from)))) => (tail, from),
                 Ok(Err(panic)) => std::panic::resume_unwind(panic),
                 _ => unreachable!("the first record came from the second thread"),
             };
+            let kept = tail.is_some();
             match tail {
                 Some(tail) => scanner.replay(bytes, tail)?,
                 // It gave up: walk on alone from its first record.
@@ -71,7 +77,7 @@ impl Scan {
                     scanner.walk(bytes, from, usize::MAX)?;
                 }
             }
-            Ok(scanner.scan)
+            Ok((scanner.scan, kept))
         })
     }
 }
@@ -481,22 +487,22 @@ mod tests {
 
     use datalog::Log;
 
-    /// The scan, or its error, as text.
-    fn said(scan: Result<Scan, WpilogError>) -> String {
+    /// The scan, or its error, as text; and whether the second thread's walk was kept.
+    fn said(scan: Result<(Scan, bool), WpilogError>) -> (String, bool) {
         match scan {
-            Ok(scan) => format!("{scan:?}"),
-            Err(e) => format!("error: {e}"),
+            Ok((scan, kept)) => (format!("{scan:?}"), kept),
+            Err(e) => (format!("error: {e}"), false),
         }
     }
 
-    /// What one thread's walk and the split walk find.
-    fn both(bytes: &[u8], middle: usize) -> (String, String) {
+    /// What one thread's walk and the split walk find, and whether the second thread's walk
+    /// was kept.
+    fn both(bytes: &[u8], middle: usize) -> (String, String, bool) {
         let first = records_start(bytes).expect("a header");
         let middle = first + middle % (bytes.len() - first).max(1);
-        (
-            said(Scan::split_at(bytes, first, None)),
-            said(Scan::split_at(bytes, first, Some(middle))),
-        )
+        let (one, _) = said(Scan::split_at(bytes, first, None));
+        let (split, kept) = said(Scan::split_at(bytes, first, Some(middle)));
+        (one, split, kept)
     }
 
     /// A log of many records: entries started and finished on the way (ids 4 to 6, two
@@ -561,7 +567,7 @@ mod tests {
         ) {
             let mut bytes = log_of(&events);
             bytes.truncate(bytes.len() - cut.min(bytes.len() - 20));
-            let (one, split) = both(&bytes, middle);
+            let (one, split, _) = both(&bytes, middle);
             prop_assert_eq!(one, split);
         }
     }
@@ -584,8 +590,9 @@ mod tests {
             assert!(offsets.binary_search(&from).is_ok());
             let tail = Tail::walk(&bytes, from, &AtomicBool::new(false)).expect("kept");
             assert!(matches!(&tail.parts[..], [Part::Run(run)] if run.start == from));
-            let (one, split) = both(&bytes, middle - first);
+            let (one, split, kept) = both(&bytes, middle - first);
             assert_eq!(one, split);
+            assert!(kept, "the second thread's walk is kept from {middle}");
         }
     }
 
@@ -616,11 +623,11 @@ mod tests {
         // Fewer: kept, one part per control record and per run between them.
         let few = log_of_pairs(3000);
         assert!(tail(&few).is_some_and(|t| t.parts.len() > 1000));
-        for bytes in [&many, &few] {
+        for (bytes, kept) in [(&many, false), (&few, true)] {
             let first = records_start(bytes).unwrap();
-            let one = said(Scan::split_at(bytes, first, None));
+            let (one, _) = said(Scan::split_at(bytes, first, None));
             assert_eq!(
-                one,
+                (one, kept),
                 said(Scan::split_at(bytes, first, Some(bytes.len() / 2)))
             );
         }
