@@ -579,6 +579,20 @@ mod tests {
         let events: Vec<(u8, u32, u64)> = (0..20_000u64).map(|k| (0, k as u32, 10 * k)).collect();
         let bytes = log_of(&events);
         let first = records_start(&bytes).unwrap();
+        // What the walks must find: /a and /b 10 000 records each, in order, every 20 µs from
+        // 0 and from 10 µs.
+        let (scan, _) = Scan::split_at(&bytes, first, Some(bytes.len() / 2)).unwrap();
+        let found: Vec<_> = scan.starts[..2]
+            .iter()
+            .map(|s| (s.name.as_str(), s.count, s.span, s.ordered))
+            .collect();
+        assert_eq!(
+            found,
+            [
+                ("/a", 10_000, Some((0, 199_980)), true),
+                ("/b", 10_000, Some((10, 199_990)), true)
+            ]
+        );
         let mut records = Records::new(&bytes, first);
         let mut offsets = vec![];
         while let Ok(Some(r)) = records.next_record() {
