@@ -223,8 +223,8 @@ pub fn read(source: &Source, turn: f64) -> Result<LogRows> {
         }
         Format::Bag => {
             let bag = open_bag(source)?;
-            let (whole, timed) = bag_wants(&bag, source, wants)?;
-            let streamed = match whole {
+            let (wanted, timed) = bag_wants(&bag, source, wants)?;
+            let streamed = match wanted {
                 // Warnings are errors: read whole, so that each is told (and fails the run)
                 // before any row, as it is without streaming.
                 Wanted::All(wants) if !crate::exit::strict() => {
@@ -289,8 +289,7 @@ fn cut_words(name: &str, at: u64) -> String {
     format!("{name}: {}", log::cut_words(at))
 }
 
-/// The series of a bag: `--topic`'s trajectory first (its times are the clock unless
-/// `--clock` says otherwise), then the mapped signals.
+/// The bag `source` names (a file or a rosbag2 folder) opened, a file cut short warned of.
 fn open_bag(source: &Source) -> Result<bag::Bag> {
     let name = source.name();
     let Stream::File(path) = &source.stream else {
@@ -306,8 +305,9 @@ fn open_bag(source: &Source) -> Result<bag::Bag> {
     Ok(bag)
 }
 
-/// What is read of a bag: the series of these wants (`--topic`'s trajectory first), or a
-/// planned Path's poses (its last message, read) and then these.
+/// What is read of a bag: the series of these wants (`--topic`'s trajectory first: its
+/// times are the clock unless `--clock` says otherwise), or a planned Path's poses (its last
+/// message, read) and then these.
 enum Wanted {
     All(Vec<Want>),
     Path(bag::Trajectory, Vec<Want>),
