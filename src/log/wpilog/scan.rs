@@ -506,13 +506,15 @@ mod tests {
     }
 
     /// A log of many records: entries started and finished on the way (ids 4 to 6, two
-    /// names), a schema entry whose records come anywhere, an entry of a large id; times in
+    /// names), a schema entry whose records come anywhere, entries of large ids; times in
     /// order or not; and now and then a record of an id not started.
     fn log_of(events: &[(u8, u32, u64)]) -> Vec<u8> {
         let mut log = Log::new();
         log.start(1, "/a", "double").start(2, "/b", "int64");
         log.start(3, "/.schema/struct:P", "structschema");
-        log.start(70_000, "/big", "double");
+        // Large ids: one past the sums' dense vector, and one far beyond it.
+        log.start(70_000, "/big", "double")
+            .start(DENSE, "/edge", "double");
         let mut live = [false; 3];
         for &(kind, id, micros) in events {
             let k = (id % 3) as usize;
@@ -535,7 +537,7 @@ mod tests {
                     log.double(4 + k as u32, micros, 1.0);
                 }
                 5 => {
-                    log.double(70_000, micros, 1.0);
+                    log.double(if id % 2 == 0 { 70_000 } else { DENSE }, micros, 1.0);
                 }
                 6 => {
                     log.double(9, micros, 1.0);
