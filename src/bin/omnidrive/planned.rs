@@ -58,8 +58,9 @@ impl At {
     }
 
     /// A failure to write the output, `e`, unless the log has an error of its own: that one
-    /// (named after `source`) comes first, as reading the log whole tells it before any row is written (and what
-    /// the log still had to tell, rows dropped at the ends, is told now).
+    /// (named after `source`) comes first, as reading the log whole tells it before any row
+    /// is written (and what the log still had to tell, rows dropped at the ends, is told
+    /// now).
     pub fn output_failure(&self, e: omnidrive::Error, source: &str) -> anyhow::Error {
         match self.log.as_ref().and_then(RowTimes::verdict) {
             Some(log) => anyhow::Error::from(log).context(source.to_string()),
