@@ -25,13 +25,12 @@ pub(super) struct Wanted {
     header: Vec<i64>,
     /// One column per pick.
     pub(super) values: Vec<Vec<f64>>,
-    /// Whether the log times came in order (so no sort is needed).
-    in_order: bool,
     /// The bag's indexes say this topic's messages come in log-time order
     /// ([`Wanted::claim_order`]): one that does not is then an error.
     claimed: bool,
     /// The first kept message logged before the one kept before it: its index in the topic,
-    /// its log time and the previous one's.
+    /// its log time and the previous one's (None: the log times came in order, and no sort
+    /// is needed).
     disorder: Option<(u64, i64, i64)>,
     /// The first kept message's index and log time, and the last kept one's log time (kept
     /// when the times themselves are handed over: [`Wanted::take`]).
@@ -58,7 +57,6 @@ impl Wanted {
             log: Vec::new(),
             header: Vec::new(),
             values: Vec::new(),
-            in_order: true,
             claimed: false,
             disorder: None,
             first_kept: None,
@@ -88,7 +86,6 @@ impl Wanted {
             (Some(last), Some((k, first))) if first < last => Some((self.seen + k, first, last)),
             _ => None,
         };
-        self.in_order &= later.in_order && reordered.is_none();
         let later_disorder = later
             .disorder
             .map(|(k, logged, previous)| (self.seen + k, logged, previous));
@@ -195,7 +192,6 @@ impl Wanted {
         if let Some(previous) = self.last_log
             && log < previous
         {
-            self.in_order = false;
             self.disorder.get_or_insert((k, log, previous));
         }
         self.first_kept.get_or_insert((k, log));
@@ -253,7 +249,8 @@ impl Wanted {
     /// The messages' times by `stamp`, in log-time order, and that order when it is not the
     /// file's (for the columns); header stamps checked to increase.
     pub(super) fn times(&self, stamp: Stamp) -> Result<(Vec<i64>, Option<Vec<usize>>)> {
-        let order: Option<Vec<usize>> = (!self.in_order).then(|| {
+        // Sorted only when a message came logged before the one before it.
+        let order: Option<Vec<usize>> = self.disorder.is_some().then(|| {
             let mut order: Vec<usize> = (0..self.log.len()).collect();
             order.sort_by_key(|&i| self.log[i]);
             order
