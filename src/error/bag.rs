@@ -214,6 +214,32 @@ impl fmt::Display for BagProblem {
                 f,
                 "{found}: only ROS 2 messages (schema encoding ros2msg, message encoding cdr) are read"
             ),
+            BagProblem::TooShort { .. }
+            | BagProblem::BadMessage(_)
+            | BagProblem::NoOrientation
+            | BagProblem::NoMessage
+            | BagProblem::StampOrder { .. }
+            | BagProblem::IndexOrder { .. } => self.fmt_message(f),
+            BagProblem::NoMetadata => f.write_str(
+                "a folder without metadata.yaml is not a rosbag2 bag; a recording cut off before it ended has none: give its .mcap file, or rebuild the metadata with `ros2 bag reindex`",
+            ),
+            BagProblem::Metadata(text) => write!(f, "metadata.yaml: {text}"),
+            BagProblem::Storage { found } if found == "sqlite3" => f.write_str(
+                "the bag is stored in sqlite3, which is not read; convert it to MCAP with `ros2 bag convert` (storage_id: mcap)",
+            ),
+            BagProblem::Storage { found } => write!(
+                f,
+                "the bag's storage is '{found}', which is not read (only mcap is)"
+            ),
+            BagProblem::Io(text) => f.write_str(text),
+        }
+    }
+}
+
+impl BagProblem {
+    /// The problems of one message (its bytes, its heading, its place in the topic's order).
+    fn fmt_message(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
             BagProblem::TooShort { length } => write!(
                 f,
                 "the CDR message ends before its last field ({length} bytes)"
@@ -227,7 +253,11 @@ impl fmt::Display for BagProblem {
             BagProblem::StampOrder { previous, stamp } => write!(
                 f,
                 "header stamp {stamp} ns is {} the previous message's {previous} ns; read the log time instead with --log-time",
-                if stamp == previous { "the same as" } else { "before" }
+                if stamp == previous {
+                    "the same as"
+                } else {
+                    "before"
+                }
             ),
             BagProblem::IndexOrder { previous, logged } => write!(
                 f,
@@ -235,18 +265,7 @@ impl fmt::Display for BagProblem {
                  the bag's message index has the topic's messages in log-time order: the index \
                  does not match the messages (a damaged bag; `mcap recover` rewrites it)"
             ),
-            BagProblem::NoMetadata => f.write_str(
-                "a folder without metadata.yaml is not a rosbag2 bag; a recording cut off before it ended has none: give its .mcap file, or rebuild the metadata with `ros2 bag reindex`",
-            ),
-            BagProblem::Metadata(text) => write!(f, "metadata.yaml: {text}"),
-            BagProblem::Storage { found } if found == "sqlite3" => f.write_str(
-                "the bag is stored in sqlite3, which is not read; convert it to MCAP with `ros2 bag convert` (storage_id: mcap)",
-            ),
-            BagProblem::Storage { found } => write!(
-                f,
-                "the bag's storage is '{found}', which is not read (only mcap is)"
-            ),
-            BagProblem::Io(text) => f.write_str(text),
+            _ => unreachable!("not a message's problem: {self:?}"),
         }
     }
 }
