@@ -13,6 +13,8 @@ use proptest::prelude::*;
 #[path = "common/datalog.rs"]
 mod datalog;
 use datalog::Log;
+#[path = "common/mcap_writer.rs"]
+mod mcap_writer;
 
 /// Our names of the entries `/e0`, `/e1`, … (`gyro` is an angle: unwrapped).
 const OURS: [&str; 4] = ["x", "gyro", "y", "omega"];
@@ -70,6 +72,24 @@ fn rows_whole(aligned: &Aligned) -> Vec<Vec<u64>> {
         .collect()
 }
 
+/// The error `whole` of reading a log whole is the streamed log's: refused before any row,
+/// or its verdict once up to `stop` rows are read (the rows end with an error, unless the
+/// command stopped first).
+fn same_error(streamed: omnidrive::Result<Streamed>, whole: &omnidrive::Error, stop: usize) {
+    let said = whole.to_string();
+    match streamed {
+        Err(early) => assert_eq!(early.to_string(), said),
+        Ok(s) => {
+            let (_, error) = rows_of(s.table, stop);
+            let verdict = s.rows.settle().expect("the log's error");
+            assert_eq!(verdict.to_string(), said);
+            if error.is_none() {
+                assert!(stop < usize::MAX);
+            }
+        }
+    }
+}
+
 /// A log of `signals` (each a list of (µs, value)), its records in the order of `order`
 /// (indices into all the records, signal by signal), then `cut` bytes cut off its end.
 fn build(signals: &[Vec<(u64, f64)>], order: &[usize], cut: usize) -> Vec<u8> {
@@ -123,19 +143,7 @@ fn same_as_whole(bytes: Vec<u8>, wants: &[Want], options: &AlignOptions, stop: u
             }
         }
         Err(e) => {
-            let said = e.to_string();
-            match streamed {
-                Err(early) => assert_eq!(early.to_string(), said),
-                Ok(s) => {
-                    let (_, error) = rows_of(s.table, stop);
-                    let verdict = s.rows.settle().expect("the log's error");
-                    assert_eq!(verdict.to_string(), said);
-                    // The rows end with an error, unless the command stopped first.
-                    if error.is_none() {
-                        assert!(stop < usize::MAX);
-                    }
-                }
-            }
+            same_error(streamed, &e, stop);
             // Nothing told that reading whole would not have told: at most the cut.
             assert!(heard.lock().unwrap().iter().all(|t| t.starts_with("cut")));
         }
@@ -468,42 +476,16 @@ fn cdr_of(topic: usize, m: &Message) -> Vec<u8> {
 /// order of `order` (indices into all the messages, topic by topic) in chunks of about
 /// `chunk` bytes; `indexed`: with chunk and message indexes (else a reader reads it through).
 fn bag_of(topics: &[Vec<Message>], order: &[usize], chunk: u64, indexed: bool) -> Vec<u8> {
-    let mut out = std::io::Cursor::new(Vec::new());
-    let options = mcap::WriteOptions::new()
-        .compression(None)
-        .chunk_size(Some(chunk))
-        .emit_chunk_indexes(indexed)
-        .emit_message_indexes(indexed);
-    let mut writer = mcap::Writer::with_options(&mut out, options).unwrap();
-    let mut channels = Vec::new();
-    for (topic, kind) in TOPICS {
-        let schema = writer.add_schema(kind, "ros2msg", b"").unwrap();
-        channels.push(
-            writer
-                .add_channel(schema, topic, "cdr", &std::collections::BTreeMap::new())
-                .unwrap(),
-        );
-    }
     let all: Vec<(usize, Message)> = topics
         .iter()
         .enumerate()
         .flat_map(|(k, ms)| ms.iter().map(move |m| (k, *m)))
         .collect();
-    for (sequence, &i) in order.iter().enumerate() {
+    let messages = order.iter().map(|&i| {
         let (k, m) = all[i];
-        let header = mcap::records::MessageHeader {
-            channel_id: channels[k],
-            sequence: sequence as u32,
-            log_time: m.log,
-            publish_time: m.log,
-        };
-        writer
-            .write_to_known_channel(&header, &cdr_of(k, &m))
-            .unwrap();
-    }
-    writer.finish().unwrap();
-    drop(writer);
-    out.into_inner()
+        (k, m.log, cdr_of(k, &m))
+    });
+    mcap_writer::bag(&TOPICS, messages, chunk, indexed)
 }
 
 /// Checks that streaming the bag at `path` gives what reading it whole gives; `stop` rows
@@ -540,18 +522,7 @@ fn bag_same_as_whole(
             assert_eq!(*heard.lock().unwrap(), told);
         }
         Err(e) => {
-            let said = e.to_string();
-            match streamed {
-                Err(early) => assert_eq!(early.to_string(), said),
-                Ok(s) => {
-                    let (_, error) = rows_of(s.table, stop);
-                    let verdict = s.rows.settle().expect("the bag's error");
-                    assert_eq!(verdict.to_string(), said);
-                    if error.is_none() {
-                        assert!(stop < usize::MAX);
-                    }
-                }
-            }
+            same_error(streamed, &e, stop);
             assert!(heard.lock().unwrap().is_empty());
         }
     }

@@ -13,6 +13,8 @@ use omnidrive::log::{self, AlignOptions, Clock, Tell, Told, Want};
 #[path = "common/datalog.rs"]
 mod datalog;
 use datalog::Log;
+#[path = "common/mcap_writer.rs"]
+mod mcap_writer;
 
 mod common;
 
@@ -217,36 +219,10 @@ fn cdr(kind: &str, m: &Msg) -> Vec<u8> {
 /// An MCAP file (mcap crate) of `topics` ((name, type), one channel each, or two when a name
 /// comes twice), the messages in the order given, in chunks of about `chunk` bytes.
 fn bag(topics: &[(&str, &str)], messages: &[Msg], chunk: u64, indexed: bool) -> Vec<u8> {
-    let mut out = std::io::Cursor::new(Vec::new());
-    let options = mcap::WriteOptions::new()
-        .compression(None)
-        .chunk_size(Some(chunk))
-        .emit_chunk_indexes(indexed)
-        .emit_message_indexes(indexed);
-    let mut writer = mcap::Writer::with_options(&mut out, options).unwrap();
-    let mut channels = Vec::new();
-    for (topic, kind) in topics {
-        let schema = writer.add_schema(kind, "ros2msg", b"").unwrap();
-        channels.push(
-            writer
-                .add_channel(schema, topic, "cdr", &std::collections::BTreeMap::new())
-                .unwrap(),
-        );
-    }
-    for (sequence, m) in messages.iter().enumerate() {
-        let header = mcap::records::MessageHeader {
-            channel_id: channels[m.topic],
-            sequence: sequence as u32,
-            log_time: m.log,
-            publish_time: m.log,
-        };
-        writer
-            .write_to_known_channel(&header, &cdr(topics[m.topic].1, m))
-            .unwrap();
-    }
-    writer.finish().unwrap();
-    drop(writer);
-    out.into_inner()
+    let messages = messages
+        .iter()
+        .map(|m| (m.topic, m.log, cdr(topics[m.topic].1, m)));
+    mcap_writer::bag(topics, messages, chunk, indexed)
 }
 
 /// `n` messages of topic 0, 10 ms apart from 1 s, stamped as logged, x = k / 100.
