@@ -289,6 +289,17 @@ fn all_rows(table: omnidrive::io::Table) -> Result<Vec<u64>, String> {
     }
 }
 
+/// A bag in `dir` of 50 `/pose` PoseStampeds in log-time order (as [`pose_messages`]),
+/// message 30's x (and so its yaw) a NaN.
+fn nan_pose_bag(dir: &std::path::Path) -> std::path::PathBuf {
+    let path = dir.join("nan.mcap");
+    let mut messages = pose_messages(50);
+    messages[30].x = f64::NAN;
+    let topics = [("/pose", "geometry_msgs/msg/PoseStamped")];
+    std::fs::write(&path, bag(&topics, &messages, 1000, true)).unwrap();
+    path
+}
+
 /// FAILED on dbb64e0: a bag whose messages are in log-time order, one of them a NaN, read with a
 /// `--clock` that names no mapped signal. Reading whole, `align` checks the series
 /// (`prepare`: the NaN) before it looks for the clock: "NaN is not a finite number".
@@ -299,11 +310,7 @@ fn all_rows(table: omnidrive::io::Table) -> Result<Vec<u64>, String> {
 #[test]
 fn a_bags_clock_not_mapped_hides_its_own_error() {
     let dir = scratch();
-    let path = dir.path().join("nan.mcap");
-    let mut messages = pose_messages(50);
-    messages[30].x = f64::NAN;
-    let topics = [("/pose", "geometry_msgs/msg/PoseStamped")];
-    std::fs::write(&path, bag(&topics, &messages, 1000, true)).unwrap();
+    let path = nan_pose_bag(dir.path());
     let options = AlignOptions {
         clock: Clock::Of("/nowhere".into()),
         from_clock_start: true,
@@ -326,11 +333,7 @@ fn a_bags_clock_not_mapped_hides_its_own_error() {
 #[test]
 fn a_bags_clock_not_mapped_hides_its_own_error_on_the_command_line() {
     let dir = scratch();
-    let path = dir.path().join("nan.mcap");
-    let mut messages = pose_messages(50);
-    messages[30].x = f64::NAN;
-    let topics = [("/pose", "geometry_msgs/msg/PoseStamped")];
-    std::fs::write(&path, bag(&topics, &messages, 1000, true)).unwrap();
+    let path = nan_pose_bag(dir.path());
     let bag = path.to_str().unwrap();
     let args = [
         "convert",
