@@ -446,11 +446,9 @@ pub fn inspect(path: &std::path::Path, out: &mut dyn std::io::Write) -> Result<(
     let inventory = match Format::of_path(path) {
         Format::Wpilog => {
             let bytes = whole(&Stream::File(path.to_path_buf()))?;
-            let inventory = log::wpilog::inventory(&bytes).with_context(|| name.clone())?;
-            if let Some(at) = log::wpilog::read(&bytes, &[])
-                .ok()
-                .and_then(|r| r.truncated_at)
-            {
+            let (inventory, cut) =
+                log::wpilog::inventory_and_cut(&bytes).with_context(|| name.clone())?;
+            if let Some(at) = cut {
                 crate::exit::warn(format_args!(
                     "{name}: the log is cut short inside the record at byte {at}: listed up to \
                      the record before it"

@@ -40,6 +40,12 @@ const SCHEMA_PREFIX: &str = "/.schema/struct:";
 /// started again, with the same name and type, is one item). A log cut short lists the
 /// records before the cut.
 pub fn inventory(bytes: &[u8]) -> Result<Inventory> {
+    inventory_and_cut(bytes).map(|(inventory, _)| inventory)
+}
+
+/// [`inventory`], and the byte where the log is cut short inside a record, if it is (what
+/// [`Read::truncated_at`] says), from the same single pass.
+pub fn inventory_and_cut(bytes: &[u8]) -> Result<(Inventory, Option<u64>)> {
     let scan = Scan::of(bytes)?;
     let mut items: Vec<Item> = Vec::new();
     let mut seen: HashMap<(&str, &str), usize> = HashMap::new();
@@ -68,10 +74,11 @@ pub fn inventory(bytes: &[u8]) -> Result<Inventory> {
             }
         }
     }
-    Ok(Inventory {
+    let inventory = Inventory {
         kind: "WPILib data log",
         items,
-    })
+    };
+    Ok((inventory, scan.cut.map(|c| c.offset as u64)))
 }
 
 /// What [`read`] gives: the series, and where the file was cut short, if it was.
