@@ -48,7 +48,33 @@ pub fn push_shortest(buf: &mut Vec<u8>, fmt: &mut zmij::Buffer, v: f64) {
     if v.abs() >= 1e16 {
         buf.extend(text.iter().filter(|&&b| b != b'+'));
     } else {
+        push_short(buf, text);
+    }
+}
+
+/// Appends `text` (at most 24 bytes, a number's) to `buf` by 8-byte words, the last one
+/// overlapping: a few moves instead of a call of `memcpy` for each number.
+#[inline]
+fn push_short(buf: &mut Vec<u8>, text: &[u8]) {
+    let n = text.len();
+    if !(8..=24).contains(&n) {
         buf.extend_from_slice(text);
+        return;
+    }
+    buf.reserve(n);
+    let start = buf.len();
+    // SAFETY: `reserve` made room for `n` more bytes; every word read lies inside `text`
+    // (8 <= n) and every word written inside the `n` bytes after `start`, which are all
+    // written (the words cover 0..n) before the length takes them in.
+    unsafe {
+        let src = text.as_ptr();
+        let dst = buf.as_mut_ptr().add(start);
+        std::ptr::copy_nonoverlapping(src, dst, 8);
+        if n > 16 {
+            std::ptr::copy_nonoverlapping(src.add(8), dst.add(8), 8);
+        }
+        std::ptr::copy_nonoverlapping(src.add(n - 8), dst.add(n - 8), 8);
+        buf.set_len(start + n);
     }
 }
 
@@ -134,6 +160,23 @@ mod tests {
         for field in text.lines().skip(1).flat_map(|l| l.split(',')) {
             let x: f64 = field.parse().unwrap();
             assert_eq!(ryu::Buffer::new().format_finite(x), field);
+        }
+    }
+
+    /// Every length a number's text can have, after every length of what is already in the
+    /// buffer: the bytes appended are the text's, nothing else moves.
+    #[test]
+    fn short_texts_are_appended_whole() {
+        let source: Vec<u8> = (b'a'..=b'z').collect();
+        for before in 0..40 {
+            for n in 0..=24 {
+                let mut buf: Vec<u8> = source.iter().cycle().take(before).copied().collect();
+                buf.shrink_to_fit();
+                let mut want = buf.clone();
+                push_short(&mut buf, &source[..n]);
+                want.extend_from_slice(&source[..n]);
+                assert_eq!(buf, want, "{before} bytes before, {n} appended");
+            }
         }
     }
 

@@ -44,7 +44,7 @@ pub(super) struct Track<'a, W: Write> {
     writer: RowWriter<W>,
     scratch: Vec<f64>,
     delta: Vec<f64>,
-    previous: Option<Previous>,
+    previous: Option<Box<Previous>>,
     /// With positions or a gyro the first row waits for the first interval, whose twist
     /// (positions) or heading rate (gyro) it takes.
     delayed: bool,
@@ -162,7 +162,7 @@ impl<'a, W: Write> Track<'a, W> {
         } else {
             self.write(out, line, false)?;
         }
-        self.previous = Some(Previous {
+        self.previous = Some(Box::new(Previous {
             t,
             line,
             pose,
@@ -171,7 +171,7 @@ impl<'a, W: Write> Track<'a, W> {
             angles: values.to_vec(),
             gyro,
             sc: start_sc,
-        });
+        }));
         Ok(())
     }
 
