@@ -5,11 +5,13 @@
 //! thread would have read; else this thread walks on alone).
 //!
 //! A record's meaning depends on the Start records before it (which entry its id names), which
-//! the second thread does not know: it sums each id's records between two control records
-//! (count, earliest, latest, order), and keeps where each control record is. This thread then
-//! replays the second one's walk in file order: a control record read again where it lies, a
-//! run of records merged by id, or read again record by record when it holds the records of
-//! a schema entry (whose text is wanted) or of an id not started (an error, at its record).
+//! a walk that only sums does not need to know: each thread sums each id's records between
+//! two control records (count, earliest, latest, order), and keeps where each control record
+//! is ([`Tail`]). This thread then replays the walks in file order: a control record read
+//! again where it lies, a run of records merged by id, or read again record by record when it
+//! holds the records of a schema entry (whose text is wanted) or of an id not started (an
+//! error, at its record). Summing is the cheaper walk (a record costs a slot of a vector
+//! instead of the entry's lookup), so this thread sums its half too.
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -58,26 +60,24 @@ impl Scan {
             let second = std::thread::Builder::new().spawn_scoped(scope, move || {
                 let from = sync(bytes, middle);
                 let _ = tx.send(from);
-                from.map(|from| (Tail::walk(bytes, from, stop), from))
+                from.map(|from| (Tail::walk(bytes, from, usize::MAX, stop), from))
             });
             let merged = scanner.lead(bytes, (first, middle), &rx, stop);
             if !merged? {
                 return Ok((scanner.scan, false));
             }
-            let (tail, from) = match second.map(std::thread::ScopedJoinHandle::join) {
-                Ok(Ok(Some((tail, from)))) => (tail, from),
+            let tail = match second.map(std::thread::ScopedJoinHandle::join) {
+                Ok(Ok(Some((tail, _)))) => tail,
                 Ok(Err(panic)) => std::panic::resume_unwind(panic),
                 _ => unreachable!("the first record came from the second thread"),
             };
-            let kept = tail.is_some();
-            match tail {
-                Some(tail) => scanner.replay(bytes, tail)?,
-                // It gave up: walk on alone from its first record.
-                None => {
-                    scanner.walk(bytes, from, usize::MAX)?;
-                }
+            // Where it gave up, if it did: walk on alone from there.
+            let gave_up = tail.end;
+            scanner.replay(bytes, tail)?;
+            if let Some(at) = gave_up {
+                scanner.walk(bytes, at, usize::MAX)?;
             }
-            Ok((scanner.scan, kept))
+            Ok((scanner.scan, gave_up.is_none()))
         })
     }
 }
@@ -116,9 +116,19 @@ impl Scanner {
         stop: &AtomicBool,
     ) -> Result<bool, WpilogError> {
         let merged = (|| {
-            let Some(mut at) = self.walk(bytes, first, middle)? else {
+            // Summed, then replayed; on the scanner's own walk past where the sums gave up.
+            let head = Tail::walk(bytes, first, middle, &AtomicBool::new(false));
+            let Some(mut at) = head.end else {
+                self.replay(bytes, head)?;
                 return Ok(false);
             };
+            self.replay(bytes, head)?;
+            if at < middle {
+                match self.walk(bytes, at, middle)? {
+                    Some(to) => at = to,
+                    None => return Ok(false),
+                }
+            }
             let from = from.recv().ok().flatten();
             if let Some(from) = from
                 && at < from
@@ -239,7 +249,8 @@ impl Scanner {
         Ok(())
     }
 
-    /// The second thread's walk, from where this thread's stopped, replayed in file order.
+    /// A summed walk ([`Tail::walk`]) that starts where this thread's stopped, replayed in
+    /// file order.
     fn replay(&mut self, bytes: &[u8], tail: Tail) -> Result<(), WpilogError> {
         for part in tail.parts {
             match part {
@@ -290,13 +301,21 @@ impl Started {
     }
 }
 
-/// The first record at or after `middle` that the second thread trusts: the first offset
-/// from which [`TRUST`] records follow one another without reaching the end (a guess, which
-/// only speeds the walk up when right: see [`Scan::split_at`]); None when there is none
-/// within [`SEARCH`] bytes.
+/// Candidates tried after the first one trusted, for a walk that ends sooner.
+const CLOSER: usize = 1 << 12;
+
+/// The first record at or after `middle` that the second thread trusts: the record after
+/// [`TRUST`] records that follow one another without reaching the end from an offset in
+/// [`SEARCH`] bytes from `middle` (a guess, which only speeds the walk up when right: see
+/// [`Scan::split_at`]); None when there is none.
+///
+/// The first such offset can lie inside a payload, its "record" a size that skips far ahead
+/// before the walk falls in step with the true records (13 MB in a log of 5 M doubles): of
+/// the offsets after it, up to [`CLOSER`] of them and before its walk's end, the one whose
+/// walk ends first is taken. The walk from the record boundary nearest `middle` ends
+/// [`TRUST`] records after it; a skip ends later, and leaves this thread its bytes to walk.
 fn sync(bytes: &[u8], middle: usize) -> Option<usize> {
-    let end = bytes.len().min(middle.saturating_add(SEARCH));
-    (middle..end).find_map(|from| {
+    let trusted = |from: usize| {
         let mut records = Records::new(bytes, from);
         for _ in 0..TRUST {
             match records.next_record() {
@@ -306,14 +325,23 @@ fn sync(bytes: &[u8], middle: usize) -> Option<usize> {
             }
         }
         Some(records.pos())
-    })
+    };
+    let end = bytes.len().min(middle.saturating_add(SEARCH));
+    let (from, to) = (middle..end).find_map(|from| Some((from, trusted(from)?)))?;
+    let closer = (from + CLOSER).min(to).min(end);
+    Some((from + 1..closer).filter_map(trusted).fold(to, usize::min))
 }
 
-/// The second thread's walk: its records summed by id between control records.
+/// A summed walk (the second thread's, and this thread's to the middle): its records summed
+/// by id between control records.
 #[derive(Debug, Default)]
 struct Tail {
     parts: Vec<Part>,
     cut: Option<Cut>,
+    /// Where it stopped before the records ended (a bound, the stop flag, or more than
+    /// [`PARTS`] parts): the offset of the record it did not read. None: they ended (or were
+    /// cut).
+    end: Option<usize>,
 }
 
 /// A part of the second thread's walk.
@@ -350,23 +378,24 @@ struct Sum {
 /// Ids summed in a plain vector rather than a map.
 const DENSE: u32 = 1 << 12;
 
-/// Parts (control records, and the runs between them) the second thread keeps at most: past
-/// them it gives up, and this thread walks on alone. Their memory grows with the control
-/// records' count, and a run of a few records saves the replay nothing.
+/// Parts (control records, and the runs between them) a summed walk keeps at most: past
+/// them it gives up, and this thread walks on alone from there. Their memory grows with the
+/// control records' count, and a run of a few records saves the replay nothing.
 const PARTS: usize = 1 << 14;
 
 impl Tail {
-    /// Walks the records from `from` to the end (or until `stop`); None when it gave up (more
-    /// than [`PARTS`] parts).
-    fn walk(bytes: &[u8], from: usize, stop: &AtomicBool) -> Option<Tail> {
+    /// Walks the records from `from`, stopping before the first that starts at or after
+    /// `until`, at `stop`, or past [`PARTS`] parts.
+    fn walk(bytes: &[u8], from: usize, until: usize, stop: &AtomicBool) -> Tail {
         let mut tail = Tail::default();
         let mut run = Sums::new(from);
         let mut records = Records::new(bytes, from);
         for k in 0usize.. {
-            if k % 4096 == 0 && stop.load(Ordering::Relaxed) {
+            let at = records.pos();
+            if at >= until || (k % 4096 == 0 && stop.load(Ordering::Relaxed)) {
+                tail.end = Some(at);
                 break;
             }
-            let at = records.pos();
             let r = match records.next_record() {
                 Ok(Some(r)) => r,
                 Ok(None) => break,
@@ -379,14 +408,15 @@ impl Tail {
                 tail.parts.extend(run.take(at, records.pos()));
                 tail.parts.push(Part::Control(r.offset));
                 if tail.parts.len() > PARTS {
-                    return None;
+                    tail.end = Some(records.pos());
+                    return tail;
                 }
             } else {
                 run.add(r.id, r.micros);
             }
         }
         tail.parts.extend(run.take(records.pos(), records.pos()));
-        Some(tail)
+        tail
     }
 }
 
@@ -604,7 +634,8 @@ mod tests {
             let from = sync(&bytes, middle).expect("a first record");
             // A record of the walk from the first: the second thread's walk is kept.
             assert!(offsets.binary_search(&from).is_ok());
-            let tail = Tail::walk(&bytes, from, &AtomicBool::new(false)).expect("kept");
+            let tail = Tail::walk(&bytes, from, usize::MAX, &AtomicBool::new(false));
+            assert_eq!(tail.end, None, "kept");
             assert!(matches!(&tail.parts[..], [Part::Run(run)] if run.start == from));
             let (one, split, kept) = both(&bytes, middle - first);
             assert_eq!(one, split);
@@ -612,9 +643,62 @@ mod tests {
         }
     }
 
-    /// A log of more control records after its middle than the second thread keeps: it
-    /// gives up (its memory would grow with their count, each run holding a record or two),
-    /// and the scan is still the one-thread scan. Runs of a large id reuse one vector.
+    /// A payload that reads as a record whose size skips far ahead onto a true record (from
+    /// where the walk goes on in step): the second thread starts from the true records after
+    /// it, not past the skip.
+    #[test]
+    fn a_skip_ahead_is_not_where_the_second_thread_starts() {
+        // 2000 doubles, a record whose payload is a header (id 1, a 4-byte size, 1-byte
+        // time), 2000 doubles; the size lands on the 1000th of those.
+        let log_with = |size: u32| {
+            let mut log = Log::new();
+            log.start(1, "/a", "double").start(2, "/raw", "raw");
+            for k in 0..2000u64 {
+                log.double(1, 1000 + k, 1.0);
+            }
+            let mut fake = vec![0x0c, 1];
+            fake.extend(size.to_le_bytes());
+            fake.push(0);
+            let at = log.0.len();
+            log.record(2, 5000, &fake);
+            for k in 0..2000u64 {
+                log.double(1, 5000 + k, 1.0);
+            }
+            (log.bytes(), at)
+        };
+        let offsets = |bytes: &[u8]| {
+            let mut records = Records::new(bytes, records_start(bytes).unwrap());
+            let mut offsets = vec![];
+            while let Ok(Some(r)) = records.next_record() {
+                offsets.push(r.offset);
+            }
+            offsets
+        };
+        let (bytes, raw) = log_with(0);
+        let all = offsets(&bytes);
+        let after = all.iter().position(|&o| o == raw).unwrap() + 1;
+        // The fake header is the raw record's 7-byte payload, its last bytes.
+        let fake = all[after] - 7;
+        assert!(fake > raw);
+        let size = all[after + 1000] - fake - 7;
+        let (bytes, _) = log_with(size as u32);
+        assert_eq!(offsets(&bytes), all);
+        // The walk from the fake header is trusted, and ends TRUST - 1 records past the skip.
+        let mut skip = Records::new(&bytes, fake);
+        for _ in 0..TRUST {
+            assert!(matches!(skip.next_record(), Ok(Some(_))));
+        }
+        assert_eq!(skip.pos(), all[after + 1000 + TRUST - 1]);
+        // The second thread starts TRUST records after the raw one.
+        assert_eq!(sync(&bytes, fake), Some(all[after + TRUST]));
+        let first = records_start(&bytes).unwrap();
+        let (one, _) = said(Scan::split_at(&bytes, first, None));
+        assert_eq!((one, true), said(Scan::split_at(&bytes, first, Some(fake))));
+    }
+
+    /// A log of more control records after its middle than a summed walk keeps: the second
+    /// thread gives up (its memory would grow with their count, each run holding a record or
+    /// two), and the scan is still the one-thread scan. Runs of a large id reuse one vector.
     #[test]
     fn many_control_records_are_walked_on_one_thread() {
         // 4000 records of an entry, then `pairs` control records each before a record of id
@@ -632,13 +716,14 @@ mod tests {
         };
         let tail = |bytes: &[u8]| {
             let from = sync(bytes, bytes.len() / 2).expect("a first record");
-            Tail::walk(bytes, from, &AtomicBool::new(false))
+            Tail::walk(bytes, from, usize::MAX, &AtomicBool::new(false))
         };
         let many = log_of_pairs(4 * PARTS as u64);
-        assert!(tail(&many).is_none());
+        let gave_up = tail(&many);
+        assert!(gave_up.end.is_some() && gave_up.parts.len() == PARTS + 1);
         // Fewer: kept, one part per control record and per run between them.
         let few = log_of_pairs(3000);
-        assert!(tail(&few).is_some_and(|t| t.parts.len() > 1000));
+        assert!(tail(&few).end.is_none() && tail(&few).parts.len() > 1000);
         for (bytes, kept) in [(&many, false), (&few, true)] {
             let first = records_start(bytes).unwrap();
             let (one, _) = said(Scan::split_at(bytes, first, None));
@@ -647,5 +732,34 @@ mod tests {
                 said(Scan::split_at(bytes, first, Some(bytes.len() / 2)))
             );
         }
+    }
+
+    /// More control records before the middle than a summed walk keeps: this thread's own
+    /// summed walk gives up, walks on to the middle record by record, and the scan is still
+    /// the one-thread scan, the second thread's walk kept.
+    #[test]
+    fn many_control_records_before_the_middle() {
+        let mut log = Log::new();
+        log.start(1, "/a", "double").start(2, "/w", "double");
+        let pairs = 2 * PARTS as u64;
+        for k in 0..pairs {
+            log.metadata(1).double(2, k, 2.0);
+        }
+        for k in 0..6 * pairs {
+            log.double(1, k, 1.0);
+        }
+        let bytes = log.bytes();
+        let first = records_start(&bytes).unwrap();
+        let head = Tail::walk(&bytes, first, bytes.len() / 2, &AtomicBool::new(false));
+        assert!(
+            head.end.is_some_and(|at| at < bytes.len() / 4),
+            "{:?}",
+            head.end
+        );
+        let (one, _) = said(Scan::split_at(&bytes, first, None));
+        assert_eq!(
+            (one, true),
+            said(Scan::split_at(&bytes, first, Some(bytes.len() / 2)))
+        );
     }
 }
