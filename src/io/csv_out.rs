@@ -15,7 +15,8 @@ const BLOCK: usize = 1 << 16;
 pub struct RowWriter<W: Write> {
     out: W,
     buf: Vec<u8>,
-    zmij: zmij::Buffer,
+    /// Two, used in turn: see [`RowWriter::shortest`].
+    zmij: [zmij::Buffer; 2],
     precision: Option<usize>,
     delimiter: u8,
 }
@@ -41,10 +42,9 @@ pub fn finite_row<S: AsRef<str>>(
     }
 }
 
-/// Appends the shortest round-trip form of a finite `v` to `buf`.
+/// Appends `text`, zmij's of `v`, in ryu's form: the `+` of a positive exponent dropped.
 #[inline]
-pub fn push_shortest(buf: &mut Vec<u8>, fmt: &mut zmij::Buffer, v: f64) {
-    let text = fmt.format_finite(v).as_bytes();
+fn push_text(buf: &mut Vec<u8>, text: &[u8], v: f64) {
     if v.abs() >= 1e16 {
         buf.extend(text.iter().filter(|&&b| b != b'+'));
     } else {
@@ -95,7 +95,7 @@ impl<W: Write> RowWriter<W> {
         RowWriter {
             out,
             buf: Vec::with_capacity(BLOCK + 1024),
-            zmij: zmij::Buffer::new(),
+            zmij: [zmij::Buffer::new(), zmij::Buffer::new()],
             precision,
             delimiter,
         }
@@ -116,13 +116,15 @@ impl<W: Write> RowWriter<W> {
 
     /// Writes one row of finite numbers.
     pub fn row(&mut self, values: &[f64]) -> io::Result<()> {
-        for (k, &v) in values.iter().enumerate() {
-            if k > 0 {
-                self.buf.push(self.delimiter);
-            }
-            match self.precision {
-                None => push_shortest(&mut self.buf, &mut self.zmij, v),
-                Some(p) => push_fixed(&mut self.buf, v, p),
+        match self.precision {
+            None => self.shortest(values),
+            Some(p) => {
+                for (k, &v) in values.iter().enumerate() {
+                    if k > 0 {
+                        self.buf.push(self.delimiter);
+                    }
+                    push_fixed(&mut self.buf, v, p);
+                }
             }
         }
         self.buf.push(b'\n');
@@ -131,6 +133,42 @@ impl<W: Write> RowWriter<W> {
             self.buf.clear();
         }
         Ok(())
+    }
+
+    /// The numbers of a row in shortest form, with their delimiters. Each number's text is
+    /// appended after the next one is formatted (in the other buffer): read at once, the
+    /// bytes zmij has just stored made the copy wait for the stores (a fifth of the
+    /// odometry thread's time went to that copy).
+    #[inline]
+    fn shortest(&mut self, values: &[f64]) {
+        let [a, b] = &mut self.zmij;
+        let (buf, delimiter) = (&mut self.buf, self.delimiter);
+        let mut waiting: Option<(&[u8], f64)> = None;
+        let pairs = values.chunks_exact(2);
+        let last = pairs.remainder().first();
+        for pair in pairs {
+            let text = a.format_finite(pair[0]).as_bytes();
+            if let Some((before, v)) = waiting {
+                push_text(buf, before, v);
+                buf.push(delimiter);
+            }
+            let (first, v) = (text, pair[0]);
+            let text = b.format_finite(pair[1]).as_bytes();
+            push_text(buf, first, v);
+            buf.push(delimiter);
+            waiting = Some((text, pair[1]));
+        }
+        if let Some(&v) = last {
+            let text = a.format_finite(v).as_bytes();
+            if let Some((before, v)) = waiting {
+                push_text(buf, before, v);
+                buf.push(delimiter);
+            }
+            waiting = Some((text, v));
+        }
+        if let Some((text, v)) = waiting {
+            push_text(buf, text, v);
+        }
     }
 
     /// Writes what is left, flushes, and returns the underlying writer.
@@ -160,6 +198,39 @@ mod tests {
         for field in text.lines().skip(1).flat_map(|l| l.split(',')) {
             let x: f64 = field.parse().unwrap();
             assert_eq!(ryu::Buffer::new().format_finite(x), field);
+        }
+    }
+
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// Rows of every width up to 9, of any finite numbers (any bit pattern): each field is
+        /// ryu's shortest text of its number, the fields in order; each number's text is
+        /// appended after the next one's is formatted, and that changes nothing.
+        #[test]
+        fn rows_of_any_width_are_ryus_texts(
+            rows in proptest::collection::vec(
+                proptest::collection::vec(
+                    any::<u64>()
+                        .prop_map(f64::from_bits)
+                        .prop_filter("finite", |v| v.is_finite()),
+                    0..10),
+                0..20),
+        ) {
+            let mut w = RowWriter::new(Vec::new(), None, b';');
+            let mut want = String::new();
+            for row in &rows {
+                w.row(row).unwrap();
+                let fields: Vec<String> = row
+                    .iter()
+                    .map(|&v| ryu::Buffer::new().format_finite(v).to_owned())
+                    .collect();
+                want.push_str(&fields.join(";"));
+                want.push('\n');
+            }
+            prop_assert_eq!(String::from_utf8(w.finish().unwrap()).unwrap(), want);
         }
     }
 
