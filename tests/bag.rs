@@ -396,6 +396,54 @@ fn a_truncated_bag_ends_at_its_last_whole_chunk_and_says_so() {
     }
 }
 
+/// The byte offsets of the chunk records of an MCAP file's data section (walked by hand).
+fn chunk_starts(bytes: &[u8]) -> Vec<usize> {
+    let (mut at, mut starts) = (8, vec![]);
+    while at + 9 <= bytes.len() {
+        let (op, len) = (
+            bytes[at],
+            u64::from_le_bytes(bytes[at + 1..at + 9].try_into().unwrap()),
+        );
+        match op {
+            0x06 => starts.push(at),
+            0x0f => break,
+            _ => {}
+        }
+        at += 9 + len as usize;
+    }
+    starts
+}
+
+/// A chunk whose compressed bytes are damaged is named by the byte it starts at, read whole
+/// (the library) and streamed (the command, exit 2).
+#[test]
+fn a_damaged_chunk_is_named_by_its_byte() {
+    let mut bytes = std::fs::read(data("omni3.mcap")).unwrap();
+    let starts = chunk_starts(&bytes);
+    assert!(starts.len() > 10, "{starts:?}");
+    let chunk = starts[starts.len() / 2];
+    // Past the chunk's header (record header 9, times and sizes 28, codec name 4 + 4, the
+    // records' length 8), inside its compressed records.
+    for b in &mut bytes[chunk + 60..chunk + 68] {
+        *b ^= 0x5a;
+    }
+    let (_dir, path) = temp_bag(&bytes);
+    let at = format!("the record at byte {chunk}:");
+    let bag = Bag::open(&path).unwrap();
+    let wants = [Want::new("gyro", "/imu/data")];
+    let e = bag_error(bag.series(&wants, Stamp::Header).unwrap_err());
+    assert_eq!(e.record_at, Some(chunk as u64), "{e}");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_omnidrive"))
+        .args(["odometry", "--robot", "robots/ros_omni3.yaml"])
+        .arg(&path)
+        .args(["--map", "pos_1=/joint_states.wheel_1_joint,pos_2=/joint_states.wheel_2_joint,pos_3=/joint_states.wheel_3_joint,gyro=/imu/data"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains(&at), "{stderr}");
+}
+
 #[test]
 fn an_unknown_codec_is_named() {
     let mut bytes = std::fs::read(data("omni3.mcap")).unwrap();

@@ -24,6 +24,9 @@ pub struct BagError {
     pub topic: Option<String>,
     /// The message's index in its topic (0-based, in log-time order), when known.
     pub message: Option<u64>,
+    /// The byte of the file where the record at fault starts (for a record inside a chunk,
+    /// the chunk's), when the container itself is at fault.
+    pub record_at: Option<u64>,
     /// What is wrong.
     pub problem: BagProblem,
 }
@@ -35,6 +38,7 @@ impl BagError {
             file: None,
             topic: None,
             message: None,
+            record_at: None,
             problem,
         }
     }
@@ -50,6 +54,12 @@ impl BagError {
     /// The same error, at message `k` of its topic.
     pub fn at_message(mut self, k: u64) -> BagError {
         self.message = Some(k);
+        self
+    }
+
+    /// The same error, in the record (or chunk) that starts at byte `at` of the file.
+    pub fn at_record(mut self, at: u64) -> BagError {
+        self.record_at.get_or_insert(at);
         self
     }
 
@@ -334,6 +344,9 @@ impl fmt::Display for BagError {
         }
         if let Some(k) = self.message {
             write!(f, ", message {k}")?;
+        }
+        if let Some(at) = self.record_at {
+            write!(f, ", the record at byte {at}")?;
         }
         write!(f, ": {}", self.problem)
     }

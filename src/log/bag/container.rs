@@ -166,38 +166,44 @@ impl Source {
         let mut schemas: BTreeMap<u16, (String, String)> = BTreeMap::new();
         let mut channels = BTreeMap::new();
         let mut last: BTreeMap<u16, u64> = BTreeMap::new();
-        walk(&mut Unpacker::default(), self.data(), |opcode, body| {
-            match opcode {
-                op::SCHEMA | op::CHANNEL => match parse_record(opcode, body).map_err(container)? {
-                    Record::Schema { header, .. } => {
-                        schemas.insert(header.id, (header.name, header.encoding));
+        walk(
+            &mut Unpacker::default(),
+            self.placed(self.data()),
+            |opcode, body| {
+                match opcode {
+                    op::SCHEMA | op::CHANNEL => {
+                        match parse_record(opcode, body).map_err(container)? {
+                            Record::Schema { header, .. } => {
+                                schemas.insert(header.id, (header.name, header.encoding));
+                            }
+                            Record::Channel(c) => {
+                                let order = channels.len();
+                                channels.entry(c.id).or_insert(Channel {
+                                    topic: c.topic,
+                                    schema: schemas.get(&c.schema_id).cloned(),
+                                    message_encoding: c.message_encoding,
+                                    order,
+                                    count: 0,
+                                    span: None,
+                                    in_order: true,
+                                });
+                            }
+                            _ => {}
+                        }
                     }
-                    Record::Channel(c) => {
-                        let order = channels.len();
-                        channels.entry(c.id).or_insert(Channel {
-                            topic: c.topic,
-                            schema: schemas.get(&c.schema_id).cloned(),
-                            message_encoding: c.message_encoding,
-                            order,
-                            count: 0,
-                            span: None,
-                            in_order: true,
-                        });
+                    op::MESSAGE => {
+                        let (id, t, _) = message(body)?;
+                        if let Some(c) = channels.get_mut(&id) {
+                            c.count += 1;
+                            c.span = Some(c.span.map_or((t, t), |(a, b)| (a.min(t), b.max(t))));
+                            c.in_order &= last.insert(id, t).is_none_or(|l| l <= t);
+                        }
                     }
                     _ => {}
-                },
-                op::MESSAGE => {
-                    let (id, t, _) = message(body)?;
-                    if let Some(c) = channels.get_mut(&id) {
-                        c.count += 1;
-                        c.span = Some(c.span.map_or((t, t), |(a, b)| (a.min(t), b.max(t))));
-                        c.in_order &= last.insert(id, t).is_none_or(|l| l <= t);
-                    }
                 }
-                _ => {}
-            }
-            Ok(())
-        })?;
+                Ok(())
+            },
+        )?;
         self.channels = channels;
         Ok(())
     }
@@ -243,6 +249,13 @@ impl Source {
             .collect()
     }
 
+    /// `piece` (of this file's bytes: [`Source::pieces`]) with the byte of the file it
+    /// starts at, for its errors to name.
+    pub fn placed<'a>(&self, piece: &'a [u8]) -> (usize, &'a [u8]) {
+        let at = (piece.as_ptr() as usize).saturating_sub(self.whole().as_ptr() as usize);
+        (at, piece)
+    }
+
     /// The bytes of a range of [`Source::piece_ranges`].
     pub fn piece(&self, range: std::ops::Range<usize>) -> &[u8] {
         &self.whole()[range]
@@ -257,7 +270,7 @@ impl Source {
     ) -> Result<(), BagError> {
         let mut unpacker = Unpacker::default();
         for piece in self.pieces(wanted) {
-            records::messages(&mut unpacker, piece, wanted, &mut each)?;
+            records::messages(&mut unpacker, self.placed(piece), wanted, &mut each)?;
         }
         Ok(())
     }

@@ -112,6 +112,7 @@ fn read_pieces(
     let mut unpacker = Unpacker::default();
     let mut flat = Flat::default();
     for &(s, piece) in pieces {
+        let piece = sources[s].placed(piece);
         records::messages(&mut unpacker, piece, &wanted[s], |t, log, data| {
             topics[t].push(log, data, &mut flat)
         })

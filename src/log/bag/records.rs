@@ -17,35 +17,50 @@ use crate::error::{BagError, BagProblem};
 pub(crate) const MAX_CHUNK: u64 = 1 << 28;
 
 /// Walks the records of `piece` (a run of whole records: the data section after the magic,
-/// or chunk records one after another), chunks unpacked by `unpacker`, up to the data end
-/// record, calling `each` with each record's opcode and body.
+/// or chunk records one after another), which starts at byte `base` of the file, chunks
+/// unpacked by `unpacker`, up to the data end record, calling `each` with each record's
+/// opcode and body. An error of the container (a record that runs past its end, a chunk that
+/// does not unpack, a message record too short) names the byte its record starts at (the
+/// chunk's, for a record inside one).
 pub fn walk(
     unpacker: &mut Unpacker,
-    piece: &[u8],
+    (base, piece): (usize, &[u8]),
     mut each: impl FnMut(u8, &[u8]) -> Result<(), BagError>,
 ) -> Result<(), BagError> {
     let mut at = 0;
-    while let Some((opcode, body)) = next(piece, &mut at, "file")? {
+    loop {
+        let start = at;
+        let located = |e: BagError| e.at_record((base + start) as u64);
+        // `each`'s own errors are the messages' (located by topic and message), but for
+        // the container's (a message record too short).
+        let container_located = |e: BagError| match e.problem {
+            BagProblem::Container(_) => located(e),
+            _ => e,
+        };
+        let Some((opcode, body)) = next(piece, &mut at, "file").map_err(located)? else {
+            return Ok(());
+        };
         match opcode {
             op::DATA_END => return Ok(()),
             op::CHUNK => {
-                let records = unpacker.unpack(body)?;
+                let records = unpacker.unpack(body).map_err(located)?;
                 let mut inner = 0;
-                while let Some((opcode, body)) = next(records, &mut inner, "chunk")? {
-                    each(opcode, body)?;
+                while let Some((opcode, body)) =
+                    next(records, &mut inner, "chunk").map_err(located)?
+                {
+                    each(opcode, body).map_err(container_located)?;
                 }
             }
-            _ => each(opcode, body)?,
+            _ => each(opcode, body).map_err(container_located)?,
         }
     }
-    Ok(())
 }
 
-/// The messages of `piece` (as [`walk`] reads it) on the channels `wanted` picks, each with
-/// its slot, log time and data, in file order.
+/// The messages of `piece` (as [`walk`] reads it, with the byte it starts at) on the
+/// channels `wanted` picks, each with its slot, log time and data, in file order.
 pub fn messages<S: Copy>(
     unpacker: &mut Unpacker,
-    piece: &[u8],
+    piece: (usize, &[u8]),
     wanted: &BTreeMap<u16, S>,
     mut each: impl FnMut(S, u64, &[u8]) -> Result<(), BagError>,
 ) -> Result<(), BagError> {
@@ -248,9 +263,12 @@ mod tests {
         record(op::CHUNK, &body)
     }
 
+    /// The byte the tests' pieces start at in their (imagined) file.
+    const BASE: usize = 100;
+
     fn opcodes(bytes: &[u8]) -> Result<Vec<(u8, usize)>, BagError> {
         let mut seen = Vec::new();
-        walk(&mut Unpacker::default(), bytes, |op, body| {
+        walk(&mut Unpacker::default(), (BASE, bytes), |op, body| {
             seen.push((op, body.len()));
             Ok(())
         })?;
@@ -280,8 +298,8 @@ mod tests {
         assert_eq!(opcodes(&file).unwrap(), want);
     }
 
-    /// A chunk's records must match its CRC-32 (0: none written); a bomb's size is refused
-    /// before anything is decompressed.
+    /// A chunk's records must match its CRC-32 (0: none written), the error at the byte the
+    /// chunk starts; a bomb's size is refused before anything is decompressed.
     #[test]
     fn checksums_are_checked_and_huge_chunks_refused() {
         let inner = record(op::MESSAGE, &[5; 30]);
@@ -291,12 +309,17 @@ mod tests {
         let zstd = zstd::bulk::compress(&flipped, 3).unwrap();
         assert!(opcodes(&chunk_with_crc("", &inner, &inner, crc)).is_ok());
         assert!(opcodes(&chunk_with_crc("", &flipped, &flipped, 0)).is_ok());
+        let good = chunk_with_crc("", &inner, &inner, crc);
         for damaged in [
             chunk_with_crc("", &flipped, &flipped, crc),
             chunk_with_crc("zstd", &flipped, &zstd, crc),
         ] {
-            let e = opcodes(&damaged).unwrap_err().to_string();
+            let e = opcodes(&[good.clone(), damaged].concat())
+                .unwrap_err()
+                .to_string();
             assert!(e.contains("do not match its checksum"), "{e}");
+            let at = format!("the record at byte {}:", BASE + good.len());
+            assert!(e.contains(&at), "{e}");
         }
         let mut bomb = chunk("zstd", &inner, &zstd);
         // The uncompressed size, after the two times.
@@ -316,6 +339,7 @@ mod tests {
         ];
         for (k, case) in cases.iter().enumerate() {
             let e = opcodes(case).unwrap_err();
+            assert_eq!(e.record_at, Some(BASE as u64), "{e}");
             if k == 0 {
                 assert_eq!(
                     e.problem,
@@ -326,6 +350,26 @@ mod tests {
             }
         }
         assert!(message(&[0; 21]).is_err());
+        // A message record too short, inside a chunk after another record: at the chunk.
+        let short = chunk(
+            "",
+            &record(op::MESSAGE, &[0; 10]),
+            &record(op::MESSAGE, &[0; 10]),
+        );
+        let file = [record(op::SCHEMA, &[2; 3]), short].concat();
+        let wanted = BTreeMap::from([(0u16, ())]);
+        let e = messages(
+            &mut Unpacker::default(),
+            (BASE, &file),
+            &wanted,
+            |_, _, _| Ok(()),
+        )
+        .unwrap_err();
+        assert_eq!(e.record_at, Some((BASE + 9 + 3) as u64), "{e}");
+        assert!(
+            e.to_string().contains("shorter than a message header"),
+            "{e}"
+        );
         let mut body = vec![7, 0, 1, 0, 0, 0];
         body.extend_from_slice(&42u64.to_le_bytes());
         body.extend_from_slice(&[0; 8]);

@@ -146,7 +146,7 @@ impl Feed for Chunks {
         };
         let read = records::messages(
             &mut self.unpacker,
-            source.piece(piece),
+            (piece.start, source.piece(piece)),
             &self.wanted,
             &mut each,
         );
