@@ -432,7 +432,7 @@ fn a_damaged_chunk_is_named_by_its_byte() {
     let bag = Bag::open(&path).unwrap();
     let wants = [Want::new("gyro", "/imu/data")];
     let e = bag_error(bag.series(&wants, Stamp::Header).unwrap_err());
-    assert_eq!(e.record_at, Some(chunk as u64), "{e}");
+    assert_eq!(e.record_at(), Some(chunk as u64), "{e}");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_omnidrive"))
         .args(["odometry", "--robot", "robots/ros_omni3.yaml"])
         .arg(&path)

@@ -19,14 +19,13 @@ pub const READ_TYPES: [&str; 7] = [
 #[derive(Debug, Clone, PartialEq)]
 pub struct BagError {
     /// The `.mcap` file at fault inside a rosbag2 folder, when the bag has several.
-    pub file: Option<String>,
+    pub file: Option<Box<str>>,
     /// The topic at fault, when known.
-    pub topic: Option<String>,
+    pub topic: Option<Box<str>>,
     /// The message's index in its topic (0-based, in log-time order), when known.
     pub message: Option<u64>,
-    /// The byte of the file where the record at fault starts (for a record inside a chunk,
-    /// the chunk's), when the container itself is at fault.
-    pub record_at: Option<u64>,
+    /// [`BagError::record_at`].
+    record_at: Option<u64>,
     /// What is wrong.
     pub problem: BagProblem,
 }
@@ -46,7 +45,7 @@ impl BagError {
     /// `problem` on `topic`.
     pub fn on(topic: &str, problem: BagProblem) -> BagError {
         BagError {
-            topic: Some(topic.to_string()),
+            topic: Some(topic.into()),
             ..BagError::new(problem)
         }
     }
@@ -57,15 +56,22 @@ impl BagError {
         self
     }
 
-    /// The same error, in the record (or chunk) that starts at byte `at` of the file.
+    /// The same error, in the record (or chunk) that starts at byte `at` of the file,
+    /// unless it is already placed.
     pub fn at_record(mut self, at: u64) -> BagError {
         self.record_at.get_or_insert(at);
         self
     }
 
+    /// The byte of the file where the record at fault starts (for a record inside a chunk,
+    /// the chunk's), when the container itself is at fault.
+    pub fn record_at(&self) -> Option<u64> {
+        self.record_at
+    }
+
     /// The same error, in `file` (of a rosbag2 folder).
     pub fn in_file(mut self, file: impl Into<String>) -> BagError {
-        self.file = Some(file.into());
+        self.file = Some(file.into().into_boxed_str());
         self
     }
 }
@@ -345,7 +351,7 @@ impl fmt::Display for BagError {
         if let Some(k) = self.message {
             write!(f, ", message {k}")?;
         }
-        if let Some(at) = self.record_at {
+        if let Some(at) = self.record_at() {
             write!(f, ", the record at byte {at}")?;
         }
         write!(f, ": {}", self.problem)

@@ -339,7 +339,7 @@ mod tests {
         ];
         for (k, case) in cases.iter().enumerate() {
             let e = opcodes(case).unwrap_err();
-            assert_eq!(e.record_at, Some(BASE as u64), "{e}");
+            assert_eq!(e.record_at(), Some(BASE as u64), "{e}");
             if k == 0 {
                 assert_eq!(
                     e.problem,
@@ -365,7 +365,7 @@ mod tests {
             |_, _, _| Ok(()),
         )
         .unwrap_err();
-        assert_eq!(e.record_at, Some((BASE + 9 + 3) as u64), "{e}");
+        assert_eq!(e.record_at(), Some((BASE + 9 + 3) as u64), "{e}");
         assert!(
             e.to_string().contains("shorter than a message header"),
             "{e}"
