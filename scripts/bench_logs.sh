@@ -11,7 +11,10 @@
 # 2. odometry of four encoders and a gyro: five double entries of a data log (interpolation
 #    on the first one's clock) against the same six CSV columns;
 # 3. odometry of wheel speeds: a ROS 2 bag of sensor_msgs/JointState (omnidrive's own writer)
-#    against the same CSV.
+#    against the same CSV;
+# 4. reading alone (examples/read_rows.rs): the rows of case 2, read on one thread through
+#    the reader a command uses (the log's first pass and its decoding and alignment, or the
+#    CSV parser), every number summed, nothing converted or written.
 # Peak resident memory (the most of the runs) and the median CPU time (user + sys) are printed
 # beside each. The timed runs write their output to /dev/null (standard output): what is
 # timed is the reading and the conversion, not the disk's writeback, which made the times of
@@ -24,7 +27,7 @@ n=${2:-1000000}
 dir=${BENCH_DIR:-$(mktemp -d)}
 mkdir -p "$dir"
 trap 'rm -rf "$dir"' EXIT
-cargo build --release --quiet --bin omnidrive --example gen_log
+cargo build --release --quiet --bin omnidrive --example gen_log --example read_rows
 od=target/release/omnidrive
 target/release/examples/gen_log "$n" "$dir"
 
@@ -75,4 +78,10 @@ bench "odometry, 5 doubles (.wpilog)" \
 bench "odometry, JointState (.mcap)" \
   "$od odometry -r $robot $dir/speeds.csv" \
   "$od odometry -r $robot $dir/wheels.mcap --map $bag_map --log-time"
+# The same rows and the same sum from both, before timing them.
+rows=target/release/examples/read_rows
+[ "$("$rows" csv "$dir/wheels.csv" | cut -d, -f1-2)" = "$("$rows" log "$dir/wheels.wpilog" "$wheel_map" | cut -d, -f1-2)" ]
+bench "reading alone, 5 doubles (.wpilog)" \
+  "$rows csv $dir/wheels.csv" \
+  "$rows log $dir/wheels.wpilog $wheel_map"
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
