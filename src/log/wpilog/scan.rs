@@ -763,3 +763,141 @@ mod tests {
         );
     }
 }
+
+/// Review 11's checks of the split first pass: logs of more control records than a summed
+/// walk keeps, around the middle, with ids not started, schema records, a record spanning
+/// the middle and a cut; the split walk must find what one thread's walk finds, error
+/// included, wherever the middle falls.
+#[cfg(test)]
+mod review11 {
+    use super::*;
+
+    use datalog::Log;
+
+    fn said(scan: Result<(Scan, bool), WpilogError>) -> String {
+        match scan {
+            Ok((scan, _)) => format!("{scan:?}"),
+            Err(e) => format!("error: {e}"),
+        }
+    }
+
+    /// The offsets of every record of `bytes`.
+    fn offsets(bytes: &[u8]) -> Vec<usize> {
+        let mut records = Records::new(bytes, records_start(bytes).unwrap());
+        let mut offsets = vec![];
+        while let Ok(Some(r)) = records.next_record() {
+            offsets.push(r.offset);
+        }
+        offsets
+    }
+
+    /// One thread's walk and the split walk agree with the middle at each of `middles`.
+    fn agree(bytes: &[u8], middles: impl IntoIterator<Item = usize>, what: &str) -> String {
+        let first = records_start(bytes).unwrap();
+        let one = said(Scan::split_at(bytes, first, None));
+        for middle in middles {
+            let middle = middle.clamp(first + 1, bytes.len() - 1);
+            let split = said(Scan::split_at(bytes, first, Some(middle)));
+            assert_eq!(one, split, "{what}, the middle at {middle}");
+        }
+        one
+    }
+
+    /// `pairs` control records each before a record of id 2, then `tail` (a closure that
+    /// writes the rest).
+    fn log_of_controls(pairs: u64, rest: impl FnOnce(&mut Log)) -> Vec<u8> {
+        let mut log = Log::new();
+        log.start(1, "/a", "double").start(2, "/w", "double");
+        log.start(3, "/.schema/struct:P", "structschema");
+        for k in 0..pairs {
+            log.metadata(1).double(2, k, 2.0);
+        }
+        rest(&mut log);
+        log.bytes()
+    }
+
+    /// The middle around the record at which the head's summed walk gives up (the
+    /// PARTS-th part), and a record of an id not started, a schema record and an entry
+    /// started after it: every middle from a little before to a little after.
+    #[test]
+    fn the_heads_give_up_point_anywhere_near_the_middle() {
+        let pairs = PARTS as u64 / 2 + 2;
+        for bad in [false, true] {
+            let bytes = log_of_controls(pairs, |log| {
+                log.record(3, 7, b"double x");
+                if bad {
+                    log.double(9, 5, 1.0);
+                }
+                log.start(4, "/late", "double");
+                for k in 0..3000u64 {
+                    log.double(1 + (k % 2) as u32 * 3, 10_000 - k, 1.0);
+                }
+            });
+            let all = offsets(&bytes);
+            let give_up = all[2 * PARTS as usize / 2 + 6];
+            let one = agree(
+                &bytes,
+                (give_up - 200..give_up + 200).step_by(7),
+                &format!("bad {bad}"),
+            );
+            assert_eq!(one.contains("error: "), bad, "{one:.300}");
+        }
+    }
+
+    /// A raw record of 2 MB across the middle (the first record at or after the middle lies
+    /// far past it; the second thread's first trusted one may lie inside it).
+    #[test]
+    fn a_record_across_the_middle() {
+        let mut payload = vec![0u8; 2 << 20];
+        // Inside the payload, what reads as doubles of id 1.
+        let mut fake = Log::new();
+        for k in 0..5000u64 {
+            fake.double(1, k, 1.0);
+        }
+        payload[1000..1000 + fake.0.len() - 12].copy_from_slice(&fake.0[12..]);
+        let mut log = Log::new();
+        log.start(1, "/a", "double").start(5, "/raw", "raw");
+        for k in 0..10_000u64 {
+            log.double(1, k, 1.0);
+        }
+        let raw = log.0.len();
+        log.record(5, 20_000, &payload);
+        for k in 0..10_000u64 {
+            log.metadata(1).double(1, 30_000 + k, 1.0);
+        }
+        let bytes = log.bytes();
+        let _ = agree(
+            &bytes,
+            [
+                raw - 5,
+                raw,
+                raw + 3,
+                raw + 1000,
+                raw + 1001,
+                raw + 1_000_000,
+            ],
+            "a raw record",
+        );
+    }
+
+    /// A log cut inside a record just after the middle, and just before it, with more
+    /// control records before the middle than a summed walk keeps.
+    #[test]
+    fn a_cut_near_the_middle() {
+        let bytes = log_of_controls(PARTS as u64, |log| {
+            for k in 0..500u64 {
+                log.double(1, k, 1.0);
+            }
+        });
+        for cut in [1, 5, 11, 12] {
+            let bytes = &bytes[..bytes.len() - cut];
+            let n = bytes.len();
+            let one = agree(
+                bytes,
+                [n - 2, n - 20, n - 40, n - 300],
+                &format!("cut {cut}"),
+            );
+            assert!(one.contains("cut: Some"), "{}", &one[one.len() - 300..]);
+        }
+    }
+}
