@@ -900,4 +900,31 @@ mod review11 {
             assert!(one.contains("cut: Some"), "{}", &one[one.len() - 300..]);
         }
     }
+
+    /// A damaged log whose first record is of an id not started, followed by millions of
+    /// records of distinct ids (none started): one thread's walk stops at the first record;
+    /// the split walk must too, not sum the first half (a slot per id: 1.4 GB and 22 s for
+    /// a 63 MB log in a debug build, `omnidrive inspect`) before replaying it to that error.
+    /// Timed, with a wide margin: the one-thread walk takes microseconds.
+    #[test]
+    fn an_id_not_started_at_the_first_record_ends_the_split_walk_at_once() {
+        let mut bytes = Log::new().bytes();
+        for id in 10..3_000_010u32 {
+            // A 4-byte id, no payload, a 1-byte time: 7 bytes.
+            bytes.push(0x03);
+            bytes.extend(id.to_le_bytes());
+            bytes.extend([0, 0]);
+        }
+        let first = records_start(&bytes).unwrap();
+        let one = said(Scan::split_at(&bytes, first, None));
+        assert!(one.contains("no Start record started"), "{one}");
+        let clock = std::time::Instant::now();
+        let split = said(Scan::split_at(&bytes, first, Some(bytes.len() / 2)));
+        let took = clock.elapsed();
+        assert_eq!(one, split);
+        assert!(
+            took < std::time::Duration::from_millis(1500),
+            "the split walk took {took:?} to find the error at the first record"
+        );
+    }
 }
