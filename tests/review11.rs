@@ -223,3 +223,65 @@ fn a_row_longer_than_a_block_and_rows_across_blocks() {
     assert!(got.len() > 1 << 17);
     assert_eq!(got, want);
 }
+
+/// A bag of messages outside chunks (read through by records), the second message record
+/// too short for a message header: the error names that record's own byte.
+#[test]
+fn a_short_message_record_outside_chunks_is_named_by_its_byte() {
+    let mut out = std::io::Cursor::new(Vec::new());
+    let options = mcap::WriteOptions::new().use_chunks(false);
+    let mut writer = mcap::Writer::with_options(&mut out, options).unwrap();
+    let schema = writer
+        .add_schema("sensor_msgs/msg/Imu", "ros2msg", b"")
+        .unwrap();
+    let channel = writer
+        .add_channel(
+            schema,
+            "/imu/data",
+            "cdr",
+            &std::collections::BTreeMap::new(),
+        )
+        .unwrap();
+    for k in 0..3u64 {
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: k as u32,
+            log_time: 1_000 + k,
+            publish_time: 1_000 + k,
+        };
+        writer
+            .write_to_known_channel(&header, &[0, 1, 0, 0, 1, 2, 3, 4])
+            .unwrap();
+    }
+    writer.finish().unwrap();
+    drop(writer);
+    let bytes = out.into_inner();
+    // The records by hand: the second message's, replaced by one of a 10-byte body.
+    let mut at = 8;
+    let mut messages = vec![];
+    while at + 9 <= bytes.len() {
+        let len = u64::from_le_bytes(bytes[at + 1..at + 9].try_into().unwrap()) as usize;
+        if bytes[at] == 0x05 {
+            messages.push((at, 9 + len));
+        }
+        if bytes[at] == 0x0f {
+            break;
+        }
+        at += 9 + len;
+    }
+    assert_eq!(messages.len(), 3, "{messages:?}");
+    let (second, len) = messages[1];
+    let mut short = vec![0x05];
+    short.extend(10u64.to_le_bytes());
+    short.extend([0; 10]);
+    let damaged = [&bytes[..second], &short[..], &bytes[second + len..at]].concat();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bag.mcap");
+    std::fs::write(&path, &damaged).unwrap();
+    let e = bag_error(Bag::open(&path).unwrap_err());
+    assert_eq!(e.record_at(), Some(second as u64), "{e}");
+    assert!(
+        e.to_string().contains("shorter than a message header"),
+        "{e}"
+    );
+}
