@@ -927,4 +927,65 @@ mod review11 {
             "the split walk took {took:?} to find the error at the first record"
         );
     }
+
+    /// A log like a robot's (doubles, booleans, int64, double arrays and strings of varied
+    /// sizes, times in µs): from how many of a spread of middles the second thread's walk
+    /// is kept, by the first trusted offset (the walk before c4b44dd) and by [`sync`].
+    #[test]
+    fn kept_from_a_spread_of_middles() {
+        for zeros in [false, true] {
+            kept_from_middles_of(zeros);
+        }
+    }
+
+    /// [`kept_from_a_spread_of_middles`] of the log of every kind, or (`zeros`) of doubles
+    /// of 0 only (a motor at rest), whose payloads read as records of 4 bytes.
+    fn kept_from_middles_of(zeros: bool) {
+        let mut log = Log::new();
+        log.start(1, "/d", "double").start(2, "/b", "boolean");
+        log.start(3, "/i", "int64").start(4, "/arr", "double[]");
+        log.start(5, "/s", "string");
+        let mut t = 1_000_000u64;
+        for k in 0..20_000u64 {
+            t += 20_000 + k % 7;
+            log.double(1, t, if zeros { 0.0 } else { k as f64 * 0.37 });
+            if zeros {
+                continue;
+            }
+            log.record(2, t + 1, &[(k % 2) as u8]);
+            log.record(3, t + 2, &(k * 12345).to_le_bytes());
+            let arr: Vec<u8> = (0..3)
+                .flat_map(|j| ((k + j) as f64).sqrt().to_le_bytes())
+                .collect();
+            log.record(4, t + 3, &arr);
+            log.record(5, t + 4, "state ".repeat((k % 5) as usize).as_bytes());
+        }
+        let bytes = log.bytes();
+        let all = offsets(&bytes);
+        let first_trusted = |middle: usize| {
+            let end = bytes.len().min(middle + SEARCH);
+            (middle..end).find_map(|from| {
+                let mut records = Records::new(&bytes, from);
+                for _ in 0..TRUST {
+                    match records.next_record() {
+                        Ok(Some(r)) if bytes[r.offset] < 0x80 => {}
+                        _ => return None,
+                    }
+                }
+                Some(records.pos())
+            })
+        };
+        let (mut old, mut new) = (0, 0);
+        let middles: Vec<usize> = (1..400).map(|k| bytes.len() / 2 + k * 37).collect();
+        for &middle in &middles {
+            old +=
+                usize::from(first_trusted(middle).is_some_and(|p| all.binary_search(&p).is_ok()));
+            new += usize::from(sync(&bytes, middle).is_some_and(|p| all.binary_search(&p).is_ok()));
+        }
+        assert!(
+            new >= old && new == middles.len(),
+            "kept: {old} of {} by the first trusted, {new} by sync",
+            middles.len()
+        );
+    }
 }
