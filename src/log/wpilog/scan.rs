@@ -834,7 +834,7 @@ mod review11 {
                 }
             });
             let all = offsets(&bytes);
-            let give_up = all[2 * PARTS as usize / 2 + 6];
+            let give_up = all[PARTS + 6];
             let one = agree(
                 &bytes,
                 (give_up - 200..give_up + 200).step_by(7),
