@@ -763,3 +763,229 @@ mod tests {
         );
     }
 }
+
+/// Review 11's checks of the split first pass: logs of more control records than a summed
+/// walk keeps, around the middle, with ids not started, schema records, a record spanning
+/// the middle and a cut; the split walk must find what one thread's walk finds, error
+/// included, wherever the middle falls.
+#[cfg(test)]
+mod review11 {
+    use super::*;
+
+    use datalog::Log;
+
+    fn said(scan: Result<(Scan, bool), WpilogError>) -> String {
+        match scan {
+            Ok((scan, _)) => format!("{scan:?}"),
+            Err(e) => format!("error: {e}"),
+        }
+    }
+
+    /// The offsets of every record of `bytes`.
+    fn offsets(bytes: &[u8]) -> Vec<usize> {
+        let mut records = Records::new(bytes, records_start(bytes).unwrap());
+        let mut offsets = vec![];
+        while let Ok(Some(r)) = records.next_record() {
+            offsets.push(r.offset);
+        }
+        offsets
+    }
+
+    /// One thread's walk and the split walk agree with the middle at each of `middles`.
+    fn agree(bytes: &[u8], middles: impl IntoIterator<Item = usize>, what: &str) -> String {
+        let first = records_start(bytes).unwrap();
+        let one = said(Scan::split_at(bytes, first, None));
+        for middle in middles {
+            let middle = middle.clamp(first + 1, bytes.len() - 1);
+            let split = said(Scan::split_at(bytes, first, Some(middle)));
+            assert_eq!(one, split, "{what}, the middle at {middle}");
+        }
+        one
+    }
+
+    /// `pairs` control records each before a record of id 2, then `tail` (a closure that
+    /// writes the rest).
+    fn log_of_controls(pairs: u64, rest: impl FnOnce(&mut Log)) -> Vec<u8> {
+        let mut log = Log::new();
+        log.start(1, "/a", "double").start(2, "/w", "double");
+        log.start(3, "/.schema/struct:P", "structschema");
+        for k in 0..pairs {
+            log.metadata(1).double(2, k, 2.0);
+        }
+        rest(&mut log);
+        log.bytes()
+    }
+
+    /// The middle around the record at which the head's summed walk gives up (the
+    /// PARTS-th part), and a record of an id not started, a schema record and an entry
+    /// started after it: every middle from a little before to a little after.
+    #[test]
+    fn the_heads_give_up_point_anywhere_near_the_middle() {
+        let pairs = PARTS as u64 / 2 + 2;
+        for bad in [false, true] {
+            let bytes = log_of_controls(pairs, |log| {
+                log.record(3, 7, b"double x");
+                if bad {
+                    log.double(9, 5, 1.0);
+                }
+                log.start(4, "/late", "double");
+                for k in 0..3000u64 {
+                    log.double(1 + (k % 2) as u32 * 3, 10_000 - k, 1.0);
+                }
+            });
+            let all = offsets(&bytes);
+            let give_up = all[PARTS + 6];
+            let one = agree(
+                &bytes,
+                (give_up - 200..give_up + 200).step_by(7),
+                &format!("bad {bad}"),
+            );
+            assert_eq!(one.contains("error: "), bad, "{one:.300}");
+        }
+    }
+
+    /// A raw record of 2 MB across the middle (the first record at or after the middle lies
+    /// far past it; the second thread's first trusted one may lie inside it).
+    #[test]
+    fn a_record_across_the_middle() {
+        let mut payload = vec![0u8; 2 << 20];
+        // Inside the payload, what reads as doubles of id 1.
+        let mut fake = Log::new();
+        for k in 0..5000u64 {
+            fake.double(1, k, 1.0);
+        }
+        payload[1000..1000 + fake.0.len() - 12].copy_from_slice(&fake.0[12..]);
+        let mut log = Log::new();
+        log.start(1, "/a", "double").start(5, "/raw", "raw");
+        for k in 0..10_000u64 {
+            log.double(1, k, 1.0);
+        }
+        let raw = log.0.len();
+        log.record(5, 20_000, &payload);
+        for k in 0..10_000u64 {
+            log.metadata(1).double(1, 30_000 + k, 1.0);
+        }
+        let bytes = log.bytes();
+        let _ = agree(
+            &bytes,
+            [
+                raw - 5,
+                raw,
+                raw + 3,
+                raw + 1000,
+                raw + 1001,
+                raw + 1_000_000,
+            ],
+            "a raw record",
+        );
+    }
+
+    /// A log cut inside a record just after the middle, and just before it, with more
+    /// control records before the middle than a summed walk keeps.
+    #[test]
+    fn a_cut_near_the_middle() {
+        let bytes = log_of_controls(PARTS as u64, |log| {
+            for k in 0..500u64 {
+                log.double(1, k, 1.0);
+            }
+        });
+        for cut in [1, 5, 11, 12] {
+            let bytes = &bytes[..bytes.len() - cut];
+            let n = bytes.len();
+            let one = agree(
+                bytes,
+                [n - 2, n - 20, n - 40, n - 300],
+                &format!("cut {cut}"),
+            );
+            assert!(one.contains("cut: Some"), "{}", &one[one.len() - 300..]);
+        }
+    }
+
+    /// A damaged log whose first record is of an id not started, followed by millions of
+    /// records of distinct ids (none started): one thread's walk stops at the first record;
+    /// the split walk must too, not sum the first half (a slot per id: 1.4 GB and 22 s for
+    /// a 63 MB log in a debug build, `omnidrive inspect`) before replaying it to that error.
+    /// Timed, with a wide margin: the one-thread walk takes microseconds.
+    #[test]
+    fn an_id_not_started_at_the_first_record_ends_the_split_walk_at_once() {
+        let mut bytes = Log::new().bytes();
+        for id in 10..3_000_010u32 {
+            // A 4-byte id, no payload, a 1-byte time: 7 bytes.
+            bytes.push(0x03);
+            bytes.extend(id.to_le_bytes());
+            bytes.extend([0, 0]);
+        }
+        let first = records_start(&bytes).unwrap();
+        let one = said(Scan::split_at(&bytes, first, None));
+        assert!(one.contains("no Start record started"), "{one}");
+        let clock = std::time::Instant::now();
+        let split = said(Scan::split_at(&bytes, first, Some(bytes.len() / 2)));
+        let took = clock.elapsed();
+        assert_eq!(one, split);
+        assert!(
+            took < std::time::Duration::from_millis(1500),
+            "the split walk took {took:?} to find the error at the first record"
+        );
+    }
+
+    /// A log like a robot's (doubles, booleans, int64, double arrays and strings of varied
+    /// sizes, times in µs): from how many of a spread of middles the second thread's walk
+    /// is kept, by the first trusted offset (the walk before c4b44dd) and by [`sync`].
+    #[test]
+    fn kept_from_a_spread_of_middles() {
+        for zeros in [false, true] {
+            kept_from_middles_of(zeros);
+        }
+    }
+
+    /// [`kept_from_a_spread_of_middles`] of the log of every kind, or (`zeros`) of doubles
+    /// of 0 only (a motor at rest), whose payloads read as records of 4 bytes.
+    fn kept_from_middles_of(zeros: bool) {
+        let mut log = Log::new();
+        log.start(1, "/d", "double").start(2, "/b", "boolean");
+        log.start(3, "/i", "int64").start(4, "/arr", "double[]");
+        log.start(5, "/s", "string");
+        let mut t = 1_000_000u64;
+        for k in 0..20_000u64 {
+            t += 20_000 + k % 7;
+            log.double(1, t, if zeros { 0.0 } else { k as f64 * 0.37 });
+            if zeros {
+                continue;
+            }
+            log.record(2, t + 1, &[(k % 2) as u8]);
+            log.record(3, t + 2, &(k * 12345).to_le_bytes());
+            let arr: Vec<u8> = (0..3)
+                .flat_map(|j| ((k + j) as f64).sqrt().to_le_bytes())
+                .collect();
+            log.record(4, t + 3, &arr);
+            log.record(5, t + 4, "state ".repeat((k % 5) as usize).as_bytes());
+        }
+        let bytes = log.bytes();
+        let all = offsets(&bytes);
+        let first_trusted = |middle: usize| {
+            let end = bytes.len().min(middle + SEARCH);
+            (middle..end).find_map(|from| {
+                let mut records = Records::new(&bytes, from);
+                for _ in 0..TRUST {
+                    match records.next_record() {
+                        Ok(Some(r)) if bytes[r.offset] < 0x80 => {}
+                        _ => return None,
+                    }
+                }
+                Some(records.pos())
+            })
+        };
+        let (mut old, mut new) = (0, 0);
+        let middles: Vec<usize> = (1..400).map(|k| bytes.len() / 2 + k * 37).collect();
+        for &middle in &middles {
+            old +=
+                usize::from(first_trusted(middle).is_some_and(|p| all.binary_search(&p).is_ok()));
+            new += usize::from(sync(&bytes, middle).is_some_and(|p| all.binary_search(&p).is_ok()));
+        }
+        assert!(
+            new >= old && new == middles.len(),
+            "kept: {old} of {} by the first trusted, {new} by sync",
+            middles.len()
+        );
+    }
+}
