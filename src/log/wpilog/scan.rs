@@ -5,13 +5,18 @@
 //! thread would have read; else this thread walks on alone).
 //!
 //! A record's meaning depends on the Start records before it (which entry its id names), which
-//! a walk that only sums does not need to know: each thread sums each id's records between
-//! two control records (count, earliest, latest, order), and keeps where each control record
-//! is ([`Tail`]). This thread then replays the walks in file order: a control record read
-//! again where it lies, a run of records merged by id, or read again record by record when it
-//! holds the records of a schema entry (whose text is wanted) or of an id not started (an
-//! error, at its record). Summing is the cheaper walk (a record costs a slot of a vector
-//! instead of the entry's lookup), so this thread sums its half too.
+//! the second thread does not know: it sums each id's records between two control records
+//! (count, earliest, latest, order), and keeps where each control record is ([`Tail`]). This
+//! thread then replays that walk in file order: a control record read again where it lies, a
+//! run of records merged by id, or read again record by record when it holds the records of
+//! a schema entry (whose text is wanted) or of an id not started (an error, at its record).
+//!
+//! This thread's own walk sums too (a record costs a slot of a vector instead of its entry's
+//! lookup), merging the sums at each control record, which it reads at once: it knows the
+//! entries, so a record of a schema entry or of an id not started is read on the spot.
+//! Sums are kept for ids below [`DENSE`]: a record of a larger id is read on the spot here,
+//! and ends the second thread's walk (this thread walks on from it), so that the sums' memory
+//! stays bounded whatever the ids, as it does for the second thread's parts ([`KEPT`]).
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -53,6 +58,18 @@ impl Scan {
             scanner.walk(bytes, first, usize::MAX)?;
             return Ok((scanner.scan, false));
         };
+        Scanner::split(scanner, bytes, middle)
+    }
+}
+
+impl Scanner {
+    /// [`Scan::split_at`] from `middle`, on two threads.
+    fn split(
+        mut scanner: Scanner,
+        bytes: &[u8],
+        middle: usize,
+    ) -> Result<(Scan, bool), WpilogError> {
+        let first = scanner.scan.first;
         let stop = AtomicBool::new(false);
         std::thread::scope(|scope| {
             let (tx, rx) = mpsc::channel();
@@ -88,6 +105,9 @@ struct Scanner {
     ids: Ids,
     /// How many entries of each name are started and not finished.
     live: HashMap<String, u32>,
+    /// By id below [`DENSE`]: whether it names a started entry whose records are only
+    /// counted (not a schema entry's), so that its records can be summed.
+    summed: Vec<bool>,
 }
 
 impl Scanner {
@@ -101,6 +121,18 @@ impl Scanner {
             },
             ids: Ids::default(),
             live: HashMap::new(),
+            summed: Vec::new(),
+        }
+    }
+
+    /// Whether `id` names a started entry whose records are only counted, below [`DENSE`].
+    fn set_summed(&mut self, id: u32, summed: bool) {
+        if id < DENSE {
+            let i = id as usize;
+            if self.summed.len() <= i {
+                self.summed.resize(i + 1, false);
+            }
+            self.summed[i] = summed;
         }
     }
 
@@ -116,19 +148,9 @@ impl Scanner {
         stop: &AtomicBool,
     ) -> Result<bool, WpilogError> {
         let merged = (|| {
-            // Summed, then replayed; on the scanner's own walk past where the sums gave up.
-            let head = Tail::walk(bytes, first, middle, &AtomicBool::new(false));
-            let Some(mut at) = head.end else {
-                self.replay(bytes, head)?;
+            let Some(mut at) = self.walk(bytes, first, middle)? else {
                 return Ok(false);
             };
-            self.replay(bytes, head)?;
-            if at < middle {
-                match self.walk(bytes, at, middle)? {
-                    Some(to) => at = to,
-                    None => return Ok(false),
-                }
-            }
             let from = from.recv().ok().flatten();
             if let Some(from) = from
                 && at < from
@@ -153,25 +175,70 @@ impl Scanner {
     }
 
     /// Walks the records from `from`, stopping before the first that starts at or after
-    /// `until`: the offset it stopped at, None when the records ended (or were cut).
+    /// `until`: the offset it stopped at, None when the records ended (or were cut). The
+    /// records of entries only counted are summed, and the sums merged at each control
+    /// record and at the end; any other record is read on the spot ([`Scanner::record`]).
     fn walk(
         &mut self,
         bytes: &[u8],
         from: usize,
         until: usize,
     ) -> Result<Option<usize>, WpilogError> {
+        let mut run = Sums::new(from);
         let mut records = Records::new(bytes, from);
-        while records.pos() < until {
+        let end = loop {
+            if records.pos() >= until {
+                break Some(records.pos());
+            }
             match records.next_record() {
-                Ok(Some(r)) => self.record(r)?,
-                Ok(None) => return Ok(None),
+                Ok(Some(r)) => {
+                    let summed = self.summed.get(r.id as usize).is_some_and(|&s| s);
+                    if summed && run.add(r.id, r.micros) {
+                        continue;
+                    }
+                    if r.id == 0 {
+                        // The ids' entries may change: the sums so far are of the ones before.
+                        self.merge(&mut run, r.offset);
+                    }
+                    self.record(r)?;
+                }
+                Ok(None) => break None,
                 Err(cut) => {
                     self.scan.cut = Some(cut);
-                    return Ok(None);
+                    break None;
+                }
+            }
+        };
+        self.merge(&mut run, records.pos());
+        Ok(end)
+    }
+
+    /// Merges the sums of `run` (records of entries only counted, started now) into their
+    /// entries, and empties it.
+    fn merge(&mut self, run: &mut Sums, at: usize) {
+        if let Some(Part::Run(run)) = run.take(at, at) {
+            for (id, sum) in run.ids {
+                let k = self.ids.get(id).expect("a summed id names an entry");
+                self.scan.starts[k as usize].merge(&sum);
+            }
+        }
+    }
+
+    /// [`Scanner::walk`] record by record, every record's entry looked up: what the tests
+    /// check the summed walks against.
+    #[cfg(test)]
+    fn walk_each(&mut self, bytes: &[u8], from: usize) -> Result<(), WpilogError> {
+        let mut records = Records::new(bytes, from);
+        loop {
+            match records.next_record() {
+                Ok(Some(r)) => self.record(r)?,
+                Ok(None) => return Ok(()),
+                Err(cut) => {
+                    self.scan.cut = Some(cut);
+                    return Ok(());
                 }
             }
         }
-        Ok(Some(records.pos()))
     }
 
     /// One record.
@@ -221,6 +288,7 @@ impl Scanner {
                 let twin = self.live.get(name).is_some_and(|&n| n > 0);
                 *self.live.entry(name.to_owned()).or_default() += 1;
                 self.ids.start(id, self.scan.starts.len() as u32);
+                self.set_summed(id, !name.starts_with(SCHEMA_PREFIX));
                 self.scan.starts.push(Started {
                     name: name.to_owned(),
                     kind: kind.to_owned(),
@@ -243,6 +311,7 @@ impl Scanner {
                         why: format!("it finishes entry id {id}, which is not started"),
                     }));
                 }
+                self.set_summed(id, false);
             }
             Control::Metadata => {}
         }
@@ -375,7 +444,8 @@ struct Sum {
     ordered: bool,
 }
 
-/// Ids summed in a plain vector rather than a map.
+/// Ids summed (in a vector, by id): WPILib numbers entries from 1, one more for each; a
+/// larger id is read record by record.
 const DENSE: u32 = 1 << 12;
 
 /// Parts (control records, and the runs between them) a summed walk keeps at most: past
@@ -383,13 +453,19 @@ const DENSE: u32 = 1 << 12;
 /// control records' count, and a run of a few records saves the replay nothing.
 const PARTS: usize = 1 << 14;
 
+/// Sums (one per id and run) the second thread keeps at most, for the same reason: runs of
+/// many ids between control records held by thousands.
+const KEPT: usize = 1 << 20;
+
 impl Tail {
     /// Walks the records from `from`, stopping before the first that starts at or after
-    /// `until`, at `stop`, or past [`PARTS`] parts.
+    /// `until`, at `stop`, at a record of an id not below [`DENSE`], or past [`PARTS`]
+    /// parts or [`KEPT`] sums.
     fn walk(bytes: &[u8], from: usize, until: usize, stop: &AtomicBool) -> Tail {
         let mut tail = Tail::default();
         let mut run = Sums::new(from);
         let mut records = Records::new(bytes, from);
+        let mut kept = 0;
         for k in 0usize.. {
             let at = records.pos();
             if at >= until || (k % 4096 == 0 && stop.load(Ordering::Relaxed)) {
@@ -405,14 +481,20 @@ impl Tail {
                 }
             };
             if r.id == 0 {
-                tail.parts.extend(run.take(at, records.pos()));
+                if let Some(part) = run.take(at, records.pos()) {
+                    kept += part.sums();
+                    tail.parts.push(part);
+                }
                 tail.parts.push(Part::Control(r.offset));
-                if tail.parts.len() > PARTS {
+                if tail.parts.len() > PARTS || kept > KEPT {
                     tail.end = Some(records.pos());
                     return tail;
                 }
-            } else {
-                run.add(r.id, r.micros);
+            } else if !run.add(r.id, r.micros) {
+                // This thread reads it, and walks on from it.
+                tail.parts.extend(run.take(at, at));
+                tail.end = Some(at);
+                return tail;
             }
         }
         tail.parts.extend(run.take(records.pos(), records.pos()));
@@ -420,13 +502,21 @@ impl Tail {
     }
 }
 
+impl Part {
+    /// The sums it holds.
+    fn sums(&self) -> usize {
+        match self {
+            Part::Control(_) => 0,
+            Part::Run(run) => run.ids.len(),
+        }
+    }
+}
+
 /// The sums of a run being walked.
 struct Sums {
     start: usize,
-    /// Ids below [`DENSE`], by id (a count of 0: none yet).
+    /// By id below [`DENSE`] (a count of 0: none yet).
     dense: Vec<Sum>,
-    /// Any larger id.
-    sparse: HashMap<u32, Sum>,
     /// The ids in the order they first appear.
     order: Vec<u32>,
 }
@@ -436,22 +526,22 @@ impl Sums {
         Sums {
             start,
             dense: Vec::new(),
-            sparse: HashMap::new(),
             order: Vec::new(),
         }
     }
 
+    /// Adds a record of `id` at `micros`; false (nothing added) for an id not below
+    /// [`DENSE`].
     #[inline]
-    fn add(&mut self, id: u32, micros: u64) {
-        let sum = if id < DENSE {
-            let i = id as usize;
-            if self.dense.len() <= i {
-                self.dense.resize(i + 1, Sum::none());
-            }
-            &mut self.dense[i]
-        } else {
-            self.sparse.entry(id).or_insert(Sum::none())
-        };
+    fn add(&mut self, id: u32, micros: u64) -> bool {
+        if id >= DENSE {
+            return false;
+        }
+        let i = id as usize;
+        if self.dense.len() <= i {
+            self.dense.resize(i + 1, Sum::none());
+        }
+        let sum = &mut self.dense[i];
         if sum.count == 0 {
             self.order.push(id);
             *sum = Sum {
@@ -461,12 +551,13 @@ impl Sums {
                 latest: micros,
                 ordered: true,
             };
-            return;
+            return true;
         }
         sum.count += 1;
         sum.ordered &= micros >= sum.latest;
         sum.earliest = sum.earliest.min(micros);
         sum.latest = sum.latest.max(micros);
+        true
     }
 
     /// The run, ending before the record at `end`; None when it has no record. The sums are
@@ -481,11 +572,7 @@ impl Sums {
             .order
             .drain(..)
             .map(|id| {
-                let sum = if id < DENSE {
-                    std::mem::replace(&mut self.dense[id as usize], Sum::none())
-                } else {
-                    self.sparse.remove(&id).expect("an id of the run")
-                };
+                let sum = std::mem::replace(&mut self.dense[id as usize], Sum::none());
                 (id, sum)
             })
             .collect();
@@ -526,13 +613,26 @@ mod tests {
     }
 
     /// What one thread's walk and the split walk find, and whether the second thread's walk
-    /// was kept.
+    /// was kept; one thread's walk checked against the walk record by record.
     fn both(bytes: &[u8], middle: usize) -> (String, String, bool) {
         let first = records_start(bytes).expect("a header");
         let middle = first + middle % (bytes.len() - first).max(1);
         let (one, _) = said(Scan::split_at(bytes, first, None));
+        assert_eq!(one, each(bytes), "summed and record by record");
         let (split, kept) = said(Scan::split_at(bytes, first, Some(middle)));
         (one, split, kept)
+    }
+
+    /// What the walk record by record finds (or its error), as text.
+    fn each(bytes: &[u8]) -> String {
+        let first = records_start(bytes).expect("a header");
+        let mut scanner = Scanner::new(first);
+        said(
+            scanner
+                .walk_each(bytes, first)
+                .map(|()| (scanner.scan, false)),
+        )
+        .0
     }
 
     /// A log of many records: entries started and finished on the way (ids 4 to 6, two
@@ -696,6 +796,55 @@ mod tests {
         assert_eq!((one, true), said(Scan::split_at(&bytes, first, Some(fake))));
     }
 
+    /// The second thread's sums stay bounded whatever the ids: it gives up at the first
+    /// record of an id not below DENSE (this thread reads it), and past KEPT sums of runs of
+    /// many ids; the scan is the one-thread scan either way.
+    #[test]
+    fn the_second_threads_sums_are_bounded() {
+        let mut log = Log::new();
+        log.start(1, "/a", "double")
+            .start(DENSE + 7, "/far", "double");
+        let mut near = 0;
+        for k in 0..1000u64 {
+            if k == 900 {
+                near = log.0.len();
+            }
+            log.double(1, k, 1.0);
+        }
+        let far = log.0.len();
+        log.double(DENSE + 7, 1000, 2.0).double(1, 1001, 1.0);
+        let bytes = log.bytes();
+        let tail = Tail::walk(&bytes, near, usize::MAX, &AtomicBool::new(false));
+        assert_eq!(tail.end, Some(far));
+        let first = records_start(&bytes).unwrap();
+        assert_eq!(
+            said(Scan::split_at(&bytes, first, Some(near))).0,
+            each(&bytes)
+        );
+        // Runs of 3000 ids each between metadata records: 400 of them hold 1.2 M sums.
+        let mut log = Log::new();
+        for id in 1..=3000 {
+            log.start(id, &format!("/e{id}"), "double");
+        }
+        let from = log.0.len();
+        for k in 0..400u64 {
+            for id in 1..=3000 {
+                log.double(id, k, 0.0);
+            }
+            log.metadata(1);
+        }
+        let bytes = log.bytes();
+        let tail = Tail::walk(&bytes, from, usize::MAX, &AtomicBool::new(false));
+        let kept: usize = tail.parts.iter().map(Part::sums).sum();
+        assert!(
+            tail.end.is_some() && kept > KEPT && kept <= KEPT + 3000,
+            "{kept}"
+        );
+        let first = records_start(&bytes).unwrap();
+        let (split, kept) = said(Scan::split_at(&bytes, first, Some(from + 1000)));
+        assert_eq!((split, kept), (each(&bytes), false));
+    }
+
     /// A log of more control records after its middle than a summed walk keeps: the second
     /// thread gives up (its memory would grow with their count, each run holding a record or
     /// two), and the scan is still the one-thread scan. Runs of a large id reuse one vector.
@@ -734,9 +883,9 @@ mod tests {
         }
     }
 
-    /// More control records before the middle than a summed walk keeps: this thread's own
-    /// summed walk gives up, walks on to the middle record by record, and the scan is still
-    /// the one-thread scan, the second thread's walk kept.
+    /// More control records before the middle than a summed walk keeps (as the second
+    /// thread's would be, from there): this thread's walk, which reads them at once, keeps
+    /// nothing of them, and the scan is the one-thread scan, the second thread's walk kept.
     #[test]
     fn many_control_records_before_the_middle() {
         let mut log = Log::new();
