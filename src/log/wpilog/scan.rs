@@ -796,6 +796,28 @@ mod tests {
         assert_eq!((one, true), said(Scan::split_at(&bytes, first, Some(fake))));
     }
 
+    /// Which ids this thread's walk sums (the fast path, which gives the same scan as reading
+    /// each record, so only this says it is taken): started entries that are not schema
+    /// entries, below DENSE, until finished.
+    #[test]
+    fn the_ids_summed_are_the_counted_entries_started() {
+        let mut log = Log::new();
+        log.start(1, "/a", "double")
+            .start(3, "/.schema/struct:P", "structschema");
+        log.start(DENSE - 1, "/last", "double")
+            .start(DENSE, "/past", "double");
+        log.start(5, "/b", "double").finish(5);
+        let bytes = log.bytes();
+        let first = records_start(&bytes).unwrap();
+        let mut scanner = Scanner::new(first);
+        scanner.walk(&bytes, first, usize::MAX).unwrap();
+        let summed: Vec<usize> = (0..scanner.summed.len())
+            .filter(|&i| scanner.summed[i])
+            .collect();
+        assert_eq!(summed, [1, DENSE as usize - 1]);
+        assert_eq!(scanner.summed.len(), DENSE as usize);
+    }
+
     /// The second thread's sums stay bounded whatever the ids: it gives up at the first
     /// record of an id not below DENSE (this thread reads it), and past KEPT sums of runs of
     /// many ids; the scan is the one-thread scan either way.
