@@ -401,8 +401,7 @@ fn sync(bytes: &[u8], middle: usize) -> Option<usize> {
     Some((from + 1..closer).filter_map(trusted).fold(to, usize::min))
 }
 
-/// A summed walk (the second thread's, and this thread's to the middle): its records summed
-/// by id between control records.
+/// The second thread's walk: its records summed by id between control records.
 #[derive(Debug, Default)]
 struct Tail {
     parts: Vec<Part>,
