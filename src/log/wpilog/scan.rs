@@ -125,9 +125,10 @@ impl Scanner {
         }
     }
 
-    /// Whether `id` names a started entry whose records are only counted, below [`DENSE`].
+    /// Whether `id` names a started entry whose records are only counted, below [`DENSE`]
+    /// (never id 0, whose records are control records even if a Start names it).
     fn set_summed(&mut self, id: u32, summed: bool) {
-        if id < DENSE {
+        if id != 0 && id < DENSE {
             let i = id as usize;
             if self.summed.len() <= i {
                 self.summed.resize(i + 1, false);
@@ -806,6 +807,8 @@ mod tests {
         log.start(DENSE - 1, "/last", "double")
             .start(DENSE, "/past", "double");
         log.start(5, "/b", "double").finish(5);
+        // A Start of id 0 (a damaged log): its records stay control records.
+        log.start(0, "/zero", "double").metadata(1);
         let bytes = log.bytes();
         let first = records_start(&bytes).unwrap();
         let mut scanner = Scanner::new(first);
@@ -815,6 +818,7 @@ mod tests {
             .collect();
         assert_eq!(summed, [1, DENSE as usize - 1]);
         assert_eq!(scanner.summed.len(), DENSE as usize);
+        assert_eq!(said(Ok((scanner.scan, false))).0, each(&bytes));
     }
 
     /// The second thread's sums stay bounded whatever the ids: it gives up at the first
