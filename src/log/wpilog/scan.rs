@@ -125,6 +125,13 @@ impl Scanner {
         }
     }
 
+    /// Whether the records of `id` are summed: it names a started entry whose records are
+    /// only counted (not a schema entry's), below [`DENSE`].
+    #[inline]
+    fn is_summed(&self, id: u32) -> bool {
+        self.summed.get(id as usize).is_some_and(|&s| s)
+    }
+
     /// Whether `id` names a started entry whose records are only counted, below [`DENSE`]
     /// (never id 0, whose records are control records even if a Start names it).
     fn set_summed(&mut self, id: u32, summed: bool) {
@@ -193,13 +200,12 @@ impl Scanner {
             }
             match records.next_record() {
                 Ok(Some(r)) => {
-                    let summed = self.summed.get(r.id as usize).is_some_and(|&s| s);
-                    if summed && run.add(r.id, r.micros) {
+                    if self.is_summed(r.id) && run.add(r.id, r.micros) {
                         continue;
                     }
                     if r.id == 0 {
                         // The ids' entries may change: the sums so far are of the ones before.
-                        self.merge(&mut run, r.offset);
+                        self.merge(run.drain());
                     }
                     self.record(r)?;
                 }
@@ -210,18 +216,16 @@ impl Scanner {
                 }
             }
         };
-        self.merge(&mut run, records.pos());
+        self.merge(run.drain());
         Ok(end)
     }
 
-    /// Merges the sums of `run` (records of entries only counted, started now) into their
-    /// entries, and empties it.
-    fn merge(&mut self, run: &mut Sums, at: usize) {
-        if let Some(Part::Run(run)) = run.take(at, at) {
-            for (id, sum) in run.ids {
-                let k = self.ids.get(id).expect("a summed id names an entry");
-                self.scan.starts[k as usize].merge(&sum);
-            }
+    /// Merges the sums of records of summed ids ([`Scanner::is_summed`], each naming its
+    /// entry now) into their entries.
+    fn merge(&mut self, sums: impl IntoIterator<Item = (u32, Sum)>) {
+        for (id, sum) in sums {
+            let k = self.ids.get(id).expect("a summed id names an entry");
+            self.scan.starts[k as usize].merge(&sum);
         }
     }
 
@@ -330,18 +334,10 @@ impl Scanner {
                     }
                 }
                 Part::Run(run) => {
-                    let plain = run.ids.iter().all(|(id, _)| {
-                        self.ids
-                            .get(*id)
-                            .is_some_and(|k| self.scan.starts[k as usize].schema_of.is_none())
-                    });
-                    if !plain {
+                    if run.ids.iter().all(|&(id, _)| self.is_summed(id)) {
+                        self.merge(run.ids);
+                    } else {
                         self.walk(bytes, run.start, run.end)?;
-                        continue;
-                    }
-                    for (id, sum) in run.ids {
-                        let k = self.ids.get(id).expect("checked above");
-                        self.scan.starts[k as usize].merge(&sum);
                     }
                 }
             }
@@ -568,15 +564,17 @@ impl Sums {
         if self.order.is_empty() {
             return None;
         }
-        let ids = self
-            .order
-            .drain(..)
-            .map(|id| {
-                let sum = std::mem::replace(&mut self.dense[id as usize], Sum::none());
-                (id, sum)
-            })
-            .collect();
+        let ids = self.drain().collect();
         Some(Part::Run(Run { start, end, ids }))
+    }
+
+    /// The sums so far, each id's with it in the order the ids first appeared; their slots
+    /// emptied as they are taken.
+    fn drain(&mut self) -> impl Iterator<Item = (u32, Sum)> + '_ {
+        let dense = &mut self.dense;
+        self.order
+            .drain(..)
+            .map(|id| (id, std::mem::replace(&mut dense[id as usize], Sum::none())))
     }
 }
 
