@@ -7,6 +7,11 @@ use std::collections::BTreeMap;
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
+#[path = "common/mcap_writer.rs"]
+mod mcap_writer;
+
+use mcap_writer::chunk_starts;
+
 use omnidrive::Error;
 use omnidrive::error::{BagError, BagProblem};
 use omnidrive::log::bag::{Bag, JointRow, OdomRow, write_joint_states, write_odometry};
@@ -396,30 +401,12 @@ fn a_truncated_bag_ends_at_its_last_whole_chunk_and_says_so() {
     }
 }
 
-/// The byte offsets of the chunk records of an MCAP file's data section (walked by hand).
-fn chunk_starts(bytes: &[u8]) -> Vec<usize> {
-    let (mut at, mut starts) = (8, vec![]);
-    while at + 9 <= bytes.len() {
-        let (op, len) = (
-            bytes[at],
-            u64::from_le_bytes(bytes[at + 1..at + 9].try_into().unwrap()),
-        );
-        match op {
-            0x06 => starts.push(at),
-            0x0f => break,
-            _ => {}
-        }
-        at += 9 + len as usize;
-    }
-    starts
-}
-
 /// A chunk whose compressed bytes are damaged is named by the byte it starts at, read whole
 /// (the library) and streamed (the command, exit 2).
 #[test]
 fn a_damaged_chunk_is_named_by_its_byte() {
     let mut bytes = std::fs::read(data("omni3.mcap")).unwrap();
-    let starts = chunk_starts(&bytes);
+    let (starts, _) = chunk_starts(&bytes);
     assert!(starts.len() > 10, "{starts:?}");
     let chunk = starts[starts.len() / 2];
     // Past the chunk's header (record header 9, times and sizes 28, codec name 4 + 4, the

@@ -3,6 +3,11 @@
 
 use std::path::{Path, PathBuf};
 
+#[path = "common/mcap_writer.rs"]
+mod mcap_writer;
+
+use mcap_writer::chunk_starts;
+
 use omnidrive::Error;
 use omnidrive::error::BagError;
 use omnidrive::io::RowWriter;
@@ -20,25 +25,6 @@ fn bag_error(e: Error) -> BagError {
         Error::Bag(b) => *b,
         other => panic!("not a bag error: {other}"),
     }
-}
-
-/// The byte offsets of the chunk records of an MCAP file's data section (walked by hand),
-/// and the offset of its data end record.
-fn chunk_starts(bytes: &[u8]) -> (Vec<usize>, usize) {
-    let (mut at, mut starts) = (8, vec![]);
-    while at + 9 <= bytes.len() {
-        let (op, len) = (
-            bytes[at],
-            u64::from_le_bytes(bytes[at + 1..at + 9].try_into().unwrap()),
-        );
-        match op {
-            0x06 => starts.push(at),
-            0x0f => break,
-            _ => {}
-        }
-        at += 9 + len as usize;
-    }
-    (starts, at)
 }
 
 /// omni3.mcap with the compressed records of its middle chunk damaged; and that chunk's byte.

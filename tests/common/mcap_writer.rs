@@ -1,5 +1,5 @@
-//! A ROS 2 bag written by the mcap crate, for the tests of the bag readers (each test crate
-//! uses part of it, hence the allowance).
+//! A ROS 2 bag written by the mcap crate, and its chunks found by hand, for the tests of the
+//! bag readers (each test crate uses part of it, hence the allowance).
 #![allow(dead_code)]
 
 /// An MCAP file of `topics` ((name, type), one channel each: a name given twice has two
@@ -40,4 +40,23 @@ pub fn bag(
     writer.finish().unwrap();
     drop(writer);
     out.into_inner()
+}
+
+/// The byte offsets of the chunk records of an MCAP file's data section (walked by hand),
+/// and the offset of its data end record.
+pub fn chunk_starts(bytes: &[u8]) -> (Vec<usize>, usize) {
+    let (mut at, mut starts) = (8, vec![]);
+    while at + 9 <= bytes.len() {
+        let (op, len) = (
+            bytes[at],
+            u64::from_le_bytes(bytes[at + 1..at + 9].try_into().unwrap()),
+        );
+        match op {
+            0x06 => starts.push(at),
+            0x0f => break,
+            _ => {}
+        }
+        at += 9 + len as usize;
+    }
+    (starts, at)
 }
