@@ -166,44 +166,39 @@ impl Source {
         let mut schemas: BTreeMap<u16, (String, String)> = BTreeMap::new();
         let mut channels = BTreeMap::new();
         let mut last: BTreeMap<u16, u64> = BTreeMap::new();
-        walk(
-            &mut Unpacker::default(),
-            self.placed(self.data()),
-            |opcode, body| {
-                match opcode {
-                    op::SCHEMA | op::CHANNEL => {
-                        match parse_record(opcode, body).map_err(container)? {
-                            Record::Schema { header, .. } => {
-                                schemas.insert(header.id, (header.name, header.encoding));
-                            }
-                            Record::Channel(c) => {
-                                let order = channels.len();
-                                channels.entry(c.id).or_insert(Channel {
-                                    topic: c.topic,
-                                    schema: schemas.get(&c.schema_id).cloned(),
-                                    message_encoding: c.message_encoding,
-                                    order,
-                                    count: 0,
-                                    span: None,
-                                    in_order: true,
-                                });
-                            }
-                            _ => {}
-                        }
+        let data = self.placed(self.data());
+        walk(&mut Unpacker::default(), data, |opcode, body| {
+            match opcode {
+                op::SCHEMA | op::CHANNEL => match parse_record(opcode, body).map_err(container)? {
+                    Record::Schema { header, .. } => {
+                        schemas.insert(header.id, (header.name, header.encoding));
                     }
-                    op::MESSAGE => {
-                        let (id, t, _) = message(body)?;
-                        if let Some(c) = channels.get_mut(&id) {
-                            c.count += 1;
-                            c.span = Some(c.span.map_or((t, t), |(a, b)| (a.min(t), b.max(t))));
-                            c.in_order &= last.insert(id, t).is_none_or(|l| l <= t);
-                        }
+                    Record::Channel(c) => {
+                        let order = channels.len();
+                        channels.entry(c.id).or_insert(Channel {
+                            topic: c.topic,
+                            schema: schemas.get(&c.schema_id).cloned(),
+                            message_encoding: c.message_encoding,
+                            order,
+                            count: 0,
+                            span: None,
+                            in_order: true,
+                        });
                     }
                     _ => {}
+                },
+                op::MESSAGE => {
+                    let (id, t, _) = message(body)?;
+                    if let Some(c) = channels.get_mut(&id) {
+                        c.count += 1;
+                        c.span = Some(c.span.map_or((t, t), |(a, b)| (a.min(t), b.max(t))));
+                        c.in_order &= last.insert(id, t).is_none_or(|l| l <= t);
+                    }
                 }
-                Ok(())
-            },
-        )?;
+                _ => {}
+            }
+            Ok(())
+        })?;
         self.channels = channels;
         Ok(())
     }
@@ -238,12 +233,11 @@ impl Source {
     /// [`Source::pieces`] as byte ranges of the file (empty pieces left out), to be read one
     /// at a time by [`Source::piece`].
     pub fn piece_ranges<S>(&self, wanted: &BTreeMap<u16, S>) -> Vec<std::ops::Range<usize>> {
-        let base = self.whole().as_ptr() as usize;
         self.pieces(wanted)
             .into_iter()
             .filter(|p| !p.is_empty())
             .map(|p| {
-                let start = p.as_ptr() as usize - base;
+                let (start, p) = self.placed(p);
                 start..start + p.len()
             })
             .collect()
