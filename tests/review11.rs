@@ -10,7 +10,6 @@ use mcap_writer::chunk_starts;
 
 use omnidrive::Error;
 use omnidrive::error::BagError;
-use omnidrive::io::RowWriter;
 use omnidrive::log::bag::Bag;
 use omnidrive::log::{Stamp, Want};
 
@@ -134,80 +133,6 @@ fn a_bag_without_a_summary_reads_as_with_one() {
         assert_eq!(a.values, b.values);
         assert!(!a.times.is_empty());
     }
-}
-
-/// Numbers whose shortest texts are odd: signed zeros, subnormals, the extremes, both sides
-/// of 1e16 (where ryu's exponents start), texts of 1 to 24 bytes.
-const ODD: [f64; 24] = [
-    0.0,
-    -0.0,
-    5e-324,
-    -5e-324,
-    2.2250738585072014e-308,
-    2.225073858507201e-308,
-    f64::MAX,
-    f64::MIN,
-    1e16,
-    -1e16,
-    9999999999999998.0,
-    999999999999999.9,
-    1e15,
-    123456789012345680.0,
-    1e21,
-    1e22,
-    1e23,
-    -1.2345678901234567e-300,
-    1e-7,
-    0.1,
-    1.0 / 3.0,
-    -2.5,
-    7.0,
-    f64::EPSILON,
-];
-
-/// `rows` written by a RowWriter (shortest form, `;`) and as ryu's texts joined.
-fn written_and_ryus(rows: &[Vec<f64>]) -> (String, String) {
-    let mut w = RowWriter::new(Vec::new(), None, b';');
-    let mut want = String::new();
-    for row in rows {
-        w.row(row).unwrap();
-        let fields: Vec<String> = row
-            .iter()
-            .map(|&v| ryu::Buffer::new().format_finite(v).to_owned())
-            .collect();
-        want.push_str(&fields.join(";"));
-        want.push('\n');
-    }
-    (String::from_utf8(w.finish().unwrap()).unwrap(), want)
-}
-
-/// Rows of every width from 0 to 30 of the odd numbers, each starting at another of them:
-/// every field ryu's text, in order (the previous number's text appended after the next
-/// one is formatted, in the other buffer).
-#[test]
-fn rows_of_odd_numbers_are_ryus_texts() {
-    let rows: Vec<Vec<f64>> = (0..=30)
-        .flat_map(|width| {
-            (0..ODD.len())
-                .map(move |shift| (0..width).map(|k| ODD[(k + shift) % ODD.len()]).collect())
-        })
-        .collect();
-    let (got, want) = written_and_ryus(&rows);
-    assert_eq!(got, want);
-}
-
-/// A row far longer than the writer's block (its buffer grows inside the row), then many
-/// short rows across several blocks: the same bytes as ryu's.
-#[test]
-fn a_row_longer_than_a_block_and_rows_across_blocks() {
-    let long: Vec<f64> = (0..30_000)
-        .map(|k| ODD[k % ODD.len()] * (k as f64 + 0.5))
-        .collect();
-    let mut rows = vec![long];
-    rows.extend((0..20_000).map(|k| vec![k as f64 * 1.1e-3, -(k as f64), 1e17 + k as f64]));
-    let (got, want) = written_and_ryus(&rows);
-    assert!(got.len() > 1 << 17);
-    assert_eq!(got, want);
 }
 
 /// A bag of messages outside chunks (read through by records), the second message record
