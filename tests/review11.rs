@@ -1,5 +1,6 @@
-//! Review 11 of d1f40ab..c4b44dd (issue 23): checks of the split data-log scan, the bag
-//! errors' record byte, and the rows' shortest texts.
+//! Review 11 of d1f40ab..c4b44dd (issue 23): checks of the bag errors' record byte (those of
+//! the split data-log scan are in `src/log/wpilog/scan.rs`, of the rows' shortest texts in
+//! `src/io/csv_out.rs`).
 
 use std::path::{Path, PathBuf};
 
