@@ -430,14 +430,8 @@ const BAG_WANTS: [(&str, &str); 5] = [
 
 /// The CDR bytes of message `m` of topic `topic` (an index into [`TOPICS`]).
 fn cdr_of(topic: usize, m: &Message) -> Vec<u8> {
-    use omnidrive::log::bag::messages::{Header, JointState, PoseStamped, Time, Twist};
-    let header = Header {
-        stamp: Time {
-            sec: (m.stamp / 1_000_000_000) as i32,
-            nanosec: (m.stamp % 1_000_000_000) as u32,
-        },
-        frame_id: "base".into(),
-    };
+    use omnidrive::log::bag::messages::{JointState, PoseStamped, Twist};
+    let header = mcap_writer::header(m.stamp);
     let mut bytes = Vec::new();
     match topic {
         0 => {

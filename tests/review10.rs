@@ -186,14 +186,8 @@ const BAD: f64 = -1.25e300;
 
 /// The CDR bytes of `m`, of type `kind`.
 fn cdr(kind: &str, m: &Msg) -> Vec<u8> {
-    use omnidrive::log::bag::messages::{Header, PoseStamped, Time, Twist};
-    let header = Header {
-        stamp: Time {
-            sec: (m.stamp / 1_000_000_000) as i32,
-            nanosec: (m.stamp % 1_000_000_000) as u32,
-        },
-        frame_id: "base".into(),
-    };
+    use omnidrive::log::bag::messages::{PoseStamped, Twist};
+    let header = mcap_writer::header(m.stamp);
     let mut bytes = Vec::new();
     if m.x == BAD {
         // Too short for any message: a decoding error at this message.

@@ -60,3 +60,15 @@ pub fn chunk_starts(bytes: &[u8]) -> (Vec<usize>, usize) {
     }
     (starts, at)
 }
+
+/// A message header stamped `ns` after the epoch, in frame `base`.
+pub fn header(ns: u64) -> omnidrive::log::bag::messages::Header {
+    use omnidrive::log::bag::messages::{Header, Time};
+    Header {
+        stamp: Time {
+            sec: (ns / 1_000_000_000) as i32,
+            nanosec: (ns % 1_000_000_000) as u32,
+        },
+        frame_id: "base".into(),
+    }
+}
